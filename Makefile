@@ -1,0 +1,35 @@
+# Subdivision Studio. `make run` opens the studio; `make test` sets up everything and runs the tests.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test figures bench sysdeps venv clean lint
+
+$(STAMP): setup.cfg pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[app,test]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+# Xvfb and Qt's xcb libraries for the window tests (root on Debian, only where missing).
+sysdeps:
+	@bash .ci/sysdeps.sh
+
+run: $(STAMP)
+	$(VENV)/bin/subdiv studio
+
+test: $(STAMP) sysdeps
+	$(VENV)/bin/lint-imports
+	$(PY) -m pytest -q
+
+figures: $(STAMP)
+	$(VENV)/bin/subdiv figures --out figures
+
+bench: $(STAMP) sysdeps
+	$(PY) -m bench
+
+clean:
+	rm -rf $(VENV) figures .pytest_cache

@@ -1,0 +1,93 @@
+"""What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (DESIGN.md, public API)."""
+from __future__ import annotations
+
+import numpy as np
+
+from . import validate
+
+
+class Scheme:
+    """A univariate subdivision scheme acting on polygons of shape (n, d).
+
+    Subclasses implement ``_begin`` (validated, possibly transformed input), ``_step_closed``,
+    ``_step_open`` and ``_end``; this class owns validation, budgets and the level loop.
+    """
+
+    name: str = ""
+    linear: bool = True
+    dims = (1, 2, 3)
+
+    def __init__(self, name: str, params: dict):
+        self.name = name
+        self.params = dict(params)
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
+        return f"schemes.make({self.name!r}{', ' if args else ''}{args})"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Scheme) and (self.name, self.params) == (other.name, other.params)
+
+    def __hash__(self):
+        return hash((self.name, tuple(sorted((k, repr(v)) for k, v in self.params.items()))))
+
+    # to implement ---------------------------------------------------------------------------------
+    def min_points(self, closed: bool) -> int:
+        raise NotImplementedError
+
+    def output_count(self, n: int, levels: int, closed: bool) -> int:
+        raise NotImplementedError
+
+    def _step_closed(self, F):
+        raise NotImplementedError
+
+    def _subdivide_closed(self, F, levels: int):
+        for _ in range(levels):
+            F = self._step_closed(F)
+        return F
+
+    def _step_open(self, F, state):
+        """Return (G, state')."""
+        raise NotImplementedError
+
+    def _begin(self, P, closed):
+        return P, None
+
+    def _end(self, Q, ctx):
+        return Q
+
+    # public ---------------------------------------------------------------------------------------
+    def check(self, P, closed: bool = True) -> np.ndarray:
+        """Validate a control polygon for this scheme; returns it as float64 (n, d)."""
+        return validate.points(P, self.min_points(closed), closed, self.label(), self.dims)
+
+    def label(self) -> str:
+        return repr(self)
+
+    def step(self, P, closed: bool = True) -> np.ndarray:
+        """One subdivision step."""
+        return self.subdivide(P, levels=1, closed=closed)
+
+    def subdivide(self, P, levels: int = 1, closed: bool = True) -> np.ndarray:
+        """``levels`` subdivision steps; float64 array (N, d)."""
+        levels = validate.nonneg_int(levels, "levels")
+        closed = bool(closed)
+        F = self.check(P, closed)
+        validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1])
+        F, ctx = self._begin(F, closed)
+        if closed:
+            F = self._subdivide_closed(F, levels)
+        else:
+            state = None
+            for _ in range(levels):
+                F, state = self._step_open(F, state)
+        Q = self._end(F, ctx)
+        if not np.all(np.isfinite(Q)):
+            raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate "
+                             "for this scheme)")
+        return np.ascontiguousarray(Q, dtype=float)
+
+    # linear schemes -------------------------------------------------------------------------------
+    def symbol(self):
+        """The symbol of one step as a :class:`schemes.laurent.Laurent` (linear schemes only)."""
+        raise ValueError(f"{self.label()} is non-linear: it has no mask or symbol")

@@ -1,0 +1,136 @@
+"""Generalized Lane-Riesenfeld schemes ``T = S^k Z(., S .)`` (Cashman, Hormann, Reif; eq. 4):
+L-schemes (S_L, eq. 3), C-schemes (S_C, eq. 5), Dubuc-Deslauriers 2n-point smoothing (Section 6) and the
+circle-preserving kappa-schemes (S_kappa, Section 5)."""
+from __future__ import annotations
+
+import numpy as np
+
+from . import driver, validate
+from .base import Scheme
+from .laurent import Laurent
+from .smoothers import KappaSmoother, make_linear_smoother
+
+
+def periodic_convolve(f: np.ndarray, w: np.ndarray, r0: int) -> np.ndarray:
+    """out[q] = sum_t w[t] f[(q - r0 - t) mod n] for every column of f."""
+    n, L = len(f), len(w)
+    idx = (np.arange(n + L - 1) - r0 - (L - 1)) % n
+    g = f[idx]
+    out = np.empty_like(f)
+    for c in range(f.shape[1]):
+        out[:, c] = np.convolve(g[:, c], w, "valid")
+    return out
+
+
+
+
+class LRScheme(Scheme):
+    """A generalized Lane-Riesenfeld scheme with smoothing operator S and k smoothing stages."""
+
+    def __init__(self, name: str, params: dict, smoother, k: int):
+        super().__init__(name, params)
+        self.S = smoother
+        self.k = validate.nonneg_int(k, "k")
+        self.linear = smoother.linear
+
+    def label(self) -> str:
+        return repr(self)
+
+    def min_points(self, closed: bool) -> int:
+        return self.S.min_points(closed)
+
+    def output_count(self, n: int, levels: int, closed: bool) -> int:
+        return n * 2 ** levels if closed else driver.open_count(n, self.k, levels)
+
+    def _step_open(self, F, state):
+        return driver.step_open(self.S, self.k, F, bool(state))
+
+    def abscissa_shift(self) -> float:
+        """Offset of the refined grid in units of the coarse spacing: ``(T u)_i = u_0 + i/2 + k/4``
+        (Section 1: T Z = Z/2 for even k and Z/2 + 1/4 for odd k)."""
+        return self.k / 4.0
+
+
+class LinearLRScheme(LRScheme):
+    """L-, C- and DD-schemes: linear, with a mask and a symbol.
+
+    Closed polygons are refined by the two polyphase filters of the step's mask (one pass per level
+    instead of k+1); :meth:`reference_step` is the literal operator-by-operator form of eq. 4.
+    """
+
+    def __init__(self, name, params, smoother, k):
+        super().__init__(name, params, smoother, k)
+        tau = self.response()
+        p = tau.powers
+        self._even = (tau.coeffs[p % 2 == 0], int(p[p % 2 == 0][0]) // 2)
+        self._odd = (tau.coeffs[p % 2 != 0], (int(p[p % 2 != 0][0]) - 1) // 2)
+
+    def smoothing_mask(self):
+        """(mask, offset): ``(S f)_i = sum_j mask[j] f_{i + offset + j}``."""
+        return self.S.mask.copy(), self.S.offset
+
+    def smoothing_symbol(self) -> Laurent:
+        return self.S.symbol()
+
+    def symbol(self) -> Laurent:
+        """t(z) = s(z)^k (1 + s(z^2)/z), the symbol of one step (Section 6; for S_C Theorem 7's proof:
+        t = ((1+z)/2)^(k+4) p(z)^k q(z) up to a power of z)."""
+        s = self.S.symbol()
+        return s ** self.k * (1 + s.subs_power(2) * Laurent.monomial(-1))
+
+    def response(self) -> Laurent:
+        """T applied to the Kronecker delta in this package's indexing: ``z^-k t(z)``.
+
+        ``(T f)_i = sum_p tau_{i - 2p} f_p``."""
+        return self.symbol() * Laurent.monomial(-self.k)
+
+    def reference_step(self, P, closed=True):
+        F = self.check(P, closed)
+        if closed:
+            return driver.step_closed(self.S, self.k, F)
+        return driver.step_open(self.S, self.k, F)[0]
+
+    def _step_closed(self, F):
+        out = np.empty((2 * len(F),) + F.shape[1:])
+        out[0::2] = periodic_convolve(F, *self._even)
+        out[1::2] = periodic_convolve(F, *self._odd)
+        return out
+
+
+class KappaScheme(LRScheme):
+    """kappa-schemes: planar and non-linear.  3-D input must be planar; it is refined in its plane."""
+
+    dims = (2, 3)
+
+    def _step_closed(self, F):
+        return driver.step_closed(self.S, self.k, F)
+
+    def _begin(self, F, closed):
+        validate.no_coincident(F, closed, self.label())
+        if F.shape[1] == 2:
+            return F, None
+        c = F.mean(axis=0)
+        X = F - c
+        _, sv, Vt = np.linalg.svd(X, full_matrices=False)
+        scale = max(sv[0], np.finfo(float).tiny)
+        if sv[2] > 1e-9 * scale:
+            raise ValueError(f"{self.label()} needs planar points; these are {sv[2] / scale:.2g} "
+                             "out of their best-fit plane (relative to their extent)")
+        basis = Vt[:2]
+        return X @ basis.T, (c, basis)
+
+    def _end(self, Q, ctx):
+        if ctx is None:
+            return Q
+        c, basis = ctx
+        return Q @ basis + c
+
+
+def make_lr(family: str, k: int = 0, n: int = 2):
+    k = validate.nonneg_int(k, "k")
+    if family == "kappa":
+        return KappaScheme("kappa", {"k": k}, KappaSmoother(), k)
+    if family == "DD":
+        n = validate.pos_int(n, "n")
+        return LinearLRScheme("DD", {"n": n, "k": k}, make_linear_smoother("DD", n), k)
+    return LinearLRScheme(family, {"k": k}, make_linear_smoother(family), k)
