@@ -98,7 +98,7 @@ def refine_open_energy(P: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     nu = n - 1                      # unknowns: the odd points
     if R < nu or nu < 1:
         raise ValueError(f"an open polygon needs at least {max(K, 2)} points for this energy, got {n}")
-    nb = K // 2
+    nb = min(K // 2, nu - 1)
     l = np.arange(nu)
     ab = np.zeros((nb + 1, nu))
     for b in range(nb + 1):

@@ -1,0 +1,16 @@
+import numpy as np
+import pytest
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261212)
+
+
+def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 * np.pi):
+    r = np.random.default_rng(seed)
+    if uneven:
+        t = np.sort(r.random(n)) * arc
+    else:
+        t = np.arange(n) * arc / n
+    return np.c_[center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)]
