@@ -78,6 +78,24 @@ class LinearLRScheme(LRScheme):
         s = self.S.symbol()
         return s ** self.k * (1 + s.subs_power(2) * Laurent.monomial(-1))
 
+    def exact_factored_symbol(self):
+        """(m, r) with t(z) = ((1+z)/2)^m r(z), m maximal, factored in exact rational arithmetic
+        (floating-point division by (1+z) loses factors of long masks); r as a float Laurent."""
+        from .laurent import exact_convolve, exact_factor_one_plus_z, exact_power
+        s = list(self.S.exact_mask)                          # powers 1-w .. w
+        s2 = [0] * (2 * len(s) - 1)
+        s2[::2] = s                                          # s(z^2): powers 2-2w .. 2w
+        lo2 = 2 * (1 - self.S.w) - 1                         # s(z^2)/z
+        one_lo, one_hi = min(0, lo2), max(0, lo2 + len(s2) - 1)
+        ref = [0] * (one_hi - one_lo + 1)
+        ref[-one_lo] += 1
+        for i, x in enumerate(s2):
+            ref[lo2 - one_lo + i] += x
+        c = exact_convolve(exact_power(s, self.k), ref)
+        offset = self.k * (1 - self.S.w) + one_lo
+        m, q = exact_factor_one_plus_z(c)
+        return m, Laurent([float(x) for x in q], offset)
+
     def response(self) -> Laurent:
         """T applied to the Kronecker delta in this package's indexing: ``z^-k t(z)``.
 

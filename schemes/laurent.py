@@ -164,3 +164,37 @@ class Laurent:
         """(p^*, p_*) of Definition 5: sums of even and odd coefficients."""
         e, o = self.subsymbols()
         return float(e.sum()), float(o.sum())
+
+
+# exact arithmetic for masks with rational coefficients (the L, C and DD masks are dyadic) -------------
+
+def exact_convolve(a: list, b: list) -> list:
+    out = [0] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        if x:
+            for j, y in enumerate(b):
+                out[i + j] += x * y
+    return out
+
+
+def exact_power(a: list, k: int) -> list:
+    out = [1]
+    for _ in range(k):
+        out = exact_convolve(out, a)
+    return out
+
+
+def exact_factor_one_plus_z(c: list):
+    """(m, q) with c(z) = ((1+z)/2)^m q(z), m maximal, in exact (Fraction) arithmetic."""
+    from fractions import Fraction
+    c = [Fraction(x) for x in c]
+    m = 0
+    while len(c) > 1:
+        q, acc = [], c[0]
+        for i in range(len(c) - 1):
+            q.append(acc)
+            acc = c[i + 1] - acc
+        if acc != 0:
+            break
+        c, m = [2 * x for x in q], m + 1
+    return m, c

@@ -80,7 +80,8 @@ class LinearSmoother(Smoother):
     linear = True
 
     def __init__(self, mask, degree: int, label: str):
-        m = np.asarray(mask, dtype=float)
+        self.exact_mask = tuple(Fraction(x) for x in mask)
+        m = np.asarray([float(x) for x in mask], dtype=float)
         if m.size % 2 or not np.allclose(m, m[::-1], atol=0) or abs(m.sum() - 1) > 1e-14:
             raise ValueError("a smoothing mask must be symmetric, of even length, and sum to one")
         self.mask = m
@@ -167,7 +168,7 @@ class KappaSmoother(Smoother):
 def make_linear_smoother(family: str, n: int = 2) -> LinearSmoother:
     """S_L (eq. 3), S_C (eq. 5) or the 2n-point Dubuc-Deslauriers rule."""
     if family == "L":
-        return LinearSmoother([0.5, 0.5], 1, "S_L")
+        return LinearSmoother(dubuc_deslauriers_mask(1), 1, "S_L")
     if family == "C":
-        return LinearSmoother([float(x) for x in dubuc_deslauriers_mask(2)], 3, "S_C")
-    return LinearSmoother([float(x) for x in dubuc_deslauriers_mask(n)], 2 * n - 1, f"S_DD{n}")
+        return LinearSmoother(dubuc_deslauriers_mask(2), 3, "S_C")
+    return LinearSmoother(dubuc_deslauriers_mask(n), 2 * n - 1, f"S_DD{n}")

@@ -1,0 +1,88 @@
+"""Basis functions phi = T^inf delta (generalized LR paper, Section 3.2; Figures 1 and 3), support width,
+effective support sigma(tau) (Figure 4) and polynomial / circle reproduction."""
+from __future__ import annotations
+
+from math import prod
+
+import numpy as np
+
+from .linear import is_global, limit_shift, require_linear, support_width
+
+
+def basis_function(s, levels: int = 10):
+    """(u, phi): the scheme applied ``levels`` times to the Kronecker delta, on its abscissae, centred so
+    that the delta's control point sits at u = 0 (the abscissae account for the 1/4 shift of odd k)."""
+    require_linear(s, "a basis function")
+    width = support_width(s)
+    n = 64 if is_global(s) else int(width) + 6
+    c = n // 2
+    delta = np.zeros((n, 1))
+    delta[c] = 1.0
+    phi = s.subdivide(delta, levels=levels, closed=True)[:, 0]
+    h = 2.0 ** -levels
+    u = np.arange(len(phi)) * h + limit_shift(s) * (1 - h) - c
+    u = (u + n / 2) % n - n / 2
+    order = np.argsort(u)
+    return u[order], phi[order]
+
+
+def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
+    """sigma(tau): the least width with |phi(u)| <= tau for all |u| > sigma/2 (Section 3.2).
+
+    sigma(0) is the support width; for tau > 0 the crossing is interpolated linearly between samples."""
+    tau = float(tau)
+    if tau < 0:
+        raise ValueError(f"tau must be non-negative, got {tau}")
+    if tau == 0:
+        return support_width(s)
+    u, phi = basis_function(s, levels)
+    a = np.abs(phi)
+    above = np.flatnonzero(a > tau)
+    if above.size == 0:
+        return 0.0
+    reach = 0.0
+    for i, step in ((above[-1], 1), (above[0], -1)):       # outermost samples above tau, both sides
+        j = i + step
+        if 0 <= j < len(u):
+            f = (a[i] - tau) / (a[i] - a[j])
+            x = u[i] + f * (u[j] - u[i])
+        else:
+            x = u[i]
+        reach = max(reach, abs(x))
+    return 2.0 * reach
+
+
+def _derivative_at_one(t, j: int) -> float:
+    p = t.powers.astype(float)
+    fall = np.ones_like(p)
+    for l in range(j):
+        fall *= p - l
+    return float(np.real(np.sum(t.coeffs * fall)))
+
+
+def reproduction_degree(s, tol: float = 1e-9) -> int:
+    """Largest d such that the scheme reproduces all polynomials of degree <= d, from its symbol
+    (Dyn, Hormann, Sabin, Shen 2008): t has the factor (1+z)^(d+1) and t^(j)(1) = 2 prod_{l<j}(tau - l)
+    for j <= d, with tau = t'(1)/2."""
+    require_linear(s, "polynomial reproduction")
+    from .linear import factored_symbol
+    m, _ = factored_symbol(s)
+    t = s.symbol()
+    tau = _derivative_at_one(t, 1) / 2.0
+    d = -1
+    for j in range(m):
+        want = 2.0 * prod(tau - l for l in range(j))
+        got = _derivative_at_one(t, j)
+        if abs(got - want) > tol * max(1.0, abs(want)):
+            break
+        d = j
+    return d
+
+
+def circle_reproduction_error(s, n: int = 9, levels: int = 5, closed: bool = True, seed: int = 0) -> float:
+    """Largest radius error of the scheme on unevenly spaced points of the unit circle (kappa: ~1e-15)."""
+    r = np.random.default_rng(seed)
+    t = np.sort(r.uniform(0, 2 * np.pi if closed else 4.0, n))
+    P = np.c_[np.cos(t), np.sin(t)]
+    Q = s.subdivide(P, levels=levels, closed=closed)
+    return float(np.abs(np.linalg.norm(Q, axis=1) - 1).max())

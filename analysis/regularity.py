@@ -1,0 +1,124 @@
+"""Hölder regularity of linear schemes (generalized LR paper, Sections 3.3 and 4.3; Table 1).
+
+With t(z) = ((1+z)/2)^m r(z) and m maximal, r is the symbol of the scheme on m-th divided differences;
+its two matrices T_e = (r_{2i-j+e}) give the Hölder exponent m - log2 JSR{T_0, T_1}.  Reported:
+
+- ``one_step``: m - log2 ||r|| (Section 3.3), and for the C-schemes Theorem 7's k + 4 - log2(3 (3/2)^k + 1);
+- ``rioul``: m - (1/L) log2 ||r^[L]||, r^[L](z) = r(z) r(z^2) ... r(z^(2^(L-1)));
+- ``upper``: m - log2 max rho(P)^(1/|P|) over products P of length <= max_len;
+- an invariant-polytope certificate that the best product is spectrum-maximizing (then lower = upper),
+  or else the polytope-norm bound.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from math import log2
+
+import numpy as np
+from scipy.signal import fftconvolve
+
+from .jsr import invariant_polytope, product_bounds
+from .linear import factored_symbol, is_global, require_linear
+from .progress import check
+
+
+@dataclass
+class Holder:
+    lower: float
+    upper: float
+    m: int
+    method: str
+    exact: bool
+    one_step: float
+    rioul: float
+    rioul_L: int
+    theorem7: float | None = None
+    smp: tuple = ()
+    notes: list = field(default_factory=list)
+
+    @property
+    def width(self) -> float:
+        return self.upper - self.lower
+
+    @property
+    def continuity(self) -> int:
+        """Integer continuity class C^n guaranteed by the lower bound (n = ceil(lower) - 1)."""
+        return int(np.ceil(self.lower - 1e-9)) - 1
+
+    def as_dict(self) -> dict:
+        return {"lower": self.lower, "upper": self.upper, "m": self.m, "method": self.method,
+                "exact": self.exact, "one_step": self.one_step, "rioul": self.rioul,
+                "rioul_L": self.rioul_L, "theorem7": self.theorem7, "smp": list(self.smp),
+                "continuity": self.continuity, "notes": list(self.notes)}
+
+
+def difference_matrices(r) -> list:
+    """T_e[i, j] = r_{2i - j + e}, i, j = 0..N-1, for r with support [0, N] (Daubechies-Lagarias)."""
+    c = np.real(np.asarray(r.coeffs, dtype=complex)) if np.iscomplexobj(r.coeffs) else r.coeffs
+    N = max(len(c) - 1, 1)
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    out = []
+    for e in (0, 1):
+        idx = 2 * i - j + e
+        ok = (idx >= 0) & (idx < len(c))
+        out.append(np.where(ok, c[np.clip(idx, 0, len(c) - 1)], 0.0))
+    return out
+
+
+def theorem7_bound(k: int) -> float:
+    """k + 4 - log2(3 (3/2)^k + 1): Theorem 7's lower bound for the C-scheme with k stages."""
+    return k + 4 - log2(3 * 1.5 ** k + 1)
+
+
+def iterated_norm(r, L: int, cancel=None) -> float:
+    """||r^[L]|| = max over residues j mod 2^L of sum_i |r^[L]_{j + 2^L i}|."""
+    prod = np.asarray(r.coeffs, dtype=float)
+    for l in range(1, L):
+        up = np.zeros((len(r.coeffs) - 1) * 2 ** l + 1)
+        up[:: 2 ** l] = r.coeffs
+        prod = fftconvolve(prod, up) if len(prod) * len(up) > 1e6 else np.convolve(prod, up)
+        check(cancel, "Rioul bound")
+    q = 2 ** L
+    pad = (-len(prod)) % q
+    a = np.abs(np.concatenate([prod, np.zeros(pad)])).reshape(-1, q)
+    return float(a.sum(axis=0).max())
+
+
+def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: float = 1e-12,
+           progress=None, cancel=None) -> Holder:
+    """Hölder regularity interval of a linear scheme (see the module docstring).
+
+    ``progress(fraction, message)`` is called as the work proceeds; ``cancel()`` returning True stops it
+    with :class:`analysis.progress.Cancelled`."""
+    require_linear(s, "Hölder regularity")
+    m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
+    notes = []
+    if is_global(s):
+        notes.append(f"global scheme: its mask is infinite; r(z) truncated at {tol:g} ({len(r)} "
+                     "coefficients), so the bounds are numerical estimates for the true scheme")
+    one = m - log2(r.rioul_norm())
+    t7 = theorem7_bound(s.k) if s.name == "C" or (s.name == "DD" and s.params.get("n") == 2) else None
+    riou = m - log2(iterated_norm(r, rioul_L, cancel)) / rioul_L
+    if len(r) == 1:
+        val = m - log2(abs(r.coeffs[0]))
+        return Holder(val, val, m, "exact: r(z) is a constant", True, one, val, rioul_L, t7, (), notes)
+    T = difference_matrices(r)
+    pb = product_bounds(T, max_len=max_len, progress=progress, cancel=cancel)
+    upper = m - log2(pb.rho_low)
+    lower = max(one, riou, m - log2(pb.rho_high))
+    method = f"upper: spectral radius of products up to length {max_len}; lower: norms (Rioul L={rioul_L})"
+    exact = False
+    if certify:
+        pr = invariant_polytope(T, pb.ties or [pb.word], progress=progress, cancel=cancel)
+        notes += pr.notes
+        if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
+            lower = upper
+            exact = True
+            method = (f"exact: invariant polytope ({pr.vertices} vertices) proves the product "
+                      f"{''.join(map(str, pb.word))} spectrum-maximizing (tolerance 1e-10)")
+        elif np.isfinite(pr.norm_bound):
+            lower = max(lower, m - log2(pr.norm_bound))
+            method += "; polytope norm"
+    if t7 is not None:
+        lower = max(lower, t7)
+    return Holder(lower, upper, m, method, exact, one, riou, rioul_L, t7, pb.word, notes)

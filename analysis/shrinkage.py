@@ -1,0 +1,37 @@
+"""Shrinkage (generalized LR paper, Sections 3.4 and 4.4; Figure 6): the eigenvalues of the circulant
+smoothing matrix on a closed n-gon."""
+from __future__ import annotations
+
+import numpy as np
+
+from .linear import require_linear
+
+
+def _smoothing_mask(s):
+    require_linear(s, "shrinkage")
+    if not hasattr(s, "smoothing_mask"):
+        raise ValueError(f"{s!r} has no smoothing stage: shrinkage is defined for the generalized "
+                         "Lane-Riesenfeld schemes (L, C, DD)")
+    return s.smoothing_mask()
+
+
+def eigenvalues(s, n: int) -> np.ndarray:
+    """lambda_j = sum_i m_i exp(2 pi i j i'/n), j = 0..n-1: the spectrum of one smoothing stage S on a
+    closed n-gon (S is circulant; e.g. S_L: (1 + exp(2 pi i j/n))/2)."""
+    n = int(n)
+    if n < 3:
+        raise ValueError(f"shrinkage needs a closed polygon of at least 3 points, got n = {n}")
+    mask, off = _smoothing_mask(s)
+    idx = off + np.arange(len(mask))
+    j = np.arange(n)
+    return np.exp(2j * np.pi * np.outer(j, idx) / n) @ mask
+
+
+def subdominant(s, n: int = 8) -> float:
+    """|lambda_1| of one smoothing stage on a closed n-gon: the shrinkage per stage."""
+    return float(abs(eigenvalues(s, n)[1]))
+
+
+def stage_shrinkage(s, n: int = 8) -> float:
+    """|lambda_1|^k: the shrinkage of the k smoothing stages of one step."""
+    return subdominant(s, n) ** s.k
