@@ -8,7 +8,8 @@ from tests.conftest import circle_points
 
 @pytest.mark.parametrize("R", [0.01, 1.0, 250.0])
 def test_circle_curvature_is_one_over_R(R):
-    C = circle_points(40, radius=R, center=(R, -0.5 * R), uneven=True)
+    t = 2 * np.pi * (np.arange(40) + 0.3 * np.random.default_rng(1).uniform(-1, 1, 40)) / 40   # jittered
+    C = np.c_[R + R * np.cos(t), -0.5 * R + R * np.sin(t)]
     k = curves.curvature(C, closed=True)
     assert np.abs(k * R - 1).max() < 1e-12                    # relative to 1/R
     assert np.abs(curves.curvature(C[::-1], closed=True) * R + 1).max() < 1e-12   # clockwise: negative
