@@ -1,0 +1,255 @@
+"""``subdiv figures``: every figure and table of the two papers, offscreen.  The 2-D plots use the panels'
+drawing code (app.plots), the curves the viewport's scene (app.scene)."""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+import schemes
+from analysis import basis, curves, shrinkage, tables
+from . import plots
+from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
+from .session_io import examples
+
+DPI = 150
+FIG_POLYGONS = ("circle8", "blob", "arrow")
+
+
+def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
+    paths = [out / f"{name}.png", out / f"{name}.pdf"]
+    fig.savefig(paths[0], dpi=DPI, bbox_inches="tight")
+    fig.savefig(paths[1], bbox_inches="tight")
+    return paths
+
+
+def _basis_figure(out, family, name):
+    fig = Figure(figsize=(12, 3.2), layout="constrained")
+    axs = fig.subplots(1, 4, sharey=True)
+    for k, ax in enumerate(axs):
+        s = schemes.make(family, k=k)
+        u, phi = basis.basis_function(s, levels=10)
+        plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6")
+        ax.set_title(f"{family}-scheme, k = {k}  (support {basis.support_width(s):g})", fontsize=10)
+    return _save_mpl(fig, out, name)
+
+
+def glr_fig1(out):
+    return _basis_figure(out, "L", "glr-fig1")
+
+
+def glr_fig3(out):
+    return _basis_figure(out, "C", "glr-fig3")
+
+
+def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
+    """(points, {k: curve}) for each control polygon: the data of Figures 2, 5, 7."""
+    ex = examples()
+    out = []
+    for name in polygons:
+        P, closed = ex[name]
+        out.append((P, {k: schemes.make(family, k=k).subdivide(P, levels=levels, closed=closed)
+                        for k in OVERLAY_COLORS}))
+    return out
+
+
+def _curves_figure(out, family, name):
+    from .render import offscreen_plotter
+    from .scene import Scene
+    data = limit_curves(family)
+    p = offscreen_plotter((2400, 860), shape=(1, len(data)))
+    try:
+        for i, (P, overlays) in enumerate(data):
+            p.subplot(0, i)
+            scene = Scene(p)
+            res = Results(None, overlays, None, "", SchemeResult(True))
+            scene.update({"show_polygon": True}, P, True, res)
+            scene.fit(np.vstack([P] + list(overlays.values())), aspect=2400 / len(data) / 860)
+        p.screenshot(str(out / f"{name}.png"))
+        p.save_graphic(str(out / f"{name}.pdf"))
+    finally:
+        p.close()
+    return [out / f"{name}.png", out / f"{name}.pdf"]
+
+
+def glr_fig2(out):
+    return _curves_figure(out, "L", "glr-fig2")
+
+
+def glr_fig5(out):
+    return _curves_figure(out, "C", "glr-fig5")
+
+
+def glr_fig7(out):
+    return _curves_figure(out, "kappa", "glr-fig7")
+
+
+def effective_support_data(ks=range(0, 9), taus=(0.0, 0.001, 0.01, 0.1)):
+    return {fam: {tau: [basis.effective_support(schemes.make(fam, k=k), tau, levels=9) for k in ks]
+                  for tau in taus} for fam in ("L", "C")}
+
+
+def glr_fig4(out):
+    ks = list(range(0, 9))
+    data = effective_support_data(ks)
+    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    axs = fig.subplots(1, 2, sharey=True)
+    for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
+        for (tau, vals), c in zip(data[fam].items(), plots.STAGE_COLORS):
+            ax.plot(ks, vals, "o-", ms=3, color=c, label=f"τ = {tau:g}")
+        ax.set_xlabel("smoothing stages k")
+        ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes", fontsize=10)
+        ax.legend(fontsize=8)
+    axs[0].set_ylabel("effective support σ(τ)")
+    return _save_mpl(fig, out, "glr-fig4")
+
+
+def shrinkage_data(ks=np.arange(0, 21), ns=(4, 8, 16)):
+    return {fam: {n: shrinkage.subdominant(schemes.make(fam, k=0), n) ** ks for n in ns} for fam in ("L", "C")}
+
+
+def glr_fig6(out):
+    data = shrinkage_data()
+    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    axs = fig.subplots(1, 2, sharey=True)
+    for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
+        plots.shrinkage(ax, data[fam], title=f"({sub}) |λ₁|^k of S_{fam}")
+    return _save_mpl(fig, out, "glr-fig6")
+
+
+def kappa_steps(P, closed=True, levels=6, ks=range(4)):
+    return {k: measure(schemes.make("kappa", k=k).subdivide(P, levels=levels, closed=closed), closed)
+            for k in ks}
+
+
+def glr_fig8(out):
+    P, closed = examples()["circle8"]
+    data = kappa_steps(P, closed)
+    fig = Figure(figsize=(12, 3.2), layout="constrained")
+    axs = fig.subplots(1, 4, sharey=True)
+    for (k, cur), ax in zip(data.items(), axs):
+        plots.edge_lengths(ax, cur, title=f"κ-scheme, k = {k}")
+    return _save_mpl(fig, out, "glr-fig8")
+
+
+def glr_fig9(out):
+    from .render import offscreen_plotter
+    from .scene import Scene
+    P, closed = examples()["blob"]
+    data = kappa_steps(P, closed)
+    fig = Figure(figsize=(13, 8.5), layout="constrained")
+    gs = fig.add_gridspec(3, 4, height_ratios=[2.4, 1, 1])
+    for col, (k, cur) in enumerate(data.items()):
+        p = offscreen_plotter((700, 700))
+        try:
+            scene = Scene(p)
+            res = Results(cur, {}, None, "", SchemeResult(False))
+            scene.update({"show_polygon": True, "show_comb": True, "comb_scale": 0.3,
+                          "show_scalar_bar": False}, P, closed, res)
+            scene.fit(np.vstack([P, scene.meshes["comb"].points[:, :2]]), aspect=1.0)
+            img = p.screenshot(return_img=True)
+        finally:
+            p.close()
+        ax = fig.add_subplot(gs[0, col])
+        ax.imshow(img)
+        ax.set_axis_off()
+        ax.set_title(f"κ-scheme, k = {k}", fontsize=10)
+        plots.curvature(fig.add_subplot(gs[1, col]), fig.add_subplot(gs[2, col]), cur)
+    return _save_mpl(fig, out, "glr-fig9")
+
+
+def smoothing_data(stages=200):
+    ex = examples()
+    S = schemes.make("kappa", k=1)
+    return {name: curves.smoothing_ratios(ex[name][0], S, stages) for name in FIG_POLYGONS}
+
+
+def glr_fig10(out):
+    data = smoothing_data()
+    fig = Figure(figsize=(12, 3.6), layout="constrained")
+    axs = fig.subplots(1, 3)
+    for ax, (name, vals) in zip(axs, data.items()):
+        plots.ratios(ax, vals)
+        ax.set_title(name, fontsize=10)
+    return _save_mpl(fig, out, "glr-fig10")
+
+
+def _write_table(out, name, rows, columns):
+    with open(out / f"{name}.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    fmt = lambda v: f"{v:.4f}" if isinstance(v, float) else ("" if v is None else str(v))  # noqa: E731
+    md = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    md += ["| " + " | ".join(fmt(r[c]) for c in columns) + " |" for r in rows]
+    (out / f"{name}.md").write_text("\n".join(md) + "\n")
+    return [out / f"{name}.csv", out / f"{name}.md"]
+
+
+def glr_table1(out):
+    rows = tables.glr_table1()
+    cols = ["k", "support", "theorem7", "paper_lower", "paper_upper", "lower", "upper", "exact",
+            "continuity", "paper_continuity"]
+    return _write_table(out, "glr-table1", rows, cols)
+
+
+def kobbelt_table1(out):
+    rows = tables.kobbelt_table1()
+    cols = ["order", "paper_steps", "paper_class", "m", "lower_estimate", "upper_estimate",
+            "estimated_class", "status"]
+    return _write_table(out, "kobbelt-table1", rows, cols)
+
+
+def kobbelt_fig2_data(levels=7, n=16):
+    """Discrete curvature of the limit of (..., 0, 1, 0, ...) for the four-point scheme and E2, E3, E5."""
+    delta = np.zeros((n, 1))
+    delta[n // 2] = 1
+    out = {}
+    for label, s in (("four-point F", schemes.make("C", k=0)), ("E2", schemes.make("variational", order=2)),
+                     ("E3", schemes.make("variational", order=3)), ("E5", schemes.make("variational", order=5))):
+        f = s.subdivide(delta, levels=levels, closed=True)[:, 0]
+        u = np.arange(len(f)) * 2.0 ** -levels - n // 2
+        G = np.c_[u, f]
+        out[label] = (u, f, curves.curvature(G, closed=False))
+    return out
+
+
+def kobbelt_fig2(out):
+    data = kobbelt_fig2_data()
+    fig = Figure(figsize=(13, 5.5), layout="constrained")
+    axs = fig.subplots(2, 4, sharex=True)
+    for col, (label, (u, f, k)) in enumerate(data.items()):
+        mid = np.abs(u) <= 4
+        axs[0, col].plot(u[mid], f[mid], color="#000000", lw=1)
+        axs[0, col].set_title(label, fontsize=10)
+        axs[1, col].plot(u[mid], k[mid], color="#1f4fd6", lw=0.8)
+        axs[1, col].set_xlabel("u")
+    axs[0, 0].set_ylabel("limit of (…, 0, 1, 0, …)")
+    axs[1, 0].set_ylabel("discrete curvature")
+    return _save_mpl(fig, out, "kobbelt-fig2")
+
+
+FIGURES = {
+    "glr-fig1": glr_fig1, "glr-fig2": glr_fig2, "glr-fig3": glr_fig3, "glr-fig4": glr_fig4,
+    "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
+    "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
+    "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1,
+}
+
+
+def make_figures(out, only=None, progress=True) -> list[Path]:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    names = list(FIGURES) if not only else list(only)
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:
+        raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
+    from tqdm import tqdm
+    written = []
+    for name in tqdm(names, desc="figures", unit="fig", disable=not progress):
+        written += FIGURES[name](out)
+    (out / "index.json").write_text(json.dumps([p.name for p in written], indent=1))
+    return written

@@ -1,0 +1,207 @@
+"""The studio's state: control polygon, scheme settings, view options.  No Qt: views subscribe to the
+``changed`` signal (psygnal), so the model is testable headless.  Every edit can be undone."""
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+from psygnal import Signal
+
+import schemes
+
+#: families the studio offers, with their parameters and defaults
+FAMILIES = {
+    "L": {"k": 2},
+    "C": {"k": 2},
+    "DD": {"n": 3, "k": 1},
+    "kappa": {"k": 2},
+    "variational": {"order": 3},
+    "implicit": {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]},
+}
+
+DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,
+                "show_scalar_bar": True}
+
+
+class Session:
+    """Evented state.  ``changed`` emits one of "points", "scheme", "view", "all"."""
+
+    changed = Signal(str)
+    MAX_UNDO = 500
+
+    def __init__(self, points=None, closed=True, scheme=("kappa", {"k": 2}), levels=6, view=None):
+        self._points = np.zeros((0, 2)) if points is None else np.array(points, dtype=float)
+        self._closed = bool(closed)
+        self._scheme = (scheme[0], dict(scheme[1]))
+        self._levels = int(levels)
+        self._view = {**DEFAULT_VIEW, **(view or {})}
+        self._undo, self._redo = [], []
+        self._drag_snapshot = None
+        self.dirty = False
+        self.path = None
+
+    # state --------------------------------------------------------------------------------------------
+    @property
+    def points(self) -> np.ndarray:
+        return self._points.copy()
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    @property
+    def scheme_name(self) -> str:
+        return self._scheme[0]
+
+    @property
+    def scheme_params(self) -> dict:
+        return copy.deepcopy(self._scheme[1])
+
+    @property
+    def levels(self) -> int:
+        return self._levels
+
+    @property
+    def view(self) -> dict:
+        return dict(self._view)
+
+    def scheme(self):
+        """The scheme object (may raise ValueError for bad parameters)."""
+        return schemes.make(self._scheme[0], **self._scheme[1])
+
+    def _snapshot(self):
+        return (self._points.copy(), self._closed, copy.deepcopy(self._scheme), self._levels)
+
+    def _restore(self, snap):
+        self._points, self._closed, self._scheme, self._levels = (snap[0].copy(), snap[1],
+                                                                  copy.deepcopy(snap[2]), snap[3])
+
+    def _record(self):
+        self._undo.append(self._snapshot())
+        del self._undo[:-self.MAX_UNDO]
+        self._redo.clear()
+        self.dirty = True
+
+    # edits ------------------------------------------------------------------------------------------
+    def set_points(self, P, record: bool = True):
+        P = np.array(P, dtype=float)
+        if P.ndim != 2 or P.shape[1] not in (2, 3):
+            raise ValueError(f"points must be an (n, 2) or (n, 3) array, got shape {P.shape}")
+        if record:
+            self._record()
+        self._points = P
+        self.changed.emit("points")
+
+    def move_point(self, i: int, xy):
+        """Move point i (during a drag the undo entry is made once, in begin_drag)."""
+        if self._drag_snapshot is None:
+            self._record()
+        P = self._points.copy()
+        P[i, :2] = xy[:2]
+        self._points = P
+        self.changed.emit("points")
+
+    def begin_drag(self):
+        self._record()
+        self._drag_snapshot = True
+
+    def end_drag(self):
+        self._drag_snapshot = None
+
+    def insert_point(self, edge: int, xy):
+        """Insert a point after vertex ``edge`` (on the edge edge -> edge+1)."""
+        self._record()
+        p = np.zeros(self._points.shape[1])
+        p[:2] = xy[:2]
+        self._points = np.insert(self._points, edge + 1, p, axis=0)
+        self.changed.emit("points")
+
+    def delete_point(self, i: int):
+        if len(self._points) <= 2:
+            raise ValueError("a polygon needs at least two points")
+        self._record()
+        self._points = np.delete(self._points, i, axis=0)
+        self.changed.emit("points")
+
+    def set_scheme(self, name: str, params: dict | None = None):
+        if name not in FAMILIES:
+            raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(FAMILIES)}")
+        params = dict(FAMILIES[name] if params is None else params)
+        schemes.make(name, **params)           # validate before changing anything
+        if (name, params) == self._scheme:
+            return
+        self._record()
+        self._scheme = (name, params)
+        self.changed.emit("scheme")
+
+    def set_param(self, key: str, value):
+        params = self.scheme_params
+        if value is None:
+            params.pop(key, None)
+        else:
+            params[key] = value
+        self.set_scheme(self.scheme_name, params)
+
+    def set_levels(self, levels: int):
+        levels = int(levels)
+        if not 0 <= levels <= 14:
+            raise ValueError(f"levels must be between 0 and 14, got {levels}")
+        if levels != self._levels:
+            self._record()
+            self._levels = levels
+            self.changed.emit("scheme")
+
+    def set_closed(self, closed: bool):
+        if bool(closed) != self._closed:
+            self._record()
+            self._closed = bool(closed)
+            self.changed.emit("scheme")
+
+    def set_view(self, **kw):
+        unknown = set(kw) - set(DEFAULT_VIEW)
+        if unknown:
+            raise ValueError(f"unknown view option(s): {', '.join(sorted(unknown))}")
+        self._view.update(kw)
+        self.dirty = True
+        self.changed.emit("view")
+
+    # history ----------------------------------------------------------------------------------------
+    @property
+    def can_undo(self) -> bool:
+        return bool(self._undo)
+
+    @property
+    def can_redo(self) -> bool:
+        return bool(self._redo)
+
+    def undo(self):
+        if self._undo:
+            self._redo.append(self._snapshot())
+            self._restore(self._undo.pop())
+            self.dirty = True
+            self.changed.emit("all")
+
+    def redo(self):
+        if self._redo:
+            self._undo.append(self._snapshot())
+            self._restore(self._redo.pop())
+            self.dirty = True
+            self.changed.emit("all")
+
+    # whole-state ------------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        return {"points": self._points.tolist(), "closed": self._closed,
+                "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
+                "levels": self._levels, "view": dict(self._view)}
+
+    def load_dict(self, d: dict):
+        """Replace the whole state (``d`` as validated by app.session_io)."""
+        self._points = np.array(d["points"], dtype=float)
+        self._closed = bool(d["closed"])
+        self._scheme = (d["scheme"]["name"], dict(d["scheme"]["params"]))
+        self._levels = int(d["levels"])
+        self._view = {**DEFAULT_VIEW, **d.get("view", {})}
+        self._undo.clear()
+        self._redo.clear()
+        self.dirty = False
+        self.changed.emit("all")

@@ -1,0 +1,128 @@
+"""Matplotlib drawing shared by the studio's panels and the headless figures: each function draws one
+kind of plot into the Axes it is given (no figure management, no Qt)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .pipeline import OVERLAY_COLORS
+
+STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
+
+
+def _message(ax, text):
+    ax.text(0.5, 0.5, text, ha="center", va="center", wrap=True, transform=ax.transAxes,
+            fontsize=9, color="#555555")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
+    """kappa and kappa' against arc length (generalized LR paper, Figure 9, bottom rows)."""
+    if curve is None:
+        _message(ax_k, "no curve")
+        return
+    s = curve.arc
+    ax_k.plot(s, curve.kappa, color=color, lw=1.0, label=label)
+    ax_k.axhline(0, color="#999999", lw=0.5)
+    ax_k.set_ylabel("κ")
+    if ax_kp is not None:
+        kp = curve.kappa_prime
+        ax_kp.plot(s, kp, color=color, lw=0.8, label=label)
+        ax_kp.axhline(0, color="#999999", lw=0.5)
+        ax_kp.set_ylabel("κ′")
+        ax_kp.set_xlabel("arc length s")
+        finite = kp[np.isfinite(kp)]
+        if finite.size:
+            lo, hi = np.percentile(finite, [0.5, 99.5])
+            pad = 0.1 * (hi - lo + 1e-12)
+            ax_kp.set_ylim(lo - pad, hi + pad)
+    else:
+        ax_k.set_xlabel("arc length s")
+
+
+def edge_lengths(ax, curve, color="#1f4fd6", title=None):
+    """Edge length against edge index (Figure 8)."""
+    if curve is None:
+        _message(ax, "no curve")
+        return
+    L = curve.edges
+    ax.plot(np.arange(len(L)), L, color=color, lw=0.8)
+    ax.set_xlabel("edge")
+    ax.set_ylabel("edge length")
+    ax.set_ylim(0, L.max() * 1.1 if L.size else 1)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def ratios(ax, values, reason="", color="#1f4fd6", label=None):
+    """Normalized c/sqrt(a) against the number of smoothing stages (Figure 10)."""
+    if values is None:
+        _message(ax, reason or "not available")
+        return
+    ax.plot(np.arange(len(values)), values, color=color, lw=1.2, label=label)
+    ax.axhline(1.0, color="#999999", lw=0.6, ls="--")
+    ax.set_xlabel("smoothing stages")
+    ax.set_ylabel("c/√a (normalized)")
+
+
+def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None):
+    """A basis function with its effective support sigma(tau) marked (Figures 1, 3, 4)."""
+    ax.plot(u, phi, color=color, lw=1.2, label=label)
+    ax.axhline(0, color="#999999", lw=0.5)
+    for i, (tau, width) in enumerate(sorted((sigma or {}).items())):
+        ax.axvspan(-width / 2, width / 2, color=color, alpha=0.08 + 0.07 * i, lw=0)
+        ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
+    ax.set_xlabel("u")
+    ax.set_ylabel("φ(u)")
+
+
+def scheme_basis(ax, scheme_result):
+    if not scheme_result.linear or scheme_result.basis is None:
+        _message(ax, scheme_result.reason or "no basis function")
+        return
+    u, phi = scheme_result.basis
+    basis(ax, u, phi, scheme_result.sigma)
+    if scheme_result.support is not None and np.isfinite(scheme_result.support):
+        ax.set_title(f"support width {scheme_result.support:g}", fontsize=9)
+
+
+def shrinkage(ax, curves_by_n, title=None):
+    """|lambda_1|^k against k for several n (Figure 6)."""
+    if not curves_by_n:
+        _message(ax, "shrinkage needs a linear scheme with a smoothing stage (L, C, DD)")
+        return
+    for (n, vals), c in zip(sorted(curves_by_n.items()), STAGE_COLORS[1:]):
+        ax.plot(np.arange(len(vals)), vals, "o-", ms=2.5, lw=1, color=c, label=f"n = {n}")
+    ax.set_xlabel("smoothing stages k")
+    ax.set_ylabel("|λ₁|^k")
+    ax.set_ylim(0, 1.05)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def regularity(ax, holder=None, message=""):
+    """The Hölder interval of the current scheme as a bar, with m, the method and the bounds."""
+    ax.set_yticks([])
+    if holder is None:
+        _message(ax, message or "regularity: not computed")
+        return
+    lo, hi = holder.lower, holder.upper
+    ax.barh([0], [max(hi - lo, 0.004)], left=[lo], height=0.4, color="#1f4fd6")
+    marks = {"one step": holder.one_step, f"Rioul L={holder.rioul_L}": holder.rioul}
+    if holder.theorem7 is not None:
+        marks["Theorem 7"] = holder.theorem7
+    for i, (name, v) in enumerate(marks.items()):
+        ax.plot([v], [0], "|", ms=18, color=STAGE_COLORS[1 + i], label=f"{name}: {v:.4f}")
+    span = max(hi, max(marks.values())) - min(lo, min(marks.values()))
+    ax.set_xlim(min(lo, min(marks.values())) - 0.2 - 0.1 * span, hi + 0.2 + 0.1 * span)
+    kind = "exact" if holder.exact else f"[{lo:.4f}, {hi:.4f}]"
+    ax.set_title(f"Hölder {kind}  (m = {holder.m}, C^{holder.continuity})", fontsize=9)
+    ax.text(0.01, 0.02, holder.method, transform=ax.transAxes, fontsize=6.5, color="#444444", wrap=True)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_xlabel("Hölder exponent")
+
+
+def overlay_legend_handles():
+    from matplotlib.lines import Line2D
+    return [Line2D([0], [0], color=c, lw=2, label=f"k = {k}") for k, c in OVERLAY_COLORS.items()]

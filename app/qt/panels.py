@@ -1,0 +1,92 @@
+"""Analysis panels: each a QWidget owning a matplotlib FigureCanvas with clear() and draw(results)
+(the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures."""
+from __future__ import annotations
+
+from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
+from matplotlib.figure import Figure
+from qtpy.QtWidgets import QVBoxLayout, QWidget
+
+from .. import plots
+
+
+class PlotPanel(QWidget):
+    title = "panel"
+    nrows = 1
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.figure = Figure(figsize=(4, 2.6), layout="constrained")
+        self.canvas = FigureCanvasQTAgg(self.figure)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.canvas)
+        self.setMinimumSize(260, 180)
+
+    def clear(self):
+        self.figure.clear()
+
+    def axes(self, n=None, **kw):
+        return self.figure.subplots(n or self.nrows, 1, squeeze=False, **kw)[:, 0]
+
+    def draw(self, results):
+        self.clear()
+        self.plot(results)
+        self.canvas.draw_idle()
+
+    def plot(self, results):
+        raise NotImplementedError
+
+    def save(self, path):
+        self.figure.savefig(str(path), dpi=150)
+
+
+class CurvaturePanel(PlotPanel):
+    title = "Curvature κ(s), κ′(s)"
+    nrows = 2
+
+    def plot(self, results):
+        ak, akp = self.axes(sharex=True)
+        plots.curvature(ak, akp, results.curve)
+
+
+class EdgePanel(PlotPanel):
+    title = "Edge lengths"
+
+    def plot(self, results):
+        plots.edge_lengths(self.axes()[0], results.curve)
+
+
+class RatioPanel(PlotPanel):
+    title = "c/√a under smoothing"
+
+    def plot(self, results):
+        plots.ratios(self.axes()[0], results.ratios, results.ratios_reason)
+
+
+class BasisPanel(PlotPanel):
+    title = "Basis function"
+
+    def plot(self, results):
+        plots.scheme_basis(self.axes()[0], results.scheme)
+
+
+class RegularityPanel(PlotPanel):
+    """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k."""
+    title = "Regularity and shrinkage"
+    nrows = 2
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.holder = None
+        self.message = "regularity: computing…"
+
+    def set_holder(self, holder, message=""):
+        self.holder, self.message = holder, message
+
+    def plot(self, results):
+        a, b = self.axes()
+        plots.regularity(a, self.holder, self.message)
+        plots.shrinkage(b, results.scheme.shrinkage)
+
+
+PANELS = [CurvaturePanel, EdgePanel, RatioPanel, BasisPanel, RegularityPanel]

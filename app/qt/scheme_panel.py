@@ -1,0 +1,183 @@
+"""The scheme panel: family, k, n, order, window, beta, levels, open/closed, example polygons, and the
+view options.  Widgets reflect the model; edits go to the model (which validates them)."""
+from __future__ import annotations
+
+from qtpy.QtCore import Signal
+from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout,
+                            QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget)
+
+from ..model import FAMILIES
+from ..session_io import examples
+
+LABELS = {"L": "L — Lane–Riesenfeld (B-splines)", "C": "C — four-point smoothing S_C",
+          "DD": "DD — Dubuc–Deslauriers 2n-point", "kappa": "κ — circle-preserving S_κ",
+          "variational": "Variational (Kobbelt E_k)", "implicit": "Implicit (Kobbelt β)"}
+
+
+def parse_beta(text: str) -> list[float]:
+    """Numbers separated by commas or spaces (parsed as numbers, never evaluated)."""
+    parts = [p for p in text.replace(",", " ").split() if p]
+    if not parts:
+        raise ValueError("β: enter numbers separated by commas, e.g. 1, 0, -9, 16, -9, 0, 1")
+    out = []
+    for i, p in enumerate(parts):
+        try:
+            out.append(float(p))
+        except ValueError:
+            raise ValueError(f"β: entry {i + 1} ({p!r}) is not a number") from None
+    return out
+
+
+class SchemePanel(QWidget):
+    message = Signal(str)
+
+    def __init__(self, session, parent=None):
+        super().__init__(parent)
+        self.session = session
+        self._sync = False
+        outer = QVBoxLayout(self)
+
+        box = QGroupBox("Scheme")
+        form = QFormLayout(box)
+        self.family = QComboBox()
+        for key in FAMILIES:
+            self.family.addItem(LABELS[key], key)
+        self.k = QSpinBox(minimum=0, maximum=16)
+        self.n = QSpinBox(minimum=1, maximum=8)
+        self.order = QSpinBox(minimum=1, maximum=8)
+        self.local = QCheckBox("local (window r)")
+        self.window = QSpinBox(minimum=0, maximum=4)
+        wrow = QHBoxLayout()
+        wrow.addWidget(self.local)
+        wrow.addWidget(self.window)
+        self.beta = QLineEdit()
+        self.beta.setPlaceholderText("1, 0, -9, 16, -9, 0, 1")
+        self.levels = QSpinBox(minimum=0, maximum=12)
+        self.closed = QCheckBox("closed polygon")
+        form.addRow("family", self.family)
+        form.addRow("k (smoothing stages)", self.k)
+        form.addRow("n (2n points)", self.n)
+        form.addRow("order (E_k)", self.order)
+        form.addRow("window", wrow)
+        form.addRow("β", self.beta)
+        form.addRow("levels", self.levels)
+        form.addRow("", self.closed)
+        outer.addWidget(box)
+
+        ex = QGroupBox("Example polygons")
+        er = QHBoxLayout(ex)
+        self.example = QComboBox()
+        self._examples = examples()
+        for name in self._examples:
+            self.example.addItem(name)
+        self.load_example = QPushButton("Load")
+        er.addWidget(self.example, 1)
+        er.addWidget(self.load_example)
+        outer.addWidget(ex)
+
+        vb = QGroupBox("View")
+        vf = QFormLayout(vb)
+        self.show_polygon = QCheckBox("control polygon")
+        self.show_comb = QCheckBox("curvature comb")
+        self.comb_scale = QDoubleSpinBox(minimum=0.01, maximum=10.0, singleStep=0.05, decimals=2)
+        self.overlay = QCheckBox("overlay k = 0, 2, 4, 8")
+        self.scalar_bar = QCheckBox("scalar bar")
+        for w in (self.show_polygon, self.show_comb):
+            vf.addRow(w)
+        vf.addRow("comb scale", self.comb_scale)
+        vf.addRow(self.overlay)
+        vf.addRow(self.scalar_bar)
+        outer.addWidget(vb)
+        outer.addStretch(1)
+
+        self.family.currentIndexChanged.connect(self._family)
+        self.k.valueChanged.connect(lambda v: self._param("k", v))
+        self.n.valueChanged.connect(lambda v: self._param("n", v))
+        self.order.valueChanged.connect(lambda v: self._param("order", v))
+        self.local.toggled.connect(self._window)
+        self.window.valueChanged.connect(self._window)
+        self.beta.editingFinished.connect(self._beta)
+        self.levels.valueChanged.connect(lambda v: self._call(self.session.set_levels, v))
+        self.closed.toggled.connect(lambda v: self._call(self.session.set_closed, v))
+        self.load_example.clicked.connect(self._load_example)
+        self.show_polygon.toggled.connect(lambda v: self._view(show_polygon=v))
+        self.show_comb.toggled.connect(lambda v: self._view(show_comb=v))
+        self.comb_scale.valueChanged.connect(lambda v: self._view(comb_scale=float(v)))
+        self.overlay.toggled.connect(lambda v: self._view(overlay_k=v))
+        self.scalar_bar.toggled.connect(lambda v: self._view(show_scalar_bar=v))
+        self.sync()
+
+    # model -> widgets ---------------------------------------------------------------------------------
+    def sync(self):
+        self._sync = True
+        try:
+            s = self.session
+            name, params = s.scheme_name, s.scheme_params
+            self.family.setCurrentIndex(list(FAMILIES).index(name))
+            self.k.setValue(params.get("k", 0))
+            self.n.setValue(params.get("n", 3))
+            self.order.setValue(params.get("order", 3))
+            self.local.setChecked(params.get("window") is not None)
+            self.window.setValue(params.get("window") or 1)
+            self.beta.setText(", ".join(f"{b:g}" for b in params.get("beta", [])))
+            for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order"), (self.beta, "beta")):
+                w.setEnabled(key in FAMILIES[name])
+            self.local.setEnabled(name == "variational")
+            self.window.setEnabled(name == "variational" and params.get("window") is not None)
+            self.levels.setValue(s.levels)
+            self.closed.setChecked(s.closed)
+            v = s.view
+            self.show_polygon.setChecked(v["show_polygon"])
+            self.show_comb.setChecked(v["show_comb"])
+            self.comb_scale.setValue(v["comb_scale"])
+            self.overlay.setChecked(v["overlay_k"])
+            self.overlay.setEnabled("k" in FAMILIES[name])
+            self.scalar_bar.setChecked(v["show_scalar_bar"])
+        finally:
+            self._sync = False
+
+    # widgets -> model ---------------------------------------------------------------------------------
+    def _call(self, fn, *args, **kw):
+        if self._sync:
+            return
+        try:
+            fn(*args, **kw)
+        except ValueError as exc:
+            self.message.emit(str(exc))
+            self.sync()
+
+    def _family(self, _):
+        key = self.family.currentData()
+        if key != self.session.scheme_name:
+            params = dict(FAMILIES[key])
+            if "k" in params and "k" in self.session.scheme_params:
+                params["k"] = self.session.scheme_params["k"]
+            self._call(self.session.set_scheme, key, params)
+
+    def _param(self, key, value):
+        if key in FAMILIES[self.session.scheme_name]:
+            self._call(self.session.set_param, key, value)
+
+    def _window(self, *_):
+        if self.session.scheme_name == "variational":
+            self._call(self.session.set_param, "window", self.window.value() if self.local.isChecked() else None)
+
+    def _beta(self):
+        if self._sync or self.session.scheme_name != "implicit":
+            return
+        try:
+            beta = parse_beta(self.beta.text())
+        except ValueError as exc:
+            self.message.emit(str(exc))
+            return
+        self._call(self.session.set_param, "beta", beta)
+
+    def _view(self, **kw):
+        self._call(self.session.set_view, **kw)
+
+    def _load_example(self):
+        P, closed = self._examples[self.example.currentText()]
+        if self._sync:
+            return
+        self.session.set_points(P)
+        self.session.set_closed(closed)

@@ -1,0 +1,182 @@
+"""The PyVista viewport (pyvistaqt QtInteractor) with editable control points.
+
+Mouse: drag a control point to move it; Shift+click near an edge inserts a point there; right-click
+(or Ctrl+click) on a point deletes it.  Everything else (pan with the left button on empty space,
+wheel zoom) goes to VTK's 2-D interaction style.  Renders explicitly when the model changes."""
+from __future__ import annotations
+
+import numpy as np
+from pyvistaqt import QtInteractor
+from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from qtpy.QtWidgets import QVBoxLayout, QWidget
+
+from ..scene import Scene
+
+PICK_PIXELS = 12
+
+
+class Viewport(QWidget):
+    message = Signal(str)
+
+    def __init__(self, session, parent=None):
+        super().__init__(parent)
+        self.session = session
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        self.plotter = QtInteractor(self, auto_update=False)
+        layout.addWidget(self.plotter.interactor)
+        self.plotter.enable_2d_style()
+        self.scene = Scene(self.plotter)
+        self._drag = None
+        self._filter = _MouseFilter(self)
+        self.plotter.interactor.installEventFilter(self._filter)
+        self._shown = False
+        self._user_moved = False
+        self._last_curve = None
+
+    # drawing ------------------------------------------------------------------------------------------
+    def refresh(self, results, reset_camera=False):
+        s = self.session
+        self._last_curve = results.curve if results is not None else None
+        self.scene.update(s.view, s.points, s.closed, results)
+        if reset_camera and self._shown:
+            self.fit(results)
+        else:
+            self.plotter.render()
+
+    def fit(self, results=None):
+        curve = results.curve if results is not None else self._last_curve
+        w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
+        self.scene.fit(self.session.points, curve, aspect=w / max(h, 1))
+        self.plotter.render()
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        if not self._shown:
+            self._shown = True
+            QTimer.singleShot(0, self.fit)
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        if self._shown and not self._user_moved:
+            QTimer.singleShot(0, self.fit)
+
+    def save_png(self, path):
+        self.plotter.screenshot(str(path))
+
+    # coordinates --------------------------------------------------------------------------------------
+    def _ratio(self):
+        return self.plotter.interactor.devicePixelRatioF()
+
+    def display_to_world(self, x, y):
+        """Qt widget coordinates -> world (x, y) on the plane z = 0."""
+        ren = self.plotter.renderer
+        r = self._ratio()
+        h = self.plotter.interactor.height()
+        ren.SetDisplayPoint(x * r, (h - y) * r, 0)
+        ren.DisplayToWorld()
+        X, Y, Z, W = ren.GetWorldPoint()
+        return np.array([X / W, Y / W]) if W else np.array([X, Y])
+
+    def world_to_display(self, P):
+        ren = self.plotter.renderer
+        r = self._ratio()
+        h = self.plotter.interactor.height()
+        out = np.empty((len(P), 2))
+        for i, p in enumerate(P):
+            ren.SetWorldPoint(p[0], p[1], 0.0, 1.0)
+            ren.WorldToDisplay()
+            dx, dy, _ = ren.GetDisplayPoint()
+            out[i] = dx / r, h - dy / r
+        return out
+
+    def pick_point(self, x, y):
+        P = self.session.points
+        if not len(P):
+            return None
+        d = np.linalg.norm(self.world_to_display(P) - [x, y], axis=1)
+        i = int(np.argmin(d))
+        return i if d[i] <= PICK_PIXELS else None
+
+    def pick_edge(self, x, y):
+        """(edge index, world point) of the edge nearest to (x, y), or None beyond a few pixels."""
+        P = self.session.points
+        D = self.world_to_display(P)
+        n = len(P)
+        edges = range(n if self.session.closed else n - 1)
+        best = None
+        for e in edges:
+            a, b = D[e], D[(e + 1) % n]
+            ab = b - a
+            t = np.clip(np.dot([x, y] - a, ab) / max(np.dot(ab, ab), 1e-12), 0, 1)
+            dist = np.linalg.norm(a + t * ab - [x, y])
+            if best is None or dist < best[0]:
+                best = (dist, e, t)
+        if best is None or best[0] > 3 * PICK_PIXELS:
+            return None
+        _, e, t = best
+        return e, (1 - t) * P[e, :2] + t * P[(e + 1) % n, :2]
+
+    # editing ------------------------------------------------------------------------------------------
+    def press(self, x, y, button, modifiers) -> bool:
+        """Handle a press; True when it was an edit (so VTK does not also pan)."""
+        try:
+            if button == Qt.RightButton or (button == Qt.LeftButton and modifiers & Qt.ControlModifier):
+                i = self.pick_point(x, y)
+                if i is None:
+                    return False
+                self.session.delete_point(i)
+                return True
+            if button == Qt.LeftButton and modifiers & Qt.ShiftModifier:
+                hit = self.pick_edge(x, y)
+                if hit is None:
+                    return False
+                self.session.insert_point(hit[0], hit[1])
+                return True
+            if button == Qt.LeftButton:
+                i = self.pick_point(x, y)
+                if i is None:
+                    self._user_moved = True
+                    return False
+                self._drag = i
+                self.session.begin_drag()
+                return True
+        except ValueError as exc:
+            self.message.emit(str(exc))
+            return True
+        return False
+
+    def move(self, x, y) -> bool:
+        if self._drag is None:
+            return False
+        self.session.move_point(self._drag, self.display_to_world(x, y))
+        return True
+
+    def release(self) -> bool:
+        if self._drag is None:
+            return False
+        self._drag = None
+        self.session.end_drag()
+        return True
+
+    def closeEvent(self, event):
+        self.plotter.close()
+        super().closeEvent(event)
+
+
+class _MouseFilter(QObject):
+    def __init__(self, viewport):
+        super().__init__(viewport)
+        self.v = viewport
+
+    def eventFilter(self, obj, ev):
+        t = ev.type()
+        if t == QEvent.MouseButtonPress:
+            return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
+        if t == QEvent.MouseMove:
+            return self.v.move(ev.pos().x(), ev.pos().y())
+        if t == QEvent.MouseButtonRelease:
+            return self.v.release()
+        if t == QEvent.Wheel:
+            self.v._user_moved = True
+        return False

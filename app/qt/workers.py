@@ -1,0 +1,70 @@
+"""Heavy analyses off the GUI thread, with progress and cancellation."""
+from __future__ import annotations
+
+import threading
+
+from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
+
+from analysis.progress import Cancelled
+
+
+class _Signals(QObject):
+    progress = Signal(float, str)
+    done = Signal(object, object)        # (token, result)
+    failed = Signal(object, str)
+
+
+class Job(QRunnable):
+    def __init__(self, token, fn):
+        super().__init__()
+        self.token, self.fn = token, fn
+        self.signals = _Signals()
+        self._cancel = threading.Event()
+
+    def cancel(self):
+        self._cancel.set()
+
+    @property
+    def cancelled(self) -> bool:
+        return self._cancel.is_set()
+
+    def run(self):
+        try:
+            res = self.fn(progress=lambda f, m: self.signals.progress.emit(f, m),
+                          cancel=self._cancel.is_set)
+        except Cancelled:
+            self.signals.failed.emit(self.token, "cancelled")
+        except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
+            self.signals.failed.emit(self.token, f"{type(exc).__name__}: {exc}")
+        else:
+            self.signals.done.emit(self.token, res)
+
+
+class Runner(QObject):
+    """Runs one job at a time per name; starting a new one cancels the old."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.pool = QThreadPool.globalInstance()
+        self.jobs = {}
+
+    def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
+        self.cancel(name)
+        job = Job(token, fn)
+        job.signals.done.connect(on_done)
+        job.signals.failed.connect(on_failed)
+        if on_progress is not None:
+            job.signals.progress.connect(on_progress)
+        job.setAutoDelete(False)
+        self.jobs[name] = job
+        self.pool.start(job)
+        return job
+
+    def cancel(self, name=None):
+        for key in ([name] if name else list(self.jobs)):
+            job = self.jobs.pop(key, None)
+            if job is not None:
+                job.cancel()
+
+    def wait(self, ms=10000):
+        return self.pool.waitForDone(ms)

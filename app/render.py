@@ -1,0 +1,34 @@
+"""Headless rendering of what the studio's viewport shows, through PyVista offscreen (VTK's EGL or OSMesa
+window: no X server needed)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .model import Session
+from .pipeline import Pipeline
+
+
+def session_from_state(state: dict) -> Session:
+    s = Session()
+    s.load_dict(state)
+    return s
+
+
+def offscreen_plotter(size=(1200, 900), shape=(1, 1)):
+    import pyvista as pv
+    return pv.Plotter(off_screen=True, window_size=list(size), shape=shape, border=False)
+
+
+def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
+    """Render the session's viewport offscreen; returns the image (and writes a PNG when path is given)."""
+    from .scene import Scene
+    results = Pipeline().compute(session)
+    if results.curve is None:
+        raise ValueError(f"nothing to render: {results.error}")
+    p = offscreen_plotter(size)
+    try:
+        scene = Scene(p)
+        scene.update(session.view, session.points, session.closed, results, reset_camera=True)
+        return p.screenshot(str(path) if path else None, return_img=True)
+    finally:
+        p.close()

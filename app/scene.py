@@ -1,0 +1,150 @@
+"""The viewport's scene, shared by the studio (pyvistaqt) and the headless renders (PyVista offscreen):
+the control polygon, the subdivided curve coloured by curvature with a scalar bar, the curvature comb and
+the overlay of several k.  Meshes are kept and updated in place when their sizes do not change."""
+from __future__ import annotations
+
+import numpy as np
+import pyvista as pv
+
+from analysis import curves
+from .pipeline import OVERLAY_COLORS
+
+CMAP = "plasma"
+POLYGON_COLOR = "#7a7a7a"
+POINT_COLOR = "#e07b00"
+COMB_COLOR = "#3a8f3a"
+
+
+def _xyz(P, z: float = 0.0) -> np.ndarray:
+    P = np.asarray(P, dtype=float)
+    return P if P.shape[1] == 3 else np.c_[P, np.full(len(P), z)]
+
+
+def _lines(n, closed):
+    if closed:
+        return np.r_[n + 1, np.arange(n), 0]
+    return np.r_[n, np.arange(n)]
+
+
+def curve_polydata(Q, closed, scalars=None, z: float = 0.0) -> pv.PolyData:
+    mesh = pv.PolyData(_xyz(Q, z), lines=_lines(len(Q), closed))
+    for name, vals in (scalars or {}).items():
+        mesh.point_data[name] = np.asarray(vals)
+    return mesh
+
+
+def auto_comb_scale(Q, kappa, fraction: float = 0.12) -> float:
+    """A comb scale whose typical tooth (95th percentile of |kappa|) is ``fraction`` of the curve's size."""
+    size = float(np.ptp(Q[:, :2], axis=0).max()) or 1.0
+    k = np.percentile(np.abs(kappa[np.isfinite(kappa)]), 95) if np.isfinite(kappa).any() else 1.0
+    return fraction * size / max(k, 1e-12)
+
+
+def comb_polydata(Q, closed, scale, z: float = 0.0) -> pv.PolyData:
+    """Comb teeth plus the envelope through their tips (Figure 9)."""
+    a, b = curves.comb(Q[:, :2], closed, scale)
+    n = len(a)
+    pts = np.vstack([_xyz(a, z), _xyz(b, z)])
+    teeth = np.c_[np.full(n, 2), np.arange(n), np.arange(n) + n].ravel()
+    env = _lines(n, closed).copy()
+    env[1:] += n
+    return pv.PolyData(pts, lines=np.r_[teeth, env])
+
+
+def curvature_limits(kappa) -> tuple:
+    k = kappa[np.isfinite(kappa)]
+    if k.size == 0:
+        return (-1.0, 1.0)
+    lo, hi = np.percentile(k, [1, 99])
+    if hi - lo < 1e-9:
+        lo, hi = lo - 0.5, hi + 0.5
+    return float(lo), float(hi)
+
+
+class Scene:
+    """Actors of one plotter; ``update(session_view, points, closed, results)`` redraws what changed."""
+
+    def __init__(self, plotter):
+        self.p = plotter
+        self.actors = {}
+        self.meshes = {}
+        self.scalar_bar = False
+        plotter.set_background("white")
+        plotter.enable_parallel_projection()
+
+    def _set(self, name, mesh, **kw):
+        old = self.meshes.get(name)
+        if old is not None and old.n_points == mesh.n_points and old.n_cells == mesh.n_cells \
+                and name in self.actors:
+            old.points = mesh.points
+            for key in mesh.point_data.keys():
+                old.point_data[key] = mesh.point_data[key]
+            if "clim" in kw and name in self.actors:
+                self.actors[name].mapper.scalar_range = kw["clim"]
+            return
+        self._remove(name)
+        self.meshes[name] = mesh
+        self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, **kw)
+
+    def _remove(self, name):
+        if name in self.actors:
+            self.p.remove_actor(self.actors.pop(name), reset_camera=False)
+            self.meshes.pop(name, None)
+
+    def update(self, view: dict, P, closed, results, reset_camera=False):
+        curve = results.curve if results is not None else None
+        P = np.asarray(P, dtype=float)
+        ref = curve.Q if curve is not None else P
+        dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
+        if curve is not None:
+            clim = curvature_limits(curve.kappa)
+            mesh = curve_polydata(curve.Q, curve.closed, {"curvature": curve.kappa}, z=dz)
+            self._set("curve", mesh, scalars="curvature", cmap=CMAP, clim=clim, line_width=4,
+                      show_scalar_bar=False, render_lines_as_tubes=False)
+            if view.get("show_scalar_bar", True):
+                if not self.scalar_bar:
+                    self.p.add_scalar_bar("curvature κ", mapper=self.actors["curve"].mapper, vertical=True,
+                                          position_x=0.88, position_y=0.15, height=0.7, width=0.06,
+                                          color="black", title_font_size=14, label_font_size=12, fmt="%.2f")
+                    self.scalar_bar = True
+            elif self.scalar_bar:
+                self.p.remove_scalar_bar()
+                self.scalar_bar = False
+            if view.get("show_comb"):
+                scale = float(view.get("comb_scale", 0.3)) * auto_comb_scale(curve.Q, curve.kappa) / 0.3
+                self._set("comb", comb_polydata(curve.Q, curve.closed, scale, z=-0.5 * dz),
+                          color=COMB_COLOR, line_width=1)
+            else:
+                self._remove("comb")
+        for k, color in OVERLAY_COLORS.items():
+            name = f"overlay{k}"
+            if results is not None and k in results.overlays:
+                self._set(name, curve_polydata(results.overlays[k], closed, z=(2 + k / 8) * dz), color=color,
+                          line_width=2.5)
+            else:
+                self._remove(name)
+        if view.get("show_polygon", True) and len(P):
+            self._set("polygon", curve_polydata(P, closed, z=-dz), color=POLYGON_COLOR, line_width=1.5)
+            self._set("points", pv.PolyData(_xyz(P, 4 * dz)), color=POINT_COLOR, point_size=11,
+                      render_points_as_spheres=True)
+        else:
+            self._remove("polygon")
+            self._remove("points")
+        if reset_camera:
+            self.fit(P, curve)
+
+    def fit(self, P, curve=None, aspect=None):
+        pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
+        allp = np.vstack(pts)
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        c = (lo + hi) / 2
+        size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)
+        cam = self.p.camera
+        cam.focal_point = c
+        cam.position = c + [0, 0, 10 * size]
+        cam.up = (0, 1, 0)
+        cam.parallel_projection = True
+        if aspect is None:
+            aspect = self.p.window_size[0] / max(self.p.window_size[1], 1)
+        cam.parallel_scale = 0.62 * max(hi[1] - lo[1], (hi[0] - lo[0]) / max(aspect, 1e-3) / 0.85)
+        self.p.renderer.ResetCameraClippingRange()
