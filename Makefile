@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench sysdeps venv clean lint
+.PHONY: run test figures bench sysdeps venv clean lint references
 
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -33,3 +33,6 @@ bench: $(STAMP) sysdeps
 
 clean:
 	rm -rf $(VENV) figures .pytest_cache
+
+references: $(STAMP) sysdeps
+	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m tests.app.make_references

@@ -120,6 +120,8 @@ class MainWindow(QMainWindow):
         self._timer.start()
 
     def _flush(self):
+        if not self.viewport.alive:
+            return
         kinds, self._pending = self._pending, set()
         kind = "all" if ("all" in kinds or "scheme" in kinds) else ("points" if "points" in kinds else "view")
         self.update_all(kind, reset_camera="all" in kinds and False)
@@ -332,9 +334,14 @@ class MainWindow(QMainWindow):
         if not self.confirm_discard():
             event.ignore()
             return
+        self._timer.stop()
+        try:
+            self.session.changed.disconnect(self._schedule)
+        except (TypeError, ValueError, RuntimeError):
+            pass
         self.runner.cancel()
         self.runner.wait(3000)
-        self.viewport.plotter.close()
+        self.viewport.shutdown()
         event.accept()
 
     # screenshots --------------------------------------------------------------------------------------

@@ -36,8 +36,17 @@ class PlotPanel(QWidget):
     def plot(self, results):
         raise NotImplementedError
 
-    def save(self, path):
-        self.figure.savefig(str(path), dpi=150)
+    def save(self, path, size=None, dpi=150):
+        """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
+        if size is None:
+            self.figure.savefig(str(path), dpi=dpi)
+            return
+        old = self.figure.get_size_inches().copy()
+        self.figure.set_size_inches(*size, forward=False)
+        try:
+            self.figure.savefig(str(path), dpi=dpi)
+        finally:
+            self.figure.set_size_inches(*old, forward=False)
 
 
 class CurvaturePanel(PlotPanel):

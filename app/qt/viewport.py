@@ -31,11 +31,18 @@ class Viewport(QWidget):
         self._filter = _MouseFilter(self)
         self.plotter.interactor.installEventFilter(self._filter)
         self._shown = False
+        self._closed = False
         self._user_moved = False
         self._last_curve = None
 
     # drawing ------------------------------------------------------------------------------------------
+    @property
+    def alive(self) -> bool:
+        return not self._closed
+
     def refresh(self, results, reset_camera=False):
+        if self._closed:
+            return
         s = self.session
         self._last_curve = results.curve if results is not None else None
         self.scene.update(s.view, s.points, s.closed, results)
@@ -45,6 +52,8 @@ class Viewport(QWidget):
             self.plotter.render()
 
     def fit(self, results=None):
+        if self._closed:
+            return
         curve = results.curve if results is not None else self._last_curve
         w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
         self.scene.fit(self.session.points, curve, aspect=w / max(h, 1))
@@ -62,7 +71,8 @@ class Viewport(QWidget):
             QTimer.singleShot(0, self.fit)
 
     def save_png(self, path):
-        self.plotter.screenshot(str(path))
+        if not self._closed:
+            self.plotter.screenshot(str(path))
 
     # coordinates --------------------------------------------------------------------------------------
     def _ratio(self):
@@ -159,8 +169,14 @@ class Viewport(QWidget):
         self.session.end_drag()
         return True
 
+    def shutdown(self):
+        if not self._closed:
+            self._closed = True
+            self.plotter.interactor.removeEventFilter(self._filter)
+            self.plotter.close()
+
     def closeEvent(self, event):
-        self.plotter.close()
+        self.shutdown()
         super().closeEvent(event)
 
 

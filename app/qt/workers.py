@@ -12,6 +12,7 @@ class _Signals(QObject):
     progress = Signal(float, str)
     done = Signal(object, object)        # (token, result)
     failed = Signal(object, str)
+    finished = Signal(object)
 
 
 class Job(QRunnable):
@@ -38,6 +39,8 @@ class Job(QRunnable):
             self.signals.failed.emit(self.token, f"{type(exc).__name__}: {exc}")
         else:
             self.signals.done.emit(self.token, res)
+        finally:
+            self.signals.finished.emit(self)
 
 
 class Runner(QObject):
@@ -47,6 +50,7 @@ class Runner(QObject):
         super().__init__(parent)
         self.pool = QThreadPool.globalInstance()
         self.jobs = {}
+        self._running = set()      # strong references until each job has finished (no early GC)
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
         self.cancel(name)
@@ -56,6 +60,8 @@ class Runner(QObject):
         if on_progress is not None:
             job.signals.progress.connect(on_progress)
         job.setAutoDelete(False)
+        job.signals.finished.connect(self._running.discard)
+        self._running.add(job)
         self.jobs[name] = job
         self.pool.start(job)
         return job

@@ -1,0 +1,41 @@
+"""Regenerate the stored reference images: ``make references`` (look at them before committing)."""
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REF = Path(__file__).parent / "reference"
+
+
+def main():
+    (REF / "figures").mkdir(parents=True, exist_ok=True)
+    (REF / "window").mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([sys.executable, "-m", "app.cli", "figures", "--out", tmp], check=True)
+        for p in Path(tmp).glob("*.png"):
+            shutil.copy(p, REF / "figures" / p.name)
+    from qtpy.QtWidgets import QApplication
+    from app.qt.main_window import MainWindow
+    from app.session_io import DEFAULT_SESSION
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow(ask_on_close=False)
+    w.load(DEFAULT_SESSION)
+    w.show()
+    for _ in range(50):
+        app.processEvents()
+    import time
+    time.sleep(0.3)
+    app.processEvents()
+    w.viewport.fit(w.results)
+    app.processEvents()
+    w.viewport.save_png(REF / "window" / "viewport.png")
+    for name in ("CurvaturePanel", "RatioPanel"):
+        w.panels[name].save(REF / "window" / f"{name}.png", size=(5, 3.5), dpi=100)
+    w.runner.wait(10000)
+    w.close()
+    print(f"references written to {REF}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,73 @@
+"""`subdiv figures` offscreen (no X server: DISPLAY removed), compared with stored references, plus the
+figures' data against the papers' numbers."""
+import csv
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from app import figures
+from tests.app.images import assert_matches
+
+PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
+
+
+@pytest.fixture(scope="module")
+def figdir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures")
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    r = subprocess.run([sys.executable, "-m", "app.cli", "figures", "--out", str(out)], env=env,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+@pytest.mark.parametrize("name", PNG_ITEMS)
+def test_figure_matches_reference(figdir, name):
+    png, pdf = figdir / f"{name}.png", figdir / f"{name}.pdf"
+    assert pdf.exists() and pdf.stat().st_size > 1000
+    from PIL import Image
+    assert Image.open(png).size[0] >= 1200
+    assert_matches(png, f"figures/{name}")
+
+
+def test_table1_csv_holds_the_papers_numbers(figdir):
+    rows = list(csv.DictReader(open(figdir / "glr-table1.csv")))
+    assert [int(r["k"]) for r in rows] == [0, 1, 2, 3, 4]
+    assert [int(r["support"]) for r in rows] == [6, 9, 12, 15, 18]
+    assert [float(r["paper_upper"]) for r in rows] == [2, 2.625, 3.239, 3.844, 4.441]
+    assert [round(float(r["upper"]), 3) for r in rows] == [2, 2.625, 3.239, 3.844, 4.441]
+    assert [float(r["theorem7"]) for r in rows] == [2, 2.541, 3.046, 3.524, 3.983]
+    assert all(float(r["lower"]) >= float(r["paper_lower"]) for r in rows)
+    assert all(r["exact"] == "True" for r in rows)
+    assert "| k |" in (figdir / "glr-table1.md").read_text()
+    kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
+    assert [r["paper_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
+    assert all("estimate" in r["status"] for r in kob)
+
+
+def test_figure6_data():
+    d = figures.shrinkage_data()
+    assert 1 - d["C"][8][1] < 0.01 and d["C"][8][0] == 1
+    assert np.all(d["C"][8] > d["L"][8][: len(d["C"][8])] - 1e-15)
+
+
+def test_figure10_curves_end_at_one():
+    d = figures.smoothing_data(stages=200)
+    ends = {name: v[-1] for name, v in d.items()}
+    assert abs(ends["circle8"] - 1) < 1e-6 and abs(ends["arrow"] - 1) < 1e-2
+    assert all(v[-1] <= v[0] for v in d.values())
+
+
+def test_figure4_data_matches_supports():
+    d = figures.effective_support_data(ks=range(4), taus=(0.0, 0.1))
+    assert d["L"][0.0] == [2, 3, 4, 5] and d["C"][0.0] == [6, 9, 12, 15]
+    assert all(c < l for c, l in zip(d["C"][0.1], d["L"][0.1]))
+
+
+def test_limit_curves_of_figure7_keep_the_circle():
+    (P, curves), *_ = figures.limit_curves("kappa", polygons=("circle8",), levels=5)
+    for k, Q in curves.items():
+        assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5      # the example stores 6 digits

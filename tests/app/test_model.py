@@ -1,0 +1,85 @@
+"""The model and pipeline without Qt."""
+import numpy as np
+import pytest
+
+from app.model import Session
+from app.pipeline import Pipeline
+from app.session_io import DEFAULT_SESSION, read_session
+
+
+@pytest.fixture
+def session():
+    s = Session()
+    s.load_dict(read_session(DEFAULT_SESSION))
+    return s
+
+
+def test_default_session_loads(session):
+    assert session.scheme_name == "kappa" and session.levels == 6 and len(session.points) == 8
+
+
+def test_edits_emit_and_undo_restores_exactly(session):
+    seen = []
+    session.changed.connect(seen.append)
+    P0 = session.points
+    session.begin_drag()
+    for t in np.linspace(0, 1, 10):
+        session.move_point(2, P0[2] + [t, -t])
+    session.end_drag()
+    assert not np.array_equal(session.points, P0) and "points" in seen
+    session.undo()                                  # one drag = one undo step
+    assert np.array_equal(session.points, P0)
+    session.redo()
+    assert np.allclose(session.points[2], P0[2] + [1, -1])
+    session.insert_point(0, [0.5, 0.5])
+    assert len(session.points) == 9 and np.allclose(session.points[1], [0.5, 0.5])
+    session.delete_point(1)
+    assert np.array_equal(session.points[2], P0[2] + [1, -1])
+    session.set_scheme("C", {"k": 3})
+    session.set_levels(4)
+    session.undo()
+    session.undo()
+    assert session.scheme_name == "kappa" and session.levels == 6
+
+
+def test_bad_settings_change_nothing(session):
+    before = session.to_dict()
+    with pytest.raises(ValueError):
+        session.set_scheme("C", {"k": -1})
+    with pytest.raises(ValueError):
+        session.set_scheme("nope")
+    with pytest.raises(ValueError):
+        session.set_levels(99)
+    assert session.to_dict() == before
+
+
+def test_roundtrip_dict(session):
+    session.set_view(show_comb=True, comb_scale=0.5)
+    d = session.to_dict()
+    other = Session()
+    other.load_dict(d)
+    assert other.to_dict() == d
+
+
+def test_pipeline_caches_scheme_analyses(session):
+    session.set_scheme("C", {"k": 2})
+    pipe = Pipeline()
+    r1 = pipe.compute(session)
+    assert len(r1.curve.Q) == 8 * 2 ** 6
+    session.move_point(0, [0.1, 0.2])
+    r2 = pipe.compute(session)
+    assert r2.scheme is r1.scheme                  # basis/shrinkage not recomputed on a point move
+    assert not np.array_equal(r1.curve.Q, r2.curve.Q)
+    session.set_view(overlay_k=True)
+    r3 = pipe.compute(session)
+    assert r3.curve is r2.curve and sorted(r3.overlays) == [0, 2, 4, 8]
+
+
+def test_pipeline_keeps_last_good_curve_on_error(session):
+    pipe = Pipeline()
+    good = pipe.compute(session)
+    P = session.points
+    P[3] = P[2]                                    # coincident points: kappa rejects them
+    session.set_points(P)
+    bad = pipe.compute(session)
+    assert "coincide" in bad.error and bad.curve is good.curve

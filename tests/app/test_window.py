@@ -1,0 +1,180 @@
+"""The studio window under Xvfb (pytest-qt + pytest-xvfb)."""
+import gc
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pytestqt")
+from qtpy.QtCore import QEvent, QPoint, Qt  # noqa: E402
+from qtpy.QtGui import QMouseEvent  # noqa: E402
+from qtpy.QtWidgets import QApplication  # noqa: E402
+
+from app.qt.main_window import MainWindow  # noqa: E402
+from app.scene import CMAP  # noqa: E402
+from app.session_io import DEFAULT_SESSION  # noqa: E402
+from tests.app.images import assert_matches  # noqa: E402
+
+
+def dispose(qtbot, w):
+    """Close a studio window and free it at a well-defined moment (VTK's render window dies with it)."""
+    w.runner.cancel()
+    w.runner.wait(5000)
+    w.close()
+    w.deleteLater()
+    qtbot.wait(50)
+    gc.collect()
+
+
+@pytest.fixture
+def win(qtbot):
+    w = MainWindow(ask_on_close=False)
+    w.load(DEFAULT_SESSION)
+    w.show()
+    qtbot.waitExposed(w)
+    qtbot.wait(300)
+    yield w
+    dispose(qtbot, w)
+
+
+def settle(qtbot, win):
+    qtbot.wait(50)
+    QApplication.processEvents()
+
+
+def viewport_image(win):
+    return np.asarray(win.viewport.plotter.screenshot(return_img=True))[..., :3].astype(int)
+
+
+def colormap_pixels(img):
+    from matplotlib import colormaps
+    lut = (colormaps[CMAP](np.linspace(0.3, 1, 64))[:, :3] * 255).astype(int)
+    px = img.reshape(-1, 3)
+    px = px[(px.max(axis=1) - px.min(axis=1)) > 60]             # saturated pixels only
+    d = np.min(np.abs(px[:, None, :] - lut[None]).sum(axis=2), axis=1)
+    return int((d < 30).sum())
+
+
+def test_window_shows_the_curve_in_curvature_colours(win, qtbot):
+    assert len(win.results.curve.Q) == 8 * 2 ** 6
+    grab = win.grab_window().toImage()
+    assert grab.width() > 1000
+    assert colormap_pixels(viewport_image(win)) > 500
+
+
+def test_scheme_and_k_widgets_change_the_point_count(win, qtbot):
+    sp = win.scheme_panel
+    sp.family.setCurrentIndex(list(sp.family.itemData(i) for i in range(sp.family.count())).index("C"))
+    sp.k.setValue(3)
+    sp.levels.setValue(4)
+    qtbot.waitUntil(lambda: win.session.levels == 4 and win.session.scheme_params.get("k") == 3)
+    settle(qtbot, win)
+    assert win.session.scheme_name == "C" and len(win.results.curve.Q) == 8 * 2 ** 4
+    sp.levels.setValue(7)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2 ** 7)
+    sp.closed.setChecked(False)
+    qtbot.waitUntil(lambda: not win.results.curve.closed)
+    s = win.session.scheme()
+    assert len(win.results.curve.Q) == s.output_count(8, 7, closed=False)
+
+
+def _mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Qt.NoModifier):
+    ev = QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, mods)
+    QApplication.sendEvent(widget, ev)
+
+
+def test_drag_moves_the_curve_and_undo_restores_it(win, qtbot):
+    vp = win.viewport
+    settle(qtbot, win)
+    P0, Q0 = win.session.points, win.results.curve.Q.copy()
+    start = np.round(vp.world_to_display(P0[3:4])[0])
+    w = vp.plotter.interactor
+    _mouse(w, QEvent.MouseButtonPress, start)
+    for t in range(1, 6):
+        _mouse(w, QEvent.MouseMove, start + [8 * t, -5 * t], Qt.NoButton)
+        settle(qtbot, win)
+    _mouse(w, QEvent.MouseButtonRelease, start + [40, -25], buttons=Qt.NoButton)
+    settle(qtbot, win)
+    P1 = win.session.points
+    assert np.linalg.norm(P1[3] - P0[3]) > 0.05 and np.array_equal(np.delete(P1, 3, 0), np.delete(P0, 3, 0))
+    assert not np.allclose(win.results.curve.Q, Q0)
+    expect = vp.display_to_world(*(start + [40, -25]))
+    assert np.allclose(P1[3], expect, atol=1e-9)
+    win.undo_action.trigger()
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P0) and np.array_equal(win.results.curve.Q, Q0)
+    win.redo_action.trigger()
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P1)
+
+
+def test_insert_and_delete_with_the_mouse(win, qtbot):
+    vp = win.viewport
+    settle(qtbot, win)
+    P0 = win.session.points
+    mid = vp.world_to_display(((P0[0] + P0[1]) / 2)[None])[0]
+    _mouse(vp.plotter.interactor, QEvent.MouseButtonPress, mid, mods=Qt.ShiftModifier)
+    _mouse(vp.plotter.interactor, QEvent.MouseButtonRelease, mid, buttons=Qt.NoButton)
+    settle(qtbot, win)
+    assert len(win.session.points) == 9
+    p = vp.world_to_display(win.session.points[1:2])[0]
+    _mouse(vp.plotter.interactor, QEvent.MouseButtonPress, p, button=Qt.RightButton, buttons=Qt.RightButton)
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P0)
+
+
+def test_save_reopen_and_corrupted_file(win, qtbot, tmp_path):
+    win.session.set_scheme("DD", {"n": 3, "k": 2})
+    win.session.set_view(show_comb=True, overlay_k=True)
+    settle(qtbot, win)
+    path = tmp_path / "s.json"
+    assert win.save_to(path)
+    other = MainWindow(ask_on_close=False)
+    assert other.load(path)
+    assert other.session.to_dict() == win.session.to_dict()
+    assert sorted(other.results.overlays) == [0, 2, 4, 8]
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "subdivision-studio-session", "version": 1, "points": [[0, 0], [1, "a"]]}')
+    before = other.session.to_dict()
+    assert other.load(bad) is False
+    assert "points[1][1]" in other.status.text() and other.session.to_dict() == before
+    dispose(qtbot, other)
+
+
+def test_bad_beta_shows_a_message_and_keeps_the_curve(win, qtbot):
+    sp = win.scheme_panel
+    sp.family.setCurrentIndex(list(sp.family.itemData(i) for i in range(sp.family.count())).index("implicit"))
+    qtbot.waitUntil(lambda: win.session.scheme_name == "implicit")
+    settle(qtbot, win)
+    Q = win.results.curve.Q.copy()
+    sp.beta.setText("1, 2, oops")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    assert "not a number" in win.status.text()
+    sp.beta.setText("1, -2, 3")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    assert "symmetric" in win.status.text() and np.array_equal(win.results.curve.Q, Q)
+
+
+def test_regularity_runs_off_thread_and_can_be_cancelled(win, qtbot):
+    win.session.set_scheme("C", {"k": 3})
+    panel = win.panels["RegularityPanel"]
+    qtbot.waitUntil(lambda: panel.holder is not None, timeout=20000)
+    assert panel.holder.exact and round(panel.holder.upper, 3) == 3.844
+    win.session.set_scheme("DD", {"n": 5, "k": 3})          # a long one
+    settle(qtbot, win)
+    win.cancel_analysis()
+    assert panel.holder is None and "cancelled" in panel.message
+
+
+def test_reference_images(win, qtbot, tmp_path):
+    settle(qtbot, win)
+    win.viewport.fit(win.results)
+    settle(qtbot, win)
+    vp = tmp_path / "viewport.png"
+    win.viewport.save_png(vp)
+    assert_matches(vp, "window/viewport", tol=6)
+    for name in ("CurvaturePanel", "RatioPanel"):
+        out = tmp_path / f"{name}.png"
+        win.panels[name].save(out, size=(5, 3.5), dpi=100)
+        assert_matches(out, f"window/{name}")
