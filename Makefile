@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,test]'
+	$(PY) -m pip install -q -e '.[app,test,fast]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -29,7 +29,7 @@ figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures
 
 bench: $(STAMP) sysdeps
-	$(PY) -m bench
+	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
 
 clean:
 	rm -rf $(VENV) figures .pytest_cache

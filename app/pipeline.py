@@ -85,7 +85,9 @@ class Pipeline:
     def scheme_of(self, session):
         return schemes.make(session.scheme_name, **session.scheme_params)
 
-    def compute(self, session) -> Results:
+    def compute(self, session, panels: bool = True) -> Results:
+        """Everything the views draw; with ``panels=False`` (during a drag) the panel-only analyses
+        (c/sqrt(a) under smoothing) are not recomputed and keep their last value."""
         t0 = time.perf_counter()
         P, closed, levels = session.points, session.closed, session.levels
         name, params = session.scheme_name, session.scheme_params
@@ -119,7 +121,7 @@ class Pipeline:
                         error = f"overlay k={k}: {exc}"
             self._overlay_key = okey
         rkey = (P.tobytes(), closed, skey)
-        if rkey != self._ratio_key:
+        if panels and rkey != self._ratio_key:
             self._ratios, self._ratio_reason = self._smoothing_ratios(s, P, closed)
             self._ratio_key = rkey
         res = Results(self._curve, dict(self._overlays), self._ratios, self._ratio_reason, self._scheme,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import driver, validate
+from . import driver, kernels, validate
 from .base import Scheme
 from .laurent import Laurent
 from .smoothers import KappaSmoother, make_linear_smoother
@@ -109,6 +109,11 @@ class LinearLRScheme(LRScheme):
         return driver.step_open(self.S, self.k, F)[0]
 
     def _step_closed(self, F):
+        if kernels.AVAILABLE:
+            return kernels.polyphase_periodic(F, self._even, self._odd)
+        return self.numpy_step_closed(F)
+
+    def numpy_step_closed(self, F):
         out = np.empty((2 * len(F),) + F.shape[1:])
         out[0::2] = periodic_convolve(F, *self._even)
         out[1::2] = periodic_convolve(F, *self._odd)
@@ -121,6 +126,8 @@ class KappaScheme(LRScheme):
     dims = (2, 3)
 
     def _step_closed(self, F):
+        if kernels.AVAILABLE:
+            return kernels.kappa_step_closed(F, self.k)
         return driver.step_closed(self.S, self.k, F)
 
     def _begin(self, F, closed):

@@ -21,6 +21,7 @@ from .viewport import Viewport
 from .workers import Runner
 
 MAX_RECENT = 8
+PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
 
 
 class MainWindow(QMainWindow):
@@ -68,6 +69,9 @@ class MainWindow(QMainWindow):
         self.session.changed.connect(self._schedule)
         self._timer = QTimer(self, singleShot=True, interval=0)
         self._timer.timeout.connect(self._flush)
+        self._panel_timer = QTimer(self, singleShot=True, interval=PANEL_INTERVAL_MS)
+        self._panel_timer.timeout.connect(self._draw_panels_now)
+        self._panels_stale = False
         self.update_all("all", reset_camera=True)
 
     # layout -------------------------------------------------------------------------------------------
@@ -124,7 +128,34 @@ class MainWindow(QMainWindow):
             return
         kinds, self._pending = self._pending, set()
         kind = "all" if ("all" in kinds or "scheme" in kinds) else ("points" if "points" in kinds else "view")
-        self.update_all(kind, reset_camera="all" in kinds and False)
+        if kind == "points" and self.viewport.dragging:
+            self.update_viewport()
+            return
+        self.update_all(kind)
+
+    def update_viewport(self):
+        """The fast path while dragging: curve and viewport now, panels throttled."""
+        t0 = time.perf_counter()
+        try:
+            res = self.pipeline.compute(self.session, panels=False)
+            self.results = res
+            self.viewport.refresh(res)
+        except Exception as exc:          # noqa: BLE001
+            self.show_error(f"update failed: {type(exc).__name__}: {exc}")
+            return
+        self._panels_stale = True
+        if not self._panel_timer.isActive():
+            self._panel_timer.start()
+        self.last_update_ms = (time.perf_counter() - t0) * 1000
+        self._status(res.error)
+
+    def _draw_panels_now(self):
+        if not self._panels_stale or not self.viewport.alive:
+            return
+        self._panels_stale = False
+        res = self.pipeline.compute(self.session, panels=not self.viewport.dragging)
+        for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
+            self.panels[name].draw(res)
 
     def update_all(self, kind="all", reset_camera=False):
         """Recompute through the pipeline and redraw what the change touches."""
@@ -335,6 +366,7 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self._timer.stop()
+        self._panel_timer.stop()
         try:
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):

@@ -15,7 +15,7 @@ class PlotPanel(QWidget):
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.figure = Figure(figsize=(4, 2.6), layout="constrained")
+        self.figure = Figure(figsize=(4, 2.6))
         self.canvas = FigureCanvasQTAgg(self.figure)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -31,7 +31,15 @@ class PlotPanel(QWidget):
     def draw(self, results):
         self.clear()
         self.plot(results)
+        self._margins()
         self.canvas.draw_idle()
+
+    def _margins(self):
+        """Margins in pixels (cheap, unlike constrained layout on every redraw during a drag)."""
+        w, h = self.figure.get_size_inches() * self.figure.dpi
+        self.figure.subplots_adjust(left=min(0.4, 62 / w), right=1 - min(0.2, 12 / w),
+                                    bottom=min(0.4, 44 / h), top=1 - min(0.3, 26 / h),
+                                    hspace=min(0.9, 60 * self.nrows / h))
 
     def plot(self, results):
         raise NotImplementedError
@@ -39,14 +47,16 @@ class PlotPanel(QWidget):
     def save(self, path, size=None, dpi=150):
         """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
         if size is None:
-            self.figure.savefig(str(path), dpi=dpi)
+            self.figure.savefig(str(path), dpi=dpi, bbox_inches="tight")
             return
         old = self.figure.get_size_inches().copy()
         self.figure.set_size_inches(*size, forward=False)
         try:
+            self._margins()
             self.figure.savefig(str(path), dpi=dpi)
         finally:
             self.figure.set_size_inches(*old, forward=False)
+            self._margins()
 
 
 class CurvaturePanel(PlotPanel):

@@ -23,7 +23,8 @@ class Viewport(QWidget):
         self.session = session
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plotter = QtInteractor(self, auto_update=False)
+        self.plotter = QtInteractor(self, auto_update=False, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
+        self.plotter.enable_anti_aliasing("fxaa")
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
         self.scene = Scene(self.plotter)
@@ -36,6 +37,10 @@ class Viewport(QWidget):
         self._last_curve = None
 
     # drawing ------------------------------------------------------------------------------------------
+    @property
+    def dragging(self) -> bool:
+        return self._drag is not None
+
     @property
     def alive(self) -> bool:
         return not self._closed
@@ -149,6 +154,7 @@ class Viewport(QWidget):
                     self._user_moved = True
                     return False
                 self._drag = i
+                self.plotter.disable_anti_aliasing()     # full frame rate while dragging
                 self.session.begin_drag()
                 return True
         except ValueError as exc:
@@ -166,7 +172,9 @@ class Viewport(QWidget):
         if self._drag is None:
             return False
         self._drag = None
+        self.plotter.enable_anti_aliasing("fxaa")
         self.session.end_drag()
+        self.session.changed.emit("points")      # the full update (panels included) once the drag ends
         return True
 
     def shutdown(self):

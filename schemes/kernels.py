@@ -1,0 +1,115 @@
+"""Compiled kernels for the hot closed-polygon paths (numba, cached on disk).  Optional: without numba,
+or with SUBDIV_NO_NUMBA=1, the engine uses its numpy forms.  Tests check both give the same points to
+1e-12."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+try:
+    if os.environ.get("SUBDIV_NO_NUMBA"):
+        raise ImportError("disabled by SUBDIV_NO_NUMBA")
+    import numba
+    _jit = numba.njit(cache=True, nogil=True)
+    _pjit = numba.njit(cache=True, nogil=True, parallel=True)
+    _prange = numba.prange
+    AVAILABLE = True
+except ImportError:                     # pragma: no cover - depends on the installation
+    numba = None
+    AVAILABLE = False
+
+    def _jit(f):
+        return f
+
+    _pjit = _jit
+    _prange = range
+
+
+@_pjit
+def _phase(Fp, w, shift, n, out, col, phase):
+    """out[2q + phase, col] = sum_t w[t] Fp[q + shift - t] (Fp: one padded coordinate)."""
+    for q in _prange(n):
+        acc = 0.0
+        base = q + shift
+        for t in range(w.size):
+            acc += w[t] * Fp[base - t]
+        out[2 * q + phase, col] = acc
+
+
+@_jit
+def _polyphase(FT, we, re, wo, ro, pad):
+    d, n = FT.shape
+    out = np.empty((2 * n, d))
+    Fp = np.empty(n + 2 * pad)
+    for c in range(d):
+        for i in range(n + 2 * pad):
+            Fp[i] = FT[c, (i - pad) % n]
+        _phase(Fp, we, pad - re, n, out, c, 0)
+        _phase(Fp, wo, pad - ro, n, out, c, 1)
+    return out
+
+
+def polyphase_periodic(F, even, odd):
+    """(T f)_{2q+e} = sum_t w_e[t] f_{q - r_e - t} on a closed polygon."""
+    we, re = np.asarray(even[0], float), int(even[1])
+    wo, ro = np.asarray(odd[0], float), int(odd[1])
+    pad = max(abs(re) + we.size, abs(ro) + wo.size) + 1
+    return _polyphase(np.ascontiguousarray(np.asarray(F, dtype=float).T), we, re, wo, ro, pad)
+
+
+@_jit
+def _sin_angle(x0, x1, y0, y1):
+    den = np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
+    if den > 0:
+        return (x0 * y1 - x1 * y0) / den
+    return 0.0
+
+
+@_jit
+def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
+    s = 0.5 * (_sin_angle(c0 - a0, c1 - a1, b0 - a0, b1 - a1) + _sin_angle(c0 - e0, c1 - e1, b0 - e0, b1 - e1))
+    if s > 1.0:
+        s = 1.0
+    elif s < -1.0:
+        s = -1.0
+    t = s / (1.0 + np.sqrt(1.0 - s * s))
+    h = 0.5 * t
+    return 0.5 * (b0 + c0) + h * (-(c1 - b1)), 0.5 * (b1 + c1) + h * (c0 - b0)
+
+
+@_jit
+def _kappa_at(G, out, i, a, b, c, e):
+    x, y = _kappa_point(G[a, 0], G[a, 1], G[b, 0], G[b, 1], G[c, 0], G[c, 1], G[e, 0], G[e, 1])
+    out[i, 0] = x
+    out[i, 1] = y
+
+
+@_pjit
+def _kappa_smooth_into(G, out):
+    n = G.shape[0]
+    for i in _prange(1, n - 2):               # interior: no wrap-around (parallel over the cores)
+        _kappa_at(G, out, i, i - 1, i, i + 1, i + 2)
+    for i in (0, n - 2, n - 1):
+        _kappa_at(G, out, i, (i - 1) % n, i, (i + 1) % n, (i + 2) % n)
+
+
+@_jit
+def _kappa_step(F, k):
+    n = F.shape[0]
+    G = np.empty((2 * n, 2))
+    mids = np.empty((n, 2))
+    _kappa_smooth_into(F, mids)
+    for i in range(n):
+        G[2 * i, 0], G[2 * i, 1] = F[i, 0], F[i, 1]
+        G[2 * i + 1, 0], G[2 * i + 1, 1] = mids[i, 0], mids[i, 1]
+    H = np.empty_like(G)
+    for _ in range(k):
+        _kappa_smooth_into(G, H)
+        G, H = H, G
+    return G
+
+
+def kappa_step_closed(F, k):
+    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon, fused in one compiled pass per stage."""
+    return _kappa_step(np.ascontiguousarray(F, dtype=float), int(k))
