@@ -158,9 +158,13 @@ class KappaSmoother(Smoother):
         that circle stay on it (and on a line, when the three are collinear)."""
         A, B, C = F[0], F[1], F[2]
         b, c = B - A, C - A
-        t = c / (c @ c) - b / (b @ b)          # inversion about A maps the circle to a line parallel to t
+        bb, cc = b @ b, c @ c
+        if bb == 0:
+            raise ValueError("S_kappa: the end points of the open polygon coincide with their neighbours")
+        # inversion about A maps the circle through A, B, C to a line parallel to t (C = A: use the edge)
+        t = c / cc - b / bb if cc > 0 else b
         nt = np.sqrt(t @ t)
-        t = t / nt if nt > 0 else b / np.sqrt(b @ b)
+        t = t / nt if nt > 0 else b / np.sqrt(bb)
         X = F[1:g + 1] - A
         return A + X - 2.0 * np.outer(X @ t, t)
 

@@ -14,3 +14,9 @@ def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 
     else:
         t = np.arange(n) * arc / n
     return np.c_[center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)]
+
+
+@pytest.fixture(autouse=True)
+def _private_autosave(tmp_path_factory, monkeypatch):
+    """Tests never touch the user's autosave file."""
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path_factory.mktemp("autosave")))

@@ -11,6 +11,7 @@ from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QFileDialog, QLa
                             QMessageBox, QProgressBar, QPushButton)
 
 from analysis import regularity
+from .. import autosave
 from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
@@ -21,6 +22,7 @@ from .viewport import Viewport
 from .workers import Runner
 
 MAX_RECENT = 8
+AUTOSAVE_MS = 20000
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
 
 
@@ -72,6 +74,9 @@ class MainWindow(QMainWindow):
         self._panel_timer = QTimer(self, singleShot=True, interval=PANEL_INTERVAL_MS)
         self._panel_timer.timeout.connect(self._draw_panels_now)
         self._panels_stale = False
+        self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
+        self._autosave_timer.timeout.connect(self.autosave_now)
+        self._autosave_timer.start()
         self.update_all("all", reset_camera=True)
 
     # layout -------------------------------------------------------------------------------------------
@@ -153,6 +158,9 @@ class MainWindow(QMainWindow):
         if not self._panels_stale or not self.viewport.alive:
             return
         self._panels_stale = False
+        self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
+        self._autosave_timer.timeout.connect(self.autosave_now)
+        self._autosave_timer.start()
         res = self.pipeline.compute(self.session, panels=not self.viewport.dragging)
         for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
             self.panels[name].draw(res)
@@ -288,6 +296,7 @@ class MainWindow(QMainWindow):
             return False
         self.session.path = Path(path)
         self.session.dirty = False
+        autosave.clear()
         self._add_recent(path)
         self._status()
         return True
@@ -352,6 +361,33 @@ class MainWindow(QMainWindow):
         for p in self._recent():
             self._action(self.recent_menu, p, lambda _=False, q=p: self.confirm_discard() and self.load(q))
 
+    def autosave_now(self):
+        """Write unsaved work to the autosave file (atomic); nothing when the session is saved."""
+        if self.session.dirty:
+            try:
+                autosave.write(self.session.to_dict(), str(self.session.path) if self.session.path else None)
+            except OSError as exc:
+                self.show_error(f"autosave failed: {exc.strerror or exc}")
+
+    def offer_restore(self, ask=True) -> bool:
+        """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""
+        found = autosave.read()
+        if found is None:
+            return False
+        state, info = found
+        when = time.strftime("%Y-%m-%d %H:%M", time.localtime(info.get("time", time.time())))
+        if ask and QMessageBox.question(self, "Restore unsaved work?",
+                                        f"Subdivision Studio did not close cleanly. Restore the work "
+                                        f"autosaved at {when}?") != QMessageBox.Yes:
+            autosave.clear()
+            return False
+        self.session.load_dict(state)
+        self.session.path = Path(info["source"]) if info.get("source") else None
+        self.session.dirty = True
+        self.update_all("all", reset_camera=True)
+        self._status(f"restored the work autosaved at {when}")
+        return True
+
     def confirm_discard(self) -> bool:
         if not self.session.dirty or not self.ask_on_close:
             return True
@@ -367,6 +403,9 @@ class MainWindow(QMainWindow):
             return
         self._timer.stop()
         self._panel_timer.stop()
+        self._autosave_timer.stop()
+        if self.ask_on_close:
+            autosave.clear()            # a clean exit (the user chose to save or discard)
         try:
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):
@@ -391,6 +430,8 @@ def run(session_path=None, screenshot=None) -> int:
     if session_path is None:
         win.session.path = None
     win.show()
+    if not screenshot:
+        QTimer.singleShot(300, win.offer_restore)
     if screenshot:
         def shoot():
             win.runner.wait(20000)

@@ -178,3 +178,19 @@ def test_reference_images(win, qtbot, tmp_path):
         out = tmp_path / f"{name}.png"
         win.panels[name].save(out, size=(5, 3.5), dpi=100)
         assert_matches(out, f"window/{name}")
+
+
+def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
+    from app import autosave
+    P = win.session.points
+    P[0] += [0.25, 0.5]
+    win.session.set_points(P)
+    win.session.set_scheme("L", {"k": 3})
+    win.autosave_now()
+    assert autosave.path().exists()
+    other = MainWindow(ask_on_close=False)          # "the next start", after the first one died
+    assert other.offer_restore(ask=False)
+    assert other.session.to_dict() == win.session.to_dict() and other.session.dirty
+    assert other.save_to(tmp_path / "saved.json") and not autosave.path().exists()
+    dispose(qtbot, other)
