@@ -15,6 +15,10 @@ def session_from_state(state: dict) -> Session:
 
 
 def offscreen_plotter(size=(1200, 900), shape=(1, 1)):
+    import os
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        # no X server: go straight to VTK's EGL window (instead of trying X first and warning)
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import pyvista as pv
     return pv.Plotter(off_screen=True, window_size=list(size), shape=shape, border=False)
 

@@ -109,7 +109,7 @@ class LinearLRScheme(LRScheme):
         return driver.step_open(self.S, self.k, F)[0]
 
     def _step_closed(self, F):
-        if kernels.AVAILABLE:
+        if kernels.usable():
             return kernels.polyphase_periodic(F, self._even, self._odd)
         return self.numpy_step_closed(F)
 
@@ -126,7 +126,7 @@ class KappaScheme(LRScheme):
     dims = (2, 3)
 
     def _step_closed(self, F):
-        if kernels.AVAILABLE:
+        if kernels.usable():
             return kernels.kappa_step_closed(F, self.k)
         return driver.step_closed(self.S, self.k, F)
 

@@ -26,6 +26,37 @@ except ImportError:                     # pragma: no cover - depends on the inst
     _prange = range
 
 
+_ready = True     # False while a background warm-up compiles the kernels (the studio's start)
+
+
+def usable() -> bool:
+    """Whether the compiled kernels are available and compiled (else the numpy forms are used)."""
+    return AVAILABLE and _ready
+
+
+def warm_up() -> None:
+    """Compile (or load from the disk cache) every kernel on tiny inputs."""
+    global _ready
+    if AVAILABLE:
+        P = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+        polyphase_periodic(P, (np.array([0.5, 0.5]), 0), (np.array([0.5, 0.5]), 0))
+        kappa_step_closed(P, 1)
+    _ready = True
+
+
+def start_background_warm_up():
+    """Compile the kernels off the calling (GUI) thread; until then the engine uses numpy.  The first run
+    on a machine compiles for about 3 s; later runs load the cache in a fraction of a second."""
+    global _ready
+    if not AVAILABLE:
+        return None
+    import threading
+    _ready = False
+    t = threading.Thread(target=warm_up, name="subdiv-kernels", daemon=True)
+    t.start()
+    return t
+
+
 @_pjit
 def _phase(Fp, w, shift, n, out, col, phase):
     """out[2q + phase, col] = sum_t w[t] Fp[q + shift - t] (Fp: one padded coordinate)."""

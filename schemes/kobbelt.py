@@ -7,6 +7,7 @@ from __future__ import annotations
 from math import comb
 
 import numpy as np
+from scipy import fft as sfft
 from scipy.linalg import LinAlgError, solveh_banded
 
 from .laurent import Laurent
@@ -53,12 +54,25 @@ def beta_on_circle(beta: np.ndarray, z: np.ndarray) -> np.ndarray:
     return beta[K] + 2.0 * np.cos(np.outer(theta, i)) @ beta[K + 1:]
 
 
+def _beta_pair_on_grid(beta: np.ndarray, M: int):
+    """(beta(w^j), beta(-w^j)), j = 0..M-1, by the Chebyshev recurrence for cos(i theta) (one cos call)."""
+    K = (len(beta) - 1) // 2
+    c1 = np.cos(2 * np.pi * np.arange(M) / M)
+    bp = np.full(M, beta[K])
+    bm = np.full(M, beta[K])
+    prev, cur = np.ones(M), c1
+    for i in range(1, K + 1):
+        bp += 2 * beta[K + i] * cur
+        bm += (2 * beta[K + i] * (-1) ** i) * cur          # cos(i (theta + pi)) = (-1)^i cos(i theta)
+        prev, cur = cur, 2 * c1 * cur - prev
+    return bp, bm
+
+
 def closed_symbol_grid(beta: np.ndarray, M: int) -> np.ndarray:
     """a(w^j), j = 0..M-1, w = exp(2 pi i / M): a(z) = 2 beta(-z) / (beta(z) + beta(-z)), the symbol of the
     closed refinement on M = 2n points (the Fourier form of eq. 4).  Theorem 3: ValueError where the
     denominator vanishes (diametric roots of alpha on the unit circle)."""
-    z = np.exp(2j * np.pi * np.arange(M) / M)
-    bp, bm = beta_on_circle(beta, z), beta_on_circle(beta, -z)
+    bp, bm = _beta_pair_on_grid(beta, M)
     den = bp + bm
     scale = np.abs(beta).sum()
     bad = np.flatnonzero(np.abs(den) <= 1e-10 * scale)
@@ -76,12 +90,13 @@ def refine_closed_spectral(P: np.ndarray, beta: np.ndarray, levels: int) -> np.n
     is the periodically extended spectrum times the symbol, so one FFT and one inverse FFT suffice."""
     if levels == 0:
         return P.copy()
-    X = np.fft.fft(P, axis=0)
+    X = sfft.fft(P, axis=0, workers=-1)
     for _ in range(levels):
         M = 2 * len(X)
         a = closed_symbol_grid(beta, M)
         X = np.concatenate([X, X]) * a[:, None]
-    Q = np.fft.ifft(X, axis=0).real
+    N = len(X)
+    Q = sfft.irfft(X[:N // 2 + 1], n=N, axis=0, workers=-1)      # the refined polygon is real
     Q[:: 2 ** levels] = P            # the old points exactly (they agree to rounding anyway)
     return Q
 

@@ -424,6 +424,8 @@ class MainWindow(QMainWindow):
 
 
 def run(session_path=None, screenshot=None) -> int:
+    from schemes import kernels
+    kernels.start_background_warm_up()          # no compile pause at start; numpy until it is done
     app = QApplication.instance() or QApplication(sys.argv[:1])
     win = MainWindow(ask_on_close=screenshot is None)
     win.load(session_path or DEFAULT_SESSION)

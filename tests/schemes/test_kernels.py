@@ -39,3 +39,14 @@ def test_bench_references_agree(rng):
     t = np.sort(rng.random(9)) * 2 * np.pi
     C = np.c_[np.cos(t), np.sin(t)] + 0.05 * rng.random((9, 2))
     assert np.abs(reference.kappa_subdivide(C, 2, 3) - schemes.make("kappa", k=2).subdivide(C, 3)).max() < 1e-12
+
+
+def test_background_warm_up_falls_back_to_numpy_until_ready(rng):
+    t = kernels.start_background_warm_up()
+    P = rng.random((6, 2))
+    s = schemes.make("kappa", k=2)
+    Q = s.subdivide(P, levels=2)                 # works whether or not the kernels are ready yet
+    if t is not None:
+        t.join(60)
+    assert kernels.usable() == kernels.AVAILABLE
+    assert np.abs(s.subdivide(P, levels=2) - Q).max() < 1e-12
