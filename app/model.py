@@ -20,7 +20,7 @@ FAMILIES = {
 }
 
 DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,
-                "show_scalar_bar": True}
+                "show_scalar_bar": True, "camera": None}     # camera: [centre x, centre y, half height]
 
 
 class Session:
@@ -164,6 +164,10 @@ class Session:
         self._view.update(kw)
         self.dirty = True
         self.changed.emit("view")
+
+    def load_view_camera(self, camera):
+        """Record the camera the views show (no change signal: the view already shows it)."""
+        self._view["camera"] = None if camera is None else [float(x) for x in camera]
 
     # history ----------------------------------------------------------------------------------------
     @property

@@ -32,7 +32,10 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     p = offscreen_plotter(size)
     try:
         scene = Scene(p)
-        scene.update(session.view, session.points, session.closed, results, reset_camera=True)
+        camera = session.view.get("camera")
+        scene.update(session.view, session.points, session.closed, results, reset_camera=camera is None)
+        if camera is not None:
+            scene.apply_camera(camera)
         return p.screenshot(str(path) if path else None, return_img=True)
     finally:
         p.close()

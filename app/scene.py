@@ -133,6 +133,22 @@ class Scene:
         if reset_camera:
             self.fit(P, curve)
 
+    def camera_state(self) -> list:
+        """[centre x, centre y, half height] of the 2-D view (what a session stores)."""
+        cam = self.p.camera
+        fx, fy, _ = cam.focal_point
+        return [float(fx), float(fy), float(cam.parallel_scale)]
+
+    def apply_camera(self, state) -> None:
+        cx, cy, scale = state
+        cam = self.p.camera
+        cam.focal_point = (cx, cy, 0.0)
+        cam.position = (cx, cy, 50.0 * scale)
+        cam.up = (0, 1, 0)
+        cam.parallel_projection = True
+        cam.parallel_scale = scale
+        self.p.renderer.ResetCameraClippingRange()
+
     def fit(self, P, curve=None, aspect=None):
         pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
         allp = np.vstack(pts)

@@ -108,7 +108,15 @@ def validate_session(d) -> dict:
     for key, val in view.items():
         if key not in DEFAULT_VIEW:
             continue                               # unknown view options from other versions: ignored
-        if isinstance(DEFAULT_VIEW[key], bool):
+        if key == "camera":
+            if val is not None:
+                if not isinstance(val, list) or len(val) != 3:
+                    raise SessionError("view.camera: expected [centre x, centre y, half height] or null")
+                val = [_number(x, f"view.camera[{i}]") for i, x in enumerate(val)]
+                if val[2] <= 0:
+                    raise SessionError("view.camera[2]: the half height must be positive")
+            v[key] = val
+        elif isinstance(DEFAULT_VIEW[key], bool):
             if not isinstance(val, bool):
                 raise SessionError(f"view.{key}: expected true or false, got {val!r}")
             v[key] = val

@@ -289,12 +289,15 @@ class MainWindow(QMainWindow):
         return True
 
     def save_to(self, path) -> bool:
+        state = self.session.to_dict()
+        state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
         try:
-            write_session(path, self.session.to_dict())
+            write_session(path, state)
         except OSError as exc:
             self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
             return False
         self.session.path = Path(path)
+        self.session.load_view_camera(state["view"]["camera"])
         self.session.dirty = False
         autosave.clear()
         self._add_recent(path)

@@ -52,7 +52,7 @@ class Viewport(QWidget):
         self._last_curve = results.curve if results is not None else None
         self.scene.update(s.view, s.points, s.closed, results)
         if reset_camera and self._shown:
-            self.fit(results)
+            self.restore_view()
         else:
             self.plotter.render()
 
@@ -64,11 +64,24 @@ class Viewport(QWidget):
         self.scene.fit(self.session.points, curve, aspect=w / max(h, 1))
         self.plotter.render()
 
+    def camera_state(self):
+        return self.scene.camera_state()
+
+    def restore_view(self):
+        """The session's stored camera if it has one, else fit the curve."""
+        cam = self.session.view.get("camera")
+        if cam is None or self._closed:
+            self.fit()
+            return
+        self.scene.apply_camera(cam)
+        self._user_moved = True
+        self.plotter.render()
+
     def showEvent(self, event):
         super().showEvent(event)
         if not self._shown:
             self._shown = True
-            QTimer.singleShot(0, self.fit)
+            QTimer.singleShot(0, self.restore_view)
 
     def resizeEvent(self, event):
         super().resizeEvent(event)

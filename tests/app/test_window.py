@@ -128,9 +128,14 @@ def test_save_reopen_and_corrupted_file(win, qtbot, tmp_path):
     settle(qtbot, win)
     path = tmp_path / "s.json"
     assert win.save_to(path)
+    cam = win.viewport.camera_state()
     other = MainWindow(ask_on_close=False)
+    other.show()
+    qtbot.waitExposed(other)
     assert other.load(path)
+    settle(qtbot, other)
     assert other.session.to_dict() == win.session.to_dict()
+    assert np.allclose(other.viewport.camera_state(), cam)      # the same view
     assert sorted(other.results.overlays) == [0, 2, 4, 8]
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "subdivision-studio-session", "version": 1, "points": [[0, 0], [1, "a"]]}')
