@@ -85,7 +85,18 @@ class Pipeline:
     def scheme_of(self, session):
         return schemes.make(session.scheme_name, **session.scheme_params)
 
-    def compute(self, session, panels: bool = True) -> Results:
+    def needs_worker(self, session, limit: int = 1_000_000) -> bool:
+        """Whether the curve this session asks for is large enough to compute off the GUI thread."""
+        try:
+            s = schemes.make(session.scheme_name, **session.scheme_params)
+            n = s.output_count(len(session.points), session.levels, session.closed)
+        except ValueError:
+            return False
+        key = (session.points.tobytes(), session.points.shape, session.closed, session.levels,
+               (session.scheme_name, repr(session.scheme_params)))
+        return n > limit and key != self._curve_key
+
+    def compute(self, session, panels: bool = True, progress=None, cancel=None) -> Results:
         """Everything the views draw; with ``panels=False`` (during a drag) the panel-only analyses
         (c/sqrt(a) under smoothing) are not recomputed and keep their last value."""
         t0 = time.perf_counter()
@@ -103,7 +114,7 @@ class Pipeline:
         ckey = (P.tobytes(), P.shape, closed, levels, skey)
         if ckey != self._curve_key:
             try:
-                Q = s.subdivide(P, levels=levels, closed=closed)
+                Q = s.subdivide(P, levels=levels, closed=closed, progress=progress, cancel=cancel)
                 self._curve = measure(Q, closed)
                 self._curve_key = ckey
             except ValueError as exc:

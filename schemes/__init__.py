@@ -8,7 +8,7 @@ Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa") and Kobbelt's var
 """
 from __future__ import annotations
 
-from .base import Scheme
+from .base import Cancelled, Scheme
 from .laurent import Laurent
 from .validate import memory_budget, set_memory_budget
 
@@ -21,7 +21,7 @@ _FAMILIES = {
     "implicit": ("beta",),
 }
 
-__all__ = ["make", "available", "Scheme", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:

@@ -6,6 +6,10 @@ import numpy as np
 from . import validate
 
 
+class Cancelled(Exception):
+    """Raised by ``subdivide`` when its ``cancel`` callback returns True."""
+
+
 class Scheme:
     """A univariate subdivision scheme acting on polygons of shape (n, d).
 
@@ -41,9 +45,11 @@ class Scheme:
     def _step_closed(self, F):
         raise NotImplementedError
 
-    def _subdivide_closed(self, F, levels: int):
-        for _ in range(levels):
+    def _subdivide_closed(self, F, levels: int, tick=None):
+        for i in range(levels):
             F = self._step_closed(F)
+            if tick is not None:
+                tick(i + 1)
         return F
 
     def _step_open(self, F, state):
@@ -68,19 +74,31 @@ class Scheme:
         """One subdivision step."""
         return self.subdivide(P, levels=1, closed=closed)
 
-    def subdivide(self, P, levels: int = 1, closed: bool = True) -> np.ndarray:
-        """``levels`` subdivision steps; float64 array (N, d)."""
+    def subdivide(self, P, levels: int = 1, closed: bool = True, progress=None, cancel=None) -> np.ndarray:
+        """``levels`` subdivision steps; float64 array (N, d).
+
+        ``progress(fraction, message)`` is called after each level and ``cancel()`` returning True stops
+        between levels with :class:`schemes.Cancelled` (for long requests run off a GUI thread)."""
         levels = validate.nonneg_int(levels, "levels")
         closed = bool(closed)
         F = self.check(P, closed)
         validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1])
         F, ctx = self._begin(F, closed)
+
+        def tick(done):
+            if progress is not None:
+                progress(done / max(levels, 1), f"level {done}/{levels}")
+            if cancel is not None and cancel():
+                raise Cancelled(f"subdivision cancelled after {done} of {levels} levels")
+        watch = tick if (progress is not None or cancel is not None) else None
         if closed:
-            F = self._subdivide_closed(F, levels)
+            F = self._subdivide_closed(F, levels, watch)
         else:
             state = None
-            for _ in range(levels):
+            for i in range(levels):
                 F, state = self._step_open(F, state)
+                if watch is not None:
+                    watch(i + 1)
         Q = self._end(F, ctx)
         if not np.all(np.isfinite(Q)):
             raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate "

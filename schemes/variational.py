@@ -32,8 +32,11 @@ class GlobalScheme(Scheme):
     def output_count(self, n, levels, closed):
         return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
 
-    def _subdivide_closed(self, F, levels):
-        return kobbelt.refine_closed_spectral(F, self.beta, levels)
+    def _subdivide_closed(self, F, levels, tick=None):
+        Q = kobbelt.refine_closed_spectral(F, self.beta, levels)     # all levels in one spectral pass
+        if tick is not None:
+            tick(levels)
+        return Q
 
     def _step_open(self, F, state):
         if self.alpha is None or np.iscomplexobj(self.alpha):

@@ -55,6 +55,7 @@ class MainWindow(QMainWindow):
         self.tabifyDockWidget(right[1], right[2]) if len(right) > 2 else None
         right[0].raise_()
 
+        self._curve_token = None
         self.status = QLabel()
         self.progress = QProgressBar(maximumWidth=180, maximum=1000)
         self.progress.hide()
@@ -166,10 +167,37 @@ class MainWindow(QMainWindow):
             self.panels[name].draw(res)
 
     def update_all(self, kind="all", reset_camera=False):
-        """Recompute through the pipeline and redraw what the change touches."""
+        """Recompute through the pipeline and redraw what the change touches.  A curve of more than a
+        million points is computed off the GUI thread (with progress, cancellable)."""
+        if self.pipeline.needs_worker(self.session):
+            self._compute_in_background(kind, reset_camera)
+            return
+        self._apply(kind, reset_camera, None)
+
+    def _compute_in_background(self, kind, reset_camera):
+        token = object()
+        self._curve_token = token
+        self.progress.setValue(0)
+        self.progress.show()
+        self.cancel_button.show()
+        self._status("computing the curve…")
+        self.runner.start("curve", token, lambda progress, cancel: self.pipeline.compute(
+            self.session, progress=progress, cancel=cancel),
+            lambda tok, res: tok is self._curve_token and self._apply(kind, reset_camera, res),
+            self._curve_failed, self._holder_progress)
+
+    def _curve_failed(self, token, msg):
+        if token is self._curve_token:
+            self._end_progress()
+            self.show_error(f"curve: {msg}; showing the last curve")
+
+    def _apply(self, kind, reset_camera, res):
         t0 = time.perf_counter()
+        if res is not None:
+            self._end_progress()
         try:
-            res = self.pipeline.compute(self.session)
+            if res is None:
+                res = self.pipeline.compute(self.session)
             self.results = res
             self.viewport.refresh(res, reset_camera=reset_camera)
             if kind != "view":

@@ -6,6 +6,7 @@ import threading
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
 
 from analysis.progress import Cancelled
+from schemes import Cancelled as SubdivisionCancelled
 
 
 class _Signals(QObject):
@@ -33,7 +34,7 @@ class Job(QRunnable):
         try:
             res = self.fn(progress=lambda f, m: self.signals.progress.emit(f, m),
                           cancel=self._cancel.is_set)
-        except Cancelled:
+        except (Cancelled, SubdivisionCancelled):
             self.signals.failed.emit(self.token, "cancelled")
         except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
             self.signals.failed.emit(self.token, f"{type(exc).__name__}: {exc}")

@@ -199,3 +199,20 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     assert other.session.to_dict() == win.session.to_dict() and other.session.dirty
     assert other.save_to(tmp_path / "saved.json") and not autosave.path().exists()
     dispose(qtbot, other)
+
+
+def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot):
+    P = np.random.default_rng(3).random((64, 2))
+    win.session.set_scheme("L", {"k": 1})
+    win.session.set_points(P)
+    settle(qtbot, win)
+    before = win.results.curve.Q.copy()
+    win.session.set_levels(14)                      # 64 * 2^14 = 1,048,576 points: off the GUI thread
+    settle(qtbot, win)
+    assert win.cancel_button.isVisible()
+    win.cancel_analysis()
+    qtbot.waitUntil(lambda: not win.runner._running, timeout=30000)
+    settle(qtbot, win)
+    assert np.array_equal(win.results.curve.Q, before)       # the last good curve stays
+    win.session.set_levels(13)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 64 * 2 ** 13, timeout=30000)

@@ -192,3 +192,12 @@ def test_name_params_rebuild():
 def test_bad_input_is_a_clear_value_error(bad, match):
     with pytest.raises(ValueError, match=match):
         bad()
+
+
+def test_subdivide_reports_progress_and_cancels(rng):
+    seen = []
+    P = rng.random((5, 2))
+    schemes.make("C", k=1).subdivide(P, levels=4, progress=lambda f, m: seen.append(f))
+    assert seen == [0.25, 0.5, 0.75, 1.0]
+    with pytest.raises(schemes.Cancelled):
+        schemes.make("kappa", k=1).subdivide(P, levels=4, closed=False, cancel=lambda: True)
