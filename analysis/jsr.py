@@ -5,7 +5,6 @@ For the difference-scheme matrices of a subdivision symbol, rho = JSR{T0, T1} gi
 m - log2 rho (Rioul 1992; generalized LR paper, Section 4.3)."""
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 
 import numpy as np

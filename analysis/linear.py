@@ -1,7 +1,6 @@
 """Helpers shared by the analyses of linear schemes: symbols, supports and abscissae."""
 from __future__ import annotations
 
-import numpy as np
 
 
 def require_linear(s, what: str):
@@ -28,7 +27,7 @@ def factored_symbol(s, tol: float = 1e-10):
 def limit_shift(s) -> float:
     """Where index 0 of the limit sits, in coarse units: k/2 for the generalized LR schemes (each
     smoothing stage shifts the grid by a quarter spacing, Section 1), 0 for interpolatory schemes."""
-    return getattr(s, "k", 0) / 2.0 if hasattr(s, "S") else 0.0
+    return s.limit_shift() if hasattr(s, "limit_shift") else 0.0
 
 
 def support_width(s) -> float:

@@ -82,9 +82,6 @@ class Pipeline:
         self._overlays, self._ratios, self._ratio_reason = {}, None, ""
         self.last_good = None
 
-    def scheme_of(self, session):
-        return schemes.make(session.scheme_name, **session.scheme_params)
-
     def needs_worker(self, session, limit: int = 1_000_000) -> bool:
         """Whether the curve this session asks for is large enough to compute off the GUI thread."""
         try:

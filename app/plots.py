@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .pipeline import OVERLAY_COLORS
-
 STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
 
 
@@ -122,7 +120,3 @@ def regularity(ax, holder=None, message=""):
     ax.legend(fontsize=7, loc="upper left")
     ax.set_xlabel("Hölder exponent")
 
-
-def overlay_legend_handles():
-    from matplotlib.lines import Line2D
-    return [Line2D([0], [0], color=c, lw=2, label=f"k = {k}") for k, c in OVERLAY_COLORS.items()]

@@ -33,9 +33,6 @@ class LRScheme(Scheme):
         self.k = validate.nonneg_int(k, "k")
         self.linear = smoother.linear
 
-    def label(self) -> str:
-        return repr(self)
-
     def min_points(self, closed: bool) -> int:
         return self.S.min_points(closed)
 
@@ -45,10 +42,10 @@ class LRScheme(Scheme):
     def _step_open(self, F, state):
         return driver.step_open(self.S, self.k, F, bool(state))
 
-    def abscissa_shift(self) -> float:
-        """Offset of the refined grid in units of the coarse spacing: ``(T u)_i = u_0 + i/2 + k/4``
-        (Section 1: T Z = Z/2 for even k and Z/2 + 1/4 for odd k)."""
-        return self.k / 4.0
+    def limit_shift(self) -> float:
+        """Where index 0 sits in the limit, in coarse units.  Each step maps ``u_i -> u_0 + i/2 + k/4``
+        (Section 1: T Z = Z/2 for even k and Z/2 + 1/4 for odd k), so the shifts add up to k/2."""
+        return self.k / 2.0
 
 
 class LinearLRScheme(LRScheme):

@@ -16,7 +16,7 @@ from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
                           write_session, write_vtp)
-from .panels import PANELS, RegularityPanel
+from .panels import PANELS
 from .scheme_panel import SchemePanel
 from .viewport import Viewport
 from .workers import Runner
@@ -307,8 +307,8 @@ class MainWindow(QMainWindow):
             state = read_session(path)
         except SessionError as exc:
             self.show_error(str(exc))
-            QMessageBox.warning(self, "Cannot open session", str(exc)) if self.isVisible() and \
-                self.ask_on_close else None
+            if self.isVisible() and self.ask_on_close:
+                QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
         self.session.load_dict(state)
         self.session.path = Path(path)
