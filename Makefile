@@ -18,8 +18,9 @@ venv: $(STAMP)
 sysdeps:
 	@bash .ci/sysdeps.sh
 
+# exit code 3: no display (subdiv has said so in one line and what to do instead)
 run: $(STAMP)
-	$(VENV)/bin/subdiv studio
+	@$(VENV)/bin/subdiv studio; rc=$$?; [ $$rc -eq 3 ] || exit $$rc
 
 test: $(STAMP) sysdeps
 	$(VENV)/bin/lint-imports

@@ -154,12 +154,16 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) or sys.platform in ("win32", "darwin")
 
 
+NO_DISPLAY = 3
+
+
 def cmd_studio(a) -> int:
     if not has_display():
-        return _fail("no display (DISPLAY is not set): the studio needs a screen. Instead: "
+        _fail("no display (DISPLAY is not set): the studio needs a screen. Instead: "
                      "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
                      "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
                      "makes the papers' figures")
+        return NO_DISPLAY
     from .qt.main_window import run
     return run(a.session, screenshot=a.screenshot)
 

@@ -1,5 +1,11 @@
+import os
+import tempfile
+
 import numpy as np
 import pytest
+
+# the studio's QSettings (recent files) go to a private folder during the tests
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="subdiv-test-config-")
 
 
 @pytest.fixture

@@ -159,12 +159,12 @@ class MainWindow(QMainWindow):
         if not self._panels_stale or not self.viewport.alive:
             return
         self._panels_stale = False
-        self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
-        self._autosave_timer.timeout.connect(self.autosave_now)
-        self._autosave_timer.start()
-        res = self.pipeline.compute(self.session, panels=not self.viewport.dragging)
-        for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
-            self.panels[name].draw(res)
+        try:
+            res = self.pipeline.compute(self.session, panels=not self.viewport.dragging)
+            for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
+                self.panels[name].draw(res)
+        except Exception as exc:          # noqa: BLE001 - reported, never a crash
+            self.show_error(f"panel update failed: {type(exc).__name__}: {exc}")
 
     def update_all(self, kind="all", reset_camera=False):
         """Recompute through the pipeline and redraw what the change touches.  A curve of more than a
@@ -454,11 +454,25 @@ class MainWindow(QMainWindow):
         return img if not img.isNull() else self.grab()
 
 
+def install_excepthook(win):
+    """PyQt5 aborts on an exception that escapes a slot; report it in the window and carry on."""
+    import traceback
+
+    def hook(kind, value, tb):
+        traceback.print_exception(kind, value, tb)
+        try:
+            win.show_error(f"internal error: {kind.__name__}: {value} (details on the terminal)")
+        except Exception:             # noqa: BLE001
+            pass
+    sys.excepthook = hook
+
+
 def run(session_path=None, screenshot=None) -> int:
     from schemes import kernels
     kernels.start_background_warm_up()          # no compile pause at start; numpy until it is done
     app = QApplication.instance() or QApplication(sys.argv[:1])
     win = MainWindow(ask_on_close=screenshot is None)
+    install_excepthook(win)
     win.load(session_path or DEFAULT_SESSION)
     if session_path is None:
         win.session.path = None

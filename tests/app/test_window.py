@@ -192,6 +192,7 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     P[0] += [0.25, 0.5]
     win.session.set_points(P)
     win.session.set_scheme("L", {"k": 3})
+    assert win._autosave_timer.isActive() and win._autosave_timer.interval() == 20000
     win.autosave_now()
     assert autosave.path().exists()
     other = MainWindow(ask_on_close=False)          # "the next start", after the first one died
@@ -216,3 +217,15 @@ def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot):
     assert np.array_equal(win.results.curve.Q, before)       # the last good curve stays
     win.session.set_levels(13)
     qtbot.waitUntil(lambda: len(win.results.curve.Q) == 64 * 2 ** 13, timeout=30000)
+
+
+def test_an_exception_in_a_slot_is_reported_not_fatal(win, qtbot, capsys):
+    import sys
+    from app.qt.main_window import install_excepthook
+    old = sys.excepthook
+    install_excepthook(win)
+    try:
+        sys.excepthook(RuntimeError, RuntimeError("boom"), None)
+        assert "internal error: RuntimeError: boom" in win.status.text()
+    finally:
+        sys.excepthook = old
