@@ -99,62 +99,101 @@ def _leading(T, word):
     return lam, v / np.abs(v).max(), simple and real
 
 
-def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
-                       progress=None, cancel=None) -> PolytopeResult:
-    """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope.
+class _Polytope:
+    """absconv of the vertices, with LPs in an orthonormal basis of their span (equality constraints of
+    full row rank, so round-off cannot make a point of the span look infeasible)."""
 
-    Works when the leading eigenvalue of the candidate product is real and strictly dominant. When the
-    polytope's vertices span only an invariant subspace W, the JSR of the induced quotient maps is bounded
-    by norms of products; the certificate holds if that bound is below rho."""
+    def __init__(self, verts, span_tol=1e-9):
+        self.span_tol = span_tol
+        self.V = np.array(verts, dtype=float).T
+        self._basis()
+
+    def _basis(self):
+        U, sv, _ = np.linalg.svd(self.V, full_matrices=False)
+        r = int(np.sum(sv > self.span_tol * sv[0]))
+        self.Q = U[:, :r]
+        self.C = self.Q.T @ self.V
+
+    @property
+    def dim(self):
+        return self.Q.shape[1]
+
+    def add(self, y):
+        self.V = np.column_stack([self.V, y])
+        self._basis()
+
+    def norm(self, y) -> float:
+        """Minkowski norm of y (inf when y leaves the span)."""
+        c = self.Q.T @ y
+        if np.linalg.norm(y - self.Q @ c) > self.span_tol * max(np.linalg.norm(y), 1e-300) * 10:
+            return np.inf
+        n = self.C.shape[1]
+        res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None),
+                      method="highs")
+        return float(res.fun) if res.status == 0 else np.inf
+
+
+def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10, slack: float = 0.0,
+                       progress=None, cancel=None) -> PolytopeResult:
+    """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
+    Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
+    grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
+
+    With ``slack`` > 0 an image counts as inside when its polytope norm is at most 1 + slack; a closed
+    polytope then proves JSR <= rho (1 + slack) (an extremal-norm bound).  When the polytope spans only an
+    invariant subspace W, the JSR of the quotient maps is bounded by norms of products and must be below
+    rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR whenever it is finite."""
     N = T[0].shape[0]
     words = [tuple(w) for w in words]
     lam, _, _ = _leading(T, words[0])
     rho = abs(lam) ** (1.0 / len(words[0]))
     notes = []
     A = [t / rho for t in T]
-    verts = []
-    for word in words:              # every spectrum-maximizing candidate seeds the polytope
+    seeds = []
+    for word in words:
         lam, v, ok = _leading(T, word)
         if not ok:
             notes.append(f"the leading eigenvalue of product {''.join(map(str, word))} is complex or "
                          "not dominant")
             return PolytopeResult(False, rho, np.inf, 0, 0, notes=notes)
         x = v
-        verts.append(x)
+        seeds.append(x)
         for e in word[:-1]:
             x = A[e] @ x
-            verts.append(x)
-    frontier = list(verts)
-    rounds = 0
-    while frontier and len(verts) < max_vertices:
+            seeds.append(x)
+    P = _Polytope(seeds)
+    frontier = list(seeds)
+    while frontier and P.V.shape[1] < max_vertices:
         new = []
         for x in frontier:
             for a in A:
                 y = a @ x
-                if _polytope_norm(np.array(verts).T, y) > 1 + tol:
-                    verts.append(y)
+                if P.norm(y) > 1 + max(tol, slack):
+                    P.add(y)
                     new.append(y)
         frontier = new
-        rounds += 1
-        report(progress, min(len(verts) / max_vertices, 0.99), f"invariant polytope: {len(verts)} vertices")
+        report(progress, min(P.V.shape[1] / max_vertices, 0.99),
+               f"invariant polytope: {P.V.shape[1]} vertices")
         check(cancel, "invariant polytope")
-    V = np.array(verts).T
-    # the polytope norm of each A_i: an upper bound on JSR / rho
-    norms = [max(_polytope_norm(V, a @ V[:, j]) for j in range(V.shape[1])) for a in A]
-    norm_bound = rho * max(norms)
-    U, sv, _ = np.linalg.svd(V)
-    dim = int(np.sum(sv > 1e-9 * sv[0]))
+    norms = [max(P.norm(a @ P.V[:, j]) for j in range(P.V.shape[1])) for a in A]
+    norm_bound = rho * max(1.0, max(norms))
+    dim = P.dim
     certified = not frontier
     qrho = 0.0
     if certified and dim < N:
-        C = U[:, dim:]
+        C = np.linalg.svd(P.Q, full_matrices=True)[0][:, dim:]
         D = [C.T @ t @ C for t in T]
-        qrho = product_bounds(D, max_len=min(8, 2 + 12 // max(1, N - dim))).rho_high
+        qrho = np.inf
+        for length in range(2, 11):            # longer products until the norm bound drops below rho
+            qrho = min(qrho, product_bounds(D, max_len=length).rho_high)
+            check(cancel, "quotient bound")
+            if qrho < rho * (1 - 1e-9):
+                break
         if qrho >= rho * (1 - 1e-9):
             certified = False
             notes.append(f"the quotient by the polytope's span has JSR bound {qrho:.6g} >= {rho:.6g}")
         else:
             notes.append(f"polytope spans {dim} of {N} dimensions; quotient JSR <= {qrho:.6g} < rho")
-    if not certified and frontier:
+    if frontier:
         notes.append(f"no invariant polytope within {max_vertices} vertices")
-    return PolytopeResult(certified, rho, norm_bound, V.shape[1], dim, qrho, notes)
+    return PolytopeResult(certified, rho, norm_bound, P.V.shape[1], dim, qrho, notes)

@@ -37,16 +37,23 @@ def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
 
 
 def kobbelt_table1(orders=range(2, 7), tol: float = 1e-8, progress=None, cancel=None) -> list[dict]:
-    """Regularity of the E_k schemes from their truncated bi-infinite masks.  Kobbelt's column is a proven
-    lower bound on the differentiability; ours are numerical estimates (the mask is truncated at tol)."""
+    """Hölder regularity of the E_k schemes from their bi-infinite masks, truncated at ``tol`` after the
+    factor ((1+z)/2)^(2k) is taken out analytically.  Kobbelt's column is a proven lower bound on the
+    differentiability.  Ours is exact (invariant polytope) for the truncated mask, and a numerical
+    estimate for the true, infinite mask; ``truncation_change`` is how much it moves when the mask is
+    truncated at tol/100 instead."""
     rows = []
     for k in orders:
-        h = holder(schemes.make("variational", order=k), max_len=6, rioul_L=10, tol=tol, certify=False,
-                   progress=progress, cancel=cancel)
+        s = schemes.make("variational", order=k)
+        h = holder(s, max_len=6, rioul_L=10, tol=tol, progress=progress, cancel=cancel)
+        h2 = holder(s, max_len=6, rioul_L=10, tol=tol / 100, cancel=cancel)
         paper = KOBBELT_TABLE1.get(k)
+        status = ("exact for the truncated mask (invariant polytope); estimate for the infinite mask"
+                  if h.exact else "interval for the truncated mask; estimate for the infinite mask")
         rows.append({
             "order": k, "paper_steps": paper and paper[0], "paper_class": paper and f"C{paper[1]}",
             "m": h.m, "lower_estimate": h.lower, "upper_estimate": h.upper,
-            "estimated_class": f"C{h.continuity}", "status": "numerical estimate (truncated mask)",
+            "truncation_change": max(abs(h.lower - h2.lower), abs(h.upper - h2.upper)),
+            "estimated_class": f"C{h.continuity}", "status": status,
         })
     return rows

@@ -199,7 +199,7 @@ def glr_table1(out):
 def kobbelt_table1(out):
     rows = tables.kobbelt_table1()
     cols = ["order", "paper_steps", "paper_class", "m", "lower_estimate", "upper_estimate",
-            "estimated_class", "status"]
+            "truncation_change", "estimated_class", "status"]
     return _write_table(out, "kobbelt-table1", rows, cols)
 
 

@@ -252,7 +252,7 @@ class MainWindow(QMainWindow):
             return
         self._holder_token = token
         glob = hasattr(s, "factored_symbol")
-        kw = dict(max_len=6, rioul_L=10, tol=1e-8, certify=False) if glob else {}
+        kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
         panel.set_holder(None, "regularity: computing…")
         panel.draw(self.results)
         self.progress.setValue(0)

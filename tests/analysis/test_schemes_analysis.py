@@ -96,9 +96,13 @@ def test_dd_and_local_variational_regularity():
     assert h.exact and round(h.lower, 3) == 2.830
     h4 = regularity.holder(schemes.make("variational", order=4, window=1))
     assert h4.exact and abs(h4.lower - 2.0) < 1e-12                     # = the four-point scheme
-    for n, k in [(3, 1), (3, 2), (4, 1)]:
-        h = regularity.holder(schemes.make("DD", n=n, k=k))
-        assert h.exact, (n, k, h.notes)
+    for n in range(1, 6):                                    # certified exact for every DD n <= 5, k <= 4
+        for k in range(5):
+            h = regularity.holder(schemes.make("DD", n=n, k=k))
+            assert h.exact and h.lower == h.upper, (n, k, h.notes)
+    known = {3: 2.830, 4: 3.551, 5: 4.194}                   # Daubechies-Lagarias values of the 2n-point DD
+    for n, val in known.items():
+        assert round(regularity.holder(schemes.make("DD", n=n, k=0)).lower, 3) == val
     for n in range(3, 6):                                    # smoothness rises with k (paper's conclusion)
         up = [regularity.holder(schemes.make("DD", n=n, k=k), certify=False).upper for k in range(3)]
         assert up[0] < up[1] < up[2]
@@ -117,8 +121,10 @@ def test_kobbelt_table_estimates_match_classes():
     rows = tables.kobbelt_table1(orders=range(2, 7))
     for row in rows:
         cls = int(row["paper_class"][1:])
-        assert row["upper_estimate"] > cls                   # consistent with Kobbelt's proven class
-        assert row["m"] == 2 * row["order"]
+        assert row["lower_estimate"] > cls                   # consistent with Kobbelt's proven class
+        assert row["estimated_class"] == row["paper_class"]
+        assert row["lower_estimate"] == row["upper_estimate"] and row["status"].startswith("exact")
+        assert row["truncation_change"] < 1e-5 and row["m"] == 2 * row["order"]
 
 
 def test_progress_and_cancel():

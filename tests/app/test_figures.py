@@ -45,7 +45,8 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
     assert [r["paper_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
-    assert all("estimate" in r["status"] for r in kob)
+    assert all("estimate for the infinite mask" in r["status"] for r in kob)
+    assert [r["estimated_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
 
 
 def test_figure6_data():
