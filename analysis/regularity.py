@@ -115,7 +115,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
             lower = upper
             exact = True
             method = (f"exact: invariant polytope ({pr.vertices} vertices) proves the product "
-                      f"{''.join(map(str, pb.word))} spectrum-maximizing (tolerance 1e-10)")
+                      f"{''.join(map(str, pb.word))} spectrum-maximizing (LP tolerance 1e-10, span tolerance 1e-9)")
         elif np.isfinite(pr.norm_bound):
             lower = max(lower, m - log2(pr.norm_bound))
             method += "; polytope norm"

@@ -100,23 +100,25 @@ def shrinkage(ax, curves_by_n, title=None):
 
 
 def regularity(ax, holder=None, message=""):
-    """The Hölder interval of the current scheme as a bar, with m, the method and the bounds."""
+    """The Hölder exponent of the current scheme: its interval (or exact value) as a bar, with the
+    one-step, Rioul and Theorem 7 lower bounds marked and labelled."""
     ax.set_yticks([])
     if holder is None:
         _message(ax, message or "regularity: not computed")
         return
     lo, hi = holder.lower, holder.upper
-    ax.barh([0], [max(hi - lo, 0.004)], left=[lo], height=0.4, color="#1f4fd6")
     marks = {"one step": holder.one_step, f"Rioul L={holder.rioul_L}": holder.rioul}
-    if holder.theorem7 is not None:
+    if holder.theorem7 is not None and abs(holder.theorem7 - holder.one_step) > 1e-9:
         marks["Theorem 7"] = holder.theorem7
-    for i, (name, v) in enumerate(marks.items()):
-        ax.plot([v], [0], "|", ms=18, color=STAGE_COLORS[1 + i], label=f"{name}: {v:.4f}")
-    span = max(hi, max(marks.values())) - min(lo, min(marks.values()))
-    ax.set_xlim(min(lo, min(marks.values())) - 0.2 - 0.1 * span, hi + 0.2 + 0.1 * span)
-    kind = "exact" if holder.exact else f"[{lo:.4f}, {hi:.4f}]"
-    ax.set_title(f"Hölder {kind}  (m = {holder.m}, C^{holder.continuity})", fontsize=9)
-    ax.text(0.01, 0.02, holder.method, transform=ax.transAxes, fontsize=6.5, color="#444444", wrap=True)
-    ax.legend(fontsize=7, loc="upper left")
-    ax.set_xlabel("Hölder exponent")
-
+    left = min(lo, min(marks.values()))
+    span = max(hi - left, 0.05)
+    ax.set_xlim(left - 0.15 * span, hi + 0.15 * span)
+    ax.set_ylim(-1.7, 1.1)
+    ax.barh([0.3], [max(hi - lo, span * 0.004)], left=[lo], height=0.5, color="#1f4fd6")
+    for i, (name, v) in enumerate(sorted(marks.items(), key=lambda kv: kv[1])):
+        ax.plot([v, v], [-0.35, 0.55], color=STAGE_COLORS[1 + i], lw=1.5)
+        ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha="center", va="top",
+                color=STAGE_COLORS[1 + i])
+    value = f"{lo:.4f} (exact)" if holder.exact else f"∈ [{lo:.4f}, {hi:.4f}]"
+    ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
+    ax.tick_params(labelsize=7)

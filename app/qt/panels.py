@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
 from matplotlib.figure import Figure
-from qtpy.QtWidgets import QVBoxLayout, QWidget
+from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from .. import plots
 
@@ -90,7 +90,8 @@ class BasisPanel(PlotPanel):
 
 
 class RegularityPanel(PlotPanel):
-    """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k."""
+    """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k; the method
+    that produced the interval is written under the plots."""
     title = "Regularity and shrinkage"
     nrows = 2
 
@@ -98,9 +99,14 @@ class RegularityPanel(PlotPanel):
         super().__init__(parent)
         self.holder = None
         self.message = "regularity: computing…"
+        self.method = QLabel(wordWrap=True)
+        self.method.setStyleSheet("color: #444; font-size: 9pt")
+        self.layout().addWidget(self.method)
 
     def set_holder(self, holder, message=""):
         self.holder, self.message = holder, message
+        notes = "; ".join(holder.notes) if holder is not None else ""
+        self.method.setText(f"{holder.method}{' — ' + notes if notes else ''}" if holder is not None else "")
 
     def plot(self, results):
         a, b = self.axes()
