@@ -90,22 +90,25 @@ def polyphase_periodic(F, even, odd):
 
 
 @_jit
-def _sin_angle(x0, x1, y0, y1):
-    den = np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
-    if den > 0:
-        return (x0 * y1 - x1 * y0) / den
-    return 0.0
-
-
-@_jit
 def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
-    s = 0.5 * (_sin_angle(c0 - a0, c1 - a1, b0 - a0, b1 - a1) + _sin_angle(c0 - e0, c1 - e1, b0 - e0, b1 - e1))
+    """S_kappa at one point: s = (sin alpha + sin beta)/2 with both sines over one division."""
+    x0, x1, y0, y1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
+    ca, da = x0 * y1 - x1 * y0, np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
+    x0, x1, y0, y1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
+    cb, db = x0 * y1 - x1 * y0, np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
+    if da > 0 and db > 0:
+        s = 0.5 * (ca * db + cb * da) / (da * db)
+    elif da > 0:
+        s = 0.5 * ca / da
+    elif db > 0:
+        s = 0.5 * cb / db
+    else:
+        s = 0.0
     if s > 1.0:
         s = 1.0
     elif s < -1.0:
         s = -1.0
-    t = s / (1.0 + np.sqrt(1.0 - s * s))
-    h = 0.5 * t
+    h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
     return 0.5 * (b0 + c0) + h * (-(c1 - b1)), 0.5 * (b1 + c1) + h * (c0 - b0)
 
 
