@@ -202,19 +202,30 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     dispose(qtbot, other)
 
 
-def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot):
+def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, monkeypatch):
+    import time as _time
+    import schemes
     P = np.random.default_rng(3).random((64, 2))
     win.session.set_scheme("L", {"k": 1})
     win.session.set_points(P)
     settle(qtbot, win)
     before = win.results.curve.Q.copy()
+    real = win.pipeline.compute
+
+    def endless(session, panels=True, progress=None, cancel=None):
+        assert cancel is not None, "a big curve must be computed with a cancel callback (off the GUI thread)"
+        while not cancel():                         # a computation that ends only when cancelled
+            _time.sleep(0.01)
+        raise schemes.Cancelled("cancelled")
+    monkeypatch.setattr(win.pipeline, "compute", endless)
     win.session.set_levels(14)                      # 64 * 2^14 = 1,048,576 points: off the GUI thread
-    settle(qtbot, win)
-    assert win.cancel_button.isVisible()
+    qtbot.waitUntil(lambda: "curve" in win.runner.jobs and win.cancel_button.isVisible())
+    assert win.viewport.alive                       # the GUI thread is free meanwhile
     win.cancel_analysis()
-    qtbot.waitUntil(lambda: not win.runner._running, timeout=30000)
+    qtbot.waitUntil(lambda: not win.runner._running, timeout=10000)
     settle(qtbot, win)
     assert np.array_equal(win.results.curve.Q, before)       # the last good curve stays
+    monkeypatch.setattr(win.pipeline, "compute", real)
     win.session.set_levels(13)
     qtbot.waitUntil(lambda: len(win.results.curve.Q) == 64 * 2 ** 13, timeout=30000)
 
