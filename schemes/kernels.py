@@ -128,15 +128,26 @@ def _kappa_smooth_into(G, out):
         _kappa_at(G, out, i, (i - 1) % n, i, (i + 1) % n, (i + 2) % n)
 
 
+@_pjit
+def _kappa_refine_into(F, G):
+    """Z(F, S_kappa F) written straight into G (2n points), in parallel."""
+    n = F.shape[0]
+    for i in _prange(n):
+        a, c, e = (i - 1) % n, (i + 1) % n, (i + 2) % n
+        x, y = _kappa_point(F[a, 0], F[a, 1], F[i, 0], F[i, 1], F[c, 0], F[c, 1], F[e, 0], F[e, 1])
+        G[2 * i, 0] = F[i, 0]
+        G[2 * i, 1] = F[i, 1]
+        G[2 * i + 1, 0] = x
+        G[2 * i + 1, 1] = y
+
+
 @_jit
 def _kappa_step(F, k):
     n = F.shape[0]
     G = np.empty((2 * n, 2))
-    mids = np.empty((n, 2))
-    _kappa_smooth_into(F, mids)
-    for i in range(n):
-        G[2 * i, 0], G[2 * i, 1] = F[i, 0], F[i, 1]
-        G[2 * i + 1, 0], G[2 * i + 1, 1] = mids[i, 0], mids[i, 1]
+    _kappa_refine_into(F, G)
+    if k == 0:
+        return G
     H = np.empty_like(G)
     for _ in range(k):
         _kappa_smooth_into(G, H)
