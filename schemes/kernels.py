@@ -13,6 +13,10 @@ try:
     import numba
     _jit = numba.njit(cache=True, nogil=True)
     _pjit = numba.njit(cache=True, nogil=True, parallel=True)
+    # the kappa kernels: branch-free arithmetic that LLVM may reorder and vectorise (inputs are finite,
+    # validated before; results agree with the numpy form to ~1e-14)
+    _fjit = numba.njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
+    _pfjit = numba.njit(cache=True, nogil=True, parallel=True, fastmath=True, error_model="numpy")
     _prange = numba.prange
     AVAILABLE = True
 except ImportError:                     # pragma: no cover - depends on the installation
@@ -22,7 +26,7 @@ except ImportError:                     # pragma: no cover - depends on the inst
     def _jit(f):
         return f
 
-    _pjit = _jit
+    _pjit = _fjit = _pfjit = _jit
     _prange = range
 
 
@@ -41,6 +45,7 @@ def warm_up() -> None:
         P = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
         polyphase_periodic(P, (np.array([0.5, 0.5]), 0), (np.array([0.5, 0.5]), 0))
         kappa_step_closed(P, 1)
+        _kappa_step_blocked(P, 1)
     _ready = True
 
 
@@ -89,37 +94,30 @@ def polyphase_periodic(F, even, odd):
     return _polyphase(np.ascontiguousarray(np.asarray(F, dtype=float).T), we, re, wo, ro, pad)
 
 
-@_jit
+_TINY = 1e-300
+
+
+@_fjit
 def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
-    """S_kappa at one point: s = (sin alpha + sin beta)/2 with both sines over one division."""
+    """S_kappa at one point, branch-free: a sine whose chord vanishes counts as 0 (its cross product is
+    0 too), as in the numpy form."""
     x0, x1, y0, y1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
-    ca, da = x0 * y1 - x1 * y0, np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
+    sa = (x0 * y1 - x1 * y0) / max(np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1)), _TINY)
     x0, x1, y0, y1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
-    cb, db = x0 * y1 - x1 * y0, np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
-    if da > 0 and db > 0:
-        s = 0.5 * (ca * db + cb * da) / (da * db)
-    elif da > 0:
-        s = 0.5 * ca / da
-    elif db > 0:
-        s = 0.5 * cb / db
-    else:
-        s = 0.0
-    if s > 1.0:
-        s = 1.0
-    elif s < -1.0:
-        s = -1.0
+    sb = (x0 * y1 - x1 * y0) / max(np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1)), _TINY)
+    s = min(1.0, max(-1.0, 0.5 * (sa + sb)))
     h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
-    return 0.5 * (b0 + c0) + h * (-(c1 - b1)), 0.5 * (b1 + c1) + h * (c0 - b0)
+    return 0.5 * (b0 + c0) - h * (c1 - b1), 0.5 * (b1 + c1) + h * (c0 - b0)
 
 
-@_jit
+@_fjit
 def _kappa_at(G, out, i, a, b, c, e):
     x, y = _kappa_point(G[a, 0], G[a, 1], G[b, 0], G[b, 1], G[c, 0], G[c, 1], G[e, 0], G[e, 1])
     out[i, 0] = x
     out[i, 1] = y
 
 
-@_pjit
+@_pfjit
 def _kappa_smooth_into(G, out):
     n = G.shape[0]
     for i in _prange(1, n - 2):               # interior: no wrap-around (parallel over the cores)
@@ -128,7 +126,7 @@ def _kappa_smooth_into(G, out):
         _kappa_at(G, out, i, (i - 1) % n, i, (i + 1) % n, (i + 2) % n)
 
 
-@_pjit
+@_pfjit
 def _kappa_refine_into(F, G):
     """Z(F, S_kappa F) written straight into G (2n points), in parallel."""
     n = F.shape[0]
@@ -139,6 +137,67 @@ def _kappa_refine_into(F, G):
         G[2 * i, 1] = F[i, 1]
         G[2 * i + 1, 0] = x
         G[2 * i + 1, 1] = y
+
+
+@_fjit
+def _refined(F, r, n):
+    """Point r of Z(F, S_kappa F) (indices of the refined polygon taken modulo 2n)."""
+    r = r % (2 * n)
+    i = r // 2
+    if r % 2 == 0:
+        return F[i, 0], F[i, 1]
+    a, c, e = (i - 1) % n, (i + 1) % n, (i + 2) % n
+    return _kappa_point(F[a, 0], F[a, 1], F[i, 0], F[i, 1], F[c, 0], F[c, 1], F[e, 0], F[e, 1])
+
+
+BLOCK = 4096
+
+
+@_fjit
+def _kappa_stage_soa(x, y, u, v, count):
+    """One S_kappa stage on a block held as separate x and y arrays (contiguous loads: vectorisable)."""
+    for j in range(count):
+        a0, a1, b0, b1 = x[j], y[j], x[j + 1], y[j + 1]
+        c0, c1, e0, e1 = x[j + 2], y[j + 2], x[j + 3], y[j + 3]
+        p0, p1, q0, q1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
+        sa = (p0 * q1 - p1 * q0) / max(np.sqrt((p0 * p0 + p1 * p1) * (q0 * q0 + q1 * q1)), _TINY)
+        p0, p1, q0, q1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
+        sb = (p0 * q1 - p1 * q0) / max(np.sqrt((p0 * p0 + p1 * p1) * (q0 * q0 + q1 * q1)), _TINY)
+        s = min(1.0, max(-1.0, 0.5 * (sa + sb)))
+        h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
+        u[j] = 0.5 * (b0 + c0) - h * (c1 - b1)
+        v[j] = 0.5 * (b1 + c1) + h * (c0 - b0)
+
+
+@_pfjit
+def _kappa_step_blocked(F, k):
+    """T F = S_kappa^k Z(F, S_kappa F), computed block by block: each block of the output is refined and
+    smoothed k times in small buffers (a halo of k points before and 2k after it), so the k stages cost
+    one pass over memory instead of k, and the stage loop runs on contiguous x and y arrays."""
+    n = F.shape[0]
+    N = 2 * n
+    nblocks = (N + BLOCK - 1) // BLOCK
+    out = np.empty((N, 2))
+    for b in _prange(nblocks):
+        start = b * BLOCK
+        end = min(start + BLOCK, N)
+        m = end - start + 3 * k
+        x = np.empty(m)
+        y = np.empty(m)
+        u = np.empty(m)
+        v = np.empty(m)
+        for j in range(m):
+            x[j], y[j] = _refined(F, start - k + j, n)
+        length = m
+        for _ in range(k):
+            _kappa_stage_soa(x, y, u, v, length - 3)
+            x, u = u, x
+            y, v = v, y
+            length -= 3
+        for j in range(end - start):
+            out[start + j, 0] = x[j]
+            out[start + j, 1] = y[j]
+    return out
 
 
 @_jit
@@ -156,5 +215,9 @@ def _kappa_step(F, k):
 
 
 def kappa_step_closed(F, k):
-    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon, fused in one compiled pass per stage."""
-    return _kappa_step(np.ascontiguousarray(F, dtype=float), int(k))
+    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon: stage by stage for small polygons,
+    in cache-sized blocks with all k stages fused once the refined polygon outgrows a few blocks."""
+    F = np.ascontiguousarray(F, dtype=float)
+    if 2 * len(F) <= 4 * BLOCK or k == 0:
+        return _kappa_step(F, int(k))
+    return _kappa_step_blocked(F, int(k))
