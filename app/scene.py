@@ -119,8 +119,9 @@ class Scene:
         for k, color in OVERLAY_COLORS.items():
             name = f"overlay{k}"
             if results is not None and k in results.overlays:
-                self._set(name, curve_polydata(results.overlays[k], closed, z=(2 + k / 8) * dz), color=color,
-                          line_width=2.5)
+                # below the curvature-coloured curve (z = dz), above the comb and the polygon
+                self._set(name, curve_polydata(results.overlays[k], closed, z=(0.1 + 0.1 * k / 8) * dz),
+                          color=color, line_width=2.5)
             else:
                 self._remove(name)
         if view.get("show_polygon", True) and len(P):
