@@ -90,6 +90,20 @@ class SchemePanel(QWidget):
         outer.addWidget(vb)
         outer.addStretch(1)
 
+        tips = {
+            self.family: "T F = S^k Z(F, S F) with S_L, S_C, Dubuc–Deslauriers or S_κ; or Kobbelt's schemes",
+            self.k: "smoothing stages per step (generalized LR paper, eq. 4)",
+            self.n: "Dubuc–Deslauriers 2n-point smoothing rule (n = 2 is S_C)",
+            self.order: "Kobbelt: minimize the sum of squared order-th differences (eq. 7)",
+            self.window: "Kobbelt §7: minimize over a window of 2r+2 old points (a stationary scheme)",
+            self.beta: "Kobbelt §4: symmetric β with zero sum, e.g. 1, 0, -9, 16, -9, 0, 1 (four-point)",
+            self.levels: "subdivision steps; the curve has n·2^levels points when closed",
+            self.closed: "open polygons interpolate their end points (docs/boundary-rules.md)",
+            self.comb_scale: "length of the comb teeth relative to an automatic scale",
+            self.overlay: "limit curves for k = 0, 2, 4, 8 in the paper's colours (black, red, blue, brown)",
+        }
+        for w, tip in tips.items():
+            w.setToolTip(tip)
         self.family.currentIndexChanged.connect(self._family)
         self.k.valueChanged.connect(lambda v: self._param("k", v))
         self.n.valueChanged.connect(lambda v: self._param("n", v))
