@@ -7,9 +7,11 @@ import numpy as np
 STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
 
 
-def _message(ax, text):
-    ax.text(0.5, 0.5, text, ha="center", va="center", wrap=True, transform=ax.transAxes,
-            fontsize=9, color="#555555")
+def _message(ax, text, width=48):
+    """Say in the plot why it is empty (wrapped to the axes, not to the figure)."""
+    import textwrap
+    ax.text(0.5, 0.5, "\n".join(textwrap.wrap(text, width)), ha="center", va="center",
+            transform=ax.transAxes, fontsize=8.5, color="#555555")
     ax.set_xticks([])
     ax.set_yticks([])
 
