@@ -52,7 +52,7 @@ class SchemePanel(QWidget):
         wrow.addWidget(self.window)
         self.beta = QLineEdit()
         self.beta.setPlaceholderText("1, 0, -9, 16, -9, 0, 1")
-        self.levels = QSpinBox(minimum=0, maximum=12)
+        self.levels = QSpinBox(minimum=0, maximum=14)   # > 1M points are computed off the GUI thread
         self.closed = QCheckBox("closed polygon")
         form.addRow("family", self.family)
         form.addRow("k (smoothing stages)", self.k)
