@@ -157,16 +157,7 @@ BLOCK = 4096
 def _kappa_stage_soa(x, y, u, v, count):
     """One S_kappa stage on a block held as separate x and y arrays (contiguous loads: vectorisable)."""
     for j in range(count):
-        a0, a1, b0, b1 = x[j], y[j], x[j + 1], y[j + 1]
-        c0, c1, e0, e1 = x[j + 2], y[j + 2], x[j + 3], y[j + 3]
-        p0, p1, q0, q1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
-        sa = (p0 * q1 - p1 * q0) / max(np.sqrt((p0 * p0 + p1 * p1) * (q0 * q0 + q1 * q1)), _TINY)
-        p0, p1, q0, q1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
-        sb = (p0 * q1 - p1 * q0) / max(np.sqrt((p0 * p0 + p1 * p1) * (q0 * q0 + q1 * q1)), _TINY)
-        s = min(1.0, max(-1.0, 0.5 * (sa + sb)))
-        h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
-        u[j] = 0.5 * (b0 + c0) - h * (c1 - b1)
-        v[j] = 0.5 * (b1 + c1) + h * (c0 - b0)
+        u[j], v[j] = _kappa_point(x[j], y[j], x[j + 1], y[j + 1], x[j + 2], y[j + 2], x[j + 3], y[j + 3])
 
 
 @_pfjit
