@@ -45,7 +45,6 @@ def warm_up() -> None:
         P = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
         polyphase_periodic(P, (np.array([0.5, 0.5]), 0), (np.array([0.5, 0.5]), 0))
         kappa_step_closed(P, 1)
-        _kappa_step_blocked(P, 1)
     _ready = True
 
 
@@ -111,35 +110,6 @@ def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
 
 
 @_fjit
-def _kappa_at(G, out, i, a, b, c, e):
-    x, y = _kappa_point(G[a, 0], G[a, 1], G[b, 0], G[b, 1], G[c, 0], G[c, 1], G[e, 0], G[e, 1])
-    out[i, 0] = x
-    out[i, 1] = y
-
-
-@_pfjit
-def _kappa_smooth_into(G, out):
-    n = G.shape[0]
-    for i in _prange(1, n - 2):               # interior: no wrap-around (parallel over the cores)
-        _kappa_at(G, out, i, i - 1, i, i + 1, i + 2)
-    for i in (0, n - 2, n - 1):
-        _kappa_at(G, out, i, (i - 1) % n, i, (i + 1) % n, (i + 2) % n)
-
-
-@_pfjit
-def _kappa_refine_into(F, G):
-    """Z(F, S_kappa F) written straight into G (2n points), in parallel."""
-    n = F.shape[0]
-    for i in _prange(n):
-        a, c, e = (i - 1) % n, (i + 1) % n, (i + 2) % n
-        x, y = _kappa_point(F[a, 0], F[a, 1], F[i, 0], F[i, 1], F[c, 0], F[c, 1], F[e, 0], F[e, 1])
-        G[2 * i, 0] = F[i, 0]
-        G[2 * i, 1] = F[i, 1]
-        G[2 * i + 1, 0] = x
-        G[2 * i + 1, 1] = y
-
-
-@_fjit
 def _refined(F, r, n):
     """Point r of Z(F, S_kappa F) (indices of the refined polygon taken modulo 2n)."""
     r = r % (2 * n)
@@ -191,24 +161,6 @@ def _kappa_step_blocked(F, k):
     return out
 
 
-@_jit
-def _kappa_step(F, k):
-    n = F.shape[0]
-    G = np.empty((2 * n, 2))
-    _kappa_refine_into(F, G)
-    if k == 0:
-        return G
-    H = np.empty_like(G)
-    for _ in range(k):
-        _kappa_smooth_into(G, H)
-        G, H = H, G
-    return G
-
-
 def kappa_step_closed(F, k):
-    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon: stage by stage for small polygons,
-    in cache-sized blocks with all k stages fused once the refined polygon outgrows a few blocks."""
-    F = np.ascontiguousarray(F, dtype=float)
-    if 2 * len(F) <= 4 * BLOCK or k == 0:
-        return _kappa_step(F, int(k))
-    return _kappa_step_blocked(F, int(k))
+    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon (any n >= 3: indices wrap)."""
+    return _kappa_step_blocked(np.ascontiguousarray(F, dtype=float), int(k))

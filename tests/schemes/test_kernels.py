@@ -55,7 +55,7 @@ def test_background_warm_up_falls_back_to_numpy_until_ready(rng):
 @needs_numba
 @pytest.mark.parametrize("n,k", [(8193, 1), (9001, 4), (12000, 8)])
 def test_blocked_kappa_kernel_equals_numpy(n, k, rng):
-    """Large polygons take the cache-blocked path (all k stages fused per block, halo k and 2k)."""
+    """Polygons of several blocks (all k stages fused per block, halo k and 2k)."""
     assert 2 * n > 4 * kernels.BLOCK
     t = np.sort(rng.random(n)) * 2 * np.pi
     P = np.c_[np.cos(t), np.sin(t)] + 0.01 * rng.normal(size=(n, 2))
