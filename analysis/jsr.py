@@ -78,13 +78,6 @@ class PolytopeResult:
     notes: list = field(default_factory=list)
 
 
-def _polytope_norm(V: np.ndarray, y: np.ndarray) -> float:
-    """Minkowski norm of y for absconv(columns of V): min sum |t| with V t = y (inf outside the span)."""
-    n = V.shape[1]
-    res = linprog(np.ones(2 * n), A_eq=np.hstack([V, -V]), b_eq=y, bounds=(0, None), method="highs")
-    return float(res.fun) if res.status == 0 else np.inf
-
-
 def _leading(T, word):
     N = T[0].shape[0]
     P = np.eye(N)
@@ -133,16 +126,14 @@ class _Polytope:
         return float(res.fun) if res.status == 0 else np.inf
 
 
-def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10, slack: float = 0.0,
+def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                        progress=None, cancel=None) -> PolytopeResult:
     """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
 
-    With ``slack`` > 0 an image counts as inside when its polytope norm is at most 1 + slack; a closed
-    polytope then proves JSR <= rho (1 + slack) (an extremal-norm bound).  When the polytope spans only an
-    invariant subspace W, the JSR of the quotient maps is bounded by norms of products and must be below
-    rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR whenever it is finite."""
+    When the polytope spans only an invariant subspace W, the JSR of the quotient maps is bounded by
+    norms of products and must be below rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR whenever it is finite."""
     N = T[0].shape[0]
     words = [tuple(w) for w in words]
     lam, _, _ = _leading(T, words[0])
@@ -168,7 +159,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10, sl
         for x in frontier:
             for a in A:
                 y = a @ x
-                if P.norm(y) > 1 + max(tol, slack):
+                if P.norm(y) > 1 + tol:
                     P.add(y)
                     new.append(y)
         frontier = new

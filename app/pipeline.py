@@ -89,9 +89,17 @@ class Pipeline:
             n = s.output_count(len(session.points), session.levels, session.closed)
         except ValueError:
             return False
-        key = (session.points.tobytes(), session.points.shape, session.closed, session.levels,
-               (session.scheme_name, repr(session.scheme_params)))
-        return n > limit and key != self._curve_key
+        return n > limit and self.curve_key(session) != self._curve_key
+
+    @staticmethod
+    def scheme_key(session) -> tuple:
+        return session.scheme_name, repr(session.scheme_params)
+
+    @classmethod
+    def curve_key(cls, session) -> tuple:
+        """What the subdivided curve depends on."""
+        P = session.points
+        return P.tobytes(), P.shape, session.closed, session.levels, cls.scheme_key(session)
 
     def compute(self, session, panels: bool = True, progress=None, cancel=None) -> Results:
         """Everything the views draw; with ``panels=False`` (during a drag) the panel-only analyses
@@ -104,11 +112,11 @@ class Pipeline:
             s = schemes.make(name, **params)
         except ValueError as exc:
             return self._failed(str(exc), t0)
-        skey = (name, repr(params))
+        skey = self.scheme_key(session)
         if skey != self._scheme_key:
             self._scheme = scheme_analysis(s)
             self._scheme_key = skey
-        ckey = (P.tobytes(), P.shape, closed, levels, skey)
+        ckey = self.curve_key(session)
         if ckey != self._curve_key:
             try:
                 Q = s.subdivide(P, levels=levels, closed=closed, progress=progress, cancel=cancel)
