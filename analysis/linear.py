@@ -6,7 +6,7 @@ from __future__ import annotations
 def require_linear(s, what: str):
     if not getattr(s, "linear", False):
         raise ValueError(f"{what} needs a linear scheme; {s!r} is non-linear (use the curve measures "
-                         "in analysis.curves instead)")
+                         "in subdivstudio.analysis.curves instead)")
 
 
 def is_global(s) -> bool:

@@ -89,7 +89,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     """Hölder regularity interval of a linear scheme (see the module docstring).
 
     ``progress(fraction, message)`` is called as the work proceeds; ``cancel()`` returning True stops it
-    with :class:`analysis.progress.Cancelled`."""
+    with :class:`subdivstudio.analysis.progress.Cancelled`."""
     require_linear(s, "Hölder regularity")
     m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
     notes = []

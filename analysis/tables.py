@@ -2,7 +2,7 @@
 Kobbelt's paper (variational schemes), each beside the printed values."""
 from __future__ import annotations
 
-import schemes
+from subdivstudio import schemes
 
 from .linear import support_width
 from .regularity import holder, theorem7_bound

@@ -78,9 +78,9 @@ def _fail(msg: str) -> int:
 
 def cmd_refine(a) -> int:
     import numpy as np
-    import schemes
+    from subdivstudio import schemes
     from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
-    from analysis import curves
+    from subdivstudio.analysis import curves
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
@@ -101,8 +101,8 @@ def cmd_refine(a) -> int:
 
 
 def cmd_analyze(a) -> int:
-    import schemes
-    from analysis import basis, regularity, shrinkage, tables
+    from subdivstudio import schemes
+    from subdivstudio.analysis import basis, regularity, shrinkage, tables
     if a.what in ("table1", "kobbelt-table1"):
         rows = tables.glr_table1() if a.what == "table1" else tables.kobbelt_table1()
         if a.json:

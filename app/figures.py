@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-import schemes
-from analysis import basis, curves, shrinkage, tables
+from subdivstudio import schemes
+from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
 from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
 from .session_io import examples

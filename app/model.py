@@ -7,7 +7,7 @@ import copy
 import numpy as np
 from psygnal import Signal
 
-import schemes
+from subdivstudio import schemes
 
 #: families the studio offers, with their parameters and defaults
 FAMILIES = {

@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-import schemes
-from analysis import basis, curves, shrinkage
+from subdivstudio import schemes
+from subdivstudio.analysis import basis, curves, shrinkage
 
 #: the paper's colours for k = 0, 2, 4, 8 smoothing stages (Figures 2, 5, 7)
 OVERLAY_COLORS = {0: "#000000", 2: "#d62728", 4: "#1f4fd6", 8: "#8c4a1a"}

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from analysis import curves
+from subdivstudio.analysis import curves
 from .pipeline import OVERLAY_COLORS
 
 CMAP = "plasma"

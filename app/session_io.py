@@ -3,6 +3,7 @@ VTK PolyData curves."""
 from __future__ import annotations
 
 import csv
+import importlib.resources
 import io
 import json
 import math
@@ -14,7 +15,7 @@ import numpy as np
 
 FORMAT = "subdivision-studio-session"
 VERSION = 1
-RESOURCES = Path(__file__).resolve().parent.parent / "resources"
+RESOURCES = Path(str(importlib.resources.files("subdivstudio.resources")))   # package data, installed or not
 DEFAULT_SESSION = RESOURCES / "default_session.json"
 
 
@@ -50,7 +51,7 @@ def _number(x, where: str) -> float:
 
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
-    import schemes
+    from subdivstudio import schemes
     from .model import DEFAULT_VIEW, FAMILIES
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")

@@ -7,7 +7,7 @@ import tracemalloc
 
 import numpy as np
 
-import schemes
+from subdivstudio import schemes
 from bench import reference
 
 
@@ -60,7 +60,7 @@ def engine():
 
 
 def regularity():
-    from analysis import regularity as reg
+    from subdivstudio.analysis import regularity as reg
     print()
     for k in range(5):
         s = schemes.make("C", k=k)
@@ -74,8 +74,8 @@ def studio():
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
         return
     from qtpy.QtWidgets import QApplication
-    from app.qt.main_window import MainWindow
-    from app.session_io import DEFAULT_SESSION
+    from subdivstudio.app.qt.main_window import MainWindow
+    from subdivstudio.app.session_io import DEFAULT_SESSION
     app = QApplication.instance() or QApplication([])
     print()
     for label, npts, levels in (("default session (8 points, 6 levels)", None, None),

@@ -6,8 +6,9 @@ GUI = ("qtpy", "PyQt5", "vtk", "vtkmodules", "pyvista", "pyvistaqt", "matplotlib
 
 
 def test_engine_and_analysis_import_no_gui_modules():
-    code = ("import sys, numpy as np, schemes, analysis\n"
-            "from analysis import curves, basis, regularity, shrinkage\n"
+    code = ("import sys, numpy as np\n"
+            "from subdivstudio import schemes, analysis\n"
+            "from subdivstudio.analysis import curves, basis, regularity, shrinkage\n"
             "s = schemes.make('C', k=1); regularity.holder(s); basis.basis_function(s)\n"
             "curves.curvature(s.subdivide(np.random.rand(6, 2), 3))\n"
             f"bad = [m for m in sys.modules if m.split('.')[0] in {GUI!r}]\n"

@@ -10,7 +10,7 @@ from qtpy.QtGui import QKeySequence
 from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QFileDialog, QLabel, QMainWindow,
                             QMessageBox, QProgressBar, QPushButton)
 
-from analysis import regularity
+from subdivstudio.analysis import regularity
 from .. import autosave
 from ..model import Session
 from ..pipeline import Pipeline
@@ -471,7 +471,7 @@ def install_excepthook(win):
 
 
 def run(session_path=None, screenshot=None) -> int:
-    from schemes import kernels
+    from subdivstudio.schemes import kernels
     kernels.start_background_warm_up()          # no compile pause at start; numpy until it is done
     app = QApplication.instance() or QApplication(sys.argv[:1])
     win = MainWindow(ask_on_close=screenshot is None)

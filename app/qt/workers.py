@@ -5,8 +5,8 @@ import threading
 
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
 
-from analysis.progress import Cancelled
-from schemes import Cancelled as SubdivisionCancelled
+from subdivstudio.analysis.progress import Cancelled
+from subdivstudio.schemes import Cancelled as SubdivisionCancelled
 
 
 class _Signals(QObject):

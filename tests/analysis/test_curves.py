@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-import schemes
-from analysis import curves
+from subdivstudio import schemes
+from subdivstudio.analysis import curves
 from tests.conftest import circle_points
 
 

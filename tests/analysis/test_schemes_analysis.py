@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-import schemes
-from analysis import basis, regularity, shrinkage, tables
-from analysis.linear import factored_symbol
-from analysis.progress import Cancelled
+from subdivstudio import schemes
+from subdivstudio.analysis import basis, regularity, shrinkage, tables
+from subdivstudio.analysis.linear import factored_symbol
+from subdivstudio.analysis.progress import Cancelled
 
 
 @pytest.mark.parametrize("k", range(5))

@@ -12,12 +12,12 @@ def main():
     (REF / "figures").mkdir(parents=True, exist_ok=True)
     (REF / "window").mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, "-m", "app.cli", "figures", "--out", tmp], check=True)
+        subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", tmp], check=True)
         for p in Path(tmp).glob("*.png"):
             shutil.copy(p, REF / "figures" / p.name)
     from qtpy.QtWidgets import QApplication
-    from app.qt.main_window import MainWindow
-    from app.session_io import DEFAULT_SESSION
+    from subdivstudio.app.qt.main_window import MainWindow
+    from subdivstudio.app.session_io import DEFAULT_SESSION
     app = QApplication.instance() or QApplication([])
     w = MainWindow(ask_on_close=False)
     w.load(DEFAULT_SESSION)

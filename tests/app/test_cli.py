@@ -7,12 +7,12 @@ import sys
 import numpy as np
 import pytest
 
-from app.session_io import DEFAULT_SESSION
+from subdivstudio.app.session_io import DEFAULT_SESSION
 
 
 def subdiv(*args, check=True):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "app.cli", *map(str, args)], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-m", "subdivstudio", *map(str, args)], capture_output=True, text=True,
                        env=env, timeout=300)
     if check and r.returncode:
         raise AssertionError(r.stderr)

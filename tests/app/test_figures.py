@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from app import figures
+from subdivstudio.app import figures
 from tests.app.images import assert_matches
 
 PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
@@ -18,7 +18,7 @@ PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
 def figdir(tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "app.cli", "figures", "--out", str(out)], env=env,
+    r = subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", str(out)], env=env,
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     return out

@@ -5,9 +5,9 @@ import os
 import numpy as np
 import pytest
 
-from app import session_io
-from app.model import Session
-from app.session_io import SessionError
+from subdivstudio.app import session_io
+from subdivstudio.app.model import Session
+from subdivstudio.app.session_io import SessionError
 
 
 def test_save_and_reopen(tmp_path):

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from app.model import Session
-from app.pipeline import Pipeline
-from app.session_io import DEFAULT_SESSION, read_session
+from subdivstudio.app.model import Session
+from subdivstudio.app.pipeline import Pipeline
+from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
 
 
 @pytest.fixture

@@ -9,9 +9,9 @@ from qtpy.QtCore import QEvent, QPoint, Qt  # noqa: E402
 from qtpy.QtGui import QMouseEvent  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
-from app.qt.main_window import MainWindow  # noqa: E402
-from app.scene import CMAP  # noqa: E402
-from app.session_io import DEFAULT_SESSION  # noqa: E402
+from subdivstudio.app.qt.main_window import MainWindow  # noqa: E402
+from subdivstudio.app.scene import CMAP  # noqa: E402
+from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
 from tests.app.images import assert_matches  # noqa: E402
 
 
@@ -187,7 +187,7 @@ def test_reference_images(win, qtbot, tmp_path):
 
 def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
-    from app import autosave
+    from subdivstudio.app import autosave
     P = win.session.points
     P[0] += [0.25, 0.5]
     win.session.set_points(P)
@@ -204,7 +204,7 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
 
 def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, monkeypatch):
     import time as _time
-    import schemes
+    from subdivstudio import schemes
     P = np.random.default_rng(3).random((64, 2))
     win.session.set_scheme("L", {"k": 1})
     win.session.set_points(P)
@@ -232,7 +232,7 @@ def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, m
 
 def test_an_exception_in_a_slot_is_reported_not_fatal(win, qtbot, capsys):
     import sys
-    from app.qt.main_window import install_excepthook
+    from subdivstudio.app.qt.main_window import install_excepthook
     old = sys.excepthook
     install_excepthook(win)
     try:

@@ -3,9 +3,9 @@ references agree with the engine."""
 import numpy as np
 import pytest
 
-import schemes
+from subdivstudio import schemes
 from bench import reference
-from schemes import driver, kernels
+from subdivstudio.schemes import driver, kernels
 
 needs_numba = pytest.mark.skipif(not kernels.AVAILABLE, reason="numba not installed or SUBDIV_NO_NUMBA set")
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from scipy.interpolate import BSpline
 
-import schemes
-from schemes.laurent import Laurent
+from subdivstudio import schemes
+from subdivstudio.schemes.laurent import Laurent
 from tests.conftest import circle_points
 
 

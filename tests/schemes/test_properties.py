@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import schemes
+from subdivstudio import schemes
 
 EXAMPLES = 300          # random inputs per scheme (README: "Robustness")
 

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-import schemes
-from schemes import kobbelt
-from schemes.laurent import Laurent
+from subdivstudio import schemes
+from subdivstudio.schemes import kobbelt
+from subdivstudio.schemes.laurent import Laurent
 
 FOUR_POINT_BETA = [1, 0, -9, 16, -9, 0, 1]
 

@@ -1,0 +1,23 @@
+"""Subdivision Studio: a laboratory for univariate subdivision schemes.
+
+The public packages live under this namespace::
+
+    from subdivstudio import schemes
+    from subdivstudio.analysis import curves, basis, regularity, shrinkage
+
+``subdivstudio.schemes`` is the engine (numpy/scipy), ``subdivstudio.analysis`` the measurements
+(numpy/scipy), ``subdivstudio.app`` the studio, the CLI and the figures (Qt, VTK, matplotlib: the ``app``
+extra).  In the repository they are the top-level folders ``schemes/``, ``analysis/``, ``app/`` and
+``resources/``; ``setup.cfg`` maps them under this package (``package_dir``) for the wheel, and this folder holds
+symbolic links to them so that the source tree (and the editable install) imports the same names.
+"""
+from __future__ import annotations
+
+__version__ = "0.2.0"
+
+
+def __getattr__(name):          # ``import subdivstudio; subdivstudio.schemes`` without importing Qt
+    if name in ("schemes", "analysis", "app"):
+        import importlib
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,5 @@
+"""``python -m subdivstudio``: the ``subdiv`` command line."""
+from subdivstudio.app.cli import main
+
+if __name__ == "__main__":
+    raise SystemExit(main())
