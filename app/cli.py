@@ -1,11 +1,27 @@
-"""``subdiv``: the command line.  studio · figures · render · refine · analyze."""
+"""``subdiv``: the command line.  studio · figures · render · refine · analyze.
+
+Conventions: ``--version``; ``-v``/``-vv`` diagnostics through ``logging`` on stderr; ``--json`` is strict
+JSON; ``-`` is stdin/stdout for ``refine``; every failure is one line on stderr and a non-zero exit
+(1: the request failed, 2: bad arguments, 3: no display, 130: interrupted).  ``refine`` to CSV/JSON and
+``analyze`` need only numpy and scipy; the rest says which extra to install (see app.console)."""
 from __future__ import annotations
 
 import argparse
-import json
+import logging
 import os
 import sys
 from pathlib import Path
+
+from subdivstudio import __version__
+from .console import missing_extra, progress, setup_logging, strict_json
+
+LOG = logging.getLogger(__name__)
+
+#: why a --json field can be null (non-finite numbers are not JSON)
+NULL_BECAUSE = {
+    "support": "infinite: a global scheme (variational or implicit); every limit point depends on every "
+               "control point; see the sigma(tau) effective supports",
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -35,6 +51,8 @@ def _params(a, k=None):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="subdiv", description="Subdivision Studio: a laboratory for univariate subdivision schemes")
+    p.add_argument("--version", action="version", version=f"subdiv {__version__}")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="diagnostics on stderr (-vv: debug)")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     st = sub.add_parser("studio", help="open the desktop app")
@@ -50,13 +68,15 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("-o", "--output", required=True)
     rd.add_argument("--size", default="1200x900", help="WIDTHxHEIGHT in pixels (default 1200x900)")
 
-    rf = sub.add_parser("refine", help="subdivide a polygon from CSV; write CSV, VTP or JSON")
+    rf = sub.add_parser("refine", help="subdivide a polygon from CSV; write CSV, VTP or JSON ('-': stdin/stdout)")
     _scheme_args(rf)
     rf.add_argument("--k", type=int, default=0, help="smoothing stages (L, C, DD, kappa)")
     rf.add_argument("--levels", type=int, default=6)
     rf.add_argument("--open", action="store_true", help="treat the polygon as open")
-    rf.add_argument("input", help="points CSV: x,y[,z] per line")
-    rf.add_argument("-o", "--output", required=True, help=".csv, .vtp or .json")
+    rf.add_argument("input", help="points CSV: x,y[,z] per line; - reads stdin")
+    rf.add_argument("-o", "--output", required=True, help=".csv, .vtp or .json; - writes stdout")
+    rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix "
+                    "(csv for -)")
 
     an = sub.add_parser("analyze", help="analyses for scripts")
     an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1"])
@@ -76,26 +96,39 @@ def _fail(msg: str) -> int:
     return 1
 
 
-def cmd_refine(a) -> int:
+def _refined_json(s, a, closed, Q) -> str:
     import numpy as np
+    return strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed,
+                        "points": np.asarray(Q).tolist()}) + "\n"
+
+
+def cmd_refine(a) -> int:
     from subdivstudio import schemes
-    from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
-    from subdivstudio.analysis import curves
+    from .session_io import read_points_csv, write_points_csv, points_csv, write_vtp, atomic_write
+    to_stdout = a.output == "-"
+    fmt = a.format or ("csv" if to_stdout else Path(a.output).suffix.lstrip(".").lower())
+    if fmt not in ("csv", "vtp", "json"):
+        return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
+    if fmt == "vtp" and to_stdout:
+        return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
+    if not to_stdout:
+        _writable(a.output)
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
     Q = s.subdivide(P, levels=a.levels, closed=closed)
+    if to_stdout:
+        sys.stdout.write(points_csv(Q) if fmt == "csv" else _refined_json(s, a, closed, Q))
+        return 0
     out = Path(a.output)
-    if out.suffix == ".csv":
+    if fmt == "csv":
         write_points_csv(out, Q)
-    elif out.suffix == ".vtp":
+    elif fmt == "vtp":
+        from subdivstudio.analysis import curves
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
         write_vtp(out, Q, closed, scal)
-    elif out.suffix == ".json":
-        atomic_write(out, json.dumps({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels,
-                                      "closed": closed, "points": np.asarray(Q).tolist()}))
     else:
-        return _fail(f"output must end in .csv, .vtp or .json, got {out.name!r}")
+        atomic_write(out, _refined_json(s, a, closed, Q))
     print(f"{len(P)} -> {len(Q)} points, written to {out}")
     return 0
 
@@ -106,7 +139,7 @@ def cmd_analyze(a) -> int:
     if a.what in ("table1", "kobbelt-table1"):
         rows = tables.glr_table1() if a.what == "table1" else tables.kobbelt_table1()
         if a.json:
-            print(json.dumps(rows, indent=1))
+            print(strict_json(rows, NULL_BECAUSE, indent=1))
         else:
             cols = list(rows[0])
             print("\t".join(cols))
@@ -115,8 +148,7 @@ def cmd_analyze(a) -> int:
         return 0
     ks = a.k if a.scheme in ("L", "C", "DD", "kappa") else [None]
     rows = []
-    from tqdm import tqdm
-    for k in tqdm(ks, desc=a.what, disable=a.json or len(ks) < 2, file=sys.stderr):
+    for k in progress(ks, desc=a.what) if len(ks) > 1 else ks:
         s = schemes.make(a.scheme, **_params(a, k))
         row = {"scheme": s.name, "params": s.params}
         if a.what == "holder":
@@ -129,12 +161,35 @@ def cmd_analyze(a) -> int:
                         "lambda1^k": shrinkage.stage_shrinkage(s, a.polygon)})
         rows.append(row)
     if a.json:
-        print(json.dumps(rows, indent=1))
+        print(strict_json(rows, NULL_BECAUSE, indent=1))
     else:
         for r in rows:
             extra = {k: v for k, v in r.items() if k not in ("scheme", "params", "notes", "smp")}
             text = "  ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in extra.items())
             print(f"{r['scheme']} {r['params']}: {text}")
+    return 0
+
+
+def _writable(path) -> None:
+    """Fail before the work, not after it: the folder of ``path`` must exist and be writable."""
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise ValueError(f"cannot write {path}: no folder {folder}")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"cannot write {path}: the folder {folder} is not writable")
+
+
+def _written(path) -> None:
+    if not (Path(path).is_file() and Path(path).stat().st_size > 0):
+        raise ValueError(f"{path} was not written")
+
+
+def cmd_figures(a) -> int:
+    from .figures import make_figures
+    paths = make_figures(a.out, a.only)          # a progress bar only on a terminal
+    for p in paths:
+        _written(p)
+    print(f"wrote {len(paths)} files to {a.out}")
     return 0
 
 
@@ -145,7 +200,10 @@ def cmd_render(a) -> int:
         w, h = (int(x) for x in a.size.lower().split("x"))
     except ValueError:
         return _fail(f"--size must be WIDTHxHEIGHT, got {a.size!r}")
-    render_session(session_from_state(read_session(a.session)), a.output, (w, h))
+    state = read_session(a.session)
+    _writable(a.output)
+    render_session(session_from_state(state), a.output, (w, h))
+    _written(a.output)
     print(f"rendered {a.session} to {a.output}")
     return 0
 
@@ -158,6 +216,11 @@ NO_DISPLAY = 3
 
 
 def cmd_studio(a) -> int:
+    from .session_io import read_session
+    if a.session is not None:
+        read_session(a.session)            # one line and exit 1 instead of a window without a session
+    if a.screenshot:
+        _writable(a.screenshot)
     if not has_display():
         _fail("no display (DISPLAY is not set): the studio needs a screen. Instead: "
                      "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
@@ -165,22 +228,40 @@ def cmd_studio(a) -> int:
                      "makes the papers' figures")
         return NO_DISPLAY
     from .qt.main_window import run
-    return run(a.session, screenshot=a.screenshot)
+    rc = run(a.session, screenshot=a.screenshot)
+    if rc == 0 and a.screenshot:
+        _written(a.screenshot)
+    return rc
+
+
+COMMANDS = {"figures": cmd_figures, "refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
+            "studio": cmd_studio}
+
+
+def _os_message(exc: OSError) -> str:
+    where = f"{exc.filename}: " if exc.filename else ""
+    return f"{where}{exc.strerror or exc}"
 
 
 def main(argv=None) -> int:
     a = build_parser().parse_args(argv)
-    from .session_io import SessionError
+    setup_logging(a.verbose)
     try:
-        if a.command == "figures":
-            from .figures import make_figures
-            paths = make_figures(a.out, a.only)
-            print(f"wrote {len(paths)} files to {a.out}")
-            return 0
-        return {"refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
-                "studio": cmd_studio}[a.command](a)
-    except (ValueError, SessionError) as exc:
+        return COMMANDS[a.command](a)
+    except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
+    except OSError as exc:
+        return _fail(_os_message(exc))
+    except ImportError as exc:
+        msg = missing_extra(exc, f"`subdiv {a.command}`")
+        LOG.debug("import failed", exc_info=True)
+        return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
+    except KeyboardInterrupt:
+        sys.stderr.write("subdiv: interrupted\n")
+        return 130
+    except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
+        LOG.debug("internal error", exc_info=True)
+        return _fail(f"internal error: {type(exc).__name__}: {exc} (run with -vv for the traceback)")
 
 
 if __name__ == "__main__":

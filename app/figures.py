@@ -247,9 +247,9 @@ def make_figures(out, only=None, progress=True) -> list[Path]:
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
-    from tqdm import tqdm
+    from .console import progress as bar
     written = []
-    for name in tqdm(names, desc="figures", unit="fig", disable=not progress):
+    for name in bar(names, desc="figures", unit="fig") if progress else names:
         written += FIGURES[name](out)
     (out / "index.json").write_text(json.dumps([p.name for p in written], indent=1))
     return written

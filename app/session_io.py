@@ -8,6 +8,8 @@ import io
 import json
 import math
 import os
+import stat
+import sys
 import tempfile
 from pathlib import Path
 
@@ -23,9 +25,35 @@ class SessionError(ValueError):
     """A session or points file that cannot be read; the message says what and where."""
 
 
+def current_umask() -> int:
+    """The process's umask, read without changing it where the system says it (Linux /proc); elsewhere
+    set and restored at once."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def give_final_mode(tmp, path) -> None:
+    """The mode ``path`` gets when ``tmp`` (0600 from mkstemp) replaces it: the existing file's mode, or
+    else what ``open()`` would create under the user's umask (0666 & ~umask)."""
+    try:
+        mode = stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        mode = 0o666 & ~current_umask()
+    os.chmod(tmp, mode)
+
+
 def atomic_write(path, data: bytes | str) -> None:
     """Write to a temporary file in the same folder, fsync, then rename over ``path``: a failure at any
-    point leaves the previous file intact."""
+    point leaves the previous file intact.  The file gets the mode of the one it replaces, or the
+    umask's (see give_final_mode)."""
     path = Path(path)
     mode = "wb" if isinstance(data, bytes) else "w"
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
@@ -34,6 +62,7 @@ def atomic_write(path, data: bytes | str) -> None:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
+        give_final_mode(tmp, path)
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -153,11 +182,13 @@ def write_session(path, state: dict) -> None:
 
 
 def read_points_csv(path) -> np.ndarray:
-    """x,y[,z] per line; an optional header line; '#' comments.  Errors name the line and column."""
+    """x,y[,z] per line; an optional header line; '#' comments.  Errors name the line and column.
+    ``-`` reads standard input."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = sys.stdin.read() if str(path) == "-" else Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise SessionError(f"cannot read {path}: {exc}") from None
+    path = "<stdin>" if str(path) == "-" else path
     rows, dim = [], None
     for lineno, row in enumerate(csv.reader(io.StringIO(text)), start=1):
         if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
@@ -187,11 +218,15 @@ def read_points_csv(path) -> np.ndarray:
     return np.array(rows)
 
 
-def write_points_csv(path, P) -> None:
+def points_csv(P) -> str:
     P = np.asarray(P, dtype=float)
     head = "x,y" if P.shape[1] == 2 else "x,y,z"
     lines = [head] + [",".join(repr(float(v)) for v in row) for row in P]
-    atomic_write(path, "\n".join(lines) + "\n")
+    return "\n".join(lines) + "\n"
+
+
+def write_points_csv(path, P) -> None:
+    atomic_write(path, points_csv(P))
 
 
 def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
@@ -202,6 +237,7 @@ def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     os.close(fd)
     try:
         mesh.save(tmp)
+        give_final_mode(tmp, path)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -226,6 +226,7 @@ class MainWindow(QMainWindow):
         name = self.session.path.name if self.session.path else "untitled"
         text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
+        self.error = error                          # the window's error state (a screenshot run exits 1)
         if error:
             text += f" · ⚠ {error}"
             self.status.setStyleSheet("color: #b00020")
@@ -463,11 +464,22 @@ def install_excepthook(win):
 
     def hook(kind, value, tb):
         traceback.print_exception(kind, value, tb)
+        win.internal_error = f"{kind.__name__}: {value}"
         try:
             win.show_error(f"internal error: {kind.__name__}: {value} (details on the terminal)")
         except Exception:             # noqa: BLE001
             pass
     sys.excepthook = hook
+
+
+def screenshot_problem(win, saved: bool, path) -> str:
+    """Why a ``--screenshot`` run failed ("" when it did not): not written, or the window in an error state."""
+    if not saved:
+        return f"could not write the screenshot {path}"
+    why = getattr(win, "internal_error", "") or getattr(win, "error", "")
+    if not why and (win.results is None or win.results.curve is None):
+        why = "no curve was computed"
+    return f"the window shows an error ({why}); {path} shows it" if why else ""
 
 
 def run(session_path=None, screenshot=None) -> int:
@@ -489,9 +501,12 @@ def run(session_path=None, screenshot=None) -> int:
                 app.processEvents()
             win.viewport.plotter.render()
             app.processEvents()
-            ok = win.grab_window().save(str(screenshot))
-            print(f"saved {screenshot}" if ok else f"could not save {screenshot}")
+            problem = screenshot_problem(win, win.grab_window().save(str(screenshot)), screenshot)
+            if problem:
+                sys.stderr.write(f"subdiv: error: {problem}\n")
+            else:
+                print(f"saved {screenshot}")
             win.close()
-            app.quit()
+            app.exit(1 if problem else 0)
         QTimer.singleShot(1500, shoot)
     return app.exec_()

@@ -1,0 +1,78 @@
+"""Terminal conventions of the ``subdiv`` command: diagnostics through ``logging`` (on stderr), progress bars
+only on a terminal, strict JSON on stdout, and a one-line message naming the extra to install when an
+optional dependency is missing.  Nothing here imports Qt, VTK or matplotlib; tqdm is optional."""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import sys
+
+LOG = logging.getLogger("subdivstudio")
+
+#: top-level modules that come with ``pip install 'subdivision-studio[app]'``
+APP_MODULES = frozenset({"matplotlib", "vtk", "vtkmodules", "pyvista", "pyvistaqt", "qtpy", "PyQt5", "PyQt6",
+                         "psygnal", "tqdm", "PIL"})
+DISTRIBUTION = "subdivision-studio"
+
+
+def setup_logging(verbosity: int = 0) -> None:
+    """Messages of the ``subdivstudio`` loggers to stderr as ``subdiv: LEVEL: text``; -v shows info, -vv debug.
+    Python warnings (e.g. from VTK or matplotlib) go through the same handler."""
+    level = logging.WARNING if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("subdiv: %(levelname)s: %(message)s"))
+    for name in ("subdivstudio", "py.warnings"):
+        logger = logging.getLogger(name)
+        logger.handlers[:] = [handler]
+        logger.setLevel(level)
+        logger.propagate = False
+    logging.captureWarnings(True)
+
+
+def progress(iterable, desc: str, unit: str = "it", stream=None):
+    """``iterable`` with a tqdm bar when ``stream`` (stderr by default) is a terminal and tqdm is installed;
+    otherwise the iterable itself (no bar in pipes, logs or CI)."""
+    stream = sys.stderr if stream is None else stream
+    if not getattr(stream, "isatty", lambda: False)():
+        return iterable
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return iterable
+    return tqdm(iterable, desc=desc, unit=unit, file=stream)
+
+
+def strict_json(obj, why: dict | None = None, **dumps_kw) -> str:
+    """JSON that strict parsers accept: every non-finite float becomes ``null``; a dict holding one gets a
+    ``"null_because"`` field ``{key: reason}``, the reason taken from ``why[key]`` or else describing the
+    value (``"inf"``, ``"-inf"``, ``"nan"``).  ``allow_nan=False`` guards the rest."""
+    why = why or {}
+
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            out, reasons = {}, {}
+            for k, v in x.items():
+                out[k] = clean(v)
+                if isinstance(v, float) and not math.isfinite(v):
+                    reasons[k] = why.get(k, f"not a finite number ({v!r})")
+            if reasons:
+                out["null_because"] = {**out.get("null_because", {}), **reasons}
+            return out
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+    return json.dumps(clean(obj), allow_nan=False, **dumps_kw)
+
+
+def missing_extra(exc: ImportError, what: str) -> str | None:
+    """The one-line message for an ImportError of a module of the ``app`` extra (None for any other)."""
+    name = (getattr(exc, "name", None) or "").split(".")[0]
+    if type(exc).__name__ == "QtBindingsNotFoundError":          # qtpy without PyQt5/PyQt6
+        name = "PyQt5"
+    if name not in APP_MODULES:
+        return None
+    return (f"{what} needs the 'app' extra (missing module {name!r}): "
+            f"pip install '{DISTRIBUTION}[app]'")
