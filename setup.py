@@ -19,7 +19,7 @@ def index_description(text: str, base: str = "") -> str:
         if base:
             return f"{bang}[{label}]({base.rstrip('/')}/{target})"
         if bang:
-            return f"*[image: {label or target}: `{target}` in the source distribution]*"
+            return f"*[image{': ' + label if label else ''}: `{target}` in the source distribution]*"
         return f"{label} (`{target}` in the source distribution)" if label != target else f"`{target}`"
     return RELATIVE.sub(resolve, text)
 

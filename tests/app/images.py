@@ -4,6 +4,7 @@ Regenerate the stored references with ``make references`` after a deliberate vis
 them, and commit them."""
 from pathlib import Path
 
+import numpy as np
 from matplotlib.testing.compare import compare_images
 
 REFERENCE = Path(__file__).parent / "reference"
@@ -15,3 +16,14 @@ def assert_matches(actual, name, tol=TOLERANCE):
     assert expected.exists(), f"missing reference image {expected}: run `make references`"
     err = compare_images(str(expected), str(actual), tol, in_decorator=True)
     assert err is None, f"{name} differs from its reference: {err}"
+
+
+def colormap_pixels(img) -> int:
+    """How many pixels of an RGB image have a colour of the viewport's curvature colormap (the curve)."""
+    from matplotlib import colormaps
+    from subdivstudio.app.scene import CMAP
+    lut = (colormaps[CMAP](np.linspace(0.3, 1, 64))[:, :3] * 255).astype(int)
+    px = np.asarray(img)[..., :3].astype(int).reshape(-1, 3)
+    px = px[(px.max(axis=1) - px.min(axis=1)) > 60]             # saturated pixels only
+    d = np.min(np.abs(px[:, None, :] - lut[None]).sum(axis=2), axis=1)
+    return int((d < 30).sum())

@@ -10,9 +10,8 @@ from qtpy.QtGui import QMouseEvent  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt.main_window import MainWindow  # noqa: E402
-from subdivstudio.app.scene import CMAP  # noqa: E402
 from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
-from tests.app.images import assert_matches  # noqa: E402
+from tests.app.images import assert_matches, colormap_pixels  # noqa: E402
 
 
 def dispose(qtbot, w):
@@ -43,15 +42,6 @@ def settle(qtbot, win):
 
 def viewport_image(win):
     return np.asarray(win.viewport.plotter.screenshot(return_img=True))[..., :3].astype(int)
-
-
-def colormap_pixels(img):
-    from matplotlib import colormaps
-    lut = (colormaps[CMAP](np.linspace(0.3, 1, 64))[:, :3] * 255).astype(int)
-    px = img.reshape(-1, 3)
-    px = px[(px.max(axis=1) - px.min(axis=1)) > 60]             # saturated pixels only
-    d = np.min(np.abs(px[:, None, :] - lut[None]).sum(axis=2), axis=1)
-    return int((d < 30).sum())
 
 
 def test_window_shows_the_curve_in_curvature_colours(win, qtbot):
