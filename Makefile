@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench sysdeps venv clean lint references
+.PHONY: run test figures bench sysdeps venv clean lint references dist
 
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,9 +22,15 @@ sysdeps:
 run: $(STAMP)
 	@$(VENV)/bin/subdiv studio; rc=$$?; [ $$rc -eq 3 ] || exit $$rc
 
+# includes tests/app/test_install.py: the built wheel installed into throw-away venvs under build/wheeltest
+# (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs)
 test: $(STAMP) sysdeps
 	$(VENV)/bin/lint-imports
 	$(PY) -m pytest -q
+
+# the wheel and the sdist, into dist/
+dist: $(STAMP)
+	$(PY) -m build --outdir dist .
 
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures
@@ -33,7 +39,7 @@ bench: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
 
 clean:
-	rm -rf $(VENV) figures .pytest_cache
+	rm -rf $(VENV) figures .pytest_cache build dist *.egg-info
 
 references: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m tests.app.make_references

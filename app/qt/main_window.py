@@ -460,10 +460,10 @@ class MainWindow(QMainWindow):
 
 def install_excepthook(win):
     """PyQt5 aborts on an exception that escapes a slot; report it in the window and carry on."""
-    import traceback
+    import logging
 
     def hook(kind, value, tb):
-        traceback.print_exception(kind, value, tb)
+        logging.getLogger(__name__).error("internal error in the studio", exc_info=(kind, value, tb))
         win.internal_error = f"{kind.__name__}: {value}"
         try:
             win.show_error(f"internal error: {kind.__name__}: {value} (details on the terminal)")

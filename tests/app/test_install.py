@@ -74,6 +74,17 @@ def write_csv(path, P):
     return path
 
 
+def source_files() -> list[str]:
+    """The repository's files (git's list; in a tree without git, a walk that leaves out what builds make)."""
+    r = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True)
+    if r.returncode == 0:
+        return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines() if not ln.startswith("120000")]  # no symlinks
+    made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis", "subdivstudio"}
+    return [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*")
+            if p.is_file() and not made & set(p.relative_to(ROOT).parts[:-1]) and ".egg-info" not in str(p)
+            and p.suffix != ".pyc"] + ["subdivstudio/__init__.py", "subdivstudio/__main__.py"]
+
+
 # --- the archives --------------------------------------------------------------------------------------------
 def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     wheel, _ = dists
@@ -96,9 +107,7 @@ def test_sdist_holds_the_whole_tree(dists):
     _, sdist = dists
     with tarfile.open(sdist) as t:
         names = {n.split("/", 1)[1] for n in t.getnames() if "/" in n}
-    tracked = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    files = [ln.split("\t", 1)[1] for ln in tracked.splitlines() if not ln.startswith("120000")]   # no symlinks
-    missing = [f for f in files if f not in names and f != ".gitignore"]
+    missing = [f for f in source_files() if f not in names and f != ".gitignore"]
     assert not missing, missing
     for f in ("LICENSE", "CHANGELOG.md", "docs/screenshot.png", "docs/boundary-rules.md", "tests/conftest.py"):
         assert f in names
