@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pytestqt")
-from qtpy.QtCore import QEvent, QPoint, Qt  # noqa: E402
+from qtpy.QtCore import QEvent, QPointF, Qt  # noqa: E402
 from qtpy.QtGui import QMouseEvent  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
@@ -68,7 +68,7 @@ def test_scheme_and_k_widgets_change_the_point_count(win, qtbot):
 
 
 def _mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Qt.NoModifier):
-    ev = QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, mods)
+    ev = QMouseEvent(kind, QPointF(int(pos[0]), int(pos[1])), button, buttons, mods)   # QPointF: Qt 5 and 6
     QApplication.sendEvent(widget, ev)
 
 
