@@ -10,6 +10,7 @@ import argparse
 import logging
 import os
 import sys
+import time
 from pathlib import Path
 
 from subdivstudio import __version__
@@ -246,8 +247,12 @@ def _os_message(exc: OSError) -> str:
 def main(argv=None) -> int:
     a = build_parser().parse_args(argv)
     setup_logging(a.verbose)
+    LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
+    t0 = time.perf_counter()
     try:
-        return COMMANDS[a.command](a)
+        rc = COMMANDS[a.command](a)
+        LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
+        return rc
     except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
     except OSError as exc:
