@@ -8,12 +8,13 @@ import io
 import json
 import math
 import os
-import stat
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .filemode import give_final_mode
 
 FORMAT = "subdivision-studio-session"
 VERSION = 1
@@ -25,35 +26,10 @@ class SessionError(ValueError):
     """A session or points file that cannot be read; the message says what and where."""
 
 
-def current_umask() -> int:
-    """The process's umask, read without changing it where the system says it (Linux /proc); elsewhere
-    set and restored at once."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError):
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def give_final_mode(tmp, path) -> None:
-    """The mode ``path`` gets when ``tmp`` (0600 from mkstemp) replaces it: the existing file's mode, or
-    else what ``open()`` would create under the user's umask (0666 & ~umask)."""
-    try:
-        mode = stat.S_IMODE(os.stat(path).st_mode)
-    except OSError:
-        mode = 0o666 & ~current_umask()
-    os.chmod(tmp, mode)
-
-
 def atomic_write(path, data: bytes | str) -> None:
     """Write to a temporary file in the same folder, fsync, then rename over ``path``: a failure at any
     point leaves the previous file intact.  The file gets the mode of the one it replaces, or the
-    umask's (see give_final_mode)."""
+    umask's (app.filemode)."""
     path = Path(path)
     mode = "wb" if isinstance(data, bytes) else "w"
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")

@@ -15,7 +15,8 @@ import pytest
 import subdivstudio
 from subdivstudio import schemes
 from subdivstudio.app import cli, console
-from subdivstudio.app.session_io import atomic_write, current_umask
+from subdivstudio.app.filemode import current_umask
+from subdivstudio.app.session_io import atomic_write
 
 
 def subdiv(*args, stdin=None, pre=""):
