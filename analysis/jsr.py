@@ -43,6 +43,7 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBo
     for p in range(1, max_len + 1):
         nxt = {}
         for w, M in prods.items():
+            check(cancel, "joint spectral radius")
             for e in (0, 1):
                 W = w + (e,)
                 P = T[e] @ M
@@ -126,6 +127,11 @@ class _Polytope:
         return float(res.fun) if res.status == 0 else np.inf
 
 
+def _checked(cancel, value):
+    check(cancel, "invariant polytope norm")
+    return value
+
+
 def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                        progress=None, cancel=None) -> PolytopeResult:
     """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
@@ -157,6 +163,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
     while frontier and P.V.shape[1] < max_vertices:
         new = []
         for x in frontier:
+            check(cancel, "invariant polytope")
             for a in A:
                 y = a @ x
                 if P.norm(y) > 1 + tol:
@@ -166,7 +173,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
         report(progress, min(P.V.shape[1] / max_vertices, 0.99),
                f"invariant polytope: {P.V.shape[1]} vertices")
         check(cancel, "invariant polytope")
-    norms = [max(P.norm(a @ P.V[:, j]) for j in range(P.V.shape[1])) for a in A]
+    norms = [max(_checked(cancel, P.norm(a @ P.V[:, j])) for j in range(P.V.shape[1])) for a in A]
     norm_bound = rho * max(1.0, max(norms))
     dim = P.dim
     certified = not frontier
@@ -176,7 +183,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
         D = [C.T @ t @ C for t in T]
         qrho = np.inf
         for length in range(2, 11):            # longer products until the norm bound drops below rho
-            qrho = min(qrho, product_bounds(D, max_len=length).rho_high)
+            qrho = min(qrho, product_bounds(D, max_len=length, cancel=cancel).rho_high)
             check(cancel, "quotient bound")
             if qrho < rho * (1 - 1e-9):
                 break

@@ -65,6 +65,21 @@ def difference_matrices(r) -> list:
     return out
 
 
+#: largest difference matrices (N x N) the regularity analysis builds (docs/limits.md)
+MAX_MATRIX = 256
+
+
+def check_matrix_size(N: int, max_len: int, s) -> None:
+    """Refuse before any work when the products of length <= max_len of two N x N matrices would not fit
+    the memory budget, or N is over MAX_MATRIX (the polytope's LPs then take hours)."""
+    from subdivstudio.schemes import memory_budget
+    need = 2 ** (max_len + 1) * N * N * 8
+    if N > MAX_MATRIX or need > memory_budget():
+        raise ValueError(f"Hölder regularity of {s!r} needs {N} x {N} difference matrices "
+                         f"(about {need / 2**20:.0f} MiB for products up to length {max_len}); the limit is "
+                         f"{MAX_MATRIX} x {MAX_MATRIX} within the memory budget (see docs/limits.md)")
+
+
 def theorem7_bound(k: int) -> float:
     """k + 4 - log2(3 (3/2)^k + 1): Theorem 7's lower bound for the C-scheme with k stages."""
     return k + 4 - log2(3 * 1.5 ** k + 1)
@@ -102,6 +117,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     if len(r) == 1:
         val = m - log2(abs(r.coeffs[0]))
         return Holder(val, val, m, "exact: r(z) is a constant", True, one, val, rioul_L, t7, (), notes)
+    check_matrix_size(len(r) - 1, max_len, s)
     T = difference_matrices(r)
     pb = product_bounds(T, max_len=max_len, progress=progress, cancel=cancel)
     upper = m - log2(pb.rho_low)

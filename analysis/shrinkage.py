@@ -6,6 +6,9 @@ import numpy as np
 
 from .linear import require_linear
 
+#: largest n-gon of the shrinkage analysis (its spectrum is an n x len(mask) complex product)
+MAX_POLYGON = 1_000_000
+
 
 def _smoothing_mask(s):
     require_linear(s, "shrinkage")
@@ -18,9 +21,13 @@ def _smoothing_mask(s):
 def eigenvalues(s, n: int) -> np.ndarray:
     """lambda_j = sum_i m_i exp(2 pi i j i'/n), j = 0..n-1: the spectrum of one smoothing stage S on a
     closed n-gon (S is circulant; e.g. S_L: (1 + exp(2 pi i j/n))/2)."""
+    if isinstance(n, bool) or not float(n).is_integer():
+        raise ValueError(f"shrinkage needs a whole number of points, got n = {n!r}")
     n = int(n)
     if n < 3:
         raise ValueError(f"shrinkage needs a closed polygon of at least 3 points, got n = {n}")
+    if n > MAX_POLYGON:
+        raise ValueError(f"shrinkage: n = {n:,} is over the cap of {MAX_POLYGON:,} points (see docs/limits.md)")
     mask, off = _smoothing_mask(s)
     idx = off + np.arange(len(mask))
     j = np.arange(n)

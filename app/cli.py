@@ -81,6 +81,10 @@ def cmd_refine(a) -> int:
     from subdivstudio import schemes
     from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
     from subdivstudio.analysis import curves
+    from .fileio import check_target
+    if Path(a.output).suffix not in (".csv", ".vtp", ".json"):
+        return _fail(f"output must end in .csv, .vtp or .json, got {a.output!r}")
+    check_target(a.output)                        # before any work: a folder, /dev/full, no folder ...
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
@@ -93,7 +97,8 @@ def cmd_refine(a) -> int:
         write_vtp(out, Q, closed, scal)
     elif out.suffix == ".json":
         atomic_write(out, json.dumps({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels,
-                                      "closed": closed, "points": np.asarray(Q).tolist()}))
+                                      "closed": closed, "points": np.asarray(Q).tolist()}, allow_nan=False),
+                     verify=json.loads)
     else:
         return _fail(f"output must end in .csv, .vtp or .json, got {out.name!r}")
     print(f"{len(P)} -> {len(Q)} points, written to {out}")
@@ -120,7 +125,7 @@ def cmd_analyze(a) -> int:
         s = schemes.make(a.scheme, **_params(a, k))
         row = {"scheme": s.name, "params": s.params}
         if a.what == "holder":
-            row.update(regularity.holder(s).as_dict())
+            row.update(regularity.holder(s, cancel=_deadline(f"holder of {s!r}")).as_dict())
         elif a.what == "support":
             row.update({"support": basis.support_width(s),
                         **{f"sigma({t})": basis.effective_support(s, t) for t in (0.001, 0.01, 0.1)}})
@@ -136,6 +141,27 @@ def cmd_analyze(a) -> int:
             text = "  ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in extra.items())
             print(f"{r['scheme']} {r['params']}: {text}")
     return 0
+
+
+#: seconds an analysis may run from the command line (SUBDIV_TIME_BUDGET overrides; docs/limits.md)
+TIME_BUDGET = 120.0
+
+
+def _deadline(what: str):
+    """A cancel callback that stops an analysis with a clear message once the time budget is spent."""
+    import time
+    try:
+        budget = float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
+    except ValueError:
+        budget = TIME_BUDGET
+    end = time.monotonic() + budget
+
+    def cancel():
+        if time.monotonic() > end:
+            raise TimeoutError(f"{what} did not finish within the time budget of {budget:g} s "
+                               "(SUBDIV_TIME_BUDGET); try a shorter scheme")
+        return False
+    return cancel
 
 
 def cmd_render(a) -> int:
@@ -181,6 +207,10 @@ def main(argv=None) -> int:
                 "studio": cmd_studio}[a.command](a)
     except (ValueError, SessionError) as exc:
         return _fail(str(exc))
+    except OSError as exc:                      # output paths: missing/read-only folder, full disk ...
+        return _fail(str(exc) if not exc.filename else f"{exc.filename}: {exc.strerror or exc}")
+    except MemoryError:
+        return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,8 @@
 window: no X server needed)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from .model import Session
@@ -23,9 +25,38 @@ def offscreen_plotter(size=(1200, 900), shape=(1, 1)):
     return pv.Plotter(off_screen=True, window_size=list(size), shape=shape, border=False)
 
 
+#: largest offscreen render, pixels per side and in all (docs/limits.md); VTK aborts the process when
+#: it cannot allocate a frame buffer, so the size is checked before any work
+MAX_SIDE = 8192
+MAX_PIXELS = 8192 * 8192
+BYTES_PER_PIXEL = 24            # frame buffers, the read-back RGB image and the PNG encoder's copy
+
+
+def check_size(size) -> tuple[int, int]:
+    """(width, height) in pixels, each 1..MAX_SIDE, within MAX_PIXELS and the memory budget."""
+    from subdivstudio.schemes import memory_budget
+    try:
+        w, h = (int(x) for x in size)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"the image size must be two whole numbers of pixels, got {size!r}") from None
+    if not (1 <= w <= MAX_SIDE and 1 <= h <= MAX_SIDE):
+        raise ValueError(f"the image size {w}x{h} must be between 1x1 and {MAX_SIDE}x{MAX_SIDE} pixels")
+    if w * h > MAX_PIXELS or w * h * BYTES_PER_PIXEL > memory_budget():
+        raise ValueError(f"the image size {w}x{h} needs about {w * h * BYTES_PER_PIXEL / 2**20:.0f} MiB, over "
+                         f"the limit ({MAX_PIXELS:,} pixels, memory budget {memory_budget() / 2**20:.0f} MiB)")
+    return w, h
+
+
 def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
-    """Render the session's viewport offscreen; returns the image (and writes a PNG when path is given)."""
+    """Render the session's viewport offscreen; returns the image (and writes a PNG when path is given,
+    atomically: a failure leaves the previous file as it was)."""
+    from .fileio import check_target, save_png
     from .scene import Scene
+    size = check_size(size)
+    if path is not None:
+        if Path(path).suffix.lower() != ".png":
+            raise ValueError(f"the output {str(path)!r} must end in .png")
+        check_target(path)
     results = Pipeline().compute(session)
     if results.curve is None:
         raise ValueError(f"nothing to render: {results.error}")
@@ -36,6 +67,9 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
         scene.update(session.view, session.points, session.closed, results, reset_camera=camera is None)
         if camera is not None:
             scene.apply_camera(camera)
-        return p.screenshot(str(path) if path else None, return_img=True)
+        img = p.screenshot(None, return_img=True)
     finally:
         p.close()
+    if path is not None:
+        save_png(img, path)
+    return img

@@ -7,11 +7,12 @@ import importlib.resources
 import io
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .fileio import (MAX_CSV_BYTES, MAX_SESSION_BYTES, ReadError, WriteError, atomic_write,  # noqa: F401
+                     read_limited)
 
 FORMAT = "subdivision-studio-session"
 VERSION = 1
@@ -23,30 +24,25 @@ class SessionError(ValueError):
     """A session or points file that cannot be read; the message says what and where."""
 
 
-def atomic_write(path, data: bytes | str) -> None:
-    """Write to a temporary file in the same folder, fsync, then rename over ``path``: a failure at any
-    point leaves the previous file intact."""
-    path = Path(path)
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
 def _number(x, where: str) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise SessionError(f"{where}: expected a finite number, got {_short(x)}")
+    try:
+        v = float(x)
+    except OverflowError:
+        raise SessionError(f"{where}: the integer {_short(x)} is too large for a float64") from None
+    if not math.isfinite(v):
         raise SessionError(f"{where}: expected a finite number, got {x!r}")
-    return float(x)
+    return v
+
+
+def _short(x, n: int = 60) -> str:
+    """repr(x) cut to n characters (a 400-digit number or a huge list is not repeated in full)."""
+    try:
+        r = repr(x)
+    except ValueError:                  # ints over sys.get_int_max_str_digits
+        return f"an integer of over {4300} digits"
+    return r if len(r) <= n else r[:n] + "..."
 
 
 def validate_session(d) -> dict:
@@ -59,7 +55,9 @@ def validate_session(d) -> dict:
         raise SessionError(f"not a Subdivision Studio session (format is {d.get('format')!r})")
     version = d.get("version")
     if not isinstance(version, int) or isinstance(version, bool):
-        raise SessionError(f"version must be an integer, got {version!r}")
+        raise SessionError(f"version must be an integer, got {_short(version)}")
+    if version < 1:
+        raise SessionError(f"version must be 1 or more, got {version}")
     if version > VERSION:
         raise SessionError(f"session version {version} is newer than this studio reads ({VERSION})")
     pts = d.get("points")
@@ -69,7 +67,7 @@ def validate_session(d) -> dict:
     out_pts = []
     for i, p in enumerate(pts):
         if not isinstance(p, list) or len(p) not in (2, 3):
-            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {p!r}")
+            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {_short(p)}")
         dim = dim or len(p)
         if len(p) != dim:
             raise SessionError(f"points[{i}]: has {len(p)} coordinates, the others {dim}")
@@ -79,7 +77,7 @@ def validate_session(d) -> dict:
         raise SessionError(f"closed: expected true or false, got {closed!r}")
     sch = d.get("scheme", {})
     if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
-        raise SessionError(f"scheme.name: expected one of {', '.join(FAMILIES)}, got {sch!r}")
+        raise SessionError(f"scheme.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
     params = sch.get("params", {})
     if not isinstance(params, dict):
         raise SessionError("scheme.params: expected an object")
@@ -94,14 +92,14 @@ def validate_session(d) -> dict:
         elif isinstance(val, int) and not isinstance(val, bool):
             clean[key] = val
         else:
-            raise SessionError(f"scheme.params.{key}: expected an integer, got {val!r}")
+            raise SessionError(f"scheme.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
     try:
         schemes.make(sch["name"], **clean)
     except ValueError as exc:
         raise SessionError(f"scheme: {exc}") from None
     levels = d.get("levels", 6)
     if not isinstance(levels, int) or isinstance(levels, bool) or not 0 <= levels <= 14:
-        raise SessionError(f"levels: expected an integer from 0 to 14, got {levels!r}")
+        raise SessionError(f"levels: expected an integer from 0 to 14, got {_short(levels)}")
     view = d.get("view", {})
     if not isinstance(view, dict):
         raise SessionError("view: expected an object")
@@ -119,7 +117,7 @@ def validate_session(d) -> dict:
             v[key] = val
         elif isinstance(DEFAULT_VIEW[key], bool):
             if not isinstance(val, bool):
-                raise SessionError(f"view.{key}: expected true or false, got {val!r}")
+                raise SessionError(f"view.{key}: expected true or false, got {_short(val)}")
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
@@ -127,86 +125,186 @@ def validate_session(d) -> dict:
             "levels": levels, "view": v}
 
 
-def read_session(path) -> dict:
+def parse_session(data: bytes, where) -> dict:
+    """Parse and validate the bytes of a session file (UTF-8 JSON, optional BOM)."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SessionError(f"cannot read {path}: {exc.strerror or exc}") from None
+        text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise SessionError(f"{path} is not a text (UTF-8) file") from None
+        raise SessionError(f"{where} is not a text (UTF-8) file") from None
     try:
-        d = json.loads(text)
+        d = json.loads(text, parse_constant=_no_constant)
     except json.JSONDecodeError as exc:
-        raise SessionError(f"{path}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
+        raise SessionError(f"{where}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
+    except RecursionError:
+        raise SessionError(f"{where}: the JSON is nested too deeply to be a session") from None
+    except ValueError as exc:           # Infinity/NaN literals, integers over Python's digit limit
+        raise SessionError(f"{where}: not a valid session: {exc}") from None
     try:
         return validate_session(d)
     except SessionError as exc:
-        raise SessionError(f"{path}: {exc}") from None
+        raise SessionError(f"{where}: {exc}") from None
+
+
+def _no_constant(name):
+    raise ValueError(f"{name} is not a number a session may hold")
+
+
+def read_session(path) -> dict:
+    """Read and validate a session (at most ``MAX_SESSION_BYTES``; regular files only, never blocks)."""
+    try:
+        data = read_limited(path, MAX_SESSION_BYTES, "session file")
+    except ReadError as exc:
+        raise SessionError(str(exc)) from None
+    return parse_session(data, path)
 
 
 def session_json(state: dict) -> str:
-    return json.dumps({"format": FORMAT, "version": VERSION, **state}, indent=2) + "\n"
+    """The session file's text: strict JSON (no NaN or Infinity), validated as a reader would."""
+    state = dict(state)
+    view = dict(state.get("view") or {})
+    cam = view.get("camera")
+    if cam is not None:
+        try:
+            ok = len(cam) == 3 and all(math.isfinite(float(x)) for x in cam) and float(cam[2]) > 0
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
+            view["camera"] = None       # a view that cannot be stored is reset on reopening
+    state["view"] = view
+    d = {"format": FORMAT, "version": VERSION, **state}
+    try:
+        validate_session(json.loads(json.dumps(d)))
+    except SessionError as exc:
+        raise SessionError(f"cannot save this session: {exc}") from None
+    except ValueError as exc:
+        raise SessionError(f"cannot save this session: {exc}") from None
+    return json.dumps(d, indent=2, allow_nan=False) + "\n"
 
 
 def write_session(path, state: dict) -> None:
-    atomic_write(path, session_json(state))
+    """Validate, write atomically, and check that the file written reads back as the same session."""
+    text = session_json(state)
+    atomic_write(path, text, verify=lambda b: parse_session(b, path))
+
+
+#: bytes of working memory per CSV line while parsing (the line's text, decoded, and 3 float64)
+CSV_BYTES_PER_LINE = 64
 
 
 def read_points_csv(path) -> np.ndarray:
-    """x,y[,z] per line; an optional header line; '#' comments.  Errors name the line and column."""
+    """x,y[,z] per line; an optional header line; '#' comments; an optional UTF-8 byte-order mark.  Errors
+    name the line and column.  The file's size and line count are checked against ``MAX_CSV_BYTES`` and
+    the memory budget before it is parsed."""
+    from subdivstudio.schemes import memory_budget
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SessionError(f"cannot read {path}: {exc}") from None
-    rows, dim = [], None
-    for lineno, row in enumerate(csv.reader(io.StringIO(text)), start=1):
-        if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
-            continue
-        vals = []
-        for col, cell in enumerate(row, start=1):
-            try:
-                v = float(cell)
-            except ValueError:
-                if not rows and dim is None and lineno == 1:
-                    vals = None                    # a header line
-                    break
-                raise SessionError(f"{path}: line {lineno}, column {col}: {cell.strip()!r} is not a number") from None
-            if not math.isfinite(v):
-                raise SessionError(f"{path}: line {lineno}, column {col}: {cell.strip()!r} is not finite")
-            vals.append(v)
-        if vals is None:
-            continue
-        if len(vals) not in (2, 3):
-            raise SessionError(f"{path}: line {lineno}: expected 2 or 3 values, got {len(vals)}")
-        if dim is not None and len(vals) != dim:
-            raise SessionError(f"{path}: line {lineno}: expected {dim} values like the lines before, got {len(vals)}")
-        dim = len(vals)
-        rows.append(vals)
-    if len(rows) < 2:
-        raise SessionError(f"{path}: needs at least 2 points, found {len(rows)}")
-    return np.array(rows)
+        data = read_limited(path, MAX_CSV_BYTES, "points CSV file")
+    except ReadError as exc:
+        raise SessionError(str(exc)) from None
+    lines = data.count(b"\n") + 1
+    need = 3 * len(data) + lines * CSV_BYTES_PER_LINE
+    if need > memory_budget():
+        raise SessionError(f"{path}: {lines:,} lines ({len(data):,} bytes) need about {need / 2**20:.0f} MiB "
+                           f"to read, over the memory budget of {memory_budget() / 2**20:.0f} MiB")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise SessionError(f"cannot read {path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    del data
+    out = np.empty((lines, 3))
+    count, dim = 0, None
+    reader = csv.reader(io.StringIO(text))
+    lineno = 0
+    try:
+        for row in reader:
+            lineno = reader.line_num
+            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+                continue
+            vals = _csv_row(row, path, lineno, header_ok=(count == 0 and lineno == 1))
+            if vals is None:
+                continue
+            if dim is not None and len(vals) != dim:
+                raise SessionError(f"{path}: line {lineno}: expected {dim} values like the lines before, "
+                                   f"got {len(vals)}")
+            dim = len(vals)
+            out[count, :dim] = vals
+            count += 1
+    except csv.Error as exc:
+        raise SessionError(f"{path}: line {reader.line_num}: {exc}") from None
+    if count < 2:
+        raise SessionError(f"{path}: needs at least 2 points, found {count}")
+    return out[:count, :dim].copy()
+
+
+def _csv_row(row, path, lineno, header_ok):
+    vals = []
+    for col, cell in enumerate(row, start=1):
+        try:
+            v = float(cell)
+        except ValueError:
+            if header_ok:
+                return None                 # a header line
+            raise SessionError(f"{path}: line {lineno}, column {col}: {_short(cell.strip())} is not a number") from None
+        if not math.isfinite(v):
+            raise SessionError(f"{path}: line {lineno}, column {col}: {_short(cell.strip())} is not finite")
+        vals.append(v)
+    if len(vals) not in (2, 3):
+        raise SessionError(f"{path}: line {lineno}: expected 2 or 3 values, got {len(vals)}")
+    return vals
 
 
 def write_points_csv(path, P) -> None:
-    P = np.asarray(P, dtype=float)
+    """Points as CSV (shortest round-trip reprs), atomically; only finite real (n, 2|3) arrays."""
+    P = _finite_points(P)
     head = "x,y" if P.shape[1] == 2 else "x,y,z"
     lines = [head] + [",".join(repr(float(v)) for v in row) for row in P]
-    atomic_write(path, "\n".join(lines) + "\n")
+    atomic_write(path, "\n".join(lines) + "\n", verify=lambda b: _same_points(b, P, path))
+
+
+def _finite_points(P) -> np.ndarray:
+    A = np.asarray(P)
+    if A.dtype.kind not in "biuf" or A.ndim != 2 or A.shape[1] not in (2, 3) or len(A) < 1:
+        raise SessionError(f"cannot save points of shape {A.shape} and type {A.dtype}: expected real (n, 2|3)")
+    A = A.astype(float)
+    if not np.all(np.isfinite(A)):
+        raise SessionError("cannot save points that are not finite")
+    return A
+
+
+def _same_points(data: bytes, P, path):
+    lines = data.decode("utf-8").splitlines()[1:]
+    if len(lines) != len(P):
+        raise ValueError(f"{len(lines)} lines instead of {len(P)}")
 
 
 def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
-    """The curve as VTK PolyData (XML .vtp), with point data arrays (e.g. curvature)."""
+    """The curve as VTK PolyData (XML .vtp), with point data arrays (e.g. curvature).  Written to memory
+    by VTK (never to a file VTK could leave half written, or crash on when the disk fills), parsed back,
+    then written atomically."""
+    import vtk
+    from .fileio import check_target
     from .scene import curve_polydata
+    Q = _finite_points(Q)
+    check_target(path)
     mesh = curve_polydata(Q, closed, scalars)
-    fd, tmp = tempfile.mkstemp(suffix=".vtp", dir=Path(path).parent or ".")
-    os.close(fd)
-    try:
-        mesh.save(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    w = vtk.vtkXMLPolyDataWriter()
+    w.SetInputData(mesh)
+    w.SetWriteToOutputString(True)
+    w.SetDataModeToBinary()             # base64 inline: the output string is text
+    if not w.Write():
+        raise WriteError(f"cannot write {path}: VTK could not encode the curve; nothing was changed")
+    data = w.GetOutputString().encode("ascii")
+    atomic_write(path, data, verify=lambda b: _vtp_check(b, len(Q)))
+
+
+def _vtp_check(data: bytes, n_points: int):
+    import vtk
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetReadFromInputString(True)
+    r.SetInputString(data.decode("ascii"))
+    r.Update()
+    got = r.GetOutput().GetNumberOfPoints()
+    if got != n_points:
+        raise ValueError(f"it holds {got} points instead of {n_points}")
 
 
 def examples() -> dict:

@@ -20,6 +20,9 @@ class Scheme:
     name: str = ""
     linear: bool = True
     dims = (1, 2, 3)
+    #: output-sized float64 arrays held at once at the peak of ``subdivide`` (the memory budget's factor;
+    #: measured with tracemalloc in tests/schemes/test_hostile.py)
+    peak_copies = 5.0
 
     def __init__(self, name: str, params: dict):
         self.name = name
@@ -82,7 +85,11 @@ class Scheme:
         levels = validate.nonneg_int(levels, "levels")
         closed = bool(closed)
         F = self.check(P, closed)
-        validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1])
+        validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1],
+                              self.peak_copies_for(closed))
+        # every scheme is run on points scaled by a power of two into [-1, 1] (exact) and scaled back:
+        # subdivide(s P) = s subdivide(P) to rounding for any s, with no over- or underflow inside
+        F, e = validate.normalise(F)
         F, ctx = self._begin(F, closed)
 
         def tick(done):
@@ -103,7 +110,11 @@ class Scheme:
         if not np.all(np.isfinite(Q)):
             raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate "
                              "for this scheme)")
-        return np.ascontiguousarray(Q, dtype=float)
+        return np.ascontiguousarray(validate.denormalise(Q, e, self.label()), dtype=float)
+
+    def peak_copies_for(self, closed: bool) -> float:
+        """The memory budget's factor for this scheme and polygon kind (see ``peak_copies``)."""
+        return self.peak_copies
 
     # linear schemes -------------------------------------------------------------------------------
     def symbol(self):

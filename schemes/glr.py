@@ -133,6 +133,8 @@ class KappaScheme(LRScheme):
             return F, None
         c = F.mean(axis=0)
         X = F - c
+        if not np.all(np.isfinite(X)):          # never hand NaN to the SVD (LAPACK may not return)
+            raise ValueError(f"{self.label()}: the points' plane cannot be computed (non-finite sums)")
         _, sv, Vt = np.linalg.svd(X, full_matrices=False)
         scale = max(sv[0], np.finfo(float).tiny)
         if sv[2] > 1e-9 * scale:

@@ -25,11 +25,22 @@ def beta_from_alpha(alpha) -> np.ndarray:
 
 
 def check_beta(beta) -> np.ndarray:
-    """A symmetric coefficient list of odd length with zero sum (Section 4), as float64."""
+    """A symmetric coefficient list of odd length with zero sum (Section 4), as float64, with at most
+    ``validate.CAPS["beta"]`` coefficients."""
+    from .validate import CAPS
     try:
-        b = np.array(beta, dtype=float)
-    except (TypeError, ValueError):
+        size = len(beta)
+    except TypeError:
         raise ValueError(f"beta must be a list of numbers, got {beta!r}") from None
+    if size > CAPS["beta"]:
+        raise ValueError(f"beta has {size} coefficients, over the cap of {CAPS['beta']} (see docs/limits.md)")
+    try:
+        b = np.array(beta)
+        if b.dtype.kind not in "biufO":
+            raise TypeError(b.dtype)
+        b = b.astype(float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError("beta must be a list of finite real numbers") from None
     if b.ndim != 1 or b.size < 3 or b.size % 2 == 0:
         raise ValueError(f"beta must list beta_-k .. beta_k (odd length >= 3), got {b.size} values")
     if not np.all(np.isfinite(b)):

@@ -142,8 +142,21 @@ class KappaSmoother(Smoother):
 
     w = 2
     label = "S_kappa"
+    #: outputs computed per block, so the temporaries stay small (the memory budget bounds the peak)
+    BLOCK = 1 << 15
 
     def valid(self, E: np.ndarray) -> np.ndarray:
+        L = len(E) - 3
+        out = np.empty((max(L, 0),) + E.shape[1:])
+        for i in range(0, L, self.BLOCK):
+            j = min(i + self.BLOCK, L)
+            out[i:j] = self._valid_block(E[i:j + 3])
+        return out
+
+    @staticmethod
+    def _valid_block(E: np.ndarray) -> np.ndarray:
+        """The arithmetic works on points scaled into [-1, 1] (``Scheme.subdivide`` normalises by a
+        power of two), so the squared lengths in the sines neither overflow nor underflow."""
         a, b, c, e = E[:-3], E[1:-2], E[2:-1], E[3:]
         s = 0.5 * (_sin_angle(c - a, b - a) + _sin_angle(c - e, b - e))
         np.clip(s, -1.0, 1.0, out=s)

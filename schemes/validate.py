@@ -1,4 +1,7 @@
-"""Input checks shared by every scheme: every problem is a ValueError a person can act on."""
+"""Input checks shared by every scheme: every problem is a ValueError a person can act on.
+
+Caps (``docs/limits.md``): every parameter is checked against a documented cap *before* any work, so no
+request can hang or exhaust memory before it is refused."""
 from __future__ import annotations
 
 import numbers
@@ -6,22 +9,36 @@ import os
 
 import numpy as np
 
-#: Default memory budget for one subdivision result, in bytes (override with SUBDIV_MEMORY_BUDGET or
-#: :func:`set_memory_budget`).
+#: Default memory budget for one subdivision, in bytes (override with SUBDIV_MEMORY_BUDGET or
+#: :func:`set_memory_budget`).  It bounds the *peak* memory of ``subdivide`` (each scheme declares how
+#: many output-sized arrays it holds at once, measured in tests/schemes/test_hostile.py).
 _DEFAULT_BUDGET = 2 * 1024 ** 3
 _budget = None
 
+#: Parameter caps, checked before any work (docs/limits.md says why each is where it is).
+CAPS = {
+    "k": 64,            # smoothing stages of the L, C, DD and kappa schemes
+    "n": 16,            # DD: the 2n-point rule (degree 2n-1 interpolation)
+    "order": 16,        # variational: E_order = sum |Delta^order p|^2
+    "window": 16,       # local variational: 2r+2 old points per window
+    "beta": 65,         # implicit: number of beta coefficients (beta_-32 .. beta_32)
+    "levels": 40,       # subdivision levels (the memory budget is usually the tighter limit)
+}
+
 
 def memory_budget() -> int:
-    """Bytes that one ``subdivide`` call may allocate for its output (working copies included)."""
+    """Bytes that one ``subdivide`` call may use at its peak (result and working arrays)."""
     if _budget is not None:
         return _budget
     env = os.environ.get("SUBDIV_MEMORY_BUDGET")
     if env:
         try:
-            return int(float(env))
-        except ValueError:
+            value = int(float(env))
+        except (ValueError, OverflowError):
             raise ValueError(f"SUBDIV_MEMORY_BUDGET must be a number of bytes, got {env!r}") from None
+        if value <= 0:
+            raise ValueError(f"SUBDIV_MEMORY_BUDGET must be positive, got {env!r}")
+        return value
     return _DEFAULT_BUDGET
 
 
@@ -29,14 +46,19 @@ def set_memory_budget(nbytes) -> None:
     """Set the memory budget in bytes (None restores the default)."""
     global _budget
     if nbytes is not None:
-        nbytes = int(nbytes)
+        try:
+            nbytes = int(nbytes)
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"memory budget must be a number of bytes, got {nbytes!r}") from None
         if nbytes <= 0:
             raise ValueError(f"memory budget must be positive, got {nbytes}")
     _budget = nbytes
 
 
 def check_budget(n_points: int, dim: int, copies: float = 4.0) -> None:
-    need = int(n_points * dim * 8 * copies)
+    """Refuse a result of ``n_points`` points in ``dim`` coordinates when ``copies`` output-sized float64
+    arrays (the scheme's measured peak) would exceed the budget."""
+    need = int(n_points) * dim * 8 * copies
     if need > memory_budget():
         raise ValueError(
             f"the result would have {n_points:,} points and need about {_fmt_bytes(need)}, "
@@ -52,31 +74,46 @@ def _fmt_bytes(n: float) -> str:
     return f"{n:.1f} PiB"
 
 
-def nonneg_int(value, name: str) -> int:
+def nonneg_int(value, name: str, cap: int | None = None) -> int:
+    """A non-negative integer (floats with an integral value accepted), at most ``cap`` (default: the
+    parameter's entry in :data:`CAPS`, if any)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        if isinstance(value, numbers.Real) and float(value).is_integer():
+        if isinstance(value, numbers.Real) and np.isfinite(float(value)) and float(value).is_integer():
             value = int(value)
         else:
             raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
     value = int(value)
     if value < 0:
         raise ValueError(f"{name} must be a non-negative integer, got {value}")
+    cap = CAPS.get(name) if cap is None else cap
+    if cap is not None and value > cap:
+        raise ValueError(f"{name} = {value} is over the cap of {cap} (see docs/limits.md)")
     return value
 
 
-def pos_int(value, name: str) -> int:
-    value = nonneg_int(value, name)
+def pos_int(value, name: str, cap: int | None = None) -> int:
+    value = nonneg_int(value, name, cap)
     if value < 1:
         raise ValueError(f"{name} must be a positive integer, got {value}")
     return value
 
 
 def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.ndarray:
-    """Validate a control polygon: a finite float64 array of shape (n, d)."""
+    """Validate a control polygon: a finite, real float64 array of shape (n, d).  Complex input is refused
+    (never silently cut to its real part); integers too large for float64 are an error, not inf."""
+    raw = P if isinstance(P, np.ndarray) else None
+    if raw is not None and raw.dtype.kind not in "biuf":
+        raise ValueError(f"points must be real numbers, got an array of {raw.dtype} "
+                         "(complex or non-numeric values are not points)")
+    budget_rows = memory_budget() // 8
+    if raw is not None and raw.size > budget_rows:
+        raise ValueError(f"points: {raw.size:,} coordinates are over the memory budget")
     try:
         A = np.array(P, dtype=float)
+    except OverflowError:
+        raise ValueError("points must be finite: a coordinate is too large for a float64") from None
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"points must be numbers in an (n, d) array: {exc}") from None
+        raise ValueError(f"points must be real numbers in an (n, d) array: {exc}") from None
     if A.ndim != 2:
         raise ValueError(f"points must be an (n, d) array, got shape {A.shape}")
     if A.shape[1] not in dims:
@@ -91,6 +128,31 @@ def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.
         raise ValueError(f"{scheme} needs at least {min_points} points for a {kind} polygon, "
                          f"got {A.shape[0]}")
     return A
+
+
+def normalise(P: np.ndarray):
+    """(P / 2^e, e) with the largest coordinate of P / 2^e in [1/2, 1): scaling by a power of two is exact,
+    so a scheme run on the normalised points and scaled back by 2^e is scale-equivariant to rounding for
+    any input from the smallest subnormal to the largest float (no intermediate over- or underflows)."""
+    top = float(np.abs(P).max()) if P.size else 0.0
+    if top == 0.0:
+        return P, 0
+    e = int(np.frexp(top)[1])
+    return np.ldexp(P, -e), e
+
+
+def denormalise(Q: np.ndarray, e: int, scheme: str) -> np.ndarray:
+    """Q * 2^e; a result beyond the float64 range is an error (never inf or a silently flushed zero)."""
+    if e == 0:
+        return Q
+    own = isinstance(Q, np.ndarray) and Q.dtype == np.float64 and Q.flags.writeable and Q.base is None
+    with np.errstate(over="ignore", under="ignore"):
+        R = np.ldexp(Q, e, out=Q) if own else np.ldexp(Q, e)     # in place: no second output-sized array
+    if not np.all(np.isfinite(R)):
+        mag = np.log10(float(np.abs(Q).max())) + e * np.log10(2.0)
+        raise ValueError(f"{scheme}: the refined curve leaves the float64 range (coordinates near "
+                         f"1e{mag:.0f}); scale the points down")
+    return R
 
 
 def no_coincident(P: np.ndarray, closed: bool, scheme: str) -> None:

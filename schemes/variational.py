@@ -24,6 +24,10 @@ class GlobalScheme(Scheme):
         self.beta = np.asarray(beta, dtype=float)
         self.alpha = None if alpha is None else np.asarray(alpha)
 
+    def peak_copies_for(self, closed: bool) -> float:
+        """Closed: the complex spectrum of the result and its symbol grid (measured 5.5 output sizes)."""
+        return 6.5 if closed else self.peak_copies
+
     def min_points(self, closed: bool) -> int:
         if closed or self.alpha is None:
             return 3
@@ -96,9 +100,11 @@ class LocalVariationalScheme(Scheme):
         out[0::2] = F
         l = np.arange(n - 1)
         start = np.clip(l - self.r, 0, n - w)
-        idx = start[:, None] + np.arange(w)
-        rows = self.rows[l - start]
-        out[1::2] = np.einsum("lw,lwd->ld", rows, F[idx])
+        rows = self.rows[l - start]                 # (n-1, w): the window row of each new point
+        odd = out[1::2]
+        odd[...] = 0.0
+        for j in range(w):                          # one window column at a time: O(n) temporaries
+            odd += rows[:, j, None] * F[start + j]
         return out, None
 
     def symbol(self) -> Laurent:

@@ -1,0 +1,287 @@
+"""Safe file access for every reader and writer of the studio (docs/limits.md).
+
+Reading: :func:`read_limited` opens without blocking (``O_NONBLOCK``), accepts regular files only (no
+FIFO, device, folder) and reads at most ``limit + 1`` bytes, so ``/dev/zero``, a FIFO or a 2 GB file is a
+one-line error, never a hang.
+
+Writing: :func:`atomic_write` is the one writer behind every output (session and autosave JSON, CSV, VTP,
+PNG, SVG, PDF): the data go to a temporary file in the target folder, are flushed, fsync'ed and checked
+(size and, where the format allows, parsed back), then renamed over the target and the folder is
+fsync'ed.  Any failure (full disk, read-only folder, a kill) leaves the previous file as it was; the
+temporary file is removed, and temporaries left by killed processes are removed by the next write.
+Targets that are not regular files (``/dev/full``, a folder, ``''``) are refused before anything is
+written.
+"""
+from __future__ import annotations
+
+import contextlib
+import errno
+import io
+import os
+import re
+import stat
+import tempfile
+from pathlib import Path
+
+#: largest session / autosave JSON file read (bytes)
+MAX_SESSION_BYTES = 32 * 1024 ** 2
+#: largest points CSV file read (bytes); the memory budget may refuse a smaller one
+MAX_CSV_BYTES = 256 * 1024 ** 2
+
+
+class ReadError(ValueError):
+    """An input file that cannot be read safely (missing, special, too large); the message says why."""
+
+
+class WriteError(OSError):
+    """An output that could not be written; the previous file (if any) is unchanged."""
+
+    def __init__(self, message: str, errno_: int | None = None):
+        super().__init__(message)
+        self.errno = errno_
+        self.strerror = message
+
+    def __str__(self) -> str:
+        return self.strerror
+
+
+def _kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def read_limited(path, limit: int, what: str = "file") -> bytes:
+    """The bytes of the regular file ``path``, at most ``limit`` of them (else :class:`ReadError`)."""
+    path = os.fspath(path)
+    if path == "":
+        raise ReadError(f"no {what} given (empty file name)")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(path, flags)
+    except OSError as exc:
+        raise ReadError(f"cannot read {path}: {exc.strerror or exc}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise ReadError(f"cannot read {path}: it is {_kind(st.st_mode)}, not a {what}")
+        if st.st_size > limit:
+            raise ReadError(f"{path} is {st.st_size:,} bytes, over the limit of {limit:,} bytes for a {what}")
+        chunks, got = [], 0
+        while got <= limit:
+            try:
+                b = os.read(fd, min(1 << 20, limit + 1 - got))
+            except BlockingIOError:         # pragma: no cover - regular files do not block
+                break
+            if not b:
+                break
+            chunks.append(b)
+            got += len(b)
+        if got > limit:
+            raise ReadError(f"{path} is over the limit of {limit:,} bytes for a {what}")
+        return b"".join(chunks)
+    except OSError as exc:
+        raise ReadError(f"cannot read {path}: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+
+
+# writing ----------------------------------------------------------------------------------------------
+
+def _fail(path, exc: OSError) -> WriteError:
+    return WriteError(f"cannot write {path}: {exc.strerror or exc}; nothing was changed", exc.errno)
+
+
+def check_target(path) -> Path:
+    """The file an output really goes to (symbolic links followed), or :class:`WriteError` before any
+    work: empty name, a folder, a device or FIFO (``/dev/full``), a missing or non-folder parent."""
+    raw = os.fspath(path)
+    if raw == "" or raw.endswith(os.sep):
+        raise WriteError(f"cannot write {raw!r}: not a file name")
+    p = Path(os.path.realpath(raw))
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise _fail(raw, exc) from None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise WriteError(f"cannot write {raw}: it is {_kind(st.st_mode)}, not a regular file")
+    parent = p.parent
+    if not parent.is_dir():
+        raise WriteError(f"cannot write {raw}: the folder {parent} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise WriteError(f"cannot write {raw}: the folder {parent} is not writable")
+    return p
+
+
+def _temp_prefix(target: Path) -> str:
+    return f".{target.name}.{os.getpid()}."
+
+
+_TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.tmp$")
+
+
+def remove_stale_temps(folder: Path, name: str) -> int:
+    """Remove temporaries of ``name`` left in ``folder`` by writers that were killed (their pid is gone)."""
+    removed = 0
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return 0
+    for e in entries:
+        m = _TEMP.match(e.name)
+        if not m or m.group("name") != name:
+            continue
+        pid = int(m.group("pid"))
+        if pid == os.getpid():
+            continue
+        try:
+            os.kill(pid, 0)
+            continue                        # that writer is still running
+        except ProcessLookupError:
+            pass
+        except OSError:
+            continue
+        with contextlib.suppress(OSError):
+            os.unlink(e.path)
+            removed += 1
+    return removed
+
+
+def _fsync_dir(folder: Path) -> None:
+    fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        os.fsync(fd)
+    except OSError as exc:                  # some file systems cannot fsync a folder
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
+
+
+def atomic_write(path, data: bytes | str, verify=None) -> Path:
+    """Write ``data`` to ``path`` atomically (see the module docstring); ``verify(bytes)`` may raise
+    ValueError to refuse what was read back.  Returns the path written; raises :class:`WriteError`."""
+    target = check_target(path)
+    if isinstance(data, str):
+        data = data.encode("utf-8")
+    if not data:
+        raise WriteError(f"cannot write {path}: nothing to write (0 bytes); nothing was changed")
+    remove_stale_temps(target.parent, target.name)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target), suffix=".tmp", dir=target.parent)
+    except OSError as exc:
+        raise _fail(path, exc) from None
+    try:
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            os.fsync(fd)
+            os.lseek(fd, 0, os.SEEK_SET)
+            back = b"".join(iter(lambda: os.read(fd, 1 << 22), b""))
+        finally:
+            os.close(fd)
+        if back != data:
+            raise WriteError(f"cannot write {path}: the file read back differs from what was written "
+                             f"({len(back)} of {len(data)} bytes); nothing was changed")
+        if verify is not None:
+            try:
+                verify(back)
+            except ValueError as exc:
+                raise WriteError(f"cannot write {path}: the output does not read back ({exc}); "
+                                 "nothing was changed") from None
+        os.replace(tmp, target)
+        _fsync_dir(target.parent)
+    except WriteError:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise _fail(path, exc) from None
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return Path(path)
+
+
+@contextlib.contextmanager
+def atomic_output(path):
+    """For writers that only write to a file name (e.g. VTK's gl2ps PDF export): yields a temporary
+    path in a private folder with the target's suffix; its bytes then go through :func:`atomic_write`."""
+    check_target(path)
+    with tempfile.TemporaryDirectory(prefix=".subdiv-") as d:
+        tmp = Path(d) / f"out{Path(path).suffix}"
+        yield tmp
+        try:
+            data = tmp.read_bytes()
+        except OSError as exc:
+            raise _fail(path, exc) from None
+        atomic_write(path, data, verify=magic_check(Path(path).suffix))
+
+
+# formats ----------------------------------------------------------------------------------------------
+
+_MAGIC = {".png": b"\x89PNG\r\n\x1a\n", ".pdf": b"%PDF", ".svg": b"<?xml", ".vtp": b"<?xml"}
+
+
+def magic_check(suffix: str):
+    """A verify callback: the bytes start like a ``suffix`` file (PNG, PDF, SVG, VTP) and are complete."""
+    magic = _MAGIC.get(suffix.lower())
+
+    def verify(data: bytes):
+        if magic is not None and not data.startswith(magic):
+            raise ValueError(f"not a {suffix} file")
+        if suffix.lower() == ".png":
+            from PIL import Image
+            try:
+                with Image.open(io.BytesIO(data)) as im:
+                    im.load()
+            except Exception as exc:         # noqa: BLE001 - any decoder failure means a bad PNG
+                raise ValueError(f"the PNG does not decode: {exc}") from None
+        if suffix.lower() == ".pdf" and b"%%EOF" not in data[-1024:]:
+            raise ValueError("the PDF is incomplete")
+        if suffix.lower() == ".svg" and b"</svg>" not in data[-256:]:
+            raise ValueError("the SVG is incomplete")
+    return verify
+
+
+FIGURE_FORMATS = (".png", ".svg", ".pdf")
+
+
+def save_figure(fig, path, **savefig_kw) -> Path:
+    """A matplotlib figure as PNG, SVG or PDF (by the suffix), rendered in memory, written atomically."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FIGURE_FORMATS:
+        raise WriteError(f"cannot write {path}: a figure is saved as {', '.join(FIGURE_FORMATS)}")
+    check_target(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=suffix[1:], **savefig_kw)
+    return atomic_write(path, buf.getvalue(), verify=magic_check(suffix))
+
+
+def png_bytes(image) -> bytes:
+    """An RGB(A) uint8 image array encoded as PNG in memory."""
+    import numpy as np
+    from PIL import Image
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(image)).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def save_png(image, path) -> Path:
+    """An image array as a PNG file (atomically; the suffix must be .png)."""
+    if Path(path).suffix.lower() != ".png":
+        raise WriteError(f"cannot write {path}: the image is saved as PNG, so the name must end in .png")
+    check_target(path)
+    return atomic_write(path, png_bytes(image), verify=magic_check(".png"))
