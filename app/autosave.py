@@ -44,6 +44,15 @@ def write(state: dict, source: str | None = None) -> Path:
     return p
 
 
+def _info(raw) -> dict:
+    """The autosave's own record, with only well-typed values (time: finite seconds, source: a path)."""
+    raw = raw if isinstance(raw, dict) else {}
+    t, src = raw.get("time"), raw.get("source")
+    ok_time = isinstance(t, (int, float)) and not isinstance(t, bool) and 0 <= t < 1e11
+    return {"time": float(t) if ok_time else time.time(),
+            "source": src if isinstance(src, str) and src and "\0" not in src else None}
+
+
 def _newer_version(data: bytes):
     try:
         v = json.loads(data.decode("utf-8-sig")).get("version")
@@ -74,8 +83,7 @@ def read():
     try:
         data = read_limited(p, MAX_SESSION_BYTES, "autosave file")
         state = parse_session(data, p)
-        info = json.loads(data.decode("utf-8-sig")).get("autosave", {})
-        return state, info if isinstance(info, dict) else {}
+        return state, _info(json.loads(data.decode("utf-8-sig")).get("autosave"))
     except (ReadError, SessionError, ValueError) as exc:
         reason = str(exc)
         newer = _newer_version(data) if "data" in locals() else None

@@ -3,6 +3,7 @@ drawing code (app.plots), the curves the viewport's scene (app.scene)."""
 from __future__ import annotations
 
 import csv
+import io
 import json
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
 from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
+from .fileio import atomic_output, atomic_write, save_figure, save_png
 from .session_io import examples
 
 DPI = 150
@@ -21,8 +23,8 @@ FIG_POLYGONS = ("circle8", "blob", "arrow")
 
 def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
-    fig.savefig(paths[0], dpi=DPI, bbox_inches="tight")
-    fig.savefig(paths[1], bbox_inches="tight")
+    save_figure(fig, paths[0], dpi=DPI, bbox_inches="tight")
+    save_figure(fig, paths[1], bbox_inches="tight")
     return paths
 
 
@@ -68,8 +70,9 @@ def _curves_figure(out, family, name):
             res = Results(None, overlays, None, "", SchemeResult(True))
             scene.update({"show_polygon": True}, P, True, res)
             scene.fit(np.vstack([P] + list(overlays.values())), aspect=2400 / len(data) / 860)
-        p.screenshot(str(out / f"{name}.png"))
-        p.save_graphic(str(out / f"{name}.pdf"))
+        save_png(p.screenshot(None, return_img=True), out / f"{name}.png")
+        with atomic_output(out / f"{name}.pdf") as tmp:
+            p.save_graphic(str(tmp))
     finally:
         p.close()
     return [out / f"{name}.png", out / f"{name}.pdf"]
@@ -178,14 +181,15 @@ def glr_fig10(out):
 
 
 def _write_table(out, name, rows, columns):
-    with open(out / f"{name}.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
+    f = io.StringIO(newline="")
+    w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+    w.writeheader()
+    w.writerows(rows)
+    atomic_write(out / f"{name}.csv", f.getvalue())
     fmt = lambda v: f"{v:.4f}" if isinstance(v, float) else ("" if v is None else str(v))  # noqa: E731
     md = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     md += ["| " + " | ".join(fmt(r[c]) for c in columns) + " |" for r in rows]
-    (out / f"{name}.md").write_text("\n".join(md) + "\n")
+    atomic_write(out / f"{name}.md", "\n".join(md) + "\n")
     return [out / f"{name}.csv", out / f"{name}.md"]
 
 
@@ -242,6 +246,8 @@ FIGURES = {
 
 def make_figures(out, only=None, progress=True) -> list[Path]:
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     names = list(FIGURES) if not only else list(only)
     unknown = [n for n in names if n not in FIGURES]
@@ -251,5 +257,5 @@ def make_figures(out, only=None, progress=True) -> list[Path]:
     written = []
     for name in tqdm(names, desc="figures", unit="fig", disable=not progress):
         written += FIGURES[name](out)
-    (out / "index.json").write_text(json.dumps([p.name for p in written], indent=1))
+    atomic_write(out / "index.json", json.dumps([p.name for p in written], indent=1))
     return written

@@ -324,7 +324,7 @@ class MainWindow(QMainWindow):
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
         try:
             write_session(path, state)
-        except OSError as exc:
+        except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
             self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
             return False
         self.session.path = Path(path)
@@ -407,6 +407,8 @@ class MainWindow(QMainWindow):
         """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""
         found = autosave.read()
         if found is None:
+            if autosave.problem():                      # moved aside or kept: say where
+                self.show_error(autosave.problem())
             return False
         state, info = found
         when = time.strftime("%Y-%m-%d %H:%M", time.localtime(info.get("time", time.time())))
@@ -470,16 +472,33 @@ def install_excepthook(win):
     sys.excepthook = hook
 
 
+def load_at_start(win, session_path) -> str:
+    """Open the session given at start; if it cannot be read, open the default one instead and return
+    the load error for the window to show (never an empty session and an internal error)."""
+    if session_path is not None:
+        try:
+            read_session(session_path)
+        except SessionError as exc:
+            win.load(DEFAULT_SESSION)
+            win.session.path = None
+            return f"could not open the session: {exc}"
+        win.load(session_path)
+        return ""
+    win.load(DEFAULT_SESSION)
+    win.session.path = None
+    return ""
+
+
 def run(session_path=None, screenshot=None) -> int:
     from subdivstudio.schemes import kernels
     kernels.start_background_warm_up()          # no compile pause at start; numpy until it is done
     app = QApplication.instance() or QApplication(sys.argv[:1])
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
-    win.load(session_path or DEFAULT_SESSION)
-    if session_path is None:
-        win.session.path = None
+    problem = load_at_start(win, session_path)
     win.show()
+    if problem:
+        QTimer.singleShot(0, lambda: win.show_error(problem))
     if not screenshot:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:

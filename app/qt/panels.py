@@ -7,6 +7,7 @@ from matplotlib.figure import Figure
 from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from .. import plots
+from ..fileio import save_figure
 
 
 class PlotPanel(QWidget):
@@ -47,13 +48,13 @@ class PlotPanel(QWidget):
     def save(self, path, size=None, dpi=150):
         """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
         if size is None:
-            self.figure.savefig(str(path), dpi=dpi, bbox_inches="tight")
+            save_figure(self.figure, path, dpi=dpi, bbox_inches="tight")     # atomic, verified
             return
         old = self.figure.get_size_inches().copy()
         self.figure.set_size_inches(*size, forward=False)
         try:
             self._margins()
-            self.figure.savefig(str(path), dpi=dpi)
+            save_figure(self.figure, path, dpi=dpi)
         finally:
             self.figure.set_size_inches(*old, forward=False)
             self._margins()

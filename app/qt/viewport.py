@@ -10,6 +10,7 @@ from pyvistaqt import QtInteractor
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from qtpy.QtWidgets import QVBoxLayout, QWidget
 
+from ..fileio import save_png
 from ..scene import Scene
 
 PICK_PIXELS = 12
@@ -90,7 +91,7 @@ class Viewport(QWidget):
 
     def save_png(self, path):
         if not self._closed:
-            self.plotter.screenshot(str(path))
+            save_png(self.plotter.screenshot(None, return_img=True), path)     # atomic, verified
 
     # coordinates --------------------------------------------------------------------------------------
     def _ratio(self):

@@ -53,7 +53,8 @@ def test_failed_save_keeps_previous_file(tmp_path, monkeypatch):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(os, "fsync", boom)
     with pytest.raises(OSError):
-        session_io.write_session(p, {"points": [[5, 5]] * 10})
+        session_io.write_session(p, {"points": [[5, 5], [6, 5], [6, 6]], "closed": True,
+                                     "scheme": {"name": "L", "params": {"k": 1}}, "levels": 2, "view": {}})
     assert p.read_bytes() == before
     assert [f.name for f in tmp_path.iterdir()] == ["s.json"]     # no temporary left behind
 
