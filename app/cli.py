@@ -121,7 +121,7 @@ def cmd_analyze(a) -> int:
     ks = a.k if a.scheme in ("L", "C", "DD", "kappa") else [None]
     rows = []
     from tqdm import tqdm
-    for k in tqdm(ks, desc=a.what, disable=a.json or len(ks) < 2, file=sys.stderr):
+    for k in tqdm(ks, desc=a.what, disable=a.json or len(ks) < 2 or not sys.stderr.isatty(), file=sys.stderr):
         s = schemes.make(a.scheme, **_params(a, k))
         row = {"scheme": s.name, "params": s.params}
         if a.what == "holder":

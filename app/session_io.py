@@ -212,7 +212,7 @@ def read_points_csv(path) -> np.ndarray:
     del data
     out = np.empty((lines, 3))
     count, dim = 0, None
-    reader = csv.reader(io.StringIO(text))
+    reader = csv.reader(_lines(text))         # line by line: no second copy of the text
     lineno = 0
     try:
         for row in reader:
@@ -233,6 +233,15 @@ def read_points_csv(path) -> np.ndarray:
     if count < 2:
         raise SessionError(f"{path}: needs at least 2 points, found {count}")
     return out[:count, :dim].copy()
+
+
+def _lines(text: str):
+    start = 0
+    while start < len(text):
+        j = text.find("\n", start)
+        end = len(text) if j < 0 else j + 1
+        yield text[start:end]
+        start = end
 
 
 def _csv_row(row, path, lineno, header_ok):
