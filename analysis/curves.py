@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from subdivstudio.schemes.validate import normalise
+
 from .progress import check, report
 
 
@@ -40,8 +42,9 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
 
     Open polygons: the end vertices take the curvature of the circle through the first (last) three
     points, a one-sided version of the same rule."""
-    Q = _as_points(Q)
-    k = circumcurvature(*_triples(Q, closed))
+    Q, e = normalise(_as_points(Q))          # power-of-two scaling: exact, no overflow at 1e300
+    with np.errstate(over="ignore", under="ignore"):
+        k = np.ldexp(circumcurvature(*_triples(Q, closed)), -e)
     if closed:
         return k
     if len(Q) < 3:
@@ -50,9 +53,10 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
 
 
 def edge_lengths(Q, closed: bool = True) -> np.ndarray:
-    Q = _as_points(Q)
+    Q, e = normalise(_as_points(Q))          # no overflow of the squares at 1e300
     E = np.diff(np.vstack([Q, Q[:1]]) if closed else Q, axis=0)
-    return np.sqrt((E * E).sum(axis=1))
+    with np.errstate(over="ignore", under="ignore"):
+        return np.ldexp(np.sqrt((E * E).sum(axis=1)), e)
 
 
 def arc_length(Q, closed: bool = True) -> np.ndarray:
@@ -111,6 +115,7 @@ def signed_area(Q) -> float:
 
 def isoperimetric_ratio(Q) -> float:
     """c / sqrt(a) of a closed polygon (circumference over the square root of the area)."""
+    Q = normalise(_as_points(Q))[0]          # scale-invariant: computed at unit scale
     a = abs(signed_area(Q))
     if a == 0:
         raise ValueError("the polygon encloses no area")

@@ -7,6 +7,7 @@ import importlib.resources
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -301,7 +302,11 @@ def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     w.SetDataModeToBinary()             # base64 inline: the output string is text
     if not w.Write():
         raise WriteError(f"cannot write {path}: VTK could not encode the curve; nothing was changed")
-    data = w.GetOutputString().encode("ascii")
+    # the writer caches each array's L2 norm range, inf for coordinates near 1e300, which VTK's reader
+    # then refuses noisily: it is optional metadata, left out
+    text = re.sub(r'\s*<InformationKey name="L2_NORM_RANGE".*?</InformationKey>', "", w.GetOutputString(),
+                  flags=re.S)
+    data = text.encode("ascii")
     atomic_write(path, data, verify=lambda b: _vtp_check(b, len(Q)))
 
 

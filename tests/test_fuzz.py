@@ -75,11 +75,17 @@ class Worker:
         self.proc.wait(30)
 
 
+STATS: dict = {}
+
+
 @pytest.fixture(scope="module")
 def worker(tmp_path_factory):
     w = Worker(tmp_path_factory.mktemp("fuzz-worker"))
     yield w
     w.close()
+    if os.environ.get("SUBDIV_FUZZ_STATS"):          # inputs tried: (command, exit code) -> count
+        Path(os.environ["SUBDIV_FUZZ_STATS"]).write_text(json.dumps(
+            {f"{k[0]} exit {k[1]}": v for k, v in sorted(STATS.items(), key=str)}, indent=1))
 
 
 # strategies ---------------------------------------------------------------------------------------------
@@ -153,7 +159,7 @@ def session_files(draw):
                              "variational": {"order": 2}, "implicit": {"beta": [1, 0, -9, 16, -9, 0, 1]}}[name]
     if draw(st.booleans()) and name == "kappa":
         d["points"] = [p + [draw(finite)] for p in d["points"]]
-    for _ in range(draw(st.integers(0, 3))):          # corrupt some fields
+    for _ in range(draw(st.sampled_from([0, 0, 1, 1, 2, 3]))):          # corrupt some fields
         where = draw(st.sampled_from(["version", "levels", "closed", "points", "point", "param", "camera",
                                       "format", "view"]))
         v = _hostile_value(draw)
@@ -172,15 +178,40 @@ def session_files(draw):
 
 
 @st.composite
+def sane_refine(draw):
+    """Mostly valid requests (so that successes are checked too): a polygon at an extreme scale."""
+    name = draw(st.sampled_from(SCHEME_NAMES[:-1]))
+    params = {"L": [], "C": [], "kappa": [], "DD": ["--n", str(draw(st.integers(1, 4)))],
+              "variational": ["--order", str(draw(st.integers(1, 5)))] + (
+                  ["--window", str(draw(st.integers(0, 3)))] if draw(st.booleans()) else []),
+              "implicit": ["--beta", "1", "0", "-9", "16", "-9", "0", "1"]}[name]
+    argv = ["refine", "--scheme", name, *params, "--k", str(draw(st.integers(0, 4))),
+            "--levels", str(draw(st.integers(0, 5)))]
+    if draw(st.booleans()):
+        argv.append("--open")
+    n = draw(st.integers(2, 12))
+    scale = draw(st.sampled_from([1.0, 1e-300, 1e300, 1e-100, 1e100, 1e155, 3.0]))
+    t = np.sort(np.array(draw(st.lists(st.floats(0, 6.2), min_size=n, max_size=n, unique=True))))
+    P = scale * np.c_[np.cos(t), np.sin(t)]
+    if draw(st.booleans()):
+        P = np.c_[P, np.zeros(n) if name == "kappa" else P[:, 0] * 0.5]
+    text = "\n".join(",".join(repr(float(v)) for v in row) for row in P) + "\n"
+    return argv + ["in.csv", "-o", draw(st.sampled_from(["out.csv", "out.vtp", "out.json", "keep.csv"]))], \
+        text.encode()
+
+
+@st.composite
 def jobs(draw):
-    kind = draw(st.sampled_from(["refine", "refine", "session", "analyze"]))
+    kind = draw(st.sampled_from(["refine", "refine", "sane", "sane", "session", "analyze"]))
     files = {"in.csv": draw(csv_files())}
-    if kind == "refine":
+    if kind == "sane":
+        argv, files["in.csv"] = draw(sane_refine())
+    elif kind == "refine":
         argv = draw(refine_argv())
     elif kind == "session":
         files["s.json"] = draw(session_files())
-        argv = ["render", "s.json", "-o", draw(st.sampled_from(["r.png", "keep.png", "r.jpg", "DIR", ""])),
-                "--size", draw(st.sampled_from(["16x12", "16x12", "0x0", "100000x100000", "axb", "-4x5"]))]
+        argv = ["render", "s.json", "-o", draw(st.sampled_from(["r.png", "r.png", "keep.png", "r.jpg", "DIR", ""])),
+                "--size", draw(st.sampled_from(["16x12", "16x12", "16x12", "0x0", "100000x100000", "axb"]))]
     else:
         argv = ["analyze", draw(st.sampled_from(["holder", "support", "shrinkage"])), "--scheme",
                 draw(st.sampled_from(SCHEME_NAMES)), "--k", *map(str, draw(st.lists(small_or_huge, min_size=1,
@@ -202,26 +233,14 @@ def _digest(folder: Path) -> dict:
     return out
 
 
-def _argv_value(argv, opt, default=None):
-    return argv[argv.index(opt) + 1] if opt in argv else default
-
-
 def check_refine_result(work: Path, argv):
     """A successful refine wrote exactly what the engine gives for the input (re-read from the file)."""
-    out = work / argv[argv.index("-o") + 1]
-    P = session_io.read_points_csv(work / argv[-3])
-    params = {}
-    name = argv[argv.index("--scheme") + 1]
-    if name in ("L", "C", "DD", "kappa"):
-        params["k"] = int(_argv_value(argv, "--k", 0))
-    for opt in ("--n", "--order", "--window"):
-        if opt in argv:
-            params[opt[2:]] = int(_argv_value(argv, opt))
-    if "--beta" in argv:
-        i = argv.index("--beta") + 1
-        params["beta"] = [float(x) for x in argv[i:argv.index("--open") if "--open" in argv else argv.index(argv[-3])]]
-    closed = "--open" not in argv
-    Q = schemes.make(name, **params).subdivide(P, levels=int(_argv_value(argv, "--levels", 6)), closed=closed)
+    from subdivstudio.app import cli
+    a = cli.build_parser().parse_args(argv)
+    out = work / a.output
+    P = session_io.read_points_csv(work / a.input)
+    closed = not a.open
+    Q = schemes.make(a.scheme, **cli._params(a)).subdivide(P, levels=a.levels, closed=closed)
     if out.suffix == ".csv":
         got = session_io.read_points_csv(out)
         got = got[:, :Q.shape[1]]
@@ -241,7 +260,7 @@ def check(job, res, work: Path, before: dict):
     assert res["seconds"] < TIME_LIMIT, f"{label}: took {res['seconds']:.1f} s"
     err = res["stderr"].strip().splitlines()
     if res["code"] == 0:
-        assert not any("Traceback" in line for line in err), f"{label}: {res['stderr']}"
+        assert not err, f"{label}: exit 0 but stderr {res['stderr']!r}"
     else:
         assert isinstance(res["code"], int) and res["code"] != 0
         assert len(err) == 1 and err[0].startswith("subdiv"), f"{label}: stderr {res['stderr']!r}"
@@ -279,5 +298,7 @@ def test_fuzz_sessions_csv_and_command_lines(worker, job):
     res = worker.run({"argv": job["argv"], "workdir": str(work), "time_limit": TIME_LIMIT,
                       "files": {n: base64.b64encode(c).decode() for n, c in job["files"].items()}})
     res["baseline"] = worker.baseline
+    key = (job["argv"][0], res["code"])
+    STATS[key] = STATS.get(key, 0) + 1
     check({**job, "files": job["files"]}, res, work, before)
     assert math.isfinite(res["seconds"])

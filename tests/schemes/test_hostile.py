@@ -168,3 +168,16 @@ def test_memory_budget_bounds_the_peak(name, params, closed, d, monkeypatch):
     assert peak <= budget, (peak / budget, peak / Q.nbytes)            # ... and the peak within it
     with pytest.raises(ValueError, match="memory budget"):
         s.subdivide(P, levels=levels + 1, closed=closed)
+
+
+def test_curve_measures_are_scale_covariant():
+    """Found by the fuzz test: refine -o x.vtp of a curve at 1e100 wrote curvature from overflowing
+    squares (numpy's 'overflow encountered').  kappa(sQ) = kappa(Q)/s, lengths scale by s."""
+    from subdivstudio.analysis import curves
+    Q = uneven_circle(40, True, radius=3.0)
+    k, L, r = curves.curvature(Q, True), curves.edge_lengths(Q, True), curves.isoperimetric_ratio(Q)
+    for scale in SCALES:
+        with np.errstate(all="raise"):
+            assert np.abs(curves.curvature(Q * scale, True) * scale - k).max() < 1e-13
+            assert np.abs(curves.edge_lengths(Q * scale, True) / scale - L).max() < 1e-14
+            assert abs(curves.isoperimetric_ratio(Q * scale) - r) < 1e-14
