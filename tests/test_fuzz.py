@@ -250,7 +250,9 @@ def check_refine_result(work: Path, argv):
         import pyvista as pv
         got = pv.read(out).points[:, :Q.shape[1]].astype(float)
         Q = Q.astype(np.float32).astype(float) if got.dtype != np.float64 else Q
-    assert got.shape == Q.shape and np.allclose(got, Q, rtol=1e-6 if out.suffix == ".vtp" else 0, atol=0)
+    # the worker runs the numpy forms, this process maybe the compiled kernels: equal to rounding
+    tol = (1e-6 if out.suffix == ".vtp" else 1e-12) * max(float(np.abs(Q).max()), np.finfo(float).tiny)
+    assert got.shape == Q.shape and np.abs(got - Q).max() <= tol
 
 
 def check(job, res, work: Path, before: dict):
