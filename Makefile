@@ -37,3 +37,8 @@ clean:
 
 references: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m tests.app.make_references
+
+# the long hostile-input run (docs/limits.md): fresh random inputs, many more of them than `make test`
+.PHONY: fuzz
+fuzz: $(STAMP)
+	SUBDIV_FUZZ_EXAMPLES=$${SUBDIV_FUZZ_EXAMPLES:-5000} SUBDIV_FUZZ_RANDOM=1 $(PY) -m pytest -q -x tests/test_fuzz.py

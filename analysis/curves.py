@@ -66,7 +66,18 @@ def arc_length(Q, closed: bool = True) -> np.ndarray:
 
 
 def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
-    """kappa'(s) by central differences in arc length (one-sided at the ends of open polygons)."""
+    """kappa'(s) by central differences in arc length (one-sided at the ends of open polygons).
+
+    kappa' scales like 1/length^2: for curves near the ends of the float64 range (sizes ~1e-160 and
+    below) it is not representable, which is a ValueError rather than inf."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        kp = _curvature_derivative(Q, closed)
+    if not np.all(np.isfinite(kp)):
+        raise ValueError("kappa' of this curve is beyond the float64 range (the curve is too small)")
+    return kp
+
+
+def _curvature_derivative(Q, closed):
     k = curvature(Q, closed)
     if closed:
         L = edge_lengths(Q, True)

@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 from subdivstudio import schemes
 from subdivstudio.app import session_io
 
-EXAMPLES = int(os.environ.get("SUBDIV_FUZZ_EXAMPLES", "100"))
+EXAMPLES = int(os.environ.get("SUBDIV_FUZZ_EXAMPLES", "250"))
 BUDGET = 64 * 2 ** 20                   # the worker's memory budget (SUBDIV_MEMORY_BUDGET)
 TIME_LIMIT = 20.0                       # seconds per input (a loaded 2-core machine; typical: 0.01 s)
 RSS_SLACK = 160 * 2 ** 20               # VTK's offscreen context, numba's compiler, allocator slack

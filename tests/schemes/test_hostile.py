@@ -182,3 +182,51 @@ def test_curve_measures_are_scale_covariant():
             assert np.abs(curves.curvature(Qs, True) * scale - k).max() < 1e-13 * np.abs(k).max()
             assert np.abs(curves.edge_lengths(Qs, True) / scale - L).max() < 1e-14 * L.max()
             assert abs(curves.isoperimetric_ratio(Qs) - r) < 1e-14 * r
+
+
+RSS_PROBE = r"""
+import resource, sys, numpy as np
+from subdivstudio import schemes
+from subdivstudio.schemes import kernels, validate
+budget = int(sys.argv[1])
+schemes.set_memory_budget(budget)
+out = []
+for name, params in [(sys.argv[2], {"k": 3})]:
+    s = schemes.make(name, **params)
+    t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    P = np.c_[np.cos(t), np.sin(t)]
+    s.subdivide(P, levels=3)                       # compile before the baseline
+    levels = 0
+    while True:
+        try:
+            validate.check_budget(s.output_count(64, levels + 1, True), 2, s.peak_copies_for(True))
+        except ValueError:
+            break
+        levels += 1
+    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    import gc; gc.collect()
+    Q = s.subdivide(P, levels=levels)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    out.append((name, kernels.usable(), Q.nbytes, peak - base))
+    del Q
+print(out)
+"""
+
+
+def test_compiled_kernels_stay_within_the_budget():
+    """Case 5 for the compiled path (numba's allocations are not seen by tracemalloc): the growth of the
+    peak RSS of a fresh process stays within the budget at the largest request it accepts."""
+    import ast
+    import subprocess
+    import sys
+    if not kernels.AVAILABLE:
+        pytest.skip("numba is not installed: no compiled path")
+    budget = 192 * 2 ** 20
+    for scheme in ("kappa", "L", "C"):               # one fresh process each: the peak RSS is per process
+        r = subprocess.run([sys.executable, "-c", RSS_PROBE, str(budget), scheme], capture_output=True,
+                           text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        for name, compiled, nbytes, grown in ast.literal_eval(r.stdout.strip().splitlines()[-1]):
+            assert compiled
+            assert nbytes * 2 * 5 > budget             # near the budget (one more level is refused)
+            assert grown <= budget, (name, grown / budget)
