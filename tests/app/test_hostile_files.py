@@ -399,3 +399,16 @@ def test_bad_session_at_studio_start_shows_the_load_error(tmp_path, qtbot):
     assert len(win.session.points) == len(session_io.read_session(session_io.DEFAULT_SESSION)["points"])
     assert win.session.path is None
     win.close()
+
+
+@pytest.mark.parametrize("scale", [1.5e308, 1e200, 1e-200])
+def test_render_refuses_what_the_viewport_cannot_draw(tmp_path, scale):
+    """Found by the fuzz test: rendering points near 1.5e308 overflowed the camera fit (inf - inf) and
+    'succeeded'.  The engine works at any scale; the viewport draws within 1e+-150 and says so."""
+    from subdivstudio.app import render
+    t = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    state = {**GOOD, "points": (scale * np.c_[np.cos(t), np.sin(t)]).tolist()}
+    (tmp_path / "r.png").write_bytes(b"previous")
+    with pytest.raises(ValueError, match="viewport cannot draw"):
+        render.render_session(render.session_from_state(state), tmp_path / "r.png", (16, 12))
+    assert (tmp_path / "r.png").read_bytes() == b"previous"
