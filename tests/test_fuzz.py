@@ -163,12 +163,15 @@ def session_files(draw):
         where = draw(st.sampled_from(["version", "levels", "closed", "points", "point", "param", "camera",
                                       "format", "view"]))
         v = _hostile_value(draw)
-        if where == "point" and d["points"]:
-            d["points"][draw(st.integers(0, len(d["points"]) - 1))][0] = v
+        pts = d["points"]
+        if where == "point":
+            if isinstance(pts, list) and pts and isinstance(pts[0], list):
+                pts[draw(st.integers(0, len(pts) - 1))][0] = v
         elif where == "param":
             d["scheme"]["params"][draw(st.sampled_from(["k", "n", "order", "window", "beta"]))] = v
         elif where == "camera":
-            d["view"]["camera"] = [0.0, 0.0, v]
+            if isinstance(d["view"], dict):
+                d["view"]["camera"] = [0.0, 0.0, v]
         else:
             d[where] = v
     text = json.dumps(d)
