@@ -65,19 +65,22 @@ def difference_matrices(r) -> list:
     return out
 
 
-#: largest difference matrices (N x N) the regularity analysis builds (docs/limits.md)
+#: largest difference matrices (N x N) the regularity analysis builds, and the longest symbol it factors
+#: in exact rational arithmetic (docs/limits.md)
 MAX_MATRIX = 256
+MAX_SYMBOL = 512
 
 
-def check_matrix_size(N: int, max_len: int, s) -> None:
+def check_matrix_size(N: int, max_len: int, s, what: str = "difference matrices", cap: int = MAX_MATRIX):
     """Refuse before any work when the products of length <= max_len of two N x N matrices would not fit
-    the memory budget, or N is over MAX_MATRIX (the polytope's LPs then take hours)."""
+    the memory budget, or N is over the cap (the polytope's LPs, or the exact factoring, take hours)."""
     from subdivstudio.schemes import memory_budget
     need = 2 ** (max_len + 1) * N * N * 8
-    if N > MAX_MATRIX or need > memory_budget():
-        raise ValueError(f"Hölder regularity of {s!r} needs {N} x {N} difference matrices "
-                         f"(about {need / 2**20:.0f} MiB for products up to length {max_len}); the limit is "
-                         f"{MAX_MATRIX} x {MAX_MATRIX} within the memory budget (see docs/limits.md)")
+    if N > cap or need > memory_budget():
+        size = (f"{N} x {N} {what} (about {need / 2**20:.0f} MiB for products up to length {max_len})"
+                if max_len else f"{N + 1} {what}")
+        raise ValueError(f"Hölder regularity of {s!r} needs {size}; the limit is {cap} "
+                         "within the memory budget (see docs/limits.md)")
 
 
 def theorem7_bound(k: int) -> float:
@@ -106,6 +109,8 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     ``progress(fraction, message)`` is called as the work proceeds; ``cancel()`` returning True stops it
     with :class:`subdivstudio.analysis.progress.Cancelled`."""
     require_linear(s, "Hölder regularity")
+    if not is_global(s):
+        check_matrix_size(len(s.symbol()) - 1, 0, s, "symbol coefficients", MAX_SYMBOL)
     m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
     notes = []
     if is_global(s):

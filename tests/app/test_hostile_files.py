@@ -35,6 +35,32 @@ def subdiv(*args, cwd=None, timeout=120, env=None):
                           text=True, timeout=timeout, cwd=cwd, env=e)
 
 
+class _Run:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+@pytest.fixture
+def cli_run(capfd, monkeypatch):
+    """``subdiv`` in this process (the fd-level output captured, so C-level messages count): the same
+    code as the subprocess without its 2-5 s of imports; the full-disk VTP case runs a real process."""
+    from subdivstudio.app import cli
+
+    def run(*args, cwd=None, env=None):
+        for k, v in (env or {}).items():
+            monkeypatch.setenv(k, v)
+        if cwd is not None:
+            monkeypatch.chdir(cwd)
+        capfd.readouterr()
+        try:
+            code = cli.main([str(a) for a in args])
+        except SystemExit as exc:
+            code = exc.code
+        out, err = capfd.readouterr()
+        return _Run(code, out, err)
+    return run
+
+
 def one_line_error(r, match=None):
     lines = r.stderr.strip().splitlines()
     assert r.returncode != 0, r.stdout
@@ -348,42 +374,44 @@ def square_csv(tmp_path):
     (["--scheme", "L", "--levels", "1000000000"], "over the cap"),
     (["--scheme", "L", "--levels", "35"], "memory budget"),
 ])
-def test_cli_caps_are_one_line(square_csv, tmp_path, args, match):
-    r = subdiv("refine", *args, square_csv, "-o", tmp_path / "o.csv")
+def test_cli_caps_are_one_line(square_csv, tmp_path, args, match, cli_run):
+    r = cli_run("refine", *args, square_csv, "-o", tmp_path / "o.csv")
     one_line_error(r, match)
 
 
 @pytest.mark.parametrize("out,match", [("/dev/full", "must end in"), ("", "must end in"),
                                        ("DIR/x.csv", "does not exist"),
                                        ("folder.csv", "folder")])
-def test_cli_output_paths(square_csv, tmp_path, out, match):
+def test_cli_output_paths(square_csv, tmp_path, out, match, cli_run):
     (tmp_path / "folder.csv").mkdir()
-    r = subdiv("refine", "--scheme", "L", "--k", "1", square_csv, "-o", out, cwd=tmp_path)
+    r = cli_run("refine", "--scheme", "L", "--k", "1", square_csv, "-o", out, cwd=tmp_path)
     one_line_error(r, match)
     assert Path("/dev/full").is_char_device()
 
 
-def test_cli_analyze_limits(tmp_path):
-    one_line_error(subdiv("analyze", "shrinkage", "--polygon", "1000000000"), "over the cap")
-    one_line_error(subdiv("analyze", "holder", "--scheme", "L", "--k", "2000"), "over the cap")
-    r = subdiv("analyze", "holder", "--scheme", "C", "--k", "60", env={"SUBDIV_TIME_BUDGET": "3"}, timeout=60)
+def test_cli_analyze_limits(tmp_path, cli_run):
+    one_line_error(cli_run("analyze", "shrinkage", "--polygon", "1000000000"), "over the cap")
+    one_line_error(cli_run("analyze", "holder", "--scheme", "L", "--k", "2000"), "over the cap")
+    r = cli_run("analyze", "holder", "--scheme", "C", "--k", "60", env={"SUBDIV_TIME_BUDGET": "3"})
     one_line_error(r, "time budget of 3 s")
-    r = subdiv("analyze", "holder", "--scheme", "DD", "--n", "16", "--k", "30")
-    one_line_error(r, "difference matrices")
+    r = cli_run("analyze", "holder", "--scheme", "DD", "--n", "16", "--k", "30")
+    one_line_error(r, "symbol coefficients")
+    r = cli_run("analyze", "holder", "--scheme", "DD", "--n", "16", "--k", "8", env={"SUBDIV_TIME_BUDGET": "60"})
+    one_line_error(r, "270 x 270 difference matrices")
     (tmp_path / "file").write_text("x")
-    one_line_error(subdiv("figures", "--out", tmp_path / "file", "--only", "glr-table1"), "not a folder")
+    one_line_error(cli_run("figures", "--out", tmp_path / "file", "--only", "glr-table1"), "not a folder")
 
 
-def test_cli_render_limits(tmp_path):
+def test_cli_render_limits(tmp_path, cli_run):
     s = tmp_path / "s.json"
     s.write_text(session_text())
     (tmp_path / "DIR").mkdir()
     for size, match in (("100000x100000", "between 1x1"), ("0x0", "between 1x1"), ("8000x8000", "limit")):
-        one_line_error(subdiv("render", s, "-o", tmp_path / "r.png", "--size", size, env={
+        one_line_error(cli_run("render", s, "-o", tmp_path / "r.png", "--size", size, env={
             "SUBDIV_MEMORY_BUDGET": str(2 ** 30)}), match)
-    one_line_error(subdiv("render", s, "-o", tmp_path / "DIR", "--size", "64x64"), "must end in .png")
-    one_line_error(subdiv("render", s, "-o", "/dev/full", "--size", "64x64"), "must end in .png")
-    one_line_error(subdiv("render", s, "-o", "", "--size", "64x64"), "must end in .png")
+    one_line_error(cli_run("render", s, "-o", tmp_path / "DIR", "--size", "64x64"), "must end in .png")
+    one_line_error(cli_run("render", s, "-o", "/dev/full", "--size", "64x64"), "must end in .png")
+    one_line_error(cli_run("render", s, "-o", "", "--size", "64x64"), "must end in .png")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["DIR", "s.json"]
 
 
