@@ -65,6 +65,24 @@ def difference_matrices(r) -> list:
     return out
 
 
+#: largest difference matrices (N x N) the regularity analysis builds, and the longest symbol it factors
+#: in exact rational arithmetic (docs/limits.md)
+MAX_MATRIX = 256
+MAX_SYMBOL = 512
+
+
+def check_matrix_size(N: int, max_len: int, s, what: str = "difference matrices", cap: int = MAX_MATRIX):
+    """Refuse before any work when the products of length <= max_len of two N x N matrices would not fit
+    the memory budget, or N is over the cap (the polytope's LPs, or the exact factoring, take hours)."""
+    from subdivstudio.schemes import memory_budget
+    need = 2 ** (max_len + 1) * N * N * 8
+    if N > cap or need > memory_budget():
+        size = (f"{N} x {N} {what} (about {need / 2**20:.0f} MiB for products up to length {max_len})"
+                if max_len else f"{N + 1} {what}")
+        raise ValueError(f"Hölder regularity of {s!r} needs {size}; the limit is {cap} "
+                         "within the memory budget (see docs/limits.md)")
+
+
 def theorem7_bound(k: int) -> float:
     """k + 4 - log2(3 (3/2)^k + 1): Theorem 7's lower bound for the C-scheme with k stages."""
     return k + 4 - log2(3 * 1.5 ** k + 1)
@@ -91,6 +109,8 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     ``progress(fraction, message)`` is called as the work proceeds; ``cancel()`` returning True stops it
     with :class:`subdivstudio.analysis.progress.Cancelled`."""
     require_linear(s, "Hölder regularity")
+    if not is_global(s):
+        check_matrix_size(len(s.symbol()) - 1, 0, s, "symbol coefficients", MAX_SYMBOL)
     m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
     notes = []
     if is_global(s):
@@ -102,6 +122,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     if len(r) == 1:
         val = m - log2(abs(r.coeffs[0]))
         return Holder(val, val, m, "exact: r(z) is a constant", True, one, val, rioul_L, t7, (), notes)
+    check_matrix_size(len(r) - 1, max_len, s)
     T = difference_matrices(r)
     pb = product_bounds(T, max_len=max_len, progress=progress, cancel=cancel)
     upper = m - log2(pb.rho_low)

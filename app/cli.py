@@ -7,6 +7,7 @@ JSON; ``-`` is stdin/stdout for ``refine``; every failure is one line on stderr 
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import os
 import sys
@@ -106,6 +107,7 @@ def _refined_json(s, a, closed, Q) -> str:
 def cmd_refine(a) -> int:
     from subdivstudio import schemes
     from .session_io import read_points_csv, write_points_csv, points_csv, write_vtp, atomic_write
+    from .fileio import check_target
     to_stdout = a.output == "-"
     fmt = a.format or ("csv" if to_stdout else Path(a.output).suffix.lstrip(".").lower())
     if fmt not in ("csv", "vtp", "json"):
@@ -113,7 +115,7 @@ def cmd_refine(a) -> int:
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
     if not to_stdout:
-        _writable(a.output)
+        check_target(a.output)                    # before any work: a folder, /dev/full, no folder ...
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
@@ -129,7 +131,7 @@ def cmd_refine(a) -> int:
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
         write_vtp(out, Q, closed, scal)
     else:
-        atomic_write(out, _refined_json(s, a, closed, Q))
+        atomic_write(out, _refined_json(s, a, closed, Q), verify=json.loads)
     print(f"{len(P)} -> {len(Q)} points, written to {out}")
     return 0
 
@@ -153,7 +155,7 @@ def cmd_analyze(a) -> int:
         s = schemes.make(a.scheme, **_params(a, k))
         row = {"scheme": s.name, "params": s.params}
         if a.what == "holder":
-            row.update(regularity.holder(s).as_dict())
+            row.update(regularity.holder(s, cancel=_deadline(f"holder of {s!r}")).as_dict())
         elif a.what == "support":
             row.update({"support": basis.support_width(s),
                         **{f"sigma({t})": basis.effective_support(s, t) for t in (0.001, 0.01, 0.1)}})
@@ -172,12 +174,10 @@ def cmd_analyze(a) -> int:
 
 
 def _writable(path) -> None:
-    """Fail before the work, not after it: the folder of ``path`` must exist and be writable."""
-    folder = Path(path).resolve().parent
-    if not folder.is_dir():
-        raise ValueError(f"cannot write {path}: no folder {folder}")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"cannot write {path}: the folder {folder} is not writable")
+    """Fail before the work, not after it: an empty name, a folder, a device, a missing or read-only
+    folder (fileio.check_target)."""
+    from .fileio import check_target
+    check_target(path)
 
 
 def _written(path) -> None:
@@ -192,6 +192,27 @@ def cmd_figures(a) -> int:
         _written(p)
     print(f"wrote {len(paths)} files to {a.out}")
     return 0
+
+
+#: seconds an analysis may run from the command line (SUBDIV_TIME_BUDGET overrides; docs/limits.md)
+TIME_BUDGET = 120.0
+
+
+def _deadline(what: str):
+    """A cancel callback that stops an analysis with a clear message once the time budget is spent."""
+    import time
+    try:
+        budget = float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
+    except ValueError:
+        budget = TIME_BUDGET
+    end = time.monotonic() + budget
+
+    def cancel():
+        if time.monotonic() > end:
+            raise TimeoutError(f"{what} did not finish within the time budget of {budget:g} s "
+                               "(SUBDIV_TIME_BUDGET); try a shorter scheme")
+        return False
+    return cancel
 
 
 def cmd_render(a) -> int:
@@ -257,6 +278,8 @@ def main(argv=None) -> int:
         return _fail(str(exc))
     except OSError as exc:
         return _fail(_os_message(exc))
+    except MemoryError:
+        return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
     except ImportError as exc:
         msg = missing_extra(exc, f"`subdiv {a.command}`")
         LOG.debug("import failed", exc_info=True)

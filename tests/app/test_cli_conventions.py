@@ -107,10 +107,10 @@ def test_refine_outputs_get_the_umask(tmp_path):
 
 def test_failures_are_one_line(tmp_path):
     (tmp_path / "in.csv").write_text("0,0\n1,0\n1,1\n")
-    assert "no folder" in one_line(subdiv("refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "no" / "o.csv"))
+    assert "does not exist" in one_line(subdiv("refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "no" / "o.csv"))
     assert "must end in .csv" in one_line(subdiv("refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.txt"))
     assert "cannot read" in one_line(subdiv("studio", tmp_path / "missing.json", "--screenshot", tmp_path / "s.png"))
-    assert "no folder" in one_line(subdiv("render", subdivstudio.app.session_io.DEFAULT_SESSION, "-o",
+    assert "does not exist" in one_line(subdiv("render", subdivstudio.app.session_io.DEFAULT_SESSION, "-o",
                                           tmp_path / "no" / "v.png"))
     assert "invalid choice" in one_line(subdiv("analyze", "holdr"), code=2)
 
@@ -151,7 +151,7 @@ def test_without_the_app_extra_the_engine_works_and_the_rest_names_the_extra(tmp
     r = subdiv("refine", "--scheme", "C", "--k", 1, "--levels", 3, tmp_path / "in.csv", "-o", tmp_path / "o.json",
                pre=BLOCK_APP)
     assert r.returncode == 0 and len(strict((tmp_path / "o.json").read_text())["points"]) == 32
-    for args, missing in ((["refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.vtp"], "'pyvista'"),
+    for args, missing in ((["refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.vtp"], "'vtk'"),
                           (["figures", "--out", tmp_path / "f", "--only", "glr-fig2"], "'matplotlib'")):
         line = one_line(subdiv(*args, pre=BLOCK_APP))
         assert "pip install 'subdivision-studio[app]'" in line and missing in line, line

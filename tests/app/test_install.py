@@ -190,7 +190,7 @@ def test_studio_failures_exit_nonzero(app_env, user_dir, tmp_path_factory):
     one_error_line(app_env.subdiv("studio", "missing.json", "--screenshot", "s.png", cwd=user_dir, check=False),
                    "cannot read missing.json")
     one_error_line(app_env.subdiv("studio", "--screenshot", "no/such/folder/s.png", cwd=user_dir, check=False),
-                   "no folder")
+                   "does not exist")
     runtime = tmp_path_factory.mktemp("xdg-runtime")
     runtime.chmod(0o700)                               # else Qt says on stderr that it made one
     r = app_env.subdiv("studio", "--screenshot", "shot.unknown-format", cwd=user_dir, check=False,
