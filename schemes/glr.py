@@ -106,9 +106,13 @@ class LinearLRScheme(LRScheme):
         return driver.step_open(self.S, self.k, F)[0]
 
     def _step_closed(self, F):
-        if kernels.usable():
-            return kernels.polyphase_periodic(F, self._even, self._odd)
         return self.numpy_step_closed(F)
+
+    def _subdivide_closed(self, F, levels, tick=None):
+        """All levels at once by the fused polyphase kernel (:mod:`schemes.fused`) when it is available,
+        else level by level in numpy."""
+        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
+        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
 
     def numpy_step_closed(self, F):
         out = np.empty((2 * len(F),) + F.shape[1:])
@@ -123,9 +127,11 @@ class KappaScheme(LRScheme):
     dims = (2, 3)
 
     def _step_closed(self, F):
-        if kernels.usable():
-            return kernels.kappa_step_closed(F, self.k)
         return driver.step_closed(self.S, self.k, F)
+
+    def _subdivide_closed(self, F, levels, tick=None):
+        Q = kernels.kappa_subdivide_closed(F, self.k, levels, tick) if levels else None
+        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
 
     def _begin(self, F, closed):
         validate.no_coincident(F, closed, self.label())

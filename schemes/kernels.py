@@ -1,166 +1,82 @@
-"""Compiled kernels for the hot closed-polygon paths (numba, cached on disk).  Optional: without numba,
-or with SUBDIV_NO_NUMBA=1, the engine uses its numpy forms.  Tests check both give the same points to
-1e-12."""
+"""Compiled kernels for closed polygons: several levels fused block by block (:mod:`schemes.fused`),
+compiled safely (:mod:`schemes.jit`, ``docs/kernels.md``).  Optional: without numba, with
+``SUBDIV_NO_NUMBA=1``, or when a kernel cannot be built, the engine uses its numpy forms, which the tests
+hold the kernels to (1e-12)."""
 from __future__ import annotations
-
-import os
 
 import numpy as np
 
-try:
-    if os.environ.get("SUBDIV_NO_NUMBA"):
-        raise ImportError("disabled by SUBDIV_NO_NUMBA")
-    import numba
-    _jit = numba.njit(cache=True, nogil=True)
-    _pjit = numba.njit(cache=True, nogil=True, parallel=True)
-    # the kappa kernels: branch-free arithmetic that LLVM may reorder and vectorise (inputs are finite,
-    # validated before; results agree with the numpy form to ~1e-14)
-    _fjit = numba.njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
-    _pfjit = numba.njit(cache=True, nogil=True, parallel=True, fastmath=True, error_model="numpy")
-    _prange = numba.prange
-    AVAILABLE = True
-except ImportError:                     # pragma: no cover - depends on the installation
-    numba = None
-    AVAILABLE = False
+from . import fused, jit
+from .jit import AVAILABLE, cache_dir, freeze
 
-    def _jit(f):
-        return f
+__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "freeze", "usable", "warm_up", "status",
+           "linear_subdivide_closed", "kappa_subdivide_closed"]
 
-    _pjit = _fjit = _pfjit = _jit
-    _prange = range
+BLOCK = 4096                # output rows per block: every coarser level of a block stays in L1/L2
+
+_I, _F1, _F2 = "int64", "float64[::1]", "float64[:, ::1]"
+LINEAR = jit.Kernel(fused.polyphase_levels,
+                    f"void({_F2}, {_F1}, {_I}, {_F1}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})")
+KAPPA = jit.Kernel(fused.kappa_levels, f"void({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})",
+                   fastmath=True, error_model="numpy")
+_KERNELS = {"linear": LINEAR, "kappa": KAPPA}
 
 
-_ready = True     # False while a background warm-up compiles the kernels (the studio's start)
+def warm_up() -> dict:
+    """Compile (or load from the cache) every kernel now, in the calling thread; returns :func:`status`.
+    The studio calls it before it creates any window, then :func:`freeze`."""
+    for kern in _KERNELS.values():
+        kern.get()
+    return status()
 
 
 def usable() -> bool:
-    """Whether the compiled kernels are available and compiled (else the numpy forms are used)."""
-    return AVAILABLE and _ready
+    """Whether every kernel is compiled (else the engine uses the numpy forms where one is missing)."""
+    return all(kern.state == "ready" for kern in _KERNELS.values())
 
 
-def warm_up() -> None:
-    """Compile (or load from the disk cache) every kernel on tiny inputs."""
-    global _ready
-    if AVAILABLE:
-        P = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
-        polyphase_periodic(P, (np.array([0.5, 0.5]), 0), (np.array([0.5, 0.5]), 0))
-        kappa_step_closed(P, 1)
-    _ready = True
+def status() -> dict:
+    """What is in use: per kernel "ready (cache)", "ready (compiled)", "cold" or "off"; the cache dir."""
+    out = {name: kern.state + (f" ({kern.source})" if kern.state == "ready" else "")
+           for name, kern in _KERNELS.items()}
+    out["cache"] = str(cache_dir()) if AVAILABLE else None
+    out["frozen"] = jit.frozen()
+    return out
 
 
-def start_background_warm_up():
-    """Compile the kernels off the calling (GUI) thread; until then the engine uses numpy.  The first run
-    on a machine compiles for about 3 s; later runs load the cache in a fraction of a second."""
-    global _ready
-    if not AVAILABLE:
+def _run(kern, args, n_out: int, levels: int, tick):
+    """Call the kernel on the output rows in one piece, or in ``levels`` pieces with tick(i) after
+    piece i (progress and cancel for long requests: i/levels of the output is done)."""
+    parts = levels if tick is not None else 1
+    edges = [min(n_out, n_out * i // parts // BLOCK * BLOCK) for i in range(parts)] + [n_out]
+    for i in range(parts):
+        if edges[i + 1] > edges[i]:
+            kern(*args(edges[i], edges[i + 1]))
+        if tick is not None:
+            tick(i + 1)
+
+
+def linear_subdivide_closed(F, even, odd, levels: int, tick=None):
+    """``levels`` steps ``(T f)_{2q+e} = sum_t w_e[t] f_{q - r_e - t}`` of the closed polygon F (n, d);
+    ``even``/``odd`` are (w_e, r_e).  None if the kernel is not available (use the numpy form)."""
+    kern = LINEAR.get()
+    if kern is None:
         return None
-    import threading
-    _ready = False
-    t = threading.Thread(target=warm_up, name="subdiv-kernels", daemon=True)
-    t.start()
-    return t
-
-
-@_pjit
-def _phase(Fp, w, shift, n, out, col, phase):
-    """out[2q + phase, col] = sum_t w[t] Fp[q + shift - t] (Fp: one padded coordinate)."""
-    for q in _prange(n):
-        acc = 0.0
-        base = q + shift
-        for t in range(w.size):
-            acc += w[t] * Fp[base - t]
-        out[2 * q + phase, col] = acc
-
-
-@_jit
-def _polyphase(FT, we, re, wo, ro, pad):
-    d, n = FT.shape
-    out = np.empty((2 * n, d))
-    Fp = np.empty(n + 2 * pad)
-    for c in range(d):
-        for i in range(n + 2 * pad):
-            Fp[i] = FT[c, (i - pad) % n]
-        _phase(Fp, we, pad - re, n, out, c, 0)
-        _phase(Fp, wo, pad - ro, n, out, c, 1)
+    X0 = np.ascontiguousarray(np.asarray(F, dtype=float).T)
+    we, wo = np.ascontiguousarray(even[0], dtype=float), np.ascontiguousarray(odd[0], dtype=float)
+    re, ro = int(even[1]), int(odd[1])
+    out = np.empty((X0.shape[1] << levels, X0.shape[0]))
+    _run(kern, lambda a, b: (X0, we, re, wo, ro, levels, a, b, out, BLOCK), len(out), levels, tick)
     return out
 
 
-def polyphase_periodic(F, even, odd):
-    """(T f)_{2q+e} = sum_t w_e[t] f_{q - r_e - t} on a closed polygon."""
-    we, re = np.asarray(even[0], float), int(even[1])
-    wo, ro = np.asarray(odd[0], float), int(odd[1])
-    pad = max(abs(re) + we.size, abs(ro) + wo.size) + 1
-    return _polyphase(np.ascontiguousarray(np.asarray(F, dtype=float).T), we, re, wo, ro, pad)
-
-
-_TINY = 1e-300
-
-
-@_fjit
-def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
-    """S_kappa at one point, branch-free: a sine whose chord vanishes counts as 0 (its cross product is
-    0 too), as in the numpy form."""
-    x0, x1, y0, y1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
-    sa = (x0 * y1 - x1 * y0) / max(np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1)), _TINY)
-    x0, x1, y0, y1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
-    sb = (x0 * y1 - x1 * y0) / max(np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1)), _TINY)
-    s = min(1.0, max(-1.0, 0.5 * (sa + sb)))
-    h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
-    return 0.5 * (b0 + c0) - h * (c1 - b1), 0.5 * (b1 + c1) + h * (c0 - b0)
-
-
-@_fjit
-def _refined(F, r, n):
-    """Point r of Z(F, S_kappa F) (indices of the refined polygon taken modulo 2n)."""
-    r = r % (2 * n)
-    i = r // 2
-    if r % 2 == 0:
-        return F[i, 0], F[i, 1]
-    a, c, e = (i - 1) % n, (i + 1) % n, (i + 2) % n
-    return _kappa_point(F[a, 0], F[a, 1], F[i, 0], F[i, 1], F[c, 0], F[c, 1], F[e, 0], F[e, 1])
-
-
-BLOCK = 4096
-
-
-@_fjit
-def _kappa_stage_soa(x, y, u, v, count):
-    """One S_kappa stage on a block held as separate x and y arrays (contiguous loads: vectorisable)."""
-    for j in range(count):
-        u[j], v[j] = _kappa_point(x[j], y[j], x[j + 1], y[j + 1], x[j + 2], y[j + 2], x[j + 3], y[j + 3])
-
-
-@_pfjit
-def _kappa_step_blocked(F, k):
-    """T F = S_kappa^k Z(F, S_kappa F), computed block by block: each block of the output is refined and
-    smoothed k times in small buffers (a halo of k points before and 2k after it), so the k stages cost
-    one pass over memory instead of k, and the stage loop runs on contiguous x and y arrays."""
-    n = F.shape[0]
-    N = 2 * n
-    nblocks = (N + BLOCK - 1) // BLOCK
-    out = np.empty((N, 2))
-    for b in _prange(nblocks):
-        start = b * BLOCK
-        end = min(start + BLOCK, N)
-        m = end - start + 3 * k
-        x = np.empty(m)
-        y = np.empty(m)
-        u = np.empty(m)
-        v = np.empty(m)
-        for j in range(m):
-            x[j], y[j] = _refined(F, start - k + j, n)
-        length = m
-        for _ in range(k):
-            _kappa_stage_soa(x, y, u, v, length - 3)
-            x, u = u, x
-            y, v = v, y
-            length -= 3
-        for j in range(end - start):
-            out[start + j, 0] = x[j]
-            out[start + j, 1] = y[j]
+def kappa_subdivide_closed(F, k: int, levels: int, tick=None):
+    """``levels`` steps of the kappa-scheme with k stages on the closed planar polygon F (n, 2); None if
+    the kernel is not available."""
+    kern = KAPPA.get()
+    if kern is None:
+        return None
+    F = np.ascontiguousarray(F, dtype=float)
+    out = np.empty((len(F) << levels, 2))
+    _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK), len(out), levels, tick)
     return out
-
-
-def kappa_step_closed(F, k):
-    """T F = S_kappa^k Z(F, S_kappa F) on a closed planar polygon (any n >= 3: indices wrap)."""
-    return _kappa_step_blocked(np.ascontiguousarray(F, dtype=float), int(k))

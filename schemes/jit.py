@@ -1,0 +1,223 @@
+"""How the compiled kernels are built, safely (the reasons are in ``docs/kernels.md``).
+
+- numba is optional: without it, with ``SUBDIV_NO_NUMBA=1`` or ``NUMBA_DISABLE_JIT=1``, :data:`AVAILABLE`
+  is False and the engine uses its numpy forms.
+- Nothing is parallel: no ``parallel=True``, no ``prange``, no threading layer.  The thread count
+  (``NUMBA_NUM_THREADS``) and layer (``NUMBA_THREADING_LAYER``) play no part, and the kernels are ``nogil``
+  so that two threads can run them at once.
+- Each hot path is one :class:`Kernel` with one explicit signature, compiled on first use under a lock
+  (one thread compiles, the others wait), or all at once by :func:`warm_up`; after :func:`freeze` nothing
+  is compiled any more (the studio freezes before it opens its first OpenGL context).
+- The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or
+  ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
+  package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
+  directory only ever holds one entry per kernel: whatever concurrent writers race to write is the same.
+  numba writes each file to a temporary name and renames it; compiling and writing hold an advisory file
+  lock (``flock``), so processes starting together compile once and the others load the result.  A
+  directory that cannot be written, a lock that cannot be had in time or a cache that fails to load means
+  compiling without the cache; a kernel that cannot be compiled means the numpy form.
+"""
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import sys
+import threading
+import time
+import warnings
+from pathlib import Path
+
+try:
+    if os.environ.get("SUBDIV_NO_NUMBA") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        raise ImportError("disabled by SUBDIV_NO_NUMBA / NUMBA_DISABLE_JIT")
+    import numba
+    from numba.core import caching
+    AVAILABLE = True
+except Exception:                         # noqa: BLE001 - any failure to import means: numpy forms
+    numba = caching = None
+    AVAILABLE = False
+
+LOCK_TIMEOUT = 120.0                      # seconds to wait for another process's compile, then go alone
+_HERE = Path(__file__).resolve().parent
+_SOURCES = ("jit.py", "fused.py", "kernels.py")       # the files whose contents name the cache directory
+_lock = threading.RLock()
+_frozen = False
+
+
+def helper(**flags):
+    """Decorator for a function a kernel calls: numba-compiled with the kernel (never parallel, never
+    cached on its own); the plain function without numba."""
+    def wrap(f):
+        return numba.njit(nogil=True, **flags)(f) if AVAILABLE else f
+    return wrap
+
+
+# the cache directory ----------------------------------------------------------------------------------
+
+def _tag() -> str:
+    import platform
+    try:
+        from numba.core.registry import cpu_target
+        cpu = repr(cpu_target.target_context.codegen().magic_tuple())
+    except Exception:                     # noqa: BLE001
+        cpu = platform.machine() + platform.processor()
+    try:
+        version = sys.modules["subdivstudio"].__version__
+    except (KeyError, AttributeError):
+        version = "0"
+    h = hashlib.sha256()
+    for name in _SOURCES:
+        h.update((_HERE / name).read_bytes())
+    flags = [os.environ.get(v, "") for v in ("NUMBA_OPT", "NUMBA_BOUNDSCHECK", "NUMBA_DEBUGINFO",
+                                             "NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NUMBA_FASTMATH")]
+    h.update(repr((cpu, flags)).encode())
+    py = f"py{sys.version_info[0]}{sys.version_info[1]}"
+    return f"{version}-numba{numba.__version__}-{py}-{h.hexdigest()[:16]}"
+
+
+def cache_dir() -> Path | None:
+    """The directory the kernels are cached in, or None (no numba, or ``SUBDIV_KERNEL_CACHE=off``)."""
+    if not AVAILABLE:
+        return None
+    env = os.environ.get("SUBDIV_KERNEL_CACHE")
+    if env is not None and env.strip().lower() in ("", "0", "off", "no", "none"):
+        return None
+    if env:
+        base = Path(env).expanduser()
+    else:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "subdivstudio"
+    return base / _tag()
+
+
+def _writable(path: Path) -> bool:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / f".probe-{os.getpid()}-{threading.get_ident()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+        return True
+    except OSError:
+        return False
+
+
+if AVAILABLE:
+    class _Locator(caching._CacheLocator):
+        """Everything in one versioned directory; the source stamp is the sources' content hash."""
+
+        def __init__(self, py_func, path: Path):
+            self._py_file = str(_HERE / "fused.py")
+            self._lineno = py_func.__code__.co_firstlineno
+            self._path = str(path)
+
+        def get_cache_path(self):
+            return self._path
+
+        def get_source_stamp(self):
+            return self._path
+
+        def get_disambiguator(self):
+            return str(self._lineno)
+
+    class _Impl(caching.CompileResultCacheImpl):
+        def __init__(self, py_func, path):              # noqa: D401 - numba's locator search bypassed
+            self._lineno = py_func.__code__.co_firstlineno
+            self._locator = _Locator(py_func, path)
+            abiflags = getattr(sys, "abiflags", "")
+            self._filename_base = self.get_filename_base(f"fused.{py_func.__qualname__}", abiflags)
+
+    class _Cache(caching.FunctionCache):
+        def __init__(self, py_func, path):              # as numba's Cache.__init__, with our locator
+            self._name = repr(py_func)
+            self._py_func = py_func
+            self._impl = _Impl(py_func, path)
+            self._cache_path = str(path)
+            self._cache_file = caching.IndexDataCacheFile(
+                cache_path=self._cache_path, filename_base=self._impl.filename_base,
+                source_stamp=self._impl.locator.get_source_stamp())
+            self.enable()
+
+
+@contextlib.contextmanager
+def _file_lock(path: Path | None):
+    """Hold ``path/.lock`` exclusively (yields True), or yield False if there is no directory, no flock, or
+    it is not had within LOCK_TIMEOUT.  A killed holder releases it (the kernel closes its files)."""
+    if path is None:
+        yield False
+        return
+    try:
+        import fcntl
+        fd = os.open(path / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    except (ImportError, OSError):
+        yield False
+        return
+    try:
+        deadline = time.monotonic() + LOCK_TIMEOUT
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    yield False
+                    return
+                time.sleep(0.05)
+        try:
+            yield True
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
+
+
+class Kernel:
+    """One compiled kernel: a plain Python function, its numba flags and its one signature."""
+
+    def __init__(self, py_func, signature: str, **flags):
+        self.py_func, self.signature, self.flags = py_func, signature, flags
+        self.state = "cold" if AVAILABLE else "off"     # cold -> ready | off
+        self.source = None                              # "cache" or "compiled" once ready
+        self._dispatcher = None
+
+    def get(self):
+        """The compiled kernel, compiling it now if allowed; None means: use the numpy form."""
+        if self.state == "cold" and not _frozen:
+            with _lock:
+                if self.state == "cold" and not _frozen:
+                    self._build()
+        return self._dispatcher if self.state == "ready" else None
+
+    def _build(self):
+        path = cache_dir()
+        if path is not None and not _writable(path):
+            path = None
+        try:
+            with _file_lock(path) as locked:
+                d = numba.njit(nogil=True, **self.flags)(self.py_func)
+                if locked:
+                    d._cache = _Cache(self.py_func, path)
+                try:
+                    d.compile(self.signature)
+                except Exception:                       # noqa: BLE001 - a bad cache entry: compile anew
+                    if not locked:
+                        raise
+                    d = numba.njit(nogil=True, **self.flags)(self.py_func)
+                    d.compile(self.signature)
+                hits = sum(getattr(d, "_cache_hits", {}).values())
+            d.disable_compile()                         # a call with other types raises, never compiles
+            self._dispatcher, self.state = d, "ready"
+            self.source = "cache" if hits else "compiled"
+        except Exception as exc:                        # noqa: BLE001 - numpy form instead
+            self.state = "off"
+            warnings.warn(f"subdivstudio: kernel {self.py_func.__name__} unavailable ({exc}); "
+                          "using the numpy form", RuntimeWarning, stacklevel=3)
+
+
+def freeze() -> None:
+    """No compiling from now on: kernels not compiled yet stay on their numpy forms in this process."""
+    global _frozen
+    _frozen = True
+
+
+def frozen() -> bool:
+    return _frozen
