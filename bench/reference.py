@@ -47,12 +47,31 @@ def kappa_subdivide(P, k, levels):
     return F
 
 
-def copy_floor(P, k, levels):
-    """Copy the bytes of every stage once: the memory-traffic floor of any stage-by-stage scheme."""
+def upfirdn_subdivide(P, tau, levels):
+    """What a user would reach for: ``scipy.signal.upfirdn`` with the step's mask (``tau`` the response
+    Laurent polynomial, ``(T f)_i = sum_p tau_{i-2p} f_p``), one level at a time, periodic padding."""
+    from scipy.signal import upfirdn
+    c, o = tau.coeffs, tau.offset
+    F = np.asarray(P, float)
+    pad = (len(c) + abs(o)) // 2 + 2
+    for _ in range(levels):
+        n = len(F)
+        y = upfirdn(c, F[np.arange(-pad, n + pad) % n], up=2, axis=0)
+        F = y[2 * pad - o:2 * pad - o + 2 * n]
+    return F
+
+
+def output_floor(P, levels):
+    """The true floor of a level-by-level refinement: allocate each level's output and write it once."""
     F = np.asarray(P, float)
     for _ in range(levels):
-        G = np.repeat(F, 2, axis=0)
-        for _ in range(k):
-            G = G.copy()
+        G = np.empty((2 * len(F), F.shape[1]))
+        G[0::2] = F
+        G[1::2] = F
         F = G
     return F
+
+
+def final_floor(P, levels):
+    """Allocate the final output alone and write it once (the floor of a scheme that fuses its levels)."""
+    return np.repeat(np.asarray(P, float), 2 ** levels, axis=0)

@@ -6,8 +6,10 @@
   (``NUMBA_NUM_THREADS``) and layer (``NUMBA_THREADING_LAYER``) play no part, and the kernels are ``nogil``
   so that two threads can run them at once.
 - Each hot path is one :class:`Kernel` with one explicit signature, compiled on first use under a lock
-  (one thread compiles, the others wait), or all at once by :func:`warm_up`; after :func:`freeze` nothing
-  is compiled any more (the studio freezes before it opens its first OpenGL context).
+  (one thread compiles, the others wait), or all at once by ``kernels.warm_up``; after :func:`freeze`
+  nothing is compiled any more (the studio warms up and freezes before its first OpenGL context).  A
+  thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
+  form until the kernel exists.
 - The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or
   ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
   package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
@@ -181,7 +183,7 @@ class Kernel:
 
     def get(self):
         """The compiled kernel, compiling it now if allowed; None means: use the numpy form."""
-        if self.state == "cold" and not _frozen:
+        if self.state == "cold" and not _frozen and may_compile_here():
             with _lock:
                 if self.state == "cold" and not _frozen:
                     self._build()
@@ -198,10 +200,14 @@ class Kernel:
                     d._cache = _Cache(self.py_func, path)
                 try:
                     d.compile(self.signature)
-                except Exception:                       # noqa: BLE001 - a bad cache entry: compile anew
+                except Exception:                       # noqa: BLE001 - an unreadable entry: compile anew
                     if not locked:
                         raise
                     d = numba.njit(nogil=True, **self.flags)(self.py_func)
+                    with contextlib.suppress(Exception):
+                        cache = _Cache(self.py_func, path)
+                        cache.flush()                   # an empty index: the entry is written afresh
+                        d._cache = cache
                     d.compile(self.signature)
                 hits = sum(getattr(d, "_cache_hits", {}).values())
             d.disable_compile()                         # a call with other types raises, never compiles
@@ -211,6 +217,17 @@ class Kernel:
             self.state = "off"
             warnings.warn(f"subdivstudio: kernel {self.py_func.__name__} unavailable ({exc}); "
                           "using the numpy form", RuntimeWarning, stacklevel=3)
+
+
+_GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")
+
+
+def may_compile_here() -> bool:
+    """Compiling is allowed in the main thread, and in other threads of a process that has loaded no
+    OpenGL / GUI toolkit: never beside a render running in another thread (docs/kernels.md)."""
+    if threading.current_thread() is threading.main_thread():
+        return True
+    return not any(name in sys.modules for name in _GUI_MODULES)
 
 
 def freeze() -> None:

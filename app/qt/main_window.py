@@ -472,7 +472,8 @@ def install_excepthook(win):
 
 def run(session_path=None, screenshot=None) -> int:
     from subdivstudio.schemes import kernels
-    kernels.start_background_warm_up()          # no compile pause at start; numpy until it is done
+    kernels.warm_up()     # compiled (or loaded from the cache) now, before any OpenGL context exists,
+    kernels.freeze()      # and never while the window renders (docs/kernels.md)
     app = QApplication.instance() or QApplication(sys.argv[:1])
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)

@@ -1,0 +1,154 @@
+"""The ways the compiled kernels used to crash, each run in fresh processes (docs/kernels.md): several
+processes starting on a cold cache at once, a process killed in the middle of compiling, a corrupted cache,
+a different thread count or threading layer from one run to the next, an unwritable cache directory and a
+read-only package, two threads refining at once, and the studio starting on a busy machine.  A crash
+shows as a negative return code (-11 SIGSEGV, -6 SIGABRT); every run must also give the numpy forms'
+points to 1e-12.  Not timing tests."""
+import importlib.util
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("numba") is None, reason="numba not installed")
+
+
+def env_for(cache, **extra):
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "SUBDIV_NO_NUMBA"))}
+    env.update(SUBDIV_KERNEL_CACHE=str(cache), PYTHONFAULTHANDLER="1", **extra)
+    return env
+
+
+def start(cache, *args, cwd=ROOT, **extra):
+    return subprocess.Popen([sys.executable, "-m", "tests.schemes.kernel_worker", *args], cwd=cwd,
+                            env=env_for(cache, **extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def finish(proc, used=("linear", "kappa"), timeout=180):
+    out, err = proc.communicate(timeout=timeout)
+    assert proc.returncode == 0, f"worker exited with {proc.returncode}:\n{err[-3000:]}"
+    report = json.loads(out.strip().splitlines()[-1])
+    assert report["results"] > 0 and report["max_error"] < 1e-12, report
+    assert all(report["status"][name].startswith("ready") for name in used), report
+    return report
+
+
+def cache_files(cache):
+    return sorted(p for p in Path(cache).rglob("*") if p.suffix in (".nbi", ".nbc"))
+
+
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("kernel-cache")
+
+
+def test_processes_starting_together_on_a_cold_cache(shared_cache):
+    """Three processes, two threads each, on an empty cache: one compiles, the others wait for its lock
+    and load what it wrote (or compile themselves); none crashes, all agree with numpy."""
+    procs = [start(shared_cache) for _ in range(3)]
+    reports = [finish(p) for p in procs]
+    assert len(cache_files(shared_cache)) == 4          # one index and one data file per kernel
+    assert any("cache" in r["status"]["linear"] for r in reports)
+
+
+def test_thread_count_and_threading_layer_change_between_runs(shared_cache):
+    """The cache written by runs with the default thread count serves a run with NUMBA_NUM_THREADS=1 and
+    NUMBA_THREADING_LAYER=workqueue, three threads refining at once (no kernel is parallel)."""
+    finish(start(shared_cache, "--threads", "1"))
+    r = finish(start(shared_cache, "--threads", "3", NUMBA_NUM_THREADS="1", NUMBA_THREADING_LAYER="workqueue"))
+    assert r["status"]["linear"] == "ready (cache)" and r["status"]["kappa"] == "ready (cache)"
+
+
+def test_no_index_leaves_its_buffer(tmp_path):
+    """With numba's bounds checking on, every array access of both kernels is checked (an index outside a
+    buffer would raise IndexError instead of corrupting memory) on tiny and multi-block polygons."""
+    finish(start("off", "--threads", "1", NUMBA_BOUNDSCHECK="1"))
+
+
+def _lock_held(path):
+    import fcntl
+    lock = next(Path(path).rglob(".lock"), None)
+    if lock is None:
+        return False
+    with open(lock, "rb") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return True
+        fcntl.flock(f, fcntl.LOCK_UN)
+        return False
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="kill -9 and flock are POSIX")
+def test_killed_while_compiling_then_corrupted_cache(tmp_path):
+    """kill -9 while a process compiles (it holds the cache lock): the next run works.  Then the cache
+    files are truncated and filled with garbage: the next run compiles anew and rewrites them."""
+    lin = ("linear",)
+    p = start(tmp_path, "--announce", "--only", "linear")
+    assert p.stdout.readline().strip() == "compiling"
+    deadline = time.monotonic() + 60
+    while not _lock_held(tmp_path) and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.5)
+    assert p.poll() is None, "the worker finished before it could be killed"
+    p.send_signal(signal.SIGKILL)
+    p.communicate()
+    assert p.returncode == -signal.SIGKILL
+    finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
+    files = cache_files(tmp_path)
+    assert len(files) == 2
+    for f in files:
+        data = f.read_bytes()
+        f.write_bytes(data[: len(data) // 2] if f.suffix == ".nbc" else os.urandom(64))
+    assert finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)["status"]["linear"] == "ready (compiled)"
+    r = finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
+    assert r["status"]["linear"] == "ready (cache)"            # the broken entry was written afresh
+
+
+def test_read_only_package_and_unwritable_cache(tmp_path):
+    """An installed, read-only package (a copy, write permission removed) and a cache directory that
+    cannot be created (below a regular file): the kernels compile in memory, nothing is written."""
+    pkg = tmp_path / "site" / "subdivstudio"
+    shutil.copytree(ROOT / "subdivstudio", pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    before = sorted(p.relative_to(pkg) for p in pkg.rglob("*"))
+    for p in [pkg, *pkg.rglob("*")]:
+        p.chmod(p.stat().st_mode & ~0o222)
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("")
+    try:
+        p = start(blocker / "cache", "--threads", "1", "--only", "kappa", cwd=tmp_path,
+                  PYTHONPATH=f"{tmp_path / 'site'}{os.pathsep}{ROOT}", PYTHONDONTWRITEBYTECODE="1")
+        r = finish(p, ("kappa",))
+        assert r["status"]["kappa"] == "ready (compiled)"
+        assert sorted(p.relative_to(pkg) for p in pkg.rglob("*")) == before
+        assert r["module"].startswith(str(pkg))
+    finally:
+        for p in [pkg, *pkg.rglob("*")]:
+            p.chmod(p.stat().st_mode | 0o200)
+
+
+@pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (pytest-xvfb provides one)")
+def test_studio_starts_on_a_busy_machine(tmp_path):
+    """Two CPU-bound processes run while the studio starts and takes a screenshot: first on a cold kernel
+    cache (it compiles before its window exists), then on the warm one.  Each start must exit 0."""
+    hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        for i in range(2):
+            shot = tmp_path / f"studio-{i}.png"
+            p = subprocess.run([sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
+                               cwd=ROOT, env=env_for(tmp_path / "cache"), capture_output=True, text=True,
+                               timeout=240)
+            assert p.returncode == 0, f"start {i}: exit {p.returncode}\n{p.stderr[-3000:]}"
+            assert shot.stat().st_size > 10000
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
