@@ -8,7 +8,6 @@ import tracemalloc
 import numpy as np
 
 from subdivstudio import schemes
-from bench import reference
 
 
 def median_time(fn, repeat=5):
@@ -21,25 +20,11 @@ def median_time(fn, repeat=5):
 
 
 def engine():
-    rng = np.random.default_rng(0)
-    t = np.sort(rng.random(512)) * 2 * np.pi
-    P = np.c_[np.cos(t), np.sin(t)] * (1 + 0.1 * rng.random((512, 1)))
-    k, L = 8, 11
-    print(f"closed polygon of 512 points, {L} levels, k = {k}: {512 * 2 ** L:,} output points\n")
-    floor = median_time(lambda: reference.copy_floor(P, k, L))
-    print(f"{'scheme':<22}{'time':>10}{'plain numpy':>14}{'speed-up':>10}{'/ floor':>9}")
-    rows = []
-    for label, s in [("L", schemes.make("L", k=k)), ("C", schemes.make("C", k=k)),
-                     ("DD n=3", schemes.make("DD", n=3, k=k)), ("kappa", schemes.make("kappa", k=k))]:
-        ours = median_time(lambda: s.subdivide(P, levels=L))
-        if s.linear:
-            mask, off = s.smoothing_mask()
-            plain = median_time(lambda: reference.linear_subdivide(P, mask, off, k, L), repeat=3)
-        else:
-            plain = median_time(lambda: reference.kappa_subdivide(P, k, L), repeat=3)
-        rows.append((label, ours, plain))
-        print(f"{label:<22}{ours * 1e3:>8.1f}ms{plain * 1e3:>12.1f}ms{plain / ours:>9.1f}x{ours / floor:>8.1f}x")
-    print(f"{'memory-copy floor':<22}{floor * 1e3:>8.1f}ms")
+    from bench import kernels
+    kernels.run()
+    print()
+    P = kernels.control_polygon()
+    L = kernels.LEVELS
     v = schemes.make("variational", order=3)
     for closed in (True, False):
         base = 2 ** 14 if closed else 2 ** 12
