@@ -115,8 +115,11 @@ _TINY = 1e-300
 
 @helper(fastmath=True, error_model="numpy", inline="always")
 def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
-    """S_kappa between b and c (eq. 14), branch-free: s = (sin alpha + sin beta)/2 over one division, a
-    sine whose vectors vanish counting as 0, as in the numpy form."""
+    """S_kappa between b and c (eq. 14), branch-free, with three square roots and one division: with
+    sin alpha = ca/ra, sin beta = cb/rb and s = (sin alpha + sin beta)/2 = U/D (U = ca rb + cb ra,
+    D = 2 ra rb), s/(1 + sqrt(1 - s^2)) = U/(D + sqrt((D - U)(D + U))).  A sine whose vectors vanish counts
+    as 0, as in the numpy form.  D^2 scales as the 8th power of the edges: the caller scales the polygon
+    by a power of two to magnitudes <= 1 (exact), so it cannot overflow."""
     x0, x1, y0, y1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
     ca = x0 * y1 - x1 * y0
     ra = np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
@@ -128,8 +131,9 @@ def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
     cb = cb if gb else 0.0
     ra = ra if ga else 1.0
     rb = rb if gb else 1.0
-    s = min(1.0, max(-1.0, 0.5 * (ca * rb + cb * ra) / (ra * rb)))
-    h = 0.5 * s / (1.0 + np.sqrt(1.0 - s * s))
+    D = max(2.0 * ra * rb, _TINY)
+    U = min(D, max(-D, ca * rb + cb * ra))
+    h = 0.5 * U / (D + np.sqrt((D - U) * (D + U)))
     return 0.5 * (b0 + c0) - h * (c1 - b1), 0.5 * (b1 + c1) + h * (c0 - b0)
 
 
@@ -142,10 +146,11 @@ def _kappa_stage(x, y, off, u, v, count):
         u[j], v[j] = _kappa_point(xs[j], ys[j], xs[j + 1], ys[j + 1], xs[j + 2], ys[j + 2], xs[j + 3], ys[j + 3])
 
 
-def kappa_levels(F, k, m, a, b, out, block):
+def kappa_levels(F, k, m, a, b, out, block, scale):
     """Rows [a, b) of m levels of the kappa-scheme with k stages on the closed planar polygon F (n, 2),
-    written to out (n 2^m, 2).  Level j point i depends on the refined points i - k .. i + 2k (each stage
-    reads 4 points and moves the index by one), a refined odd point 2i + 1 on points i - 1 .. i + 2."""
+    written to out (n 2^m, 2); the points are computed multiplied by ``scale`` (a power of two: exact).
+    Level j point i depends on the refined points i - k .. i + 2k (each stage reads 4 points and moves the
+    index by one), a refined odd point 2i + 1 on points i - 1 .. i + 2."""
     ilo = np.empty(m + 1, np.int64)
     ihi = np.empty(m + 1, np.int64)
     cap = 0
@@ -166,7 +171,7 @@ def kappa_levels(F, k, m, a, b, out, block):
         n = F.shape[0]
         idx = lo % n
         for i in range(hi - lo):                         # level 0, wrapped
-            cx[i], cy[i] = F[idx, 0], F[idx, 1]
+            cx[i], cy[i] = scale * F[idx, 0], scale * F[idx, 1]
             idx += 1
             if idx == n:
                 idx = 0
@@ -192,5 +197,5 @@ def kappa_levels(F, k, m, a, b, out, block):
             else:
                 o = ba - start
                 for q in range(bb - ba):
-                    out[ba + q, 0] = x[o + q]
-                    out[ba + q, 1] = y[o + q]
+                    out[ba + q, 0] = x[o + q] / scale
+                    out[ba + q, 1] = y[o + q] / scale

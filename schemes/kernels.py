@@ -17,7 +17,7 @@ BLOCK = 4096                # output rows per block: every coarser level of a bl
 _I, _F1, _F2 = "int64", "float64[::1]", "float64[:, ::1]"
 LINEAR = jit.Kernel(fused.polyphase_levels,
                     f"void({_F2}, {_F1}, {_I}, {_F1}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})")
-KAPPA = jit.Kernel(fused.kappa_levels, f"void({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})",
+KAPPA = jit.Kernel(fused.kappa_levels, f"void({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I}, float64)",
                    fastmath=True, error_model="numpy")
 _KERNELS = {"linear": LINEAR, "kappa": KAPPA}
 
@@ -77,6 +77,8 @@ def kappa_subdivide_closed(F, k: int, levels: int, tick=None):
     if kern is None:
         return None
     F = np.ascontiguousarray(F, dtype=float)
+    big = float(np.abs(F).max())
+    scale = float(np.ldexp(1.0, -int(np.frexp(big)[1]))) if 0 < big < np.inf else 1.0
     out = np.empty((len(F) << levels, 2))
-    _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK), len(out), levels, tick)
+    _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK, scale), len(out), levels, tick)
     return out

@@ -73,6 +73,16 @@ def test_kappa_kernel_across_blocks(n, levels, k, rng):
 
 
 @needs_numba
+@pytest.mark.parametrize("scale", [1e-60, 1e-12, 1e12, 1e60])
+def test_kappa_kernel_at_extreme_scales(scale, rng):
+    """The kernel's one-division formula squares products of four edge lengths; the polygon is scaled by
+    a power of two first (exact), so it agrees with the numpy form far beyond that formula's range."""
+    P = closed_curve(rng, 11, 2) * scale + 3 * scale
+    s = schemes.make("kappa", k=3)
+    assert np.abs(s.subdivide(P, 3) - numpy_levels(s, P, 3)).max() < 1e-12 * scale
+
+
+@needs_numba
 def test_kappa_kernel_in_3d_plane(rng):
     """Planar 3-D input: refined in its plane by the kernel, as by the numpy form."""
     s = schemes.make("kappa", k=3)
