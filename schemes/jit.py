@@ -190,7 +190,10 @@ class Kernel:
         return self._dispatcher if self.state == "ready" else None
 
     def _build(self):
-        path = cache_dir()
+        try:
+            path = cache_dir()
+        except Exception:                               # noqa: BLE001 - no home directory, ...: no cache
+            path = None
         if path is not None and not _writable(path):
             path = None
         try:
