@@ -68,7 +68,8 @@ def report(rows, loaded: bool) -> None:
         e = t["engine"]
         up = (f"{t['upfirdn'] * 1e3:>8.1f}ms{t['upfirdn'] / e:>6.1f}x" if "upfirdn" in t else f"{'-':>10}{'':>7}")
         print(f"{label:<8}{e * 1e3:>7.1f}ms{t['plain'] * 1e3:>11.0f}ms{t['plain'] / e:>6.1f}x{up}"
-              f"{t['floor'] * 1e3:>7.1f}ms{e / t['floor']:>13.2f}x{t['final'] * 1e3:>11.1f}ms{e / t['final']:>13.2f}x")
+              f"{t['floor'] * 1e3:>7.1f}ms{e / t['floor']:>13.2f}x"
+              f"{t['final'] * 1e3:>11.1f}ms{e / t['final']:>13.2f}x")
     goals = []
     for label, t in rows:
         e = t["engine"]
@@ -96,8 +97,9 @@ def run() -> None:
             time.sleep(1.0)
         try:
             load = os.getloadavg()[0]
-            print(f"\n{'loaded: one CPU-bound process beside the bench' if loaded else 'quiet: nothing started by the bench'}"
-                  f" (1-min load average {load:.2f} on {os.cpu_count()} cores as it starts)")
+            what = ("loaded: one CPU-bound process beside the bench" if loaded
+                    else "quiet: nothing started by the bench")
+            print(f"\n{what} (1-min load average {load:.2f} on {os.cpu_count()} cores as it starts)")
             report(measure(P), loaded)
         finally:
             if hog is not None:

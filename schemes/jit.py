@@ -103,41 +103,45 @@ def _writable(path: Path) -> bool:
         return False
 
 
+_Cache = None
 if AVAILABLE:
-    class _Locator(caching._CacheLocator):
-        """Everything in one versioned directory; the source stamp is the sources' content hash."""
+    try:                                  # numba internals: without them, the kernels compile uncached
+        class _Locator(caching._CacheLocator):
+            """Everything in one versioned directory; the source stamp is the sources' content hash."""
 
-        def __init__(self, py_func, path: Path):
-            self._py_file = str(_HERE / "fused.py")
-            self._lineno = py_func.__code__.co_firstlineno
-            self._path = str(path)
+            def __init__(self, py_func, path: Path):
+                self._py_file = str(_HERE / "fused.py")
+                self._lineno = py_func.__code__.co_firstlineno
+                self._path = str(path)
 
-        def get_cache_path(self):
-            return self._path
+            def get_cache_path(self):
+                return self._path
 
-        def get_source_stamp(self):
-            return self._path
+            def get_source_stamp(self):
+                return self._path
 
-        def get_disambiguator(self):
-            return str(self._lineno)
+            def get_disambiguator(self):
+                return str(self._lineno)
 
-    class _Impl(caching.CompileResultCacheImpl):
-        def __init__(self, py_func, path):              # noqa: D401 - numba's locator search bypassed
-            self._lineno = py_func.__code__.co_firstlineno
-            self._locator = _Locator(py_func, path)
-            abiflags = getattr(sys, "abiflags", "")
-            self._filename_base = self.get_filename_base(f"fused.{py_func.__qualname__}", abiflags)
+        class _Impl(caching.CompileResultCacheImpl):
+            def __init__(self, py_func, path):              # noqa: D401 - numba's locator search bypassed
+                self._lineno = py_func.__code__.co_firstlineno
+                self._locator = _Locator(py_func, path)
+                abiflags = getattr(sys, "abiflags", "")
+                self._filename_base = self.get_filename_base(f"fused.{py_func.__qualname__}", abiflags)
 
-    class _Cache(caching.FunctionCache):
-        def __init__(self, py_func, path):              # as numba's Cache.__init__, with our locator
-            self._name = repr(py_func)
-            self._py_func = py_func
-            self._impl = _Impl(py_func, path)
-            self._cache_path = str(path)
-            self._cache_file = caching.IndexDataCacheFile(
-                cache_path=self._cache_path, filename_base=self._impl.filename_base,
-                source_stamp=self._impl.locator.get_source_stamp())
-            self.enable()
+        class _Cache(caching.FunctionCache):
+            def __init__(self, py_func, path):              # as numba's Cache.__init__, with our locator
+                self._name = repr(py_func)
+                self._py_func = py_func
+                self._impl = _Impl(py_func, path)
+                self._cache_path = str(path)
+                self._cache_file = caching.IndexDataCacheFile(
+                    cache_path=self._cache_path, filename_base=self._impl.filename_base,
+                    source_stamp=self._impl.locator.get_source_stamp())
+                self.enable()
+    except Exception:                     # noqa: BLE001
+        _Cache = None
 
 
 @contextlib.contextmanager
@@ -199,8 +203,9 @@ class Kernel:
         try:
             with _file_lock(path) as locked:
                 d = numba.njit(nogil=True, **self.flags)(self.py_func)
-                if locked:
-                    d._cache = _Cache(self.py_func, path)
+                if locked and _Cache is not None:
+                    with contextlib.suppress(Exception):
+                        d._cache = _Cache(self.py_func, path)
                 try:
                     d.compile(self.signature)
                 except Exception:                       # noqa: BLE001 - an unreadable entry: compile anew

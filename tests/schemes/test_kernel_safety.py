@@ -108,7 +108,8 @@ def test_killed_while_compiling_then_corrupted_cache(tmp_path):
     for f in files:
         data = f.read_bytes()
         f.write_bytes(data[: len(data) // 2] if f.suffix == ".nbc" else os.urandom(64))
-    assert finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)["status"]["linear"] == "ready (compiled)"
+    r = finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
+    assert r["status"]["linear"] == "ready (compiled)"
     r = finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
     assert r["status"]["linear"] == "ready (cache)"            # the broken entry was written afresh
 
