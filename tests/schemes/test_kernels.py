@@ -1,6 +1,8 @@
 """The compiled kernels (several levels fused block by block) give the numpy forms' points to 1e-12: every
 linear family and kappa, 1-, 2- and 3-D points, tiny polygons, sizes that cross block boundaries, the
 chunked path used with progress callbacks; and bench/'s plain references agree with the engine."""
+import sys
+
 import numpy as np
 import pytest
 
@@ -132,3 +134,18 @@ def test_bench_references_agree(rng):
     assert np.abs(reference.kappa_subdivide(C, 2, 3) - schemes.make("kappa", k=2).subdivide(C, 3)).max() < 1e-12
     F = reference.output_floor(P, 3)
     assert F.shape == (72, 2) and np.all(F == np.repeat(P, 8, axis=0))
+
+
+@needs_numba
+def test_no_compiling_off_the_main_thread_beside_a_gui(monkeypatch):
+    """Once a GUI/OpenGL toolkit is loaded, a worker thread never compiles (it would run beside the
+    renders): it gets None (the numpy form) and the kernel stays cold."""
+    import threading
+    import types
+    monkeypatch.setitem(sys.modules, "vtkmodules", types.ModuleType("vtkmodules"))
+    kern = kernels.jit.Kernel(kernels.fused.kappa_levels, kernels.KAPPA.signature, **kernels.KAPPA.flags)
+    got = []
+    t = threading.Thread(target=lambda: got.append(kern.get()))
+    t.start()
+    t.join()
+    assert got == [None] and kern.state == "cold"
