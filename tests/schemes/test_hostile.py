@@ -190,6 +190,7 @@ from subdivstudio import schemes
 from subdivstudio.schemes import kernels, validate
 budget = int(sys.argv[1])
 schemes.set_memory_budget(budget)
+kernels.warm_up()                                  # every kernel compiled (usable() means all of them)
 out = []
 for name, params in [(sys.argv[2], {"k": 3})]:
     s = schemes.make(name, **params)
