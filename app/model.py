@@ -92,6 +92,28 @@ class Session:
         self._points = P
         self.changed.emit("points")
 
+    def set_polygon(self, P, closed: bool):
+        """Replace the polygon and its topology in one undoable edit (loading an example)."""
+        P = np.array(P, dtype=float)
+        if P.ndim != 2 or P.shape[1] not in (2, 3):
+            raise ValueError(f"points must be an (n, 2) or (n, 3) array, got shape {P.shape}")
+        self._record()
+        self._points, self._closed = P, bool(closed)
+        self.changed.emit("scheme")
+
+    def set_point(self, i: int, xyz):
+        """Set the coordinates of point i (typed into the table); one undoable edit."""
+        xyz = np.asarray(xyz, dtype=float).ravel()
+        if not np.all(np.isfinite(xyz)):
+            raise ValueError(f"point {i}: coordinates must be finite numbers, got {xyz.tolist()}")
+        if not 0 <= i < len(self._points):
+            raise ValueError(f"there is no point {i}; the polygon has {len(self._points)} points")
+        self._record()
+        P = self._points.copy()
+        P[i, :len(xyz)] = xyz[:P.shape[1]]
+        self._points = P
+        self.changed.emit("points")
+
     def move_point(self, i: int, xy):
         """Move point i (during a drag the undo entry is made once, in begin_drag)."""
         if self._drag_snapshot is None:

@@ -1,19 +1,29 @@
 """One update pipeline: from the session's state to everything the studio and the headless renders
 draw.  Results are cached by what they depend on, so a point move recomputes the curve and its measures
-but not the scheme's basis function, shrinkage or regularity, and a view change recomputes nothing."""
+but not the scheme's basis function, shrinkage or regularity, and a view change recomputes nothing.
+
+The views draw a decimated copy of a big curve (``Results.drawn``, at most a few points per pixel,
+curvature extremes and ends kept: app.decimate) while ``Results.curve`` stays the full data.  The studio
+runs ``compute`` off the GUI thread on a :class:`Request` (a snapshot of the session) for big curves."""
 from __future__ import annotations
 
+import copy
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage
+from .decimate import minmax_indices
+from .messages import explain
+from .plots import edge_statistics
 
 #: the paper's colours for k = 0, 2, 4, 8 smoothing stages (Figures 2, 5, 7)
 OVERLAY_COLORS = {0: "#000000", 2: "#d62728", 4: "#1f4fd6", 8: "#8c4a1a"}
 SMOOTHING_STAGES = 100          # c/sqrt(a) against the number of stages (Figure 10)
+VIEW_BUDGET = 60000             # points drawn in the viewport unless the caller says how many fit
+PLOT_BUDGET = 4000              # points per series in a panel (a panel is a few hundred pixels wide)
 
 
 @dataclass
@@ -24,6 +34,15 @@ class CurveResult:
     kappa_prime: np.ndarray
     arc: np.ndarray
     edges: np.ndarray
+    index: np.ndarray | None = None            # for a decimated copy: which samples of the full curve
+    edge_index: np.ndarray | None = None       # ... and which edges
+    kappa_range: tuple | None = None           # (min, max) of the full curve's finite curvature
+    kp_limits: tuple | None = None             # y-limits of kappa' from the full data
+    edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
+
+    @property
+    def n(self) -> int:
+        return len(self.Q) if self.index is None else int(self.index[-1]) + 1
 
 
 @dataclass
@@ -35,6 +54,7 @@ class SchemeResult:
     sigma: dict = field(default_factory=dict)  # tau -> sigma(tau)
     shrinkage: dict | None = None              # n -> array of |lambda_1|^k, k = 0..K
     reason: str = ""                           # why an analysis does not apply
+    pending: bool = False                      # being computed (off the GUI thread)
 
 
 @dataclass
@@ -46,6 +66,31 @@ class Results:
     scheme: SchemeResult
     error: str = ""
     seconds: float = 0.0
+    drawn: CurveResult | None = None            # what the viewport draws of ``curve``
+    plotted: CurveResult | None = None          # what the panels plot of ``curve``
+    stale: bool = False                         # ``curve`` is the last good one, not this state's
+
+    def __post_init__(self):
+        if self.drawn is None:
+            self.drawn = self.curve
+        if self.plotted is None:
+            self.plotted = self.curve
+
+
+@dataclass(frozen=True)
+class Request:
+    """A snapshot of what the pipeline reads from a session (safe to hand to another thread)."""
+    points: np.ndarray
+    closed: bool
+    levels: int
+    scheme_name: str
+    scheme_params: dict
+    view: dict
+
+    @classmethod
+    def of(cls, session) -> "Request":
+        return cls(session.points, session.closed, session.levels, session.scheme_name,
+                   session.scheme_params, session.view)
 
 
 def measure(Q, closed) -> CurveResult:
@@ -55,6 +100,43 @@ def measure(Q, closed) -> CurveResult:
     except ValueError:
         kp = np.full(len(Q), np.nan)
     return CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
+
+
+def kappa_range(kappa) -> tuple:
+    """The range the curvature colours span: the curve's finite min and max (widened when flat)."""
+    k = kappa[np.isfinite(kappa)]
+    if k.size == 0:
+        return (-1.0, 1.0)
+    lo, hi = float(k.min()), float(k.max())
+    if hi - lo < 1e-9 * max(1.0, abs(lo), abs(hi)):
+        lo, hi = lo - 0.5, hi + 0.5
+    return lo, hi
+
+
+def _kp_limits(kp):
+    finite = kp[np.isfinite(kp)]
+    if not finite.size:
+        return None
+    lo, hi = np.percentile(finite, [0.5, 99.5])
+    pad = 0.1 * (hi - lo + 1e-12)
+    return float(lo - pad), float(hi + pad)
+
+
+def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
+    """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
+    rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
+    n = len(c.Q)
+    iv = minmax_indices(n, [c.kappa], view_budget)
+    ip = minmax_indices(n, [c.kappa, c.kappa_prime], plot_budget)
+    ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
+
+    counts, bins = np.histogram(c.edges, bins=40)
+    hist = (counts, bins, edge_statistics(c.edges))
+
+    def take(i):
+        return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
+                           rng, kpl, hist)
+    return take(iv), take(ip)
 
 
 def scheme_analysis(s) -> SchemeResult:
@@ -77,19 +159,46 @@ class Pipeline:
     """Computes :class:`Results` for a session, reusing what did not change."""
 
     def __init__(self):
-        self._curve_key = self._scheme_key = self._overlay_key = self._ratio_key = None
+        self._curve_key = self._scheme_key = self._overlay_key = self._ratio_key = self._drawn_key = None
         self._curve = self._scheme = None
+        self._drawn = (None, None)
         self._overlays, self._ratios, self._ratio_reason = {}, None, ""
         self.last_good = None
 
-    def needs_worker(self, session, limit: int = 1_000_000) -> bool:
-        """Whether the curve this session asks for is large enough to compute off the GUI thread."""
+    def fork(self) -> "Pipeline":
+        """A copy with the same caches, for a computation on another thread (arrays are never mutated,
+        so sharing them is safe); the GUI thread adopts it when its result is still wanted."""
+        return copy.copy(self)
+
+    def output_count(self, session) -> int:
         try:
             s = schemes.make(session.scheme_name, **session.scheme_params)
-            n = s.output_count(len(session.points), session.levels, session.closed)
+            return s.output_count(len(session.points), session.levels, session.closed)
         except ValueError:
-            return False
-        return n > limit and self.curve_key(session) != self._curve_key
+            return 0
+
+    def curve_cached(self, session) -> bool:
+        return self.curve_key(session) == self._curve_key
+
+    def scheme_cached(self, session) -> bool:
+        return self.scheme_key(session) == self._scheme_key
+
+    def is_cached(self, session, budget=VIEW_BUDGET) -> bool:
+        """Whether ``compute`` would reuse everything heavy (curve, drawn copies, overlays)."""
+        ckey = self.curve_key(session)
+        return (ckey == self._curve_key and (ckey, int(budget)) == self._drawn_key
+                and (ckey, session.view.get("overlay_k"), int(budget)) == self._overlay_key)
+
+    def adopt_scheme(self, other: "Pipeline") -> None:
+        """Take ``other``'s scheme analysis (the GUI side installs it; forks never compute one)."""
+        self._scheme_key, self._scheme = other._scheme_key, other._scheme
+
+    def needs_worker(self, session, limit: int = 1_000_000) -> bool:
+        """Whether the curve this session asks for is large enough to compute off the GUI thread."""
+        return self.output_count(session) > limit and not self.curve_cached(session)
+
+    def set_scheme_result(self, key, result: SchemeResult) -> None:
+        self._scheme_key, self._scheme = key, result
 
     @staticmethod
     def scheme_key(session) -> tuple:
@@ -101,9 +210,11 @@ class Pipeline:
         P = session.points
         return P.tobytes(), P.shape, session.closed, session.levels, cls.scheme_key(session)
 
-    def compute(self, session, panels: bool = True, progress=None, cancel=None) -> Results:
+    def compute(self, session, panels: bool = True, progress=None, cancel=None, budget=VIEW_BUDGET,
+                scheme: bool = True) -> Results:
         """Everything the views draw; with ``panels=False`` (during a drag) the panel-only analyses
-        (c/sqrt(a) under smoothing) are not recomputed and keep their last value."""
+        (c/sqrt(a) under smoothing) are not recomputed and keep their last value; with ``scheme=False``
+        a scheme analysis that is not cached is left ``pending`` (the caller computes it elsewhere)."""
         t0 = time.perf_counter()
         P, closed, levels = session.points, session.closed, session.levels
         name, params = session.scheme_name, session.scheme_params
@@ -111,11 +222,16 @@ class Pipeline:
         try:
             s = schemes.make(name, **params)
         except ValueError as exc:
-            return self._failed(str(exc), t0)
+            return self._failed(explain(session, str(exc)), t0)
         skey = self.scheme_key(session)
         if skey != self._scheme_key:
-            self._scheme = scheme_analysis(s)
-            self._scheme_key = skey
+            if scheme:
+                self.set_scheme_result(skey, scheme_analysis(s))
+                sres = self._scheme
+            else:
+                sres = SchemeResult(s.linear, reason="computing…", pending=True)
+        else:
+            sres = self._scheme
         ckey = self.curve_key(session)
         if ckey != self._curve_key:
             try:
@@ -123,25 +239,30 @@ class Pipeline:
                 self._curve = measure(Q, closed)
                 self._curve_key = ckey
             except ValueError as exc:
-                return self._failed(str(exc), t0)
+                return self._failed(explain(session, str(exc)), t0, sres)
+        dkey = (ckey, int(budget))
+        if dkey != self._drawn_key:
+            self._drawn = decimated(self._curve, int(budget))
+            self._drawn_key = dkey
         view = session.view
-        okey = (ckey, view.get("overlay_k"))
+        okey = (ckey, view.get("overlay_k"), int(budget))
         if okey != self._overlay_key:
             self._overlays = {}
             if view.get("overlay_k") and "k" in params:
                 for k in OVERLAY_COLORS:
                     try:
-                        self._overlays[k] = schemes.make(name, **{**params, "k": k}).subdivide(
-                            P, levels=levels, closed=closed)
+                        Qk = schemes.make(name, **{**params, "k": k}).subdivide(
+                            P, levels=levels, closed=closed, cancel=cancel)
+                        self._overlays[k] = Qk[minmax_indices(len(Qk), [], int(budget))]
                     except ValueError as exc:
-                        error = f"overlay k={k}: {exc}"
+                        error = f"overlay k={k}: {explain(session, str(exc))}"
             self._overlay_key = okey
         rkey = (P.tobytes(), closed, skey)
         if panels and rkey != self._ratio_key:
             self._ratios, self._ratio_reason = self._smoothing_ratios(s, P, closed)
             self._ratio_key = rkey
-        res = Results(self._curve, dict(self._overlays), self._ratios, self._ratio_reason, self._scheme,
-                      error, time.perf_counter() - t0)
+        res = Results(self._curve, dict(self._overlays), self._ratios, self._ratio_reason, sres,
+                      error, time.perf_counter() - t0, *self._drawn)
         self.last_good = res
         return res
 
@@ -156,10 +277,10 @@ class Pipeline:
         except ValueError as exc:
             return None, str(exc)
 
-    def _failed(self, msg, t0) -> Results:
+    def _failed(self, msg, t0, scheme_result=None) -> Results:
         last = self.last_good
         if last is None:
-            return Results(None, {}, None, msg, SchemeResult(False, reason=msg), msg,
-                           time.perf_counter() - t0)
-        return Results(last.curve, last.overlays, last.ratios, last.ratios_reason, last.scheme, msg,
-                       time.perf_counter() - t0)
+            return Results(None, {}, None, msg, scheme_result or SchemeResult(False, reason=msg), msg,
+                           time.perf_counter() - t0, stale=True)
+        return replace(last, error=msg, seconds=time.perf_counter() - t0, stale=True,
+                       scheme=scheme_result or last.scheme)

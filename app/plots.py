@@ -31,11 +31,14 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
         ax_kp.axhline(0, color="#999999", lw=0.5)
         ax_kp.set_ylabel("κ′")
         ax_kp.set_xlabel("arc length s")
+        limits = getattr(curve, "kp_limits", None)
         finite = kp[np.isfinite(kp)]
-        if finite.size:
+        if limits is None and finite.size:
             lo, hi = np.percentile(finite, [0.5, 99.5])
             pad = 0.1 * (hi - lo + 1e-12)
-            ax_kp.set_ylim(lo - pad, hi + pad)
+            limits = (lo - pad, hi + pad)
+        if limits is not None:
+            ax_kp.set_ylim(*limits)
     else:
         ax_k.set_xlabel("arc length s")
 
@@ -46,12 +49,34 @@ def edge_lengths(ax, curve, color="#1f4fd6", title=None):
         _message(ax, "no curve")
         return
     L = curve.edges
-    ax.plot(np.arange(len(L)), L, color=color, lw=0.8)
+    x = curve.edge_index if getattr(curve, "edge_index", None) is not None else np.arange(len(L))
+    ax.plot(x, L, color=color, lw=0.8)
     ax.set_xlabel("edge")
     ax.set_ylabel("edge length")
     ax.set_ylim(0, L.max() * 1.1 if L.size else 1)
     if title:
         ax.set_title(title, fontsize=10)
+
+
+def edge_statistics(L) -> dict:
+    """Summary of an edge-length distribution: min/max ratio and coefficient of variation (std/mean)."""
+    L = np.asarray(L, dtype=float)
+    mean = float(L.mean())
+    return {"min": float(L.min()), "max": float(L.max()), "ratio": float(L.min() / L.max()) if L.max() else 1.0,
+            "cv": float(L.std() / mean) if mean else 0.0, "n": int(L.size)}
+
+
+def edge_histogram(ax, hist, color="#1f4fd6"):
+    """The distribution of the refined polygon's edge lengths: ``hist`` = (counts, bin edges, stats)."""
+    if hist is None:
+        _message(ax, "no curve")
+        return
+    counts, edges, st = hist
+    ax.stairs(counts, edges, fill=True, color=color, alpha=0.6)
+    ax.set_xlabel("edge length")
+    ax.set_ylabel("edges")
+    ax.set_title(f"min/max {st['ratio']:.3f} · CV {st['cv']:.3f}", fontsize=8.5)
+    ax.tick_params(labelsize=7)
 
 
 def ratios(ax, values, reason="", color="#1f4fd6", label=None):
@@ -77,6 +102,9 @@ def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None):
 
 
 def scheme_basis(ax, scheme_result):
+    if getattr(scheme_result, "pending", False):
+        _message(ax, "basis function: computing…")
+        return
     if not scheme_result.linear or scheme_result.basis is None:
         _message(ax, scheme_result.reason or "no basis function")
         return
@@ -86,8 +114,11 @@ def scheme_basis(ax, scheme_result):
         ax.set_title(f"support width {scheme_result.support:g}", fontsize=9)
 
 
-def shrinkage(ax, curves_by_n, title=None):
+def shrinkage(ax, curves_by_n, title=None, pending=False):
     """|lambda_1|^k against k for several n (Figure 6)."""
+    if pending:
+        _message(ax, "shrinkage: computing…")
+        return
     if not curves_by_n:
         _message(ax, "shrinkage needs a linear scheme with a smoothing stage (L, C, DD)")
         return

@@ -7,12 +7,13 @@ import numpy as np
 import pyvista as pv
 
 from subdivstudio.analysis import curves
-from .pipeline import OVERLAY_COLORS
+from .pipeline import OVERLAY_COLORS, kappa_range
 
 CMAP = "plasma"
 POLYGON_COLOR = "#7a7a7a"
 POINT_COLOR = "#e07b00"
 COMB_COLOR = "#3a8f3a"
+STALE_COLOR = "#9a9a9a"
 
 
 def _xyz(P, z: float = 0.0) -> np.ndarray:
@@ -40,9 +41,14 @@ def auto_comb_scale(Q, kappa, fraction: float = 0.12) -> float:
     return fraction * size / max(k, 1e-12)
 
 
-def comb_polydata(Q, closed, scale, z: float = 0.0) -> pv.PolyData:
-    """Comb teeth plus the envelope through their tips (Figure 9)."""
-    a, b = curves.comb(Q[:, :2], closed, scale)
+def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
+    """Comb teeth plus the envelope through their tips (Figure 9).  ``kappa``: the curvature at the
+    points when they are a decimated copy of a finer curve (teeth of length scale * kappa)."""
+    if kappa is None:
+        a, b = curves.comb(Q[:, :2], closed, scale)
+    else:
+        a = Q[:, :2]
+        b = a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed)
     n = len(a)
     pts = np.vstack([_xyz(a, z), _xyz(b, z)])
     teeth = np.c_[np.full(n, 2), np.arange(n), np.arange(n) + n].ravel()
@@ -52,78 +58,114 @@ def comb_polydata(Q, closed, scale, z: float = 0.0) -> pv.PolyData:
 
 
 def curvature_limits(kappa) -> tuple:
-    k = kappa[np.isfinite(kappa)]
-    if k.size == 0:
-        return (-1.0, 1.0)
-    lo, hi = np.percentile(k, [1, 99])
-    if hi - lo < 1e-9:
-        lo, hi = lo - 0.5, hi + 0.5
-    return float(lo), float(hi)
+    """The range of the curvature colours and of the scalar bar's labels: the curve's κ range."""
+    return kappa_range(kappa)
+
+
+def edge_count(mesh) -> int:
+    """Edges of the polylines in ``mesh`` (a closed polygon of n points has n, an open one n - 1)."""
+    lines = np.asarray(mesh.lines)
+    count, i = 0, 0
+    while i < len(lines):
+        count += int(lines[i]) - 1
+        i += int(lines[i]) + 1
+    return count
 
 
 class Scene:
-    """Actors of one plotter; ``update(session_view, points, closed, results)`` redraws what changed."""
+    """Actors of one plotter; ``update(session_view, points, closed, results)`` redraws what changed.
+    Each actor is made once and its mapper is given the new mesh on every update, so the scalar bar
+    stays bound to the curve's colour map whatever the point count or topology."""
 
     def __init__(self, plotter):
         self.p = plotter
         self.actors = {}
         self.meshes = {}
-        self.scalar_bar = False
+        self.scalar_bar = None
+        self.legend = None
         plotter.set_background("white")
         plotter.enable_parallel_projection()
 
-    def _set(self, name, mesh, **kw):
-        old = self.meshes.get(name)
-        if old is not None and old.n_points == mesh.n_points and old.n_cells == mesh.n_cells \
-                and name in self.actors:
-            old.points = mesh.points
-            for key in mesh.point_data.keys():
-                old.point_data[key] = mesh.point_data[key]
-            if "clim" in kw and name in self.actors:
-                self.actors[name].mapper.scalar_range = kw["clim"]
-            return
-        self._remove(name)
-        self.meshes[name] = mesh
-        self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, **kw)
+    def _set(self, name, mesh, clim=None, **kw):
+        actor = self.actors.get(name)
+        if actor is not None:
+            if kw.get("scalars"):
+                mesh.set_active_scalars(kw["scalars"])
+            actor.mapper.dataset = mesh
+            self.meshes[name] = mesh
+        else:
+            self.meshes[name] = mesh
+            actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
+                                                        **kw)
+        if clim is not None:
+            actor.mapper.scalar_range = clim
+            actor.mapper.lookup_table.SetRange(*clim)
+        return actor
 
     def _remove(self, name):
         if name in self.actors:
+            if name == "curve":
+                self._remove_scalar_bar()
             self.p.remove_actor(self.actors.pop(name), reset_camera=False)
             self.meshes.pop(name, None)
 
+    def _remove_scalar_bar(self):
+        if self.scalar_bar is not None:
+            self.p.remove_scalar_bar()
+            self.scalar_bar = None
+
+    def scalar_bar_labels(self) -> list:
+        """The labels the scalar bar draws, as VTK computes them from its own lookup table and format
+        (evenly spaced from the table's minimum to its maximum)."""
+        bar = self.scalar_bar
+        if bar is None:
+            return []
+        lo, hi = bar.GetLookupTable().GetRange()
+        n = bar.GetNumberOfLabels()
+        return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, n)]
+
     def update(self, view: dict, P, closed, results, reset_camera=False):
-        curve = results.curve if results is not None else None
+        curve = results.drawn if results is not None else None
+        stale = bool(results is not None and results.stale)
         P = np.asarray(P, dtype=float)
         ref = curve.Q if curve is not None else P
         dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
         if curve is not None:
-            clim = curvature_limits(curve.kappa)
+            clim = curve.kappa_range or curvature_limits(curve.kappa)
             mesh = curve_polydata(curve.Q, curve.closed, {"curvature": curve.kappa}, z=dz)
-            self._set("curve", mesh, scalars="curvature", cmap=CMAP, clim=clim, line_width=4,
-                      show_scalar_bar=False, render_lines_as_tubes=False)
-            if view.get("show_scalar_bar", True):
-                if not self.scalar_bar:
-                    self.p.add_scalar_bar("curvature κ", mapper=self.actors["curve"].mapper, vertical=True,
-                                          position_x=0.88, position_y=0.15, height=0.7, width=0.06,
-                                          color="black", title_font_size=14, label_font_size=12, fmt="%.2f")
-                    self.scalar_bar = True
-            elif self.scalar_bar:
-                self.p.remove_scalar_bar()
-                self.scalar_bar = False
+            actor = self._set("curve", mesh, scalars="curvature", cmap=CMAP, clim=clim, line_width=4,
+                              show_scalar_bar=False, render_lines_as_tubes=False)
+            actor.mapper.scalar_visibility = not stale          # a stale curve is drawn grey
+            actor.prop.color = STALE_COLOR
+            actor.prop.opacity = 0.45 if stale else 1.0
+            if view.get("show_scalar_bar", True) and not stale:
+                if self.scalar_bar is None:
+                    self.scalar_bar = self.p.add_scalar_bar(
+                        "curvature κ", mapper=actor.mapper, vertical=True, position_x=0.88,
+                        position_y=0.15, height=0.7, width=0.06, color="black", title_font_size=14,
+                        label_font_size=12, fmt="%.2f")
+            else:
+                self._remove_scalar_bar()
             if view.get("show_comb"):
                 scale = float(view.get("comb_scale", 0.3)) * auto_comb_scale(curve.Q, curve.kappa) / 0.3
-                self._set("comb", comb_polydata(curve.Q, curve.closed, scale, z=-0.5 * dz),
+                self._set("comb", comb_polydata(curve.Q, curve.closed, scale, z=-0.5 * dz, kappa=curve.kappa),
                           color=COMB_COLOR, line_width=1)
             else:
                 self._remove("comb")
+        else:
+            self._remove("curve")
+            self._remove("comb")
+        shown = []
         for k, color in OVERLAY_COLORS.items():
             name = f"overlay{k}"
-            if results is not None and k in results.overlays:
-                # below the curvature-coloured curve (z = dz), above the comb and the polygon
-                self._set(name, curve_polydata(results.overlays[k], closed, z=(0.1 + 0.1 * k / 8) * dz),
-                          color=color, line_width=2.5)
+            if results is not None and k in results.overlays and not stale:
+                # above the curvature-coloured curve and thinner, so both stay visible
+                self._set(name, curve_polydata(results.overlays[k], closed, z=(1.2 + 0.1 * k / 8) * dz),
+                          color=color, line_width=2.5 if curve is None else 1.6)
+                shown.append((f"k = {k}", color))
             else:
                 self._remove(name)
+        self._overlay_legend(shown if view.get("overlay_k") else [])
         if view.get("show_polygon", True) and len(P):
             self._set("polygon", curve_polydata(P, closed, z=-dz), color=POLYGON_COLOR, line_width=1.5)
             self._set("points", pv.PolyData(_xyz(P, 4 * dz)), color=POINT_COLOR, point_size=11,
@@ -133,6 +175,17 @@ class Scene:
             self._remove("points")
         if reset_camera:
             self.fit(P, curve)
+
+    def _overlay_legend(self, entries):
+        if entries == (self.legend[1] if self.legend else None):
+            return
+        if self.legend is not None:
+            self.p.remove_legend(render=False)
+            self.legend = None
+        if entries:
+            actor = self.p.add_legend(labels=[list(e) for e in entries], bcolor="white", border=True,
+                                      size=(0.13, 0.16), loc="upper left", face="line")
+            self.legend = (actor, entries)
 
     def camera_state(self) -> list:
         """[centre x, centre y, half height] of the 2-D view (what a session stores)."""

@@ -1,26 +1,34 @@
 """Analysis panels: each a QWidget owning a matplotlib FigureCanvas with clear() and draw(results)
-(the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures."""
+(the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures.  Labels are
+kept inside the canvas by matplotlib's constrained layout; a panel whose data belong to the last good
+curve (not the polygon's) is greyed and says so."""
 from __future__ import annotations
 
 from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
 from matplotlib.figure import Figure
-from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
+from qtpy.QtCore import Signal
+from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from .. import plots
+
+STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
 
 
 class PlotPanel(QWidget):
     title = "panel"
     nrows = 1
+    ncols = 1
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.figure = Figure(figsize=(4, 2.6))
+        self.figure = Figure(figsize=(4, 2.6), layout="constrained")
+        self.figure.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
         self.canvas = FigureCanvasQTAgg(self.figure)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.canvas)
         self.setMinimumSize(260, 180)
+        self.results = None
 
     def clear(self):
         self.figure.clear()
@@ -29,17 +37,19 @@ class PlotPanel(QWidget):
         return self.figure.subplots(n or self.nrows, 1, squeeze=False, **kw)[:, 0]
 
     def draw(self, results):
+        self.results = results
         self.clear()
         self.plot(results)
-        self._margins()
+        if results is not None and results.stale:
+            self._grey()
         self.canvas.draw_idle()
 
-    def _margins(self):
-        """Margins in pixels (cheap, unlike constrained layout on every redraw during a drag)."""
-        w, h = self.figure.get_size_inches() * self.figure.dpi
-        self.figure.subplots_adjust(left=min(0.4, 62 / w), right=1 - min(0.2, 12 / w),
-                                    bottom=min(0.4, 44 / h), top=1 - min(0.3, 26 / h),
-                                    hspace=min(0.9, 60 * self.nrows / h))
+    def _grey(self):
+        for ax in self.figure.axes:
+            for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
+                artist.set_color("#b5b5b5")
+        if self.figure.axes:
+            self.figure.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
 
     def plot(self, results):
         raise NotImplementedError
@@ -47,16 +57,15 @@ class PlotPanel(QWidget):
     def save(self, path, size=None, dpi=150):
         """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
         if size is None:
-            self.figure.savefig(str(path), dpi=dpi, bbox_inches="tight")
+            self.figure.savefig(str(path), dpi=dpi)
             return
         old = self.figure.get_size_inches().copy()
         self.figure.set_size_inches(*size, forward=False)
         try:
-            self._margins()
             self.figure.savefig(str(path), dpi=dpi)
         finally:
             self.figure.set_size_inches(*old, forward=False)
-            self._margins()
+            self.canvas.draw_idle()
 
 
 class CurvaturePanel(PlotPanel):
@@ -65,14 +74,18 @@ class CurvaturePanel(PlotPanel):
 
     def plot(self, results):
         ak, akp = self.axes(sharex=True)
-        plots.curvature(ak, akp, results.curve)
+        plots.curvature(ak, akp, results.plotted)
 
 
 class EdgePanel(PlotPanel):
+    """Edge length against the edge's index (Figure 8) beside the distribution of the lengths."""
     title = "Edge lengths"
 
     def plot(self, results):
-        plots.edge_lengths(self.axes()[0], results.curve)
+        a, b = self.figure.subplots(1, 2, width_ratios=[1.7, 1])
+        curve = results.plotted
+        plots.edge_lengths(a, curve)
+        plots.edge_histogram(b, curve.edge_hist if curve is not None else None)
 
 
 class RatioPanel(PlotPanel):
@@ -91,27 +104,53 @@ class BasisPanel(PlotPanel):
 
 class RegularityPanel(PlotPanel):
     """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k; the method
-    that produced the interval is written under the plots."""
+    that produced the interval is written under the plots (wrapped: it never widens the dock).
+    ``extra_notes`` lists callables (holder, results) -> str | None for further lines, e.g. a numerical
+    regularity estimate of the curve's κ."""
     title = "Regularity and shrinkage"
     nrows = 2
+    restart = Signal()
 
     def __init__(self, parent=None):
         super().__init__(parent)
         self.holder = None
         self.message = "regularity: computing…"
+        self.extra_notes = []
         self.method = QLabel(wordWrap=True)
         self.method.setStyleSheet("color: #444; font-size: 9pt")
-        self.layout().addWidget(self.method)
+        self.method.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
+        self.restart_button = QPushButton("Compute again")
+        self.restart_button.setToolTip("run the regularity analysis of this scheme again")
+        self.restart_button.clicked.connect(self.restart.emit)
+        self.restart_button.hide()
+        row = QHBoxLayout()
+        row.addWidget(self.method, 1)
+        row.addWidget(self.restart_button)
+        self.layout().addLayout(row)
 
-    def set_holder(self, holder, message=""):
+    def set_holder(self, holder, message="", can_restart=False):
         self.holder, self.message = holder, message
-        notes = "; ".join(holder.notes) if holder is not None else ""
-        self.method.setText(f"{holder.method}{' — ' + notes if notes else ''}" if holder is not None else "")
+        self.restart_button.setVisible(bool(can_restart))
+        self._notes()
+
+    def _notes(self):
+        holder = self.holder
+        lines = []
+        if holder is not None:
+            notes = "; ".join(holder.notes)
+            lines.append(f"{holder.method}{' — ' + notes if notes else ''}")
+        for note in self.extra_notes:
+            text = note(holder, self.results)
+            if text:
+                lines.append(text)
+        self.method.setText("\n".join(lines))
 
     def plot(self, results):
         a, b = self.axes()
         plots.regularity(a, self.holder, self.message)
-        plots.shrinkage(b, results.scheme.shrinkage)
+        plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
+                        pending=results.scheme.pending)
+        self._notes()
 
 
 PANELS = [CurvaturePanel, EdgePanel, RatioPanel, BasisPanel, RegularityPanel]

@@ -30,6 +30,7 @@ def parse_beta(text: str) -> list[float]:
 
 class SchemePanel(QWidget):
     message = Signal(str)
+    example_loaded = Signal()
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
@@ -193,5 +194,5 @@ class SchemePanel(QWidget):
         P, closed = self._examples[self.example.currentText()]
         if self._sync:
             return
-        self.session.set_points(P)
-        self.session.set_closed(closed)
+        self.example_loaded.emit()             # the window fits the new curve into the view
+        self._call(self.session.set_polygon, P, closed)

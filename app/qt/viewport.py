@@ -2,27 +2,38 @@
 
 Mouse: drag a control point to move it; Shift+click near an edge inserts a point there; right-click
 (or Ctrl+click) on a point deletes it.  Everything else (pan with the left button on empty space,
-wheel zoom) goes to VTK's 2-D interaction style.  Renders explicitly when the model changes."""
+the wheel zooms about the cursor) goes to VTK's 2-D interaction style.  Renders explicitly when the model
+changes.  A banner above the view says plainly when the curve shown is not the polygon's (greyed)."""
 from __future__ import annotations
 
 import numpy as np
 from pyvistaqt import QtInteractor
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
-from qtpy.QtWidgets import QVBoxLayout, QWidget
+from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from ..scene import Scene
 
 PICK_PIXELS = 12
+WHEEL_STEP = 1.15          # zoom factor per wheel notch
+BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
+                "font-size: 11pt")
 
 
 class Viewport(QWidget):
     message = Signal(str)
+    zoomed = Signal()
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
         self.session = session
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        self.banner = QLabel(wordWrap=True)
+        self.banner.setStyleSheet(BANNER_STYLE)
+        self.banner.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
+        self.banner.hide()
+        layout.addWidget(self.banner)
         self.plotter = QtInteractor(self, auto_update=False, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
         self.plotter.enable_anti_aliasing("fxaa")
         layout.addWidget(self.plotter.interactor)
@@ -49,17 +60,46 @@ class Viewport(QWidget):
         if self._closed:
             return
         s = self.session
-        self._last_curve = results.curve if results is not None else None
+        self._last_curve = results.drawn if results is not None else None
         self.scene.update(s.view, s.points, s.closed, results)
         if reset_camera and self._shown:
             self.restore_view()
         else:
             self.plotter.render()
 
+    def set_banner(self, text: str):
+        """Show ``text`` in full above the view (empty: hide the banner)."""
+        if text:
+            self.banner.setText(text)
+            self.banner.show()
+        else:
+            self.banner.hide()
+
+    def pixels_per_unit(self) -> float:
+        """Screen pixels per world unit at the current zoom."""
+        scale = float(self.plotter.camera.parallel_scale) or 1.0
+        return self.plotter.interactor.height() / (2.0 * scale)
+
+    def zoom_at(self, x, y, factor):
+        """Zoom by ``factor`` (> 1 zooms in) keeping the world point under (x, y) fixed."""
+        before = self.display_to_world(x, y)
+        cam = self.plotter.camera
+        cam.parallel_scale = float(cam.parallel_scale) / factor
+        after = self.display_to_world(x, y)
+        fx, fy, fz = cam.focal_point
+        px, py, pz = cam.position
+        dx, dy = before - after
+        cam.focal_point = (fx + dx, fy + dy, fz)
+        cam.position = (px + dx, py + dy, pz)
+        self.plotter.renderer.ResetCameraClippingRange()
+        self._user_moved = True
+        self.plotter.render()
+        self.zoomed.emit()
+
     def fit(self, results=None):
         if self._closed:
             return
-        curve = results.curve if results is not None else self._last_curve
+        curve = results.drawn if results is not None else self._last_curve
         w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
         self.scene.fit(self.session.points, curve, aspect=w / max(h, 1))
         self.plotter.render()
@@ -215,5 +255,9 @@ class _MouseFilter(QObject):
         if t == QEvent.MouseButtonRelease:
             return self.v.release()
         if t == QEvent.Wheel:
-            self.v._user_moved = True
+            steps = ev.angleDelta().y() / 120.0
+            if steps:
+                pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
+                self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP ** steps)
+            return True
         return False

@@ -61,11 +61,20 @@ class Runner(QObject):
         if on_progress is not None:
             job.signals.progress.connect(on_progress)
         job.setAutoDelete(False)
-        job.signals.finished.connect(self._running.discard)
+        job.signals.finished.connect(self._finished)
         self._running.add(job)
         self.jobs[name] = job
         self.pool.start(job)
         return job
+
+    def _finished(self, job):
+        self._running.discard(job)
+        for key, j in list(self.jobs.items()):
+            if j is job:
+                del self.jobs[key]
+
+    def running(self, name) -> bool:
+        return name in self.jobs
 
     def cancel(self, name=None):
         for key in ([name] if name else list(self.jobs)):

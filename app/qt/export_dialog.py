@@ -1,0 +1,35 @@
+"""Size and resolution of a panel export (the PNG is width × DPI pixels wide; SVG and PDF are vector)."""
+from __future__ import annotations
+
+from qtpy.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout, QLabel, QSpinBox
+
+
+class PanelExportDialog(QDialog):
+    def __init__(self, panel, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle(f"Export {panel.title}")
+        w, h = panel.figure.get_size_inches()
+        form = QFormLayout(self)
+        self.width = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(w, 1))
+        self.height = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(h, 1))
+        self.dpi = QSpinBox(minimum=50, maximum=1200, singleStep=50, value=200)
+        self.pixels = QLabel()
+        form.addRow("width (inches)", self.width)
+        form.addRow("height (inches)", self.height)
+        form.addRow("resolution (DPI)", self.dpi)
+        form.addRow("PNG size", self.pixels)
+        for spin in (self.width, self.height, self.dpi):
+            spin.valueChanged.connect(self._pixels)
+        buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+        self._pixels()
+
+    def _pixels(self):
+        w, h = self.choice()[0]
+        self.pixels.setText(f"{round(w * self.dpi.value())} × {round(h * self.dpi.value())} px")
+
+    def choice(self):
+        """((width, height) in inches, dpi)."""
+        return (self.width.value(), self.height.value()), self.dpi.value()

@@ -1,0 +1,190 @@
+"""The window's file actions: sessions (open, save, recent files, autosave and restore), CSV points and
+curves, VTP curves, viewport and panel images."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from qtpy.QtCore import QSettings
+from qtpy.QtWidgets import QFileDialog, QMessageBox
+
+from .. import autosave
+from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
+                          write_session, write_vtp)
+from .export_dialog import PanelExportDialog
+
+MAX_RECENT = 8
+
+
+def is_bundled(path) -> bool:
+    """The default session shipped with the package: opened as a template, never saved over."""
+    try:
+        return Path(path).resolve() == Path(DEFAULT_SESSION).resolve()
+    except OSError:
+        return False
+
+
+class FilesMixin:
+    """Part of MainWindow."""
+
+    def _ask(self, kind, title, filt):
+        fn = QFileDialog.getSaveFileName if kind == "save" else QFileDialog.getOpenFileName
+        path, _ = fn(self, title, "", filt)
+        return Path(path) if path else None
+
+    def load(self, path) -> bool:
+        try:
+            state = read_session(path)
+        except SessionError as exc:
+            self.show_error(str(exc))
+            if self.isVisible() and self.ask_on_close:
+                QMessageBox.warning(self, "Cannot open session", str(exc))
+            return False
+        self.session.load_dict(state)
+        bundled = is_bundled(path)
+        self.session.path = None if bundled else Path(path)
+        if not bundled:
+            self._add_recent(path)
+        self.update_all("all", reset_camera=True)
+        self._title()
+        return True
+
+    def save_to(self, path) -> bool:
+        if is_bundled(path):
+            self.show_error("the bundled default session cannot be overwritten; choose another file")
+            return False
+        state = self.session.to_dict()
+        state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        try:
+            write_session(path, state)
+        except OSError as exc:
+            self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
+            return False
+        self.session.path = Path(path)
+        self.session.load_view_camera(state["view"]["camera"])
+        self.session.dirty = False
+        autosave.clear()
+        self._add_recent(path)
+        self._status()
+        return True
+
+    def new_session(self):
+        if self.confirm_discard():
+            self.load(DEFAULT_SESSION)
+
+    def open_dialog(self):
+        if self.confirm_discard():
+            p = self._ask("open", "Open session", "Sessions (*.json)")
+            if p:
+                self.load(p)
+
+    def save(self):
+        return self.save_to(self.session.path) if self.session.path else self.save_as()
+
+    def save_as(self):
+        p = self._ask("save", "Save session", "Sessions (*.json)")
+        return self.save_to(p.with_suffix(".json")) if p else False
+
+    def import_csv(self, path=None):
+        p = path or self._ask("open", "Import points", "CSV (*.csv *.txt)")
+        if p:
+            try:
+                P = read_points_csv(p)
+                self._fit_next = True
+                self.session.set_points(P)
+            except (SessionError, ValueError) as exc:
+                self._fit_next = False
+                self.show_error(str(exc))
+
+    def export_csv(self):
+        p = self._ask("save", "Export points", "CSV (*.csv)")
+        if p:
+            write_points_csv(p, self.session.points)
+
+    def export_curve_csv(self, path=None) -> bool:
+        """The refined curve (every point, not the drawn copy) as CSV."""
+        c = self.results.curve if self.results is not None else None
+        if c is None:
+            self.show_error("there is no curve to export")
+            return False
+        p = path or self._ask("save", "Export refined curve", "CSV (*.csv)")
+        if not p:
+            return False
+        write_points_csv(Path(p).with_suffix(".csv"), np.asarray(c.Q))
+        self._status(f"wrote {len(c.Q)} curve points to {Path(p).with_suffix('.csv').name}")
+        return True
+
+    def export_vtp(self):
+        p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
+        if p and self.results is not None and self.results.curve is not None:
+            c = self.results.curve
+            write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa})
+
+    def export_viewport(self):
+        p = self._ask("save", "Export viewport", "PNG (*.png)")
+        if p:
+            self.viewport.save_png(p.with_suffix(".png"))
+
+    def export_panel(self, panel):
+        dialog = PanelExportDialog(panel, self)
+        if not dialog.exec_():
+            return
+        size, dpi = dialog.choice()
+        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)")
+        if p:
+            panel.save(p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi)
+
+    # recent files -------------------------------------------------------------------------------------
+    def _recent(self):
+        items = QSettings("SubdivisionStudio", "studio").value("recent", []) or []
+        if isinstance(items, str):
+            items = [items]
+        return [p for p in items if p and not is_bundled(p)]
+
+    def _add_recent(self, path):
+        items = [str(Path(path).resolve())] + [p for p in self._recent() if p != str(Path(path).resolve())]
+        QSettings("SubdivisionStudio", "studio").setValue("recent", items[:MAX_RECENT])
+        self._refresh_recent()
+
+    def _refresh_recent(self):
+        self.recent_menu.clear()
+        for p in self._recent():
+            self._action(self.recent_menu, p, lambda _=False, q=p: self.confirm_discard() and self.load(q))
+
+    # autosave -----------------------------------------------------------------------------------------
+    def autosave_now(self):
+        """Write unsaved work to the autosave file (atomic); nothing when the session is saved."""
+        if self.session.dirty:
+            try:
+                autosave.write(self.session.to_dict(), str(self.session.path) if self.session.path else None)
+            except OSError as exc:
+                self.show_error(f"autosave failed: {exc.strerror or exc}")
+
+    def offer_restore(self, ask=True) -> bool:
+        """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""
+        found = autosave.read()
+        if found is None:
+            return False
+        state, info = found
+        when = time.strftime("%Y-%m-%d %H:%M", time.localtime(info.get("time", time.time())))
+        if ask and QMessageBox.question(self, "Restore unsaved work?",
+                                        f"Subdivision Studio did not close cleanly. Restore the work "
+                                        f"autosaved at {when}?") != QMessageBox.Yes:
+            autosave.clear()
+            return False
+        self.session.load_dict(state)
+        self.session.path = Path(info["source"]) if info.get("source") else None
+        self.session.dirty = True
+        self.update_all("all", reset_camera=True)
+        self._status(f"restored the work autosaved at {when}")
+        return True
+
+    def confirm_discard(self) -> bool:
+        if not self.session.dirty or not self.ask_on_close:
+            return True
+        ans = QMessageBox.question(self, "Unsaved changes", "Save the changes to this session first?",
+                                   QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel)
+        if ans == QMessageBox.Save:
+            return bool(self.save())
+        return ans == QMessageBox.Discard

@@ -1,0 +1,266 @@
+"""How the window keeps its views in step with the model without freezing.
+
+A change is computed on the GUI thread only when it is small (the curve has at most ``SYNC_POINTS``
+points); anything bigger is computed off the GUI thread on a snapshot of the session, latest request
+wins: while a job runs, newer requests are coalesced into one follow-up job (during a drag the running
+job is allowed to finish, so the curve keeps up; otherwise it is cancelled).  The scheme's own analyses
+(basis function, shrinkage) and its regularity are always computed off the GUI thread.  The views draw a
+decimated copy of big curves (app.pipeline), so drawing is cheap at any size."""
+from __future__ import annotations
+
+import time
+
+from subdivstudio.analysis import regularity
+from ..decimate import pixel_budget
+from ..pipeline import Request, scheme_analysis
+
+SYNC_POINTS = 16384
+PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
+
+
+class UpdatesMixin:
+    """Part of MainWindow: scheduling, computing (here or on a worker) and applying results."""
+
+    def _init_updates(self):
+        self._pending = set()
+        self._generation = 0          # bumped by every request
+        self._shown_generation = 0    # the request whose results are on screen
+        self._job = None              # (generation, kind, reset) of the running curve job
+        self._queued = None           # (kind, reset) waiting for the running job to finish
+        self._holder_token = None
+        self._scheme_token = None
+        self._fit_next = False
+
+    # scheduling ---------------------------------------------------------------------------------------
+    def _schedule(self, kind):
+        self._pending.add(kind)
+        self._timer.start()
+
+    def _flush(self):
+        if not self.viewport.alive:
+            return
+        kinds, self._pending = self._pending, set()
+        kind = "all" if ("all" in kinds or "scheme" in kinds) else ("points" if "points" in kinds else "view")
+        self.update_all(kind)
+
+    def view_budget(self) -> int:
+        """Points worth drawing for the current curve at the current zoom (a few per pixel)."""
+        c = self.results.curve if self.results is not None else None
+        if c is None or not len(c.arc):
+            return pixel_budget(1e9)
+        length = float(c.arc[-1] + (c.edges[-1] if c.closed else 0.0))
+        return pixel_budget(length * self.viewport.pixels_per_unit(), per_pixel=3.0)
+
+    def is_heavy(self) -> bool:
+        return (self.pipeline.output_count(self.session) > SYNC_POINTS
+                and not self.pipeline.is_cached(self.session, self.view_budget()))
+
+    def update_all(self, kind="all", reset_camera=False):
+        """Recompute what the change touches and redraw.  Big curves are computed off the GUI thread
+        (with progress, cancellable, latest request wins) and the last good curve stays meanwhile."""
+        self._generation += 1
+        dragging = self.viewport.dragging
+        if self.is_heavy():
+            if self._job is not None:
+                old = self._queued or ("view", False)
+                self._queued = (_merge(old[0], kind), old[1] or reset_camera)
+                if not dragging:
+                    self.runner.cancel("curve")
+                if dragging:              # the control points follow the mouse; the curve follows later
+                    self.viewport.refresh(self.results)
+                return
+            self._start_curve_job(kind, reset_camera)
+            if dragging:
+                self.viewport.refresh(self.results)
+            return
+        if self._job is not None:
+            self.runner.cancel("curve")
+            self._queued = None
+        self._apply(kind, reset_camera, None, self._generation)
+
+    def _start_curve_job(self, kind, reset_camera):
+        gen, fork, req = self._generation, self.pipeline.fork(), Request.of(self.session)
+        panels, budget = not self.viewport.dragging, self.view_budget()
+        self._job = (gen, kind, reset_camera)
+        if not self.viewport.dragging:
+            self.progress.setValue(0)
+            self.progress.show()
+            self.cancel_button.show()
+            self._status("computing the curve…")
+        self.runner.start("curve", gen, lambda progress, cancel: (fork, fork.compute(
+            req, panels=panels, progress=progress, cancel=cancel, budget=budget, scheme=False)),
+            self._curve_done, self._curve_failed, self._holder_progress)
+
+    def _curve_done(self, gen, out):
+        fork, res = out
+        kind, reset = self._job[1:] if self._job and self._job[0] == gen else ("all", False)
+        self._job_finished(gen)
+        if gen <= self._shown_generation:
+            return                        # something newer is on screen already
+        fork.adopt_scheme(self.pipeline)
+        self.pipeline = fork
+        self._apply(kind, reset, res, gen)
+
+    def _curve_failed(self, gen, msg):
+        self._job_finished(gen)
+        if msg != "cancelled":
+            self.show_error(f"the curve could not be computed ({msg}); showing the last curve")
+
+    def _job_finished(self, gen):
+        if self._job is None or self._job[0] != gen:
+            return
+        self._job = None
+        self._end_progress()
+        if self._queued is not None:
+            kind, reset = self._queued
+            self._queued = None
+            if self.is_heavy():
+                self._start_curve_job(kind, reset)
+            else:
+                self._apply(kind, reset, None, self._generation)
+
+    def _apply(self, kind, reset_camera, res, gen):
+        t0 = time.perf_counter()
+        try:
+            if res is None:
+                res = self.pipeline.compute(self.session, panels=not self.viewport.dragging,
+                                            budget=self.view_budget(), scheme=False)
+            self.results, self._shown_generation = res, max(gen, self._shown_generation)
+            self.viewport.refresh(res, reset_camera=reset_camera)
+            self.viewport.set_banner(res.error if res.stale else "")
+            if self._fit_next and not res.stale:
+                self._fit_next = False
+                self.viewport.fit(res)
+            if self.viewport.dragging:
+                self._panels_stale = True
+                if not self._panel_timer.isActive():
+                    self._panel_timer.start()
+            elif kind != "view":
+                for name, panel in self.panels.items():
+                    if kind == "points" and name in ("BasisPanel", "RegularityPanel"):
+                        continue
+                    panel.draw(res)
+            if kind == "all":
+                self.scheme_panel.sync()
+                self.start_scheme_analysis()
+                self.start_regularity()
+        except Exception as exc:          # noqa: BLE001 - the window reports and keeps the last good state
+            self.show_error(f"update failed: {type(exc).__name__}: {exc}")
+            return
+        self.last_update_ms = (time.perf_counter() - t0) * 1000
+        self.undo_action.setEnabled(self.session.can_undo)
+        self.redo_action.setEnabled(self.session.can_redo)
+        self._status(res.error)
+
+    def update_viewport(self):
+        """The drag path (kept for scripts and the bench): the same as a "points" update."""
+        self.update_all("points")
+
+    def _draw_panels_now(self):
+        if not self._panels_stale or not self.viewport.alive or self.results is None:
+            return
+        self._panels_stale = False
+        try:
+            for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
+                self.panels[name].draw(self.results)
+        except Exception as exc:          # noqa: BLE001 - reported, never a crash
+            self.show_error(f"panel update failed: {type(exc).__name__}: {exc}")
+
+    # the scheme's analyses off the GUI thread -----------------------------------------------------------
+    def start_scheme_analysis(self):
+        if self.pipeline.scheme_cached(self.session):
+            return
+        key = self.pipeline.scheme_key(self.session)
+        if key == self._scheme_token:
+            return
+        try:
+            s = self.session.scheme()
+        except ValueError:
+            return
+        self._scheme_token = key
+        self.runner.start("scheme", key, lambda progress, cancel: scheme_analysis(s),
+                          self._scheme_done, lambda key, msg: None)
+
+    def _scheme_done(self, key, result):
+        if key != self._scheme_token:
+            return
+        self._scheme_token = None
+        self.pipeline.set_scheme_result(key, result)
+        if self.results is not None and self.pipeline.scheme_key(self.session) == key:
+            self.results.scheme = result
+            self.panels["BasisPanel"].draw(self.results)
+            self.panels["RegularityPanel"].draw(self.results)
+
+    # regularity off the GUI thread ----------------------------------------------------------------------
+    def start_regularity(self, force=False):
+        panel = self.panels["RegularityPanel"]
+        try:
+            s = self.session.scheme()
+        except ValueError as exc:
+            panel.set_holder(None, str(exc))
+            return
+        if not s.linear:
+            self.runner.cancel("holder")
+            panel.set_holder(None, f"{s.name} is non-linear: no symbol, so no Hölder analysis "
+                                   "(see the curvature panel)")
+            panel.draw(self.results)
+            return
+        token = (s.name, repr(s.params))
+        if token == self._holder_token and not force:
+            return
+        self._holder_token = token
+        glob = hasattr(s, "factored_symbol")
+        kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
+        panel.set_holder(None, "regularity: computing…")
+        panel.draw(self.results)
+        self.progress.setValue(0)
+        self.progress.show()
+        self.cancel_button.show()
+        self.runner.start("holder", token, lambda progress, cancel: regularity.holder(
+            s, progress=progress, cancel=cancel, **kw), self._holder_done, self._holder_failed,
+            self._holder_progress)
+
+    def _holder_progress(self, fraction, message):
+        self.progress.setValue(int(1000 * fraction))
+        self.progress.setFormat(message[:40])
+
+    def _holder_done(self, token, holder):
+        if token != self._holder_token:
+            return
+        self._end_progress()
+        panel = self.panels["RegularityPanel"]
+        panel.set_holder(holder)
+        panel.draw(self.results)
+
+    def _holder_failed(self, token, msg):
+        if token != self._holder_token:
+            return
+        self._end_progress()
+        if msg == "cancelled":
+            self._holder_token = None
+        panel = self.panels["RegularityPanel"]
+        panel.set_holder(None, f"regularity: {msg}", can_restart=msg == "cancelled")
+        panel.draw(self.results)
+
+    def _end_progress(self):
+        if self._job is None:
+            self.progress.hide()
+            self.cancel_button.hide()
+
+    def cancel_analysis(self):
+        running_holder = "holder" in self.runner.jobs
+        self.runner.cancel()
+        self._queued = None
+        self._job = None
+        self._end_progress()
+        self._holder_token = None
+        self._scheme_token = None
+        if running_holder or self.panels["RegularityPanel"].holder is None:
+            self.panels["RegularityPanel"].set_holder(None, "regularity: cancelled", can_restart=True)
+            if self.results is not None:
+                self.panels["RegularityPanel"].draw(self.results)
+
+
+def _merge(a, b):
+    order = ["view", "points", "all"]
+    return max(a, b, key=order.index)
