@@ -4,12 +4,24 @@ kept inside the canvas by matplotlib's constrained layout; a panel whose data be
 curve (not the polygon's) is greyed and says so."""
 from __future__ import annotations
 
+import re
+import warnings
+
 from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
 from matplotlib.figure import Figure
 from qtpy.QtCore import Signal
 from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from .. import plots
+
+warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
+
+
+def breakable(text: str, run: int = 24) -> str:
+    """``text`` with zero-width spaces in runs of more than ``run`` non-blank characters, so that a
+    word-wrapped label can always wrap (and never widen its dock or cut the text off)."""
+    return re.sub(r"(\S{%d})(?=\S)" % run, "\\1\u200b", text)
+
 
 STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
 
@@ -143,7 +155,7 @@ class RegularityPanel(PlotPanel):
             text = note(holder, self.results)
             if text:
                 lines.append(text)
-        self.method.setText("\n".join(lines))
+        self.method.setText(breakable("\n".join(lines)))
 
     def plot(self, results):
         a, b = self.axes()

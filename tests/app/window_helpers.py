@@ -1,0 +1,72 @@
+"""Shared helpers of the window tests (pytest-qt + pytest-xvfb)."""
+import gc
+
+import numpy as np
+import pytest
+from qtpy.QtCore import QEvent, QPoint, Qt
+from qtpy.QtGui import QMouseEvent
+from qtpy.QtWidgets import QApplication
+
+from subdivstudio.app.qt.main_window import MainWindow
+from subdivstudio.app.session_io import DEFAULT_SESSION
+
+
+def dispose(qtbot, w):
+    """Close a studio window and free it at a well-defined moment (VTK's render window dies with it)."""
+    w.runner.cancel()
+    w.runner.wait(5000)
+    w.close()
+    w.deleteLater()
+    qtbot.wait(50)
+    gc.collect()
+
+
+@pytest.fixture
+def win(qtbot):
+    w = MainWindow(ask_on_close=False)
+    w.load(DEFAULT_SESSION)
+    w.show()
+    qtbot.waitExposed(w)
+    qtbot.wait(300)
+    yield w
+    dispose(qtbot, w)
+
+
+def settle(qtbot, win, ms=50):
+    """Let queued updates and any off-thread curve job finish."""
+    qtbot.wait(ms)
+    QApplication.processEvents()
+    qtbot.waitUntil(lambda: getattr(win, "_job", None) is None and not win._pending, timeout=60000)
+    QApplication.processEvents()
+
+
+def mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Qt.NoModifier):
+    ev = QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, mods)
+    QApplication.sendEvent(widget, ev)
+
+
+def scalar_bar(win):
+    """The curvature scalar bar actor as VTK holds it."""
+    bars = win.viewport.plotter.scalar_bars
+    return bars[list(bars.keys())[0]] if len(bars.keys()) else None
+
+
+def drawn_labels(bar):
+    """The labels VTK draws on the bar: evenly spaced over its lookup table's range, in its format."""
+    lo, hi = bar.GetLookupTable().GetRange()
+    return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+
+
+def polygon_edges(win) -> int:
+    """Edges of the control polygon as drawn (read back from the actor's mapper input)."""
+    import pyvista as pv
+    lines = np.asarray(pv.wrap(win.viewport.scene.actors["polygon"].mapper.GetInput()).lines)
+    count, i = 0, 0
+    while i < len(lines):
+        count += int(lines[i]) - 1
+        i += int(lines[i]) + 1
+    return count
+
+
+def select(combo, data):
+    combo.setCurrentIndex([combo.itemData(i) for i in range(combo.count())].index(data))
