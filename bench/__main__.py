@@ -123,5 +123,5 @@ def studio():
 if __name__ == "__main__":
     engine()
     regularity()
-    studio()
+    __import__("bench.studio").studio.main()      # stalls and drag frames (bench/studio.py)
     sys.exit(0)

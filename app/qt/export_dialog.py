@@ -8,7 +8,7 @@ class PanelExportDialog(QDialog):
     def __init__(self, panel, parent=None):
         super().__init__(parent)
         self.setWindowTitle(f"Export {panel.title}")
-        w, h = panel.figure.get_size_inches()
+        w, h = panel.view.width() / 100, panel.view.height() / 100
         form = QFormLayout(self)
         self.width = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(w, 1))
         self.height = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(h, 1))

@@ -7,12 +7,13 @@ from __future__ import annotations
 import re
 import warnings
 
-from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
-from matplotlib.figure import Figure
-from qtpy.QtCore import Signal
+from qtpy.QtCore import QTimer, Signal
 from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
+from subdivstudio.analysis.progress import Cancelled
 from .. import plots
+from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
+from .workers import Runner
 
 warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
 
@@ -27,65 +28,116 @@ STALE_NOTE = "last good curve — not this polygon (see the message in the viewp
 
 
 class PlotPanel(QWidget):
+    """A panel: ``draw(results)`` renders its figure off the GUI thread (app.qt.figure_view), latest
+    request wins; ``figure`` is the last rendered Figure; ``save`` renders one at a chosen size."""
     title = "panel"
     nrows = 1
-    ncols = 1
+    rendered = Signal()
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.figure = Figure(figsize=(4, 2.6), layout="constrained")
-        self.figure.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
-        self.canvas = FigureCanvasQTAgg(self.figure)
+        self.view = FigureView(self)
+        self.view.resized.connect(self._resized)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.canvas)
+        layout.addWidget(self.view, 1)
         self.setMinimumSize(260, 180)
         self.results = None
+        self.figure = None
+        self._dirty = False
+        self.renders = 0
+        self.runner = Runner(self, render_pool())
+        self._resize_timer = QTimer(self, singleShot=True, interval=120)
+        self._resize_timer.timeout.connect(lambda: self.results is not None and self.draw(self.results))
 
     def clear(self):
-        self.figure.clear()
+        self.figure = None
+        self.view.image = None
+        self.view.update()
 
-    def axes(self, n=None, **kw):
-        return self.figure.subplots(n or self.nrows, 1, squeeze=False, **kw)[:, 0]
+    @staticmethod
+    def axes(fig, n=1, **kw):
+        return fig.subplots(n, 1, squeeze=False, **kw)[:, 0]
+
+    def build(self, fig, results):
+        """Draw ``results`` into ``fig`` (runs on the render thread: touch nothing but ``fig``)."""
+        self.plot(fig, results)
+        if results is not None and results.stale:
+            grey(fig)
 
     def draw(self, results):
         self.results = results
-        self.clear()
-        self.plot(results)
-        if results is not None and results.stale:
-            self._grey()
-        self.canvas.draw_idle()
+        if not self.isVisible():
+            self._dirty = True            # drawn when shown
+            return
+        self._dirty = False
+        size, ratio = (self.view.width(), self.view.height()), self.view.devicePixelRatioF()
+        state = self.snapshot()
 
-    def _grey(self):
-        for ax in self.figure.axes:
-            for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
-                artist.set_color("#b5b5b5")
-        if self.figure.axes:
-            self.figure.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
+        def job(progress, cancel):
+            if cancel():
+                raise Cancelled("superseded")
+            return render(lambda fig: self.build_from(fig, results, state), size, ratio) + (ratio,)
+        self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
 
-    def plot(self, results):
+    def snapshot(self):
+        """Panel state the render thread needs besides the results (GUI-owned, copied here)."""
+        return None
+
+    def build_from(self, fig, results, state):
+        self.build(fig, results)
+
+    def _rendered(self, token, out):
+        fig, img, infos, ratio = out
+        if token is not self.results:
+            return                        # superseded meanwhile
+        self.figure = fig
+        self.view.set_image(img, ratio, infos)
+        self.renders += 1
+        self.rendered.emit()
+
+    def wait(self, ms=20000):
+        return self.runner.wait(ms)
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        if self._dirty and self.results is not None:
+            self.draw(self.results)
+
+    def _resized(self):
+        if self.results is not None:
+            self._resize_timer.start()
+
+    def plot(self, fig, results):
         raise NotImplementedError
 
     def save(self, path, size=None, dpi=150):
-        """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
+        """Save as PNG, SVG or PDF (by extension) at ``size`` inches (default: as on screen) and ``dpi``."""
         if size is None:
-            self.figure.savefig(str(path), dpi=dpi)
-            return
-        old = self.figure.get_size_inches().copy()
-        self.figure.set_size_inches(*size, forward=False)
-        try:
-            self.figure.savefig(str(path), dpi=dpi)
-        finally:
-            self.figure.set_size_inches(*old, forward=False)
-            self.canvas.draw_idle()
+            size = (self.view.width() / BASE_DPI, self.view.height() / BASE_DPI)
+        if self.results is None:
+            raise ValueError(f"{self.title}: nothing drawn yet")
+        fig = new_figure(size, dpi)
+        self.build_from(fig, self.results, self.snapshot())
+        fig.savefig(str(path), dpi=dpi)
+
+
+def grey(fig):
+    """Grey every curve of the figure and say why (the data are the last good curve's)."""
+    for ax in fig.axes:
+        for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
+            artist.set_color("#b5b5b5")
+    if fig.axes:
+        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
 
 
 class CurvaturePanel(PlotPanel):
     title = "Curvature κ(s), κ′(s)"
     nrows = 2
 
-    def plot(self, results):
-        ak, akp = self.axes(sharex=True)
+    def plot(self, fig, results):
+        ak, akp = self.axes(fig, 2, sharex=True)
+        ak.link_key = akp.link_key = "s"
         plots.curvature(ak, akp, results.plotted)
 
 
@@ -93,8 +145,9 @@ class EdgePanel(PlotPanel):
     """Edge length against the edge's index (Figure 8) beside the distribution of the lengths."""
     title = "Edge lengths"
 
-    def plot(self, results):
-        a, b = self.figure.subplots(1, 2, width_ratios=[1.7, 1])
+    def plot(self, fig, results):
+        a, b = fig.subplots(1, 2, width_ratios=[1.7, 1])
+        a.link_key = "edge"
         curve = results.plotted
         plots.edge_lengths(a, curve)
         plots.edge_histogram(b, curve.edge_hist if curve is not None else None)
@@ -103,15 +156,15 @@ class EdgePanel(PlotPanel):
 class RatioPanel(PlotPanel):
     title = "c/√a under smoothing"
 
-    def plot(self, results):
-        plots.ratios(self.axes()[0], results.ratios, results.ratios_reason)
+    def plot(self, fig, results):
+        plots.ratios(self.axes(fig)[0], results.ratios, results.ratios_reason)
 
 
 class BasisPanel(PlotPanel):
     title = "Basis function"
 
-    def plot(self, results):
-        plots.scheme_basis(self.axes()[0], results.scheme)
+    def plot(self, fig, results):
+        plots.scheme_basis(self.axes(fig)[0], results.scheme)
 
 
 class RegularityPanel(PlotPanel):
@@ -139,6 +192,7 @@ class RegularityPanel(PlotPanel):
         row.addWidget(self.method, 1)
         row.addWidget(self.restart_button)
         self.layout().addLayout(row)
+        self.layout().setStretch(0, 1)
 
     def set_holder(self, holder, message="", can_restart=False):
         self.holder, self.message = holder, message
@@ -157,12 +211,18 @@ class RegularityPanel(PlotPanel):
                 lines.append(text)
         self.method.setText(breakable("\n".join(lines)))
 
-    def plot(self, results):
-        a, b = self.axes()
-        plots.regularity(a, self.holder, self.message)
+    def snapshot(self):
+        self._notes()
+        return self.holder, self.message
+
+    def build_from(self, fig, results, state):
+        holder, message = state
+        a, b = self.axes(fig, 2)
+        plots.regularity(a, holder, message)
         plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
                         pending=results.scheme.pending)
-        self._notes()
+        if results.stale:
+            grey(fig)
 
 
 PANELS = [CurvaturePanel, EdgePanel, RatioPanel, BasisPanel, RegularityPanel]

@@ -18,10 +18,20 @@ SYNC_POINTS = 16384
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
 
 
+def serial_kernels_here():
+    """The compiled kernels run serially on the calling (GUI) thread.  numba's thread count is per
+    thread, so workers keep both cores; measured here under load, a parallel region on a small curve
+    waits ~80 ms for its threads to be scheduled, the serial kernel takes 0.1 ms."""
+    from subdivstudio.schemes import kernels
+    if kernels.AVAILABLE:
+        kernels.numba.set_num_threads(1)
+
+
 class UpdatesMixin:
     """Part of MainWindow: scheduling, computing (here or on a worker) and applying results."""
 
     def _init_updates(self):
+        serial_kernels_here()
         self._pending = set()
         self._generation = 0          # bumped by every request
         self._shown_generation = 0    # the request whose results are on screen

@@ -30,26 +30,31 @@ class Job(QRunnable):
     def cancelled(self) -> bool:
         return self._cancel.is_set()
 
+    def _emit(self, signal, *args):
+        try:
+            getattr(self.signals, signal).emit(*args)
+        except RuntimeError:                 # the window went away meanwhile: nobody to tell
+            self._cancel.set()
+
     def run(self):
         try:
-            res = self.fn(progress=lambda f, m: self.signals.progress.emit(f, m),
-                          cancel=self._cancel.is_set)
+            res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
         except (Cancelled, SubdivisionCancelled):
-            self.signals.failed.emit(self.token, "cancelled")
+            self._emit("failed", self.token, "cancelled")
         except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
-            self.signals.failed.emit(self.token, f"{type(exc).__name__}: {exc}")
+            self._emit("failed", self.token, f"{type(exc).__name__}: {exc}")
         else:
-            self.signals.done.emit(self.token, res)
+            self._emit("done", self.token, res)
         finally:
-            self.signals.finished.emit(self)
+            self._emit("finished", self)
 
 
 class Runner(QObject):
     """Runs one job at a time per name; starting a new one cancels the old."""
 
-    def __init__(self, parent=None):
+    def __init__(self, parent=None, pool=None):
         super().__init__(parent)
-        self.pool = QThreadPool.globalInstance()
+        self.pool = pool or QThreadPool.globalInstance()
         self.jobs = {}
         self._running = set()      # strong references until each job has finished (no early GC)
 

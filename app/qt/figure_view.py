@@ -1,0 +1,137 @@
+"""Panels' pictures rendered off the GUI thread.
+
+A panel's matplotlib Figure is built and drawn by Agg on one render thread (serially: one figure at a
+time, each created by that thread and handed over when done, so no figure is ever touched by two threads;
+matplotlib keys its font cache by thread).  The GUI thread only paints the finished image, so a redraw
+never stalls the window whatever the panel costs.  The view also draws a crosshair at a data x (linked
+across panels) and reports the data coordinates under the mouse."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
+from qtpy.QtGui import QColor, QImage, QPainter, QPen
+from qtpy.QtWidgets import QSizePolicy, QWidget
+
+BASE_DPI = 100
+
+
+def render_pool() -> QThreadPool:
+    """The one thread that renders panels (serial by design)."""
+    global _POOL
+    if _POOL is None:
+        _POOL = QThreadPool()
+        _POOL.setMaxThreadCount(1)
+    return _POOL
+
+
+_POOL = None
+
+
+@dataclass
+class AxesInfo:
+    """Where an Axes is in the image (pixels, origin top-left, logical units) and what it shows."""
+    rect: tuple          # x, y, width, height
+    xlim: tuple
+    ylim: tuple
+    key: str             # what its x axis measures ("s", "edge", ...; "" = not linked)
+
+
+def new_figure(size_in, dpi) -> Figure:
+    fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
+    fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def render(build, size_px, ratio):
+    """Build a figure of ``size_px`` logical pixels at device ratio ``ratio`` and draw it; returns
+    (figure, RGBA array, [AxesInfo])."""
+    w, h = max(int(size_px[0]), 60), max(int(size_px[1]), 40)
+    fig = new_figure((w / BASE_DPI, h / BASE_DPI), BASE_DPI * ratio)
+    build(fig)
+    fig.canvas.draw()
+    img = np.asarray(fig.canvas.buffer_rgba()).copy()
+    H = img.shape[0]
+    infos = []
+    for ax in fig.axes:
+        x0, y0, bw, bh = ax.get_window_extent().bounds
+        infos.append(AxesInfo((x0 / ratio, (H - y0 - bh) / ratio, bw / ratio, bh / ratio),
+                              tuple(ax.get_xlim()), tuple(ax.get_ylim()), getattr(ax, "link_key", "")))
+    return fig, img, infos
+
+
+class FigureView(QWidget):
+    """Paints a rendered panel image, a crosshair, and reports hover positions in data coordinates."""
+    hovered = Signal(str, float)      # (axes key, data x); key "" and nan when the mouse leaves
+    resized = Signal()
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
+        self.setMouseTracking(True)
+        self.image = None
+        self.axes = []
+        self.cross = {}               # key -> data x of the crosshair
+
+    def set_image(self, img: np.ndarray, ratio: float, axes):
+        h, w = img.shape[:2]
+        q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
+        q.setDevicePixelRatio(ratio)
+        self.image, self.axes = q, axes
+        self.update()
+
+    def set_cross(self, key, x):
+        if x is None:
+            self.cross.pop(key, None)
+        else:
+            self.cross[key] = float(x)
+        self.update()
+
+    def paintEvent(self, event):
+        p = QPainter(self)
+        p.fillRect(self.rect(), Qt.white)
+        if self.image is not None:
+            p.drawImage(QRectF(0, 0, self.image.width() / self.image.devicePixelRatio(),
+                               self.image.height() / self.image.devicePixelRatio()), self.image)
+        pen = QPen(QColor(220, 40, 40, 200))
+        pen.setWidthF(1.0)
+        p.setPen(pen)
+        for info in self.axes:
+            x = self.cross.get(info.key) if info.key else None
+            if x is None or not np.isfinite(x):
+                continue
+            x0, y0, w, h = info.rect
+            lo, hi = info.xlim
+            if hi == lo or not min(lo, hi) <= x <= max(lo, hi):
+                continue
+            px = x0 + (x - lo) / (hi - lo) * w
+            p.drawLine(QPointF(px, y0), QPointF(px, y0 + h))
+        p.end()
+
+    def data_at(self, x, y):
+        """(AxesInfo, data x, data y) under the widget position, or None."""
+        for info in self.axes:
+            x0, y0, w, h = info.rect
+            if x0 <= x <= x0 + w and y0 <= y <= y0 + h and w > 0 and h > 0:
+                dx = info.xlim[0] + (x - x0) / w * (info.xlim[1] - info.xlim[0])
+                dy = info.ylim[1] - (y - y0) / h * (info.ylim[1] - info.ylim[0])
+                return info, dx, dy
+        return None
+
+    def mouseMoveEvent(self, event):
+        hit = self.data_at(event.pos().x(), event.pos().y())
+        if hit is not None and hit[0].key:
+            self.hovered.emit(hit[0].key, hit[1])
+        super().mouseMoveEvent(event)
+
+    def leaveEvent(self, event):
+        self.hovered.emit("", float("nan"))
+        super().leaveEvent(event)
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        self.resized.emit()

@@ -1,0 +1,150 @@
+"""The studio's responsiveness (issue 13): the longest GUI-thread stall and the drag-frame times.
+
+A 2 ms QTimer heartbeat runs on the GUI thread while each scenario plays; the longest gap between two
+beats (minus the interval) is the longest time the window could not react.  A drag frame is the time
+from a mouse-move event on the viewport to the finished render of that move, with real mouse events at
+about 60 moves per second.  Run under a display: ``make bench`` uses xvfb-run (software OpenGL)."""
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+import numpy as np
+
+BEAT_MS = 2
+MOVE_MS = 16
+
+
+class Heartbeat:
+    def __init__(self, app):
+        from qtpy.QtCore import QTimer
+        self.app = app
+        self.timer = QTimer(interval=BEAT_MS)
+        self.timer.timeout.connect(self._beat)
+        self.last = None
+        self.worst = 0.0
+
+    def _beat(self):
+        now = time.perf_counter()
+        if self.last is not None:
+            self.worst = max(self.worst, now - self.last - BEAT_MS / 1000)
+        self.last = now
+
+    def start(self):
+        self.worst, self.last = 0.0, None
+        self.timer.start()
+
+    def stop(self) -> float:
+        self.timer.stop()
+        return self.worst * 1000
+
+    def run(self, seconds=None, until=None, limit=120.0):
+        """Run the event loop for ``seconds`` or until ``until()`` is true."""
+        from qtpy.QtCore import QEventLoop
+        t_end = time.perf_counter() + (seconds if seconds is not None else limit)
+        while time.perf_counter() < t_end:
+            self.app.processEvents(QEventLoop.AllEvents, 5)
+            if until is not None and until():
+                return True
+        return until is None
+
+
+def idle(win):
+    return win._job is None and not win._pending and not win._timer.isActive() and \
+        not win.runner.running("scheme")
+
+
+def drag(win, hb, point=1, moves=40):
+    """Drag control point ``point`` with real mouse events; returns the frame times (ms)."""
+    from qtpy.QtCore import QEvent, QPoint, Qt
+    from qtpy.QtGui import QMouseEvent
+    from qtpy.QtWidgets import QApplication
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[point:point + 1])[0])
+
+    def send(kind, pos, button, buttons):
+        QApplication.sendEvent(w, QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons,
+                                              Qt.NoModifier))
+    send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
+    frames = []
+    for i in range(1, moves + 1):
+        pos = start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))]
+        t0 = time.perf_counter()
+        send(QEvent.MouseMove, pos, Qt.NoButton, Qt.LeftButton)
+        while win._timer.isActive() or win._pending:          # the update of this move, to its render
+            QApplication.processEvents()
+        frames.append((time.perf_counter() - t0) * 1000)
+        hb.run(seconds=max(0.0, MOVE_MS / 1000 - frames[-1] / 1000))
+    send(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
+    hb.run(until=lambda: idle(win))
+    return frames
+
+
+def ring(n, seed=0):
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    r = 1 + 0.25 * np.sin(5 * t) + 0.05 * np.random.default_rng(seed).random(n)
+    return np.c_[r * np.cos(t), r * np.sin(t)]
+
+
+def scenario(win, hb, label, setup, drag_moves=40):
+    hb.start()
+    setup(win)
+    hb.run(until=lambda: idle(win))
+    hb.run(seconds=0.3)
+    stall = hb.stop()
+    hb.start()
+    frames = drag(win, hb, moves=drag_moves) if drag_moves else []
+    stall_drag = hb.stop()
+    renders = []
+    for _ in range(9):                    # the software-GL floor: a bare render of the same scene
+        t0 = time.perf_counter()
+        win.viewport.plotter.render()
+        renders.append((time.perf_counter() - t0) * 1000)
+    N = len(win.results.curve.Q)
+    drawn = len(win.results.drawn.Q)
+    out = f"studio {label:<34} {N:>9,} points (drawn {drawn:>6,}): longest stall {stall:6.1f} ms"
+    if frames:
+        p50, p95 = np.percentile(frames, [50, 95])
+        out += (f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
+                f"(bare VTK render {statistics.median(renders):5.1f} ms)")
+    print(out, flush=True)
+    return stall, stall_drag, frames
+
+
+def main():
+    if not os.environ.get("DISPLAY"):
+        print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
+        return
+    from qtpy.QtWidgets import QApplication
+    from subdivstudio import schemes
+    from subdivstudio.app.qt.main_window import MainWindow
+    from subdivstudio.app.session_io import DEFAULT_SESSION
+    app = QApplication.instance() or QApplication([])
+    for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
+        schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
+    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), load average "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
+    win = MainWindow(ask_on_close=False)
+    hb = Heartbeat(app)
+    win.show()
+    hb.start()
+    win.load(DEFAULT_SESSION)
+    hb.run(until=lambda: idle(win))
+    hb.run(seconds=0.5)
+    print(f"studio start (default session): longest stall {hb.stop():.1f} ms (first renders included)")
+    scenario(win, hb, "default session", lambda w: None)
+    scenario(win, hb, "DD n = 8 (switching the scheme)",
+             lambda w: w.session.set_scheme("DD", {"n": 8, "k": 1}), drag_moves=0)
+    scenario(win, hb, "8 points, 14 levels", lambda w: (w.session.set_scheme("kappa", {"k": 2}),
+                                                        w.session.set_levels(14)))
+    scenario(win, hb, "64 points, 14 levels",
+             lambda w: w.session.set_points(ring(64)), drag_moves=25)
+    scenario(win, hb, "64 points, 14 levels, overlay k",
+             lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
+    win.runner.wait(30000)
+    win.close()
+
+
+if __name__ == "__main__":
+    main()
