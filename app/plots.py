@@ -66,6 +66,12 @@ def edge_statistics(L) -> dict:
             "cv": float(L.std() / mean) if mean else 0.0, "n": int(L.size)}
 
 
+def edge_summary(ax, st):
+    """min/max ratio and coefficient of variation written in the corner of ``ax``."""
+    ax.text(0.97, 0.95, f"min/max {st['ratio']:.3f}\nCV {st['cv']:.3f}", transform=ax.transAxes,
+            ha="right", va="top", fontsize=7.5, bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
+
+
 def edge_histogram(ax, hist, color="#1f4fd6"):
     """The distribution of the refined polygon's edge lengths: ``hist`` = (counts, bin edges, stats)."""
     if hist is None:
@@ -73,10 +79,13 @@ def edge_histogram(ax, hist, color="#1f4fd6"):
         return
     counts, edges, st = hist
     ax.stairs(counts, edges, fill=True, color=color, alpha=0.6)
+    from matplotlib.ticker import MaxNLocator
     ax.set_xlabel("edge length")
-    ax.set_ylabel("edges")
-    ax.set_title(f"min/max {st['ratio']:.3f} · CV {st['cv']:.3f}", fontsize=8.5)
+    ax.set_ylabel("count")
+    edge_summary(ax, st)
     ax.tick_params(labelsize=7)
+    ax.xaxis.set_major_locator(MaxNLocator(2))
+    ax.yaxis.set_major_locator(MaxNLocator(3, integer=True))
 
 
 def ratios(ax, values, reason="", color="#1f4fd6", label=None):

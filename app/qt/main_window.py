@@ -14,6 +14,7 @@ from .. import autosave
 from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import DEFAULT_SESSION
+from .figure_view import render_pool
 from .files import FilesMixin
 from .help import HelpMixin
 from .panels import PANELS
@@ -212,7 +213,10 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         except (TypeError, ValueError, RuntimeError):
             pass
         self.runner.cancel()
+        for panel in self.panels.values():
+            panel.runner.cancel()
         self.runner.wait(3000)
+        render_pool().waitForDone(3000)
         self.viewport.shutdown()
         event.accept()
 

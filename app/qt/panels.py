@@ -146,11 +146,19 @@ class EdgePanel(PlotPanel):
     title = "Edge lengths"
 
     def plot(self, fig, results):
-        a, b = fig.subplots(1, 2, width_ratios=[1.7, 1])
-        a.link_key = "edge"
+        w, h = fig.get_size_inches()
         curve = results.plotted
+        hist = curve.edge_hist if curve is not None else None
+        if w >= 1.8 * h or h >= 3.0:      # side by side, or one above the other, when there is room
+            a, b = fig.subplots(1, 2, width_ratios=[1.7, 1]) if w >= 1.8 * h else \
+                fig.subplots(2, 1, height_ratios=[1.4, 1])
+            plots.edge_histogram(b, hist)
+        else:                             # too small for two plots: the statistics only
+            a = fig.subplots()
+            if hist is not None:
+                plots.edge_summary(a, hist[2])
+        a.link_key = "edge"
         plots.edge_lengths(a, curve)
-        plots.edge_histogram(b, curve.edge_hist if curve is not None else None)
 
 
 class RatioPanel(PlotPanel):

@@ -37,7 +37,7 @@ class UpdatesMixin:
         self._shown_generation = 0    # the request whose results are on screen
         self._job = None              # (generation, kind, reset) of the running curve job
         self._queued = None           # (kind, reset) waiting for the running job to finish
-        self._holder_token = None
+        self._holder_token = self._holder_key = None
         self._scheme_token = None
         self._fit_next = False
 
@@ -215,10 +215,11 @@ class UpdatesMixin:
                                    "(see the curvature panel)")
             panel.draw(self.results)
             return
-        token = (s.name, repr(s.params))
-        if token == self._holder_token and not force:
+        key = (s.name, repr(s.params))
+        if key == self._holder_key and not force:
             return
-        self._holder_token = token
+        self._holder_key, self._holder_token = key, object()      # one token per run
+        token = self._holder_token
         glob = hasattr(s, "factored_symbol")
         kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
         panel.set_holder(None, "regularity: computing…")
@@ -246,8 +247,9 @@ class UpdatesMixin:
         if token != self._holder_token:
             return
         self._end_progress()
+        self._holder_token = None
         if msg == "cancelled":
-            self._holder_token = None
+            self._holder_key = None
         panel = self.panels["RegularityPanel"]
         panel.set_holder(None, f"regularity: {msg}", can_restart=msg == "cancelled")
         panel.draw(self.results)
@@ -263,8 +265,7 @@ class UpdatesMixin:
         self._queued = None
         self._job = None
         self._end_progress()
-        self._holder_token = None
-        self._scheme_token = None
+        self._holder_token = self._holder_key = None
         if running_holder or self.panels["RegularityPanel"].holder is None:
             self.panels["RegularityPanel"].set_holder(None, "regularity: cancelled", can_restart=True)
             if self.results is not None:

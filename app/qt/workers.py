@@ -49,6 +49,9 @@ class Job(QRunnable):
             self._emit("finished", self)
 
 
+_ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
+
+
 class Runner(QObject):
     """Runs one job at a time per name; starting a new one cancels the old."""
 
@@ -56,7 +59,7 @@ class Runner(QObject):
         super().__init__(parent)
         self.pool = pool or QThreadPool.globalInstance()
         self.jobs = {}
-        self._running = set()      # strong references until each job has finished (no early GC)
+        self._running = set()      # this runner's jobs that have not finished
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
         self.cancel(name)
@@ -67,6 +70,8 @@ class Runner(QObject):
             job.signals.progress.connect(on_progress)
         job.setAutoDelete(False)
         job.signals.finished.connect(self._finished)
+        job.signals.finished.connect(_ALIVE.discard)
+        _ALIVE.add(job)
         self._running.add(job)
         self.jobs[name] = job
         self.pool.start(job)
