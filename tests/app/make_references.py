@@ -11,10 +11,19 @@ REF = Path(__file__).parent / "reference"
 def main():
     (REF / "figures").mkdir(parents=True, exist_ok=True)
     (REF / "window").mkdir(parents=True, exist_ok=True)
+    if "--window-only" not in sys.argv:
+        figures()
+    window()
+
+
+def figures():
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", tmp], check=True)
         for p in Path(tmp).glob("*.png"):
             shutil.copy(p, REF / "figures" / p.name)
+
+
+def window():
     from qtpy.QtWidgets import QApplication
     from subdivstudio.app.qt.main_window import MainWindow
     from subdivstudio.app.session_io import DEFAULT_SESSION
