@@ -176,6 +176,25 @@ class Scene:
         if reset_camera:
             self.fit(P, curve)
 
+    def set_marker(self, xy, color="#e0003c"):
+        """A marker on the curve (the hover readout's crosshair in the viewport); None removes it."""
+        if xy is None:
+            self._remove("marker")
+            return
+        ref = self.meshes.get("curve")
+        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
+        self._set("marker", pv.PolyData(_xyz(np.asarray(xy, dtype=float)[None, :2], 6 * dz)), color=color,
+                  point_size=14, render_points_as_spheres=True)
+
+    def set_extra(self, name, Q, closed, color, width=2.0):
+        """A further curve (e.g. a second scheme to compare), drawn above the main one; None removes it."""
+        if Q is None:
+            self._remove(name)
+            return
+        ref = self.meshes.get("curve")
+        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
+        self._set(name, curve_polydata(Q, closed, z=1.5 * dz), color=color, line_width=width)
+
     def _overlay_legend(self, entries):
         if entries == (self.legend[1] if self.legend else None):
             return

@@ -45,6 +45,9 @@ EXPLAIN = {
                        "an invariant polytope) with its lower bounds marked (Theorem 7, Rioul), and the "
                        "shrinkage |λ₁|^k of a closed n-gon under k smoothing stages. Generalized LR "
                        "paper, Table 1 and Figure 6; Kobbelt, Table 1.",
+    "ComparePanel": "A second scheme on the same control polygon (green in the viewport): the distance "
+                    "between the two refined polygons (symmetric Hausdorff and mean) and their κ(s) side by "
+                    "side — e.g. κ- against C-schemes as in the generalized LR paper, Figures 7 and 9.",
 }
 
 

@@ -15,8 +15,11 @@ from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import DEFAULT_SESSION
 from .figure_view import render_pool
+from .compare import Compare, ComparePanel
 from .files import FilesMixin
-from .help import HelpMixin
+from .help import EXPLAIN, HelpMixin
+from .point_table import PointTable
+from .readout import Readout
 from .panels import PANELS
 from .scheme_panel import SchemePanel
 from .updates import PANEL_INTERVAL_MS, UpdatesMixin
@@ -77,6 +80,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.statusBar().addWidget(self.status, 1)
         hint = QLabel("drag a point · Shift+click an edge adds · right-click deletes · wheel zooms")
         hint.setStyleSheet("color: #666")
+        self.readout = Readout(self)
+        self.statusBar().addPermanentWidget(self.readout.label)
         self.statusBar().addPermanentWidget(hint)
         self.statusBar().addPermanentWidget(self.progress)
         self.statusBar().addPermanentWidget(self.cancel_button)
@@ -104,7 +109,29 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):
-        """Docks beyond the analysis panels (app.qt.tools), when available."""
+        """The expert tools: control-point table, scheme comparison; "what am I looking at" tooltips."""
+        for name, panel in self.panels.items():
+            panel.setToolTip(EXPLAIN.get(name, ""))
+        self.viewport.setToolTip("")
+        self.point_table = PointTable(self.session, self)
+        self.docks["PointTable"] = self._dock(self.point_table, PointTable.title, Qt.LeftDockWidgetArea)
+        self.point_table.message.connect(self.show_error)
+        self.tabifyDockWidget(self.docks["Scheme"], self.docks["PointTable"])
+        self.docks["Scheme"].raise_()
+        compare = ComparePanel(self)
+        self.panels["ComparePanel"] = compare
+        self.docks["ComparePanel"] = self._dock(compare, compare.title, Qt.BottomDockWidgetArea)
+        self.tabifyDockWidget(self.docks["BasisPanel"], self.docks["ComparePanel"])
+        self.docks["BasisPanel"].raise_()
+        self.compare = Compare(self, compare)
+
+    def _after_apply(self, kind):
+        """Keep the tools in step with the results just shown."""
+        self.point_table.sync()
+        if not self.viewport.dragging and kind != "view":
+            self.compare.update()
+        if self.readout.index is not None:
+            self.readout.show_index(self.readout.index)
 
     def _dock(self, widget, title, area):
         dock = QDockWidget(title, self)

@@ -154,6 +154,7 @@ class UpdatesMixin:
                 self.scheme_panel.sync()
                 self.start_scheme_analysis()
                 self.start_regularity()
+            self._after_apply(kind)
         except Exception as exc:          # noqa: BLE001 - the window reports and keeps the last good state
             self.show_error(f"update failed: {type(exc).__name__}: {exc}")
             return
@@ -161,6 +162,9 @@ class UpdatesMixin:
         self.undo_action.setEnabled(self.session.can_undo)
         self.redo_action.setEnabled(self.session.can_redo)
         self._status(res.error)
+
+    def _after_apply(self, kind):
+        """Hook for the window's tools."""
 
     def update_viewport(self):
         """The drag path (kept for scripts and the bench): the same as a "points" update."""

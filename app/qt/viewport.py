@@ -22,6 +22,7 @@ BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252;
 class Viewport(QWidget):
     message = Signal(str)
     zoomed = Signal()
+    hovered = Signal(float, float)      # mouse position (widget pixels) while not dragging
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
@@ -42,6 +43,7 @@ class Viewport(QWidget):
         self._drag = None
         self._filter = _MouseFilter(self)
         self.plotter.interactor.installEventFilter(self._filter)
+        self.plotter.interactor.setMouseTracking(True)
         self._shown = False
         self._closed = False
         self._user_moved = False
@@ -158,6 +160,15 @@ class Viewport(QWidget):
             out[i] = dx / r, h - dy / r
         return out
 
+    def world_to_display_fast(self, P):
+        """world_to_display for many points at once (the 2-D parallel camera, up = +y)."""
+        cam = self.plotter.camera
+        fx, fy, _ = cam.focal_point
+        ppu = self.pixels_per_unit()
+        w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
+        P = np.asarray(P, dtype=float)
+        return np.c_[(P[:, 0] - fx) * ppu + w / 2.0, h / 2.0 - (P[:, 1] - fy) * ppu]
+
     def pick_point(self, x, y):
         P = self.session.points
         if not len(P):
@@ -251,7 +262,11 @@ class _MouseFilter(QObject):
         if t == QEvent.MouseButtonPress:
             return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
         if t == QEvent.MouseMove:
-            return self.v.move(ev.pos().x(), ev.pos().y())
+            if self.v.move(ev.pos().x(), ev.pos().y()):
+                return True
+            if not ev.buttons():
+                self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
+            return False
         if t == QEvent.MouseButtonRelease:
             return self.v.release()
         if t == QEvent.Wheel:

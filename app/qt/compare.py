@@ -1,0 +1,148 @@
+"""Compare two schemes on the same polygon: the second scheme's limit curve over the first in the
+viewport, the distance between the two curves, and their curvature plots side by side.  The second
+curve is computed off the GUI thread (latest request wins), on a snapshot of the session."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from qtpy.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSpinBox
+
+from subdivstudio import schemes
+from .. import plots
+from ..messages import scheme_words
+from ..model import FAMILIES
+from ..pipeline import Request, decimated, measure
+from .panels import PlotPanel
+from .scheme_panel import LABELS
+
+COMPARE_COLOR = "#12a150"
+
+
+@dataclass
+class Comparison:
+    name: str
+    params: dict
+    drawn: object          # decimated CurveResult of the second curve (viewport)
+    plotted: object        # ... and for the plots
+    hausdorff: float       # symmetric Hausdorff distance between the two refined polygons
+    mean: float            # mean distance from the first curve's points to the second curve
+    error: str = ""
+
+
+def compare_curves(A, closed, req: Request, name, params, budget) -> Comparison:
+    """The second scheme's curve on the polygon of ``req`` and its distance to the refined polygon A."""
+    from scipy.spatial import cKDTree
+    try:
+        s = schemes.make(name, **params)
+        B = s.subdivide(req.points, levels=req.levels, closed=req.closed)
+    except ValueError as exc:
+        return Comparison(name, params, None, None, np.nan, np.nan, str(exc))
+    cb = measure(B, closed)
+    drawn, plotted = decimated(cb, budget)
+    dab = cKDTree(B[:, :2]).query(A[:, :2])[0]
+    dba = cKDTree(A[:, :2]).query(B[:, :2])[0]
+    return Comparison(name, params, drawn, plotted, float(max(dab.max(), dba.max())), float(dab.mean()))
+
+
+class ComparePanel(PlotPanel):
+    """κ(s) of the current scheme and of a second one, side by side, and the distance between them."""
+    title = "Compare schemes"
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.comparison = None
+        row = QHBoxLayout()
+        self.enabled = QCheckBox("compare with")
+        self.family = QComboBox()
+        for key in FAMILIES:
+            if key != "implicit":
+                self.family.addItem(LABELS[key], key)
+        self.family.setCurrentIndex(list(FAMILIES).index("C"))
+        self.k = QSpinBox(minimum=0, maximum=16, value=2, prefix="k = ")
+        self.n = QSpinBox(minimum=2, maximum=8, value=3, prefix="n = ")
+        self.order = QSpinBox(minimum=1, maximum=8, value=3, prefix="order = ")
+        for w in (self.enabled, self.family, self.k, self.n, self.order):
+            row.addWidget(w)
+        row.addStretch(1)
+        self.distance = QLabel()
+        self.layout().insertLayout(0, row)
+        self.layout().addWidget(self.distance)
+        self._controls()
+        self.family.currentIndexChanged.connect(self._controls)
+
+    def _controls(self, *_):
+        keys = FAMILIES[self.family.currentData()]
+        for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order")):
+            w.setVisible(key in keys)
+
+    def choice(self):
+        """(name, params) of the second scheme."""
+        name = self.family.currentData()
+        params = {key: {"k": self.k, "n": self.n, "order": self.order}[key].value() for key in FAMILIES[name]}
+        return name, params
+
+    def set_comparison(self, comp):
+        self.comparison = comp
+        if comp is None:
+            self.distance.setText("")
+        elif comp.error:
+            self.distance.setText(f"⚠ {scheme_words(comp.name, comp.params)}: {comp.error}")
+        else:
+            self.distance.setText(f"distance between the curves: Hausdorff {comp.hausdorff:.4g}, "
+                                  f"mean {comp.mean:.4g}")
+
+    def snapshot(self):
+        return self.comparison
+
+    def build_from(self, fig, results, comp):
+        a, b = fig.subplots(1, 2, sharey=True)
+        a.link_key = b.link_key = "s"
+        plots.curvature(a, None, results.plotted)
+        a.set_title("this scheme", fontsize=8.5)
+        if comp is None or comp.plotted is None:
+            plots._message(b, comp.error if comp is not None and comp.error else
+                           "tick “compare with” and choose a second scheme")
+            return
+        plots.curvature(b, None, comp.plotted, color=COMPARE_COLOR)
+        b.set_title(scheme_words(comp.name, comp.params), fontsize=8.5)
+        b.set_ylabel("")
+
+
+class Compare:
+    """Keeps the comparison in step with the session (part of the window)."""
+
+    def __init__(self, win, panel: ComparePanel):
+        self.win, self.panel = win, panel
+        panel.enabled.toggled.connect(lambda _: self.update())
+        for w in (panel.family, panel.k, panel.n, panel.order):
+            (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(lambda *_: self.update())
+
+    def update(self):
+        win, panel = self.win, self.panel
+        res = win.results
+        if not panel.enabled.isChecked() or res is None or res.curve is None or res.stale:
+            win.runner.cancel("compare")
+            panel.set_comparison(None)
+            win.viewport.scene.set_extra("compare", None, True, COMPARE_COLOR)
+            win.viewport.plotter.render()
+            if res is not None:
+                panel.draw(res)
+            return
+        name, params = panel.choice()
+        req, A, budget = Request.of(win.session), res.curve.Q, win.view_budget()
+        win.runner.start("compare", res, lambda progress, cancel: compare_curves(
+            A, res.curve.closed, req, name, params, budget), self._done, self._failed)
+
+    def _done(self, res, comp):
+        if res is not self.win.results:
+            return
+        self.panel.set_comparison(comp)
+        self.win.viewport.scene.set_extra("compare", comp.drawn.Q if comp.drawn is not None else None,
+                                          res.curve.closed, COMPARE_COLOR)
+        self.win.viewport.plotter.render()
+        self.panel.draw(res)
+
+    def _failed(self, res, msg):
+        if msg != "cancelled":
+            self.win.show_error(f"comparison failed: {msg}")

@@ -1,0 +1,122 @@
+"""The expert tools of issue 13: hover readouts with a linked crosshair, the control-point table,
+comparing two schemes, and Help."""
+import numpy as np
+import pytest
+
+pytest.importorskip("pytestqt")
+from qtpy.QtCore import QEvent, QPoint, Qt  # noqa: E402
+from qtpy.QtGui import QMouseEvent  # noqa: E402
+from qtpy.QtWidgets import QApplication  # noqa: E402
+
+from tests.app.window_helpers import mouse, settle, win  # noqa: E402,F401
+
+
+def hover(widget, pos):
+    QApplication.sendEvent(widget, QMouseEvent(QEvent.MouseMove, QPoint(int(pos[0]), int(pos[1])),
+                                               Qt.NoButton, Qt.NoButton, Qt.NoModifier))
+
+
+def test_hovering_the_curve_reads_out_s_kappa_and_links_the_crosshair(win, qtbot):
+    settle(qtbot, win)
+    c = win.results.curve
+    i = 137
+    pos = win.viewport.world_to_display(c.Q[i:i + 1])[0]
+    hover(win.viewport.plotter.interactor, pos)
+    qtbot.waitUntil(lambda: win.readout.index is not None)
+    j = win.readout.index
+    D = win.viewport.world_to_display(c.Q)
+    assert np.linalg.norm(D[j] - pos) <= np.linalg.norm(D - pos, axis=1).min() + 1e-9      # nearest point
+    P = win.session.points
+    near = int(np.argmin(np.linalg.norm(P - c.Q[j], axis=1)))
+    text = win.readout.label.text()
+    assert f"s = {c.arc[j]:.4g}" in text and f"κ = {c.kappa[j]:.4g}" in text
+    assert f"κ′ = {c.kappa_prime[j]:.4g}" in text and f"near control point {near}" in text
+    assert np.allclose(win.viewport.scene.meshes["marker"].points[0, :2], c.Q[j])
+    assert win.panels["CurvaturePanel"].view.cross["s"] == pytest.approx(c.arc[j])
+    assert win.panels["EdgePanel"].view.cross["edge"] == j
+    hover(win.viewport.plotter.interactor, (2, 2))                  # away from the curve
+    qtbot.waitUntil(lambda: win.readout.index is None)
+    assert "marker" not in win.viewport.scene.meshes and "s" not in win.panels["CurvaturePanel"].view.cross
+
+
+def test_hovering_a_plot_moves_the_marker_on_the_curve(win, qtbot):
+    settle(qtbot, win)
+    panel = win.panels["CurvaturePanel"]
+    qtbot.waitUntil(lambda: panel.view.axes != [])
+    info = panel.view.axes[0]
+    x0, y0, w, h = info.rect
+    pos = (int(x0 + 0.3 * w), int(y0 + 0.5 * h))
+    hover(panel.view, pos)
+    qtbot.waitUntil(lambda: win.readout.index is not None)
+    s = info.xlim[0] + (pos[0] - x0) / w * (info.xlim[1] - info.xlim[0])
+    c = win.results.curve
+    assert win.readout.index == np.searchsorted(c.arc, s)
+    assert np.allclose(win.viewport.scene.meshes["marker"].points[0, :2], c.Q[win.readout.index])
+
+
+def test_control_points_can_be_typed_and_pasted_with_undo(win, qtbot):
+    settle(qtbot, win)
+    table = win.point_table
+    P0 = win.session.points
+    assert table.rowCount() == len(P0) and float(table.item(3, 1).text()) == P0[3, 1]
+    table.item(3, 0).setText("2.5")
+    settle(qtbot, win)
+    assert win.session.points[3, 0] == 2.5 and np.array_equal(np.delete(win.session.points, 3, 0),
+                                                               np.delete(P0, 3, 0))
+    table.item(2, 1).setText("abc")
+    settle(qtbot, win)
+    assert "is not a number" in win.status.text() and table.item(2, 1).text() == f"{P0[2, 1]:.10g}"
+    table.setCurrentCell(6, 0)
+    table.paste("1\t2\n3, 4\n5 6\n")                                  # rows 6, 7 and one more
+    settle(qtbot, win)
+    P = win.session.points
+    assert len(P) == 9 and np.array_equal(P[6:], [[1, 2], [3, 4], [5, 6]])
+    assert table.rowCount() == 9 and len(win.results.curve.Q) == 9 * 2 ** 6
+    table.paste("1, two")
+    assert "line 1" in win.status.text() and len(win.session.points) == 9
+    win.session.undo()
+    win.session.undo()
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P0) and table.item(3, 0).text() == f"{P0[3, 0]:.10g}"
+
+
+def test_compare_two_schemes(win, qtbot):
+    from scipy.spatial.distance import directed_hausdorff
+    from subdivstudio import schemes
+    settle(qtbot, win)
+    panel = win.panels["ComparePanel"]
+    win.docks["ComparePanel"].raise_()
+    panel.family.setCurrentIndex([panel.family.itemData(i) for i in range(panel.family.count())].index("L"))
+    panel.k.setValue(3)
+    panel.enabled.setChecked(True)
+    qtbot.waitUntil(lambda: panel.comparison is not None, timeout=20000)
+    comp = panel.comparison
+    A = win.results.curve.Q
+    B = schemes.make("L", k=3).subdivide(win.session.points, levels=6, closed=True)
+    assert np.array_equal(win.viewport.scene.meshes["compare"].points[:, :2], B)
+    want = max(directed_hausdorff(A, B)[0], directed_hausdorff(B, A)[0])
+    assert comp.hausdorff == pytest.approx(want, rel=1e-12) and comp.hausdorff > 0
+    assert f"Hausdorff {want:.4g}" in panel.distance.text()
+    qtbot.waitUntil(lambda: panel.figure is not None and len(panel.figure.axes) == 2
+                    and len(panel.figure.axes[1].lines) > 0, timeout=20000)
+    assert panel.figure.axes[1].get_title() == "L-scheme"
+    panel.enabled.setChecked(False)
+    settle(qtbot, win)
+    assert "compare" not in win.viewport.scene.meshes
+
+
+def test_help_about_shortcuts_and_what_am_i_looking_at(win, qtbot):
+    import numpy
+    import vtk
+    about = win.about_text()
+    assert f"<td>numpy</td><td>{numpy.__version__}</td>" in about
+    assert f"<td>vtk</td><td>{vtk.vtkVersion.GetVTKVersion()}</td>" in about
+    from subdivstudio.app.qt.help import opengl_renderer
+    gl = opengl_renderer(win.viewport.plotter)
+    assert gl != "unknown" and gl in about
+    assert "Ctrl+Y" in win.shortcuts_text() and "zoom about the cursor" in win.shortcuts_text()
+    text = win.explanations_text()
+    for title, fig in (("Curvature", "Figure 9"), ("Edge lengths", "Figure 8"), ("c/√a", "Figure 10"),
+                       ("Regularity", "Table 1")):
+        assert title in text and fig in text
+    assert "Figure 9" in win.panels["CurvaturePanel"].toolTip()
