@@ -212,7 +212,7 @@ def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, m
     before = win.results.curve.Q.copy()
     real = win.pipeline.compute
 
-    def endless(session, panels=True, progress=None, cancel=None):
+    def endless(session, panels=True, progress=None, cancel=None, **kw):
         assert cancel is not None, "a big curve must be computed with a cancel callback (off the GUI thread)"
         while not cancel():                         # a computation that ends only when cancelled
             _time.sleep(0.01)

@@ -94,7 +94,9 @@ def test_a_polygon_the_scheme_cannot_refine_is_said_plainly_over_a_greyed_curve(
     actor = win.viewport.scene.actors["curve"]
     assert not actor.mapper.scalar_visibility and actor.prop.opacity < 1     # the old curve, greyed
     assert scalar_bar(win) is None                                           # no legend for it
-    assert "last good curve" in win.panels["CurvaturePanel"].figure.axes[0].get_title()
+    panel = win.panels["CurvaturePanel"]
+    qtbot.waitUntil(lambda: panel.figure is not None and "last good curve" in panel.figure.axes[0].get_title(),
+                    timeout=20000)                                          # the plots say so too
     win.scheme_panel.closed.setChecked(False)    # an open C polygon needs 4
     settle(qtbot, win)
     assert banner.text() == ("An open C-scheme polygon needs at least 4 points; this one has 2. "

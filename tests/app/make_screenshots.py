@@ -1,0 +1,71 @@
+"""Screenshots of the studio's tools for docs/ (run under a display: ``xvfb-run -a python -m
+tests.app.make_screenshots``); look at them before committing."""
+import time
+from pathlib import Path
+
+import numpy as np
+
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+
+
+def pump(app, win, seconds=0.6):
+    t = time.perf_counter() + seconds
+    while time.perf_counter() < t:
+        app.processEvents()
+        time.sleep(0.01)
+    win.runner.wait(20000)
+    for p in win.panels.values():
+        p.wait()
+    for _ in range(30):
+        app.processEvents()
+
+
+def save(widget, name, width):
+    from qtpy.QtCore import Qt
+    img = widget.grab().toImage() if not hasattr(widget, "grab_window") else widget.grab_window().toImage()
+    img = img.scaledToWidth(width, Qt.SmoothTransformation)
+    img.convertToFormat(img.Format_Indexed8).save(str(DOCS / name))
+    print("wrote", DOCS / name)
+
+
+def main():
+    from qtpy.QtCore import QEvent, QPoint, Qt
+    from qtpy.QtGui import QMouseEvent
+    from qtpy.QtWidgets import QApplication
+    from subdivstudio.app.qt.main_window import MainWindow
+    from subdivstudio.app.session_io import DEFAULT_SESSION
+    app = QApplication.instance() or QApplication([])
+    win = MainWindow(ask_on_close=False)
+    win.resize(1400, 900)
+    win.load(DEFAULT_SESSION)
+    win.show()
+    pump(app, win, 1.0)
+    # the hover readout and the linked crosshair, the edge-length histogram, the comparison
+    win.session.set_scheme("C", {"k": 2})
+    win.docks["EdgePanel"].raise_()
+    win.docks["ComparePanel"].raise_()
+    cp = win.panels["ComparePanel"]
+    cp.family.setCurrentIndex([cp.family.itemData(i) for i in range(cp.family.count())].index("kappa"))
+    cp.k.setValue(2)
+    cp.enabled.setChecked(True)
+    pump(app, win, 1.5)
+    c = win.results.curve
+    pos = win.viewport.world_to_display(c.Q[300:301])[0]
+    QApplication.sendEvent(win.viewport.plotter.interactor, QMouseEvent(
+        QEvent.MouseMove, QPoint(int(pos[0]), int(pos[1])), Qt.NoButton, Qt.NoButton, Qt.NoModifier))
+    pump(app, win, 0.5)
+    save(win, "tools-readout-compare.png", 1200)
+    save(win.docks["EdgePanel"], "tool-edge-histogram.png", 420)
+    # the control-point table
+    win.docks["PointTable"].raise_()
+    pump(app, win, 0.3)
+    save(win.docks["PointTable"], "tool-point-table.png", 320)
+    # a failure, said plainly over the greyed curve
+    win.session.set_points(win.session.points[:2])
+    pump(app, win, 1.0)
+    save(win.viewport, "failure-banner.png", 700)
+    win.close()
+
+
+if __name__ == "__main__":
+    main()
