@@ -78,7 +78,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.cancel_button.hide()
         self.cancel_button.clicked.connect(self.cancel_analysis)
         self.statusBar().addWidget(self.status, 1)
-        hint = QLabel("drag a point · Shift+click an edge adds · right-click deletes · wheel zooms")
+        hint = QLabel("drag · Shift+click adds · right-click deletes · F1 help")
         hint.setStyleSheet("color: #666")
         self.readout = Readout(self)
         self.statusBar().addPermanentWidget(self.readout.label)

@@ -149,7 +149,7 @@ class EdgePanel(PlotPanel):
         w, h = fig.get_size_inches()
         curve = results.plotted
         hist = curve.edge_hist if curve is not None else None
-        if w >= 1.8 * h or h >= 3.0:      # side by side, or one above the other, when there is room
+        if w >= 1.8 * h or h >= 2.4:      # side by side, or one above the other, when there is room
             a, b = fig.subplots(1, 2, width_ratios=[1.7, 1]) if w >= 1.8 * h else \
                 fig.subplots(2, 1, height_ratios=[1.4, 1])
             plots.edge_histogram(b, hist)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from qtpy.QtCore import Signal
 from qtpy.QtGui import QKeySequence
-from qtpy.QtWidgets import QApplication, QTableWidget, QTableWidgetItem
+from qtpy.QtWidgets import QApplication, QHeaderView, QTableWidget, QTableWidgetItem
 
 
 def parse_rows(text: str, dims: int) -> np.ndarray:
@@ -36,6 +36,7 @@ class PointTable(QTableWidget):
         self.session = session
         self._sync = False
         self.itemChanged.connect(self._edited)
+        self.horizontalHeader().setSectionResizeMode(QHeaderView.Stretch)
         self.setToolTip("type a coordinate, or paste rows of x, y (Ctrl+V) at the selected row")
         self.sync()
 

@@ -16,7 +16,7 @@ class Readout(QObject):
         super().__init__(win)
         self.win = win
         self.label = QLabel()
-        self.label.setStyleSheet("color: #333; font-family: monospace")
+        self.label.setStyleSheet("color: #333")
         self.index = None                      # index into the full curve of the point shown
         self._want = None
         self._timer = QTimer(self, singleShot=True, interval=30)      # at most ~30 updates a second

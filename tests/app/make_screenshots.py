@@ -20,11 +20,13 @@ def pump(app, win, seconds=0.6):
         app.processEvents()
 
 
-def save(widget, name, width):
+def save(widget, name, width, indexed=True):
     from qtpy.QtCore import Qt
     img = widget.grab().toImage() if not hasattr(widget, "grab_window") else widget.grab_window().toImage()
     img = img.scaledToWidth(width, Qt.SmoothTransformation)
-    img.convertToFormat(img.Format_Indexed8).save(str(DOCS / name))
+    if indexed:                            # small files for flat widgets; full colour where colour maps show
+        img = img.convertToFormat(img.Format_Indexed8, Qt.ThresholdDither | Qt.AvoidDither)
+    img.save(str(DOCS / name), quality=0)
     print("wrote", DOCS / name)
 
 
@@ -54,7 +56,7 @@ def main():
     QApplication.sendEvent(win.viewport.plotter.interactor, QMouseEvent(
         QEvent.MouseMove, QPoint(int(pos[0]), int(pos[1])), Qt.NoButton, Qt.NoButton, Qt.NoModifier))
     pump(app, win, 0.5)
-    save(win, "tools-readout-compare.png", 1200)
+    save(win, "tools-readout-compare.png", 1100, indexed=False)
     save(win.docks["EdgePanel"], "tool-edge-histogram.png", 420)
     # the control-point table
     win.docks["PointTable"].raise_()
@@ -63,7 +65,7 @@ def main():
     # a failure, said plainly over the greyed curve
     win.session.set_points(win.session.points[:2])
     pump(app, win, 1.0)
-    save(win.viewport, "failure-banner.png", 700)
+    save(win.viewport, "failure-banner.png", 600)
     win.close()
 
 
