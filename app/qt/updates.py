@@ -8,6 +8,7 @@ job is allowed to finish, so the curve keeps up; otherwise it is cancelled).  Th
 decimated copy of big curves (app.pipeline), so drawing is cheap at any size."""
 from __future__ import annotations
 
+import sys
 import time
 
 from subdivstudio.analysis import regularity
@@ -15,6 +16,9 @@ from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
 
 SYNC_POINTS = 16384
+#: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
+#: releases the GIL in each call, so a frame makes hundreds of hand-overs)
+GIL_SWITCH_S = 0.0005
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
 
 
@@ -32,6 +36,7 @@ class UpdatesMixin:
 
     def _init_updates(self):
         serial_kernels_here()
+        sys.setswitchinterval(GIL_SWITCH_S)
         self._pending = set()
         self._generation = 0          # bumped by every request
         self._shown_generation = 0    # the request whose results are on screen

@@ -1,6 +1,7 @@
 """Heavy analyses off the GUI thread, with progress and cancellation."""
 from __future__ import annotations
 
+import os
 import threading
 
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
@@ -14,6 +15,21 @@ class _Signals(QObject):
     done = Signal(object, object)        # (token, result)
     failed = Signal(object, str)
     finished = Signal(object)
+
+
+_NICE = threading.local()
+WORKER_NICE = 10      # workers yield the CPU to the GUI thread when the machine is busy
+
+
+def _lower_priority():
+    """Linux: a nice value per thread (setpriority on the thread id); elsewhere nothing."""
+    if getattr(_NICE, "done", False):
+        return
+    _NICE.done = True
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), WORKER_NICE)
+    except (AttributeError, OSError):
+        pass
 
 
 class Job(QRunnable):
@@ -37,6 +53,7 @@ class Job(QRunnable):
             self._cancel.set()
 
     def run(self):
+        _lower_priority()
         try:
             res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
         except (Cancelled, SubdivisionCancelled):
