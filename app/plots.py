@@ -10,6 +10,11 @@ STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"
 def _message(ax, text, width=48):
     """Say in the plot why it is empty (wrapped to the axes, not to the figure)."""
     import textwrap
+    try:                                  # no wider than the axes (8.5 pt text: ~4.7 pt a character)
+        inches = ax.get_position().width * ax.figure.get_size_inches()[0]
+        width = min(width, max(16, int(0.85 * inches * 72 / 4.7)))
+    except (AttributeError, TypeError):
+        pass
     ax.text(0.5, 0.5, "\n".join(textwrap.wrap(text, width)), ha="center", va="center",
             transform=ax.transAxes, fontsize=8.5, color="#555555")
     ax.set_xticks([])

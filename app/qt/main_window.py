@@ -282,9 +282,13 @@ def run(session_path=None, screenshot=None) -> int:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:
         def shoot():
-            win.runner.wait(20000)
-            for _ in range(20):
-                app.processEvents()
+            for _ in range(2):            # analyses, then the panels they feed (rendered off-thread)
+                win.runner.wait(20000)
+                for _ in range(20):
+                    app.processEvents()
+                render_pool().waitForDone(20000)
+                for _ in range(20):
+                    app.processEvents()
             win.viewport.plotter.render()
             app.processEvents()
             ok = win.grab_window().save(str(screenshot))
