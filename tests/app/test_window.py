@@ -1,44 +1,14 @@
 """The studio window under Xvfb (pytest-qt + pytest-xvfb)."""
-import gc
-
 import numpy as np
 import pytest
 
 pytest.importorskip("pytestqt")
-from qtpy.QtCore import QEvent, QPoint, Qt  # noqa: E402
-from qtpy.QtGui import QMouseEvent  # noqa: E402
-from qtpy.QtWidgets import QApplication  # noqa: E402
+from qtpy.QtCore import QEvent, Qt  # noqa: E402
 
 from subdivstudio.app.qt.main_window import MainWindow  # noqa: E402
 from subdivstudio.app.scene import CMAP  # noqa: E402
-from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
 from tests.app.images import assert_matches  # noqa: E402
-
-
-def dispose(qtbot, w):
-    """Close a studio window and free it at a well-defined moment (VTK's render window dies with it)."""
-    w.runner.cancel()
-    w.runner.wait(5000)
-    w.close()
-    w.deleteLater()
-    qtbot.wait(50)
-    gc.collect()
-
-
-@pytest.fixture
-def win(qtbot):
-    w = MainWindow(ask_on_close=False)
-    w.load(DEFAULT_SESSION)
-    w.show()
-    qtbot.waitExposed(w)
-    qtbot.wait(300)
-    yield w
-    dispose(qtbot, w)
-
-
-def settle(qtbot, win):
-    qtbot.wait(50)
-    QApplication.processEvents()
+from tests.app.window_helpers import dispose, mouse, settle, win  # noqa: E402,F401
 
 
 def viewport_image(win):
@@ -77,9 +47,7 @@ def test_scheme_and_k_widgets_change_the_point_count(win, qtbot):
     assert len(win.results.curve.Q) == s.output_count(8, 7, closed=False)
 
 
-def _mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Qt.NoModifier):
-    ev = QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, mods)
-    QApplication.sendEvent(widget, ev)
+_mouse = mouse
 
 
 def test_drag_moves_the_curve_and_undo_restores_it(win, qtbot):
