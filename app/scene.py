@@ -166,6 +166,16 @@ class Scene:
             else:
                 self._remove(name)
         self._overlay_legend(shown if view.get("overlay_k") else [])
+        self.update_polygon(view, P, closed, dz)
+        if reset_camera:
+            self.fit(P, curve)
+
+    def update_polygon(self, view: dict, P, closed, dz=None):
+        """The control polygon and its points only (the drag path while a big curve is computed)."""
+        P = np.asarray(P, dtype=float)
+        if dz is None:
+            ref = self.meshes.get("curve")
+            dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
         if view.get("show_polygon", True) and len(P):
             self._set("polygon", curve_polydata(P, closed, z=-dz), color=POLYGON_COLOR, line_width=1.5)
             self._set("points", pv.PolyData(_xyz(P, 4 * dz)), color=POINT_COLOR, point_size=11,
@@ -173,8 +183,6 @@ class Scene:
         else:
             self._remove("polygon")
             self._remove("points")
-        if reset_camera:
-            self.fit(P, curve)
 
     def set_marker(self, xy, color="#e0003c"):
         """A marker on the curve (the hover readout's crosshair in the viewport); None removes it."""

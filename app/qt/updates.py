@@ -82,11 +82,11 @@ class UpdatesMixin:
                 if not dragging:
                     self.runner.cancel("curve")
                 if dragging:              # the control points follow the mouse; the curve follows later
-                    self.viewport.refresh(self.results)
+                    self.viewport.refresh_polygon()
                 return
             self._start_curve_job(kind, reset_camera)
             if dragging:
-                self.viewport.refresh(self.results)
+                self.viewport.refresh_polygon()
             return
         if self._job is not None:
             self.runner.cancel("curve")

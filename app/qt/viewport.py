@@ -69,6 +69,13 @@ class Viewport(QWidget):
         else:
             self.plotter.render()
 
+    def refresh_polygon(self):
+        """Only the control polygon follows (the curve is being computed off the GUI thread)."""
+        if not self._closed:
+            s = self.session
+            self.scene.update_polygon(s.view, s.points, s.closed)
+            self.plotter.render()
+
     def set_banner(self, text: str):
         """Show ``text`` in full above the view (empty: hide the banner)."""
         if text:
