@@ -77,8 +77,11 @@ class Scene:
     Each actor is made once and its mapper is given the new mesh on every update, so the scalar bar
     stays bound to the curve's colour map whatever the point count or topology."""
 
-    def __init__(self, plotter):
+    def __init__(self, plotter, scale: float = 1.0):
+        """``scale``: device pixels per logical pixel (2 at QT_SCALE_FACTOR=2), so that lines, points and
+        the scalar bar's text keep their size on screen."""
         self.p = plotter
+        self.scale = float(scale)
         self.actors = {}
         self.meshes = {}
         self.scalar_bar = None
@@ -95,6 +98,9 @@ class Scene:
             self.meshes[name] = mesh
         else:
             self.meshes[name] = mesh
+            for key in ("line_width", "point_size"):
+                if key in kw:
+                    kw[key] = kw[key] * self.scale
             actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
                                                         **kw)
         if clim is not None:
@@ -142,8 +148,9 @@ class Scene:
                 if self.scalar_bar is None:
                     self.scalar_bar = self.p.add_scalar_bar(
                         "curvature κ", mapper=actor.mapper, vertical=True, position_x=0.88,
-                        position_y=0.15, height=0.7, width=0.06, color="black", title_font_size=14,
-                        label_font_size=12, fmt="%.2f")
+                        position_y=0.15, height=0.7, width=0.06, color="black",
+                        title_font_size=round(14 * self.scale), label_font_size=round(12 * self.scale),
+                        fmt="%.2f")
             else:
                 self._remove_scalar_bar()
             if view.get("show_comb"):

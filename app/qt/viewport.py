@@ -39,7 +39,7 @@ class Viewport(QWidget):
         self.plotter.enable_anti_aliasing("fxaa")
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
-        self.scene = Scene(self.plotter)
+        self.scene = Scene(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
         self._drag = None
         self._filter = _MouseFilter(self)
         self.plotter.interactor.installEventFilter(self._filter)

@@ -219,3 +219,26 @@ def test_panel_export_with_size_and_dpi(win, qtbot, tmp_path, monkeypatch):
     monkeypatch.setattr(win, "_ask", lambda *a: tmp_path / "k.png")
     win.export_panel(win.panels["CurvaturePanel"])
     assert imread(tmp_path / "k.png").shape[:2] == (300, 450)
+
+
+def test_lines_and_points_keep_their_size_on_a_scaled_screen(qtbot):
+    import pyvista as pv
+    from subdivstudio.app.model import Session
+    from subdivstudio.app.pipeline import Pipeline
+    from subdivstudio.app.render import session_from_state
+    from subdivstudio.app.scene import Scene
+    from subdivstudio.app.session_io import read_session
+    s = session_from_state(read_session(DEFAULT_SESSION))
+    assert isinstance(s, Session)
+    res = Pipeline().compute(s)
+    widths = {}
+    for scale in (1.0, 2.0):
+        p = pv.Plotter(off_screen=True, window_size=[300, 200])
+        try:
+            scene = Scene(p, scale=scale)
+            scene.update(s.view, s.points, s.closed, res)
+            widths[scale] = (scene.actors["curve"].prop.line_width, scene.actors["points"].prop.point_size,
+                             scene.scalar_bar.GetLabelTextProperty().GetFontSize())
+        finally:
+            p.close()
+    assert widths[2.0] == tuple(2 * w for w in widths[1.0])
