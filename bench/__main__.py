@@ -1,5 +1,4 @@
 """``make bench``: times as medians of several runs, and ratios measured in the same run."""
-import os
 import statistics
 import sys
 import time
@@ -54,59 +53,8 @@ def regularity():
         print(f"holder(C, k={k}): {t:.3f} s, [{h.lower:.4f}, {h.upper:.4f}] exact={h.exact}")
 
 
-def studio():
-    if not os.environ.get("DISPLAY"):
-        print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
-        return
-    from qtpy.QtWidgets import QApplication
-    from subdivstudio.app.qt.main_window import MainWindow
-    from subdivstudio.app.session_io import DEFAULT_SESSION
-    app = QApplication.instance() or QApplication([])
-    print()
-    for label, npts, levels in (("default session (8 points, 6 levels)", None, None),
-                                ("64-point polygon, 8 levels", 64, 8)):
-        w = MainWindow(ask_on_close=False)
-        w.load(DEFAULT_SESSION)
-        if npts:
-            t = np.linspace(0, 2 * np.pi, npts, endpoint=False)
-            w.session.set_points(np.c_[np.cos(t), np.sin(t)] * (1 + 0.2 * np.sin(5 * t))[:, None])
-            w.session.set_levels(levels)
-        w.show()
-        for _ in range(30):
-            app.processEvents()
-        w.runner.wait(20000)
-        P = w.session.points
-        ts, tv, tr = [], [], []
-        w.viewport._drag = 1                    # as during a drag: the viewport path, no anti-aliasing
-        w.viewport.plotter.disable_anti_aliasing()
-        w.session.begin_drag()
-        for i in range(40):
-            t0 = time.perf_counter()
-            w.session.move_point(1, P[1] + [0.002 * i, 0.001 * i])
-            w.update_viewport()                 # pipeline (curve only) + scene update + render
-            tv.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            w.viewport.plotter.render()
-            tr.append(time.perf_counter() - t0)
-        w.viewport._drag = None
-        w.viewport.plotter.enable_anti_aliasing("fxaa")
-        w.session.end_drag()
-        for i in range(15):
-            t0 = time.perf_counter()
-            w.session.move_point(1, P[1] + [0.002 * i, 0.001 * i])
-            w.update_all("points")              # everything, panels drawn synchronously
-            for p in w.panels.values():
-                p.canvas.draw()
-            ts.append(time.perf_counter() - t0)
-        print(f"studio, {label}: during a drag, move -> finished render {statistics.median(tv) * 1e3:.1f} ms "
-              f"(of which the bare VTK render {statistics.median(tr) * 1e3:.1f} ms); with every panel "
-              f"redrawn {statistics.median(ts) * 1e3:.1f} ms (panels refresh at most every "
-              "120 ms while dragging)")
-        w.close()
-
-
 if __name__ == "__main__":
     engine()
     regularity()
-    studio()
+    __import__("bench.studio").studio.main()      # stalls and drag frames (bench/studio.py)
     sys.exit(0)

@@ -1,118 +1,237 @@
 """Analysis panels: each a QWidget owning a matplotlib FigureCanvas with clear() and draw(results)
-(the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures."""
+(the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures.  Labels are
+kept inside the canvas by matplotlib's constrained layout; a panel whose data belong to the last good
+curve (not the polygon's) is greyed and says so."""
 from __future__ import annotations
 
-from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
-from matplotlib.figure import Figure
-from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
+import re
+import warnings
 
+from qtpy.QtCore import QTimer, Signal
+from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
+
+from subdivstudio.analysis.progress import Cancelled
 from .. import plots
 from ..fileio import save_figure
+from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
+from .workers import Runner
+
+warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
+
+
+def breakable(text: str, run: int = 24) -> str:
+    """``text`` with zero-width spaces in runs of more than ``run`` non-blank characters, so that a
+    word-wrapped label can always wrap (and never widen its dock or cut the text off)."""
+    return re.sub(r"(\S{%d})(?=\S)" % run, "\\1\u200b", text)
+
+
+STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
 
 
 class PlotPanel(QWidget):
+    """A panel: ``draw(results)`` renders its figure off the GUI thread (app.qt.figure_view), latest
+    request wins; ``figure`` is the last rendered Figure; ``save`` renders one at a chosen size."""
     title = "panel"
     nrows = 1
+    rendered = Signal()
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.figure = Figure(figsize=(4, 2.6))
-        self.canvas = FigureCanvasQTAgg(self.figure)
+        self.view = FigureView(self)
+        self.view.resized.connect(self._resized)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.canvas)
+        layout.addWidget(self.view, 1)
         self.setMinimumSize(260, 180)
+        self.results = None
+        self.figure = None
+        self._dirty = False
+        self.renders = 0
+        self.runner = Runner(self, render_pool())
+        self._resize_timer = QTimer(self, singleShot=True, interval=120)
+        self._resize_timer.timeout.connect(lambda: self.results is not None and self.draw(self.results))
 
     def clear(self):
-        self.figure.clear()
+        self.figure = None
+        self.view.image = None
+        self.view.update()
 
-    def axes(self, n=None, **kw):
-        return self.figure.subplots(n or self.nrows, 1, squeeze=False, **kw)[:, 0]
+    @staticmethod
+    def axes(fig, n=1, **kw):
+        return fig.subplots(n, 1, squeeze=False, **kw)[:, 0]
+
+    def build(self, fig, results):
+        """Draw ``results`` into ``fig`` (runs on the render thread: touch nothing but ``fig``)."""
+        self.plot(fig, results)
+        if results is not None and results.stale:
+            grey(fig)
 
     def draw(self, results):
-        self.clear()
-        self.plot(results)
-        self._margins()
-        self.canvas.draw_idle()
+        self.results = results
+        if not self.isVisible():
+            self._dirty = True            # drawn when shown
+            return
+        self._dirty = False
+        size, ratio = (self.view.width(), self.view.height()), self.view.devicePixelRatioF()
+        state = self.snapshot()
 
-    def _margins(self):
-        """Margins in pixels (cheap, unlike constrained layout on every redraw during a drag)."""
-        w, h = self.figure.get_size_inches() * self.figure.dpi
-        self.figure.subplots_adjust(left=min(0.4, 62 / w), right=1 - min(0.2, 12 / w),
-                                    bottom=min(0.4, 44 / h), top=1 - min(0.3, 26 / h),
-                                    hspace=min(0.9, 60 * self.nrows / h))
+        def job(progress, cancel):
+            if cancel():
+                raise Cancelled("superseded")
+            return render(lambda fig: self.build_from(fig, results, state), size, ratio) + (ratio,)
+        self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
 
-    def plot(self, results):
+    def snapshot(self):
+        """Panel state the render thread needs besides the results (GUI-owned, copied here)."""
+        return None
+
+    def build_from(self, fig, results, state):
+        self.build(fig, results)
+
+    def _rendered(self, token, out):
+        fig, img, infos, ratio = out
+        if token is not self.results:
+            return                        # superseded meanwhile
+        self.figure = fig
+        self.view.set_image(img, ratio, infos)
+        self.renders += 1
+        self.rendered.emit()
+
+    def wait(self, ms=20000):
+        return self.runner.wait(ms)
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        if self._dirty and self.results is not None:
+            self.draw(self.results)
+
+    def _resized(self):
+        if self.results is not None:
+            self._resize_timer.start()
+
+    def plot(self, fig, results):
         raise NotImplementedError
 
     def save(self, path, size=None, dpi=150):
-        """Save as PNG, SVG or PDF (by extension); ``size`` (inches) renders at a fixed size."""
+        """Save as PNG, SVG or PDF (by extension) at ``size`` inches (default: as on screen) and ``dpi``."""
         if size is None:
-            save_figure(self.figure, path, dpi=dpi, bbox_inches="tight")     # atomic, verified
-            return
-        old = self.figure.get_size_inches().copy()
-        self.figure.set_size_inches(*size, forward=False)
-        try:
-            self._margins()
-            save_figure(self.figure, path, dpi=dpi)
-        finally:
-            self.figure.set_size_inches(*old, forward=False)
-            self._margins()
+            size = (self.view.width() / BASE_DPI, self.view.height() / BASE_DPI)
+        if self.results is None:
+            raise ValueError(f"{self.title}: nothing drawn yet")
+        fig = new_figure(size, dpi)
+        self.build_from(fig, self.results, self.snapshot())
+        save_figure(fig, path, dpi=dpi)            # atomic, verified
+
+
+def grey(fig):
+    """Grey every curve of the figure and say why (the data are the last good curve's)."""
+    for ax in fig.axes:
+        for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
+            artist.set_color("#b5b5b5")
+    if fig.axes:
+        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
 
 
 class CurvaturePanel(PlotPanel):
     title = "Curvature κ(s), κ′(s)"
     nrows = 2
 
-    def plot(self, results):
-        ak, akp = self.axes(sharex=True)
-        plots.curvature(ak, akp, results.curve)
+    def plot(self, fig, results):
+        ak, akp = self.axes(fig, 2, sharex=True)
+        ak.link_key = akp.link_key = "s"
+        plots.curvature(ak, akp, results.plotted)
 
 
 class EdgePanel(PlotPanel):
+    """Edge length against the edge's index (Figure 8) beside the distribution of the lengths."""
     title = "Edge lengths"
 
-    def plot(self, results):
-        plots.edge_lengths(self.axes()[0], results.curve)
+    def plot(self, fig, results):
+        w, h = fig.get_size_inches()
+        curve = results.plotted
+        hist = curve.edge_hist if curve is not None else None
+        if w >= 1.8 * h or h >= 2.4:      # side by side, or one above the other, when there is room
+            a, b = fig.subplots(1, 2, width_ratios=[1.7, 1]) if w >= 1.8 * h else \
+                fig.subplots(2, 1, height_ratios=[1.4, 1])
+            plots.edge_histogram(b, hist)
+        else:                             # too small for two plots: the statistics only
+            a = fig.subplots()
+            if hist is not None:
+                plots.edge_summary(a, hist[2])
+        a.link_key = "edge"
+        plots.edge_lengths(a, curve)
 
 
 class RatioPanel(PlotPanel):
     title = "c/√a under smoothing"
 
-    def plot(self, results):
-        plots.ratios(self.axes()[0], results.ratios, results.ratios_reason)
+    def plot(self, fig, results):
+        plots.ratios(self.axes(fig)[0], results.ratios, results.ratios_reason)
 
 
 class BasisPanel(PlotPanel):
     title = "Basis function"
 
-    def plot(self, results):
-        plots.scheme_basis(self.axes()[0], results.scheme)
+    def plot(self, fig, results):
+        plots.scheme_basis(self.axes(fig)[0], results.scheme)
 
 
 class RegularityPanel(PlotPanel):
     """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k; the method
-    that produced the interval is written under the plots."""
+    that produced the interval is written under the plots (wrapped: it never widens the dock).
+    ``extra_notes`` lists callables (holder, results) -> str | None for further lines, e.g. a numerical
+    regularity estimate of the curve's κ."""
     title = "Regularity and shrinkage"
     nrows = 2
+    restart = Signal()
 
     def __init__(self, parent=None):
         super().__init__(parent)
         self.holder = None
         self.message = "regularity: computing…"
+        self.extra_notes = []
         self.method = QLabel(wordWrap=True)
         self.method.setStyleSheet("color: #444; font-size: 9pt")
-        self.layout().addWidget(self.method)
+        self.method.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
+        self.restart_button = QPushButton("Compute again")
+        self.restart_button.setToolTip("run the regularity analysis of this scheme again")
+        self.restart_button.clicked.connect(self.restart.emit)
+        self.restart_button.hide()
+        row = QHBoxLayout()
+        row.addWidget(self.method, 1)
+        row.addWidget(self.restart_button)
+        self.layout().addLayout(row)
+        self.layout().setStretch(0, 1)
 
-    def set_holder(self, holder, message=""):
+    def set_holder(self, holder, message="", can_restart=False):
         self.holder, self.message = holder, message
-        notes = "; ".join(holder.notes) if holder is not None else ""
-        self.method.setText(f"{holder.method}{' — ' + notes if notes else ''}" if holder is not None else "")
+        self.restart_button.setVisible(bool(can_restart))
+        self._notes()
 
-    def plot(self, results):
-        a, b = self.axes()
-        plots.regularity(a, self.holder, self.message)
-        plots.shrinkage(b, results.scheme.shrinkage)
+    def _notes(self):
+        holder = self.holder
+        lines = []
+        if holder is not None:
+            notes = "; ".join(holder.notes)
+            lines.append(f"{holder.method}{' — ' + notes if notes else ''}")
+        for note in self.extra_notes:
+            text = note(holder, self.results)
+            if text:
+                lines.append(text)
+        self.method.setText(breakable("\n".join(lines)))
+
+    def snapshot(self):
+        self._notes()
+        return self.holder, self.message
+
+    def build_from(self, fig, results, state):
+        holder, message = state
+        a, b = self.axes(fig, 2)
+        plots.regularity(a, holder, message)
+        plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
+                        pending=results.scheme.pending)
+        if results.stale:
+            grey(fig)
 
 
 PANELS = [CurvaturePanel, EdgePanel, RatioPanel, BasisPanel, RegularityPanel]

@@ -1,6 +1,7 @@
 """Heavy analyses off the GUI thread, with progress and cancellation."""
 from __future__ import annotations
 
+import os
 import threading
 
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
@@ -14,6 +15,21 @@ class _Signals(QObject):
     done = Signal(object, object)        # (token, result)
     failed = Signal(object, str)
     finished = Signal(object)
+
+
+_NICE = threading.local()
+WORKER_NICE = 10      # workers yield the CPU to the GUI thread when the machine is busy
+
+
+def _lower_priority():
+    """Linux: a nice value per thread (setpriority on the thread id); elsewhere nothing."""
+    if getattr(_NICE, "done", False):
+        return
+    _NICE.done = True
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), WORKER_NICE)
+    except (AttributeError, OSError):
+        pass
 
 
 class Job(QRunnable):
@@ -30,28 +46,37 @@ class Job(QRunnable):
     def cancelled(self) -> bool:
         return self._cancel.is_set()
 
-    def run(self):
+    def _emit(self, signal, *args):
         try:
-            res = self.fn(progress=lambda f, m: self.signals.progress.emit(f, m),
-                          cancel=self._cancel.is_set)
+            getattr(self.signals, signal).emit(*args)
+        except RuntimeError:                 # the window went away meanwhile: nobody to tell
+            self._cancel.set()
+
+    def run(self):
+        _lower_priority()
+        try:
+            res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
         except (Cancelled, SubdivisionCancelled):
-            self.signals.failed.emit(self.token, "cancelled")
+            self._emit("failed", self.token, "cancelled")
         except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
-            self.signals.failed.emit(self.token, f"{type(exc).__name__}: {exc}")
+            self._emit("failed", self.token, f"{type(exc).__name__}: {exc}")
         else:
-            self.signals.done.emit(self.token, res)
+            self._emit("done", self.token, res)
         finally:
-            self.signals.finished.emit(self)
+            self._emit("finished", self)
+
+
+_ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
 
 
 class Runner(QObject):
     """Runs one job at a time per name; starting a new one cancels the old."""
 
-    def __init__(self, parent=None):
+    def __init__(self, parent=None, pool=None):
         super().__init__(parent)
-        self.pool = QThreadPool.globalInstance()
+        self.pool = pool or QThreadPool.globalInstance()
         self.jobs = {}
-        self._running = set()      # strong references until each job has finished (no early GC)
+        self._running = set()      # this runner's jobs that have not finished
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
         self.cancel(name)
@@ -61,11 +86,22 @@ class Runner(QObject):
         if on_progress is not None:
             job.signals.progress.connect(on_progress)
         job.setAutoDelete(False)
-        job.signals.finished.connect(self._running.discard)
+        job.signals.finished.connect(self._finished)
+        job.signals.finished.connect(_ALIVE.discard)
+        _ALIVE.add(job)
         self._running.add(job)
         self.jobs[name] = job
         self.pool.start(job)
         return job
+
+    def _finished(self, job):
+        self._running.discard(job)
+        for key, j in list(self.jobs.items()):
+            if j is job:
+                del self.jobs[key]
+
+    def running(self, name) -> bool:
+        return name in self.jobs
 
     def cancel(self, name=None):
         for key in ([name] if name else list(self.jobs)):
