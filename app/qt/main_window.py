@@ -203,7 +203,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.setWindowTitle(f"{name}[*] — Subdivision Studio")
         self.setWindowModified(bool(self.session.dirty))
 
-    def _status(self, error=""):
+    def _status(self, error="", note=""):
         res = self.results
         n = len(self.session.points)
         N = len(res.curve.Q) if res is not None and res.curve is not None else 0
@@ -213,6 +213,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points{drawn} · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
         self.error = error                          # the window's error state (a screenshot run exits 1)
+        if note:
+            text += f" · {note}"
         if error:
             text += f" · ⚠ {error}"
             self.status.setStyleSheet("color: #b00020")

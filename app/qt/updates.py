@@ -91,7 +91,7 @@ class UpdatesMixin:
             self.progress.setValue(0)
             self.progress.show()
             self.cancel_button.show()
-            self._status("computing the curve…")
+            self._status(note="computing the curve…")
         self.runner.start("curve", gen, lambda progress, cancel: (fork, fork.compute(
             req, panels=panels, progress=progress, cancel=cancel, budget=budget, scheme=False)),
             self._curve_done, self._curve_failed, self._holder_progress)
