@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from subdivstudio import schemes
 
+from .kobbelt_conjecture import KOBBELT_TABLE1, conjecture_table  # noqa: F401
 from .linear import support_width
 from .regularity import holder, theorem7_bound
 
@@ -15,11 +16,6 @@ GLR_TABLE1 = {
     3: (15, 3.524, 3.833, 3.844, 3),
     4: (18, 3.983, 4.425, 4.441, 4),
 }
-
-#: Table 1 of Kobbelt's paper: order k -> (steps r combined, proven differentiability C^n)
-KOBBELT_TABLE1 = {2: (2, 2), 3: (11, 4), 4: (2, 5), 5: (7, 7), 6: (3, 8), 7: (6, 10), 8: (4, 11),
-                  9: (6, 13), 10: (4, 14), 11: (6, 16)}
-
 
 def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
     rows = []
@@ -36,24 +32,9 @@ def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
     return rows
 
 
-def kobbelt_table1(orders=range(2, 7), tol: float = 1e-8, progress=None, cancel=None) -> list[dict]:
-    """Hölder regularity of the E_k schemes from their bi-infinite masks, truncated at ``tol`` after the
-    factor ((1+z)/2)^(2k) is taken out analytically.  Kobbelt's column is a proven lower bound on the
-    differentiability.  Ours is exact (invariant polytope) for the truncated mask, and a numerical
-    estimate for the true, infinite mask; ``truncation_change`` is how much it moves when the mask is
-    truncated at tol/100 instead."""
-    rows = []
-    for k in orders:
-        s = schemes.make("variational", order=k)
-        h = holder(s, max_len=6, rioul_L=10, tol=tol, progress=progress, cancel=cancel)
-        h2 = holder(s, max_len=6, rioul_L=10, tol=tol / 100, cancel=cancel)
-        paper = KOBBELT_TABLE1.get(k)
-        status = ("exact for the truncated mask (invariant polytope); estimate for the infinite mask"
-                  if h.exact else "interval for the truncated mask; estimate for the infinite mask")
-        rows.append({
-            "order": k, "paper_steps": paper and paper[0], "paper_class": paper and f"C{paper[1]}",
-            "m": h.m, "lower_estimate": h.lower, "upper_estimate": h.upper,
-            "truncation_change": max(abs(h.lower - h2.lower), abs(h.upper - h2.upper)),
-            "estimated_class": f"C{h.continuity}", "status": status,
-        })
-    return rows
+def kobbelt_table1(k_max: int = 11, verify: bool = True, crosscheck_max: int = 0, progress=None,
+                   cancel=None) -> list[dict]:
+    """Kobbelt's Table 1 (k = 2..k_max) beside exact-arithmetic intervals for the true, bi-infinite
+    symbol, the cycle bound and the verdict on his C^(2k-2) conjecture (analysis.kobbelt_conjecture)."""
+    return conjecture_table(k_max, verify=verify, crosscheck_max=crosscheck_max, progress=progress,
+                            cancel=cancel)

@@ -117,16 +117,6 @@ def test_rioul_bound_rises_with_L():
     assert vals[-1] < 3.2391 < vals[-1] + 0.05
 
 
-def test_kobbelt_table_estimates_match_classes():
-    rows = tables.kobbelt_table1(orders=range(2, 7))
-    for row in rows:
-        cls = int(row["paper_class"][1:])
-        assert row["lower_estimate"] > cls                   # consistent with Kobbelt's proven class
-        assert row["estimated_class"] == row["paper_class"]
-        assert row["lower_estimate"] == row["upper_estimate"] and row["status"].startswith("exact")
-        assert row["truncation_change"] < 1e-5 and row["m"] == 2 * row["order"]
-
-
 def test_progress_and_cancel():
     seen = []
     regularity.holder(schemes.make("C", k=2), progress=lambda f, msg: seen.append(f))
