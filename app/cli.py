@@ -59,7 +59,8 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("-o", "--output", required=True, help=".csv, .vtp or .json")
 
     an = sub.add_parser("analyze", help="analyses for scripts")
-    an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1"])
+    an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1", "mask",
+                                     "estimate"])
     an.add_argument("--scheme", default="C")
     an.add_argument("--k", type=int, nargs="+", default=[0])
     an.add_argument("--n", type=int)
@@ -68,6 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--beta", type=float, nargs="+")
     an.add_argument("--polygon", type=int, default=8, help="shrinkage: number of points of the n-gon")
     an.add_argument("--json", action="store_true")
+    from .cli_analyze import add_arguments
+    add_arguments(an)
     return p
 
 
@@ -103,6 +106,9 @@ def cmd_refine(a) -> int:
 def cmd_analyze(a) -> int:
     from subdivstudio import schemes
     from subdivstudio.analysis import basis, regularity, shrinkage, tables
+    from . import cli_analyze
+    if a.what in cli_analyze.HANDLED:
+        return cli_analyze.run(a, _params)
     if a.what in ("table1", "kobbelt-table1"):
         rows = tables.glr_table1() if a.what == "table1" else tables.kobbelt_table1()
         if a.json:

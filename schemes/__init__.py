@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from .base import Cancelled, Scheme
 from .laurent import Laurent
+from .mask import Mask, from_mask  # noqa: F401  (any linear binary scheme from its mask)
 from .validate import memory_budget, set_memory_budget
 
 _FAMILIES = {
@@ -19,9 +20,10 @@ _FAMILIES = {
     "kappa": ("k",),
     "variational": ("order", "window"),
     "implicit": ("beta",),
+    "mask": ("coeffs", "offset"),
 }
 
-__all__ = ["make", "available", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "from_mask", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:
@@ -46,5 +48,7 @@ def make(name: str, **params) -> Scheme:
     if name == "variational":
         from .variational import make_variational
         return make_variational(**params)
+    if name == "mask":
+        return from_mask(params.get("coeffs", ()), params.get("offset", 0))
     from .implicit import make_implicit
     return make_implicit(**params)

@@ -109,3 +109,14 @@ class Scheme:
     def symbol(self):
         """The symbol of one step as a :class:`schemes.laurent.Laurent` (linear schemes only)."""
         raise ValueError(f"{self.label()} is non-linear: it has no mask or symbol")
+
+    def mask(self):
+        """The one-step mask as :class:`schemes.mask.Mask` (coeffs, offset): ``(T f)_i = sum_p
+        a_(i-2p) f_p``, usable by ``scipy.signal.upfirdn(coeffs, f, up=2)`` and, as ``rec_lo``, by
+        PyWavelets' filter banks.  Stationary linear schemes only."""
+        from .mask import Mask
+        if hasattr(self, "factored_symbol"):
+            raise ValueError(f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for "
+                             "a truncation)")
+        t = self.response() if hasattr(self, "response") else self.symbol()
+        return Mask(np.real(t.coeffs).astype(float), int(t.offset))

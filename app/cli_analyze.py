@@ -1,0 +1,140 @@
+"""``subdiv analyze`` subcommands beyond the papers: ``kobbelt-table1`` (k = 2..k_max, exact-arithmetic
+intervals, cycle bounds, verdicts on Kobbelt's conjecture), ``mask`` (any linear binary scheme) and
+``estimate`` (numerical regularity of any scheme, kappa included).  Registered by app/cli.py.
+
+JSON output is strict (``allow_nan=False``): non-finite numbers are written as null."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import sys
+from fractions import Fraction
+
+HANDLED = ("kobbelt-table1", "mask", "estimate")
+
+
+def add_arguments(an) -> None:
+    """Options of the subcommands above, added to the ``analyze`` parser."""
+    an.add_argument("coeffs", nargs="?", help="mask: coefficients a_offset.., e.g. 1,4,6,4,1")
+    an.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
+    an.add_argument("--k-max", type=int, default=11, help="kobbelt-table1: last order k (default 11)")
+    an.add_argument("--crosscheck", type=int, default=0, metavar="K",
+                    help="kobbelt-table1: also the invariant polytope of the truncated mask for k <= K")
+    an.add_argument("--no-verify", action="store_true", help="kobbelt-table1: skip the exact-arithmetic proof")
+    an.add_argument("--csv", action="store_true", help="kobbelt-table1: CSV on stdout")
+    an.add_argument("--levels", type=int, default=None, help="estimate: finest level (default 11)")
+
+
+def clean(obj):
+    """JSON-ready: non-finite floats -> None, Fractions/numpy scalars -> float, tuples -> lists."""
+    if isinstance(obj, dict):
+        return {str(k): clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [clean(v) for v in obj]
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return obj
+    if isinstance(obj, int):
+        return obj
+    if hasattr(obj, "tolist"):
+        return clean(obj.tolist())
+    if isinstance(obj, (float, Fraction)):
+        x = float(obj)
+        return x if math.isfinite(x) else None
+    return str(obj)
+
+
+def dumps(obj) -> str:
+    return json.dumps(clean(obj), indent=1, allow_nan=False)
+
+
+def _table_text(rows, cols, fmt=None) -> str:
+    fmt = fmt or {}
+    out = ["  ".join(cols)]
+    for r in rows:
+        cells = []
+        for c in cols:
+            v = r.get(c)
+            cells.append(fmt[c](v) if c in fmt and v is not None else
+                         (f"{v:.4f}" if isinstance(v, float) else ("" if v is None else str(v))))
+        out.append("  ".join(cells))
+    return "\n".join(out)
+
+
+KOBBELT_COLUMNS = ["k", "conjectured", "lower", "upper", "width", "class", "paper_class", "paper_sharp",
+                   "cycle_bound", "verdict", "certificate", "seconds"]
+
+
+def kobbelt_table(a) -> int:
+    from subdivstudio.analysis import kobbelt_conjecture as kc
+    rows = kc.conjecture_table(a.k_max, verify=not a.no_verify, crosscheck_max=a.crosscheck)
+    cols = KOBBELT_COLUMNS + (["polytope_lower", "polytope_upper"] if a.crosscheck else [])
+    if a.json:
+        print(dumps({"rows": rows, "summary": kc.summary(rows)}))
+    elif a.csv:
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=cols, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(clean(rows))
+        sys.stdout.write(buf.getvalue())
+    else:
+        f12 = lambda v: f"{v:.12f}"          # noqa: E731
+        print(_table_text(rows, cols, {"lower": f12, "upper": f12, "width": lambda v: f"{v:.1e}",
+                                       "polytope_lower": f12, "polytope_upper": f12,
+                                       "cycle_bound": lambda v: f"{v:.6f}", "seconds": lambda v: f"{v:.2f}"}))
+        print()
+        print("\n".join(kc.summary(rows)))
+    return 0
+
+
+def mask_report(a) -> int:
+    from subdivstudio import schemes
+    from subdivstudio.analysis import mask_analysis
+    if not a.coeffs:
+        raise ValueError("analyze mask needs the coefficients, e.g. `subdiv analyze mask 1,4,6,4,1 --offset -2`")
+    s = schemes.from_mask(a.coeffs, a.offset)
+    rep = mask_analysis.report(s)
+    if a.json:
+        print(dumps(rep))
+    else:
+        for key, v in rep.items():
+            if key != "basis_function":
+                print(f"{key}: {clean(v)}")
+    return 0
+
+
+def estimate_report(a, params) -> int:
+    from subdivstudio import schemes
+    from subdivstudio.analysis import estimate
+    rows = []
+    ks = a.k if a.scheme in ("L", "C", "DD", "kappa") else [None]
+    for k in ks:
+        s = schemes.make(a.scheme, **params(a, k))
+        e = estimate.estimate(s, levels=a.levels)
+        row = {"scheme": s.name, "params": s.params, **e.as_dict()}
+        if a.scheme == "kappa":                        # kappa beside C, as the issue asks
+            c = estimate.estimate(schemes.make("C", k=k), levels=a.levels)
+            row["C_for_comparison"] = c.as_dict()
+        rows.append(row)
+    if a.json:
+        print(dumps(rows))
+    else:
+        for r in rows:
+            line = (f"{r['scheme']} {r['params']}: parametric {r['parametric']:.3f} ± {r['parametric_spread']:.3f}"
+                    f", curvature rate {r['curvature_rate']:.3f} ± {r['curvature_spread']:.3f}")
+            if "C_for_comparison" in r:
+                c = r["C_for_comparison"]
+                line += (f"   | C: parametric {c['parametric']:.3f} ± {c['parametric_spread']:.3f}, "
+                         f"curvature rate {c['curvature_rate']:.3f}")
+            print(line)
+    return 0
+
+
+def run(a, params) -> int:
+    """Dispatch for the subcommands in HANDLED; ``params(a, k)`` is cli._params."""
+    if a.what == "kobbelt-table1":
+        return kobbelt_table(a)
+    if a.what == "mask":
+        return mask_report(a)
+    return estimate_report(a, params)

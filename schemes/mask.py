@@ -1,0 +1,138 @@
+"""Any linear binary scheme from its mask: ``schemes.from_mask(coeffs, offset)``, and the one-step mask
+of every stationary linear scheme: ``scheme.mask()``.
+
+Convention (generalized LR paper, Section 3.3): the mask a_i, i = offset .. offset + len - 1, is the
+scheme applied to the Kronecker delta, ``(T f)_i = sum_p a_(i - 2p) f_p``, with symbol
+a(z) = sum_i a_i z^i.  That is exactly ``scipy.signal.upfirdn(a, f, up=2)`` (whose output index n is
+i - offset) and, divided by sqrt 2, the reconstruction low-pass filter ``rec_lo`` of a PyWavelets filter
+bank (``pywt.upcoef("a", f, wavelet)``).
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import NamedTuple
+
+import numpy as np
+
+from . import kernels
+from .base import Scheme
+from .laurent import Laurent, exact_factor_one_plus_z
+
+
+class Mask(NamedTuple):
+    """The one-step mask: ``coeffs[j]`` is a_(offset + j).  ``upfirdn(coeffs, f, up=2)[n]`` is
+    (T f)_(n + offset); ``rec_lo`` = coeffs / sqrt 2 is PyWavelets' reconstruction low-pass filter."""
+    coeffs: np.ndarray
+    offset: int
+
+    @property
+    def rec_lo(self) -> np.ndarray:
+        return self.coeffs / np.sqrt(2.0)
+
+
+def _parse(coeffs) -> np.ndarray:
+    if isinstance(coeffs, str):
+        parts = [p for p in coeffs.replace(";", ",").replace(" ", ",").split(",") if p]
+        try:
+            coeffs = [float(Fraction(p)) for p in parts]
+        except (ValueError, ZeroDivisionError):
+            raise ValueError(f"a mask is a list of numbers such as '1,4,6,4,1' or '-1/16,0,9/16,1,9/16,0,"
+                             f"-1/16'; cannot read {coeffs!r}") from None
+    try:
+        c = np.array(coeffs, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"a mask is a list of numbers, got {coeffs!r}") from None
+    if c.ndim != 1 or c.size < 2:
+        raise ValueError(f"a mask needs at least 2 coefficients in a flat list, got {c.size}")
+    if c.size > 4097:
+        raise ValueError(f"a mask of {c.size} coefficients is too long (at most 4097)")
+    if not np.all(np.isfinite(c)):
+        raise ValueError("the mask must be finite numbers (it contains inf or nan)")
+    return c
+
+
+class MaskScheme(Scheme):
+    """A linear binary scheme given by its mask (closed polygons; see the module docstring)."""
+
+    dims = (1, 2, 3)
+
+    def __init__(self, coeffs, offset: int):
+        c = _parse(coeffs)
+        if int(offset) != offset:
+            raise ValueError(f"the mask offset must be an integer, got {offset!r}")
+        offset = int(offset)
+        powers = offset + np.arange(c.size)
+        even, odd = c[powers % 2 == 0].sum(), c[powers % 2 != 0].sum()
+        scale = np.abs(c).sum()
+        if abs(even - odd) > 1e-12 * scale or even == 0:
+            raise ValueError(
+                f"the mask has no factor (1+z): its even coefficients sum to {even:g} and its odd ones to "
+                f"{odd:g}; a convergent scheme needs equal sums (it must reproduce constants)")
+        c = c / even                                       # even and odd coefficients each sum to 1
+        t = Laurent(c, offset)
+        super().__init__("mask", {"coeffs": [float(x) for x in t.coeffs], "offset": t.offset})
+        self._t = t
+        p = t.powers
+        self._even = (t.coeffs[p % 2 == 0], int(p[p % 2 == 0][0]) // 2)
+        self._odd = (t.coeffs[p % 2 != 0], (int(p[p % 2 != 0][0]) - 1) // 2)
+
+    def min_points(self, closed: bool) -> int:
+        return 3
+
+    def output_count(self, n, levels, closed):
+        return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
+
+    def symbol(self) -> Laurent:
+        return Laurent(self._t.coeffs.copy(), self._t.offset)
+
+    def exact_factored_symbol(self):
+        """(m, r): a = ((1+z)/2)^m r, m maximal, factored in exact rational arithmetic (the floats' exact
+        values), r as a float Laurent."""
+        m, q = exact_factor_one_plus_z([Fraction(float(x)) for x in self._t.coeffs])
+        return m, Laurent([float(x) for x in q], self._t.offset)
+
+    def _step_closed(self, F):
+        if kernels.usable():
+            return kernels.polyphase_periodic(F, self._even, self._odd)
+        from .glr import periodic_convolve
+        out = np.empty((2 * len(F),) + F.shape[1:])
+        out[0::2] = periodic_convolve(F, *self._even)
+        out[1::2] = periodic_convolve(F, *self._odd)
+        return out
+
+    def _step_open(self, F, state):
+        raise ValueError("a scheme given by its mask has no boundary rules: refine a closed polygon")
+
+
+def first_difference_growth(t: Laurent, max_len: int = 6) -> float:
+    """max over products P of length <= max_len of rho(P)^(1/|P|) for the two matrices of the scheme on
+    first divided differences, r(z) = t(z) / ((1+z)/2): the limit is continuous only if this is < 2
+    (Hölder exponent 1 - log2 JSR > 0; Daubechies-Lagarias, Rioul)."""
+    r = t.divide_half_one_plus_z(1e-12).coeffs.real
+    N = max(r.size - 1, 1)
+    i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
+    T = []
+    for e in (0, 1):
+        idx = 2 * i - j + e
+        T.append(np.where((idx >= 0) & (idx < r.size), r[np.clip(idx, 0, r.size - 1)], 0.0))
+    best, level = 0.0, [np.eye(N)]
+    for length in range(1, max_len + 1):
+        level = [A @ P for P in level for A in T]
+        best = max(best, max(np.abs(np.linalg.eigvals(P)).max() for P in level) ** (1.0 / length))
+    return float(best)
+
+
+def from_mask(coeffs, offset: int = 0, check_convergence: bool = True) -> MaskScheme:
+    """The linear binary scheme with mask ``coeffs`` starting at power ``offset``:
+    ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic B-spline (the mask is scaled so that its even and its
+    odd coefficients each sum to 1).  ValueError for non-finite input, a mask without the factor (1+z),
+    and (with ``check_convergence``) a scheme whose first differences do not contract (the spectral radius
+    of a product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
+    s = MaskScheme(coeffs, offset)
+    if check_convergence:
+        g = first_difference_growth(s.symbol())
+        if g >= 2 * (1 - 1e-12):
+            raise ValueError(f"the scheme of this mask does not converge to a continuous limit: a product of "
+                             f"its first-difference matrices grows like {g:.4g}^n >= 2^n (Hölder exponent "
+                             f"<= {1 - np.log2(g):.3g})")
+    return s
