@@ -1,4 +1,4 @@
-"""Joint spectral radius of a pair of matrices: bounds from products and an invariant-polytope certificate
+"""Joint spectral radius of a finite set of matrices (any number, all square of one size): bounds from products and an invariant-polytope certificate
 (Guglielmi & Protasov, "Exact computation of joint spectral characteristics of linear operators", 2013).
 
 For the difference-scheme matrices of a subdivision symbol, rho = JSR{T0, T1} gives the Hölder exponent
@@ -31,19 +31,34 @@ class ProductBounds:
     ties: list = field(default_factory=list)   # every other product (up to rotation) attaining rho_low
 
 
-def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBounds:
-    """Bounds on the JSR from all products of length <= max_len."""
+def _check_set(T) -> list:
+    T = [np.asarray(t, dtype=float) for t in T]
+    if not T:
+        raise ValueError("the joint spectral radius needs at least one matrix")
     N = T[0].shape[0]
+    if any(t.ndim != 2 or t.shape != (N, N) for t in T):
+        raise ValueError("the joint spectral radius needs square matrices of one size, got shapes "
+                         + ", ".join(str(t.shape) for t in T))
+    if not all(np.all(np.isfinite(t)) for t in T):
+        raise ValueError("the matrices must be finite")
+    return T
+
+
+def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBounds:
+    """Bounds on the JSR of the matrices T (any number) from all products of length <= max_len."""
+    T = _check_set(T)
+    N = T[0].shape[0]
+    q = len(T)
     best, word = 0.0, (0,)
     radii = {}
     prods = {(): np.eye(N)}
-    total = 2 ** (max_len + 1) - 2
+    total = sum(q ** p for p in range(1, max_len + 1))
     done = 0
     high = np.inf
     for p in range(1, max_len + 1):
         nxt = {}
         for w, M in prods.items():
-            for e in (0, 1):
+            for e in range(q):
                 W = w + (e,)
                 P = T[e] @ M
                 nxt[W] = P
@@ -134,6 +149,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
 
     When the polytope spans only an invariant subspace W, the JSR of the quotient maps is bounded by
     norms of products and must be below rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR whenever it is finite."""
+    T = _check_set(T)
     N = T[0].shape[0]
     words = [tuple(w) for w in words]
     lam, _, _ = _leading(T, words[0])
