@@ -161,19 +161,37 @@ def glr_fig9(out):
     return _save_mpl(fig, out, "glr-fig9")
 
 
-def smoothing_data(stages=200):
+#: Figure 10's polygons: the three of Figures 2, 5, 7 and a 16-gon, which shows the paper's behaviour of
+#: more than 100 stages (S_kappa's slowest mode on an n-gon decays like cos^2(pi/n) per stage, so the
+#: settling time grows like n^2: docs/kobbelt-conjecture.md)
+FIG10_POLYGONS = FIG_POLYGONS + ("blob16",)
+
+
+def settling_stage(values, tol: float = 1e-3):
+    """The first smoothing stage after which |c/sqrt(a) - 1| stays below tol (None if never)."""
+    bad = np.flatnonzero(np.abs(np.asarray(values) - 1) >= tol)
+    if bad.size == 0:
+        return 0
+    return None if bad[-1] == len(values) - 1 else int(bad[-1] + 1)
+
+
+def smoothing_data(stages=200, polygons=FIG10_POLYGONS):
     ex = examples()
     S = schemes.make("kappa", k=1)
-    return {name: curves.smoothing_ratios(ex[name][0], S, stages) for name in FIG_POLYGONS}
+    return {name: curves.smoothing_ratios(ex[name][0], S, stages) for name in polygons}
 
 
 def glr_fig10(out):
     data = smoothing_data()
-    fig = Figure(figsize=(12, 3.6), layout="constrained")
-    axs = fig.subplots(1, 3)
+    ex = examples()
+    fig = Figure(figsize=(13, 3.6), layout="constrained")
+    axs = fig.subplots(1, len(data))
     for ax, (name, vals) in zip(axs, data.items()):
         plots.ratios(ax, vals)
-        ax.set_title(name, fontsize=10)
+        st = settling_stage(vals)
+        ax.set_title(f"{name} (n = {len(ex[name][0])}): within 1e-3 after {st} stages", fontsize=9)
+    fig.suptitle("S_κ smoothing stages: the settling time grows like n² (slowest mode cos²(π/n) per stage)",
+                 fontsize=10)
     return _save_mpl(fig, out, "glr-fig10")
 
 
@@ -198,9 +216,22 @@ def glr_table1(out):
 
 def kobbelt_table1(out):
     rows = tables.kobbelt_table1()
-    cols = ["order", "paper_steps", "paper_class", "m", "lower_estimate", "upper_estimate",
-            "truncation_change", "estimated_class", "status"]
+    cols = ["k", "paper_steps", "paper_class", "class", "paper_sharp", "conjectured", "lower", "upper",
+            "width", "cycle_bound", "verdict", "certificate"]
+    digits = {"lower": "{:.10f}", "upper": "{:.10f}", "width": "{:.1e}", "cycle_bound": "{:.6f}"}
+    rows = [{c: (digits[c].format(v) if c in digits else v) for c, v in r.items()} for r in rows]
     return _write_table(out, "kobbelt-table1", rows, cols)
+
+
+def kobbelt_conjecture(out):
+    """Kobbelt's C^(2k-2) conjecture against the exponents, the cycle bound and his Table 1."""
+    rows = tables.kobbelt_table1()
+    fig = Figure(figsize=(9, 5.2), layout="constrained")
+    ax = fig.subplots()
+    plots.kobbelt_conjecture(ax, rows)
+    ax.set_title("E_k: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture C^(2k−2)",
+                 fontsize=10)
+    return _save_mpl(fig, out, "kobbelt-conjecture")
 
 
 def kobbelt_fig2_data(levels=7, n=16):
@@ -236,7 +267,7 @@ FIGURES = {
     "glr-fig1": glr_fig1, "glr-fig2": glr_fig2, "glr-fig3": glr_fig3, "glr-fig4": glr_fig4,
     "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
     "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
-    "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1,
+    "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1, "kobbelt-conjecture": kobbelt_conjecture,
 }
 
 

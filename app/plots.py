@@ -124,3 +124,61 @@ def regularity(ax, holder=None, message=""):
     value = f"{lo:.4f} (exact)" if holder.exact else f"∈ [{lo:.4f}, {hi:.4f}]"
     ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
     ax.tick_params(labelsize=7)
+
+VERDICT_COLORS = {"holds": "#2ca02c", "contradicted numerically": "#ff7f0e",
+                  "disproved by the cycle bound": "#d62728", "undecided": "#777777"}
+
+
+def kobbelt_conjecture(ax, rows):
+    """Kobbelt's conjecture C^(2k-2) for E_k (analysis.kobbelt_conjecture rows): the Hölder exponent
+    (exact-arithmetic interval, width < 1e-9), the line 2k - 2, the cycle bound log2(1 + 3^k) and the
+    printed lower bounds of Kobbelt's Table 1, each point coloured by its verdict."""
+    if not rows:
+        _message(ax, "no rows")
+        return
+    k = np.array([r["k"] for r in rows])
+    ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture 2k − 2")
+    ax.plot(k, [r["cycle_bound"] for r in rows], "-", color="#d62728", lw=1.2,
+            label="cycle bound log₂(1 + 3^k)")
+    paper = [(r["k"], r["paper_class"]) for r in rows if r["paper_class"] is not None]
+    if paper:
+        ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 (C^n, proven)")
+    for r in rows:
+        ax.plot(r["k"], r["lower"], "o", ms=5, color=VERDICT_COLORS.get(r["verdict"], "#777777"))
+        if r["paper_sharp"] is False:
+            ax.annotate("not sharp", (r["k"], r["paper_class"]), textcoords="offset points", xytext=(0, -14),
+                        ha="center", fontsize=7, color="#1f4fd6")
+    for v, c in VERDICT_COLORS.items():
+        if any(r["verdict"] == v for r in rows):
+            ax.plot([], [], "o", color=c, ms=5, label=f"Hölder exponent (conjecture {v})")
+    ax.set_xlabel("order k of E_k")
+    ax.set_ylabel("Hölder exponent / smoothness")
+    ax.set_xticks(k)
+    ax.legend(fontsize=7.5, loc="upper left")
+    ax.grid(alpha=0.25)
+
+
+def regularity_estimate(ax, est, exact=None, title=None):
+    """The numerical regularity estimate (analysis.estimate.Estimate): the fitted decay rate of the m-th
+    differences against m with its spread, the estimate, the curvature convergence rate, and the exact
+    exponent when one is known (linear schemes)."""
+    if est is None:
+        _message(ax, "regularity estimate: not computed")
+        return
+    ms = sorted(est.rates)
+    rates = [est.rates[m][0] for m in ms]
+    spread = [min(est.rates[m][1], 1.0) for m in ms]
+    ax.errorbar(ms, rates, yerr=spread, fmt="o-", ms=3, lw=1, color="#1f4fd6", capsize=2,
+                label="decay rate of ‖Δ^m P_j‖")
+    ax.axhline(est.parametric, color="#1f4fd6", lw=0.8, ls="--",
+               label=f"estimate {est.parametric:.3f} ± {est.parametric_spread:.3f}")
+    if exact is not None and np.isfinite(exact):
+        ax.axhline(exact, color="#000000", lw=0.8, ls=":", label=f"exact {exact:.4f}")
+    if np.isfinite(est.curvature_rate):
+        ax.axhline(est.curvature_rate, color="#d62728", lw=0.8, ls="-.",
+                   label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")
+    ax.set_xlabel("difference order m")
+    ax.set_ylabel("rate per level (log₂)")
+    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)

@@ -44,9 +44,12 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert all(r["exact"] == "True" for r in rows)
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
-    assert [r["paper_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
-    assert all("estimate for the infinite mask" in r["status"] for r in kob)
-    assert [r["estimated_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
+    assert [int(r["k"]) for r in kob] == list(range(2, 12))
+    assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]   # Kobbelt's Table 1
+    assert [int(r["class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
+    assert all(r["certificate"] == "verified in exact arithmetic" and float(r["width"]) < 1e-9 for r in kob)
+    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "contradicted numerically"]
+    assert {r["verdict"] for r in kob[3:]} == {"disproved by the cycle bound"}
 
 
 def test_figure6_data():
@@ -60,6 +63,14 @@ def test_figure10_curves_end_at_one():
     ends = {name: v[-1] for name, v in d.items()}
     assert abs(ends["circle8"] - 1) < 1e-6 and abs(ends["arrow"] - 1) < 1e-2
     assert all(v[-1] <= v[0] for v in d.values())
+
+
+def test_figure10_16gon_needs_more_than_100_stages():
+    """The paper's Fig. 10 behaviour: the 16-gon settles (to 1e-3) only after more than 100 stages, the
+    8- and 9-gons within 30."""
+    d = figures.smoothing_data(stages=200)
+    st = {name: figures.settling_stage(v) for name, v in d.items()}
+    assert st["blob16"] > 100 and max(st["blob"], st["arrow"], st["circle8"]) < 30
 
 
 def test_figure4_data_matches_supports():
