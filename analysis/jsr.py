@@ -91,6 +91,7 @@ class PolytopeResult:
     dimension: int
     quotient_rho: float = 0.0
     notes: list = field(default_factory=list)
+    points: np.ndarray | None = None     # the vertices (columns), for exact re-checking (analysis.certificates)
 
 
 def _leading(T, word):
@@ -203,4 +204,4 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
             notes.append(f"polytope spans {dim} of {N} dimensions; quotient JSR <= {qrho:.6g} < rho")
     if frontier:
         notes.append(f"no invariant polytope within {max_vertices} vertices")
-    return PolytopeResult(certified, rho, norm_bound, P.V.shape[1], dim, qrho, notes)
+    return PolytopeResult(certified, rho, norm_bound, P.V.shape[1], dim, qrho, notes, P.V.copy())

@@ -60,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     an = sub.add_parser("analyze", help="analyses for scripts")
     an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1", "mask",
-                                     "estimate"])
+                                     "estimate", "certify"])
     an.add_argument("--scheme", default="C")
     an.add_argument("--k", type=int, nargs="+", default=[0])
     an.add_argument("--n", type=int)

@@ -12,7 +12,7 @@ import math
 import sys
 from fractions import Fraction
 
-HANDLED = ("kobbelt-table1", "mask", "estimate")
+HANDLED = ("kobbelt-table1", "mask", "estimate", "certify")
 
 
 def add_arguments(an) -> None:
@@ -131,10 +131,29 @@ def estimate_report(a, params) -> int:
     return 0
 
 
+def certify_report(a, params) -> int:
+    """Exact-arithmetic Hölder intervals (analysis.certificates), e.g. --scheme C --k 0 1 2 3 4."""
+    from subdivstudio import schemes
+    from subdivstudio.analysis import certificates
+    rows = []
+    for k in a.k:
+        s = schemes.make(a.scheme, **params(a, k))
+        rows.append({"scheme": s.name, "params": s.params, **certificates.certify(s).as_dict()})
+    if a.json:
+        print(dumps(rows))
+    else:
+        for r in rows:
+            print(f"{r['scheme']} {r['params']}: [{r['lower']:.12f}, {r['upper']:.12f}]  width "
+                  f"{r['width']:.1e}  {r['certificate']}  ({r['note']})")
+    return 0
+
+
 def run(a, params) -> int:
     """Dispatch for the subcommands in HANDLED; ``params(a, k)`` is cli._params."""
     if a.what == "kobbelt-table1":
         return kobbelt_table(a)
     if a.what == "mask":
         return mask_report(a)
+    if a.what == "certify":
+        return certify_report(a, params)
     return estimate_report(a, params)

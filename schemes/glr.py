@@ -78,6 +78,11 @@ class LinearLRScheme(LRScheme):
     def exact_factored_symbol(self):
         """(m, r) with t(z) = ((1+z)/2)^m r(z), m maximal, factored in exact rational arithmetic
         (floating-point division by (1+z) loses factors of long masks); r as a float Laurent."""
+        m, q, offset = self.exact_factored_coefficients()
+        return m, Laurent([float(x) for x in q], offset)
+
+    def exact_factored_coefficients(self):
+        """(m, q, offset): t(z) = ((1+z)/2)^m z^offset sum_i q_i z^i with q exact Fractions."""
         from .laurent import exact_convolve, exact_factor_one_plus_z, exact_power
         s = list(self.S.exact_mask)                          # powers 1-w .. w
         s2 = [0] * (2 * len(s) - 1)
@@ -91,7 +96,7 @@ class LinearLRScheme(LRScheme):
         c = exact_convolve(exact_power(s, self.k), ref)
         offset = self.k * (1 - self.S.w) + one_lo
         m, q = exact_factor_one_plus_z(c)
-        return m, Laurent([float(x) for x in q], offset)
+        return m, q, offset
 
     def response(self) -> Laurent:
         """T applied to the Kronecker delta in this package's indexing: ``z^-k t(z)``.

@@ -88,8 +88,13 @@ class MaskScheme(Scheme):
     def exact_factored_symbol(self):
         """(m, r): a = ((1+z)/2)^m r, m maximal, factored in exact rational arithmetic (the floats' exact
         values), r as a float Laurent."""
+        m, q, offset = self.exact_factored_coefficients()
+        return m, Laurent([float(x) for x in q], offset)
+
+    def exact_factored_coefficients(self):
+        """(m, q, offset) with q exact Fractions (the floats' exact values)."""
         m, q = exact_factor_one_plus_z([Fraction(float(x)) for x in self._t.coeffs])
-        return m, Laurent([float(x) for x in q], self._t.offset)
+        return m, q, self._t.offset
 
     def _step_closed(self, F):
         if kernels.usable():

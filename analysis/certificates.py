@@ -1,0 +1,166 @@
+"""Proof-grade Hölder intervals for the generalized LR paper's Table 1 (C-schemes) and the DD schemes:
+the invariant polytope of :mod:`analysis.jsr`, found in floating point, re-checked in exact rational
+arithmetic.
+
+With r(z) the factored symbol in exact Fractions and T_0, T_1 its difference matrices (exact):
+
+- lower bound: the characteristic polynomial of T_0 (exact) changes sign on [l, h] around the float
+  spectral radius, so T_0 has a real eigenvalue >= l and JSR >= rho(T_0) >= l;
+- upper bound: the polytope's vertices x_j, rounded to rationals, and a rational u slightly above rho;
+  for every vertex and every T_e, T_e x_j / u = sum_i lambda_i x_i with sum |lambda_i| <= 1, where
+  lambda solves a square rational system on the LP's basis (exact).  Then the Minkowski norm of
+  absconv{x_j} (a norm when the x_j span R^N) has ||T_e|| <= u, so JSR <= u.
+
+The Hölder interval is [m - log2 u, m - log2 l] (log2 outward-rounded).  It is labelled "verified in
+exact arithmetic" only when both checks pass; a float polytope that spans only part of R^N (span tolerance
+1e-9) gives no exact certificate here and the upper bound then stays the floating-point one.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from scipy.optimize import linprog
+
+from . import exact
+from .jsr import invariant_polytope, product_bounds
+from .regularity import difference_matrices
+
+
+def exact_factored(s):
+    """(m, r) with r as exact Fractions (lowest power first)."""
+    if hasattr(s, "exact_factored_coefficients"):
+        m, q, _ = s.exact_factored_coefficients()
+        return m, [Fraction(x) for x in q]
+    raise ValueError(f"{s!r}: exact certificates need a scheme with a rational mask (L, C, DD, mask)")
+
+
+def exact_difference_matrices(r) -> list:
+    """T_e[i][j] = r_(2i - j + e) in Fractions (analysis.regularity.difference_matrices, exact)."""
+    N = max(len(r) - 1, 1)
+    out = []
+    for e in (0, 1):
+        out.append([[r[2 * i - j + e] if 0 <= 2 * i - j + e < len(r) else Fraction(0) for j in range(N)]
+                    for i in range(N)])
+    return out
+
+
+def _solve_exact(A, b):
+    """Solve the square rational system A x = b (Gaussian elimination); None if singular."""
+    n = len(A)
+    M = [list(A[i]) + [b[i]] for i in range(n)]
+    for c in range(n):
+        p = next((i for i in range(c, n) if M[i][c] != 0), None)
+        if p is None:
+            return None
+        M[c], M[p] = M[p], M[c]
+        for i in range(n):
+            if i != c and M[i][c] != 0:
+                f = M[i][c] / M[c][c]
+                M[i] = [x - f * y for x, y in zip(M[i], M[c])]
+    return [M[i][n] / M[i][i] for i in range(n)]
+
+
+def _basis_containing(V: np.ndarray, support: list) -> list | None:
+    """N linearly independent columns of V including ``support`` (greedy, float rank test)."""
+    N = V.shape[0]
+    chosen = []
+    for j in list(support) + [j for j in range(V.shape[1]) if j not in support]:
+        trial = chosen + [j]
+        if np.linalg.matrix_rank(V[:, trial], tol=1e-10 * np.abs(V).max()) == len(trial):
+            chosen = trial
+        if len(chosen) == N:
+            return chosen
+    return None
+
+
+def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
+    """Exact check that the absolute convex hull of the columns of V (rounded to rationals) is mapped
+    into itself by every T_e / u (see the module docstring)."""
+    N, M = V.shape
+    if np.linalg.matrix_rank(V) < N:
+        return False, f"the polytope spans fewer than {N} dimensions"
+    X = [[exact.fr(float(V[i, j])) for i in range(N)] for j in range(M)]       # exact vertices
+    Vf = np.array([[float(x) for x in col] for col in X]).T
+    for e, T in enumerate(Te):
+        for j, x in enumerate(X):
+            y = [sum(T[i][l] * x[l] for l in range(N)) / u for i in range(N)]
+            yf = np.array([float(t) for t in y])
+            res = linprog(np.ones(2 * M), A_eq=np.hstack([Vf, -Vf]), b_eq=yf, bounds=(0, None), method="highs")
+            if res.status != 0:
+                return False, f"LP failed for vertex {j}, T_{e}"
+            lam = res.x[:M] - res.x[M:]
+            support = [i for i in np.argsort(-np.abs(lam)) if abs(lam[i]) > 1e-13][:N]
+            B = _basis_containing(Vf, support)
+            if B is None:
+                return False, "no basis"
+            sol = _solve_exact([[X[b][i] for b in B] for i in range(N)], y)
+            if sol is None or sum(abs(t) for t in sol) > 1:
+                return False, f"T_{e} x_{j} / u is not inside the polytope in exact arithmetic"
+    return True, f"{M} vertices in dimension {N}"
+
+
+def spectral_lower_bound(T0, rho: float, rel: float = 1e-12) -> Fraction | None:
+    """A rational l <= rho(T0): a sign change of det(x I - T0) on [l, h] around the float value."""
+    p = exact.charpoly(T0)
+    for r in (rel, rel * 100, rel * 1e4):
+        lo, hi = exact.fr(rho * (1 - r)), exact.fr(rho * (1 + r))
+        if exact.root_below(p, lo, hi):
+            return lo
+    return None
+
+
+@dataclass
+class Certificate:
+    lower: float
+    upper: float
+    verified: bool
+    m: int
+    note: str
+
+    @property
+    def width(self) -> float:
+        return self.upper - self.lower
+
+    @property
+    def label(self) -> str:
+        return "verified in exact arithmetic" if self.verified else "floating point (not verified)"
+
+    def as_dict(self) -> dict:
+        return {"lower": self.lower, "upper": self.upper, "width": self.width, "verified": self.verified,
+                "certificate": self.label, "m": self.m, "note": self.note}
+
+
+def certify(s, deltas=(1e-10, 3e-10, 6e-10)) -> Certificate:
+    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring)."""
+    m, r = exact_factored(s)
+    Te = exact_difference_matrices(r)
+    Tf = [np.array([[float(x) for x in row] for row in T]) for T in Te]
+    if len(r) <= 2:
+        val = m - math.log2(abs(float(r[0]))) if len(r) == 1 else None
+        if val is not None:
+            return Certificate(val, val, True, m, "r is a constant")
+    pb = product_bounds(Tf, max_len=6)
+    if pb.word != (0,):
+        return Certificate(m - math.log2(pb.rho_high), m - math.log2(pb.rho_low), False, m,
+                           f"the best product is {pb.word}, not T_0: no exact certificate here")
+    rho = pb.rho_low
+    lo = spectral_lower_bound(Te[0], rho)
+    pr = invariant_polytope(Tf, pb.ties or [pb.word])
+    ok, note = False, "; ".join(pr.notes) or "polytope not certified in floating point"
+    u = None
+    if pr.certified and pr.dimension == len(Tf[0]):
+        V = pr.points
+        for d in deltas:
+            u = exact.fr(rho * (1 + d))
+            ok, note = polytope_upper_bound(Te, V, u)
+            if ok:
+                break
+    elif pr.certified:
+        note = f"the float polytope spans {pr.dimension} of {len(Tf[0])} dimensions: no exact check"
+    upper_rho = u if ok else None
+    hi = m - exact.log2_bounds(lo)[0] if lo is not None else m - math.log2(rho)
+    low = m - exact.log2_bounds(upper_rho)[1] if upper_rho is not None else m - math.log2(rho)
+    return Certificate(low, hi, bool(ok and lo is not None), m, note)
