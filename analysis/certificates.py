@@ -6,14 +6,17 @@ With r(z) the factored symbol in exact Fractions and T_0, T_1 its difference mat
 
 - lower bound: the characteristic polynomial of T_0 (exact) changes sign on [l, h] around the float
   spectral radius, so T_0 has a real eigenvalue >= l and JSR >= rho(T_0) >= l;
-- upper bound: the polytope's vertices x_j, rounded to rationals, and a rational u slightly above rho;
+- upper bound: the polytope's vertices x_j in exact Fractions (the leading eigenvector improved by exact
+  inverse iteration, then its images T_e x / mu, mu a rational near rho), and a rational u slightly above rho;
   for every vertex and every T_e, T_e x_j / u = sum_i lambda_i x_i with sum |lambda_i| <= 1, where
   lambda solves a square rational system on the LP's basis (exact).  Then the Minkowski norm of
   absconv{x_j} (a norm when the x_j span R^N) has ||T_e|| <= u, so JSR <= u.
 
 The Hölder interval is [m - log2 u, m - log2 l] (log2 outward-rounded).  It is labelled "verified in
-exact arithmetic" only when both checks pass; a float polytope that spans only part of R^N (span tolerance
-1e-9) gives no exact certificate here and the upper bound then stays the floating-point one.
+exact arithmetic" only when both checks pass.  Where the polytope spans only part of R^N numerically (C,
+k >= 3 and most DD with k >= 2: the orbit of the leading eigenvector is thin in some directions), no exact
+certificate is produced here and the upper bound stays the floating-point one; a J-symmetric quadratic form
+(ellipsoid) does not close either (alternating projections stall 0.1-1 % above rho(T_0)).
 """
 from __future__ import annotations
 
@@ -25,7 +28,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from . import exact
-from .jsr import invariant_polytope, product_bounds
+from .jsr import product_bounds
 from .regularity import difference_matrices
 
 
@@ -79,11 +82,14 @@ def _basis_containing(V: np.ndarray, support: list) -> list | None:
 def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
     """Exact check that the absolute convex hull of the columns of V (rounded to rationals) is mapped
     into itself by every T_e / u (see the module docstring)."""
-    N, M = V.shape
-    if np.linalg.matrix_rank(V) < N:
-        return False, f"the polytope spans fewer than {N} dimensions"
-    X = [[exact.fr(float(V[i, j])) for i in range(N)] for j in range(M)]       # exact vertices
+    if isinstance(V, np.ndarray):
+        X = [[exact.fr(float(V[i, j])) for i in range(V.shape[0])] for j in range(V.shape[1])]
+    else:
+        X = [list(x) for x in V]                                                # exact vertices
     Vf = np.array([[float(x) for x in col] for col in X]).T
+    N, M = Vf.shape
+    if np.linalg.matrix_rank(Vf) < N:
+        return False, f"the polytope spans fewer than {N} dimensions"
     for e, T in enumerate(Te):
         for j, x in enumerate(X):
             y = [sum(T[i][l] * x[l] for l in range(N)) / u for i in range(N)]
@@ -100,6 +106,56 @@ def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
             if sol is None or sum(abs(t) for t in sol) > 1:
                 return False, f"T_{e} x_{j} / u is not inside the polytope in exact arithmetic"
     return True, f"{M} vertices in dimension {N}"
+
+
+def _exact_eigenvector(P, Pf: np.ndarray):
+    """The leading eigenvector of the rational matrix P: the float one, improved by one step of inverse
+    iteration in exact arithmetic (error ~ (float error)^2), scaled to max |x| = 1."""
+    w, X = np.linalg.eig(Pf)
+    i = int(np.argmax(np.abs(w)))
+    mu = exact.fr(float(w[i].real))
+    v0 = [exact.fr(float(x)) for x in np.real(X[:, i])]
+    n = len(P)
+    A = [[P[r][c] - (mu if r == c else 0) for c in range(n)] for r in range(n)]
+    v = _solve_exact(A, v0) or v0
+    scale = max(v, key=abs)
+    return [x / scale for x in v]
+
+
+def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float = 1e-10):
+    """Vertices (exact Fractions) of the invariant polytope of {T_e / mu}: seeded with the exact leading
+    eigenvectors of the products in ``words`` and their cyclic images, grown by the images that a float LP
+    finds outside (Guglielmi-Protasov, as analysis.jsr.invariant_polytope, but with exact vertices so
+    that thin directions carry no rounding).  None if it does not close within max_vertices."""
+    from .jsr import _Polytope
+    N = len(Te[0])
+    seeds = []
+    for word in words:
+        P = [[Fraction(int(r == c)) for c in range(N)] for r in range(N)]
+        for e in word:
+            P = exact.matmul(Te[e], P)
+        x = _exact_eigenvector(P, np.array(P, dtype=float))
+        seeds.append(x)
+        for e in word[:-1]:
+            x = [sum(Te[e][i][l] * x[l] for l in range(N)) / mu for i in range(N)]
+            seeds.append(x)
+    verts = list(seeds)
+    poly = _Polytope([np.array(x, dtype=float) for x in seeds], span_tol=1e-15)
+    frontier = list(seeds)
+    while frontier:
+        new = []
+        for x in frontier:
+            for T in Te:
+                y = [sum(T[i][l] * x[l] for l in range(N)) / mu for i in range(N)]
+                yf = np.array(y, dtype=float)
+                if poly.norm(yf) > 1 + tol:
+                    poly.add(yf)
+                    verts.append(y)
+                    new.append(y)
+                    if len(verts) > max_vertices:
+                        return None
+        frontier = new
+    return verts
 
 
 def spectral_lower_bound(T0, rho: float, rel: float = 1e-12) -> Fraction | None:
@@ -148,18 +204,17 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10)) -> Certificate:
                            f"the best product is {pb.word}, not T_0: no exact certificate here")
     rho = pb.rho_low
     lo = spectral_lower_bound(Te[0], rho)
-    pr = invariant_polytope(Tf, pb.ties or [pb.word])
-    ok, note = False, "; ".join(pr.notes) or "polytope not certified in floating point"
-    u = None
-    if pr.certified and pr.dimension == len(Tf[0]):
-        V = pr.points
+    words = pb.ties or [pb.word]
+    ok, note, u = False, "", None
+    verts = exact_polytope(Te, words, exact.fr(rho))
+    if verts is None:
+        note = "no invariant polytope with exact vertices within 150 vertices"
+    else:
         for d in deltas:
             u = exact.fr(rho * (1 + d))
-            ok, note = polytope_upper_bound(Te, V, u)
+            ok, note = polytope_upper_bound(Te, verts, u)
             if ok:
                 break
-    elif pr.certified:
-        note = f"the float polytope spans {pr.dimension} of {len(Tf[0])} dimensions: no exact check"
     upper_rho = u if ok else None
     hi = m - exact.log2_bounds(lo)[0] if lo is not None else m - math.log2(rho)
     low = m - exact.log2_bounds(upper_rho)[1] if upper_rho is not None else m - math.log2(rho)

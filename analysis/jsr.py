@@ -143,7 +143,7 @@ class _Polytope:
 
 
 def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
-                       progress=None, cancel=None) -> PolytopeResult:
+                       progress=None, cancel=None, span_tol: float = 1e-9) -> PolytopeResult:
     """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
@@ -169,7 +169,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
         for e in word[:-1]:
             x = A[e] @ x
             seeds.append(x)
-    P = _Polytope(seeds)
+    P = _Polytope(seeds, span_tol)
     frontier = list(seeds)
     while frontier and P.V.shape[1] < max_vertices:
         new = []

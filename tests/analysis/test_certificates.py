@@ -10,7 +10,7 @@ from subdivstudio.analysis import certificates, exact, regularity
 
 
 @pytest.mark.parametrize("name,p", [("C", {"k": 0}), ("C", {"k": 1}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 0}),
-                                    ("DD", {"n": 4, "k": 0})])
+                                    ("DD", {"n": 3, "k": 1}), ("DD", {"n": 4, "k": 0}), ("DD", {"n": 5, "k": 0})])
 def test_verified_intervals(name, p):
     s = schemes.make(name, **p)
     c = certificates.certify(s)
