@@ -129,10 +129,12 @@ VERDICT_COLORS = {"holds": "#2ca02c", "contradicted numerically": "#ff7f0e",
                   "disproved by the cycle bound": "#d62728", "undecided": "#777777"}
 
 
-def kobbelt_conjecture(ax, rows):
+def kobbelt_conjecture(ax, rows, highlight=None):
     """Kobbelt's conjecture C^(2k-2) for E_k (analysis.kobbelt_conjecture rows): the Hölder exponent
     (exact-arithmetic interval, width < 1e-9), the line 2k - 2, the cycle bound log2(1 + 3^k) and the
-    printed lower bounds of Kobbelt's Table 1, each point coloured by its verdict."""
+    printed lower bounds of Kobbelt's Table 1, each point coloured by its verdict.  ``highlight=k`` rings
+    the current scheme's point and writes its verdict in the title (the studio's regularity panel for
+    the variational schemes)."""
     if not rows:
         _message(ax, "no rows")
         return
@@ -151,6 +153,11 @@ def kobbelt_conjecture(ax, rows):
     for v, c in VERDICT_COLORS.items():
         if any(r["verdict"] == v for r in rows):
             ax.plot([], [], "o", color=c, ms=5, label=f"Hölder exponent (conjecture {v})")
+    cur = next((r for r in rows if r["k"] == highlight), None)
+    if cur is not None:
+        ax.plot(cur["k"], cur["lower"], "o", ms=12, mfc="none", mec="#000000")
+        ax.set_title(f"E_{cur['k']}: Hölder {cur['lower']:.6f} (C^{cur['class']}); C^{2 * cur['k'] - 2} "
+                     f"conjecture {cur['verdict']}", fontsize=9)
     ax.set_xlabel("order k of E_k")
     ax.set_ylabel("Hölder exponent / smoothness")
     ax.set_xticks(k)

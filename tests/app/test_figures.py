@@ -83,3 +83,21 @@ def test_limit_curves_of_figure7_keep_the_circle():
     (P, curves), *_ = figures.limit_curves("kappa", polygons=("circle8",), levels=5)
     for k, Q in curves.items():
         assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5      # the example stores 6 digits
+
+
+def test_panel_plots_for_kappa_and_variational():
+    """The plot functions the studio's regularity panel can use: the estimate (any scheme) and the
+    conjecture verdict (variational schemes)."""
+    from matplotlib.figure import Figure
+    from subdivstudio import schemes
+    from subdivstudio.analysis import estimate, kobbelt_conjecture
+    from subdivstudio.app import plots
+    fig = Figure()
+    ax1, ax2 = fig.subplots(1, 2)
+    e = estimate.estimate(schemes.make("kappa", k=2), levels=9)
+    plots.regularity_estimate(ax1, e, title="κ, k = 2")
+    assert any("estimate 2.99" in t.get_text() or "estimate 3.00" in t.get_text()
+               for t in ax1.get_legend().get_texts())
+    rows = kobbelt_conjecture.conjecture_table(6, verify=False)
+    plots.kobbelt_conjecture(ax2, rows, highlight=5)
+    assert "disproved by the cycle bound" in ax2.get_title()
