@@ -1,0 +1,52 @@
+"""The new analyze subcommands (app/cli_analyze.py), run as a user would; JSON is strict."""
+import csv
+import io
+import json
+
+import pytest
+
+from tests.app.test_cli import subdiv
+
+
+def _strict(text):
+    return json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+
+
+def test_kobbelt_table_json_and_csv():
+    d = _strict(subdiv("analyze", "kobbelt-table1", "--k-max", 6, "--json").stdout)
+    rows = d["rows"]
+    assert [r["k"] for r in rows] == [2, 3, 4, 5, 6]
+    assert [r["verdict"] for r in rows] == ["holds", "holds", "contradicted numerically",
+                                            "disproved by the cycle bound", "disproved by the cycle bound"]
+    assert round(rows[2]["lower"], 6) == 5.687544 and all(r["verified"] for r in rows)
+    out = subdiv("analyze", "kobbelt-table1", "--k-max", 3, "--csv").stdout
+    cs = list(csv.DictReader(io.StringIO(out)))
+    assert [c["paper_class"] for c in cs] == ["2", "4"] and cs[0]["certificate"] == "verified in exact arithmetic"
+    text = subdiv("analyze", "kobbelt-table1", "--k-max", 4).stdout
+    assert "contradicted numerically" in text and "C^(2k-2) conjecture" in text
+
+
+def test_mask_json():
+    d = _strict(subdiv("analyze", "mask", "1,4,6,4,1", "--offset", "-2", "--json").stdout)
+    assert d["one_plus_z_factors"] == 4 and d["reproduction_degree"] == 1
+    assert d["holder"]["lower"] == d["holder"]["upper"] == 3.0
+    assert d["shrinkage"]["lambda1"] is None and d["support"]["width"] == 4.0
+
+
+def test_bad_mask_one_line():
+    r = subdiv("analyze", "mask", "1,2,3", check=False)
+    assert r.returncode != 0 and "no factor (1+z)" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_estimate_kappa_beside_C():
+    rows = _strict(subdiv("analyze", "estimate", "--scheme", "kappa", "--k", 1, 2, "--json").stdout)
+    assert [round(r["parametric"], 2) for r in rows] == [2.0, 3.0]
+    assert [round(r["C_for_comparison"]["parametric"], 2) for r in rows] == [2.63, 3.24]
+
+
+def test_certify_json():
+    rows = _strict(subdiv("analyze", "certify", "--scheme", "C", "--k", 1, "--json").stdout)
+    from subdivstudio import schemes
+    from subdivstudio.analysis import regularity
+    h = regularity.holder(schemes.make("C", k=1)).upper           # the float polytope's value
+    assert rows[0]["verified"] and rows[0]["width"] < 1e-9 and rows[0]["lower"] <= h <= rows[0]["upper"]
