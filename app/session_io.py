@@ -85,10 +85,10 @@ def validate_session(d) -> dict:
         raise SessionError("scheme.params: expected an object")
     clean = {}
     for key, val in params.items():
-        if key == "beta":
+        if key in ("beta", "coeffs"):
             if not isinstance(val, list):
-                raise SessionError("scheme.params.beta: expected a list of numbers")
-            clean[key] = [_number(x, f"scheme.params.beta[{i}]") for i, x in enumerate(val)]
+                raise SessionError(f"scheme.params.{key}: expected a list of numbers")
+            clean[key] = [_number(x, f"scheme.params.{key}[{i}]") for i, x in enumerate(val)]
         elif val is None:
             continue
         elif isinstance(val, int) and not isinstance(val, bool):
