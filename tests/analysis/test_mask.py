@@ -92,8 +92,8 @@ def test_session_accepts_a_custom_mask():
     assert np.abs(s.scheme().subdivide(P, 3) - schemes.make("C", k=0).subdivide(P, 3)).max() < 1e-14
     with pytest.raises(ValueError, match="no factor"):
         s.set_scheme("mask", {"coeffs": [1, 2, 3], "offset": 0})
-    d = session_io.validate_session({"format": session_io.FORMAT, "points": P.tolist(), "closed": True,
+    d = session_io.validate_session({"format": session_io.FORMAT, "version": session_io.VERSION, "points": P.tolist(), "closed": True,
                                      "scheme": {"name": "mask", "params": {"coeffs": [1, 2, 1], "offset": -1}}})
     assert d["scheme"]["params"] == {"coeffs": [1.0, 2.0, 1.0], "offset": -1}
     with pytest.raises(session_io.SessionError, match="coeffs"):
-        session_io.validate_session({"format": session_io.FORMAT, "points": P.tolist(), "scheme": {"name": "mask", "params": {"coeffs": 3}}})
+        session_io.validate_session({"format": session_io.FORMAT, "version": session_io.VERSION, "points": P.tolist(), "scheme": {"name": "mask", "params": {"coeffs": 3}}})
