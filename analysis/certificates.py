@@ -13,10 +13,11 @@ With r(z) the factored symbol in exact Fractions and T_0, T_1 its difference mat
   absconv{x_j} (a norm when the x_j span R^N) has ||T_e|| <= u, so JSR <= u.
 
 The Hölder interval is [m - log2 u, m - log2 l] (log2 outward-rounded).  It is labelled "verified in
-exact arithmetic" only when both checks pass.  Where the polytope spans only part of R^N numerically (C,
-k >= 3 and most DD with k >= 2: the orbit of the leading eigenvector is thin in some directions), no exact
-certificate is produced here and the upper bound stays the floating-point one; a J-symmetric quadratic form
-(ellipsoid) does not close either (alternating projections stall 0.1-1 % above rho(T_0)).
+exact arithmetic" only when both checks pass (otherwise the interval is the floating-point one).  The
+polytopes are very thin in some directions (singular values down to 1e-15 of the largest, along
+e_0 -+ e_N, where the tiny end coefficients of r act), so the LPs run in whitened coordinates computed in
+exact arithmetic; only their choice of basis matters, the exact solve decides.  A J-symmetric quadratic
+form (ellipsoid, T_1 = J T_0 J) does not close here: alternating projections stall 0.1-1 % above rho(T_0).
 """
 from __future__ import annotations
 
@@ -66,6 +67,33 @@ def _solve_exact(A, b):
     return [M[i][n] / M[i][i] for i in range(n)]
 
 
+class _WhitenedLP:
+    """The polytope norm min sum |lambda| s.t. V lambda = y, solved in whitened coordinates: a linear map
+    G (float entries, applied in exact arithmetic) with G V well conditioned, refined twice so that even
+    directions in which the polytope is 1e-15 thin are resolved.  Exact vertices X (Fractions)."""
+
+    def __init__(self, X):
+        self.X = X
+        N = len(X[0])
+        G = [[Fraction(int(i == j)) for j in range(N)] for i in range(N)]
+        for _ in range(2):
+            GV = np.array([[float(sum(g * x for g, x in zip(row, col))) for col in X] for row in G])
+            U, sv, _ = np.linalg.svd(GV, full_matrices=False)
+            if sv[-1] <= 0:
+                break
+            step = [[exact.fr(float(v)) for v in row] for row in (U / sv).T]
+            G = exact.matmul(step, G)
+        self.G = G
+        self.Wt = np.array([[float(sum(g * x for g, x in zip(row, col))) for col in X] for row in G])
+
+    def solve(self, y):
+        M = len(self.X)
+        b = np.array([float(sum(g * t for g, t in zip(row, y))) for row in self.G])
+        res = linprog(np.ones(2 * M), A_eq=np.hstack([self.Wt, -self.Wt]), b_eq=b, bounds=(0, None),
+                      method="highs")
+        return (res.x[:M] - res.x[M:], float(res.fun)) if res.status == 0 else (None, np.inf)
+
+
 def _basis_containing(V: np.ndarray, support: list) -> list | None:
     """N linearly independent columns of V including ``support`` (greedy, float rank test)."""
     N = V.shape[0]
@@ -88,18 +116,17 @@ def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
         X = [list(x) for x in V]                                                # exact vertices
     Vf = np.array([[float(x) for x in col] for col in X]).T
     N, M = Vf.shape
-    if np.linalg.matrix_rank(Vf) < N:
+    if M < N or np.linalg.matrix_rank(Vf, tol=0) < N:
         return False, f"the polytope spans fewer than {N} dimensions"
+    lp = _WhitenedLP(X)
     for e, T in enumerate(Te):
         for j, x in enumerate(X):
             y = [sum(T[i][l] * x[l] for l in range(N)) / u for i in range(N)]
-            yf = np.array([float(t) for t in y])
-            res = linprog(np.ones(2 * M), A_eq=np.hstack([Vf, -Vf]), b_eq=yf, bounds=(0, None), method="highs")
-            if res.status != 0:
+            lam, _ = lp.solve(y)
+            if lam is None:
                 return False, f"LP failed for vertex {j}, T_{e}"
-            lam = res.x[:M] - res.x[M:]
             support = [i for i in np.argsort(-np.abs(lam)) if abs(lam[i]) > 1e-13][:N]
-            B = _basis_containing(Vf, support)
+            B = _basis_containing(lp.Wt, support)
             if B is None:
                 return False, "no basis"
             sol = _solve_exact([[X[b][i] for b in B] for i in range(N)], y)
@@ -127,7 +154,6 @@ def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float 
     eigenvectors of the products in ``words`` and their cyclic images, grown by the images that a float LP
     finds outside (Guglielmi-Protasov, as analysis.jsr.invariant_polytope, but with exact vertices so
     that thin directions carry no rounding).  None if it does not close within max_vertices."""
-    from .jsr import _Polytope
     N = len(Te[0])
     seeds = []
     for word in words:
@@ -140,16 +166,17 @@ def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float 
             x = [sum(Te[e][i][l] * x[l] for l in range(N)) / mu for i in range(N)]
             seeds.append(x)
     verts = list(seeds)
-    poly = _Polytope([np.array(x, dtype=float) for x in seeds], span_tol=1e-15)
     frontier = list(seeds)
+    lp = None
     while frontier:
         new = []
         for x in frontier:
             for T in Te:
                 y = [sum(T[i][l] * x[l] for l in range(N)) / mu for i in range(N)]
-                yf = np.array(y, dtype=float)
-                if poly.norm(yf) > 1 + tol:
-                    poly.add(yf)
+                if len(verts) >= N and lp is None:
+                    lp = _WhitenedLP(verts)
+                if lp is None or lp.solve(y)[1] > 1 + tol:
+                    lp = None                                   # rebuilt with the new vertex
                     verts.append(y)
                     new.append(y)
                     if len(verts) > max_vertices:

@@ -9,7 +9,8 @@ from subdivstudio import schemes
 from subdivstudio.analysis import certificates, exact, regularity
 
 
-@pytest.mark.parametrize("name,p", [("C", {"k": 0}), ("C", {"k": 1}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 0}),
+@pytest.mark.parametrize("name,p", [("C", {"k": 0}), ("C", {"k": 1}), ("C", {"k": 2}), ("C", {"k": 3}), ("C", {"k": 4}),
+                                    ("DD", {"n": 3, "k": 0}),
                                     ("DD", {"n": 3, "k": 1}), ("DD", {"n": 4, "k": 0}), ("DD", {"n": 5, "k": 0})])
 def test_verified_intervals(name, p):
     s = schemes.make(name, **p)
@@ -28,9 +29,13 @@ def test_paper_digits():
 
 
 def test_unverified_cases_say_so():
-    c = certificates.certify(schemes.make("C", k=3))
-    assert not c.verified and c.label.startswith("floating point")
-    assert c.lower <= regularity.holder(schemes.make("C", k=3)).upper <= c.upper
+    """A polytope that cannot close within the vertex budget gives the float interval, labelled so."""
+    s = schemes.make("C", k=2)
+    m, r = certificates.exact_factored(s)
+    Te = certificates.exact_difference_matrices(r)
+    assert certificates.exact_polytope(Te, [(0,), (1,)], exact.fr(6.0), max_vertices=3) is None
+    c = certificates.Certificate(1.0, 2.0, False, 4, "x")
+    assert c.label.startswith("floating point") and c.width == 1.0
 
 
 def test_exact_pieces_agree_with_floats():

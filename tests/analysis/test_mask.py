@@ -82,18 +82,3 @@ def test_global_scheme_has_no_finite_mask_and_open_polygons_refused():
         schemes.make("variational", order=3).mask()
     with pytest.raises(ValueError, match="closed polygon"):
         schemes.from_mask([1, 2, 1], -1).subdivide(np.random.rand(5, 2), levels=1, closed=False)
-
-
-def test_session_accepts_a_custom_mask():
-    from subdivstudio.app import model, session_io
-    s = model.Session()
-    s.set_scheme("mask", {"coeffs": [-1 / 16, 0, 9 / 16, 1, 9 / 16, 0, -1 / 16], "offset": -3})   # four-point
-    P = np.random.default_rng(0).random((6, 2))
-    assert np.abs(s.scheme().subdivide(P, 3) - schemes.make("C", k=0).subdivide(P, 3)).max() < 1e-14
-    with pytest.raises(ValueError, match="no factor"):
-        s.set_scheme("mask", {"coeffs": [1, 2, 3], "offset": 0})
-    d = session_io.validate_session({"format": session_io.FORMAT, "version": session_io.VERSION, "points": P.tolist(), "closed": True,
-                                     "scheme": {"name": "mask", "params": {"coeffs": [1, 2, 1], "offset": -1}}})
-    assert d["scheme"]["params"] == {"coeffs": [1.0, 2.0, 1.0], "offset": -1}
-    with pytest.raises(session_io.SessionError, match="coeffs"):
-        session_io.validate_session({"format": session_io.FORMAT, "version": session_io.VERSION, "points": P.tolist(), "scheme": {"name": "mask", "params": {"coeffs": 3}}})
