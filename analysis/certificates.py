@@ -30,7 +30,6 @@ from scipy.optimize import linprog
 
 from . import exact
 from .jsr import product_bounds
-from .regularity import difference_matrices
 
 
 def exact_factored(s):

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
-from math import comb
 
 
 def fr(x) -> Fraction:
@@ -130,10 +129,6 @@ def matmul(A, B):
     return [[sum(x * y for x, y in zip(row, col)) for col in Bt] for row in A]
 
 
-def transpose(A):
-    return [list(r) for r in zip(*A)]
-
-
 def charpoly(A) -> list:
     """Characteristic polynomial det(x I - A), lowest power first, of a rational matrix (Hessenberg
     reduction by exact Gaussian similarity transforms, then the Hessenberg recurrence)."""
@@ -182,8 +177,3 @@ def log2_bounds(x, ulps: int = 4) -> tuple[float, float]:
     for _ in range(ulps):
         lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
     return lo, hi
-
-
-def binomial_poly(k: int, sign: int = 1) -> list:
-    """((1 + sign*u)/2)^k, lowest power first, exact."""
-    return [Fraction(comb(k, j) * sign ** j, 2 ** k) for j in range(k + 1)]
