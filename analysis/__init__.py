@@ -1,6 +1,8 @@
 """Measurements of curves and schemes (numpy/scipy; imports schemes, never app).
 
     from subdivstudio.analysis import curves, basis, regularity, shrinkage
+    from subdivstudio.analysis import transfer, cycles, kobbelt_conjecture, certificates, estimate
 """
 from . import basis, curves, jsr, regularity, shrinkage, tables  # noqa: F401
+from . import certificates, cycles, estimate, exact, kobbelt_conjecture, mask_analysis, transfer  # noqa: F401
 from .progress import Cancelled  # noqa: F401
