@@ -135,17 +135,21 @@ def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
 
 
 def _exact_eigenvector(P, Pf: np.ndarray):
-    """The leading eigenvector of the rational matrix P: the float one, improved by one step of inverse
-    iteration in exact arithmetic (error ~ (float error)^2), scaled to max |x| = 1."""
+    """The leading eigenvector of the rational matrix P: the float one, improved by three steps of inverse
+    iteration in exact arithmetic (the polytopes are extremely thin in some directions, so the seed must
+    be accurate far beyond double precision), scaled to max |x| = 1."""
     w, X = np.linalg.eig(Pf)
     i = int(np.argmax(np.abs(w)))
     mu = exact.fr(float(w[i].real))
     v0 = [exact.fr(float(x)) for x in np.real(X[:, i])]
     n = len(P)
     A = [[P[r][c] - (mu if r == c else 0) for c in range(n)] for r in range(n)]
-    v = _solve_exact(A, v0) or v0
-    scale = max(v, key=abs)
-    return [x / scale for x in v]
+    v = v0
+    for _ in range(3):             # each step multiplies the error by |rho - mu| / |lambda_2 - mu| ~ 1e-16
+        v = _solve_exact(A, v) or v
+        scale = max(v, key=abs)
+        v = [x / scale for x in v]
+    return v
 
 
 def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float = 1e-10):
