@@ -134,6 +134,15 @@ def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
     return True, f"{M} vertices in dimension {N}"
 
 
+BITS = 256      # vertices are kept as dyadic rationals with this many fractional bits (error 1e-77)
+
+
+def _dyadic(x: Fraction, bits: int = BITS) -> Fraction:
+    """x rounded to a multiple of 2^-bits: any rational vertex is valid, and short ones keep the exact
+    arithmetic fast; 2^-256 is far below the polytopes' thinnest direction (~1e-30)."""
+    return Fraction(round(x * (1 << bits)), 1 << bits)
+
+
 def _exact_eigenvector(P, Pf: np.ndarray):
     """The leading eigenvector of the rational matrix P: the float one, improved by three steps of inverse
     iteration in exact arithmetic (the polytopes are extremely thin in some directions, so the seed must
@@ -148,7 +157,7 @@ def _exact_eigenvector(P, Pf: np.ndarray):
     for _ in range(3):             # each step multiplies the error by |rho - mu| / |lambda_2 - mu| ~ 1e-16
         v = _solve_exact(A, v) or v
         scale = max(v, key=abs)
-        v = [x / scale for x in v]
+        v = [_dyadic(x / scale) for x in v]
     return v
 
 
@@ -166,7 +175,7 @@ def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float 
         x = _exact_eigenvector(P, np.array(P, dtype=float))
         seeds.append(x)
         for e in word[:-1]:
-            x = [sum(Te[e][i][l] * x[l] for l in range(N)) / mu for i in range(N)]
+            x = [_dyadic(sum(Te[e][i][l] * x[l] for l in range(N)) / mu) for i in range(N)]
             seeds.append(x)
     verts = list(seeds)
     frontier = list(seeds)
@@ -180,6 +189,7 @@ def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float 
                     lp = _WhitenedLP(verts)
                 if lp is None or lp.solve(y)[1] > 1 + tol:
                     lp = None                                   # rebuilt with the new vertex
+                    y = [_dyadic(t) for t in y]
                     verts.append(y)
                     new.append(y)
                     if len(verts) > max_vertices:
