@@ -68,17 +68,17 @@ def _solve_exact(A, b):
 
 class _WhitenedLP:
     """The polytope norm min sum |lambda| s.t. V lambda = y, solved in whitened coordinates: a linear map
-    G (float entries, applied in exact arithmetic) with G V well conditioned, refined twice so that even
-    directions in which the polytope is 1e-15 thin are resolved.  Exact vertices X (Fractions)."""
+    G (float entries, applied in exact arithmetic) with G V well conditioned, refined so that even
+    directions in which the polytope is 1e-30 thin are resolved.  Exact vertices X (Fractions)."""
 
     def __init__(self, X):
         self.X = X
         N = len(X[0])
         G = [[Fraction(int(i == j)) for j in range(N)] for i in range(N)]
-        for _ in range(2):
+        for _ in range(6):                 # each round gains up to ~1e15 in conditioning
             GV = np.array([[float(sum(g * x for g, x in zip(row, col))) for col in X] for row in G])
             U, sv, _ = np.linalg.svd(GV, full_matrices=False)
-            if sv[-1] <= 0:
+            if sv[-1] <= 0 or sv[-1] > 1e-6 * sv[0]:
                 break
             step = [[exact.fr(float(v)) for v in row] for row in (U / sv).T]
             G = exact.matmul(step, G)
