@@ -229,7 +229,7 @@ class Certificate:
                 "certificate": self.label, "m": self.m, "note": self.note}
 
 
-def certify(s, deltas=(1e-10, 3e-10, 6e-10)) -> Certificate:
+def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20) -> Certificate:
     """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring)."""
     m, r = exact_factored(s)
     Te = exact_difference_matrices(r)
@@ -243,6 +243,9 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10)) -> Certificate:
         return Certificate(m - math.log2(pb.rho_high), m - math.log2(pb.rho_low), False, m,
                            f"the best product is {pb.word}, not T_0: no exact certificate here")
     rho = pb.rho_low
+    if len(Tf[0]) > max_dimension:
+        return Certificate(m - math.log2(pb.rho_high), m - math.log2(rho), False, m,
+                           f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted")
     lo = spectral_lower_bound(Te[0], rho)
     words = pb.ties or [pb.word]
     ok, note, u = False, "", None
