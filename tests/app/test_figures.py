@@ -44,9 +44,12 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert all(r["exact"] == "True" for r in rows)
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
-    assert [r["paper_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
-    assert all("estimate for the infinite mask" in r["status"] for r in kob)
-    assert [r["estimated_class"] for r in kob] == ["C2", "C4", "C5", "C7", "C8"]
+    assert [int(r["k"]) for r in kob] == list(range(2, 12))
+    assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]   # Kobbelt's Table 1
+    assert [int(r["class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
+    assert all(r["certificate"] == "verified in exact arithmetic" and float(r["width"]) < 1e-9 for r in kob)
+    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "contradicted numerically"]
+    assert {r["verdict"] for r in kob[3:]} == {"disproved by the cycle bound"}
 
 
 def test_figure6_data():
@@ -62,6 +65,14 @@ def test_figure10_curves_end_at_one():
     assert all(v[-1] <= v[0] for v in d.values())
 
 
+def test_figure10_16gon_needs_more_than_100_stages():
+    """The paper's Fig. 10 behaviour: the 16-gon settles (to 1e-3) only after more than 100 stages, the
+    8- and 9-gons within 30."""
+    d = figures.smoothing_data(stages=200)
+    st = {name: figures.settling_stage(v) for name, v in d.items()}
+    assert st["blob16"] > 100 and max(st["blob"], st["arrow"], st["circle8"]) < 30
+
+
 def test_figure4_data_matches_supports():
     d = figures.effective_support_data(ks=range(4), taus=(0.0, 0.1))
     assert d["L"][0.0] == [2, 3, 4, 5] and d["C"][0.0] == [6, 9, 12, 15]
@@ -72,3 +83,21 @@ def test_limit_curves_of_figure7_keep_the_circle():
     (P, curves), *_ = figures.limit_curves("kappa", polygons=("circle8",), levels=5)
     for k, Q in curves.items():
         assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5      # the example stores 6 digits
+
+
+def test_panel_plots_for_kappa_and_variational():
+    """The plot functions the studio's regularity panel can use: the estimate (any scheme) and the
+    conjecture verdict (variational schemes)."""
+    from matplotlib.figure import Figure
+    from subdivstudio import schemes
+    from subdivstudio.analysis import estimate, kobbelt_conjecture
+    from subdivstudio.app import plots
+    fig = Figure()
+    ax1, ax2 = fig.subplots(1, 2)
+    e = estimate.estimate(schemes.make("kappa", k=2), levels=9)
+    plots.regularity_estimate(ax1, e, title="κ, k = 2")
+    assert any("estimate 2.99" in t.get_text() or "estimate 3.00" in t.get_text()
+               for t in ax1.get_legend().get_texts())
+    rows = kobbelt_conjecture.conjecture_table(6, verify=False)
+    plots.kobbelt_conjecture(ax2, rows, highlight=5)
+    assert "disproved by the cycle bound" in ax2.get_title()
