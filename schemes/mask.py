@@ -96,9 +96,12 @@ class MaskScheme(Scheme):
         m, q = exact_factor_one_plus_z([Fraction(float(x)) for x in self._t.coeffs])
         return m, q, self._t.offset
 
+    def _subdivide_closed(self, F, levels, tick=None):
+        """All levels at once by the fused polyphase kernel when it is available, else level by level."""
+        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
+        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
+
     def _step_closed(self, F):
-        if kernels.usable():
-            return kernels.polyphase_periodic(F, self._even, self._odd)
         from .glr import periodic_convolve
         out = np.empty((2 * len(F),) + F.shape[1:])
         out[0::2] = periodic_convolve(F, *self._even)
