@@ -202,7 +202,7 @@ def test_studio_failures_exit_nonzero(app_env, user_dir, tmp_path_factory):
                                                    "scheme": {"name": "C", "params": {"k": 1}}}))
     r = app_env.subdiv("studio", "big.json", "--screenshot", "big.png", cwd=user_dir, check=False,
                        SUBDIV_MEMORY_BUDGET="100000", XDG_RUNTIME_DIR=str(runtime))
-    one_error_line(r, "the window shows an error (the result would have 131,072 points", "memory budget")
+    one_error_line(r, "the window shows an error (", "would have 131,072 points", "memory budget")
     assert not (user_dir / "s.png").exists()
 
 
@@ -218,7 +218,7 @@ def test_without_the_app_extra(core_env, user_dir):
     core_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 5, "in.csv", "-o", "o.json", cwd=user_dir)
     Q = np.array(strict((user_dir / "o.json").read_text())["points"])
     assert Q.shape == (256, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12
-    for args, missing in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "pyvista"),
+    for args, missing in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk"),
                           (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib"),
                           (["render", "o.json", "-o", "r.png"], "psygnal"),
                           (["studio", "--screenshot", "s.png"], "")):
