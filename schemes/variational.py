@@ -23,6 +23,7 @@ class GlobalScheme(Scheme):
         super().__init__(name, params)
         self.beta = np.asarray(beta, dtype=float)
         self.alpha = None if alpha is None else np.asarray(alpha)
+        self.open_reason = None      # why open polygons are refused (implicit schemes), or None
 
     def peak_copies_for(self, closed: bool) -> float:
         """Closed: the complex spectrum of the result and its symbol grid (measured 5.5 output sizes)."""
@@ -43,6 +44,8 @@ class GlobalScheme(Scheme):
         return Q
 
     def _step_open(self, F, state):
+        if self.open_reason:
+            raise ValueError(f"{self.label()}: {self.open_reason}")
         if self.alpha is None or np.iscomplexobj(self.alpha):
             raise ValueError(f"{self.label()}: open polygons need a real roughness measure alpha "
                              "(Theorem 4 gives none for this beta); refine it as a closed polygon")

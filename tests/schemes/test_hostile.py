@@ -13,7 +13,7 @@ from subdivstudio.schemes import kernels, validate
 
 SCHEMES = [("L", {"k": 3}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}), ("kappa", {"k": 2}),
            ("kappa", {"k": 5}), ("variational", {"order": 3}), ("variational", {"order": 4, "window": 1}),
-           ("implicit", {"beta": [1, 0, -9, 16, -9, 0, 1]})]
+           ("implicit", {"beta": [-1, 6, -15, 20, -15, 6, -1]})]   # E_3 as beta: open polygons too
 SCALES = [1e-300, 3e-200, 1e-155, 1e-100, 7e-8, 1.0, 3e7, 1e100, 2e155, 1e200, 1e300]
 
 

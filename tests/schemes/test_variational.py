@@ -161,3 +161,18 @@ def test_too_few_points_and_bad_values():
         schemes.make("variational", order=0)
     s = schemes.make("variational", order=3, window=1)
     assert schemes.make(s.name, **s.params).weights.tolist() == s.weights.tolist()
+
+
+def test_open_implicit_schemes_only_for_pure_differences():
+    """Open polygons (Section 6): the four-point beta's alpha (Theorem 4) is not (z-1)^K and its open energy
+    grows geometrically at the ends (max |q| 2.5, 12, 141 after 1, 4, 8 levels from points in [0, 2]);
+    it is refused.  The E_3 beta = -(z-1)^6 / z^3 refines open polygons exactly like variational order 3."""
+    P = np.random.default_rng(0).random((10, 2)) * 2
+    with pytest.raises(ValueError, match="closed"):
+        schemes.make("implicit", beta=FOUR_POINT_BETA).subdivide(P, levels=2, closed=False)
+    closed = schemes.make("implicit", beta=FOUR_POINT_BETA).subdivide(P, levels=2, closed=True)
+    assert np.all(np.isfinite(closed))
+    e3 = schemes.make("implicit", beta=[-1, 6, -15, 20, -15, 6, -1]).subdivide(P, levels=4, closed=False)
+    v3 = schemes.make("variational", order=3).subdivide(P, levels=4, closed=False)
+    assert np.abs(e3 - v3).max() < 1e-12
+    assert np.abs(e3).max() < 2.0
