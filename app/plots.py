@@ -210,10 +210,11 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     ax.grid(alpha=0.25)
 
 
-def regularity_estimate(ax, est, exact=None, title=None):
+def regularity_estimate(ax, est, exact=None, title=None, reference=None):
     """The numerical regularity estimate (analysis.estimate.Estimate): the fitted decay rate of the m-th
-    differences against m with its spread, the estimate, the curvature convergence rate, and the exact
-    exponent when one is known (linear schemes)."""
+    differences against m with its spread, the estimate, the curvature convergence rate, the exact
+    exponent when one is known (linear schemes), and ``reference`` = (label, Estimate) of another scheme
+    for comparison."""
     if est is None:
         _message(ax, "regularity estimate: not computed")
         return
@@ -224,6 +225,10 @@ def regularity_estimate(ax, est, exact=None, title=None):
                 label="decay rate of ‖Δ^m P_j‖")
     ax.axhline(est.parametric, color="#1f4fd6", lw=0.8, ls="--",
                label=f"estimate {est.parametric:.3f} ± {est.parametric_spread:.3f}")
+    if reference is not None:
+        name, ref = reference
+        ax.axhline(ref.parametric, color="#2ca02c", lw=0.8, ls="--",
+                   label=f"{name} {ref.parametric:.3f} ± {ref.parametric_spread:.3f}")
     if exact is not None and np.isfinite(exact):
         ax.axhline(exact, color="#000000", lw=0.8, ls=":", label=f"exact {exact:.4f}")
     if np.isfinite(est.curvature_rate):

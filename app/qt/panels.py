@@ -11,7 +11,7 @@ from qtpy.QtCore import QTimer, Signal
 from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from subdivstudio.analysis.progress import Cancelled
-from .. import plots
+from .. import plots, regularity_notes
 from ..fileio import save_figure
 from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
 from .workers import Runner
@@ -188,6 +188,8 @@ class RegularityPanel(PlotPanel):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.holder = None
+        self.estimate = None            # app.regularity_notes.EstimateComparison (non-linear schemes)
+        self.kobbelt = None             # Kobbelt's conjecture verdict line (variational E_k)
         self.message = "regularity: computing…"
         self.extra_notes = []
         self.method = QLabel(wordWrap=True)
@@ -203,8 +205,8 @@ class RegularityPanel(PlotPanel):
         self.layout().addLayout(row)
         self.layout().setStretch(0, 1)
 
-    def set_holder(self, holder, message="", can_restart=False):
-        self.holder, self.message = holder, message
+    def set_holder(self, holder, message="", can_restart=False, estimate=None):
+        self.holder, self.message, self.estimate = holder, message, estimate
         self.restart_button.setVisible(bool(can_restart))
         self._notes()
 
@@ -214,6 +216,10 @@ class RegularityPanel(PlotPanel):
         if holder is not None:
             notes = "; ".join(holder.notes)
             lines.append(f"{holder.method}{' — ' + notes if notes else ''}")
+        if self.estimate is not None:
+            lines.append(regularity_notes.estimate_line(self.estimate))
+        if self.kobbelt:
+            lines.append(self.kobbelt)
         for note in self.extra_notes:
             text = note(holder, self.results)
             if text:
@@ -222,12 +228,17 @@ class RegularityPanel(PlotPanel):
 
     def snapshot(self):
         self._notes()
-        return self.holder, self.message
+        return self.holder, self.message, self.estimate
 
     def build_from(self, fig, results, state):
-        holder, message = state
+        holder, message, est = state
         a, b = self.axes(fig, 2)
-        plots.regularity(a, holder, message)
+        if est is not None:
+            ref = est.reference and (est.reference_label, est.reference)
+            plots.regularity_estimate(a, est.estimate, title=f"{est.label}: numerical estimate",
+                                      reference=ref)
+        else:
+            plots.regularity(a, holder, message)
         plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
                         pending=results.scheme.pending)
         if results.stale:

@@ -12,6 +12,7 @@ import sys
 import time
 
 from subdivstudio.analysis import regularity
+from .. import regularity_notes as notes
 from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
 
@@ -208,17 +209,22 @@ class UpdatesMixin:
         except ValueError as exc:
             panel.set_holder(None, str(exc))
             return
-        if not s.linear:
-            self.runner.cancel("holder")
-            panel.set_holder(None, f"{s.name} is non-linear: no symbol, so no Hölder analysis "
-                                   "(see the curvature panel)")
-            panel.draw(self.results)
-            return
         key = (s.name, repr(s.params))
         if key == self._holder_key and not force:
             return
         self._holder_key, self._holder_token = key, object()      # one token per run
         token = self._holder_token
+        self._start_kobbelt(s, token)
+        if not s.linear:       # no symbol: the numerical estimate (app.regularity_notes), same job slot
+            panel.set_holder(None, "regularity estimate: computing…")
+            panel.draw(self.results)
+            self.progress.setValue(0)
+            self.progress.show()
+            self.cancel_button.show()
+            self.runner.start("holder", token, lambda progress, cancel: notes.estimate_comparison(
+                s, progress=progress, cancel=cancel), self._holder_done, self._holder_failed,
+                self._holder_progress)
+            return
         glob = hasattr(s, "factored_symbol")
         kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
         panel.set_holder(None, "regularity: computing…")
@@ -230,6 +236,22 @@ class UpdatesMixin:
             s, progress=progress, cancel=cancel, **kw), self._holder_done, self._holder_failed,
             self._holder_progress)
 
+    def _start_kobbelt(self, s, token):
+        """Kobbelt's conjecture verdict for E_k, on its own worker (0.1-0.3 s), under the holder's token."""
+        panel = self.panels["RegularityPanel"]
+        panel.kobbelt = None
+        if not notes.kobbelt_applies(s):
+            self.runner.cancel("kobbelt")
+            return
+        k = s.params["order"]
+
+        def done(tok, line):
+            if tok is self._holder_token:
+                panel.kobbelt = line
+                panel.draw(self.results)
+        self.runner.start("kobbelt", token, lambda progress, cancel: notes.kobbelt_line(k), done,
+                          lambda tok, msg: tok is self._holder_token and done(tok, f"Kobbelt's conjecture: {msg}"))
+
     def _holder_progress(self, fraction, message):
         self.progress.setValue(int(1000 * fraction))
         self.progress.setFormat(message[:40])
@@ -239,7 +261,10 @@ class UpdatesMixin:
             return
         self._end_progress()
         panel = self.panels["RegularityPanel"]
-        panel.set_holder(holder)
+        if isinstance(holder, notes.EstimateComparison):
+            panel.set_holder(None, "", estimate=holder)
+        else:
+            panel.set_holder(holder)
         panel.draw(self.results)
 
     def _holder_failed(self, token, msg):

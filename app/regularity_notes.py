@@ -1,0 +1,84 @@
+"""What the studio's regularity panel says about schemes without a Hölder polytope run of their own:
+
+- a non-linear scheme (S_κ): the numerical regularity estimate of :mod:`analysis.estimate` on its fixed
+  test polygon, with the same estimate of the linear C-scheme of the same k beside it for comparison;
+- Kobbelt's variational scheme E_k: his conjecture C^(2k-2) (Kobbelt 1996, Section 5, after Theorem 5)
+  against the exponent interval and the cycle bound log2(1 + 3^k) (:mod:`analysis.kobbelt_conjecture`).
+
+Both run on a worker thread (app.qt.updates); nothing here touches Qt."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from subdivstudio import schemes
+from subdivstudio.analysis import estimate as _estimate
+from subdivstudio.analysis import kobbelt_conjecture as kc
+from subdivstudio.analysis.progress import check, report
+
+LEVELS = 9          # finest level of the estimate: 0.1-0.4 s per scheme
+
+
+@dataclass
+class EstimateComparison:
+    """The estimate of a non-linear scheme and, when there is one, of its linear reference scheme."""
+    label: str
+    estimate: _estimate.Estimate
+    reference_label: str | None = None
+    reference: _estimate.Estimate | None = None
+
+
+def label(s) -> str:
+    params = ", ".join(f"{k}={v}" for k, v in s.params.items() if v is not None)
+    name = {"kappa": "κ-scheme", "C": "C-scheme"}.get(s.name, s.name)
+    return f"{name} {params}".strip()
+
+
+def reference_scheme(s):
+    """The linear scheme to compare a non-linear one with (the C-scheme of the same k for S_κ)."""
+    return schemes.make("C", **s.params) if s.name == "kappa" else None
+
+
+def estimate_comparison(s, levels: int = LEVELS, progress=None, cancel=None) -> EstimateComparison:
+    report(progress, 0.0, f"estimate of {label(s)}")
+    out = EstimateComparison(label(s), _estimate.estimate(s, levels=levels))
+    ref = reference_scheme(s)
+    if ref is not None:
+        check(cancel, "regularity estimate")
+        report(progress, 0.5, f"estimate of {label(ref)}")
+        out.reference_label, out.reference = label(ref), _estimate.estimate(ref, levels=levels)
+    report(progress, 1.0, "done")
+    return out
+
+
+def format_estimate(est) -> str:
+    return f"{est.parametric:.3f} ± {est.parametric_spread:.3f}"
+
+
+def estimate_line(c: EstimateComparison) -> str:
+    e = c.estimate
+    text = (f"{c.label}: no symbol, so a numerical estimate (analysis.estimate, test polygon, levels "
+            f"{e.levels[0]}–{e.levels[1]}): exponent ≈ {format_estimate(e)} (m = {e.order}; ± is the "
+            f"spread of the level-to-level rates)")
+    if c.reference is not None:
+        text += f"; {c.reference_label}, same estimate: {format_estimate(c.reference)}"
+    return text
+
+
+def kobbelt_applies(s) -> bool:
+    return s.name == "variational" and s.params.get("window") is None
+
+
+def kobbelt_line(k: int, verify: bool = True) -> str:
+    """One sentence: the conjecture's verdict for E_k with the numbers it rests on."""
+    r = kc.row(k, verify=verify)
+    target = r["conjectured"]
+    if r["verdict"] == kc.DISPROVED:
+        why = f"cycle bound log2(1+3^{k}) = {r['cycle_bound']:.4f} < {target}"
+    elif r["verdict"] == kc.CONTRADICTED:
+        why = f"exponent {r['exponent']:.4f} (≤ {r['upper']:.4f}) < {target}"
+    elif r["verdict"] == kc.HOLDS:
+        why = f"exponent {r['exponent']:.4f} (≥ {r['lower']:.4f}) > {target}"
+    else:
+        why = f"exponent in [{r['lower']:.4f}, {r['upper']:.4f}]"
+    cert = "exact-arithmetic certificate" if r["verified"] else "float bounds"
+    return f"Kobbelt conjectured C^{target} for E_{k}: {why}: {r['verdict']} ({cert})"
