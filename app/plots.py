@@ -236,6 +236,6 @@ def regularity_estimate(ax, est, exact=None, title=None, reference=None):
                    label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")
     ax.set_xlabel("difference order m")
     ax.set_ylabel("rate per level (log₂)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6.5, loc="lower right", framealpha=0.7)
     if title:
         ax.set_title(title, fontsize=9)

@@ -56,11 +56,10 @@ def format_estimate(est) -> str:
 
 def estimate_line(c: EstimateComparison) -> str:
     e = c.estimate
-    text = (f"{c.label}: no symbol, so a numerical estimate (analysis.estimate, test polygon, levels "
-            f"{e.levels[0]}–{e.levels[1]}): exponent ≈ {format_estimate(e)} (m = {e.order}; ± is the "
-            f"spread of the level-to-level rates)")
+    text = (f"{c.label} (no symbol): estimated exponent ≈ {format_estimate(e)} (m = {e.order}, levels "
+            f"{e.levels[0]}–{e.levels[1]} of a test polygon; ± = spread of the rates)")
     if c.reference is not None:
-        text += f"; {c.reference_label}, same estimate: {format_estimate(c.reference)}"
+        text += f"; {c.reference_label}: {format_estimate(c.reference)}"
     return text
 
 

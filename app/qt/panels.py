@@ -232,13 +232,15 @@ class RegularityPanel(PlotPanel):
 
     def build_from(self, fig, results, state):
         holder, message, est = state
-        a, b = self.axes(fig, 2)
-        if est is not None:
+        if est is not None:          # a non-linear scheme: the estimate only (no shrinkage without a symbol)
             ref = est.reference and (est.reference_label, est.reference)
-            plots.regularity_estimate(a, est.estimate, title=f"{est.label}: numerical estimate",
+            plots.regularity_estimate(self.axes(fig)[0], est.estimate, title=f"{est.label}: estimate",
                                       reference=ref)
-        else:
-            plots.regularity(a, holder, message)
+            if results.stale:
+                grey(fig)
+            return
+        a, b = self.axes(fig, 2)
+        plots.regularity(a, holder, message)
         plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
                         pending=results.scheme.pending)
         if results.stale:

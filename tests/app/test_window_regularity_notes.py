@@ -34,7 +34,7 @@ def test_kappa_panel_shows_the_estimate_beside_the_c_scheme(win, qtbot, k):
     text = shown(panel)
     assert f"κ-scheme k={k}" in text and f"C-scheme k={k}" in text
     assert f"≈ {ours.parametric:.3f} ± {ours.parametric_spread:.3f}" in text
-    assert f"same estimate: {ref.parametric:.3f} ± {ref.parametric_spread:.3f}" in text
+    assert f"C-scheme k={k}: {ref.parametric:.3f} ± {ref.parametric_spread:.3f}" in text
     assert panel.holder is None and not win.runner.running("holder")
     qtbot.waitUntil(lambda: panel.figure is not None and panel.renders > 0 and
                     np.isclose(drawn_levels(panel), ours.parametric).any(), timeout=20000)
