@@ -54,6 +54,7 @@ class SchemeResult:
     sigma: dict = field(default_factory=dict)  # tau -> sigma(tau)
     shrinkage: dict | None = None              # n -> array of |lambda_1|^k, k = 0..K
     reason: str = ""                           # why an analysis does not apply
+    basis_note: str = ""                       # whose basis ``basis`` is, when not the scheme's own
     pending: bool = False                      # being computed (off the GUI thread)
 
 
@@ -139,16 +140,31 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     return take(iv), take(ip)
 
 
-def scheme_analysis(s) -> SchemeResult:
-    if not s.linear:
-        return SchemeResult(False, reason=f"{s.name} is non-linear: no basis function, mask or symbol")
-    out = SchemeResult(True)
+def collinear_scheme(s):
+    """The linear scheme a non-linear one is on collinear data (S_κ is exactly S_L there, DESIGN.md), or
+    None."""
+    return schemes.make("L", **s.params) if s.name == "kappa" else None
+
+
+def _basis_of(out: SchemeResult, s) -> SchemeResult:
     try:
         out.basis = basis.basis_function(s, levels=8)
         out.support = basis.support_width(s)
         out.sigma = {t: basis.effective_support(s, t, levels=8) for t in (0.1, 0.01)}
     except ValueError as exc:
         out.reason = str(exc)
+    return out
+
+
+def scheme_analysis(s) -> SchemeResult:
+    if not s.linear:
+        out = SchemeResult(False, reason=f"{s.name} is non-linear: no basis function, mask or symbol")
+        lin = collinear_scheme(s)
+        if lin is not None:        # labelled: the basis of the linear scheme it is on collinear data
+            out.basis_note = f"on collinear data S_κ = S_L: basis of the L-scheme, k={lin.params['k']}"
+            _basis_of(out, lin)
+        return out
+    out = _basis_of(SchemeResult(True), s)
     if hasattr(s, "smoothing_mask"):
         ks = np.arange(0, 21)
         out.shrinkage = {n: shrinkage.subdominant(s, n) ** ks for n in (4, 8, 16)}

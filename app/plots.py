@@ -119,13 +119,17 @@ def scheme_basis(ax, scheme_result):
     if getattr(scheme_result, "pending", False):
         _message(ax, "basis function: computing…")
         return
-    if not scheme_result.linear or scheme_result.basis is None:
+    note = getattr(scheme_result, "basis_note", "")
+    if scheme_result.basis is None or not (scheme_result.linear or note):
         _message(ax, scheme_result.reason or "no basis function")
         return
     u, phi = scheme_result.basis
     basis(ax, u, phi, scheme_result.sigma)
+    titles = [note] if note else []
     if scheme_result.support is not None and np.isfinite(scheme_result.support):
-        ax.set_title(f"support width {scheme_result.support:g}", fontsize=9)
+        titles.append(f"support width {scheme_result.support:g}")
+    if titles:
+        ax.set_title("; ".join(titles), fontsize=9)
 
 
 def shrinkage(ax, curves_by_n, title=None, pending=False):

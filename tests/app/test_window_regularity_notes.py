@@ -1,5 +1,6 @@
 """The regularity panel on schemes without a polytope run of their own (issues 12 and 13): the numerical
-estimate of S_κ beside the C-scheme's, and Kobbelt's conjecture verdict for E_k."""
+estimate of S_κ beside the C-scheme's, and Kobbelt's conjecture verdict for E_k; the basis panel
+on S_κ: the L-scheme basis it coincides with on collinear data."""
 import numpy as np
 import pytest
 
@@ -74,3 +75,21 @@ def test_variational_panel_states_kobbelts_conjecture(win, qtbot, k, verdict, nu
     settle(qtbot, win)
     qtbot.waitUntil(lambda: "Kobbelt conjectured" not in shown(panel), timeout=30000)
     assert panel.kobbelt is None
+
+
+def test_kappa_basis_panel_shows_the_l_basis_it_is_on_collinear_data(win, qtbot):
+    from subdivstudio.analysis import basis
+    settle(qtbot, win)
+    panel = win.panels["BasisPanel"]
+    qtbot.waitUntil(lambda: not win.results.scheme.pending and panel.figure is not None, timeout=30000)
+    L = schemes.make("L", k=2)
+    x = np.cumsum(np.random.default_rng(3).uniform(0.5, 2, 11))      # collinear, uneven spacing
+    P = np.outer(x, [0.6, 0.8]) + [0.3, -1.0]
+    assert np.allclose(schemes.make("kappa", k=2).subdivide(P, levels=4, closed=False),
+                       L.subdivide(P, levels=4, closed=False), atol=1e-13)
+    u, phi = basis.basis_function(L, levels=8)
+    ax = panel.figure.axes[0]
+    assert "on collinear data S_κ = S_L: basis of the L-scheme, k=2" in ax.get_title()
+    assert f"support width {basis.support_width(L):g}" in ax.get_title()
+    assert any(len(ln.get_ydata()) == len(phi) and np.allclose(ln.get_ydata(), phi) for ln in ax.lines)
+    assert win.results.scheme.shrinkage is None and not win.results.scheme.linear
