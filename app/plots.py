@@ -119,13 +119,17 @@ def scheme_basis(ax, scheme_result):
     if getattr(scheme_result, "pending", False):
         _message(ax, "basis function: computing…")
         return
-    if not scheme_result.linear or scheme_result.basis is None:
+    note = getattr(scheme_result, "basis_note", "")
+    if scheme_result.basis is None or not (scheme_result.linear or note):
         _message(ax, scheme_result.reason or "no basis function")
         return
     u, phi = scheme_result.basis
     basis(ax, u, phi, scheme_result.sigma)
+    titles = [note] if note else []
     if scheme_result.support is not None and np.isfinite(scheme_result.support):
-        ax.set_title(f"support width {scheme_result.support:g}", fontsize=9)
+        titles.append(f"support width {scheme_result.support:g}")
+    if titles:
+        ax.set_title("; ".join(titles), fontsize=9)
 
 
 def shrinkage(ax, curves_by_n, title=None, pending=False):
@@ -210,10 +214,11 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     ax.grid(alpha=0.25)
 
 
-def regularity_estimate(ax, est, exact=None, title=None):
+def regularity_estimate(ax, est, exact=None, title=None, reference=None):
     """The numerical regularity estimate (analysis.estimate.Estimate): the fitted decay rate of the m-th
-    differences against m with its spread, the estimate, the curvature convergence rate, and the exact
-    exponent when one is known (linear schemes)."""
+    differences against m with its spread, the estimate, the curvature convergence rate, the exact
+    exponent when one is known (linear schemes), and ``reference`` = (label, Estimate) of another scheme
+    for comparison."""
     if est is None:
         _message(ax, "regularity estimate: not computed")
         return
@@ -224,6 +229,10 @@ def regularity_estimate(ax, est, exact=None, title=None):
                 label="decay rate of ‖Δ^m P_j‖")
     ax.axhline(est.parametric, color="#1f4fd6", lw=0.8, ls="--",
                label=f"estimate {est.parametric:.3f} ± {est.parametric_spread:.3f}")
+    if reference is not None:
+        name, ref = reference
+        ax.axhline(ref.parametric, color="#2ca02c", lw=0.8, ls="--",
+                   label=f"{name} {ref.parametric:.3f} ± {ref.parametric_spread:.3f}")
     if exact is not None and np.isfinite(exact):
         ax.axhline(exact, color="#000000", lw=0.8, ls=":", label=f"exact {exact:.4f}")
     if np.isfinite(est.curvature_rate):
@@ -231,6 +240,6 @@ def regularity_estimate(ax, est, exact=None, title=None):
                    label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")
     ax.set_xlabel("difference order m")
     ax.set_ylabel("rate per level (log₂)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6.5, loc="lower right", framealpha=0.7)
     if title:
         ax.set_title(title, fontsize=9)
