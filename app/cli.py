@@ -58,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     st = sub.add_parser("studio", help="open the desktop app")
-    st.add_argument("session", nargs="?", help="a session (.json); default: resources/default_session.json")
+    st.add_argument("session", nargs="?", help="a session (.json); default: the bundled default session (subdivstudio/resources/default_session.json)")
     st.add_argument("--screenshot", metavar="PNG", help="render, save a grab of the whole window, exit")
 
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")

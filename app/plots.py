@@ -166,11 +166,16 @@ def regularity(ax, holder=None, message=""):
     ax.set_xlim(left - 0.15 * span, hi + 0.15 * span)
     ax.set_ylim(-1.7, 1.1)
     ax.barh([0.3], [max(hi - lo, span * 0.004)], left=[lo], height=0.5, color="#1f4fd6")
-    for i, (name, v) in enumerate(sorted(marks.items(), key=lambda kv: kv[1])):
+    ordered = sorted(marks.items(), key=lambda kv: kv[1])
+    for i, (name, v) in enumerate(ordered):
         ax.plot([v, v], [-0.35, 0.55], color=STAGE_COLORS[1 + i], lw=1.5)
-        ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha="center", va="top",
+        # the outermost labels grow inward, so that they are never cut off at the plot's edges
+        ha = "left" if i == 0 and len(ordered) > 1 else "right" if i == len(ordered) - 1 else "center"
+        ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha=ha, va="top",
                 color=STAGE_COLORS[1 + i])
-    value = f"{lo:.4f} (exact)" if holder.exact else f"∈ [{lo:.4f}, {hi:.4f}]"
+    truncated = any("truncated" in n for n in getattr(holder, "notes", []) or [])
+    exact = "exact for the truncated mask" if truncated else "exact"
+    value = f"{lo:.4f} ({exact})" if holder.exact else f"∈ [{lo:.4f}, {hi:.4f}]"
     ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
     ax.tick_params(labelsize=7)
 
