@@ -20,7 +20,8 @@ SYNC_POINTS = 16384
 #: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
 #: releases the GIL in each call, so a frame makes hundreds of hand-overs)
 GIL_SWITCH_S = 0.0005
-PANEL_INTERVAL_MS = 120     # while dragging, panels redraw at most this often; the viewport every move
+PANEL_INTERVAL_MS = 120     # while dragging, panels redraw once the pointer rests this long (debounced: a
+#                             redraw on the render thread holds the GIL and tripled drag frames); on release
 
 
 class UpdatesMixin:
@@ -139,8 +140,7 @@ class UpdatesMixin:
                 self.viewport.fit(res)
             if self.viewport.dragging:
                 self._panels_stale = True
-                if not self._panel_timer.isActive():
-                    self._panel_timer.start()
+                self._panel_timer.start()
             elif kind != "view":
                 for name, panel in self.panels.items():
                     if kind == "points" and name in ("BasisPanel", "RegularityPanel"):
