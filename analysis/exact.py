@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from subdivstudio.schemes.laurent import exact_convolve
+
 
 def fr(x) -> Fraction:
     """The exact rational value of a float (or int, or Fraction)."""
@@ -29,12 +31,8 @@ def pscale(a, c):
 
 
 def pmul(a, b):
-    out = [0] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        if x:
-            for j, y in enumerate(b):
-                out[i + j] += x * y
-    return out
+    """The product of two coefficient lists (exact for Fractions and ints)."""
+    return exact_convolve(a, b)
 
 
 def peval(a, x):

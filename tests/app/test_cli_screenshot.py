@@ -1,6 +1,5 @@
 """``subdiv studio --screenshot``: when the run counts as failed (exit 1) - the grab not written, the
 window in an error state, an internal error - decided by main_window.screenshot_problem (under Xvfb)."""
-import gc
 import sys
 
 import pytest
@@ -8,6 +7,7 @@ import pytest
 pytest.importorskip("pytestqt")
 from subdivstudio.app.qt.main_window import MainWindow, install_excepthook, screenshot_problem  # noqa: E402
 from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
+from tests.app.window_helpers import dispose  # noqa: E402
 
 
 @pytest.fixture
@@ -17,12 +17,7 @@ def win(qtbot):
     w.show()
     qtbot.waitExposed(w)
     yield w
-    w.runner.cancel()
-    w.runner.wait(5000)
-    w.close()
-    w.deleteLater()
-    qtbot.wait(50)
-    gc.collect()
+    dispose(qtbot, w)
 
 
 def test_a_good_window_passes_and_an_unsaved_grab_fails(win):
