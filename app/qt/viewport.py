@@ -267,6 +267,12 @@ class _MouseFilter(QObject):
 
     def eventFilter(self, obj, ev):
         t = ev.type()
+        if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
+                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+            # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
+            # ...) are not the studio's: a key typed into the viewport never reaches VTK's interactor
+            # (the window's shortcuts are resolved before this, as ShortcutOverride events)
+            return True
         if t == QEvent.MouseButtonPress:
             return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
         if t == QEvent.MouseMove:

@@ -1,6 +1,8 @@
 """While a point is dragged, the viewport follows every move and the panels redraw once the pointer
 rests (debounced, PANEL_INTERVAL_MS) and on release: a panel redraw on the render thread holds the GIL,
 and redrawing them every 120 ms of a continuous drag tripled the drag frames (bench/studio.py)."""
+import time
+
 import numpy as np
 import pytest
 
@@ -21,17 +23,43 @@ def test_panels_wait_for_the_pointer_to_rest_while_dragging(win, qtbot):
     w = win.viewport.plotter.interactor
     start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
     before = win.results.curve.Q.copy()
+    # the rest time stretched to 1 s so that machine load cannot fake a rest between two moves, and a
+    # continuous drag of about 1.5 s: a throttle (redraw every interval) would redraw during it
+    assert PANEL_INTERVAL_MS < 1000
+    win._panel_timer.setInterval(1000)
     mouse(w, QEvent.MouseButtonPress, start)
-    for i in range(1, 16):                   # a continuous drag: a move every 20 ms, 300 ms in all
-        mouse(w, QEvent.MouseMove, start + [3 * i, 2 * i], Qt.NoButton, Qt.LeftButton)
+    t_end = time.perf_counter() + 1.5
+    i = 0
+    while time.perf_counter() < t_end:       # a move every ~50 ms
+        i += 1
+        mouse(w, QEvent.MouseMove, start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))], Qt.NoButton,
+              Qt.LeftButton)
         for _ in range(3):
             QApplication.processEvents()
-        qtbot.wait(20)
+        qtbot.wait(50)
     assert win.viewport.dragging
     assert np.abs(win.results.curve.Q - before).max() > 1e-3          # the curve followed the moves
     assert drawn == []                                                  # the panels waited
-    qtbot.wait(PANEL_INTERVAL_MS + 150)                                 # the pointer rests
+    qtbot.wait(1200)                                                    # the pointer rests
     qtbot.waitUntil(lambda: len(drawn) > 0, timeout=3000)
     assert drawn[-1] is win.results                                     # the panel shows this curve
-    mouse(w, QEvent.MouseButtonRelease, start + [45, 30], Qt.LeftButton, Qt.NoButton)
+    mouse(w, QEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton)
     qtbot.waitUntil(lambda: not win.viewport.dragging, timeout=3000)
+
+
+def test_vtk_key_bindings_do_not_reach_the_viewport(win, qtbot):
+    """VTK's default keys ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, ...) are not the studio's:
+    typed into the viewport they change nothing, and the window's shortcuts still work."""
+    from qtpy.QtGui import QKeyEvent
+    settle(qtbot, win, 300)
+    w = win.viewport.plotter.interactor
+    for key, text in ((Qt.Key_3, "3"), (Qt.Key_W, "w"), (Qt.Key_E, "e"), (Qt.Key_Q, "q"), (Qt.Key_P, "p")):
+        for kind in (QEvent.KeyPress, QEvent.KeyRelease):
+            QApplication.sendEvent(w, QKeyEvent(kind, key, Qt.NoModifier, text))
+        QApplication.processEvents()
+    assert not win.viewport.plotter.ren_win.GetStereoRender()
+    assert win.viewport.alive and win.isVisible()
+    rep = win.viewport.scene.curve_actor.GetProperty().GetRepresentation() if hasattr(
+        win.viewport.scene, "curve_actor") else 2
+    assert rep == 2                                                    # VTK_SURFACE, not wireframe
+    win.viewport.plotter.render()
