@@ -22,6 +22,26 @@ def periodic_convolve(f: np.ndarray, w: np.ndarray, r0: int) -> np.ndarray:
     return out
 
 
+class PolyphaseClosed:
+    """Closed polygons of a linear binary scheme given by its even and odd phase masks
+    ``self._even``/``self._odd`` = (w_e, r_e): ``(T f)_{2q+e} = sum_t w_e[t] f_{q - r_e - t}``."""
+
+    def _step_closed(self, F):
+        return self.numpy_step_closed(F)
+
+    def _subdivide_closed(self, F, levels, tick=None):
+        """All levels at once by the fused polyphase kernel (:mod:`schemes.fused`) when it is available,
+        else level by level in numpy."""
+        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
+        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
+
+    def numpy_step_closed(self, F):
+        out = np.empty((2 * len(F),) + F.shape[1:])
+        out[0::2] = periodic_convolve(F, *self._even)
+        out[1::2] = periodic_convolve(F, *self._odd)
+        return out
+
+
 
 
 class LRScheme(Scheme):
@@ -48,7 +68,7 @@ class LRScheme(Scheme):
         return self.k / 2.0
 
 
-class LinearLRScheme(LRScheme):
+class LinearLRScheme(PolyphaseClosed, LRScheme):
     """L-, C- and DD-schemes: linear, with a mask and a symbol.
 
     Closed polygons are refined by the two polyphase filters of the step's mask (one pass per level
@@ -110,20 +130,6 @@ class LinearLRScheme(LRScheme):
             return driver.step_closed(self.S, self.k, F)
         return driver.step_open(self.S, self.k, F)[0]
 
-    def _step_closed(self, F):
-        return self.numpy_step_closed(F)
-
-    def _subdivide_closed(self, F, levels, tick=None):
-        """All levels at once by the fused polyphase kernel (:mod:`schemes.fused`) when it is available,
-        else level by level in numpy."""
-        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
-        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
-
-    def numpy_step_closed(self, F):
-        out = np.empty((2 * len(F),) + F.shape[1:])
-        out[0::2] = periodic_convolve(F, *self._even)
-        out[1::2] = periodic_convolve(F, *self._odd)
-        return out
 
 
 class KappaScheme(LRScheme):

@@ -14,8 +14,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import kernels
 from .base import Scheme
+from .glr import PolyphaseClosed
 from .laurent import Laurent, exact_factor_one_plus_z
 
 
@@ -51,7 +51,7 @@ def _parse(coeffs) -> np.ndarray:
     return c
 
 
-class MaskScheme(Scheme):
+class MaskScheme(PolyphaseClosed, Scheme):
     """A linear binary scheme given by its mask (closed polygons; see the module docstring)."""
 
     dims = (1, 2, 3)
@@ -95,18 +95,6 @@ class MaskScheme(Scheme):
         """(m, q, offset) with q exact Fractions (the floats' exact values)."""
         m, q = exact_factor_one_plus_z([Fraction(float(x)) for x in self._t.coeffs])
         return m, q, self._t.offset
-
-    def _subdivide_closed(self, F, levels, tick=None):
-        """All levels at once by the fused polyphase kernel when it is available, else level by level."""
-        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
-        return super()._subdivide_closed(F, levels, tick) if Q is None else Q
-
-    def _step_closed(self, F):
-        from .glr import periodic_convolve
-        out = np.empty((2 * len(F),) + F.shape[1:])
-        out[0::2] = periodic_convolve(F, *self._even)
-        out[1::2] = periodic_convolve(F, *self._odd)
-        return out
 
     def _step_open(self, F, state):
         raise ValueError("a scheme given by its mask has no boundary rules: refine a closed polygon")
