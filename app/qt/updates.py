@@ -216,25 +216,23 @@ class UpdatesMixin:
         token = self._holder_token
         self._start_kobbelt(s, token)
         if not s.linear:       # no symbol: the numerical estimate (app.regularity_notes), same job slot
-            panel.set_holder(None, "regularity estimate: computing…")
-            panel.draw(self.results)
-            self.progress.setValue(0)
-            self.progress.show()
-            self.cancel_button.show()
-            self.runner.start("holder", token, lambda progress, cancel: notes.estimate_comparison(
-                s, progress=progress, cancel=cancel), self._holder_done, self._holder_failed,
-                self._holder_progress)
+            self._run_holder_job(panel, token, "regularity estimate: computing…",
+                                 lambda progress, cancel: notes.estimate_comparison(
+                                     s, progress=progress, cancel=cancel))
             return
         glob = hasattr(s, "factored_symbol")
         kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
-        panel.set_holder(None, "regularity: computing…")
+        self._run_holder_job(panel, token, "regularity: computing…", lambda progress, cancel: regularity.holder(
+            s, progress=progress, cancel=cancel, **kw))
+
+    def _run_holder_job(self, panel, token, message, job):
+        """Say ``message`` in the regularity panel and run ``job`` in the holder slot with progress."""
+        panel.set_holder(None, message)
         panel.draw(self.results)
         self.progress.setValue(0)
         self.progress.show()
         self.cancel_button.show()
-        self.runner.start("holder", token, lambda progress, cancel: regularity.holder(
-            s, progress=progress, cancel=cancel, **kw), self._holder_done, self._holder_failed,
-            self._holder_progress)
+        self.runner.start("holder", token, job, self._holder_done, self._holder_failed, self._holder_progress)
 
     def _start_kobbelt(self, s, token):
         """Kobbelt's conjecture verdict for E_k, on its own worker (0.1-0.3 s), under the holder's token."""
