@@ -55,6 +55,12 @@ class Scheme:
                 tick(i + 1)
         return F
 
+    def _direct_closed(self, F, levels: int, tick=None):
+        """A compiled path for all levels of a closed polygon that is scale-equivariant by itself and
+        returns checked, finite points (no normalise/denormalise passes over the output), or None: then
+        the generic path runs.  None here."""
+        return None
+
     def _step_open(self, F, state):
         """Return (G, state')."""
         raise NotImplementedError
@@ -87,10 +93,6 @@ class Scheme:
         F = self.check(P, closed)
         validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1],
                               self.peak_copies_for(closed))
-        # every scheme is run on points scaled by a power of two into [-1, 1] (exact) and scaled back:
-        # subdivide(s P) = s subdivide(P) to rounding for any s, with no over- or underflow inside
-        F, e = validate.normalise(F)
-        F, ctx = self._begin(F, closed)
 
         def tick(done):
             if progress is not None:
@@ -98,6 +100,14 @@ class Scheme:
             if cancel is not None and cancel():
                 raise Cancelled(f"subdivision cancelled after {done} of {levels} levels")
         watch = tick if (progress is not None or cancel is not None) else None
+        if closed and levels:
+            Q = self._direct_closed(F, levels, watch)
+            if Q is not None:
+                return Q
+        # every scheme is run on points scaled by a power of two into [-1, 1] (exact) and scaled back:
+        # subdivide(s P) = s subdivide(P) to rounding for any s, with no over- or underflow inside
+        F, e = validate.normalise(F)
+        F, ctx = self._begin(F, closed)
         if closed:
             F = self._subdivide_closed(F, levels, watch)
         else:

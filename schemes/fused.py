@@ -149,11 +149,14 @@ def _kappa_stage(x, y, off, u, v, count):
 def kappa_levels(F, k, m, a, b, out, block, scale):
     """Rows [a, b) of m levels of the kappa-scheme with k stages on the closed planar polygon F (n, 2),
     written to out (n 2^m, 2); the points are computed multiplied by ``scale`` (a power of two: exact).
+    Returns the sum of |x| + |y| over the scaled rows written: finite exactly when every row is (NaN and
+    inf propagate through the sum whatever the compiler reorders), so the caller needs no second pass.
     Level j point i depends on the refined points i - k .. i + 2k (each stage reads 4 points and moves the
     index by one), a refined odd point 2i + 1 on points i - 1 .. i + 2."""
     ilo = np.empty(m + 1, np.int64)
     ihi = np.empty(m + 1, np.int64)
     cap = 0
+    total = 0.0
     x = y = u = v = cx = cy = np.empty(0)
     for ba in range(a, b, block):
         bb = min(ba + block, b)
@@ -197,5 +200,8 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
             else:
                 o = ba - start
                 for q in range(bb - ba):
-                    out[ba + q, 0] = x[o + q] / scale
-                    out[ba + q, 1] = y[o + q] / scale
+                    px, py = x[o + q], y[o + q]
+                    total += abs(px) + abs(py)
+                    out[ba + q, 0] = px / scale
+                    out[ba + q, 1] = py / scale
+    return total

@@ -3,6 +3,8 @@ L-schemes (S_L, eq. 3), C-schemes (S_C, eq. 5), Dubuc-Deslauriers 2n-point smoot
 circle-preserving kappa-schemes (S_kappa, Section 5)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import driver, kernels, validate
@@ -34,6 +36,17 @@ class PolyphaseClosed:
         else level by level in numpy."""
         Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
         return super()._subdivide_closed(F, levels, tick) if Q is None else Q
+
+    def _direct_closed(self, F, levels, tick=None):
+        """The fused kernel straight on F when no level can over- or underflow: each level's points are
+        bounded by max|F| times the phases' largest absolute weight sum to the power of the level, and a
+        linear step commutes exactly with the power-of-two scaling the generic path would apply, so the
+        result is the generic path's to the bit, without its two passes over the output."""
+        big = float(np.abs(F).max())
+        gain = max(float(np.abs(self._even[0]).sum()), float(np.abs(self._odd[0]).sum()), 1.0)
+        if not (1e-280 < big and math.log10(big) + levels * math.log10(gain) < 280):
+            return None
+        return kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick)
 
     def numpy_step_closed(self, F):
         out = np.empty((2 * len(F),) + F.shape[1:])
@@ -143,6 +156,14 @@ class KappaScheme(LRScheme):
     def _subdivide_closed(self, F, levels, tick=None):
         Q = kernels.kappa_subdivide_closed(F, self.k, levels, tick) if levels else None
         return super()._subdivide_closed(F, levels, tick) if Q is None else Q
+
+    def _direct_closed(self, F, levels, tick=None):
+        """Planar closed polygons straight through the kernel, which scales by a power of two inside and
+        checks the result's finiteness as it writes it (:func:`schemes.kernels.kappa_subdivide_closed`)."""
+        if F.shape[1] != 2:
+            return None
+        validate.no_coincident(validate.normalise(F)[0], True, self.label())    # edge lengths of tiny F underflow
+        return kernels.kappa_subdivide_closed(F, self.k, levels, tick)
 
     def _begin(self, F, closed):
         validate.no_coincident(F, closed, self.label())

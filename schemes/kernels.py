@@ -4,6 +4,8 @@ compiled safely (:mod:`schemes.jit`, ``docs/kernels.md``).  Optional: without nu
 hold the kernels to (1e-12)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import fused, jit
@@ -17,7 +19,7 @@ BLOCK = 4096                # output rows per block: every coarser level of a bl
 _I, _F1, _F2 = "int64", "float64[::1]", "float64[:, ::1]"
 LINEAR = jit.Kernel(fused.polyphase_levels,
                     f"void({_F2}, {_F1}, {_I}, {_F1}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})")
-KAPPA = jit.Kernel(fused.kappa_levels, f"void({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I}, float64)",
+KAPPA = jit.Kernel(fused.kappa_levels, f"float64({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I}, float64)",
                    fastmath=True, error_model="numpy")
 _KERNELS = {"linear": LINEAR, "kappa": KAPPA}
 
@@ -49,11 +51,13 @@ def _run(kern, args, n_out: int, levels: int, tick):
     piece i (progress and cancel for long requests: i/levels of the output is done)."""
     parts = levels if tick is not None else 1
     edges = [min(n_out, n_out * i // parts // BLOCK * BLOCK) for i in range(parts)] + [n_out]
+    total = 0.0
     for i in range(parts):
         if edges[i + 1] > edges[i]:
-            kern(*args(edges[i], edges[i + 1]))
+            total += kern(*args(edges[i], edges[i + 1])) or 0.0
         if tick is not None:
             tick(i + 1)
+    return total
 
 
 def linear_subdivide_closed(F, even, odd, levels: int, tick=None):
@@ -71,14 +75,21 @@ def linear_subdivide_closed(F, even, odd, levels: int, tick=None):
 
 
 def kappa_subdivide_closed(F, k: int, levels: int, tick=None):
-    """``levels`` steps of the kappa-scheme with k stages on the closed planar polygon F (n, 2); None if
-    the kernel is not available."""
+    """``levels`` steps of the kappa-scheme with k stages on the closed planar polygon F (n, 2), any
+    magnitude from 1e-280 to 1e280 (the kernel scales by a power of two inside, exact); None if the kernel
+    is not available, the magnitude is outside that range, or the result is not finite (the numpy form
+    then says why)."""
     kern = KAPPA.get()
     if kern is None:
         return None
     F = np.ascontiguousarray(F, dtype=float)
     big = float(np.abs(F).max())
-    scale = float(np.ldexp(1.0, -int(np.frexp(big)[1]))) if 0 < big < np.inf else 1.0
+    if not 1e-280 < big < 1e280:
+        return None
+    scale = float(np.ldexp(1.0, -int(np.frexp(big)[1])))
     out = np.empty((len(F) << levels, 2))
-    _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK, scale), len(out), levels, tick)
+    total = _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK, scale), len(out), levels, tick)
+    if not math.isfinite(total / scale):        # some row is inf/NaN or, rarely, the sum alone overflowed
+        if not np.isfinite(out).all():
+            return None
     return out

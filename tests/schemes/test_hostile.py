@@ -27,7 +27,8 @@ def uneven_circle(n=9, closed=True, radius=1.0):
 def path(request, monkeypatch):
     """Both the numpy forms and the compiled kernels (when numba is installed) through the public API."""
     if request.param == "numpy":
-        monkeypatch.setattr(kernels, "usable", lambda: False)
+        for kern in (kernels.LINEAR, kernels.KAPPA):
+            monkeypatch.setattr(kern, "get", lambda: None)
     elif not kernels.AVAILABLE:
         pytest.skip("numba is not installed: no compiled path to test")
     return request.param
@@ -145,7 +146,8 @@ def test_memory_budget_bounds_the_peak(name, params, closed, d, monkeypatch):
     """Case 5: with a budget B, the largest request subdivide accepts peaks (tracemalloc, numpy forms)
     within B, and the next level is refused before any work.  (Open local variational peaked at 2.1x
     the 2 GiB budget, open kappa 1.9x, closed variational/implicit 1.5x.)"""
-    monkeypatch.setattr(kernels, "usable", lambda: False)
+    for kern in (kernels.LINEAR, kernels.KAPPA):
+        monkeypatch.setattr(kern, "get", lambda: None)
     budget = 24 * 2 ** 20
     monkeypatch.setattr(validate, "_budget", budget)
     s = schemes.make(name, **params)
