@@ -92,6 +92,53 @@ def cache_dir() -> Path | None:
     return base / _tag()
 
 
+_TAG_RE = r"^[0-9][^/]*-numba[0-9][^/]*-py[0-9]+-[0-9a-f]{16}$"
+PRUNE_AFTER_DAYS = 30
+
+
+def prune(max_age_days: float = PRUNE_AFTER_DAYS) -> list:
+    """Remove the cache directories of other kernel versions not used for ``max_age_days`` (a directory's
+    time is touched each time a process uses it); returns the removed paths.  Only directories named like
+    a tag are touched, so a shared ``SUBDIV_KERNEL_CACHE`` folder keeps everything else.  A directory
+    another process holds the lock of is left alone."""
+    import re
+    import shutil
+    current = cache_dir()
+    if current is None:
+        return []
+    removed = []
+    with contextlib.suppress(OSError):
+        os.utime(current)
+    cutoff = time.time() - max_age_days * 86400
+    try:
+        siblings = list(current.parent.iterdir())
+    except OSError:
+        return []
+    for d in siblings:
+        try:
+            if d == current or not re.match(_TAG_RE, d.name) or not d.is_dir() or d.is_symlink() \
+                    or d.stat().st_mtime > cutoff:
+                continue
+            with _file_lock(d, timeout=0.0) as locked:
+                if locked:
+                    shutil.rmtree(d)
+                    removed.append(d)
+        except OSError:
+            continue
+    return removed
+
+
+def cached(name: str) -> bool:
+    """Whether the cache directory holds an entry (index file) for the kernel function ``name``."""
+    path = cache_dir()
+    if path is None:
+        return False
+    try:
+        return any(path.glob(f"fused.{name}-*.nbi"))
+    except OSError:
+        return False
+
+
 def _writable(path: Path) -> bool:
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -145,9 +192,10 @@ if AVAILABLE:
 
 
 @contextlib.contextmanager
-def _file_lock(path: Path | None):
+def _file_lock(path: Path | None, timeout: float | None = None):
     """Hold ``path/.lock`` exclusively (yields True), or yield False if there is no directory, no flock, or
-    it is not had within LOCK_TIMEOUT.  A killed holder releases it (the kernel closes its files)."""
+    it is not had within ``timeout`` (LOCK_TIMEOUT).  A killed holder releases it (the kernel closes its
+    files)."""
     if path is None:
         yield False
         return
@@ -158,7 +206,7 @@ def _file_lock(path: Path | None):
         yield False
         return
     try:
-        deadline = time.monotonic() + LOCK_TIMEOUT
+        deadline = time.monotonic() + (LOCK_TIMEOUT if timeout is None else timeout)
         while True:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)

@@ -11,7 +11,7 @@ import numpy as np
 from . import fused, jit
 from .jit import AVAILABLE, cache_dir, freeze
 
-__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "freeze", "usable", "warm_up", "status",
+__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "cached", "freeze", "usable", "warm_up", "status",
            "linear_subdivide_closed", "kappa_subdivide_closed"]
 
 BLOCK = 4096                # output rows per block: every coarser level of a block stays in L1/L2
@@ -26,10 +26,20 @@ _KERNELS = {"linear": LINEAR, "kappa": KAPPA}
 
 def warm_up() -> dict:
     """Compile (or load from the cache) every kernel now, in the calling thread; returns :func:`status`.
-    The studio calls it before it creates any window, then :func:`freeze`."""
+    The studio calls it before it creates any window, then :func:`freeze`.  Removes the cache directories
+    of other kernel versions unused for a month (:func:`schemes.jit.prune`)."""
     for kern in _KERNELS.values():
         kern.get()
+    if AVAILABLE:
+        jit.prune()
     return status()
+
+
+def cached() -> bool:
+    """Whether every kernel can be loaded from the disk cache (so :func:`warm_up` takes well under a
+    second): False without numba, with the cache off, or before the first compile on this machine."""
+    return AVAILABLE and all(kern.state == "ready" or jit.cached(kern.py_func.__name__)
+                             for kern in _KERNELS.values())
 
 
 def usable() -> bool:
@@ -93,3 +103,4 @@ def kappa_subdivide_closed(F, k: int, levels: int, tick=None):
         if not np.isfinite(out).all():
             return None
     return out
+

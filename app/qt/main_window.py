@@ -300,10 +300,10 @@ def load_at_start(win, session_path) -> str:
 
 
 def run(session_path=None, screenshot=None) -> int:
-    from subdivstudio.schemes import kernels
-    kernels.warm_up()     # compiled (or loaded from the cache) now, before any OpenGL context exists,
-    kernels.freeze()      # and never while the window renders (docs/kernels.md)
+    from .kernel_start import prepare_kernels
     app = QApplication.instance() or QApplication(sys.argv[:1])
+    prepare_kernels(app)  # compiled (or loaded from the cache) now, before any OpenGL context exists,
+    #                       and never while the window renders (docs/kernels.md); a splash on a cold cache
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
     problem = load_at_start(win, session_path)

@@ -139,7 +139,9 @@ def test_read_only_package_and_unwritable_cache(tmp_path):
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (pytest-xvfb provides one)")
 def test_studio_starts_on_a_busy_machine(tmp_path):
     """Two CPU-bound processes run while the studio starts and takes a screenshot: first on a cold kernel
-    cache (it compiles before its window exists), then on the warm one.  Each start must exit 0."""
+    cache (a child process compiles while a splash says so, before the window exists), then on the warm
+    one (no message).  Each start must exit 0 and the first must leave both kernels in the cache."""
+    notice = "preparing the fast kernels"
     hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
     try:
         for i in range(2):
@@ -149,6 +151,9 @@ def test_studio_starts_on_a_busy_machine(tmp_path):
                                timeout=240)
             assert p.returncode == 0, f"start {i}: exit {p.returncode}\n{p.stderr[-3000:]}"
             assert shot.stat().st_size > 10000
+            assert (notice in p.stderr) == (i == 0), p.stderr[-3000:]
+            entries = sorted(f.name.split("-")[0] for f in (tmp_path / "cache").glob("*/*.nbi"))
+            assert entries == ["fused.kappa_levels", "fused.polyphase_levels"]
     finally:
         for h in hogs:
             h.kill()
