@@ -3,6 +3,8 @@ the control polygon, the subdivided curve coloured by curvature with a scalar ba
 the overlay of several k.  Meshes are kept and updated in place when their sizes do not change."""
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import numpy as np
 import pyvista as pv
 
@@ -86,6 +88,7 @@ class Scene:
         self.meshes = {}
         self.scalar_bar = None
         self.legend = None
+        self._keys = {}             # name -> (point count, closed, lines, scalars) of its mesh
         plotter.set_background("white")
         plotter.enable_parallel_projection()
 
@@ -101,23 +104,76 @@ class Scene:
             for key in ("line_width", "point_size"):
                 if key in kw:
                     kw[key] = kw[key] * self.scale
-            actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
-                                                        **kw)
+            with self.quiet():
+                actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
+                                                            render=False, **kw)
         if clim is not None:
-            actor.mapper.scalar_range = clim
-            actor.mapper.lookup_table.SetRange(*clim)
+            self._set_range(actor, clim)
         return actor
 
-    def _remove(self, name):
-        if name in self.actors:
-            if name == "curve":
-                self._remove_scalar_bar()
-            self.p.remove_actor(self.actors.pop(name), reset_camera=False)
-            self.meshes.pop(name, None)
+    @staticmethod
+    def _set_range(actor, clim):
+        """The colour range (and so the scalar bar's labels), touched only when it changes: a modified
+        lookup table makes VTK rebuild the scalar bar's text on the next render."""
+        lo, hi = float(clim[0]), float(clim[1])
+        if tuple(actor.mapper.lookup_table.GetRange()) != (lo, hi):
+            actor.mapper.lookup_table.SetRange(lo, hi)
+        if tuple(actor.mapper.GetScalarRange()) != (lo, hi):
+            actor.mapper.SetScalarRange(lo, hi)
+
+    def _polyline(self, name, Q, closed, z=0.0, data=None, clim=None, lines=True, **kw):
+        """Set mesh ``name`` to the polyline (or the points, ``lines=False``) through ``Q``: updated in
+        place when its point count and topology are unchanged (during a drag), else rebuilt."""
+        mesh, key = self.meshes.get(name), (len(Q), bool(closed), lines, tuple(data or ()))
+        if mesh is not None and name in self.actors and self._keys.get(name) == key:
+            pts = mesh.GetPoints()
+            arr = mesh.points
+            arr[:, :2] = np.asarray(Q, dtype=float)[:, :2]
+            arr[:, 2] = z if np.asarray(Q).shape[1] == 2 else np.asarray(Q, dtype=float)[:, 2]
+            pts.Modified()
+            for vname, vals in (data or {}).items():
+                mesh.point_data[vname][:] = vals
+                mesh.GetPointData().GetArray(vname).Modified()
+            mesh.Modified()
+            actor = self.actors[name]
+            if "color" in kw:
+                actor.prop.color = kw["color"]
+            if "line_width" in kw:
+                actor.prop.line_width = kw["line_width"] * self.scale
+            if clim is not None:
+                self._set_range(actor, clim)
+            return actor
+        if lines:
+            mesh = curve_polydata(Q, closed, data, z=z)
+        else:
+            mesh = pv.PolyData(_xyz(Q, z))
+        self._keys[name] = key
+        return self._set(name, mesh, clim=clim, **kw)
+
+    @contextmanager
+    def quiet(self):
+        """No render while the scene is changed (PyVista renders after each actor it adds or removes,
+        60-120 ms each with FXAA in software OpenGL); the caller renders once when all is in place."""
+        before = self.p.suppress_rendering
+        self.p.suppress_rendering = True
+        try:
+            yield
+        finally:
+            self.p.suppress_rendering = before
+
+    def _remove(self, name) -> bool:
+        if name not in self.actors:
+            return False
+        if name == "curve":
+            self._remove_scalar_bar()
+        self.p.remove_actor(self.actors.pop(name), reset_camera=False, render=False)
+        self.meshes.pop(name, None)
+        self._keys.pop(name, None)
+        return True
 
     def _remove_scalar_bar(self):
         if self.scalar_bar is not None:
-            self.p.remove_scalar_bar()
+            self.p.remove_scalar_bar(render=False)
             self.scalar_bar = None
 
     def scalar_bar_labels(self) -> list:
@@ -131,6 +187,10 @@ class Scene:
         return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, n)]
 
     def update(self, view: dict, P, closed, results, reset_camera=False):
+        with self.quiet():
+            self._update(view, P, closed, results, reset_camera)
+
+    def _update(self, view, P, closed, results, reset_camera):
         curve = results.drawn if results is not None else None
         stale = bool(results is not None and results.stale)
         P = np.asarray(P, dtype=float)
@@ -138,9 +198,9 @@ class Scene:
         dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
         if curve is not None:
             clim = curve.kappa_range or curvature_limits(curve.kappa)
-            mesh = curve_polydata(curve.Q, curve.closed, {"curvature": curve.kappa}, z=dz)
-            actor = self._set("curve", mesh, scalars="curvature", cmap=CMAP, clim=clim, line_width=4,
-                              show_scalar_bar=False, render_lines_as_tubes=False)
+            actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": curve.kappa}, clim,
+                                   scalars="curvature", cmap=CMAP, line_width=4, show_scalar_bar=False,
+                                   render_lines_as_tubes=False)
             actor.mapper.scalar_visibility = not stale          # a stale curve is drawn grey
             actor.prop.color = STALE_COLOR
             actor.prop.opacity = 0.45 if stale else 1.0
@@ -167,48 +227,56 @@ class Scene:
             name = f"overlay{k}"
             if results is not None and k in results.overlays and not stale:
                 # above the curvature-coloured curve and thinner, so both stay visible
-                self._set(name, curve_polydata(results.overlays[k], closed, z=(1.2 + 0.1 * k / 8) * dz),
-                          color=color, line_width=2.5 if curve is None else 1.6)
+                self._polyline(name, results.overlays[k], closed, (1.2 + 0.1 * k / 8) * dz, color=color,
+                               line_width=2.5 if curve is None else 1.6)
                 shown.append((f"k = {k}", color))
             else:
                 self._remove(name)
         self._overlay_legend(shown if view.get("overlay_k") else [])
-        self.update_polygon(view, P, closed, dz)
+        self._update_polygon(view, P, closed, dz)
         if reset_camera:
             self.fit(P, curve)
 
     def update_polygon(self, view: dict, P, closed, dz=None):
         """The control polygon and its points only (the drag path while a big curve is computed)."""
+        with self.quiet():
+            self._update_polygon(view, P, closed, dz)
+
+    def _update_polygon(self, view, P, closed, dz=None):
         P = np.asarray(P, dtype=float)
         if dz is None:
-            ref = self.meshes.get("curve")
-            dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
+            dz = self._dz()
         if view.get("show_polygon", True) and len(P):
-            self._set("polygon", curve_polydata(P, closed, z=-dz), color=POLYGON_COLOR, line_width=1.5)
-            self._set("points", pv.PolyData(_xyz(P, 4 * dz)), color=POINT_COLOR, point_size=11,
-                      render_points_as_spheres=True)
+            self._polyline("polygon", P, closed, -dz, color=POLYGON_COLOR, line_width=1.5)
+            self._polyline("points", P, closed, 4 * dz, lines=False, color=POINT_COLOR, point_size=11,
+                           render_points_as_spheres=True)
         else:
             self._remove("polygon")
             self._remove("points")
 
-    def set_marker(self, xy, color="#e0003c"):
-        """A marker on the curve (the hover readout's crosshair in the viewport); None removes it."""
-        if xy is None:
-            self._remove("marker")
-            return
+    def _dz(self) -> float:
+        """The depth step that orders the layers (a thousandth of the drawn curve's size)."""
         ref = self.meshes.get("curve")
-        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
-        self._set("marker", pv.PolyData(_xyz(np.asarray(xy, dtype=float)[None, :2], 6 * dz)), color=color,
-                  point_size=14, render_points_as_spheres=True)
+        return 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
 
-    def set_extra(self, name, Q, closed, color, width=2.0):
-        """A further curve (e.g. a second scheme to compare), drawn above the main one; None removes it."""
-        if Q is None:
-            self._remove(name)
-            return
-        ref = self.meshes.get("curve")
-        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
-        self._set(name, curve_polydata(Q, closed, z=1.5 * dz), color=color, line_width=width)
+    def set_marker(self, xy, color="#e0003c") -> bool:
+        """A marker on the curve (the hover readout's crosshair in the viewport); None removes it.
+        True when the scene changed."""
+        with self.quiet():
+            if xy is None:
+                return self._remove("marker")
+            self._polyline("marker", np.asarray(xy, dtype=float)[None, :2], False, 6 * self._dz(),
+                           lines=False, color=color, point_size=14, render_points_as_spheres=True)
+            return True
+
+    def set_extra(self, name, Q, closed, color, width=2.0) -> bool:
+        """A further curve (e.g. a second scheme to compare), drawn above the main one; None removes it.
+        True when the scene changed."""
+        with self.quiet():
+            if Q is None:
+                return self._remove(name)
+            self._polyline(name, Q, closed, 1.5 * self._dz(), color=color, line_width=width)
+            return True
 
     def _overlay_legend(self, entries):
         if entries == (self.legend[1] if self.legend else None):

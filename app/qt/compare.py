@@ -124,8 +124,8 @@ class Compare:
         if not panel.enabled.isChecked() or res is None or res.curve is None or res.stale:
             win.runner.cancel("compare")
             panel.set_comparison(None)
-            win.viewport.scene.set_extra("compare", None, True, COMPARE_COLOR)
-            win.viewport.plotter.render()
+            if win.viewport.scene.set_extra("compare", None, True, COMPARE_COLOR):
+                win.viewport.render()
             if res is not None:
                 panel.draw(res)
             return
@@ -140,7 +140,7 @@ class Compare:
         self.panel.set_comparison(comp)
         self.win.viewport.scene.set_extra("compare", comp.drawn.Q if comp.drawn is not None else None,
                                           res.curve.closed, COMPARE_COLOR)
-        self.win.viewport.plotter.render()
+        self.win.viewport.render()
         self.panel.draw(res)
 
     def _failed(self, res, msg):

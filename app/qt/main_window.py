@@ -127,7 +127,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
     def _after_apply(self, kind):
         """Keep the tools in step with the results just shown."""
-        self.point_table.sync()
+        if not self.viewport.dragging or self.point_table.isVisible():    # synced on release
+            self.point_table.sync()
         if not self.viewport.dragging and kind != "view":
             self.compare.update()
         if self.readout.index is not None:

@@ -71,7 +71,7 @@ class Readout(QObject):
         vp = self.win.viewport
         if self.index is None:
             self.label.setText("")
-            vp.scene.set_marker(None)
+            changed = vp.scene.set_marker(None)
             for panel in self.win.panels.values():
                 panel.view.set_cross("s", None)
                 panel.view.set_cross("edge", None)
@@ -79,12 +79,12 @@ class Readout(QObject):
             v = self.values(self.index)
             self.label.setText(f"s = {v['s']:.4g}  κ = {v['kappa']:.4g}  κ′ = {v['kappa_prime']:.4g}  "
                                f"point {v['index']} · near control point {v['control_point']}")
-            vp.scene.set_marker(v["xy"], MARKER_COLOR)
+            changed = vp.scene.set_marker(v["xy"], MARKER_COLOR)
             for panel in self.win.panels.values():
                 panel.view.set_cross("s", v["s"])
                 panel.view.set_cross("edge", self.index)
-        if vp.alive:
-            vp.plotter.render()
+        if changed:
+            vp.render()
 
     def _curve(self):
         r = self.win.results

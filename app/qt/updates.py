@@ -157,7 +157,8 @@ class UpdatesMixin:
         self.last_update_ms = (time.perf_counter() - t0) * 1000
         self.undo_action.setEnabled(self.session.can_undo)
         self.redo_action.setEnabled(self.session.can_redo)
-        self._status(res.error)
+        if not self.viewport.dragging or res.error != getattr(self, "error", ""):
+            self._status(res.error)       # while dragging only a new error is said (the rest on release)
 
     def _after_apply(self, kind):
         """Hook for the window's tools."""

@@ -6,6 +6,8 @@ the wheel zooms about the cursor) goes to VTK's 2-D interaction style.  Renders 
 changes.  A banner above the view says plainly when the curve shown is not the polygon's (greyed)."""
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from pyvistaqt import QtInteractor
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
@@ -15,6 +17,10 @@ from ..fileio import save_png
 from ..scene import Scene
 
 PICK_PIXELS = 12
+#: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs 30-60 ms (a
+#: stall of its own, bench/studio.py), so still frames are drawn without it and FXAA is used for the
+#: pictures the user saves; on a GPU it costs nothing noticeable and every still frame has it
+SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftshader", "gdi generic")
 WHEEL_STEP = 1.15          # zoom factor per wheel notch
 BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
                 "font-size: 11pt")
@@ -37,7 +43,7 @@ class Viewport(QWidget):
         self.banner.hide()
         layout.addWidget(self.banner)
         self.plotter = QtInteractor(self, auto_update=False, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
-        self.plotter.enable_anti_aliasing("fxaa")
+        self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
         self.scene = Scene(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
@@ -59,6 +65,32 @@ class Viewport(QWidget):
     def alive(self) -> bool:
         return not self._closed
 
+    def software_gl(self):
+        """True when OpenGL rasterizes on the CPU (llvmpipe under Xvfb ...), None until it has rendered
+        (``SUBDIV_FXAA=1`` / ``0`` overrides: FXAA on every still frame or never)."""
+        force = os.environ.get("SUBDIV_FXAA", "")
+        if force in ("0", "1"):
+            return force == "0"
+        if self._software is None and not self._closed and self.plotter.ren_win.GetReadyForRendering():
+            line = next((ln for ln in self.plotter.ren_win.ReportCapabilities().splitlines()
+                         if "renderer string" in ln), "")
+            self._software = any(name in line.lower() for name in SOFTWARE_GL)
+        return self._software
+
+    def _antialias(self, on: bool):
+        if bool(self.plotter.renderer.GetUseFXAA()) != on:
+            if on:
+                self.plotter.enable_anti_aliasing("fxaa")
+            else:
+                self.plotter.disable_anti_aliasing()
+
+    def render(self):
+        """One render of the scene: without FXAA while dragging and on a software rasterizer."""
+        if self._closed:
+            return
+        self._antialias(self._drag is None and self.software_gl() is False)
+        self.plotter.render()
+
     def refresh(self, results, reset_camera=False):
         if self._closed:
             return
@@ -68,14 +100,14 @@ class Viewport(QWidget):
         if reset_camera and self._shown:
             self.restore_view()
         else:
-            self.plotter.render()
+            self.render()
 
     def refresh_polygon(self):
         """Only the control polygon follows (the curve is being computed off the GUI thread)."""
         if not self._closed:
             s = self.session
             self.scene.update_polygon(s.view, s.points, s.closed)
-            self.plotter.render()
+            self.render()
 
     def set_banner(self, text: str):
         """Show ``text`` in full above the view (empty: hide the banner)."""
@@ -103,7 +135,7 @@ class Viewport(QWidget):
         cam.position = (px + dx, py + dy, pz)
         self.plotter.renderer.ResetCameraClippingRange()
         self._user_moved = True
-        self.plotter.render()
+        self.render()
         self.zoomed.emit()
 
     def fit(self, results=None):
@@ -112,7 +144,7 @@ class Viewport(QWidget):
         curve = results.drawn if results is not None else self._last_curve
         w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
         self.scene.fit(self.session.points, curve, aspect=w / max(h, 1))
-        self.plotter.render()
+        self.render()
 
     def camera_state(self):
         return self.scene.camera_state()
@@ -125,7 +157,7 @@ class Viewport(QWidget):
             return
         self.scene.apply_camera(cam)
         self._user_moved = True
-        self.plotter.render()
+        self.render()
 
     def showEvent(self, event):
         super().showEvent(event)
@@ -139,8 +171,17 @@ class Viewport(QWidget):
             QTimer.singleShot(0, self.fit)
 
     def save_png(self, path):
+        """The viewport as a PNG, always anti-aliased (FXAA), atomic and verified."""
         if not self._closed:
-            save_png(self.plotter.screenshot(None, return_img=True), path)     # atomic, verified
+            save_png(self.capture(), path)
+
+    def capture(self):
+        """An FXAA-rendered picture of the viewport (RGB array); the live frames keep their setting."""
+        self._antialias(True)
+        try:
+            return self.plotter.screenshot(None, return_img=True)
+        finally:
+            self._antialias(self._drag is None and self.software_gl() is False)
 
     # coordinates --------------------------------------------------------------------------------------
     def _ratio(self):
@@ -225,8 +266,7 @@ class Viewport(QWidget):
                 if i is None:
                     self._user_moved = True
                     return False
-                self._drag = i
-                self.plotter.disable_anti_aliasing()     # full frame rate while dragging
+                self._drag = i                           # no FXAA while dragging (render())
                 self.session.begin_drag()
                 return True
         except ValueError as exc:
@@ -244,7 +284,6 @@ class Viewport(QWidget):
         if self._drag is None:
             return False
         self._drag = None
-        self.plotter.enable_anti_aliasing("fxaa")
         self.session.end_drag()
         self.session.changed.emit("points")      # the full update (panels included) once the drag ends
         return True
