@@ -16,6 +16,8 @@ from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
 from qtpy.QtGui import QColor, QImage, QPainter, QPen
 from qtpy.QtWidgets import QSizePolicy, QWidget
 
+from .workers import wait_for_pointer_rest
+
 BASE_DPI = 100
 
 
@@ -50,6 +52,7 @@ def new_figure(size_in, dpi) -> Figure:
 def render(build, size_px, ratio):
     """Build a figure of ``size_px`` logical pixels at device ratio ``ratio`` and draw it; returns
     (figure, RGBA array, [AxesInfo])."""
+    wait_for_pointer_rest()           # not while a drag needs the GIL (app.qt.workers)
     w, h = max(int(size_px[0]), 60), max(int(size_px[1]), 40)
     fig = new_figure((w / BASE_DPI, h / BASE_DPI), BASE_DPI * ratio)
     build(fig)

@@ -15,6 +15,7 @@ from subdivstudio.analysis import regularity
 from .. import regularity_notes as notes
 from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
+from .workers import POINTER_MOVING
 
 SYNC_POINTS = 16384
 #: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
@@ -168,6 +169,7 @@ class UpdatesMixin:
         self.update_all("points")
 
     def _draw_panels_now(self):
+        POINTER_MOVING.clear()            # the pointer rests: panel renders may run
         if not self._panels_stale or not self.viewport.alive or self.results is None:
             return
         self._panels_stale = False

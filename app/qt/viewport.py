@@ -15,6 +15,7 @@ from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from ..fileio import save_png
 from ..scene import Scene
+from .workers import POINTER_MOVING
 
 PICK_PIXELS = 12
 #: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs 30-60 ms (a
@@ -277,6 +278,7 @@ class Viewport(QWidget):
     def move(self, x, y) -> bool:
         if self._drag is None:
             return False
+        POINTER_MOVING.set()                  # panel renders wait (cleared on rest and on release)
         self.session.move_point(self._drag, self.display_to_world(x, y))
         return True
 
@@ -284,6 +286,7 @@ class Viewport(QWidget):
         if self._drag is None:
             return False
         self._drag = None
+        POINTER_MOVING.clear()
         self.session.end_drag()
         self.session.changed.emit("points")      # the full update (panels included) once the drag ends
         return True
@@ -291,6 +294,7 @@ class Viewport(QWidget):
     def shutdown(self):
         if not self._closed:
             self._closed = True
+            POINTER_MOVING.clear()
             self.plotter.interactor.removeEventFilter(self._filter)
             self.plotter.close()
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import threading
+import time
 
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
 
@@ -64,6 +65,21 @@ class Job(QRunnable):
             self._emit("done", self.token, res)
         finally:
             self._emit("finished", self)
+
+
+#: set while the pointer drags a control point (cleared when it rests or is released): the panel renders
+#: (matplotlib on the render thread, holding the GIL for up to tens of ms at a time, and the GUI thread
+#: needs it dozens of times per frame) wait for it, so that drag frames are not slowed by them
+POINTER_MOVING = threading.Event()
+
+
+def wait_for_pointer_rest(limit_s: float = 5.0) -> None:
+    """Block this (worker) thread while the pointer drags, at most ``limit_s`` (panels never starve)."""
+    if threading.current_thread() is threading.main_thread():
+        return
+    t_end = time.monotonic() + limit_s
+    while POINTER_MOVING.is_set() and time.monotonic() < t_end:
+        time.sleep(0.01)
 
 
 _ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it

@@ -1,0 +1,123 @@
+"""The drag path draws each move with one render of meshes updated in place (issue 13, defect 3): the
+drawn curve, its κ colours and the scalar bar's labels stay those of the full curve.  Frame times and
+stalls are measured by bench/studio.py (`make bench`), never asserted here; these tests count renders
+and compare numbers."""
+import numpy as np
+import pytest
+
+pytest.importorskip("pytestqt")
+import pyvista as pv  # noqa: E402
+from qtpy.QtCore import QEvent, Qt  # noqa: E402
+from qtpy.QtWidgets import QApplication  # noqa: E402
+
+from subdivstudio.app.qt import workers  # noqa: E402
+from tests.app.window_helpers import drawn_labels, mouse, scalar_bar, settle, win  # noqa: E402,F401
+
+
+def count_renders(win):
+    """A list that grows by one at every render of the viewport's VTK window."""
+    seen = []
+    win.viewport.plotter.ren_win.AddObserver("StartEvent", lambda *_: seen.append(1))
+    return seen
+
+
+def curve_mesh(win):
+    return pv.wrap(win.viewport.scene.actors["curve"].mapper.GetInput())
+
+
+def test_each_move_is_one_render_of_meshes_updated_in_place(win, qtbot):
+    settle(qtbot, win, 300)
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
+    mesh_before = win.viewport.scene.actors["curve"].mapper.GetInput()
+    renders = count_renders(win)
+    mouse(w, QEvent.MouseButtonPress, start)
+    per_move = []
+    for i in range(1, 9):
+        n = len(renders)
+        mouse(w, QEvent.MouseMove, start + [6 * i, 4 * i], Qt.NoButton, Qt.LeftButton)
+        while win._timer.isActive() or win._pending:
+            QApplication.processEvents()
+        per_move.append(len(renders) - n)
+        d, c = win.results.drawn, win.results.curve
+        mesh = curve_mesh(win)
+        assert win.viewport.scene.actors["curve"].mapper.GetInput() is mesh_before    # in place
+        assert np.array_equal(mesh.points[:, :2], d.Q[:, :2])                           # this move's curve
+        assert np.array_equal(mesh.point_data["curvature"], d.kappa)
+        lo, hi = float(np.nanmin(c.kappa)), float(np.nanmax(c.kappa))
+        assert win.viewport.scene.actors["curve"].mapper.GetScalarRange() == (lo, hi)
+        bar = scalar_bar(win)
+        assert drawn_labels(bar) == ["%.2f" % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+    assert per_move == [1] * 8                              # one render per move, none more
+    assert np.array_equal(win.session.points[1], win.viewport.display_to_world(*(start + [48, 32])))
+    mouse(w, QEvent.MouseButtonRelease, start + [48, 32], Qt.LeftButton, Qt.NoButton)
+    settle(qtbot, win)
+    assert not workers.POINTER_MOVING.is_set()
+
+
+def test_a_change_of_topology_rebuilds_the_mesh(win, qtbot):
+    settle(qtbot, win)
+    old = win.viewport.scene.actors["curve"].mapper.GetInput()
+    win.session.set_closed(False)
+    settle(qtbot, win)
+    mesh = curve_mesh(win)
+    assert mesh is not old and mesh.n_points == len(win.results.drawn.Q)
+    assert mesh.n_lines == 1 and np.asarray(mesh.lines)[0] == len(win.results.drawn.Q)    # open: no closing
+    win.session.set_closed(True)
+    settle(qtbot, win)
+    assert np.asarray(curve_mesh(win).lines)[0] == len(win.results.drawn.Q) + 1          # closed again
+
+
+def test_overlay_of_four_curves_is_one_render(win, qtbot):
+    settle(qtbot, win, 300)
+    renders = count_renders(win)
+    win.session.set_view(overlay_k=True)
+    while win._timer.isActive() or win._pending:
+        QApplication.processEvents()
+    assert len(renders) == 1                         # not one per added actor and the legend
+    assert {f"overlay{k}" for k in (0, 2, 4, 8)} <= set(win.viewport.scene.actors)
+
+
+def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have_it(win, qtbot, tmp_path,
+                                                                                      monkeypatch):
+    settle(qtbot, win, 300)
+    vp = win.viewport
+    caps = vp.plotter.ren_win.ReportCapabilities()
+    software = any(name in caps.lower() for name in ("llvmpipe", "softpipe", "swrast"))
+    assert vp.software_gl() is software
+    vp.render()
+    assert bool(vp.plotter.renderer.GetUseFXAA()) is (not software)
+    used = []
+    real = vp.plotter.screenshot
+
+    def screenshot(*a, **k):
+        used.append(bool(vp.plotter.renderer.GetUseFXAA()))
+        return real(*a, **k)
+    monkeypatch.setattr(vp.plotter, "screenshot", screenshot)
+    vp.save_png(tmp_path / "v.png")
+    assert used == [True] and (tmp_path / "v.png").stat().st_size > 1000
+    assert bool(vp.plotter.renderer.GetUseFXAA()) is (not software)      # the live setting is back
+    monkeypatch.setenv("SUBDIV_FXAA", "1")
+    vp.render()
+    assert vp.plotter.renderer.GetUseFXAA()
+
+
+def test_panel_renders_wait_while_the_pointer_drags(win, qtbot):
+    settle(qtbot, win, 300)
+    from subdivstudio.app.qt.figure_view import render_pool
+    qtbot.waitUntil(lambda: render_pool().activeThreadCount() == 0, timeout=30000)
+    panel = win.panels["EdgePanel"]
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
+    win._panel_timer.setInterval(100000)         # no rest redraw during this test
+    mouse(w, QEvent.MouseButtonPress, start)
+    mouse(w, QEvent.MouseMove, start + [5, 5], Qt.NoButton, Qt.LeftButton)
+    assert workers.POINTER_MOVING.is_set()
+    before = panel.renders
+    panel.draw(win.results)
+    qtbot.wait(600)
+    assert panel.renders == before                # the render thread waits for the pointer
+    mouse(w, QEvent.MouseButtonRelease, start + [5, 5], Qt.LeftButton, Qt.NoButton)
+    assert not workers.POINTER_MOVING.is_set()
+    qtbot.waitUntil(lambda: panel.renders > before, timeout=30000)
+    assert panel.results is win.results
