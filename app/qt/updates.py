@@ -11,6 +11,8 @@ from __future__ import annotations
 import sys
 import time
 
+from qtpy.QtCore import QTimer
+
 from subdivstudio.analysis import regularity
 from .. import regularity_notes as notes
 from ..decimate import pixel_budget
@@ -21,6 +23,7 @@ SYNC_POINTS = 16384
 #: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
 #: releases the GIL in each call, so a frame makes hundreds of hand-overs)
 GIL_SWITCH_S = 0.0005
+PROGRESS_MS = 100          # the progress bar shows a job's progress at most this often
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw once the pointer rests this long (debounced: a
 #                             redraw on the render thread holds the GIL and tripled drag frames); on release
 
@@ -38,6 +41,9 @@ class UpdatesMixin:
         self._holder_token = self._holder_key = None
         self._scheme_token = None
         self._fit_next = False
+        self._progress_want = None    # the latest (fraction, message) of a job, shown by the timer
+        self._progress_timer = QTimer(self, singleShot=True, interval=PROGRESS_MS)
+        self._progress_timer.timeout.connect(self._show_progress)
 
     # scheduling ---------------------------------------------------------------------------------------
     def _schedule(self, kind):
@@ -92,6 +98,7 @@ class UpdatesMixin:
         self._job = (gen, kind, reset_camera)
         if not self.viewport.dragging:
             self.progress.setValue(0)
+            self._progress_want = None
             self.progress.show()
             self.cancel_button.show()
             self._status(note="computing the curve…")
@@ -233,6 +240,7 @@ class UpdatesMixin:
         panel.set_holder(None, message)
         panel.draw(self.results)
         self.progress.setValue(0)
+        self._progress_want = None
         self.progress.show()
         self.cancel_button.show()
         self.runner.start("holder", token, job, self._holder_done, self._holder_failed, self._holder_progress)
@@ -254,8 +262,22 @@ class UpdatesMixin:
                           lambda tok, msg: tok is self._holder_token and done(tok, f"Kobbelt's conjecture: {msg}"))
 
     def _holder_progress(self, fraction, message):
-        self.progress.setValue(int(1000 * fraction))
-        self.progress.setFormat(message[:40])
+        """Progress of a job, shown at most every PROGRESS_MS: QProgressBar.setValue repaints at once,
+        and a repaint of a window holding an OpenGL view composes the whole window (20-30 ms in
+        software OpenGL), so a burst of queued reports (fast first levels) was a burst of repaints."""
+        self._progress_want = (fraction, message)
+        if not self._progress_timer.isActive():
+            self._progress_timer.start()
+
+    def _show_progress(self):
+        if self._progress_want is None:
+            return
+        fraction, message = self._progress_want
+        self._progress_want = None
+        if int(1000 * fraction) != self.progress.value():
+            self.progress.setValue(int(1000 * fraction))
+        if message[:40] != self.progress.format():
+            self.progress.setFormat(message[:40])
 
     def _holder_done(self, token, holder):
         if token != self._holder_token:

@@ -121,3 +121,18 @@ def test_panel_renders_wait_while_the_pointer_drags(win, qtbot):
     assert not workers.POINTER_MOVING.is_set()
     qtbot.waitUntil(lambda: panel.renders > before, timeout=30000)
     assert panel.results is win.results
+
+
+def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
+    """Queued progress reports (the fast first levels of a big curve) used to repaint the window once
+    each (QProgressBar.setValue repaints at once); now the latest is shown, at most every PROGRESS_MS."""
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=60000)
+    qtbot.wait(250)
+    shown = []
+    real = win.progress.setValue
+    monkeypatch.setattr(win.progress, "setValue", lambda v: (shown.append(v), real(v)))
+    for level in range(1, 15):
+        win._holder_progress(level / 14, f"level {level}/14")
+    qtbot.waitUntil(lambda: win.progress.value() == 1000, timeout=5000)
+    assert shown == [1000] and win.progress.format() == "level 14/14"
