@@ -129,10 +129,12 @@ def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
     settle(qtbot, win)
     qtbot.waitUntil(lambda: not win.runner.jobs, timeout=60000)
     qtbot.wait(250)
+    win.progress.setValue(0)
     shown = []
     real = win.progress.setValue
     monkeypatch.setattr(win.progress, "setValue", lambda v: (shown.append(v), real(v)))
     for level in range(1, 15):
         win._holder_progress(level / 14, f"level {level}/14")
-    qtbot.waitUntil(lambda: win.progress.value() == 1000, timeout=5000)
-    assert shown == [1000] and win.progress.format() == "level 14/14"
+    qtbot.waitUntil(lambda: win.progress.format() == "level 14/14", timeout=5000)
+    qtbot.wait(300)
+    assert shown == [1000] and win.progress.value() == 1000
