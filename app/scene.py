@@ -7,6 +7,7 @@ from contextlib import contextmanager
 
 import numpy as np
 import pyvista as pv
+from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from subdivstudio.analysis import curves
 from .pipeline import OVERLAY_COLORS, kappa_range
@@ -57,6 +58,21 @@ def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     env = _lines(n, closed).copy()
     env[1:] += n
     return pv.PolyData(pts, lines=np.r_[teeth, env])
+
+
+_FACES = {}
+
+
+def _legend_face():
+    """The legend's line sample, made once: a flat bar in the unit square's upper part, with the square's
+    corners as extra points so that the legend box does not stretch it (the shape of PyVista's "line"
+    face, built here without PyVista's private helpers)."""
+    if "line" not in _FACES:
+        bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
+        corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
+        pts = np.r_[bar, corners] + (0, 0.6, 0)
+        _FACES["line"] = pv.PolyData(pts, faces=np.array([4, 0, 1, 2, 3]))
+    return _FACES["line"]
 
 
 def curvature_limits(kappa) -> tuple:
@@ -121,7 +137,7 @@ class Scene:
         if tuple(actor.mapper.GetScalarRange()) != (lo, hi):
             actor.mapper.SetScalarRange(lo, hi)
 
-    def _polyline(self, name, Q, closed, z=0.0, data=None, clim=None, lines=True, **kw):
+    def _polyline(self, name, Q, closed, z=0.0, data=None, clim=None, lines=True, plain=False, **kw):
         """Set mesh ``name`` to the polyline (or the points, ``lines=False``) through ``Q``: updated in
         place when its point count and topology are unchanged (during a drag), else rebuilt."""
         mesh, key = self.meshes.get(name), (len(Q), bool(closed), lines, tuple(data or ()))
@@ -148,7 +164,26 @@ class Scene:
         else:
             mesh = pv.PolyData(_xyz(Q, z))
         self._keys[name] = key
+        if plain:
+            return self._set_plain(name, mesh, **kw)
         return self._set(name, mesh, clim=clim, **kw)
+
+    def _set_plain(self, name, mesh, color, line_width):
+        """A single-colour polyline actor made without ``add_mesh`` (its colour map, property and mapper
+        set-up cost 13 ms an actor, 50 ms for the k overlay's four curves)."""
+        actor = self.actors.get(name)
+        if actor is None:
+            mapper = pv.DataSetMapper(mesh)
+            mapper.scalar_visibility = False
+            actor = pv.Actor(mapper=mapper, prop=pv.Property(color=color, line_width=line_width * self.scale))
+            self.p.add_actor(actor, name=name, reset_camera=False, pickable=False, render=False)
+            self.actors[name] = actor
+        else:
+            actor.mapper.dataset = mesh
+            actor.prop.color = color
+            actor.prop.line_width = line_width * self.scale
+        self.meshes[name] = mesh
+        return actor
 
     @contextmanager
     def quiet(self):
@@ -227,8 +262,8 @@ class Scene:
             name = f"overlay{k}"
             if results is not None and k in results.overlays and not stale:
                 # above the curvature-coloured curve and thinner, so both stay visible
-                self._polyline(name, results.overlays[k], closed, (1.2 + 0.1 * k / 8) * dz, color=color,
-                               line_width=2.5 if curve is None else 1.6)
+                self._polyline(name, results.overlays[k], closed, (1.2 + 0.1 * k / 8) * dz, plain=True,
+                               color=color, line_width=2.5 if curve is None else 1.6)
                 shown.append((f"k = {k}", color))
             else:
                 self._remove(name)
@@ -279,14 +314,27 @@ class Scene:
             return True
 
     def _overlay_legend(self, entries):
+        """The overlay's legend (upper left, one line sample per k), a vtkLegendBoxActor made directly:
+        PyVista's add_legend rebuilds and rescales its sample glyphs each time (95 ms)."""
         if entries == (self.legend[1] if self.legend else None):
             return
         if self.legend is not None:
-            self.p.remove_legend(render=False)
+            self.p.remove_actor(self.legend[0], reset_camera=False, render=False)
             self.legend = None
         if entries:
-            actor = self.p.add_legend(labels=[list(e) for e in entries], bcolor="white", border=True,
-                                      size=(0.13, 0.16), loc="upper left", face="line")
+            actor = vtkLegendBoxActor()
+            actor.SetNumberOfEntries(len(entries))
+            face = _legend_face()
+            for i, (text, color) in enumerate(entries):
+                actor.SetEntry(i, face, text, list(pv.Color(color).float_rgb))
+            width, height, border = 0.13, 0.16, 0.05            # upper left, as add_legend puts it
+            actor.SetPosition(border, 1 - height - border)
+            actor.SetPosition2(width, height)
+            actor.SetUseBackground(True)
+            actor.SetBackgroundColor(1.0, 1.0, 1.0)
+            actor.SetBorder(True)
+            actor.GetEntryTextProperty().SetFontFamilyAsString(str(self.p.theme.font.family).capitalize())
+            self.p.add_actor(actor, reset_camera=False, name="overlay legend", pickable=False, render=False)
             self.legend = (actor, entries)
 
     def camera_state(self) -> list:

@@ -96,18 +96,22 @@ def scenario(win, hb, label, setup, drag_moves=40):
     hb.start()
     frames = drag(win, hb, moves=drag_moves) if drag_moves else []
     stall_drag = hb.stop()
-    renders = []
-    for _ in range(9):                    # the software-GL floor: a bare render of the same scene
+    renders, shown = [], []
+    for _ in range(9):                    # the software-GL floor: a bare render of the same scene ...
         t0 = time.perf_counter()
         win.viewport.plotter.render()
         renders.append((time.perf_counter() - t0) * 1000)
+        for _ in range(2):                # ... and until Qt has composed it into the window
+            hb.app.processEvents()
+        shown.append((time.perf_counter() - t0) * 1000)
     N = len(win.results.curve.Q)
     drawn = len(win.results.drawn.Q)
     out = f"studio {label:<34} {N:>9,} points (drawn {drawn:>6,}): longest stall {stall:6.1f} ms"
     if frames:
         p50, p95 = np.percentile(frames, [50, 95])
         out += (f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
-                f"(bare VTK render {statistics.median(renders):5.1f} ms)")
+                f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
+                f"{statistics.median(shown):5.1f} ms)")
     print(out, flush=True)
     return stall, stall_drag, frames
 
