@@ -3,8 +3,11 @@ the control polygon, the subdivided curve coloured by curvature with a scalar ba
 the overlay of several k.  Meshes are kept and updated in place when their sizes do not change."""
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import numpy as np
 import pyvista as pv
+from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from subdivstudio.analysis import curves
 from .pipeline import OVERLAY_COLORS, kappa_range
@@ -57,6 +60,21 @@ def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     return pv.PolyData(pts, lines=np.r_[teeth, env])
 
 
+_FACES = {}
+
+
+def _legend_face():
+    """The legend's line sample, made once: a flat bar in the unit square's upper part, with the square's
+    corners as extra points so that the legend box does not stretch it (the shape of PyVista's "line"
+    face, built here without PyVista's private helpers)."""
+    if "line" not in _FACES:
+        bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
+        corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
+        pts = np.r_[bar, corners] + (0, 0.6, 0)
+        _FACES["line"] = pv.PolyData(pts, faces=np.array([4, 0, 1, 2, 3]))
+    return _FACES["line"]
+
+
 def curvature_limits(kappa) -> tuple:
     """The range of the curvature colours and of the scalar bar's labels: the curve's κ range."""
     return kappa_range(kappa)
@@ -86,6 +104,7 @@ class Scene:
         self.meshes = {}
         self.scalar_bar = None
         self.legend = None
+        self._keys = {}             # name -> (point count, closed, lines, scalars) of its mesh
         plotter.set_background("white")
         plotter.enable_parallel_projection()
 
@@ -101,23 +120,95 @@ class Scene:
             for key in ("line_width", "point_size"):
                 if key in kw:
                     kw[key] = kw[key] * self.scale
-            actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
-                                                        **kw)
+            with self.quiet():
+                actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
+                                                            render=False, **kw)
         if clim is not None:
-            actor.mapper.scalar_range = clim
-            actor.mapper.lookup_table.SetRange(*clim)
+            self._set_range(actor, clim)
         return actor
 
-    def _remove(self, name):
-        if name in self.actors:
-            if name == "curve":
-                self._remove_scalar_bar()
-            self.p.remove_actor(self.actors.pop(name), reset_camera=False)
-            self.meshes.pop(name, None)
+    @staticmethod
+    def _set_range(actor, clim):
+        """The colour range (and so the scalar bar's labels), touched only when it changes: a modified
+        lookup table makes VTK rebuild the scalar bar's text on the next render."""
+        lo, hi = float(clim[0]), float(clim[1])
+        if tuple(actor.mapper.lookup_table.GetRange()) != (lo, hi):
+            actor.mapper.lookup_table.SetRange(lo, hi)
+        if tuple(actor.mapper.GetScalarRange()) != (lo, hi):
+            actor.mapper.SetScalarRange(lo, hi)
+
+    def _polyline(self, name, Q, closed, z=0.0, data=None, clim=None, lines=True, plain=False, **kw):
+        """Set mesh ``name`` to the polyline (or the points, ``lines=False``) through ``Q``: updated in
+        place when its point count and topology are unchanged (during a drag), else rebuilt."""
+        mesh, key = self.meshes.get(name), (len(Q), bool(closed), lines, tuple(data or ()))
+        if mesh is not None and name in self.actors and self._keys.get(name) == key:
+            pts = mesh.GetPoints()
+            arr = mesh.points
+            arr[:, :2] = np.asarray(Q, dtype=float)[:, :2]
+            arr[:, 2] = z if np.asarray(Q).shape[1] == 2 else np.asarray(Q, dtype=float)[:, 2]
+            pts.Modified()
+            for vname, vals in (data or {}).items():
+                mesh.point_data[vname][:] = vals
+                mesh.GetPointData().GetArray(vname).Modified()
+            mesh.Modified()
+            actor = self.actors[name]
+            if "color" in kw:
+                actor.prop.color = kw["color"]
+            if "line_width" in kw:
+                actor.prop.line_width = kw["line_width"] * self.scale
+            if clim is not None:
+                self._set_range(actor, clim)
+            return actor
+        if lines:
+            mesh = curve_polydata(Q, closed, data, z=z)
+        else:
+            mesh = pv.PolyData(_xyz(Q, z))
+        self._keys[name] = key
+        if plain:
+            return self._set_plain(name, mesh, **kw)
+        return self._set(name, mesh, clim=clim, **kw)
+
+    def _set_plain(self, name, mesh, color, line_width):
+        """A single-colour polyline actor made without ``add_mesh`` (its colour map, property and mapper
+        set-up cost 13 ms an actor, 50 ms for the k overlay's four curves)."""
+        actor = self.actors.get(name)
+        if actor is None:
+            mapper = pv.DataSetMapper(mesh)
+            mapper.scalar_visibility = False
+            actor = pv.Actor(mapper=mapper, prop=pv.Property(color=color, line_width=line_width * self.scale))
+            self.p.add_actor(actor, name=name, reset_camera=False, pickable=False, render=False)
+            self.actors[name] = actor
+        else:
+            actor.mapper.dataset = mesh
+            actor.prop.color = color
+            actor.prop.line_width = line_width * self.scale
+        self.meshes[name] = mesh
+        return actor
+
+    @contextmanager
+    def quiet(self):
+        """No render while the scene is changed (PyVista renders after each actor it adds or removes,
+        60-120 ms each with FXAA in software OpenGL); the caller renders once when all is in place."""
+        before = self.p.suppress_rendering
+        self.p.suppress_rendering = True
+        try:
+            yield
+        finally:
+            self.p.suppress_rendering = before
+
+    def _remove(self, name) -> bool:
+        if name not in self.actors:
+            return False
+        if name == "curve":
+            self._remove_scalar_bar()
+        self.p.remove_actor(self.actors.pop(name), reset_camera=False, render=False)
+        self.meshes.pop(name, None)
+        self._keys.pop(name, None)
+        return True
 
     def _remove_scalar_bar(self):
         if self.scalar_bar is not None:
-            self.p.remove_scalar_bar()
+            self.p.remove_scalar_bar(render=False)
             self.scalar_bar = None
 
     def scalar_bar_labels(self) -> list:
@@ -131,6 +222,10 @@ class Scene:
         return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, n)]
 
     def update(self, view: dict, P, closed, results, reset_camera=False):
+        with self.quiet():
+            self._update(view, P, closed, results, reset_camera)
+
+    def _update(self, view, P, closed, results, reset_camera):
         curve = results.drawn if results is not None else None
         stale = bool(results is not None and results.stale)
         P = np.asarray(P, dtype=float)
@@ -138,9 +233,9 @@ class Scene:
         dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
         if curve is not None:
             clim = curve.kappa_range or curvature_limits(curve.kappa)
-            mesh = curve_polydata(curve.Q, curve.closed, {"curvature": curve.kappa}, z=dz)
-            actor = self._set("curve", mesh, scalars="curvature", cmap=CMAP, clim=clim, line_width=4,
-                              show_scalar_bar=False, render_lines_as_tubes=False)
+            actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": curve.kappa}, clim,
+                                   scalars="curvature", cmap=CMAP, line_width=4, show_scalar_bar=False,
+                                   render_lines_as_tubes=False)
             actor.mapper.scalar_visibility = not stale          # a stale curve is drawn grey
             actor.prop.color = STALE_COLOR
             actor.prop.opacity = 0.45 if stale else 1.0
@@ -167,58 +262,79 @@ class Scene:
             name = f"overlay{k}"
             if results is not None and k in results.overlays and not stale:
                 # above the curvature-coloured curve and thinner, so both stay visible
-                self._set(name, curve_polydata(results.overlays[k], closed, z=(1.2 + 0.1 * k / 8) * dz),
-                          color=color, line_width=2.5 if curve is None else 1.6)
+                self._polyline(name, results.overlays[k], closed, (1.2 + 0.1 * k / 8) * dz, plain=True,
+                               color=color, line_width=2.5 if curve is None else 1.6)
                 shown.append((f"k = {k}", color))
             else:
                 self._remove(name)
         self._overlay_legend(shown if view.get("overlay_k") else [])
-        self.update_polygon(view, P, closed, dz)
+        self._update_polygon(view, P, closed, dz)
         if reset_camera:
             self.fit(P, curve)
 
     def update_polygon(self, view: dict, P, closed, dz=None):
         """The control polygon and its points only (the drag path while a big curve is computed)."""
+        with self.quiet():
+            self._update_polygon(view, P, closed, dz)
+
+    def _update_polygon(self, view, P, closed, dz=None):
         P = np.asarray(P, dtype=float)
         if dz is None:
-            ref = self.meshes.get("curve")
-            dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
+            dz = self._dz()
         if view.get("show_polygon", True) and len(P):
-            self._set("polygon", curve_polydata(P, closed, z=-dz), color=POLYGON_COLOR, line_width=1.5)
-            self._set("points", pv.PolyData(_xyz(P, 4 * dz)), color=POINT_COLOR, point_size=11,
-                      render_points_as_spheres=True)
+            self._polyline("polygon", P, closed, -dz, color=POLYGON_COLOR, line_width=1.5)
+            self._polyline("points", P, closed, 4 * dz, lines=False, color=POINT_COLOR, point_size=11,
+                           render_points_as_spheres=True)
         else:
             self._remove("polygon")
             self._remove("points")
 
-    def set_marker(self, xy, color="#e0003c"):
-        """A marker on the curve (the hover readout's crosshair in the viewport); None removes it."""
-        if xy is None:
-            self._remove("marker")
-            return
+    def _dz(self) -> float:
+        """The depth step that orders the layers (a thousandth of the drawn curve's size)."""
         ref = self.meshes.get("curve")
-        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
-        self._set("marker", pv.PolyData(_xyz(np.asarray(xy, dtype=float)[None, :2], 6 * dz)), color=color,
-                  point_size=14, render_points_as_spheres=True)
+        return 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
 
-    def set_extra(self, name, Q, closed, color, width=2.0):
-        """A further curve (e.g. a second scheme to compare), drawn above the main one; None removes it."""
-        if Q is None:
-            self._remove(name)
-            return
-        ref = self.meshes.get("curve")
-        dz = 1e-3 * (float(np.ptp(ref.points[:, :2], axis=0).max()) if ref is not None else 1.0)
-        self._set(name, curve_polydata(Q, closed, z=1.5 * dz), color=color, line_width=width)
+    def set_marker(self, xy, color="#e0003c") -> bool:
+        """A marker on the curve (the hover readout's crosshair in the viewport); None removes it.
+        True when the scene changed."""
+        with self.quiet():
+            if xy is None:
+                return self._remove("marker")
+            self._polyline("marker", np.asarray(xy, dtype=float)[None, :2], False, 6 * self._dz(),
+                           lines=False, color=color, point_size=14, render_points_as_spheres=True)
+            return True
+
+    def set_extra(self, name, Q, closed, color, width=2.0) -> bool:
+        """A further curve (e.g. a second scheme to compare), drawn above the main one; None removes it.
+        True when the scene changed."""
+        with self.quiet():
+            if Q is None:
+                return self._remove(name)
+            self._polyline(name, Q, closed, 1.5 * self._dz(), color=color, line_width=width)
+            return True
 
     def _overlay_legend(self, entries):
+        """The overlay's legend (upper left, one line sample per k), a vtkLegendBoxActor made directly:
+        PyVista's add_legend rebuilds and rescales its sample glyphs each time (95 ms)."""
         if entries == (self.legend[1] if self.legend else None):
             return
         if self.legend is not None:
-            self.p.remove_legend(render=False)
+            self.p.remove_actor(self.legend[0], reset_camera=False, render=False)
             self.legend = None
         if entries:
-            actor = self.p.add_legend(labels=[list(e) for e in entries], bcolor="white", border=True,
-                                      size=(0.13, 0.16), loc="upper left", face="line")
+            actor = vtkLegendBoxActor()
+            actor.SetNumberOfEntries(len(entries))
+            face = _legend_face()
+            for i, (text, color) in enumerate(entries):
+                actor.SetEntry(i, face, text, list(pv.Color(color).float_rgb))
+            width, height, border = 0.13, 0.16, 0.05            # upper left, as add_legend puts it
+            actor.SetPosition(border, 1 - height - border)
+            actor.SetPosition2(width, height)
+            actor.SetUseBackground(True)
+            actor.SetBackgroundColor(1.0, 1.0, 1.0)
+            actor.SetBorder(True)
+            actor.GetEntryTextProperty().SetFontFamilyAsString(str(self.p.theme.font.family).capitalize())
+            self.p.add_actor(actor, reset_camera=False, name="overlay legend", pickable=False, render=False)
             self.legend = (actor, entries)
 
     def camera_state(self) -> list:
