@@ -94,7 +94,10 @@ class FigureView(QWidget):
     def paintEvent(self, event):
         p = QPainter(self)
         p.fillRect(self.rect(), Qt.white)
-        if self.image is not None:
+        if self.image is None:
+            p.setPen(QColor("#888888"))
+            p.drawText(self.rect(), Qt.AlignCenter, "updating…")
+        else:
             p.drawImage(QRectF(0, 0, self.image.width() / self.image.devicePixelRatio(),
                                self.image.height() / self.image.devicePixelRatio()), self.image)
         pen = QPen(QColor(220, 40, 40, 200))

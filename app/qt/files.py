@@ -41,14 +41,27 @@ class FilesMixin:
             if self.isVisible() and self.ask_on_close:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
-        self.session.load_dict(state)
-        bundled = is_bundled(path)
-        self.session.path = None if bundled else Path(path)
-        if not bundled:
+        self._replace_session(state, None if is_bundled(path) else Path(path))
+        if self.session.path is not None:
             self._add_recent(path)
-        self.update_all("all", reset_camera=True)
+        self._show_new_session()
         self._title()
         return True
+
+    def _replace_session(self, state, path, dirty=False):
+        """Replace the whole session (open, new, restore) and blank every panel: none may show the
+        previous session's data, even for the moment its new picture takes to render."""
+        self.session.load_dict(state)
+        self.session.path, self.session.dirty = path, dirty
+        for panel in self.panels.values():
+            panel.clear()
+
+    def _show_new_session(self):
+        """One update for the replaced session, its camera fitted to it.  The update that ``load_dict``
+        scheduled is dropped: a second one would cancel this one's off-thread curve (and its fit)."""
+        self._pending.clear()
+        self._timer.stop()
+        self.update_all("all", reset_camera=True)
 
     def save_to(self, path) -> bool:
         if is_bundled(path):
@@ -175,10 +188,8 @@ class FilesMixin:
                                         f"autosaved at {when}?") != QMessageBox.Yes:
             autosave.clear()
             return False
-        self.session.load_dict(state)
-        self.session.path = Path(info["source"]) if info.get("source") else None
-        self.session.dirty = True
-        self.update_all("all", reset_camera=True)
+        self._replace_session(state, Path(info["source"]) if info.get("source") else None, dirty=True)
+        self._show_new_session()
         self._status(f"restored the work autosaved at {when}")
         return True
 

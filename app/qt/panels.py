@@ -52,8 +52,11 @@ class PlotPanel(QWidget):
         self._resize_timer.timeout.connect(lambda: self.results is not None and self.draw(self.results))
 
     def clear(self):
-        self.figure = None
-        self.view.image = None
+        """Show nothing (and take no late picture of the results it had) until the next ``draw``."""
+        self.figure = self.results = None
+        self._dirty = False
+        self.runner.cancel()
+        self.view.image, self.view.axes = None, []
         self.view.update()
 
     @staticmethod
@@ -204,6 +207,10 @@ class RegularityPanel(PlotPanel):
         row.addWidget(self.restart_button)
         self.layout().addLayout(row)
         self.layout().setStretch(0, 1)
+
+    def clear(self):
+        super().clear()
+        self.method.setText("")
 
     def set_holder(self, holder, message="", can_restart=False, estimate=None):
         self.holder, self.message, self.estimate = holder, message, estimate
