@@ -17,6 +17,8 @@ def scheme_words(name: str, params: dict) -> str:
         return f"variational E{params.get('order', '?')} scheme{local}"
     if name == "implicit":
         return "implicit (β) scheme"
+    if name == "mask":
+        return "custom-mask scheme"
     return f"{name} scheme"
 
 
@@ -30,7 +32,41 @@ def too_few_points(name, params, closed, n, need) -> str:
     return f"{article} {kind} {what} polygon needs at least {need} points; this one has {n}. {fix}"
 
 
-_API = re.compile(r"schemes\.make\('([A-Za-z]+)'((?:, \w+=[^,)]+(?:\[[^\]]*\])?)*)\)")
+_API = re.compile(r"schemes\.make\('([A-Za-z]+)'((?:, \w+=(?:\[[^\]]*\]|[^,)]+))*)\)")
+
+#: the engine's API terms and the words the window says instead (applied in this order)
+_WORDS = [
+    (re.compile(r"(?:schemes\.)?make\('variational', order=(\w+)\)"), r"the family “Variational (Kobbelt E_k)” with order \1"),
+    (re.compile(r"np\.float64\(([^)]*)\)"), r"\1"),
+    (re.compile(r"\bbeta_-k \.\. beta_k \(odd length >= 3\)"), "β₋ₖ … βₖ: an odd number of values, at least 3"),
+    (re.compile(r"\bbeta_-i = beta_i\b"), "β₋ᵢ = βᵢ"),
+    (re.compile(r"\bbeta's\b"), "β’s"),
+    (re.compile(r"\bbeta\b"), "β"),
+    (re.compile(r"\balpha\b"), "α"),
+    (re.compile(r"\(Section (\d+)\)"), r"(Kobbelt, Section \1)"),
+    (re.compile(r"\(Theorem (\d+)\)"), r"(Kobbelt, Theorem \1)"),
+    (re.compile(r"a scheme given by its mask has no boundary rules: refine a closed polygon"),
+     "a custom mask has no rules for the ends of an open polygon: close the polygon"),
+    (re.compile(r" >= "), " ≥ "),
+    (re.compile(r" <= "), " ≤ "),
+]
+
+
+def in_words(message: str, capital: bool = True) -> str:
+    """An engine message with its API terms said as the window says them, as a sentence (``capital``:
+    starting with a capital letter)."""
+    text = message.strip()
+    for pattern, words in _WORDS:
+        text = pattern.sub(words, text)
+    if capital and text[:1].isascii():     # never "Β" (capital beta) for "β"
+        text = text[:1].upper() + text[1:]
+    return text if text.endswith((".", "?", "!")) else text + "."
+
+
+def not_applied(what: str, message: str, kept: str = "") -> str:
+    """Why an edit in the scheme panel was refused, and what the curve shows instead."""
+    tail = f" The curve keeps {kept}." if kept else " The curve keeps the previous setting."
+    return f"{what} not applied: {in_words(message, capital=False)}{tail}"
 
 
 def explain(session, message: str) -> str:
@@ -44,6 +80,12 @@ def explain(session, message: str) -> str:
             return too_few_points(name, params, session.closed, n, need)
     except ValueError:
         pass
-    text = _API.sub(lambda m: "the " + scheme_words(name, params), message)
-    text = text[:1].upper() + text[1:]
-    return text if text.endswith(".") else text + "."
+    return in_words(_API.sub(lambda m: "the " + scheme_words(name, params), message))
+
+
+def short(message: str, limit: int = 60) -> str:
+    """The start of a message for the status bar, which points to the banner that says it in full."""
+    first = message.split(". ")[0].rstrip(".")
+    if len(first) > limit:
+        first = first[:limit].rsplit(" ", 1)[0] + "…"
+    return f"{first} (in full above the view)"

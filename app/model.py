@@ -17,6 +17,7 @@ FAMILIES = {
     "kappa": {"k": 2},
     "variational": {"order": 3},
     "implicit": {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]},
+    "mask": {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2},     # schemes.from_mask: cubic B-spline
 }
 
 DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,

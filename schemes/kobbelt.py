@@ -49,7 +49,7 @@ def check_beta(beta) -> np.ndarray:
     if scale == 0:
         raise ValueError("beta must not be all zero")
     if np.abs(b - b[::-1]).max() > 1e-12 * scale:
-        raise ValueError(f"beta must be symmetric (beta_-i = beta_i), got {list(b)}")
+        raise ValueError(f"beta must be symmetric (beta_-i = beta_i), got {b.tolist()}")
     if abs(b.sum()) > 1e-12 * scale * b.size:
         raise ValueError(f"beta must sum to zero for affine invariance (Section 4), sums to {b.sum():g}")
     while b[0] == 0 and b.size > 3:

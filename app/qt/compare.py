@@ -14,7 +14,7 @@ from ..messages import scheme_words
 from ..model import FAMILIES
 from ..pipeline import Request, decimated, measure
 from .panels import PlotPanel
-from .scheme_panel import LABELS
+from .scheme_panel import label
 
 COMPARE_COLOR = "#12a150"
 
@@ -56,9 +56,9 @@ class ComparePanel(PlotPanel):
         self.enabled = QCheckBox("compare with")
         self.family = QComboBox()
         for key in FAMILIES:
-            if key != "implicit":
-                self.family.addItem(LABELS[key], key)
-        self.family.setCurrentIndex(list(FAMILIES).index("C"))
+            if set(FAMILIES[key]) <= {"k", "n", "order"}:      # the families these spin boxes describe
+                self.family.addItem(label(key), key)
+        self.family.setCurrentIndex(self.family.findData("C"))
         self.k = QSpinBox(minimum=0, maximum=16, value=2, prefix="k = ")
         self.n = QSpinBox(minimum=2, maximum=8, value=3, prefix="n = ")
         self.order = QSpinBox(minimum=1, maximum=8, value=3, prefix="order = ")

@@ -11,6 +11,7 @@ from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWin
                             QPushButton)
 
 from .. import autosave
+from ..messages import short
 from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import DEFAULT_SESSION, SessionError, read_session
@@ -215,12 +216,16 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.error = error                          # the window's error state (a screenshot run exits 1)
         if note:
             text += f" · {note}"
+        # a failure is said in full in the banner over the viewport; the status bar only points to it
+        banner = error or (res.error if res is not None and res.stale else "")
+        self.viewport.set_banner(banner)
         if error:
-            text += f" · ⚠ {error}"
+            text += f" · ⚠ {short(error)}"
             self.status.setStyleSheet("color: #b00020")
         else:
             self.status.setStyleSheet("")
         self.status.setText(text)
+        self.status.setToolTip(banner)
         self._title()
 
     def show_error(self, msg):

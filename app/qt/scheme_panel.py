@@ -1,31 +1,40 @@
-"""The scheme panel: family, k, n, order, window, beta, levels, open/closed, example polygons, and the
-view options.  Widgets reflect the model; edits go to the model (which validates them)."""
+"""The scheme panel: family, k, n, order, window, beta, a custom mask, levels, open/closed, example
+polygons, and the view options.  Widgets reflect the model; edits go to the model (which validates them);
+an edit the model refuses is said in full in the window's banner, in a user's words (app.messages)."""
 from __future__ import annotations
 
+import copy
+
 from qtpy.QtCore import Signal
-from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout,
+from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
                             QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget)
 
+from ..messages import not_applied
 from ..model import FAMILIES
+from ..numbers import format_numbers, parse_numbers
 from ..session_io import examples
 
 LABELS = {"L": "L — Lane–Riesenfeld (B-splines)", "C": "C — four-point smoothing S_C",
           "DD": "DD — Dubuc–Deslauriers 2n-point", "kappa": "κ — circle-preserving S_κ",
-          "variational": "Variational (Kobbelt E_k)", "implicit": "Implicit (Kobbelt β)"}
+          "variational": "Variational (Kobbelt E_k)", "implicit": "Implicit (Kobbelt β)",
+          "mask": "Custom mask (a_j, offset)"}
+INVALID_STYLE = "border: 1px solid #b00020"
+MASK_EXAMPLE = "1/8, 1/2, 3/4, 1/2, 1/8"
+
+
+def label(family: str) -> str:
+    """The family's name in the window (its key when it has no label: never a KeyError)."""
+    return LABELS.get(family, family)
 
 
 def parse_beta(text: str) -> list[float]:
-    """Numbers separated by commas or spaces (parsed as numbers, never evaluated)."""
-    parts = [p for p in text.replace(",", " ").split() if p]
-    if not parts:
-        raise ValueError("β: enter numbers separated by commas, e.g. 1, 0, -9, 16, -9, 0, 1")
-    out = []
-    for i, p in enumerate(parts):
-        try:
-            out.append(float(p))
-        except ValueError:
-            raise ValueError(f"β: entry {i + 1} ({p!r}) is not a number") from None
-    return out
+    """β's numbers (app.numbers: read, never evaluated)."""
+    return parse_numbers(text, "β", "1, 0, -9, 16, -9, 0, 1")
+
+
+def parse_mask(text: str) -> list[float]:
+    """A mask's coefficients, e.g. '1/8, 1/2, 3/4, 1/2, 1/8' or '-1/16, 0, 9/16, 1, 9/16, 0, -1/16'."""
+    return parse_numbers(text, "the mask", MASK_EXAMPLE)
 
 
 class SchemePanel(QWidget):
@@ -42,7 +51,7 @@ class SchemePanel(QWidget):
         form = QFormLayout(box)
         self.family = QComboBox()
         for key in FAMILIES:
-            self.family.addItem(LABELS[key], key)
+            self.family.addItem(label(key), key)
         self.k = QSpinBox(minimum=0, maximum=16)
         self.n = QSpinBox(minimum=1, maximum=8)
         self.order = QSpinBox(minimum=1, maximum=8)
@@ -53,6 +62,15 @@ class SchemePanel(QWidget):
         wrow.addWidget(self.window)
         self.beta = QLineEdit()
         self.beta.setPlaceholderText("1, 0, -9, 16, -9, 0, 1")
+        self.mask = QLineEdit()
+        self.mask.setPlaceholderText(MASK_EXAMPLE)
+        self.offset = QSpinBox(minimum=-4096, maximum=4096)
+        self.offset_label = QLabel("offset")
+        crow = QHBoxLayout()           # one row: β, or (custom mask) its coefficients and offset
+        crow.setContentsMargins(0, 0, 0, 0)
+        for w in (self.beta, self.mask, self.offset_label, self.offset):
+            crow.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
+        self.coeffs_label = QLabel("β")
         self.levels = QSpinBox(minimum=0, maximum=14)   # > 1M points are computed off the GUI thread
         self.closed = QCheckBox("closed polygon")
         form.addRow("family", self.family)
@@ -60,7 +78,7 @@ class SchemePanel(QWidget):
         form.addRow("n (2n points)", self.n)
         form.addRow("order (E_k)", self.order)
         form.addRow("window", wrow)
-        form.addRow("β", self.beta)
+        form.addRow(self.coeffs_label, crow)
         form.addRow("levels", self.levels)
         form.addRow("", self.closed)
         outer.addWidget(box)
@@ -98,6 +116,10 @@ class SchemePanel(QWidget):
             self.order: "Kobbelt: minimize the sum of squared order-th differences (eq. 7)",
             self.window: "Kobbelt §7: minimize over a window of 2r+2 old points (a stationary scheme)",
             self.beta: "Kobbelt §4: symmetric β with zero sum, e.g. 1, 0, -9, 16, -9, 0, 1 (four-point)",
+            self.mask: "a linear binary scheme by its mask a_j (numbers or fractions such as 1/8, separated by "
+                       "commas); closed polygons only. Its even and its odd coefficients are scaled to sum to 1",
+            self.offset: "the power of z of the first coefficient: the cubic B-spline is 1/8, 1/2, 3/4, 1/2, 1/8 "
+                         "at offset -2",
             self.levels: "subdivision steps; the curve has n·2^levels points when closed",
             self.closed: "open polygons interpolate their end points (docs/boundary-rules.md)",
             self.comb_scale: "length of the comb teeth relative to an automatic scale",
@@ -112,8 +134,10 @@ class SchemePanel(QWidget):
         self.local.toggled.connect(self._window)
         self.window.valueChanged.connect(self._window)
         self.beta.editingFinished.connect(self._beta)
-        self.levels.valueChanged.connect(lambda v: self._call(self.session.set_levels, v))
-        self.closed.toggled.connect(lambda v: self._call(self.session.set_closed, v))
+        self.mask.editingFinished.connect(self._mask)
+        self.offset.valueChanged.connect(lambda _: self._mask())
+        self.levels.valueChanged.connect(lambda v: self._call(self.session.set_levels, v, what="levels"))
+        self.closed.toggled.connect(lambda v: self._call(self.session.set_closed, v, what="open/closed"))
         self.load_example.clicked.connect(self._load_example)
         self.show_polygon.toggled.connect(lambda v: self._view(show_polygon=v))
         self.show_comb.toggled.connect(lambda v: self._view(show_comb=v))
@@ -128,15 +152,26 @@ class SchemePanel(QWidget):
         try:
             s = self.session
             name, params = s.scheme_name, s.scheme_params
-            self.family.setCurrentIndex(list(FAMILIES).index(name))
+            self.family.setCurrentIndex(self.family.findData(name))
             self.k.setValue(params.get("k", 0))
             self.n.setValue(params.get("n", 3))
             self.order.setValue(params.get("order", 3))
             self.local.setChecked(params.get("window") is not None)
             self.window.setValue(params.get("window") or 1)
-            self.beta.setText(", ".join(f"{b:g}" for b in params.get("beta", [])))
-            for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order"), (self.beta, "beta")):
-                w.setEnabled(key in FAMILIES[name])
+            self.beta.setText(format_numbers(params.get("beta", [])))
+            self.mask.setText(format_numbers(params.get("coeffs", [])))
+            self.offset.setValue(int(params.get("offset", 0)))
+            for w in (self.beta, self.mask):
+                w.setStyleSheet("")
+            is_mask = name == "mask"
+            self.beta.setVisible(not is_mask)
+            for w in (self.mask, self.offset_label, self.offset):
+                w.setVisible(is_mask)
+            self.coeffs_label.setText("mask a_j" if is_mask else "β")
+            family = FAMILIES.get(name, {})
+            for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order"), (self.beta, "beta"),
+                           (self.mask, "coeffs"), (self.offset, "offset")):
+                w.setEnabled(key in family)
             self.local.setEnabled(name == "variational")
             self.window.setEnabled(name == "variational" and params.get("window") is not None)
             self.levels.setValue(s.levels)
@@ -146,53 +181,82 @@ class SchemePanel(QWidget):
             self.show_comb.setChecked(v["show_comb"])
             self.comb_scale.setValue(v["comb_scale"])
             self.overlay.setChecked(v["overlay_k"])
-            self.overlay.setEnabled("k" in FAMILIES[name])
+            self.overlay.setEnabled("k" in family)
             self.scalar_bar.setChecked(v["show_scalar_bar"])
         finally:
             self._sync = False
 
     # widgets -> model ---------------------------------------------------------------------------------
-    def _call(self, fn, *args, **kw):
+    def _call(self, fn, *args, what="the change", kept="", **kw) -> bool:
         if self._sync:
-            return
+            return False
         try:
             fn(*args, **kw)
         except ValueError as exc:
-            self.message.emit(str(exc))
+            self.message.emit(not_applied(what, str(exc), kept))
             self.sync()
+            return False
+        return True
+
+    def _refuse(self, field, what, exc, kept):
+        """An entry that cannot be used: said in full (banner), the field marked and left as typed."""
+        field.setStyleSheet(INVALID_STYLE)
+        self.message.emit(not_applied(what, str(exc), kept))
 
     def _family(self, _):
         key = self.family.currentData()
         if key != self.session.scheme_name:
-            params = dict(FAMILIES[key])
+            params = copy.deepcopy(FAMILIES[key])
             if "k" in params and "k" in self.session.scheme_params:
                 params["k"] = self.session.scheme_params["k"]
-            self._call(self.session.set_scheme, key, params)
+            self._call(self.session.set_scheme, key, params, what=f"the family {label(key)}")
 
     def _param(self, key, value):
-        if key in FAMILIES[self.session.scheme_name]:
-            self._call(self.session.set_param, key, value)
+        if key in FAMILIES.get(self.session.scheme_name, {}):
+            self._call(self.session.set_param, key, value, what=key)
 
     def _window(self, *_):
         if self.session.scheme_name == "variational":
-            self._call(self.session.set_param, "window", self.window.value() if self.local.isChecked() else None)
+            self._call(self.session.set_param, "window", self.window.value() if self.local.isChecked() else None,
+                       what="the window")
 
     def _beta(self):
         if self._sync or self.session.scheme_name != "implicit":
             return
+        kept = "β = " + format_numbers(self.session.scheme_params["beta"])
         try:
             beta = parse_beta(self.beta.text())
+            self.session.set_param("beta", beta)
         except ValueError as exc:
-            self.message.emit(str(exc))
+            self._refuse(self.beta, "β", exc, kept)
             return
-        self._call(self.session.set_param, "beta", beta)
+        self._accepted(self.beta)
+
+    def _accepted(self, field):
+        """A field's entry was taken (perhaps unchanged): unmark it and withdraw its refusal."""
+        if field.styleSheet():
+            field.setStyleSheet("")
+            self.message.emit("")
+
+    def _mask(self):
+        if self._sync or self.session.scheme_name != "mask":
+            return
+        old = self.session.scheme_params
+        kept = f"the mask {format_numbers(old['coeffs'])} at offset {old['offset']}"
+        try:
+            coeffs = parse_mask(self.mask.text())
+            self.session.set_scheme("mask", {"coeffs": coeffs, "offset": self.offset.value()})
+        except ValueError as exc:
+            self._refuse(self.mask, "The mask", exc, kept)
+            return
+        self._accepted(self.mask)
 
     def _view(self, **kw):
-        self._call(self.session.set_view, **kw)
+        self._call(self.session.set_view, what="the view option", **kw)
 
     def _load_example(self):
         P, closed = self._examples[self.example.currentText()]
         if self._sync:
             return
         self.example_loaded.emit()             # the window fits the new curve into the view
-        self._call(self.session.set_polygon, P, closed)
+        self._call(self.session.set_polygon, P, closed, what="the example polygon")

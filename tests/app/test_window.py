@@ -99,7 +99,7 @@ def test_save_reopen_and_corrupted_file(win, qtbot, tmp_path):
     bad.write_text('{"format": "subdivision-studio-session", "version": 1, "points": [[0, 0], [1, "a"]]}')
     before = other.session.to_dict()
     assert other.load(bad) is False
-    assert "points[1][1]" in other.status.text() and other.session.to_dict() == before
+    assert "points[1][1]" in other.viewport.banner.text() and other.session.to_dict() == before
     dispose(qtbot, other)
 
 
@@ -112,11 +112,11 @@ def test_bad_beta_shows_a_message_and_keeps_the_curve(win, qtbot):
     sp.beta.setText("1, 2, oops")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    assert "not a number" in win.status.text()
+    assert "not a number" in win.viewport.banner.text()
     sp.beta.setText("1, -2, 3")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    assert "symmetric" in win.status.text() and np.array_equal(win.results.curve.Q, Q)
+    assert "symmetric" in win.viewport.banner.text() and np.array_equal(win.results.curve.Q, Q)
 
 
 def test_regularity_runs_off_thread_and_can_be_cancelled(win, qtbot):
@@ -195,6 +195,6 @@ def test_an_exception_in_a_slot_is_reported_not_fatal(win, qtbot, capsys):
     install_excepthook(win)
     try:
         sys.excepthook(RuntimeError, RuntimeError("boom"), None)
-        assert "internal error: RuntimeError: boom" in win.status.text()
+        assert "internal error: RuntimeError: boom" in win.viewport.banner.text()
     finally:
         sys.excepthook = old

@@ -67,3 +67,60 @@ def test_a_restored_big_curve_is_fitted_into_the_view(win, qtbot, tmp_path, monk
     cx, cy, half = win.viewport.camera_state()
     lo, hi = win.results.curve.Q.min(axis=0), win.results.curve.Q.max(axis=0)
     assert lo[0] < cx < hi[0] and lo[1] < cy < hi[1] and half < 2 * (hi - lo).max()
+
+
+# 1. a refused β (Kobbelt's implicit schemes) is said in full, in a user's words ------------------------
+def _shown_in_full(win, text):
+    banner = win.viewport.banner
+    assert banner.isVisible() and banner.text() == text
+    assert banner.height() >= banner.heightForWidth(banner.width()) and banner.width() <= win.viewport.width()
+    status = win.status.text()
+    assert text not in status and status.endswith("(in full above the view)")
+
+
+def _no_api_words(text):
+    for word in ("beta", "alpha", "make(", "schemes.", "np.float64"):
+        assert word not in text
+
+
+def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
+    from tests.app.window_helpers import select
+    sp = win.scheme_panel
+    select(sp.family, "implicit")
+    settle(qtbot, win)
+    Q = win.results.curve.Q.copy()
+    sp.beta.setText("1, -2, 3")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    msg = ("β not applied: β must be symmetric (β₋ᵢ = βᵢ), got [1.0, -2.0, 3.0]. "
+           "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
+    _shown_in_full(win, msg)
+    assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()     # left as typed, marked
+    assert np.array_equal(win.results.curve.Q, Q) and win.session.scheme_params["beta"][3] == 16
+    sp.beta.setText("1, 0, -9, 16, -9, 0, oops")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    _shown_in_full(win, "β not applied: entry 7 of β ('oops') is not a number (write e.g. 3, -0.5 or 9/16). "
+                        "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
+    sp.beta.setText("1, 2, 3, 4")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    _no_api_words(win.viewport.banner.text())
+    assert "an odd number of values, at least 3, got 4 values" in win.viewport.banner.text()
+    sp.beta.setText("1, 0, -9, 16, -9, 0, 1/1")                   # a good β again: the banner goes
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    assert not win.viewport.banner.isVisible() and sp.beta.styleSheet() == ""
+
+
+def test_an_open_polygon_for_the_four_point_beta_is_explained_in_full(win, qtbot):
+    from tests.app.window_helpers import select
+    select(win.scheme_panel.family, "implicit")
+    settle(qtbot, win)
+    win.scheme_panel.closed.setChecked(False)
+    settle(qtbot, win)
+    text = win.viewport.banner.text()
+    assert text.startswith("The implicit (β) scheme: open polygons are refined only when β’s roughness measure α")
+    assert text.endswith("Refine the polygon closed, or use the family “Variational (Kobbelt E_k)” with order K.")
+    _shown_in_full(win, text)
+    _no_api_words(text)

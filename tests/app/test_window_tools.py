@@ -65,7 +65,7 @@ def test_control_points_can_be_typed_and_pasted_with_undo(win, qtbot):
                                                                np.delete(P0, 3, 0))
     table.item(2, 1).setText("abc")
     settle(qtbot, win)
-    assert "is not a number" in win.status.text() and table.item(2, 1).text() == f"{P0[2, 1]:.10g}"
+    assert "is not a number" in win.viewport.banner.text() and table.item(2, 1).text() == f"{P0[2, 1]:.10g}"
     table.setCurrentCell(6, 0)
     table.paste("1\t2\n3, 4\n5 6\n")                                  # rows 6, 7 and one more
     settle(qtbot, win)
@@ -73,7 +73,7 @@ def test_control_points_can_be_typed_and_pasted_with_undo(win, qtbot):
     assert len(P) == 9 and np.array_equal(P[6:], [[1, 2], [3, 4], [5, 6]])
     assert table.rowCount() == 9 and len(win.results.curve.Q) == 9 * 2 ** 6
     table.paste("1, two")
-    assert "line 1" in win.status.text() and len(win.session.points) == 9
+    assert "line 1" in win.viewport.banner.text() and len(win.session.points) == 9
     win.session.undo()
     win.session.undo()
     settle(qtbot, win)
