@@ -124,3 +124,109 @@ def test_an_open_polygon_for_the_four_point_beta_is_explained_in_full(win, qtbot
     assert text.endswith("Refine the polygon closed, or use the family “Variational (Kobbelt E_k)” with order K.")
     _shown_in_full(win, text)
     _no_api_words(text)
+
+
+# 5. the custom-mask family -----------------------------------------------------------------------------
+def same_closed_curve(A, B) -> bool:
+    """The same closed refined polygon up to where its numbering starts (a mask's offset shifts it)."""
+    return len(A) == len(B) and any(np.allclose(np.roll(A, r, axis=0), B, atol=1e-12) for r in range(len(A)))
+
+
+def test_custom_mask_family_refines_saves_and_restores(win, qtbot, tmp_path):
+    from subdivstudio import schemes
+    from subdivstudio.app.qt.main_window import MainWindow
+    from tests.app.window_helpers import dispose, select
+    sp = win.scheme_panel
+    select(sp.family, "mask")
+    settle(qtbot, win)
+    assert sp.mask.isVisible() and sp.offset.isVisible() and not sp.beta.isVisible()
+    assert sp.mask.text() == "1/8, 1/2, 3/4, 1/2, 1/8" and sp.offset.value() == -2
+    P = win.session.points
+    cubic = schemes.make("L", k=2).subdivide(P, levels=win.session.levels, closed=True)   # the cubic B-spline
+    assert same_closed_curve(win.results.curve.Q, cubic)
+    sp.mask.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")         # the four-point scheme (C, k = 0)
+    sp.offset.setValue(-3)
+    sp.mask.editingFinished.emit()
+    settle(qtbot, win)
+    assert win.session.scheme_name == "mask" and win.session.scheme_params["offset"] == -3
+    four = schemes.make("C", k=0).subdivide(P, levels=win.session.levels, closed=True)
+    assert same_closed_curve(win.results.curve.Q, four)
+    assert not win.viewport.banner.isVisible()
+    path = tmp_path / "mask.json"
+    assert win.save_to(path)
+    other = MainWindow(ask_on_close=False)
+    assert other.load(path)
+    settle(qtbot, other)
+    assert other.session.scheme_name == "mask" and other.scheme_panel.family.currentData() == "mask"
+    assert other.scheme_panel.mask.text() == "-1/16, 0, 9/16, 1, 9/16, 0, -1/16"
+    assert other.scheme_panel.offset.value() == -3
+    assert np.array_equal(other.results.curve.Q, win.results.curve.Q)
+    dispose(qtbot, other)
+
+
+@pytest.mark.parametrize("text,offset,said", [
+    ("1, 2, 3", -1, "its even coefficients sum to 2 and its odd ones to 4; a convergent scheme needs equal sums"),
+    ("1, x, 1", 0, "entry 2 of the mask ('x') is not a number"),
+    ("1, 1/0", 0, "entry 2 of the mask (1/0) divides by zero"),
+    ("__import__('os')", 0, "is not a number"),
+    ("1, -1", 0, "even coefficients sum to 1 and its odd ones to -1"),
+])
+def test_a_bad_mask_is_said_in_the_window_and_the_curve_is_kept(win, qtbot, text, offset, said):
+    from tests.app.window_helpers import select
+    sp = win.scheme_panel
+    select(sp.family, "mask")
+    settle(qtbot, win)
+    Q = win.results.curve.Q.copy()
+    sp.offset.setValue(offset)
+    settle(qtbot, win)
+    sp.mask.setText(text)
+    sp.mask.editingFinished.emit()
+    settle(qtbot, win)
+    banner = win.viewport.banner.text()
+    assert banner.startswith("The mask not applied: ") and said in banner
+    assert banner.endswith("The curve keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8 at offset " +
+                           str(win.session.scheme_params["offset"]) + ".")
+    assert sp.mask.text() == text and win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
+    assert same_closed_curve(win.results.curve.Q, Q)      # the same curve (an offset only renumbers it)
+
+
+def test_a_custom_mask_on_an_open_polygon_says_close_it(win, qtbot):
+    from tests.app.window_helpers import select
+    select(win.scheme_panel.family, "mask")
+    settle(qtbot, win)
+    win.scheme_panel.closed.setChecked(False)
+    settle(qtbot, win)
+    assert win.viewport.banner.text() == ("A custom mask has no rules for the ends of an open polygon: "
+                                         "close the polygon.")
+
+
+def test_every_family_can_be_chosen_without_an_error(win, qtbot):
+    from subdivstudio.app.model import FAMILIES
+    from tests.app.window_helpers import select
+    win.internal_error = ""
+    from subdivstudio.app.qt.main_window import install_excepthook
+    install_excepthook(win)
+    sp = win.scheme_panel
+    assert [sp.family.itemData(i) for i in range(sp.family.count())] == list(FAMILIES)
+    for name in FAMILIES:
+        select(sp.family, name)
+        settle(qtbot, win)
+        assert win.session.scheme_name == name and not win.internal_error
+        assert win.results.curve is not None and not win.results.stale
+
+
+def test_a_family_without_a_label_is_offered_by_its_name(qtbot, monkeypatch):
+    from subdivstudio.app.qt import scheme_panel
+    from subdivstudio.app.qt.compare import ComparePanel
+    monkeypatch.delitem(scheme_panel.LABELS, "mask")
+    monkeypatch.delitem(scheme_panel.LABELS, "DD")
+    s = Session(points=RESTORED, closed=True, scheme=("mask", {"coeffs": [1, 2, 1], "offset": -1}))
+    panel = scheme_panel.SchemePanel(s)
+    qtbot.addWidget(panel)
+    texts = {panel.family.itemData(i): panel.family.itemText(i) for i in range(panel.family.count())}
+    assert texts["mask"] == "mask" and texts["DD"] == "DD" and panel.family.currentData() == "mask"
+    assert panel.mask.text() == "1, 2, 1" and panel.offset.value() == -1
+    compare = ComparePanel()
+    qtbot.addWidget(compare)
+    offered = [compare.family.itemData(i) for i in range(compare.family.count())]
+    assert "DD" in offered and "mask" not in offered and compare.family.currentData() == "C"
