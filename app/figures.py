@@ -105,7 +105,7 @@ def glr_fig4(out):
             ax.plot(ks, vals, "o-", ms=3, color=c, label=f"τ = {tau:g}")
         ax.set_xlabel("smoothing stages k")
         ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes", fontsize=10)
-        ax.legend(fontsize=8)
+        plots.legend_clear_of_data(ax, fontsize=8)
     axs[0].set_ylabel("effective support σ(τ)")
     return _save_mpl(fig, out, "glr-fig4")
 

@@ -21,6 +21,32 @@ def _message(ax, text, width=48):
     ax.set_yticks([])
 
 
+def hidden_points(ax, legend) -> int:
+    """How many plotted points of ``ax``'s lines lie under ``legend`` (display coordinates; the figure
+    must have been laid out)."""
+    box = legend.get_window_extent()
+    count = 0
+    for line in ax.lines:
+        xy = np.c_[np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)]
+        d = line.get_transform().transform(xy[np.isfinite(xy).all(axis=1)])
+        count += int(((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)).sum())
+    return count
+
+
+def legend_clear_of_data(ax, loc="best", **kw):
+    """A legend that hides no data: at ``loc`` inside the axes (matplotlib's "best" by default) when no
+    plotted point is under it there, else outside the axes on the right (the layout makes room)."""
+    legend = ax.legend(loc=loc, **kw)
+    try:
+        ax.figure.draw_without_rendering()          # lays out the figure and places the legend
+    except (AttributeError, ValueError, RuntimeError):
+        return legend
+    if hidden_points(ax, legend):
+        legend.remove()
+        legend = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
+    return legend
+
+
 def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
     """kappa and kappa' against arc length (generalized LR paper, Figure 9, bottom rows)."""
     if curve is None:
@@ -145,7 +171,7 @@ def shrinkage(ax, curves_by_n, title=None, pending=False):
     ax.set_xlabel("smoothing stages k")
     ax.set_ylabel("|λ₁|^k")
     ax.set_ylim(0, 1.05)
-    ax.legend(fontsize=8)
+    legend_clear_of_data(ax, fontsize=8)
     if title:
         ax.set_title(title, fontsize=10)
 
@@ -215,7 +241,7 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     ax.set_xlabel("order k of E_k")
     ax.set_ylabel("Hölder exponent / smoothness")
     ax.set_xticks(k)
-    ax.legend(fontsize=7.5, loc="upper left")
+    legend_clear_of_data(ax, loc="upper left", fontsize=7.5)
     ax.grid(alpha=0.25)
 
 
@@ -245,6 +271,6 @@ def regularity_estimate(ax, est, exact=None, title=None, reference=None):
                    label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")
     ax.set_xlabel("difference order m")
     ax.set_ylabel("rate per level (log₂)")
-    ax.legend(fontsize=6.5, loc="lower right", framealpha=0.7)
+    legend_clear_of_data(ax, loc="lower right", fontsize=6.5, framealpha=0.7)
     if title:
         ax.set_title(title, fontsize=9)

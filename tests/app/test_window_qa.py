@@ -230,3 +230,38 @@ def test_a_family_without_a_label_is_offered_by_its_name(qtbot, monkeypatch):
     qtbot.addWidget(compare)
     offered = [compare.family.itemData(i) for i in range(compare.family.count())]
     assert "DD" in offered and "mask" not in offered and compare.family.currentData() == "C"
+
+
+# 3. the |λ1|^k legend hides no data ---------------------------------------------------------------------
+def _points_under_legend(ax):
+    """Data points of the axes' marker lines inside the legend's box, both in display coordinates."""
+    legend = ax.get_legend()
+    assert legend is not None
+    box = legend.get_window_extent()
+    inside = 0
+    for line in ax.lines:
+        if line.get_marker() in (None, "None", ""):
+            continue
+        d = ax.transData.transform(np.c_[line.get_xdata(), line.get_ydata()])
+        inside += int(np.sum((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)))
+    return inside
+
+
+@pytest.mark.parametrize("name,params", [("L", {"k": 4}), ("C", {"k": 4}), ("DD", {"n": 3, "k": 4})])
+def test_the_shrinkage_legend_hides_no_data(win, qtbot, name, params):
+    from subdivstudio.app.qt.figure_view import new_figure
+    win.session.set_scheme(name, params)
+    settle(qtbot, win)
+    panel = win.panels["RegularityPanel"]
+    win.docks["RegularityPanel"].raise_()
+    qtbot.waitUntil(lambda: not win.results.scheme.pending and panel.results is win.results
+                    and panel.figure is not None and not panel.runner.jobs
+                    and len(panel.figure.axes[1].lines) == 3, timeout=30000)
+    ax = panel.figure.axes[1]
+    assert ax.get_ylabel() == "|λ₁|^k" and [len(l.get_xdata()) for l in ax.lines] == [21, 21, 21]
+    assert _points_under_legend(ax) == 0
+    for size in ((2.6, 2.0), (3.0, 2.7), (4.5, 3.2)):          # other dock sizes, through the panel's own drawing
+        fig = new_figure(size, 100)
+        panel.build_from(fig, win.results, panel.snapshot())
+        fig.canvas.draw()
+        assert _points_under_legend(fig.axes[1]) == 0, size
