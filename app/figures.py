@@ -14,7 +14,7 @@ from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
 from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
-from .fileio import atomic_output, atomic_write, save_figure, save_png
+from .fileio import atomic_write, save_figure, save_png
 from .session_io import examples
 
 DPI = 150
@@ -58,23 +58,38 @@ def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
     return out
 
 
+CURVES_PX = (2400, 860)          # the PNG of Figures 2, 5, 7 (VTK); the PDF has the same proportions
+
+
+def curves_figure(family: str, data=None) -> Figure:
+    """Figures 2, 5, 7 as vector graphics (matplotlib): the data of :func:`limit_curves`."""
+    data = limit_curves(family) if data is None else data
+    fig = Figure(figsize=(CURVES_PX[0] / DPI, CURVES_PX[1] / DPI), layout="constrained")
+    axs = fig.subplots(1, len(data))
+    for ax, (P, overlays) in zip(axs, data):
+        plots.limit_curves(ax, P, overlays, OVERLAY_COLORS)
+    plots.legend_clear_of_data(axs[-1], loc="lower right", fontsize=8, frameon=False)
+    return fig
+
+
 def _curves_figure(out, family, name):
+    """The PNG as the viewport draws it (VTK), the PDF as vector paths of the same curves (matplotlib):
+    VTK's GL2PS export of an offscreen window is a raster image inside the PDF."""
     from .render import offscreen_plotter
     from .scene import Scene
     data = limit_curves(family)
-    p = offscreen_plotter((2400, 860), shape=(1, len(data)))
+    p = offscreen_plotter(CURVES_PX, shape=(1, len(data)))
     try:
         for i, (P, overlays) in enumerate(data):
             p.subplot(0, i)
             scene = Scene(p)
             res = Results(None, overlays, None, "", SchemeResult(True))
             scene.update({"show_polygon": True}, P, True, res)
-            scene.fit(np.vstack([P] + list(overlays.values())), aspect=2400 / len(data) / 860)
+            scene.fit(np.vstack([P] + list(overlays.values())), aspect=CURVES_PX[0] / len(data) / CURVES_PX[1])
         save_png(p.screenshot(None, return_img=True), out / f"{name}.png")
-        with atomic_output(out / f"{name}.pdf") as tmp:
-            p.save_graphic(str(tmp))
     finally:
         p.close()
+    save_figure(curves_figure(family, data), out / f"{name}.pdf", bbox_inches="tight")
     return [out / f"{name}.png", out / f"{name}.pdf"]
 
 

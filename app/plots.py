@@ -74,6 +74,23 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
         ax_k.set_xlabel("arc length s")
 
 
+def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon="#7a7a7a", points="#e07b00"):
+    """A control polygon and its limit curves for several k, in the paper's colours (generalized LR
+    paper, Figures 2, 5, 7): vector paths, equal aspect, no axes."""
+    def loop(X):
+        X = np.asarray(X, dtype=float)[:, :2]
+        return np.vstack([X, X[:1]]) if closed else X
+    Pc = loop(P)
+    ax.plot(Pc[:, 0], Pc[:, 1], color=polygon, lw=0.8, zorder=1)
+    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=3.5,
+            zorder=4)
+    for k, Q in sorted(curves_by_k.items()):
+        Qc = loop(Q)
+        ax.plot(Qc[:, 0], Qc[:, 1], color=colors[k], lw=1.1, zorder=2 + k / 8, label=f"k = {k}")
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+
+
 def edge_lengths(ax, curve, color="#1f4fd6", title=None):
     """Edge length against edge index (Figure 8)."""
     if curve is None:

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from subdivstudio.app import figures
+from subdivstudio.app.pipeline import OVERLAY_COLORS
 from tests.app.images import assert_matches
 
 PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
@@ -101,3 +102,41 @@ def test_panel_plots_for_kappa_and_variational():
     rows = kobbelt_conjecture.conjecture_table(6, verify=False)
     plots.kobbelt_conjecture(ax2, rows, highlight=5)
     assert "disproved by the cycle bound" in ax2.get_title()
+
+
+def pdf_content(path):
+    """(raw bytes, the operators of every content stream): each stream zlib-decompressed as the PDF
+    says (FlateDecode), the tokens counted."""
+    import re
+    import zlib
+    raw = path.read_bytes()
+    ops = {}
+    for m in re.finditer(rb"<<(.*?)>>\s*stream\r?\n(.*?)\r?\nendstream", raw, re.S):
+        body = zlib.decompress(m.group(2)) if b"/FlateDecode" in m.group(1) else m.group(2)
+        for tok in body.split():
+            ops[tok] = ops.get(tok, 0) + 1
+    return raw, ops
+
+
+@pytest.mark.parametrize("name", ["glr-fig2", "glr-fig5", "glr-fig7"])
+def test_curve_figures_are_vector_pdfs(figdir, name):
+    """Figures 2, 5, 7 in PDF are vector paths (VTK's export was one full-page raster image)."""
+    import re
+    raw, ops = pdf_content(figdir / f"{name}.pdf")
+    assert re.search(rb"/Subtype\s*/Image", raw) is None               # no image XObject at all
+    assert ops.get(b"S", 0) >= 3 * (1 + 4)                              # 3 polygons and 4 curves each, stroked
+    assert ops.get(b"m", 0) >= 15 and ops.get(b"l", 0) >= 1000          # ... as paths of many segments
+    assert (figdir / f"{name}.pdf").stat().st_size < 200_000            # (the raster was 6 MB)
+
+
+def test_curve_figure_draws_the_limit_curves():
+    data = figures.limit_curves("C")
+    fig = figures.curves_figure("C", data)
+    for ax, (P, overlays) in zip(fig.axes, data):
+        lines = ax.lines
+        assert np.allclose(np.c_[lines[0].get_xdata(), lines[0].get_ydata()], np.vstack([P, P[:1]]))
+        for line, k in zip(lines[2:], sorted(overlays)):
+            Q = overlays[k]
+            assert line.get_label() == f"k = {k}" and line.get_color() == OVERLAY_COLORS[k]
+            assert np.array_equal(np.c_[line.get_xdata(), line.get_ydata()], np.vstack([Q, Q[:1]]))
+        assert ax.get_aspect() == 1.0
