@@ -66,7 +66,7 @@ def in_words(message: str, capital: bool = True) -> str:
 def not_applied(what: str, message: str, kept: str = "") -> str:
     """Why an edit in the scheme panel was refused, and what the curve shows instead."""
     tail = f" The curve keeps {kept}." if kept else " The curve keeps the previous setting."
-    return f"{what} not applied: {in_words(message, capital=False)}{tail}"
+    return f"{what} was not applied: {in_words(message, capital=False)}{tail}"
 
 
 def explain(session, message: str) -> str:
@@ -83,7 +83,7 @@ def explain(session, message: str) -> str:
     return in_words(_API.sub(lambda m: "the " + scheme_words(name, params), message))
 
 
-def short(message: str, limit: int = 60) -> str:
+def short(message: str, limit: int = 44) -> str:
     """The start of a message for the status bar, which points to the banner that says it in full."""
     first = message.split(". ")[0].rstrip(".")
     if len(first) > limit:

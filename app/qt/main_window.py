@@ -219,8 +219,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         # a failure is said in full in the banner over the viewport; the status bar only points to it
         banner = error or (res.error if res is not None and res.stale else "")
         self.viewport.set_banner(banner)
-        if error:
-            text += f" · ⚠ {short(error)}"
+        if error:                                   # first: what a narrow status bar cuts is the rest
+            text = f"⚠ {short(error)} · {text}"
             self.status.setStyleSheet("color: #b00020")
         else:
             self.status.setStyleSheet("")

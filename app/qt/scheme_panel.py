@@ -64,11 +64,10 @@ class SchemePanel(QWidget):
         self.beta.setPlaceholderText("1, 0, -9, 16, -9, 0, 1")
         self.mask = QLineEdit()
         self.mask.setPlaceholderText(MASK_EXAMPLE)
-        self.offset = QSpinBox(minimum=-4096, maximum=4096)
-        self.offset_label = QLabel("offset")
+        self.offset = QSpinBox(minimum=-4096, maximum=4096, prefix="offset ")
         crow = QHBoxLayout()           # one row: β, or (custom mask) its coefficients and offset
         crow.setContentsMargins(0, 0, 0, 0)
-        for w in (self.beta, self.mask, self.offset_label, self.offset):
+        for w in (self.beta, self.mask, self.offset):
             crow.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
         self.coeffs_label = QLabel("β")
         self.levels = QSpinBox(minimum=0, maximum=14)   # > 1M points are computed off the GUI thread
@@ -165,8 +164,10 @@ class SchemePanel(QWidget):
                 w.setStyleSheet("")
             is_mask = name == "mask"
             self.beta.setVisible(not is_mask)
-            for w in (self.mask, self.offset_label, self.offset):
+            for w in (self.mask, self.offset):
                 w.setVisible(is_mask)
+            for w in (self.beta, self.mask):
+                w.setCursorPosition(0)             # the start of a long list in view
             self.coeffs_label.setText("mask a_j" if is_mask else "β")
             family = FAMILIES.get(name, {})
             for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order"), (self.beta, "beta"),

@@ -1,11 +1,13 @@
 """Screenshots of the studio's tools for docs/ (run under a display: ``xvfb-run -a python -m
-tests.app.make_screenshots``); look at them before committing."""
+tests.app.make_screenshots [NAME.png ...]``, names: only those); look at them before committing."""
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
+ONLY = set(sys.argv[1:])
 
 
 def pump(app, win, seconds=0.6):
@@ -22,6 +24,8 @@ def pump(app, win, seconds=0.6):
 
 def save(widget, name, width, indexed=True):
     from qtpy.QtCore import Qt
+    if ONLY and name not in ONLY:
+        return
     img = widget.grab().toImage() if not hasattr(widget, "grab_window") else widget.grab_window().toImage()
     img = img.scaledToWidth(width, Qt.SmoothTransformation)
     if indexed:                            # small files for flat widgets; full colour where colour maps show
@@ -66,7 +70,26 @@ def main():
     win.session.set_points(win.session.points[:2])
     pump(app, win, 1.0)
     save(win.viewport, "failure-banner.png", 600)
+    win.session.undo()
+    custom_mask(app, win)
     win.close()
+
+
+def custom_mask(app, win):
+    """The custom-mask family (the four-point scheme by its mask), then a mask the engine refuses."""
+    sp = win.scheme_panel
+    win.docks["Scheme"].raise_()
+    sp.family.setCurrentIndex(sp.family.findData("mask"))
+    pump(app, win, 0.5)
+    sp.mask.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")
+    sp.offset.setValue(-3)
+    sp.mask.editingFinished.emit()
+    pump(app, win, 1.5)
+    save(win.docks["Scheme"], "tool-custom-mask.png", 420)
+    sp.mask.setText("1, 2, 3")
+    sp.mask.editingFinished.emit()
+    pump(app, win, 0.8)
+    save(win, "mask-refused.png", 1100, indexed=False)
 
 
 if __name__ == "__main__":

@@ -75,7 +75,7 @@ def _shown_in_full(win, text):
     assert banner.isVisible() and banner.text() == text
     assert banner.height() >= banner.heightForWidth(banner.width()) and banner.width() <= win.viewport.width()
     status = win.status.text()
-    assert text not in status and status.endswith("(in full above the view)")
+    assert text not in status and status.startswith("⚠ ") and "(in full above the view) · " in status
 
 
 def _no_api_words(text):
@@ -92,7 +92,7 @@ def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
     sp.beta.setText("1, -2, 3")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    msg = ("β not applied: β must be symmetric (β₋ᵢ = βᵢ), got [1.0, -2.0, 3.0]. "
+    msg = ("β was not applied: β must be symmetric (β₋ᵢ = βᵢ), got [1.0, -2.0, 3.0]. "
            "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
     _shown_in_full(win, msg)
     assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()     # left as typed, marked
@@ -100,7 +100,7 @@ def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
     sp.beta.setText("1, 0, -9, 16, -9, 0, oops")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    _shown_in_full(win, "β not applied: entry 7 of β ('oops') is not a number (write e.g. 3, -0.5 or 9/16). "
+    _shown_in_full(win, "β was not applied: entry 7 of β ('oops') is not a number (write e.g. 3, -0.5 or 9/16). "
                         "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
     sp.beta.setText("1, 2, 3, 4")
     sp.beta.editingFinished.emit()
@@ -183,7 +183,7 @@ def test_a_bad_mask_is_said_in_the_window_and_the_curve_is_kept(win, qtbot, text
     sp.mask.editingFinished.emit()
     settle(qtbot, win)
     banner = win.viewport.banner.text()
-    assert banner.startswith("The mask not applied: ") and said in banner
+    assert banner.startswith("The mask was not applied: ") and said in banner
     assert banner.endswith("The curve keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8 at offset " +
                            str(win.session.scheme_params["offset"]) + ".")
     assert sp.mask.text() == text and win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
