@@ -116,6 +116,36 @@ def scenario(win, hb, label, setup, drag_moves=40):
     return stall, stall_drag, frames
 
 
+def composition_floor(app, size) -> float:
+    """Median ms from ``update()`` of an empty QOpenGLWidget filling a window of ``size`` to its painted
+    frame: what Qt's OpenGL composition of such a window costs on this display whatever is drawn (the
+    studio's viewport is a QOpenGLWidget, pyvistaqt's, so every frame pays it)."""
+    from qtpy.QtWidgets import QMainWindow, QOpenGLWidget
+
+    class Empty(QOpenGLWidget):
+        painted = 0
+
+        def paintGL(self):
+            Empty.painted += 1
+
+    win, gl = QMainWindow(), Empty()
+    win.setCentralWidget(gl)
+    win.resize(size)
+    win.show()
+    Heartbeat(app).run(seconds=0.5)
+    times = []
+    for _ in range(30):
+        t0, n0 = time.perf_counter(), Empty.painted
+        gl.update()
+        while Empty.painted == n0 and time.perf_counter() - t0 < 2:
+            app.processEvents()
+        app.processEvents()
+        times.append((time.perf_counter() - t0) * 1000)
+        Heartbeat(app).run(seconds=0.02)
+    win.close()
+    return statistics.median(times)
+
+
 def main():
     if not os.environ.get("DISPLAY"):
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
@@ -146,8 +176,11 @@ def main():
              lambda w: w.session.set_points(ring(64)), drag_moves=25)
     scenario(win, hb, "64 points, 14 levels, overlay k",
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
+    size = win.size()
     win.runner.wait(30000)
     win.close()
+    print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
+          f"{composition_floor(app, size):.1f} ms a frame (a floor under every drag frame on this display)")
 
 
 if __name__ == "__main__":
