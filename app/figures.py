@@ -2,7 +2,9 @@
 drawing code (app.plots), the curves the viewport's scene (app.scene)."""
 from __future__ import annotations
 
+import copy
 import csv
+import functools
 import io
 import json
 from pathlib import Path
@@ -233,8 +235,19 @@ def glr_table1(out):
     return _write_table(out, "glr-table1", rows, cols)
 
 
+@functools.lru_cache(maxsize=1)
+def _kobbelt_rows() -> tuple:
+    """The default rows of Kobbelt's Table 1 (6 s of exact arithmetic), computed once per process for
+    the table and the conjecture figure."""
+    return tuple(tables.kobbelt_table1())
+
+
+def kobbelt_rows() -> list[dict]:
+    return copy.deepcopy(list(_kobbelt_rows()))
+
+
 def kobbelt_table1(out):
-    rows = tables.kobbelt_table1()
+    rows = kobbelt_rows()
     cols = ["k", "paper_steps", "paper_class", "class", "paper_sharp", "conjectured", "lower", "upper",
             "width", "cycle_bound", "verdict", "certificate"]
     digits = {"lower": "{:.10f}", "upper": "{:.10f}", "width": "{:.1e}", "cycle_bound": "{:.6f}"}
@@ -244,7 +257,7 @@ def kobbelt_table1(out):
 
 def kobbelt_conjecture(out):
     """Kobbelt's C^(2k-2) conjecture against the exponents, the cycle bound and his Table 1."""
-    rows = tables.kobbelt_table1()
+    rows = kobbelt_rows()
     fig = Figure(figsize=(9, 5.2), layout="constrained")
     ax = fig.subplots()
     plots.kobbelt_conjecture(ax, rows)

@@ -177,15 +177,27 @@ class SchemePanel(QWidget):
             self.window.setEnabled(name == "variational" and params.get("window") is not None)
             self.levels.setValue(s.levels)
             self.closed.setChecked(s.closed)
-            v = s.view
-            self.show_polygon.setChecked(v["show_polygon"])
-            self.show_comb.setChecked(v["show_comb"])
-            self.comb_scale.setValue(v["comb_scale"])
-            self.overlay.setChecked(v["overlay_k"])
-            self.overlay.setEnabled("k" in family)
-            self.scalar_bar.setChecked(v["show_scalar_bar"])
+            self._sync_view(family)
         finally:
             self._sync = False
+
+    def sync_view(self):
+        """The view options from the model only (a view change made elsewhere, e.g. by a script): a β or
+        mask typed but refused stays as typed."""
+        was, self._sync = self._sync, True
+        try:
+            self._sync_view(FAMILIES.get(self.session.scheme_name, {}))
+        finally:
+            self._sync = was
+
+    def _sync_view(self, family):
+        v = self.session.view
+        self.show_polygon.setChecked(v["show_polygon"])
+        self.show_comb.setChecked(v["show_comb"])
+        self.comb_scale.setValue(v["comb_scale"])
+        self.overlay.setChecked(v["overlay_k"])
+        self.overlay.setEnabled("k" in family)
+        self.scalar_bar.setChecked(v["show_scalar_bar"])
 
     # widgets -> model ---------------------------------------------------------------------------------
     def _call(self, fn, *args, what="the change", kept="", **kw) -> bool:

@@ -154,6 +154,8 @@ class UpdatesMixin:
                     if kind == "points" and name in ("BasisPanel", "RegularityPanel"):
                         continue
                     panel.draw(res)
+            if kind == "view":
+                self.scheme_panel.sync_view()
             if kind == "all":
                 self.scheme_panel.sync()
                 self.start_scheme_analysis()

@@ -265,3 +265,22 @@ def test_the_shrinkage_legend_hides_no_data(win, qtbot, name, params):
         panel.build_from(fig, win.results, panel.snapshot())
         fig.canvas.draw()
         assert _points_under_legend(fig.axes[1]) == 0, size
+
+
+def test_view_options_changed_by_a_script_show_in_the_panel_and_keep_a_refused_beta(win, qtbot):
+    """The scheme panel follows the model: a view change made through ``session.set_view`` (a user's
+    script, the console) ticks its check boxes, and leaves a β the engine refused as typed."""
+    from tests.app.window_helpers import select
+    sp = win.scheme_panel
+    select(sp.family, "implicit")
+    settle(qtbot, win)
+    sp.beta.setText("1, -2, 3")
+    sp.beta.editingFinished.emit()
+    settle(qtbot, win)
+    assert not sp.overlay.isChecked() and sp.show_polygon.isChecked()
+    win.session.set_view(overlay_k=True, show_polygon=False, comb_scale=0.55)
+    settle(qtbot, win)
+    assert sp.overlay.isChecked() and not sp.show_polygon.isChecked() and sp.comb_scale.value() == 0.55
+    assert win.session.view["overlay_k"] and not win.session.view["show_polygon"]   # no echo back
+    assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()
+    assert win.session.scheme_params["beta"][3] == 16
