@@ -85,9 +85,35 @@ def report(rows, loaded: bool) -> None:
     print("goals: " + "; ".join(goals))
 
 
+def machine() -> str:
+    """The CPU (model name, family/model, vector extensions) and the library versions."""
+    import platform
+    import scipy
+    try:
+        import numba
+        jit_version = numba.__version__
+    except ImportError:
+        jit_version = "not installed"
+    info = {}
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                info.setdefault(key.strip(), value.strip())
+    except OSError:
+        pass
+    flags = info.get("flags", "").split()
+    vector = "AVX-512" if "avx512f" in flags else ("AVX2" if "avx2" in flags else "no AVX2")
+    cpu = (f"{info.get('model name', platform.processor() or platform.machine())} (family "
+           f"{info.get('cpu family', '?')}, model {info.get('model', '?')}, {vector})")
+    return (f"{cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, numpy {np.__version__}, "
+            f"scipy {scipy.__version__}, numba {jit_version}")
+
+
 def run() -> None:
     st = kernels.warm_up()
     P = control_polygon()
+    print(machine())
     print(f"closed {N0}-gon, {LEVELS} levels, k = {K}: {N0 * 2 ** LEVELS:,} output points; kernels {st['linear']}"
           f" / {st['kappa']}, one thread; medians of interleaved rounds")
     for loaded in (False, True):
