@@ -1,5 +1,12 @@
 """Autosave of unsaved work, so a crash loses at most the last interval; offered back at the next start.
 
+Each studio process writes its own file, ``autosave-<pid>-<token>.json``, and holds an advisory lock
+(``flock``) on ``autosave-<pid>-<token>.lock`` from its first autosave until it exits; the system drops the
+lock when the process dies, however it dies.  So a studio offers back only the work of studios that are
+gone (their lock is free), never that of one still running beside it, and its clean exit removes only
+its own file.  An autosave it offers is claimed (its lock taken) until restored or declined, so two
+studios starting together cannot both restore it.  ``autosave.json`` of earlier versions is offered too.
+
 A user's autosave is never deleted because it cannot be read: an unreadable one (bad JSON, failed
 validation) is moved aside to ``autosave.json.unreadable-<time>`` next to it, one written by a newer
 version of the studio to ``autosave.json.version-<v>-<time>`` (kept for that version, and safe from this
@@ -9,13 +16,22 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import time
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:                       # no advisory locks (Windows): every other file counts as left over
+    fcntl = None
 
 from .fileio import MAX_SESSION_BYTES, ReadError, atomic_write, read_limited
 from .session_io import VERSION, SessionError, parse_session, session_json
 
 _problem = ""
+_ID = f"{os.getpid()}-{secrets.token_hex(4)}"
+_locks: dict = {}                         # lock path -> open file holding its flock (ours and claimed ones)
+_claimed: Path | None = None              # the left-over autosave read() returned, locked until resolved
 
 
 def folder() -> Path:
@@ -27,7 +43,59 @@ def folder() -> Path:
 
 
 def path() -> Path:
-    return folder() / "autosave.json"
+    """This process's autosave file."""
+    return folder() / f"autosave-{_ID}.json"
+
+
+def _lock_of(p: Path) -> Path:
+    return p.with_suffix(".lock")
+
+
+def _take(lock: Path) -> bool:
+    """Lock ``lock`` for this process (kept until :func:`_drop`); False if another process holds it."""
+    if lock in _locks:
+        return True
+    if fcntl is None:
+        return True
+    try:
+        f = open(lock, "a+b")
+    except OSError:
+        return True                       # a folder we cannot lock in: no way to tell, offer it
+    try:
+        fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        return False
+    _locks[lock] = f
+    return True
+
+
+def _drop(lock: Path, remove: bool) -> None:
+    f = _locks.pop(lock, None)
+    if remove:
+        try:
+            lock.unlink()
+        except OSError:
+            pass
+    if f is not None:
+        f.close()
+
+
+def _candidates() -> list[Path]:
+    """Autosave files in the folder: this process's own first, then the others, newest first."""
+    try:
+        files = [p for p in folder().glob("autosave*.json") if p.is_file()]
+    except OSError:
+        return []
+    own = path()
+    others = sorted((p for p in files if p != own), key=lambda p: p.stat().st_mtime, reverse=True)
+    return ([own] if own in files else []) + others
+
+
+def _claim(p: Path) -> bool:
+    """Whether ``p`` may be offered: ours, an earlier version's ``autosave.json``, or one whose studio is
+    gone (then its lock is taken, so no other studio offers it meanwhile)."""
+    return p == path() or p.name == "autosave.json" or _take(_lock_of(p))
 
 
 def problem() -> str:
@@ -38,6 +106,7 @@ def problem() -> str:
 def write(state: dict, source: str | None = None) -> Path:
     p = path()
     p.parent.mkdir(parents=True, exist_ok=True)
+    _take(_lock_of(p))
     d = json.loads(session_json(state))
     d["autosave"] = {"time": time.time(), "source": source}
     atomic_write(p, json.dumps(d, indent=1, allow_nan=False), verify=lambda b: parse_session(b, p))
@@ -74,12 +143,26 @@ def move_aside(p: Path, tag: str = "unreadable") -> Path:
 
 
 def read():
-    """(state, info) of a valid autosave, or None; see :func:`problem` for why a file was not used."""
-    global _problem
+    """(state, info) of the newest valid autosave of a studio that is gone (or this process's own), or
+    None; see :func:`problem` for why a file was not used.  The file stays claimed until :func:`resolve`
+    or :func:`clear`."""
+    global _problem, _claimed
     _problem = ""
-    p = path()
-    if not p.exists():
-        return None
+    _release_claim()
+    for p in _candidates():
+        if not _claim(p):
+            continue                      # a studio running beside this one
+        found = _read_one(p)
+        if found is not None:
+            _claimed = p
+            return found
+        if p != path() and p.name != "autosave.json":
+            _drop(_lock_of(p), remove=False)
+    return None
+
+
+def _read_one(p: Path):
+    global _problem
     try:
         data = read_limited(p, MAX_SESSION_BYTES, "autosave file")
         state = parse_session(data, p)
@@ -102,9 +185,43 @@ def read():
         return None
 
 
+def _release_claim() -> None:
+    global _claimed
+    if _claimed is not None and _claimed != path():
+        _drop(_lock_of(_claimed), remove=False)
+    _claimed = None
+
+
+def resolve() -> None:
+    """The claimed autosave was restored (and this process autosaved it as its own) or declined:
+    remove it and its lock."""
+    global _claimed
+    p, _claimed = _claimed, None
+    if p is None or p == path():
+        return
+    try:
+        p.unlink()
+    except OSError:
+        pass
+    _drop(_lock_of(p), remove=True)
+
+
 def clear() -> None:
-    """Remove the autosave (after the work was saved or deliberately discarded)."""
+    """Remove this process's autosave and a claimed one (after the work was saved or deliberately
+    discarded); other studios' autosaves stay."""
+    resolve()
     try:
         path().unlink()
     except OSError:
         pass
+
+
+def release() -> None:
+    """At a clean exit: give up this process's lock (and its file, which :func:`clear` removed if the
+    work was saved or discarded)."""
+    _release_claim()
+    lock = _lock_of(path())
+    if not path().exists():
+        _drop(lock, remove=True)
+    else:
+        _drop(lock, remove=False)

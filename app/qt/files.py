@@ -166,13 +166,16 @@ class FilesMixin:
             self._action(self.recent_menu, p, lambda _=False, q=p: self.confirm_discard() and self.load(q))
 
     # autosave -----------------------------------------------------------------------------------------
-    def autosave_now(self):
-        """Write unsaved work to the autosave file (atomic); nothing when the session is saved."""
+    def autosave_now(self) -> bool:
+        """Write unsaved work to this studio's autosave file (atomic); nothing when the session is saved.
+        False if the write failed (said in the window)."""
         if self.session.dirty:
             try:
                 autosave.write(self.session.to_dict(), str(self.session.path) if self.session.path else None)
             except OSError as exc:
                 self.show_error(f"autosave failed: {exc.strerror or exc}")
+                return False
+        return True
 
     def offer_restore(self, ask=True) -> bool:
         """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""
@@ -186,9 +189,11 @@ class FilesMixin:
         if ask and QMessageBox.question(self, "Restore unsaved work?",
                                         f"Subdivision Studio did not close cleanly. Restore the work "
                                         f"autosaved at {when}?") != QMessageBox.Yes:
-            autosave.clear()
+            autosave.resolve()                          # declined: that file goes (this studio's stays)
             return False
         self._replace_session(state, Path(info["source"]) if info.get("source") else None, dirty=True)
+        if self.autosave_now():                         # now this studio's own autosave ...
+            autosave.resolve()                          # ... so the one restored can go
         self._show_new_session()
         self._status(f"restored the work autosaved at {when}")
         return True

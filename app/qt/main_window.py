@@ -244,6 +244,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.save_layout()
         if self.ask_on_close:
             autosave.clear()            # a clean exit (the user chose to save or discard)
+            autosave.release()
         try:
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):

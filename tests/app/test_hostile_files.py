@@ -266,7 +266,7 @@ def test_unreadable_autosave_is_moved_aside_and_said_where():
     p = autosave.path()
     p.write_text(session_text(levels=99))                       # fails validation
     assert autosave.read() is None
-    aside = list(p.parent.glob("autosave.json.unreadable-*"))
+    aside = list(p.parent.glob(f"{p.name}.unreadable-*"))
     assert len(aside) == 1 and json.loads(aside[0].read_text())["levels"] == 99
     assert str(aside[0]) in autosave.problem() and "levels" in autosave.problem()
     assert not p.exists()
@@ -278,7 +278,7 @@ def test_autosave_from_a_newer_version_is_kept():
     text = session_text(version=session_io.VERSION + 1, future_field={"x": 1})
     p.write_text(text)
     assert autosave.read() is None
-    kept = list(p.parent.glob(f"autosave.json.version-{session_io.VERSION + 1}-*"))
+    kept = list(p.parent.glob(f"{p.name}.version-{session_io.VERSION + 1}-*"))
     assert len(kept) == 1 and kept[0].read_text() == text
     assert str(kept[0]) in autosave.problem() and "newer version" in autosave.problem()
     autosave.write(GOOD)                                        # this version's autosave leaves it alone
