@@ -148,7 +148,7 @@ def smoothing_ratios(P, smoother, stages: int, progress=None, cancel=None) -> np
 
     ``smoother`` is a scheme of the generalized LR family or its smoothing operator."""
     S = getattr(smoother, "S", smoother)
-    F = _as_points(P)
+    F, _ = normalise(_as_points(P))          # c/sqrt(a) is scale-free; the smoothing squares overflow at 1e155
     if F.shape[1] != 2:
         raise ValueError("c/sqrt(a) needs a planar (n, 2) polygon")
     out = np.empty(stages + 1)

@@ -171,6 +171,24 @@ def scheme_analysis(s) -> SchemeResult:
     return out
 
 
+#: coordinates the viewport can draw: VTK's camera and clipping arithmetic squares distances, so sizes
+#: and positions must stay within 1e+-150 (the engine itself works from 1e-300 to 1e300)
+DRAWABLE = (1e-150, 1e150)
+
+
+def check_drawable(P) -> None:
+    """ValueError when the points' size or position is outside what the viewport can draw correctly."""
+    P = np.asarray(P, dtype=float)
+    if P.size == 0:
+        return
+    top = float(np.abs(P).max())
+    extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
+    if top > DRAWABLE[1] or (0 < extent < DRAWABLE[0]):
+        raise ValueError(f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "
+                         f"it draws coordinates up to {DRAWABLE[1]:g} and sizes from {DRAWABLE[0]:g} "
+                         "(scale the points; the engine and `subdiv refine` work from 1e-300 to 1e300)")
+
+
 class Pipeline:
     """Computes :class:`Results` for a session, reusing what did not change."""
 
@@ -248,6 +266,10 @@ class Pipeline:
                 sres = SchemeResult(s.linear, reason="computing…", pending=True)
         else:
             sres = self._scheme
+        try:
+            check_drawable(P)     # the studio says so, as `subdiv render` does, instead of a blank viewport
+        except ValueError as exc:
+            return self._failed(str(exc), t0, sres)
         ckey = self.curve_key(session)
         if ckey != self._curve_key:
             try:

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .model import Session
-from .pipeline import Pipeline
+from .pipeline import DRAWABLE, Pipeline, check_drawable  # noqa: F401 - DRAWABLE: re-exported
 
 
 def session_from_state(state: dict) -> Session:
@@ -45,24 +45,6 @@ def check_size(size) -> tuple[int, int]:
         raise ValueError(f"the image size {w}x{h} needs about {w * h * BYTES_PER_PIXEL / 2**20:.0f} MiB, over "
                          f"the limit ({MAX_PIXELS:,} pixels, memory budget {memory_budget() / 2**20:.0f} MiB)")
     return w, h
-
-
-#: coordinates the viewport can draw: VTK's camera and clipping arithmetic squares distances, so sizes
-#: and positions must stay within 1e+-150 (the engine itself works from 1e-300 to 1e300)
-DRAWABLE = (1e-150, 1e150)
-
-
-def check_drawable(P) -> None:
-    """ValueError when the points' size or position is outside what the viewport can draw correctly."""
-    P = np.asarray(P, dtype=float)
-    if P.size == 0:
-        return
-    top = float(np.abs(P).max())
-    extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
-    if top > DRAWABLE[1] or (0 < extent < DRAWABLE[0]):
-        raise ValueError(f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "
-                         f"it draws coordinates up to {DRAWABLE[1]:g} and sizes from {DRAWABLE[0]:g} "
-                         "(scale the points; the engine and `subdiv refine` work from 1e-300 to 1e300)")
 
 
 def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
