@@ -117,6 +117,8 @@ def cmd_refine(a) -> int:
         return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
+    if to_stdout and sys.stdout is None:         # started with stdout closed (>&-)
+        return _fail("standard output is closed; give -o FILE instead of -")
     if not to_stdout:
         check_target(a.output)                    # before any work: a folder, /dev/full, no folder ...
     P = read_points_csv(a.input)

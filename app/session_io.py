@@ -199,6 +199,8 @@ def read_points_csv(path) -> np.ndarray:
     from subdivstudio.schemes import memory_budget
     try:
         if str(path) == "-":                   # standard input, with the same size limit
+            if sys.stdin is None:              # started with stdin closed (<&-)
+                raise ReadError("standard input is closed; give a points CSV file instead of -")
             data = sys.stdin.buffer.read(MAX_CSV_BYTES + 1)
             if len(data) > MAX_CSV_BYTES:
                 raise ReadError(f"standard input: over the limit of {MAX_CSV_BYTES:,} bytes for a points CSV file")

@@ -149,9 +149,11 @@ def denormalise(Q: np.ndarray, e: int, scheme: str) -> np.ndarray:
     with np.errstate(over="ignore", under="ignore"):
         R = np.ldexp(Q, e, out=Q) if own else np.ldexp(Q, e)     # in place: no second output-sized array
     if not np.all(np.isfinite(R)):
-        mag = np.log10(float(np.abs(Q).max())) + e * np.log10(2.0)
-        raise ValueError(f"{scheme}: the refined curve leaves the float64 range (coordinates near "
-                         f"1e{mag:.0f}); scale the points down")
+        top = float(np.abs(Q).max())      # inf when Q was scaled in place (it owns its data)
+        mag = np.log10(top) + e * np.log10(2.0) if np.isfinite(top) and top > 0 else np.inf
+        near = f"near 1e{mag:.0f}" if np.isfinite(mag) else "beyond 1.8e308, the largest float64"
+        raise ValueError(f"{scheme}: the refined curve leaves the float64 range (coordinates {near}); "
+                         "scale the points down")
     return R
 
 
