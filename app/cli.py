@@ -206,13 +206,18 @@ def cmd_figures(a) -> int:
 TIME_BUDGET = 120.0
 
 
+def time_budget() -> float:
+    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, else TIME_BUDGET)."""
+    try:
+        return float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
+    except ValueError:
+        return TIME_BUDGET
+
+
 def _deadline(what: str):
     """A cancel callback that stops an analysis with a clear message once the time budget is spent."""
     import time
-    try:
-        budget = float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
-    except ValueError:
-        budget = TIME_BUDGET
+    budget = time_budget()
     end = time.monotonic() + budget
 
     def cancel():

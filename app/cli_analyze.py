@@ -9,7 +9,10 @@ import csv
 import io
 import json
 import math
+import signal
 import sys
+import threading
+from contextlib import contextmanager
 from fractions import Fraction
 
 HANDLED = ("kobbelt-table1", "mask", "estimate", "certify")
@@ -131,6 +134,29 @@ def estimate_report(a, params) -> int:
     return 0
 
 
+@contextmanager
+def _alarm(what: str):
+    """The time budget for analyses without cancel points (certify's exact arithmetic ran for minutes,
+    C k = 8: 160 s, whatever SUBDIV_TIME_BUDGET said): SIGALRM raises TimeoutError in the main thread."""
+    from .cli import time_budget
+    budget = time_budget()
+    if not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread() \
+            or not 0 < budget < 1e9:
+        yield
+        return
+
+    def expired(signum, frame):
+        raise TimeoutError(f"{what} did not finish within the time budget of {budget:g} s "
+                           "(SUBDIV_TIME_BUDGET); try a shorter scheme")
+    old = signal.signal(signal.SIGALRM, expired)
+    signal.setitimer(signal.ITIMER_REAL, budget)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
 def certify_report(a, params) -> int:
     """Exact-arithmetic Hölder intervals (analysis.certificates), e.g. --scheme C --k 0 1 2 3 4."""
     from subdivstudio import schemes
@@ -138,7 +164,8 @@ def certify_report(a, params) -> int:
     rows = []
     for k in a.k:
         s = schemes.make(a.scheme, **params(a, k))
-        rows.append({"scheme": s.name, "params": s.params, **certificates.certify(s).as_dict()})
+        with _alarm(f"certify of {s!r}"):
+            rows.append({"scheme": s.name, "params": s.params, **certificates.certify(s).as_dict()})
     if a.json:
         print(dumps(rows))
     else:
