@@ -117,6 +117,8 @@ def cmd_refine(a) -> int:
         return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
+    if to_stdout and sys.stdout is None:         # started with stdout closed (>&-)
+        return _fail("standard output is closed; give -o FILE instead of -")
     if not to_stdout:
         check_target(a.output)                    # before any work: a folder, /dev/full, no folder ...
     P = read_points_csv(a.input)
@@ -204,13 +206,18 @@ def cmd_figures(a) -> int:
 TIME_BUDGET = 120.0
 
 
+def time_budget() -> float:
+    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, else TIME_BUDGET)."""
+    try:
+        return float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
+    except ValueError:
+        return TIME_BUDGET
+
+
 def _deadline(what: str):
     """A cancel callback that stops an analysis with a clear message once the time budget is spent."""
     import time
-    try:
-        budget = float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
-    except ValueError:
-        budget = TIME_BUDGET
+    budget = time_budget()
     end = time.monotonic() + budget
 
     def cancel():
