@@ -23,6 +23,24 @@ MESSAGE = ("Subdivision Studio\n\nPreparing the fast kernels for this machine\n"
 CHILD = [sys.executable, "-m", "subdivstudio.schemes.prepare"]
 
 
+def notice(cache) -> str:
+    """The line said on stderr before compiling: once per version, or at every start when there is no
+    cache to keep the kernels in (or it cannot be written)."""
+    if cache is not None and _writable(cache):
+        return "subdiv: preparing the fast kernels for this machine (first start of this version only; 5-40 s)\n"
+    where = "is off (SUBDIV_KERNEL_CACHE)" if cache is None else f"cannot be written ({cache})"
+    return (f"subdiv: preparing the fast kernels for this machine (5-40 s); the kernel cache {where}, so this "
+            f"happens at every start: set SUBDIV_KERNEL_CACHE to a writable folder to keep them\n")
+
+
+def _writable(cache) -> bool:
+    """Whether the cache folder exists writable or can be made (its nearest existing parent is writable)."""
+    p = cache
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return os.access(p, os.W_OK)
+
+
 def splash(app) -> QSplashScreen:
     pm = QPixmap(460, 150)
     pm.fill(QColor(app.palette().window().color()))
@@ -42,8 +60,7 @@ def prepare_kernels(app, command=None, timeout: float = 300.0) -> dict:
         st = kernels.warm_up()
         kernels.freeze()
         return st
-    sys.stderr.write("subdiv: preparing the fast kernels for this machine (first start of this version "
-                     "only; 5-40 s)\n")
+    sys.stderr.write(notice(kernels.cache_dir()))
     sp = splash(app)
     t0 = time.monotonic()
     try:

@@ -75,3 +75,14 @@ def test_old_cache_directories_are_pruned(monkeypatch, tmp_path):
     assert removed == [old]
     assert not old.exists() and recent.exists() and foreign.exists() and current.exists()
     assert current.stat().st_mtime > time.time() - 60                    # used now: touched
+
+
+def test_the_notice_says_when_the_kernels_will_be_compiled_at_every_start(tmp_path, monkeypatch):
+    from subdivstudio.app.qt import kernel_start
+    once = kernel_start.notice(tmp_path / "cache" / "tag")
+    assert "first start of this version only" in once and "every start" not in once
+    off = kernel_start.notice(None)
+    assert "every start" in off and "SUBDIV_KERNEL_CACHE" in off and "first start" not in off
+    monkeypatch.setattr(kernel_start.os, "access", lambda p, mode: False)     # a read-only cache folder
+    ro = kernel_start.notice(tmp_path / "cache" / "tag")
+    assert f"cannot be written ({tmp_path / 'cache' / 'tag'})" in ro and "every start" in ro
