@@ -10,6 +10,7 @@ bank (``pywt.upcoef("a", f, wavelet)``).
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -30,6 +31,11 @@ class Mask(NamedTuple):
         return self.coeffs / np.sqrt(2.0)
 
 
+#: the longest mask (docs/limits.md): from_mask's convergence check costs O(len^3) (about 1 s here at the
+#: cap; 4097 coefficients took hours); the longest mask of a studio family, DD n = 8, k = 16, has 271
+MAX_COEFFS = 289
+
+
 def _parse(coeffs) -> np.ndarray:
     if isinstance(coeffs, str):
         parts = [p for p in coeffs.replace(";", ",").replace(" ", ",").split(",") if p]
@@ -44,8 +50,8 @@ def _parse(coeffs) -> np.ndarray:
         raise ValueError(f"a mask is a list of numbers, got {coeffs!r}") from None
     if c.ndim != 1 or c.size < 2:
         raise ValueError(f"a mask needs at least 2 coefficients in a flat list, got {c.size}")
-    if c.size > 4097:
-        raise ValueError(f"a mask of {c.size} coefficients is too long (at most 4097)")
+    if c.size > MAX_COEFFS:
+        raise ValueError(f"a mask of {c.size} coefficients is too long (at most {MAX_COEFFS})")
     if not np.all(np.isfinite(c)):
         raise ValueError("the mask must be finite numbers (it contains inf or nan)")
     return c
@@ -100,10 +106,26 @@ class MaskScheme(PolyphaseClosed, Scheme):
         raise ValueError("a scheme given by its mask has no boundary rules: refine a closed polygon")
 
 
+def lyndon_words(max_len: int) -> list[tuple[int, ...]]:
+    """The binary Lyndon words of length <= max_len (Duval's algorithm), shortest first: every product
+    of the two matrices is, up to a cyclic rotation (same spectrum), a power of one of them."""
+    w, out = [-1], []
+    while w:
+        w[-1] += 1
+        out.append(tuple(w))
+        m = len(w)
+        while len(w) < max_len:
+            w.append(w[len(w) - m])
+        while w and w[-1] == 1:
+            w.pop()
+    return sorted(out, key=len)
+
+
 def first_difference_growth(t: Laurent, max_len: int = 6) -> float:
     """max over products P of length <= max_len of rho(P)^(1/|P|) for the two matrices of the scheme on
     first divided differences, r(z) = t(z) / ((1+z)/2): the limit is continuous only if this is < 2
-    (Hölder exponent 1 - log2 JSR > 0; Daubechies-Lagarias, Rioul)."""
+    (Hölder exponent 1 - log2 JSR > 0; Daubechies-Lagarias, Rioul).  Only the Lyndon words are formed
+    (23 of the 126 products for max_len 6): rotations and powers of a product add nothing."""
     r = t.divide_half_one_plus_z(1e-12).coeffs.real
     N = max(r.size - 1, 1)
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
@@ -111,11 +133,20 @@ def first_difference_growth(t: Laurent, max_len: int = 6) -> float:
     for e in (0, 1):
         idx = 2 * i - j + e
         T.append(np.where((idx >= 0) & (idx < r.size), r[np.clip(idx, 0, r.size - 1)], 0.0))
-    best, level = 0.0, [np.eye(N)]
-    for length in range(1, max_len + 1):
-        level = [A @ P for P in level for A in T]
-        best = max(best, max(np.abs(np.linalg.eigvals(P)).max() for P in level) ** (1.0 / length))
-    return float(best)
+    products = {(): np.eye(N)}               # A_(w_n) ... A_(w_1) of each word w and of its prefixes
+
+    def product(w):
+        if w not in products:
+            products[w] = T[w[-1]] @ product(w[:-1])
+        return products[w]
+    return float(max(np.abs(np.linalg.eigvals(product(w))).max() ** (1.0 / len(w)) for w in lyndon_words(max_len)))
+
+
+@lru_cache(maxsize=64)
+def _growth(coeffs: tuple, offset: int) -> float:
+    """first_difference_growth of a (normalised) mask, remembered: the window builds the scheme of its
+    session on every update."""
+    return first_difference_growth(Laurent(np.array(coeffs), offset))
 
 
 def from_mask(coeffs, offset: int = 0, check_convergence: bool = True) -> MaskScheme:
@@ -126,7 +157,7 @@ def from_mask(coeffs, offset: int = 0, check_convergence: bool = True) -> MaskSc
     of a product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
     s = MaskScheme(coeffs, offset)
     if check_convergence:
-        g = first_difference_growth(s.symbol())
+        g = _growth(tuple(s.params["coeffs"]), s.params["offset"])
         if g >= 2 * (1 - 1e-12):
             raise ValueError(f"the scheme of this mask does not converge to a continuous limit: a product of "
                              f"its first-difference matrices grows like {g:.4g}^n >= 2^n (Hölder exponent "

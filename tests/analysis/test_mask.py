@@ -82,3 +82,34 @@ def test_global_scheme_has_no_finite_mask_and_open_polygons_refused():
         schemes.make("variational", order=3).mask()
     with pytest.raises(ValueError, match="closed polygon"):
         schemes.from_mask([1, 2, 1], -1).subdivide(np.random.rand(5, 2), levels=1, closed=False)
+
+
+def test_convergence_check_forms_only_lyndon_words_and_equals_every_product():
+    from itertools import product
+    from subdivstudio.schemes.mask import MaskScheme, first_difference_growth, lyndon_words
+    words = lyndon_words(6)
+    assert len(words) == 23 and words[:3] == [(0,), (1,), (0, 1)]
+    rng = np.random.default_rng(5)
+    for size in (2, 4, 7, 11):
+        t = MaskScheme(np.convolve(rng.normal(size=size), [1, 1]), -2).symbol()
+        r = t.divide_half_one_plus_z(1e-12).coeffs.real
+        N = r.size - 1
+        T = [np.array([[r[2 * i - j + e] if 0 <= 2 * i - j + e < r.size else 0.0 for j in range(N)]
+                       for i in range(N)]) for e in (0, 1)]
+        every = 0.0
+        for length in range(1, 7):
+            for w in product((0, 1), repeat=length):
+                P = np.eye(N)
+                for a in w:
+                    P = T[a] @ P
+                every = max(every, np.abs(np.linalg.eigvals(P)).max() ** (1 / length))
+        assert first_difference_growth(t) == pytest.approx(every, rel=1e-9)
+
+
+def test_mask_length_cap_bounds_the_convergence_check():
+    from subdivstudio.schemes.mask import MAX_COEFFS
+    dd = schemes.make("DD", n=8, k=16).mask()            # the longest mask of a studio family
+    assert len(dd.coeffs) <= MAX_COEFFS < 4097
+    assert schemes.from_mask(dd.coeffs, dd.offset).params["offset"] == dd.offset
+    with pytest.raises(ValueError, match=f"{MAX_COEFFS + 1} coefficients is too long \\(at most {MAX_COEFFS}\\)"):
+        schemes.from_mask([1.0] * (MAX_COEFFS + 1), -3)
