@@ -80,6 +80,12 @@ def explain(session, message: str) -> str:
             return too_few_points(name, params, session.closed, n, need)
     except ValueError:
         pass
+    return about_scheme(name, params, message)
+
+
+def about_scheme(name: str, params: dict, message: str) -> str:
+    """An engine message about the scheme ``name`` with its ``schemes.make(...)`` call (which lists every
+    coefficient of a mask) said as the scheme's name in words."""
     return in_words(_API.sub(lambda m: "the " + scheme_words(name, params), message))
 
 

@@ -11,7 +11,7 @@ from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, Q
 
 from ..messages import not_applied
 from ..model import FAMILIES
-from ..numbers import format_numbers, parse_numbers
+from ..numbers import brief_numbers, format_numbers, parse_numbers
 from ..session_io import examples
 
 LABELS = {"L": "L — Lane–Riesenfeld (B-splines)", "C": "C — four-point smoothing S_C",
@@ -224,7 +224,7 @@ class SchemePanel(QWidget):
     def _beta(self):
         if self._sync or self.session.scheme_name != "implicit":
             return
-        kept = "β = " + format_numbers(self.session.scheme_params["beta"])
+        kept = "β = " + brief_numbers(self.session.scheme_params["beta"])
         try:
             beta = parse_beta(self.beta.text())
             self.session.set_param("beta", beta)
@@ -243,7 +243,7 @@ class SchemePanel(QWidget):
         if self._sync or self.session.scheme_name != "mask":
             return
         old = self.session.scheme_params
-        kept = f"the mask {format_numbers(old['coeffs'])} at offset {old['offset']}"
+        kept = f"the mask {brief_numbers(old['coeffs'])} at offset {old['offset']}"
         try:
             coeffs = parse_mask(self.mask.text())
             self.session.set_scheme("mask", {"coeffs": coeffs, "offset": self.offset.value()})

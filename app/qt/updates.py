@@ -15,6 +15,7 @@ from qtpy.QtCore import QTimer
 
 from subdivstudio.analysis import regularity
 from .. import regularity_notes as notes
+from ..messages import about_scheme
 from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
 from .workers import POINTER_MOVING
@@ -297,6 +298,8 @@ class UpdatesMixin:
         self._holder_token = None
         if msg == "cancelled":
             self._holder_key = None
+        elif msg.startswith("ValueError: "):        # the engine's reason, in the window's words
+            msg = about_scheme(self.session.scheme_name, self.session.scheme_params, msg[len("ValueError: "):])
         panel = self.panels["RegularityPanel"]
         panel.set_holder(None, f"regularity: {msg}", can_restart=msg == "cancelled")
         panel.draw(self.results)

@@ -1,0 +1,50 @@
+"""Defects found by a fresh-eyes pass over the custom-mask family and the failure banner; each test reads
+back what the window shows (banner and panel text, the window's size, the session)."""
+from subdivstudio import schemes
+from subdivstudio.app import numbers
+from subdivstudio.app.numbers import format_numbers
+from tests.app.window_helpers import select, settle, win  # noqa: F401
+
+
+def _apply_mask(qtbot, win, text, offset=None):
+    sp = win.scheme_panel
+    if offset is not None:
+        sp.offset.blockSignals(True)
+        sp.offset.setValue(offset)
+        sp.offset.blockSignals(False)
+    sp.mask.setText(text)
+    sp.mask.editingFinished.emit()
+    settle(qtbot, win)
+
+
+def test_a_long_mask_is_said_briefly_and_the_window_keeps_its_size(win, qtbot):
+    select(win.scheme_panel.family, "mask")
+    settle(qtbot, win)
+    dd = schemes.make("DD", n=8, k=16).mask()                 # 271 coefficients, accepted
+    _apply_mask(qtbot, win, format_numbers(dd.coeffs), dd.offset)
+    assert len(win.session.scheme_params["coeffs"]) == 271 and not win.viewport.banner.isVisible()
+    size = win.size()
+    _apply_mask(qtbot, win, "abc")
+    banner = win.viewport.banner.text()
+    assert banner.startswith("The mask was not applied: entry 1 of the mask ('abc') is not a number")
+    assert "(271 numbers) at offset -143." in banner and len(banner) < 400      # not all 271 of them
+    assert win.size() == size                                 # the banner did not grow the window
+    panel = win.panels["RegularityPanel"]                     # the engine refuses its regularity
+    qtbot.waitUntil(lambda: "270 x 270" in panel.message, timeout=30000)
+    assert panel.message.startswith("regularity: Hölder regularity of the custom-mask scheme needs 270 x 270")
+    assert "schemes.make" not in panel.message and "coeffs=" not in panel.message
+
+
+def test_a_huge_exponent_is_refused_without_forming_the_number(win, qtbot, monkeypatch):
+    formed = []
+    real = numbers.Fraction
+    monkeypatch.setattr(numbers, "Fraction", lambda x: (isinstance(x, str) and formed.append(x)) or real(x))
+    select(win.scheme_panel.family, "mask")
+    settle(qtbot, win)
+    _apply_mask(qtbot, win, "1e999999999, 1")        # Fraction would form 10**999999999 (1e10000000: 11 s)
+    assert win.viewport.banner.text().startswith(
+        "The mask was not applied: entry 1 of the mask (1e999999999) is too large for a float64.")
+    _apply_mask(qtbot, win, "1/8, 0.5, 3/4, 5e-1, .125")
+    assert win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
+    assert formed == ["1/8", "3/4"]            # decimals are read by float, fractions exactly
+    assert not win.viewport.banner.isVisible()
