@@ -132,7 +132,7 @@ def grey(fig):
         for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
             artist.set_color("#b5b5b5")
     if fig.axes:
-        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
+        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020", wrap=True)   # never cut off
 
 
 class CurvaturePanel(PlotPanel):

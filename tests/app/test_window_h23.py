@@ -48,3 +48,22 @@ def test_a_huge_exponent_is_refused_without_forming_the_number(win, qtbot, monke
     assert win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
     assert formed == ["1/8", "3/4"]            # decimals are read by float, fractions exactly
     assert not win.viewport.banner.isVisible()
+
+
+def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
+    import numpy as np
+    win.resize(1100, 700)                           # narrow docks (a 1366 x 768 screen)
+    win.docks["RegularityPanel"].raise_()
+    settle(qtbot, win)
+    win.session.set_polygon(np.array([[0.0, 0.0], [1.0, 0.5]]), True)      # a closed 2-gon: refused
+    settle(qtbot, win)
+    assert win.viewport.banner.text().startswith("A closed κ-scheme polygon needs at least 3 points")
+    for name in ("CurvaturePanel", "RatioPanel", "BasisPanel", "RegularityPanel"):
+        panel = win.panels[name]
+        qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results
+                        and "last good curve" in p.figure.axes[0].get_title(), timeout=30000)
+        fig = panel.figure
+        title = fig.axes[0].title
+        box, page = title.get_window_extent(fig.canvas.get_renderer()), fig.bbox
+        assert page.x0 - 0.5 <= box.x0 and box.x1 <= page.x1 + 0.5, (name, box, page)
+        assert "".join(title._get_wrapped_text().split()) == "".join(title.get_text().split())   # all of it
