@@ -81,7 +81,7 @@ class PlotPanel(QWidget):
         def job(progress, cancel):
             if cancel():
                 raise Cancelled("superseded")
-            return render(lambda fig: self.build_from(fig, results, state), size, ratio) + (ratio,)
+            return render(lambda fig: self._build_all(fig, results, state), size, ratio) + (ratio,)
         self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
 
     def snapshot(self):
@@ -90,6 +90,12 @@ class PlotPanel(QWidget):
 
     def build_from(self, fig, results, state):
         self.build(fig, results)
+
+    def _build_all(self, fig, results, state):
+        """``build_from``, with every axes title wrapped to the figure: a narrow dock never cuts one off."""
+        self.build_from(fig, results, state)
+        for ax in fig.axes:
+            ax.title.set_wrap(True)
 
     def _rendered(self, token, out):
         fig, img, infos, ratio = out
@@ -122,7 +128,7 @@ class PlotPanel(QWidget):
         if self.results is None:
             raise ValueError(f"{self.title}: nothing drawn yet")
         fig = new_figure(size, dpi)
-        self.build_from(fig, self.results, self.snapshot())
+        self._build_all(fig, self.results, self.snapshot())
         save_figure(fig, path, dpi=dpi)            # atomic, verified
 
 
@@ -132,7 +138,7 @@ def grey(fig):
         for artist in list(ax.lines) + list(ax.patches) + list(ax.collections):
             artist.set_color("#b5b5b5")
     if fig.axes:
-        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020", wrap=True)   # never cut off
+        fig.axes[0].set_title(STALE_NOTE, fontsize=7.5, color="#b00020")
 
 
 class CurvaturePanel(PlotPanel):

@@ -50,6 +50,17 @@ def test_a_huge_exponent_is_refused_without_forming_the_number(win, qtbot, monke
     assert not win.viewport.banner.isVisible()
 
 
+def _titles_fit(name, fig):
+    """Every axes title of a rendered panel figure lies inside the figure, all of its text drawn."""
+    for ax in fig.axes:
+        title = ax.title
+        if not title.get_text():
+            continue
+        box, page = title.get_window_extent(fig.canvas.get_renderer()), fig.bbox
+        assert page.x0 - 0.5 <= box.x0 and box.x1 <= page.x1 + 0.5, (name, title.get_text(), box, page)
+        assert "".join(title._get_wrapped_text().split()) == "".join(title.get_text().split())
+
+
 def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
     import numpy as np
     win.resize(1100, 700)                           # narrow docks (a 1366 x 768 screen)
@@ -62,8 +73,15 @@ def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
         panel = win.panels[name]
         qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results
                         and "last good curve" in p.figure.axes[0].get_title(), timeout=30000)
-        fig = panel.figure
-        title = fig.axes[0].title
-        box, page = title.get_window_extent(fig.canvas.get_renderer()), fig.bbox
-        assert page.x0 - 0.5 <= box.x0 and box.x1 <= page.x1 + 0.5, (name, box, page)
-        assert "".join(title._get_wrapped_text().split()) == "".join(title.get_text().split())   # all of it
+        _titles_fit(name, panel.figure)
+
+
+def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot):
+    win.resize(1100, 700)
+    win.docks["RegularityPanel"].raise_()
+    select(win.scheme_panel.family, "implicit")                # β = 1, 0, -9, 16, -9, 0, 1
+    settle(qtbot, win)
+    panel = win.panels["RegularityPanel"]
+    qtbot.waitUntil(lambda: panel.figure is not None and panel.results is win.results and panel.holder is not None
+                    and "exact for the truncated mask" in panel.figure.axes[0].get_title(), timeout=30000)
+    _titles_fit("RegularityPanel", panel.figure)
