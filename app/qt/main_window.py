@@ -7,8 +7,8 @@ import time
 
 from qtpy.QtCore import QSettings, Qt, QTimer
 from qtpy.QtGui import QKeySequence
-from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar,
-                            QPushButton)
+from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QFrame, QLabel, QMainWindow, QProgressBar,
+                            QPushButton, QScrollArea)
 
 from .. import autosave
 from ..messages import short
@@ -39,6 +39,16 @@ def initial_size(screen, want=(1500, 950)):
     return min(want[0], int(0.94 * g.width())), min(want[1], int(0.9 * g.height()))
 
 
+def scrollable(widget):
+    """``widget`` in a scroll area that scrolls only vertically: the scheme panel (574 px tall) made the
+    window at least 908 px tall, beyond a 1366 x 768 screen."""
+    area = QScrollArea(widgetResizable=True, frameShape=QFrame.NoFrame)
+    area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+    area.setWidget(widget)
+    area.setMinimumWidth(widget.minimumSizeHint().width() + area.verticalScrollBar().sizeHint().width())
+    return area
+
+
 class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
                  remember_layout: bool | None = None):
@@ -57,7 +67,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.viewport = Viewport(self.session, self)
         self.setCentralWidget(self.viewport)
         self.scheme_panel = SchemePanel(self.session, self)
-        self.docks = {"Scheme": self._dock(self.scheme_panel, "Scheme", Qt.LeftDockWidgetArea)}
+        self.docks = {"Scheme": self._dock(scrollable(self.scheme_panel), "Scheme", Qt.LeftDockWidgetArea)}
         self.panels = {}
         right, bottom = [], []
         for cls in PANELS:

@@ -42,7 +42,7 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.view, 1)
-        self.setMinimumSize(260, 180)
+        self.setMinimumSize(260, 150)        # three rows of docks fit a 1366 x 768 screen
         self.results = None
         self.figure = None
         self._dirty = False

@@ -85,3 +85,19 @@ def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot)
     qtbot.waitUntil(lambda: panel.figure is not None and panel.results is win.results and panel.holder is not None
                     and "exact for the truncated mask" in panel.figure.axes[0].get_title(), timeout=30000)
     _titles_fit("RegularityPanel", panel.figure)
+
+
+def test_the_window_can_take_its_first_size_on_a_1366_x_768_screen(win, qtbot):
+    from qtpy.QtCore import QRect
+    from subdivstudio.app.qt.main_window import initial_size
+
+    class Screen:
+        def availableGeometry(self):
+            return QRect(0, 0, 1366, 728)               # a 768 px screen less a 40 px task bar
+    w, h = initial_size(Screen())
+    win.resize(w, h)
+    qtbot.waitUntil(lambda: win.size().height() == h and win.size().width() == w, timeout=5000)
+    assert win.minimumSizeHint().height() <= h       # the docks' minimum sizes do not force it taller
+    area = win.docks["Scheme"].widget()              # the scheme panel scrolls instead
+    assert area.widget() is win.scheme_panel and area.verticalScrollBar().maximum() > 0
+    assert area.horizontalScrollBar().maximum() == 0
