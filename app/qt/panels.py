@@ -5,6 +5,7 @@ curve (not the polygon's) is greyed and says so."""
 from __future__ import annotations
 
 import re
+import textwrap
 import warnings
 
 from qtpy.QtCore import QTimer, Signal
@@ -94,8 +95,7 @@ class PlotPanel(QWidget):
     def _build_all(self, fig, results, state):
         """``build_from``, with every axes title wrapped to the figure: a narrow dock never cuts one off."""
         self.build_from(fig, results, state)
-        for ax in fig.axes:
-            ax.title.set_wrap(True)
+        wrap_titles(fig)
 
     def _rendered(self, token, out):
         fig, img, infos, ratio = out
@@ -130,6 +130,29 @@ class PlotPanel(QWidget):
         fig = new_figure(size, dpi)
         self._build_all(fig, self.results, self.snapshot())
         save_figure(fig, path, dpi=dpi)            # atomic, verified
+
+
+def wrap_titles(fig, margin=3.0):
+    """Break each axes title that the figure cuts off (it is centred over its axes, which the constrained
+    layout places) into shorter lines; matplotlib's own ``wrap=True`` made that layout cut the y labels."""
+    renderer = fig.canvas.get_renderer()
+    for _ in range(3):                     # the layout moves the axes once a title has more lines
+        fig.draw_without_rendering()
+        cut = False
+        for ax in fig.axes:
+            title = ax.title
+            if not title.get_text():
+                continue
+            box = title.get_window_extent(renderer)
+            centre = 0.5 * (box.x0 + box.x1)
+            room = 2 * min(centre, fig.bbox.width - centre) - 2 * margin
+            if box.width > room:
+                cut = True
+                longest = max(len(line) for line in title.get_text().split("\n"))
+                title.set_text(textwrap.fill(" ".join(title.get_text().split()),
+                                             max(12, int(longest * room / box.width))))
+        if not cut:
+            return
 
 
 def grey(fig):

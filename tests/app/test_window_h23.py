@@ -72,7 +72,7 @@ def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
     for name in ("CurvaturePanel", "RatioPanel", "BasisPanel", "RegularityPanel"):
         panel = win.panels[name]
         qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results
-                        and "last good curve" in p.figure.axes[0].get_title(), timeout=30000)
+                        and "last good curve" in " ".join(p.figure.axes[0].get_title().split()), timeout=30000)
         _titles_fit(name, panel.figure)
 
 
@@ -83,7 +83,8 @@ def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot)
     settle(qtbot, win)
     panel = win.panels["RegularityPanel"]
     qtbot.waitUntil(lambda: panel.figure is not None and panel.results is win.results and panel.holder is not None
-                    and "exact for the truncated mask" in panel.figure.axes[0].get_title(), timeout=30000)
+                    and "exact for the truncated mask" in " ".join(panel.figure.axes[0].get_title().split()),
+                    timeout=30000)
     _titles_fit("RegularityPanel", panel.figure)
 
 
@@ -101,3 +102,16 @@ def test_the_window_can_take_its_first_size_on_a_1366_x_768_screen(win, qtbot):
     area = win.docks["Scheme"].widget()              # the scheme panel scrolls instead
     assert area.widget() is win.scheme_panel and area.verticalScrollBar().maximum() > 0
     assert area.horizontalScrollBar().maximum() == 0
+
+
+def test_a_wrapped_title_leaves_the_y_label_inside_the_panel(win, qtbot):
+    from subdivstudio.app.qt.figure_view import render
+    panel = win.panels["RegularityPanel"]                     # the κ-scheme's estimate, a y label
+    win.docks["RegularityPanel"].raise_()
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: panel.estimate is not None, timeout=30000)
+    for size in ((panel.view.width(), panel.view.height()), (260, 150)):
+        fig, _, _ = render(lambda f: panel._build_all(f, win.results, panel.snapshot()), size, 1.0)
+        label = fig.axes[0].yaxis.label
+        assert label.get_text() and label.get_window_extent(fig.canvas.get_renderer()).x0 >= -0.5
+        _titles_fit("RegularityPanel", fig)
