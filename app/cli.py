@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
-    fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1)")
+    fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
 
     rd = sub.add_parser("render", help="render a session's viewport offscreen to PNG")
     rd.add_argument("session")

@@ -295,7 +295,7 @@ def make_figures(out, only=None, progress=True) -> list[Path]:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
-    names = list(FIGURES) if not only else list(only)
+    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")

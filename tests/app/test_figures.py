@@ -140,3 +140,10 @@ def test_curve_figure_draws_the_limit_curves():
             assert line.get_label() == f"k = {k}" and line.get_color() == OVERLAY_COLORS[k]
             assert np.array_equal(np.c_[line.get_xdata(), line.get_ydata()], np.vstack([Q, Q[:1]]))
         assert ax.get_aspect() == 1.0
+
+
+def test_a_name_given_twice_is_made_once(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setitem(figures.FIGURES, "glr-table1", lambda out: calls.append(out) or [out / "t.csv"])
+    assert figures.make_figures(tmp_path, ["glr-table1", "glr-table1"], progress=False) == [tmp_path / "t.csv"]
+    assert len(calls) == 1
