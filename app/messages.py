@@ -69,6 +69,12 @@ def not_applied(what: str, message: str, kept: str = "") -> str:
     return f"{what} was not applied: {in_words(message, capital=False)}{tail}"
 
 
+def not_opened(message: str, instead: str = "The window keeps the session it had.") -> str:
+    """Why a session file was not opened (the reader's message names the file and the field), and what
+    the window shows instead."""
+    return f"The session was not opened: {in_words(message, capital=False)} {instead}"
+
+
 def explain(session, message: str) -> str:
     """The engine's ``ValueError`` message for this session, said for a user of the window."""
     name, params = session.scheme_name, session.scheme_params

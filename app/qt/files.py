@@ -10,6 +10,7 @@ from qtpy.QtCore import QSettings
 from qtpy.QtWidgets import QFileDialog, QMessageBox
 
 from .. import autosave
+from ..messages import not_opened
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
                           write_session, write_vtp)
 from .export_dialog import PanelExportDialog
@@ -37,7 +38,7 @@ class FilesMixin:
         try:
             state = read_session(path)
         except SessionError as exc:
-            self.show_error(str(exc))
+            self.show_error(not_opened(str(exc)))
             if self.isVisible() and self.ask_on_close:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False

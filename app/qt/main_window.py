@@ -11,7 +11,7 @@ from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QFrame, QLabel, 
                             QPushButton, QScrollArea)
 
 from .. import autosave
-from ..messages import short
+from ..messages import not_opened, short
 from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import DEFAULT_SESSION, SessionError, read_session
@@ -307,7 +307,7 @@ def load_at_start(win, session_path) -> str:
         except SessionError as exc:
             win.load(DEFAULT_SESSION)
             win.session.path = None
-            return f"could not open the session: {exc}"
+            return not_opened(str(exc), "The default session is shown instead.")
         win.load(session_path)
         return ""
     win.load(DEFAULT_SESSION)

@@ -115,3 +115,19 @@ def test_a_wrapped_title_leaves_the_y_label_inside_the_panel(win, qtbot):
         label = fig.axes[0].yaxis.label
         assert label.get_text() and label.get_window_extent(fig.canvas.get_renderer()).x0 >= -0.5
         _titles_fit("RegularityPanel", fig)
+
+
+def test_a_session_that_cannot_be_opened_says_so_and_what_stays(win, qtbot, tmp_path):
+    import json
+    bad = tmp_path / "bad-mask.json"
+    bad.write_text(json.dumps({"format": "subdivision-studio-session", "version": 1, "closed": True,
+                               "points": [[0, 0], [1, 0], [1, 1], [0, 1]], "levels": 4,
+                               "scheme": {"name": "mask", "params": {"coeffs": [1, 2, 3], "offset": 0}}}))
+    settle(qtbot, win)
+    before = win.session.to_dict()
+    assert win.load(bad) is False
+    settle(qtbot, win)
+    banner = win.viewport.banner.text()
+    assert banner.startswith(f"The session was not opened: {bad}: scheme: the mask has no factor (1+z)")
+    assert banner.endswith("The window keeps the session it had.") and win.session.to_dict() == before
+    assert win.status.text().startswith("⚠ The session was not opened")
