@@ -42,6 +42,7 @@ class UpdatesMixin:
         self._holder_token = self._holder_key = None
         self._scheme_token = None
         self._fit_next = False
+        self._drawn_scheme = None     # the scheme whose basis and regularity the panels show
         self._progress_want = None    # the latest (fraction, message) of a job, shown by the timer
         self._progress_timer = QTimer(self, singleShot=True, interval=PROGRESS_MS)
         self._progress_timer.timeout.connect(self._show_progress)
@@ -151,6 +152,7 @@ class UpdatesMixin:
                 self._panels_stale = True
                 self._panel_timer.start()
             elif kind != "view":
+                self._blank_old_scheme(kind)
                 for name, panel in self.panels.items():
                     if kind == "points" and name in ("BasisPanel", "RegularityPanel"):
                         continue
@@ -168,6 +170,15 @@ class UpdatesMixin:
         self.redo_action.setEnabled(self.session.can_redo)
         if not self.viewport.dragging or res.error != getattr(self, "error", ""):
             self._status(res.error)       # while dragging only a new error is said (the rest on release)
+
+    def _blank_old_scheme(self, kind):
+        """A new scheme: its basis and regularity panels say "updating…" until their pictures arrive (they
+        showed the previous scheme's for 1-2 s, beside the new scheme's notes)."""
+        key = self.pipeline.scheme_key(self.session)
+        if kind == "all" and key != self._drawn_scheme:
+            self._drawn_scheme = key
+            for name in ("BasisPanel", "RegularityPanel"):
+                self.panels[name].clear()
 
     def _after_apply(self, kind):
         """Hook for the window's tools."""

@@ -131,3 +131,20 @@ def test_a_session_that_cannot_be_opened_says_so_and_what_stays(win, qtbot, tmp_
     assert banner.startswith(f"The session was not opened: {bad}: scheme: the mask has no factor (1+z)")
     assert banner.endswith("The window keeps the session it had.") and win.session.to_dict() == before
     assert win.status.text().startswith("⚠ The session was not opened")
+
+
+def test_a_new_scheme_never_shows_the_old_schemes_basis_or_regularity(win, qtbot):
+    settle(qtbot, win)
+    basis, reg = win.panels["BasisPanel"], win.panels["RegularityPanel"]
+    win.docks["RegularityPanel"].raise_()
+    qtbot.waitUntil(lambda: basis.figure is not None and reg.figure is not None and reg.estimate is not None
+                    and "κ-scheme" in reg.figure.axes[0].get_title(), timeout=30000)
+    select(win.scheme_panel.family, "C")
+    win._timer.stop()
+    win._flush()                                    # the update, before any picture has been rendered
+    for panel in (basis, reg):
+        assert panel.figure is None and panel.view.image is None       # "updating…", not the κ pictures
+    qtbot.waitUntil(lambda: reg.figure is not None and reg.holder is not None
+                    and reg.figure.axes[0].get_title().startswith("Hölder 3.2391"), timeout=30000)
+    qtbot.waitUntil(lambda: basis.figure is not None, timeout=30000)
+    assert "S_κ" not in basis.figure.axes[0].get_title()
