@@ -191,7 +191,7 @@ class FilesMixin:
             return False
         self._replace_session(state, Path(info["source"]) if info.get("source") else None, dirty=True)
         self._show_new_session()
-        self._status(f"restored the work autosaved at {when}")
+        self._status(note=f"restored the work autosaved at {when}")      # news, not a failure
         return True
 
     def confirm_discard(self) -> bool:

@@ -148,3 +148,17 @@ def test_a_new_scheme_never_shows_the_old_schemes_basis_or_regularity(win, qtbot
                     and reg.figure.axes[0].get_title().startswith("Hölder 3.2391"), timeout=30000)
     qtbot.waitUntil(lambda: basis.figure is not None, timeout=30000)
     assert "S_κ" not in basis.figure.axes[0].get_title()
+
+
+def test_a_restore_is_news_not_a_failure(win, qtbot, tmp_path, monkeypatch):
+    import numpy as np
+    from subdivstudio.app import autosave
+    from subdivstudio.app.model import Session
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
+    settle(qtbot, win)
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    autosave.write(Session(points=square, closed=True, scheme=("C", {"k": 1}), levels=4).to_dict(), None)
+    assert win.offer_restore(ask=False)
+    assert win.error == "" and not win.viewport.banner.isVisible()      # a screenshot run would exit 0
+    assert "· restored the work autosaved at " in win.status.text() and "⚠" not in win.status.text()
+    assert np.array_equal(win.session.points, square) and win.session.dirty
