@@ -111,10 +111,20 @@ class FilesMixin:
                 self._fit_next = False
                 self.show_error(str(exc))
 
+    def _export(self, what, write) -> bool:
+        """Run ``write``; a file that cannot be written (a missing folder, a full disk) is said in the
+        banner, never an internal error with a traceback."""
+        try:
+            write()
+        except (OSError, ValueError) as exc:
+            self.show_error(f"Could not export {what}: {exc}.")
+            return False
+        return True
+
     def export_csv(self):
         p = self._ask("save", "Export points", "CSV (*.csv)")
         if p:
-            write_points_csv(p, self.session.points)
+            self._export("the control points", lambda: write_points_csv(p, self.session.points))
 
     def export_curve_csv(self, path=None) -> bool:
         """The refined curve (every point, not the drawn copy) as CSV."""
@@ -125,20 +135,22 @@ class FilesMixin:
         p = path or self._ask("save", "Export refined curve", "CSV (*.csv)")
         if not p:
             return False
-        write_points_csv(Path(p).with_suffix(".csv"), np.asarray(c.Q))
-        self._status(f"wrote {len(c.Q)} curve points to {Path(p).with_suffix('.csv').name}")
+        out = Path(p).with_suffix(".csv")
+        if not self._export("the refined curve", lambda: write_points_csv(out, np.asarray(c.Q))):
+            return False
+        self._status(note=f"wrote {len(c.Q)} curve points to {out.name}")
         return True
 
     def export_vtp(self):
         p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
-            write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa})
+            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa}))
 
     def export_viewport(self):
         p = self._ask("save", "Export viewport", "PNG (*.png)")
         if p:
-            self.viewport.save_png(p.with_suffix(".png"))
+            self._export("the viewport", lambda: self.viewport.save_png(p.with_suffix(".png")))
 
     def export_panel(self, panel):
         dialog = PanelExportDialog(panel, self)
@@ -147,7 +159,8 @@ class FilesMixin:
         size, dpi = dialog.choice()
         p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)")
         if p:
-            panel.save(p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi)
+            self._export(f"the panel {panel.title}", lambda: panel.save(
+                p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi))
 
     # recent files -------------------------------------------------------------------------------------
     def _recent(self):

@@ -162,3 +162,22 @@ def test_a_restore_is_news_not_a_failure(win, qtbot, tmp_path, monkeypatch):
     assert win.error == "" and not win.viewport.banner.isVisible()      # a screenshot run would exit 0
     assert "· restored the work autosaved at " in win.status.text() and "⚠" not in win.status.text()
     assert np.array_equal(win.session.points, square) and win.session.dirty
+
+
+def test_an_export_that_cannot_be_written_is_said_and_a_written_one_is_news(win, qtbot, tmp_path):
+    from subdivstudio.app.qt.main_window import install_excepthook
+    settle(qtbot, win)
+    win.internal_error = ""
+    install_excepthook(win)
+    missing = tmp_path / "no such folder"
+    for export, name, what in ((win.export_csv, "p.csv", "the control points"),
+                               (win.export_curve_csv, "c.csv", "the refined curve"),
+                               (win.export_vtp, "c.vtp", "the curve"), (win.export_viewport, "v.png", "the viewport")):
+        win._ask = lambda *a, n=name: missing / n
+        export()                                      # a slot: what escapes it would be an internal error
+        assert win.viewport.banner.text() == (f"Could not export {what}: cannot write {missing / name}: the folder "
+                                              f"{missing} does not exist.")
+    assert not win.internal_error
+    assert win.export_curve_csv(tmp_path / "curve")
+    assert win.error == "" and "· wrote 512 curve points to curve.csv" in win.status.text()
+    assert not win.viewport.banner.isVisible()
