@@ -10,6 +10,7 @@ import pyvista as pv
 from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from subdivstudio.analysis import curves
+from .fonts import unicode_title
 from .pipeline import OVERLAY_COLORS, kappa_range
 
 CMAP = "plasma"
@@ -246,6 +247,7 @@ class Scene:
                         position_y=0.15, height=0.7, width=0.06, color="black",
                         title_font_size=round(14 * self.scale), label_font_size=round(12 * self.scale),
                         fmt="%.2f")
+                unicode_title(self.scalar_bar.GetTitleTextProperty())
             else:
                 self._remove_scalar_bar()
             if view.get("show_comb"):

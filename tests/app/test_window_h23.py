@@ -181,3 +181,13 @@ def test_an_export_that_cannot_be_written_is_said_and_a_written_one_is_news(win,
     assert win.export_curve_csv(tmp_path / "curve")
     assert win.error == "" and "· wrote 512 curve points to curve.csv" in win.status.text()
     assert not win.viewport.banner.isVisible()
+
+
+def test_the_scalar_bar_title_is_drawn_in_a_font_that_has_kappa(win, qtbot):
+    from vtkmodules.vtkCommonCore import VTK_FONT_FILE
+    from tests.app.window_helpers import scalar_bar
+    settle(qtbot, win)
+    bar = scalar_bar(win)
+    assert bar.GetTitle() == "curvature κ"
+    prop = bar.GetTitleTextProperty()                # VTK's built-in Arial has no κ: it drew "curvature"
+    assert prop.GetFontFamily() == VTK_FONT_FILE and prop.GetFontFile().endswith("DejaVuSans.ttf")
