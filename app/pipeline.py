@@ -70,6 +70,7 @@ class Results:
     drawn: CurveResult | None = None            # what the viewport draws of ``curve``
     plotted: CurveResult | None = None          # what the panels plot of ``curve``
     stale: bool = False                         # ``curve`` is the last good one, not this state's
+    scheme_stale: bool = False                  # ``scheme`` too (the scheme itself failed)
 
     def __post_init__(self):
         if self.drawn is None:
@@ -297,6 +298,6 @@ class Pipeline:
         last = self.last_good
         if last is None:
             return Results(None, {}, None, msg, scheme_result or SchemeResult(False, reason=msg), msg,
-                           time.perf_counter() - t0, stale=True)
+                           time.perf_counter() - t0, stale=True, scheme_stale=scheme_result is None)
         return replace(last, error=msg, seconds=time.perf_counter() - t0, stale=True,
-                       scheme=scheme_result or last.scheme)
+                       scheme=scheme_result or last.scheme, scheme_stale=scheme_result is None)

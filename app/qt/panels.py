@@ -207,6 +207,12 @@ class BasisPanel(PlotPanel):
     def plot(self, fig, results):
         plots.scheme_basis(self.axes(fig)[0], results.scheme)
 
+    def build(self, fig, results):
+        """The scheme's own: greyed only when the scheme failed, not when the polygon did."""
+        self.plot(fig, results)
+        if results is not None and results.scheme_stale:
+            grey(fig)
+
 
 class RegularityPanel(PlotPanel):
     """The Hölder interval (computed off the GUI thread) and the shrinkage |λ1|^k against k; the method
@@ -272,14 +278,14 @@ class RegularityPanel(PlotPanel):
             ref = est.reference and (est.reference_label, est.reference)
             plots.regularity_estimate(self.axes(fig)[0], est.estimate, title=f"{est.label}: estimate",
                                       reference=ref)
-            if results.stale:
+            if results.scheme_stale:      # a test polygon's estimate: not the polygon's
                 grey(fig)
             return
         a, b = self.axes(fig, 2)
         plots.regularity(a, holder, message)
         plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
                         pending=results.scheme.pending)
-        if results.stale:
+        if results.scheme_stale:          # the scheme's own analyses: not the polygon's
             grey(fig)
 
 

@@ -61,7 +61,7 @@ def _titles_fit(name, fig):
         assert "".join(title._get_wrapped_text().split()) == "".join(title.get_text().split())
 
 
-def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
+def test_the_greyed_panels_note_is_never_cut_off_and_only_on_the_polygons_panels(win, qtbot):
     import numpy as np
     win.resize(1100, 700)                           # narrow docks (a 1366 x 768 screen)
     win.docks["RegularityPanel"].raise_()
@@ -71,9 +71,10 @@ def test_the_greyed_panels_note_is_never_cut_off(win, qtbot):
     assert win.viewport.banner.text().startswith("A closed κ-scheme polygon needs at least 3 points")
     for name in ("CurvaturePanel", "RatioPanel", "BasisPanel", "RegularityPanel"):
         panel = win.panels[name]
-        qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results
-                        and "last good curve" in " ".join(p.figure.axes[0].get_title().split()), timeout=30000)
+        qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results, timeout=30000)
         _titles_fit(name, panel.figure)
+        note = "last good curve" in " ".join(panel.figure.axes[0].get_title().split())
+        assert note == (name in ("CurvaturePanel", "RatioPanel")), name     # the scheme's own are not greyed
 
 
 def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot):
