@@ -69,6 +69,12 @@ def not_applied(what: str, message: str, kept: str = "") -> str:
     return f"{what} was not applied: {in_words(message, capital=False)}{tail}"
 
 
+def not_opened(message: str, instead: str = "The window keeps the session it had.") -> str:
+    """Why a session file was not opened (the reader's message names the file and the field), and what
+    the window shows instead."""
+    return f"The session was not opened: {in_words(message, capital=False)} {instead}"
+
+
 def explain(session, message: str) -> str:
     """The engine's ``ValueError`` message for this session, said for a user of the window."""
     name, params = session.scheme_name, session.scheme_params
@@ -80,6 +86,12 @@ def explain(session, message: str) -> str:
             return too_few_points(name, params, session.closed, n, need)
     except ValueError:
         pass
+    return about_scheme(name, params, message)
+
+
+def about_scheme(name: str, params: dict, message: str) -> str:
+    """An engine message about the scheme ``name`` with its ``schemes.make(...)`` call (which lists every
+    coefficient of a mask) said as the scheme's name in words."""
     return in_words(_API.sub(lambda m: "the " + scheme_words(name, params), message))
 
 

@@ -10,6 +10,7 @@ from qtpy.QtCore import QSettings
 from qtpy.QtWidgets import QFileDialog, QMessageBox
 
 from .. import autosave
+from ..messages import not_opened
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
                           write_session, write_vtp)
 from .export_dialog import PanelExportDialog
@@ -37,7 +38,7 @@ class FilesMixin:
         try:
             state = read_session(path)
         except SessionError as exc:
-            self.show_error(str(exc))
+            self.show_error(not_opened(str(exc)))
             if self.isVisible() and self.ask_on_close:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
@@ -110,10 +111,20 @@ class FilesMixin:
                 self._fit_next = False
                 self.show_error(str(exc))
 
+    def _export(self, what, write) -> bool:
+        """Run ``write``; a file that cannot be written (a missing folder, a full disk) is said in the
+        banner, never an internal error with a traceback."""
+        try:
+            write()
+        except (OSError, ValueError) as exc:
+            self.show_error(f"Could not export {what}: {exc}.")
+            return False
+        return True
+
     def export_csv(self):
         p = self._ask("save", "Export points", "CSV (*.csv)")
         if p:
-            write_points_csv(p, self.session.points)
+            self._export("the control points", lambda: write_points_csv(p, self.session.points))
 
     def export_curve_csv(self, path=None) -> bool:
         """The refined curve (every point, not the drawn copy) as CSV."""
@@ -124,20 +135,22 @@ class FilesMixin:
         p = path or self._ask("save", "Export refined curve", "CSV (*.csv)")
         if not p:
             return False
-        write_points_csv(Path(p).with_suffix(".csv"), np.asarray(c.Q))
-        self._status(f"wrote {len(c.Q)} curve points to {Path(p).with_suffix('.csv').name}")
+        out = Path(p).with_suffix(".csv")
+        if not self._export("the refined curve", lambda: write_points_csv(out, np.asarray(c.Q))):
+            return False
+        self._status(note=f"wrote {len(c.Q)} curve points to {out.name}")
         return True
 
     def export_vtp(self):
         p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
-            write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa})
+            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa}))
 
     def export_viewport(self):
         p = self._ask("save", "Export viewport", "PNG (*.png)")
         if p:
-            self.viewport.save_png(p.with_suffix(".png"))
+            self._export("the viewport", lambda: self.viewport.save_png(p.with_suffix(".png")))
 
     def export_panel(self, panel):
         dialog = PanelExportDialog(panel, self)
@@ -146,7 +159,8 @@ class FilesMixin:
         size, dpi = dialog.choice()
         p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)")
         if p:
-            panel.save(p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi)
+            self._export(f"the panel {panel.title}", lambda: panel.save(
+                p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi))
 
     # recent files -------------------------------------------------------------------------------------
     def _recent(self):
@@ -195,7 +209,7 @@ class FilesMixin:
         if self.autosave_now():                         # now this studio's own autosave ...
             autosave.resolve()                          # ... so the one restored can go
         self._show_new_session()
-        self._status(f"restored the work autosaved at {when}")
+        self._status(note=f"restored the work autosaved at {when}")      # news, not a failure
         return True
 
     def confirm_discard(self) -> bool:

@@ -5,6 +5,7 @@ curve (not the polygon's) is greyed and says so."""
 from __future__ import annotations
 
 import re
+import textwrap
 import warnings
 
 from qtpy.QtCore import QTimer, Signal
@@ -42,7 +43,7 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.view, 1)
-        self.setMinimumSize(260, 180)
+        self.setMinimumSize(260, 150)        # three rows of docks fit a 1366 x 768 screen
         self.results = None
         self.figure = None
         self._dirty = False
@@ -81,7 +82,7 @@ class PlotPanel(QWidget):
         def job(progress, cancel):
             if cancel():
                 raise Cancelled("superseded")
-            return render(lambda fig: self.build_from(fig, results, state), size, ratio) + (ratio,)
+            return render(lambda fig: self._build_all(fig, results, state), size, ratio) + (ratio,)
         self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
 
     def snapshot(self):
@@ -90,6 +91,11 @@ class PlotPanel(QWidget):
 
     def build_from(self, fig, results, state):
         self.build(fig, results)
+
+    def _build_all(self, fig, results, state):
+        """``build_from``, with every axes title wrapped to the figure: a narrow dock never cuts one off."""
+        self.build_from(fig, results, state)
+        wrap_titles(fig)
 
     def _rendered(self, token, out):
         fig, img, infos, ratio = out
@@ -122,8 +128,31 @@ class PlotPanel(QWidget):
         if self.results is None:
             raise ValueError(f"{self.title}: nothing drawn yet")
         fig = new_figure(size, dpi)
-        self.build_from(fig, self.results, self.snapshot())
+        self._build_all(fig, self.results, self.snapshot())
         save_figure(fig, path, dpi=dpi)            # atomic, verified
+
+
+def wrap_titles(fig, margin=3.0):
+    """Break each axes title that the figure cuts off (it is centred over its axes, which the constrained
+    layout places) into shorter lines; matplotlib's own ``wrap=True`` made that layout cut the y labels."""
+    renderer = fig.canvas.get_renderer()
+    for _ in range(3):                     # the layout moves the axes once a title has more lines
+        fig.draw_without_rendering()
+        cut = False
+        for ax in fig.axes:
+            title = ax.title
+            if not title.get_text():
+                continue
+            box = title.get_window_extent(renderer)
+            centre = 0.5 * (box.x0 + box.x1)
+            room = 2 * min(centre, fig.bbox.width - centre) - 2 * margin
+            if box.width > room:
+                cut = True
+                longest = max(len(line) for line in title.get_text().split("\n"))
+                title.set_text(textwrap.fill(" ".join(title.get_text().split()),
+                                             max(12, int(longest * room / box.width))))
+        if not cut:
+            return
 
 
 def grey(fig):
@@ -177,6 +206,12 @@ class BasisPanel(PlotPanel):
 
     def plot(self, fig, results):
         plots.scheme_basis(self.axes(fig)[0], results.scheme)
+
+    def build(self, fig, results):
+        """The scheme's own: greyed only when the scheme failed, not when the polygon did."""
+        self.plot(fig, results)
+        if results is not None and results.scheme_stale:
+            grey(fig)
 
 
 class RegularityPanel(PlotPanel):
@@ -243,14 +278,14 @@ class RegularityPanel(PlotPanel):
             ref = est.reference and (est.reference_label, est.reference)
             plots.regularity_estimate(self.axes(fig)[0], est.estimate, title=f"{est.label}: estimate",
                                       reference=ref)
-            if results.stale:
+            if results.scheme_stale:      # a test polygon's estimate: not the polygon's
                 grey(fig)
             return
         a, b = self.axes(fig, 2)
         plots.regularity(a, holder, message)
         plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
                         pending=results.scheme.pending)
-        if results.stale:
+        if results.scheme_stale:          # the scheme's own analyses: not the polygon's
             grey(fig)
 
 
