@@ -83,6 +83,52 @@ def report(rows, loaded: bool) -> None:
             need = GOALS["plain_kappa"][loaded]
             goals.append(f"{label} vs plain numpy >= {need:g}x: {'met' if t['plain'] / e >= need else 'NOT met'}")
     print("goals: " + "; ".join(goals))
+    kappa = dict(rows).get("kappa")
+    share = kappa_stage_share(kappa["engine"]) if kappa else None
+    if share:
+        print(f"kappa: its stage alone over the kernel's {share[0] / 1e6:.1f}M point evaluations takes "
+              f"{share[1]:.2f}x the kernel's time (the kernel is its arithmetic)")
+
+
+def kappa_evaluations(n0: int, k: int, levels: int, block: int) -> int:
+    """How many S_kappa point evaluations ``fused.kappa_levels`` makes for the whole output (the same
+    block and halo arithmetic: the odd points of each level, then k stages each 3 points shorter)."""
+    total, n_out = 0, n0 << levels
+    for ba in range(0, n_out, block):
+        lo, hi = ba, min(ba + block, n_out)
+        for _ in range(levels, 0, -1):
+            ilo, ihi = (lo - k) // 2, (hi + 2 * k + 1) // 2
+            cnt = ihi - ilo
+            total += cnt + sum(2 * cnt - 3 * (s + 1) for s in range(k))
+            lo, hi = ilo - 1, ihi + 2
+    return total
+
+
+def kappa_stage_share(seconds_engine: float):
+    """The kappa kernel's arithmetic alone: its stage function run over as many point evaluations as the
+    kernel makes (on a buffer in cache), as a fraction of the kernel's time; None without numba."""
+    from subdivstudio.schemes import fused, jit
+    if not jit.AVAILABLE:
+        return None
+    import numba
+    stage = fused._kappa_stage
+
+    @numba.njit(nogil=True, fastmath=True, error_model="numpy")
+    def repeat(x, y, u, v, times, count):
+        for _ in range(times):
+            stage(x, y, 0, u, v, count)
+
+    count = 8192
+    t = np.linspace(0, 2 * np.pi, count + 3)
+    x, y, u, v = 0.5 * np.cos(t), 0.5 * np.sin(t), np.empty(count), np.empty(count)
+    evaluations = kappa_evaluations(N0, K, LEVELS, 2 * kernels.BLOCK)
+    repeat(x, y, u, v, 1, count)
+    times = []
+    for _ in range(7):
+        t0 = time.perf_counter()
+        repeat(x, y, u, v, evaluations // count, count)
+        times.append(time.perf_counter() - t0)
+    return evaluations, statistics.median(times) / seconds_engine
 
 
 def machine() -> str:

@@ -149,3 +149,23 @@ def test_no_compiling_off_the_main_thread_beside_a_gui(monkeypatch):
     t.start()
     t.join()
     assert got == [None] and kern.state == "cold"
+
+
+@pytest.mark.parametrize("n0,k,levels,block", [(8, 2, 3, 16), (5, 8, 4, 32), (512, 8, 2, 1024)])
+def test_bench_counts_the_kappa_kernels_point_evaluations(monkeypatch, n0, k, levels, block):
+    """bench/kernels.py times the kappa stage over as many point evaluations as the kernel makes: its
+    count is the one the kernel (run here as plain Python, its stage counted) really makes."""
+    from bench import kernels as bench_kernels
+    from subdivstudio.schemes import fused
+    stage = getattr(fused._kappa_stage, "py_func", fused._kappa_stage)
+    made = []
+
+    def counted(x, y, off, u, v, count):
+        made.append(count)
+        stage(x, y, off, u, v, count)
+    monkeypatch.setattr(fused, "_kappa_stage", counted)
+    t = np.linspace(0, 2 * np.pi, n0, endpoint=False)
+    F = np.c_[np.cos(t), np.sin(t)] * 0.5
+    out = np.empty((n0 << levels, 2))
+    fused.kappa_levels(F, k, levels, 0, len(out), out, block, 1.0)
+    assert sum(made) == bench_kernels.kappa_evaluations(n0, k, levels, block)
