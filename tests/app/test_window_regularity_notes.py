@@ -36,7 +36,8 @@ def test_kappa_panel_shows_the_estimate_beside_the_c_scheme(win, qtbot, k):
     assert f"κ-scheme k={k}" in text and f"C-scheme k={k}" in text
     assert f"≈ {ours.parametric:.3f} ± {ours.parametric_spread:.3f}" in text
     assert f"C-scheme k={k}: {ref.parametric:.3f} ± {ref.parametric_spread:.3f}" in text
-    assert panel.holder is None and not win.runner.running("holder")
+    qtbot.waitUntil(lambda: not win.runner.running("holder"), timeout=20000)   # the estimate's job ends
+    assert panel.holder is None                            # and no Hölder interval for κ (no symbol)
     qtbot.waitUntil(lambda: panel.figure is not None and panel.renders > 0 and
                     np.isclose(drawn_levels(panel), ours.parametric).any(), timeout=20000)
     ys = drawn_levels(panel)
