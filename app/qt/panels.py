@@ -136,6 +136,9 @@ def wrap_titles(fig, margin=3.0):
     """Break each axes title that the figure cuts off (it is centred over its axes, which the constrained
     layout places) into shorter lines; matplotlib's own ``wrap=True`` made that layout cut the y labels."""
     renderer = fig.canvas.get_renderer()
+    titles = [ax.title for ax in fig.axes if ax.title.get_text()]
+    if all(t.get_window_extent(renderer).width < 0.8 * fig.bbox.width - 2 * margin for t in titles):
+        return                             # every title fits wherever the layout centres it: no layout pass
     for _ in range(3):                     # the layout moves the axes once a title has more lines
         fig.draw_without_rendering()
         cut = False
