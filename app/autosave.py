@@ -156,8 +156,8 @@ def read():
         if found is not None:
             _claimed = p
             return found
-        if p != path() and p.name != "autosave.json":
-            _drop(_lock_of(p), remove=False)
+        if p != path():                   # moved aside: its lock (taken above, if any) goes with it
+            _drop(_lock_of(p), remove=not p.exists())
     return None
 
 
@@ -220,8 +220,4 @@ def release() -> None:
     """At a clean exit: give up this process's lock (and its file, which :func:`clear` removed if the
     work was saved or discarded)."""
     _release_claim()
-    lock = _lock_of(path())
-    if not path().exists():
-        _drop(lock, remove=True)
-    else:
-        _drop(lock, remove=False)
+    _drop(_lock_of(path()), remove=not path().exists())

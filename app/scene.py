@@ -3,6 +3,7 @@ the control polygon, the subdivided curve coloured by curvature with a scalar ba
 the overlay of several k.  Meshes are kept and updated in place when their sizes do not change."""
 from __future__ import annotations
 
+import functools
 from contextlib import contextmanager
 
 import numpy as np
@@ -61,19 +62,14 @@ def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     return pv.PolyData(pts, lines=np.r_[teeth, env])
 
 
-_FACES = {}
-
-
+@functools.cache
 def _legend_face():
     """The legend's line sample, made once: a flat bar in the unit square's upper part, with the square's
     corners as extra points so that the legend box does not stretch it (the shape of PyVista's "line"
     face, built here without PyVista's private helpers)."""
-    if "line" not in _FACES:
-        bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
-        corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
-        pts = np.r_[bar, corners] + (0, 0.6, 0)
-        _FACES["line"] = pv.PolyData(pts, faces=np.array([4, 0, 1, 2, 3]))
-    return _FACES["line"]
+    bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
+    corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
+    return pv.PolyData(np.r_[bar, corners] + (0, 0.6, 0), faces=np.array([4, 0, 1, 2, 3]))
 
 
 def curvature_limits(kappa) -> tuple:

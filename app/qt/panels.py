@@ -142,10 +142,7 @@ def wrap_titles(fig, margin=3.0):
     for _ in range(3):                     # the layout moves the axes once a title has more lines
         fig.draw_without_rendering()
         cut = False
-        for ax in fig.axes:
-            title = ax.title
-            if not title.get_text():
-                continue
+        for title in titles:
             box = title.get_window_extent(renderer)
             centre = 0.5 * (box.x0 + box.x1)
             room = 2 * min(centre, fig.bbox.width - centre) - 2 * margin
