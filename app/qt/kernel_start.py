@@ -18,19 +18,24 @@ from qtpy.QtCore import QEventLoop, Qt
 from qtpy.QtGui import QColor, QPixmap
 from qtpy.QtWidgets import QSplashScreen
 
-MESSAGE = ("Subdivision Studio\n\nPreparing the fast kernels for this machine\n"
-           "(first start of this version only) ... {s} s")
+MESSAGE = "Subdivision Studio\n\nPreparing the fast kernels for this machine\n({when}) ... {s} s"
+ONCE, EVERY = "first start of this version only", "at every start: the kernel cache is off or read-only"
 CHILD = [sys.executable, "-m", "subdivstudio.schemes.prepare"]
 
 
 def notice(cache) -> str:
     """The line said on stderr before compiling: once per version, or at every start when there is no
     cache to keep the kernels in (or it cannot be written)."""
-    if cache is not None and _writable(cache):
-        return "subdiv: preparing the fast kernels for this machine (first start of this version only; 5-40 s)\n"
+    if _keeps(cache):
+        return f"subdiv: preparing the fast kernels for this machine ({ONCE}; 5-40 s)\n"
     where = "is off (SUBDIV_KERNEL_CACHE)" if cache is None else f"cannot be written ({cache})"
     return (f"subdiv: preparing the fast kernels for this machine (5-40 s); the kernel cache {where}, so this "
             f"happens at every start: set SUBDIV_KERNEL_CACHE to a writable folder to keep them\n")
+
+
+def _keeps(cache) -> bool:
+    """Whether compiled kernels will be kept for the next start."""
+    return cache is not None and _writable(cache)
 
 
 def _writable(cache) -> bool:
@@ -41,12 +46,12 @@ def _writable(cache) -> bool:
     return os.access(p, os.W_OK)
 
 
-def splash(app) -> QSplashScreen:
+def splash(app, when: str = ONCE) -> QSplashScreen:
     pm = QPixmap(460, 150)
     pm.fill(QColor(app.palette().window().color()))
     sp = QSplashScreen(pm, Qt.WindowStaysOnTopHint)
     sp.setObjectName("kernel-splash")
-    sp.showMessage(MESSAGE.format(s=0), Qt.AlignCenter, QColor(app.palette().windowText().color()))
+    sp.showMessage(MESSAGE.format(when=when, s=0), Qt.AlignCenter, QColor(app.palette().windowText().color()))
     sp.show()
     app.processEvents()
     return sp
@@ -61,7 +66,8 @@ def prepare_kernels(app, command=None, timeout: float = 300.0) -> dict:
         kernels.freeze()
         return st
     sys.stderr.write(notice(kernels.cache_dir()))
-    sp = splash(app)
+    when = ONCE if _keeps(kernels.cache_dir()) else EVERY
+    sp = splash(app, when)
     t0 = time.monotonic()
     try:
         if kernels.cache_dir() is not None:
@@ -77,7 +83,7 @@ def prepare_kernels(app, command=None, timeout: float = 300.0) -> dict:
                     child.wait()
                     break
                 app.processEvents(QEventLoop.AllEvents, 50)
-                sp.showMessage(MESSAGE.format(s=int(time.monotonic() - t0)), Qt.AlignCenter,
+                sp.showMessage(MESSAGE.format(when=when, s=int(time.monotonic() - t0)), Qt.AlignCenter,
                                QColor(app.palette().windowText().color()))
                 time.sleep(0.05)
         st = kernels.warm_up()        # from the cache the child wrote, or compiled here if it could not

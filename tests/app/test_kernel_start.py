@@ -41,11 +41,25 @@ def test_cold_cache_shows_a_counting_splash_while_a_child_compiles(qtbot, unfroz
     st = kernel_start.prepare_kernels(QApplication.instance(), command=child)
     assert time.monotonic() - t0 >= 2.5 and done.exists()            # it waited for the child
     assert len(seen) == 2 and all(len(m) == 1 for m in seen), seen      # the event loop ran meanwhile
-    assert "Preparing the fast kernels" in seen[0][0]
+    assert "Preparing the fast kernels" in seen[0][0] and "first start of this version only" in seen[0][0]
     secs = [int(m[0].rsplit("...", 1)[1].split()[0]) for m in seen]
     assert secs[0] <= 1 and secs[1] >= 1 and secs[1] > secs[0]          # the counter counts
     assert splashes() == []
     assert jit.frozen() and set(st) >= {"linear", "kappa"}
+
+
+def test_the_splash_says_every_start_when_the_cache_is_off(qtbot, unfrozen, monkeypatch):
+    """With the cache off, no child runs (it could keep nothing) and the splash says what the notice says."""
+    monkeypatch.setattr(kernels, "AVAILABLE", True)
+    monkeypatch.setattr(kernels, "cached", lambda: False)
+    monkeypatch.setattr(kernels, "cache_dir", lambda: None)
+    seen = []
+    monkeypatch.setattr(kernels, "warm_up", lambda: seen.append([s.message() for s in splashes()]) or {"x": 1})
+    monkeypatch.setattr(kernel_start.subprocess, "Popen", None)            # would raise if called
+    assert kernel_start.prepare_kernels(QApplication.instance()) == {"x": 1}
+    assert len(seen) == 1 and len(seen[0]) == 1, seen
+    assert "at every start" in seen[0][0] and "first start" not in seen[0][0]
+    assert splashes() == []
 
 
 def test_warm_cache_shows_nothing(qtbot, unfrozen, monkeypatch):
