@@ -114,19 +114,20 @@ def kappa_stage_share(seconds_engine: float):
     stage = fused._kappa_stage
 
     @numba.njit(nogil=True, fastmath=True, error_model="numpy")
-    def repeat(x, y, u, v, times, count):
+    def repeat(x, y, u, v, w, times, count):
         for _ in range(times):
-            stage(x, y, 0, u, v, count)
+            stage(x, y, 0, u, v, count, w)
 
     count = 8192
     t = np.linspace(0, 2 * np.pi, count + 3)
     x, y, u, v = 0.5 * np.cos(t), 0.5 * np.sin(t), np.empty(count), np.empty(count)
+    w = np.empty((3, count + 2))
     evaluations = kappa_evaluations(N0, K, LEVELS, 2 * kernels.BLOCK)
-    repeat(x, y, u, v, 1, count)
+    repeat(x, y, u, v, w, 1, count)
     times = []
     for _ in range(7):
         t0 = time.perf_counter()
-        repeat(x, y, u, v, evaluations // count, count)
+        repeat(x, y, u, v, w, evaluations // count, count)
         times.append(time.perf_counter() - t0)
     return evaluations, statistics.median(times) / seconds_engine
 

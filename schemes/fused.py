@@ -114,18 +114,13 @@ _TINY = 1e-300
 
 
 @helper(fastmath=True, error_model="numpy", inline="always")
-def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
-    """S_kappa between b and c (eq. 14), branch-free, with three square roots and one division: with
-    sin alpha = ca/ra, sin beta = cb/rb and s = (sin alpha + sin beta)/2 = U/D (U = ca rb + cb ra,
-    D = 2 ra rb), s/(1 + sqrt(1 - s^2)) = U/(D + sqrt((D - U)(D + U))).  A sine whose vectors vanish counts
-    as 0, as in the numpy form.  D^2 scales as the 8th power of the edges: the caller scales the polygon
-    by a power of two to magnitudes <= 1 (exact), so it cannot overflow."""
-    x0, x1, y0, y1 = c0 - a0, c1 - a1, b0 - a0, b1 - a1
-    ca = x0 * y1 - x1 * y0
-    ra = np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
-    x0, x1, y0, y1 = c0 - e0, c1 - e1, b0 - e0, b1 - e1
-    cb = x0 * y1 - x1 * y0
-    rb = np.sqrt((x0 * x0 + x1 * x1) * (y0 * y0 + y1 * y1))
+def _kappa_point(ra, ca, rb, cb, b0, b1, c0, c1):
+    """S_kappa between b and c (eq. 14), branch-free, with one square root and one division, from the two
+    triangles' crosses ca, cb and norm products ra, rb (see :func:`_kappa_stage`): with sin alpha = ca/ra,
+    sin beta = cb/rb and s = (sin alpha + sin beta)/2 = U/D (U = ca rb + cb ra, D = 2 ra rb),
+    s/(1 + sqrt(1 - s^2)) = U/(D + sqrt((D - U)(D + U))).  A sine whose vectors vanish counts as 0, as in
+    the numpy form.  D^2 scales as the 8th power of the edges: the caller scales the polygon by a power of
+    two to magnitudes <= 1 (exact), so it cannot overflow."""
     ga, gb = ra > _TINY, rb > _TINY
     ca = ca if ga else 0.0
     cb = cb if gb else 0.0
@@ -138,12 +133,32 @@ def _kappa_point(a0, a1, b0, b1, c0, c1, e0, e1):
 
 
 @helper(fastmath=True, error_model="numpy")
-def _kappa_stage(x, y, off, u, v, count):
-    """u[j], v[j] = S_kappa of the points off + j .. off + j + 3 (contiguous x and y: vectorised)."""
+def _kappa_stage(x, y, off, u, v, count, w):
+    """u[j], v[j] = S_kappa of the points p_j .. p_{j+3}, p_i = (x, y)[off + i], for j < count.
+
+    Eq. 14 between b = p_{j+1} and c = p_{j+2} uses the sines at a = p_j of the triangle (a, b, c) and at
+    e = p_{j+3} of (b, c, e): cross(c - a, b - a) / (|c - a| |b - a|) and cross(c - e, b - e) /
+    (|c - e| |b - e|).  Both are quantities of a triangle (p_i, p_{i+1}, p_{i+2}): its cross
+    T_i = cross(p_{i+2} - p_i, p_{i+1} - p_i) (the second cross is T_{j+1}), its chord |p_{i+2} - p_i| and
+    its edge |p_{i+1} - p_i|.  So they are computed once per point, into the scratch rows of w (3, >= count
+    + 2), rather than twice per output: two square roots per point, and one more in :func:`_kappa_point`.
+    Both loops read contiguous slices: they vectorise."""
     xs = x[off:off + count + 3]
     ys = y[off:off + count + 3]
+    edge = w[0, :count + 2]
+    chord = w[1, :count + 1]
+    cross = w[2, :count + 1]
+    for i in range(count + 1):
+        ex, ey = xs[i + 1] - xs[i], ys[i + 1] - ys[i]
+        cx, cy = xs[i + 2] - xs[i], ys[i + 2] - ys[i]
+        edge[i] = np.sqrt(ex * ex + ey * ey)
+        chord[i] = np.sqrt(cx * cx + cy * cy)
+        cross[i] = cx * ey - cy * ex
+    ex, ey = xs[count + 2] - xs[count + 1], ys[count + 2] - ys[count + 1]
+    edge[count + 1] = np.sqrt(ex * ex + ey * ey)
     for j in range(count):
-        u[j], v[j] = _kappa_point(xs[j], ys[j], xs[j + 1], ys[j + 1], xs[j + 2], ys[j + 2], xs[j + 3], ys[j + 3])
+        u[j], v[j] = _kappa_point(chord[j] * edge[j], cross[j], chord[j + 1] * edge[j + 2], cross[j + 1],
+                                  xs[j + 1], ys[j + 1], xs[j + 2], ys[j + 2])
 
 
 def kappa_levels(F, k, m, a, b, out, block, scale):
@@ -158,6 +173,7 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
     cap = 0
     total = 0.0
     x = y = u = v = cx = cy = np.empty(0)
+    w = np.empty((3, 0))
     for ba in range(a, b, block):
         bb = min(ba + block, b)
         lo, hi, need = ba, bb, 0
@@ -171,6 +187,7 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
             cap = need
             x, y, u, v, cx, cy = (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap),
                                   np.empty(cap), np.empty(cap))
+            w = np.empty((3, cap))                        # _kappa_stage's scratch
         n = F.shape[0]
         idx = lo % n
         for i in range(hi - lo):                         # level 0, wrapped
@@ -181,14 +198,14 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
         s0 = lo
         for j in range(1, m + 1):
             cnt = ihi[j] - ilo[j]
-            _kappa_stage(cx, cy, ilo[j] - 1 - s0, u, v, cnt)        # the odd points of Z(F, S F)
+            _kappa_stage(cx, cy, ilo[j] - 1 - s0, u, v, cnt, w)        # the odd points of Z(F, S F)
             c0 = ilo[j] - s0
             for q in range(cnt):
                 x[2 * q], y[2 * q] = cx[c0 + q], cy[c0 + q]
                 x[2 * q + 1], y[2 * q + 1] = u[q], v[q]
             length = 2 * cnt
             for _ in range(k):
-                _kappa_stage(x, y, 0, u, v, length - 3)
+                _kappa_stage(x, y, 0, u, v, length - 3, w)
                 x, u = u, x
                 y, v = v, y
                 length -= 3

@@ -160,9 +160,9 @@ def test_bench_counts_the_kappa_kernels_point_evaluations(monkeypatch, n0, k, le
     stage = getattr(fused._kappa_stage, "py_func", fused._kappa_stage)
     made = []
 
-    def counted(x, y, off, u, v, count):
+    def counted(x, y, off, u, v, count, w):
         made.append(count)
-        stage(x, y, off, u, v, count)
+        stage(x, y, off, u, v, count, w)
     monkeypatch.setattr(fused, "_kappa_stage", counted)
     t = np.linspace(0, 2 * np.pi, n0, endpoint=False)
     F = np.c_[np.cos(t), np.sin(t)] * 0.5
