@@ -22,6 +22,20 @@ def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 
     return np.c_[center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)]
 
 
+@pytest.fixture
+def qtbot(qtbot):
+    """pytest-qt's qtbot, whose ``waitUntil`` fails after 30 s instead of 5 s unless told otherwise.  The
+    window tests wait for off-thread jobs and panel redraws; on a loaded 2-core machine running two test
+    workers (``make test`` runs ``pytest -n``) these can take longer than 5 s.  A wait returns as soon as
+    its condition holds, so the limit changes no result, only how long a hung condition takes to fail."""
+    wait_until = qtbot.waitUntil
+
+    def patient(callback, *, timeout=30000):
+        return wait_until(callback, timeout=timeout)
+    qtbot.waitUntil = patient
+    return qtbot
+
+
 @pytest.fixture(autouse=True)
 def _private_autosave(tmp_path_factory, monkeypatch):
     """Tests never touch the user's autosave file."""

@@ -14,8 +14,8 @@ from tests.app.window_helpers import dispose  # noqa: E402
 def win(qtbot):
     w = MainWindow(ask_on_close=False)
     assert w.load(DEFAULT_SESSION)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w, timeout=30000):
+        w.show()
     yield w
     dispose(qtbot, w)
 

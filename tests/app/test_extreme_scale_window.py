@@ -43,8 +43,8 @@ def test_studio_window_is_in_error_state_for_undrawable_points(qtbot):
     from tests.app.window_helpers import dispose, settle
     w = MainWindow(ask_on_close=False)
     w.load(DEFAULT_SESSION)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w, timeout=30000):
+        w.show()
     settle(qtbot, w, 300)
     assert not w.error
     w.session.set_points(ngon(1e160))

@@ -88,8 +88,8 @@ def test_save_reopen_and_corrupted_file(win, qtbot, tmp_path):
     assert win.save_to(path)
     cam = win.viewport.camera_state()
     other = MainWindow(ask_on_close=False)
-    other.show()
-    qtbot.waitExposed(other)
+    with qtbot.waitExposed(other, timeout=30000):
+        other.show()
     assert other.load(path)
     settle(qtbot, other)
     assert other.session.to_dict() == win.session.to_dict()

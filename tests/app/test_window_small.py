@@ -94,8 +94,7 @@ def test_ctrl_y_redoes(win, qtbot):
     P = win.session.points
     win.session.delete_point(2)
     settle(qtbot, win)
-    QApplication.setActiveWindow(win)
-    qtbot.waitActive(win)
+    QApplication.setActiveWindow(win)          # (Xvfb has no window manager to activate it: no wait)
     QTest.keyClick(win, Qt.Key_Z, Qt.ControlModifier)
     settle(qtbot, win)
     assert np.array_equal(win.session.points, P)
@@ -136,13 +135,13 @@ def test_title_shows_the_file_and_unsaved_state(win, qtbot, tmp_path):
 
 def test_window_state_is_saved_and_restored(qtbot):
     a = MainWindow(ask_on_close=False, remember_layout=True)
-    a.show()
-    qtbot.waitExposed(a)
+    with qtbot.waitExposed(a, timeout=30000):
+        a.show()
     a.docks["BasisPanel"].hide()
     dispose(qtbot, a)
     b = MainWindow(ask_on_close=False, remember_layout=True)
-    b.show()
-    qtbot.waitExposed(b)
+    with qtbot.waitExposed(b, timeout=30000):
+        b.show()
     try:
         assert not b.docks["BasisPanel"].isVisible() and b.docks["CurvaturePanel"].isVisible()
         b.docks["BasisPanel"].show()

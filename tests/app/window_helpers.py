@@ -10,6 +10,8 @@ from qtpy.QtWidgets import QApplication
 from subdivstudio.app.qt.main_window import MainWindow
 from subdivstudio.app.session_io import DEFAULT_SESSION
 
+WAIT = 30000        # ms before a wait for a window event is called a failure (tests/conftest.py: qtbot)
+
 
 def dispose(qtbot, w):
     """Close a studio window and free it at a well-defined moment (VTK's render window dies with it)."""
@@ -25,8 +27,8 @@ def dispose(qtbot, w):
 def win(qtbot):
     w = MainWindow(ask_on_close=False)
     w.load(DEFAULT_SESSION)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w, timeout=WAIT):
+        w.show()
     qtbot.wait(300)
     yield w
     dispose(qtbot, w)
