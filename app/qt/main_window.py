@@ -7,8 +7,7 @@ import time
 
 from qtpy.QtCore import QSettings, Qt, QTimer
 from qtpy.QtGui import QKeySequence
-from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QFrame, QLabel, QMainWindow, QProgressBar,
-                            QPushButton, QScrollArea)
+from qtpy.QtWidgets import QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton
 
 from .. import autosave
 from ..messages import not_opened, short
@@ -19,6 +18,7 @@ from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
+from .layout import RIGHT_DOCKS, arrange, initial_size, scrollable
 from .point_table import PointTable
 from .readout import Readout
 from .panels import PANELS
@@ -28,25 +28,6 @@ from .viewport import Viewport
 from .workers import Runner
 
 AUTOSAVE_MS = 20000
-RIGHT_DOCKS = ("CurvaturePanel", "EdgePanel", "RegularityPanel")
-
-
-def initial_size(screen, want=(1500, 950)):
-    """The window's first size: as wanted, but inside the screen's available area."""
-    if screen is None:
-        return want
-    g = screen.availableGeometry()
-    return min(want[0], int(0.94 * g.width())), min(want[1], int(0.9 * g.height()))
-
-
-def scrollable(widget):
-    """``widget`` in a scroll area that scrolls only vertically: the scheme panel (574 px tall) made the
-    window at least 908 px tall, beyond a 1366 x 768 screen."""
-    area = QScrollArea(widgetResizable=True, frameShape=QFrame.NoFrame)
-    area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
-    area.setWidget(widget)
-    area.setMinimumWidth(widget.minimumSizeHint().width() + area.verticalScrollBar().sizeHint().width())
-    return area
 
 
 class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
@@ -66,6 +47,9 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
         self.viewport = Viewport(self.session, self)
         self.setCentralWidget(self.viewport)
+        # the right column runs down to the status bar: at 1366 x 768 the bottom row took its height and
+        # left the regularity panel's plot 70-115 px tall
+        self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
         self.scheme_panel = SchemePanel(self.session, self)
         self.docks = {"Scheme": self._dock(scrollable(self.scheme_panel), "Scheme", Qt.LeftDockWidgetArea)}
         self.panels = {}
@@ -81,6 +65,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.tabifyDockWidget(right[1], right[2])
         right[0].raise_()
         self._init_tools()
+        self.compact = arrange(self, (self.width(), self.height()))
+        self.resize(*initial_size(QApplication.primaryScreen()))      # as first asked, now the docks are placed
 
         self.status = QLabel()
         self.progress = QProgressBar(maximumWidth=180, maximum=1000)

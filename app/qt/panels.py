@@ -26,6 +26,7 @@ def breakable(text: str, run: int = 24) -> str:
     return re.sub(r"(\S{%d})(?=\S)" % run, "\\1\u200b", text)
 
 
+PLOT_MIN = (260, 150)          # a panel's least width and its plot's least height (logical pixels)
 STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
 
 
@@ -43,7 +44,10 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.view, 1)
-        self.setMinimumSize(260, 150)        # three rows of docks fit a 1366 x 768 screen
+        # the plot itself keeps 150 px (not the panel: a note or a row of controls under or over it took
+        # that height from the plot, 70-115 px left of the regularity plot at 1366 x 768)
+        self.setMinimumWidth(PLOT_MIN[0])
+        self.view.setMinimumHeight(PLOT_MIN[1])
         self.results = None
         self.figure = None
         self._dirty = False

@@ -49,6 +49,7 @@ class SchemePanel(QWidget):
 
         box = QGroupBox("Scheme")
         form = QFormLayout(box)
+        form.setRowWrapPolicy(QFormLayout.WrapLongRows)   # a narrow dock puts a field under its label
         self.family = QComboBox()
         for key in FAMILIES:
             self.family.addItem(label(key), key)
