@@ -11,6 +11,7 @@ import pyvista as pv
 from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from subdivstudio.analysis import curves
+from . import scalar_bar as bar_layout
 from .fonts import unicode_title
 from .pipeline import OVERLAY_COLORS, kappa_range
 
@@ -102,7 +103,9 @@ class Scene:
         self.scalar_bar = None
         self.legend = None
         self._keys = {}             # name -> (point count, closed, lines, scalars) of its mesh
+        self._bar_key = None        # (viewport size, labels, scale) the scalar bar was placed for
         plotter.set_background("white")
+        plotter.renderer.AddObserver("StartEvent", self._place_bar)   # each render: text inside the view
         plotter.enable_parallel_projection()
 
     def _set(self, name, mesh, clim=None, **kw):
@@ -208,15 +211,44 @@ class Scene:
             self.p.remove_scalar_bar(render=False)
             self.scalar_bar = None
 
+    def _place_bar(self, *_):
+        """Before a render: the scalar bar placed for the viewport's size and its labels (app.scalar_bar),
+        again only when one of them changed."""
+        bar = self.scalar_bar
+        if bar is None:
+            return
+        size, dpi = tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI()
+        key = (size, tuple(self.scalar_bar_labels()), self.scale, dpi)
+        if key != self._bar_key:
+            self._bar_key = key
+            self._bar_fonts()
+            bar_layout.place(bar, size, self.scale, dpi)
+
+    def set_scale(self, scale: float) -> bool:
+        """Device pixels per logical pixel changed (the window was shown on, or moved to, a scaled screen):
+        lines, points and the scalar bar's text follow.  True when it changed."""
+        scale = float(scale)
+        if scale <= 0 or scale == self.scale:
+            return False
+        f = scale / self.scale
+        for actor in self.actors.values():
+            actor.prop.line_width = actor.prop.line_width * f
+            actor.prop.point_size = actor.prop.point_size * f
+        self.scale = scale
+        return True
+
+    def _bar_fonts(self):
+        """The scalar bar's font sizes: VTK scales text by the window's DPI / 72 (pyvistaqt sets 144 DPI at
+        a device ratio of 2), the rest of ``scale`` is in the size."""
+        if self.scalar_bar is not None:
+            f = self.scale * 72.0 / (self.p.ren_win.GetDPI() or 72)
+            self.scalar_bar.GetTitleTextProperty().SetFontSize(round(bar_layout.TITLE_SIZE * f))
+            self.scalar_bar.GetLabelTextProperty().SetFontSize(round(bar_layout.LABEL_SIZE * f))
+
     def scalar_bar_labels(self) -> list:
         """The labels the scalar bar draws, as VTK computes them from its own lookup table and format
         (evenly spaced from the table's minimum to its maximum)."""
-        bar = self.scalar_bar
-        if bar is None:
-            return []
-        lo, hi = bar.GetLookupTable().GetRange()
-        n = bar.GetNumberOfLabels()
-        return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, n)]
+        return bar_layout.labels(self.scalar_bar) if self.scalar_bar is not None else []
 
     def update(self, view: dict, P, closed, results, reset_camera=False):
         with self.quiet():
@@ -239,10 +271,11 @@ class Scene:
             if view.get("show_scalar_bar", True) and not stale:
                 if self.scalar_bar is None:
                     self.scalar_bar = self.p.add_scalar_bar(
-                        "curvature κ", mapper=actor.mapper, vertical=True, position_x=0.88,
-                        position_y=0.15, height=0.7, width=0.06, color="black",
-                        title_font_size=round(14 * self.scale), label_font_size=round(12 * self.scale),
-                        fmt="%.2f")
+                        "curvature κ", mapper=actor.mapper, vertical=True, position_x=bar_layout.X,
+                        position_y=bar_layout.Y, height=bar_layout.HEIGHT, width=bar_layout.WIDTH,
+                        color="black", title_font_size=1, label_font_size=1, fmt="%.2f")
+                    self._bar_fonts()
+                    self._bar_key = None
                 unicode_title(self.scalar_bar.GetTitleTextProperty())
             else:
                 self._remove_scalar_bar()
@@ -354,6 +387,8 @@ class Scene:
     def fit(self, P, curve=None, aspect=None):
         pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
         allp = np.vstack(pts)
+        if not len(allp):
+            return                  # nothing to fit (a window shown before a session is loaded)
         lo, hi = allp.min(axis=0), allp.max(axis=0)
         c = (lo + hi) / 2
         size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)

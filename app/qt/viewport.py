@@ -162,12 +162,16 @@ class Viewport(QWidget):
 
     def showEvent(self, event):
         super().showEvent(event)
+        # the device pixel ratio is known once the widget is on a screen (it read 1.0 when the scene was
+        # made, so at QT_SCALE_FACTOR=2 lines, points and the scalar bar's text were drawn half size)
+        self.scene.set_scale(self._ratio())
         if not self._shown:
             self._shown = True
             QTimer.singleShot(0, self.restore_view)
 
     def resizeEvent(self, event):
         super().resizeEvent(event)
+        self.scene.set_scale(self._ratio())           # moved to a screen of another scale
         if self._shown and not self._user_moved:
             QTimer.singleShot(0, self.fit)
 

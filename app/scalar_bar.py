@@ -1,0 +1,55 @@
+"""Where the curvature scalar bar goes in the view: its bar, labels and title inside the viewport at any
+size.  VTK sizes the bar's box as a fraction of the viewport but draws its text at a fixed pixel size
+beside and above the bar, so below about 400 px the labels and the title ran off the right edge; here
+the text is measured (VTK's own FreeType text renderer, the bar's own text properties) and the box moved
+left until all of it is inside, or the bar hidden when even that leaves no room."""
+from __future__ import annotations
+
+import numpy as np
+import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
+from vtkmodules.vtkRenderingCore import vtkTextRenderer
+
+X, Y, WIDTH, HEIGHT = 0.88, 0.15, 0.06, 0.7     # the bar's box in a roomy view (normalized viewport)
+MIN_WIDTH = 24                                   # logical pixels: the box never gets narrower
+MARGIN = 6                                       # logical pixels between the text and the view's edge
+TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
+
+
+def labels(bar) -> list:
+    """The labels VTK draws: evenly spaced over its lookup table's range, in its format."""
+    lo, hi = bar.GetLookupTable().GetRange()
+    return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+
+
+def text_width(prop, text: str, dpi: int) -> int:
+    """Pixel width of ``text`` drawn with the VTK text property ``prop``."""
+    box = [0, 0, 0, 0]
+    if not text or not vtkTextRenderer.GetInstance().GetBoundingBox(prop, text, box, dpi):
+        return 0
+    return box[1] - box[0] + 1
+
+
+def extent(bar, width_px: float, dpi: int) -> tuple:
+    """(left, right): how far the text reaches left of the box's origin and right of it, in pixels."""
+    lw = max(text_width(bar.GetLabelTextProperty(), s, dpi) for s in labels(bar))
+    tw = text_width(bar.GetTitleTextProperty(), bar.GetTitle(), dpi)
+    right = max(width_px, bar.GetBarRatio() * width_px + bar.GetTextPad() + lw, 0.5 * (width_px + tw))
+    return max(0.0, 0.5 * (tw - width_px)), right
+
+
+def place(bar, size, scale: float, dpi: int) -> bool:
+    """Put ``bar`` in a viewport of ``size`` (device pixels) with everything it draws inside; hide it when
+    that is impossible.  ``scale``: device pixels per logical pixel.  True when it is shown."""
+    W, H = size
+    if W <= 0 or H <= 0:
+        return False
+    w = max(WIDTH * W, MIN_WIDTH * scale)
+    left, right = extent(bar, w, dpi)
+    margin = MARGIN * scale
+    x = min(X * W, W - margin - right)
+    shown = x - left >= margin
+    bar.SetVisibility(shown)
+    if shown:
+        bar.SetPosition(x / W, Y)
+        bar.SetPosition2(w / W, HEIGHT)
+    return shown

@@ -1,0 +1,158 @@
+"""The studio on small and scaled screens (1366 x 768, 1280 x 720, 960 x 540 as 1920 x 1080 at
+QT_SCALE_FACTOR=2): every plot readable, the viewport never squeezed, the window inside the screen, the
+scalar bar's text inside the view, lines and points at their size on a scaled screen."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pytestqt")
+from qtpy.QtCore import QRect, Qt  # noqa: E402
+
+from subdivstudio.app import scalar_bar as bar_layout  # noqa: E402
+from subdivstudio.app.qt import main_window  # noqa: E402
+from subdivstudio.app.qt.layout import VIEWPORT_MIN, initial_size  # noqa: E402
+from subdivstudio.app.qt.panels import PLOT_MIN  # noqa: E402
+from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
+from tests.app.window_helpers import dispose, settle  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+class Screen:
+    """A stand-in for the primary screen: only its available area matters to the window's first size."""
+    def __init__(self, w, h):
+        self.rect = QRect(0, 0, w, h)
+
+    def availableGeometry(self):
+        return self.rect
+
+
+def studio_on(qtbot, monkeypatch, w, h):
+    """A studio window opened as on a screen whose available area is w x h logical pixels."""
+    monkeypatch.setattr(main_window.QApplication, "primaryScreen", staticmethod(lambda: Screen(w, h)))
+    win = main_window.MainWindow(ask_on_close=False)
+    monkeypatch.undo()
+    win.load(DEFAULT_SESSION)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(qtbot, win, 300)
+    return win
+
+
+def shown_plots(win):
+    return {name: p.view.height() for name, p in win.panels.items() if p.isVisible() and not p.visibleRegion().isEmpty()}
+
+
+@pytest.mark.parametrize("screen", [(1366, 728), (1280, 680), (960, 540)])
+def test_every_plot_readable_and_the_window_inside_the_screen(qtbot, monkeypatch, screen):
+    win = studio_on(qtbot, monkeypatch, *screen)
+    try:
+        want = initial_size(Screen(*screen))
+        assert want[0] <= win.width() <= screen[0] and want[1] <= win.height() <= screen[1]   # was 629 px tall
+        plots = shown_plots(win)
+        assert "CurvaturePanel" in plots and ("RegularityPanel" in plots or win.compact)   # compact: a tab
+        for name, height in plots.items():                    # was 115 px (70 with a longer note)
+            assert height >= PLOT_MIN[1], (name, height)
+        w, h = win.viewport.width(), win.viewport.height()
+        assert w >= VIEWPORT_MIN[0] and h >= VIEWPORT_MIN[1]              # was 142 x 230 at 960 x 540
+        assert win.compact == (screen == (960, 540))
+    finally:
+        dispose(qtbot, win)
+
+
+def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
+    win = studio_on(qtbot, monkeypatch, 960, 540)
+    try:
+        for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel"):
+            assert win.dockWidgetArea(win.docks[name]) == Qt.RightDockWidgetArea, name
+        win.docks["RegularityPanel"].raise_()
+        settle(qtbot, win, 100)
+        assert win.panels["RegularityPanel"].view.height() >= PLOT_MIN[1]
+        assert win.docks["Scheme"].width() + win.viewport.width() + win.docks["CurvaturePanel"].width() <= win.width()
+    finally:
+        dispose(qtbot, win)
+
+
+def dark_columns(img):
+    """Columns of an RGB image holding text-dark pixels."""
+    return np.where((img[..., :3].astype(int).sum(axis=2) < 200).any(axis=0))[0]
+
+
+@pytest.mark.parametrize("width", [260, 300, 380, 520, 800])
+@pytest.mark.parametrize("scale", [1.0, 2.0])
+def test_scalar_bar_text_inside_the_view(width, scale):
+    import pyvista as pv
+    from subdivstudio.app.pipeline import Pipeline
+    from subdivstudio.app.render import session_from_state
+    from subdivstudio.app.scene import Scene
+    from subdivstudio.app.session_io import read_session
+    s = session_from_state(read_session(DEFAULT_SESSION))
+    res = Pipeline().compute(s)
+    W, H = round(width * scale), round(360 * scale)
+    p = pv.Plotter(off_screen=True, window_size=[W, H])
+    try:
+        scene = Scene(p, scale=scale)
+        scene.update(s.view, s.points, s.closed, res)
+        scene.apply_camera([1e3, 1e3, 1.0])                 # the curve out of sight: only the bar is dark
+        img = np.asarray(p.screenshot(return_img=True))
+        bar = scene.scalar_bar
+        assert bar.GetVisibility()
+        x0, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(p.renderer)
+        x1, _ = bar.GetPosition2Coordinate().GetComputedDisplayValue(p.renderer)
+        cols = dark_columns(img)
+        assert len(cols), "no text drawn"
+        margin = bar_layout.MARGIN * scale
+        assert cols.max() <= W - margin and cols.min() >= margin       # was cut by the right edge < 400 px
+        label_px = max(bar_layout.text_width(bar.GetLabelTextProperty(), t, p.ren_win.GetDPI())
+                       for t in scene.scalar_bar_labels())
+        assert cols.max() >= x0 + bar.GetBarRatio() * (x1 - x0) + label_px - 2      # the labels are all there
+    finally:
+        p.close()
+
+
+PROBE = """
+import json, sys
+from qtpy.QtWidgets import QApplication
+app = QApplication(sys.argv[:1])
+from subdivstudio.app.qt.main_window import MainWindow
+from subdivstudio.app.session_io import DEFAULT_SESSION
+w = MainWindow(ask_on_close=False)
+w.load(DEFAULT_SESSION)
+w.show()
+for _ in range(200):
+    app.processEvents()
+w.viewport.render()
+sc, bar = w.viewport.scene, w.viewport.scene.scalar_bar
+print(json.dumps({"ratio": w.viewport.plotter.interactor.devicePixelRatioF(), "scale": sc.scale,
+                  "line": sc.actors["curve"].prop.line_width, "point": sc.actors["points"].prop.point_size,
+                  "font": bar.GetLabelTextProperty().GetFontSize(), "dpi": w.viewport.plotter.ren_win.GetDPI()}))
+w.close()
+"""
+
+
+def probe(factor):
+    env = dict(os.environ, QT_SCALE_FACTOR=str(factor), PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-c", PROBE], env=env, capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_lines_points_and_labels_on_a_scaled_screen():
+    one, two = probe(1), probe(2)
+    assert two["ratio"] == 2.0 and two["scale"] == 2.0                  # was 1.0: read before the show
+    assert (two["line"], two["point"]) == (2 * one["line"], 2 * one["point"])
+    # VTK scales text by the window's DPI (pyvistaqt: 144 at ratio 2): the labels' size is the same
+    assert two["dpi"] == 2 * one["dpi"] and two["font"] == one["font"]
+
+
+def test_a_window_shown_before_a_session_is_loaded(qtbot):
+    win = main_window.MainWindow(ask_on_close=False)
+    win.show()
+    qtbot.waitExposed(win)
+    qtbot.wait(300)                                 # its first fit ran (it raised on no points)
+    dispose(qtbot, win)
