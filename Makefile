@@ -23,10 +23,11 @@ run: $(STAMP)
 	@$(VENV)/bin/subdiv studio; rc=$$?; [ $$rc -eq 3 ] || exit $$rc
 
 # includes tests/app/test_install.py: the built wheel installed into throw-away venvs under build/wheeltest
-# (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs)
+# (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs).  The tests run in one worker
+# per core (at most 4, pytest-xdist), a test file's tests in one worker: each worker has its own Xvfb.
 test: $(STAMP) sysdeps
 	$(VENV)/bin/lint-imports
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
 # the wheel and the sdist, into dist/
 dist: $(STAMP)
