@@ -5,9 +5,10 @@ from __future__ import annotations
 import sys
 import time
 
-from qtpy.QtCore import QSettings, Qt, QTimer
+from qtpy.QtCore import QEvent, QSettings, Qt, QTimer
 from qtpy.QtGui import QKeySequence
-from qtpy.QtWidgets import QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton
+from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton,
+                            QTabBar)
 
 from .. import autosave
 from ..messages import not_opened, short
@@ -227,6 +228,14 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
     def show_error(self, msg):
         self._status(msg)
+
+    def childEvent(self, event):
+        """The tab bars Qt makes for tabbed docks show whole names and scroll: with all six analysis panels
+        as tabs of a narrow column (the compact layout), elided names read "Cu…", "Ed…", "Re…"."""
+        super().childEvent(event)
+        if event.type() == QEvent.ChildPolished and isinstance(event.child(), QTabBar):
+            event.child().setElideMode(Qt.ElideNone)
+            event.child().setUsesScrollButtons(True)
 
     def closeEvent(self, event):
         if not self.confirm_discard():

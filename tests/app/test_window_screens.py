@@ -12,6 +12,7 @@ import pytest
 
 pytest.importorskip("pytestqt")
 from qtpy.QtCore import QRect, Qt  # noqa: E402
+from qtpy.QtWidgets import QTabBar  # noqa: E402
 
 from subdivstudio.app import scalar_bar as bar_layout  # noqa: E402
 from subdivstudio.app.qt import main_window  # noqa: E402
@@ -38,8 +39,8 @@ def studio_on(qtbot, monkeypatch, w, h):
     win = main_window.MainWindow(ask_on_close=False)
     monkeypatch.undo()
     win.load(DEFAULT_SESSION)
-    win.show()
-    qtbot.waitExposed(win)
+    with qtbot.waitExposed(win, timeout=30000):
+        win.show()
     settle(qtbot, win, 300)
     return win
 
@@ -74,6 +75,15 @@ def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
         settle(qtbot, win, 100)
         assert win.panels["RegularityPanel"].view.height() >= PLOT_MIN[1]
         assert win.docks["Scheme"].width() + win.viewport.width() + win.docks["CurvaturePanel"].width() <= win.width()
+        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == 6]
+        assert len(bars) == 1
+        bar = bars[0]
+        titles = [win.docks[name].windowTitle() for name in
+                  ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")]
+        assert sorted(bar.tabText(i) for i in range(6)) == sorted(titles)
+        for i in range(6):                    # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
+            assert bar.tabRect(i).width() >= bar.fontMetrics().horizontalAdvance(bar.tabText(i)), bar.tabText(i)
+        assert bar.usesScrollButtons()
     finally:
         dispose(qtbot, win)
 
@@ -152,7 +162,7 @@ def test_lines_points_and_labels_on_a_scaled_screen():
 
 def test_a_window_shown_before_a_session_is_loaded(qtbot):
     win = main_window.MainWindow(ask_on_close=False)
-    win.show()
-    qtbot.waitExposed(win)
+    with qtbot.waitExposed(win, timeout=30000):
+        win.show()
     qtbot.wait(300)                                 # its first fit ran (it raised on no points)
     dispose(qtbot, win)
