@@ -22,6 +22,18 @@ def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 
     return np.c_[center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)]
 
 
+# The longest test files (serial seconds on the 2-core machine: the kernel-safety subprocesses ~150, the
+# installed wheel ~100 plus ~90 to make its environments on a fresh clone, all figures ~30) go first, so
+# that `pytest -n` (one file per worker, make test) does not end waiting for one of them.
+SLOW_FIRST = ("tests/app/test_install.py", "tests/schemes/test_kernel_safety.py", "tests/app/test_figures.py",
+              "tests/app/test_window_h23.py", "tests/app/test_cli_conventions.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: i for i, name in enumerate(SLOW_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))     # stable: else as found
+
+
 @pytest.fixture
 def qtbot(qtbot):
     """pytest-qt's qtbot, whose ``waitUntil`` fails after 30 s instead of 5 s unless told otherwise.  The
