@@ -16,7 +16,7 @@ from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
 from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
-from .fileio import atomic_write, save_figure, save_png
+from .fileio import atomic_write, save_figure
 from .session_io import examples
 
 DPI = 150
@@ -60,13 +60,14 @@ def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
     return out
 
 
-CURVES_PX = (2400, 860)          # the PNG of Figures 2, 5, 7 (VTK); the PDF has the same proportions
+CURVES_SIZE = (16.0, 5.75)       # inches of Figures 2, 5, 7 (2400 pixels wide at DPI before the tight crop)
 
 
 def curves_figure(family: str, data=None) -> Figure:
-    """Figures 2, 5, 7 as vector graphics (matplotlib): the data of :func:`limit_curves`."""
+    """Figures 2, 5, 7 of the generalized LR paper (limit curves for k = 0, 2, 4, 8 in black, red, blue,
+    brown, with their legend): the data of :func:`limit_curves`, as one matplotlib figure."""
     data = limit_curves(family) if data is None else data
-    fig = Figure(figsize=(CURVES_PX[0] / DPI, CURVES_PX[1] / DPI), layout="constrained")
+    fig = Figure(figsize=CURVES_SIZE, layout="constrained")
     axs = fig.subplots(1, len(data))
     for ax, (P, overlays) in zip(axs, data):
         plots.limit_curves(ax, P, overlays, OVERLAY_COLORS)
@@ -75,35 +76,24 @@ def curves_figure(family: str, data=None) -> Figure:
 
 
 def _curves_figure(out, family, name):
-    """The PNG as the viewport draws it (VTK), the PDF as vector paths of the same curves (matplotlib):
-    VTK's GL2PS export of an offscreen window is a raster image inside the PDF."""
-    from .render import offscreen_plotter
-    from .scene import Scene
-    data = limit_curves(family)
-    p = offscreen_plotter(CURVES_PX, shape=(1, len(data)))
-    try:
-        for i, (P, overlays) in enumerate(data):
-            p.subplot(0, i)
-            scene = Scene(p)
-            res = Results(None, overlays, None, "", SchemeResult(True))
-            scene.update({"show_polygon": True}, P, True, res)
-            scene.fit(np.vstack([P] + list(overlays.values())), aspect=CURVES_PX[0] / len(data) / CURVES_PX[1])
-        save_png(p.screenshot(None, return_img=True), out / f"{name}.png")
-    finally:
-        p.close()
-    save_figure(curves_figure(family, data), out / f"{name}.pdf", bbox_inches="tight")
-    return [out / f"{name}.png", out / f"{name}.pdf"]
+    """The PNG and the PDF from the same figure, so that both have the legend, the colours and the line
+    widths (the PNG was a VTK render: no legend, and Mesa's software rasterizer left a 1-pixel gap in
+    every wide line at each 64-pixel tile seam; VTK's own PDF export is a raster image)."""
+    return _save_mpl(curves_figure(family), out, name)
 
 
 def glr_fig2(out):
+    """Generalized LR paper, Figure 2: limit curves of the L-schemes."""
     return _curves_figure(out, "L", "glr-fig2")
 
 
 def glr_fig5(out):
+    """Generalized LR paper, Figure 5: limit curves of the C-schemes."""
     return _curves_figure(out, "C", "glr-fig5")
 
 
 def glr_fig7(out):
+    """Generalized LR paper, Figure 7: limit curves of the κ-schemes."""
     return _curves_figure(out, "kappa", "glr-fig7")
 
 
