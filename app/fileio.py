@@ -262,14 +262,21 @@ def magic_check(suffix: str):
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
 
 
+#: fonts embedded as TrueType (Type 42), not as matplotlib's default Type 3 fonts (glyphs as PDF
+#: procedures), which journals' PDF checkers reject
+EMBED_TRUETYPE = {"pdf.fonttype": 42, "ps.fonttype": 42}
+
+
 def save_figure(fig, path, **savefig_kw) -> Path:
     """A matplotlib figure as PNG, SVG or PDF (by the suffix), rendered in memory, written atomically."""
+    from matplotlib import rc_context
     suffix = Path(path).suffix.lower()
     if suffix not in FIGURE_FORMATS:
         raise WriteError(f"cannot write {path}: a figure is saved as {', '.join(FIGURE_FORMATS)}")
     check_target(path)
     buf = io.BytesIO()
-    fig.savefig(buf, format=suffix[1:], **savefig_kw)
+    with rc_context(EMBED_TRUETYPE):
+        fig.savefig(buf, format=suffix[1:], **savefig_kw)
     return atomic_write(path, buf.getvalue(), verify=magic_check(suffix))
 
 

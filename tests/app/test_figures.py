@@ -147,3 +147,14 @@ def test_a_name_given_twice_is_made_once(tmp_path, monkeypatch):
     monkeypatch.setitem(figures.FIGURES, "glr-table1", lambda out: calls.append(out) or [out / "t.csv"])
     assert figures.make_figures(tmp_path, ["glr-table1", "glr-table1"], progress=False) == [tmp_path / "t.csv"]
     assert len(calls) == 1
+
+
+@pytest.mark.parametrize("name", PNG_ITEMS)
+def test_pdf_fonts_are_embedded_truetype(figdir, name):
+    """Journals' PDF checkers reject Type 3 fonts (matplotlib's default): every font of every figure's
+    PDF is an embedded TrueType font (Type 42: a /FontFile2 stream)."""
+    import re
+    raw = (figdir / f"{name}.pdf").read_bytes()
+    subtypes = re.findall(rb"/Type\s*/Font\b.*?/Subtype\s*/(\w+)", raw, re.S)
+    assert subtypes and b"Type3" not in subtypes, subtypes
+    assert b"/FontFile2" in raw
