@@ -7,10 +7,12 @@ import csv
 import functools
 import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
@@ -126,7 +128,9 @@ def glr_fig6(out):
     fig = Figure(figsize=(12, 4.2), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
-        plots.shrinkage(ax, data[fam], title=f"({sub}) |λ₁|^k of S_{fam}")
+        plots.shrinkage(ax, data[fam], title=f"({sub}) $|\\lambda_1|^k$ of $S_{fam}$")
+        ax.set_ylabel(r"$|\lambda_1|^k$")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))      # k counts smoothing stages
     return _save_mpl(fig, out, "glr-fig6")
 
 
@@ -199,9 +203,10 @@ def glr_fig10(out):
     for ax, (name, vals) in zip(axs, data.items()):
         plots.ratios(ax, vals)
         st = settling_stage(vals)
-        ax.set_title(f"{name} (n = {len(ex[name][0])}): within 1e-3 after {st} stages", fontsize=9)
-    fig.suptitle("S_κ smoothing stages: the settling time grows like n² (slowest mode cos²(π/n) per stage)",
-                 fontsize=10)
+        ax.set_title(f"{name} ($n = {len(ex[name][0])}$): within $10^{{-3}}$ after {st} "
+                     f"stage{'' if st == 1 else 's'}", fontsize=9)
+    fig.suptitle(r"$S_\kappa$ smoothing stages: the settling time grows like $n^2$ (slowest mode "
+                 r"$\cos^2(\pi/n)$ per stage)", fontsize=10)
     return _save_mpl(fig, out, "glr-fig10")
 
 
@@ -251,7 +256,7 @@ def kobbelt_conjecture(out):
     fig = Figure(figsize=(9, 5.2), layout="constrained")
     ax = fig.subplots()
     plots.kobbelt_conjecture(ax, rows)
-    ax.set_title("E_k: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture C^(2k−2)",
+    ax.set_title("$E_k$: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture $C^{2k-2}$",
                  fontsize=10)
     return _save_mpl(fig, out, "kobbelt-conjecture")
 
@@ -277,7 +282,7 @@ def kobbelt_fig2(out):
     for col, (label, (u, f, k)) in enumerate(data.items()):
         mid = np.abs(u) <= 4
         axs[0, col].plot(u[mid], f[mid], color="#000000", lw=1)
-        axs[0, col].set_title(label, fontsize=10)
+        axs[0, col].set_title(re.sub(r"^E(\d+)$", r"$E_{\1}$", label), fontsize=10)
         axs[1, col].plot(u[mid], k[mid], color="#1f4fd6", lw=0.8)
         axs[1, col].set_xlabel("u")
     axs[0, 0].set_ylabel("limit of (…, 0, 1, 0, …)")

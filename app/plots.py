@@ -236,12 +236,12 @@ def kobbelt_conjecture(ax, rows, highlight=None):
         _message(ax, "no rows")
         return
     k = np.array([r["k"] for r in rows])
-    ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture 2k − 2")
+    ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture $2k - 2$")
     ax.plot(k, [r["cycle_bound"] for r in rows], "-", color="#d62728", lw=1.2,
-            label="cycle bound log₂(1 + 3^k)")
+            label=r"cycle bound $\log_2(1 + 3^k)$")
     paper = [(r["k"], r["paper_class"]) for r in rows if r["paper_class"] is not None]
     if paper:
-        ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 (C^n, proven)")
+        ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 ($C^n$, proven)")
     for r in rows:
         ax.plot(r["k"], r["lower"], "o", ms=5, color=VERDICT_COLORS.get(r["verdict"], "#777777"))
         if r["paper_sharp"] is False:
@@ -253,9 +253,9 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     cur = next((r for r in rows if r["k"] == highlight), None)
     if cur is not None:
         ax.plot(cur["k"], cur["lower"], "o", ms=12, mfc="none", mec="#000000")
-        ax.set_title(f"E_{cur['k']}: Hölder {cur['lower']:.6f} (C^{cur['class']}); C^{2 * cur['k'] - 2} "
-                     f"conjecture {cur['verdict']}", fontsize=9)
-    ax.set_xlabel("order k of E_k")
+        ax.set_title(f"$E_{{{cur['k']}}}$: Hölder {cur['lower']:.6f} ($C^{{{cur['class']}}}$); "
+                     f"$C^{{{2 * cur['k'] - 2}}}$ conjecture {cur['verdict']}", fontsize=9)
+    ax.set_xlabel("order $k$ of $E_k$")
     ax.set_ylabel("Hölder exponent / smoothness")
     ax.set_xticks(k)
     legend_clear_of_data(ax, loc="upper left", fontsize=7.5)

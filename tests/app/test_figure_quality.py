@@ -12,22 +12,42 @@ from subdivstudio.app import figures
 from subdivstudio.app.pipeline import OVERLAY_COLORS
 
 
-@pytest.fixture
-def saved(monkeypatch, tmp_path):
-    """make(name) -> {suffix: (figure, path)}: every matplotlib figure the figure function saved."""
+PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
+
+
+@pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    """{name: {suffix: (figure, path, savefig keywords)}}: every matplotlib figure each figure function
+    saved, made once for the module."""
+    out, log = tmp_path_factory.mktemp("figures"), {}
     real = figures.save_figure
 
     def record(fig, path, **kw):
-        log[path.suffix] = (fig, path, kw)
+        log.setdefault(path.name.rsplit(".", 1)[0], {})[path.suffix] = (fig, path, kw)
         return real(fig, path, **kw)
-    monkeypatch.setattr(figures, "save_figure", record)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(figures, "save_figure", record)
+        for name in PNG_ITEMS:
+            figures.FIGURES[name](out)
+    return log
 
-    def make(name):
-        log.clear()
-        figures.FIGURES[name](tmp_path)
-        return dict(log)
-    log = {}
-    return make
+
+def drawn_texts(fig):
+    """Every text the figure draws: figure texts (the suptitle), each Axes' titles, axis labels, the
+    labels of the ticks inside the view, its texts and annotations, its legend's texts."""
+    out = list(fig.texts)
+    for ax in fig.axes:
+        out += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label] + list(ax.texts)
+        if ax.axison:
+            for axis in (ax.xaxis, ax.yaxis):
+                lo, hi = sorted(axis.get_view_interval())
+                eps = 1e-9 * max(abs(lo), abs(hi), 1)
+                for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                    if lo - eps <= tick.get_loc() <= hi + eps and tick.get_visible():
+                        out += [t for t in (tick.label1, tick.label2) if t.get_visible()]
+        if ax.get_legend() is not None:
+            out += list(ax.get_legend().get_texts())
+    return list({id(t): t for t in out if t.get_visible() and t.get_text().strip()}.values())
 
 
 def png_mapper(fig, kw, png):
@@ -54,11 +74,11 @@ def along(display_xy, step=0.5):
 
 
 @pytest.mark.parametrize("name, family", [("glr-fig2", "L"), ("glr-fig5", "C"), ("glr-fig7", "kappa")])
-def test_curve_figure_png_has_the_legend_and_unbroken_lines(saved, name, family):
+def test_curve_figure_png_has_the_legend_and_unbroken_lines(made, name, family):
     """Figures 2, 5, 7: the PNG is drawn from the figure the PDF is, with the legend k = 0, 2, 4, 8 in
     the paper's colours (the PNG had none), and every pixel along every curve is ink (the PNG's lines had
     1-pixel gaps)."""
-    log = saved(name)
+    log = made[name]
     assert set(log) == {".png", ".pdf"} and log[".png"][0] is log[".pdf"][0]
     fig, png, kw = log[".png"]
     legend = fig.axes[-1].get_legend()
@@ -80,3 +100,21 @@ def test_curve_figure_png_has_the_legend_and_unbroken_lines(saved, name, family)
             px = img[cr[:, 1], cr[:, 0]]
             blank = px.min(axis=1) > 200
             assert not blank.any(), f"{name}: {blank.sum()} blank pixels along {line.get_label()}"
+
+
+@pytest.mark.parametrize("name", PNG_ITEMS)
+def test_no_plain_text_markup(made, name):
+    """Sub- and superscripts are typeset (mathtext), never printed as '^' or '_' ('|λ₁|^k', 'S_L',
+    'C^(2k−2)', 'E_k', 'log₂(1 + 3^k)' were)."""
+    for t in drawn_texts(made[name][".png"][0]):
+        outside_math = re.sub(r"\$[^$]*\$", "", t.get_text())
+        assert not re.search(r"[\^_]", outside_math), f"{name}: {t.get_text()!r}"
+
+
+@pytest.mark.parametrize("name", ["glr-fig4", "glr-fig6"])
+def test_smoothing_stage_axes_have_whole_number_ticks(made, name):
+    """k counts smoothing stages: its tick labels are whole numbers (Figure 6 had 2.5, 7.5, ...)."""
+    fig = made[name][".png"][0]
+    for ax in fig.axes:
+        labels = [t.get_text() for t in drawn_texts(fig) if t in ax.xaxis.get_ticklabels()]
+        assert labels and all(re.fullmatch(r"[0-9]+", s) for s in labels), labels
