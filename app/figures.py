@@ -1,5 +1,5 @@
-"""``subdiv figures``: every figure and table of the two papers, offscreen.  The 2-D plots use the panels'
-drawing code (app.plots), the curves the viewport's scene (app.scene)."""
+"""``subdiv figures``: every figure and table of the two papers, offscreen.  Every figure is one matplotlib
+figure drawn with the panels' code (app.plots) and saved as PNG and as vector PDF from that same figure."""
 from __future__ import annotations
 
 import copy
@@ -149,28 +149,29 @@ def glr_fig8(out):
     return _save_mpl(fig, out, "glr-fig8")
 
 
+#: Figure 9's comb: one tooth every COMB_EVERY points of the 512 (all 512 were a solid band)
+COMB_EVERY = 4
+
+
 def glr_fig9(out):
-    from .render import offscreen_plotter
-    from .scene import Scene
+    """Generalized LR paper, Figure 9: curvature combs of the κ-schemes k = 0..3 on one polygon, and κ
+    and κ' against arc length after six steps.  The combs are vector paths at one scale for all four
+    (the largest of the four curves' automatic scales keeps k = 0's spikes inside its panel)."""
     P, closed = examples()["blob"]
     data = kappa_steps(P, closed)
+    scale = min(plots.auto_comb_scale(cur.Q, cur.kappa) for cur in data.values())
     fig = Figure(figsize=(13, 8.5), layout="constrained")
     gs = fig.add_gridspec(3, 4, height_ratios=[2.4, 1, 1])
-    for col, (k, cur) in enumerate(data.items()):
-        p = offscreen_plotter((700, 700))
-        try:
-            scene = Scene(p)
-            res = Results(cur, {}, None, "", SchemeResult(False))
-            scene.update({"show_polygon": True, "show_comb": True, "comb_scale": 0.3,
-                          "show_scalar_bar": False}, P, closed, res)
-            scene.fit(np.vstack([P, scene.meshes["comb"].points[:, :2]]), aspect=1.0)
-            img = p.screenshot(return_img=True)
-        finally:
-            p.close()
-        ax = fig.add_subplot(gs[0, col])
-        ax.imshow(img)
-        ax.set_axis_off()
+    combs = [fig.add_subplot(gs[0, col]) for col in range(len(data))]
+    for ax, (k, cur) in zip(combs, data.items()):
+        plots.curvature_comb(ax, P, cur.Q, cur.kappa, scale, closed, every=COMB_EVERY)
         ax.set_title(f"κ-scheme, k = {k}", fontsize=10)
+    lo, hi = (f([f(ax.dataLim.get_points(), axis=0) for ax in combs], axis=0) for f in (np.min, np.max))
+    lo, hi = lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)         # lines and points are not cut at the edge
+    for ax in combs:                                # one frame for the four: the same scale, titles in line
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+    for col, cur in enumerate(data.values()):
         plots.curvature(fig.add_subplot(gs[1, col]), fig.add_subplot(gs[2, col]), cur)
     return _save_mpl(fig, out, "glr-fig9")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
+POLYGON_COLOR, POINT_COLOR, COMB_COLOR = "#7a7a7a", "#e07b00", "#3a8f3a"        # as the viewport draws them
 
 
 def _message(ax, text, width=48):
@@ -74,7 +75,7 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
         ax_k.set_xlabel("arc length s")
 
 
-def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon="#7a7a7a", points="#e07b00"):
+def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon=POLYGON_COLOR, points=POINT_COLOR):
     """A control polygon and its limit curves for several k, in the paper's colours (generalized LR
     paper, Figures 2, 5, 7): vector paths, equal aspect, no axes."""
     def loop(X):
@@ -87,6 +88,38 @@ def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon="#7a7a7a", poi
     for k, Q in sorted(curves_by_k.items()):
         Qc = loop(Q)
         ax.plot(Qc[:, 0], Qc[:, 1], color=colors[k], lw=1.1, zorder=2 + k / 8, label=f"k = {k}")
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+
+
+def auto_comb_scale(Q, kappa, fraction: float = 0.12) -> float:
+    """A comb scale whose typical tooth (95th percentile of |kappa|) is ``fraction`` of the curve's size."""
+    size = float(np.ptp(np.asarray(Q)[:, :2], axis=0).max()) or 1.0
+    kappa = np.asarray(kappa)
+    k = np.percentile(np.abs(kappa[np.isfinite(kappa)]), 95) if np.isfinite(kappa).any() else 1.0
+    return fraction * size / max(k, 1e-12)
+
+
+def curvature_comb(ax, P, Q, kappa, scale, closed=True, every=1, color=COMB_COLOR):
+    """A curvature comb (generalized LR paper, Figure 9, top row): a tooth from every ``every``-th point of
+    the curve ``Q`` along its normal, of length scale * kappa (analysis.curves.comb's convention: a
+    counter-clockwise circle's comb points to its centre), the envelope through all the tips, the curve
+    and the control polygon ``P`` with its points: vector paths, equal aspect, no axes."""
+    from matplotlib.collections import LineCollection
+    from subdivstudio.analysis import curves
+    Q = np.asarray(Q, dtype=float)[:, :2]
+    tips = Q + (scale * np.asarray(kappa, dtype=float))[:, None] * curves.normals(Q, closed)
+    ok = np.isfinite(tips).all(axis=1)
+    idx = np.flatnonzero(ok)[::every]
+    ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35,
+                                     zorder=1))
+    loop = (lambda X: np.vstack([X, X[:1]])) if closed else (lambda X: X)
+    E, C, Pc = loop(np.where(ok[:, None], tips, np.nan)), loop(Q), loop(np.asarray(P, dtype=float)[:, :2])
+    ax.plot(E[:, 0], E[:, 1], color=color, lw=0.7, zorder=2, label="comb")
+    ax.plot(Pc[:, 0], Pc[:, 1], color=POLYGON_COLOR, lw=0.6, zorder=3)
+    ax.plot(C[:, 0], C[:, 1], color="#000000", lw=1.0, zorder=4, label="curve")
+    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=POINT_COLOR, ms=2.5,
+            zorder=5)
     ax.set_aspect("equal")
     ax.set_axis_off()
 

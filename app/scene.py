@@ -13,11 +13,9 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 from subdivstudio.analysis import curves
 from .fonts import unicode_title
 from .pipeline import OVERLAY_COLORS, kappa_range
+from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
 
 CMAP = "plasma"
-POLYGON_COLOR = "#7a7a7a"
-POINT_COLOR = "#e07b00"
-COMB_COLOR = "#3a8f3a"
 STALE_COLOR = "#9a9a9a"
 
 
@@ -37,13 +35,6 @@ def curve_polydata(Q, closed, scalars=None, z: float = 0.0) -> pv.PolyData:
     for name, vals in (scalars or {}).items():
         mesh.point_data[name] = np.asarray(vals)
     return mesh
-
-
-def auto_comb_scale(Q, kappa, fraction: float = 0.12) -> float:
-    """A comb scale whose typical tooth (95th percentile of |kappa|) is ``fraction`` of the curve's size."""
-    size = float(np.ptp(Q[:, :2], axis=0).max()) or 1.0
-    k = np.percentile(np.abs(kappa[np.isfinite(kappa)]), 95) if np.isfinite(kappa).any() else 1.0
-    return fraction * size / max(k, 1e-12)
 
 
 def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:

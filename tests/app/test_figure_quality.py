@@ -91,15 +91,48 @@ def test_curve_figure_png_has_the_legend_and_unbroken_lines(made, name, family):
         r, c = int(r), int(c)
         near = img[r - 1:r + 2, c - 1:c + 2].reshape(-1, 3)       # Agg snaps a thin line to whole pixels
         assert np.abs(near - want).max(axis=1).min() < 40, (color, near)
-    for ax in fig.axes:
-        for line in ax.lines:
-            if not line.get_label().startswith("k = "):
-                continue
-            xy = along(line.get_transform().transform(np.c_[line.get_xdata(), line.get_ydata()]))
-            cr = np.floor(to_px(xy)).astype(int)
-            px = img[cr[:, 1], cr[:, 0]]
-            blank = px.min(axis=1) > 200
-            assert not blank.any(), f"{name}: {blank.sum()} blank pixels along {line.get_label()}"
+    assert_unbroken(name, img, to_px, [ln for ax in fig.axes for ln in ax.lines if ln.get_label().startswith("k = ")])
+
+
+def assert_unbroken(name, img, to_px, lines):
+    """Every pixel along each of ``lines`` is ink in the PNG (no gap)."""
+    assert lines
+    for line in lines:
+        xy = along(line.get_transform().transform(np.c_[line.get_xdata(), line.get_ydata()]))
+        cr = np.floor(to_px(xy)).astype(int)
+        blank = img[cr[:, 1], cr[:, 0]].min(axis=1) > 200
+        assert not blank.any(), f"{name}: {blank.sum()} blank pixels along {line.get_label()}"
+
+
+def test_figure9_combs_are_vector_paths_of_the_comb(made):
+    """Figure 9's combs: vector paths in the PDF (they were VTK screenshots: a raster image, with llvmpipe's
+    gaps in the wide curve), the envelope through analysis.curves.comb's tips at one scale for the four k,
+    a tooth every COMB_EVERY points, and the curve unbroken in the PNG."""
+    from matplotlib.collections import LineCollection
+    from subdivstudio import schemes
+    from subdivstudio.analysis import curves
+    from subdivstudio.app.session_io import examples
+    fig, png, kw = made["glr-fig9"][".png"]
+    raw = made["glr-fig9"][".pdf"][1].read_bytes()
+    assert re.search(rb"/Subtype\s*/Image", raw) is None
+    P, closed = examples()["blob"]
+    combs = [ax for ax in fig.axes if any(ln.get_label() == "comb" for ln in ax.lines)]
+    assert len(combs) == 4 and len({(ax.get_xlim(), ax.get_ylim()) for ax in combs}) == 1
+    scales = set()
+    for k, ax in enumerate(combs):
+        Q = schemes.make("kappa", k=k).subdivide(P, levels=6, closed=closed)
+        env = next(ln for ln in ax.lines if ln.get_label() == "comb")
+        tips = np.c_[env.get_xdata(), env.get_ydata()][:-1]
+        base, unit = curves.comb(Q, closed, 1.0)
+        scale = np.median(np.linalg.norm(tips - base, axis=1) / np.linalg.norm(unit - base, axis=1))
+        scales.add(round(scale, 9))
+        assert np.allclose(tips, curves.comb(Q, closed, scale)[1], atol=1e-9)
+        teeth, = [c for c in ax.collections if isinstance(c, LineCollection)]
+        segs = np.array(teeth.get_segments())
+        assert len(segs) == len(Q) // figures.COMB_EVERY and np.allclose(segs[:, 0], Q[::figures.COMB_EVERY])
+    assert len(scales) == 1
+    img, to_px = png_mapper(fig, kw, png)
+    assert_unbroken("glr-fig9", img, to_px, [ln for ax in combs for ln in ax.lines if ln.get_label() == "curve"])
 
 
 @pytest.mark.parametrize("name", PNG_ITEMS)
