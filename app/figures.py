@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+from matplotlib import rc_context, rcParams
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
@@ -21,33 +22,70 @@ from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
 from .fileio import atomic_write, save_figure
 from .session_io import examples
 
-DPI = 150
 FIG_POLYGONS = ("circle8", "blob", "arrow")
+
+#: Figures are made at the size they are printed, the text width of a two-column journal page, so that no
+#: text is scaled below its size when the figure is put on the page (they were 12-16 in wide: a legend of
+#: 8 pt came out at 3.5 pt), with no text under MIN_PT; PNGs at DPI.
+TEXT_WIDTH = 7.0
+WIDTH = TEXT_WIDTH
+MIN_PT = 6.0
+DPI = 300
+PRINT_STYLE = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7,
+               "ytick.labelsize": 7, "legend.fontsize": 7, "figure.titlesize": 8.5, "axes.linewidth": 0.6,
+               "xtick.major.width": 0.6, "ytick.major.width": 0.6, "xtick.major.size": 2.5,
+               "ytick.major.size": 2.5, "legend.handlelength": 1.5,
+               "path.simplify": False}       # the PDF keeps every computed point (zoom in on a figure)
+
+
+def print_style(make):
+    """Run a figure function (which makes and saves its figure) in the print style."""
+    @functools.wraps(make)
+    def run(out):
+        with rc_context(PRINT_STYLE):
+            return make(out)
+    return run
 
 
 def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
+    for ax in fig.axes:                      # the panels' code writes 10 pt titles: one size in a figure
+        ax.title.set_fontsize(rcParams["axes.titlesize"])
+    plots.settle_legends(fig)
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
-    save_figure(fig, paths[0], dpi=DPI, bbox_inches="tight")
-    save_figure(fig, paths[1], bbox_inches="tight")
+    save_figure(fig, paths[1])        # at the figure's size: the layout keeps every label inside it
+    save_figure(fig, paths[0], dpi=DPI)
     return paths
 
 
 def _basis_figure(out, family, name):
-    fig = Figure(figsize=(12, 3.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.0), layout="constrained")
     axs = fig.subplots(1, 4, sharey=True)
     for k, ax in enumerate(axs):
         s = schemes.make(family, k=k)
         u, phi = basis.basis_function(s, levels=10)
-        plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6")
-        ax.set_title(f"{family}-scheme, k = {k}  (support {basis.support_width(s):g})", fontsize=10)
+        plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6", corner=True)
+        ax.set_title(f"{family}-scheme, k = {k}\nsupport {basis.support_width(s):g}")
+    lo, hi = axs[0].get_ylim()
+    axs[0].set_ylim(lo, hi + 0.2 * (hi - lo))              # headroom: the sigma labels above the peaks
+    _one_ylabel(axs)
     return _save_mpl(fig, out, name)
 
 
+def _one_ylabel(axs):
+    """Panels that share their y axis: its label once, on the left."""
+    for ax in axs[1:]:
+        ax.set_ylabel("")
+
+
+@print_style
 def glr_fig1(out):
+    """Generalized LR paper, Figure 1: basis functions of the L-schemes, k = 0..3."""
     return _basis_figure(out, "L", "glr-fig1")
 
 
+@print_style
 def glr_fig3(out):
+    """Generalized LR paper, Figure 3: basis functions of the C-schemes, k = 0..3."""
     return _basis_figure(out, "C", "glr-fig3")
 
 
@@ -62,7 +100,7 @@ def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
     return out
 
 
-CURVES_SIZE = (16.0, 5.75)       # inches of Figures 2, 5, 7 (2400 pixels wide at DPI before the tight crop)
+CURVES_SIZE = (WIDTH, 2.3)       # inches of Figures 2, 5, 7
 
 
 def curves_figure(family: str, data=None) -> Figure:
@@ -73,7 +111,7 @@ def curves_figure(family: str, data=None) -> Figure:
     axs = fig.subplots(1, len(data))
     for ax, (P, overlays) in zip(axs, data):
         plots.limit_curves(ax, P, overlays, OVERLAY_COLORS)
-    plots.legend_clear_of_data(axs[-1], loc="lower right", fontsize=8, frameon=False)
+    plots.legend_clear_of_data(axs[-1], loc="lower right", frameon=False)
     return fig
 
 
@@ -84,16 +122,19 @@ def _curves_figure(out, family, name):
     return _save_mpl(curves_figure(family), out, name)
 
 
+@print_style
 def glr_fig2(out):
     """Generalized LR paper, Figure 2: limit curves of the L-schemes."""
     return _curves_figure(out, "L", "glr-fig2")
 
 
+@print_style
 def glr_fig5(out):
     """Generalized LR paper, Figure 5: limit curves of the C-schemes."""
     return _curves_figure(out, "C", "glr-fig5")
 
 
+@print_style
 def glr_fig7(out):
     """Generalized LR paper, Figure 7: limit curves of the κ-schemes."""
     return _curves_figure(out, "kappa", "glr-fig7")
@@ -104,17 +145,18 @@ def effective_support_data(ks=range(0, 9), taus=(0.0, 0.001, 0.01, 0.1)):
                   for tau in taus} for fam in ("L", "C")}
 
 
+@print_style
 def glr_fig4(out):
     ks = list(range(0, 9))
     data = effective_support_data(ks)
-    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.5), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
         for (tau, vals), c in zip(data[fam].items(), plots.STAGE_COLORS):
-            ax.plot(ks, vals, "o-", ms=3, color=c, label=f"τ = {tau:g}")
+            ax.plot(ks, vals, "o-", ms=2.5, lw=1, color=c, label=f"τ = {tau:g}")
         ax.set_xlabel("smoothing stages k")
-        ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes", fontsize=10)
-        plots.legend_clear_of_data(ax, fontsize=8)
+        ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes")
+        plots.legend_clear_of_data(ax)
     axs[0].set_ylabel("effective support σ(τ)")
     return _save_mpl(fig, out, "glr-fig4")
 
@@ -123,14 +165,17 @@ def shrinkage_data(ks=np.arange(0, 21), ns=(4, 8, 16)):
     return {fam: {n: shrinkage.subdominant(schemes.make(fam, k=0), n) ** ks for n in ns} for fam in ("L", "C")}
 
 
+@print_style
 def glr_fig6(out):
     data = shrinkage_data()
-    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.5), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
         plots.shrinkage(ax, data[fam], title=f"({sub}) $|\\lambda_1|^k$ of $S_{fam}$")
         ax.set_ylabel(r"$|\lambda_1|^k$")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))      # k counts smoothing stages
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))   # k counts stages
+    _one_ylabel(axs)
+    axs[0].get_legend().remove()                 # the same n = 4, 8, 16 as (b)'s, where no data is under it
     return _save_mpl(fig, out, "glr-fig6")
 
 
@@ -139,13 +184,15 @@ def kappa_steps(P, closed=True, levels=6, ks=range(4)):
             for k in ks}
 
 
+@print_style
 def glr_fig8(out):
     P, closed = examples()["circle8"]
     data = kappa_steps(P, closed)
-    fig = Figure(figsize=(12, 3.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 1.9), layout="constrained")
     axs = fig.subplots(1, 4, sharey=True)
     for (k, cur), ax in zip(data.items(), axs):
         plots.edge_lengths(ax, cur, title=f"κ-scheme, k = {k}")
+    _one_ylabel(axs)
     return _save_mpl(fig, out, "glr-fig8")
 
 
@@ -153,6 +200,7 @@ def glr_fig8(out):
 COMB_EVERY = 4
 
 
+@print_style
 def glr_fig9(out):
     """Generalized LR paper, Figure 9: curvature combs of the κ-schemes k = 0..3 on one polygon, and κ
     and κ' against arc length after six steps.  The combs are vector paths at one scale for all four
@@ -160,12 +208,12 @@ def glr_fig9(out):
     P, closed = examples()["blob"]
     data = kappa_steps(P, closed)
     scale = min(plots.auto_comb_scale(cur.Q, cur.kappa) for cur in data.values())
-    fig = Figure(figsize=(13, 8.5), layout="constrained")
-    gs = fig.add_gridspec(3, 4, height_ratios=[2.4, 1, 1])
+    fig = Figure(figsize=(WIDTH, 4.6), layout="constrained")
+    gs = fig.add_gridspec(3, 4, height_ratios=[1.35, 1, 1])
     combs = [fig.add_subplot(gs[0, col]) for col in range(len(data))]
     for ax, (k, cur) in zip(combs, data.items()):
         plots.curvature_comb(ax, P, cur.Q, cur.kappa, scale, closed, every=COMB_EVERY)
-        ax.set_title(f"κ-scheme, k = {k}", fontsize=10)
+        ax.set_title(f"κ-scheme, k = {k}")
     lo, hi = (f([f(ax.dataLim.get_points(), axis=0) for ax in combs], axis=0) for f in (np.min, np.max))
     lo, hi = lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)         # lines and points are not cut at the edge
     for ax in combs:                                # one frame for the four: the same scale, titles in line
@@ -196,18 +244,20 @@ def smoothing_data(stages=200, polygons=FIG10_POLYGONS):
     return {name: curves.smoothing_ratios(ex[name][0], S, stages) for name in polygons}
 
 
+@print_style
 def glr_fig10(out):
     data = smoothing_data()
     ex = examples()
-    fig = Figure(figsize=(13, 3.6), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.3), layout="constrained")
     axs = fig.subplots(1, len(data))
     for ax, (name, vals) in zip(axs, data.items()):
         plots.ratios(ax, vals)
         st = settling_stage(vals)
-        ax.set_title(f"{name} ($n = {len(ex[name][0])}$): within $10^{{-3}}$ after {st} "
-                     f"stage{'' if st == 1 else 's'}", fontsize=9)
-    fig.suptitle(r"$S_\kappa$ smoothing stages: the settling time grows like $n^2$ (slowest mode "
-                 r"$\cos^2(\pi/n)$ per stage)", fontsize=10)
+        ax.set_title(f"{name} ($n = {len(ex[name][0])}$)\nsettled after {st} stage{'' if st == 1 else 's'}")
+    for ax in axs[1:]:
+        ax.set_ylabel("")
+    fig.suptitle("$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
+                 "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)")
     return _save_mpl(fig, out, "glr-fig10")
 
 
@@ -251,14 +301,14 @@ def kobbelt_table1(out):
     return _write_table(out, "kobbelt-table1", rows, cols)
 
 
+@print_style
 def kobbelt_conjecture(out):
     """Kobbelt's C^(2k-2) conjecture against the exponents, the cycle bound and his Table 1."""
     rows = kobbelt_rows()
-    fig = Figure(figsize=(9, 5.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 3.8), layout="constrained")
     ax = fig.subplots()
     plots.kobbelt_conjecture(ax, rows)
-    ax.set_title("$E_k$: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture $C^{2k-2}$",
-                 fontsize=10)
+    ax.set_title("$E_k$: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture $C^{2k-2}$")
     return _save_mpl(fig, out, "kobbelt-conjecture")
 
 
@@ -276,17 +326,18 @@ def kobbelt_fig2_data(levels=7, n=16):
     return out
 
 
+@print_style
 def kobbelt_fig2(out):
     data = kobbelt_fig2_data()
-    fig = Figure(figsize=(13, 5.5), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 3.3), layout="constrained")
     axs = fig.subplots(2, 4, sharex=True)
     for col, (label, (u, f, k)) in enumerate(data.items()):
         mid = np.abs(u) <= 4
         axs[0, col].plot(u[mid], f[mid], color="#000000", lw=1)
-        axs[0, col].set_title(re.sub(r"^E(\d+)$", r"$E_{\1}$", label), fontsize=10)
+        axs[0, col].set_title(re.sub(r"^E(\d+)$", r"$E_{\1}$", label))
         axs[1, col].plot(u[mid], k[mid], color="#1f4fd6", lw=0.8)
         axs[1, col].set_xlabel("u")
-    axs[0, 0].set_ylabel("limit of (…, 0, 1, 0, …)")
+    axs[0, 0].set_ylabel("limit of\n(…, 0, 1, 0, …)")
     axs[1, 0].set_ylabel("discrete curvature")
     return _save_mpl(fig, out, "kobbelt-fig2")
 

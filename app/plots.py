@@ -22,16 +22,30 @@ def _message(ax, text, width=48):
     ax.set_yticks([])
 
 
-def hidden_points(ax, legend) -> int:
-    """How many plotted points of ``ax``'s lines lie under ``legend`` (display coordinates; the figure
-    must have been laid out)."""
-    box = legend.get_window_extent()
-    count = 0
-    for line in ax.lines:
-        xy = np.c_[np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)]
-        d = line.get_transform().transform(xy[np.isfinite(xy).all(axis=1)])
-        count += int(((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)).sum())
-    return count
+def line_points(line) -> np.ndarray:
+    """The display coordinates of a drawn line: its vertices and, where it has segments, a point every
+    pixel along them (the figure must have been laid out)."""
+    xy = np.c_[np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)]
+    d = line.get_transform().transform(xy)
+    if line.get_linestyle() not in ("None", "none", "", " ") and len(d) > 1:
+        a, b = d[:-1], d[1:]
+        length = np.hypot(*(b - a).T)
+        n = np.clip(np.ceil(np.where(np.isfinite(length), length, 1.0)), 1, 10000).astype(int)
+        t = np.concatenate([np.arange(m) / m for m in n])
+        i = np.repeat(np.arange(len(a)), n)
+        d = np.vstack([a[i] + (b[i] - a[i]) * t[:, None], d[-1:]])
+    return d[np.isfinite(d).all(axis=1)]
+
+
+def points_in(box, d) -> int:
+    return int(((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)).sum())
+
+
+def hidden_points(ax, legend, pad: float = 1.5) -> int:
+    """How many points of ``ax``'s lines (:func:`line_points`: a line that crosses the legend between two
+    vertices is hidden too) lie under ``legend`` or within ``pad`` pixels of its box."""
+    box = legend.get_window_extent().padded(pad)
+    return sum(points_in(box, line_points(line)) for line in ax.lines)
 
 
 def legend_clear_of_data(ax, loc="best", **kw):
@@ -43,9 +57,27 @@ def legend_clear_of_data(ax, loc="best", **kw):
     except (AttributeError, ValueError, RuntimeError):
         return legend
     if hidden_points(ax, legend):
-        legend.remove()
-        legend = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
+        _outside(ax, legend)
     return legend
+
+
+def _outside(ax, legend):
+    legend.set_loc("upper left")
+    legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
+    legend.borderaxespad = 0.0
+
+
+def settle_legends(fig, passes: int = 3) -> None:
+    """Once a figure is complete: every legend that now hides data (a "best" place is chosen at each draw,
+    and the axes may have changed since the legend was made) goes outside its axes on the right."""
+    for _ in range(passes):
+        fig.draw_without_rendering()
+        late = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None
+                and hidden_points(ax, ax.get_legend())]
+        if not late:
+            return
+        for ax, legend in late:
+            _outside(ax, legend)
 
 
 def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
@@ -83,7 +115,7 @@ def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon=POLYGON_COLOR,
         return np.vstack([X, X[:1]]) if closed else X
     Pc = loop(P)
     ax.plot(Pc[:, 0], Pc[:, 1], color=polygon, lw=0.8, zorder=1)
-    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=3.5,
+    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=2.5,
             zorder=4)
     for k, Q in sorted(curves_by_k.items()):
         Qc = loop(Q)
@@ -180,13 +212,19 @@ def ratios(ax, values, reason="", color="#1f4fd6", label=None):
     ax.set_ylabel("c/√a (normalized)")
 
 
-def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None):
-    """A basis function with its effective support sigma(tau) marked (Figures 1, 3, 4)."""
+def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None, corner=False):
+    """A basis function with its effective support sigma(tau) marked (Figures 1, 3, 4).  ``corner``: the
+    sigma values written in the upper right corner, inside the axes (beside the band they run past a
+    narrow panel's edge)."""
     ax.plot(u, phi, color=color, lw=1.2, label=label)
     ax.axhline(0, color="#999999", lw=0.5)
     for i, (tau, width) in enumerate(sorted((sigma or {}).items())):
         ax.axvspan(-width / 2, width / 2, color=color, alpha=0.08 + 0.07 * i, lw=0)
-        ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
+        if corner:
+            ax.text(0.97, 0.96 - 0.1 * i, f"σ({tau:g}) = {width:.3f}", fontsize=7, ha="right", va="top",
+                    transform=ax.transAxes)
+        else:
+            ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
     ax.set_xlabel("u")
     ax.set_ylabel("φ(u)")
 

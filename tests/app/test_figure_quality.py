@@ -5,7 +5,6 @@ import re
 
 import numpy as np
 import pytest
-from matplotlib import rcParams
 from PIL import Image
 
 from subdivstudio.app import figures
@@ -51,17 +50,15 @@ def drawn_texts(fig):
 
 
 def png_mapper(fig, kw, png):
-    """display coordinates of ``fig`` at the PNG's dpi -> (column, row) of the PNG saved with ``kw``
-    (the tight crop as savefig computes it); checks that the PNG has the predicted size."""
+    """display coordinates of ``fig`` at the PNG's dpi -> (column, row) of the PNG saved with ``kw``: the
+    figure was saved last as that PNG, whole (no crop), so its layout is the PNG's; checks the PNG's size."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    dpi = kw["dpi"]
-    fig.set_dpi(dpi)
-    renderer = FigureCanvasAgg(fig).get_renderer()
-    fig.draw(renderer)
-    bb = fig.get_tightbbox(renderer).padded(rcParams["savefig.pad_inches"])
+    assert "bbox_inches" not in kw
+    fig.set_dpi(kw["dpi"])
+    FigureCanvasAgg(fig)
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)
-    assert abs(img.shape[1] - bb.width * dpi) <= 1 and abs(img.shape[0] - bb.height * dpi) <= 1
-    return img, lambda xy: np.c_[xy[:, 0] - bb.x0 * dpi, img.shape[0] - (xy[:, 1] - bb.y0 * dpi)]
+    assert img.shape[:2] == (round(fig.bbox.height), round(fig.bbox.width))
+    return img, lambda xy: np.c_[xy[:, 0], img.shape[0] - xy[:, 1]]
 
 
 def along(display_xy, step=0.5):
@@ -151,3 +148,44 @@ def test_smoothing_stage_axes_have_whole_number_ticks(made, name):
     for ax in fig.axes:
         labels = [t.get_text() for t in drawn_texts(fig) if t in ax.xaxis.get_ticklabels()]
         assert labels and all(re.fullmatch(r"[0-9]+", s) for s in labels), labels
+
+
+@pytest.mark.parametrize("name", PNG_ITEMS)
+def test_made_at_print_size_with_readable_text(made, name):
+    """Each figure is at most a two-column page's text width (7 in) as saved, PNG and PDF, so it is never
+    scaled down on the page, and no text is under MIN_PT: they were 12-16 in wide with 7-8 pt legends
+    and labels (3.5-4.5 pt when put on the page)."""
+    fig, png, kw = made[name][".png"]
+    assert kw["dpi"] >= 300 and Image.open(png).width <= figures.TEXT_WIDTH * kw["dpi"]
+    box = re.search(rb"/MediaBox\s*\[\s*([\d.]+)\s+([\d.]+)\s+([\d.]+)", made[name][".pdf"][1].read_bytes())
+    assert float(box.group(3)) - float(box.group(1)) <= figures.TEXT_WIDTH * 72
+    sizes = {t.get_text(): t.get_fontsize() for t in drawn_texts(fig)}
+    assert min(sizes.values()) >= figures.MIN_PT, sorted(sizes.items(), key=lambda kv: kv[1])[:3]
+
+
+@pytest.mark.parametrize("name", PNG_ITEMS)
+def test_text_inside_the_figure_and_clear_of_text_and_data(made, name):
+    """As saved: every text inside the figure's own canvas (Figure 10's last title ran past it), no two
+    texts overlapping, each Axes' texts inside its Axes and over none of its lines, and no legend over
+    data (Figure 6's legend was placed before the layout changed and sat on the n = 16 curve)."""
+    from subdivstudio.app import plots
+    fig, png, kw = made[name][".png"]
+    img, to_px = png_mapper(fig, kw, png)                    # lays the figure out as saved
+    renderer = fig.canvas.get_renderer()
+    texts = drawn_texts(fig)
+    boxes = [t.get_window_extent(renderer) for t in texts]
+    W, H = fig.bbox.width, fig.bbox.height
+    for t, b in zip(texts, boxes):
+        assert b.x0 >= -0.5 and b.y0 >= -0.5 and b.x1 <= W + 0.5 and b.y1 <= H + 0.5, (t.get_text(), b, W, H)
+    for i in range(len(texts)):
+        for j in range(i + 1, len(texts)):
+            assert not boxes[i].overlaps(boxes[j]), (texts[i].get_text(), texts[j].get_text())
+    for ax in fig.axes:
+        frame = ax.get_window_extent(renderer)
+        for t in ax.texts:
+            b = t.get_window_extent(renderer)
+            assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+            under = [ln.get_label() for ln in ax.lines if plots.points_in(b, plots.line_points(ln))]
+            assert not under, (t.get_text(), under)
+        if ax.get_legend() is not None:
+            assert plots.hidden_points(ax, ax.get_legend()) == 0, (name, ax.get_title())
