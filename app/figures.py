@@ -53,7 +53,7 @@ def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
     plots.settle_legends(fig)
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
     save_figure(fig, paths[1])        # at the figure's size: the layout keeps every label inside it
-    save_figure(fig, paths[0], dpi=DPI)
+    save_figure(fig, paths[0], dpi=DPI)       # last: the figure keeps the PNG's layout (the tests read it)
     return paths
 
 

@@ -70,8 +70,8 @@ def along(display_xy, step=0.5):
     return np.vstack(out)
 
 
-@pytest.mark.parametrize("name, family", [("glr-fig2", "L"), ("glr-fig5", "C"), ("glr-fig7", "kappa")])
-def test_curve_figure_png_has_the_legend_and_unbroken_lines(made, name, family):
+@pytest.mark.parametrize("name", ["glr-fig2", "glr-fig5", "glr-fig7"])
+def test_curve_figure_png_has_the_legend_and_unbroken_lines(made, name):
     """Figures 2, 5, 7: the PNG is drawn from the figure the PDF is, with the legend k = 0, 2, 4, 8 in
     the paper's colours (the PNG had none), and every pixel along every curve is ink (the PNG's lines had
     1-pixel gaps)."""
