@@ -58,13 +58,18 @@ def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
 
 
 def _basis_figure(out, family, name):
+    """Figures 1 and 3: the four basis functions on one u axis (each on its own, the wider ones were drawn
+    narrower and the panels could not be compared), spanning the widest support."""
     fig = Figure(figsize=(WIDTH, 2.0), layout="constrained")
-    axs = fig.subplots(1, 4, sharey=True)
+    axs = fig.subplots(1, 4, sharex=True, sharey=True)
+    reach = 0.0
     for k, ax in enumerate(axs):
         s = schemes.make(family, k=k)
         u, phi = basis.basis_function(s, levels=10)
         plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6", corner=True)
         ax.set_title(f"{family}-scheme, k = {k}\nsupport {basis.support_width(s):g}")
+        reach = max(reach, float(np.abs(u[phi != 0]).max()))
+    axs[0].set_xlim(-1.08 * reach, 1.08 * reach)
     lo, hi = axs[0].get_ylim()
     axs[0].set_ylim(lo, hi + 0.2 * (hi - lo))              # headroom: the sigma labels above the peaks
     _one_ylabel(axs)
@@ -256,6 +261,7 @@ def glr_fig10(out):
         ax.set_title(f"{name} ($n = {len(ex[name][0])}$)\nsettled after {st} stage{'' if st == 1 else 's'}")
     for ax in axs[1:]:
         ax.set_ylabel("")
+    axs[0].set_ylabel(r"$c/\sqrt{a}$ (normalized)")             # typeset as in the title
     fig.suptitle("$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
                  "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)")
     return _save_mpl(fig, out, "glr-fig10")

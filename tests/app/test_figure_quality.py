@@ -189,3 +189,18 @@ def test_text_inside_the_figure_and_clear_of_text_and_data(made, name):
             assert not under, (t.get_text(), under)
         if ax.get_legend() is not None:
             assert plots.hidden_points(ax, ax.get_legend()) == 0, (name, ax.get_title())
+
+
+@pytest.mark.parametrize("name, family", [("glr-fig1", "L"), ("glr-fig3", "C")])
+def test_basis_functions_on_one_axis_covering_every_support(made, name, family):
+    """Figures 1 and 3 compare the basis functions of k = 0..3: one u range for the four panels (it was
+    each panel's own, so a wider function was drawn narrower), and it shows each function wherever it is
+    not zero."""
+    from subdivstudio import schemes
+    from subdivstudio.analysis import basis
+    axs = made[name][".png"][0].axes
+    assert len(axs) == 4 and len({ax.get_xlim() for ax in axs}) == 1
+    lo, hi = axs[0].get_xlim()
+    for k in range(4):
+        u, phi = basis.basis_function(schemes.make(family, k=k), levels=10)
+        assert lo < u[phi != 0].min() and u[phi != 0].max() < hi
