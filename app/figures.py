@@ -1,5 +1,5 @@
-"""``subdiv figures``: every figure and table of the two papers, offscreen.  The 2-D plots use the panels'
-drawing code (app.plots), the curves the viewport's scene (app.scene)."""
+"""``subdiv figures``: every figure and table of the two papers, offscreen.  Every figure is one matplotlib
+figure drawn with the panels' code (app.plots) and saved as PNG and as vector PDF from that same figure."""
 from __future__ import annotations
 
 import copy
@@ -7,45 +7,90 @@ import csv
 import functools
 import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
+from matplotlib import rc_context, rcParams
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
 from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
-from .fileio import atomic_write, save_figure, save_png
+from .fileio import atomic_write, save_figure
 from .session_io import examples
 
-DPI = 150
 FIG_POLYGONS = ("circle8", "blob", "arrow")
+
+#: Figures are made at the size they are printed, the text width of a two-column journal page, so that no
+#: text is scaled below its size when the figure is put on the page (they were 12-16 in wide: a legend of
+#: 8 pt came out at 3.5 pt), with no text under MIN_PT; PNGs at DPI.
+TEXT_WIDTH = 7.0
+WIDTH = TEXT_WIDTH
+MIN_PT = 6.0
+DPI = 300
+PRINT_STYLE = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7,
+               "ytick.labelsize": 7, "legend.fontsize": 7, "figure.titlesize": 8.5, "axes.linewidth": 0.6,
+               "xtick.major.width": 0.6, "ytick.major.width": 0.6, "xtick.major.size": 2.5,
+               "ytick.major.size": 2.5, "legend.handlelength": 1.5,
+               "path.simplify": False}       # the PDF keeps every computed point (zoom in on a figure)
+
+
+def print_style(make):
+    """Run a figure function (which makes and saves its figure) in the print style."""
+    @functools.wraps(make)
+    def run(out):
+        with rc_context(PRINT_STYLE):
+            return make(out)
+    return run
 
 
 def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
+    for ax in fig.axes:                      # the panels' code writes 10 pt titles: one size in a figure
+        ax.title.set_fontsize(rcParams["axes.titlesize"])
+    plots.settle_legends(fig)
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
-    save_figure(fig, paths[0], dpi=DPI, bbox_inches="tight")
-    save_figure(fig, paths[1], bbox_inches="tight")
+    save_figure(fig, paths[1])        # at the figure's size: the layout keeps every label inside it
+    save_figure(fig, paths[0], dpi=DPI)       # last: the figure keeps the PNG's layout (the tests read it)
     return paths
 
 
 def _basis_figure(out, family, name):
-    fig = Figure(figsize=(12, 3.2), layout="constrained")
-    axs = fig.subplots(1, 4, sharey=True)
+    """Figures 1 and 3: the four basis functions on one u axis (each on its own, the wider ones were drawn
+    narrower and the panels could not be compared), spanning the widest support."""
+    fig = Figure(figsize=(WIDTH, 2.0), layout="constrained")
+    axs = fig.subplots(1, 4, sharex=True, sharey=True)
+    reach = 0.0
     for k, ax in enumerate(axs):
         s = schemes.make(family, k=k)
         u, phi = basis.basis_function(s, levels=10)
-        plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6")
-        ax.set_title(f"{family}-scheme, k = {k}  (support {basis.support_width(s):g})", fontsize=10)
+        plots.basis(ax, u, phi, {0.01: basis.effective_support(s, 0.01)}, color="#1f4fd6", corner=True)
+        ax.set_title(f"{family}-scheme, k = {k}\nsupport {basis.support_width(s):g}")
+        reach = max(reach, float(np.abs(u[phi != 0]).max()))
+    axs[0].set_xlim(-1.08 * reach, 1.08 * reach)
+    lo, hi = axs[0].get_ylim()
+    axs[0].set_ylim(lo, hi + 0.2 * (hi - lo))              # headroom: the sigma labels above the peaks
+    _one_ylabel(axs)
     return _save_mpl(fig, out, name)
 
 
+def _one_ylabel(axs):
+    """Panels that share their y axis: its label once, on the left."""
+    for ax in axs[1:]:
+        ax.set_ylabel("")
+
+
+@print_style
 def glr_fig1(out):
+    """Generalized LR paper, Figure 1: basis functions of the L-schemes, k = 0..3."""
     return _basis_figure(out, "L", "glr-fig1")
 
 
+@print_style
 def glr_fig3(out):
+    """Generalized LR paper, Figure 3: basis functions of the C-schemes, k = 0..3."""
     return _basis_figure(out, "C", "glr-fig3")
 
 
@@ -60,50 +105,43 @@ def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
     return out
 
 
-CURVES_PX = (2400, 860)          # the PNG of Figures 2, 5, 7 (VTK); the PDF has the same proportions
+CURVES_SIZE = (WIDTH, 2.3)       # inches of Figures 2, 5, 7
 
 
 def curves_figure(family: str, data=None) -> Figure:
-    """Figures 2, 5, 7 as vector graphics (matplotlib): the data of :func:`limit_curves`."""
+    """Figures 2, 5, 7 of the generalized LR paper (limit curves for k = 0, 2, 4, 8 in black, red, blue,
+    brown, with their legend): the data of :func:`limit_curves`, as one matplotlib figure."""
     data = limit_curves(family) if data is None else data
-    fig = Figure(figsize=(CURVES_PX[0] / DPI, CURVES_PX[1] / DPI), layout="constrained")
+    fig = Figure(figsize=CURVES_SIZE, layout="constrained")
     axs = fig.subplots(1, len(data))
     for ax, (P, overlays) in zip(axs, data):
         plots.limit_curves(ax, P, overlays, OVERLAY_COLORS)
-    plots.legend_clear_of_data(axs[-1], loc="lower right", fontsize=8, frameon=False)
+    plots.legend_clear_of_data(axs[-1], loc="lower right", frameon=False)
     return fig
 
 
 def _curves_figure(out, family, name):
-    """The PNG as the viewport draws it (VTK), the PDF as vector paths of the same curves (matplotlib):
-    VTK's GL2PS export of an offscreen window is a raster image inside the PDF."""
-    from .render import offscreen_plotter
-    from .scene import Scene
-    data = limit_curves(family)
-    p = offscreen_plotter(CURVES_PX, shape=(1, len(data)))
-    try:
-        for i, (P, overlays) in enumerate(data):
-            p.subplot(0, i)
-            scene = Scene(p)
-            res = Results(None, overlays, None, "", SchemeResult(True))
-            scene.update({"show_polygon": True}, P, True, res)
-            scene.fit(np.vstack([P] + list(overlays.values())), aspect=CURVES_PX[0] / len(data) / CURVES_PX[1])
-        save_png(p.screenshot(None, return_img=True), out / f"{name}.png")
-    finally:
-        p.close()
-    save_figure(curves_figure(family, data), out / f"{name}.pdf", bbox_inches="tight")
-    return [out / f"{name}.png", out / f"{name}.pdf"]
+    """The PNG and the PDF from the same figure, so that both have the legend, the colours and the line
+    widths (the PNG was a VTK render: no legend, and Mesa's software rasterizer left a 1-pixel gap in
+    every wide line at each 64-pixel tile seam; VTK's own PDF export is a raster image)."""
+    return _save_mpl(curves_figure(family), out, name)
 
 
+@print_style
 def glr_fig2(out):
+    """Generalized LR paper, Figure 2: limit curves of the L-schemes."""
     return _curves_figure(out, "L", "glr-fig2")
 
 
+@print_style
 def glr_fig5(out):
+    """Generalized LR paper, Figure 5: limit curves of the C-schemes."""
     return _curves_figure(out, "C", "glr-fig5")
 
 
+@print_style
 def glr_fig7(out):
+    """Generalized LR paper, Figure 7: limit curves of the κ-schemes."""
     return _curves_figure(out, "kappa", "glr-fig7")
 
 
@@ -112,17 +150,18 @@ def effective_support_data(ks=range(0, 9), taus=(0.0, 0.001, 0.01, 0.1)):
                   for tau in taus} for fam in ("L", "C")}
 
 
+@print_style
 def glr_fig4(out):
     ks = list(range(0, 9))
     data = effective_support_data(ks)
-    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.5), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
         for (tau, vals), c in zip(data[fam].items(), plots.STAGE_COLORS):
-            ax.plot(ks, vals, "o-", ms=3, color=c, label=f"τ = {tau:g}")
+            ax.plot(ks, vals, "o-", ms=2.5, lw=1, color=c, label=f"τ = {tau:g}")
         ax.set_xlabel("smoothing stages k")
-        ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes", fontsize=10)
-        plots.legend_clear_of_data(ax, fontsize=8)
+        ax.set_title(f"({sub}) σ(τ) for the {fam}-schemes")
+        plots.legend_clear_of_data(ax)
     axs[0].set_ylabel("effective support σ(τ)")
     return _save_mpl(fig, out, "glr-fig4")
 
@@ -131,12 +170,17 @@ def shrinkage_data(ks=np.arange(0, 21), ns=(4, 8, 16)):
     return {fam: {n: shrinkage.subdominant(schemes.make(fam, k=0), n) ** ks for n in ns} for fam in ("L", "C")}
 
 
+@print_style
 def glr_fig6(out):
     data = shrinkage_data()
-    fig = Figure(figsize=(12, 4.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.5), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
-        plots.shrinkage(ax, data[fam], title=f"({sub}) |λ₁|^k of S_{fam}")
+        plots.shrinkage(ax, data[fam], title=f"({sub}) $|\\lambda_1|^k$ of $S_{fam}$")
+        ax.set_ylabel(r"$|\lambda_1|^k$")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))   # k counts stages
+    _one_ylabel(axs)
+    axs[0].get_legend().remove()                 # the same n = 4, 8, 16 as (b)'s, where no data is under it
     return _save_mpl(fig, out, "glr-fig6")
 
 
@@ -145,38 +189,42 @@ def kappa_steps(P, closed=True, levels=6, ks=range(4)):
             for k in ks}
 
 
+@print_style
 def glr_fig8(out):
     P, closed = examples()["circle8"]
     data = kappa_steps(P, closed)
-    fig = Figure(figsize=(12, 3.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 1.9), layout="constrained")
     axs = fig.subplots(1, 4, sharey=True)
     for (k, cur), ax in zip(data.items(), axs):
         plots.edge_lengths(ax, cur, title=f"κ-scheme, k = {k}")
+    _one_ylabel(axs)
     return _save_mpl(fig, out, "glr-fig8")
 
 
+#: Figure 9's comb: one tooth every COMB_EVERY points of the 512 (all 512 were a solid band)
+COMB_EVERY = 4
+
+
+@print_style
 def glr_fig9(out):
-    from .render import offscreen_plotter
-    from .scene import Scene
+    """Generalized LR paper, Figure 9: curvature combs of the κ-schemes k = 0..3 on one polygon, and κ
+    and κ' against arc length after six steps.  The combs are vector paths at one scale for all four
+    (the largest of the four curves' automatic scales keeps k = 0's spikes inside its panel)."""
     P, closed = examples()["blob"]
     data = kappa_steps(P, closed)
-    fig = Figure(figsize=(13, 8.5), layout="constrained")
-    gs = fig.add_gridspec(3, 4, height_ratios=[2.4, 1, 1])
-    for col, (k, cur) in enumerate(data.items()):
-        p = offscreen_plotter((700, 700))
-        try:
-            scene = Scene(p)
-            res = Results(cur, {}, None, "", SchemeResult(False))
-            scene.update({"show_polygon": True, "show_comb": True, "comb_scale": 0.3,
-                          "show_scalar_bar": False}, P, closed, res)
-            scene.fit(np.vstack([P, scene.meshes["comb"].points[:, :2]]), aspect=1.0)
-            img = p.screenshot(return_img=True)
-        finally:
-            p.close()
-        ax = fig.add_subplot(gs[0, col])
-        ax.imshow(img)
-        ax.set_axis_off()
-        ax.set_title(f"κ-scheme, k = {k}", fontsize=10)
+    scale = min(plots.auto_comb_scale(cur.Q, cur.kappa) for cur in data.values())
+    fig = Figure(figsize=(WIDTH, 4.6), layout="constrained")
+    gs = fig.add_gridspec(3, 4, height_ratios=[1.35, 1, 1])
+    combs = [fig.add_subplot(gs[0, col]) for col in range(len(data))]
+    for ax, (k, cur) in zip(combs, data.items()):
+        plots.curvature_comb(ax, P, cur.Q, cur.kappa, scale, closed, every=COMB_EVERY)
+        ax.set_title(f"κ-scheme, k = {k}")
+    lo, hi = (f([f(ax.dataLim.get_points(), axis=0) for ax in combs], axis=0) for f in (np.min, np.max))
+    lo, hi = lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)         # lines and points are not cut at the edge
+    for ax in combs:                                # one frame for the four: the same scale, titles in line
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+    for col, cur in enumerate(data.values()):
         plots.curvature(fig.add_subplot(gs[1, col]), fig.add_subplot(gs[2, col]), cur)
     return _save_mpl(fig, out, "glr-fig9")
 
@@ -201,17 +249,21 @@ def smoothing_data(stages=200, polygons=FIG10_POLYGONS):
     return {name: curves.smoothing_ratios(ex[name][0], S, stages) for name in polygons}
 
 
+@print_style
 def glr_fig10(out):
     data = smoothing_data()
     ex = examples()
-    fig = Figure(figsize=(13, 3.6), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 2.3), layout="constrained")
     axs = fig.subplots(1, len(data))
     for ax, (name, vals) in zip(axs, data.items()):
         plots.ratios(ax, vals)
         st = settling_stage(vals)
-        ax.set_title(f"{name} (n = {len(ex[name][0])}): within 1e-3 after {st} stages", fontsize=9)
-    fig.suptitle("S_κ smoothing stages: the settling time grows like n² (slowest mode cos²(π/n) per stage)",
-                 fontsize=10)
+        ax.set_title(f"{name} ($n = {len(ex[name][0])}$)\nsettled after {st} stage{'' if st == 1 else 's'}")
+    for ax in axs[1:]:
+        ax.set_ylabel("")
+    axs[0].set_ylabel(r"$c/\sqrt{a}$ (normalized)")             # typeset as in the title
+    fig.suptitle("$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
+                 "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)")
     return _save_mpl(fig, out, "glr-fig10")
 
 
@@ -255,14 +307,14 @@ def kobbelt_table1(out):
     return _write_table(out, "kobbelt-table1", rows, cols)
 
 
+@print_style
 def kobbelt_conjecture(out):
     """Kobbelt's C^(2k-2) conjecture against the exponents, the cycle bound and his Table 1."""
     rows = kobbelt_rows()
-    fig = Figure(figsize=(9, 5.2), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 3.8), layout="constrained")
     ax = fig.subplots()
     plots.kobbelt_conjecture(ax, rows)
-    ax.set_title("E_k: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture C^(2k−2)",
-                 fontsize=10)
+    ax.set_title("$E_k$: Hölder exponent (verified in exact arithmetic) vs Kobbelt's conjecture $C^{2k-2}$")
     return _save_mpl(fig, out, "kobbelt-conjecture")
 
 
@@ -280,17 +332,18 @@ def kobbelt_fig2_data(levels=7, n=16):
     return out
 
 
+@print_style
 def kobbelt_fig2(out):
     data = kobbelt_fig2_data()
-    fig = Figure(figsize=(13, 5.5), layout="constrained")
+    fig = Figure(figsize=(WIDTH, 3.3), layout="constrained")
     axs = fig.subplots(2, 4, sharex=True)
     for col, (label, (u, f, k)) in enumerate(data.items()):
         mid = np.abs(u) <= 4
         axs[0, col].plot(u[mid], f[mid], color="#000000", lw=1)
-        axs[0, col].set_title(label, fontsize=10)
+        axs[0, col].set_title(re.sub(r"^E(\d+)$", r"$E_{\1}$", label))
         axs[1, col].plot(u[mid], k[mid], color="#1f4fd6", lw=0.8)
         axs[1, col].set_xlabel("u")
-    axs[0, 0].set_ylabel("limit of (…, 0, 1, 0, …)")
+    axs[0, 0].set_ylabel("limit of\n(…, 0, 1, 0, …)")
     axs[1, 0].set_ylabel("discrete curvature")
     return _save_mpl(fig, out, "kobbelt-fig2")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
+POLYGON_COLOR, POINT_COLOR, COMB_COLOR = "#7a7a7a", "#e07b00", "#3a8f3a"        # as the viewport draws them
 
 
 def _message(ax, text, width=48):
@@ -21,16 +22,30 @@ def _message(ax, text, width=48):
     ax.set_yticks([])
 
 
-def hidden_points(ax, legend) -> int:
-    """How many plotted points of ``ax``'s lines lie under ``legend`` (display coordinates; the figure
-    must have been laid out)."""
-    box = legend.get_window_extent()
-    count = 0
-    for line in ax.lines:
-        xy = np.c_[np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)]
-        d = line.get_transform().transform(xy[np.isfinite(xy).all(axis=1)])
-        count += int(((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)).sum())
-    return count
+def line_points(line) -> np.ndarray:
+    """The display coordinates of a drawn line: its vertices and, where it has segments, a point every
+    pixel along them (the figure must have been laid out)."""
+    xy = np.c_[np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)]
+    d = line.get_transform().transform(xy)
+    if line.get_linestyle() not in ("None", "none", "", " ") and len(d) > 1:
+        a, b = d[:-1], d[1:]
+        length = np.hypot(*(b - a).T)
+        n = np.clip(np.ceil(np.where(np.isfinite(length), length, 1.0)), 1, 10000).astype(int)
+        t = np.concatenate([np.arange(m) / m for m in n])
+        i = np.repeat(np.arange(len(a)), n)
+        d = np.vstack([a[i] + (b[i] - a[i]) * t[:, None], d[-1:]])
+    return d[np.isfinite(d).all(axis=1)]
+
+
+def points_in(box, d) -> int:
+    return int(((d[:, 0] >= box.x0) & (d[:, 0] <= box.x1) & (d[:, 1] >= box.y0) & (d[:, 1] <= box.y1)).sum())
+
+
+def hidden_points(ax, legend, pad: float = 1.5) -> int:
+    """How many points of ``ax``'s lines (:func:`line_points`: a line that crosses the legend between two
+    vertices is hidden too) lie under ``legend`` or within ``pad`` pixels of its box."""
+    box = legend.get_window_extent().padded(pad)
+    return sum(points_in(box, line_points(line)) for line in ax.lines)
 
 
 def legend_clear_of_data(ax, loc="best", **kw):
@@ -42,9 +57,27 @@ def legend_clear_of_data(ax, loc="best", **kw):
     except (AttributeError, ValueError, RuntimeError):
         return legend
     if hidden_points(ax, legend):
-        legend.remove()
-        legend = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
+        _outside(ax, legend)
     return legend
+
+
+def _outside(ax, legend):
+    legend.set_loc("upper left")
+    legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
+    legend.borderaxespad = 0.0
+
+
+def settle_legends(fig, passes: int = 3) -> None:
+    """Once a figure is complete: every legend that now hides data (a "best" place is chosen at each draw,
+    and the axes may have changed since the legend was made) goes outside its axes on the right."""
+    for _ in range(passes):
+        fig.draw_without_rendering()
+        late = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None
+                and hidden_points(ax, ax.get_legend())]
+        if not late:
+            return
+        for ax, legend in late:
+            _outside(ax, legend)
 
 
 def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
@@ -74,7 +107,7 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
         ax_k.set_xlabel("arc length s")
 
 
-def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon="#7a7a7a", points="#e07b00"):
+def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon=POLYGON_COLOR, points=POINT_COLOR):
     """A control polygon and its limit curves for several k, in the paper's colours (generalized LR
     paper, Figures 2, 5, 7): vector paths, equal aspect, no axes."""
     def loop(X):
@@ -82,11 +115,43 @@ def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon="#7a7a7a", poi
         return np.vstack([X, X[:1]]) if closed else X
     Pc = loop(P)
     ax.plot(Pc[:, 0], Pc[:, 1], color=polygon, lw=0.8, zorder=1)
-    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=3.5,
+    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=2.5,
             zorder=4)
     for k, Q in sorted(curves_by_k.items()):
         Qc = loop(Q)
         ax.plot(Qc[:, 0], Qc[:, 1], color=colors[k], lw=1.1, zorder=2 + k / 8, label=f"k = {k}")
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+
+
+def auto_comb_scale(Q, kappa, fraction: float = 0.12) -> float:
+    """A comb scale whose typical tooth (95th percentile of |kappa|) is ``fraction`` of the curve's size."""
+    size = float(np.ptp(np.asarray(Q)[:, :2], axis=0).max()) or 1.0
+    kappa = np.asarray(kappa)
+    k = np.percentile(np.abs(kappa[np.isfinite(kappa)]), 95) if np.isfinite(kappa).any() else 1.0
+    return fraction * size / max(k, 1e-12)
+
+
+def curvature_comb(ax, P, Q, kappa, scale, closed=True, every=1, color=COMB_COLOR):
+    """A curvature comb (generalized LR paper, Figure 9, top row): a tooth from every ``every``-th point of
+    the curve ``Q`` along its normal, of length scale * kappa (analysis.curves.comb's convention: a
+    counter-clockwise circle's comb points to its centre), the envelope through all the tips, the curve
+    and the control polygon ``P`` with its points: vector paths, equal aspect, no axes."""
+    from matplotlib.collections import LineCollection
+    from subdivstudio.analysis import curves
+    Q = np.asarray(Q, dtype=float)[:, :2]
+    tips = Q + (scale * np.asarray(kappa, dtype=float))[:, None] * curves.normals(Q, closed)
+    ok = np.isfinite(tips).all(axis=1)
+    idx = np.flatnonzero(ok)[::every]
+    ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35,
+                                     zorder=1))
+    loop = (lambda X: np.vstack([X, X[:1]])) if closed else (lambda X: X)
+    E, C, Pc = loop(np.where(ok[:, None], tips, np.nan)), loop(Q), loop(np.asarray(P, dtype=float)[:, :2])
+    ax.plot(E[:, 0], E[:, 1], color=color, lw=0.7, zorder=2, label="comb")
+    ax.plot(Pc[:, 0], Pc[:, 1], color=POLYGON_COLOR, lw=0.6, zorder=3)
+    ax.plot(C[:, 0], C[:, 1], color="#000000", lw=1.0, zorder=4, label="curve")
+    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=POINT_COLOR, ms=2.5,
+            zorder=5)
     ax.set_aspect("equal")
     ax.set_axis_off()
 
@@ -147,13 +212,19 @@ def ratios(ax, values, reason="", color="#1f4fd6", label=None):
     ax.set_ylabel("c/√a (normalized)")
 
 
-def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None):
-    """A basis function with its effective support sigma(tau) marked (Figures 1, 3, 4)."""
+def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None, corner=False):
+    """A basis function with its effective support sigma(tau) marked (Figures 1, 3, 4).  ``corner``: the
+    sigma values written in the upper right corner, inside the axes (beside the band they run past a
+    narrow panel's edge)."""
     ax.plot(u, phi, color=color, lw=1.2, label=label)
     ax.axhline(0, color="#999999", lw=0.5)
     for i, (tau, width) in enumerate(sorted((sigma or {}).items())):
         ax.axvspan(-width / 2, width / 2, color=color, alpha=0.08 + 0.07 * i, lw=0)
-        ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
+        if corner:
+            ax.text(0.97, 0.96 - 0.1 * i, f"σ({tau:g}) = {width:.3f}", fontsize=7, ha="right", va="top",
+                    transform=ax.transAxes)
+        else:
+            ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
     ax.set_xlabel("u")
     ax.set_ylabel("φ(u)")
 
@@ -236,12 +307,12 @@ def kobbelt_conjecture(ax, rows, highlight=None):
         _message(ax, "no rows")
         return
     k = np.array([r["k"] for r in rows])
-    ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture 2k − 2")
+    ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture $2k - 2$")
     ax.plot(k, [r["cycle_bound"] for r in rows], "-", color="#d62728", lw=1.2,
-            label="cycle bound log₂(1 + 3^k)")
+            label=r"cycle bound $\log_2(1 + 3^k)$")
     paper = [(r["k"], r["paper_class"]) for r in rows if r["paper_class"] is not None]
     if paper:
-        ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 (C^n, proven)")
+        ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 ($C^n$, proven)")
     for r in rows:
         ax.plot(r["k"], r["lower"], "o", ms=5, color=VERDICT_COLORS.get(r["verdict"], "#777777"))
         if r["paper_sharp"] is False:
@@ -253,9 +324,9 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     cur = next((r for r in rows if r["k"] == highlight), None)
     if cur is not None:
         ax.plot(cur["k"], cur["lower"], "o", ms=12, mfc="none", mec="#000000")
-        ax.set_title(f"E_{cur['k']}: Hölder {cur['lower']:.6f} (C^{cur['class']}); C^{2 * cur['k'] - 2} "
-                     f"conjecture {cur['verdict']}", fontsize=9)
-    ax.set_xlabel("order k of E_k")
+        ax.set_title(f"$E_{{{cur['k']}}}$: Hölder {cur['lower']:.6f} ($C^{{{cur['class']}}}$); "
+                     f"$C^{{{2 * cur['k'] - 2}}}$ conjecture {cur['verdict']}", fontsize=9)
+    ax.set_xlabel("order $k$ of $E_k$")
     ax.set_ylabel("Hölder exponent / smoothness")
     ax.set_xticks(k)
     legend_clear_of_data(ax, loc="upper left", fontsize=7.5)
