@@ -53,3 +53,31 @@ def place(bar, size, scale: float, dpi: int) -> bool:
         bar.SetPosition(x / W, Y)
         bar.SetPosition2(w / W, HEIGHT)
     return shown
+
+
+GAP = 0.03                                       # normalized viewport width between a fitted curve and the bar
+
+
+def left_edge(bar, size, dpi: int):
+    """The normalized viewport x where the shown bar's drawing (box or title) begins; None if hidden."""
+    W = size[0]
+    if W <= 0 or not bar.GetVisibility():
+        return None
+    left, _ = extent(bar, bar.GetPosition2()[0] * W, dpi)
+    return bar.GetPosition()[0] - left / W
+
+
+def clear_of_bar(width, scale, aspect, bar_left):
+    """A fit's (parallel scale, camera x shift) keeping a curve ``width`` wide, centred in the view by
+    ``scale``, left of a bar beginning at ``bar_left``: unchanged when it already is; else the curve moves
+    left into [GAP, bar_left - GAP], and shrinks only if it is wider than that (a narrow view)."""
+    if bar_left is None or width <= 0:
+        return scale, 0.0
+    share = width / (2 * scale * aspect)            # the curve's share of the view's width
+    room = bar_left - GAP
+    if 0.5 + share / 2 <= room:
+        return scale, 0.0
+    avail = max(room - GAP, 0.25)
+    if share > avail:
+        scale *= share / avail
+    return scale, (0.5 - (GAP + room) / 2) * 2 * scale * aspect

@@ -383,12 +383,22 @@ class Scene:
         lo, hi = allp.min(axis=0), allp.max(axis=0)
         c = (lo + hi) / 2
         size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)
-        cam = self.p.camera
-        cam.focal_point = c
-        cam.position = c + [0, 0, 10 * size]
-        cam.up = (0, 1, 0)
-        cam.parallel_projection = True
         if aspect is None:
             aspect = self.p.window_size[0] / max(self.p.window_size[1], 1)
-        cam.parallel_scale = 0.62 * max(hi[1] - lo[1], (hi[0] - lo[0]) / max(aspect, 1e-3) / 0.85)
+        aspect = max(aspect, 1e-3)
+        scale = 0.62 * max(hi[1] - lo[1], (hi[0] - lo[0]) / aspect / 0.85)
+        scale, shift = bar_layout.clear_of_bar(hi[0] - lo[0], scale, aspect, self._bar_left())
+        cam = self.p.camera
+        cam.focal_point = c + [shift, 0, 0]
+        cam.position = c + [shift, 0, 10 * size]
+        cam.up = (0, 1, 0)
+        cam.parallel_projection = True
+        cam.parallel_scale = scale
         self.p.renderer.ResetCameraClippingRange()
+
+    def _bar_left(self):
+        """Where the scalar bar begins (its box or its title, normalized viewport x), None if not shown."""
+        if self.scalar_bar is None:
+            return None
+        self._place_bar()
+        return bar_layout.left_edge(self.scalar_bar, tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI())

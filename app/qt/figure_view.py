@@ -49,14 +49,19 @@ def new_figure(size_in, dpi) -> Figure:
     return fig
 
 
-def render(build, size_px, ratio):
+def render(build, size_px, ratio, relayout=None):
     """Build a figure of ``size_px`` logical pixels at device ratio ``ratio`` and draw it; returns
-    (figure, RGBA array, [AxesInfo])."""
+    (figure, RGBA array, [AxesInfo]).  ``relayout(fig)``, if given, looks at the drawn figure and returns
+    True when it changed something that needs another draw (at most two more)."""
     wait_for_pointer_rest()           # not while a drag needs the GIL (app.qt.workers)
     w, h = max(int(size_px[0]), 60), max(int(size_px[1]), 40)
     fig = new_figure((w / BASE_DPI, h / BASE_DPI), BASE_DPI * ratio)
     build(fig)
     fig.canvas.draw()
+    for _ in range(2):
+        if relayout is None or not relayout(fig):
+            break
+        fig.canvas.draw()
     img = np.asarray(fig.canvas.buffer_rgba()).copy()
     H = img.shape[0]
     infos = []

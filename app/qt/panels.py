@@ -50,6 +50,7 @@ class PlotPanel(QWidget):
         self.view.setMinimumHeight(PLOT_MIN[1])
         self.results = None
         self.figure = None
+        self.figure_results = None       # the results self.figure shows (self.results may be newer)
         self._dirty = False
         self.renders = 0
         self.runner = Runner(self, render_pool())
@@ -58,7 +59,7 @@ class PlotPanel(QWidget):
 
     def clear(self):
         """Show nothing (and take no late picture of the results it had) until the next ``draw``."""
-        self.figure = self.results = None
+        self.figure = self.results = self.figure_results = None
         self._dirty = False
         self.runner.cancel()
         self.view.image, self.view.axes = None, []
@@ -86,7 +87,7 @@ class PlotPanel(QWidget):
         def job(progress, cancel):
             if cancel():
                 raise Cancelled("superseded")
-            return render(lambda fig: self._build_all(fig, results, state), size, ratio) + (ratio,)
+            return self.render_figure(results, state, size, ratio) + (ratio,)
         self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
 
     def snapshot(self):
@@ -95,6 +96,11 @@ class PlotPanel(QWidget):
 
     def build_from(self, fig, results, state):
         self.build(fig, results)
+
+    def render_figure(self, results, state, size, ratio):
+        """(figure, RGBA, [AxesInfo]) as the view shows it, ``size`` logical pixels: drawn, then drawn again
+        only if a title was cut and has been wrapped (:func:`rewrap`).  Runs on the render thread."""
+        return render(lambda fig: self.build_from(fig, results, state), size, ratio, relayout=rewrap)
 
     def _build_all(self, fig, results, state):
         """``build_from``, with every axes title wrapped to the figure: a narrow dock never cuts one off."""
@@ -105,7 +111,7 @@ class PlotPanel(QWidget):
         fig, img, infos, ratio = out
         if token is not self.results:
             return                        # superseded meanwhile
-        self.figure = fig
+        self.figure, self.figure_results = fig, token
         self.view.set_image(img, ratio, infos)
         self.renders += 1
         self.rendered.emit()
@@ -136,26 +142,29 @@ class PlotPanel(QWidget):
         save_figure(fig, path, dpi=dpi)            # atomic, verified
 
 
-def wrap_titles(fig, margin=3.0):
-    """Break each axes title that the figure cuts off (it is centred over its axes, which the constrained
-    layout places) into shorter lines; matplotlib's own ``wrap=True`` made that layout cut the y labels."""
+def rewrap(fig, margin=3.0) -> bool:
+    """After a draw: break each axes title that the figure cuts off (it is centred over its axes, which
+    the constrained layout places, off-centre when a legend sits beside them) into shorter lines; True
+    when one was, and the figure needs another draw (the layout moves the axes once a title has more
+    lines).  matplotlib's own ``wrap=True`` made that layout cut the y labels."""
     renderer = fig.canvas.get_renderer()
-    titles = [ax.title for ax in fig.axes if ax.title.get_text()]
-    if all(t.get_window_extent(renderer).width < 0.8 * fig.bbox.width - 2 * margin for t in titles):
-        return                             # every title fits wherever the layout centres it: no layout pass
-    for _ in range(3):                     # the layout moves the axes once a title has more lines
+    cut = False
+    for title in (ax.title for ax in fig.axes if ax.title.get_text()):
+        box = title.get_window_extent(renderer)
+        centre = 0.5 * (box.x0 + box.x1)
+        room = 2 * min(centre, fig.bbox.width - centre) - 2 * margin
+        if box.width > room:
+            cut = True
+            longest = max(len(line) for line in title.get_text().split("\n"))
+            title.set_text(textwrap.fill(" ".join(title.get_text().split()), max(12, int(longest * room / box.width))))
+    return cut
+
+
+def wrap_titles(fig, margin=3.0):
+    """:func:`rewrap` until no title is cut (at most three layout passes): for a figure not drawn yet."""
+    for _ in range(3):
         fig.draw_without_rendering()
-        cut = False
-        for title in titles:
-            box = title.get_window_extent(renderer)
-            centre = 0.5 * (box.x0 + box.x1)
-            room = 2 * min(centre, fig.bbox.width - centre) - 2 * margin
-            if box.width > room:
-                cut = True
-                longest = max(len(line) for line in title.get_text().split("\n"))
-                title.set_text(textwrap.fill(" ".join(title.get_text().split()),
-                                             max(12, int(longest * room / box.width))))
-        if not cut:
+        if not rewrap(fig, margin):
             return
 
 

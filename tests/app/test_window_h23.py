@@ -71,7 +71,7 @@ def test_the_greyed_panels_note_is_never_cut_off_and_only_on_the_polygons_panels
     assert win.viewport.banner.text().startswith("A closed κ-scheme polygon needs at least 3 points")
     for name in ("CurvaturePanel", "RatioPanel", "BasisPanel", "RegularityPanel"):
         panel = win.panels[name]
-        qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results, timeout=30000)
+        qtbot.waitUntil(lambda p=panel: p.figure_results is win.results, timeout=30000)    # its figure, not the last
         _titles_fit(name, panel.figure)
         note = "last good curve" in " ".join(panel.figure.axes[0].get_title().split())
         assert note == (name in ("CurvaturePanel", "RatioPanel")), name     # the scheme's own are not greyed
@@ -83,7 +83,7 @@ def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot)
     select(win.scheme_panel.family, "implicit")                # β = 1, 0, -9, 16, -9, 0, 1
     settle(qtbot, win)
     panel = win.panels["RegularityPanel"]
-    qtbot.waitUntil(lambda: panel.figure is not None and panel.results is win.results and panel.holder is not None
+    qtbot.waitUntil(lambda: panel.figure_results is win.results and panel.holder is not None
                     and "exact for the truncated mask" in " ".join(panel.figure.axes[0].get_title().split()),
                     timeout=30000)
     _titles_fit("RegularityPanel", panel.figure)
@@ -112,10 +112,12 @@ def test_a_wrapped_title_leaves_the_y_label_inside_the_panel(win, qtbot):
     settle(qtbot, win)
     qtbot.waitUntil(lambda: panel.estimate is not None, timeout=30000)
     for size in ((panel.view.width(), panel.view.height()), (260, 150)):
-        fig, _, _ = render(lambda f: panel._build_all(f, win.results, panel.snapshot()), size, 1.0)
-        label = fig.axes[0].yaxis.label
-        assert label.get_text() and label.get_window_extent(fig.canvas.get_renderer()).x0 >= -0.5
-        _titles_fit("RegularityPanel", fig)
+        shown, _, _ = panel.render_figure(win.results, panel.snapshot(), size, 1.0)          # on screen
+        exported, _, _ = render(lambda f: panel._build_all(f, win.results, panel.snapshot()), size, 1.0)
+        for fig in (shown, exported):
+            label = fig.axes[0].yaxis.label
+            assert label.get_text() and label.get_window_extent(fig.canvas.get_renderer()).x0 >= -0.5
+            _titles_fit("RegularityPanel", fig)
 
 
 def test_a_session_that_cannot_be_opened_says_so_and_what_stays(win, qtbot, tmp_path):

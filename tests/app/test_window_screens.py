@@ -166,3 +166,38 @@ def test_a_window_shown_before_a_session_is_loaded(qtbot):
         win.show()
     qtbot.wait(300)                                 # its first fit ran (it raised on no points)
     dispose(qtbot, win)
+
+
+@pytest.mark.parametrize("width", [300, 380, 520, 1200])
+def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
+    """Fitting leaves the curve and its polygon left of the scalar bar (in views narrower than about 600
+    px the centred curve ran under the bar once the bar had moved left to keep its labels inside); in a
+    roomy view the fit is the centred one."""
+    import pyvista as pv
+    from vtkmodules.vtkRenderingCore import vtkCoordinate
+    from subdivstudio.app.pipeline import Pipeline
+    from subdivstudio.app.render import session_from_state
+    from subdivstudio.app.scene import Scene
+    from subdivstudio.app.session_io import read_session
+    s = session_from_state(read_session(DEFAULT_SESSION))
+    res = Pipeline().compute(s)
+    p = pv.Plotter(off_screen=True, window_size=[width, 500])
+    try:
+        scene = Scene(p)
+        scene.update(s.view, s.points, s.closed, res, reset_camera=True)
+        p.render()
+        left = bar_layout.left_edge(scene.scalar_bar, (width, 500), p.ren_win.GetDPI()) * width
+        coord = vtkCoordinate()
+        coord.SetCoordinateSystemToWorld()
+        pts = np.vstack([res.drawn.Q[:, :2], s.points[:, :2]])
+
+        def display_x(x, y):
+            coord.SetValue(float(x), float(y), 0.0)
+            return coord.GetComputedDoubleDisplayValue(p.renderer)[0]
+        xs = np.array([display_x(x, y) for x, y in pts])
+        assert xs.max() < left and xs.min() > 0, (xs.min(), xs.max(), left)
+        if width >= 1000:
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            assert p.camera.focal_point[0] == pytest.approx((lo[0] + hi[0]) / 2)
+    finally:
+        p.close()
