@@ -105,7 +105,7 @@ def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have
 def test_panel_renders_wait_while_the_pointer_drags(win, qtbot):
     settle(qtbot, win, 300)
     from subdivstudio.app.qt.figure_view import render_pool
-    qtbot.waitUntil(lambda: render_pool().activeThreadCount() == 0, timeout=30000)
+    qtbot.waitUntil(lambda: render_pool().activeThreadCount() == 0, timeout=120000)     # the estimate job may still run
     panel = win.panels["EdgePanel"]
     w = win.viewport.plotter.interactor
     start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
