@@ -10,48 +10,14 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
-from subdivstudio.analysis import curves
 from . import scalar_bar as bar_layout
 from .fonts import unicode_title
+from .meshes import _lines, _xyz, comb_polydata, curve_polydata, edge_count  # noqa: F401 (re-exported)
 from .pipeline import OVERLAY_COLORS, kappa_range
 from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
 
 CMAP = "plasma"
 STALE_COLOR = "#9a9a9a"
-
-
-def _xyz(P, z: float = 0.0) -> np.ndarray:
-    P = np.asarray(P, dtype=float)
-    return P if P.shape[1] == 3 else np.c_[P, np.full(len(P), z)]
-
-
-def _lines(n, closed):
-    if closed:
-        return np.r_[n + 1, np.arange(n), 0]
-    return np.r_[n, np.arange(n)]
-
-
-def curve_polydata(Q, closed, scalars=None, z: float = 0.0) -> pv.PolyData:
-    mesh = pv.PolyData(_xyz(Q, z), lines=_lines(len(Q), closed))
-    for name, vals in (scalars or {}).items():
-        mesh.point_data[name] = np.asarray(vals)
-    return mesh
-
-
-def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
-    """Comb teeth plus the envelope through their tips (Figure 9).  ``kappa``: the curvature at the
-    points when they are a decimated copy of a finer curve (teeth of length scale * kappa)."""
-    if kappa is None:
-        a, b = curves.comb(Q[:, :2], closed, scale)
-    else:
-        a = Q[:, :2]
-        b = a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed)
-    n = len(a)
-    pts = np.vstack([_xyz(a, z), _xyz(b, z)])
-    teeth = np.c_[np.full(n, 2), np.arange(n), np.arange(n) + n].ravel()
-    env = _lines(n, closed).copy()
-    env[1:] += n
-    return pv.PolyData(pts, lines=np.r_[teeth, env])
 
 
 @functools.cache
@@ -67,16 +33,6 @@ def _legend_face():
 def curvature_limits(kappa) -> tuple:
     """The range of the curvature colours and of the scalar bar's labels: the curve's κ range."""
     return kappa_range(kappa)
-
-
-def edge_count(mesh) -> int:
-    """Edges of the polylines in ``mesh`` (a closed polygon of n points has n, an open one n - 1)."""
-    lines = np.asarray(mesh.lines)
-    count, i = 0, 0
-    while i < len(lines):
-        count += int(lines[i]) - 1
-        i += int(lines[i]) + 1
-    return count
 
 
 class Scene:
