@@ -315,15 +315,22 @@ class Scene:
             self.p.add_actor(actor, reset_camera=False, name="overlay legend", pickable=False, render=False)
             self.legend = (actor, entries)
 
+    def _camera(self):
+        """The renderer's camera, marked as set: the scene sets all of it itself, and PyVista's
+        ``Plotter.camera`` resets (and renders: 45 ms at a start) a camera not yet marked so."""
+        cam = self.p.renderer.camera
+        cam.is_set = True
+        return cam
+
     def camera_state(self) -> list:
         """[centre x, centre y, half height] of the 2-D view (what a session stores)."""
-        cam = self.p.camera
+        cam = self._camera()
         fx, fy, _ = cam.focal_point
         return [float(fx), float(fy), float(cam.parallel_scale)]
 
     def apply_camera(self, state) -> None:
         cx, cy, scale = state
-        cam = self.p.camera
+        cam = self._camera()
         cam.focal_point = (cx, cy, 0.0)
         cam.position = (cx, cy, 50.0 * scale)
         cam.up = (0, 1, 0)
@@ -344,7 +351,7 @@ class Scene:
         aspect = max(aspect, 1e-3)
         scale = 0.62 * max(hi[1] - lo[1], (hi[0] - lo[0]) / aspect / 0.85)
         scale, shift = bar_layout.clear_of_bar(hi[0] - lo[0], scale, aspect, self._bar_left())
-        cam = self.p.camera
+        cam = self._camera()
         cam.focal_point = c + [shift, 0, 0]
         cam.position = c + [shift, 0, 10 * size]
         cam.up = (0, 1, 0)

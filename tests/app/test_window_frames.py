@@ -138,3 +138,22 @@ def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
     qtbot.waitUntil(lambda: win.progress.format() == "level 14/14", timeout=5000)
     qtbot.wait(300)
     assert shown == [1000] and win.progress.value() == 1000
+
+
+def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
+    """PyVista's ``Plotter.camera`` resets and renders a camera not yet marked as set: the first fit of
+    every window (a session's load) rendered once more than it needed (5 renders for a load, now 3)."""
+    from subdivstudio.app.qt.main_window import MainWindow
+    from tests.app.window_helpers import WAIT, dispose
+    w = MainWindow(ask_on_close=False)
+    with qtbot.waitExposed(w, timeout=WAIT):
+        w.show()
+    qtbot.wait(100)
+    try:
+        renders = count_renders(w)
+        w.viewport.scene.fit(np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 1.5]]))
+        assert renders == []
+        W, H = w.viewport.plotter.window_size
+        assert w.viewport.scene.camera_state() == pytest.approx([1.0, 0.75, 0.62 * max(1.5, 2.0 / (W / H) / 0.85)])
+    finally:
+        dispose(qtbot, w)
