@@ -50,7 +50,8 @@ def hidden_points(ax, legend, pad: float = 1.5) -> int:
 
 def legend_clear_of_data(ax, loc="best", **kw):
     """A legend that hides no data: at ``loc`` inside the axes (matplotlib's "best" by default) when no
-    plotted point is under it there, else outside the axes on the right (the layout makes room)."""
+    plotted point is under it there, else outside the axes, on the right or below (:func:`_outside`; the
+    layout makes room)."""
     legend = ax.legend(loc=loc, **kw)
     try:
         ax.figure.draw_without_rendering()          # lays out the figure and places the legend
@@ -61,15 +62,31 @@ def legend_clear_of_data(ax, loc="best", **kw):
     return legend
 
 
+RIGHT_ROOM = 0.35        # the widest legend (share of the figure's width) that goes beside its axes
+
+
 def _outside(ax, legend):
-    legend.set_loc("upper left")
-    legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
+    """Move ``legend`` out of its axes: to the right, or, when it would take more than ``RIGHT_ROOM`` of
+    the figure's width (a studio panel is 260-300 px wide: a legend beside the axes left them 40 px, the
+    ticks overlapping), below the axes' x label, centred."""
+    from matplotlib.transforms import offset_copy
+    fig = ax.figure
     legend.borderaxespad = 0.0
+    if legend.get_window_extent().width <= RIGHT_ROOM * fig.bbox.width:
+        legend.set_loc("upper left")
+        legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
+        return
+    renderer = fig.canvas.get_renderer()
+    below = ax.xaxis.get_tightbbox(renderer)          # tick labels and x label (fixed sizes in points)
+    drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + 3.0
+    legend.set_loc("upper center")
+    legend.set_bbox_to_anchor((0.5, 0.0), transform=offset_copy(ax.transAxes, fig, y=-drop * 72 / fig.dpi,
+                                                                  units="points"))
 
 
 def settle_legends(fig, passes: int = 3) -> None:
     """Once a figure is complete: every legend that now hides data (a "best" place is chosen at each draw,
-    and the axes may have changed since the legend was made) goes outside its axes on the right."""
+    and the axes may have changed since the legend was made) goes outside its axes (:func:`_outside`)."""
     for _ in range(passes):
         fig.draw_without_rendering()
         late = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None
