@@ -8,8 +8,9 @@ import re
 import textwrap
 import warnings
 
-from qtpy.QtCore import QTimer, Signal
-from qtpy.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
+from qtpy.QtCore import QSize, Qt, QTimer, Signal
+from qtpy.QtWidgets import (QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout,
+                            QWidget)
 
 from subdivstudio.analysis.progress import Cancelled
 from .. import plots, regularity_notes
@@ -28,6 +29,39 @@ def breakable(text: str, run: int = 24) -> str:
 
 PLOT_MIN = (260, 150)          # a panel's least width and its plot's least height (logical pixels)
 STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
+
+
+class NotesArea(QScrollArea):
+    """A word-wrapped label under a plot, as tall as its text when there is room, else at least
+    ``MIN_LINES`` lines and scrolled: the dock holding a panel does not ask for the height a wrapped label
+    needs, and at 900 x 549 the regularity notes (197 px of text given 121 px) were drawn over the
+    bottom of the plot and cut."""
+    MIN_LINES = 3
+
+    def __init__(self, label, parent=None):
+        super().__init__(parent, widgetResizable=True, frameShape=QFrame.NoFrame)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
+        self.setWidget(label)
+        self._width = None
+
+    def _text_height(self, width):
+        label = self.widget()
+        return label.heightForWidth(max(width, 1)) if label.text() else 0
+
+    def sizeHint(self):
+        return QSize(super().sizeHint().width(), self._text_height(self.viewport().width() or self.width()))
+
+    def minimumSizeHint(self):
+        label = self.widget()
+        lines = self.MIN_LINES * label.fontMetrics().lineSpacing() + 2 * label.margin()
+        return QSize(0, min(self.sizeHint().height(), lines))
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        if event.size().width() != self._width:      # the text's height depends on the width only
+            self._width = event.size().width()
+            self.updateGeometry()
 
 
 class PlotPanel(QWidget):
@@ -250,8 +284,9 @@ class RegularityPanel(PlotPanel):
         self.restart_button.setToolTip("run the regularity analysis of this scheme again")
         self.restart_button.clicked.connect(self.restart.emit)
         self.restart_button.hide()
+        self.notes_area = NotesArea(self.method, self)
         row = QHBoxLayout()
-        row.addWidget(self.method, 1)
+        row.addWidget(self.notes_area, 1)
         row.addWidget(self.restart_button)
         self.layout().addLayout(row)
         self.layout().setStretch(0, 1)
@@ -259,6 +294,7 @@ class RegularityPanel(PlotPanel):
     def clear(self):
         super().clear()
         self.method.setText("")
+        self.notes_area.updateGeometry()
 
     def set_holder(self, holder, message="", can_restart=False, estimate=None):
         self.holder, self.message, self.estimate = holder, message, estimate
@@ -280,6 +316,7 @@ class RegularityPanel(PlotPanel):
             if text:
                 lines.append(text)
         self.method.setText(breakable("\n".join(lines)))
+        self.notes_area.updateGeometry()
 
     def snapshot(self):
         self._notes()
