@@ -63,12 +63,14 @@ def legend_clear_of_data(ax, loc="best", **kw):
 
 
 RIGHT_ROOM = 0.35        # the widest legend (share of the figure's width) that goes beside its axes
+BELOW_ROOM = 0.3         # the tallest legend (share of the figure's height) that goes below them
 
 
 def _outside(ax, legend):
     """Move ``legend`` out of its axes: to the right, or, when it would take more than ``RIGHT_ROOM`` of
     the figure's width (a studio panel is 260-300 px wide: a legend beside the axes left them 40 px, the
-    ticks overlapping), below the axes' x label, centred."""
+    ticks overlapping), below the axes' x label, centred; when it would take more than ``BELOW_ROOM`` of
+    the height there too, it stays where it is (over some data, but the plot keeps its size)."""
     from matplotlib.transforms import offset_copy
     fig = ax.figure
     legend.borderaxespad = 0.0
@@ -79,6 +81,8 @@ def _outside(ax, legend):
     renderer = fig.canvas.get_renderer()
     below = ax.xaxis.get_tightbbox(renderer)          # tick labels and x label (fixed sizes in points)
     drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + 3.0
+    if legend.get_window_extent().height > BELOW_ROOM * fig.bbox.height:
+        return                   # a plot 150 px tall: below, it left the axes 20 px; it stays inside
     legend.set_loc("upper center")
     legend.set_bbox_to_anchor((0.5, 0.0), transform=offset_copy(ax.transAxes, fig, y=-drop * 72 / fig.dpi,
                                                                   units="points"))

@@ -45,3 +45,11 @@ def test_a_wide_figure_still_puts_the_legend_beside_its_axes():
     ax = fig.axes[0]
     legend = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
     assert legend.x0 >= ax.bbox.x1 and legend.x1 <= fig.bbox.x1
+
+
+def test_in_a_plot_too_small_for_the_legend_outside_the_axes_keep_their_size():
+    fig, _, _ = render(estimate_plot, (PLOT_MIN[0], PLOT_MIN[1]), 1.0)    # the least panel plot
+    ax = fig.axes[0]
+    assert ax.bbox.width >= 0.6 * fig.bbox.width and ax.bbox.height >= 0.3 * fig.bbox.height   # was 20 px tall
+    legend = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
+    assert ax.bbox.x0 <= legend.x0 and legend.x1 <= ax.bbox.x1 + 1          # inside: nowhere else fits
