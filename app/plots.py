@@ -78,8 +78,8 @@ def _outside(ax, legend):
         legend.set_loc("upper left")
         legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
         return
-    renderer = fig.canvas.get_renderer()
-    below = ax.xaxis.get_tightbbox(renderer)          # tick labels and x label (fixed sizes in points)
+    below = ax.xaxis.get_tightbbox()                  # tick labels and x label (fixed sizes in points); the
+    #                                                   figure's own renderer (a bare Figure's canvas has none)
     drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + 3.0
     if legend.get_window_extent().height > BELOW_ROOM * fig.bbox.height:
         return                   # a plot 150 px tall: below, it left the axes 20 px; it stays inside
