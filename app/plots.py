@@ -259,7 +259,7 @@ def scheme_basis(ax, scheme_result):
         _message(ax, scheme_result.reason or "no basis function")
         return
     u, phi = scheme_result.basis
-    basis(ax, u, phi, scheme_result.sigma)
+    basis(ax, u, phi, scheme_result.sigma, corner=True)       # beside the band they sat on the curve
     titles = [note] if note else []
     if scheme_result.support is not None and np.isfinite(scheme_result.support):
         titles.append(f"support width {scheme_result.support:g}")
