@@ -18,7 +18,7 @@ from matplotlib.ticker import MaxNLocator
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, tables
 from . import plots
-from .pipeline import OVERLAY_COLORS, Results, SchemeResult, measure
+from .pipeline import OVERLAY_COLORS, measure
 from .fileio import atomic_write, save_figure
 from .session_io import examples
 
@@ -259,8 +259,7 @@ def glr_fig10(out):
         plots.ratios(ax, vals)
         st = settling_stage(vals)
         ax.set_title(f"{name} ($n = {len(ex[name][0])}$)\nsettled after {st} stage{'' if st == 1 else 's'}")
-    for ax in axs[1:]:
-        ax.set_ylabel("")
+    _one_ylabel(axs)
     axs[0].set_ylabel(r"$c/\sqrt{a}$ (normalized)")             # typeset as in the title
     fig.suptitle("$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
                  "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)")

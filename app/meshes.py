@@ -1,5 +1,5 @@
 """The polylines the viewport draws, as PyVista meshes: a curve or polygon (z lifts it above or below the
-others), the curvature comb (Figure 9), and how many edges a mesh's polylines have."""
+others), and the curvature comb (Figure 9)."""
 from __future__ import annotations
 
 import numpy as np
@@ -40,13 +40,3 @@ def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     env = _lines(n, closed).copy()
     env[1:] += n
     return pv.PolyData(pts, lines=np.r_[teeth, env])
-
-
-def edge_count(mesh) -> int:
-    """Edges of the polylines in ``mesh`` (a closed polygon of n points has n, an open one n - 1)."""
-    lines = np.asarray(mesh.lines)
-    count, i = 0, 0
-    while i < len(lines):
-        count += int(lines[i]) - 1
-        i += int(lines[i]) + 1
-    return count

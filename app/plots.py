@@ -78,11 +78,11 @@ def _outside(ax, legend):
         legend.set_loc("upper left")
         legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
         return
+    if legend.get_window_extent().height > BELOW_ROOM * fig.bbox.height:
+        return                   # a plot 150 px tall: below, it left the axes 20 px; it stays inside
     below = ax.xaxis.get_tightbbox()                  # tick labels and x label (fixed sizes in points); the
     #                                                   figure's own renderer (a bare Figure's canvas has none)
     drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + 3.0
-    if legend.get_window_extent().height > BELOW_ROOM * fig.bbox.height:
-        return                   # a plot 150 px tall: below, it left the axes 20 px; it stays inside
     legend.set_loc("upper center")
     legend.set_bbox_to_anchor((0.5, 0.0), transform=offset_copy(ax.transAxes, fig, y=-drop * 72 / fig.dpi,
                                                                   units="points"))
@@ -128,18 +128,25 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
         ax_k.set_xlabel("arc length s")
 
 
+def _loop(X, closed) -> np.ndarray:
+    """The planar points of ``X``, the first repeated at the end when closed (a path that closes)."""
+    X = np.asarray(X, dtype=float)[:, :2]
+    return np.vstack([X, X[:1]]) if closed else X
+
+
+def _control_polygon(ax, P, closed, lw, zorder, points_zorder, color=POLYGON_COLOR, points=POINT_COLOR):
+    """A control polygon as the viewport draws it: its edges, then its points."""
+    Pc = _loop(P, closed)
+    ax.plot(Pc[:, 0], Pc[:, 1], color=color, lw=lw, zorder=zorder)
+    ax.plot(Pc[:len(P), 0], Pc[:len(P), 1], "o", color=points, ms=2.5, zorder=points_zorder)
+
+
 def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon=POLYGON_COLOR, points=POINT_COLOR):
     """A control polygon and its limit curves for several k, in the paper's colours (generalized LR
     paper, Figures 2, 5, 7): vector paths, equal aspect, no axes."""
-    def loop(X):
-        X = np.asarray(X, dtype=float)[:, :2]
-        return np.vstack([X, X[:1]]) if closed else X
-    Pc = loop(P)
-    ax.plot(Pc[:, 0], Pc[:, 1], color=polygon, lw=0.8, zorder=1)
-    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=points, ms=2.5,
-            zorder=4)
+    _control_polygon(ax, P, closed, 0.8, 1, 4, polygon, points)
     for k, Q in sorted(curves_by_k.items()):
-        Qc = loop(Q)
+        Qc = _loop(Q, closed)
         ax.plot(Qc[:, 0], Qc[:, 1], color=colors[k], lw=1.1, zorder=2 + k / 8, label=f"k = {k}")
     ax.set_aspect("equal")
     ax.set_axis_off()
@@ -166,13 +173,10 @@ def curvature_comb(ax, P, Q, kappa, scale, closed=True, every=1, color=COMB_COLO
     idx = np.flatnonzero(ok)[::every]
     ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35,
                                      zorder=1))
-    loop = (lambda X: np.vstack([X, X[:1]])) if closed else (lambda X: X)
-    E, C, Pc = loop(np.where(ok[:, None], tips, np.nan)), loop(Q), loop(np.asarray(P, dtype=float)[:, :2])
+    E, C = _loop(np.where(ok[:, None], tips, np.nan), closed), _loop(Q, closed)
     ax.plot(E[:, 0], E[:, 1], color=color, lw=0.7, zorder=2, label="comb")
-    ax.plot(Pc[:, 0], Pc[:, 1], color=POLYGON_COLOR, lw=0.6, zorder=3)
     ax.plot(C[:, 0], C[:, 1], color="#000000", lw=1.0, zorder=4, label="curve")
-    ax.plot(Pc[:-1 if closed else None, 0], Pc[:-1 if closed else None, 1], "o", color=POINT_COLOR, ms=2.5,
-            zorder=5)
+    _control_polygon(ax, P, closed, 0.6, 3, 5)
     ax.set_aspect("equal")
     ax.set_axis_off()
 

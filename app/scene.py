@@ -12,7 +12,7 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from . import scalar_bar as bar_layout
 from .fonts import unicode_title
-from .meshes import _lines, _xyz, comb_polydata, curve_polydata, edge_count  # noqa: F401 (re-exported)
+from .meshes import _xyz, comb_polydata, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
 from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
 

@@ -306,7 +306,7 @@ def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     then written atomically."""
     import vtk
     from .fileio import check_target
-    from .scene import curve_polydata
+    from .meshes import curve_polydata
     Q = _finite_points(Q)
     check_target(path)
     mesh = curve_polydata(Q, closed, scalars)
