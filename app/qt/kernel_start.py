@@ -65,12 +65,13 @@ def prepare_kernels(app, command=None, timeout: float = 300.0) -> dict:
         st = kernels.warm_up()
         kernels.freeze()
         return st
-    sys.stderr.write(notice(kernels.cache_dir()))
-    when = ONCE if _keeps(kernels.cache_dir()) else EVERY
+    cache = kernels.cache_dir()             # (names the kernels' sources by their hash: once)
+    sys.stderr.write(notice(cache))
+    when = ONCE if _keeps(cache) else EVERY
     sp = splash(app, when)
     t0 = time.monotonic()
     try:
-        if kernels.cache_dir() is not None:
+        if cache is not None:
             try:
                 child = subprocess.Popen(command or CHILD, stdin=subprocess.DEVNULL,
                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
