@@ -118,8 +118,9 @@ def scenario(win, hb, label, setup, drag_moves=40):
 
 def composition_floor(app, size) -> float:
     """Median ms from ``update()`` of an empty QOpenGLWidget filling a window of ``size`` to its painted
-    frame: what Qt's OpenGL composition of such a window costs on this display whatever is drawn (the
-    studio's viewport is a QOpenGLWidget, pyvistaqt's, so every frame pays it)."""
+    frame: what Qt's OpenGL composition of such a window costs on this display whatever is drawn.  A
+    framebuffer viewport (pyvistaqt's QOpenGLWidget, ``SUBDIV_VIEWPORT=fbo``) pays it on every frame; the
+    native viewport (app/qt/native_view.py, the default under X11) does not."""
     from qtpy.QtWidgets import QMainWindow, QOpenGLWidget
 
     class Empty(QOpenGLWidget):
@@ -157,7 +158,7 @@ def main():
     app = QApplication.instance() or QApplication([])
     for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
         schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
-    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), load average "
+    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), {viewport_kind()} viewport, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     win = MainWindow(ask_on_close=False)
     hb = Heartbeat(app)
@@ -180,7 +181,13 @@ def main():
     win.runner.wait(30000)
     win.close()
     print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
-          f"{composition_floor(app, size):.1f} ms a frame (a floor under every drag frame on this display)")
+          f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
+          f"adds to every frame on this display; the native one does not pay it)")
+
+
+def viewport_kind() -> str:
+    from subdivstudio.app.qt.native_view import native_possible
+    return "native-window" if native_possible() else "framebuffer (QOpenGLWidget)"
 
 
 if __name__ == "__main__":

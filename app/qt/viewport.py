@@ -1,4 +1,4 @@
-"""The PyVista viewport (pyvistaqt QtInteractor) with editable control points.
+"""The PyVista viewport (a native VTK window, app/qt/native_view.py; pyvistaqt's QtInteractor where native windows are not available) with editable control points.
 
 Mouse: drag a control point to move it; Shift+click near an edge inserts a point there; right-click
 (or Ctrl+click) on a point deletes it.  Everything else (pan with the left button on empty space,
@@ -9,12 +9,12 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from pyvistaqt import QtInteractor
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from ..fileio import save_png
 from ..scene import Scene
+from .native_view import make_plotter
 from .workers import POINTER_MOVING
 
 PICK_PIXELS = 12
@@ -43,7 +43,7 @@ class Viewport(QWidget):
         self.banner.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
         self.banner.hide()
         layout.addWidget(self.banner)
-        self.plotter = QtInteractor(self, auto_update=False, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
+        self.plotter = make_plotter(self, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
         self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
@@ -72,7 +72,7 @@ class Viewport(QWidget):
         force = os.environ.get("SUBDIV_FXAA", "")
         if force in ("0", "1"):
             return force == "0"
-        if self._software is None and not self._closed and self.plotter.ren_win.GetReadyForRendering():
+        if self._software is None and not self._closed and _ready(self.plotter.ren_win):
             line = next((ln for ln in self.plotter.ren_win.ReportCapabilities().splitlines()
                          if "renderer string" in ln), "")
             self._software = any(name in line.lower() for name in SOFTWARE_GL)
@@ -337,3 +337,9 @@ class _MouseFilter(QObject):
                 self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP ** steps)
             return True
         return False
+
+
+def _ready(ren_win) -> bool:
+    """Whether the render window has an OpenGL context to ask about its renderer."""
+    ready = getattr(ren_win, "GetReadyForRendering", None)       # pyvistaqt's framebuffer window
+    return bool(ready()) if ready is not None else not ren_win.GetNeverRendered()

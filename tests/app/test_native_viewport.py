@@ -1,0 +1,108 @@
+"""The viewport is a native child window (app/qt/native_view.py): VTK draws into its own X window, which
+must never outlive, or be outlived by, what VTK holds of it.  Each life-cycle here runs in its own process
+(a crash there would take the test run with it) and must end with exit status 0 and no X error: windows
+deleted without being closed, garbage-collected, left open at exit, two at once with one closed, hidden,
+minimized and floated docks rendering, and a tiny window."""
+import os
+import subprocess
+import sys
+
+import pytest
+from qtpy.QtCore import Qt
+from qtpy.QtWidgets import QWidget
+
+from subdivstudio.app.qt.native_view import NativePlotter, native_possible
+from .window_helpers import settle, win  # noqa: F401
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+PRELUDE = """
+import gc, sys, time
+from qtpy.QtCore import QEventLoop, Qt
+from qtpy.QtWidgets import QApplication, QDockWidget
+app = QApplication(sys.argv[:1])
+from subdivstudio.app.qt.main_window import MainWindow
+from subdivstudio.app.session_io import DEFAULT_SESSION
+
+def spin(seconds=0.3):
+    t = time.perf_counter() + seconds
+    while time.perf_counter() < t:
+        app.processEvents(QEventLoop.AllEvents, 20)
+
+def studio():
+    w = MainWindow(ask_on_close=False)
+    w.show()
+    w.load(DEFAULT_SESSION)
+    spin(0.8)
+    return w
+
+def edit(w, dx=0.05):
+    P = w.session.points.copy()
+    P[1, 0] += dx
+    w.session.set_points(P)
+    spin(0.3)
+"""
+
+LIFE_CYCLES = {
+    "deleted without close": "w = studio(); edit(w); w.deleteLater(); spin(0.5)",
+    "garbage collected": "w = studio(); edit(w); w.close(); del w; gc.collect(); spin(0.3)",
+    "left open at exit": "w = studio(); edit(w); sys.exit(0)",
+    "quit with the window open": "w = studio(); edit(w); app.quit(); spin(0.2)",
+    "two windows, the first closed": ("a = studio(); b = studio(); a.close(); spin(0.3); edit(b); "
+                                      "b.viewport.fit(); spin(0.2); b.close()"),
+    "hidden while it renders": "w = studio(); w.hide(); edit(w); edit(w, -0.05); w.show(); spin(0.3); w.close()",
+    "minimized while it renders": "w = studio(); w.showMinimized(); edit(w); w.showNormal(); spin(0.3); w.close()",
+    "docks floated and back": ("w = studio(); docks = w.findChildren(QDockWidget)\n"
+                               "for d in docks: d.setFloating(True)\n"
+                               "spin(0.3); edit(w)\n"
+                               "for d in docks: d.setFloating(False)\n"
+                               "spin(0.3); edit(w, -0.05); w.close()"),
+    "resized to nothing and back": ("w = studio(); w.resize(1, 1); spin(0.3); edit(w); w.resize(1200, 800); "
+                                    "spin(0.3); w.close()"),
+    "a closed window's viewport asked to render": ("w = studio(); vp = w.viewport; w.close(); spin(0.2); "
+                                                  "vp.render(); vp.plotter.render(); vp.refresh(w.results); "
+                                                  "vp.fit(); spin(0.2)"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LIFE_CYCLES))
+def test_life_cycle_ends_cleanly(name, tmp_path):
+    env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path)}
+    p = subprocess.run([sys.executable, "-c", PRELUDE + LIFE_CYCLES[name]], env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0, f"{name}: exit status {p.returncode}\n{p.stderr[-3000:]}"
+    assert "X Error" not in p.stderr and "BadWindow" not in p.stderr, p.stderr[-3000:]
+
+
+def test_the_studio_viewport_is_native_under_x11(win, qtbot):  # noqa: F811
+    """Under Xvfb (Qt's xcb platform) the viewport is the native window, with its own X window id, and
+    nothing beside it became native with it (``AA_DontCreateNativeWidgetSiblings``: the docks and the
+    panels stay in the window's one raster backing store)."""
+    assert native_possible()
+    settle(qtbot, win, 100)
+    plotter = win.viewport.plotter
+    assert isinstance(plotter, NativePlotter)
+    assert plotter.testAttribute(Qt.WA_NativeWindow)
+    assert plotter.ren_win.GetClassName() == "vtkXOpenGLRenderWindow"
+    native = [w for w in win.findChildren(QWidget) if w.testAttribute(Qt.WA_NativeWindow)]
+    assert set(native) == {plotter, win.viewport}, [type(w).__name__ for w in native]   # it and its box
+
+
+def test_the_framebuffer_viewport_is_still_there_on_request(monkeypatch, qtbot):
+    """``SUBDIV_VIEWPORT=fbo`` (and platforms without native windows, e.g. Wayland) use pyvistaqt's
+    QOpenGLWidget viewport; it draws the same scene."""
+    from pyvistaqt import QtInteractor
+    from subdivstudio.app.qt.main_window import MainWindow
+    from subdivstudio.app.session_io import DEFAULT_SESSION
+    monkeypatch.setenv("SUBDIV_VIEWPORT", "fbo")
+    assert not native_possible()
+    w = MainWindow(ask_on_close=False)
+    qtbot.addWidget(w)
+    w.show()
+    w.load(DEFAULT_SESSION)
+    settle(qtbot, w, 300)
+    assert isinstance(w.viewport.plotter, QtInteractor)
+    img = w.viewport.capture()
+    assert img.shape[0] > 100 and (img.reshape(-1, img.shape[-1])[:, :3] < 200).any()   # something drawn
+    w.close()
+
