@@ -1,4 +1,5 @@
-"""The PyVista viewport (a native VTK window, app/qt/native_view.py; pyvistaqt's QtInteractor where native windows are not available) with editable control points.
+"""The PyVista viewport with editable control points: a native VTK window (app/qt/native_view.py), or
+pyvistaqt's QtInteractor where native windows are not available.
 
 Mouse: drag a control point to move it; Shift+click near an edge inserts a point there; right-click
 (or Ctrl+click) on a point deletes it.  Everything else (pan with the left button on empty space,
