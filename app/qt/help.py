@@ -77,6 +77,14 @@ def opengl_renderer(plotter) -> str:
     return "unknown"
 
 
+def viewport_kind(plotter) -> str:
+    """Which viewport draws the curve: a native window, or a framebuffer Qt composes (app/qt/native_view)."""
+    from .native_view import NativePlotter
+    if isinstance(plotter, NativePlotter):
+        return "native window (VTK)"
+    return "framebuffer composed by Qt (pyvistaqt; SUBDIV_VIEWPORT=fbo or no native windows)"
+
+
 class HelpMixin:
     """Part of MainWindow."""
 
@@ -91,7 +99,8 @@ class HelpMixin:
         gl = opengl_renderer(self.viewport.plotter)
         return (f"<h3>Subdivision Studio</h3><p>Generalized Lane–Riesenfeld (Cashman, Hormann, Reif) and "
                 f"variational (Kobbelt) subdivision of curves.</p><table>{rows}"
-                f"<tr><td>OpenGL renderer</td><td>{gl}</td></tr></table>")
+                f"<tr><td>OpenGL renderer</td><td>{gl}</td></tr>"
+                f"<tr><td>Viewport</td><td>{viewport_kind(self.viewport.plotter)}</td></tr></table>")
 
     def shortcuts_text(self) -> str:
         rows = "".join(f"<tr><td><b>{k}</b></td><td>{v}</td></tr>" for k, v in SHORTCUTS)

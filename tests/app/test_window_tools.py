@@ -114,6 +114,7 @@ def test_help_about_shortcuts_and_what_am_i_looking_at(win, qtbot):
     from subdivstudio.app.qt.help import opengl_renderer
     gl = opengl_renderer(win.viewport.plotter)
     assert gl != "unknown" and gl in about
+    assert "<td>Viewport</td><td>native window (VTK)</td>" in about      # under Xvfb: X11, native
     assert "Ctrl+Y" in win.shortcuts_text() and "zoom about the cursor" in win.shortcuts_text()
     text = win.explanations_text()
     for title, fig in (("Curvature", "Figure 9"), ("Edge lengths", "Figure 8"), ("c/√a", "Figure 10"),
