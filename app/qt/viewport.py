@@ -283,6 +283,9 @@ class Viewport(QWidget):
     def move(self, x, y) -> bool:
         if self._drag is None:
             return False
+        if self._drag >= len(self.session.points):    # the polygon was replaced mid-drag (Ctrl+N, an example)
+            self.release()
+            return False
         POINTER_MOVING.set()                  # panel renders wait (cleared on rest and on release)
         self.session.move_point(self._drag, self.display_to_world(x, y))
         return True
@@ -324,6 +327,8 @@ class _MouseFilter(QObject):
         if t == QEvent.MouseButtonPress:
             return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
         if t == QEvent.MouseMove:
+            if self.v.dragging and not ev.buttons() & Qt.LeftButton:
+                self.v.release()          # its release went elsewhere: a dialog opened mid-drag (Ctrl+N ...)
             if self.v.move(ev.pos().x(), ev.pos().y()):
                 return True
             if not ev.buttons():

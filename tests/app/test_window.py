@@ -65,6 +65,31 @@ def test_drag_moves_the_curve_and_undo_restores_it(win, qtbot):
     assert np.array_equal(win.session.points, P1)
 
 
+def test_a_drag_whose_release_was_lost_ends_at_the_next_move(win, qtbot):
+    """Ctrl+N (or Ctrl+O) while a point is held: the save-first dialog takes the button's release, and the
+    new session may have fewer points.  The next move without a button ends the drag: it neither moves a
+    point of the new session nor raises IndexError (the banner said "internal error" on every move)."""
+    vp = win.viewport
+    settle(qtbot, win)
+    w = vp.plotter.interactor
+    win.session.set_points(np.r_[win.session.points, [[0.1, 0.1], [0.2, 0.3]]])
+    settle(qtbot, win)
+    start = np.round(vp.world_to_display(win.session.points[9:10])[0])
+    _mouse(w, QEvent.MouseButtonPress, start)
+    _mouse(w, QEvent.MouseMove, start + [5, 5], Qt.NoButton, Qt.LeftButton)
+    win.session.set_points(win.session.points[:8], record=False)         # the session replaced mid-drag
+    settle(qtbot, win)
+    _mouse(w, QEvent.MouseMove, start + [9, 9], Qt.NoButton, Qt.LeftButton)    # button still held
+    settle(qtbot, win)
+    assert not vp.dragging and not getattr(win, "internal_error", "")
+    start = np.round(vp.world_to_display(win.session.points[2:3])[0])
+    _mouse(w, QEvent.MouseButtonPress, start)
+    P = win.session.points.copy()
+    _mouse(w, QEvent.MouseMove, start + [20, 20], Qt.NoButton, Qt.NoButton)     # its release went elsewhere
+    settle(qtbot, win)
+    assert not vp.dragging and np.array_equal(win.session.points, P)
+
+
 def test_insert_and_delete_with_the_mouse(win, qtbot):
     vp = win.viewport
     settle(qtbot, win)
