@@ -160,14 +160,17 @@ def main():
         schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
     print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), {viewport_kind()} viewport, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
+    from subdivstudio.app.qt import heap
     win = MainWindow(ask_on_close=False)
     hb = Heartbeat(app)
+    win.load(DEFAULT_SESSION)
+    heap.settle()                         # as app.qt.main_window.run does before it shows the window
     win.show()
     hb.start()
-    win.load(DEFAULT_SESSION)
     hb.run(until=lambda: idle(win))
     hb.run(seconds=0.5)
-    print(f"studio start (default session): longest stall {hb.stop():.1f} ms (first renders included)")
+    print(f"studio start (default session, from show()): longest stall {hb.stop():.1f} ms (first renders "
+          f"included)")
     scenario(win, hb, "default session", lambda w: None)
     scenario(win, hb, "DD n = 8 (switching the scheme)",
              lambda w: w.session.set_scheme("DD", {"n": 8, "k": 1}), drag_moves=0)

@@ -10,13 +10,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
 from matplotlib.figure import Figure
 from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
 from qtpy.QtGui import QColor, QImage, QPainter, QPen
 from qtpy.QtWidgets import QSizePolicy, QWidget
 
-from .workers import wait_for_pointer_rest
+from .workers import wait_for_pointer_rest, yield_to_gui
 
 BASE_DPI = 100
 
@@ -42,10 +42,51 @@ class AxesInfo:
     key: str             # what its x axis measures ("s", "edge", ...; "" = not linked)
 
 
+class _YieldingRenderer(RendererAgg):
+    """Agg, stepping aside before each drawing or text-measuring call while the GUI thread draws a frame
+    (app.qt.workers.yield_to_gui): a panel render then never holds the GIL the frame needs."""
+
+    def _update_methods(self):
+        super()._update_methods()
+        for name in ("draw_gouraud_triangles", "draw_image", "draw_markers", "draw_path_collection",
+                     "draw_quad_mesh"):
+            setattr(self, name, _yielding(getattr(self, name)))
+
+    def draw_path(self, *args, **kwargs):
+        yield_to_gui()
+        return super().draw_path(*args, **kwargs)
+
+    def draw_text(self, *args, **kwargs):
+        yield_to_gui()
+        return super().draw_text(*args, **kwargs)
+
+    def get_text_width_height_descent(self, *args, **kwargs):
+        yield_to_gui()
+        return super().get_text_width_height_descent(*args, **kwargs)
+
+
+def _yielding(method):
+    def call(*args, **kwargs):
+        yield_to_gui()
+        return method(*args, **kwargs)
+    return call
+
+
+class _Canvas(FigureCanvasAgg):
+    def get_renderer(self):
+        """FigureCanvasAgg's, with the yielding renderer (the same reuse rule)."""
+        w, h = self.get_width_height(physical=True)
+        key = w, h, self.figure.dpi
+        if self._lastKey != key:
+            self.renderer = _YieldingRenderer(w, h, self.figure.dpi)
+            self._lastKey = key
+        return self.renderer
+
+
 def new_figure(size_in, dpi) -> Figure:
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
-    FigureCanvasAgg(fig)
+    _Canvas(fig)
     return fig
 
 

@@ -15,6 +15,7 @@ from ..messages import not_opened, short
 from ..model import Session
 from ..pipeline import Pipeline
 from ..session_io import DEFAULT_SESSION, SessionError, read_session
+from . import heap
 from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .files import FilesMixin
@@ -45,6 +46,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.results = None
         self.last_update_ms = 0.0
         self._init_updates()
+        self.collector = heap.IdleCollector(
+            lambda: self.viewport.dragging or self._job is not None or bool(self._pending), self)
 
         self.viewport = Viewport(self.session, self)
         self.setCentralWidget(self.viewport)
@@ -125,6 +128,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
     def _after_apply(self, kind):
         """Keep the tools in step with the results just shown."""
+        self.collector.poke()
         if not self.viewport.dragging or self.point_table.isVisible():    # synced on release
             self.point_table.sync()
         if not self.viewport.dragging and kind != "view":
@@ -319,6 +323,7 @@ def run(session_path=None, screenshot=None) -> int:
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
     problem = load_at_start(win, session_path)
+    heap.settle()         # before the window shows: later full collections skip what exists now (app/qt/heap)
     win.show()
     if problem:
         QTimer.singleShot(0, lambda: win.show_error(problem))
@@ -343,4 +348,7 @@ def run(session_path=None, screenshot=None) -> int:
             win.close()
             app.exit(1 if problem else 0)
         QTimer.singleShot(1500, shoot)
-    return app.exec_()
+    try:
+        return app.exec_()
+    finally:
+        heap.thaw()

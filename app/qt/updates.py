@@ -18,7 +18,7 @@ from .. import regularity_notes as notes
 from ..messages import about_scheme
 from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
-from .workers import POINTER_MOVING
+from .workers import POINTER_MOVING, gui_frame
 
 SYNC_POINTS = 16384
 #: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
@@ -57,7 +57,8 @@ class UpdatesMixin:
             return
         kinds, self._pending = self._pending, set()
         kind = "all" if ("all" in kinds or "scheme" in kinds) else ("points" if "points" in kinds else "view")
-        self.update_all(kind)
+        with gui_frame():
+            self.update_all(kind)
 
     def view_budget(self) -> int:
         """Points worth drawing for the current curve at the current zoom (a few per pixel)."""
@@ -116,7 +117,8 @@ class UpdatesMixin:
             return                        # something newer is on screen already
         fork.adopt_scheme(self.pipeline)
         self.pipeline = fork
-        self._apply(kind, reset, res, gen)
+        with gui_frame():
+            self._apply(kind, reset, res, gen)
 
     def _curve_failed(self, gen, msg):
         self._job_finished(gen)

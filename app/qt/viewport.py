@@ -16,7 +16,7 @@ from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 from ..fileio import save_png
 from ..scene import Scene
 from .native_view import make_plotter
-from .workers import POINTER_MOVING
+from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
 #: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs 30-60 ms (a
@@ -91,7 +91,8 @@ class Viewport(QWidget):
         if self._closed:
             return
         self._antialias(self._drag is None and self.software_gl() is False)
-        self.plotter.render()
+        with gui_frame():
+            self.plotter.render()
 
     def refresh(self, results, reset_camera=False):
         if self._closed:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 import threading
 import time
+from contextlib import contextmanager
 
 from qtpy.QtCore import QObject, QRunnable, QThreadPool, Signal
 
@@ -71,6 +72,35 @@ class Job(QRunnable):
 #: (matplotlib on the render thread, holding the GIL for up to tens of ms at a time, and the GUI thread
 #: needs it dozens of times per frame) wait for it, so that drag frames are not slowed by them
 POINTER_MOVING = threading.Event()
+
+
+#: set while the GUI thread computes and draws a frame (``gui_frame``): the panel render thread yields the
+#: GIL to it between matplotlib's drawing calls (``yield_to_gui``).  Each VTK call the GUI thread makes
+#: hands the GIL over and takes it back; with matplotlib running beside it, every take-back waited for
+#: the render thread's next switch, and one frame's hundreds of them made 60-130 ms stalls (bench/studio)
+GUI_FRAME = threading.Event()
+YIELD_LIMIT_S = 0.25       # a render thread waits at most this long per call: panels are never starved
+
+
+@contextmanager
+def gui_frame():
+    """On the GUI thread, around a frame's work: render threads keep out of its way meanwhile."""
+    outer = GUI_FRAME.is_set()
+    GUI_FRAME.set()
+    try:
+        yield
+    finally:
+        if not outer:
+            GUI_FRAME.clear()
+
+
+def yield_to_gui() -> None:
+    """On a worker thread: wait (GIL released) while the GUI thread is in a frame, at most YIELD_LIMIT_S."""
+    if not GUI_FRAME.is_set() or threading.current_thread() is threading.main_thread():
+        return
+    t_end = time.monotonic() + YIELD_LIMIT_S
+    while GUI_FRAME.is_set() and time.monotonic() < t_end:
+        time.sleep(0.0005)
 
 
 def wait_for_pointer_rest(limit_s: float = 5.0) -> None:
