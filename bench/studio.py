@@ -50,6 +50,34 @@ class Heartbeat:
         return until is None
 
 
+class FullCollections:
+    """Every full (generation 2) collection of Python's collector while the bench runs: when, on which
+    thread, how long (app/qt/heap.py moves them to the window's idle moments)."""
+
+    def __init__(self):
+        import gc
+        import threading
+        self.seen, self._start, self._threading = [], {}, threading
+        gc.callbacks.append(self._callback)
+
+    def _callback(self, phase, info):
+        if info["generation"] != 2:
+            return
+        ident = self._threading.get_ident()
+        if phase == "start":
+            self._start[ident] = time.perf_counter()
+        elif ident in self._start:
+            t0 = self._start.pop(ident)
+            self.seen.append((self._threading.current_thread().name, (time.perf_counter() - t0) * 1000))
+
+    def report(self) -> str:
+        if not self.seen:
+            return "none"
+        worst = max(ms for _, ms in self.seen)
+        threads = sorted({name for name, _ in self.seen})
+        return f"{len(self.seen)}, the longest {worst:.0f} ms (threads: {', '.join(threads)})"
+
+
 def idle(win):
     return win._job is None and not win._pending and not win._timer.isActive() and \
         not win.runner.running("scheme")
@@ -161,6 +189,7 @@ def main():
     print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), {viewport_kind()} viewport, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     from subdivstudio.app.qt import heap
+    collections = FullCollections()
     win = MainWindow(ask_on_close=False)
     hb = Heartbeat(app)
     win.load(DEFAULT_SESSION)
@@ -182,7 +211,15 @@ def main():
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
     size = win.size()
     win.runner.wait(30000)
+    during = collections.report()
+    import gc
+    t0 = time.perf_counter()
+    gc.collect()
+    idle_ms = (time.perf_counter() - t0) * 1000
     win.close()
+    print(f"studio: full collections of Python's collector during the scenarios: {during}; the window runs "
+          f"them after {heap.IDLE_MS} ms without an update (the scenarios above follow each other without "
+          f"such a pause), and one after them all took {idle_ms:.0f} ms")
     print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
           f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
           f"adds to every frame on this display; the native one does not pay it)")

@@ -88,21 +88,26 @@ def test_the_studio_viewport_is_native_under_x11(win, qtbot):  # noqa: F811
     assert set(native) == {plotter, win.viewport}, [type(w).__name__ for w in native]   # it and its box
 
 
-def test_the_framebuffer_viewport_is_still_there_on_request(monkeypatch, qtbot):
-    """``SUBDIV_VIEWPORT=fbo`` (and platforms without native windows, e.g. Wayland) use pyvistaqt's
-    QOpenGLWidget viewport; it draws the same scene."""
-    from pyvistaqt import QtInteractor
-    from subdivstudio.app.qt.main_window import MainWindow
-    from subdivstudio.app.session_io import DEFAULT_SESSION
-    monkeypatch.setenv("SUBDIV_VIEWPORT", "fbo")
-    assert not native_possible()
-    w = MainWindow(ask_on_close=False)
-    qtbot.addWidget(w)
-    w.show()
-    w.load(DEFAULT_SESSION)
-    settle(qtbot, w, 300)
-    assert isinstance(w.viewport.plotter, QtInteractor)
-    img = w.viewport.capture()
-    assert img.shape[0] > 100 and (img.reshape(-1, img.shape[-1])[:, :3] < 200).any()   # something drawn
-    w.close()
+FBO = """
+from pyvistaqt import QtInteractor
+from subdivstudio.app.qt.native_view import native_possible
+assert not native_possible()
+w = studio()
+assert isinstance(w.viewport.plotter, QtInteractor), type(w.viewport.plotter)
+img = w.viewport.capture()
+assert img.shape[0] > 100 and (img.reshape(-1, img.shape[-1])[:, :3] < 200).any()    # something drawn
+edit(w)
+w.close(); w.deleteLater(); spin(0.3); gc.collect()
+print("fbo ok")
+"""
 
+
+def test_the_framebuffer_viewport_is_still_there_on_request(tmp_path):
+    """``SUBDIV_VIEWPORT=fbo`` (and platforms without native windows, e.g. Wayland) use pyvistaqt's
+    QOpenGLWidget viewport; it draws the scene.  In a process of its own: a window with that viewport
+    deleted late, after the test that made it, crashed in pyvistaqt (a slot connected to its OpenGL
+    context's ``destroyed`` signal was already freed)."""
+    env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path), "SUBDIV_VIEWPORT": "fbo"}
+    p = subprocess.run([sys.executable, "-c", PRELUDE + FBO], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0 and "fbo ok" in p.stdout, p.stderr[-3000:]
