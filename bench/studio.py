@@ -189,11 +189,11 @@ def main():
     print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), {viewport_kind()} viewport, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     from subdivstudio.app.qt import heap
-    collections = FullCollections()
     win = MainWindow(ask_on_close=False)
     hb = Heartbeat(app)
     win.load(DEFAULT_SESSION)
     heap.settle()                         # as app.qt.main_window.run does before it shows the window
+    collections = FullCollections()
     win.show()
     hb.start()
     hb.run(until=lambda: idle(win))
