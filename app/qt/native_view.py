@@ -45,6 +45,22 @@ def make_plotter(parent, multi_samples=1):
     return QtInteractor(parent, auto_update=False, multi_samples=multi_samples)
 
 
+def close_plotter(plotter):
+    """Close the viewport's plotter.  pyvistaqt's QOpenGLWidget connects a ``functools.partial`` to its
+    OpenGL context's ``destroyed`` signal; when the widget was deleted after its window had been closed
+    (``deleteLater`` run later, as for a test's window freed by the next test), that slot had been freed
+    and Qt called into it: a segfault (core dumps, ``~QOpenGLWidget`` -> ``~QOpenGLContext`` ->
+    ``destroyed``).  Once the plotter is closed nothing needs that signal, so it is disconnected."""
+    plotter.close()
+    if isinstance(plotter, NativePlotter):
+        return
+    context = getattr(plotter, "context", None)
+    ctx = context() if callable(context) else None
+    if ctx is not None:
+        with contextlib.suppress(TypeError, RuntimeError):      # nothing connected / already deleted
+            ctx.destroyed.disconnect()
+
+
 @contextlib.contextmanager
 def _no_base_plotter_init():
     """PyQt's cooperative ``QWidget.__init__`` goes on to ``BasePlotter.__init__`` (next in the MRO) with

@@ -15,7 +15,7 @@ from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from ..fileio import save_png
 from ..scene import Scene
-from .native_view import make_plotter
+from .native_view import close_plotter, make_plotter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
@@ -305,7 +305,7 @@ class Viewport(QWidget):
             self._closed = True
             POINTER_MOVING.clear()
             self.plotter.interactor.removeEventFilter(self._filter)
-            self.plotter.close()
+            close_plotter(self.plotter)
 
     def closeEvent(self, event):
         self.shutdown()

@@ -59,19 +59,38 @@ LIFE_CYCLES = {
                                "spin(0.3); edit(w, -0.05); w.close()"),
     "resized to nothing and back": ("w = studio(); w.resize(1, 1); spin(0.3); edit(w); w.resize(1200, 800); "
                                     "spin(0.3); w.close()"),
+    "closed now, deleted later": ("from qtpy.QtTest import QTest\n"
+                                  "keep = []\n"
+                                  "for i in range(6):\n"
+                                  "    w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); w.show()\n"
+                                  "    QTest.qWaitForWindowExposed(w, 30000); spin(0.2)\n"
+                                  "    w.close(); keep.append(w)\n"
+                                  "    if len(keep) > 2:\n"
+                                  "        old = keep.pop(0); old.deleteLater(); del old; gc.collect()\n"
+                                  "    spin(0.1)"),
     "a closed window's viewport asked to render": ("w = studio(); vp = w.viewport; w.close(); spin(0.2); "
                                                   "vp.render(); vp.plotter.render(); vp.refresh(w.results); "
                                                   "vp.fit(); spin(0.2)"),
 }
 
 
-@pytest.mark.parametrize("name", sorted(LIFE_CYCLES))
-def test_life_cycle_ends_cleanly(name, tmp_path):
-    env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path)}
+def run_life_cycle(name, tmp_path, **env):
+    env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path), **env}
     p = subprocess.run([sys.executable, "-c", PRELUDE + LIFE_CYCLES[name]], env=env, capture_output=True,
                        text=True, timeout=120)
     assert p.returncode == 0, f"{name}: exit status {p.returncode}\n{p.stderr[-3000:]}"
     assert "X Error" not in p.stderr and "BadWindow" not in p.stderr, p.stderr[-3000:]
+
+
+@pytest.mark.parametrize("name", sorted(LIFE_CYCLES))
+def test_life_cycle_ends_cleanly(name, tmp_path):
+    run_life_cycle(name, tmp_path)
+
+
+def test_framebuffer_viewport_closed_now_and_deleted_later(tmp_path):
+    """pyvistaqt's QOpenGLWidget viewport segfaulted when its window was deleted some time after it was
+    closed (3 of 3 tries before the fix, app.qt.native_view.close_plotter)."""
+    run_life_cycle("closed now, deleted later", tmp_path, SUBDIV_VIEWPORT="fbo")
 
 
 def test_the_studio_viewport_is_native_under_x11(win, qtbot):  # noqa: F811
