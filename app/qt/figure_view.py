@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
 from qtpy.QtGui import QColor, QImage, QPainter, QPen
@@ -42,27 +42,10 @@ class AxesInfo:
     key: str             # what its x axis measures ("s", "edge", ...; "" = not linked)
 
 
-class _YieldingRenderer(RendererAgg):
-    """Agg, stepping aside before each drawing or text-measuring call while the GUI thread draws a frame
-    (app.qt.workers.yield_to_gui): a panel render then never holds the GIL the frame needs."""
-
-    def _update_methods(self):
-        super()._update_methods()
-        for name in ("draw_gouraud_triangles", "draw_image", "draw_markers", "draw_path_collection",
-                     "draw_quad_mesh"):
-            setattr(self, name, _yielding(getattr(self, name)))
-
-    def draw_path(self, *args, **kwargs):
-        yield_to_gui()
-        return super().draw_path(*args, **kwargs)
-
-    def draw_text(self, *args, **kwargs):
-        yield_to_gui()
-        return super().draw_text(*args, **kwargs)
-
-    def get_text_width_height_descent(self, *args, **kwargs):
-        yield_to_gui()
-        return super().get_text_width_height_descent(*args, **kwargs)
+#: the Agg renderer's drawing and text-measuring calls: each steps aside first while the GUI thread draws a
+#: frame (app.qt.workers.yield_to_gui), so a panel render never holds the GIL the frame needs
+YIELDING_CALLS = ("draw_path", "draw_text", "get_text_width_height_descent", "draw_gouraud_triangles",
+                  "draw_image", "draw_markers", "draw_path_collection", "draw_quad_mesh")
 
 
 def _yielding(method):
@@ -74,13 +57,13 @@ def _yielding(method):
 
 class _Canvas(FigureCanvasAgg):
     def get_renderer(self):
-        """FigureCanvasAgg's, with the yielding renderer (the same reuse rule)."""
-        w, h = self.get_width_height(physical=True)
-        key = w, h, self.figure.dpi
-        if self._lastKey != key:
-            self.renderer = _YieldingRenderer(w, h, self.figure.dpi)
-            self._lastKey = key
-        return self.renderer
+        """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
+        renderer = super().get_renderer()
+        if not getattr(renderer, "_yields", False):
+            for name in YIELDING_CALLS:
+                setattr(renderer, name, _yielding(getattr(renderer, name)))
+            renderer._yields = True
+        return renderer
 
 
 def new_figure(size_in, dpi) -> Figure:

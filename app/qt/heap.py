@@ -26,23 +26,30 @@ from qtpy.QtCore import QObject, QTimer
 IDLE_MS = 1500
 NO_AUTO_FULL = 1_000_000        # generation-2 threshold that the collector never reaches by itself
 FORCE_AFTER = 2000              # young (generation-1) collections without a full one: collect anyway
+_saved_threshold = None         # the generation-2 threshold ``settle`` replaced
 
 
 def settle() -> int:
     """Collect, freeze every object alive now and stop automatic full collections; returns how many
     objects were frozen."""
+    global _saved_threshold
     gc.collect()
     gc.freeze()
-    t0, t1, _ = gc.get_threshold()
+    t0, t1, t2 = gc.get_threshold()
+    if _saved_threshold is None:
+        _saved_threshold = t2
     gc.set_threshold(t0, t1, NO_AUTO_FULL)
     return gc.get_freeze_count()
 
 
 def thaw() -> None:
     """Undo ``settle`` (before the interpreter exits)."""
+    global _saved_threshold
     gc.unfreeze()
-    t0, t1, _ = gc.get_threshold()
-    gc.set_threshold(t0, t1, 10)
+    if _saved_threshold is not None:
+        t0, t1, _ = gc.get_threshold()
+        gc.set_threshold(t0, t1, _saved_threshold)
+        _saved_threshold = None
     gc.collect()
 
 

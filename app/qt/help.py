@@ -7,6 +7,8 @@ import platform
 
 from qtpy.QtWidgets import QMessageBox
 
+from .native_view import NativePlotter
+
 SHORTCUTS = [
     ("drag a control point", "move it (one undo step per drag)"),
     ("Shift + click on an edge", "insert a point there"),
@@ -79,7 +81,6 @@ def opengl_renderer(plotter) -> str:
 
 def viewport_kind(plotter) -> str:
     """Which viewport draws the curve: a native window, or a framebuffer Qt composes (app/qt/native_view)."""
-    from .native_view import NativePlotter
     if isinstance(plotter, NativePlotter):
         return "native window (VTK)"
     return "framebuffer composed by Qt (pyvistaqt; SUBDIV_VIEWPORT=fbo or no native windows)"

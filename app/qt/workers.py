@@ -94,22 +94,24 @@ def gui_frame():
             GUI_FRAME.clear()
 
 
-def yield_to_gui() -> None:
-    """On a worker thread: wait (GIL released) while the GUI thread is in a frame, at most YIELD_LIMIT_S."""
-    if not GUI_FRAME.is_set() or threading.current_thread() is threading.main_thread():
+def _wait_while(event, limit_s: float, step_s: float) -> None:
+    """Block this worker thread (GIL released) while ``event`` is set, at most ``limit_s``; the GUI
+    thread never waits."""
+    if not event.is_set() or threading.current_thread() is threading.main_thread():
         return
-    t_end = time.monotonic() + YIELD_LIMIT_S
-    while GUI_FRAME.is_set() and time.monotonic() < t_end:
-        time.sleep(0.0005)
+    t_end = time.monotonic() + limit_s
+    while event.is_set() and time.monotonic() < t_end:
+        time.sleep(step_s)
+
+
+def yield_to_gui() -> None:
+    """On a worker thread: wait while the GUI thread is in a frame, at most YIELD_LIMIT_S."""
+    _wait_while(GUI_FRAME, YIELD_LIMIT_S, 0.0005)
 
 
 def wait_for_pointer_rest(limit_s: float = 5.0) -> None:
     """Block this (worker) thread while the pointer drags, at most ``limit_s`` (panels never starve)."""
-    if threading.current_thread() is threading.main_thread():
-        return
-    t_end = time.monotonic() + limit_s
-    while POINTER_MOVING.is_set() and time.monotonic() < t_end:
-        time.sleep(0.01)
+    _wait_while(POINTER_MOVING, limit_s, 0.01)
 
 
 _ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
