@@ -1,9 +1,11 @@
 """Fonts for VTK text: its built-in ones (Arial, Courier, Times) have no Greek letters."""
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 
+@functools.cache
 def unicode_font() -> str | None:
     """A font file with Greek letters (matplotlib's DejaVu Sans, found without importing matplotlib):
     VTK's built-in fonts have no κ, so the scalar bar's title 'curvature κ' was drawn 'curvature'."""

@@ -8,6 +8,7 @@ runs ``compute`` off the GUI thread on a :class:`Request` (a snapshot of the ses
 from __future__ import annotations
 
 import copy
+import threading
 import time
 from dataclasses import dataclass, field, replace
 
@@ -58,12 +59,28 @@ class SchemeResult:
     pending: bool = False                      # being computed (off the GUI thread)
 
 
+class Sweep:
+    """Normalized c/sqrt(a) under 0..SMOOTHING_STAGES smoothing stages of one polygon (Figure 10), computed
+    on first use by whichever thread asks first, then kept (thread-safe).  In the studio that is the ratio
+    panel's render thread: the sweep is 100 stages of small numpy calls, 16-30 ms, which the GUI thread
+    spent at the end of every drag and scheme change."""
+
+    def __init__(self, compute=None, values=None, reason: str = ""):
+        self._compute, self._out, self._lock = compute, (values, reason), threading.Lock()
+
+    def result(self) -> tuple:
+        """(ratios or None, the reason when None)."""
+        with self._lock:
+            if self._compute is not None:
+                self._out, self._compute = self._compute(), None
+            return self._out
+
+
 @dataclass
 class Results:
     curve: CurveResult | None
     overlays: dict                              # k -> Q
-    ratios: np.ndarray | None
-    ratios_reason: str
+    sweep: Sweep                                # c/sqrt(a) under smoothing: ``ratios``, ``ratios_reason``
     scheme: SchemeResult
     error: str = ""
     seconds: float = 0.0
@@ -77,6 +94,14 @@ class Results:
             self.drawn = self.curve
         if self.plotted is None:
             self.plotted = self.curve
+
+    @property
+    def ratios(self) -> np.ndarray | None:
+        return self.sweep.result()[0]
+
+    @property
+    def ratios_reason(self) -> str:
+        return self.sweep.result()[1]
 
 
 @dataclass(frozen=True)
@@ -197,7 +222,7 @@ class Pipeline:
         self._curve_key = self._scheme_key = self._overlay_key = self._ratio_key = self._drawn_key = None
         self._curve = self._scheme = None
         self._drawn = (None, None)
-        self._overlays, self._ratios, self._ratio_reason = {}, None, ""
+        self._overlays, self._sweep = {}, Sweep()
         self.last_good = None
 
     def fork(self) -> "Pipeline":
@@ -298,28 +323,32 @@ class Pipeline:
             self._overlay_key = okey
         rkey = (P.tobytes(), closed, skey)
         if panels and rkey != self._ratio_key:
-            self._ratios, self._ratio_reason = self._smoothing_ratios(s, P, closed)
+            self._sweep = self._smoothing_sweep(s, P.copy(), closed)
             self._ratio_key = rkey
-        res = Results(self._curve, dict(self._overlays), self._ratios, self._ratio_reason, sres,
+        res = Results(self._curve, dict(self._overlays), self._sweep, sres,
                       error, time.perf_counter() - t0, *self._drawn)
         self.last_good = res
         return res
 
     @staticmethod
-    def _smoothing_ratios(s, P, closed):
+    def _smoothing_sweep(s, P, closed) -> Sweep:
         if not hasattr(s, "S"):
-            return None, "c/√a under repeated smoothing needs a scheme with a smoothing stage (L, C, DD, κ)"
+            return Sweep(reason="c/√a under repeated smoothing needs a scheme with a smoothing stage "
+                                "(L, C, DD, κ)")
         if not closed or P.shape[1] != 2:
-            return None, "c/√a needs a closed planar polygon"
-        try:
-            return curves.smoothing_ratios(P, s, SMOOTHING_STAGES), ""
-        except ValueError as exc:
-            return None, str(exc)
+            return Sweep(reason="c/√a needs a closed planar polygon")
+
+        def sweep():
+            try:
+                return curves.smoothing_ratios(P, s, SMOOTHING_STAGES), ""
+            except ValueError as exc:
+                return None, str(exc)
+        return Sweep(sweep)
 
     def _failed(self, msg, t0, scheme_result=None) -> Results:
         last = self.last_good
         if last is None:
-            return Results(None, {}, None, msg, scheme_result or SchemeResult(False, reason=msg), msg,
-                           time.perf_counter() - t0, stale=True, scheme_stale=scheme_result is None)
+            return Results(None, {}, Sweep(reason=msg), scheme_result or SchemeResult(False, reason=msg),
+                           msg, time.perf_counter() - t0, stale=True, scheme_stale=scheme_result is None)
         return replace(last, error=msg, seconds=time.perf_counter() - t0, stale=True,
                        scheme=scheme_result or last.scheme, scheme_stale=scheme_result is None)

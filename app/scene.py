@@ -222,8 +222,8 @@ class Scene:
                         position_y=bar_layout.Y, height=bar_layout.HEIGHT, width=bar_layout.WIDTH,
                         color="black", title_font_size=1, label_font_size=1, fmt="%.2f")
                     self._bar_fonts()
+                    unicode_title(self.scalar_bar.GetTitleTextProperty())
                     self._bar_key = None
-                unicode_title(self.scalar_bar.GetTitleTextProperty())
             else:
                 self._remove_scalar_bar()
             if view.get("show_comb"):

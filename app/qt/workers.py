@@ -80,11 +80,16 @@ POINTER_MOVING = threading.Event()
 #: the render thread's next switch, and one frame's hundreds of them made 60-130 ms stalls (bench/studio)
 GUI_FRAME = threading.Event()
 YIELD_LIMIT_S = 0.25       # a render thread waits at most this long per call: panels are never starved
+#: jobs started during a GUI frame, started when it ends: a worker that began at once competed for the GIL
+#: with the rest of the frame (at the end of a drag the panels' renders, the scheme analysis and the
+#: regularity run all began inside the frame, and it took 80-100 ms instead of 30)
+_DEFERRED = []
 
 
 @contextmanager
 def gui_frame():
-    """On the GUI thread, around a frame's work: render threads keep out of its way meanwhile."""
+    """On the GUI thread, around a frame's work: render threads keep out of its way meanwhile, and jobs
+    it starts begin when it ends."""
     outer = GUI_FRAME.is_set()
     GUI_FRAME.set()
     try:
@@ -92,6 +97,14 @@ def gui_frame():
     finally:
         if not outer:
             GUI_FRAME.clear()
+            start_deferred()
+
+
+def start_deferred() -> None:
+    """Start the jobs held back during a GUI frame (in the order they were started)."""
+    while _DEFERRED:
+        pool, job = _DEFERRED.pop(0)
+        pool.start(job)
 
 
 def _wait_while(event, limit_s: float, step_s: float) -> None:
@@ -139,7 +152,10 @@ class Runner(QObject):
         _ALIVE.add(job)
         self._running.add(job)
         self.jobs[name] = job
-        self.pool.start(job)
+        if GUI_FRAME.is_set() and threading.current_thread() is threading.main_thread():
+            _DEFERRED.append((self.pool, job))
+        else:
+            self.pool.start(job)
         return job
 
     def _finished(self, job):
@@ -158,4 +174,6 @@ class Runner(QObject):
                 job.cancel()
 
     def wait(self, ms=10000):
+        if threading.current_thread() is threading.main_thread():
+            start_deferred()                  # waiting inside a frame: what it started must run now
         return self.pool.waitForDone(ms)

@@ -83,3 +83,31 @@ def test_pipeline_keeps_last_good_curve_on_error(session):
     session.set_points(P)
     bad = pipe.compute(session)
     assert "coincide" in bad.error and bad.curve is good.curve
+
+
+def test_smoothing_sweep_runs_on_first_use_once_with_figure_10_values(session, monkeypatch):
+    """``compute`` no longer runs the c/sqrt(a) sweep itself (16-30 ms of the GUI thread at the end of
+    every drag): the first reader of ``ratios`` does, once, with the values of a direct computation."""
+    import threading
+
+    from subdivstudio import schemes
+    from subdivstudio.analysis import curves
+    from subdivstudio.app import pipeline
+    calls = []
+    real = curves.smoothing_ratios
+    monkeypatch.setattr(curves, "smoothing_ratios",
+                        lambda *a, **k: (calls.append(threading.current_thread().name), real(*a, **k))[1])
+    res = Pipeline().compute(session)
+    assert calls == []
+    readers = [threading.Thread(target=lambda: res.ratios, name=f"reader{i}") for i in range(4)]
+    for t in readers:
+        t.start()
+    for t in readers:
+        t.join()
+    assert len(calls) == 1 and calls[0].startswith("reader")
+    expected = real(session.points, schemes.make("kappa", k=2), pipeline.SMOOTHING_STAGES)
+    assert np.array_equal(res.ratios, expected) and res.ratios_reason == ""
+    assert len(calls) == 1
+    session.set_closed(False)
+    opened = Pipeline().compute(session)
+    assert opened.ratios is None and "closed planar polygon" in opened.ratios_reason and len(calls) == 1

@@ -157,3 +157,56 @@ def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
         assert w.viewport.scene.camera_state() == pytest.approx([1.0, 0.75, 0.62 * max(1.5, 2.0 / (W / H) / 0.85)])
     finally:
         dispose(qtbot, w)
+
+
+def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
+    """A worker started in the middle of a frame competed with the rest of it for the GIL (the end of a
+    drag starts the panels' renders, the scheme analysis and the regularity run: 80-100 ms frames); now
+    it begins when the frame ends, in the order started."""
+    import threading
+    runner = workers.Runner()
+    began = []
+    done = threading.Event()
+
+    def job(name):
+        def fn(progress, cancel):
+            began.append(name)
+            if name == "b":
+                done.set()
+        return fn
+    with workers.gui_frame():
+        runner.start("a", 1, job("a"), lambda *a: None, lambda *a: None)
+        runner.start("b", 2, job("b"), lambda *a: None, lambda *a: None)
+        with workers.gui_frame():          # a nested frame ends: still inside the outer one
+            pass
+        assert not done.wait(0.3) and began == []
+    assert done.wait(10) and began == ["a", "b"]
+    with workers.gui_frame():
+        runner.start("c", 3, job("c"), lambda *a: None, lambda *a: None)
+        assert runner.wait(10000)          # waiting inside a frame starts what it holds back
+    assert began == ["a", "b", "c"]
+
+
+def test_the_end_of_a_drag_leaves_the_smoothing_sweep_to_the_ratio_panel_thread(win, qtbot, monkeypatch):
+    """At the release the GUI thread computed the c/sqrt(a) sweep of the ratio panel (16-30 ms); now the
+    panel's render thread does, and the panel shows its values."""
+    import threading
+
+    from subdivstudio.analysis import curves
+    settle(qtbot, win, 300)
+    threads = []
+    real = curves.smoothing_ratios
+    monkeypatch.setattr(curves, "smoothing_ratios",
+                        lambda *a, **k: (threads.append(threading.current_thread()), real(*a, **k))[1])
+    panel = win.panels["RatioPanel"]
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
+    mouse(w, QEvent.MouseButtonPress, start)
+    for i in range(1, 4):
+        mouse(w, QEvent.MouseMove, start + [4 * i, 3 * i], Qt.NoButton, Qt.LeftButton)
+        QApplication.processEvents()
+    mouse(w, QEvent.MouseButtonRelease, start + [12, 9], Qt.LeftButton, Qt.NoButton)
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=30000)
+    assert threads and threading.main_thread() not in threads
+    assert np.allclose(panel.figure.axes[0].lines[0].get_ydata(), win.results.ratios)
