@@ -15,9 +15,10 @@ MARGIN = 6                                       # logical pixels between the te
 TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
 
 
-def labels(bar) -> list:
-    """The labels VTK draws: evenly spaced over its lookup table's range, in its format."""
-    lo, hi = bar.GetLookupTable().GetRange()
+def labels(bar, value_range=None) -> list:
+    """The labels VTK draws: evenly spaced over its lookup table's range (or ``value_range``), in its
+    format."""
+    lo, hi = bar.GetLookupTable().GetRange() if value_range is None else value_range
     return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
 
 
@@ -52,6 +53,7 @@ def place(bar, size, scale: float, dpi: int) -> bool:
     if shown:
         bar.SetPosition(x / W, Y)
         bar.SetPosition2(w / W, HEIGHT)
+        bar.layout(size, dpi)
     return shown
 
 

@@ -11,6 +11,7 @@ import pyvista as pv
 from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from . import scalar_bar as bar_layout
+from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
 from .meshes import _xyz, comb_polydata, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
@@ -155,7 +156,7 @@ class Scene:
 
     def _remove_scalar_bar(self):
         if self.scalar_bar is not None:
-            self.p.remove_scalar_bar(render=False)
+            self.scalar_bar.remove_from(self.p.renderer)
             self.scalar_bar = None
 
     def _place_bar(self, *_):
@@ -188,14 +189,14 @@ class Scene:
         """The scalar bar's font sizes: VTK scales text by the window's DPI / 72 (pyvistaqt sets 144 DPI at
         a device ratio of 2), the rest of ``scale`` is in the size."""
         if self.scalar_bar is not None:
+            self.scalar_bar.scale = self.scale
             f = self.scale * 72.0 / (self.p.ren_win.GetDPI() or 72)
             self.scalar_bar.GetTitleTextProperty().SetFontSize(round(bar_layout.TITLE_SIZE * f))
             self.scalar_bar.GetLabelTextProperty().SetFontSize(round(bar_layout.LABEL_SIZE * f))
 
     def scalar_bar_labels(self) -> list:
-        """The labels the scalar bar draws, as VTK computes them from its own lookup table and format
-        (evenly spaced from the table's minimum to its maximum)."""
-        return bar_layout.labels(self.scalar_bar) if self.scalar_bar is not None else []
+        """The labels the scalar bar draws (its text actors' text, bottom to top)."""
+        return self.scalar_bar.labels() if self.scalar_bar is not None else []
 
     def update(self, view: dict, P, closed, results, reset_camera=False):
         with self.quiet():
@@ -217,13 +218,13 @@ class Scene:
             actor.prop.opacity = 0.45 if stale else 1.0
             if view.get("show_scalar_bar", True) and not stale:
                 if self.scalar_bar is None:
-                    self.scalar_bar = self.p.add_scalar_bar(
-                        "curvature κ", mapper=actor.mapper, vertical=True, position_x=bar_layout.X,
-                        position_y=bar_layout.Y, height=bar_layout.HEIGHT, width=bar_layout.WIDTH,
-                        color="black", title_font_size=1, label_font_size=1, fmt="%.2f")
+                    self.scalar_bar = CurvatureBar("curvature κ", CMAP, labels=5, fmt="%.2f", scale=self.scale,
+                                                   family=str(self.p.theme.font.family).capitalize())
+                    self.scalar_bar.add_to(self.p.renderer)
                     self._bar_fonts()
                     unicode_title(self.scalar_bar.GetTitleTextProperty())
                     self._bar_key = None
+                self.scalar_bar.set_range(*clim)
             else:
                 self._remove_scalar_bar()
             if view.get("show_comb"):

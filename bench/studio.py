@@ -144,6 +144,18 @@ def scenario(win, hb, label, setup, drag_moves=40):
     return stall, stall_drag, frames
 
 
+def idle_after_edit(win, hb, collections, idle_ms):
+    """The window left idle after the drag: the full collection it runs then (app/qt/heap.py) collects
+    what that edit left, and is what a user who starts moving at that moment waits for."""
+    seen = len(collections.seen)
+    hb.start()
+    hb.run(seconds=idle_ms / 1000 + 0.6)
+    stall = hb.stop()
+    ran = [f"{ms:.0f} ms" for _, ms in collections.seen[seen:]]
+    print(f"studio idle after that drag: full collection {', '.join(ran) or 'none'}; longest stall "
+          f"{stall:6.1f} ms", flush=True)
+
+
 def composition_floor(app, size) -> float:
     """Median ms from ``update()`` of an empty QOpenGLWidget filling a window of ``size`` to its painted
     frame: what Qt's OpenGL composition of such a window costs on this display whatever is drawn.  A
@@ -201,6 +213,7 @@ def main():
     print(f"studio start (default session, from show()): longest stall {hb.stop():.1f} ms (first renders "
           f"included)")
     scenario(win, hb, "default session", lambda w: None)
+    idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(win, hb, "DD n = 8 (switching the scheme)",
              lambda w: w.session.set_scheme("DD", {"n": 8, "k": 1}), drag_moves=0)
     scenario(win, hb, "8 points, 14 levels", lambda w: (w.session.set_scheme("kappa", {"k": 2}),
@@ -218,8 +231,8 @@ def main():
     idle_ms = (time.perf_counter() - t0) * 1000
     win.close()
     print(f"studio: full collections of Python's collector during the scenarios: {during}; the window runs "
-          f"them after {heap.IDLE_MS} ms without an update (the scenarios above follow each other without "
-          f"such a pause), and one after them all took {idle_ms:.0f} ms")
+          f"them after {heap.IDLE_MS} ms without an update (the scenarios after the default session follow "
+          f"each other without such a pause), and one after them all took {idle_ms:.0f} ms")
     print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
           f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
           f"adds to every frame on this display; the native one does not pay it)")

@@ -48,15 +48,17 @@ def mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Q
 
 
 def scalar_bar(win):
-    """The curvature scalar bar actor as VTK holds it."""
-    bars = win.viewport.plotter.scalar_bars
-    return bars[list(bars.keys())[0]] if len(bars.keys()) else None
+    """The curvature colour bar (app.curvature_bar), None when the renderer does not hold it."""
+    bar = win.viewport.scene.scalar_bar
+    props = win.viewport.plotter.renderer.GetViewProps()
+    if bar is None or not all(props.IsItemPresent(a) for a in bar.actors):
+        return None
+    return bar
 
 
 def drawn_labels(bar):
-    """The labels VTK draws on the bar: evenly spaced over its lookup table's range, in its format."""
-    lo, hi = bar.GetLookupTable().GetRange()
-    return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+    """The labels the bar draws, read back from its VTK text actors (bottom to top)."""
+    return [actor.GetInput() for actor in bar.label_actors]
 
 
 def polygon_edges(win) -> int:

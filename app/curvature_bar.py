@@ -1,0 +1,195 @@
+"""The viewport's curvature colour bar: a strip of the colour map, its title above, its labels beside it,
+made of plain VTK 2-D actors that live as long as the bar (app.scalar_bar places it in the view).
+
+It replaces ``vtkScalarBarActor``, which rebuilds all of itself (new text actors, new textures) whenever
+its lookup table changes: during a drag the curve's κ range changes at every move, and that rebuild was
+3-4 ms of a 15-20 ms frame in software OpenGL.  Here a new range changes the text of the labels that
+differ (about 1 ms for all of them) and nothing else.  The getters app.scalar_bar and the tests read are
+named as ``vtkScalarBarActor``'s (``GetLookupTable``, ``GetLabelTextProperty``, ``GetPosition2`` ...)."""
+from __future__ import annotations
+
+import numpy as np
+import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
+from matplotlib import colormaps
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonCore import vtkLookupTable, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkRenderingCore import (vtkActor2D, vtkCoordinate, vtkPolyDataMapper2D, vtkTextActor,
+                                         vtkTextProperty, vtkTextRenderer)
+
+COLORS = 256          # bands of the colour strip
+BAR_RATIO = 0.375     # the strip's share of the bar's box (the labels begin right of it), as VTK's bar
+TEXT_PAD = 3          # logical pixels between the strip and its labels
+TITLE_GAP = 4         # logical pixels between the strip's top label and the title
+
+
+class CurvatureBar:
+    """A vertical colour bar of ``labels`` evenly spaced labels (``fmt``) over ``set_range``'s range."""
+
+    def __init__(self, title: str, cmap: str, labels: int = 5, fmt: str = "%.2f", family: str = "Arial",
+                 scale: float = 1.0):
+        self.title, self.fmt, self.scale = title, fmt, float(scale)
+        self._table = vtkLookupTable()            # holds the range the labels show
+        self._table.SetRange(0.0, 1.0)
+        self.title_prop, self.label_prop = vtkTextProperty(), vtkTextProperty()
+        for prop in (self.title_prop, self.label_prop):
+            prop.SetFontFamilyAsString(family)
+            prop.SetColor(0.0, 0.0, 0.0)
+            prop.SetBold(False)
+            prop.SetItalic(False)
+            prop.SetShadow(False)
+        self.title_prop.SetJustificationToCentered()
+        self.title_prop.SetVerticalJustificationToBottom()
+        self.label_prop.SetJustificationToLeft()
+        self.label_prop.SetVerticalJustificationToCentered()
+        self.strip, self._strip_points = _strip(cmap)
+        self.title_actor = _text(title, self.title_prop)
+        self.label_actors = [_text("", self.label_prop) for _ in range(labels)]
+        self._box = vtkCoordinate()               # the box's lower left, normalized viewport
+        self._box.SetCoordinateSystemToNormalizedViewport()
+        self._box2 = vtkCoordinate()              # its size, relative to the lower left
+        self._box2.SetCoordinateSystemToNormalizedViewport()
+        self._box2.SetReferenceCoordinate(self._box)
+        self._visible = True
+        self.set_range(0.0, 1.0, force=True)
+
+    @property
+    def actors(self) -> list:
+        return [self.strip, self.title_actor, *self.label_actors]
+
+    def add_to(self, renderer):
+        for actor in self.actors:
+            renderer.AddViewProp(actor)
+
+    def remove_from(self, renderer):
+        for actor in self.actors:
+            renderer.RemoveViewProp(actor)
+
+    # the labels ---------------------------------------------------------------------------------------
+    def labels_for(self, lo: float, hi: float) -> list:
+        return [self.fmt % v for v in np.linspace(lo, hi, len(self.label_actors))]
+
+    def set_range(self, lo: float, hi: float, force: bool = False) -> bool:
+        """Label the bar for the values ``lo`` (bottom) .. ``hi`` (top); True when a label changed."""
+        new = self.labels_for(lo, hi)
+        if not force and new == self.labels():
+            return False
+        self._table.SetRange(float(lo), float(hi))
+        for actor, text in zip(self.label_actors, new):
+            if actor.GetInput() != text:
+                actor.SetInput(text)
+        return True
+
+    def labels(self) -> list:
+        """The labels as drawn, bottom to top."""
+        return [actor.GetInput() or "" for actor in self.label_actors]
+
+    # where it is --------------------------------------------------------------------------------------
+    def layout(self, size, dpi: int) -> None:
+        """Put the strip, labels and title where the box is in a viewport of ``size`` device pixels."""
+        W, H = size
+        (x0, y0), (x1, y1) = self._box.GetValue()[:2], self._box2.GetValue()[:2]
+        left, bottom = x0 * W, y0 * H
+        width, height = x1 * W, y1 * H
+        right = left + BAR_RATIO * width
+        pts = self._strip_points
+        for j in range(COLORS + 1):
+            y = bottom + height * j / COLORS
+            pts.SetPoint(2 * j, left, y, 0.0)
+            pts.SetPoint(2 * j + 1, right, y, 0.0)
+        pts.Modified()
+        n = len(self.label_actors)
+        for i, actor in enumerate(self.label_actors):
+            actor.SetPosition(right + self.GetTextPad(), bottom + height * i / max(n - 1, 1))
+        half = 0.5 * text_height(self.label_prop, dpi)
+        self.title_actor.SetPosition(left + width / 2, bottom + height + half + TITLE_GAP * self.scale)
+
+    def SetPosition(self, x, y):
+        self._box.SetValue(float(x), float(y))
+
+    def SetPosition2(self, w, h):
+        self._box2.SetValue(float(w), float(h))
+
+    def GetPosition(self):
+        return self._box.GetValue()[:2]
+
+    def GetPosition2(self):
+        return self._box2.GetValue()[:2]
+
+    def GetPositionCoordinate(self):
+        return self._box
+
+    def GetPosition2Coordinate(self):
+        return self._box2
+
+    def SetVisibility(self, on):
+        self._visible = bool(on)
+        for actor in self.actors:
+            actor.SetVisibility(self._visible)
+
+    def GetVisibility(self) -> bool:
+        return self._visible
+
+    # what app.scalar_bar reads, named as vtkScalarBarActor's -------------------------------------------
+    def GetLookupTable(self):
+        return self._table
+
+    def GetLabelFormat(self) -> str:
+        return self.fmt
+
+    def GetNumberOfLabels(self) -> int:
+        return len(self.label_actors)
+
+    def GetTitle(self) -> str:
+        return self.title
+
+    def GetTitleTextProperty(self):
+        return self.title_prop
+
+    def GetLabelTextProperty(self):
+        return self.label_prop
+
+    def GetBarRatio(self) -> float:
+        return BAR_RATIO
+
+    def GetTextPad(self) -> float:
+        return TEXT_PAD * self.scale
+
+
+def text_height(prop, dpi: int, text: str = "0.9") -> int:
+    box = [0, 0, 0, 0]
+    if not vtkTextRenderer.GetInstance().GetBoundingBox(prop, text, box, dpi):
+        return 0
+    return box[3] - box[2] + 1
+
+
+def _text(text, prop) -> vtkTextActor:
+    actor = vtkTextActor()
+    actor.SetTextProperty(prop)
+    actor.SetInput(text)
+    actor.SetPickable(False)
+    return actor
+
+
+def _strip(cmap):
+    """The colour strip: COLORS bands of ``cmap``, bottom (low) to top; its points are set by ``layout``."""
+    pts = vtkPoints()
+    pts.SetNumberOfPoints(2 * (COLORS + 1))
+    cells = vtkCellArray()
+    for j in range(COLORS):
+        cells.InsertNextCell(4, [2 * j, 2 * j + 1, 2 * j + 3, 2 * j + 2])
+    poly = vtkPolyData()
+    poly.SetPoints(pts)
+    poly.SetPolys(cells)
+    rgb = (colormaps[cmap](np.linspace(0.5 / COLORS, 1 - 0.5 / COLORS, COLORS))[:, :3] * 255).round()
+    colors = numpy_to_vtk(rgb.astype(np.uint8), deep=True)
+    colors.SetName("colors")
+    poly.GetCellData().SetScalars(colors)
+    mapper = vtkPolyDataMapper2D()
+    mapper.SetInputData(poly)
+    mapper.SetColorModeToDirectScalars()
+    mapper.SetScalarModeToUseCellData()
+    actor = vtkActor2D()
+    actor.SetMapper(mapper)
+    actor.SetPickable(False)
+    return actor, pts
