@@ -20,7 +20,7 @@ from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
-from .layout import RIGHT_DOCKS, arrange, initial_size, scrollable
+from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
 from .point_table import PointTable
 from .readout import Readout
 from .panels import PANELS
@@ -69,7 +69,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.tabifyDockWidget(right[1], right[2])
         right[0].raise_()
         self._init_tools()
-        self.compact = arrange(self, (self.width(), self.height()))
+        self._screen_area = available(QApplication.primaryScreen())
+        self.compact = arrange(self, (self.width(), self.height()), self._screen_area)
         self.resize(*initial_size(QApplication.primaryScreen()))      # as first asked, now the docks are placed
 
         self.status = QLabel()
@@ -144,12 +145,20 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         return dock
 
     def restore_layout(self):
+        """The size and docks the user left, unless those docks do not fit this screen (they were left on
+        a bigger one): then the arrangement made for this screen stays."""
         settings = QSettings("SubdivisionStudio", "studio")
         geometry, state = settings.value("window/geometry"), settings.value("window/state")
         if geometry is not None:
             self.restoreGeometry(geometry)
         if state is not None:
+            fresh = self.saveState()
             self.restoreState(state)
+            self.layout().activate()
+            if self._screen_area is not None and not fits(self, self._screen_area):
+                self.restoreState(fresh)
+                self.layout().activate()
+                self.resize(*initial_size(QApplication.primaryScreen()))
 
     def save_layout(self):
         settings = QSettings("SubdivisionStudio", "studio")

@@ -88,6 +88,50 @@ def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
         dispose(qtbot, win)
 
 
+def test_below_the_compact_size_all_docks_are_tabs_of_one_column(qtbot, monkeypatch):
+    """800 x 500 logical pixels (1600 x 1000 at QT_SCALE_FACTOR=2): even the compact arrangement's least
+    width was 904 px, so the window's right 104 px were off the screen; now the scheme, the control
+    points and the analyses are tabs of one column beside the viewport, the scheme shown first."""
+    win = studio_on(qtbot, monkeypatch, 800, 500)
+    try:
+        assert win.compact and win.width() <= 800 and win.height() <= 500
+        assert win.viewport.width() >= VIEWPORT_MIN[0] and win.viewport.height() >= VIEWPORT_MIN[1]
+        names = ("Scheme", "PointTable", "CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel",
+                 "BasisPanel", "ComparePanel")
+        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(names)]
+        assert len(bars) == 1
+        bar = bars[0]
+        assert [bar.tabText(i) for i in range(bar.count())] == [win.docks[n].windowTitle() for n in names]
+        assert bar.currentIndex() == 0 and not win.docks["Scheme"].visibleRegion().isEmpty()
+        win.docks["CurvaturePanel"].raise_()
+        settle(qtbot, win, 100)
+        assert win.panels["CurvaturePanel"].view.height() >= PLOT_MIN[1]
+        assert win.docks["CurvaturePanel"].width() + win.viewport.width() <= win.width()
+    finally:
+        dispose(qtbot, win)
+
+
+def test_docks_left_on_a_big_screen_are_not_restored_where_they_do_not_fit(qtbot, monkeypatch):
+    """The window state saved on a 1366 x 728 screen (docks right and below) restored on an 800 x 500
+    one made the window 904 px wide again; there the arrangement for the small screen stays."""
+    big = main_window.MainWindow(ask_on_close=False, remember_layout=True)
+    with qtbot.waitExposed(big, timeout=30000):
+        big.show()
+    assert not big.compact
+    dispose(qtbot, big)                               # saves its state
+    monkeypatch.setattr(main_window.QApplication, "primaryScreen", staticmethod(lambda: Screen(800, 500)))
+    small = main_window.MainWindow(ask_on_close=False, remember_layout=True)
+    monkeypatch.undo()
+    try:
+        with qtbot.waitExposed(small, timeout=30000):
+            small.show()
+        settle(qtbot, small, 100)
+        assert small.compact and small.width() <= 800 and small.height() <= 500
+        assert small.viewport.width() >= VIEWPORT_MIN[0]
+    finally:
+        dispose(qtbot, small)
+
+
 def dark_columns(img):
     """Columns of an RGB image holding text-dark pixels."""
     return np.where((img[..., :3].astype(int).sum(axis=2) < 200).any(axis=0))[0]
