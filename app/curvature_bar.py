@@ -9,13 +9,14 @@ named as ``vtkScalarBarActor``'s (``GetLookupTable``, ``GetLabelTextProperty``, 
 from __future__ import annotations
 
 import numpy as np
-import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
 from matplotlib import colormaps
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonCore import vtkLookupTable, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkRenderingCore import (vtkActor2D, vtkCoordinate, vtkPolyDataMapper2D, vtkTextActor,
-                                         vtkTextProperty, vtkTextRenderer)
+                                         vtkTextProperty)
+
+from .scalar_bar import text_box
 
 COLORS = 256          # bands of the colour strip
 BAR_RATIO = 0.375     # the strip's share of the bar's box (the labels begin right of it), as VTK's bar
@@ -92,16 +93,14 @@ class CurvatureBar:
         left, bottom = x0 * W, y0 * H
         width, height = x1 * W, y1 * H
         right = left + BAR_RATIO * width
-        pts = self._strip_points
-        for j in range(COLORS + 1):
-            y = bottom + height * j / COLORS
-            pts.SetPoint(2 * j, left, y, 0.0)
-            pts.SetPoint(2 * j + 1, right, y, 0.0)
-        pts.Modified()
+        xy = np.zeros((COLORS + 1, 2, 3))
+        xy[:, 0, 0], xy[:, 1, 0] = left, right
+        xy[:, :, 1] = (bottom + height * np.arange(COLORS + 1) / COLORS)[:, None]
+        self._strip_points.SetData(numpy_to_vtk(xy.reshape(-1, 3), deep=True))
         n = len(self.label_actors)
         for i, actor in enumerate(self.label_actors):
             actor.SetPosition(right + self.GetTextPad(), bottom + height * i / max(n - 1, 1))
-        half = 0.5 * text_height(self.label_prop, dpi)
+        half = 0.5 * text_box(self.label_prop, "0.9", dpi)[1]
         self.title_actor.SetPosition(left + width / 2, bottom + height + half + TITLE_GAP * self.scale)
 
     def SetPosition(self, x, y):
@@ -154,13 +153,6 @@ class CurvatureBar:
 
     def GetTextPad(self) -> float:
         return TEXT_PAD * self.scale
-
-
-def text_height(prop, dpi: int, text: str = "0.9") -> int:
-    box = [0, 0, 0, 0]
-    if not vtkTextRenderer.GetInstance().GetBoundingBox(prop, text, box, dpi):
-        return 0
-    return box[3] - box[2] + 1
 
 
 def _text(text, prop) -> vtkTextActor:

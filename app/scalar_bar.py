@@ -1,8 +1,8 @@
 """Where the curvature scalar bar goes in the view: its bar, labels and title inside the viewport at any
-size.  VTK sizes the bar's box as a fraction of the viewport but draws its text at a fixed pixel size
-beside and above the bar, so below about 400 px the labels and the title ran off the right edge; here
-the text is measured (VTK's own FreeType text renderer, the bar's own text properties) and the box moved
-left until all of it is inside, or the bar hidden when even that leaves no room."""
+size (the bar itself: app.curvature_bar).  The bar's box is a fraction of the viewport but its text has a
+fixed pixel size beside and above the strip, so below about 400 px the labels and the title ran off the
+right edge; here the text is measured (VTK's own FreeType text renderer, the bar's own text properties)
+and the box moved left until all of it is inside, or the bar hidden when even that leaves no room."""
 from __future__ import annotations
 
 import numpy as np
@@ -15,19 +15,23 @@ MARGIN = 6                                       # logical pixels between the te
 TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
 
 
-def labels(bar, value_range=None) -> list:
-    """The labels VTK draws: evenly spaced over its lookup table's range (or ``value_range``), in its
-    format."""
-    lo, hi = bar.GetLookupTable().GetRange() if value_range is None else value_range
+def labels(bar) -> list:
+    """The labels the bar draws: evenly spaced over its lookup table's range, in its format."""
+    lo, hi = bar.GetLookupTable().GetRange()
     return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+
+
+def text_box(prop, text: str, dpi: int) -> tuple:
+    """(width, height) in pixels of ``text`` drawn with the VTK text property ``prop``."""
+    box = [0, 0, 0, 0]
+    if not text or not vtkTextRenderer.GetInstance().GetBoundingBox(prop, text, box, dpi):
+        return 0, 0
+    return box[1] - box[0] + 1, box[3] - box[2] + 1
 
 
 def text_width(prop, text: str, dpi: int) -> int:
     """Pixel width of ``text`` drawn with the VTK text property ``prop``."""
-    box = [0, 0, 0, 0]
-    if not text or not vtkTextRenderer.GetInstance().GetBoundingBox(prop, text, box, dpi):
-        return 0
-    return box[1] - box[0] + 1
+    return text_box(prop, text, dpi)[0]
 
 
 def extent(bar, width_px: float, dpi: int) -> tuple:

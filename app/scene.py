@@ -77,8 +77,8 @@ class Scene:
 
     @staticmethod
     def _set_range(actor, clim):
-        """The colour range (and so the scalar bar's labels), touched only when it changes: a modified
-        lookup table makes VTK rebuild the scalar bar's text on the next render."""
+        """The curve's colour range, touched only when it changes (a modified lookup table makes VTK
+        rebuild the colours of the mesh on the next render); the bar's labels follow in ``_update``."""
         lo, hi = float(clim[0]), float(clim[1])
         if tuple(actor.mapper.lookup_table.GetRange()) != (lo, hi):
             actor.mapper.lookup_table.SetRange(lo, hi)
