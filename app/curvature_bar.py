@@ -101,7 +101,7 @@ class CurvatureBar:
         for i, actor in enumerate(self.label_actors):
             actor.SetPosition(right + self.GetTextPad(), bottom + height * i / max(n - 1, 1))
         half = 0.5 * text_box(self.label_prop, "0.9", dpi)[1]
-        self.title_actor.SetPosition(left + width / 2, bottom + height + half + TITLE_GAP * self.scale)
+        self.title_actor.SetPosition(left + width / 2, bottom + height + half + self.GetTitleGap())
 
     def SetPosition(self, x, y):
         self._box.SetValue(float(x), float(y))
@@ -153,6 +153,10 @@ class CurvatureBar:
 
     def GetTextPad(self) -> float:
         return TEXT_PAD * self.scale
+
+    def GetTitleGap(self) -> float:
+        """Device pixels between the top label's half height and the title."""
+        return TITLE_GAP * self.scale
 
 
 def _text(text, prop) -> vtkTextActor:

@@ -2,7 +2,8 @@
 size (the bar itself: app.curvature_bar).  The bar's box is a fraction of the viewport but its text has a
 fixed pixel size beside and above the strip, so below about 400 px the labels and the title ran off the
 right edge; here the text is measured (VTK's own FreeType text renderer, the bar's own text properties)
-and the box moved left until all of it is inside, or the bar hidden when even that leaves no room."""
+and the box moved left until all of it is inside (and, in a short view, the box lowered and shortened so
+that the title above it stays inside too), or the bar hidden when even that leaves no room."""
 from __future__ import annotations
 
 import numpy as np
@@ -34,6 +35,21 @@ def text_width(prop, text: str, dpi: int) -> int:
     return text_box(prop, text, dpi)[0]
 
 
+def vertical(bar, H: float, scale: float, dpi: int):
+    """(bottom, height) of the bar's box, normalized viewport, keeping the title (drawn above the box at
+    a fixed pixel gap) and the end labels (centred on the box's ends) inside a view ``H`` device pixels
+    high, and the labels apart; None when they cannot all fit."""
+    lh = max(text_box(bar.GetLabelTextProperty(), s, dpi)[1] for s in labels(bar))
+    th = text_box(bar.GetTitleTextProperty(), bar.GetTitle(), dpi)[1]
+    margin = MARGIN * scale
+    top = min((Y + HEIGHT) * H, H - margin - th - bar.GetTitleGap() - 0.5 * lh)
+    bottom = min(Y * H, max(margin + 0.5 * lh, top - HEIGHT * H))
+    n = max(bar.GetNumberOfLabels() - 1, 1)
+    if top - bottom < n * (lh + 1):
+        return None
+    return bottom / H, (top - bottom) / H
+
+
 def extent(bar, width_px: float, dpi: int) -> tuple:
     """(left, right): how far the text reaches left of the box's origin and right of it, in pixels."""
     lw = max(text_width(bar.GetLabelTextProperty(), s, dpi) for s in labels(bar))
@@ -52,11 +68,12 @@ def place(bar, size, scale: float, dpi: int) -> bool:
     left, right = extent(bar, w, dpi)
     margin = MARGIN * scale
     x = min(X * W, W - margin - right)
-    shown = x - left >= margin
+    box = vertical(bar, H, scale, dpi)
+    shown = x - left >= margin and box is not None
     bar.SetVisibility(shown)
     if shown:
-        bar.SetPosition(x / W, Y)
-        bar.SetPosition2(w / W, HEIGHT)
+        bar.SetPosition(x / W, box[0])
+        bar.SetPosition2(w / W, box[1])
         bar.layout(size, dpi)
     return shown
 

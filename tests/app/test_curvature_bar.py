@@ -75,3 +75,38 @@ def test_moving_a_point_keeps_the_actors_and_relabels_to_the_new_range(closed):
             assert bar.labels() == ["%.2f" % v for v in np.linspace(k.min(), k.max(), 5)]
     finally:
         p.close()
+
+
+def _drawn_boxes(p, bar):
+    """(x0, x1, y0, y1) of the title and of each label as drawn, in display pixels."""
+    ren, out = p.renderer, []
+    for actor in [bar.title_actor, *bar.label_actors]:
+        bb = [0.0] * 4
+        actor.GetBoundingBox(ren, bb)
+        x, y = actor.GetPositionCoordinate().GetComputedDisplayValue(ren)
+        out.append((bb[0] + x, bb[1] + x, bb[2] + y, bb[3] + y))
+    return out
+
+
+@pytest.mark.parametrize("size", [(1200, 900), (400, 200), (400, 150), (400, 120), (300, 100), (200, 90),
+                                  (300, 60)])
+def test_the_title_and_labels_stay_inside_a_short_view_or_the_bar_is_hidden(size):
+    """`subdiv render --size 400x120`: the title sat above the box at a fixed pixel gap and ran off the top
+    of a view under about 150 px (vtkScalarBarActor kept it inside its box); labels must not overlap."""
+    p, scene, s, res = scene_with_curve(*size)
+    try:
+        p.render()
+        bar = scene.scalar_bar
+        if not bar.GetVisibility():
+            assert size[1] < 100                       # hidden only when there is truly no room
+            return
+        W, H = size
+        boxes = _drawn_boxes(p, bar)
+        for x0, x1, y0, y1 in boxes:
+            assert 0 <= x0 and x1 <= W and 0 <= y0 and y1 <= H, (size, boxes)
+        title, labels = boxes[0], boxes[1:]
+        assert all(lab[3] < title[2] for lab in labels), (size, boxes)          # below the title
+        assert all(a[3] < b[2] for a, b in zip(labels, labels[1:])), (size, boxes)   # no two overlap
+        assert bar.labels() == ["%.2f" % v for v in np.linspace(*res.drawn.kappa_range, 5)]
+    finally:
+        p.close()
