@@ -326,15 +326,20 @@ class UpdatesMixin:
 
     def cancel_analysis(self):
         running_holder = "holder" in self.runner.jobs
+        running_kobbelt = "kobbelt" in self.runner.jobs
         self.runner.cancel()
         self._queued = None
         self._job = None
         self._end_progress()
-        self._holder_token = self._holder_key = None
-        if running_holder or self.panels["RegularityPanel"].holder is None:
-            self.panels["RegularityPanel"].set_holder(None, "regularity: cancelled", can_restart=True)
+        panel = self.panels["RegularityPanel"]
+        if running_holder or (panel.holder is None and panel.estimate is None):
+            # a finished analysis (the Hölder interval, or a non-linear scheme's estimate) stays
+            self._holder_token = self._holder_key = None
+            panel.set_holder(None, "regularity: cancelled", can_restart=True)
             if self.results is not None:
-                self.panels["RegularityPanel"].draw(self.results)
+                panel.draw(self.results)
+        elif running_kobbelt:
+            self._holder_key = None         # Kobbelt's verdict line is computed again at the next change
 
 
 def _merge(a, b):

@@ -223,3 +223,27 @@ def test_an_exception_in_a_slot_is_reported_not_fatal(win, qtbot, capsys):
         assert "internal error: RuntimeError: boom" in win.viewport.banner.text()
     finally:
         sys.excepthook = old
+
+
+def test_cancelling_a_big_curve_keeps_a_finished_regularity_estimate(win, qtbot, monkeypatch):
+    """The κ-scheme's estimate was done, yet Cancel on a big curve said "regularity: cancelled" (the
+    check looked at ``holder``, which non-linear schemes never have); a finished analysis stays."""
+    import time as _time
+    from subdivstudio import schemes
+    panel = win.panels["RegularityPanel"]
+    qtbot.waitUntil(lambda: panel.estimate is not None, timeout=60000)
+    done = panel.estimate
+    win.session.set_points(np.random.default_rng(4).random((64, 2)))
+    settle(qtbot, win)
+
+    def endless(session, panels=True, progress=None, cancel=None, **kw):
+        while not cancel():
+            _time.sleep(0.01)
+        raise schemes.Cancelled("cancelled")
+    monkeypatch.setattr(win.pipeline, "compute", endless)
+    win.session.set_levels(14)
+    qtbot.waitUntil(lambda: "curve" in win.runner.jobs and win.cancel_button.isVisible())
+    win.cancel_analysis()
+    qtbot.waitUntil(lambda: not win.runner._running, timeout=10000)
+    assert panel.estimate is done and "cancelled" not in panel.message
+    assert not panel.restart_button.isVisible()
