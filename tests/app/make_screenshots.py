@@ -22,11 +22,25 @@ def pump(app, win, seconds=0.6):
         app.processEvents()
 
 
+def grab(widget):
+    """``widget`` as shown on screen: cut from the window's screen grab (``QWidget.grab`` paints widgets
+    itself and leaves the native VTK viewport blank)."""
+    from qtpy.QtCore import QPoint, QRect
+    win = widget.window()
+    full = win.grab_window()
+    if widget is win:
+        return full
+    r = full.devicePixelRatio() or 1.0
+    top_left = widget.mapTo(win, QPoint(0, 0))
+    return full.copy(QRect(round(top_left.x() * r), round(top_left.y() * r), round(widget.width() * r),
+                           round(widget.height() * r)))
+
+
 def save(widget, name, width, indexed=True):
     from qtpy.QtCore import Qt
     if ONLY and name not in ONLY:
         return
-    img = widget.grab().toImage() if not hasattr(widget, "grab_window") else widget.grab_window().toImage()
+    img = grab(widget).toImage()
     img = img.scaledToWidth(width, Qt.SmoothTransformation)
     if indexed:                            # small files for flat widgets; full colour where colour maps show
         img = img.convertToFormat(img.Format_Indexed8, Qt.ThresholdDither | Qt.AvoidDither)
