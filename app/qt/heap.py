@@ -13,7 +13,8 @@ render thread).  Two measures:
   before exit, so that they are finalized in order.
 * ``IdleCollector`` (each window): the full collections the collector would have made now run on the
   GUI thread once the window has been idle for ``IDLE_MS`` (no update, no drag, nothing computing), when
-  a pause of 50-150 ms (what the panels' matplotlib figures cost to scan) cannot interrupt anything; or
+  a pause (14-18 ms after a drag, bench/studio.py; about 100 ms for the garbage of many edits without
+  a pause, mostly the panels' discarded matplotlib figures) cannot interrupt anything; or
   at once if ``FORCE_AFTER`` young collections have passed without one (a session of unbroken
   interaction never lets garbage pile up without bound).  Young collections stay automatic: they scan
   only new objects and take well under a millisecond."""

@@ -70,7 +70,8 @@ def arrange(win, size, screen=None) -> bool:
 
 
 def _tabs(win, docks):
-    """``docks`` as tabs of the right column, in this order, the first one shown."""
+    """``docks`` as tabs of one column (the first one's: tabifying moves a dock beside it), in this order,
+    the first one shown."""
     for dock in docks[1:]:
         win.addDockWidget(Qt.RightDockWidgetArea, dock)
         win.tabifyDockWidget(docks[0], dock)

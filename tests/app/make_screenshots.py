@@ -4,7 +4,6 @@ import sys
 import time
 from pathlib import Path
 
-
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 ONLY = set(sys.argv[1:])
 
