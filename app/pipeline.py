@@ -343,6 +343,8 @@ class Pipeline:
                 return curves.smoothing_ratios(P, s, SMOOTHING_STAGES), ""
             except ValueError as exc:
                 return None, str(exc)
+            except Exception as exc:      # noqa: BLE001 - said in the panel (it runs on its render thread)
+                return None, f"c/√a could not be computed ({type(exc).__name__}: {exc})"
         return Sweep(sweep)
 
     def _failed(self, msg, t0, scheme_result=None) -> Results:

@@ -111,3 +111,13 @@ def test_smoothing_sweep_runs_on_first_use_once_with_figure_10_values(session, m
     session.set_closed(False)
     opened = Pipeline().compute(session)
     assert opened.ratios is None and "closed planar polygon" in opened.ratios_reason and len(calls) == 1
+
+
+def test_a_failing_sweep_gives_a_reason_instead_of_raising_in_the_reader(session, monkeypatch):
+    from subdivstudio.analysis import curves
+
+    def broken(*a, **k):
+        raise ZeroDivisionError("boom")
+    monkeypatch.setattr(curves, "smoothing_ratios", broken)
+    res = Pipeline().compute(session)
+    assert res.ratios is None and "ZeroDivisionError: boom" in res.ratios_reason
