@@ -108,12 +108,13 @@ class FigureView(QWidget):
         self.image = None
         self.axes = []
         self.cross = {}               # key -> data x of the crosshair
+        self.message = ""             # said instead of "updating…" when there is no image (a failed render)
 
     def set_image(self, img: np.ndarray, ratio: float, axes):
         h, w = img.shape[:2]
         q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
         q.setDevicePixelRatio(ratio)
-        self.image, self.axes = q, axes
+        self.image, self.axes, self.message = q, axes, ""
         self.update()
 
     def set_cross(self, key, x):
@@ -127,8 +128,9 @@ class FigureView(QWidget):
         p = QPainter(self)
         p.fillRect(self.rect(), Qt.white)
         if self.image is None:
-            p.setPen(QColor("#888888"))
-            p.drawText(self.rect(), Qt.AlignCenter, "updating…")
+            p.setPen(QColor("#a33" if self.message else "#888888"))
+            p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap,
+                       self.message or "updating…")
         else:
             p.drawImage(QRectF(0, 0, self.image.width() / self.image.devicePixelRatio(),
                                self.image.height() / self.image.devicePixelRatio()), self.image)

@@ -96,7 +96,7 @@ class PlotPanel(QWidget):
         self.figure = self.results = self.figure_results = None
         self._dirty = False
         self.runner.cancel()
-        self.view.image, self.view.axes = None, []
+        self.view.image, self.view.axes, self.view.message = None, [], ""
         self.view.update()
 
     @staticmethod
@@ -122,7 +122,7 @@ class PlotPanel(QWidget):
             if cancel():
                 raise Cancelled("superseded")
             return self.render_figure(results, state, size, ratio) + (ratio,)
-        self.runner.start("render", results, job, self._rendered, lambda token, msg: None)
+        self.runner.start("render", results, job, self._rendered, self._render_failed)
 
     def snapshot(self):
         """Panel state the render thread needs besides the results (GUI-owned, copied here)."""
@@ -149,6 +149,15 @@ class PlotPanel(QWidget):
         self.view.set_image(img, ratio, infos)
         self.renders += 1
         self.rendered.emit()
+
+    def _render_failed(self, token, msg):
+        """A render that raised: said in the panel (it showed its last picture as if current)."""
+        if msg == "cancelled" or token is not self.results:
+            return
+        self.figure = self.figure_results = None
+        self.view.image, self.view.axes = None, []
+        self.view.message = f"this plot could not be drawn ({msg})"
+        self.view.update()
 
     def wait(self, ms=20000):
         return self.runner.wait(ms)

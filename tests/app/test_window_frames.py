@@ -210,3 +210,23 @@ def test_the_end_of_a_drag_leaves_the_smoothing_sweep_to_the_ratio_panel_thread(
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=30000)
     assert threads and threading.main_thread() not in threads
     assert np.allclose(panel.figure.axes[0].lines[0].get_ydata(), win.results.ratios)
+
+
+def test_a_panel_whose_render_fails_says_so_and_recovers(win, qtbot, monkeypatch):
+    """A render that raised on the render thread was dropped: the panel kept its last picture as if it
+    were current.  Now it says the plot could not be drawn, and the next good render replaces that."""
+    settle(qtbot, win)
+    panel = win.panels["EdgePanel"]
+    qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=30000)
+
+    def broken(fig, results):
+        raise RuntimeError("no room for the axes")
+    monkeypatch.setattr(panel, "plot", broken)
+    panel.draw(win.results)
+    qtbot.waitUntil(lambda: "could not be drawn" in panel.view.message, timeout=30000)
+    assert panel.view.image is None and panel.figure is None
+    assert "RuntimeError: no room for the axes" in panel.view.message
+    monkeypatch.undo()
+    panel.draw(win.results)
+    qtbot.waitUntil(lambda: panel.view.image is not None, timeout=30000)
+    assert panel.view.message == "" and panel.figure_results is win.results
