@@ -85,6 +85,10 @@ class CurvatureBar:
         """The labels as drawn, bottom to top."""
         return [actor.GetInput() or "" for actor in self.label_actors]
 
+    def label_height(self, dpi: int) -> int:
+        """Device pixels of the tallest label (the end labels are centred on the strip's ends)."""
+        return max(text_box(self.label_prop, text, dpi)[1] for text in self.labels())
+
     # where it is --------------------------------------------------------------------------------------
     def layout(self, size, dpi: int) -> None:
         """Put the strip, labels and title where the box is in a viewport of ``size`` device pixels."""
@@ -100,7 +104,7 @@ class CurvatureBar:
         n = len(self.label_actors)
         for i, actor in enumerate(self.label_actors):
             actor.SetPosition(right + self.GetTextPad(), bottom + height * i / max(n - 1, 1))
-        half = 0.5 * text_box(self.label_prop, "0.9", dpi)[1]
+        half = 0.5 * self.label_height(dpi)
         self.title_actor.SetPosition(left + width / 2, bottom + height + half + self.GetTitleGap())
 
     def SetPosition(self, x, y):

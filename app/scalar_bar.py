@@ -6,7 +6,6 @@ and the box moved left until all of it is inside (and, in a short view, the box 
 that the title above it stays inside too), or the bar hidden when even that leaves no room."""
 from __future__ import annotations
 
-import numpy as np
 import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
 from vtkmodules.vtkRenderingCore import vtkTextRenderer
 
@@ -18,8 +17,7 @@ TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
 
 def labels(bar) -> list:
     """The labels the bar draws: evenly spaced over its lookup table's range, in its format."""
-    lo, hi = bar.GetLookupTable().GetRange()
-    return [bar.GetLabelFormat() % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+    return bar.labels_for(*bar.GetLookupTable().GetRange())
 
 
 def text_box(prop, text: str, dpi: int) -> tuple:
@@ -39,7 +37,7 @@ def vertical(bar, H: float, scale: float, dpi: int):
     """(bottom, height) of the bar's box, normalized viewport, keeping the title (drawn above the box at
     a fixed pixel gap) and the end labels (centred on the box's ends) inside a view ``H`` device pixels
     high, and the labels apart; None when they cannot all fit."""
-    lh = max(text_box(bar.GetLabelTextProperty(), s, dpi)[1] for s in labels(bar))
+    lh = bar.label_height(dpi)
     th = text_box(bar.GetTitleTextProperty(), bar.GetTitle(), dpi)[1]
     margin = MARGIN * scale
     top = min((Y + HEIGHT) * H, H - margin - th - bar.GetTitleGap() - 0.5 * lh)

@@ -198,10 +198,12 @@ def main():
     app = QApplication.instance() or QApplication([])
     for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
         schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
-    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), {viewport_kind()} viewport, load average "
-          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     from subdivstudio.app.qt import heap
+    from subdivstudio.app.qt.help import viewport_kind
     win = MainWindow(ask_on_close=False)
+    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), viewport: "
+          f"{viewport_kind(win.viewport.plotter)}; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} "
+          f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     hb = Heartbeat(app)
     win.load(DEFAULT_SESSION)
     heap.settle()                         # as app.qt.main_window.run does before it shows the window
@@ -236,11 +238,6 @@ def main():
     print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
           f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
           f"adds to every frame on this display; the native one does not pay it)")
-
-
-def viewport_kind() -> str:
-    from subdivstudio.app.qt.native_view import native_possible
-    return "native-window" if native_possible() else "framebuffer (QOpenGLWidget)"
 
 
 if __name__ == "__main__":

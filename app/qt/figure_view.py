@@ -117,6 +117,11 @@ class FigureView(QWidget):
         self.image, self.axes, self.message = q, axes, ""
         self.update()
 
+    def show_message(self, text: str = ""):
+        """No picture: ``text`` (a failed render), or "updating…" when empty."""
+        self.image, self.axes, self.message = None, [], text
+        self.update()
+
     def set_cross(self, key, x):
         if x is None:
             self.cross.pop(key, None)

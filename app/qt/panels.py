@@ -96,8 +96,7 @@ class PlotPanel(QWidget):
         self.figure = self.results = self.figure_results = None
         self._dirty = False
         self.runner.cancel()
-        self.view.image, self.view.axes, self.view.message = None, [], ""
-        self.view.update()
+        self.view.show_message()
 
     @staticmethod
     def axes(fig, n=1, **kw):
@@ -155,9 +154,7 @@ class PlotPanel(QWidget):
         if msg == "cancelled" or token is not self.results:
             return
         self.figure = self.figure_results = None
-        self.view.image, self.view.axes = None, []
-        self.view.message = f"this plot could not be drawn ({msg})"
-        self.view.update()
+        self.view.show_message(f"this plot could not be drawn ({msg})")
 
     def wait(self, ms=20000):
         return self.runner.wait(ms)
