@@ -206,14 +206,19 @@ def main():
           f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     hb = Heartbeat(app)
     win.load(DEFAULT_SESSION)
-    heap.settle()                         # as app.qt.main_window.run does before it shows the window
+    before_show = win.prepare_to_show()   # as app.qt.main_window.run does before it shows the window
+    heap.settle()
     collections = FullCollections()
+    t0 = time.perf_counter()
     win.show()
+    shown = (time.perf_counter() - t0) * 1000
     hb.start()
+    hb.last = time.perf_counter()         # counted from here: the first render may come before the first beat
     hb.run(until=lambda: idle(win))
     hb.run(seconds=0.5)
-    print(f"studio start (default session, from show()): longest stall {hb.stop():.1f} ms (first renders "
-          f"included)")
+    print(f"studio start (default session): longest stall {hb.stop():.1f} ms from show() (first renders "
+          f"included; show() itself {shown:.0f} ms, the window's first paint off screen before it "
+          f"{before_show:.0f} ms)")
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(win, hb, "DD n = 8 (switching the scheme)",

@@ -8,7 +8,7 @@ import time
 from qtpy.QtCore import QEvent, QSettings, Qt, QTimer
 from qtpy.QtGui import QKeySequence
 from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton,
-                            QTabBar)
+                            QTabBar, QToolBar)
 
 from .. import autosave
 from ..messages import not_opened, short
@@ -275,6 +275,18 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.viewport.shutdown()
         event.accept()
 
+    def prepare_to_show(self) -> float:
+        """Before the first ``show``: every part of the window but the viewport painted once into a
+        throw-away pixmap (Qt's first paint of the docks, menus and status bar, fonts and style included,
+        then happens before the window is on screen, where it was 50-70 ms of the 90-115 ms the window
+        could not react after it appeared; bench/studio.py).  Returns the ms it took."""
+        t0 = time.perf_counter()
+        self.ensurePolished()
+        for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(),
+                     self.statusBar()]:
+            part.grab()
+        return (time.perf_counter() - t0) * 1000
+
     # screenshots --------------------------------------------------------------------------------------
     def grab_window(self):
         """A grab of the whole window as shown on screen (VTK's OpenGL area included)."""
@@ -332,6 +344,7 @@ def run(session_path=None, screenshot=None) -> int:
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
     problem = load_at_start(win, session_path)
+    win.prepare_to_show()
     heap.settle()         # before the window shows: later full collections skip what exists now (app/qt/heap)
     win.show()
     if problem:

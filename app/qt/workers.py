@@ -20,6 +20,7 @@ class _Signals(QObject):
 
 
 _NICE = threading.local()
+_CURRENT = threading.local()     # the job this worker thread runs (its cancel flag, its pause budget)
 WORKER_NICE = 10      # workers yield the CPU to the GUI thread when the machine is busy
 
 
@@ -56,6 +57,7 @@ class Job(QRunnable):
 
     def run(self):
         _lower_priority()
+        _CURRENT.job, _CURRENT.paused_s = self, 0.0
         try:
             res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
         except (Cancelled, SubdivisionCancelled):
@@ -65,6 +67,7 @@ class Job(QRunnable):
         else:
             self._emit("done", self.token, res)
         finally:
+            _CURRENT.job = None
             self._emit("finished", self)
 
 
@@ -107,19 +110,36 @@ def start_deferred() -> None:
         pool.start(job)
 
 
-def _wait_while(event, limit_s: float, step_s: float) -> None:
+def _wait_while(event, limit_s: float, step_s: float) -> float:
     """Block this worker thread (GIL released) while ``event`` is set, at most ``limit_s``; the GUI
-    thread never waits."""
+    thread never waits.  Returns the seconds waited."""
     if not event.is_set() or threading.current_thread() is threading.main_thread():
-        return
-    t_end = time.monotonic() + limit_s
+        return 0.0
+    t0 = time.monotonic()
+    t_end = t0 + limit_s
     while event.is_set() and time.monotonic() < t_end:
         time.sleep(step_s)
+    return time.monotonic() - t0
+
+
+#: the longest a job's calls of ``yield_to_gui`` pause for a drag, all together (panels never starve)
+DRAG_PAUSE_S = 5.0
 
 
 def yield_to_gui() -> None:
-    """On a worker thread: wait while the GUI thread is in a frame, at most YIELD_LIMIT_S."""
+    """On a worker thread, between two drawing calls of a panel render: wait while the GUI thread is in a
+    frame (at most YIELD_LIMIT_S), and while the pointer drags (at most DRAG_PAUSE_S in all for this job:
+    a render started on one release and still going when the user grabs again took one of the two cores
+    from llvmpipe, and the drag frames got 30-60 % longer; bench/studio); a job cancelled meanwhile (a
+    newer render superseded it) stops here instead of drawing a picture nobody will see."""
     _wait_while(GUI_FRAME, YIELD_LIMIT_S, 0.0005)
+    job = getattr(_CURRENT, "job", None)
+    if job is None:
+        return
+    if POINTER_MOVING.is_set() and _CURRENT.paused_s < DRAG_PAUSE_S:
+        _CURRENT.paused_s += _wait_while(POINTER_MOVING, DRAG_PAUSE_S - _CURRENT.paused_s, 0.005)
+    if job.cancelled:
+        raise Cancelled("superseded")
 
 
 def wait_for_pointer_rest(limit_s: float = 5.0) -> None:

@@ -123,6 +123,69 @@ def test_panel_renders_wait_while_the_pointer_drags(win, qtbot):
     assert panel.results is win.results
 
 
+def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_superseded(qtbot):
+    """A render started on one release and still drawing when the user grabs again took a core from the
+    drag's frames (llvmpipe rasterizes on both); it now pauses between drawing calls while the pointer
+    drags (DRAG_PAUSE_S at most in all), and a cancelled one stops at its next call."""
+    import time
+    runner = workers.Runner()
+    calls, outcome = [], []
+
+    def fn(progress, cancel):
+        for i in range(200):
+            workers.yield_to_gui()            # what each Agg drawing call of a panel render does first
+            calls.append(i)
+            time.sleep(0.002)                 # the drawing call
+        return "drawn"
+
+    def start(token):
+        return runner.start("render", token, fn, lambda t, r: outcome.append(r), lambda t, m: outcome.append(m))
+    try:
+        start(1)
+        qtbot.waitUntil(lambda: len(calls) > 0, timeout=5000)
+        workers.POINTER_MOVING.set()
+        qtbot.wait(50)
+        paused_at = len(calls)
+        qtbot.wait(400)
+        assert len(calls) == paused_at < 200          # no drawing while the pointer drags
+        workers.POINTER_MOVING.clear()
+        qtbot.waitUntil(lambda: outcome == ["drawn"], timeout=10000)
+        assert len(calls) == 200
+
+        calls.clear()
+        job = start(2)
+        qtbot.waitUntil(lambda: len(calls) > 0, timeout=5000)
+        workers.POINTER_MOVING.set()
+        job.cancel()                                   # superseded while paused
+        qtbot.waitUntil(lambda: len(outcome) == 2, timeout=10000)
+        assert outcome[1] == "cancelled" and len(calls) < 200
+    finally:
+        workers.POINTER_MOVING.clear()
+        runner.wait(10000)
+
+
+def test_a_paused_render_goes_on_after_the_drag_pause_limit(qtbot, monkeypatch):
+    """The pause is bounded: a render waits at most DRAG_PAUSE_S in all for a drag (panels never starve)."""
+    import time
+    monkeypatch.setattr(workers, "DRAG_PAUSE_S", 0.3)
+    runner = workers.Runner()
+    took = []
+
+    def fn(progress, cancel):
+        t0 = time.monotonic()
+        for _ in range(200):
+            workers.yield_to_gui()
+        took.append(time.monotonic() - t0)
+    workers.POINTER_MOVING.set()
+    try:
+        runner.start("render", 1, fn, lambda *a: None, lambda *a: None)
+        qtbot.waitUntil(lambda: len(took) == 1, timeout=10000)
+        assert 0.25 < took[0] < 2.0                    # paused about 0.3 s in all, not 0.3 s per call
+    finally:
+        workers.POINTER_MOVING.clear()
+        runner.wait(10000)
+
+
 def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
     """Queued progress reports (the fast first levels of a big curve) used to repaint the window once
     each (QProgressBar.setValue repaints at once); now the latest is shown, at most every PROGRESS_MS."""
@@ -155,6 +218,32 @@ def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
         assert renders == []
         W, H = w.viewport.plotter.window_size
         assert w.viewport.scene.camera_state() == pytest.approx([1.0, 0.75, 0.62 * max(1.5, 2.0 / (W / H) / 0.85)])
+    finally:
+        dispose(qtbot, w)
+
+
+def test_the_window_is_painted_once_off_screen_before_it_shows(qtbot, monkeypatch):
+    """``prepare_to_show`` (run before the first show) paints the docks, menus and status bar into a
+    pixmap, never the viewport, and leaves the window hidden with its docks as they were."""
+    from qtpy.QtWidgets import QDockWidget, QWidget
+    from subdivstudio.app.qt.main_window import MainWindow
+    from tests.app.window_helpers import WAIT, dispose
+    w = MainWindow(ask_on_close=False)
+    try:
+        painted = []
+        real_grab = QWidget.grab
+        monkeypatch.setattr(QWidget, "grab", lambda self, *a: (painted.append(self), real_grab(self, *a))[1])
+        docks = {d.windowTitle(): d.isHidden() for d in w.findChildren(QDockWidget)}
+        renders = count_renders(w)
+        assert w.prepare_to_show() > 0
+        assert renders == [] and not w.isVisible()
+        assert set(w.findChildren(QDockWidget)) <= set(painted) and w.statusBar() in painted
+        assert w.viewport.plotter not in painted and w.viewport not in painted
+        assert {d.windowTitle(): d.isHidden() for d in w.findChildren(QDockWidget)} == docks
+        monkeypatch.undo()
+        with qtbot.waitExposed(w, timeout=WAIT):
+            w.show()
+        qtbot.waitUntil(lambda: len(renders) > 0, timeout=WAIT)
     finally:
         dispose(qtbot, w)
 
