@@ -132,6 +132,7 @@ def scenario(win, hb, label, setup, drag_moves=40):
         for _ in range(2):                # ... and until Qt has composed it into the window
             hb.app.processEvents()
         shown.append((time.perf_counter() - t0) * 1000)
+    empty = empty_frame(win)
     N = len(win.results.curve.Q)
     drawn = len(win.results.drawn.Q)
     out = f"studio {label:<34} {N:>9,} points (drawn {drawn:>6,}): longest stall {stall:6.1f} ms"
@@ -139,9 +140,31 @@ def scenario(win, hb, label, setup, drag_moves=40):
         p50, p95 = np.percentile(frames, [50, 95])
         out += (f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
                 f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
-                f"{statistics.median(shown):5.1f} ms)")
+                f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms)")
     print(out, flush=True)
     return stall, stall_drag, frames
+
+
+def empty_frame(win) -> float:
+    """Median ms of a render of the viewport with every actor hidden: this display's floor for a frame
+    (on llvmpipe mostly VTK's copy of its framebuffer into the window's, a format conversion), which no
+    change to the scene can remove; it says how fast the machine is on the day of the run."""
+    ren = win.viewport.plotter.renderer
+    props = [ren.GetViewProps().GetItemAsObject(i) for i in range(ren.GetViewProps().GetNumberOfItems())]
+    shown = [p for p in props if p.GetVisibility()]
+    for p in shown:
+        p.SetVisibility(False)
+    times = []
+    try:
+        for _ in range(9):
+            t0 = time.perf_counter()
+            win.viewport.plotter.render()
+            times.append((time.perf_counter() - t0) * 1000)
+    finally:
+        for p in shown:
+            p.SetVisibility(True)
+        win.viewport.plotter.render()
+    return statistics.median(times)
 
 
 def idle_after_edit(win, hb, collections, idle_ms):
