@@ -272,9 +272,12 @@ class Pipeline:
 
     def compute(self, session, panels: bool = True, progress=None, cancel=None, budget=VIEW_BUDGET,
                 scheme: bool = True) -> Results:
-        """Everything the views draw; with ``panels=False`` (during a drag) the panel-only analyses
-        (c/sqrt(a) under smoothing) are not recomputed and keep their last value; with ``scheme=False``
-        a scheme analysis that is not cached is left ``pending`` (the caller computes it elsewhere)."""
+        """Everything the views draw; with ``scheme=False`` a scheme analysis that is not cached is left
+        ``pending`` (the caller computes it elsewhere).  ``panels`` is accepted for the callers and no
+        longer skips anything: the c/sqrt(a) sweep (Figure 10) is a lazy :class:`Sweep` of this polygon,
+        made for every change (a closure, no arithmetic) and computed by whoever reads it first.  With
+        ``panels=False`` skipping it, the ratio panel drawn when the pointer rests mid-drag showed the
+        polygon from before the drag."""
         t0 = time.perf_counter()
         P, closed, levels = session.points, session.closed, session.levels
         name, params = session.scheme_name, session.scheme_params
@@ -322,7 +325,7 @@ class Pipeline:
                         error = f"overlay k={k}: {explain(session, str(exc))}"
             self._overlay_key = okey
         rkey = (P.tobytes(), closed, skey)
-        if panels and rkey != self._ratio_key:
+        if rkey != self._ratio_key:
             self._sweep = self._smoothing_sweep(s, P.copy(), closed)
             self._ratio_key = rkey
         res = Results(self._curve, dict(self._overlays), self._sweep, sres,

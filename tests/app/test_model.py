@@ -113,6 +113,23 @@ def test_smoothing_sweep_runs_on_first_use_once_with_figure_10_values(session, m
     assert opened.ratios is None and "closed planar polygon" in opened.ratios_reason and len(calls) == 1
 
 
+def test_a_drag_frame_carries_the_sweep_of_the_polygon_it_shows(session):
+    """The panels drawn when the pointer rests mid-drag use the drag frame's results (computed with
+    ``panels=False``): their c/sqrt(a) sweep (Figure 10) is of the dragged polygon, not the one before
+    the drag (the ratio panel showed the old curve's ratios until release)."""
+    from subdivstudio import schemes
+    from subdivstudio.analysis import curves
+    from subdivstudio.app import pipeline
+    pipe = Pipeline()
+    before = pipe.compute(session).ratios
+    session.begin_drag()
+    session.move_point(1, session.points[1] + [0.4, -0.5])
+    frame = pipe.compute(session, panels=False)
+    expected = curves.smoothing_ratios(session.points, schemes.make("kappa", k=2), pipeline.SMOOTHING_STAGES)
+    assert not np.allclose(before, expected)
+    assert np.array_equal(frame.ratios, expected)
+
+
 def test_a_failing_sweep_gives_a_reason_instead_of_raising_in_the_reader(session, monkeypatch):
     from subdivstudio.analysis import curves
 

@@ -11,7 +11,7 @@ from qtpy.QtCore import QEvent, Qt  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt.updates import PANEL_INTERVAL_MS  # noqa: E402
-from tests.app.window_helpers import mouse, settle, win  # noqa: E402,F401
+from tests.app.window_helpers import WAIT, mouse, settle, win  # noqa: E402,F401
 
 
 def test_panels_wait_for_the_pointer_to_rest_while_dragging(win, qtbot):
@@ -63,3 +63,29 @@ def test_vtk_key_bindings_do_not_reach_the_viewport(win, qtbot):
         win.viewport.scene, "curve_actor") else 2
     assert rep == 2                                                    # VTK_SURFACE, not wireframe
     win.viewport.plotter.render()
+
+
+def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtbot):
+    """Drag a point and hold it still (no release): the c/sqrt(a) panel redrawn on the rest shows the
+    dragged polygon's ratios (Figure 10), not those from before the drag."""
+    from subdivstudio.analysis import curves
+    from subdivstudio.app.pipeline import SMOOTHING_STAGES
+    settle(qtbot, win, 300)
+    panel = win.panels["RatioPanel"]
+    qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
+    before = panel.figure_results.ratios.copy()
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
+    mouse(w, QEvent.MouseButtonPress, start)
+    for i in range(1, 11):
+        mouse(w, QEvent.MouseMove, start + [10 * i, 12 * i], Qt.NoButton, Qt.LeftButton)
+        QApplication.processEvents()
+        qtbot.wait(20)
+    qtbot.wait(3 * PANEL_INTERVAL_MS)                                  # the pointer rests, still pressed
+    qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
+    assert win.viewport.dragging
+    truth = curves.smoothing_ratios(win.session.points, win.session.scheme(), SMOOTHING_STAGES)
+    assert not np.allclose(before, truth)
+    assert np.allclose(panel.figure_results.ratios, truth)
+    mouse(w, QEvent.MouseButtonRelease, start + [100, 120], Qt.LeftButton, Qt.NoButton)
+    qtbot.waitUntil(lambda: not win.viewport.dragging, timeout=3000)
