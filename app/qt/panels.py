@@ -16,7 +16,7 @@ from subdivstudio.analysis.progress import Cancelled
 from .. import plots, regularity_notes
 from ..fileio import save_figure
 from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
-from .workers import Runner
+from .workers import RENDER_NICE, Runner
 
 warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
 
@@ -87,7 +87,7 @@ class PlotPanel(QWidget):
         self.figure_results = None       # the results self.figure shows (self.results may be newer)
         self._dirty = False
         self.renders = 0
-        self.runner = Runner(self, render_pool())
+        self.runner = Runner(self, render_pool(), nice=RENDER_NICE)
         self._resize_timer = QTimer(self, singleShot=True, interval=120)
         self._resize_timer.timeout.connect(lambda: self.results is not None and self.draw(self.results))
 

@@ -21,24 +21,30 @@ class _Signals(QObject):
 
 _NICE = threading.local()
 _CURRENT = threading.local()     # the job this worker thread runs (its cancel flag, its pause budget)
-WORKER_NICE = 10      # workers yield the CPU to the GUI thread when the machine is busy
+WORKER_NICE = 10      # analysis workers yield the CPU to the GUI thread when the machine is busy
+#: the panels' render thread keeps the GUI's priority: it already steps aside while the GUI thread draws a
+#: frame and while the pointer drags (yield_to_gui), and a nice value is system-wide, not only against the
+#: GUI thread: at nice 10 beside two busy processes on two cores it got about a tenth of a core, and the
+#: panels showed the old curve for 7-9 s after a rest or a release (1 s at nice 0)
+RENDER_NICE = 0
 
 
-def _lower_priority():
-    """Linux: a nice value per thread (setpriority on the thread id); elsewhere nothing."""
-    if getattr(_NICE, "done", False):
+def _lower_priority(nice: int = WORKER_NICE):
+    """Linux: a nice value per thread (setpriority on the thread id), only ever raised (lowering it again
+    needs privileges); elsewhere nothing."""
+    if nice <= getattr(_NICE, "value", 0):
         return
-    _NICE.done = True
+    _NICE.value = nice
     try:
-        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), WORKER_NICE)
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), nice)
     except (AttributeError, OSError):
         pass
 
 
 class Job(QRunnable):
-    def __init__(self, token, fn):
+    def __init__(self, token, fn, nice: int = WORKER_NICE):
         super().__init__()
-        self.token, self.fn = token, fn
+        self.token, self.fn, self.nice = token, fn, nice
         self.signals = _Signals()
         self._cancel = threading.Event()
 
@@ -56,7 +62,7 @@ class Job(QRunnable):
             self._cancel.set()
 
     def run(self):
-        _lower_priority()
+        _lower_priority(self.nice)
         _CURRENT.job, _CURRENT.paused_s = self, 0.0
         try:
             res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
@@ -153,15 +159,16 @@ _ALIVE = set()     # every started job, until it has finished: never freed while
 class Runner(QObject):
     """Runs one job at a time per name; starting a new one cancels the old."""
 
-    def __init__(self, parent=None, pool=None):
+    def __init__(self, parent=None, pool=None, nice: int = WORKER_NICE):
         super().__init__(parent)
         self.pool = pool or QThreadPool.globalInstance()
+        self.nice = nice
         self.jobs = {}
         self._running = set()      # this runner's jobs that have not finished
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
         self.cancel(name)
-        job = Job(token, fn)
+        job = Job(token, fn, self.nice)
         job.signals.done.connect(on_done)
         job.signals.failed.connect(on_failed)
         if on_progress is not None:

@@ -319,3 +319,24 @@ def test_a_panel_whose_render_fails_says_so_and_recovers(win, qtbot, monkeypatch
     panel.draw(win.results)
     qtbot.waitUntil(lambda: panel.view.image is not None, timeout=30000)
     assert panel.view.message == "" and panel.figure_results is win.results
+
+
+def test_panel_renders_keep_the_gui_priority_and_analyses_run_niced(win, qtbot):
+    """A panel render runs at the GUI thread's nice value; the analysis workers at WORKER_NICE.  At nice 10
+    beside two busy processes on two cores the render thread got a tenth of a core and the panels showed
+    the old curve for 7-9 s after a rest or a release."""
+    import os
+    import threading
+
+    def nice_of_this_thread(progress, cancel):
+        return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+    gui = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+    seen = {}
+    panel = win.panels["CurvaturePanel"]
+    panel.runner.start("probe", 1, nice_of_this_thread, lambda t, n: seen.__setitem__("render", n),
+                       lambda t, m: seen.__setitem__("render", m))
+    win.runner.start("probe", 2, nice_of_this_thread, lambda t, n: seen.__setitem__("worker", n),
+                     lambda t, m: seen.__setitem__("worker", m))
+    qtbot.waitUntil(lambda: len(seen) == 2, timeout=30000)
+    assert seen["render"] == gui
+    assert seen["worker"] >= workers.WORKER_NICE > gui
