@@ -135,13 +135,17 @@ class Compare:
             A, res.curve.closed, req, name, params, budget), self._done, self._failed)
 
     def _done(self, res, comp):
-        if res is not self.win.results:
+        """A comparison of ``res``'s curve: shown while the window still shows that curve.  A view-only
+        update meanwhile (a zoom, a display option) makes new results of the same curve and starts no
+        comparison; dropping the result then left the panel empty until the next edit."""
+        now = self.win.results
+        if now is None or now.curve is not res.curve:
             return
         self.panel.set_comparison(comp)
         self.win.viewport.scene.set_extra("compare", comp.drawn.Q if comp.drawn is not None else None,
-                                          res.curve.closed, COMPARE_COLOR)
+                                          now.curve.closed, COMPARE_COLOR)
         self.win.viewport.render()
-        self.panel.draw(res)
+        self.panel.draw(now)
 
     def _failed(self, res, msg):
         if msg != "cancelled":

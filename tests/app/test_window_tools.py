@@ -8,7 +8,7 @@ from qtpy.QtCore import QEvent, QPointF, Qt  # noqa: E402
 from qtpy.QtGui import QMouseEvent  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
-from tests.app.window_helpers import mouse, settle, win  # noqa: E402,F401
+from tests.app.window_helpers import WAIT, mouse, settle, win  # noqa: E402,F401
 
 
 def hover(widget, pos):
@@ -121,3 +121,16 @@ def test_help_about_shortcuts_and_what_am_i_looking_at(win, qtbot):
                        ("Regularity", "Table 1")):
         assert title in text and fig in text
     assert "Figure 9" in win.panels["CurvaturePanel"].toolTip()
+
+
+def test_a_view_update_while_the_comparison_runs_keeps_its_result(win, qtbot):
+    """Tick "compare with", then a view-only update before the comparison is done (the zoom timer after a
+    wheel turn, a display option): the comparison is still shown (it was dropped as outdated, and the
+    view update starts none, so the panel stayed empty until the next edit)."""
+    settle(qtbot, win, 300)
+    panel = win.panels["ComparePanel"]
+    win.docks["ComparePanel"].raise_()
+    panel.enabled.setChecked(True)         # starts the comparison; its result arrives after this turn
+    win.update_all("view")                 # new results, the same curve
+    qtbot.waitUntil(lambda: panel.comparison is not None, timeout=WAIT)
+    assert "Hausdorff" in panel.distance.text()
