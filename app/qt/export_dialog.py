@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from qtpy.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout, QLabel, QSpinBox
 
+from ..render import MAX_SIDE, check_size
+
 
 class PanelExportDialog(QDialog):
     def __init__(self, panel, parent=None):
@@ -28,7 +30,13 @@ class PanelExportDialog(QDialog):
 
     def _pixels(self):
         w, h = self.choice()[0]
-        self.pixels.setText(f"{round(w * self.dpi.value())} × {round(h * self.dpi.value())} px")
+        px = (round(w * self.dpi.value()), round(h * self.dpi.value()))
+        try:
+            check_size(px)
+            note = ""
+        except ValueError:
+            note = f" — too large for a PNG (at most {MAX_SIDE} px a side); SVG and PDF are fine"
+        self.pixels.setText(f"{px[0]} × {px[1]} px{note}")
 
     def choice(self):
         """((width, height) in inches, dpi)."""

@@ -15,6 +15,7 @@ from qtpy.QtWidgets import (QFrame, QHBoxLayout, QLabel, QPushButton, QScrollAre
 from subdivstudio.analysis.progress import Cancelled
 from .. import plots, regularity_notes
 from ..fileio import save_figure
+from ..render import check_size
 from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
 from .workers import RENDER_NICE, Runner
 
@@ -172,11 +173,16 @@ class PlotPanel(QWidget):
         raise NotImplementedError
 
     def save(self, path, size=None, dpi=150):
-        """Save as PNG, SVG or PDF (by extension) at ``size`` inches (default: as on screen) and ``dpi``."""
+        """Save as PNG, SVG or PDF (by extension) at ``size`` inches (default: as on screen) and ``dpi``.
+        A PNG is held to the offscreen image limit (app.render.check_size, docs/limits.md): the export
+        dialog allows 40 in at 1200 DPI, a 48000 x 48000 picture (9 GB), drawn on the GUI thread; ValueError
+        names the size instead."""
         if size is None:
             size = (self.view.width() / BASE_DPI, self.view.height() / BASE_DPI)
         if self.results is None:
             raise ValueError(f"{self.title}: nothing drawn yet")
+        if str(path).lower().endswith(".png"):
+            check_size((round(size[0] * dpi), round(size[1] * dpi)))
         fig = new_figure(size, dpi)
         self._build_all(fig, self.results, self.snapshot())
         save_figure(fig, path, dpi=dpi)            # atomic, verified

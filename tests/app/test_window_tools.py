@@ -134,3 +134,26 @@ def test_a_view_update_while_the_comparison_runs_keeps_its_result(win, qtbot):
     win.update_all("view")                 # new results, the same curve
     qtbot.waitUntil(lambda: panel.comparison is not None, timeout=WAIT)
     assert "Hausdorff" in panel.distance.text()
+
+
+def test_a_panel_png_export_over_the_image_limit_is_refused_at_once(win, qtbot, tmp_path):
+    """The export dialog allows 40 x 40 in at up to 1200 DPI (48000 px a side, 9 GB, drawn on the GUI
+    thread; 12000 px took 16 s): a PNG over the offscreen limit (docs/limits.md) is refused with the size
+    named, the dialog says so beforehand, and vector formats are not limited."""
+    import time
+
+    from subdivstudio.app.qt.export_dialog import PanelExportDialog
+    settle(qtbot, win, 300)
+    panel = win.panels["CurvaturePanel"]
+    dialog = PanelExportDialog(panel, win)
+    dialog.width.setValue(40)
+    dialog.height.setValue(40)
+    dialog.dpi.setValue(300)
+    assert "12000 × 12000 px" in dialog.pixels.text() and "too large for a PNG" in dialog.pixels.text()
+    t0 = time.perf_counter()
+    assert not win._export("the panel", lambda: panel.save(tmp_path / "big.png", size=(40, 40), dpi=300))
+    assert time.perf_counter() - t0 < 2.0 and not (tmp_path / "big.png").exists()
+    assert "12000x12000" in win.status.toolTip() or "12000x12000" in win.status.text()
+    assert win._export("the panel", lambda: panel.save(tmp_path / "big.svg", size=(40, 40), dpi=300))
+    dialog.dpi.setValue(200)
+    assert "too large" not in dialog.pixels.text()
