@@ -71,8 +71,11 @@ class PointTable(QTableWidget):
             row[j] = v
             self.session.set_point(i, row)
         except ValueError as exc:
-            self.message.emit(f"point {i}: {exc}" if "could not convert" not in str(exc)
-                              else f"point {i}: {item.text()!r} is not a number")
+            text = str(exc)
+            if "could not convert" in text:
+                text = f"{item.text()!r} is not a number"
+            # the model names the point itself ("point 3: coordinates must be finite ..."): said once
+            self.message.emit(text if text.startswith(f"point {i}:") else f"point {i}: {text}")
             self.sync()
 
     def paste(self, text: str | None = None):

@@ -66,6 +66,10 @@ def test_control_points_can_be_typed_and_pasted_with_undo(win, qtbot):
     table.item(2, 1).setText("abc")
     settle(qtbot, win)
     assert "is not a number" in win.viewport.banner.text() and table.item(2, 1).text() == f"{P0[2, 1]:.10g}"
+    table.item(2, 1).setText("1e400")                               # inf: refused by the model
+    settle(qtbot, win)
+    assert win.viewport.banner.text().startswith("point 2: coordinates must be finite")    # said once
+    assert "point 2: point 2" not in win.viewport.banner.text() and win.session.points[2, 1] == P0[2, 1]
     table.setCurrentCell(6, 0)
     table.paste("1\t2\n3, 4\n5 6\n")                                  # rows 6, 7 and one more
     settle(qtbot, win)
