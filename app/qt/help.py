@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import platform
+from html import escape
 
 from qtpy.QtWidgets import QMessageBox
 
@@ -109,7 +110,9 @@ class HelpMixin:
 
     def explanations_text(self) -> str:
         titles = {"viewport": "Viewport", **{k: p.title for k, p in self.panels.items()}}
-        return "".join(f"<p><b>{titles.get(k, k)}</b>: {t}</p>" for k, t in EXPLAIN.items())
+        # escaped: the basis entry's "|φ| < τ. ..." was read as the start of a tag, and the box dropped the
+        # rest of that paragraph
+        return "".join(f"<p><b>{escape(titles.get(k, k))}</b>: {escape(t)}</p>" for k, t in EXPLAIN.items())
 
     def _box(self, title, html):
         box = QMessageBox(self)

@@ -161,3 +161,16 @@ def test_a_panel_png_export_over_the_image_limit_is_refused_at_once(win, qtbot, 
     assert win._export("the panel", lambda: panel.save(tmp_path / "big.svg", size=(40, 40), dpi=300))
     dialog.dpi.setValue(200)
     assert "too large" not in dialog.pixels.text()
+
+
+def test_what_am_i_looking_at_says_every_paragraph_in_full(win, qtbot):
+    """Help > What am I looking at: the basis entry's "|φ| < τ. Generalized LR paper, Figures 1, 3, 4 ..."
+    was cut after "|φ|" (the "<" read as a tag); the box's text, as Qt renders it, holds every entry."""
+    from qtpy.QtGui import QTextDocument
+
+    from subdivstudio.app.qt.help import EXPLAIN
+    doc = QTextDocument()
+    doc.setHtml(win.explanations_text())
+    shown = " ".join(doc.toPlainText().split())
+    for text in EXPLAIN.values():
+        assert " ".join(text.split()) in shown
