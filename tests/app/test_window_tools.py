@@ -8,7 +8,7 @@ from qtpy.QtCore import QEvent, QPointF, Qt  # noqa: E402
 from qtpy.QtGui import QMouseEvent  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
-from tests.app.window_helpers import mouse, settle, win  # noqa: E402,F401
+from tests.app.window_helpers import WAIT, mouse, settle, win  # noqa: E402,F401
 
 
 def hover(widget, pos):
@@ -66,6 +66,10 @@ def test_control_points_can_be_typed_and_pasted_with_undo(win, qtbot):
     table.item(2, 1).setText("abc")
     settle(qtbot, win)
     assert "is not a number" in win.viewport.banner.text() and table.item(2, 1).text() == f"{P0[2, 1]:.10g}"
+    table.item(2, 1).setText("1e400")                               # inf: refused by the model
+    settle(qtbot, win)
+    assert win.viewport.banner.text().startswith("point 2: coordinates must be finite")    # said once
+    assert "point 2: point 2" not in win.viewport.banner.text() and win.session.points[2, 1] == P0[2, 1]
     table.setCurrentCell(6, 0)
     table.paste("1\t2\n3, 4\n5 6\n")                                  # rows 6, 7 and one more
     settle(qtbot, win)
@@ -121,3 +125,52 @@ def test_help_about_shortcuts_and_what_am_i_looking_at(win, qtbot):
                        ("Regularity", "Table 1")):
         assert title in text and fig in text
     assert "Figure 9" in win.panels["CurvaturePanel"].toolTip()
+
+
+def test_a_view_update_while_the_comparison_runs_keeps_its_result(win, qtbot):
+    """Tick "compare with", then a view-only update before the comparison is done (the zoom timer after a
+    wheel turn, a display option): the comparison is still shown (it was dropped as outdated, and the
+    view update starts none, so the panel stayed empty until the next edit)."""
+    settle(qtbot, win, 300)
+    panel = win.panels["ComparePanel"]
+    win.docks["ComparePanel"].raise_()
+    panel.enabled.setChecked(True)         # starts the comparison; its result arrives after this turn
+    win.update_all("view")                 # new results, the same curve
+    qtbot.waitUntil(lambda: panel.comparison is not None, timeout=WAIT)
+    assert "Hausdorff" in panel.distance.text()
+
+
+def test_a_panel_png_export_over_the_image_limit_is_refused_at_once(win, qtbot, tmp_path):
+    """The export dialog allows 40 x 40 in at up to 1200 DPI (48000 px a side, 9 GB, drawn on the GUI
+    thread; 12000 px took 16 s): a PNG over the offscreen limit (docs/limits.md) is refused with the size
+    named, the dialog says so beforehand, and vector formats are not limited."""
+    import time
+
+    from subdivstudio.app.qt.export_dialog import PanelExportDialog
+    settle(qtbot, win, 300)
+    panel = win.panels["CurvaturePanel"]
+    dialog = PanelExportDialog(panel, win)
+    dialog.width.setValue(40)
+    dialog.height.setValue(40)
+    dialog.dpi.setValue(300)
+    assert "12000 × 12000 px" in dialog.pixels.text() and "too large for a PNG" in dialog.pixels.text()
+    t0 = time.perf_counter()
+    assert not win._export("the panel", lambda: panel.save(tmp_path / "big.png", size=(40, 40), dpi=300))
+    assert time.perf_counter() - t0 < 2.0 and not (tmp_path / "big.png").exists()
+    assert "12000x12000" in win.status.toolTip() or "12000x12000" in win.status.text()
+    assert win._export("the panel", lambda: panel.save(tmp_path / "big.svg", size=(40, 40), dpi=300))
+    dialog.dpi.setValue(200)
+    assert "too large" not in dialog.pixels.text()
+
+
+def test_what_am_i_looking_at_says_every_paragraph_in_full(win, qtbot):
+    """Help > What am I looking at: the basis entry's "|φ| < τ. Generalized LR paper, Figures 1, 3, 4 ..."
+    was cut after "|φ|" (the "<" read as a tag); the box's text, as Qt renders it, holds every entry."""
+    from qtpy.QtGui import QTextDocument
+
+    from subdivstudio.app.qt.help import EXPLAIN
+    doc = QTextDocument()
+    doc.setHtml(win.explanations_text())
+    shown = " ".join(doc.toPlainText().split())
+    for text in EXPLAIN.values():
+        assert " ".join(text.split()) in shown
