@@ -253,7 +253,10 @@ def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
     drag starts the panels' renders, the scheme analysis and the regularity run: 80-100 ms frames); now
     it begins when the frame ends, in the order started."""
     import threading
-    runner = workers.Runner()
+    from qtpy.QtCore import QThreadPool
+    pool = QThreadPool()
+    pool.setMaxThreadCount(1)             # one thread: the order they begin in is the order they run in
+    runner = workers.Runner(pool=pool)
     began = []
     done = threading.Event()
 
