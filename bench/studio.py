@@ -124,6 +124,8 @@ def scenario(win, hb, label, setup, drag_moves=40):
     hb.start()
     frames = drag(win, hb, moves=drag_moves) if drag_moves else []
     stall_drag = hb.stop()
+    from subdivstudio.app.qt.figure_view import render_pool
+    hb.run(until=lambda: render_pool().activeThreadCount() == 0, limit=10.0)   # the panels' redraw done
     renders, shown = [], []
     for _ in range(9):                    # the software-GL floor: a bare render of the same scene ...
         t0 = time.perf_counter()

@@ -259,7 +259,8 @@ class UpdatesMixin:
         self._progress_want = None
         self.progress.show()
         self.cancel_button.show()
-        self.runner.start("holder", token, job, self._holder_done, self._holder_failed, self._holder_progress)
+        self.runner.start("holder", token, job, self._holder_done, self._holder_failed, self._holder_progress,
+                          step_aside=True)
 
     def _start_kobbelt(self, s, token):
         """Kobbelt's conjecture verdict for E_k, on its own worker (0.1-0.3 s), under the holder's token."""

@@ -42,9 +42,9 @@ def _lower_priority(nice: int = WORKER_NICE):
 
 
 class Job(QRunnable):
-    def __init__(self, token, fn, nice: int = WORKER_NICE):
+    def __init__(self, token, fn, nice: int = WORKER_NICE, step_aside: bool = False):
         super().__init__()
-        self.token, self.fn, self.nice = token, fn, nice
+        self.token, self.fn, self.nice, self.step_aside = token, fn, nice, step_aside
         self.signals = _Signals()
         self._cancel = threading.Event()
 
@@ -61,11 +61,20 @@ class Job(QRunnable):
         except RuntimeError:                 # the window went away meanwhile: nobody to tell
             self._cancel.set()
 
+    def _cancel_stepping_aside(self) -> bool:
+        """The analysis' cancel check, which first waits while the GUI thread draws a frame: scipy's LP
+        solver (HiGHS, for ``regularity.holder``) holds the GIL for up to 7 ms a call, and a frame needs
+        it dozens of times; one such call at most now lands in a frame instead of one after another (the
+        131k curve's arrival beside a regularity run: 55-115 ms, bench/studio)."""
+        _wait_while(GUI_FRAME, YIELD_LIMIT_S)
+        return self._cancel.is_set()
+
     def run(self):
         _lower_priority(self.nice)
         _CURRENT.job, _CURRENT.paused_s = self, 0.0
+        cancel = self._cancel_stepping_aside if self.step_aside else self._cancel.is_set
         try:
-            res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=self._cancel.is_set)
+            res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=cancel)
         except (Cancelled, SubdivisionCancelled):
             self._emit("failed", self.token, "cancelled")
         except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
@@ -80,14 +89,38 @@ class Job(QRunnable):
 #: set while the pointer drags a control point (cleared when it rests or is released): the panel renders
 #: (matplotlib on the render thread, holding the GIL for up to tens of ms at a time, and the GUI thread
 #: needs it dozens of times per frame) wait for it, so that drag frames are not slowed by them
-POINTER_MOVING = threading.Event()
+class Flag:
+    """A flag set and cleared by the GUI thread (``set``, ``clear``, ``is_set`` as a ``threading.Event``)
+    that worker threads wait on until it is *cleared*, blocked with the GIL released and woken once, not
+    polling: a worker that woke every 0.5 ms to look took the GIL from the frame it waited for."""
+
+    def __init__(self):
+        self._on, self._off = threading.Event(), threading.Event()
+        self._off.set()
+
+    def set(self):
+        self._off.clear()
+        self._on.set()
+
+    def clear(self):
+        self._on.clear()
+        self._off.set()
+
+    def is_set(self) -> bool:
+        return self._on.is_set()
+
+    def wait_clear(self, timeout: float) -> bool:
+        return self._off.wait(timeout)
+
+
+POINTER_MOVING = Flag()
 
 
 #: set while the GUI thread computes and draws a frame (``gui_frame``): the panel render thread yields the
 #: GIL to it between matplotlib's drawing calls (``yield_to_gui``).  Each VTK call the GUI thread makes
 #: hands the GIL over and takes it back; with matplotlib running beside it, every take-back waited for
 #: the render thread's next switch, and one frame's hundreds of them made 60-130 ms stalls (bench/studio)
-GUI_FRAME = threading.Event()
+GUI_FRAME = Flag()
 YIELD_LIMIT_S = 0.25       # a render thread waits at most this long per call: panels are never starved
 #: jobs started during a GUI frame, started when it ends: a worker that began at once competed for the GIL
 #: with the rest of the frame (at the end of a drag the panels' renders, the scheme analysis and the
@@ -116,15 +149,13 @@ def start_deferred() -> None:
         pool.start(job)
 
 
-def _wait_while(event, limit_s: float, step_s: float) -> float:
-    """Block this worker thread (GIL released) while ``event`` is set, at most ``limit_s``; the GUI
+def _wait_while(flag: Flag, limit_s: float) -> float:
+    """Block this worker thread (GIL released) while ``flag`` is set, at most ``limit_s``; the GUI
     thread never waits.  Returns the seconds waited."""
-    if not event.is_set() or threading.current_thread() is threading.main_thread():
+    if not flag.is_set() or threading.current_thread() is threading.main_thread():
         return 0.0
     t0 = time.monotonic()
-    t_end = t0 + limit_s
-    while event.is_set() and time.monotonic() < t_end:
-        time.sleep(step_s)
+    flag.wait_clear(limit_s)
     return time.monotonic() - t0
 
 
@@ -138,19 +169,19 @@ def yield_to_gui() -> None:
     a render started on one release and still going when the user grabs again took one of the two cores
     from llvmpipe, and the drag frames got 30-60 % longer; bench/studio); a job cancelled meanwhile (a
     newer render superseded it) stops here instead of drawing a picture nobody will see."""
-    _wait_while(GUI_FRAME, YIELD_LIMIT_S, 0.0005)
+    _wait_while(GUI_FRAME, YIELD_LIMIT_S)
     job = getattr(_CURRENT, "job", None)
     if job is None:
         return
     if POINTER_MOVING.is_set() and _CURRENT.paused_s < DRAG_PAUSE_S:
-        _CURRENT.paused_s += _wait_while(POINTER_MOVING, DRAG_PAUSE_S - _CURRENT.paused_s, 0.005)
+        _CURRENT.paused_s += _wait_while(POINTER_MOVING, DRAG_PAUSE_S - _CURRENT.paused_s)
     if job.cancelled:
         raise Cancelled("superseded")
 
 
 def wait_for_pointer_rest(limit_s: float = 5.0) -> None:
     """Block this (worker) thread while the pointer drags, at most ``limit_s`` (panels never starve)."""
-    _wait_while(POINTER_MOVING, limit_s, 0.01)
+    _wait_while(POINTER_MOVING, limit_s)
 
 
 _ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
@@ -166,9 +197,11 @@ class Runner(QObject):
         self.jobs = {}
         self._running = set()      # this runner's jobs that have not finished
 
-    def start(self, name, token, fn, on_done, on_failed, on_progress=None) -> Job:
+    def start(self, name, token, fn, on_done, on_failed, on_progress=None, step_aside=False) -> Job:
+        """Run ``fn(progress, cancel)`` as job ``name`` (cancelling the one before); ``step_aside``: its
+        ``cancel()`` checks wait while the GUI thread draws a frame (analyses, not the curve itself)."""
         self.cancel(name)
-        job = Job(token, fn, self.nice)
+        job = Job(token, fn, self.nice, step_aside)
         job.signals.done.connect(on_done)
         job.signals.failed.connect(on_failed)
         if on_progress is not None:

@@ -164,6 +164,46 @@ def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_
         runner.wait(10000)
 
 
+def test_a_regularity_run_steps_aside_at_its_cancel_checks_while_a_frame_is_drawn(qtbot):
+    """An analysis started with ``step_aside`` (the regularity run) waits at each cancel check while the
+    GUI thread is in a frame: HiGHS holds the GIL up to 7 ms a call, and the 131k curve's arrival beside
+    a run took 55-115 ms.  The curve job (no step_aside) goes on meanwhile."""
+    import time
+    runner = workers.Runner()
+    steps = {"holder": [], "curve": []}
+
+    def analysis(name):
+        def fn(progress, cancel):
+            for i in range(100):
+                if cancel():
+                    return "cancelled"
+                steps[name].append(i)
+                time.sleep(0.002)
+            return "done"
+        return fn
+    outcome = {}
+    try:
+        frame = workers.gui_frame()
+        frame.__enter__()
+        try:
+            runner.start("holder", 1, analysis("holder"), lambda t, r: outcome.__setitem__("holder", r),
+                         lambda t, m: None, step_aside=True)
+            runner.start("curve", 2, analysis("curve"), lambda t, r: outcome.__setitem__("curve", r),
+                         lambda t, m: None)
+            workers.start_deferred()      # begun inside the frame (as a nested wait would), still in it
+            t_end = time.monotonic() + 0.15
+            while time.monotonic() < t_end:
+                time.sleep(0.005)         # the GUI thread's frame goes on (it never waits itself)
+            assert steps["holder"] == [] and len(steps["curve"]) > 5
+        finally:
+            frame.__exit__(None, None, None)
+        qtbot.waitUntil(lambda: outcome.get("holder") == "done" and outcome.get("curve") == "done",
+                        timeout=10000)
+        assert len(steps["holder"]) == 100
+    finally:
+        runner.wait(10000)
+
+
 def test_a_paused_render_goes_on_after_the_drag_pause_limit(qtbot, monkeypatch):
     """The pause is bounded: a render waits at most DRAG_PAUSE_S in all for a drag (panels never starve)."""
     import time
