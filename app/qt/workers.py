@@ -167,7 +167,8 @@ def yield_to_gui() -> None:
     """On a worker thread, between two drawing calls of a panel render: wait while the GUI thread is in a
     frame (at most YIELD_LIMIT_S), and while the pointer drags (at most DRAG_PAUSE_S in all for this job:
     a render started on one release and still going when the user grabs again took one of the two cores
-    from llvmpipe, and the drag frames got 30-60 % longer; bench/studio); a job cancelled meanwhile (a
+    from llvmpipe: drags begun right after a release had frame p95 25-41 ms against 19-21 ms after a
+    rest, in one throw-away run); a job cancelled meanwhile (a
     newer render superseded it) stops here instead of drawing a picture nobody will see."""
     _wait_while(GUI_FRAME, YIELD_LIMIT_S)
     job = getattr(_CURRENT, "job", None)
