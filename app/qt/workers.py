@@ -65,7 +65,8 @@ class Job(QRunnable):
         """The analysis' cancel check, which first waits while the GUI thread draws a frame: scipy's LP
         solver (HiGHS, for ``regularity.holder``) holds the GIL for up to 7 ms a call, and a frame needs
         it dozens of times; one such call at most now lands in a frame instead of one after another (the
-        131k curve's arrival beside a regularity run: 55-115 ms, bench/studio)."""
+        131k curve's arrival beside a regularity run: 46-115 ms in three runs, 32-58 ms in ten after;
+        bench/studio)."""
         _wait_while(GUI_FRAME, YIELD_LIMIT_S)
         return self._cancel.is_set()
 
