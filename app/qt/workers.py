@@ -87,9 +87,6 @@ class Job(QRunnable):
             self._emit("finished", self)
 
 
-#: set while the pointer drags a control point (cleared when it rests or is released): the panel renders
-#: (matplotlib on the render thread, holding the GIL for up to tens of ms at a time, and the GUI thread
-#: needs it dozens of times per frame) wait for it, so that drag frames are not slowed by them
 class Flag:
     """A flag set and cleared by the GUI thread (``set``, ``clear``, ``is_set`` as a ``threading.Event``)
     that worker threads wait on until it is *cleared*, blocked with the GIL released and woken once, not
@@ -114,6 +111,9 @@ class Flag:
         return self._off.wait(timeout)
 
 
+#: set while the pointer drags a control point (cleared when it rests or is released): the panel renders
+#: (matplotlib on the render thread, holding the GIL for up to tens of ms at a time, and the GUI thread
+#: needs it dozens of times per frame) wait for it, so that drag frames are not slowed by them
 POINTER_MOVING = Flag()
 
 
@@ -160,30 +160,43 @@ def _wait_while(flag: Flag, limit_s: float) -> float:
     return time.monotonic() - t0
 
 
-#: the longest a job's calls of ``yield_to_gui`` pause for a drag, all together (panels never starve)
+#: the longest a job pauses for drags, all its waits together (panels never starve)
 DRAG_PAUSE_S = 5.0
+
+
+def _pause_for_drag() -> None:
+    """Wait while the pointer drags, within what is left of this job's DRAG_PAUSE_S (a thread outside a
+    job has the whole of it at each call)."""
+    if not POINTER_MOVING.is_set():
+        return
+    in_job = getattr(_CURRENT, "job", None) is not None
+    left = DRAG_PAUSE_S - (_CURRENT.paused_s if in_job else 0.0)
+    if left > 0:
+        waited = _wait_while(POINTER_MOVING, left)
+        if in_job:
+            _CURRENT.paused_s += waited
 
 
 def yield_to_gui() -> None:
     """On a worker thread, between two drawing calls of a panel render: wait while the GUI thread is in a
-    frame (at most YIELD_LIMIT_S), and while the pointer drags (at most DRAG_PAUSE_S in all for this job:
-    a render started on one release and still going when the user grabs again took one of the two cores
-    from llvmpipe: drags begun right after a release had frame p95 25-41 ms against 19-21 ms after a
-    rest, in one throw-away run); a job cancelled meanwhile (a
-    newer render superseded it) stops here instead of drawing a picture nobody will see."""
+    frame (at most YIELD_LIMIT_S), and while the pointer drags (``_pause_for_drag``: a render started on
+    one release and still going when the user grabs again took one of the two cores from llvmpipe;
+    drags begun right after a release had frame p95 25-41 ms against 19-21 ms after a rest, in one
+    throw-away run); a job cancelled meanwhile (a newer render superseded it) stops here instead of
+    drawing a picture nobody will see."""
     _wait_while(GUI_FRAME, YIELD_LIMIT_S)
     job = getattr(_CURRENT, "job", None)
     if job is None:
         return
-    if POINTER_MOVING.is_set() and _CURRENT.paused_s < DRAG_PAUSE_S:
-        _CURRENT.paused_s += _wait_while(POINTER_MOVING, DRAG_PAUSE_S - _CURRENT.paused_s)
+    _pause_for_drag()
     if job.cancelled:
         raise Cancelled("superseded")
 
 
-def wait_for_pointer_rest(limit_s: float = 5.0) -> None:
-    """Block this (worker) thread while the pointer drags, at most ``limit_s`` (panels never starve)."""
-    _wait_while(POINTER_MOVING, limit_s)
+def wait_for_pointer_rest() -> None:
+    """Block this (worker) thread while the pointer drags, within the job's DRAG_PAUSE_S (the same budget
+    as its ``yield_to_gui`` calls)."""
+    _pause_for_drag()
 
 
 _ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
