@@ -99,6 +99,12 @@ class NativePlotter(QVTKRenderWindowInteractor, BasePlotter):
         self.interactor = self
         self.ren_win = self.GetRenderWindow()
         self.ren_win.SetMultiSamples(multi_samples)
+        # VTK draws into a framebuffer object of its own and copies it into the window at the end of a
+        # frame; its default (BlitToHardware) also copies the depth buffer there, as a full-window shader
+        # pass of a depth texture, which nothing reads here (picking is done on the control points, in
+        # Python).  The colour copy alone (BlitToCurrent: into the window's framebuffer, bound when the
+        # frame ends) shows the same pixels; on llvmpipe the depth pass was 4 of 12 ms a frame
+        self.ren_win.SetFrameBlitModeToBlitToCurrent()
         for renderer in self.renderers:
             renderer.view_isometric()
             self.ren_win.AddRenderer(renderer)

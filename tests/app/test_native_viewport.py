@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from qtpy.QtCore import Qt
 from qtpy.QtWidgets import QWidget
@@ -130,3 +131,61 @@ def test_the_framebuffer_viewport_is_still_there_on_request(tmp_path):
     p = subprocess.run([sys.executable, "-c", PRELUDE + FBO], env=env, capture_output=True, text=True,
                        timeout=120)
     assert p.returncode == 0 and "fbo ok" in p.stdout, p.stderr[-3000:]
+
+
+def _on_screen(plotter):
+    """The native viewport's pixels as the X server holds them (RGB, top row first)."""
+    from qtpy.QtGui import QImage
+    from qtpy.QtWidgets import QApplication
+    img = QApplication.primaryScreen().grabWindow(int(plotter.winId())).toImage()
+    img = img.convertToFormat(QImage.Format_RGB888)
+    w, h = img.width(), img.height()
+    ptr = img.constBits()
+    ptr.setsize(h * img.bytesPerLine())
+    return np.frombuffer(ptr, np.uint8).reshape(h, img.bytesPerLine())[:, :3 * w].reshape(h, w, 3).copy()
+
+
+def _in_vtk(plotter):
+    """The frame VTK drew (its display framebuffer, RGB, top row first)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+    W, H = plotter.ren_win.GetSize()
+    arr = vtkUnsignedCharArray()
+    plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, arr, 0)
+    return vtk_to_numpy(arr).reshape(H, W, 3)[::-1]
+
+
+def test_the_native_viewport_copies_only_colour_to_the_window_and_shows_every_frame(win, qtbot):  # noqa: F811
+    """VTK's default end of frame (BlitToHardware) also copies its depth buffer into the window, a
+    full-window shader pass on a software rasterizer that nothing reads; the viewport copies the colour
+    only (BlitToCurrent).  What the X server shows is then exactly the frame VTK drew: at the start,
+    after a drag step, after a resize and after the window was hidden and shown again."""
+    from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLRenderWindow
+    settle(qtbot, win, 100)
+    plotter = win.viewport.plotter
+    assert plotter.ren_win.GetFrameBlitMode() == vtkOpenGLRenderWindow.BlitToCurrent
+
+    def shown_as_drawn():
+        win.viewport.render()
+        qtbot.wait(100)
+        vtk, screen = _in_vtk(plotter), _on_screen(plotter)
+        assert screen.shape == vtk.shape
+        assert (vtk < 200).any(axis=-1).sum() > 2000          # the curve, the polygon, the bar
+        assert np.array_equal(screen, vtk)
+        return vtk
+
+    first = shown_as_drawn()
+    P = win.session.points.copy()
+    P[1] += 0.2
+    win.session.set_points(P)
+    settle(qtbot, win)
+    assert not np.array_equal(shown_as_drawn(), first)
+    win.resize(win.width() - 120, win.height() - 60)
+    settle(qtbot, win, 300)
+    shown_as_drawn()
+    win.hide()
+    qtbot.wait(100)
+    with qtbot.waitExposed(win, timeout=30000):
+        win.show()
+    settle(qtbot, win, 300)
+    shown_as_drawn()
