@@ -242,7 +242,7 @@ def main():
     hb.run(until=lambda: idle(win))
     hb.run(seconds=0.5)
     print(f"studio start (default session): longest stall {hb.stop():.1f} ms from show() (first renders "
-          f"included; show() itself {shown:.0f} ms, the window's first paint off screen before it "
+          f"included; show() itself {shown:.0f} ms, the window's first paint and render off screen before it "
           f"{before_show:.0f} ms)")
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)

@@ -279,12 +279,14 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         """Before the first ``show``: every part of the window but the viewport painted once into a
         throw-away pixmap (Qt's first paint of the docks, menus and status bar, fonts and style included,
         then happens before the window is on screen, where it was 50-70 ms of the 90-115 ms the window
-        could not react after it appeared; bench/studio.py).  Returns the ms it took."""
+        could not react after it appeared; bench/studio.py), and the viewport rendered once while hidden
+        (``Viewport.warm_up``).  Returns the ms it took."""
         t0 = time.perf_counter()
         self.ensurePolished()
         for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(),
                      self.statusBar()]:
             part.grab()
+        self.viewport.warm_up()
         return (time.perf_counter() - t0) * 1000
 
     # screenshots --------------------------------------------------------------------------------------

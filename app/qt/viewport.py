@@ -94,6 +94,16 @@ class Viewport(QWidget):
         with gui_frame():
             self.plotter.render()
 
+    def warm_up(self):
+        """One render before the window first shows (the native viewport only: pyvistaqt's framebuffer
+        widget has no OpenGL context until it is shown).  The first render of a context compiles the
+        scene's shaders, 15-30 ms on llvmpipe; done here it is not part of the first moments on screen,
+        where the longest stall after ``show`` was 74-115 ms without it and 42-93 ms with it (four
+        alternating starts each, a throw-away copy of bench/studio's start)."""
+        from .native_view import NativePlotter
+        if not self._closed and isinstance(self.plotter, NativePlotter):
+            self.render()
+
     def refresh(self, results, reset_camera=False):
         if self._closed:
             return

@@ -69,6 +69,11 @@ LIFE_CYCLES = {
                                   "    if len(keep) > 2:\n"
                                   "        old = keep.pop(0); old.deleteLater(); del old; gc.collect()\n"
                                   "    spin(0.1)"),
+    "prepared (rendered hidden), then shown": ("w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
+                                               "w.prepare_to_show(); w.show(); spin(0.8); edit(w); w.close()"),
+    "prepared (rendered hidden), closed unshown": ("w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
+                                                   "w.prepare_to_show(); spin(0.2); w.close(); w.deleteLater(); "
+                                                   "spin(0.2); gc.collect()"),
     "a closed window's viewport asked to render": ("w = studio(); vp = w.viewport; w.close(); spin(0.2); "
                                                   "vp.render(); vp.plotter.render(); vp.refresh(w.results); "
                                                   "vp.fit(); spin(0.2)"),

@@ -264,26 +264,30 @@ def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
 
 def test_the_window_is_painted_once_off_screen_before_it_shows(qtbot, monkeypatch):
     """``prepare_to_show`` (run before the first show) paints the docks, menus and status bar into a
-    pixmap, never the viewport, and leaves the window hidden with its docks as they were."""
+    pixmap (never the viewport, which Qt does not paint), renders the viewport once (its shaders are
+    compiled then, not after the window appears), and leaves the window hidden with its docks as they
+    were."""
     from qtpy.QtWidgets import QDockWidget, QWidget
     from subdivstudio.app.qt.main_window import MainWindow
     from tests.app.window_helpers import WAIT, dispose
     w = MainWindow(ask_on_close=False)
     try:
+        from subdivstudio.app.session_io import DEFAULT_SESSION
+        w.load(DEFAULT_SESSION)                   # as app.qt.main_window.run does before it
         painted = []
         real_grab = QWidget.grab
         monkeypatch.setattr(QWidget, "grab", lambda self, *a: (painted.append(self), real_grab(self, *a))[1])
         docks = {d.windowTitle(): d.isHidden() for d in w.findChildren(QDockWidget)}
         renders = count_renders(w)
         assert w.prepare_to_show() > 0
-        assert renders == [] and not w.isVisible()
+        assert len(renders) == 1 and not w.isVisible()
         assert set(w.findChildren(QDockWidget)) <= set(painted) and w.statusBar() in painted
         assert w.viewport.plotter not in painted and w.viewport not in painted
         assert {d.windowTitle(): d.isHidden() for d in w.findChildren(QDockWidget)} == docks
         monkeypatch.undo()
         with qtbot.waitExposed(w, timeout=WAIT):
             w.show()
-        qtbot.waitUntil(lambda: len(renders) > 0, timeout=WAIT)
+        qtbot.waitUntil(lambda: len(renders) > 1, timeout=WAIT)
     finally:
         dispose(qtbot, w)
 
