@@ -83,6 +83,13 @@ def idle(win):
         not win.runner.running("scheme")
 
 
+def settled(win):
+    """Idle, and every job the window started has finished: its analyses, its panels' renders."""
+    from subdivstudio.app.qt.figure_view import render_pool
+    return idle(win) and not win.runner.jobs and render_pool().activeThreadCount() == 0 and \
+        not any(panel.runner.jobs for panel in win.panels.values())
+
+
 def drag(win, hb, point=1, moves=40):
     """Drag control point ``point`` with real mouse events; returns the frame times (ms)."""
     from qtpy.QtCore import QEvent, QPoint, Qt
@@ -218,8 +225,7 @@ def main():
         return
     from qtpy.QtWidgets import QApplication
     from subdivstudio import schemes
-    from subdivstudio.app.qt.main_window import MainWindow
-    from subdivstudio.app.session_io import DEFAULT_SESSION
+    from subdivstudio.app.qt.main_window import START_HOLD_MS, MainWindow, show_at_start
     app = QApplication.instance() or QApplication([])
     for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
         schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
@@ -230,20 +236,17 @@ def main():
           f"{viewport_kind(win.viewport.plotter)}; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} "
           f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     hb = Heartbeat(app)
-    win.load(DEFAULT_SESSION)
-    before_show = win.prepare_to_show()   # as app.qt.main_window.run does before it shows the window
-    heap.settle()
     collections = FullCollections()
-    t0 = time.perf_counter()
-    win.show()
-    shown = (time.perf_counter() - t0) * 1000
+    show_at_start(win)                    # as app.qt.main_window.run opens and shows the window
     hb.start()
     hb.last = time.perf_counter()         # counted from here: the first render may come before the first beat
     hb.run(until=lambda: idle(win))
     hb.run(seconds=0.5)
     print(f"studio start (default session): longest stall {hb.stop():.1f} ms from show() (first renders "
-          f"included; show() itself {shown:.0f} ms, the window's first paint and render off screen before it "
-          f"{before_show:.0f} ms)")
+          f"included; show() itself {win.start_ms['show']:.0f} ms, the window's first paint and render off "
+          f"screen before it {win.start_ms['prepare']:.0f} ms; the window's jobs held until "
+          f"{START_HOLD_MS} ms after show())")
+    hb.run(until=lambda: settled(win), limit=60.0)   # the drags begin on a window whose start is done
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(win, hb, "DD n = 8 (switching the scheme)",

@@ -27,7 +27,7 @@ from .panels import PANELS
 from .scheme_panel import SchemePanel
 from .updates import PANEL_INTERVAL_MS, UpdatesMixin
 from .viewport import Viewport
-from .workers import Runner
+from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
 
@@ -338,6 +338,32 @@ def load_at_start(win, session_path) -> str:
     return ""
 
 
+#: how long after the first ``show`` the window's jobs are held (workers.hold_jobs): Qt's first paint of the
+#: window and VTK's first frames on screen take 40-110 ms on llvmpipe
+START_HOLD_MS = 300
+
+
+def show_at_start(win, session_path=None) -> str:
+    """Open ``session_path`` (or the default session) and show the window, as ``run`` does: the window's
+    jobs (panel renders, the scheme's analyses, its regularity) held from the load until START_HOLD_MS
+    after ``show``; the window painted and the viewport rendered once before it shows
+    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  The longest
+    stall from ``show`` until the window was idle: 54-104 ms with the jobs begun at once, 31-39 ms held
+    (four alternating starts each, bench/studio's start).  Returns the load problem to show ("" if
+    none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
+    hold_jobs()
+    try:
+        problem = load_at_start(win, session_path)
+        prepare = win.prepare_to_show()
+        heap.settle()     # before the window shows: later full collections skip what exists now (app/qt/heap)
+        t0 = time.perf_counter()
+        win.show()
+        win.start_ms = {"prepare": prepare, "show": (time.perf_counter() - t0) * 1000}
+    finally:
+        QTimer.singleShot(START_HOLD_MS, release_jobs)     # not the window's timer: released even if it dies
+    return problem
+
+
 def run(session_path=None, screenshot=None) -> int:
     from .kernel_start import prepare_kernels
     app = QApplication.instance() or QApplication(sys.argv[:1])
@@ -345,10 +371,7 @@ def run(session_path=None, screenshot=None) -> int:
     #                       and never while the window renders (docs/kernels.md); a splash on a cold cache
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
-    problem = load_at_start(win, session_path)
-    win.prepare_to_show()
-    heap.settle()         # before the window shows: later full collections skip what exists now (app/qt/heap)
-    win.show()
+    problem = show_at_start(win, session_path)
     if problem:
         QTimer.singleShot(0, lambda: win.show_error(problem))
     if not screenshot:

@@ -150,6 +150,28 @@ def start_deferred() -> None:
         pool.start(job)
 
 
+_HOLDS = [0]     # hold_jobs() calls not yet released
+
+
+def hold_jobs() -> None:
+    """From now until ``release_jobs``, as during a frame: jobs the GUI thread starts wait, and render
+    threads step aside at their drawing calls.  For the window's first moments on screen
+    (``main_window.show_at_start``), where the panels' renders and the scheme's analyses, begun at once,
+    competed with Qt's first paint of the window for the GIL and the two cores."""
+    _HOLDS[0] += 1
+    GUI_FRAME.set()
+
+
+def release_jobs() -> None:
+    """End one ``hold_jobs``; the last one starts the jobs held meanwhile (in the order they were started)."""
+    if _HOLDS[0] == 0:
+        return
+    _HOLDS[0] -= 1
+    if _HOLDS[0] == 0:
+        GUI_FRAME.clear()
+        start_deferred()
+
+
 def _wait_while(flag: Flag, limit_s: float) -> float:
     """Block this worker thread (GIL released) while ``flag`` is set, at most ``limit_s``; the GUI
     thread never waits.  Returns the seconds waited."""

@@ -1,0 +1,66 @@
+"""The window's start (main_window.show_at_start, as ``subdiv studio`` runs it): the jobs it starts are held
+until START_HOLD_MS after ``show``, the viewport is rendered once while hidden, and a window closed early
+leaves nothing held for the next one."""
+import time
+
+from qtpy.QtCore import QThreadPool
+
+from subdivstudio.app.qt import main_window, workers
+from subdivstudio.app.qt.figure_view import render_pool
+from subdivstudio.app.qt.main_window import MainWindow, show_at_start
+from .window_helpers import WAIT, dispose
+
+
+def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot):
+    """Loading the session starts the scheme's analyses and, once shown, the panels' renders; all of them
+    wait until START_HOLD_MS after ``show`` (they competed with Qt's first paint of the window: the
+    longest stall after ``show`` was 54-104 ms, held 31-39 ms), then run, and every panel gets its
+    picture."""
+    w = MainWindow(ask_on_close=False)
+    try:
+        t0 = time.perf_counter()
+        assert show_at_start(w) == ""
+        assert w.isVisible() and set(w.start_ms) == {"prepare", "show"}
+        assert {"scheme", "holder"} <= set(w.runner.jobs)          # started by the load ...
+        assert workers.GUI_FRAME.is_set() and workers._DEFERRED    # ... and held
+        assert QThreadPool.globalInstance().activeThreadCount() == 0
+        assert render_pool().activeThreadCount() == 0
+        assert all(p.renders == 0 for p in w.panels.values())
+        qtbot.waitUntil(lambda: not workers.GUI_FRAME.is_set(), timeout=WAIT)
+        assert (time.perf_counter() - t0) * 1000 >= main_window.START_HOLD_MS
+        assert workers._DEFERRED == []
+        shown = [name for name, p in w.panels.items() if p.isVisible()]
+        assert shown
+        qtbot.waitUntil(lambda: all(w.panels[name].renders > 0 for name in shown), timeout=WAIT)
+        qtbot.waitUntil(lambda: not w.runner.jobs, timeout=WAIT)
+    finally:
+        dispose(qtbot, w)
+
+
+def test_a_window_closed_during_the_hold_leaves_the_next_one_free(qtbot):
+    """The hold ends on a timer of its own, not the window's: a window closed and freed before it ends
+    leaves no held flag behind, and the next window's jobs run at once."""
+    w = MainWindow(ask_on_close=False)
+    show_at_start(w)
+    dispose(qtbot, w)
+    qtbot.waitUntil(lambda: not workers.GUI_FRAME.is_set(), timeout=WAIT)
+    w2 = MainWindow(ask_on_close=False)
+    try:
+        w2.load(main_window.DEFAULT_SESSION)
+        with qtbot.waitExposed(w2, timeout=WAIT):
+            w2.show()
+        assert not workers.GUI_FRAME.is_set() and workers._DEFERRED == []
+        qtbot.waitUntil(lambda: not w2.runner.jobs, timeout=WAIT)
+    finally:
+        dispose(qtbot, w2)
+
+
+def test_holds_nest_and_an_extra_release_does_nothing(qtbot):
+    workers.hold_jobs()
+    workers.hold_jobs()
+    workers.release_jobs()
+    assert workers.GUI_FRAME.is_set()
+    workers.release_jobs()
+    assert not workers.GUI_FRAME.is_set()
+    workers.release_jobs()
+    assert not workers.GUI_FRAME.is_set() and workers._HOLDS == [0]
