@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 import time
 
-from qtpy.QtCore import QEvent, QSettings, Qt, QTimer
-from qtpy.QtGui import QKeySequence
+from qtpy.QtCore import QEvent, QPoint, QRect, QSettings, Qt, QTimer
+from qtpy.QtGui import QKeySequence, QPainter
 from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton,
                             QTabBar, QToolBar)
 
@@ -291,10 +291,17 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
 
     # screenshots --------------------------------------------------------------------------------------
     def grab_window(self):
-        """A grab of the whole window as shown on screen (VTK's OpenGL area included)."""
-        screen = self.windowHandle().screen() if self.windowHandle() else QApplication.primaryScreen()
-        img = screen.grabWindow(self.winId())
-        return img if not img.isNull() else self.grab()
+        """A picture of the whole window as the studio draws it: Qt's rendering of its widgets with the
+        viewport's frame from VTK put in its place.  A grab of the screen held whatever was on top there:
+        with two studios started with ``--screenshot`` on one display, one saved the other's window."""
+        pix = self.grab()
+        frame = self.viewport.frame_image()
+        if frame is not None:
+            vtk_widget = self.viewport.plotter.interactor
+            painter = QPainter(pix)
+            painter.drawImage(QRect(vtk_widget.mapTo(self, QPoint(0, 0)), vtk_widget.size()), frame)
+            painter.end()
+        return pix
 
 
 def install_excepthook(win):

@@ -200,6 +200,24 @@ class Viewport(QWidget):
         finally:
             self._antialias(self._drag is None and self.software_gl() is False)
 
+    def frame_image(self):
+        """The native viewport's current frame as a QImage (device pixels, its device pixel ratio set),
+        read back from VTK; None for pyvistaqt's framebuffer widget, which ``QWidget.grab`` draws itself."""
+        from qtpy.QtGui import QImage
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+        from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+        from .native_view import NativePlotter
+        if self._closed or not isinstance(self.plotter, NativePlotter):
+            return None
+        self.render()
+        W, H = self.plotter.ren_win.GetSize()
+        pixels = vtkUnsignedCharArray()
+        self.plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, pixels, 0)
+        rgb = np.ascontiguousarray(vtk_to_numpy(pixels).reshape(H, W, 3)[::-1])
+        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()     # copy: owns its pixels
+        img.setDevicePixelRatio(self._ratio())
+        return img
+
     # coordinates --------------------------------------------------------------------------------------
     def _ratio(self):
         return self.plotter.interactor.devicePixelRatioF()

@@ -194,3 +194,39 @@ def test_the_native_viewport_copies_only_colour_to_the_window_and_shows_every_fr
         win.show()
     settle(qtbot, win, 300)
     shown_as_drawn()
+
+
+def test_the_window_picture_is_the_studio_s_even_under_another_window(win, qtbot):  # noqa: F811
+    """``grab_window`` (``--screenshot``, the docs' screenshots) composes Qt's rendering of the widgets
+    with VTK's frame: a window on top of the studio is not in it (a grab of the screen showed that
+    window: two studios started with ``--screenshot`` on one display saved each other's pictures)."""
+    from qtpy.QtCore import QPoint
+    from qtpy.QtGui import QImage
+    settle(qtbot, win, 100)
+    plotter = win.viewport.plotter
+    cover = QWidget(None, Qt.FramelessWindowHint | Qt.WindowStaysOnTopHint)
+    cover.setStyleSheet("background: #ff0000")
+    cover.setGeometry(win.geometry())
+    with qtbot.waitExposed(cover, timeout=30000):
+        cover.show()
+    cover.raise_()
+    qtbot.wait(200)
+    try:
+        assert (_on_screen(plotter)[..., 0] > 250).all()           # the screen shows the cover there
+        img = win.grab_window().toImage().convertToFormat(QImage.Format_RGB888)
+        ptr = img.constBits()
+        ptr.setsize(img.height() * img.bytesPerLine())
+        pic = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, :3 * img.width()]
+        pic = pic.reshape(img.height(), img.width(), 3)
+        assert (img.width(), img.height()) == (win.width(), win.height())
+        red = (pic[..., 0] > 250) & (pic[..., 1] < 10) & (pic[..., 2] < 10)
+        assert not red.any()
+        at = plotter.mapTo(win, QPoint(0, 0))
+        frame = _in_vtk(plotter)
+        h, w = frame.shape[:2]
+        assert np.array_equal(pic[at.y():at.y() + h, at.x():at.x() + w], frame)   # the viewport, as drawn
+        status = win.statusBar().geometry()
+        assert (pic[status.top():status.bottom(), :, :] < 128).any()             # its text is drawn
+    finally:
+        cover.close()
+        cover.deleteLater()
