@@ -76,8 +76,11 @@ def _fmt_bytes(n: float) -> str:
 
 def nonneg_int(value, name: str, cap: int | None = None) -> int:
     """A non-negative integer (floats with an integral value accepted), at most ``cap`` (default: the
-    parameter's entry in :data:`CAPS`, if any)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+    parameter's entry in :data:`CAPS`, if any).  True and False are refused: ``k=True`` is a slip, not
+    k = 1."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    if not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and np.isfinite(float(value)) and float(value).is_integer():
             value = int(value)
         else:

@@ -98,6 +98,16 @@ def test_parameter_caps_are_checked_before_any_work(name, params, what):
     assert time.monotonic() - t0 < 1.0
 
 
+@pytest.mark.parametrize("name,params", [("kappa", {"k": True}), ("L", {"k": False}), ("DD", {"n": True, "k": 1}),
+                                         ("variational", {"order": True}), ("C", {"k": np.bool_(True)})])
+def test_booleans_are_not_integer_parameters(name, params):
+    """``make("kappa", k=True)`` built the k = 1 scheme: a slip taken as a value.  Now a ValueError."""
+    with pytest.raises(ValueError, match="must be a non-negative integer, got (np.)?(True|False)"):
+        schemes.make(name, **params)
+    with pytest.raises(ValueError, match="levels must be a non-negative integer, got True"):
+        schemes.make("L", k=1).subdivide(uneven_circle(8, True), levels=True)
+
+
 def test_caps_admit_their_largest_value():
     """At the caps the schemes still work (the caps are limits, not broken values)."""
     caps = validate.CAPS
