@@ -74,7 +74,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.resize(*initial_size(QApplication.primaryScreen()))      # as first asked, now the docks are placed
 
         self.status = QLabel()
-        self.progress = QProgressBar(maximumWidth=180, maximum=1000)
+        self.progress = QProgressBar(minimumWidth=150, maximumWidth=180, maximum=1000)
         self.progress.hide()
         self.cancel_button = QPushButton("Cancel")
         self.cancel_button.hide()

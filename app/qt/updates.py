@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 import time
 
-from qtpy.QtCore import QTimer
+from qtpy.QtCore import Qt, QTimer
 
 from subdivstudio.analysis import regularity
 from .. import regularity_notes as notes
@@ -293,8 +293,11 @@ class UpdatesMixin:
         self._progress_want = None
         if int(1000 * fraction) != self.progress.value():
             self.progress.setValue(int(1000 * fraction))
-        if message[:40] != self.progress.format():
-            self.progress.setFormat(message[:40])
+        # the bar is 180 px: the message is cut to its width there (with an ellipsis) and whole in its tooltip
+        text = self.progress.fontMetrics().elidedText(message, Qt.ElideRight, self.progress.width() - 8)
+        if text != self.progress.format():
+            self.progress.setFormat(text)
+            self.progress.setToolTip(message)
 
     def _holder_done(self, token, holder):
         if token != self._holder_token:

@@ -243,6 +243,22 @@ def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
     assert shown == [1000] and win.progress.value() == 1000
 
 
+def test_a_long_progress_message_is_cut_to_the_bar_and_whole_in_its_tooltip(win, qtbot):
+    """The bar is 180 px wide; a message of 40 characters ran past it, cut in the middle of a word."""
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=60000)
+    win.progress.show()
+    message = "joint spectral radius: polytope of 1234 vertices after 12 products"
+    win._holder_progress(0.5, message)
+    qtbot.waitUntil(lambda: win.progress.toolTip() == message, timeout=5000)
+    shown = win.progress.format()
+    assert shown.endswith("…") and message.startswith(shown[:-1])
+    assert win.progress.fontMetrics().horizontalAdvance(shown) <= win.progress.width() - 8
+    win._holder_progress(0.75, "level 3/9")
+    qtbot.waitUntil(lambda: win.progress.format() == "level 3/9", timeout=5000)
+    assert win.progress.toolTip() == "level 3/9"
+
+
 def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
     """PyVista's ``Plotter.camera`` resets and renders a camera not yet marked as set: the first fit of
     every window (a session's load) rendered once more than it needed (5 renders for a load, now 3)."""
