@@ -109,18 +109,26 @@ class FigureView(QWidget):
         self.axes = []
         self.cross = {}               # key -> data x of the crosshair
         self.message = ""             # said instead of "updating…" when there is no image (a failed render)
+        self.outdated = False         # the image is of data no longer shown elsewhere (veiled until replaced)
 
     def set_image(self, img: np.ndarray, ratio: float, axes):
         h, w = img.shape[:2]
         q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
         q.setDevicePixelRatio(ratio)
-        self.image, self.axes, self.message = q, axes, ""
+        self.image, self.axes, self.message, self.outdated = q, axes, "", False
         self.update()
 
     def show_message(self, text: str = ""):
         """No picture: ``text`` (a failed render), or "updating…" when empty."""
-        self.image, self.axes, self.message = None, [], text
+        self.image, self.axes, self.message, self.outdated = None, [], text, False
         self.update()
+
+    def mark_outdated(self):
+        """The picture shown is of the previous data (a new scheme's is being drawn): veiled, and
+        "updating…" said over it, until ``set_image`` or ``show_message`` replaces it."""
+        if self.image is not None and not self.outdated:
+            self.outdated = True
+            self.update()
 
     def set_cross(self, key, x):
         if x is None:
@@ -139,6 +147,12 @@ class FigureView(QWidget):
         else:
             p.drawImage(QRectF(0, 0, self.image.width() / self.image.devicePixelRatio(),
                                self.image.height() / self.image.devicePixelRatio()), self.image)
+            if self.outdated:
+                p.fillRect(self.rect(), QColor(255, 255, 255, 170))
+                p.setPen(QColor("#555555"))
+                p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter, "updating…")
+                p.end()
+                return                    # no crosshair on a picture of other data
         pen = QPen(QColor(220, 40, 40, 200))
         pen.setWidthF(1.0)
         p.setPen(pen)

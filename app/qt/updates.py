@@ -177,12 +177,16 @@ class UpdatesMixin:
 
     def _blank_old_scheme(self, kind):
         """A new scheme: its basis and regularity panels say "updating…" until their pictures arrive (they
-        showed the previous scheme's for 1-2 s, beside the new scheme's notes)."""
+        showed the previous scheme's for 1-2 s, beside the new scheme's notes), and the curve's panels
+        veil the old scheme's curve until the new one's is drawn (about 1 s beside two busy processes)."""
         key = self.pipeline.scheme_key(self.session)
         if kind == "all" and key != self._drawn_scheme:
             self._drawn_scheme = key
-            for name in ("BasisPanel", "RegularityPanel"):
-                self.panels[name].clear()
+            for name, panel in self.panels.items():
+                if name in ("BasisPanel", "RegularityPanel"):
+                    panel.clear()
+                else:
+                    panel.view.mark_outdated()
 
     def _after_apply(self, kind):
         """Hook for the window's tools."""

@@ -125,3 +125,39 @@ def test_long_regularity_note_wraps_and_does_not_widen_its_dock(win, qtbot):
     assert label.text().replace("\u200b", "") == f"{Holder.method} — {Holder.notes[0]}"   # all of it
     assert label.width() <= panel.width()
     assert label.height() >= label.heightForWidth(label.width())
+
+
+def test_a_new_scheme_veils_the_curve_panels_until_their_pictures_arrive(win, qtbot, monkeypatch):
+    """The curvature, edge-length and c/sqrt(a) panels kept the previous scheme's picture, unmarked, until
+    the new one was drawn (about 1 s beside two busy processes).  Now veiled and said "updating…"
+    meanwhile; the basis and regularity panels are blank; the veils go with the new pictures."""
+    import threading
+    from subdivstudio.app.qt.panels import CurvaturePanel
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=60000)
+    curve_panels = [win.panels[n] for n in ("CurvaturePanel", "EdgePanel", "RatioPanel")]
+    shown = [p for p in curve_panels if p.isVisible()]
+    qtbot.waitUntil(lambda: all(p.view.image is not None for p in shown), timeout=30000)
+    gate = threading.Event()
+    real = CurvaturePanel.render_figure
+    monkeypatch.setattr(CurvaturePanel, "render_figure",
+                        lambda self, *a: (gate.wait(20), real(self, *a))[1])
+    old = win.panels["CurvaturePanel"].view.image
+    win.session.set_scheme("C", {"k": 3})
+    qtbot.waitUntil(lambda: win.session.scheme_name == "C" and not win._pending, timeout=10000)
+    try:
+        view = win.panels["CurvaturePanel"].view
+        assert view.outdated and view.image is old                 # kept, veiled, while it is drawn
+        assert win.panels["BasisPanel"].view.image is None
+        grab = view.grab().toImage()
+        corner = grab.pixelColor(3, 3)
+        assert min(corner.red(), corner.green(), corner.blue()) > 200
+    finally:
+        gate.set()
+    qtbot.waitUntil(lambda: not any(p.view.outdated for p in shown), timeout=30000)
+    assert win.panels["CurvaturePanel"].view.image is not old
+    P = win.session.points.copy()
+    P[0] += 0.05
+    win.session.set_points(P)                                      # the same scheme: nothing veiled
+    qtbot.waitUntil(lambda: not win._pending, timeout=10000)
+    assert not any(p.view.outdated for p in curve_panels)
