@@ -11,7 +11,7 @@ from qtpy.QtCore import QEvent, Qt  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt.updates import PANEL_INTERVAL_MS  # noqa: E402
-from tests.app.window_helpers import WAIT, mouse, settle, win  # noqa: E402,F401
+from tests.app.window_helpers import WAIT, mouse, move_pressed, press_point, release_at, settle, win  # noqa: E402,F401
 
 
 def test_panels_wait_for_the_pointer_to_rest_while_dragging(win, qtbot):
@@ -74,18 +74,13 @@ def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtb
     panel = win.panels["RatioPanel"]
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
     before = panel.figure_results.ratios.copy()
-    w = win.viewport.plotter.interactor
-    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
-    mouse(w, QEvent.MouseButtonPress, start)
-    for i in range(1, 11):
-        mouse(w, QEvent.MouseMove, start + [10 * i, 12 * i], Qt.NoButton, Qt.LeftButton)
-        QApplication.processEvents()
-        qtbot.wait(20)
+    w, start = press_point(win, 1)
+    move_pressed(w, start, [[10 * i, 12 * i] for i in range(1, 11)], qtbot, wait_ms=20)
     qtbot.wait(3 * PANEL_INTERVAL_MS)                                  # the pointer rests, still pressed
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
     assert win.viewport.dragging
     truth = curves.smoothing_ratios(win.session.points, win.session.scheme(), SMOOTHING_STAGES)
     assert not np.allclose(before, truth)
     assert np.allclose(panel.figure_results.ratios, truth)
-    mouse(w, QEvent.MouseButtonRelease, start + [100, 120], Qt.LeftButton, Qt.NoButton)
+    release_at(w, start + [100, 120])
     qtbot.waitUntil(lambda: not win.viewport.dragging, timeout=3000)

@@ -11,7 +11,8 @@ from qtpy.QtCore import QEvent, Qt  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt import workers  # noqa: E402
-from tests.app.window_helpers import drawn_labels, mouse, scalar_bar, settle, win  # noqa: E402,F401
+from tests.app.window_helpers import (drawn_labels, mouse, move_pressed, press_point, release_at,  # noqa: E402,F401
+                                      scalar_bar, settle, win)
 
 
 def count_renders(win):
@@ -351,13 +352,9 @@ def test_the_end_of_a_drag_leaves_the_smoothing_sweep_to_the_ratio_panel_thread(
     monkeypatch.setattr(curves, "smoothing_ratios",
                         lambda *a, **k: (threads.append(threading.current_thread()), real(*a, **k))[1])
     panel = win.panels["RatioPanel"]
-    w = win.viewport.plotter.interactor
-    start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
-    mouse(w, QEvent.MouseButtonPress, start)
-    for i in range(1, 4):
-        mouse(w, QEvent.MouseMove, start + [4 * i, 3 * i], Qt.NoButton, Qt.LeftButton)
-        QApplication.processEvents()
-    mouse(w, QEvent.MouseButtonRelease, start + [12, 9], Qt.LeftButton, Qt.NoButton)
+    w, start = press_point(win, 1)
+    move_pressed(w, start, [[4 * i, 3 * i] for i in range(1, 4)])
+    release_at(w, start + [12, 9])
     settle(qtbot, win)
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=30000)
     assert threads and threading.main_thread() not in threads

@@ -47,6 +47,28 @@ def mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Q
     QApplication.sendEvent(widget, ev)
 
 
+def press_point(win, i=1):
+    """Press the left button on control point ``i`` in the viewport; returns (the VTK widget, where)."""
+    w = win.viewport.plotter.interactor
+    start = np.round(win.viewport.world_to_display(win.session.points[i:i + 1])[0])
+    mouse(w, QEvent.MouseButtonPress, start)
+    return w, start
+
+
+def move_pressed(w, start, offsets, qtbot=None, wait_ms=0):
+    """Move the pressed pointer to ``start`` + each offset, Qt's events processed after each move (and
+    ``wait_ms`` waited, with ``qtbot``)."""
+    for offset in offsets:
+        mouse(w, QEvent.MouseMove, start + np.asarray(offset), Qt.NoButton, Qt.LeftButton)
+        QApplication.processEvents()
+        if wait_ms:
+            qtbot.wait(wait_ms)
+
+
+def release_at(w, pos):
+    mouse(w, QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
+
+
 def scalar_bar(win):
     """The curvature colour bar (app.curvature_bar), None when the renderer does not hold it."""
     bar = win.viewport.scene.scalar_bar
