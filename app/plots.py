@@ -105,6 +105,8 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
     """kappa and kappa' against arc length (generalized LR paper, Figure 9, bottom rows)."""
     if curve is None:
         _message(ax_k, "no curve")
+        if ax_kp is not None:
+            ax_kp.set_axis_off()          # not an empty κ' frame with 0..1 ticks
         return
     s = curve.arc
     ax_k.plot(s, curve.kappa, color=color, lw=1.0, label=label)

@@ -106,8 +106,8 @@ class PlotPanel(QWidget):
     def build(self, fig, results):
         """Draw ``results`` into ``fig`` (runs on the render thread: touch nothing but ``fig``)."""
         self.plot(fig, results)
-        if results is not None and results.stale:
-            grey(fig)
+        if results is not None and results.stale and results.curve is not None:
+            grey(fig)             # a last good curve is shown; with none (it never had one) nothing is
 
     def draw(self, results):
         self.results = results
