@@ -96,14 +96,17 @@ class ComparePanel(PlotPanel):
         return self.comparison
 
     def build_from(self, fig, results, comp):
-        a, b = fig.subplots(1, 2, sharey=True)
+        a, b = fig.subplots(1, 2)
         a.link_key = b.link_key = "s"
         plots.curvature(a, None, results.plotted)
         a.set_title("this scheme", fontsize=8.5)
         if comp is None or comp.plotted is None:
+            # not shared with ``a``: the message's empty ticks took away a's κ values
             plots._message(b, comp.error if comp is not None and comp.error else
                            "tick “compare with” and choose a second scheme")
             return
+        b.sharey(a)                       # one κ scale for both curves, numbered on the left only
+        b.tick_params(axis="y", labelleft=False)
         plots.curvature(b, None, comp.plotted, color=COMPARE_COLOR)
         b.set_title(scheme_words(comp.name, comp.params), fontsize=8.5)
         b.set_ylabel("")
