@@ -30,6 +30,8 @@ from .viewport import Viewport
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
+CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
+                   "the last one computed).")
 
 
 class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
@@ -228,7 +230,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
-        banner = error or (res.error if res is not None and res.stale else "")
+        banner = error or (res.error if res is not None and res.stale else "") or (
+            CURVE_CANCELLED if getattr(self, "curve_cancelled", False) else "")
         self.viewport.set_banner(banner)
         if error:                                   # first: what a narrow status bar cuts is the rest
             text = f"⚠ {short(error)} · {text}"

@@ -44,6 +44,7 @@ class UpdatesMixin:
         self._fit_next = False
         self._drawn_scheme = None     # the scheme whose basis and regularity the panels show
         self._progress_want = None    # the latest (fraction, message) of a job, shown by the timer
+        self.curve_cancelled = False  # the curve shown is not of the session: its computation was cancelled
         self._progress_timer = QTimer(self, singleShot=True, interval=PROGRESS_MS)
         self._progress_timer.timeout.connect(self._show_progress)
 
@@ -115,6 +116,9 @@ class UpdatesMixin:
         self._job_finished(gen)
         if gen <= self._shown_generation:
             return                        # something newer is on screen already
+        if gen < self._generation and self._job is None and self._queued is None:
+            return                        # of settings changed since, whose curve was cancelled (Esc): the
+            #                               last curve stays, said not to be theirs (cancel_analysis)
         fork.adopt_scheme(self.pipeline)
         self.pipeline = fork
         with gui_frame():
@@ -145,6 +149,7 @@ class UpdatesMixin:
                 res = self.pipeline.compute(self.session, panels=not self.viewport.dragging,
                                             budget=self.view_budget(), scheme=False)
             self.results, self._shown_generation = res, max(gen, self._shown_generation)
+            self.curve_cancelled = False
             self.viewport.refresh(res, reset_camera=reset_camera)
             self.viewport.set_banner(res.error if res.stale else "")
             if self._fit_next and not res.stale:
@@ -335,6 +340,7 @@ class UpdatesMixin:
     def cancel_analysis(self):
         running_holder = "holder" in self.runner.jobs
         running_kobbelt = "kobbelt" in self.runner.jobs
+        curve = self._job is not None or self._queued is not None
         self.runner.cancel()
         self._queued = None
         self._job = None
@@ -348,6 +354,9 @@ class UpdatesMixin:
                 panel.draw(self.results)
         elif running_kobbelt:
             self._holder_key = None         # Kobbelt's verdict line is computed again at the next change
+        if curve:                           # the last curve stays: said, over the viewport, not to be these
+            self.curve_cancelled = True     # settings' (it showed unmarked beside them)
+            self._status()
 
 
 def _merge(a, b):

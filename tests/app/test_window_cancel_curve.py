@@ -1,0 +1,55 @@
+"""Found by hand (h31): Esc (Analysis > Cancel running analysis) while a big curve was computed left the
+previous curve in the viewport, ungreyed and unexplained, beside settings it is not of: C-scheme at 14
+levels, then κ chosen while it ran, then Esc showed the C-scheme's curve under "κ" in the scheme panel
+and κ's basis and regularity.  Now the viewport says that the curve shown is not of these settings,
+until a curve of the session is shown again."""
+from qtpy.QtWidgets import QApplication
+
+from subdivstudio.app.qt import workers
+from .window_helpers import WAIT, settle, win  # noqa: F401 - the fixture
+
+
+def test_a_cancelled_curve_is_said_until_a_curve_of_the_session_is_shown(win, qtbot):
+    settle(qtbot, win)
+    shown = len(win.results.curve.Q)
+    assert shown == 8 * 2 ** 6 and not win.viewport.banner.isVisible()
+    workers.hold_jobs()              # the curve job waits: cancelled before it can finish, every run
+    try:
+        win.scheme_panel.levels.setValue(14)
+        qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
+        win.cancel_analysis()
+    finally:
+        workers.release_jobs()
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
+    QApplication.processEvents()
+    assert win.session.levels == 14 and len(win.results.curve.Q) == shown     # the old curve stays ...
+    banner = win.viewport.banner
+    assert banner.isVisible() and "cancelled" in banner.text()               # ... and is said to be old
+    assert "not of these settings" in banner.text()
+    win.scheme_panel.levels.setValue(6)
+    settle(qtbot, win)
+    assert len(win.results.curve.Q) == shown and not banner.isVisible()
+
+
+
+def test_a_curve_of_earlier_settings_that_finishes_after_the_cancel_is_not_shown(win, qtbot):
+    """As found: a big curve computed, the scheme changed meanwhile (its curve waits for the first to
+    end), then Esc; the first job, past its last cancel check, finished after the Esc and its curve (the
+    previous scheme's) was shown under the new scheme's settings, the note with it gone."""
+    from qtpy.QtCore import QThreadPool
+    settle(qtbot, win)
+    shown = len(win.results.curve.Q)
+    win.scheme_panel.levels.setValue(14)
+    qtbot.waitUntil(lambda: win._job is not None and "curve" in win.runner.jobs, timeout=WAIT)
+    workers.start_deferred()
+    assert QThreadPool.globalInstance().waitForDone(60000)   # the κ job is done, its result not delivered
+    win.session.set_scheme("C", {"k": 2})
+    win._timer.stop()
+    win._flush()                                             # the change, before the κ result arrives
+    assert win._queued is not None                           # C waits for the κ job
+    win.cancel_analysis()
+    settle(qtbot, win)
+    QApplication.processEvents()
+    assert len(win.results.curve.Q) == shown                 # not the κ curve of 14 levels under "C"
+    assert win.viewport.banner.isVisible() and "cancelled" in win.viewport.banner.text()
