@@ -79,6 +79,8 @@ class UpdatesMixin:
         self._generation += 1
         dragging = self.viewport.dragging
         if self.is_heavy():
+            if kind == "all" and not dragging:
+                self.scheme_panel.sync()  # the new family's fields now, not once (if ever) its curve is shown
             if self._job is not None:
                 old = self._queued or ("view", False)
                 self._queued = (_merge(old[0], kind), old[1] or reset_camera)

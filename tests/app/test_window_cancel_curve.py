@@ -53,3 +53,24 @@ def test_a_curve_of_earlier_settings_that_finishes_after_the_cancel_is_not_shown
     QApplication.processEvents()
     assert len(win.results.curve.Q) == shown                 # not the κ curve of 14 levels under "C"
     assert win.viewport.banner.isVisible() and "cancelled" in win.viewport.banner.text()
+
+
+def test_the_scheme_panel_shows_a_new_familys_fields_while_its_big_curve_is_computed(win, qtbot):
+    """Found with the one above: at 14 levels, choosing Dubuc–Deslauriers left its n disabled and κ's k
+    enabled until the curve arrived (seconds), and for good if it was cancelled."""
+    from .window_helpers import select
+    settle(qtbot, win)
+    workers.hold_jobs()              # the curve jobs wait: the fields must not depend on their end
+    try:
+        win.scheme_panel.levels.setValue(14)
+        qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
+        select(win.scheme_panel.family, "DD")
+        qtbot.waitUntil(lambda: not win._pending, timeout=WAIT)
+        sp = win.scheme_panel
+        assert win.session.scheme_name == "DD" and win._job is not None
+        assert sp.n.isEnabled() and not sp.order.isEnabled() and sp.n.value() == win.session.scheme_params["n"]
+        win.cancel_analysis()
+        assert sp.n.isEnabled() and sp.family.currentData() == "DD"
+    finally:
+        workers.release_jobs()
+    settle(qtbot, win)
