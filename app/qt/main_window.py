@@ -109,7 +109,13 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._autosave_timer.start()
         if self.remember_layout:
             self.restore_layout()
-        self.update_all("all", reset_camera=True)
+        # the jobs of this first update (the scheme's analyses, its regularity) are held until the event
+        # loop runs: begun at once, they ran through show_at_start's load and show, outside its hold
+        hold_jobs()
+        try:
+            self.update_all("all", reset_camera=True)
+        finally:
+            QTimer.singleShot(0, release_jobs)
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):

@@ -64,3 +64,17 @@ def test_holds_nest_and_an_extra_release_does_nothing(qtbot):
     assert not workers.GUI_FRAME.is_set()
     workers.release_jobs()
     assert not workers.GUI_FRAME.is_set() and workers._HOLDS == [0]
+
+
+def test_a_new_window_starts_no_job_before_the_event_loop_runs(qtbot):
+    """The first update of a new window (its scheme's analyses, its regularity) began at once, on the
+    global pool: they then ran through show_at_start's load and show, outside its hold (found by hand,
+    h31: the test above failed one run in three beside two busy processes)."""
+    w = MainWindow(ask_on_close=False)
+    try:
+        assert {"scheme", "holder"} <= set(w.runner.jobs)
+        assert QThreadPool.globalInstance().activeThreadCount() == 0 and workers._DEFERRED
+        qtbot.waitUntil(lambda: not workers.GUI_FRAME.is_set(), timeout=WAIT)
+        qtbot.waitUntil(lambda: not w.runner.jobs, timeout=WAIT)
+    finally:
+        dispose(qtbot, w)
