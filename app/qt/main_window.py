@@ -30,6 +30,8 @@ from .viewport import Viewport
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
+CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
+                   "the last one computed).")
 
 
 class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
@@ -107,7 +109,13 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._autosave_timer.start()
         if self.remember_layout:
             self.restore_layout()
-        self.update_all("all", reset_camera=True)
+        # the jobs of this first update (the scheme's analyses, its regularity) are held until the event
+        # loop runs: begun at once, they ran through show_at_start's load and show, outside its hold
+        hold_jobs()
+        try:
+            self.update_all("all", reset_camera=True)
+        finally:
+            QTimer.singleShot(0, release_jobs)
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):
@@ -228,7 +236,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
-        banner = error or (res.error if res is not None and res.stale else "")
+        banner = error or (res.error if res is not None and res.stale else "") or (
+            CURVE_CANCELLED if getattr(self, "curve_cancelled", False) else "")
         self.viewport.set_banner(banner)
         if error:                                   # first: what a narrow status bar cuts is the rest
             text = f"⚠ {short(error)} · {text}"
