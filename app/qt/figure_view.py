@@ -109,25 +109,25 @@ class FigureView(QWidget):
         self.axes = []
         self.cross = {}               # key -> data x of the crosshair
         self.message = ""             # said instead of "updating…" when there is no image (a failed render)
-        self.outdated = False         # the image is of data no longer shown elsewhere (veiled until replaced)
+        self.outdated = ""            # said over the image, veiled, when it is of other data ("" = current)
 
     def set_image(self, img: np.ndarray, ratio: float, axes):
         h, w = img.shape[:2]
         q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
         q.setDevicePixelRatio(ratio)
-        self.image, self.axes, self.message, self.outdated = q, axes, "", False
+        self.image, self.axes, self.message, self.outdated = q, axes, "", ""
         self.update()
 
     def show_message(self, text: str = ""):
         """No picture: ``text`` (a failed render), or "updating…" when empty."""
-        self.image, self.axes, self.message, self.outdated = None, [], text, False
+        self.image, self.axes, self.message, self.outdated = None, [], text, ""
         self.update()
 
-    def mark_outdated(self):
-        """The picture shown is of the previous data (a new scheme's is being drawn): veiled, and
-        "updating…" said over it, until ``set_image`` or ``show_message`` replaces it."""
-        if self.image is not None and not self.outdated:
-            self.outdated = True
+    def mark_outdated(self, text: str = "updating…"):
+        """The picture shown is of the previous data (a new scheme's is being drawn): veiled, and ``text``
+        said over it, until ``set_image`` or ``show_message`` replaces it."""
+        if self.image is not None and self.outdated != text:
+            self.outdated = text
             self.update()
 
     def set_cross(self, key, x):
@@ -150,7 +150,7 @@ class FigureView(QWidget):
             if self.outdated:
                 p.fillRect(self.rect(), QColor(255, 255, 255, 170))
                 p.setPen(QColor("#555555"))
-                p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter, "updating…")
+                p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap, self.outdated)
                 p.end()
                 return                    # no crosshair on a picture of other data
         pen = QPen(QColor(220, 40, 40, 200))

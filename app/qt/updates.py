@@ -24,6 +24,7 @@ SYNC_POINTS = 16384
 #: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
 #: releases the GIL in each call, so a frame makes hundreds of hand-overs)
 GIL_SWITCH_S = 0.0005
+PANEL_CANCELLED = "cancelled: not of these settings"
 PROGRESS_MS = 100          # the progress bar shows a job's progress at most this often
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw once the pointer rests this long (debounced: a
 #                             redraw on the render thread holds the GIL and tripled drag frames); on release
@@ -81,6 +82,7 @@ class UpdatesMixin:
         if self.is_heavy():
             if kind == "all" and not dragging:
                 self.scheme_panel.sync()  # the new family's fields now, not once (if ever) its curve is shown
+                self._blank_old_scheme(kind)      # and no panel shows the old scheme as if current meanwhile
             if self._job is not None:
                 old = self._queued or ("view", False)
                 self._queued = (_merge(old[0], kind), old[1] or reset_camera)
@@ -151,6 +153,8 @@ class UpdatesMixin:
                 res = self.pipeline.compute(self.session, panels=not self.viewport.dragging,
                                             budget=self.view_budget(), scheme=False)
             self.results, self._shown_generation = res, max(gen, self._shown_generation)
+            if self.curve_cancelled and kind == "view":
+                kind = "all"                  # the first curve after a cancel: every panel and analysis too
             self.curve_cancelled = False
             self.viewport.refresh(res, reset_camera=reset_camera)
             self.viewport.set_banner(res.error if res.stale else "")
@@ -359,6 +363,11 @@ class UpdatesMixin:
         if curve:                           # the last curve stays: said, over the viewport, not to be these
             self.curve_cancelled = True     # settings' (it showed unmarked beside them)
             self._status()
+            for name, p in self.panels.items():     # the panels of the last curve, and a new scheme's
+                if p.view.outdated or name not in ("BasisPanel", "RegularityPanel"):   # that waited for it
+                    p.view.mark_outdated(PANEL_CANCELLED)
+                elif p.view.image is None and not p.view.message:
+                    p.view.show_message(PANEL_CANCELLED)
 
 
 def _merge(a, b):

@@ -74,3 +74,59 @@ def test_the_scheme_panel_shows_a_new_familys_fields_while_its_big_curve_is_comp
     finally:
         workers.release_jobs()
     settle(qtbot, win)
+
+
+def _big_change_cancelled(win, qtbot, change):
+    workers.hold_jobs()              # the curve job waits: cancelled before it can finish, every run
+    try:
+        win.scheme_panel.levels.setValue(14)
+        qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
+        change()
+        qtbot.waitUntil(lambda: not win._pending, timeout=WAIT)
+        win.cancel_analysis()
+    finally:
+        workers.release_jobs()
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
+    QApplication.processEvents()
+
+
+def test_a_cancelled_scheme_change_leaves_no_panel_showing_the_old_scheme_as_current(win, qtbot):
+    """As h31 found: at 14 levels, Dubuc–Deslauriers chosen, then Esc: the basis and regularity panels
+    still showed the κ-scheme's, unmarked.  A scheme change that waits for its big curve blanks them at
+    once; Esc says they are cancelled, and the curve panels (the last curve's) say so over a veil; the
+    next curve of the session replaces all of it."""
+    from subdivstudio.app.qt.updates import PANEL_CANCELLED
+    from .window_helpers import select
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
+    for name in ("CurvaturePanel", "BasisPanel"):
+        qtbot.waitUntil(lambda: win.panels[name].view.image is not None, timeout=WAIT)
+    _big_change_cancelled(win, qtbot, lambda: select(win.scheme_panel.family, "DD"))
+    assert win.session.scheme_name == "DD" and win.results.curve is not None
+    basis, curv = win.panels["BasisPanel"].view, win.panels["CurvaturePanel"].view
+    assert basis.image is None and basis.message == PANEL_CANCELLED
+    assert curv.image is not None and curv.outdated == PANEL_CANCELLED
+    win.scheme_panel.levels.setValue(6)                      # a curve of the session again
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
+    qtbot.waitUntil(lambda: basis.image is not None and not curv.outdated, timeout=WAIT)
+    assert win.results.curve is not None and win.panels["BasisPanel"].figure_results is win.results
+
+
+def test_after_a_cancelled_level_change_a_zoom_s_curve_redraws_the_panels(win, qtbot):
+    """Levels 6 -> 14, Esc: the curve panels (of 6 levels) are veiled "cancelled"; a zoom then computes the
+    14-level curve for the view, and the panels are drawn for it too (a view update redrew none: they kept
+    the 6-level curve beside the 14-level one)."""
+    from subdivstudio.app.qt.updates import PANEL_CANCELLED
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
+    panel = win.panels["CurvaturePanel"]
+    qtbot.waitUntil(lambda: panel.view.image is not None, timeout=WAIT)
+    _big_change_cancelled(win, qtbot, lambda: None)
+    assert panel.view.outdated == PANEL_CANCELLED and len(win.results.curve.Q) == 8 * 2 ** 6
+    win.viewport.zoom_at(200, 200, 1.15)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2 ** 14, timeout=60000)
+    settle(qtbot, win)
+    qtbot.waitUntil(lambda: panel.figure_results is win.results and not panel.view.outdated, timeout=60000)
+    assert not win.viewport.banner.isVisible()
