@@ -7,6 +7,7 @@ never stalls the window whatever the panel costs.  The view also draws a crossha
 across panels) and reports the data coordinates under the mouse."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +56,27 @@ def _yielding(method):
     return call
 
 
+#: matplotlib's own layout and drawing steps that run long between two renderer calls (text layout from its
+#: metrics cache, tick updates, a line's draw, an axis' tight box): these step aside too.  Between the
+#: renderer's calls alone a regularity panel's render held the GIL up to 80-140 ms at a stretch, and the
+#: frame of a 131k curve's release beside it stalled 57-70 ms (bench/studio, 2 runs of 6)
+YIELDING_STEPS = (("matplotlib.text", "Text", "_get_layout"), ("matplotlib.axis", "Axis", "_update_ticks"),
+                  ("matplotlib.axis", "Axis", "get_tightbbox"), ("matplotlib.lines", "Line2D", "draw"))
+
+
+def _yield_in_steps():
+    """Make YIELDING_STEPS yielding, once (on the GUI thread, and outside a render job, a yield does
+    nothing: the figures of ``subdiv figures`` and the exports are unaffected)."""
+    import importlib
+    for module, cls_name, name in YIELDING_STEPS:
+        cls = getattr(importlib.import_module(module), cls_name, None)
+        method = getattr(cls, name, None) if cls is not None else None
+        if method is not None and not getattr(method, "_yields", False):
+            wrapped = functools.wraps(method)(_yielding(method))
+            wrapped._yields = True
+            setattr(cls, name, wrapped)
+
+
 class _Canvas(FigureCanvasAgg):
     def get_renderer(self):
         """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
@@ -67,6 +89,7 @@ class _Canvas(FigureCanvasAgg):
 
 
 def new_figure(size_in, dpi) -> Figure:
+    _yield_in_steps()
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
     _Canvas(fig)

@@ -12,11 +12,45 @@ from subdivstudio.analysis.progress import Cancelled
 from subdivstudio.schemes import Cancelled as SubdivisionCancelled
 
 
-class _Signals(QObject):
-    progress = Signal(float, str)
-    done = Signal(object, object)        # (token, result)
-    failed = Signal(object, str)
-    finished = Signal(object)
+class _Reports(QObject):
+    """The one channel from every job's thread to the GUI thread: ``report(job, what, args)``, queued.
+    Each job had a QObject of its own with four signals connected as it started: beside a worker running
+    numpy, each ``connect`` waited for the GIL, and starting the three panels' renders at a release took
+    20-28 ms of a 48-58 ms stall (bench/studio's 131k drag, sampled)."""
+    report = Signal(object, str, object)
+
+
+_REPORTS = []      # the _Reports, made on the GUI thread by the first Runner
+
+
+def _reports() -> _Reports:
+    if not _REPORTS:
+        _REPORTS.append(_Reports())
+        _REPORTS[0].report.connect(_deliver)
+    return _REPORTS[0]
+
+
+def _deliver(job, what, args):
+    """On the GUI thread: a job's report to its runner's callback; none once the runner's owner (a
+    window, a panel) has been deleted.  "finished" also lets the job go (``_ALIVE``)."""
+    runner = job.runner
+    alive = runner is not None and not _deleted(runner)
+    if what == "finished":
+        _ALIVE.discard(job)
+        if alive:
+            runner._finished(job)
+        return
+    callback = job.callbacks.get(what)
+    if alive and callback is not None:
+        callback(*args)
+
+
+def _deleted(obj) -> bool:
+    try:
+        obj.objectName()
+    except RuntimeError:              # its C++ object is gone
+        return True
+    return False
 
 
 _NICE = threading.local()
@@ -42,10 +76,12 @@ def _lower_priority(nice: int = WORKER_NICE):
 
 
 class Job(QRunnable):
-    def __init__(self, token, fn, nice: int = WORKER_NICE, step_aside: bool = False):
+    def __init__(self, token, fn, nice: int = WORKER_NICE, step_aside: bool = False, runner=None,
+                 callbacks=None):
         super().__init__()
         self.token, self.fn, self.nice, self.step_aside = token, fn, nice, step_aside
-        self.signals = _Signals()
+        self.runner, self.callbacks = runner, callbacks or {}      # {"done", "failed", "progress"}
+        self._reports = _reports()
         self._cancel = threading.Event()
 
     def cancel(self):
@@ -55,10 +91,10 @@ class Job(QRunnable):
     def cancelled(self) -> bool:
         return self._cancel.is_set()
 
-    def _emit(self, signal, *args):
+    def _emit(self, what, *args):
         try:
-            getattr(self.signals, signal).emit(*args)
-        except RuntimeError:                 # the window went away meanwhile: nobody to tell
+            self._reports.report.emit(self, what, args)
+        except RuntimeError:                 # the application went away meanwhile: nobody to tell
             self._cancel.set()
 
     def _cancel_stepping_aside(self) -> bool:
@@ -233,19 +269,15 @@ class Runner(QObject):
         self.nice = nice
         self.jobs = {}
         self._running = set()      # this runner's jobs that have not finished
+        _reports()                 # made here, on the GUI thread: it must live there
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None, step_aside=False) -> Job:
         """Run ``fn(progress, cancel)`` as job ``name`` (cancelling the one before); ``step_aside``: its
         ``cancel()`` checks wait while the GUI thread draws a frame (analyses, not the curve itself)."""
         self.cancel(name)
-        job = Job(token, fn, self.nice, step_aside)
-        job.signals.done.connect(on_done)
-        job.signals.failed.connect(on_failed)
-        if on_progress is not None:
-            job.signals.progress.connect(on_progress)
+        job = Job(token, fn, self.nice, step_aside, runner=self,
+                  callbacks={"done": on_done, "failed": on_failed, "progress": on_progress})
         job.setAutoDelete(False)
-        job.signals.finished.connect(self._finished)
-        job.signals.finished.connect(_ALIVE.discard)
         _ALIVE.add(job)
         self._running.add(job)
         self.jobs[name] = job

@@ -78,3 +78,36 @@ def test_a_new_window_starts_no_job_before_the_event_loop_runs(qtbot):
         qtbot.waitUntil(lambda: not w.runner.jobs, timeout=WAIT)
     finally:
         dispose(qtbot, w)
+
+
+def test_jobs_report_through_one_channel_and_a_deleted_owner_hears_nothing(qtbot):
+    """A job's progress, result and end reach its runner's callbacks, in order, on the GUI thread, with no
+    signal connected per job (``Runner.start`` connected four, each waiting for the GIL beside a busy
+    worker); once the runner's owner is deleted its callbacks are not called, and the job is let go."""
+    import threading
+
+    from qtpy.QtCore import QObject
+    heard = []
+    owner = QObject()
+    runner = workers.Runner(owner, pool=QThreadPool())
+    before = workers._reports().receivers(workers._reports().report)
+    gui = threading.current_thread()
+
+    def fn(progress, cancel):
+        progress(0.5, "half")
+        return 42
+    job = runner.start("x", "token", fn, lambda t, r: heard.append(("done", t, r, threading.current_thread())),
+                       lambda t, m: heard.append(("failed", t, m)),
+                       lambda f, m: heard.append(("progress", f, m)))
+    assert workers._reports().receivers(workers._reports().report) == before == 1
+    qtbot.waitUntil(lambda: "x" not in runner.jobs, timeout=WAIT)
+    assert heard == [("progress", 0.5, "half"), ("done", "token", 42, gui)]
+    assert job not in workers._ALIVE
+    gate = threading.Event()
+    late = runner.start("y", "t2", lambda progress, cancel: gate.wait(10) and 1,
+                        lambda t, r: heard.append(("late", r)), lambda t, m: heard.append(("late failed", m)))
+    owner.deleteLater()
+    qtbot.waitUntil(lambda: workers._deleted(runner), timeout=WAIT)
+    gate.set()
+    qtbot.waitUntil(lambda: late not in workers._ALIVE, timeout=WAIT)
+    assert heard[-1][0] == "done"                      # nothing after the owner went
