@@ -236,8 +236,8 @@ def main():
           f"{viewport_kind(win.viewport.plotter)}; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} "
           f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
     hb = Heartbeat(app)
-    collections = FullCollections()
     show_at_start(win)                    # as app.qt.main_window.run opens and shows the window
+    collections = FullCollections()       # from here: heap.settle's own, before show, is not one of them
     hb.start()
     hb.last = time.perf_counter()         # counted from here: the first render may come before the first beat
     hb.run(until=lambda: idle(win))
