@@ -13,16 +13,7 @@ def test_a_cancelled_curve_is_said_until_a_curve_of_the_session_is_shown(win, qt
     settle(qtbot, win)
     shown = len(win.results.curve.Q)
     assert shown == 8 * 2 ** 6 and not win.viewport.banner.isVisible()
-    workers.hold_jobs()              # the curve job waits: cancelled before it can finish, every run
-    try:
-        win.scheme_panel.levels.setValue(14)
-        qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
-        win.cancel_analysis()
-    finally:
-        workers.release_jobs()
-    settle(qtbot, win)
-    qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
-    QApplication.processEvents()
+    _big_change_cancelled(win, qtbot, lambda: None)
     assert win.session.levels == 14 and len(win.results.curve.Q) == shown     # the old curve stays ...
     banner = win.viewport.banner
     assert banner.isVisible() and "cancelled" in banner.text()               # ... and is said to be old
