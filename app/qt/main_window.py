@@ -92,6 +92,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._make_menus()
 
         self.viewport.message.connect(self.show_error)
+        self.viewport.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
         self.viewport.zoomed.connect(lambda: self._zoom_timer.start())
         self.scheme_panel.message.connect(self.show_error)
         self.scheme_panel.example_loaded.connect(self._example_loaded)

@@ -32,6 +32,7 @@ class Viewport(QWidget):
     message = Signal(str)
     zoomed = Signal()
     hovered = Signal(float, float)      # mouse position (widget pixels) while not dragging
+    hint = Signal(str)                  # a word on an edit that did nothing (said in the status bar)
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
@@ -292,7 +293,8 @@ class Viewport(QWidget):
                 return True
             if button == Qt.LeftButton and modifiers & Qt.ShiftModifier:
                 hit = self.pick_edge(x, y)
-                if hit is None:
+                if hit is None:               # said: a Shift+click away from the polygon did nothing, silently
+                    self.hint.emit(f"Shift+click within {3 * PICK_PIXELS} px of an edge adds a point there")
                     return False
                 self.session.insert_point(hit[0], hit[1])
                 return True

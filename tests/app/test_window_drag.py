@@ -84,3 +84,23 @@ def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtb
     assert np.allclose(panel.figure_results.ratios, truth)
     release_at(w, start + [100, 120])
     qtbot.waitUntil(lambda: not win.viewport.dragging, timeout=3000)
+
+
+def test_a_shift_click_away_from_the_polygon_says_how_to_add_a_point(win, qtbot):
+    """Shift+click far from every edge did nothing and said nothing (h31).  Now the status bar says how
+    near an edge it must be; nothing is added; a Shift+click on an edge still adds a point."""
+    from qtpy.QtCore import QEvent, Qt
+    settle(qtbot, win, 100)
+    w = win.viewport.plotter.interactor
+    n = len(win.session.points)
+    mouse(w, QEvent.MouseButtonPress, (3, 3), mods=Qt.ShiftModifier)
+    mouse(w, QEvent.MouseButtonRelease, (3, 3), Qt.LeftButton, Qt.NoButton, Qt.ShiftModifier)
+    settle(qtbot, win)
+    assert len(win.session.points) == n
+    assert "Shift+click within 36 px of an edge adds a point there" in win.status.text()
+    mid = win.viewport.world_to_display(win.session.points[:2]).mean(axis=0)
+    mouse(w, QEvent.MouseButtonPress, np.round(mid), mods=Qt.ShiftModifier)
+    mouse(w, QEvent.MouseButtonRelease, np.round(mid), Qt.LeftButton, Qt.NoButton, Qt.ShiftModifier)
+    settle(qtbot, win)
+    assert len(win.session.points) == n + 1
+    assert "adds a point there" not in win.status.text()
