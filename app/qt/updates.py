@@ -25,6 +25,8 @@ SYNC_POINTS = 16384
 #: releases the GIL in each call, so a frame makes hundreds of hand-overs)
 GIL_SWITCH_S = 0.0005
 PANEL_CANCELLED = "cancelled: not of these settings"
+SCHEME_PANELS = ("BasisPanel", "RegularityPanel")           # of the scheme alone, not of the curve
+CURVE_PANELS = ("CurvaturePanel", "EdgePanel", "RatioPanel")   # of the curve
 PROGRESS_MS = 100          # the progress bar shows a job's progress at most this often
 PANEL_INTERVAL_MS = 120     # while dragging, panels redraw once the pointer rests this long (debounced: a
 #                             redraw on the render thread holds the GIL and tripled drag frames); on release
@@ -167,7 +169,7 @@ class UpdatesMixin:
             elif kind != "view":
                 self._blank_old_scheme(kind)
                 for name, panel in self.panels.items():
-                    if kind == "points" and name in ("BasisPanel", "RegularityPanel"):
+                    if kind == "points" and name in SCHEME_PANELS:
                         continue
                     panel.draw(res)
             if kind == "view":
@@ -194,7 +196,7 @@ class UpdatesMixin:
         if kind == "all" and key != self._drawn_scheme:
             self._drawn_scheme = key
             for name, panel in self.panels.items():
-                if name in ("BasisPanel", "RegularityPanel"):
+                if name in SCHEME_PANELS:
                     panel.clear()
                 else:
                     panel.view.mark_outdated()
@@ -212,7 +214,7 @@ class UpdatesMixin:
             return
         self._panels_stale = False
         try:
-            for name in ("CurvaturePanel", "EdgePanel", "RatioPanel"):
+            for name in CURVE_PANELS:
                 self.panels[name].draw(self.results)
         except Exception as exc:          # noqa: BLE001 - reported, never a crash
             self.show_error(f"panel update failed: {type(exc).__name__}: {exc}")
@@ -364,7 +366,7 @@ class UpdatesMixin:
             self.curve_cancelled = True     # settings' (it showed unmarked beside them)
             self._status()
             for name, p in self.panels.items():     # the panels of the last curve, and a new scheme's
-                if p.view.outdated or name not in ("BasisPanel", "RegularityPanel"):   # that waited for it
+                if p.view.outdated or name in CURVE_PANELS:   # that waited for it
                     p.view.mark_outdated(PANEL_CANCELLED)
                 elif p.view.image is None and not p.view.message:
                     p.view.show_message(PANEL_CANCELLED)

@@ -11,11 +11,14 @@ import os
 
 import numpy as np
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from qtpy.QtGui import QImage
 from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
 from ..fileio import save_png
 from ..scene import Scene
-from .native_view import close_plotter, make_plotter
+from .native_view import NativePlotter, close_plotter, make_plotter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
@@ -101,7 +104,6 @@ class Viewport(QWidget):
         scene's shaders, 15-30 ms on llvmpipe; done here it is not part of the first moments on screen,
         where the longest stall after ``show`` was 74-115 ms without it and 42-93 ms with it (four
         alternating starts each, a throw-away copy of bench/studio's start)."""
-        from .native_view import NativePlotter
         if not self._closed and isinstance(self.plotter, NativePlotter):
             self.render()
 
@@ -204,10 +206,6 @@ class Viewport(QWidget):
     def frame_image(self):
         """The native viewport's current frame as a QImage (device pixels, its device pixel ratio set),
         read back from VTK; None for pyvistaqt's framebuffer widget, which ``QWidget.grab`` draws itself."""
-        from qtpy.QtGui import QImage
-        from vtkmodules.util.numpy_support import vtk_to_numpy
-        from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
-        from .native_view import NativePlotter
         if self._closed or not isinstance(self.plotter, NativePlotter):
             return None
         self.render()
