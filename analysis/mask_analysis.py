@@ -18,7 +18,9 @@ def report(s, levels: int = 6) -> dict:
     u, phi = basis.basis_function(s, levels=levels)
     out = {
         "scheme": s.name, "params": s.params,
-        "mask": {"coeffs": mk.coeffs.tolist(), "offset": mk.offset},
+        "mask": {"coeffs": mk.coeffs.tolist(), "offset": mk.offset,
+                 "exact": None if mk.exact is None else [str(x) for x in mk.exact]},
+        "notes": list(getattr(s, "analysis_notes", [])),
         "one_plus_z_factors": m,
         "reproduction_degree": basis.reproduction_degree(s),
         "support": {"lo": mk.offset, "hi": mk.offset + len(mk.coeffs) - 1, "width": support_width(s)},

@@ -112,7 +112,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     if not is_global(s):
         check_matrix_size(len(s.symbol()) - 1, 0, s, "symbol coefficients", MAX_SYMBOL)
     m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
-    notes = []
+    notes = list(getattr(s, "analysis_notes", []))
     if is_global(s):
         notes.append(f"global scheme: its mask is infinite; r(z) truncated at {tol:g} ({len(r)} "
                      "coefficients), so the bounds are numerical estimates for the true scheme")

@@ -139,5 +139,8 @@ class Scheme:
         if hasattr(self, "factored_symbol"):
             raise ValueError(f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for "
                              "a truncation)")
+        if hasattr(self, "exact_response"):
+            c, offset = self.exact_response()
+            return Mask(np.array([float(x) for x in c]), int(offset), c)
         t = self.response() if hasattr(self, "response") else self.symbol()
         return Mask(np.real(t.coeffs).astype(float), int(t.offset))

@@ -4,6 +4,7 @@ circle-preserving kappa-schemes (S_kappa, Section 5)."""
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -114,9 +115,10 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         m, q, offset = self.exact_factored_coefficients()
         return m, Laurent([float(x) for x in q], offset)
 
-    def exact_factored_coefficients(self):
-        """(m, q, offset): t(z) = ((1+z)/2)^m z^offset sum_i q_i z^i with q exact Fractions."""
-        from .laurent import exact_convolve, exact_factor_one_plus_z, exact_power
+    def exact_symbol(self) -> tuple[list, int]:
+        """(c, offset): t(z) = z^offset sum_i c_i z^i with c exact Fractions (the smoothing mask's
+        exact coefficients through eq. 4)."""
+        from .laurent import exact_convolve, exact_power
         s = list(self.S.exact_mask)                          # powers 1-w .. w
         s2 = [0] * (2 * len(s) - 1)
         s2[::2] = s                                          # s(z^2): powers 2-2w .. 2w
@@ -126,8 +128,20 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         ref[-one_lo] += 1
         for i, x in enumerate(s2):
             ref[lo2 - one_lo + i] += x
-        c = exact_convolve(exact_power(s, self.k), ref)
+        c = [Fraction(x) for x in exact_convolve(exact_power(s, self.k), ref)]
         offset = self.k * (1 - self.S.w) + one_lo
+        nz = [i for i, x in enumerate(c) if x]
+        return c[nz[0]:nz[-1] + 1], offset + nz[0]
+
+    def exact_response(self) -> tuple[list, int]:
+        """(c, offset) of :meth:`response` in exact Fractions (the exact mask of one step)."""
+        c, offset = self.exact_symbol()
+        return c, offset - self.k
+
+    def exact_factored_coefficients(self):
+        """(m, q, offset): t(z) = ((1+z)/2)^m z^offset sum_i q_i z^i with q exact Fractions."""
+        from .laurent import exact_factor_one_plus_z
+        c, offset = self.exact_symbol()
         m, q = exact_factor_one_plus_z(c)
         return m, q, offset
 

@@ -6,6 +6,10 @@ scheme applied to the Kronecker delta, ``(T f)_i = sum_p a_(i - 2p) f_p``, with 
 a(z) = sum_i a_i z^i.  That is exactly ``scipy.signal.upfirdn(a, f, up=2)`` (whose output index n is
 i - offset) and, divided by sqrt 2, the reconstruction low-pass filter ``rec_lo`` of a PyWavelets filter
 bank (``pywt.upcoef("a", f, wavelet)``).
+
+Masks are numbers, not floats (:mod:`schemes.rational`, :mod:`schemes.sum_rules`): the coefficients are
+read as exact rationals, normalised exactly, and a mask that meets its sum rules only to rounding is
+analysed as the nearest mask that meets them exactly (``scheme.exact``, with a note saying so).
 """
 from __future__ import annotations
 
@@ -17,14 +21,29 @@ import numpy as np
 
 from .base import Scheme
 from .glr import PolyphaseClosed
-from .laurent import Laurent, exact_factor_one_plus_z
+from .laurent import Laurent
+from .rational import parse_coefficients, split_text
+from .sum_rules import SUM_RULE_TOL, ExactMask, analysed_mask
 
 
-class Mask(NamedTuple):
-    """The one-step mask: ``coeffs[j]`` is a_(offset + j).  ``upfirdn(coeffs, f, up=2)[n]`` is
-    (T f)_(n + offset); ``rec_lo`` = coeffs / sqrt 2 is PyWavelets' reconstruction low-pass filter."""
+class _MaskFields(NamedTuple):
     coeffs: np.ndarray
     offset: int
+
+
+class Mask(_MaskFields):
+    """The one-step mask: ``coeffs[j]`` is a_(offset + j).  ``upfirdn(coeffs, f, up=2)[n]`` is
+    (T f)_(n + offset); ``rec_lo`` = coeffs / sqrt 2 is PyWavelets' reconstruction low-pass filter.
+
+    ``exact`` is the same mask as a tuple of :class:`fractions.Fraction` when the scheme knows it
+    exactly (L, C, DD, any mask given to :func:`from_mask`), else None; ``arity`` is the scheme's
+    refinement factor (2: binary).  ``from_mask(s.mask())`` uses ``exact`` when it is there."""
+
+    def __new__(cls, coeffs, offset, exact=None, arity: int = 2):
+        self = super().__new__(cls, coeffs, offset)
+        self.exact = None if exact is None else tuple(Fraction(x) for x in exact)
+        self.arity = int(arity)
+        return self
 
     @property
     def rec_lo(self) -> np.ndarray:
@@ -36,51 +55,58 @@ class Mask(NamedTuple):
 MAX_COEFFS = 289
 
 
-def _parse(coeffs) -> np.ndarray:
+def _check_offset(offset) -> int:
+    if isinstance(offset, (bool, np.bool_)) or not isinstance(offset, (int, np.integer, float, Fraction)) \
+            or int(offset) != offset:
+        raise ValueError(f"the mask offset must be an integer, got {offset!r}")
+    return int(offset)
+
+
+def exact_mask(coeffs, offset=None, arity: int = 2, tol: float = SUM_RULE_TOL) -> ExactMask:
+    """The :class:`schemes.sum_rules.ExactMask` of a mask given as text, numbers or a :class:`Mask`
+    (whose ``exact`` coefficients, ``offset`` and ``arity`` are used when it has them): the
+    arity-generic representation (each of the ``arity`` phases sums to 1, m-adic sum rules)."""
+    if isinstance(coeffs, Mask):
+        offset = coeffs.offset if offset is None else offset
+        arity = coeffs.arity if arity == 2 else arity
+        coeffs = coeffs.exact if coeffs.exact is not None else coeffs.coeffs
+    offset = _check_offset(0 if offset is None else offset)
     if isinstance(coeffs, str):
-        parts = [p for p in coeffs.replace(";", ",").replace(" ", ",").split(",") if p]
-        try:
-            coeffs = [float(Fraction(p)) for p in parts]
-        except (ValueError, ZeroDivisionError):
-            raise ValueError(f"a mask is a list of numbers such as '1,4,6,4,1' or '-1/16,0,9/16,1,9/16,0,"
-                             f"-1/16'; cannot read {coeffs!r}") from None
-    try:
-        c = np.array(coeffs, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"a mask is a list of numbers, got {coeffs!r}") from None
-    if c.ndim != 1 or c.size < 2:
-        raise ValueError(f"a mask needs at least 2 coefficients in a flat list, got {c.size}")
-    if c.size > MAX_COEFFS:
-        raise ValueError(f"a mask of {c.size} coefficients is too long (at most {MAX_COEFFS})")
-    if not np.all(np.isfinite(c)):
-        raise ValueError("the mask must be finite numbers (it contains inf or nan)")
-    return c
+        size = len(split_text(coeffs))
+    else:
+        size = np.size(coeffs) if isinstance(coeffs, np.ndarray) else (len(coeffs) if hasattr(coeffs, "__len__") else 0)
+    if size > MAX_COEFFS:
+        raise ValueError(f"a mask of {size} coefficients is too long (at most {MAX_COEFFS})")
+    c, _ = parse_coefficients(coeffs)
+    if len(c) < 2:
+        raise ValueError(f"a mask needs at least 2 coefficients in a flat list, got {len(c)}")
+    return analysed_mask(c, offset, arity, tol)
 
 
 class MaskScheme(PolyphaseClosed, Scheme):
-    """A linear binary scheme given by its mask (closed polygons; see the module docstring)."""
+    """A linear binary scheme given by its mask (closed polygons; see the module docstring).  The mask
+    is kept exact (``exact``, a :class:`schemes.sum_rules.ExactMask`); refinement uses its floats."""
 
     dims = (1, 2, 3)
 
-    def __init__(self, coeffs, offset: int):
-        c = _parse(coeffs)
-        if int(offset) != offset:
-            raise ValueError(f"the mask offset must be an integer, got {offset!r}")
-        offset = int(offset)
-        powers = offset + np.arange(c.size)
-        even, odd = c[powers % 2 == 0].sum(), c[powers % 2 != 0].sum()
-        scale = np.abs(c).sum()
-        if abs(even - odd) > 1e-12 * scale or even == 0:
-            raise ValueError(
-                f"the mask has no factor (1+z): its even coefficients sum to {even:g} and its odd ones to "
-                f"{odd:g}; a convergent scheme needs equal sums (it must reproduce constants)")
-        c = c / even                                       # even and odd coefficients each sum to 1
-        t = Laurent(c, offset)
+    def __init__(self, coeffs, offset=None, arity: int = 2, tol: float = SUM_RULE_TOL):
+        em = coeffs if isinstance(coeffs, ExactMask) else exact_mask(coeffs, offset, arity, tol)
+        if em.arity != 2:
+            raise ValueError(f"masks of arity {em.arity} are read and checked, but refinement and "
+                             "analysis are implemented for binary masks (arity 2) only")
+        self.exact = em
+        t = Laurent(np.array(em.floats()), em.offset)
         super().__init__("mask", {"coeffs": [float(x) for x in t.coeffs], "offset": t.offset})
         self._t = t
         p = t.powers
         self._even = (t.coeffs[p % 2 == 0], int(p[p % 2 == 0][0]) // 2)
         self._odd = (t.coeffs[p % 2 != 0], (int(p[p % 2 != 0][0]) - 1) // 2)
+        self._factors = None
+
+    @property
+    def analysis_notes(self) -> list:
+        """Notes every analysis of this scheme repeats (the sum-rule projection, if one was made)."""
+        return [self.exact.note] if self.exact.note else []
 
     def min_points(self, closed: bool) -> int:
         return 3
@@ -91,16 +117,22 @@ class MaskScheme(PolyphaseClosed, Scheme):
     def symbol(self) -> Laurent:
         return Laurent(self._t.coeffs.copy(), self._t.offset)
 
+    def mask(self) -> Mask:
+        return Mask(self._t.coeffs.copy(), self._t.offset, self.exact.coeffs, self.exact.arity)
+
     def exact_factored_symbol(self):
-        """(m, r): a = ((1+z)/2)^m r, m maximal, factored in exact rational arithmetic (the floats' exact
-        values), r as a float Laurent."""
+        """(m, r): a = ((1+z)/2)^m r, m maximal, factored in exact rational arithmetic (of the exact
+        mask), r as a float Laurent."""
         m, q, offset = self.exact_factored_coefficients()
         return m, Laurent([float(x) for x in q], offset)
 
     def exact_factored_coefficients(self):
-        """(m, q, offset) with q exact Fractions (the floats' exact values)."""
-        m, q = exact_factor_one_plus_z([Fraction(float(x)) for x in self._t.coeffs])
-        return m, q, self._t.offset
+        """(m, q, offset): a = ((1+z)/2)^m z^offset sum_i q_i z^i, q exact Fractions."""
+        if self._factors is None:
+            m, q = self.exact.factored()
+            self._factors = (m, tuple(q))
+        m, q = self._factors
+        return m, list(q), self.exact.offset
 
     def _step_open(self, F, state):
         raise ValueError("a scheme given by its mask has no boundary rules: refine a closed polygon")
@@ -121,12 +153,13 @@ def lyndon_words(max_len: int) -> list[tuple[int, ...]]:
     return sorted(out, key=len)
 
 
-def first_difference_growth(t: Laurent, max_len: int = 6) -> float:
+def first_difference_growth(t: Laurent | None, max_len: int = 6, r: np.ndarray | None = None) -> float:
     """max over products P of length <= max_len of rho(P)^(1/|P|) for the two matrices of the scheme on
     first divided differences, r(z) = t(z) / ((1+z)/2): the limit is continuous only if this is < 2
     (Hölder exponent 1 - log2 JSR > 0; Daubechies-Lagarias, Rioul).  Only the Lyndon words are formed
     (23 of the 126 products for max_len 6): rotations and powers of a product add nothing."""
-    r = t.divide_half_one_plus_z(1e-12).coeffs.real
+    if r is None:
+        r = t.divide_half_one_plus_z(1e-12).coeffs.real
     N = max(r.size - 1, 1)
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     T = []
@@ -142,24 +175,40 @@ def first_difference_growth(t: Laurent, max_len: int = 6) -> float:
     return float(max(np.abs(np.linalg.eigvals(product(w))).max() ** (1.0 / len(w)) for w in lyndon_words(max_len)))
 
 
-@lru_cache(maxsize=64)
-def _growth(coeffs: tuple, offset: int) -> float:
-    """first_difference_growth of a (normalised) mask, remembered: the window builds the scheme of its
-    session on every update."""
-    return first_difference_growth(Laurent(np.array(coeffs), offset))
+def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int = 2,
+              tol: float = SUM_RULE_TOL) -> MaskScheme:
+    """The linear scheme with mask ``coeffs`` starting at power ``offset``: ``from_mask([1, 4, 6, 4, 1],
+    -2)`` is the cubic B-spline.
 
-
-def from_mask(coeffs, offset: int = 0, check_convergence: bool = True) -> MaskScheme:
-    """The linear binary scheme with mask ``coeffs`` starting at power ``offset``:
-    ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic B-spline (the mask is scaled so that its even and its
-    odd coefficients each sum to 1).  ValueError for non-finite input, a mask without the factor (1+z),
-    and (with ``check_convergence``) a scheme whose first differences do not contract (the spectral radius
-    of a product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
-    s = MaskScheme(coeffs, offset)
+    ``coeffs`` is text (``"-1/16, 0, 9/16, 1, 9/16, 0, -1/16"``), a sequence of numbers (integers of any
+    size, Fractions, Decimals, floats at their exact dyadic value) or a :class:`Mask` (``s.mask()``; its
+    exact coefficients and offset are used).  The mask is scaled exactly so that each of its ``arity``
+    phases sums to 1.  When it meets k sum rules only to the relative tolerance ``tol`` (floats), the
+    scheme is the nearest mask meeting them exactly (``s.exact.note`` says so); ``tol=0`` takes the
+    mask exactly as given.  ValueError for non-finite input, a mask without the factor (1+z), and (with
+    ``check_convergence``) a scheme whose first differences do not contract (the spectral radius of a
+    product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
+    s = MaskScheme(coeffs, offset, arity, tol)
     if check_convergence:
-        g = _growth(tuple(s.params["coeffs"]), s.params["offset"])
+        m, q, off = s.exact_factored_coefficients()
+        r = [float(x) for x in (q if m == 1 else _times_half_one_plus_z(q, m - 1))]
+        g = _growth_of_r(tuple(r))
         if g >= 2 * (1 - 1e-12):
             raise ValueError(f"the scheme of this mask does not converge to a continuous limit: a product of "
                              f"its first-difference matrices grows like {g:.4g}^n >= 2^n (Hölder exponent "
                              f"<= {1 - np.log2(g):.3g})")
     return s
+
+
+def _times_half_one_plus_z(q: list, times: int) -> list:
+    """q(z) ((1+z)/2)^times, exact."""
+    for _ in range(times):
+        q = [((q[i] if i < len(q) else 0) + (q[i - 1] if i else 0)) / 2 for i in range(len(q) + 1)]
+    return q
+
+
+@lru_cache(maxsize=64)
+def _growth_of_r(r: tuple) -> float:
+    """first_difference_growth from r(z) = t(z) / ((1+z)/2) (exact division, then floats), remembered:
+    the window builds the scheme of its session on every update."""
+    return first_difference_growth(None, r=np.array(r))
