@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,test,fast]'
+	$(PY) -m pip install -q -e '.[app,test,fast,exact]'
 	touch $(STAMP)
 
 venv: $(STAMP)

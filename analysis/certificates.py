@@ -12,7 +12,10 @@ With r(z) the factored symbol in exact Fractions and T_0, T_1 its difference mat
   lambda solves a square rational system on the LP's basis (exact).  Then the Minkowski norm of
   absconv{x_j} (a norm when the x_j span R^N) has ||T_e|| <= u, so JSR <= u.
 
-The Hölder interval is [m - log2 u, m - log2 l] (log2 outward-rounded).  It is labelled "verified in
+The Hölder interval is [m - log2 u, m - log2 l]: the logarithms enclosed by rationals (arb balls with
+python-flint, an exact series otherwise; no libm), each end rounded outward to a float.  The exact
+arithmetic runs on python-flint when it is installed (the ``exact`` extra), else on Fractions
+(:mod:`analysis.exact_engine`); both give the same certificate.  It is labelled "verified in
 exact arithmetic" only when both checks pass (otherwise the interval is the floating-point one).  The
 polytopes are very thin in some directions (singular values down to 1e-15 of the largest, along
 e_0 -+ e_N, where the tiny end coefficients of r act), so the LPs run in whitened coordinates computed in
@@ -26,10 +29,11 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from scipy.optimize import linprog
 
-from . import exact
+from . import exact, exact_engine
+from .exact_engine import float_above, float_below, log2_enclosure
 from .jsr import product_bounds
+from .polytope_exact import exact_polytope, polytope_upper_bound
 
 
 def exact_factored(s):
@@ -38,6 +42,8 @@ def exact_factored(s):
         m, q, _ = s.exact_factored_coefficients()
         return m, [Fraction(x) for x in q]
     raise ValueError(f"{s!r}: exact certificates need a scheme with a rational mask (L, C, DD, mask)")
+
+
 
 
 def exact_difference_matrices(r) -> list:
@@ -50,162 +56,18 @@ def exact_difference_matrices(r) -> list:
     return out
 
 
-def _solve_exact(A, b):
-    """Solve the square rational system A x = b (Gaussian elimination); None if singular."""
-    n = len(A)
-    M = [list(A[i]) + [b[i]] for i in range(n)]
-    for c in range(n):
-        p = next((i for i in range(c, n) if M[i][c] != 0), None)
-        if p is None:
-            return None
-        M[c], M[p] = M[p], M[c]
-        for i in range(n):
-            if i != c and M[i][c] != 0:
-                f = M[i][c] / M[c][c]
-                M[i] = [x - f * y for x, y in zip(M[i], M[c])]
-    return [M[i][n] / M[i][i] for i in range(n)]
-
-
-class _WhitenedLP:
-    """The polytope norm min sum |lambda| s.t. V lambda = y, solved in whitened coordinates: a linear map
-    G (float entries, applied in exact arithmetic) with G V well conditioned, refined so that even
-    directions in which the polytope is 1e-30 thin are resolved.  Exact vertices X (Fractions)."""
-
-    def __init__(self, X):
-        self.X = X
-        N = len(X[0])
-        G = [[Fraction(int(i == j)) for j in range(N)] for i in range(N)]
-        for _ in range(6):                 # each round gains up to ~1e15 in conditioning
-            GV = np.array([[float(sum(g * x for g, x in zip(row, col))) for col in X] for row in G])
-            U, sv, _ = np.linalg.svd(GV, full_matrices=False)
-            if sv[-1] <= 0 or sv[-1] > 1e-6 * sv[0]:
-                break
-            step = [[exact.fr(float(v)) for v in row] for row in (U / sv).T]
-            G = exact.matmul(step, G)
-        self.G = G
-        self.Wt = np.array([[float(sum(g * x for g, x in zip(row, col))) for col in X] for row in G])
-
-    def solve(self, y):
-        M = len(self.X)
-        b = np.array([float(sum(g * t for g, t in zip(row, y))) for row in self.G])
-        res = linprog(np.ones(2 * M), A_eq=np.hstack([self.Wt, -self.Wt]), b_eq=b, bounds=(0, None),
-                      method="highs")
-        return (res.x[:M] - res.x[M:], float(res.fun)) if res.status == 0 else (None, np.inf)
-
-
-def _basis_containing(V: np.ndarray, support: list) -> list | None:
-    """N linearly independent columns of V including ``support`` (greedy, float rank test)."""
-    N = V.shape[0]
-    chosen = []
-    for j in list(support) + [j for j in range(V.shape[1]) if j not in support]:
-        trial = chosen + [j]
-        if np.linalg.matrix_rank(V[:, trial], tol=1e-10 * np.abs(V).max()) == len(trial):
-            chosen = trial
-        if len(chosen) == N:
-            return chosen
-    return None
-
-
-def polytope_upper_bound(Te, V: np.ndarray, u: Fraction) -> tuple[bool, str]:
-    """Exact check that the absolute convex hull of the columns of V (rounded to rationals) is mapped
-    into itself by every T_e / u (see the module docstring)."""
-    if isinstance(V, np.ndarray):
-        X = [[exact.fr(float(V[i, j])) for i in range(V.shape[0])] for j in range(V.shape[1])]
-    else:
-        X = [list(x) for x in V]                                                # exact vertices
-    Vf = np.array([[float(x) for x in col] for col in X]).T
-    N, M = Vf.shape
-    if M < N or np.linalg.matrix_rank(Vf, tol=0) < N:
-        return False, f"the polytope spans fewer than {N} dimensions"
-    lp = _WhitenedLP(X)
-    for e, T in enumerate(Te):
-        for j, x in enumerate(X):
-            y = [sum(T[i][l] * x[l] for l in range(N)) / u for i in range(N)]
-            lam, _ = lp.solve(y)
-            if lam is None:
-                return False, f"LP failed for vertex {j}, T_{e}"
-            support = [i for i in np.argsort(-np.abs(lam)) if abs(lam[i]) > 1e-13][:N]
-            B = _basis_containing(lp.Wt, support)
-            if B is None:
-                return False, "no basis"
-            sol = _solve_exact([[X[b][i] for b in B] for i in range(N)], y)
-            if sol is None or sum(abs(t) for t in sol) > 1:
-                return False, f"T_{e} x_{j} / u is not inside the polytope in exact arithmetic"
-    return True, f"{M} vertices in dimension {N}"
-
-
-BITS = 256      # vertices are kept as dyadic rationals with this many fractional bits (error 1e-77)
-
-
-def _dyadic(x: Fraction, bits: int = BITS) -> Fraction:
-    """x rounded to a multiple of 2^-bits: any rational vertex is valid, and short ones keep the exact
-    arithmetic fast; 2^-256 is far below the polytopes' thinnest direction (~1e-30)."""
-    return Fraction(round(x * (1 << bits)), 1 << bits)
-
-
-def _exact_eigenvector(P, Pf: np.ndarray):
-    """The leading eigenvector of the rational matrix P: the float one, improved by three steps of inverse
-    iteration in exact arithmetic (the polytopes are extremely thin in some directions, so the seed must
-    be accurate far beyond double precision), scaled to max |x| = 1."""
-    w, X = np.linalg.eig(Pf)
-    i = int(np.argmax(np.abs(w)))
-    mu = exact.fr(float(w[i].real))
-    v0 = [exact.fr(float(x)) for x in np.real(X[:, i])]
-    n = len(P)
-    A = [[P[r][c] - (mu if r == c else 0) for c in range(n)] for r in range(n)]
-    v = v0
-    for _ in range(3):             # each step multiplies the error by |rho - mu| / |lambda_2 - mu| ~ 1e-16
-        v = _solve_exact(A, v) or v
-        scale = max(v, key=abs)
-        v = [_dyadic(x / scale) for x in v]
-    return v
-
-
-def exact_polytope(Te, words, mu: Fraction, max_vertices: int = 150, tol: float = 1e-10):
-    """Vertices (exact Fractions) of the invariant polytope of {T_e / mu}: seeded with the exact leading
-    eigenvectors of the products in ``words`` and their cyclic images, grown by the images that a float LP
-    finds outside (Guglielmi-Protasov, as analysis.jsr.invariant_polytope, but with exact vertices so
-    that thin directions carry no rounding).  None if it does not close within max_vertices."""
-    N = len(Te[0])
-    seeds = []
-    for word in words:
-        P = [[Fraction(int(r == c)) for c in range(N)] for r in range(N)]
-        for e in word:
-            P = exact.matmul(Te[e], P)
-        x = _exact_eigenvector(P, np.array(P, dtype=float))
-        seeds.append(x)
-        for e in word[:-1]:
-            x = [_dyadic(sum(Te[e][i][l] * x[l] for l in range(N)) / mu) for i in range(N)]
-            seeds.append(x)
-    verts = list(seeds)
-    frontier = list(seeds)
-    lp = None
-    while frontier:
-        new = []
-        for x in frontier:
-            for T in Te:
-                y = [sum(T[i][l] * x[l] for l in range(N)) / mu for i in range(N)]
-                if len(verts) >= N and lp is None:
-                    lp = _WhitenedLP(verts)
-                if lp is None or lp.solve(y)[1] > 1 + tol:
-                    lp = None                                   # rebuilt with the new vertex
-                    y = [_dyadic(t) for t in y]
-                    verts.append(y)
-                    new.append(y)
-                    if len(verts) > max_vertices:
-                        return None
-        frontier = new
-    return verts
-
-
-def spectral_lower_bound(T0, rho: float, rel: float = 1e-12) -> Fraction | None:
+def spectral_lower_bound(E, T0, rho: float, rel: float = 1e-12) -> Fraction | None:
     """A rational l <= rho(T0): a sign change of det(x I - T0) on [l, h] around the float value."""
-    p = exact.charpoly(T0)
+    p = E.charpoly(T0)
     for r in (rel, rel * 100, rel * 1e4):
         lo, hi = exact.fr(rho * (1 - r)), exact.fr(rho * (1 + r))
         if exact.root_below(p, lo, hi):
             return lo
     return None
+
+
+VERIFIED = "verified in exact arithmetic"
+NOT_VERIFIED = "floating point (not verified)"
 
 
 @dataclass
@@ -215,6 +77,7 @@ class Certificate:
     verified: bool
     m: int
     note: str
+    engine: str = ""
 
     @property
     def width(self) -> float:
@@ -222,43 +85,61 @@ class Certificate:
 
     @property
     def label(self) -> str:
-        return "verified in exact arithmetic" if self.verified else "floating point (not verified)"
+        return VERIFIED if self.verified else NOT_VERIFIED
 
     def as_dict(self) -> dict:
         return {"lower": self.lower, "upper": self.upper, "width": self.width, "verified": self.verified,
-                "certificate": self.label, "m": self.m, "note": self.note}
+                "certificate": self.label, "m": self.m, "note": self.note, "engine": self.engine}
 
 
-def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20) -> Certificate:
-    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring)."""
+def holder_bounds(m: int, rho_lo, rho_hi, use_arb: bool) -> tuple[float, float]:
+    """Floats lower <= m - log2(rho_hi) and upper >= m - log2(rho_lo) for rationals rho_lo <= rho_hi:
+    the logarithms enclosed by rationals (:func:`analysis.exact_engine.log2_enclosure`), the
+    subtraction exact, each end rounded outward to a float."""
+    lo_enc = log2_enclosure(rho_hi, use_arb=use_arb)
+    hi_enc = log2_enclosure(rho_lo, use_arb=use_arb)
+    return float_below(m - lo_enc[1]), float_above(m - hi_enc[0])
+
+
+def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20, engine: str | None = None) -> Certificate:
+    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring).
+    ``engine``: 'flint' (python-flint, the ``exact`` extra) or 'fractions'; default the fastest
+    installed; both give the same certificate."""
+    E = exact_engine.engine(engine)
     m, r = exact_factored(s)
-    Te = exact_difference_matrices(r)
-    Tf = [np.array([[float(x) for x in row] for row in T]) for T in Te]
-    if len(r) <= 2:
-        val = m - math.log2(abs(float(r[0]))) if len(r) == 1 else None
-        if val is not None:
-            return Certificate(val, val, True, m, "r is a constant")
+    note0 = "; ".join(getattr(s, "analysis_notes", []))
+
+    def cert(lo, hi, ok, note):
+        return Certificate(lo, hi, ok, m, "; ".join(x for x in (note, note0) if x), E.name)
+    if len(r) == 1:
+        lo, hi = holder_bounds(m, abs(r[0]), abs(r[0]), E.name == "flint")
+        return cert(lo, hi, True, "r is a constant")
+    Tq = exact_difference_matrices(r)
+    Tf = [np.array([[float(x) for x in row] for row in T]) for T in Tq]
     pb = product_bounds(Tf, max_len=6)
     if pb.word != (0,):
-        return Certificate(m - math.log2(pb.rho_high), m - math.log2(pb.rho_low), False, m,
-                           f"the best product is {pb.word}, not T_0: no exact certificate here")
+        return cert(m - math.log2(pb.rho_high), m - math.log2(pb.rho_low), False,
+                    f"the best product is {pb.word}, not T_0: no exact certificate here")
     rho = pb.rho_low
     if len(Tf[0]) > max_dimension:
-        return Certificate(m - math.log2(pb.rho_high), m - math.log2(rho), False, m,
-                           f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted")
-    lo = spectral_lower_bound(Te[0], rho)
+        return cert(m - math.log2(pb.rho_high), m - math.log2(rho), False,
+                    f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted")
+    Te = [E.matrix(T) for T in Tq]
+    lo = spectral_lower_bound(E, Te[0], rho)
     words = pb.ties or [pb.word]
     ok, note, u = False, "", None
-    verts = exact_polytope(Te, words, exact.fr(rho))
+    verts = exact_polytope(E, Te, words, exact.fr(rho))
     if verts is None:
         note = "no invariant polytope with exact vertices within 150 vertices"
     else:
         for d in deltas:
             u = exact.fr(rho * (1 + d))
-            ok, note = polytope_upper_bound(Te, verts, u)
+            ok, note = polytope_upper_bound(E, Te, verts, u)
             if ok:
                 break
-    upper_rho = u if ok else None
-    hi = m - exact.log2_bounds(lo)[0] if lo is not None else m - math.log2(rho)
-    low = m - exact.log2_bounds(upper_rho)[1] if upper_rho is not None else m - math.log2(rho)
-    return Certificate(low, hi, bool(ok and lo is not None), m, note)
+    if ok and lo is not None:
+        low, high = holder_bounds(m, lo, u, E.name == "flint")
+        return cert(low, high, True, note)
+    high = m - math.log2(rho) if lo is None else holder_bounds(m, lo, lo, E.name == "flint")[1]
+    low = m - math.log2(rho) if not ok else holder_bounds(m, u, u, E.name == "flint")[0]
+    return cert(low, high, False, note)

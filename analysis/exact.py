@@ -4,7 +4,7 @@
   an interval: adaptive Taylor models at dyadic centres, P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j;
 - positive definiteness of a rational symmetric matrix (exact LDL^T: every pivot positive);
 - the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a rational lower bound on a real eigenvalue;
-- outward-rounded float bounds on log2 of a positive rational.
+- proved float bounds on log2 of a positive rational (no libm).
 """
 from __future__ import annotations
 
@@ -165,13 +165,14 @@ def root_below(poly, lo: Fraction, hi: Fraction) -> bool:
 
 # rounding ------------------------------------------------------------------------------------------------
 
-def log2_bounds(x, ulps: int = 4) -> tuple[float, float]:
-    """Floats lo <= log2(x) <= hi for a positive rational x: math.log2 of the nearest float, widened
-    outward by ``ulps`` units in the last place (float conversion and libm rounding, each < 1 ulp)."""
-    x = fr(x)
-    if x <= 0:
-        raise ValueError("log2_bounds needs a positive number")
-    lo = hi = math.log2(float(x))
+def log2_bounds(x, ulps: int = 0) -> tuple[float, float]:
+    """Floats lo <= log2(x) <= hi for a positive rational x, proved: the logarithm enclosed by two
+    rationals (arb with python-flint, an exact series otherwise: :func:`analysis.exact_engine.log2_enclosure`,
+    no libm), each rounded outward to a float.  ``ulps`` widens each end by that many more units in the
+    last place."""
+    from .exact_engine import float_above, float_below, log2_enclosure
+    lo, hi = log2_enclosure(fr(x) if not isinstance(x, int) else Fraction(x))
+    lo, hi = float_below(lo), float_above(hi)
     for _ in range(ulps):
         lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
     return lo, hi
