@@ -101,7 +101,8 @@ def holder_bounds(m: int, rho_lo, rho_hi, use_arb: bool) -> tuple[float, float]:
     return float_below(m - lo_enc[1]), float_above(m - hi_enc[0])
 
 
-def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20, engine: str | None = None) -> Certificate:
+def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int = 20, engine: str | None = None,
+            max_vertices: int = 150) -> Certificate:
     """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring).
     ``engine``: 'flint' (python-flint, the ``exact`` extra) or 'fractions'; default the fastest
     installed; both give the same certificate."""
@@ -128,9 +129,9 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20, engine: st
     lo = spectral_lower_bound(E, Te[0], rho)
     words = pb.ties or [pb.word]
     ok, note, u = False, "", None
-    verts = exact_polytope(E, Te, words, exact.fr(rho))
+    verts = exact_polytope(E, Te, words, exact.fr(rho), max_vertices=max_vertices)
     if verts is None:
-        note = "no invariant polytope with exact vertices within 150 vertices"
+        note = f"no invariant polytope with exact vertices within {max_vertices} vertices"
     else:
         for d in deltas:
             u = exact.fr(rho * (1 + d))

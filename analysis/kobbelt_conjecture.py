@@ -65,7 +65,7 @@ def truncated_mask_exponent(k: int, tol: float = 1e-8) -> dict:
     from subdivstudio import schemes
     from .regularity import holder
     h = holder(schemes.make("variational", order=k), max_len=6, rioul_L=10, tol=tol)
-    return {"polytope_lower": h.lower, "polytope_upper": h.upper, "polytope_exact": h.exact}
+    return {"polytope_lower": h.lower, "polytope_upper": h.upper, "polytope_certified": h.certified}
 
 
 def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, crosscheck_max: int = 0,

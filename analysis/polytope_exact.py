@@ -60,16 +60,35 @@ class WhitenedLP:
 
 
 def basis_containing(V: np.ndarray, support: list) -> list | None:
-    """N linearly independent columns of V including ``support`` (greedy, float rank test)."""
+    """N linearly independent columns of V: the ``support`` columns (largest weight first) that are
+    independent, completed by the columns farthest from the span chosen so far (pivoted Gram-Schmidt on
+    the whitened vertices), so that the square exact system is well conditioned."""
     N = V.shape[0]
-    chosen = []
-    for j in list(support) + [j for j in range(V.shape[1]) if j not in support]:
-        trial = chosen + [j]
-        if np.linalg.matrix_rank(V[:, trial], tol=1e-10 * np.abs(V).max()) == len(trial):
-            chosen = trial
+    chosen, Q = [], np.zeros((N, 0))
+    norms = np.linalg.norm(V, axis=0)
+
+    def residual(j):
+        v = V[:, j] - Q @ (Q.T @ V[:, j])
+        return v - Q @ (Q.T @ v)                   # twice: orthogonal to working precision
+
+    for j in support:
+        r = residual(j)
+        if np.linalg.norm(r) > 1e-9 * norms[j]:
+            chosen.append(j)
+            Q = np.column_stack([Q, r / np.linalg.norm(r)])
         if len(chosen) == N:
             return chosen
-    return None
+    while len(chosen) < N:
+        R = V - Q @ (Q.T @ V)
+        size = np.linalg.norm(R, axis=0)
+        size[chosen] = -1.0
+        j = int(np.argmax(size))
+        if size[j] <= 1e-12 * norms.max():
+            return None
+        r = residual(j)
+        chosen.append(j)
+        Q = np.column_stack([Q, r / np.linalg.norm(r)])
+    return chosen
 
 
 def polytope_upper_bound(E, Te, X, u) -> tuple[bool, str]:

@@ -22,23 +22,40 @@ from .linear import factored_symbol, is_global, require_linear
 from .progress import check
 
 
+#: the words for a Hölder interval's standing, the same in the CLI, JSON, the studio and the docs
+VERIFIED = "verified in exact arithmetic"
+CERTIFIED = "certified numerically (LP tolerance 1e-10)"
+BOUNDS = "bounds (not certified)"
+
+
 @dataclass
 class Holder:
     lower: float
     upper: float
     m: int
     method: str
-    exact: bool
+    certified: bool          # lower = upper: the float invariant polytope closed (LP tolerance 1e-10)
     one_step: float
     rioul: float
     rioul_L: int
     theorem7: float | None = None
     smp: tuple = ()
     notes: list = field(default_factory=list)
+    verified: bool = False   # proved in exact arithmetic (r(z) an exact constant); see analysis.certificates
 
     @property
     def width(self) -> float:
         return self.upper - self.lower
+
+    @property
+    def exact(self) -> bool:
+        """The same as ``certified`` (the older name; the interval is exact only when ``verified``)."""
+        return self.certified
+
+    @property
+    def label(self) -> str:
+        """:data:`VERIFIED`, :data:`CERTIFIED` or :data:`BOUNDS`."""
+        return VERIFIED if self.verified else CERTIFIED if self.certified else BOUNDS
 
     @property
     def continuity(self) -> int:
@@ -47,7 +64,8 @@ class Holder:
 
     def as_dict(self) -> dict:
         return {"lower": self.lower, "upper": self.upper, "m": self.m, "method": self.method,
-                "exact": self.exact, "one_step": self.one_step, "rioul": self.rioul,
+                "certified": self.certified, "verified": self.verified, "certificate": self.label,
+                "one_step": self.one_step, "rioul": self.rioul,
                 "rioul_L": self.rioul_L, "theorem7": self.theorem7, "smp": list(self.smp),
                 "continuity": self.continuity, "notes": list(self.notes)}
 
@@ -121,7 +139,9 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     riou = m - log2(iterated_norm(r, rioul_L, cancel)) / rioul_L
     if len(r) == 1:
         val = m - log2(abs(r.coeffs[0]))
-        return Holder(val, val, m, "exact: r(z) is a constant", True, one, val, rioul_L, t7, (), notes)
+        exact_r = not is_global(s) and hasattr(s, "exact_factored_coefficients")
+        return Holder(val, val, m, f"{VERIFIED if exact_r else 'closed form'}: r(z) is a constant", True, one,
+                      val, rioul_L, t7, (), notes, verified=exact_r)
     check_matrix_size(len(r) - 1, max_len, s)
     T = difference_matrices(r)
     pb = product_bounds(T, max_len=max_len, progress=progress, cancel=cancel)
@@ -135,7 +155,7 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
         if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
             lower = upper
             exact = True
-            method = (f"exact: invariant polytope ({pr.vertices} vertices) proves the product "
+            method = (f"certified numerically: invariant polytope ({pr.vertices} vertices) shows the product "
                       f"{''.join(map(str, pb.word))} spectrum-maximizing (LP tolerance 1e-10, span tolerance 1e-9)")
         elif np.isfinite(pr.norm_bound):
             lower = max(lower, m - log2(pr.norm_bound))

@@ -33,7 +33,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _scheme_args(p):
-    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational or implicit")
+    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational, implicit or mask")
+    p.add_argument("--mask", help="mask: its coefficients a_offset.., e.g. 1,4,6,4,1 (read exactly)")
+    p.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
@@ -41,6 +43,10 @@ def _scheme_args(p):
 
 
 def _params(a, k=None):
+    if a.scheme == "mask":
+        if not getattr(a, "mask", None):
+            raise ValueError("--scheme mask needs --mask, e.g. `--scheme mask --mask 1,4,6,4,1 --offset -2`")
+        return {"coeffs": a.mask.strip(), "offset": a.offset}
     params = {}
     if a.scheme in ("L", "C", "DD", "kappa"):
         params["k"] = a.k if k is None else k
@@ -80,19 +86,8 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix "
                     "(csv for -)")
 
-    an = sub.add_parser("analyze", help="analyses for scripts")
-    an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1", "mask",
-                                     "estimate", "certify"])
-    an.add_argument("--scheme", default="C")
-    an.add_argument("--k", type=int, nargs="+", default=[0])
-    an.add_argument("--n", type=int)
-    an.add_argument("--order", type=int)
-    an.add_argument("--window", type=int)
-    an.add_argument("--beta", type=float, nargs="+")
-    an.add_argument("--polygon", type=int, default=8, help="shrinkage: number of points of the n-gon")
-    an.add_argument("--json", action="store_true")
-    from .cli_analyze import add_arguments
-    add_arguments(an)
+    from .cli_analyze import add_analyze_parser
+    add_analyze_parser(sub, _Parser)
     return p
 
 
@@ -279,7 +274,8 @@ def _os_message(exc: OSError) -> str:
 
 
 def main(argv=None) -> int:
-    a = build_parser().parse_args(argv)
+    from .cli_analyze import protect_number_lists
+    a = build_parser().parse_args(protect_number_lists(argv))
     setup_logging(a.verbose)
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     t0 = time.perf_counter()

@@ -9,6 +9,7 @@ import csv
 import io
 import json
 import math
+import re
 import signal
 import sys
 import threading
@@ -17,9 +18,85 @@ from fractions import Fraction
 
 HANDLED = ("kobbelt-table1", "mask", "estimate", "certify")
 
+#: every attribute an analysis reads, with its default (each subparser adds only its own options)
+DEFAULTS = {"scheme": "C", "k": [0], "n": None, "order": None, "window": None, "beta": None, "polygon": 8,
+            "json": False, "coeffs": None, "offset": 0, "sum_rule_tol": None, "k_max": 11, "crosscheck": 0,
+            "no_verify": False, "csv": False, "levels": None, "engine": None}
+
+ANALYSES = {
+    "holder": "Hölder regularity interval of a linear scheme (invariant polytope, LP tolerance 1e-10)",
+    "support": "support width and effective supports sigma(tau)",
+    "shrinkage": "|lambda1| of one smoothing stage on a closed n-gon",
+    "table1": "the generalized LR paper's Table 1 (C-schemes)",
+    "kobbelt-table1": "Kobbelt's Table 1: E_k exponents verified in exact arithmetic, cycle bounds, verdicts",
+    "mask": "every analysis of any linear binary scheme given by its mask",
+    "estimate": "numerical regularity estimate of any scheme, kappa included",
+    "certify": "Hölder interval verified in exact arithmetic (python-flint or Fractions)",
+}
+
+_NUMBER_START = re.compile(r"-[0-9.]")
+
+
+def protect_number_lists(argv):
+    """Arguments that start with a minus sign and a digit (``-1,0,9,16,9,0,-1``, ``-1/16``, ``-3``) reach
+    argparse as values, not options: a leading space (every number reader strips it).  A ``--`` right
+    before such a list is dropped, so that options after it still count."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    out = []
+    for i, t in enumerate(argv):
+        if t == "--" and i + 1 < len(argv) and _NUMBER_START.match(argv[i + 1]):
+            continue
+        out.append(" " + t if _NUMBER_START.match(t) else t)
+    return out
+
+
+def _scheme_options(p, many_k: bool = True):
+    p.add_argument("--scheme", default="C", help="L, C, DD, kappa, variational or implicit (default C)")
+    p.add_argument("--k", type=int, nargs="+" if many_k else None, default=[0],
+                   help="smoothing stages (L, C, DD, kappa); several give one row each")
+    p.add_argument("--n", type=int, help="DD: the 2n-point rule")
+    p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
+    p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
+    p.add_argument("--beta", type=float, nargs="+", help="implicit: beta_-k .. beta_k")
+
+
+def add_analyze_parser(sub, parser_class):
+    """``subdiv analyze WHAT``: one subparser per analysis, each with its own options and help."""
+    an = sub.add_parser("analyze", help="analyses for scripts (subdiv analyze WHAT --help)")
+    what = an.add_subparsers(dest="what", required=True, parser_class=parser_class, metavar="WHAT")
+    for name, help_text in ANALYSES.items():
+        p = what.add_parser(name, help=help_text, description=help_text)
+        if name in ("holder", "support", "shrinkage", "estimate", "certify"):
+            _scheme_options(p)
+        if name == "shrinkage":
+            p.add_argument("--polygon", type=int, default=8, help="number of points of the n-gon")
+        if name == "mask":
+            p.add_argument("coeffs", nargs="?", help="coefficients a_offset.., e.g. 1,4,6,4,1 or "
+                           "-1,0,9,16,9,0,-1 (integers, decimals, fractions p/q; read exactly)")
+            p.add_argument("--offset", type=int, default=0, help="power of the first coefficient")
+            p.add_argument("--sum-rule-tol", type=float, default=None, metavar="TOL",
+                           help="sum rules met to this relative tolerance count (default 1e-10; 0: exactly "
+                                "as given)")
+        if name == "kobbelt-table1":
+            p.add_argument("--k-max", type=int, default=11, help="last order k (default 11)")
+            p.add_argument("--crosscheck", type=int, default=0, metavar="K",
+                           help="also the invariant polytope of the truncated mask for k <= K")
+            p.add_argument("--no-verify", action="store_true", help="skip the exact-arithmetic proof")
+            p.add_argument("--csv", action="store_true", help="CSV on stdout")
+        if name == "estimate":
+            p.add_argument("--levels", type=int, default=None, help="finest level (default 11)")
+        if name == "certify":
+            p.add_argument("--engine", choices=["flint", "fractions"], default=None,
+                           help="exact arithmetic: python-flint (the 'exact' extra) or Fractions "
+                                "(default: the fastest installed)")
+        p.add_argument("--json", action="store_true", help="JSON on stdout")
+        given = {a.dest for a in p._actions}
+        p.set_defaults(**{k: v for k, v in DEFAULTS.items() if k not in given})
+    return an
+
 
 def add_arguments(an) -> None:
-    """Options of the subcommands above, added to the ``analyze`` parser."""
+    """Kept for callers that build their own ``analyze`` parser: the options of the subcommands above."""
     an.add_argument("coeffs", nargs="?", help="mask: coefficients a_offset.., e.g. 1,4,6,4,1")
     an.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     an.add_argument("--k-max", type=int, default=11, help="kobbelt-table1: last order k (default 11)")
@@ -96,7 +173,8 @@ def mask_report(a) -> int:
     from subdivstudio.analysis import mask_analysis
     if not a.coeffs:
         raise ValueError("analyze mask needs the coefficients, e.g. `subdiv analyze mask 1,4,6,4,1 --offset -2`")
-    s = schemes.from_mask(a.coeffs, a.offset)
+    tol = {} if getattr(a, "sum_rule_tol", None) is None else {"tol": a.sum_rule_tol}
+    s = schemes.from_mask(a.coeffs.strip(), a.offset, **tol)
     rep = mask_analysis.report(s)
     if a.json:
         print(dumps(rep))
@@ -165,7 +243,8 @@ def certify_report(a, params) -> int:
     for k in a.k:
         s = schemes.make(a.scheme, **params(a, k))
         with _alarm(f"certify of {s!r}"):
-            rows.append({"scheme": s.name, "params": s.params, **certificates.certify(s).as_dict()})
+            rows.append({"scheme": s.name, "params": s.params,
+                         **certificates.certify(s, engine=getattr(a, "engine", None)).as_dict()})
     if a.json:
         print(dumps(rows))
     else:

@@ -281,7 +281,7 @@ def _write_table(out, name, rows, columns):
 
 def glr_table1(out):
     rows = tables.glr_table1()
-    cols = ["k", "support", "theorem7", "paper_lower", "paper_upper", "lower", "upper", "exact",
+    cols = ["k", "support", "theorem7", "paper_lower", "paper_upper", "lower", "upper", "certified",
             "continuity", "paper_continuity"]
     return _write_table(out, "glr-table1", rows, cols)
 

@@ -79,5 +79,5 @@ def kobbelt_line(k: int, verify: bool = True) -> str:
         why = f"exponent {r['exponent']:.4f} (≥ {r['lower']:.4f}) > {target}"
     else:
         why = f"exponent in [{r['lower']:.4f}, {r['upper']:.4f}]"
-    cert = "exact-arithmetic certificate" if r["verified"] else "float bounds"
+    cert = r["certificate"]
     return f"Kobbelt conjectured C^{target} for E_{k}: {why}: {r['verdict']} ({cert})"

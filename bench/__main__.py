@@ -50,7 +50,7 @@ def regularity():
         s = schemes.make("C", k=k)
         t = median_time(lambda: reg.holder(s), repeat=3)
         h = reg.holder(s)
-        print(f"holder(C, k={k}): {t:.3f} s, [{h.lower:.4f}, {h.upper:.4f}] exact={h.exact}")
+        print(f"holder(C, k={k}): {t:.3f} s, [{h.lower:.4f}, {h.upper:.4f}] {h.label}")
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ def test_against_the_invariant_polytope_of_the_truncated_mask(table, k):
     """Two independent routes: exact-arithmetic transfer operator vs polytope on the truncated mask."""
     poly = kc.truncated_mask_exponent(k)
     r = table[k - 2]
-    assert poly["polytope_exact"]
+    assert poly["polytope_certified"]
     assert abs(poly["polytope_lower"] - r["exponent"]) < 1e-8
 
 

@@ -36,7 +36,7 @@ def test_analyze_holder_json():
     r = subdiv("analyze", "holder", "--scheme", "C", "--k", 0, 1, 2, "--json")
     rows = json.loads(r.stdout)
     assert [round(x["upper"], 3) for x in rows] == [2.0, 2.625, 3.239]
-    assert all(x["exact"] for x in rows)
+    assert all(x["certified"] for x in rows)
 
 
 @pytest.mark.parametrize("args,match", [

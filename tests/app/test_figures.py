@@ -42,7 +42,7 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert [round(float(r["upper"]), 3) for r in rows] == [2, 2.625, 3.239, 3.844, 4.441]
     assert [float(r["theorem7"]) for r in rows] == [2, 2.541, 3.046, 3.524, 3.983]
     assert all(float(r["lower"]) >= float(r["paper_lower"]) for r in rows)
-    assert all(r["exact"] == "True" for r in rows)
+    assert all(r["certified"] == "True" for r in rows)
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
     assert [int(r["k"]) for r in kob] == list(range(2, 12))

@@ -166,7 +166,7 @@ def test_refine_files_stdin_stdout_and_the_umask(app_env, user_dir):
 
 def test_analyze_holder_strict_json(app_env, user_dir):
     row, = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 1, "--json", cwd=user_dir).stdout)
-    assert round(row["lower"], 4) == round(row["upper"], 4) == 2.6251 and row["exact"] is True
+    assert round(row["lower"], 4) == round(row["upper"], 4) == 2.6251 and row["certified"] is True
     # python -m puts the folder (with the user's analysis.py) first on sys.path: ours must not care
     r = subprocess.run([str(app_env.python), "-m", "subdivstudio", "analyze", "support", "--scheme", "variational",
                         "--order", "3", "--json"], cwd=user_dir, env=app_env.environ(), capture_output=True, text=True,
