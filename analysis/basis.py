@@ -2,6 +2,7 @@
 effective support sigma(tau) (Figure 4) and polynomial / circle reproduction."""
 from __future__ import annotations
 
+from fractions import Fraction
 from math import prod
 
 import numpy as np
@@ -11,7 +12,8 @@ from .linear import is_global, limit_shift, require_linear, support_width
 
 def basis_function(s, levels: int = 10):
     """(u, phi): the scheme applied ``levels`` times to the Kronecker delta, on its abscissae, centred so
-    that the delta's control point sits at u = 0 (the abscissae account for the 1/4 shift of odd k)."""
+    that the delta's control point sits at u = 0 (the abscissae account for the 1/4 shift of odd k); the
+    samples of the closed polygon are unwrapped around the centre of the support."""
     require_linear(s, "a basis function")
     width = support_width(s)
     n = 64 if is_global(s) else int(width) + 6
@@ -21,13 +23,21 @@ def basis_function(s, levels: int = 10):
     phi = s.subdivide(delta, levels=levels, closed=True)[:, 0]
     h = 2.0 ** -levels
     u = np.arange(len(phi)) * h + limit_shift(s) * (1 - h) - c
-    u = (u + n / 2) % n - n / 2
+    if is_global(s):
+        cu = 0.0
+    else:                      # wrap around the support's centre (a mask may start at any index)
+        w = np.abs(phi) @ np.exp(2j * np.pi * u / n)
+        cu = np.round(2 * np.angle(w) * n / (2 * np.pi)) / 2
+    u = (u - cu + n / 2) % n - n / 2 + cu
     order = np.argsort(u)
     return u[order], phi[order]
 
 
 def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
-    """sigma(tau): the least width with |phi(u)| <= tau for all |u| > sigma/2 (Section 3.2).
+    """sigma(tau): the least width of an interval centred on the basis function's support with
+    |phi(u)| <= tau outside it (Section 3.2), measured from the basis function itself, so that it does not
+    depend on where the mask's indices start (Chaikin: 2.91 at tau = 0.01 as L k = 1 or as any shifted
+    mask 1, 3, 3, 1).
 
     sigma(0) is the support width; for tau > 0 the crossing is interpolated linearly between samples."""
     tau = float(tau)
@@ -40,6 +50,8 @@ def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
     above = np.flatnonzero(a > tau)
     if above.size == 0:
         return 0.0
+    nz = np.flatnonzero(a)
+    centre = 0.5 * (u[nz[0]] + u[nz[-1]]) if not is_global(s) else 0.0
     reach = 0.0
     for i, step in ((above[-1], 1), (above[0], -1)):       # outermost samples above tau, both sides
         j = i + step
@@ -48,8 +60,18 @@ def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
             x = u[i] + f * (u[j] - u[i])
         else:
             x = u[i]
-        reach = max(reach, abs(x))
+        reach = max(reach, abs(x - centre))
     return 2.0 * reach
+
+
+def exact_symbol(s):
+    """(coefficients as Fractions, offset) of the scheme's symbol when it is known exactly, else None."""
+    if hasattr(s, "exact_symbol"):
+        return s.exact_symbol()
+    exact = getattr(s, "exact", None)
+    if exact is not None and hasattr(exact, "coeffs"):
+        return list(exact.coeffs), exact.offset
+    return None
 
 
 def _derivative_at_one(t, j: int) -> float:
@@ -60,13 +82,32 @@ def _derivative_at_one(t, j: int) -> float:
     return float(np.real(np.sum(t.coeffs * fall)))
 
 
+def _exact_derivative_at_one(c: list, offset: int, j: int) -> Fraction:
+    total = Fraction(0)
+    for i, x in enumerate(c):
+        if x:
+            total += x * prod(offset + i - l for l in range(j))
+    return total
+
+
 def reproduction_degree(s, tol: float = 1e-9) -> int:
     """Largest d such that the scheme reproduces all polynomials of degree <= d, from its symbol
     (Dyn, Hormann, Sabin, Shen 2008): t has the factor (1+z)^(d+1) and t^(j)(1) = 2 prod_{l<j}(tau - l)
-    for j <= d, with tau = t'(1)/2."""
+    for j <= d, with tau = t'(1)/2.  In exact rational arithmetic when the symbol is known exactly
+    (L, C, DD, masks); otherwise to the relative tolerance ``tol``."""
     require_linear(s, "polynomial reproduction")
     from .linear import factored_symbol
     m, _ = factored_symbol(s)
+    ex = exact_symbol(s)
+    if ex is not None:
+        c, offset = ex
+        tau = _exact_derivative_at_one(c, offset, 1) / 2
+        d = -1
+        for j in range(m):
+            if _exact_derivative_at_one(c, offset, j) != 2 * prod((tau - l for l in range(j)), start=Fraction(1)):
+                break
+            d = j
+        return d
     t = s.symbol()
     tau = _derivative_at_one(t, 1) / 2.0
     d = -1
