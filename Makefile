@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist
+.PHONY: run test figures bench bench-certify bench-starts sysdeps venv clean lint references dist
 
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +38,10 @@ figures: $(STAMP)
 
 bench: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
+
+# certify on python-flint and on Fractions, timed in one run (bench/certify.py; --quick: the short list)
+bench-certify: $(STAMP)
+	$(PY) -m bench.certify
 
 # 20 studio starts beside two CPU-bound processes, the first on an empty kernel cache (bench/starts.py)
 bench-starts: $(STAMP) sysdeps

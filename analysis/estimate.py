@@ -8,8 +8,10 @@ scheme's own output on a test polygon.
   of level j minus that of level j; its decay rate per level is the convergence rate of the curvature.
 
 The spread is max - min of the level-to-level rates inside each fit window: it says how settled the
-rate is.  Validated against the exact exponents of the linear schemes in tests/analysis/test_estimate.py
-(the error is about 0.05 there).
+rate is, and is not an error bar (C k = 3: 3.8505, spread 0.007, exact 3.8440; the rates of DD n = 3
+creep towards 2.8301 from 2.836).  An exponent above the highest difference order that rounding leaves
+meaningful is reported as a lower bound (``at_least``), never as a number.  Validated against the exact
+exponents of the linear schemes in tests/analysis/test_estimate.py.
 """
 from __future__ import annotations
 
@@ -50,13 +52,22 @@ class Estimate:
     levels: tuple
     rates: dict = field(default_factory=dict)          # m -> (rate, spread)
     curvature_errors: list = field(default_factory=list)
+    at_least: bool = False               # the rate is its difference order's ceiling: the exponent is >= it
+
+    @property
+    def text(self) -> str:
+        """'3.239 (spread 0.001)' or, at a ceiling, '>= 6.0 (the highest difference order rounding leaves)'."""
+        if self.at_least:
+            return (f">= {self.parametric:.1f} (differences of order {self.order} decay at their full rate; "
+                    f"higher orders drown in rounding before {self.levels[1]} levels)")
+        return f"{self.parametric:.3f} (spread {self.parametric_spread:.3f}, not an error bar)"
 
     def as_dict(self) -> dict:
         return {"parametric": self.parametric, "parametric_spread": self.parametric_spread,
                 "order": self.order, "curvature_rate": self.curvature_rate,
                 "curvature_spread": self.curvature_spread, "levels": list(self.levels),
                 "rates": {str(m): list(v) for m, v in self.rates.items()},
-                "curvature_errors": list(self.curvature_errors)}
+                "curvature_errors": list(self.curvature_errors), "at_least": self.at_least, "text": self.text}
 
 
 def _params_of(s, j: int, n: int) -> np.ndarray:
@@ -68,9 +79,14 @@ def level_data(s, P, levels):
     return {j: s.subdivide(P, levels=j, closed=True) for j in levels}
 
 
-def estimate(s, P=None, levels: int | None = None, max_order: int = 8, window: int = 3) -> Estimate:
+def estimate(s, P=None, levels: int | None = None, max_order: int = 14, window: int = 3) -> Estimate:
     """Parametric Hölder estimate and curvature convergence rate of ``s`` (see the module docstring),
-    from levels 2 .. ``levels`` (default 11) of the closed test polygon ``P``."""
+    from levels 2 .. ``levels`` (default 11) of the closed test polygon ``P``.
+
+    Differences of every order up to ``max_order`` whose values rounding leaves meaningful on at least
+    ``window`` levels are fitted.  When the best rate equals its own order m (to 0.05) and no higher
+    order has enough levels, m-th differences decay at their full rate 2^-m: the exponent is only known
+    to be >= m, and ``at_least`` says so (L k = 8 is C^8, exponent 9: ``>= 6`` here)."""
     P = test_polygon() if P is None else np.asarray(P, dtype=float)
     J = 11 if levels is None else int(levels)
     if not 5 <= J <= 14:
@@ -92,6 +108,8 @@ def estimate(s, P=None, levels: int | None = None, max_order: int = 8, window: i
         rates[m] = (rate, spread)
         if rate > best[0]:
             best = (rate, spread, m)
+    higher = [m for m in rates if m > best[2]]
+    at_least = best[2] > 0 and best[0] >= best[2] - 0.05 and not higher
     n = len(P)
     errs, ejs = [], []
     for j in range(2, J):
@@ -108,4 +126,4 @@ def estimate(s, P=None, levels: int | None = None, max_order: int = 8, window: i
         crate, cspread, _ = _fit(ejs[-window:], errs[-window:])
     else:
         crate, cspread = np.inf, np.inf
-    return Estimate(best[0], best[1], best[2], crate, cspread, (2, J), rates, errs)
+    return Estimate(best[0], best[1], best[2], crate, cspread, (2, J), rates, errs, at_least)

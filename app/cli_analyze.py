@@ -202,11 +202,11 @@ def estimate_report(a, params) -> int:
         print(dumps(rows))
     else:
         for r in rows:
-            line = (f"{r['scheme']} {r['params']}: parametric {r['parametric']:.3f} ± {r['parametric_spread']:.3f}"
-                    f", curvature rate {r['curvature_rate']:.3f} ± {r['curvature_spread']:.3f}")
+            line = (f"{r['scheme']} {r['params']}: parametric {r['text']}"
+                    f", curvature rate {r['curvature_rate']:.3f} (spread {r['curvature_spread']:.3f})")
             if "C_for_comparison" in r:
                 c = r["C_for_comparison"]
-                line += (f"   | C: parametric {c['parametric']:.3f} ± {c['parametric_spread']:.3f}, "
+                line += (f"   | C: parametric {c['text']}, "
                          f"curvature rate {c['curvature_rate']:.3f}")
             print(line)
     return 0

@@ -35,3 +35,12 @@ def test_kappa_curvature_rate_near_C():
 def test_bad_levels():
     with pytest.raises(ValueError, match="finest level"):
         estimate.estimate(schemes.make("C", k=1), levels=30)
+
+
+def test_no_silent_ceiling():
+    """L k = 8 is the degree-9 B-spline (exponent 9): the differences that rounding leaves meaningful
+    saturate at their own order, so the estimate is a lower bound, said as one."""
+    e = estimate.estimate(schemes.make("L", k=8))
+    assert e.at_least and e.parametric <= 9 and e.text.startswith(">= ")
+    e = estimate.estimate(schemes.make("C", k=2))
+    assert not e.at_least and abs(e.parametric - 3.2391) < 0.01 and "not an error bar" in e.text
