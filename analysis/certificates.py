@@ -101,12 +101,19 @@ def holder_bounds(m: int, rho_lo, rho_hi, use_arb: bool) -> tuple[float, float]:
     return float_below(m - lo_enc[1]), float_above(m - hi_enc[0])
 
 
-def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int = 20, engine: str | None = None,
-            max_vertices: int = 150) -> Certificate:
+#: (largest dimension, most vertices) tried per engine: Fractions are about 10x slower
+LIMITS = {"flint": (40, 400), "fractions": (20, 150)}
+
+
+def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | None = None,
+            engine: str | None = None, max_vertices: int | None = None) -> Certificate:
     """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring).
     ``engine``: 'flint' (python-flint, the ``exact`` extra) or 'fractions'; default the fastest
-    installed; both give the same certificate."""
+    installed; both give the same certificate (for the same ``max_dimension`` and ``max_vertices``,
+    whose defaults are the engine's :data:`LIMITS`)."""
     E = exact_engine.engine(engine)
+    max_dimension = LIMITS[E.name][0] if max_dimension is None else max_dimension
+    max_vertices = LIMITS[E.name][1] if max_vertices is None else max_vertices
     m, r = exact_factored(s)
     note0 = "; ".join(getattr(s, "analysis_notes", []))
 

@@ -7,8 +7,9 @@ Per k: the Hölder exponent of E_k from the true symbol with an interval proved 
 Kobbelt's printed lower bound, and the verdict on the conjecture:
 
 - ``holds``: the exponent's lower bound exceeds 2k - 2;
-- ``contradicted numerically``: the exponent's upper bound is below 2k - 2 (for the rows whose interval is
-  verified in exact arithmetic this is a proof, resting on the transition-operator theory);
+- ``disproved by the verified interval``: the exponent's upper bound is below 2k - 2 and the interval is
+  verified in exact arithmetic (a proof, resting on the transition-operator theory; k = 4);
+- ``contradicted numerically``: the upper bound is below 2k - 2 but the interval is not verified;
 - ``disproved by the cycle bound``: log2(1 + 3^k) < 2k - 2 (k >= 5): no numerics at all.
 """
 from __future__ import annotations
@@ -23,15 +24,17 @@ KOBBELT_TABLE1 = {2: (2, 2), 3: (11, 4), 4: (2, 5), 5: (7, 7), 6: (3, 8), 7: (6,
 
 HOLDS, CONTRADICTED, DISPROVED, UNDECIDED = ("holds", "contradicted numerically",
                                              "disproved by the cycle bound", "undecided")
+PROVED_BELOW = "disproved by the verified interval"
 
 
-def verdict(k: int, lower: float, upper: float, bound: float) -> str:
-    """The conjecture's status for E_k from the exponent interval and the cycle bound."""
+def verdict(k: int, lower: float, upper: float, bound: float, verified: bool = False) -> str:
+    """The conjecture's status for E_k from the exponent interval (``verified``: in exact arithmetic)
+    and the cycle bound."""
     target = 2 * k - 2
     if bound < target:
         return DISPROVED
     if upper < target:
-        return CONTRADICTED
+        return PROVED_BELOW if verified else CONTRADICTED
     if lower > target:
         return HOLDS
     return UNDECIDED
@@ -52,7 +55,7 @@ def row(k: int, verify: bool = True, crosscheck: bool = False, cycle_period: int
         "cycle_omegas_over_pi": list(cb.omegas), "paper_steps": paper and paper[0],
         "paper_class": paper and paper[1],
         "paper_sharp": None if paper is None else paper[1] == h.continuity,
-        "verdict": verdict(k, h.lower, h.upper, cb.bound),
+        "verdict": verdict(k, h.lower, h.upper, cb.bound, h.verified),
     }
     if crosscheck:
         out.update(truncated_mask_exponent(k))
@@ -90,7 +93,7 @@ def summary(rows) -> list[str]:
     by = {}
     for r in rows:
         by.setdefault(r["verdict"], []).append(r["k"])
-    for v in (HOLDS, CONTRADICTED, DISPROVED, UNDECIDED):
+    for v in (HOLDS, PROVED_BELOW, CONTRADICTED, DISPROVED, UNDECIDED):
         if v in by:
             lines.append(f"C^(2k-2) conjecture {v}: k = {', '.join(map(str, by[v]))}")
     loose = [f"k = {r['k']} (printed C^{r['paper_class']}, true C^{r['class']})" for r in rows

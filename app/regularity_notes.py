@@ -73,7 +73,7 @@ def kobbelt_line(k: int, verify: bool = True) -> str:
     target = r["conjectured"]
     if r["verdict"] == kc.DISPROVED:
         why = f"cycle bound log2(1+3^{k}) = {r['cycle_bound']:.4f} < {target}"
-    elif r["verdict"] == kc.CONTRADICTED:
+    elif r["verdict"] in (kc.CONTRADICTED, kc.PROVED_BELOW):
         why = f"exponent {r['exponent']:.4f} (≤ {r['upper']:.4f}) < {target}"
     elif r["verdict"] == kc.HOLDS:
         why = f"exponent {r['exponent']:.4f} (≥ {r['lower']:.4f}) > {target}"

@@ -15,8 +15,8 @@ flint = pytest.importorskip("flint")
 @pytest.mark.parametrize("name,p", [("C", {"k": 1}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 0}), ("L", {"k": 3})])
 def test_both_engines_give_identical_certificates(name, p):
     s = schemes.make(name, **p)
-    a = certificates.certify(s, engine="flint")
-    b = certificates.certify(s, engine="fractions")
+    a = certificates.certify(s, engine="flint", max_dimension=20, max_vertices=150)
+    b = certificates.certify(s, engine="fractions", max_dimension=20, max_vertices=150)
     assert a.verified and (a.lower, a.upper, a.verified, a.m, a.note) == (b.lower, b.upper, b.verified, b.m, b.note)
     assert (a.engine, b.engine) == ("flint", "fractions")
 

@@ -92,7 +92,8 @@ def test_triangle_eigenvector_of_the_closed_scheme():
 def test_verdicts_and_sharpness(table):
     v = {r["k"]: r["verdict"] for r in table}
     assert v[2] == v[3] == kc.HOLDS
-    assert v[4] == kc.CONTRADICTED                     # 5.6875 < 6 < log2(82) = 6.36
+    assert v[4] == kc.PROVED_BELOW                     # 5.6875 < 6 < log2(82) = 6.36, verified interval
+    assert kc.verdict(4, 5.68, 5.69, 6.36) == kc.CONTRADICTED       # the same numbers, not verified
     assert all(v[k] == kc.DISPROVED for k in range(5, 12))
     assert [r["class"] for r in table] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
     assert [r["paper_class"] for r in table] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]

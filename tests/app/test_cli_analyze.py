@@ -16,14 +16,14 @@ def test_kobbelt_table_json_and_csv():
     d = _strict(subdiv("analyze", "kobbelt-table1", "--k-max", 6, "--json").stdout)
     rows = d["rows"]
     assert [r["k"] for r in rows] == [2, 3, 4, 5, 6]
-    assert [r["verdict"] for r in rows] == ["holds", "holds", "contradicted numerically",
+    assert [r["verdict"] for r in rows] == ["holds", "holds", "disproved by the verified interval",
                                             "disproved by the cycle bound", "disproved by the cycle bound"]
     assert round(rows[2]["lower"], 6) == 5.687544 and all(r["verified"] for r in rows)
     out = subdiv("analyze", "kobbelt-table1", "--k-max", 3, "--csv").stdout
     cs = list(csv.DictReader(io.StringIO(out)))
     assert [c["paper_class"] for c in cs] == ["2", "4"] and cs[0]["certificate"] == "verified in exact arithmetic"
     text = subdiv("analyze", "kobbelt-table1", "--k-max", 4).stdout
-    assert "contradicted numerically" in text and "C^(2k-2) conjecture" in text
+    assert "disproved by the verified interval" in text and "C^(2k-2) conjecture" in text
 
 
 def test_mask_json():

@@ -49,7 +49,7 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]   # Kobbelt's Table 1
     assert [int(r["class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
     assert all(r["certificate"] == "verified in exact arithmetic" and float(r["width"]) < 1e-9 for r in kob)
-    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "contradicted numerically"]
+    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "disproved by the verified interval"]
     assert {r["verdict"] for r in kob[3:]} == {"disproved by the cycle bound"}
 
 

@@ -60,7 +60,7 @@ def test_latest_scheme_wins_and_linear_schemes_drop_the_estimate(win, qtbot):
     assert round(panel.holder.upper, 3) == 3.844
 
 
-@pytest.mark.parametrize("k, verdict, number", [(4, kc.CONTRADICTED, "exponent 5.6875"),
+@pytest.mark.parametrize("k, verdict, number", [(4, kc.PROVED_BELOW, "exponent 5.6875"),
                                                 (5, kc.DISPROVED, "log2(1+3^5) = 7.9307 < 8"),
                                                 (3, kc.HOLDS, "exponent 4.0882")])
 def test_variational_panel_states_kobbelts_conjecture(win, qtbot, k, verdict, number):
