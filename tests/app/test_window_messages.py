@@ -1,5 +1,6 @@
-"""Defects found by a fresh-eyes pass over the custom-mask family and the failure banner; each test reads
-back what the window shows (banner and panel text, the window's size, the session)."""
+"""What the window says about the custom-mask family, files and exports (the failure banner, news in the
+status bar) and titles and notes that are never cut off; each test reads back what the window shows
+(banner and panel text, the window's size, the session)."""
 from subdivstudio import schemes
 from subdivstudio.app import numbers
 from subdivstudio.app.numbers import format_numbers

@@ -1,4 +1,6 @@
-"""The smaller defects of issue 13 (item 5), each seen by a user, each checked here."""
+"""The view and the files: labels inside the panels at 1x and 2x, wheel zoom about the cursor, the view
+fitted to a loaded example or import, redo, the overlay legend, the window title and saved window state,
+the bundled session as a template, a cancelled regularity run restarted, CSV and panel exports."""
 import numpy as np
 import pytest
 

@@ -1,5 +1,7 @@
-"""Studio defects found by users after the last QA round; each test reads back what the window shows
-(widget text, the panels' matplotlib artists, the camera)."""
+"""Restoring an autosave (every panel shows the restored session, a big curve is fitted into the view),
+refused parameters said in full, the custom-mask family, every scheme family selectable, and view options
+set by a script; each test reads back what the window shows (widget text, the panels' matplotlib
+artists, the camera)."""
 import numpy as np
 import pytest
 
@@ -21,7 +23,7 @@ def _rendered(qtbot, win, names=PANELS):
                         timeout=30000)
 
 
-# 2. after an autosave restore every panel shows the restored session -----------------------------------
+# after an autosave restore every panel shows the restored session -----------------------------------
 def test_after_a_restore_no_panel_shows_the_previous_session(win, qtbot, tmp_path, monkeypatch):
     monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
     settle(qtbot, win)
@@ -69,7 +71,7 @@ def test_a_restored_big_curve_is_fitted_into_the_view(win, qtbot, tmp_path, monk
     assert lo[0] < cx < hi[0] and lo[1] < cy < hi[1] and half < 2 * (hi - lo).max()
 
 
-# 1. a refused β (Kobbelt's implicit schemes) is said in full, in a user's words ------------------------
+# a refused β (Kobbelt's implicit schemes) is said in full, in a user's words ------------------------
 def _shown_in_full(win, text):
     banner = win.viewport.banner
     assert banner.isVisible() and banner.text() == text
@@ -126,7 +128,7 @@ def test_an_open_polygon_for_the_four_point_beta_is_explained_in_full(win, qtbot
     _no_api_words(text)
 
 
-# 5. the custom-mask family -----------------------------------------------------------------------------
+# the custom-mask family -----------------------------------------------------------------------------
 def same_closed_curve(A, B) -> bool:
     """The same closed refined polygon up to where its numbering starts (a mask's offset shifts it)."""
     return len(A) == len(B) and any(np.allclose(np.roll(A, r, axis=0), B, atol=1e-12) for r in range(len(A)))
@@ -232,7 +234,7 @@ def test_a_family_without_a_label_is_offered_by_its_name(qtbot, monkeypatch):
     assert "DD" in offered and "mask" not in offered and compare.family.currentData() == "C"
 
 
-# 3. the |λ1|^k legend hides no data ---------------------------------------------------------------------
+# the |λ1|^k legend hides no data ---------------------------------------------------------------------
 def _points_under_legend(ax):
     """Data points of the axes' marker lines inside the legend's box, both in display coordinates."""
     legend = ax.get_legend()

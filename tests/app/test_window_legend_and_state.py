@@ -1,5 +1,5 @@
-"""The studio tells the truth: the legend follows the curve, the polygon's topology follows open/closed,
-and a state the scheme cannot refine is said plainly over a greyed curve (issue 13, defects 1, 2, 4)."""
+"""The legend follows the curve, the polygon's topology follows open/closed, and a state the scheme
+cannot refine is said plainly over a greyed curve."""
 import numpy as np
 import pytest
 
