@@ -26,7 +26,7 @@ run: $(STAMP)
 # (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs).  The tests run in one worker
 # per core (at most 4, pytest-xdist), a test file's tests in one worker: each worker has its own Xvfb.
 test: $(STAMP) sysdeps
-	$(VENV)/bin/lint-imports
+	$(PY) -m tests.lint_imports
 	$(PY) -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
 # the wheel and the sdist, into dist/

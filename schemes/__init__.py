@@ -8,6 +8,10 @@ Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa") and Kobbelt's var
 """
 from __future__ import annotations
 
+if __name__ != "subdivstudio.schemes":  # one copy of every module: this folder is subdivstudio.schemes
+    raise ImportError(f"schemes/ is the package subdivstudio.schemes; import it by that name (after pip install -e .), "
+                      f"not as {__name__!r}")
+
 from .base import Cancelled, Scheme
 from .laurent import Laurent
 from .mask import Mask, from_mask  # noqa: F401  (any linear binary scheme from its mask)

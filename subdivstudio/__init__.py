@@ -8,8 +8,9 @@ The public packages live under this namespace::
 ``subdivstudio.schemes`` is the engine (numpy/scipy), ``subdivstudio.analysis`` the measurements
 (numpy/scipy), ``subdivstudio.app`` the studio, the CLI and the figures (Qt, VTK, matplotlib: the ``app``
 extra).  In the repository they are the top-level folders ``schemes/``, ``analysis/``, ``app/`` and
-``resources/``; ``setup.cfg`` maps them under this package (``package_dir``) for the wheel, and this folder holds
-symbolic links to them so that the source tree (and the editable install) imports the same names.
+``resources/``; ``setup.cfg`` maps them under this package (``package_dir`` alone, one copy of every
+module), for the wheel and for the editable install (``pip install -e .``, ``make venv``).  Imported by
+their folders' names (``import schemes`` from the repository root) they refuse with an ImportError.
 """
 from __future__ import annotations
 

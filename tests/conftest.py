@@ -1,8 +1,26 @@
 import os
 import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
+
+
+def _this_checkout_is_installed():
+    """The tests import ``subdivstudio.*``: setup.cfg's package_dir maps it onto this checkout's folders
+    through the editable install (``make venv``); another checkout's install would mix two copies."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        from subdivstudio import schemes
+    except ImportError as e:
+        raise pytest.UsageError(f"subdivstudio is not installed in this Python ({e}): run `make venv` "
+                                "(or `pip install -e .`) in the repository and use .venv/bin/python") from None
+    if Path(schemes.__file__).resolve().parents[1] != root:
+        raise pytest.UsageError(f"this Python's subdivstudio.schemes is {schemes.__file__}, not this checkout's "
+                                f"({root}): run `pip install -e .` here")
+
+
+_this_checkout_is_installed()
 
 # the studio's QSettings (recent files) go to a private folder during the tests
 os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="subdiv-test-config-")

@@ -18,6 +18,7 @@ import pytest
 import subdivstudio
 from subdivstudio import schemes
 from tests.app.images import assert_matches, colormap_pixels
+from tests.layout import module_files
 from tests.app.wheelenv import GENERIC, ROOT, Env, build_dists, generic_names_wheel
 
 pytestmark = pytest.mark.install
@@ -78,11 +79,11 @@ def source_files() -> list[str]:
     """The repository's files (git's list; in a tree without git, a walk that leaves out what builds make)."""
     r = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True)
     if r.returncode == 0:
-        return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines() if not ln.startswith("120000")]  # no symlinks
-    made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis", "subdivstudio"}
+        return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines()]
+    made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis"}
     return [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*")
             if p.is_file() and not made & set(p.relative_to(ROOT).parts[:-1]) and ".egg-info" not in str(p)
-            and p.suffix != ".pyc"] + ["subdivstudio/__init__.py", "subdivstudio/__main__.py"]
+            and p.suffix != ".pyc"]
 
 
 # --- the archives --------------------------------------------------------------------------------------------
@@ -113,6 +114,25 @@ def test_sdist_holds_the_whole_tree(dists):
         assert f in names
     for target in re.findall(r"\]\(([^)#:]+)\)", (ROOT / "README.md").read_text(encoding="utf-8")):
         assert target in names, f"README links {target}, which the sdist lacks"
+
+
+def test_the_wheel_built_from_the_sdist_holds_every_module_once(dists, core_env, user_dir):
+    """``python -m build`` builds the sdist and the wheel from the unpacked sdist (no symlinks to lose):
+    every module of the repository's folders is in the wheel, under ``subdivstudio/``, once, and the
+    installed engine imports and runs from a folder outside the repository."""
+    wheel, _ = dists
+    with zipfile.ZipFile(wheel) as z:
+        names = [n for n in z.namelist() if n.endswith(".py")]
+    assert len(names) == len(set(names))
+    want = {f"subdivstudio/{f.relative_to(ROOT).as_posix()}" if not f.is_relative_to(ROOT / "subdivstudio")
+            else f.relative_to(ROOT).as_posix() for f in module_files().values()}
+    assert want | {"subdivstudio/__main__.py"} == set(names)
+    code = ("import numpy as np, subdivstudio.schemes as s, subdivstudio.analysis.curves as c; "
+            "Q = s.make('L', k=1).subdivide(np.array([[0, 0], [2, 0], [2, 2], [0, 2.]]), levels=1, closed=True); "
+            "print(s.__file__); print(c.edge_lengths(Q, closed=True).tolist())")
+    where, lengths = core_env.python_c(code, cwd=user_dir).stdout.splitlines()
+    assert where == str(core_env.site_packages() / "subdivstudio" / "schemes" / "__init__.py")
+    assert json.loads(lengths) == [1.0, 0.5 * 2 ** 0.5] * 4          # Chaikin's square: 1/4 and 3/4 of each edge
 
 
 # --- the installed commands, with the app extra ---------------------------------------------------------------

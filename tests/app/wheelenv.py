@@ -83,6 +83,10 @@ class Env:
             self.pip("install", "--no-deps", "--force-reinstall", wheel)
             key.write_text(wheel_key(wheel))
 
+    def site_packages(self) -> Path:
+        return Path(self.python_c("import sysconfig; print(sysconfig.get_path('purelib'))", cwd=self.dir)
+                    .stdout.strip())
+
     def pip(self, *args) -> subprocess.CompletedProcess:
         return run([self.python, "-m", "pip", "--disable-pip-version-check", "-q", *args])
 
