@@ -6,10 +6,10 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist
 
-$(STAMP): setup.cfg pyproject.toml
+$(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,test,fast]'
+	$(PY) -m pip install -q -e '.[app,dev,fast]'
 	touch $(STAMP)
 
 venv: $(STAMP)

@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from subdivstudio import __version__
-from .console import missing_extra, progress, setup_logging, strict_json
+from .console import COMMAND_EXTRA, missing_extra, progress, setup_logging, strict_json
 
 LOG = logging.getLogger(__name__)
 
@@ -294,7 +294,7 @@ def main(argv=None) -> int:
     except MemoryError:
         return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
     except ImportError as exc:
-        msg = missing_extra(exc, f"`subdiv {a.command}`")
+        msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt:

@@ -10,9 +10,18 @@ import sys
 
 LOG = logging.getLogger("subdivstudio")
 
-#: top-level modules that come with ``pip install 'subdivision-studio[app]'``
-APP_MODULES = frozenset({"matplotlib", "vtk", "vtkmodules", "pyvista", "pyvistaqt", "qtpy", "PyQt5", "PyQt6",
-                         "psygnal", "tqdm", "PIL"})
+#: the top-level modules each extra brings (pyproject.toml's [project.optional-dependencies]), smallest first
+EXTRA_MODULES = {
+    "figures": frozenset({"matplotlib", "PIL", "tqdm"}),
+    "vtk": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal"}),
+    "gui": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal", "pyvistaqt", "qtpy", "PyQt5"}),
+    "qt6": frozenset({"PyQt6"}),
+    "app": frozenset({"tqdm"}),
+}
+#: the modules of the studio's whole set, ``pip install 'subdivision-studio[app]'``
+APP_MODULES = frozenset().union(*EXTRA_MODULES.values())
+#: the smallest extra each command needs beyond numpy and scipy (refine: for VTP)
+COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio": "gui"}
 DISTRIBUTION = "subdivision-studio"
 
 
@@ -67,12 +76,17 @@ def strict_json(obj, why: dict | None = None, **dumps_kw) -> str:
     return json.dumps(clean(obj), allow_nan=False, **dumps_kw)
 
 
-def missing_extra(exc: ImportError, what: str) -> str | None:
-    """The one-line message for an ImportError of a module of the ``app`` extra (None for any other)."""
+def missing_extra(exc: ImportError, what: str, extra: str = "app") -> str | None:
+    """The one-line message for an ImportError of an optional module (None for any other): the extra named
+    is ``extra`` (the smallest one for ``what``, see COMMAND_EXTRA) if it brings the missing module, else the
+    smallest extra that does."""
     name = (getattr(exc, "name", None) or "").split(".")[0]
     if type(exc).__name__ == "QtBindingsNotFoundError":          # qtpy without PyQt5/PyQt6
         name = "PyQt5"
     if name not in APP_MODULES:
         return None
-    return (f"{what} needs the 'app' extra (missing module {name!r}): "
-            f"pip install '{DISTRIBUTION}[app]'")
+    if name not in EXTRA_MODULES.get(extra, APP_MODULES):
+        extra = next(e for e, mods in EXTRA_MODULES.items() if name in mods)
+    qt6 = f" (or '{DISTRIBUTION}[qt6]' for Qt 6)" if extra == "gui" else ""
+    return (f"{what} needs the '{extra}' extra (missing module {name!r}): "
+            f"pip install '{DISTRIBUTION}[{extra}]'{qt6}")

@@ -78,3 +78,41 @@ def test_this_process_imports_the_repository_and_nothing_twice():
         assert validate.memory_budget() == 12345678
     finally:
         schemes.set_memory_budget(old)
+
+
+#: import name -> distribution, for optional packages this environment may not have installed
+NOT_INSTALLED = {"flint": "python-flint", "dask": "dask", "PyQt6": "PyQt6"}
+
+
+def imported_top_level_names() -> dict[str, str]:
+    """Every third-party top-level module the distribution's code imports -> one file that imports it."""
+    import ast
+    found = {}
+    for name, f in module_files().items():
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                tops = [a.name.split(".")[0] for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                tops = [node.module.split(".")[0]]
+            else:
+                continue
+            for top in tops:
+                if top not in sys.stdlib_module_names and top != "subdivstudio" and top != "__future__":
+                    found.setdefault(top, str(f.relative_to(ROOT)))
+    return found
+
+
+def test_every_imported_package_is_declared():
+    from importlib import metadata
+    import re
+    declared = {re.split(r"[\s<>=!~;\[]", r, maxsplit=1)[0].lower().replace("_", "-")
+                for r in metadata.requires("subdivision-studio")}
+    owners = metadata.packages_distributions()
+    names = imported_top_level_names()
+    assert {"numpy", "scipy", "matplotlib", "PIL", "pyvista", "qtpy", "psygnal"} <= set(names)
+    undeclared = {}
+    for top, where in names.items():
+        dists = owners.get(top) or [NOT_INSTALLED.get(top, f"<no distribution provides {top!r}>")]
+        if not any(d.lower().replace("_", "-") in declared for d in dists):
+            undeclared[top] = (dists, where)
+    assert not undeclared, f"imported but not declared in pyproject.toml: {undeclared}"

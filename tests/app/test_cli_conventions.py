@@ -151,10 +151,12 @@ def test_without_the_app_extra_the_engine_works_and_the_rest_names_the_extra(tmp
     r = subdiv("refine", "--scheme", "C", "--k", 1, "--levels", 3, tmp_path / "in.csv", "-o", tmp_path / "o.json",
                pre=BLOCK_APP)
     assert r.returncode == 0 and len(strict((tmp_path / "o.json").read_text())["points"]) == 32
-    for args, missing in ((["refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.vtp"], "'vtk'"),
-                          (["figures", "--out", tmp_path / "f", "--only", "glr-fig2"], "'matplotlib'")):
+    for args, missing, extra in (
+            (["refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.vtp"], "'vtk'", "vtk"),
+            (["figures", "--out", tmp_path / "f", "--only", "glr-fig2"], "'matplotlib'", "figures")):
         line = one_line(subdiv(*args, pre=BLOCK_APP))
-        assert "pip install 'subdivision-studio[app]'" in line and missing in line, line
+        assert f"needs the '{extra}' extra" in line and f"pip install 'subdivision-studio[{extra}]'" in line, line
+        assert missing in line, line
     r = subprocess.run([sys.executable, "-c", BLOCK_APP + "import matplotlib"], capture_output=True, text=True)
     assert "No module named 'matplotlib'" in r.stderr                # the blocker really blocks
 
@@ -173,6 +175,17 @@ def test_progress_bar_only_on_a_terminal():
 
 def test_missing_extra_message_names_the_extra():
     exc = ModuleNotFoundError("No module named 'pyvista'", name="pyvista")
-    assert console.missing_extra(exc, "`subdiv render`") == (
-        "`subdiv render` needs the 'app' extra (missing module 'pyvista'): pip install 'subdivision-studio[app]'")
+    assert console.missing_extra(exc, "`subdiv render`", "vtk") == (
+        "`subdiv render` needs the 'vtk' extra (missing module 'pyvista'): pip install 'subdivision-studio[vtk]'")
+    # the smallest extra: matplotlib alone for the figures, VTK for a render (which colours with matplotlib)
+    mpl = ModuleNotFoundError("No module named 'matplotlib'", name="matplotlib")
+    assert "needs the 'figures' extra" in console.missing_extra(mpl, "`subdiv figures`", "figures")
+    assert "needs the 'vtk' extra" in console.missing_extra(mpl, "`subdiv render`", "vtk")
+    # a module the requested extra does not bring: the smallest extra that does
+    assert "needs the 'vtk' extra" in console.missing_extra(exc, "`subdiv figures`", "figures")
+    qt = console.missing_extra(ModuleNotFoundError("x", name="qtpy"), "`subdiv studio`", "gui")
+    assert qt == ("`subdiv studio` needs the 'gui' extra (missing module 'qtpy'): "
+                  "pip install 'subdivision-studio[gui]' (or 'subdivision-studio[qt6]' for Qt 6)")
+    assert console.missing_extra(ModuleNotFoundError("x", name="PyQt6"), "x", "gui").endswith(
+        "needs the 'qt6' extra (missing module 'PyQt6'): pip install 'subdivision-studio[qt6]'")
     assert console.missing_extra(ModuleNotFoundError("x", name="numpy"), "x") is None

@@ -3,7 +3,8 @@ installed without ``-e`` into throw-away virtual environments (tests/app/wheelen
 build/wheeltest/), every command run from a folder outside the repository that holds the user's own
 ``analysis.py``, ``app.py``, ``schemes.py`` and ``resources.py`` (which fail loudly when imported), beside a
 distribution on the same environment that ships top-level ``analysis``, ``app``, ``schemes`` and
-``resources`` packages.  One environment has the ``app`` extra, one only numpy and scipy."""
+``resources`` packages.  One environment has the ``app`` extra, one only the ``figures`` extra, one only
+the required dependencies."""
 import json
 import os
 import re
@@ -22,7 +23,6 @@ from tests.layout import module_files
 from tests.app.wheelenv import GENERIC, ROOT, Env, build_dists, generic_names_wheel
 
 pytestmark = pytest.mark.install
-APP_EXTRA = "pip install 'subdivision-studio[app]'"
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +39,12 @@ def app_env(dists, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def core_env(dists):
-    return Env("venv-core", dists[0], ["numpy", "scipy"], with_deps=False)
+    return Env("venv-core", dists[0], [], with_deps=True, extras="")
+
+
+@pytest.fixture(scope="module")
+def figures_env(dists):
+    return Env("venv-figures", dists[0], [], with_deps=True, extras="figures")
 
 
 @pytest.fixture
@@ -96,7 +101,18 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     resources = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "resources").rglob("*.json"))
     assert resources and all(f"subdivstudio/{r}" in names for r in resources)
     assert any(n.endswith("dist-info/licenses/LICENSE") for n in names)
-    assert "License: MIT" in meta and meta.count("\nClassifier: ") >= 8
+    assert "\nLicense-Expression: MIT\n" in meta and "\nLicense: " not in meta          # PEP 639
+    assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
+    requires = [ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Requires-Dist: ")]
+    runtime = {re.split(r"[<>=;]", r)[0] for r in requires if "extra ==" not in r}
+    assert runtime == {"numpy", "scipy", "platformdirs", "filelock"}, runtime
+    extras = {ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Provides-Extra: ")}
+    assert {"figures", "vtk", "gui", "qt6", "fast", "exact", "app", "test", "dev"} <= extras
+    for tool in ("build", "import-linter"):                          # development only
+        assert [r for r in requires if r.startswith(tool)] == [f'{tool}>=1.0; extra == "dev"' if tool == "build"
+                                                               else f'{tool}>=2.0; extra == "dev"']
+    qt6 = [r for r in requires if 'extra == "qt6"' in r]
+    assert any(r.startswith("PyQt6") for r in qt6) and not any("PyQt5" in r or "[gui" in r for r in qt6)
     body = meta.split("\n\n", 1)[1]
     assert "# Subdivision Studio" in body
     # the index shows no files of the distribution: no relative link or image may remain
@@ -238,13 +254,28 @@ def test_without_the_app_extra(core_env, user_dir):
     core_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 5, "in.csv", "-o", "o.json", cwd=user_dir)
     Q = np.array(strict((user_dir / "o.json").read_text())["points"])
     assert Q.shape == (256, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12
-    for args, missing in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk"),
-                          (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib"),
-                          (["render", "o.json", "-o", "r.png"], "psygnal"),
-                          (["studio", "--screenshot", "s.png"], "")):
+    for args, missing, extra in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk", "vtk"),
+                                 (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib", "figures"),
+                                 (["render", "o.json", "-o", "r.png"], "", "vtk"),
+                                 (["studio", "--screenshot", "s.png"], "", "gui")):
         one_error_line(core_env.subdiv(*args, cwd=user_dir, check=False, DISPLAY=os.environ.get("DISPLAY", ":0")),
-                       APP_EXTRA, missing)
+                       f"needs the '{extra}' extra", f"pip install 'subdivision-studio[{extra}]'", missing)
     assert not (user_dir / "o.vtp").exists()
+
+
+# --- only the figures extra ------------------------------------------------------------------------------------
+def test_figures_with_only_the_figures_extra(figures_env, user_dir):
+    for mod in ("pyvista", "vtk", "qtpy", "PyQt5", "psygnal", "numba"):
+        r = figures_env.python_c(f"import {mod}", cwd=user_dir, check=False)
+        assert "ModuleNotFoundError" in r.stderr, mod
+    r = figures_env.subdiv("figures", "--out", "figs", "--only", "glr-fig2", cwd=user_dir)
+    assert "wrote 2 files" in r.stdout
+    assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")      # the figure the source tree makes
+    (user_dir / "s.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
+                                                 "points": unit_circle().tolist(), "levels": 3,
+                                                 "scheme": {"name": "C", "params": {"k": 1}}}))
+    one_error_line(figures_env.subdiv("render", "s.json", "-o", "r.png", cwd=user_dir, check=False),
+                   "`subdiv render` needs the 'vtk' extra", "pip install 'subdivision-studio[vtk]'")
 
 
 # --- last: uninstalling the generic-names distribution leaves ours intact ----------------------------------

@@ -60,22 +60,23 @@ def _constraints() -> Path:
 
 
 class Env:
-    """A virtual environment under CACHE/name with ``requirements`` and the wheel installed."""
+    """A virtual environment under CACHE/name with ``requirements`` and the wheel installed (``with_deps``:
+    with its dependencies and those of ``extras``)."""
 
-    def __init__(self, name: str, wheel: Path, requirements: list[str], with_deps: bool):
+    def __init__(self, name: str, wheel: Path, requirements: list[str], with_deps: bool, extras: str = "app"):
         self.dir = CACHE / name
         self.bin = self.dir / ("Scripts" if os.name == "nt" else "bin")
         self.python = self.bin / ("python.exe" if os.name == "nt" else "python")
         stamp = self.dir / ".deps"
-        wanted = "\n".join(requirements + (requires_dist(wheel) if with_deps else []))
+        wanted = "\n".join(requirements + ([f"[{extras}]", *requires_dist(wheel)] if with_deps else []))
         if not (self.python.exists() and stamp.exists() and stamp.read_text() == wanted):
             shutil.rmtree(self.dir, ignore_errors=True)
             venv.create(self.dir, with_pip=True, system_site_packages=False)
             cons = ["-c", _constraints()]
             if requirements:
                 self.pip("install", *cons, *requirements)
-            if with_deps:              # the wheel with its dependencies and the app extra's
-                self.pip("install", *cons, f"{wheel}[app]")
+            if with_deps:              # the wheel with its dependencies and the extras'
+                self.pip("install", *cons, f"{wheel}[{extras}]" if extras else wheel)
                 (self.dir / ".wheel").write_text(wheel_key(wheel))
             stamp.write_text(wanted)
         key = self.dir / ".wheel"
