@@ -4,12 +4,12 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist
+.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist docs
 
 $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,test,fast]'
+	$(PY) -m pip install -q -e '.[app,test,fast,docs]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -32,6 +32,10 @@ test: $(STAMP) sysdeps
 # the wheel and the sdist, into dist/
 dist: $(STAMP)
 	$(PY) -m build --outdir dist .
+
+# the documentation site (Sphinx, docs/conf.py) into build/docs; any warning is an error
+docs: $(STAMP)
+	$(PY) -m sphinx -W --keep-going -q -b html docs build/docs
 
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures

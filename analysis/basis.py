@@ -10,8 +10,28 @@ from .linear import is_global, limit_shift, require_linear, support_width
 
 
 def basis_function(s, levels: int = 10):
-    """(u, phi): the scheme applied ``levels`` times to the Kronecker delta, on its abscissae, centred so
-    that the delta's control point sits at u = 0 (the abscissae account for the 1/4 shift of odd k)."""
+    """The basis function φ = T^∞ δ of a linear scheme (generalized LR paper, Section 3.2; Figures 1 and 3).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme (``kappa`` is refused).
+    levels : int, default 10
+        Subdivision steps applied to the Kronecker delta; the samples are ``2**-levels`` apart.
+
+    Returns
+    -------
+    u : ndarray
+        Abscissae, increasing, centred so that the delta's control point sits at u = 0; they account for
+        the 1/4 shift of each smoothing stage of odd k (docs/conventions.md, abscissae).
+    phi : ndarray
+        The refined delta at ``u``.
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme.
+    """
     require_linear(s, "a basis function")
     width = support_width(s)
     n = 64 if is_global(s) else int(width) + 6
@@ -27,9 +47,29 @@ def basis_function(s, levels: int = 10):
 
 
 def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
-    """sigma(tau): the least width with |phi(u)| <= tau for all |u| > sigma/2 (Section 3.2).
+    """The effective support σ(τ) (generalized LR paper, Section 3.2; Figure 4).
 
-    sigma(0) is the support width; for tau > 0 the crossing is interpolated linearly between samples."""
+    σ(τ) is the least width such that ``|phi(u)| <= tau`` for all ``|u| > sigma/2``; σ(0) is the support
+    width. For τ > 0 the crossing is interpolated linearly between the samples of :func:`basis_function`.
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme.
+    tau : float, default 0.01
+        The threshold, τ >= 0.
+    levels : int, default 10
+        Levels of the sampled basis function.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        For τ < 0 or a non-linear scheme.
+    """
     tau = float(tau)
     if tau < 0:
         raise ValueError(f"tau must be non-negative, got {tau}")
@@ -61,9 +101,23 @@ def _derivative_at_one(t, j: int) -> float:
 
 
 def reproduction_degree(s, tol: float = 1e-9) -> int:
-    """Largest d such that the scheme reproduces all polynomials of degree <= d, from its symbol
-    (Dyn, Hormann, Sabin, Shen 2008): t has the factor (1+z)^(d+1) and t^(j)(1) = 2 prod_{l<j}(tau - l)
-    for j <= d, with tau = t'(1)/2."""
+    """The largest d such that the scheme reproduces every polynomial of degree <= d, from its symbol.
+
+    The criterion of Dyn, Hormann, Sabin and Shen (2008): the symbol t has the factor (1+z)^(d+1) and
+    ``t^(j)(1) = 2 prod_{l<j} (tau - l)`` for j <= d, with τ = t'(1)/2.
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme.
+    tol : float, default 1e-9
+        Relative tolerance of the derivative conditions.
+
+    Returns
+    -------
+    int
+        -1 if not even constants are reproduced.
+    """
     require_linear(s, "polynomial reproduction")
     from .linear import factored_symbol
     m, _ = factored_symbol(s)
@@ -80,7 +134,26 @@ def reproduction_degree(s, tol: float = 1e-9) -> int:
 
 
 def circle_reproduction_error(s, n: int = 9, levels: int = 5, closed: bool = True, seed: int = 0) -> float:
-    """Largest radius error of the scheme on unevenly spaced points of the unit circle (kappa: ~1e-15)."""
+    """The largest radius error of the scheme's output on unevenly spaced points of the unit circle.
+
+    Parameters
+    ----------
+    s : Scheme
+        Any scheme (the κ-schemes reproduce circles: about 1e-15).
+    n : int, default 9
+        Number of points.
+    levels : int, default 5
+        Subdivision steps.
+    closed : bool, default True
+        A closed polygon around the circle, or an open arc of 4 radians.
+    seed : int, default 0
+        Seed of the random spacing.
+
+    Returns
+    -------
+    float
+        ``max | |Q_i| - 1 |`` over the output points.
+    """
     r = np.random.default_rng(seed)
     t = np.sort(r.uniform(0, 2 * np.pi if closed else 4.0, n))
     P = np.c_[np.cos(t), np.sin(t)]

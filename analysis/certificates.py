@@ -8,7 +8,7 @@ With r(z) the factored symbol in exact Fractions and T_0, T_1 its difference mat
   spectral radius, so T_0 has a real eigenvalue >= l and JSR >= rho(T_0) >= l;
 - upper bound: the polytope's vertices x_j in exact Fractions (the leading eigenvector improved by exact
   inverse iteration, then its images T_e x / mu, mu a rational near rho), and a rational u slightly above rho;
-  for every vertex and every T_e, T_e x_j / u = sum_i lambda_i x_i with sum |lambda_i| <= 1, where
+  for every vertex and every T_e, ``T_e x_j / u = sum_i lambda_i x_i`` with ``sum |lambda_i| <= 1``, where
   lambda solves a square rational system on the LP's basis (exact).  Then the Minkowski norm of
   absconv{x_j} (a norm when the x_j span R^N) has ||T_e|| <= u, so JSR <= u.
 

@@ -26,8 +26,19 @@ def _triples(Q, closed):
 
 
 def circumcurvature(a, b, c) -> np.ndarray:
-    """Signed curvature 1/R of the circle through a, b, c (positive when a->b->c turns counter-clockwise;
-    unsigned for 3-D points); 0 for collinear or coincident points."""
+    """Signed curvature 1/R of the circle through ``a``, ``b``, ``c``.
+
+    Parameters
+    ----------
+    a, b, c : ndarray, shape (..., 2) or (..., 3)
+        Three points (or arrays of them, broadcast together).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        ``2 (b - a) x (c - b) / (|b - a| |c - b| |c - a|)``: positive when a -> b -> c turns
+        counter-clockwise, unsigned for 3-D points; 0 for collinear or coincident points.
+    """
     u, v, w = b - a, c - b, c - a
     if a.shape[-1] == 2:
         cr = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
@@ -38,10 +49,37 @@ def circumcurvature(a, b, c) -> np.ndarray:
 
 
 def curvature(Q, closed: bool = True) -> np.ndarray:
-    """Signed discrete curvature at every vertex: the circumcircle of the vertex and its two neighbours.
+    """Signed discrete curvature at every vertex (the circumcircle rule).
 
-    Open polygons: the end vertices take the curvature of the circle through the first (last) three
-    points, a one-sided version of the same rule."""
+    The curvature at a vertex is that of the circle through the vertex and its two neighbours, positive for
+    counter-clockwise turning (docs/conventions.md). It is the κ of the generalized LR paper's Figure 9.
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon, n >= 2, finite coordinates.
+    closed : bool, default True
+        Whether the indices wrap. Open polygons: each end vertex takes the curvature of the circle through
+        the first (last) three points, a one-sided version of the same rule.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Curvature at each vertex (unsigned for 3-D polygons).
+
+    Raises
+    ------
+    ValueError
+        For a shape other than (n, 2) or (n, 3) with n >= 2, or non-finite coordinates.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    >>> k = curvature(np.c_[2 * np.cos(t), 2 * np.sin(t)])
+    >>> bool(np.allclose(k, 0.5))
+    True
+    """
     Q, e = normalise(_as_points(Q))          # power-of-two scaling: exact, no overflow at 1e300
     with np.errstate(over="ignore", under="ignore"):
         k = np.ldexp(circumcurvature(*_triples(Q, closed)), -e)
@@ -53,6 +91,25 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
 
 
 def edge_lengths(Q, closed: bool = True) -> np.ndarray:
+    """Lengths of the polygon's edges (the data of the generalized LR paper's Figure 8).
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon.
+    closed : bool, default True
+        Whether the closing edge from the last point to the first is included.
+
+    Returns
+    -------
+    ndarray, shape (n,) if closed, else (n - 1,)
+        ``|Q[i+1] - Q[i]|``, computed without overflow for coordinates up to 1e300.
+
+    Raises
+    ------
+    ValueError
+        For a bad shape or non-finite coordinates.
+    """
     Q, e = normalise(_as_points(Q))          # no overflow of the squares at 1e300
     E = np.diff(np.vstack([Q, Q[:1]]) if closed else Q, axis=0)
     with np.errstate(over="ignore", under="ignore"):
@@ -60,16 +117,44 @@ def edge_lengths(Q, closed: bool = True) -> np.ndarray:
 
 
 def arc_length(Q, closed: bool = True) -> np.ndarray:
-    """Cumulative arc length at each vertex, starting at 0 (length n)."""
+    """Cumulative arc length at each vertex, starting at 0.
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon.
+    closed : bool, default True
+        Whether the indices wrap (the closing edge is not part of any vertex's arc length).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``s[0] = 0``, ``s[i] = s[i-1] + |Q[i] - Q[i-1]|``: the abscissa of Figure 9's κ(s).
+    """
     L = edge_lengths(Q, closed)
     return np.concatenate([[0.0], np.cumsum(L[:len(Q) - 1])])
 
 
 def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
-    """kappa'(s) by central differences in arc length (one-sided at the ends of open polygons).
+    """κ'(s): the derivative of the curvature in arc length (generalized LR paper, Figure 9).
 
-    kappa' scales like 1/length^2: for curves near the ends of the float64 range (sizes ~1e-160 and
-    below) it is not representable, which is a ValueError rather than inf."""
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon.
+    closed : bool, default True
+        Central differences in arc length wrap around; open polygons use one-sided differences at the ends.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If consecutive points of an open polygon coincide, or κ' is beyond the float64 range (it scales like
+        1/length²: curves of size about 1e-160 and below).
+    """
     with np.errstate(over="ignore", invalid="ignore"):
         kp = _curvature_derivative(Q, closed)
     if not np.all(np.isfinite(kp)):
@@ -90,7 +175,20 @@ def _curvature_derivative(Q, closed):
 
 
 def tangents(Q, closed: bool = True) -> np.ndarray:
-    """Unit tangents at the vertices (direction of the chord between the two neighbours)."""
+    """Unit tangents at the vertices: the direction of the chord between each vertex's two neighbours.
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon.
+    closed : bool, default True
+        Whether the indices wrap; open polygons use one-sided chords at the ends.
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+        Unit vectors (zero where the chord has zero length).
+    """
     Q = _as_points(Q)
     if closed:
         T = np.roll(Q, -1, axis=0) - np.roll(Q, 1, axis=0)
@@ -101,7 +199,25 @@ def tangents(Q, closed: bool = True) -> np.ndarray:
 
 
 def normals(Q, closed: bool = True) -> np.ndarray:
-    """Unit normals of a planar polygon: the tangent turned counter-clockwise by 90 degrees."""
+    """Unit normals of a planar polygon: the tangent turned counter-clockwise by 90 degrees.
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2)
+        A planar polygon.
+    closed : bool, default True
+        Whether the indices wrap.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        ``(-t_y, t_x)``, left of the direction of travel (docs/conventions.md).
+
+    Raises
+    ------
+    ValueError
+        For a polygon that is not planar (n, 2).
+    """
     T = tangents(Q, closed)
     if T.shape[1] != 2:
         raise ValueError("normals are defined for planar (n, 2) polygons")
@@ -109,23 +225,63 @@ def normals(Q, closed: bool = True) -> np.ndarray:
 
 
 def comb(Q, closed: bool = True, scale: float = 1.0):
-    """Curvature comb (Figure 9): segments from each vertex along the normal, of length kappa * scale.
+    """Curvature comb (generalized LR paper, Figure 9): a segment from each vertex along its normal.
 
-    Returns (start, end), both (n, 2).  With the sign of kappa, a counter-clockwise circle's comb points
-    to its centre."""
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2)
+        A planar polygon.
+    closed : bool, default True
+        Whether the indices wrap.
+    scale : float, default 1.0
+        Length of a tooth per unit of curvature.
+
+    Returns
+    -------
+    start, end : ndarray, shape (n, 2)
+        The teeth go from ``start[i] = Q[i]`` to ``end[i] = Q[i] + scale * κ_i * n_i``; with the sign of κ, a
+        counter-clockwise circle's comb points to its centre.
+    """
     Q = _as_points(Q)
     k = curvature(Q, closed)
     return Q.copy(), Q + (scale * k)[:, None] * normals(Q, closed)
 
 
 def signed_area(Q) -> float:
+    """Signed area of a closed polygon (the shoelace formula; positive when counter-clockwise).
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2)
+        A closed planar polygon.
+
+    Returns
+    -------
+    float
+    """
     Q = _as_points(Q)
     x, y = Q[:, 0], Q[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def isoperimetric_ratio(Q) -> float:
-    """c / sqrt(a) of a closed polygon (circumference over the square root of the area)."""
+    """c/√a of a closed polygon: its circumference over the square root of its area (Figure 10).
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2)
+        A closed planar polygon.
+
+    Returns
+    -------
+    float
+        Scale-invariant; computed at unit scale.
+
+    Raises
+    ------
+    ValueError
+        If the polygon encloses no area.
+    """
     Q = normalise(_as_points(Q))[0]          # scale-invariant: computed at unit scale
     a = abs(signed_area(Q))
     if a == 0:
@@ -134,19 +290,61 @@ def isoperimetric_ratio(Q) -> float:
 
 
 def regular_ngon_ratio(n: int) -> float:
-    """c/sqrt(a) of the regular n-gon: sqrt(4 n tan(pi/n))."""
+    """c/√a of the regular n-gon, ``sqrt(4 n tan(pi / n))``: the normalisation of Figure 10.
+
+    Parameters
+    ----------
+    n : int
+        Number of vertices, n >= 3.
+
+    Returns
+    -------
+    float
+    """
     return float(np.sqrt(4 * n * np.tan(np.pi / n)))
 
 
 def normalized_isoperimetric_ratio(Q) -> float:
-    """c/sqrt(a) divided by its value for the regular n-gon (Figure 10): 1 for regular polygons."""
+    """c/√a divided by its value for the regular n-gon (Figure 10): 1 for regular polygons.
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2)
+        A closed planar polygon.
+
+    Returns
+    -------
+    float
+    """
     return isoperimetric_ratio(Q) / regular_ngon_ratio(len(Q))
 
 
 def smoothing_ratios(P, smoother, stages: int, progress=None, cancel=None) -> np.ndarray:
-    """Normalized c/sqrt(a) after 0..stages smoothing stages S without refinement (Figure 10).
+    """Normalized c/√a after 0 .. ``stages`` smoothing stages S without refinement (Figure 10).
 
-    ``smoother`` is a scheme of the generalized LR family or its smoothing operator."""
+    Parameters
+    ----------
+    P : array_like, shape (n, 2)
+        A closed planar polygon.
+    smoother : Scheme or Smoother
+        A scheme of the generalized LR family (its smoothing operator ``S`` is used) or the operator itself.
+    stages : int
+        Number of smoothing stages.
+    progress : callable, optional
+        ``progress(fraction, message)``, called every 16 stages.
+    cancel : callable, optional
+        ``cancel()`` returning True stops the sweep with :class:`subdivstudio.analysis.progress.Cancelled`.
+
+    Returns
+    -------
+    ndarray, shape (stages + 1,)
+        :func:`normalized_isoperimetric_ratio` of the polygon after each number of stages.
+
+    Raises
+    ------
+    ValueError
+        For a polygon that is not planar (n, 2).
+    """
     S = getattr(smoother, "S", smoother)
     F, _ = normalise(_as_points(P))          # c/sqrt(a) is scale-free; the smoothing squares overflow at 1e155
     if F.shape[1] != 2:

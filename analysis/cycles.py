@@ -1,15 +1,15 @@
 """Upper bounds on the Hölder exponent from the cycles of omega -> 2 omega (mod 2 pi).
 
 If {omega_1, ..., omega_p} is a cycle of the doubling map other than {0}, the basis function satisfies
-phi^(2^(p n) omega_1 + 2 pi l) = phi^(omega_1 + 2 pi l) * prod_i (a(omega_i)/2)^n, and a C^alpha basis
-function has |phi^(xi)| = O(|xi|^-alpha); so (Cohen & Daubechies 1996; Daubechies, Ten Lectures, 7.1)
+``phi^(2^(p n) omega_1 + 2 pi l) = phi^(omega_1 + 2 pi l) * prod_i (a(omega_i)/2)^n``, and a C^alpha
+basis function has ``|phi^(xi)| = O(|xi|^-alpha)``; so (Cohen & Daubechies 1996; Daubechies, Ten Lectures, 7.1)
 
-    alpha <= -(1/p) sum_i log2 |a(omega_i) / 2|.
+    ``alpha <= -(1/p) sum_i log2 |a(omega_i) / 2|``.
 
 For a closed polygon this is an exact statement about the scheme's own output: for the 2-cycle
 {2 pi/3, 4 pi/3} the equilateral triangle's samples are an eigenvector of every closed linear scheme,
 the DFT coefficient at that frequency is multiplied by a/2 per level, and its n-th difference by
-sqrt(3)^n: a C^n limit needs 2^n |a/2| <= 1 (DESIGN.md, notes on the mathematics).  For Kobbelt's E_k,
+sqrt(3)^n: a C^n limit needs ``2^n |a/2| <= 1`` (docs/architecture.md, notes on the mathematics).  For Kobbelt's E_k,
 a/2 = 1/(1 + 3^k) there and the bound is log2(1 + 3^k).
 The bound needs phi^(omega_1 + 2 pi l) != 0 for some l; it holds for interpolatory schemes (the sum
 over l is 1) and for the B-spline-like schemes of the papers.
@@ -25,8 +25,8 @@ from .linear import factored_symbol, is_global, require_linear
 
 
 def half_symbol_modulus(s, omega) -> np.ndarray:
-    """|a(e^(i omega))| / 2 of a linear scheme (1 at omega = 0), evaluated in the factored form
-    |cos(omega/2)|^m |r(e^(i omega))| / 2 so that the zero at pi loses no digits.  Kobbelt's global
+    """``|a(e^(i omega))| / 2`` of a linear scheme (1 at omega = 0), evaluated in the factored form
+    ``|cos(omega/2)|^m |r(e^(i omega))| / 2`` so that the zero at pi loses no digits.  Kobbelt's global
     schemes: the rational symbol 2 beta(-z)/(beta(z) + beta(-z)) itself, not a truncation."""
     require_linear(s, "the symbol")
     omega = np.atleast_1d(np.asarray(omega, dtype=float))

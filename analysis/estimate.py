@@ -65,6 +65,7 @@ def _params_of(s, j: int, n: int) -> np.ndarray:
 
 
 def level_data(s, P, levels):
+    """The closed polygon ``P`` refined by ``s`` to each of ``levels``: ``{j: s.subdivide(P, levels=j)}``."""
     return {j: s.subdivide(P, levels=j, closed=True) for j in levels}
 
 

@@ -1,7 +1,7 @@
 """Exact rational arithmetic for certificates (``fractions`` and Python integers only).
 
 - polynomials with rational coefficients (lists, lowest power first) and a proof that one is positive on
-  an interval: adaptive Taylor models at dyadic centres, P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j;
+  an interval: adaptive Taylor models at dyadic centres, ``P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j``;
 - positive definiteness of a rational symmetric matrix (exact LDL^T: every pivot positive);
 - the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a rational lower bound on a real eigenvalue;
 - outward-rounded float bounds on log2 of a positive rational.
@@ -22,11 +22,13 @@ def fr(x) -> Fraction:
 # polynomials (lowest power first) ------------------------------------------------------------------------
 
 def padd(a, b):
+    """The sum of two coefficient lists (lowest power first)."""
     n = max(len(a), len(b))
     return [(a[i] if i < len(a) else 0) + (b[i] if i < len(b) else 0) for i in range(n)]
 
 
 def pscale(a, c):
+    """The coefficient list ``a`` times the number ``c``."""
     return [c * x for x in a]
 
 
@@ -36,6 +38,7 @@ def pmul(a, b):
 
 
 def peval(a, x):
+    """The polynomial with coefficients ``a`` (lowest power first) at ``x``, by Horner's rule."""
     acc = 0
     for c in reversed(a):
         acc = acc * x + c
@@ -64,7 +67,7 @@ def positive_on(poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_
     """Prove poly(x) > 0 for all x in [a, b] in exact arithmetic; returns (proved, pieces used).
 
     [a, b] is cut into dyadic pieces; on a piece with centre c and half-width r the Taylor expansion
-    at c gives poly >= q_0 - sum_{j >= 1} |q_j| r^j, computed with integers after scaling."""
+    at c gives ``poly >= q_0 - sum_{j >= 1} |q_j| r^j``, computed with integers after scaling."""
     poly = [fr(x) for x in poly]
     D = len(poly) - 1
     den = _common_denominator(poly)
@@ -123,6 +126,7 @@ def positive_definite(Q) -> bool:
 
 
 def matmul(A, B):
+    """The product of two matrices given as lists of rows (exact for Fractions and ints)."""
     Bt = list(zip(*B))
     return [[sum(x * y for x, y in zip(row, col)) for col in Bt] for row in A]
 

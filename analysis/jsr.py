@@ -14,6 +14,7 @@ from .progress import check, report
 
 
 def spectral_radius(M: np.ndarray) -> float:
+    """The largest eigenvalue modulus of a square matrix (0 for an empty one)."""
     return float(np.max(np.abs(np.linalg.eigvals(M)))) if M.size else 0.0
 
 
@@ -150,7 +151,7 @@ def _checked(cancel, value):
 
 def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                        progress=None, cancel=None, span_tol: float = 1e-9) -> PolytopeResult:
-    """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
+    """Try to prove JSR{T} = ``rho(P_word)^(1/|word|)`` with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
 

@@ -11,6 +11,28 @@ from .regularity import holder
 
 
 def report(s, levels: int = 6) -> dict:
+    """Every analysis of a linear scheme in one report (``subdiv analyze mask``, the studio's custom masks).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme, typically :func:`subdivstudio.schemes.from_mask`.
+    levels : int, default 6
+        Levels of the sampled basis function.
+
+    Returns
+    -------
+    dict
+        ``mask``, ``one_plus_z_factors``, ``reproduction_degree``, ``support``, ``effective_support`` at
+        τ = 0.001, 0.01, 0.1, ``holder``, ``convergent`` (True, False, or None when undecided),
+        ``cycle_bound``, ``basis_function`` and ``shrinkage`` (None with a reason for a scheme without a
+        smoothing stage).
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme.
+    """
     require_linear(s, "a mask report")
     m, r = factored_symbol(s)
     mk = s.mask()

@@ -5,7 +5,7 @@ its two matrices T_e = (r_{2i-j+e}) give the Hölder exponent m - log2 JSR{T_0, 
 
 - ``one_step``: m - log2 ||r|| (Section 3.3), and for the C-schemes Theorem 7's k + 4 - log2(3 (3/2)^k + 1);
 - ``rioul``: m - (1/L) log2 ||r^[L]||, r^[L](z) = r(z) r(z^2) ... r(z^(2^(L-1)));
-- ``upper``: m - log2 max rho(P)^(1/|P|) over products P of length <= max_len;
+- ``upper``: ``m - log2 max rho(P)^(1/|P|)`` over products P of length <= max_len;
 - an invariant-polytope certificate that the best product is spectrum-maximizing (then lower = upper),
   or else the polytope-norm bound.
 """
@@ -24,6 +24,29 @@ from .progress import check
 
 @dataclass
 class Holder:
+    """A Hölder regularity interval of a linear scheme, as :func:`holder` returns it.
+
+    Attributes
+    ----------
+    lower, upper : float
+        The interval; equal when ``exact``.
+    m : int
+        Number of factors (1+z)/2 of the symbol.
+    method : str
+        How the bounds were obtained, in words.
+    exact : bool
+        True when an invariant polytope proves the best product spectrum-maximizing (lower = upper).
+    one_step : float
+        ``m - log2 ||r||`` (Section 3.3).
+    rioul, rioul_L : float, int
+        Rioul's bound ``m - (1/L) log2 ||r^[L]||`` and its L.
+    theorem7 : float or None
+        Theorem 7's lower bound for the C-schemes.
+    smp : tuple
+        The spectrum-maximizing product found (a word in 0 and 1).
+    notes : list of str
+        What the caller should know (a truncated global scheme, the polytope's outcome).
+    """
     lower: float
     upper: float
     m: int
@@ -53,7 +76,17 @@ class Holder:
 
 
 def difference_matrices(r) -> list:
-    """T_e[i, j] = r_{2i - j + e}, i, j = 0..N-1, for r with support [0, N] (Daubechies-Lagarias)."""
+    """The difference-scheme matrices ``T_e[i, j] = r_{2i - j + e}``, i, j = 0 .. N-1, e = 0, 1.
+
+    Parameters
+    ----------
+    r : Laurent
+        The factored symbol, with support [0, N] (Daubechies and Lagarias).
+
+    Returns
+    -------
+    list of two ndarray, shape (N, N)
+    """
     c = np.real(np.asarray(r.coeffs, dtype=complex)) if np.iscomplexobj(r.coeffs) else r.coeffs
     N = max(len(c) - 1, 1)
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
@@ -84,12 +117,22 @@ def check_matrix_size(N: int, max_len: int, s, what: str = "difference matrices"
 
 
 def theorem7_bound(k: int) -> float:
-    """k + 4 - log2(3 (3/2)^k + 1): Theorem 7's lower bound for the C-scheme with k stages."""
+    """Theorem 7's lower bound ``k + 4 - log2(3 (3/2)^k + 1)`` for the C-scheme with k stages.
+
+    Parameters
+    ----------
+    k : int
+        Number of smoothing stages.
+
+    Returns
+    -------
+    float
+    """
     return k + 4 - log2(3 * 1.5 ** k + 1)
 
 
 def iterated_norm(r, L: int, cancel=None) -> float:
-    """||r^[L]|| = max over residues j mod 2^L of sum_i |r^[L]_{j + 2^L i}|."""
+    """``||r^[L]|| = max over residues j mod 2^L of sum_i |r^[L]_{j + 2^L i}|``."""
     prod = np.asarray(r.coeffs, dtype=float)
     for l in range(1, L):
         up = np.zeros((len(r.coeffs) - 1) * 2 ** l + 1)
@@ -104,10 +147,42 @@ def iterated_norm(r, L: int, cancel=None) -> float:
 
 def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: float = 1e-12,
            progress=None, cancel=None) -> Holder:
-    """Hölder regularity interval of a linear scheme (see the module docstring).
+    """Hölder regularity interval of a linear scheme (generalized LR paper, Sections 3.3 and 4.3; Table 1).
 
-    ``progress(fraction, message)`` is called as the work proceeds; ``cancel()`` returning True stops it
-    with :class:`subdivstudio.analysis.progress.Cancelled`."""
+    The symbol is factored as ``t(z) = ((1+z)/2)^m r(z)`` with m maximal; the two difference matrices of r
+    give the exponent ``m - log2 JSR{T_0, T_1}``. The upper bound comes from spectral radii of products of
+    length <= ``max_len``, the lower bound from norms (one step, Rioul) and, with ``certify``, an invariant
+    polytope that proves the best product spectrum-maximizing (then lower = upper). Kobbelt's global schemes
+    are analysed on their symbol truncated at ``tol`` (said in ``notes``).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme.
+    max_len : int, default 8
+        Longest product of difference matrices searched.
+    rioul_L : int, default 12
+        L of Rioul's bound.
+    certify : bool, default True
+        Try the invariant-polytope certificate.
+    tol : float, default 1e-12
+        Truncation of a global scheme's symbol.
+    progress : callable, optional
+        ``progress(fraction, message)``, called as the work proceeds.
+    cancel : callable, optional
+        ``cancel()`` returning True stops the work with :class:`subdivstudio.analysis.progress.Cancelled`.
+
+    Returns
+    -------
+    Holder
+        For example ``holder(make("C", k=1))`` gives lower = upper = 2.625118607 (Table 1: 2.622, 2.625).
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme, or difference matrices over the cap or the memory budget
+        (docs/limits.md).
+    """
     require_linear(s, "Hölder regularity")
     if not is_global(s):
         check_matrix_size(len(s.symbol()) - 1, 0, s, "symbol coefficients", MAX_SYMBOL)

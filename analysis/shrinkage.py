@@ -19,8 +19,27 @@ def _smoothing_mask(s):
 
 
 def eigenvalues(s, n: int) -> np.ndarray:
-    """lambda_j = sum_i m_i exp(2 pi i j i'/n), j = 0..n-1: the spectrum of one smoothing stage S on a
-    closed n-gon (S is circulant; e.g. S_L: (1 + exp(2 pi i j/n))/2)."""
+    """The spectrum of one smoothing stage S on a closed n-gon (generalized LR paper, Sections 3.4 and 4.4).
+
+    S is circulant, so its eigenvalues are ``lambda_j = sum_i m_i exp(2 pi i j i' / n)``, j = 0 .. n-1,
+    for the smoothing mask m (for S_L: ``(1 + exp(2 pi i j / n)) / 2``).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme with a smoothing stage (L, C, DD).
+    n : int
+        Number of points of the closed polygon, 3 <= n <= :data:`MAX_POLYGON`.
+
+    Returns
+    -------
+    ndarray, shape (n,), complex
+
+    Raises
+    ------
+    ValueError
+        For n not a whole number, n < 3 or over the cap, or a scheme without a smoothing stage.
+    """
     if isinstance(n, bool) or not float(n).is_integer():
         raise ValueError(f"shrinkage needs a whole number of points, got n = {n!r}")
     n = int(n)
@@ -35,10 +54,35 @@ def eigenvalues(s, n: int) -> np.ndarray:
 
 
 def subdominant(s, n: int = 8) -> float:
-    """|lambda_1| of one smoothing stage on a closed n-gon: the shrinkage per stage."""
+    """``|lambda_1|`` of one smoothing stage on a closed n-gon: the shrinkage per stage (Figure 6).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme with a smoothing stage (L, C, DD).
+    n : int, default 8
+        Number of points of the closed polygon.
+
+    Returns
+    -------
+    float
+        For example 0.99153 for the C-scheme, k = 0, on an 8-gon.
+    """
     return float(abs(eigenvalues(s, n)[1]))
 
 
 def stage_shrinkage(s, n: int = 8) -> float:
-    """|lambda_1|^k: the shrinkage of the k smoothing stages of one step."""
+    """``|lambda_1|^k``: the shrinkage of the k smoothing stages of one step.
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme with a smoothing stage and k stages.
+    n : int, default 8
+        Number of points of the closed polygon.
+
+    Returns
+    -------
+    float
+    """
     return subdominant(s, n) ** s.k

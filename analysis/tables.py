@@ -18,6 +18,23 @@ GLR_TABLE1 = {
 }
 
 def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
+    """Table 1 of the generalized LR paper (the C-schemes' Hölder regularity), recomputed beside the printed
+    values.
+
+    Parameters
+    ----------
+    ks : iterable of int, default range(5)
+        The numbers of smoothing stages k.
+    progress, cancel : callable, optional
+        As for :func:`subdivstudio.analysis.regularity.holder`.
+
+    Returns
+    -------
+    list of dict
+        One row per k: ``support``, ``theorem7``, the paper's ``paper_lower``, ``paper_upper`` and
+        ``paper_continuity`` (None beyond k = 4), and this project's ``lower``, ``upper``, ``exact``,
+        ``continuity`` and ``method``.
+    """
     rows = []
     for k in ks:
         s = schemes.make("C", k=k)

@@ -1,7 +1,7 @@
 """Hölder exponents of Kobbelt's E_k schemes from their true, bi-infinite symbol (no truncated mask).
 
-Kobbelt (1996), Section 5: iterated minimization of E_k = sum |Delta^k p_i|^2 has the symbol
-a(omega) = 2 c^(2k) / (c^(2k) + s^(2k)), c = cos(omega/2), s = sin(omega/2) (DESIGN.md, notes on the
+Kobbelt (1996), Section 5: iterated minimization of ``E_k = sum |Delta^k p_i|^2`` has the symbol
+a(omega) = 2 c^(2k) / (c^(2k) + s^(2k)), c = cos(omega/2), s = sin(omega/2) (docs/architecture.md, notes on the
 mathematics).  It is non-negative, so the basis function has a non-negative Fourier transform and its
 Hölder exponent is its L1-Fourier exponent (the sign of every term in the 2M-th differences at 0 is the
 same).  With a = 2 c^(2k) R, R = 1/(c^(2k) + s^(2k)) >= 1, that exponent is

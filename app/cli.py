@@ -37,7 +37,7 @@ def _scheme_args(p):
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
-    p.add_argument("--beta", type=float, nargs="+", help="implicit: beta_-k .. beta_k")
+    p.add_argument("--beta", type=float, nargs="+", help="implicit: the symmetric coefficients beta(-k) .. beta(k)")
 
 
 def _params(a, k=None):

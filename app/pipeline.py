@@ -167,7 +167,7 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
 
 
 def collinear_scheme(s):
-    """The linear scheme a non-linear one is on collinear data (S_κ is exactly S_L there, DESIGN.md), or
+    """The linear scheme a non-linear one is on collinear data (S_κ is exactly S_L there, docs/architecture.md), or
     None."""
     return schemes.make("L", **s.params) if s.name == "kappa" else None
 

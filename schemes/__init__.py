@@ -4,7 +4,7 @@
     Q = s.subdivide(P, levels=6, closed=True)
 
 Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa") and Kobbelt's variational schemes
-("variational", "implicit").  See DESIGN.md for the contract.
+("variational", "implicit").  See docs/architecture.md for the contract.
 """
 from __future__ import annotations
 
@@ -27,15 +27,53 @@ __all__ = ["make", "available", "from_mask", "Mask", "Scheme", "Cancelled", "Lau
 
 
 def available() -> list[str]:
-    """The scheme names :func:`make` accepts."""
+    """The scheme names :func:`make` accepts.
+
+    Returns
+    -------
+    list of str
+        ``["L", "C", "DD", "kappa", "variational", "implicit", "mask"]``.
+    """
     return list(_FAMILIES)
 
 
 def make(name: str, **params) -> Scheme:
-    """Build a scheme by name: ``make("L", k=3)``, ``make("DD", n=3, k=1)``, ``make("variational",
-    order=3)``, ``make("implicit", beta=[1, 0, -9, 16, -9, 0, 1])`` ...
+    """Build a scheme by name.
 
-    ``schemes.make(s.name, **s.params)`` rebuilds ``s``."""
+    Parameters
+    ----------
+    name : str
+        One of :func:`available`: ``"L"``, ``"C"``, ``"DD"``, ``"kappa"`` are the generalized
+        Lane-Riesenfeld schemes ``T F = S^k Z(F, S F)`` (generalized LR paper, eq. 4) with the smoothing
+        operators S_L (uniform B-splines of degree k+1), S_C (the four-point rule), the Dubuc-Deslauriers
+        2n-point rule and the circle-preserving S_κ (eq. 14); ``"variational"`` is Kobbelt's minimization of
+        ``E_k = sum ||Delta^order p_i||^2`` (Kobbelt, eq. 7), with ``window`` his local schemes (Section 7);
+        ``"implicit"`` the scheme of a symmetric β (eq. 3, solvable by Theorem 3); ``"mask"`` any linear
+        binary scheme from its mask (:func:`from_mask`).
+    **params
+        ``k`` (smoothing stages, L, C, DD, kappa), ``n`` (DD), ``order`` and ``window`` (variational),
+        ``beta`` (implicit), ``coeffs`` and ``offset`` (mask).
+
+    Returns
+    -------
+    Scheme
+        ``make(s.name, **s.params)`` rebuilds it.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name or parameter, or a parameter out of its range (the message names it and what
+        is expected; the caps are in docs/limits.md).
+
+    Examples
+    --------
+    >>> from subdivstudio import schemes
+    >>> s = schemes.make("DD", n=3, k=1)
+    >>> s.subdivide([[0, 0], [1, 0], [1, 1], [0, 1]], levels=3).shape
+    (32, 2)
+    >>> schemes.make(s.name, **s.params) == s
+    True
+    """
     if name not in _FAMILIES:
         raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(available())}")
     unknown = set(params) - set(_FAMILIES[name])

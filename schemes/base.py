@@ -1,4 +1,4 @@
-"""What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (DESIGN.md, public API)."""
+"""What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (docs/architecture.md, public API)."""
 from __future__ import annotations
 
 import numpy as np
@@ -73,21 +73,68 @@ class Scheme:
 
     # public ---------------------------------------------------------------------------------------
     def check(self, P, closed: bool = True) -> np.ndarray:
-        """Validate a control polygon for this scheme; returns it as float64 (n, d)."""
+        """Validate a control polygon for this scheme.
+
+        Parameters
+        ----------
+        P : array_like, shape (n, d)
+            The control polygon.
+        closed : bool, default True
+            Whether the polygon is closed (the least number of points depends on it).
+
+        Returns
+        -------
+        ndarray, shape (n, d), float64
+
+        Raises
+        ------
+        ValueError
+            For a shape the scheme does not take, too few points, non-finite coordinates, or geometry the
+            scheme cannot refine (docs/degenerate-geometry.md).
+        """
         return validate.points(P, self.min_points(closed), closed, self.label(), self.dims)
 
     def label(self) -> str:
         return repr(self)
 
     def step(self, P, closed: bool = True) -> np.ndarray:
-        """One subdivision step."""
+        """One subdivision step: ``subdivide(P, levels=1, closed=closed)``."""
         return self.subdivide(P, levels=1, closed=closed)
 
     def subdivide(self, P, levels: int = 1, closed: bool = True, progress=None, cancel=None) -> np.ndarray:
-        """``levels`` subdivision steps; float64 array (N, d).
+        """``levels`` subdivision steps of the control polygon ``P``.
 
-        ``progress(fraction, message)`` is called after each level and ``cancel()`` returning True stops
-        between levels with :class:`schemes.Cancelled` (for long requests run off a GUI thread)."""
+        Closed polygons wrap; open ones interpolate their end points and keep the scheme's invariants up to
+        the ends (docs/boundary-rules.md). Every scheme is scale-equivariant: the points are scaled by a power of
+        two into [-1, 1] and back, exactly.
+
+        Parameters
+        ----------
+        P : array_like, shape (n, d)
+            The control polygon, d in the scheme's ``dims`` (1, 2 or 3; 2 for ``kappa``).
+        levels : int, default 1
+            Number of steps, >= 0.
+        closed : bool, default True
+            Whether the polygon is closed.
+        progress : callable, optional
+            ``progress(fraction, message)``, called after each level.
+        cancel : callable, optional
+            ``cancel()`` returning True stops between levels with :class:`Cancelled` (for long requests run off
+            a GUI thread).
+
+        Returns
+        -------
+        ndarray, shape (N, d), float64
+            For a closed polygon of a binary scheme N = n 2^levels.
+
+        Raises
+        ------
+        ValueError
+            For bad input (see :meth:`check`), a negative or non-integer ``levels``, an output over the memory
+            budget (:func:`memory_budget`; the message says what it would need), or a result that is not finite.
+        Cancelled
+            When ``cancel()`` returns True.
+        """
         levels = validate.nonneg_int(levels, "levels")
         closed = bool(closed)
         F = self.check(P, closed)
@@ -128,13 +175,30 @@ class Scheme:
 
     # linear schemes -------------------------------------------------------------------------------
     def symbol(self):
-        """The symbol of one step as a :class:`schemes.laurent.Laurent` (linear schemes only)."""
+        """The symbol of one step as a :class:`Laurent` polynomial (linear schemes only).
+
+        Raises
+        ------
+        ValueError
+            For a non-linear scheme (``kappa``).
+        """
         raise ValueError(f"{self.label()} is non-linear: it has no mask or symbol")
 
     def mask(self):
-        """The one-step mask as :class:`schemes.mask.Mask` (coeffs, offset): ``(T f)_i = sum_p
-        a_(i-2p) f_p``, usable by ``scipy.signal.upfirdn(coeffs, f, up=2)`` and, as ``rec_lo``, by
-        PyWavelets' filter banks.  Stationary linear schemes only."""
+        """The one-step mask of a stationary linear scheme.
+
+        Returns
+        -------
+        Mask
+            ``(coeffs, offset)`` with ``(T f)_i = sum_p a_(i-2p) f_p``: usable by
+            ``scipy.signal.upfirdn(coeffs, f, up=2)`` and, as ``rec_lo``, by PyWavelets' filter banks.
+
+        Raises
+        ------
+        ValueError
+            For a non-linear scheme, or a global variational scheme (its mask is infinite: use
+            ``symbol(tol)`` for a truncation).
+        """
         from .mask import Mask
         if hasattr(self, "factored_symbol"):
             raise ValueError(f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for "

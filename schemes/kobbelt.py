@@ -19,7 +19,7 @@ def difference_alpha(k: int) -> np.ndarray:
 
 
 def beta_from_alpha(alpha) -> np.ndarray:
-    """beta_{-k..k} with beta_i = sum_j alpha_j alpha_{j+i} (eq. 3)."""
+    """``beta_{-k..k}`` with ``beta_i = sum_j alpha_j alpha_{j+i}`` (eq. 3)."""
     a = np.asarray(alpha)
     return np.correlate(a, a, "full")
 
@@ -58,7 +58,7 @@ def check_beta(beta) -> np.ndarray:
 
 
 def beta_on_circle(beta: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """beta(z) for |z| = 1 (real, since beta is symmetric)."""
+    """beta(z) for ``|z| = 1`` (real, since beta is symmetric)."""
     K = (len(beta) - 1) // 2
     theta = np.angle(z)
     i = np.arange(1, K + 1)
@@ -113,7 +113,7 @@ def refine_closed_spectral(P: np.ndarray, beta: np.ndarray, levels: int) -> np.n
 
 
 def refine_open_energy(P: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-    """One open refinement (Section 6): the new points minimize sum_i |sum_j alpha_j q_{i+j}|^2 over the
+    """One open refinement (Section 6): the new points minimize ``sum_i |sum_j alpha_j q_{i+j}|^2`` over the
     windows that lie inside the refined polygon, with q_{2i} = p_i.  The normal equations are banded
     (half-bandwidth floor(K/2)) and solved by a banded Cholesky factorization, O(n K^2)."""
     a = np.asarray(alpha, dtype=float)
@@ -163,7 +163,7 @@ def factor_beta(beta, roots: str = "outside"):
     """Theorem 4: (alpha, c) with beta(z) = c * alpha(z) * alpha(1/z) and alpha monic of degree k.
 
     The roots of beta pair up as (z, 1/z); alpha takes one of each pair: ``roots="outside"`` the ones with
-    |z| >= 1 (the paper's example: the four-point beta gives alpha = (2+sqrt3) - (3+sqrt12) z + sqrt3 z^2
+    ``|z| >= 1`` (the paper's example: the four-point beta gives alpha = (2+sqrt3) - (3+sqrt12) z + sqrt3 z^2
     + z^3), ``"inside"`` the others.  Roots on the unit circle (z = 1 included) are split evenly.
     alpha is returned lowest power first; it is complex where no real factorization exists."""
     b = check_beta(beta)
@@ -196,7 +196,7 @@ def bi_infinite_symbol(beta, tol: float = 1e-14, grid: int = 4096):
     """The symbol a(z) = 2 beta(-z)/(beta(z) + beta(-z)) of the global scheme on bi-infinite data, as
     (m, r): a(z) = ((1+z)/2)^m r(z) with the factor (1+z)^m taken out analytically (from beta(-z)) and r
     a Laurent series truncated where its coefficients fall below ``tol`` (relative to the largest).
-    Factoring before truncation keeps the sum rules exact (DESIGN.md, notes on the mathematics)."""
+    Factoring before truncation keeps the sum rules exact (docs/architecture.md, notes on the mathematics)."""
     b = check_beta(beta)
     K = (b.size - 1) // 2
     bm = Laurent(b * (-1.0) ** np.abs(np.arange(-K, K + 1)), -K)       # beta(-z)

@@ -156,7 +156,7 @@ class Laurent:
         return self.coeffs[p % 2 == 0], self.coeffs[p % 2 != 0]
 
     def rioul_norm(self) -> float:
-        """||r|| = max(sum |r_2i|, sum |r_2i+1|), the norm of Section 3.3."""
+        """``||r|| = max(sum |r_2i|, sum |r_2i+1|)``, the norm of Section 3.3."""
         e, o = self.subsymbols()
         return float(max(np.abs(e).sum(), np.abs(o).sum() if o.size else 0.0))
 

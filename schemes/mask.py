@@ -150,11 +150,32 @@ def _growth(coeffs: tuple, offset: int) -> float:
 
 
 def from_mask(coeffs, offset: int = 0, check_convergence: bool = True) -> MaskScheme:
-    """The linear binary scheme with mask ``coeffs`` starting at power ``offset``:
-    ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic B-spline (the mask is scaled so that its even and its
-    odd coefficients each sum to 1).  ValueError for non-finite input, a mask without the factor (1+z),
-    and (with ``check_convergence``) a scheme whose first differences do not contract (the spectral radius
-    of a product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
+    """The linear binary scheme ``(T f)_i = sum_p a_(i-2p) f_p`` with the mask a given by its coefficients.
+
+    Parameters
+    ----------
+    coeffs : sequence of numbers or str
+        ``a_offset, a_offset+1, ...``; a string of comma-separated numbers (``"1, 4, 6, 4, 1"``, fractions
+        like ``"1/16"``) is read exactly. The mask is scaled so that its even and its odd coefficients each
+        sum to 1.
+    offset : int, default 0
+        The power of z of the first coefficient.
+    check_convergence : bool, default True
+        Refuse a scheme whose first differences do not contract (the spectral radius of a product of at
+        most 6 difference matrices shows its Hölder exponent is <= 0).
+
+    Returns
+    -------
+    Scheme
+        A scheme named ``"mask"`` (closed polygons): ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic
+        B-spline, ``make("L", k=2)``.
+
+    Raises
+    ------
+    ValueError
+        For non-finite coefficients, a non-integer offset, a mask without the factor (1+z) (no sum rule),
+        or, with ``check_convergence``, a scheme that does not converge to a continuous limit.
+    """
     s = MaskScheme(coeffs, offset)
     if check_convergence:
         g = _growth(tuple(s.params["coeffs"]), s.params["offset"])

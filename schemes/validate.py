@@ -27,7 +27,19 @@ CAPS = {
 
 
 def memory_budget() -> int:
-    """Bytes that one ``subdivide`` call may use at its peak (result and working arrays)."""
+    """Bytes that one ``subdivide`` call may use at its peak (result and working arrays).
+
+    Returns
+    -------
+    int
+        The value of :func:`set_memory_budget`, else the environment variable ``SUBDIV_MEMORY_BUDGET``, else
+        2 GiB.
+
+    Raises
+    ------
+    ValueError
+        If ``SUBDIV_MEMORY_BUDGET`` is not a positive number of bytes.
+    """
     if _budget is not None:
         return _budget
     env = os.environ.get("SUBDIV_MEMORY_BUDGET")
@@ -43,7 +55,18 @@ def memory_budget() -> int:
 
 
 def set_memory_budget(nbytes) -> None:
-    """Set the memory budget in bytes (None restores the default)."""
+    """Set the memory budget of :func:`memory_budget` for this process.
+
+    Parameters
+    ----------
+    nbytes : int or None
+        A positive number of bytes; None restores the default.
+
+    Raises
+    ------
+    ValueError
+        If ``nbytes`` is not a positive number of bytes.
+    """
     global _budget
     if nbytes is not None:
         try:
