@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from subdivstudio import schemes
 
-EXAMPLES = 300          # random inputs per scheme (README: "Robustness")
+EXAMPLES = 300          # random inputs per scheme (docs/degenerate-geometry.md)
 
 SCHEMES = [("L", {"k": 0}), ("L", {"k": 3}), ("C", {"k": 0}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}),
            ("kappa", {"k": 0}), ("kappa", {"k": 1}), ("kappa", {"k": 4}), ("variational", {"order": 2}),
