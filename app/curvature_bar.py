@@ -1,10 +1,10 @@
 """The viewport's curvature colour bar: a strip of the colour map, its title above, its labels beside it,
 made of plain VTK 2-D actors that live as long as the bar (app.scalar_bar places it in the view).
 
-It replaces ``vtkScalarBarActor``, which rebuilds all of itself (new text actors, new textures) whenever
-its lookup table changes: during a drag the curve's κ range changes at every move, and that rebuild was
-3-4 ms of a 15-20 ms frame in software OpenGL.  Here a new range changes the text of the labels that
-differ (about 1 ms for all of them) and nothing else.  The getters app.scalar_bar and the tests read are
+It stands in for ``vtkScalarBarActor``, which rebuilds all of itself (new text actors, new textures)
+whenever its lookup table changes: during a drag the curve's κ range changes at every move, and that
+rebuild is a sizeable part of a frame in software OpenGL.  Here a new range changes the text of the
+labels that differ and nothing else.  The getters app.scalar_bar and the tests read are
 named as ``vtkScalarBarActor``'s (``GetLookupTable``, ``GetLabelTextProperty``, ``GetPosition2`` ...)."""
 from __future__ import annotations
 

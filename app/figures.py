@@ -25,8 +25,8 @@ from .session_io import examples
 FIG_POLYGONS = ("circle8", "blob", "arrow")
 
 #: Figures are made at the size they are printed, the text width of a two-column journal page, so that no
-#: text is scaled below its size when the figure is put on the page (they were 12-16 in wide: a legend of
-#: 8 pt came out at 3.5 pt), with no text under MIN_PT; PNGs at DPI.
+#: text is scaled below its size when the figure is put on the page, with no text under MIN_PT; PNGs at
+#: DPI.
 TEXT_WIDTH = 7.0
 WIDTH = TEXT_WIDTH
 MIN_PT = 6.0

@@ -15,7 +15,8 @@ _DECIMAL = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 def _number(text: str) -> float:
     """One entry: a decimal is read by ``float`` (correctly rounded, as ``float(Fraction(text))``, but
-    without forming 10**exponent: Fraction('1e10000000') took 11 s); a fraction p/q by ``Fraction``.
+    without forming 10**exponent, which for an exponent like 1e10000000 takes seconds); a fraction p/q by
+    ``Fraction``.
     OverflowError when it is too large for a float64."""
     if "/" in text:
         return float(Fraction(text))

@@ -62,8 +62,8 @@ class SchemeResult:
 class Sweep:
     """Normalized c/sqrt(a) under 0..SMOOTHING_STAGES smoothing stages of one polygon (Figure 10), computed
     on first use by whichever thread asks first, then kept (thread-safe).  In the studio that is the ratio
-    panel's render thread: the sweep is 100 stages of small numpy calls, 16-30 ms, which the GUI thread
-    spent at the end of every drag and scheme change."""
+    panel's render thread: the sweep is 100 stages of small numpy calls, which would otherwise run on the
+    GUI thread at the end of every drag and scheme change."""
 
     def __init__(self, compute=None, values=None, reason: str = ""):
         self._compute, self._out, self._lock = compute, (values, reason), threading.Lock()

@@ -117,8 +117,8 @@ class Scene:
         return self._set(name, mesh, clim=clim, **kw)
 
     def _set_plain(self, name, mesh, color, line_width):
-        """A single-colour polyline actor made without ``add_mesh`` (its colour map, property and mapper
-        set-up cost 13 ms an actor, 50 ms for the k overlay's four curves)."""
+        """A single-colour polyline actor made without ``add_mesh``, whose colour map, property and mapper
+        set-up would be repeated for each actor (four for the k overlay) at every change."""
         actor = self.actors.get(name)
         if actor is None:
             mapper = pv.DataSetMapper(mesh)
@@ -135,8 +135,8 @@ class Scene:
 
     @contextmanager
     def quiet(self):
-        """No render while the scene is changed (PyVista renders after each actor it adds or removes,
-        60-120 ms each with FXAA in software OpenGL); the caller renders once when all is in place."""
+        """No render while the scene is changed (PyVista renders after each actor it adds or removes, a
+        full frame each, with FXAA, in software OpenGL); the caller renders once when all is in place."""
         before = self.p.suppress_rendering
         self.p.suppress_rendering = True
         try:
@@ -294,7 +294,7 @@ class Scene:
 
     def _overlay_legend(self, entries):
         """The overlay's legend (upper left, one line sample per k), a vtkLegendBoxActor made directly:
-        PyVista's add_legend rebuilds and rescales its sample glyphs each time (95 ms)."""
+        PyVista's add_legend rebuilds and rescales its sample glyphs each time it is called."""
         if entries == (self.legend[1] if self.legend else None):
             return
         if self.legend is not None:
@@ -318,7 +318,7 @@ class Scene:
 
     def _camera(self):
         """The renderer's camera, marked as set: the scene sets all of it itself, and PyVista's
-        ``Plotter.camera`` resets (and renders: 45 ms at a start) a camera not yet marked so."""
+        ``Plotter.camera`` resets (and renders) a camera not yet marked so."""
         cam = self.p.renderer.camera
         cam.is_set = True
         return cam

@@ -1,4 +1,4 @@
-"""Studio starts on a busy machine (issue 15): ``python -m bench.starts [N] [HOGS]`` (default 20 starts, 2
+"""Studio starts on a busy machine: ``python -m bench.starts [N] [HOGS]`` (default 20 starts, 2
 CPU-bound processes beside them), under a display (xvfb-run).  The first start runs on an empty kernel
 cache (the cold first start after installing), the others on the cache it filled.  Each start opens the
 default session and saves a screenshot (``subdiv studio --screenshot``); a start succeeds when it exits 0

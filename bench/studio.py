@@ -1,4 +1,4 @@
-"""The studio's responsiveness (issue 13): the longest GUI-thread stall and the drag-frame times.
+"""The studio's responsiveness: the longest GUI-thread stall and the drag-frame times.
 
 A 2 ms QTimer heartbeat runs on the GUI thread while each scenario plays; the longest gap between two
 beats (minus the interval) is the longest time the window could not react.  A drag frame is the time

@@ -1,4 +1,4 @@
-"""The attack of issue 14 as a test: hypothesis writes hostile session files, CSV files and command lines;
+"""Hostile input as a test: hypothesis writes hostile session files, CSV files and command lines;
 each runs through ``subdiv`` in a worker subprocess (tests/fuzz_driver.py) with resource limits.  For
 every input: exit 0 with a correct result, or exactly one line on stderr and a non-zero exit; within
 the time limit and the memory budget; every file that existed before intact unless it was the output

@@ -288,9 +288,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def prepare_to_show(self) -> float:
         """Before the first ``show``: every part of the window but the viewport painted once into a
         throw-away pixmap (Qt's first paint of the docks, menus and status bar, fonts and style included,
-        then happens before the window is on screen, where it was 50-70 ms of the 90-115 ms the window
-        could not react after it appeared; bench/studio.py), and the viewport rendered once while hidden
-        (``Viewport.warm_up``).  Returns the ms it took."""
+        then happens before the window is on screen, not in the first moments after it appears), and the
+        viewport rendered once while hidden (``Viewport.warm_up``).  Returns the ms it took."""
         t0 = time.perf_counter()
         self.ensurePolished()
         for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(),
@@ -356,7 +355,7 @@ def load_at_start(win, session_path) -> str:
 
 
 #: how long after the first ``show`` the window's jobs are held (workers.hold_jobs): Qt's first paint of the
-#: window and VTK's first frames on screen take 40-110 ms on llvmpipe
+#: window and VTK's first frames on screen end well within it on llvmpipe (bench/studio.py's start)
 START_HOLD_MS = 300
 
 
@@ -364,10 +363,9 @@ def show_at_start(win, session_path=None) -> str:
     """Open ``session_path`` (or the default session) and show the window, as ``run`` does: the window's
     jobs (panel renders, the scheme's analyses, its regularity) held from the load until START_HOLD_MS
     after ``show``; the window painted and the viewport rendered once before it shows
-    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  The longest
-    stall from ``show`` until the window was idle: 54-104 ms with the jobs begun at once, 31-39 ms held
-    (four alternating starts each, bench/studio's start).  Returns the load problem to show ("" if
-    none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
+    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  Holding the
+    jobs keeps them from competing with Qt's first paint (bench/studio.py measures the start's longest
+    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
     hold_jobs()
     try:
         problem = load_at_start(win, session_path)

@@ -1,13 +1,12 @@
 """The viewport's VTK widget: VTK's own native-window ``QVTKRenderWindowInteractor`` with PyVista's plotter
-API, the way pyvistaqt built it up to 0.11.
+API (the construction of pyvistaqt's ``QtInteractor`` on a native window).
 
 pyvistaqt 0.12 and later render through a ``QOpenGLWidget`` (a framebuffer object Qt composes into the
 window).  Any ``QOpenGLWidget`` makes Qt compose the *whole* top-level window through OpenGL on every
-frame; on a software rasterizer (llvmpipe under Xvfb, VMs without a GPU) that alone costs 17-25 ms a
-frame at the studio's size, more than a frame's budget (``make bench``: "Qt's composition of an empty
-OpenGL window").  A native child window lets VTK draw straight into the window system: a drag frame of the
-default session then renders and shows in 9-14 ms, and the rest of the window stays a plain raster
-backing store.
+frame; on a software rasterizer (llvmpipe under Xvfb, VMs without a GPU) that alone takes more than a
+frame's budget at the studio's size (``make bench`` prints "Qt's composition of an empty OpenGL
+window").  A native child window lets VTK draw straight into the window system, and the rest of the
+window stays a plain raster backing store (docs/performance.md).
 
 Native windows need X11 (Qt's ``xcb`` platform; Windows and macOS have them too).  ``make_plotter`` uses
 pyvistaqt's ``QtInteractor`` where there is no native window system (Wayland, ``offscreen``) or when
@@ -103,7 +102,7 @@ class NativePlotter(QVTKRenderWindowInteractor, BasePlotter):
         # frame; its default (BlitToHardware) also copies the depth buffer there, as a full-window shader
         # pass of a depth texture, which nothing reads here (picking is done on the control points, in
         # Python).  The colour copy alone (BlitToCurrent: into the window's framebuffer, bound when the
-        # frame ends) shows the same pixels; on llvmpipe the depth pass was 4 of 12 ms a frame
+        # frame ends) shows the same pixels without that pass, a large part of a frame on llvmpipe
         self.ren_win.SetFrameBlitModeToBlitToCurrent()
         for renderer in self.renderers:
             renderer.view_isometric()

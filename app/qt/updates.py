@@ -280,7 +280,7 @@ class UpdatesMixin:
                           step_aside=True)
 
     def _start_kobbelt(self, s, token):
-        """Kobbelt's conjecture verdict for E_k, on its own worker (0.1-0.3 s), under the holder's token."""
+        """Kobbelt's conjecture verdict for E_k, on its own worker, under the holder's token."""
         panel = self.panels["RegularityPanel"]
         panel.kobbelt = None
         if not notes.kobbelt_applies(s):
@@ -297,8 +297,8 @@ class UpdatesMixin:
 
     def _holder_progress(self, fraction, message):
         """Progress of a job, shown at most every PROGRESS_MS: QProgressBar.setValue repaints at once,
-        and a repaint of a window holding an OpenGL view composes the whole window (20-30 ms in
-        software OpenGL), so a burst of queued reports (fast first levels) was a burst of repaints."""
+        and a repaint of a window holding an OpenGL view composes the whole window (slow in software
+        OpenGL), so a burst of queued reports (fast first levels) must not be a burst of repaints."""
         self._progress_want = (fraction, message)
         if not self._progress_timer.isActive():
             self._progress_timer.start()

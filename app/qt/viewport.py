@@ -22,8 +22,8 @@ from .native_view import NativePlotter, close_plotter, make_plotter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
-#: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs 30-60 ms (a
-#: stall of its own, bench/studio.py), so still frames are drawn without it and FXAA is used for the
+#: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs more than a
+#: frame (a stall of its own), so still frames are drawn without it and FXAA is used for the
 #: pictures the user saves; on a GPU it costs nothing noticeable and every still frame has it
 SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftshader", "gdi generic")
 WHEEL_STEP = 1.15          # zoom factor per wheel notch
@@ -48,7 +48,7 @@ class Viewport(QWidget):
         self.banner.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
         self.banner.hide()
         layout.addWidget(self.banner)
-        self.plotter = make_plotter(self, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
+        self.plotter = make_plotter(self, multi_samples=1)   # no MSAA: costly per frame in software GL
         self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
@@ -101,9 +101,8 @@ class Viewport(QWidget):
     def warm_up(self):
         """One render before the window first shows (the native viewport only: pyvistaqt's framebuffer
         widget has no OpenGL context until it is shown).  The first render of a context compiles the
-        scene's shaders, 15-30 ms on llvmpipe; done here it is not part of the first moments on screen,
-        where the longest stall after ``show`` was 74-115 ms without it and 42-93 ms with it (four
-        alternating starts each, a throw-away copy of bench/studio's start)."""
+        scene's shaders, which on llvmpipe is a stall of its own; done here it is not part of the first
+        moments on screen."""
         if not self._closed and isinstance(self.plotter, NativePlotter):
             self.render()
 

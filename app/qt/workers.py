@@ -14,9 +14,9 @@ from subdivstudio.schemes import Cancelled as SubdivisionCancelled
 
 class _Reports(QObject):
     """The one channel from every job's thread to the GUI thread: ``report(job, what, args)``, queued.
-    Each job had a QObject of its own with four signals connected as it started: beside a worker running
-    numpy, each ``connect`` waited for the GIL, and starting the three panels' renders at a release took
-    20-28 ms of a 48-58 ms stall (bench/studio's 131k drag, sampled)."""
+    One QObject for all jobs, connected once: a QObject per job with its signals connected as it started
+    would make each ``connect`` wait for the GIL beside a worker running numpy, at the moment a release
+    starts the panels' renders."""
     report = Signal(object, str, object)
 
 
@@ -99,10 +99,8 @@ class Job(QRunnable):
 
     def _cancel_stepping_aside(self) -> bool:
         """The analysis' cancel check, which first waits while the GUI thread draws a frame: scipy's LP
-        solver (HiGHS, for ``regularity.holder``) holds the GIL for up to 7 ms a call, and a frame needs
-        it dozens of times; one such call at most now lands in a frame instead of one after another (the
-        131k curve's arrival beside a regularity run: 46-115 ms in three runs, 32-58 ms in ten after;
-        bench/studio)."""
+        solver (HiGHS, for ``regularity.holder``) holds the GIL for the length of each call, and a frame
+        needs the GIL dozens of times; so at most one such call lands in a frame, not one after another."""
         _wait_while(GUI_FRAME, YIELD_LIMIT_S)
         return self._cancel.is_set()
 
@@ -126,7 +124,7 @@ class Job(QRunnable):
 class Flag:
     """A flag set and cleared by the GUI thread (``set``, ``clear``, ``is_set`` as a ``threading.Event``)
     that worker threads wait on until it is *cleared*, blocked with the GIL released and woken once, not
-    polling: a worker that woke every 0.5 ms to look took the GIL from the frame it waited for."""
+    polling: a worker that woke up to look would take the GIL from the frame it waits for."""
 
     def __init__(self):
         self._on, self._off = threading.Event(), threading.Event()
@@ -155,13 +153,13 @@ POINTER_MOVING = Flag()
 
 #: set while the GUI thread computes and draws a frame (``gui_frame``): the panel render thread yields the
 #: GIL to it between matplotlib's drawing calls (``yield_to_gui``).  Each VTK call the GUI thread makes
-#: hands the GIL over and takes it back; with matplotlib running beside it, every take-back waited for
-#: the render thread's next switch, and one frame's hundreds of them made 60-130 ms stalls (bench/studio)
+#: hands the GIL over and takes it back; with matplotlib running beside it, every take-back would wait
+#: for the render thread's next switch, hundreds of times a frame
 GUI_FRAME = Flag()
 YIELD_LIMIT_S = 0.25       # a render thread waits at most this long per call: panels are never starved
-#: jobs started during a GUI frame, started when it ends: a worker that began at once competed for the GIL
-#: with the rest of the frame (at the end of a drag the panels' renders, the scheme analysis and the
-#: regularity run all began inside the frame, and it took 80-100 ms instead of 30)
+#: jobs started during a GUI frame, started when it ends: a worker that began at once would compete for
+#: the GIL with the rest of the frame (at the end of a drag the panels' renders, the scheme analysis and
+#: the regularity run all begin inside the frame)
 _DEFERRED = []
 
 
@@ -238,9 +236,8 @@ def _pause_for_drag() -> None:
 def yield_to_gui() -> None:
     """On a worker thread, between two drawing calls of a panel render: wait while the GUI thread is in a
     frame (at most YIELD_LIMIT_S), and while the pointer drags (``_pause_for_drag``: a render started on
-    one release and still going when the user grabs again took one of the two cores from llvmpipe;
-    drags begun right after a release had frame p95 25-41 ms against 19-21 ms after a rest, in one
-    throw-away run); a job cancelled meanwhile (a newer render superseded it) stops here instead of
+    one release and still going when the user grabs again would take a core from the software
+    rasterizer and slow the drag's frames); a job cancelled meanwhile (a newer render superseded it) stops here instead of
     drawing a picture nobody will see."""
     _wait_while(GUI_FRAME, YIELD_LIMIT_S)
     job = getattr(_CURRENT, "job", None)

@@ -1,4 +1,4 @@
-"""analysis.jsr takes any number of matrices (it used to read only the first two)."""
+"""analysis.jsr takes any number of matrices, not only two."""
 import numpy as np
 import pytest
 

@@ -1,5 +1,5 @@
-"""Found by hand (h24): `subdiv analyze certify --scheme C --k 8` ran 160 s with SUBDIV_TIME_BUDGET=10
-(certify had no cancel points; only `analyze holder` kept the budget)."""
+"""`subdiv analyze certify` keeps SUBDIV_TIME_BUDGET as `analyze holder` does: the certificate has
+cancel points, and a request over the budget ends with one line on stderr."""
 import os
 import subprocess
 import sys

@@ -1,5 +1,5 @@
-"""Found by hand (h24): `subdiv refine ... -o - >&-` (or `- <&-`) printed 'internal error: AttributeError:
-NoneType ...'; a curve leaving the float64 range said 'coordinates near 1einf'."""
+"""`subdiv refine` with a closed standard stream (``-o - >&-``, ``- <&-``) says so in one line, and a
+curve leaving the float64 range says that, not 'coordinates near 1einf'."""
 import os
 import subprocess
 import sys

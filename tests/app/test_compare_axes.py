@@ -1,6 +1,6 @@
-"""Found by hand (h31): the Compare schemes panel before "compare with" is ticked (as it opens) drew the
-current scheme's κ(s) without a single number on its κ axis: the message axes beside it shared that axis
-and took its ticks away.  With a second curve the two plots still share one κ scale."""
+"""The Compare schemes panel: before "compare with" is ticked (as it opens) the current scheme's κ(s)
+has its own numbered κ axis (the message axes beside it do not share it); with a second curve the two
+plots share one κ scale."""
 from .window_helpers import WAIT, settle, win  # noqa: F401 - the fixture
 
 

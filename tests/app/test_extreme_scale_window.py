@@ -1,7 +1,6 @@
-"""Found by hand (h24): a session whose points the viewport cannot draw (beyond 1e+-150) opened in the
-studio as a blank viewport, a curvature panel stuck at "updating...", a c/sqrt(a) panel saying "the
-polygon has non-finite coordinates" (they were finite) and a ``--screenshot`` run that exited 0, while
-``subdiv render`` refused the same session with a clear message."""
+"""A session whose points the viewport cannot draw (beyond 1e+-150): the studio says so as
+``subdiv render`` does, the panels say what they can and cannot show (no panel stuck at "updating...",
+no claim of non-finite coordinates for finite ones), and a ``--screenshot`` run fails."""
 import numpy as np
 import pytest
 

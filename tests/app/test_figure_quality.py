@@ -153,8 +153,7 @@ def test_smoothing_stage_axes_have_whole_number_ticks(made, name):
 @pytest.mark.parametrize("name", PNG_ITEMS)
 def test_made_at_print_size_with_readable_text(made, name):
     """Each figure is at most a two-column page's text width (7 in) as saved, PNG and PDF, so it is never
-    scaled down on the page, and no text is under MIN_PT: they were 12-16 in wide with 7-8 pt legends
-    and labels (3.5-4.5 pt when put on the page)."""
+    scaled down on the page, and no text is under MIN_PT."""
     fig, png, kw = made[name][".png"]
     assert kw["dpi"] >= 300 and Image.open(png).width <= figures.TEXT_WIDTH * kw["dpi"]
     box = re.search(rb"/MediaBox\s*\[\s*([\d.]+)\s+([\d.]+)\s+([\d.]+)", made[name][".pdf"][1].read_bytes())

@@ -126,7 +126,7 @@ def test_curve_figures_are_vector_pdfs(figdir, name):
     assert re.search(rb"/Subtype\s*/Image", raw) is None               # no image XObject at all
     assert ops.get(b"S", 0) >= 3 * (1 + 4)                              # 3 polygons and 4 curves each, stroked
     assert ops.get(b"m", 0) >= 15 and ops.get(b"l", 0) >= 1000          # ... as paths of many segments
-    assert (figdir / f"{name}.pdf").stat().st_size < 200_000            # (the raster was 6 MB)
+    assert (figdir / f"{name}.pdf").stat().st_size < 200_000            # vector paths, not a raster
 
 
 def test_curve_figure_draws_the_limit_curves():

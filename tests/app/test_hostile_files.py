@@ -1,4 +1,4 @@
-"""Hostile files, full disks and huge requests in the app layer (issue 14, cases 2-7): reads that never
+"""Hostile files, full disks and huge requests in the app layer (docs/limits.md): reads that never
 block or exhaust memory, one atomic and verified writer for every format, the autosave never deleted,
 one-line errors from the command line."""
 from __future__ import annotations

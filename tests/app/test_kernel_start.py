@@ -1,6 +1,6 @@
-"""The first start on a machine (issue 15): while the kernels compile, a splash says so and counts the
-seconds (the event loop runs: the compile is in a child process); on a warm cache nothing is shown.  The
-cache directories of other kernel versions are pruned after a month unused."""
+"""The first start on a machine: while the kernels compile, a splash says so and counts the seconds
+(the event loop runs: the compile is in a child process); on a warm cache nothing is shown.  The cache
+directories of other kernel versions are pruned after a month unused."""
 import os
 import sys
 import time

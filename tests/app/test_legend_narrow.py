@@ -27,7 +27,7 @@ def test_a_long_legend_in_a_narrow_panel_goes_below_and_leaves_the_axes_their_wi
     ax = fig.axes[0]
     renderer = fig.canvas.get_renderer()
     legend = ax.get_legend().get_window_extent(renderer)
-    assert ax.bbox.width >= 0.6 * fig.bbox.width, ax.bbox.width          # was 40 px of 270
+    assert ax.bbox.width >= 0.6 * fig.bbox.width, ax.bbox.width
     assert fig.bbox.x0 <= legend.x0 and legend.x1 <= fig.bbox.x1 and fig.bbox.y0 <= legend.y0
     assert legend.y1 <= ax.xaxis.get_tightbbox(renderer).y0               # under the x label, not on it
     assert not plots.hidden_points(ax, ax.get_legend())
@@ -50,6 +50,6 @@ def test_a_wide_figure_still_puts_the_legend_beside_its_axes():
 def test_in_a_plot_too_small_for_the_legend_outside_the_axes_keep_their_size():
     fig, _, _ = render(estimate_plot, (PLOT_MIN[0], PLOT_MIN[1]), 1.0)    # the least panel plot
     ax = fig.axes[0]
-    assert ax.bbox.width >= 0.6 * fig.bbox.width and ax.bbox.height >= 0.3 * fig.bbox.height   # was 20 px tall
+    assert ax.bbox.width >= 0.6 * fig.bbox.width and ax.bbox.height >= 0.3 * fig.bbox.height
     legend = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
     assert ax.bbox.x0 <= legend.x0 and legend.x1 <= ax.bbox.x1 + 1          # inside: nowhere else fits

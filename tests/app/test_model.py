@@ -86,7 +86,7 @@ def test_pipeline_keeps_last_good_curve_on_error(session):
 
 
 def test_smoothing_sweep_runs_on_first_use_once_with_figure_10_values(session, monkeypatch):
-    """``compute`` no longer runs the c/sqrt(a) sweep itself (16-30 ms of the GUI thread at the end of
+    """``compute`` does not run the c/sqrt(a) sweep itself (it would run on the GUI thread at the end of
     every drag): the first reader of ``ratios`` does, once, with the values of a direct computation."""
     import threading
 

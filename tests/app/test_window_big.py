@@ -1,6 +1,6 @@
-"""Big curves never freeze the window (issue 13, defect 3): the full curve stays the data, the views
-draw a decimated copy, and the heavy work runs off the GUI thread, latest request wins.  The stall and
-drag-frame times themselves are measured by bench/studio.py (`make bench`), not asserted here."""
+"""Big curves never freeze the window: the full curve stays the data, the views draw a decimated copy,
+and the heavy work runs off the GUI thread, latest request wins.  The stall and drag-frame times
+themselves are measured by bench/studio.py (`make bench`), not asserted here."""
 import threading
 
 import numpy as np

@@ -1,8 +1,7 @@
-"""Found by hand (h31): Esc (Analysis > Cancel running analysis) while a big curve was computed left the
-previous curve in the viewport, ungreyed and unexplained, beside settings it is not of: C-scheme at 14
-levels, then κ chosen while it ran, then Esc showed the C-scheme's curve under "κ" in the scheme panel
-and κ's basis and regularity.  Now the viewport says that the curve shown is not of these settings,
-until a curve of the session is shown again."""
+"""Cancelling (Esc) while a big curve is computed: the viewport keeps the previous curve and says
+that it is not of the current settings (e.g. a C-scheme curve at 14 levels after κ was chosen while it
+ran), until a curve of the session is shown again; the basis and regularity panels show the scheme
+they are of."""
 from qtpy.QtWidgets import QApplication
 
 from subdivstudio.app.qt import workers
@@ -83,9 +82,8 @@ def _big_change_cancelled(win, qtbot, change):
 
 
 def test_a_cancelled_scheme_change_leaves_no_panel_showing_the_old_scheme_as_current(win, qtbot):
-    """As h31 found: at 14 levels, Dubuc–Deslauriers chosen, then Esc: the basis and regularity panels
-    still showed the κ-scheme's, unmarked.  A scheme change that waits for its big curve blanks them at
-    once; Esc says they are cancelled, and the curve panels (the last curve's) say so over a veil; the
+    """At 14 levels, Dubuc–Deslauriers chosen, then Esc: the basis and regularity panels never show the
+    κ-scheme's unmarked.  A scheme change that waits for its big curve blanks them at once; Esc says they are cancelled, and the curve panels (the last curve's) say so over a veil; the
     next curve of the session replaces all of it."""
     from subdivstudio.app.qt.updates import PANEL_CANCELLED
     from .window_helpers import select

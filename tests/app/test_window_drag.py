@@ -1,6 +1,6 @@
 """While a point is dragged, the viewport follows every move and the panels redraw once the pointer
-rests (debounced, PANEL_INTERVAL_MS) and on release: a panel redraw on the render thread holds the GIL,
-and redrawing them every 120 ms of a continuous drag tripled the drag frames (bench/studio.py)."""
+rests (debounced, PANEL_INTERVAL_MS) and on release, not during a continuous drag: a panel redraw on
+the render thread holds the GIL and would slow the drag frames (bench/studio.py measures them)."""
 import time
 
 import numpy as np
@@ -87,8 +87,7 @@ def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtb
 
 
 def test_a_shift_click_away_from_the_polygon_says_how_to_add_a_point(win, qtbot):
-    """Shift+click far from every edge did nothing and said nothing (h31).  Now the status bar says how
-    near an edge it must be; nothing is added; a Shift+click on an edge still adds a point."""
+    """Shift+click far from every edge: the status bar says how near an edge it must be; nothing is added; a Shift+click on an edge still adds a point."""
     from qtpy.QtCore import QEvent, Qt
     settle(qtbot, win, 100)
     w = win.viewport.plotter.interactor

@@ -1,7 +1,6 @@
-"""The drag path draws each move with one render of meshes updated in place (issue 13, defect 3): the
-drawn curve, its κ colours and the scalar bar's labels stay those of the full curve.  Frame times and
-stalls are measured by bench/studio.py (`make bench`), never asserted here; these tests count renders
-and compare numbers."""
+"""The drag path draws each move with one render of meshes updated in place: the drawn curve, its κ
+colours and the scalar bar's labels stay those of the full curve.  Frame times and stalls are measured
+by bench/studio.py (`make bench`), never asserted here; these tests count renders and compare numbers."""
 import numpy as np
 import pytest
 
@@ -167,8 +166,8 @@ def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_
 
 def test_a_regularity_run_steps_aside_at_its_cancel_checks_while_a_frame_is_drawn(qtbot):
     """An analysis started with ``step_aside`` (the regularity run) waits at each cancel check while the
-    GUI thread is in a frame: HiGHS holds the GIL up to 7 ms a call, and the 131k curve's arrival beside
-    a run took 55-115 ms.  The curve job (no step_aside) goes on meanwhile."""
+    GUI thread is in a frame (the LP solver, HiGHS, holds the GIL for the length of each call).  The curve
+    job (no step_aside) goes on meanwhile."""
     import time
     runner = workers.Runner()
     steps = {"holder": [], "curve": []}
@@ -228,8 +227,8 @@ def test_a_paused_render_goes_on_after_the_drag_pause_limit(qtbot, monkeypatch):
 
 
 def test_a_burst_of_progress_reports_is_shown_once(win, qtbot, monkeypatch):
-    """Queued progress reports (the fast first levels of a big curve) used to repaint the window once
-    each (QProgressBar.setValue repaints at once); now the latest is shown, at most every PROGRESS_MS."""
+    """Queued progress reports (the fast first levels of a big curve) do not repaint the window once each
+    (QProgressBar.setValue repaints at once): the latest is shown, at most every PROGRESS_MS."""
     settle(qtbot, win)
     qtbot.waitUntil(lambda: not win.runner.jobs, timeout=60000)
     qtbot.wait(250)
@@ -310,9 +309,9 @@ def test_the_window_is_painted_once_off_screen_before_it_shows(qtbot, monkeypatc
 
 
 def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
-    """A worker started in the middle of a frame competed with the rest of it for the GIL (the end of a
-    drag starts the panels' renders, the scheme analysis and the regularity run: 80-100 ms frames); now
-    it begins when the frame ends, in the order started."""
+    """A worker started in the middle of a frame (the end of a drag starts the panels' renders, the scheme
+    analysis and the regularity run) begins when the frame ends, in the order started, instead of
+    competing with the rest of the frame for the GIL."""
     import threading
     from qtpy.QtCore import QThreadPool
     pool = QThreadPool()
@@ -341,8 +340,8 @@ def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
 
 
 def test_the_end_of_a_drag_leaves_the_smoothing_sweep_to_the_ratio_panel_thread(win, qtbot, monkeypatch):
-    """At the release the GUI thread computed the c/sqrt(a) sweep of the ratio panel (16-30 ms); now the
-    panel's render thread does, and the panel shows its values."""
+    """At the release the c/sqrt(a) sweep of the ratio panel is computed by the panel's render thread, not
+    the GUI thread, and the panel shows its values."""
     import threading
 
     from subdivstudio.analysis import curves

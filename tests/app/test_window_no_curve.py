@@ -1,6 +1,6 @@
-"""Found by hand (h31): a session whose polygon gives no curve at all (a closed κ-scheme polygon of two
-points) opened with the curvature and c/sqrt(a) panels titled "last good curve — not this polygon"; there
-was no last good curve (0 curve points), and the κ' axes stood empty with 0..1 ticks under "no curve"."""
+"""A session whose polygon gives no curve at all (a closed κ-scheme polygon of two points): the
+curvature and c/sqrt(a) panels say "no curve", not "last good curve — not this polygon", and draw no
+empty κ' axes; a last good curve, when there is one, is still called so."""
 import json
 
 from subdivstudio.app.qt.main_window import MainWindow

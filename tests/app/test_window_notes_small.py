@@ -1,6 +1,6 @@
 """The regularity panel's notes under its plot in a small window: never drawn over the plot, never cut
-(at the window's minimum size the variational scheme's notes, 197 px of text, were given 121 px, 23 of
-them over the bottom of the plot)."""
+(at the window's minimum size the variational scheme's notes need more height than the plot leaves
+them)."""
 import pytest
 
 pytest.importorskip("pytestqt")
@@ -32,7 +32,7 @@ def test_the_notes_stay_under_the_plot_and_all_of_them_can_be_read(win, qtbot):
     assert "invariant polytope" in label.text().replace("\u200b", "")
     assert view.height() >= PLOT_MIN[1]
     holder = below_the_plot(panel)
-    assert holder.geometry().top() > view.geometry().bottom()           # was 23 px over the plot
+    assert holder.geometry().top() > view.geometry().bottom()
     assert holder.geometry().bottom() <= panel.height()
     assert label.height() >= label.heightForWidth(label.width())        # all of the text laid out ...
     if holder is not label and holder.height() < label.height():        # ... and scrolled to when cut

@@ -55,8 +55,8 @@ def test_after_a_restore_no_panel_shows_the_previous_session(win, qtbot, tmp_pat
 
 
 def test_a_restored_big_curve_is_fitted_into_the_view(win, qtbot, tmp_path, monkeypatch):
-    """A curve computed off the GUI thread: the update scheduled by the session's change used to cancel
-    the restore's own job and, with it, the fit to the restored curve."""
+    """A curve computed off the GUI thread: the update scheduled by the session's change does not cancel
+    the restore's own job, so the view is fitted to the restored curve."""
     monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
     settle(qtbot, win)
     t = np.linspace(0, 2 * np.pi, 40, endpoint=False)

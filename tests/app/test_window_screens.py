@@ -54,13 +54,13 @@ def test_every_plot_readable_and_the_window_inside_the_screen(qtbot, monkeypatch
     win = studio_on(qtbot, monkeypatch, *screen)
     try:
         want = initial_size(Screen(*screen))
-        assert want[0] <= win.width() <= screen[0] and want[1] <= win.height() <= screen[1]   # was 629 px tall
+        assert want[0] <= win.width() <= screen[0] and want[1] <= win.height() <= screen[1]
         plots = shown_plots(win)
         assert "CurvaturePanel" in plots and ("RegularityPanel" in plots or win.compact)   # compact: a tab
-        for name, height in plots.items():                    # was 115 px (70 with a longer note)
+        for name, height in plots.items():
             assert height >= PLOT_MIN[1], (name, height)
         w, h = win.viewport.width(), win.viewport.height()
-        assert w >= VIEWPORT_MIN[0] and h >= VIEWPORT_MIN[1]              # was 142 x 230 at 960 x 540
+        assert w >= VIEWPORT_MIN[0] and h >= VIEWPORT_MIN[1]
         assert win.compact == (screen == (960, 540))
     finally:
         dispose(qtbot, win)
@@ -89,9 +89,9 @@ def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
 
 
 def test_below_the_compact_size_all_docks_are_tabs_of_one_column(qtbot, monkeypatch):
-    """800 x 500 logical pixels (1600 x 1000 at QT_SCALE_FACTOR=2): even the compact arrangement's least
-    width was 904 px, so the window's right 104 px were off the screen; now the scheme, the control
-    points and the analyses are tabs of one column beside the viewport, the scheme shown first."""
+    """800 x 500 logical pixels (1600 x 1000 at QT_SCALE_FACTOR=2), narrower than the compact
+    arrangement's least width: the scheme, the control points and the analyses are tabs of one column
+    beside the viewport, the scheme shown first, and the window fits the screen."""
     win = studio_on(qtbot, monkeypatch, 800, 500)
     try:
         assert win.compact and win.width() <= 800 and win.height() <= 500
@@ -198,7 +198,7 @@ def probe(factor):
 
 def test_lines_points_and_labels_on_a_scaled_screen():
     one, two = probe(1), probe(2)
-    assert two["ratio"] == 2.0 and two["scale"] == 2.0                  # was 1.0: read before the show
+    assert two["ratio"] == 2.0 and two["scale"] == 2.0  # read after the show
     assert (two["line"], two["point"]) == (2 * one["line"], 2 * one["point"])
     # VTK scales text by the window's DPI (pyvistaqt: 144 at ratio 2): the labels' size is the same
     assert two["dpi"] == 2 * one["dpi"] and two["font"] == one["font"]

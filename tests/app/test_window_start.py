@@ -13,9 +13,8 @@ from .window_helpers import WAIT, dispose
 
 def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot):
     """Loading the session starts the scheme's analyses and, once shown, the panels' renders; all of them
-    wait until START_HOLD_MS after ``show`` (they competed with Qt's first paint of the window: the
-    longest stall after ``show`` was 54-104 ms, held 31-39 ms), then run, and every panel gets its
-    picture."""
+    wait until START_HOLD_MS after ``show`` (so that they do not compete with Qt's first paint of the
+    window), then run, and every panel gets its picture."""
     w = MainWindow(ask_on_close=False)
     try:
         t0 = time.perf_counter()
@@ -67,9 +66,8 @@ def test_holds_nest_and_an_extra_release_does_nothing(qtbot):
 
 
 def test_a_new_window_starts_no_job_before_the_event_loop_runs(qtbot):
-    """The first update of a new window (its scheme's analyses, its regularity) began at once, on the
-    global pool: they then ran through show_at_start's load and show, outside its hold (found by hand,
-    h31: the test above failed one run in three beside two busy processes)."""
+    """The first update of a new window (its scheme's analyses, its regularity) waits for the event loop,
+    so that nothing runs on the global pool through show_at_start's load and show, outside its hold."""
     w = MainWindow(ask_on_close=False)
     try:
         assert {"scheme", "holder"} <= set(w.runner.jobs)

@@ -1,5 +1,5 @@
-"""The expert tools of issue 13: hover readouts with a linked crosshair, the control-point table,
-comparing two schemes, and Help."""
+"""The expert tools (docs/studio-tools.md): hover readouts with a linked crosshair, the control-point
+table, comparing two schemes, and Help."""
 import numpy as np
 import pytest
 
@@ -144,7 +144,7 @@ def test_a_view_update_while_the_comparison_runs_keeps_its_result(win, qtbot):
 
 def test_a_panel_png_export_over_the_image_limit_is_refused_at_once(win, qtbot, tmp_path):
     """The export dialog allows 40 x 40 in at up to 1200 DPI (48000 px a side, 9 GB, drawn on the GUI
-    thread; 12000 px took 16 s): a PNG over the offscreen limit (docs/limits.md) is refused with the size
+    thread): a PNG over the offscreen limit (docs/limits.md) is refused with the size
     named, the dialog says so beforehand, and vector formats are not limited."""
     import time
 

@@ -1,5 +1,5 @@
-"""Hostile input to the engine (issue 14): scale equivariance from 1e-300 to 1e300, caps checked before
-any work, no NaN into LAPACK, complex input refused, and a memory budget that bounds the peak."""
+"""Hostile input to the engine (docs/limits.md): scale equivariance from 1e-300 to 1e300, caps checked
+before any work, no NaN into LAPACK, complex input refused, and a memory budget that bounds the peak."""
 from __future__ import annotations
 
 import time
@@ -69,8 +69,8 @@ def test_results_beyond_float_range_are_refused():
 
 
 def test_kappa_3d_with_overflowing_sums_never_reaches_the_svd():
-    """Case 2: 3-D kappa points whose sums overflow used to hand NaN to np.linalg.svd, which never
-    returned.  Now the points are normalised first: planar ones refine, the result stays planar."""
+    """3-D kappa points whose sums overflow never hand NaN to np.linalg.svd (which would never return):
+    the points are normalised first; planar ones refine, and the result stays planar."""
     a = 1.5e308
     P = np.array([[a, 0, a], [0, a, a], [-a, 0, a], [0, -a, a], [a / 2, -a / 2, a]])
     t0 = time.monotonic()

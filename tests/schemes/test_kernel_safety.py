@@ -1,4 +1,4 @@
-"""The ways the compiled kernels used to crash, each run in fresh processes (docs/kernels.md): several
+"""The ways compiled kernels can crash, each run in fresh processes (docs/kernels.md): several
 processes starting on a cold cache at once, a process killed in the middle of compiling, a corrupted cache,
 a different thread count or threading layer from one run to the next, an unwritable cache directory and a
 read-only package, two threads refining at once, and the studio starting on a busy machine.  A crash

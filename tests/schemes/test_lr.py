@@ -1,4 +1,4 @@
-"""Generalized Lane-Riesenfeld schemes against closed forms and scipy (issue 2)."""
+"""Generalized Lane-Riesenfeld schemes against closed forms and scipy."""
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline

@@ -1,4 +1,4 @@
-"""Kobbelt's variational, implicit and local schemes (issue 3)."""
+"""Kobbelt's variational, implicit and local schemes."""
 import numpy as np
 import pytest
 
