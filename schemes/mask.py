@@ -177,17 +177,38 @@ def first_difference_growth(t: Laurent | None, max_len: int = 6, r: np.ndarray |
 
 def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int = 2,
               tol: float = SUM_RULE_TOL) -> MaskScheme:
-    """The linear scheme with mask ``coeffs`` starting at power ``offset``: ``from_mask([1, 4, 6, 4, 1],
-    -2)`` is the cubic B-spline.
+    """The linear scheme ``(T f)_i = sum_p a_(i - arity p) f_p`` with the mask a given by its coefficients.
 
-    ``coeffs`` is text (``"-1/16, 0, 9/16, 1, 9/16, 0, -1/16"``), a sequence of numbers (integers of any
-    size, Fractions, Decimals, floats at their exact dyadic value) or a :class:`Mask` (``s.mask()``; its
-    exact coefficients and offset are used).  The mask is scaled exactly so that each of its ``arity``
-    phases sums to 1.  When it meets k sum rules only to the relative tolerance ``tol`` (floats), the
-    scheme is the nearest mask meeting them exactly (``s.exact.note`` says so); ``tol=0`` takes the
-    mask exactly as given.  ValueError for non-finite input, a mask without the factor (1+z), and (with
-    ``check_convergence``) a scheme whose first differences do not contract (the spectral radius of a
-    product of at most 6 difference matrices shows the Hölder exponent is <= 0)."""
+    Parameters
+    ----------
+    coeffs : str, sequence of numbers, or Mask
+        ``a_offset, a_offset+1, ...``: text (``"-1/16, 0, 9/16, 1, 9/16, 0, -1/16"``), numbers (integers
+        of any size, Fractions, Decimals, floats at their exact dyadic value) or a :class:`Mask`
+        (``s.mask()``; its exact coefficients and offset are used).  The mask is scaled exactly so that
+        each of its ``arity`` phases sums to 1.
+    offset : int, optional
+        The power of z of the first coefficient (default 0, or the Mask's own).
+    check_convergence : bool, default True
+        Refuse a scheme whose first differences do not contract (the spectral radius of a product of at
+        most 6 difference matrices shows its Hölder exponent is <= 0).
+    arity : int, default 2
+        The number of phases m of the refinement.
+    tol : float
+        When the mask meets k sum rules only to this relative tolerance (floats), the scheme is the
+        nearest mask meeting them exactly (``s.exact.note`` says so); ``tol=0`` takes the mask as given.
+
+    Returns
+    -------
+    Scheme
+        A scheme named ``"mask"`` (closed polygons): ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic
+        B-spline, ``make("L", k=2)``.
+
+    Raises
+    ------
+    ValueError
+        For non-finite coefficients, a non-integer offset, a mask without the factor (1+z) (no sum rule),
+        or, with ``check_convergence``, a scheme that does not converge to a continuous limit.
+    """
     s = MaskScheme(coeffs, offset, arity, tol)
     if check_convergence:
         m, q, off = s.exact_factored_coefficients()
