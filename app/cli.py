@@ -15,7 +15,9 @@ import time
 from pathlib import Path
 
 from subdivstudio import __version__
-from .console import missing_extra, progress, setup_logging, strict_json
+from . import exits
+from .console import missing_extra, one_line, progress, setup_logging, strict_json
+from .environment import check_environment
 
 LOG = logging.getLogger(__name__)
 
@@ -97,47 +99,55 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _fail(msg: str) -> int:
-    sys.stderr.write(f"subdiv: error: {msg}\n")
+    sys.stderr.write(f"subdiv: error: {one_line(msg)}\n")
     return 1
 
 
-def _refined_json(s, a, closed, Q) -> str:
-    import numpy as np
-    return strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed,
-                        "points": np.asarray(Q).tolist()}) + "\n"
+def _refined_json(s, a, closed, Q):
+    """The refined curve as strict JSON, in chunks (the points are finite: ``subdivide`` checks)."""
+    from .points_csv import ROWS_PER_CHUNK
+    head = strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed})
+    yield head[:-1] + ', "points": ['
+    for i in range(0, len(Q), ROWS_PER_CHUNK):
+        rows = Q[i:i + ROWS_PER_CHUNK].tolist()
+        yield (", " if i else "") + ", ".join("[" + ", ".join(map(repr, r)) + "]" for r in rows)
+    yield "]}\n"
 
 
 def cmd_refine(a) -> int:
     from subdivstudio import schemes
-    from .session_io import read_points_csv, write_points_csv, points_csv, write_vtp, atomic_write
+    from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
     from .fileio import check_target
+    from .streams import stream_kind
     to_stdout = a.output == "-"
-    fmt = a.format or ("csv" if to_stdout else Path(a.output).suffix.lstrip(".").lower())
+    suffix = Path(a.output).suffix.lstrip(".").lower()
+    if not suffix and stream_kind(a.output) is not None:     # -, /dev/stdout, a pipe: CSV unless told
+        suffix = "csv"
+    fmt = a.format or suffix
     if fmt not in ("csv", "vtp", "json"):
         return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
-    if to_stdout and sys.stdout is None:         # started with stdout closed (>&-)
+    if to_stdout and exits.stdout_closed():      # started with stdout closed (>&-)
         return _fail("standard output is closed; give -o FILE instead of -")
-    if not to_stdout:
-        check_target(a.output)                    # before any work: a folder, /dev/full, no folder ...
+    check_target(a.output)                        # before any work: a folder, no folder, a disk ...
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
     Q = s.subdivide(P, levels=a.levels, closed=closed)
-    if to_stdout:
-        sys.stdout.write(points_csv(Q) if fmt == "csv" else _refined_json(s, a, closed, Q))
-        return 0
-    out = Path(a.output)
     if fmt == "csv":
-        write_points_csv(out, Q)
+        write_points_csv(a.output, Q)
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
-        write_vtp(out, Q, closed, scal)
+        write_vtp(a.output, Q, closed, scal)
     else:
-        atomic_write(out, _refined_json(s, a, closed, Q), verify=json.loads)
-    print(f"{len(P)} -> {len(Q)} points, written to {out}")
+        atomic_write(a.output, _refined_json(s, a, closed, Q))
+    summary = f"{len(P)} -> {len(Q)} points, written to {a.output}"
+    if stream_kind(a.output) is None:
+        print(summary)
+    else:                                         # the output is the stream: no line mixed into it
+        LOG.info(summary)
     return 0
 
 
@@ -207,11 +217,9 @@ TIME_BUDGET = 120.0
 
 
 def time_budget() -> float:
-    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, else TIME_BUDGET)."""
-    try:
-        return float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
-    except ValueError:
-        return TIME_BUDGET
+    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, a finite positive number, else TIME_BUDGET)."""
+    from .environment import positive_seconds
+    return positive_seconds("SUBDIV_TIME_BUDGET", TIME_BUDGET)
 
 
 def _deadline(what: str):
@@ -278,17 +286,44 @@ def _os_message(exc: OSError) -> str:
     return f"{where}{exc.strerror or exc}"
 
 
+#: commands whose result is their standard output (refused at once when it is closed)
+_PRINTS_RESULT = ("analyze",)
+
+
 def main(argv=None) -> int:
+    """Run one command; every ending is an exit code and at most one line on stderr (docs/limits.md)."""
+    problem = check_environment()
+    if problem:
+        sys.stderr.write(f"subdiv: error: {problem}\n")
+        return 2
     a = build_parser().parse_args(argv)
     setup_logging(a.verbose)
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
+    if a.command in _PRINTS_RESULT and exits.stdout_closed():
+        return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
+                     "(give it a file: > FILE)")
+    exits.wait_on_nonblocking_stdout()
+    with exits.signals_raised():
+        rc = _run(a)
+        if rc == 0:
+            problem = exits.flush_stdout()
+            if problem:
+                rc = _fail(problem)
+    return rc
+
+
+def _run(a) -> int:
     t0 = time.perf_counter()
     try:
         rc = COMMANDS[a.command](a)
+        exits.checkpoint()                         # a signal whose raise was swallowed on the way
         LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
         return rc
     except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
+    except BrokenPipeError:                        # the reader went away (| head): a quiet end
+        exits.silence_stdout()
+        return 0
     except OSError as exc:
         return _fail(_os_message(exc))
     except MemoryError:
@@ -297,9 +332,10 @@ def main(argv=None) -> int:
         msg = missing_extra(exc, f"`subdiv {a.command}`")
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
-    except KeyboardInterrupt:
-        sys.stderr.write("subdiv: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:
+        code = getattr(exc, "code", 130)
+        sys.stderr.write("subdiv: terminated\n" if code == 143 else "subdiv: interrupted\n")
+        return code
     except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)
         return _fail(f"internal error: {type(exc).__name__}: {exc} (run with -vv for the traceback)")

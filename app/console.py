@@ -31,16 +31,32 @@ def setup_logging(verbosity: int = 0) -> None:
 
 
 def progress(iterable, desc: str, unit: str = "it", stream=None):
-    """``iterable`` with a tqdm bar when ``stream`` (stderr by default) is a terminal and tqdm is installed;
-    otherwise the iterable itself (no bar in pipes, logs or CI)."""
+    """``iterable`` with a tqdm bar when ``stream`` (stderr by default) is a terminal and tqdm is installed
+    (no bar in pipes, logs or CI); each item first checks for a recorded interrupt
+    (:func:`exits.checkpoint`), so that a Ctrl-C swallowed on the way still stops the loop."""
     stream = sys.stderr if stream is None else stream
-    if not getattr(stream, "isatty", lambda: False)():
-        return iterable
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return iterable
-    return tqdm(iterable, desc=desc, unit=unit, file=stream)
+    if getattr(stream, "isatty", lambda: False)():
+        try:
+            from tqdm import tqdm
+            iterable = tqdm(iterable, desc=desc, unit=unit, file=stream)
+        except ImportError:
+            pass
+    return _checked(iterable)
+
+
+def _checked(iterable):
+    from .exits import checkpoint
+    for item in iterable:
+        checkpoint()
+        yield item
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: line breaks and other control characters (a newline in a file name) shown
+    as escapes, so that a message is never split over lines."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in text)
 
 
 def strict_json(obj, why: dict | None = None, **dumps_kw) -> str:

@@ -5,30 +5,32 @@ FIFO, device, folder) and reads at most ``limit + 1`` bytes, so ``/dev/zero``, a
 one-line error, never a hang.
 
 Writing: :func:`atomic_write` is the one writer behind every output (session and autosave JSON, CSV, VTP,
-PNG, SVG, PDF): the data go to a temporary file in the target folder, are flushed, fsync'ed and checked
-(size and, where the format allows, parsed back), then renamed over the target and the folder is
-fsync'ed.  Any failure (full disk, read-only folder, a kill) leaves the previous file as it was; the
-temporary file is removed, and temporaries left by killed processes are removed by the next write.
-Targets that are not regular files (``/dev/full``, a folder, ``''``) are refused before anything is
-written.
+PNG, SVG, PDF, screenshots): the data go to a temporary file in the target folder (locked while written,
+:mod:`fileio_temps`), are flushed, fsync'ed and checked (size and, where the format allows, parsed
+back), then renamed over the target and the folder is fsync'ed.  Any failure (full disk, read-only
+folder, a kill) leaves the previous file as it was; the temporary file is removed, and temporaries left
+by killed processes are removed by a later write once unlocked and old.  Empty names, folders, block
+devices and sockets are refused before anything is written.  A stream (``-o -``, ``-o /dev/stdout``
+under ``>> log``, a pipe, a terminal, ``/dev/null``) is no file to replace: it is written in place, as
+a stream (:mod:`streams`).
 """
 from __future__ import annotations
 
 import contextlib
 import errno
+import hashlib
 import io
 import os
-import re
 import stat
 import tempfile
 from pathlib import Path
 
 from .filemode import give_final_mode
+from .fileio_temps import make_temp, remove_stale_temps  # noqa: F401
+from .streams import stream_kind, write_stream
 
 #: largest session / autosave JSON file read (bytes)
 MAX_SESSION_BYTES = 32 * 1024 ** 2
-#: largest points CSV file read (bytes); the memory budget may refuse a smaller one
-MAX_CSV_BYTES = 256 * 1024 ** 2
 
 
 class ReadError(ValueError):
@@ -102,10 +104,16 @@ def _fail(path, exc: OSError) -> WriteError:
 
 def check_target(path) -> Path:
     """The file an output really goes to (symbolic links followed), or :class:`WriteError` before any
-    work: empty name, a folder, a device or FIFO (``/dev/full``), a missing or non-folder parent."""
+    work: empty name, a folder, a missing or non-folder parent.  A stream (standard output, a pipe, a
+    terminal, ``/dev/null``; :mod:`streams`) is returned as given: it is written in place."""
     raw = os.fspath(path)
     if raw == "" or raw.endswith(os.sep):
         raise WriteError(f"cannot write {raw!r}: not a file name")
+    kind = stream_kind(raw)
+    if kind in ("block device", "socket"):
+        raise WriteError(f"cannot write {raw}: it is a {kind}; outputs go to files, pipes and terminals")
+    if kind is not None:
+        return Path(raw)
     p = Path(os.path.realpath(raw))
     try:
         st = os.stat(p)
@@ -123,40 +131,6 @@ def check_target(path) -> Path:
     return p
 
 
-def _temp_prefix(target: Path) -> str:
-    return f".{target.name}.{os.getpid()}."
-
-
-_TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.tmp$")
-
-
-def remove_stale_temps(folder: Path, name: str) -> int:
-    """Remove temporaries of ``name`` left in ``folder`` by writers that were killed (their pid is gone)."""
-    removed = 0
-    try:
-        entries = list(os.scandir(folder))
-    except OSError:
-        return 0
-    for e in entries:
-        m = _TEMP.match(e.name)
-        if not m or m.group("name") != name:
-            continue
-        pid = int(m.group("pid"))
-        if pid == os.getpid():
-            continue
-        try:
-            os.kill(pid, 0)
-            continue                        # that writer is still running
-        except ProcessLookupError:
-            pass
-        except OSError:
-            continue
-        with contextlib.suppress(OSError):
-            os.unlink(e.path)
-            removed += 1
-    return removed
-
-
 def _fsync_dir(folder: Path) -> None:
     fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
     try:
@@ -168,40 +142,78 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
-def atomic_write(path, data: bytes | str, verify=None) -> Path:
-    """Write ``data`` to ``path`` atomically (see the module docstring); ``verify(bytes)`` may raise
-    ValueError to refuse what was read back.  Returns the path written; raises :class:`WriteError`."""
-    target = check_target(path)
+def _chunks(data):
     if isinstance(data, str):
-        data = data.encode("utf-8")
-    if not data:
-        raise WriteError(f"cannot write {path}: nothing to write (0 bytes); nothing was changed")
+        yield data.encode("utf-8")
+    elif isinstance(data, (bytes, bytearray, memoryview)):
+        yield bytes(data)
+    else:
+        for c in data:
+            yield c.encode("utf-8") if isinstance(c, str) else bytes(c)
+
+
+def atomic_write(path, data, verify=None) -> Path:
+    """Write ``data`` to ``path`` atomically (see the module docstring); ``verify(bytes)`` may raise
+    ValueError to refuse what was read back.  Returns the path written; raises :class:`WriteError`.
+
+    ``data`` is bytes, text (UTF-8), or an iterable of bytes/text chunks (streamed: never all in memory;
+    the file read back is compared by SHA-256, and ``verify`` is not called).  A stream target
+    (``-o /dev/stdout``, a pipe, ``/dev/null``) is written in place (:func:`streams.write_stream`),
+    after ``verify`` has checked the bytes in memory."""
+    target = check_target(path)
+    whole = isinstance(data, (bytes, bytearray, memoryview, str))
+    if whole:
+        data = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+        if not data:
+            raise WriteError(f"cannot write {path}: nothing to write (0 bytes); nothing was changed")
+    if stream_kind(path) is not None:
+        if whole and verify is not None:
+            try:
+                verify(data)
+            except ValueError as exc:
+                raise WriteError(f"cannot write {path}: the output does not read back ({exc})") from None
+        write_stream(path, data if whole else _chunks(data))
+        return Path(path)
     remove_stale_temps(target.parent, target.name)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target), suffix=".tmp", dir=target.parent)
+        fd, tmp = make_temp(target)
     except OSError as exc:
         raise _fail(path, exc) from None
     try:
         try:
-            view = memoryview(data)
-            while view:
-                view = view[os.write(fd, view):]
+            digest, size = hashlib.sha256(), 0
+            for chunk in _chunks(data):
+                view = memoryview(chunk)
+                digest.update(view)
+                size += len(view)
+                while view:
+                    view = view[os.write(fd, view):]
+            if size == 0:
+                raise WriteError(f"cannot write {path}: nothing to write (0 bytes); nothing was changed")
             os.fsync(fd)
             os.lseek(fd, 0, os.SEEK_SET)
-            back = b"".join(iter(lambda: os.read(fd, 1 << 22), b""))
+            if whole:
+                back = b"".join(iter(lambda: os.read(fd, 1 << 22), b""))
+                same, got = back == data, len(back)
+            else:
+                check, got = hashlib.sha256(), 0
+                for b in iter(lambda: os.read(fd, 1 << 22), b""):
+                    check.update(b)
+                    got += len(b)
+                same = check.digest() == digest.digest()
+            if not same:
+                raise WriteError(f"cannot write {path}: the file read back differs from what was written "
+                                 f"({got} of {size} bytes); nothing was changed")
+            if verify is not None and whole:
+                try:
+                    verify(back)
+                except ValueError as exc:
+                    raise WriteError(f"cannot write {path}: the output does not read back ({exc}); "
+                                     "nothing was changed") from None
+            give_final_mode(tmp, target)             # the umask's mode, or the replaced file's
+            os.replace(tmp, target)
         finally:
-            os.close(fd)
-        if back != data:
-            raise WriteError(f"cannot write {path}: the file read back differs from what was written "
-                             f"({len(back)} of {len(data)} bytes); nothing was changed")
-        if verify is not None:
-            try:
-                verify(back)
-            except ValueError as exc:
-                raise WriteError(f"cannot write {path}: the output does not read back ({exc}); "
-                                 "nothing was changed") from None
-        give_final_mode(tmp, target)             # the umask's mode, or the replaced file's
-        os.replace(tmp, target)
+            os.close(fd)                             # releases the temporary's lock (fileio_temps)
         _fsync_dir(target.parent)
     except WriteError:
         with contextlib.suppress(OSError):
@@ -291,7 +303,7 @@ def png_bytes(image) -> bytes:
 
 def save_png(image, path) -> Path:
     """An image array as a PNG file (atomically; the suffix must be .png)."""
-    if Path(path).suffix.lower() != ".png":
+    if Path(path).suffix.lower() != ".png" and stream_kind(path) is None:
         raise WriteError(f"cannot write {path}: the image is saved as PNG, so the name must end in .png")
     check_target(path)
     return atomic_write(path, png_bytes(image), verify=magic_check(".png"))

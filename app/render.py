@@ -52,9 +52,10 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     atomically: a failure leaves the previous file as it was)."""
     from .fileio import check_target, save_png
     from .scene import Scene
+    from .streams import stream_kind
     size = check_size(size)
     if path is not None:
-        if Path(path).suffix.lower() != ".png":
+        if Path(path).suffix.lower() != ".png" and stream_kind(path) is None:
             raise ValueError(f"the output {str(path)!r} must end in .png")
         check_target(path)
     check_drawable(session.points)

@@ -2,18 +2,17 @@
 VTK PolyData curves."""
 from __future__ import annotations
 
-import csv
 import importlib.resources
 import json
 import math
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from .fileio import (MAX_CSV_BYTES, MAX_SESSION_BYTES, ReadError, WriteError, atomic_write,  # noqa: F401
-                     read_limited)
+from .fileio import MAX_SESSION_BYTES, ReadError, WriteError, atomic_write, read_limited  # noqa: F401
+from .points_csv import CSVError, points_csv_chunks
+from .points_csv import read_points_csv as _read_points_csv
 
 FORMAT = "subdivision-studio-session"
 VERSION = 1
@@ -188,100 +187,24 @@ def write_session(path, state: dict) -> None:
     atomic_write(path, text, verify=lambda b: parse_session(b, path))
 
 
-#: bytes of working memory per CSV line while parsing (the line's text, decoded, and 3 float64)
-CSV_BYTES_PER_LINE = 64
-
-
-def read_points_csv(path) -> np.ndarray:
-    """x,y[,z] per line; an optional header line; '#' comments; an optional UTF-8 byte-order mark.  Errors
-    name the line and column; ``-`` reads standard input.  The file's size and line count are checked against ``MAX_CSV_BYTES`` and
-    the memory budget before it is parsed."""
-    from subdivstudio.schemes import memory_budget
+def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
+    """The points of a CSV file as a float64 (n, 2|3) array (:func:`points_csv.read_points_csv`);
+    errors are :class:`SessionError` naming the line and column."""
     try:
-        if str(path) == "-":                   # standard input, with the same size limit
-            if sys.stdin is None:              # started with stdin closed (<&-)
-                raise ReadError("standard input is closed; give a points CSV file instead of -")
-            data = sys.stdin.buffer.read(MAX_CSV_BYTES + 1)
-            if len(data) > MAX_CSV_BYTES:
-                raise ReadError(f"standard input: over the limit of {MAX_CSV_BYTES:,} bytes for a points CSV file")
-            path = "<stdin>"
-        else:
-            data = read_limited(path, MAX_CSV_BYTES, "points CSV file")
-    except ReadError as exc:
+        return _read_points_csv(path, max_points)
+    except CSVError as exc:
         raise SessionError(str(exc)) from None
-    lines = data.count(b"\n") + 1
-    need = 3 * len(data) + lines * CSV_BYTES_PER_LINE
-    if need > memory_budget():
-        raise SessionError(f"{path}: {lines:,} lines ({len(data):,} bytes) need about {need / 2**20:.0f} MiB "
-                           f"to read, over the memory budget of {memory_budget() / 2**20:.0f} MiB")
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise SessionError(f"cannot read {path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    del data
-    out = np.empty((lines, 3))
-    count, dim = 0, None
-    reader = csv.reader(_lines(text))         # line by line: no second copy of the text
-    lineno = 0
-    try:
-        for row in reader:
-            lineno = reader.line_num
-            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
-                continue
-            vals = _csv_row(row, path, lineno, header_ok=(count == 0 and lineno == 1))
-            if vals is None:
-                continue
-            if dim is not None and len(vals) != dim:
-                raise SessionError(f"{path}: line {lineno}: expected {dim} values like the lines before, "
-                                   f"got {len(vals)}")
-            dim = len(vals)
-            out[count, :dim] = vals
-            count += 1
-    except csv.Error as exc:
-        raise SessionError(f"{path}: line {reader.line_num}: {exc}") from None
-    if count < 2:
-        raise SessionError(f"{path}: needs at least 2 points, found {count}")
-    return out[:count, :dim].copy()
-
-
-def _lines(text: str):
-    start = 0
-    while start < len(text):
-        j = text.find("\n", start)
-        end = len(text) if j < 0 else j + 1
-        yield text[start:end]
-        start = end
-
-
-def _csv_row(row, path, lineno, header_ok):
-    vals = []
-    for col, cell in enumerate(row, start=1):
-        try:
-            v = float(cell)
-        except ValueError:
-            if header_ok:
-                return None                 # a header line
-            raise SessionError(f"{path}: line {lineno}, column {col}: {_short(cell.strip())} is not a number") from None
-        if not math.isfinite(v):
-            raise SessionError(f"{path}: line {lineno}, column {col}: {_short(cell.strip())} is not finite")
-        vals.append(v)
-    if len(vals) not in (2, 3):
-        raise SessionError(f"{path}: line {lineno}: expected 2 or 3 values, got {len(vals)}")
-    return vals
 
 
 def points_csv(P) -> str:
     """Points as CSV text (shortest round-trip reprs); only finite real (n, 2|3) arrays."""
-    P = _finite_points(P)
-    head = "x,y" if P.shape[1] == 2 else "x,y,z"
-    lines = [head] + [",".join(repr(float(v)) for v in row) for row in P]
-    return "\n".join(lines) + "\n"
+    return "".join(points_csv_chunks(_finite_points(P)))
 
 
 def write_points_csv(path, P) -> None:
     """Points as CSV, atomically, verified by reading them back."""
     P = _finite_points(P)
-    atomic_write(path, points_csv(P), verify=lambda b: _same_points(b, P, path))
+    atomic_write(path, points_csv_chunks(P))
 
 
 def _finite_points(P) -> np.ndarray:
@@ -292,12 +215,6 @@ def _finite_points(P) -> np.ndarray:
     if not np.all(np.isfinite(A)):
         raise SessionError("cannot save points that are not finite")
     return A
-
-
-def _same_points(data: bytes, P, path):
-    lines = data.decode("utf-8").splitlines()[1:]
-    if len(lines) != len(P):
-        raise ValueError(f"{len(lines)} lines instead of {len(P)}")
 
 
 def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:

@@ -161,7 +161,8 @@ def test_without_the_app_extra_the_engine_works_and_the_rest_names_the_extra(tmp
 
 def test_progress_bar_only_on_a_terminal():
     items = [1, 2, 3]
-    assert console.progress(items, "x", stream=io.StringIO()) is items
+    plain = io.StringIO()
+    assert list(console.progress(items, "x", stream=plain)) == items and plain.getvalue() == ""
 
     class Terminal(io.StringIO):
         def isatty(self):

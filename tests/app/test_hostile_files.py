@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from subdivstudio import schemes
-from subdivstudio.app import autosave, fileio, session_io
+from subdivstudio.app import points_csv, autosave, fileio, session_io
 from subdivstudio.app.session_io import SessionError
 
 GOOD = {"points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], "closed": True,
@@ -205,7 +205,8 @@ def test_verified_write_refuses_what_does_not_read_back(tmp_path):
 
 def test_temporaries_of_killed_writers_are_removed(tmp_path):
     """300 kill -9s left 12 temporaries: a killed writer cannot clean up, so the next write removes
-    temporaries of the same target whose writer is gone."""
+    temporaries of the same target that are unlocked (their writer is gone) and old (fileio_temps)."""
+    from subdivstudio.app import fileio_temps
     target = tmp_path / "s.json"
     code = ("import os, sys; from subdivstudio.app import fileio; "
             "os.fsync = lambda fd: os.kill(os.getpid(), 9); "
@@ -213,14 +214,16 @@ def test_temporaries_of_killed_writers_are_removed(tmp_path):
     for _ in range(3):                     # each killed writer's next one removes its temporary
         r = subprocess.run([sys.executable, "-c", code], capture_output=True)
         assert r.returncode == -9
-        left = [p.name for p in tmp_path.iterdir()]
-        assert len(left) == 1 and left[0].startswith(".s.json.") and left[0].endswith(".tmp")
+        left = [p for p in tmp_path.iterdir()]
+        assert len(left) == 1 and left[0].name.startswith(".s.json.") and left[0].name.endswith(".tmp")
+        old = time.time() - fileio_temps.STALE_AFTER - 1
+        os.utime(left[0], (old, old))
     fileio.atomic_write(target, b"fresh")
     assert [p.name for p in tmp_path.iterdir()] == ["s.json"] and target.read_bytes() == b"fresh"
 
 
-@pytest.mark.parametrize("target,match", [("", "not a file name"), ("/dev/full", "device"),
-                                          ("/dev/null", "device"), ("DIR", "folder"),
+@pytest.mark.parametrize("target,match", [("", "not a file name"), ("/dev/full", "No space left on device"),
+                                          ("DIR", "folder"),
                                           ("missing/x.csv", "does not exist")])
 def test_bad_targets_are_refused_before_anything_is_written(tmp_path, target, match):
     (tmp_path / "DIR").mkdir()
@@ -315,7 +318,7 @@ def test_csv_is_refused_by_the_budget_before_it_is_parsed(tmp_path, monkeypatch)
     P = session_io.read_points_csv(q)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert np.array_equal(P, rows) and peak <= 3 * q.stat().st_size + 20000 * session_io.CSV_BYTES_PER_LINE
+    assert np.array_equal(P, rows) and peak <= 20000 * points_csv.BYTES_PER_POINT + points_csv.BLOCK_OVERHEAD
 
 
 # --- case 6: one-line errors ---------------------------------------------------------------------------
@@ -379,7 +382,7 @@ def test_cli_caps_are_one_line(square_csv, tmp_path, args, match, cli_run):
     one_line_error(r, match)
 
 
-@pytest.mark.parametrize("out,match", [("/dev/full", "must end in"), ("", "must end in"),
+@pytest.mark.parametrize("out,match", [("/dev/full", "No space left on device"), ("", "must end in"),
                                        ("DIR/x.csv", "does not exist"),
                                        ("folder.csv", "folder")])
 def test_cli_output_paths(square_csv, tmp_path, out, match, cli_run):
@@ -410,7 +413,7 @@ def test_cli_render_limits(tmp_path, cli_run):
         one_line_error(cli_run("render", s, "-o", tmp_path / "r.png", "--size", size, env={
             "SUBDIV_MEMORY_BUDGET": str(2 ** 30)}), match)
     one_line_error(cli_run("render", s, "-o", tmp_path / "DIR", "--size", "64x64"), "it is a folder")
-    one_line_error(cli_run("render", s, "-o", "/dev/full", "--size", "64x64"), "not a regular file")
+    one_line_error(cli_run("render", s, "-o", "/dev/full", "--size", "64x64"), "No space left on device")
     one_line_error(cli_run("render", s, "-o", "", "--size", "64x64"), "not a file name")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["DIR", "s.json"]
 
