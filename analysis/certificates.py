@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from scipy.optimize import linprog
 
 from . import exact
 from .jsr import product_bounds
@@ -88,6 +87,7 @@ class _WhitenedLP:
     def solve(self, y):
         M = len(self.X)
         b = np.array([float(sum(g * t for g, t in zip(row, y))) for row in self.G])
+        from scipy.optimize import linprog     # imported when first used: not on the import path
         res = linprog(np.ones(2 * M), A_eq=np.hstack([self.Wt, -self.Wt]), b_eq=b, bounds=(0, None),
                       method="highs")
         return (res.x[:M] - res.x[M:], float(res.fun)) if res.status == 0 else (None, np.inf)

@@ -8,7 +8,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linprog
 
 from .progress import check, report
 
@@ -138,6 +137,7 @@ class _Polytope:
         if np.linalg.norm(y - self.Q @ c) > self.span_tol * max(np.linalg.norm(y), 1e-300) * 10:
             return np.inf
         n = self.C.shape[1]
+        from scipy.optimize import linprog     # imported when first used: not on the import path
         res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None),
                       method="highs")
         return float(res.fun) if res.status == 0 else np.inf

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 from math import log2
 
 import numpy as np
-from scipy.signal import fftconvolve
 
 from .jsr import invariant_polytope, product_bounds
 from .linear import factored_symbol, is_global, require_linear
@@ -88,13 +87,22 @@ def theorem7_bound(k: int) -> float:
     return k + 4 - log2(3 * 1.5 ** k + 1)
 
 
+def fft_convolve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The full linear convolution of two real sequences through real FFTs of a fast length: what
+    ``scipy.signal.fftconvolve(a, b)`` computes, by the same transforms, without importing scipy.signal."""
+    from scipy import fft
+    n = len(a) + len(b) - 1
+    size = fft.next_fast_len(n, True)
+    return fft.irfft(fft.rfft(a, size) * fft.rfft(b, size), size)[:n]
+
+
 def iterated_norm(r, L: int, cancel=None) -> float:
     """||r^[L]|| = max over residues j mod 2^L of sum_i |r^[L]_{j + 2^L i}|."""
     prod = np.asarray(r.coeffs, dtype=float)
     for l in range(1, L):
         up = np.zeros((len(r.coeffs) - 1) * 2 ** l + 1)
         up[:: 2 ** l] = r.coeffs
-        prod = fftconvolve(prod, up) if len(prod) * len(up) > 1e6 else np.convolve(prod, up)
+        prod = fft_convolve(prod, up) if len(prod) * len(up) > 1e6 else np.convolve(prod, up)
         check(cancel, "Rioul bound")
     q = 2 ** L
     pad = (-len(prod)) % q

@@ -4,13 +4,40 @@ circle-preserving kappa-schemes (S_kappa, Section 5)."""
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 
-from . import driver, kernels, validate
+from . import driver, validate
 from .base import Scheme
 from .laurent import Laurent
 from .smoothers import KappaSmoother, make_linear_smoother
+
+
+#: closed outputs of fewer rows are refined by the numpy forms unless the kernels are loaded in this process
+#: already: importing numba and loading the kernels costs more than the numpy forms take for them
+KERNEL_MIN_ROWS = 1 << 16
+_use_kernels = True
+
+
+def use_kernels(flag: bool) -> None:
+    """Whether closed polygons may use the compiled kernels (:mod:`schemes.kernels`) in this process.  The
+    studio turns them off until it has loaded them from the cache, so that no request imports numba or
+    compiles beside its renders (docs/kernels.md); the engine's own default is on."""
+    global _use_kernels
+    _use_kernels = bool(flag)
+
+
+def _kernels(F, levels: int):
+    """The :mod:`schemes.kernels` module if this request is to try the kernels, else None (numpy forms):
+    kernels on (:func:`use_kernels`), at least one level, and the module already loaded or an output of
+    ``KERNEL_MIN_ROWS`` rows or more."""
+    if not _use_kernels or not levels:
+        return None
+    mod = sys.modules.get(f"{__package__}.kernels")
+    if mod is None and len(F) << levels >= KERNEL_MIN_ROWS:
+        from . import kernels as mod
+    return mod
 
 
 def periodic_convolve(f: np.ndarray, w: np.ndarray, r0: int) -> np.ndarray:
@@ -34,7 +61,8 @@ class PolyphaseClosed:
     def _subdivide_closed(self, F, levels, tick=None):
         """All levels at once by the fused polyphase kernel (:mod:`schemes.fused`) when it is available,
         else level by level in numpy."""
-        Q = kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick) if levels else None
+        kernels = _kernels(F, levels)
+        Q = None if kernels is None else kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick)
         return super()._subdivide_closed(F, levels, tick) if Q is None else Q
 
     def _direct_closed(self, F, levels, tick=None):
@@ -46,7 +74,8 @@ class PolyphaseClosed:
         gain = max(float(np.abs(self._even[0]).sum()), float(np.abs(self._odd[0]).sum()), 1.0)
         if not (1e-280 < big and math.log10(big) + levels * math.log10(gain) < 280):
             return None
-        return kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick)
+        kernels = _kernels(F, levels)
+        return None if kernels is None else kernels.linear_subdivide_closed(F, self._even, self._odd, levels, tick)
 
     def numpy_step_closed(self, F):
         out = np.empty((2 * len(F),) + F.shape[1:])
@@ -154,13 +183,15 @@ class KappaScheme(LRScheme):
         return driver.step_closed(self.S, self.k, F)
 
     def _subdivide_closed(self, F, levels, tick=None):
-        Q = kernels.kappa_subdivide_closed(F, self.k, levels, tick) if levels else None
+        kernels = _kernels(F, levels)
+        Q = None if kernels is None else kernels.kappa_subdivide_closed(F, self.k, levels, tick)
         return super()._subdivide_closed(F, levels, tick) if Q is None else Q
 
     def _direct_closed(self, F, levels, tick=None):
         """Planar closed polygons straight through the kernel, which scales by a power of two inside and
         checks the result's finiteness as it writes it (:func:`schemes.kernels.kappa_subdivide_closed`)."""
-        if F.shape[1] != 2:
+        kernels = _kernels(F, levels)
+        if F.shape[1] != 2 or kernels is None:
             return None
         validate.no_coincident(validate.normalise(F)[0], True, self.label())    # edge lengths of tiny F underflow
         return kernels.kappa_subdivide_closed(F, self.k, levels, tick)

@@ -128,3 +128,16 @@ def test_progress_and_cancel():
 def test_nonlinear_has_no_regularity():
     with pytest.raises(ValueError, match="non-linear"):
         regularity.holder(schemes.make("kappa", k=2))
+
+
+def test_fft_convolve_is_scipy_signal_fftconvolve_to_the_bit():
+    """regularity.fft_convolve (the Rioul bound's long products, without importing scipy.signal) computes
+    what scipy.signal.fftconvolve does, bit for bit, and the convolution to rounding."""
+    from scipy.signal import fftconvolve
+    rng = np.random.default_rng(7)
+    for n, m in [(1, 1), (5, 3), (1000, 4097), (12345, 777), (2, 100001)]:
+        a, b = rng.standard_normal(n), rng.standard_normal(m)
+        got = regularity.fft_convolve(a, b)
+        assert np.array_equal(got, fftconvolve(a, b))
+        if n * m < 1e7:
+            assert np.allclose(got, np.convolve(a, b), rtol=0, atol=1e-12 * np.abs(a).sum() * np.abs(b).sum())
