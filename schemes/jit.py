@@ -275,6 +275,48 @@ class Kernel:
                           "using the numpy form", RuntimeWarning, stacklevel=3)
 
 
+class _LoadOnly:
+    """Stands in for a dispatcher's compiler while it loads from the cache: a cache miss raises instead of
+    compiling (:meth:`Kernel.load`)."""
+
+    def __init__(self, compiler):
+        self.compiler = compiler
+
+    def compile(self, args, return_type):
+        raise LookupError("not in the kernel cache")
+
+    def __getattr__(self, name):
+        return getattr(self.compiler, name)
+
+
+def load(kernel) -> bool:
+    """Make ``kernel`` ready from the disk cache alone, never compiling (also after :func:`freeze`): True
+    when it is ready.  False, the kernel unchanged (its numpy form), when there is no cache entry, another
+    process holds the cache's lock (it is writing; try again later, this never waits) or the entry does not
+    load.  The studio's switch to the kernels, on its GUI thread while nothing renders (docs/kernels.md)."""
+    if kernel.state == "ready":
+        return True
+    if kernel.state != "cold" or _Cache is None or not cached(kernel.py_func.__name__):
+        return False
+    path = cache_dir()
+    with _lock, _file_lock(path, timeout=0.0) as locked:
+        if not locked or kernel.state != "cold":
+            return kernel.state == "ready"
+        try:
+            d = numba.njit(nogil=True, **kernel.flags)(kernel.py_func)
+            d._cache = _Cache(kernel.py_func, path)
+            compiler, d._compiler = d._compiler, _LoadOnly(d._compiler)
+            try:
+                d.compile(kernel.signature)
+            finally:
+                d._compiler = compiler
+            d.disable_compile()
+        except Exception:                               # noqa: BLE001 - a miss or an unreadable entry
+            return False
+        kernel._dispatcher, kernel.state, kernel.source = d, "ready", "cache"
+        return True
+
+
 _GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")
 
 

@@ -11,7 +11,7 @@ import numpy as np
 from . import fused, jit
 from .jit import AVAILABLE, cache_dir, freeze
 
-__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "cached", "freeze", "usable", "warm_up", "status",
+__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "cached", "freeze", "load_cached", "usable", "warm_up", "status",
            "linear_subdivide_closed", "kappa_subdivide_closed"]
 
 BLOCK = 4096                # output rows per block: every coarser level of a block stays in L1/L2
@@ -33,6 +33,13 @@ def warm_up() -> dict:
     if AVAILABLE:
         jit.prune()
     return status()
+
+
+def load_cached() -> bool:
+    """Make every kernel ready from the disk cache, compiling none (:func:`schemes.jit.load`); True when all
+    are.  The studio calls it on its GUI thread once a child process has filled the cache, after
+    :func:`freeze`; a kernel that does not load stays on its numpy form."""
+    return all([jit.load(kern) for kern in _KERNELS.values()])
 
 
 def cached() -> bool:

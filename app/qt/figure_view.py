@@ -11,8 +11,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
 from qtpy.QtGui import QColor, QImage, QPainter, QPen
 from qtpy.QtWidgets import QSizePolicy, QWidget
@@ -77,22 +75,32 @@ def _yield_in_steps():
             setattr(cls, name, wrapped)
 
 
-class _Canvas(FigureCanvasAgg):
-    def get_renderer(self):
-        """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
-        renderer = super().get_renderer()
-        if not getattr(renderer, "_yields", False):
-            for name in YIELDING_CALLS:
-                setattr(renderer, name, _yielding(getattr(renderer, name)))
-            renderer._yields = True
-        return renderer
+@functools.lru_cache(maxsize=None)
+def _canvas_class():
+    """FigureCanvasAgg with yielding renderer calls.  matplotlib's figure and Agg modules are imported here,
+    at the first figure (on the render thread), not with this module: the window's first frame does not
+    wait for them (docs/performance.md)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    class _Canvas(FigureCanvasAgg):
+        def get_renderer(self):
+            """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
+            renderer = super().get_renderer()
+            if not getattr(renderer, "_yields", False):
+                for name in YIELDING_CALLS:
+                    setattr(renderer, name, _yielding(getattr(renderer, name)))
+                renderer._yields = True
+            return renderer
+    return _Canvas
 
 
-def new_figure(size_in, dpi) -> Figure:
+def new_figure(size_in, dpi):
+    """A constrained-layout matplotlib Figure on a yielding Agg canvas."""
+    from matplotlib.figure import Figure
     _yield_in_steps()
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
-    _Canvas(fig)
+    _canvas_class()(fig)
     return fig
 
 

@@ -1,95 +1,210 @@
-"""The studio's first start on a machine: the compiled kernels are built with a message on screen.
+"""The studio's compiled kernels, which never delay its window (docs/kernels.md, docs/performance.md).
 
-On a warm cache the kernels load in a fraction of a second, synchronously, before any window exists.  On a
-cold cache (the first start after installing, a new version) compiling takes 5-40 s: a small splash says
-so and counts the seconds while a child process (``python -m subdivstudio.schemes.prepare``, no GUI
-toolkit loaded) compiles them into the cache; then this process loads them.  Nothing compiles beside a
-render in this process (docs/kernels.md).  If the child fails or the cache cannot be written, this process
-compiles them itself (the splash stays up, without the counter), or, if that fails too, the engine uses
-its numpy forms."""
+The window opens at once on the engine's numpy forms (``schemes.glr.use_kernels(False)``: no request
+imports numba or compiles in this process).  Once the window is on screen a child process
+(``python -m subdivstudio.schemes.prepare``, no GUI toolkit loaded) loads the kernels, or compiles them
+into the per-user cache on a cold one (5-40 s, the first start of a version); its first line says which,
+and the studio says it on stderr and in the status bar.  When the child has exited, the studio switches:
+on its GUI thread, at a moment when nothing renders and no job runs (no panel render, no analysis, no
+drag, no mouse button down), it imports the kernels' module, freezes compiling (``kernels.freeze``) and
+loads them from the cache (``kernels.load_cached``: a load, never a compile), then lets the engine use
+them.  A cache that is off or cannot be written, numba missing or disabled, a child that fails or a kernel
+that does not load: the studio stays on the numpy forms and says why."""
 from __future__ import annotations
 
+import importlib.util
+import json
 import os
 import subprocess
 import sys
-import time
 
-from qtpy.QtCore import QEventLoop, Qt
-from qtpy.QtGui import QColor, QPixmap
-from qtpy.QtWidgets import QSplashScreen
+from qtpy.QtCore import QObject, Qt, QTimer
+from qtpy.QtWidgets import QApplication, QLabel
 
-MESSAGE = "Subdivision Studio\n\nPreparing the fast kernels for this machine\n({when}) ... {s} s"
-ONCE, EVERY = "first start of this version only", "at every start: the kernel cache is off or read-only"
+from subdivstudio.schemes import glr
+from . import workers
+
 CHILD = [sys.executable, "-m", "subdivstudio.schemes.prepare"]
+OFF = ("", "0", "off", "no", "none")
+POLL_MS = 100          # how often the child's output and the window's idleness are looked at
+START_AFTER_MS = 0     # the child starts this long after the window's first frame
+NUMPY = "computes with: numpy"
+FAST = "computes with: compiled kernels"
 
 
-def notice(cache) -> str:
-    """The line said on stderr before compiling: once per version, or at every start when there is no
-    cache to keep the kernels in (or it cannot be written)."""
-    if _keeps(cache):
-        return f"subdiv: preparing the fast kernels for this machine ({ONCE}; 5-40 s)\n"
-    where = "is off (SUBDIV_KERNEL_CACHE)" if cache is None else f"cannot be written ({cache})"
-    return (f"subdiv: preparing the fast kernels for this machine (5-40 s); the kernel cache {where}, so this "
-            f"happens at every start: set SUBDIV_KERNEL_CACHE to a writable folder to keep them\n")
+def notice(state: str, cache) -> str:
+    """The line said on stderr when the kernels will not be ready soon: compiled in the background (once
+    per version), or never (no cache to keep them in).  "" for the other states."""
+    if state == "compiling":
+        return ("subdiv: compiling the fast kernels for this machine in the background (first start of this "
+                "version only; 5-40 s); the studio computes with its numpy forms meanwhile\n")
+    if state == "uncached":
+        where = "is off (SUBDIV_KERNEL_CACHE)" if cache is None else f"cannot be written ({cache})"
+        return (f"subdiv: the kernel cache {where}, so the studio computes with its numpy forms: set "
+                f"SUBDIV_KERNEL_CACHE to a writable folder to have the fast kernels\n")
+    return ""
 
 
-def _keeps(cache) -> bool:
-    """Whether compiled kernels will be kept for the next start."""
-    return cache is not None and _writable(cache)
+def why_not() -> str:
+    """Why no child is started ("" when one is): numba disabled or missing, the cache off; all known without
+    importing numba."""
+    if os.environ.get("SUBDIV_NO_NUMBA") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return "numba disabled (SUBDIV_NO_NUMBA / NUMBA_DISABLE_JIT)"
+    env = os.environ.get("SUBDIV_KERNEL_CACHE")
+    if env is not None and env.strip().lower() in OFF:
+        return "uncached"
+    if importlib.util.find_spec("numba") is None:
+        return "numba is not installed (the 'fast' extra)"
+    return ""
 
 
-def _writable(cache) -> bool:
-    """Whether the cache folder exists writable or can be made (its nearest existing parent is writable)."""
-    p = cache
-    while not p.exists() and p != p.parent:
-        p = p.parent
-    return os.access(p, os.W_OK)
+class KernelSwitch(QObject):
+    """Made before the window (the engine is set to its numpy forms at once); ``attach(win)`` after it
+    exists, ``start()`` once it is on screen.  ``state``: "waiting" (no child yet), "checking" (child
+    running, first line not read), "cached" / "compiling" (child running), "loading" (child done, the
+    switch waits for an idle moment), "fast" (switched), "numpy" (for good; ``reason`` says why)."""
 
+    #: the states that end in a switch within a second or two (a warm cache)
+    SOON = ("waiting", "checking", "cached", "loading")
 
-def splash(app, when: str = ONCE) -> QSplashScreen:
-    pm = QPixmap(460, 150)
-    pm.fill(QColor(app.palette().window().color()))
-    sp = QSplashScreen(pm, Qt.WindowStaysOnTopHint)
-    sp.setObjectName("kernel-splash")
-    sp.showMessage(MESSAGE.format(when=when, s=0), Qt.AlignCenter, QColor(app.palette().windowText().color()))
-    sp.show()
-    app.processEvents()
-    return sp
+    def __init__(self, command=None):
+        super().__init__()
+        glr.use_kernels(False)
+        self.command = command or CHILD
+        self.state, self.reason, self.cache = "waiting", "", None
+        self.child = None
+        self.win = None
+        self.label = QLabel(NUMPY)
+        self.label.setStyleSheet("padding-left: 8px")
+        self._buffer = b""
+        self._step = 0
+        self._timer = QTimer(self, interval=POLL_MS)
+        self._timer.timeout.connect(self._poll)
 
+    def attach(self, win):
+        self.win = win
+        self.setParent(win)
+        self.label.setObjectName("kernel-state")
+        win.statusBar().addPermanentWidget(self.label)
+        self._show()
 
-def prepare_kernels(app, command=None, timeout: float = 300.0) -> dict:
-    """Compile or load every kernel, then freeze them; returns ``kernels.status()``.  ``command`` is the
-    child's argv (tests)."""
-    from subdivstudio.schemes import kernels
-    if not kernels.AVAILABLE or kernels.cached():
-        st = kernels.warm_up()
-        kernels.freeze()
-        return st
-    cache = kernels.cache_dir()             # (names the kernels' sources by their hash: once)
-    sys.stderr.write(notice(cache))
-    when = ONCE if _keeps(cache) else EVERY
-    sp = splash(app, when)
-    t0 = time.monotonic()
-    try:
-        if cache is not None:
-            try:
-                child = subprocess.Popen(command or CHILD, stdin=subprocess.DEVNULL,
-                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                         env=dict(os.environ))
-            except OSError:
-                child = None
-            while child is not None and child.poll() is None:
-                if time.monotonic() - t0 > timeout:
-                    child.kill()
-                    child.wait()
-                    break
-                app.processEvents(QEventLoop.AllEvents, 50)
-                sp.showMessage(MESSAGE.format(when=when, s=int(time.monotonic() - t0)), Qt.AlignCenter,
-                               QColor(app.palette().windowText().color()))
-                time.sleep(0.05)
-        st = kernels.warm_up()        # from the cache the child wrote, or compiled here if it could not
-        kernels.freeze()
-        return st
-    finally:
-        sp.close()
-        app.processEvents()
+    def start(self, delay_ms: int = START_AFTER_MS):
+        QTimer.singleShot(delay_ms, self._start_child)
+
+    # the child -------------------------------------------------------------------------------------------
+    def _start_child(self):
+        if self.state != "waiting":
+            return
+        reason = why_not()
+        if reason == "uncached":
+            self._numpy("the kernel cache is off (SUBDIV_KERNEL_CACHE)", notice("uncached", None))
+            return
+        if reason:
+            self._numpy(reason)
+            return
+        try:
+            self.child = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                          stderr=subprocess.DEVNULL, env=dict(os.environ))
+            os.set_blocking(self.child.stdout.fileno(), False)
+        except OSError as exc:
+            self._numpy(f"the kernels' process could not start ({exc})")
+            return
+        self.state = "checking"
+        self._show()
+        self._timer.start()
+
+    def _read(self):
+        try:
+            chunk = self.child.stdout.read()
+        except (OSError, ValueError):
+            chunk = None
+        if chunk:
+            self._buffer += chunk
+        while b"\n" in self._buffer:
+            line, self._buffer = self._buffer.split(b"\n", 1)
+            if self.state == "checking":
+                try:
+                    first = json.loads(line)
+                except ValueError:
+                    continue
+                self.state, self.cache = first.get("state", "?"), first.get("cache")
+                if self.state == "uncached":
+                    self._numpy(f"the kernel cache cannot be written ({self.cache})",
+                                notice("uncached", self.cache))
+                elif self.state == "off":
+                    self._numpy("numba is not available")
+                else:
+                    sys.stderr.write(notice(self.state, self.cache))
+                    self._show()
+
+    def _poll(self):
+        if self.child is not None and self.state in ("checking", "cached", "compiling"):
+            self._read()
+            rc = self.child.poll()
+            if rc is not None:
+                self._read()
+                self.child.stdout.close()
+                if rc == 0 and self.state in ("cached", "compiling"):
+                    self.state, self._step = "loading", 0
+                    self._show()
+                elif self.state not in ("numpy",):
+                    self._numpy(f"the kernels' process failed (exit {rc})")
+            return
+        if self.state == "loading" and self.idle():
+            self._switch_step()
+
+    # the switch --------------------------------------------------------------------------------------------
+    def idle(self) -> bool:
+        """Nothing renders or computes and nobody drags: no job alive or held, no pending update, no mouse
+        button down."""
+        win = self.win
+        if win is None or workers._ALIVE or workers._DEFERRED or workers._HOLDS[0]:
+            return False
+        if QApplication.mouseButtons() != Qt.NoButton or win.viewport.dragging:
+            return False
+        return getattr(win, "_job", None) is None and not getattr(win, "_pending", None)
+
+    def _switch_step(self):
+        """Two idle moments: numba's import, then the load (each a short stall of the GUI thread, apart)."""
+        try:
+            from subdivstudio.schemes import kernels
+            if self._step == 0:
+                kernels.freeze()               # from here on, nothing compiles in this process
+                self._step = 1
+                return
+            loaded = kernels.load_cached()
+        except Exception as exc:               # noqa: BLE001 - the numpy forms stay
+            self._numpy(f"the kernels did not load ({type(exc).__name__}: {exc})")
+            return
+        self._timer.stop()
+        if loaded:
+            glr.use_kernels(True)
+            self.state, self.reason = "fast", ""
+            self._show()
+        else:
+            st = kernels.status()
+            self._numpy("the kernels did not load from the cache (" +
+                        ", ".join(f"{k}: {v}" for k, v in st.items() if k in ("linear", "kappa")) + ")")
+
+    def _numpy(self, reason: str, say: str = ""):
+        self._timer.stop()
+        self.state, self.reason = "numpy", reason
+        if say:
+            sys.stderr.write(say)
+        self._show()
+
+    def _show(self):
+        if self.state == "fast":
+            text, tip = FAST, "The engine refines closed polygons with the compiled kernels (numba)."
+        elif self.state == "numpy":
+            text, tip = NUMPY, f"The engine uses its numpy forms: {self.reason}."
+        elif self.state == "compiling":
+            text, tip = NUMPY + " (kernels compiling)", ("The fast kernels are being compiled in a separate "
+                                                        "process (first start of this version only); the "
+                                                        "studio switches to them when they are ready.")
+        else:
+            text, tip = NUMPY + " (kernels on their way)", ("The fast kernels are being loaded in a separate "
+                                                           "process; the studio switches to them when "
+                                                           "nothing is drawing.")
+        self.label.setText(text)
+        self.label.setToolTip(tip)

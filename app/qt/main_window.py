@@ -382,19 +382,26 @@ def show_at_start(win, session_path=None) -> str:
 
 
 def run(session_path=None, screenshot=None) -> int:
-    from .kernel_start import prepare_kernels
+    from .kernel_start import KernelSwitch
+    from .start_times import StartTimes
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    prepare_kernels(app)  # compiled (or loaded from the cache) now, before any OpenGL context exists,
-    #                       and never while the window renders (docs/kernels.md); a splash on a cold cache
+    kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
+    kernels.attach(win)
+    times = StartTimes.from_env(win)
     problem = show_at_start(win, session_path)
+    kernels.start()
     if problem:
         QTimer.singleShot(0, lambda: win.show_error(problem))
     if not screenshot:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:
         def shoot():
+            t_end = time.monotonic() + 30     # the kernels' switch settled, unless they are compiling
+            while kernels.state in KernelSwitch.SOON and time.monotonic() < t_end:
+                app.processEvents()
+                time.sleep(0.02)
             for _ in range(2):            # analyses, then the panels they feed (rendered off-thread)
                 win.runner.wait(20000)
                 for _ in range(20):

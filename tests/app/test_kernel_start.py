@@ -1,74 +1,153 @@
-"""The first start on a machine (issue 15): while the kernels compile, a splash says so and counts the
-seconds (the event loop runs: the compile is in a child process); on a warm cache nothing is shown.  The
-cache directories of other kernel versions are pruned after a month unused."""
+"""The kernels never delay the window (app.qt.kernel_start): it opens on the numpy forms, a child process
+says what it does (loads or compiles) and the studio says it; once the child has exited the studio loads the
+kernels on its GUI thread at a moment when no job runs and nothing renders, then the engine uses them.  A
+cache that is off, a child that fails, a cache that cannot be written: the numpy forms, said.  The children
+here are stand-ins that print what the real one prints (schemes/prepare.py); the real one runs in
+tests/schemes/test_kernel_safety.py.  The cache directories of other kernel versions are pruned after a
+month unused."""
+import json
 import os
 import sys
+import threading
 import time
 
 import pytest
 
 pytest.importorskip("pytestqt")
-from qtpy.QtCore import QTimer  # noqa: E402
-from qtpy.QtWidgets import QApplication, QSplashScreen  # noqa: E402
 
-from subdivstudio.app.qt import kernel_start  # noqa: E402
-from subdivstudio.schemes import jit, kernels  # noqa: E402
+from subdivstudio.app.qt import kernel_start, workers  # noqa: E402
+from subdivstudio.app.qt.main_window import MainWindow  # noqa: E402
+from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
+from subdivstudio.schemes import glr, jit, kernels  # noqa: E402
+from .window_helpers import WAIT, dispose  # noqa: E402
+
+
+def child(state, seconds=0.3, rc=0, cache="/nowhere"):
+    """A stand-in for ``python -m subdivstudio.schemes.prepare``: its first line, then ``seconds``, then exit."""
+    first = json.dumps({"state": state, "cache": cache})
+    return [sys.executable, "-c", f"import time; print({first!r}, flush=True); time.sleep({seconds}); "
+                                  f"raise SystemExit({rc})"]
 
 
 @pytest.fixture
-def unfrozen(monkeypatch):
-    monkeypatch.setattr(jit, "_frozen", jit._frozen)        # prepare_kernels freezes; restored after
+def switch_env(monkeypatch):
+    """The engine's and jit's process state restored after; a fake load that records its moment."""
+    monkeypatch.setattr(glr, "_use_kernels", glr._use_kernels)
+    monkeypatch.setattr(jit, "_frozen", jit._frozen)
+    for var in ("SUBDIV_NO_NUMBA", "NUMBA_DISABLE_JIT", "SUBDIV_KERNEL_CACHE"):
+        monkeypatch.delenv(var, raising=False)
+    loads = []
+
+    def load_cached():
+        loads.append({"thread": threading.current_thread() is threading.main_thread(),
+                      "frozen": jit.frozen(), "jobs": len(workers._ALIVE) + len(workers._DEFERRED),
+                      "held": workers._HOLDS[0], "engine_on": glr._use_kernels})
+        return True
+    monkeypatch.setattr(kernels, "load_cached", load_cached)
+    return loads
 
 
-def splashes():
-    return [w for w in QApplication.topLevelWidgets()
-            if isinstance(w, QSplashScreen) and w.objectName() == "kernel-splash" and w.isVisible()]
+def window(qtbot, switch):
+    w = MainWindow(ask_on_close=False)
+    switch.attach(w)
+    w.load(DEFAULT_SESSION)
+    with qtbot.waitExposed(w, timeout=WAIT):
+        w.show()
+    return w
 
 
-def test_cold_cache_shows_a_counting_splash_while_a_child_compiles(qtbot, unfrozen, monkeypatch, tmp_path):
-    monkeypatch.setattr(kernels, "AVAILABLE", True)
-    monkeypatch.setattr(kernels, "cached", lambda: False)
-    monkeypatch.setattr(kernels, "cache_dir", lambda: tmp_path)
-    done = tmp_path / "child-ran"
-    child = [sys.executable, "-c", f"import time, pathlib; time.sleep(2.5); pathlib.Path({str(done)!r}).touch()"]
-    seen = []
-
-    def look():
-        seen.append([s.message() for s in splashes()])
-    timers = [QTimer.singleShot(ms, look) for ms in (300, 2200)]
-    assert timers == [None, None]
-    t0 = time.monotonic()
-    st = kernel_start.prepare_kernels(QApplication.instance(), command=child)
-    assert time.monotonic() - t0 >= 2.5 and done.exists()            # it waited for the child
-    assert len(seen) == 2 and all(len(m) == 1 for m in seen), seen      # the event loop ran meanwhile
-    assert "Preparing the fast kernels" in seen[0][0] and "first start of this version only" in seen[0][0]
-    secs = [int(m[0].rsplit("...", 1)[1].split()[0]) for m in seen]
-    assert secs[0] <= 1 and secs[1] >= 1 and secs[1] > secs[0]          # the counter counts
-    assert splashes() == []
-    assert jit.frozen() and set(st) >= {"linear", "kappa"}
+def test_the_window_opens_on_numpy_and_switches_when_nothing_runs(qtbot, switch_env):
+    switch = kernel_start.KernelSwitch(command=child("cached", seconds=0.5))
+    assert glr._use_kernels is False                      # before the window exists
+    w = window(qtbot, switch)
+    try:
+        assert switch.label.text().startswith(kernel_start.NUMPY)
+        t0 = time.monotonic()
+        switch.start()
+        assert time.monotonic() - t0 < 0.05                # nothing waits for the child
+        qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
+        assert switch_env == [{"thread": True, "frozen": True, "jobs": 0, "held": 0, "engine_on": False}]
+        assert glr._use_kernels is True and switch.label.text() == kernel_start.FAST
+        assert switch.child.returncode == 0
+    finally:
+        dispose(qtbot, w)
 
 
-def test_the_splash_says_every_start_when_the_cache_is_off(qtbot, unfrozen, monkeypatch):
-    """With the cache off, no child runs (it could keep nothing) and the splash says what the notice says."""
-    monkeypatch.setattr(kernels, "AVAILABLE", True)
-    monkeypatch.setattr(kernels, "cached", lambda: False)
-    monkeypatch.setattr(kernels, "cache_dir", lambda: None)
-    seen = []
-    monkeypatch.setattr(kernels, "warm_up", lambda: seen.append([s.message() for s in splashes()]) or {"x": 1})
-    monkeypatch.setattr(kernel_start.subprocess, "Popen", None)            # would raise if called
-    assert kernel_start.prepare_kernels(QApplication.instance()) == {"x": 1}
-    assert len(seen) == 1 and len(seen[0]) == 1, seen
-    assert "at every start" in seen[0][0] and "first start" not in seen[0][0]
-    assert splashes() == []
+def test_the_switch_waits_for_a_running_job(qtbot, switch_env):
+    """A job still running when the child is done (an analysis, a panel render): the load waits for it."""
+    switch = kernel_start.KernelSwitch(command=child("cached", seconds=0.1))
+    w = window(qtbot, switch)
+    gate = threading.Event()
+    try:
+        qtbot.waitUntil(lambda: not workers._ALIVE and not workers._HOLDS[0], timeout=WAIT)
+        runner = workers.Runner(w)
+        runner.start("slow", 0, lambda progress, cancel: gate.wait(20), lambda *a: None, lambda *a: None)
+        switch.start()
+        qtbot.waitUntil(lambda: switch.state == "loading", timeout=WAIT)
+        qtbot.wait(600)
+        assert switch.state == "loading" and switch_env == [] and glr._use_kernels is False
+        gate.set()
+        qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
+        assert switch_env[0]["jobs"] == 0
+    finally:
+        gate.set()
+        dispose(qtbot, w)
 
 
-def test_warm_cache_shows_nothing(qtbot, unfrozen, monkeypatch):
-    monkeypatch.setattr(kernels, "cached", lambda: True)
-    seen = []
-    QTimer.singleShot(0, lambda: seen.append(splashes()))
-    kernel_start.prepare_kernels(QApplication.instance(), command=[sys.executable, "-c", "raise SystemExit(1)"])
-    qtbot.wait(20)
-    assert seen == [[]] and splashes() == []
+def test_a_cold_cache_is_said_and_the_window_computes_meanwhile(qtbot, switch_env, capsys):
+    switch = kernel_start.KernelSwitch(command=child("compiling", seconds=2.0))
+    w = window(qtbot, switch)
+    try:
+        switch.start()
+        qtbot.waitUntil(lambda: switch.state == "compiling", timeout=WAIT)
+        assert "compiling the fast kernels" in capsys.readouterr().err
+        assert "kernels compiling" in switch.label.text() and switch_env == []
+        levels = w.session.levels + 1
+        w.session.set_levels(levels)                      # the window computes while the child compiles
+        qtbot.waitUntil(lambda: w.results is not None and w.results.curve is not None
+                        and len(w.results.curve.Q) == len(w.session.points) << levels, timeout=WAIT)
+        assert switch.state == "compiling"
+        qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
+        assert len(switch_env) == 1
+    finally:
+        dispose(qtbot, w)
+
+
+@pytest.mark.parametrize("how", ["failed", "uncached", "off-env"])
+def test_no_kernels_means_numpy_forms_said(qtbot, switch_env, monkeypatch, capsys, how):
+    if how == "off-env":
+        monkeypatch.setenv("SUBDIV_KERNEL_CACHE", "off")
+        monkeypatch.setattr(kernel_start.subprocess, "Popen", None)      # would raise if called
+        command = None
+    else:
+        command = child("compiling", rc=3) if how == "failed" else child("uncached", cache="/ro/cache")
+    switch = kernel_start.KernelSwitch(command=command)
+    w = window(qtbot, switch)
+    try:
+        switch.start()
+        qtbot.waitUntil(lambda: switch.state == "numpy", timeout=WAIT)
+        qtbot.wait(300)
+        assert switch_env == [] and glr._use_kernels is False
+        assert switch.label.text() == kernel_start.NUMPY
+        err = capsys.readouterr().err
+        if how == "failed":
+            assert "exit 3" in switch.reason
+        elif how == "uncached":
+            assert "/ro/cache" in switch.reason and "cannot be written (/ro/cache)" in err
+        else:
+            assert "is off (SUBDIV_KERNEL_CACHE)" in err and switch.child is None
+    finally:
+        dispose(qtbot, w)
+
+
+def test_the_notice_says_what_happens_to_the_kernels(tmp_path):
+    cold = kernel_start.notice("compiling", tmp_path)
+    assert "first start of this version only" in cold and "numpy forms meanwhile" in cold
+    off = kernel_start.notice("uncached", None)
+    assert "is off (SUBDIV_KERNEL_CACHE)" in off and "SUBDIV_KERNEL_CACHE to a writable folder" in off
+    ro = kernel_start.notice("uncached", tmp_path / "tag")
+    assert f"cannot be written ({tmp_path / 'tag'})" in ro
+    assert kernel_start.notice("cached", tmp_path) == ""
 
 
 @pytest.mark.skipif(not jit.AVAILABLE, reason="numba is not installed: there is no kernel cache")
@@ -89,14 +168,3 @@ def test_old_cache_directories_are_pruned(monkeypatch, tmp_path):
     assert removed == [old]
     assert not old.exists() and recent.exists() and foreign.exists() and current.exists()
     assert current.stat().st_mtime > time.time() - 60                    # used now: touched
-
-
-def test_the_notice_says_when_the_kernels_will_be_compiled_at_every_start(tmp_path, monkeypatch):
-    from subdivstudio.app.qt import kernel_start
-    once = kernel_start.notice(tmp_path / "cache" / "tag")
-    assert "first start of this version only" in once and "every start" not in once
-    off = kernel_start.notice(None)
-    assert "every start" in off and "SUBDIV_KERNEL_CACHE" in off and "first start" not in off
-    monkeypatch.setattr(kernel_start.os, "access", lambda p, mode: False)     # a read-only cache folder
-    ro = kernel_start.notice(tmp_path / "cache" / "tag")
-    assert f"cannot be written ({tmp_path / 'cache' / 'tag'})" in ro and "every start" in ro
