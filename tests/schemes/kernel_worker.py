@@ -1,8 +1,9 @@
 """A process for the kernel safety tests: refines with the compiled kernels from several threads at once
 and checks every result against the engine's numpy forms.  Prints one JSON line: the kernels' status, the
 largest difference from numpy, and the number of results.  ``python -m tests.schemes.kernel_worker
-[--threads N] [--announce] [--only linear|kappa]`` (``--announce`` prints "compiling" before the first
-kernel is built)."""
+[--threads N] [--announce] [--only linear|kappa] [--load-only]`` (``--announce`` prints "compiling" before
+the first kernel is built; ``--load-only`` freezes, then loads the kernels from the cache without compiling,
+as the studio's switch does, and reports whether they loaded)."""
 import argparse
 import json
 import sys
@@ -41,7 +42,12 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--announce", action="store_true")
     ap.add_argument("--only", choices=("linear", "kappa"), help="use one kernel only")
+    ap.add_argument("--load-only", action="store_true", help="freeze, then load from the cache (no compile)")
     args = ap.parse_args()
+    loaded = None
+    if args.load_only:
+        kernels.freeze()
+        loaded = kernels.load_cached()
     if args.announce:
         print("compiling", flush=True)
     errors = []
@@ -52,7 +58,7 @@ def main():
         t.join()
     import subdivstudio
     print(json.dumps({"status": kernels.status(), "max_error": max(errors), "results": len(errors),
-                      "module": subdivstudio.__file__}))
+                      "module": subdivstudio.__file__, "loaded": loaded}))
     sys.stdout.flush()
 
 

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+from subdivstudio.schemes import jit
+
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("numba") is None, reason="numba not installed")
 
@@ -114,6 +116,40 @@ def test_killed_while_compiling_then_corrupted_cache(tmp_path):
     assert r["status"]["linear"] == "ready (cache)"            # the broken entry was written afresh
 
 
+@pytest.mark.skipif(sys.platform == "win32", reason="flock is POSIX")
+def test_the_studios_load_never_compiles(tmp_path):
+    """The studio's switch (kernels.load_cached after freeze): on an empty cache it loads nothing, writes
+    nothing and the numpy forms compute; while another process holds the cache's lock (it is writing) it
+    does not wait and loads nothing; once the child has filled the cache it loads both kernels; from a
+    corrupted cache it loads nothing and rewrites nothing.  Every run agrees with numpy to 1e-12."""
+    import fcntl
+    r = finish(start(tmp_path, "--load-only"), used=())
+    assert r["loaded"] is False and r["status"]["linear"] == r["status"]["kappa"] == "cold"
+    assert cache_files(tmp_path) == []
+    child = subprocess.run([sys.executable, "-m", "subdivstudio.schemes.prepare"], cwd=ROOT,
+                           env=env_for(tmp_path), capture_output=True, text=True, timeout=240)
+    first, last = (json.loads(line) for line in child.stdout.strip().splitlines())
+    assert child.returncode == 0 and first["state"] == "compiling" and last["linear"] == "ready (compiled)"
+    assert len(cache_files(tmp_path)) == 4
+    lock = next(tmp_path.rglob(".lock"))
+    with open(lock, "rb") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)
+        t0 = time.monotonic()
+        r = finish(start(tmp_path, "--load-only"), used=())
+        assert r["loaded"] is False and r["status"]["linear"] == "cold"
+        assert time.monotonic() - t0 < jit.LOCK_TIMEOUT / 4                  # it did not wait for the lock
+        fcntl.flock(held, fcntl.LOCK_UN)
+    r = finish(start(tmp_path, "--load-only"))
+    assert r["loaded"] is True and r["status"]["linear"] == r["status"]["kappa"] == "ready (cache)"
+    for f in cache_files(tmp_path):
+        data = f.read_bytes()
+        f.write_bytes(data[: len(data) // 2] if f.suffix == ".nbc" else os.urandom(64))
+    broken = {f: f.read_bytes() for f in cache_files(tmp_path)}
+    r = finish(start(tmp_path, "--load-only"), used=())
+    assert r["loaded"] is False and "ready" not in r["status"]["linear"] + r["status"]["kappa"]
+    assert {f: f.read_bytes() for f in cache_files(tmp_path)} == broken
+
+
 def test_read_only_package_and_unwritable_cache(tmp_path):
     """An installed, read-only package (a copy, write permission removed) and a cache directory that
     cannot be created (below a regular file): the kernels compile in memory, nothing is written."""
@@ -138,21 +174,32 @@ def test_read_only_package_and_unwritable_cache(tmp_path):
 
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (pytest-xvfb provides one)")
 def test_studio_starts_on_a_busy_machine(tmp_path):
-    """Two CPU-bound processes run while the studio starts and takes a screenshot: first on a cold kernel
-    cache (a child process compiles while a splash says so, before the window exists), then on the warm
-    one (no message).  Each start must exit 0 and the first must leave both kernels in the cache."""
-    notice = "preparing the fast kernels"
+    """Two CPU-bound processes run while the studio starts and takes a screenshot.  First on a cold kernel
+    cache: the window opens on the numpy forms, the child compiles in the background (the notice says
+    so) and the studio exits after its screenshot without waiting for it; the child goes on and fills the
+    cache.  Then on the warm cache: no notice, and the studio switches to the kernels loaded from the
+    cache before its screenshot.  Each start must exit 0 and draw its first frame."""
+    notice = "compiling the fast kernels"
+    cache = tmp_path / "cache"
     hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
     try:
         for i in range(2):
-            shot = tmp_path / f"studio-{i}.png"
+            shot, times = tmp_path / f"studio-{i}.png", tmp_path / f"times-{i}.json"
             p = subprocess.run([sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
-                               cwd=ROOT, env=env_for(tmp_path / "cache"), capture_output=True, text=True,
-                               timeout=240)
+                               cwd=ROOT, env=env_for(cache, SUBDIV_START_TIMES=str(times)),
+                               capture_output=True, text=True, timeout=240)
             assert p.returncode == 0, f"start {i}: exit {p.returncode}\n{p.stderr[-3000:]}"
             assert shot.stat().st_size > 10000
             assert (notice in p.stderr) == (i == 0), p.stderr[-3000:]
-            entries = sorted(f.name.split("-")[0] for f in (tmp_path / "cache").glob("*/*.nbi"))
+            t = json.loads(times.read_text())
+            assert "first_frame" in t
+            if i == 0:
+                deadline = time.monotonic() + 240          # the child outlives the studio: wait for it
+                while (len(cache_files(cache)) < 4 or _lock_held(cache)) and time.monotonic() < deadline:
+                    time.sleep(0.2)
+            else:
+                assert t["kernels"][1] == "fast", t
+            entries = sorted(f.name.split("-")[0] for f in cache.glob("*/*.nbi"))
             assert entries == ["fused.kappa_levels", "fused.polyphase_levels"]
     finally:
         for h in hogs:
