@@ -51,6 +51,16 @@ def _params(a, k=None):
     return params
 
 
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="subdiv", description="Subdivision Studio: a laboratory for univariate subdivision schemes")
     p.add_argument("--version", action="version", version=f"subdiv {__version__}")
@@ -64,6 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
     fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
+    fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
+                    "1: one process); the files are the same either way")
 
     rd = sub.add_parser("render", help="render a session's viewport offscreen to PNG")
     rd.add_argument("session")
@@ -195,7 +207,7 @@ def _written(path) -> None:
 
 def cmd_figures(a) -> int:
     from .figures import make_figures
-    paths = make_figures(a.out, a.only)          # a progress bar only on a terminal
+    paths = make_figures(a.out, a.only, jobs=a.jobs)     # a progress bar only on a terminal
     for p in paths:
         _written(p)
     print(f"wrote {len(paths)} files to {a.out}")

@@ -7,6 +7,7 @@ import csv
 import functools
 import io
 import json
+import os
 import re
 from pathlib import Path
 
@@ -52,7 +53,8 @@ def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
         ax.title.set_fontsize(rcParams["axes.titlesize"])
     plots.settle_legends(fig)
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
-    save_figure(fig, paths[1])        # at the figure's size: the layout keeps every label inside it
+    save_figure(fig, paths[1], metadata={"CreationDate": None})   # at the figure's size (every label in
+    #                                                                it); no date: the same bytes every run
     save_figure(fig, paths[0], dpi=DPI)       # last: the figure keeps the PNG's layout (the tests read it)
     return paths
 
@@ -355,18 +357,73 @@ FIGURES = {
 }
 
 
-def make_figures(out, only=None, progress=True) -> list[Path]:
+#: the items' relative costs (seconds of one serial run on this project's 2-core machine): the pool starts
+#: the longest first, so that the workers end together
+COST = {"glr-fig1": 5.2, "glr-fig2": 1.7, "glr-fig3": 4.7, "glr-fig4": 4.7, "glr-fig5": 1.3, "glr-fig6": 4.0,
+        "glr-fig7": 1.5, "glr-fig8": 2.7, "glr-fig9": 6.9, "glr-fig10": 5.3, "glr-table1": 2.6,
+        "kobbelt-fig2": 6.3, "kobbelt-table1": 22.1, "kobbelt-conjecture": 4.5}
+#: items made from the same cached data (``_kobbelt_rows``): one worker makes them, one after the other
+TOGETHER = (("kobbelt-table1", "kobbelt-conjecture"),)
+
+
+def _make(names: tuple, out: Path) -> dict:
+    """Some items of ``make_figures``, in order (in a worker process of its pool): {name: files}."""
+    return {name: FIGURES[name](out) for name in names}
+
+
+def _tasks(names: list) -> list:
+    """``names`` in the pool's tasks: the TOGETHER groups kept together, the costliest task first."""
+    tasks, left = [], list(names)
+    for group in TOGETHER:
+        mine = tuple(n for n in left if n in group)
+        if mine:
+            tasks.append(mine)
+            left = [n for n in left if n not in mine]
+    tasks += [(n,) for n in left]
+    return sorted(tasks, key=lambda t: -sum(COST.get(n, 1.0) for n in t))
+
+
+def _pool(jobs: int):
+    """A process pool of ``jobs`` workers: forked where that is safe (POSIX, this process runs one
+    thread), else spawned."""
+    import multiprocessing
+    import threading
+    from concurrent.futures import ProcessPoolExecutor
+    methods = multiprocessing.get_all_start_methods()
+    method = "fork" if "fork" in methods and threading.active_count() == 1 else "spawn"
+    return ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context(method))
+
+
+def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
+    """Make the figures and tables ``only`` (default all of FIGURES) in ``out``; returns the files written,
+    in FIGURES' order, and writes their names to ``out/index.json``.  ``jobs`` worker processes make the
+    items at once (default: the number of cores; 1: in this process); each item's files are the same
+    bytes either way."""
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int)):
+        raise TypeError(f"jobs must be an int (worker processes), got {type(jobs).__name__}")
+    if jobs is not None and jobs < 1:
+        raise ValueError(f"jobs must be >= 1 (worker processes), got {jobs}")
     out.mkdir(parents=True, exist_ok=True)
     names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     from .console import progress as bar
-    written = []
-    for name in bar(names, desc="figures", unit="fig") if progress else names:
-        written += FIGURES[name](out)
+    tasks = _tasks(names)
+    jobs = min(jobs or os.cpu_count() or 1, len(tasks))
+    done = {}
+    if jobs <= 1:
+        for name in bar(names, desc="figures", unit="fig") if progress else names:
+            done.update(_make((name,), out))
+    else:
+        from concurrent.futures import as_completed
+        with _pool(jobs) as pool:
+            finished = as_completed([pool.submit(_make, task, out) for task in tasks])
+            for _ in bar(range(len(tasks)), desc="figures", unit="task") if progress else tasks:
+                done.update(next(finished).result())
+    written = [p for name in names for p in done[name]]
     atomic_write(out / "index.json", json.dumps([p.name for p in written], indent=1))
     return written

@@ -158,3 +158,30 @@ def test_pdf_fonts_are_embedded_truetype(figdir, name):
     subtypes = re.findall(rb"/Type\s*/Font\b.*?/Subtype\s*/(\w+)", raw, re.S)
     assert subtypes and b"Type3" not in subtypes, subtypes
     assert b"/FontFile2" in raw
+
+
+def test_figures_in_a_pool_are_the_serial_files_byte_for_byte(tmp_path):
+    """`subdiv figures --jobs 2` makes its items in two worker processes: the same files, the same bytes
+    (PNG, PDF without a creation date, CSV, Markdown) and the same index as one process."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    items = ["glr-fig5", "glr-table1"]
+    outs = {}
+    for jobs in (1, 2):
+        outs[jobs] = tmp_path / f"jobs{jobs}"
+        r = subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", str(outs[jobs]), "--only",
+                            *items, "--jobs", str(jobs)], env=env, capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+    files = sorted(p.name for p in outs[1].iterdir())
+    assert files == ["glr-fig5.pdf", "glr-fig5.png", "glr-table1.csv", "glr-table1.md", "index.json"]
+    assert sorted(p.name for p in outs[2].iterdir()) == files
+    for name in files:
+        assert (outs[1] / name).read_bytes() == (outs[2] / name).read_bytes(), name
+
+
+def test_the_pool_keeps_items_of_one_cache_together_and_refuses_bad_jobs(tmp_path):
+    tasks = figures._tasks(list(figures.FIGURES))
+    assert ("kobbelt-table1", "kobbelt-conjecture") in tasks and tasks[0] == ("kobbelt-table1", "kobbelt-conjecture")
+    assert sorted(n for t in tasks for n in t) == sorted(figures.FIGURES)
+    for bad, error in ((0, ValueError), (-1, ValueError), (1.5, TypeError), (True, TypeError)):
+        with pytest.raises(error, match="jobs"):
+            figures.make_figures(tmp_path, ["glr-fig5"], progress=False, jobs=bad)
