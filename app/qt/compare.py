@@ -1,12 +1,19 @@
 """Compare two schemes on the same polygon: the second scheme's limit curve over the first in the
 viewport, the distance between the two curves, and their curvature plots side by side.  The second
-curve is computed off the GUI thread (latest request wins), on a snapshot of the session."""
+curve is computed off the GUI thread (latest request wins), on a snapshot of the session, on a worker of
+its own (one thread: it never holds the main curve's worker), after the main curve: a comparison is
+started only once the main curve of the same inputs is on screen.
+
+Never a stale picture: from the moment the polygon, the levels, the scheme or the second scheme change,
+the second curve is taken out of the viewport, the panel's plot is veiled and its line says
+"computing…"; a comparison of inputs changed since (``Compare.token``) is dropped, not shown."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-from qtpy.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSpinBox
+from qtpy.QtCore import QThreadPool
+from qtpy.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel
 
 from subdivstudio import schemes
 from .. import plots
@@ -15,8 +22,11 @@ from ..model import FAMILIES
 from ..pipeline import Request, decimated, measure
 from .panels import PlotPanel
 from .scheme_panel import label
+from .spin import TypedSpinBox
+from .workers import Runner, wait_for_pointer_rest
 
 COMPARE_COLOR = "#12a150"
+COMPUTING = "computing…"
 
 
 @dataclass
@@ -28,21 +38,30 @@ class Comparison:
     hausdorff: float       # symmetric Hausdorff distance between the two refined polygons
     mean: float            # mean distance from the first curve's points to the second curve
     error: str = ""
+    request: object = None  # the session's inputs (app.pipeline.Request) it was computed of
 
 
-def compare_curves(A, closed, req: Request, name, params, budget) -> Comparison:
-    """The second scheme's curve on the polygon of ``req`` and its distance to the refined polygon A."""
+def compare_curves(A, closed, req: Request, name, params, budget, progress=None, cancel=None) -> Comparison:
+    """The second scheme's curve on the polygon of ``req`` and its distance to the refined polygon A.
+    ``cancel()`` is asked between levels (schemes' ``subdivide``) and before the distances."""
     from scipy.spatial import cKDTree
+
+    def stop():
+        wait_for_pointer_rest()           # a drag's main curve first
+        return cancel is not None and cancel()
     try:
         s = schemes.make(name, **params)
-        B = s.subdivide(req.points, levels=req.levels, closed=req.closed)
+        B = s.subdivide(req.points, levels=req.levels, closed=req.closed, progress=progress, cancel=stop)
     except ValueError as exc:
-        return Comparison(name, params, None, None, np.nan, np.nan, str(exc))
+        return Comparison(name, params, None, None, np.nan, np.nan, str(exc), req)
+    if stop():
+        raise schemes.Cancelled("superseded")
     cb = measure(B, closed)
     drawn, plotted = decimated(cb, budget)
     dab = cKDTree(B[:, :2]).query(A[:, :2])[0]
     dba = cKDTree(A[:, :2]).query(B[:, :2])[0]
-    return Comparison(name, params, drawn, plotted, float(max(dab.max(), dba.max())), float(dab.mean()))
+    return Comparison(name, params, drawn, plotted, float(max(dab.max(), dba.max())), float(dab.mean()),
+                      request=req)
 
 
 class ComparePanel(PlotPanel):
@@ -59,9 +78,9 @@ class ComparePanel(PlotPanel):
             if set(FAMILIES[key]) <= {"k", "n", "order"}:      # the families these spin boxes describe
                 self.family.addItem(label(key), key)
         self.family.setCurrentIndex(self.family.findData("C"))
-        self.k = QSpinBox(minimum=0, maximum=16, value=2, prefix="k = ")
-        self.n = QSpinBox(minimum=2, maximum=8, value=3, prefix="n = ")
-        self.order = QSpinBox(minimum=1, maximum=8, value=3, prefix="order = ")
+        self.k = TypedSpinBox(minimum=0, maximum=16, value=2, prefix="k = ", what="k")
+        self.n = TypedSpinBox(minimum=2, maximum=8, value=3, prefix="n = ", what="n")
+        self.order = TypedSpinBox(minimum=1, maximum=8, value=3, prefix="order = ", what="order")
         for w in (self.enabled, self.family, self.k, self.n, self.order):
             row.addWidget(w)
         row.addStretch(1)
@@ -81,6 +100,12 @@ class ComparePanel(PlotPanel):
         name = self.family.currentData()
         params = {key: {"k": self.k, "n": self.n, "order": self.order}[key].value() for key in FAMILIES[name]}
         return name, params
+
+    def set_computing(self):
+        """The inputs changed: no comparison is current until the new one arrives (said, plot veiled)."""
+        self.comparison = None
+        self.distance.setText(f"distance between the curves: {COMPUTING}")
+        self.view.mark_outdated(COMPUTING)
 
     def set_comparison(self, comp):
         self.comparison = comp
@@ -113,43 +138,82 @@ class ComparePanel(PlotPanel):
 
 
 class Compare:
-    """Keeps the comparison in step with the session (part of the window)."""
+    """Keeps the comparison in step with the session (part of the window).  ``token`` names the inputs
+    of the comparison wanted (bumped by every change of them); ``shown`` those of the one on screen."""
 
     def __init__(self, win, panel: ComparePanel):
         self.win, self.panel = win, panel
-        panel.enabled.toggled.connect(lambda _: self.update())
+        self.token = 0
+        self.shown = None
+        self.pool = QThreadPool(win)
+        self.pool.setMaxThreadCount(1)
+        self.runner = Runner(win, pool=self.pool)
+        panel.enabled.toggled.connect(lambda _: self._choice_changed())
         for w in (panel.family, panel.k, panel.n, panel.order):
-            (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(lambda *_: self.update())
+            (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(
+                lambda *_: self._choice_changed())
+        win.session.changed.connect(self.inputs_changed)
+
+    def inputs_changed(self, kind="all"):
+        """The session changed (``kind`` as its ``changed`` signal): a change of the curve's inputs (not a
+        view option) makes the comparison on screen stale at once: cancelled, taken away, said."""
+        if kind == "view" or not self.panel.enabled.isChecked():
+            return
+        self.token += 1
+        self.runner.cancel("compare")
+        if self.shown is not None or self.panel.comparison is not None or "compare" in self.win.viewport.scene.meshes:
+            self.shown = None
+            if self.win.viewport.scene.set_extra("compare", None, True, COMPARE_COLOR):
+                self.win.viewport.render()
+        self.panel.set_computing()
+
+    def _choice_changed(self):
+        self.inputs_changed("all")
+        self.update()
 
     def update(self):
         win, panel = self.win, self.panel
         res = win.results
         if not panel.enabled.isChecked() or res is None or res.curve is None or res.stale:
-            win.runner.cancel("compare")
+            self.runner.cancel("compare")
+            self.shown = None
             panel.set_comparison(None)
             if win.viewport.scene.set_extra("compare", None, True, COMPARE_COLOR):
                 win.viewport.render()
             if res is not None:
                 panel.draw(res)
             return
+        if win._job is not None or win._queued is not None:
+            return                        # the main curve of these inputs first: started when it is shown
+        if self.shown == self.token and panel.comparison is not None:
+            return                        # a view-only update: the comparison on screen is of these inputs
         name, params = panel.choice()
-        req, A, budget = Request.of(win.session), res.curve.Q, win.view_budget()
-        win.runner.start("compare", res, lambda progress, cancel: compare_curves(
-            A, res.curve.closed, req, name, params, budget), self._done, self._failed)
+        req, A, budget, token = Request.of(win.session), res.curve.Q, win.view_budget(), self.token
+        if panel.comparison is None:
+            panel.set_computing()
+        self.runner.start("compare", (token, res), lambda progress, cancel: compare_curves(
+            A, res.curve.closed, req, name, params, budget, progress=progress, cancel=cancel),
+            self._done, self._failed, step_aside=True)
 
-    def _done(self, res, comp):
-        """A comparison of ``res``'s curve: shown while the window still shows that curve.  A view-only
-        update meanwhile (a zoom, a display option) makes new results of the same curve and starts no
-        comparison; dropping the result then left the panel empty until the next edit."""
+    def _done(self, key, comp):
+        """A comparison of the inputs ``key`` names: shown while they are still the session's and the
+        window shows their curve.  A view-only update meanwhile (a zoom, a display option) makes new
+        results of the same curve and starts no comparison; dropping the result then left the panel
+        empty until the next edit."""
+        token, res = key
         now = self.win.results
-        if now is None or now.curve is not res.curve:
-            return
+        if token != self.token or now is None or now.curve is not res.curve:
+            return                        # of inputs changed since: never shown
+        self.shown = token
         self.panel.set_comparison(comp)
         self.win.viewport.scene.set_extra("compare", comp.drawn.Q if comp.drawn is not None else None,
                                           now.curve.closed, COMPARE_COLOR)
         self.win.viewport.render()
         self.panel.draw(now)
 
-    def _failed(self, res, msg):
+    def _failed(self, key, msg):
+        if key[0] != self.token:
+            return
         if msg != "cancelled":
+            self.panel.distance.setText(f"⚠ comparison failed: {msg}")
             self.win.show_error(f"comparison failed: {msg}")

@@ -22,6 +22,9 @@ from .workers import wait_for_pointer_rest, yield_to_gui
 BASE_DPI = 100
 
 
+COMPUTING = "computing…"
+
+
 def render_pool() -> QThreadPool:
     """The one thread that renders panels (serial by design)."""
     global _POOL
@@ -133,24 +136,34 @@ class FigureView(QWidget):
         self.cross = {}               # key -> data x of the crosshair
         self.message = ""             # said instead of "updating…" when there is no image (a failed render)
         self.outdated = ""            # said over the image, veiled, when it is of other data ("" = current)
+        self.pending = ""             # said in a corner (no veil) while the picture's inputs have changed
 
-    def set_image(self, img: np.ndarray, ratio: float, axes):
+    def set_image(self, img: np.ndarray, ratio: float, axes, pending: str = ""):
+        """Show a rendered picture; ``pending``: its inputs have changed since it was asked for, and the
+        corner keeps saying so."""
         h, w = img.shape[:2]
         q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
         q.setDevicePixelRatio(ratio)
-        self.image, self.axes, self.message, self.outdated = q, axes, "", ""
+        self.image, self.axes, self.message, self.outdated, self.pending = q, axes, "", "", pending
         self.update()
+
+    def mark_pending(self, text: str = COMPUTING):
+        """The picture's inputs have changed and its new picture is on the way: ``text`` in the upper right
+        corner (no veil: a drag or an edit does not flash the panel) until ``set_image`` replaces it."""
+        if self.pending != text:
+            self.pending = text
+            self.update()
 
     def show_message(self, text: str = ""):
         """No picture: ``text`` (a failed render), or "updating…" when empty."""
-        self.image, self.axes, self.message, self.outdated = None, [], text, ""
+        self.image, self.axes, self.message, self.outdated, self.pending = None, [], text, "", ""
         self.update()
 
     def mark_outdated(self, text: str = "updating…"):
         """The picture shown is of the previous data (a new scheme's is being drawn): veiled, and ``text``
         said over it, until ``set_image`` or ``show_message`` replaces it."""
         if self.image is not None and self.outdated != text:
-            self.outdated = text
+            self.outdated, self.pending = text, ""
             self.update()
 
     def set_cross(self, key, x):
@@ -176,6 +189,8 @@ class FigureView(QWidget):
                 p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap, self.outdated)
                 p.end()
                 return                    # no crosshair on a picture of other data
+            if self.pending:
+                self._paint_pending(p)
         pen = QPen(QColor(220, 40, 40, 200))
         pen.setWidthF(1.0)
         p.setPen(pen)
@@ -190,6 +205,15 @@ class FigureView(QWidget):
             px = x0 + (x - lo) / (hi - lo) * w
             p.drawLine(QPointF(px, y0), QPointF(px, y0 + h))
         p.end()
+
+    def _paint_pending(self, p):
+        """``pending`` in a small box at the upper right corner."""
+        fm = p.fontMetrics()
+        w, h = fm.horizontalAdvance(self.pending) + 10, fm.height() + 4
+        box = QRectF(self.width() - w - 4, 4, w, h)
+        p.fillRect(box, QColor(255, 248, 200, 235))
+        p.setPen(QColor("#6b5600"))
+        p.drawText(box, Qt.AlignCenter, self.pending)
 
     def data_at(self, x, y):
         """(AxesInfo, data x, data y) under the widget position, or None."""

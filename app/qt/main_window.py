@@ -30,6 +30,7 @@ from .viewport import Viewport
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
+SAY_S = 8.0            # a status-bar word (MainWindow.say) stays this long
 CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
                    "the last one computed).")
 
@@ -95,6 +96,9 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.viewport.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
         self.viewport.zoomed.connect(lambda: self._zoom_timer.start())
         self.scheme_panel.message.connect(self.show_error)
+        self.scheme_panel.note.connect(self.say)
+        for w in (self.compare.panel.k, self.compare.panel.n, self.compare.panel.order):
+            w.clamped.connect(self.scheme_panel.note.emit)
         self.scheme_panel.example_loaded.connect(self._example_loaded)
         self.panels["RegularityPanel"].restart.connect(lambda: self.start_regularity(force=True))
         self.session.changed.connect(self._schedule)
@@ -224,6 +228,12 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.setWindowTitle(f"{name}[*] — Subdivision Studio")
         self.setWindowModified(bool(self.session.dirty))
 
+    def say(self, text: str, seconds: float = SAY_S):
+        """A word in the status bar that stays ``seconds`` (across the updates it causes), e.g. that a
+        typed value was clamped to its range, or where an export went."""
+        self._said = (text, time.monotonic() + seconds)
+        self._status(getattr(self, "error", ""))
+
     def _status(self, error="", note=""):
         res = self.results
         n = len(self.session.points)
@@ -234,6 +244,9 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points{drawn} · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
         self.error = error                          # the window's error state (a screenshot run exits 1)
+        said, until = getattr(self, "_said", ("", 0.0))
+        if said and time.monotonic() < until and said != note:
+            text += f" · {said}"
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
@@ -277,10 +290,16 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):
             pass
+        try:
+            self.session.changed.disconnect(self.compare.inputs_changed)
+        except (TypeError, ValueError, RuntimeError):
+            pass
+        self.compare.runner.cancel()
         self.runner.cancel()
         for panel in self.panels.values():
             panel.runner.cancel()
         self.runner.wait(3000)
+        self.compare.pool.waitForDone(3000)
         render_pool().waitForDone(3000)
         self.viewport.shutdown()
         event.accept()

@@ -87,6 +87,7 @@ class PlotPanel(QWidget):
         self.figure = None
         self.figure_results = None       # the results self.figure shows (self.results may be newer)
         self._dirty = False
+        self._changed_since_draw = False   # inputs changed after the last draw: its picture is not current
         self.renders = 0
         self.runner = Runner(self, render_pool(), nice=RENDER_NICE)
         self._resize_timer = QTimer(self, singleShot=True, interval=120)
@@ -109,8 +110,18 @@ class PlotPanel(QWidget):
         if results is not None and results.stale and results.curve is not None:
             grey(fig)             # a last good curve is shown; with none (it never had one) nothing is
 
+    def mark_computing(self):
+        """The inputs of this panel changed: say "computing…" until a picture of the new results is shown
+        (a render of the results before, arriving meanwhile, keeps saying it)."""
+        self._changed_since_draw = True
+        if self.view.image is not None:
+            self.view.mark_pending()
+
     def draw(self, results):
         self.results = results
+        self._changed_since_draw = False
+        if self.view.image is not None and results is not self.figure_results:
+            self.view.mark_pending()
         if not self.isVisible():
             self._dirty = True            # drawn when shown
             return
@@ -146,7 +157,7 @@ class PlotPanel(QWidget):
         if token is not self.results:
             return                        # superseded meanwhile
         self.figure, self.figure_results = fig, token
-        self.view.set_image(img, ratio, infos)
+        self.view.set_image(img, ratio, infos, pending=self.view.pending if self._changed_since_draw else "")
         self.renders += 1
         self.rendered.emit()
 

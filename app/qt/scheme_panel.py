@@ -7,12 +7,13 @@ import copy
 
 from qtpy.QtCore import Signal
 from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
-                            QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget)
+                            QLineEdit, QPushButton, QVBoxLayout, QWidget)
 
 from ..messages import not_applied
 from ..model import FAMILIES
 from ..numbers import brief_numbers, format_numbers, parse_numbers
 from ..session_io import examples
+from .spin import TypedSpinBox
 
 LABELS = {"L": "L — Lane–Riesenfeld (B-splines)", "C": "C — four-point smoothing S_C",
           "DD": "DD — Dubuc–Deslauriers 2n-point", "kappa": "κ — circle-preserving S_κ",
@@ -39,6 +40,7 @@ def parse_mask(text: str) -> list[float]:
 
 class SchemePanel(QWidget):
     message = Signal(str)
+    note = Signal(str)            # a passing word for the status bar (a typed value clamped to its range)
     example_loaded = Signal()
 
     def __init__(self, session, parent=None):
@@ -53,11 +55,11 @@ class SchemePanel(QWidget):
         self.family = QComboBox()
         for key in FAMILIES:
             self.family.addItem(label(key), key)
-        self.k = QSpinBox(minimum=0, maximum=16)
-        self.n = QSpinBox(minimum=1, maximum=8)
-        self.order = QSpinBox(minimum=1, maximum=8)
+        self.k = TypedSpinBox(minimum=0, maximum=16, what="k")
+        self.n = TypedSpinBox(minimum=1, maximum=8, what="n")
+        self.order = TypedSpinBox(minimum=1, maximum=8, what="order")
         self.local = QCheckBox("local (window r)")
-        self.window = QSpinBox(minimum=0, maximum=4)
+        self.window = TypedSpinBox(minimum=0, maximum=4, what="the window")
         wrow = QHBoxLayout()
         wrow.addWidget(self.local)
         wrow.addWidget(self.window)
@@ -65,21 +67,21 @@ class SchemePanel(QWidget):
         self.beta.setPlaceholderText("1, 0, -9, 16, -9, 0, 1")
         self.mask = QLineEdit()
         self.mask.setPlaceholderText(MASK_EXAMPLE)
-        self.offset = QSpinBox(minimum=-4096, maximum=4096, prefix="offset ")
+        self.offset = TypedSpinBox(minimum=-4096, maximum=4096, prefix="offset ", what="the offset")
         crow = QHBoxLayout()           # one row: β, or (custom mask) its coefficients and offset
         crow.setContentsMargins(0, 0, 0, 0)
         for w in (self.beta, self.mask, self.offset):
             crow.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
         self.coeffs_label = QLabel("β")
-        self.levels = QSpinBox(minimum=0, maximum=14)   # > 1M points are computed off the GUI thread
+        self.levels = TypedSpinBox(minimum=0, maximum=14, what="levels")  # > 1M points: off the GUI thread
         self.closed = QCheckBox("closed polygon")
         form.addRow("family", self.family)
-        form.addRow("k (smoothing stages)", self.k)
-        form.addRow("n (2n points)", self.n)
-        form.addRow("order (E_k)", self.order)
+        form.addRow(f"k (smoothing stages, {self.k.range_words()})", self.k)
+        form.addRow(f"n (2n points, {self.n.range_words()})", self.n)
+        form.addRow(f"order (E_k, {self.order.range_words()})", self.order)
         form.addRow("window", wrow)
         form.addRow(self.coeffs_label, crow)
-        form.addRow("levels", self.levels)
+        form.addRow(f"levels ({self.levels.range_words()})", self.levels)
         form.addRow("", self.closed)
         outer.addWidget(box)
 
@@ -127,6 +129,10 @@ class SchemePanel(QWidget):
         }
         for w, tip in tips.items():
             w.setToolTip(tip)
+        for w in (self.k, self.n, self.order, self.window, self.offset, self.levels):
+            w.setToolTip(f"{w.toolTip()} ({w.range_words()}; typed values are taken when the typing pauses "
+                         "or on Enter)")
+            w.clamped.connect(self.note.emit)
         self.family.currentIndexChanged.connect(self._family)
         self.k.valueChanged.connect(lambda v: self._param("k", v))
         self.n.valueChanged.connect(lambda v: self._param("n", v))
@@ -153,14 +159,14 @@ class SchemePanel(QWidget):
             s = self.session
             name, params = s.scheme_name, s.scheme_params
             self.family.setCurrentIndex(self.family.findData(name))
-            self.k.setValue(params.get("k", 0))
-            self.n.setValue(params.get("n", 3))
-            self.order.setValue(params.get("order", 3))
+            self.k.show_value(params.get("k", 0))
+            self.n.show_value(params.get("n", 3))
+            self.order.show_value(params.get("order", 3))
             self.local.setChecked(params.get("window") is not None)
-            self.window.setValue(params.get("window") or 1)
+            self.window.show_value(params.get("window") or 1)
             self.beta.setText(format_numbers(params.get("beta", [])))
             self.mask.setText(format_numbers(params.get("coeffs", [])))
-            self.offset.setValue(int(params.get("offset", 0)))
+            self.offset.show_value(int(params.get("offset", 0)))
             for w in (self.beta, self.mask):
                 w.setStyleSheet("")
             is_mask = name == "mask"
@@ -176,7 +182,7 @@ class SchemePanel(QWidget):
                 w.setEnabled(key in family)
             self.local.setEnabled(name == "variational")
             self.window.setEnabled(name == "variational" and params.get("window") is not None)
-            self.levels.setValue(s.levels)
+            self.levels.show_value(s.levels)
             self.closed.setChecked(s.closed)
             self._sync_view(family)
         finally:

@@ -55,6 +55,15 @@ class UpdatesMixin:
     def _schedule(self, kind):
         self._pending.add(kind)
         self._timer.start()
+        if kind != "view":
+            self._mark_computing(kind)
+
+    def _mark_computing(self, kind):
+        """The session's inputs changed: the curve's panels (and, for a new scheme, the scheme's) say
+        "computing…" from now until their new pictures arrive."""
+        for name, panel in self.panels.items():
+            if name in CURVE_PANELS or (kind != "points" and name in SCHEME_PANELS):
+                panel.mark_computing()
 
     def _flush(self):
         if not self.viewport.alive:

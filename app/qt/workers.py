@@ -55,11 +55,12 @@ def _deleted(obj) -> bool:
 
 _NICE = threading.local()
 _CURRENT = threading.local()     # the job this worker thread runs (its cancel flag, its pause budget)
-WORKER_NICE = 10      # analysis workers yield the CPU to the GUI thread when the machine is busy
-#: the panels' render thread keeps the GUI's priority: it already steps aside while the GUI thread draws a
-#: frame and while the pointer drags (yield_to_gui), and a nice value is system-wide, not only against the
-#: GUI thread: at nice 10 beside two busy processes on two cores it got about a tenth of a core, and the
-#: panels showed the old curve for 7-9 s after a rest or a release (1 s at nice 0)
+#: the analysis workers (the curve, the comparison, the regularity) and the panels' render thread keep the
+#: GUI's priority: they step aside while the GUI thread draws a frame and while the pointer drags
+#: (yield_to_gui, step_aside, wait_for_pointer_rest), and a nice value is system-wide, not only against the
+#: GUI thread: at nice 10 beside two CPU-bound processes on two cores a thread got about a tenth of a core
+#: (the panels showed the old curve for 7-9 s after a release, a comparison took 70-100 s)
+WORKER_NICE = 0
 RENDER_NICE = 0
 
 

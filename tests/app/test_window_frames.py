@@ -381,10 +381,10 @@ def test_a_panel_whose_render_fails_says_so_and_recovers(win, qtbot, monkeypatch
     assert panel.view.message == "" and panel.figure_results is win.results
 
 
-def test_panel_renders_keep_the_gui_priority_and_analyses_run_niced(win, qtbot):
-    """A panel render runs at the GUI thread's nice value; the analysis workers at WORKER_NICE.  At nice 10
-    beside two busy processes on two cores the render thread got a tenth of a core and the panels showed
-    the old curve for 7-9 s after a rest or a release."""
+def test_panel_renders_and_analyses_keep_the_gui_priority(win, qtbot):
+    """A panel render and an analysis worker (the curve, the comparison) run at the GUI thread's nice
+    value.  At nice 10 beside two busy processes on two cores a worker got a tenth of a core: the panels
+    showed the old curve for 7-9 s after a release, and a comparison took 70-100 s (issue 27)."""
     import os
     import threading
 
@@ -397,6 +397,7 @@ def test_panel_renders_keep_the_gui_priority_and_analyses_run_niced(win, qtbot):
                        lambda t, m: seen.__setitem__("render", m))
     win.runner.start("probe", 2, nice_of_this_thread, lambda t, n: seen.__setitem__("worker", n),
                      lambda t, m: seen.__setitem__("worker", m))
-    qtbot.waitUntil(lambda: len(seen) == 2, timeout=30000)
-    assert seen["render"] == gui
-    assert seen["worker"] >= workers.WORKER_NICE > gui
+    win.compare.runner.start("probe", 3, nice_of_this_thread, lambda t, n: seen.__setitem__("compare", n),
+                             lambda t, m: seen.__setitem__("compare", m))
+    qtbot.waitUntil(lambda: len(seen) == 3, timeout=30000)
+    assert seen == {"render": gui, "worker": gui, "compare": gui}
