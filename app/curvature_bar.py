@@ -16,6 +16,7 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkRenderingCore import (vtkActor2D, vtkCoordinate, vtkPolyDataMapper2D, vtkTextActor,
                                          vtkTextProperty)
 
+from .colouring import tick_labels
 from .scalar_bar import text_box
 
 COLORS = 256          # bands of the colour strip
@@ -25,11 +26,16 @@ TITLE_GAP = 4         # logical pixels between the strip's top label and the tit
 
 
 class CurvatureBar:
-    """A vertical colour bar of ``labels`` evenly spaced labels (``fmt``) over ``set_range``'s range."""
+    """A vertical colour bar of ``labels`` evenly spaced labels over ``set_range``'s range: in ``fmt``, or
+    (``fmt=None``) with the digits the range needs and an offset said in the title (app.colouring); the
+    ends marked ≤ / ≥ when the range clips the values, and zero marked by a line across the strip when
+    the range holds it (a diverging map)."""
 
-    def __init__(self, title: str, cmap: str, labels: int = 5, fmt: str = "%.2f", family: str = "Arial",
+    def __init__(self, title: str, cmap, labels: int = 5, fmt: str | None = "%.2f", family: str = "Arial",
                  scale: float = 1.0):
         self.title, self.fmt, self.scale = title, fmt, float(scale)
+        self.base_title, self.offset, self.clipped = title, "", (False, False)
+        self.cmap = cmap
         self._table = vtkLookupTable()            # holds the range the labels show
         self._table.SetRange(0.0, 1.0)
         self.title_prop, self.label_prop = vtkTextProperty(), vtkTextProperty()
@@ -44,6 +50,7 @@ class CurvatureBar:
         self.label_prop.SetJustificationToLeft()
         self.label_prop.SetVerticalJustificationToCentered()
         self.strip, self._strip_points = _strip(cmap)
+        self.zero, self._zero_points = _zero_mark()
         self.title_actor = _text(title, self.title_prop)
         self.label_actors = [_text("", self.label_prop) for _ in range(labels)]
         self._box = vtkCoordinate()               # the box's lower left, normalized viewport
@@ -56,7 +63,7 @@ class CurvatureBar:
 
     @property
     def actors(self) -> list:
-        return [self.strip, self.title_actor, *self.label_actors]
+        return [self.strip, self.zero, self.title_actor, *self.label_actors]
 
     def add_to(self, renderer):
         for actor in self.actors:
@@ -67,18 +74,57 @@ class CurvatureBar:
             renderer.RemoveViewProp(actor)
 
     # the labels ---------------------------------------------------------------------------------------
-    def labels_for(self, lo: float, hi: float) -> list:
-        return [self.fmt % v for v in np.linspace(lo, hi, len(self.label_actors))]
+    def labels_for(self, lo: float, hi: float, clipped=(False, False)) -> list:
+        """The labels of the range ``lo`` .. ``hi`` (bottom to top); ``clipped``: (low end, high end)
+        stand for every value beyond them (≤, ≥)."""
+        return self._labels_and_offset(lo, hi, clipped)[0]
 
-    def set_range(self, lo: float, hi: float, force: bool = False) -> bool:
+    def _labels_and_offset(self, lo, hi, clipped=(False, False)):
+        n = len(self.label_actors)
+        if self.fmt is not None:
+            labels, offset = [self.fmt % v for v in np.linspace(lo, hi, n)], ""
+        else:
+            labels, offset = tick_labels(lo, hi, n)
+        if clipped[0]:
+            labels[0] = "≤ " + labels[0]
+        if clipped[1]:
+            labels[-1] = "≥ " + labels[-1]
+        return labels, offset
+
+    def set_range(self, lo: float, hi: float, force: bool = False, clipped=(False, False)) -> bool:
         """Label the bar for the values ``lo`` (bottom) .. ``hi`` (top); True when a label changed."""
-        new = self.labels_for(lo, hi)
-        if not force and new == self.labels():
+        new, offset = self._labels_and_offset(lo, hi, clipped)
+        title = self.base_title if not offset else (
+            f"{self.base_title} − {offset}" if not offset.startswith("-") else f"{self.base_title} + {offset[1:]}")
+        if not force and new == self.labels() and title == self.title:
             return False
         self._table.SetRange(float(lo), float(hi))
+        self.offset, self.clipped = offset, tuple(clipped)
+        self.set_title(title)
         for actor, text in zip(self.label_actors, new):
             if actor.GetInput() != text:
                 actor.SetInput(text)
+        self.zero.SetVisibility(self._visible and lo < 0 < hi)
+        return True
+
+    def set_title(self, title: str):
+        if title != self.title or self.title_actor.GetInput() != title:
+            self.title = title
+            self.title_actor.SetInput(title)
+
+    def set_base_title(self, title: str):
+        """The quantity's name (the title without an offset); the offset follows at the next set_range."""
+        self.base_title = title
+
+    def set_colormap(self, cmap) -> bool:
+        """Recolour the strip with ``cmap`` (a name or a matplotlib colormap); True when it changed."""
+        if cmap is self.cmap or cmap == self.cmap:
+            return False
+        self.cmap = cmap
+        poly = self.strip.GetMapper().GetInput()
+        colors = _strip_colors(cmap)
+        poly.GetCellData().SetScalars(colors)
+        poly.Modified()
         return True
 
     def labels(self) -> list:
@@ -106,6 +152,12 @@ class CurvatureBar:
             actor.SetPosition(right + self.GetTextPad(), bottom + height * i / max(n - 1, 1))
         half = 0.5 * self.label_height(dpi)
         self.title_actor.SetPosition(left + width / 2, bottom + height + half + self.GetTitleGap())
+        lo, hi = self._table.GetRange()
+        y = bottom + height * (0 - lo) / (hi - lo) if hi > lo else bottom
+        pad = 0.25 * (right - left)
+        self._zero_points.SetPoint(0, left - pad, y, 0)
+        self._zero_points.SetPoint(1, right + pad, y, 0)
+        self._zero_points.Modified()
 
     def SetPosition(self, x, y):
         self._box.SetValue(float(x), float(y))
@@ -129,6 +181,8 @@ class CurvatureBar:
         self._visible = bool(on)
         for actor in self.actors:
             actor.SetVisibility(self._visible)
+        lo, hi = self._table.GetRange()
+        self.zero.SetVisibility(self._visible and lo < 0 < hi)
 
     def GetVisibility(self) -> bool:
         return self._visible
@@ -181,10 +235,7 @@ def _strip(cmap):
     poly = vtkPolyData()
     poly.SetPoints(pts)
     poly.SetPolys(cells)
-    rgb = (colormaps[cmap](np.linspace(0.5 / COLORS, 1 - 0.5 / COLORS, COLORS))[:, :3] * 255).round()
-    colors = numpy_to_vtk(rgb.astype(np.uint8), deep=True)
-    colors.SetName("colors")
-    poly.GetCellData().SetScalars(colors)
+    poly.GetCellData().SetScalars(_strip_colors(cmap))
     mapper = vtkPolyDataMapper2D()
     mapper.SetInputData(poly)
     mapper.SetColorModeToDirectScalars()
@@ -192,4 +243,33 @@ def _strip(cmap):
     actor = vtkActor2D()
     actor.SetMapper(mapper)
     actor.SetPickable(False)
+    return actor, pts
+
+
+def _strip_colors(cmap):
+    """COLORS bands of ``cmap`` (a name or a matplotlib colormap), low to high, as cell colours."""
+    cm = colormaps[cmap] if isinstance(cmap, str) else cmap
+    rgb = (cm(np.linspace(0.5 / COLORS, 1 - 0.5 / COLORS, COLORS))[:, :3] * 255).round()
+    colors = numpy_to_vtk(rgb.astype(np.uint8), deep=True)
+    colors.SetName("colors")
+    return colors
+
+
+def _zero_mark():
+    """A black line across the strip where the value is 0 (its end points are set by ``layout``)."""
+    pts = vtkPoints()
+    pts.SetNumberOfPoints(2)
+    cells = vtkCellArray()
+    cells.InsertNextCell(2, [0, 1])
+    poly = vtkPolyData()
+    poly.SetPoints(pts)
+    poly.SetLines(cells)
+    mapper = vtkPolyDataMapper2D()
+    mapper.SetInputData(poly)
+    actor = vtkActor2D()
+    actor.SetMapper(mapper)
+    actor.GetProperty().SetColor(0.0, 0.0, 0.0)
+    actor.GetProperty().SetLineWidth(2.0)
+    actor.SetPickable(False)
+    actor.SetVisibility(False)
     return actor, pts

@@ -21,7 +21,11 @@ FAMILIES = {
 }
 
 DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,
-                "show_scalar_bar": True, "camera": None}     # camera: [centre x, centre y, half height]
+                "show_scalar_bar": True, "camera": None,     # camera: [centre x, centre y, half height]
+                "colour_by": "kappa", "colour_range": "full"}
+#: the view options that are one of a few words (app.colouring: what the curve is coloured by, over which
+#: range)
+VIEW_CHOICES = {"colour_by": ("kappa", "abs_kappa", "kappa_prime", "edge"), "colour_range": ("full", "robust")}
 
 
 class Session:
@@ -184,6 +188,9 @@ class Session:
         unknown = set(kw) - set(DEFAULT_VIEW)
         if unknown:
             raise ValueError(f"unknown view option(s): {', '.join(sorted(unknown))}")
+        for key, val in kw.items():
+            if key in VIEW_CHOICES and val not in VIEW_CHOICES[key]:
+                raise ValueError(f"{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {val!r}")
         self._view.update(kw)
         self.dirty = True
         self.changed.emit("view")

@@ -16,6 +16,7 @@ import numpy as np
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage
+from . import colouring
 from .decimate import minmax_indices
 from .messages import explain
 from .plots import edge_statistics
@@ -40,6 +41,8 @@ class CurveResult:
     kappa_range: tuple | None = None           # (min, max) of the full curve's finite curvature
     kp_limits: tuple | None = None             # y-limits of kappa' from the full data
     edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
+    point_edges: np.ndarray | None = None      # for a decimated copy: the full curve's edge leaving each sample
+    colour_ranges: dict | None = None          # quantity -> app.colouring.ranges of the full curve
 
     @property
     def n(self) -> int:
@@ -160,9 +163,13 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     counts, bins = np.histogram(c.edges, bins=40)
     hist = (counts, bins, edge_statistics(c.edges))
 
+    full = {q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
+            for q in colouring.QUANTITIES}
+
     def take(i):
+        pe = c.edges[np.minimum(i, len(c.edges) - 1)] if len(c.edges) else np.zeros(len(i))
         return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
-                           rng, kpl, hist)
+                           rng, kpl, hist, pe, full)
     return take(iv), take(ip)
 
 

@@ -16,8 +16,9 @@ TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
 
 
 def labels(bar) -> list:
-    """The labels the bar draws: evenly spaced over its lookup table's range, in its format."""
-    return bar.labels_for(*bar.GetLookupTable().GetRange())
+    """The labels the bar draws: evenly spaced over its lookup table's range, in its format (its clipped
+    ends marked)."""
+    return bar.labels_for(*bar.GetLookupTable().GetRange(), getattr(bar, "clipped", (False, False)))
 
 
 def text_box(prop, text: str, dpi: int) -> tuple:

@@ -10,6 +10,7 @@ import numpy as np
 import pyvista as pv
 from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
+from . import colouring
 from . import scalar_bar as bar_layout
 from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
@@ -29,6 +30,16 @@ def _legend_face():
     bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
     corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
     return pv.PolyData(np.r_[bar, corners] + (0, 0.6, 0), faces=np.array([4, 0, 1, 2, 3]))
+
+
+def colour_of(curve, view) -> tuple:
+    """(quantity, values at the drawn points, app.colouring.limits) of the view's colouring of ``curve``
+    (a decimated copy: its ranges are the full curve's)."""
+    quantity = view.get("colour_by", "kappa")
+    edges = curve.point_edges if curve.point_edges is not None else curve.edges
+    values = colouring.point_values(curve.kappa, curve.kappa_prime, edges, curve.closed, quantity)
+    stats = (curve.colour_ranges or {}).get(quantity) if curve.colour_ranges else colouring.ranges(values)
+    return quantity, values, colouring.limits(stats, quantity, view.get("colour_range", "full"))
 
 
 def curvature_limits(kappa) -> tuple:
@@ -52,6 +63,7 @@ class Scene:
         self.legend = None
         self._keys = {}             # name -> (point count, closed, lines, scalars) of its mesh
         self._bar_key = None        # (viewport size, labels, scale) the scalar bar was placed for
+        self._curve_cmap = {}       # id of the curve's actor -> the colour map its lookup table holds
         plotter.set_background("white")
         plotter.renderer.AddObserver("StartEvent", self._place_bar)   # each render: text inside the view
         plotter.enable_parallel_projection()
@@ -166,7 +178,7 @@ class Scene:
         if bar is None:
             return
         size, dpi = tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI()
-        key = (size, tuple(self.scalar_bar_labels()), self.scale, dpi)
+        key = (size, tuple(self.scalar_bar_labels()), bar.GetTitle(), self.scale, dpi)
         if key != self._bar_key:
             self._bar_key = key
             self._bar_fonts()
@@ -194,6 +206,29 @@ class Scene:
             self.scalar_bar.GetTitleTextProperty().SetFontSize(round(bar_layout.TITLE_SIZE * f))
             self.scalar_bar.GetLabelTextProperty().SetFontSize(round(bar_layout.LABEL_SIZE * f))
 
+    def _show_bar(self, title, cmap, lo, hi, clipped):
+        """The colour bar of the curve's colours: ``title`` (the quantity), ``cmap``, the range and its
+        clipped ends (app.curvature_bar labels it with the digits the range needs)."""
+        if self.scalar_bar is None:
+            self.scalar_bar = CurvatureBar(title, cmap, labels=5, fmt=None, scale=self.scale,
+                                           family=str(self.p.theme.font.family).capitalize())
+            self.scalar_bar.add_to(self.p.renderer)
+            self._bar_fonts()
+            unicode_title(self.scalar_bar.GetTitleTextProperty())
+            self._bar_key = None
+        self.scalar_bar.set_base_title(title)
+        self.scalar_bar.set_colormap(cmap)
+        self.scalar_bar.set_range(lo, hi, clipped=clipped)
+
+    def _curve_colormap(self, actor, cmap):
+        """The curve's lookup table follows the map (sequential, or diverging about zero); touched only
+        when it changes (a modified table recolours the whole mesh at the next render)."""
+        if self._curve_cmap.get(id(actor), CMAP) is not cmap:
+            lo, hi = actor.mapper.lookup_table.GetRange()
+            actor.mapper.lookup_table.apply_cmap(cmap, 256)
+            actor.mapper.lookup_table.SetRange(lo, hi)
+            self._curve_cmap = {id(actor): cmap}
+
     def scalar_bar_labels(self) -> list:
         """The labels the scalar bar draws (its text actors' text, bottom to top)."""
         return self.scalar_bar.labels() if self.scalar_bar is not None else []
@@ -209,22 +244,17 @@ class Scene:
         ref = curve.Q if curve is not None else P
         dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
         if curve is not None:
-            clim = curve.kappa_range or curvature_limits(curve.kappa)
-            actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": curve.kappa}, clim,
+            quantity, values, (lo, hi, clip_lo, clip_hi, diverging) = colour_of(curve, view)
+            cmap = colouring.DIVERGING if diverging else CMAP
+            actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": values}, (lo, hi),
                                    scalars="curvature", cmap=CMAP, line_width=4, show_scalar_bar=False,
                                    render_lines_as_tubes=False)
+            self._curve_colormap(actor, cmap)
             actor.mapper.scalar_visibility = not stale          # a stale curve is drawn grey
             actor.prop.color = STALE_COLOR
             actor.prop.opacity = 0.45 if stale else 1.0
             if view.get("show_scalar_bar", True) and not stale:
-                if self.scalar_bar is None:
-                    self.scalar_bar = CurvatureBar("curvature κ", CMAP, labels=5, fmt="%.2f", scale=self.scale,
-                                                   family=str(self.p.theme.font.family).capitalize())
-                    self.scalar_bar.add_to(self.p.renderer)
-                    self._bar_fonts()
-                    unicode_title(self.scalar_bar.GetTitleTextProperty())
-                    self._bar_key = None
-                self.scalar_bar.set_range(*clim)
+                self._show_bar(colouring.QUANTITIES[quantity], cmap, lo, hi, (clip_lo, clip_hi))
             else:
                 self._remove_scalar_bar()
             if view.get("show_comb"):

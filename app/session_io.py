@@ -49,7 +49,7 @@ def _short(x, n: int = 60) -> str:
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
     from subdivstudio import schemes
-    from .model import DEFAULT_VIEW, FAMILIES
+    from .model import DEFAULT_VIEW, FAMILIES, VIEW_CHOICES
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")
     if d.get("format") != FORMAT:
@@ -115,6 +115,10 @@ def validate_session(d) -> dict:
                 val = [_number(x, f"view.camera[{i}]") for i, x in enumerate(val)]
                 if val[2] <= 0:
                     raise SessionError("view.camera[2]: the half height must be positive")
+            v[key] = val
+        elif key in VIEW_CHOICES:
+            if val not in VIEW_CHOICES[key]:
+                raise SessionError(f"view.{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {_short(val)}")
             v[key] = val
         elif isinstance(DEFAULT_VIEW[key], bool):
             if not isinstance(val, bool):

@@ -9,6 +9,7 @@ from qtpy.QtCore import Signal
 from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
                             QLineEdit, QPushButton, QVBoxLayout, QWidget)
 
+from .. import colouring
 from ..messages import not_applied
 from ..model import FAMILIES
 from ..numbers import brief_numbers, format_numbers, parse_numbers
@@ -76,7 +77,7 @@ class SchemePanel(QWidget):
         self.levels = TypedSpinBox(minimum=0, maximum=14, what="levels")  # > 1M points: off the GUI thread
         self.closed = QCheckBox("closed polygon")
         form.addRow("family", self.family)
-        form.addRow(f"k (smoothing stages, {self.k.range_words()})", self.k)
+        form.addRow(f"k (stages, {self.k.range_words()})", self.k)
         form.addRow(f"n (2n points, {self.n.range_words()})", self.n)
         form.addRow(f"order (E_k, {self.order.range_words()})", self.order)
         form.addRow("window", wrow)
@@ -103,11 +104,19 @@ class SchemePanel(QWidget):
         self.comb_scale = QDoubleSpinBox(minimum=0.01, maximum=10.0, singleStep=0.05, decimals=2)
         self.overlay = QCheckBox("overlay k = 0, 2, 4, 8")
         self.scalar_bar = QCheckBox("scalar bar")
+        self.colour_by = QComboBox()
+        for key, name in colouring.QUANTITIES.items():
+            self.colour_by.addItem(name, key)
+        self.colour_range = QComboBox()
+        for key, name in colouring.RANGES.items():
+            self.colour_range.addItem(name, key)
         for w in (self.show_polygon, self.show_comb):
             vf.addRow(w)
         vf.addRow("comb scale", self.comb_scale)
         vf.addRow(self.overlay)
         vf.addRow(self.scalar_bar)
+        vf.addRow("colour by", self.colour_by)
+        vf.addRow("colour range", self.colour_range)
         outer.addWidget(vb)
         outer.addStretch(1)
 
@@ -126,6 +135,10 @@ class SchemePanel(QWidget):
             self.closed: "open polygons interpolate their end points (docs/boundary-rules.md)",
             self.comb_scale: "length of the comb teeth relative to an automatic scale",
             self.overlay: "limit curves for k = 0, 2, 4, 8 in the paper's colours (black, red, blue, brown)",
+            self.colour_by: "what the curve's colour shows: κ and κ′ (signed: a map centred on zero), |κ|, or "
+                            "the length of the edge leaving each point",
+            self.colour_range: "the whole range, or the 1st to 99th percentile (one spike no longer sets the "
+                               "colours; the bar marks the clipped ends ≤ and ≥)",
         }
         for w, tip in tips.items():
             w.setToolTip(tip)
@@ -150,6 +163,9 @@ class SchemePanel(QWidget):
         self.comb_scale.valueChanged.connect(lambda v: self._view(comb_scale=float(v)))
         self.overlay.toggled.connect(lambda v: self._view(overlay_k=v))
         self.scalar_bar.toggled.connect(lambda v: self._view(show_scalar_bar=v))
+        self.colour_by.currentIndexChanged.connect(lambda _: self._view(colour_by=self.colour_by.currentData()))
+        self.colour_range.currentIndexChanged.connect(
+            lambda _: self._view(colour_range=self.colour_range.currentData()))
         self.sync()
 
     # model -> widgets ---------------------------------------------------------------------------------
@@ -205,6 +221,8 @@ class SchemePanel(QWidget):
         self.overlay.setChecked(v["overlay_k"])
         self.overlay.setEnabled("k" in family)
         self.scalar_bar.setChecked(v["show_scalar_bar"])
+        self.colour_by.setCurrentIndex(max(0, self.colour_by.findData(v.get("colour_by", "kappa"))))
+        self.colour_range.setCurrentIndex(max(0, self.colour_range.findData(v.get("colour_range", "full"))))
 
     # widgets -> model ---------------------------------------------------------------------------------
     def _call(self, fn, *args, what="the change", kept="", **kw) -> bool:

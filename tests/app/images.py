@@ -19,10 +19,14 @@ def assert_matches(actual, name, tol=TOLERANCE):
 
 
 def colormap_pixels(img) -> int:
-    """How many pixels of an RGB image have a colour of the viewport's curvature colormap (the curve)."""
+    """How many pixels of an RGB image have a colour of the viewport's curvature colormaps (the curve:
+    sequential, or diverging about zero away from its dark middle)."""
     from matplotlib import colormaps
+    from subdivstudio.app.colouring import DIVERGING
     from subdivstudio.app.scene import CMAP
-    lut = (colormaps[CMAP](np.linspace(0.3, 1, 64))[:, :3] * 255).astype(int)
+    lut = (np.r_[colormaps[CMAP](np.linspace(0.3, 1, 64)), DIVERGING(np.r_[np.linspace(0, 0.4, 32),
+                                                                          np.linspace(0.6, 1, 32)])][:, :3]
+           * 255).astype(int)
     px = np.asarray(img)[..., :3].astype(int).reshape(-1, 3)
     px = px[(px.max(axis=1) - px.min(axis=1)) > 60]             # saturated pixels only
     d = np.min(np.abs(px[:, None, :] - lut[None]).sum(axis=2), axis=1)

@@ -9,6 +9,7 @@ from subdivstudio.app import scalar_bar as bar_layout
 from subdivstudio.app.curvature_bar import COLORS, CurvatureBar
 from subdivstudio.app.pipeline import Pipeline
 from subdivstudio.app.render import session_from_state
+from subdivstudio.app import colouring
 from subdivstudio.app.scene import CMAP, Scene
 from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
 
@@ -47,10 +48,14 @@ def test_the_strip_shows_the_curves_colour_map_bottom_to_top():
         x = int(round((x0 + 0.5 * bar.GetBarRatio() * w) * W))
         lut = scene.actors["curve"].mapper.lookup_table
         lo, hi = lut.GetRange()
-        for f in (0.05, 0.3, 0.5, 0.7, 0.95):
+        for f in (0.05, 0.3, 0.45, 0.7, 0.95):                  # (at 0.5: the zero mark, below)
             row = H - 1 - int(round((y0 + f * h) * H))         # image rows run top to bottom
             expected = 255 * np.array(lut.map_value(lo + f * (hi - lo)))[:3]
             assert np.abs(img[row, x] - expected).max() <= 3, (f, img[row, x], expected)
+        # the default polygon has an inflection: a diverging map, symmetric about zero, zero marked black
+        assert lo == -hi and bar.labels()[2] == "0" and bar.zero.GetVisibility()
+        row = H - 1 - int(round((y0 + 0.5 * h) * H))
+        assert img[row - 1:row + 2, x].max(axis=1).min() < 20
         assert len(bar.label_actors) == 5 and COLORS >= 256
     finally:
         p.close()
@@ -72,7 +77,9 @@ def test_moving_a_point_keeps_the_actors_and_relabels_to_the_new_range(closed):
             p.render()
             k = res.curve.kappa[np.isfinite(res.curve.kappa)]
             assert scene.scalar_bar is bar and [id(a) for a in bar.actors] == actors
-            assert bar.labels() == ["%.2f" % v for v in np.linspace(k.min(), k.max(), 5)]
+            lo, hi = colouring.limits(colouring.ranges(res.curve.kappa), "kappa")[:2]
+            assert (lo, hi) == (-max(-k.min(), k.max()), max(-k.min(), k.max())) or k.min() >= 0
+            assert bar.labels() == colouring.tick_labels(lo, hi, 5)[0]
     finally:
         p.close()
 
@@ -107,6 +114,7 @@ def test_the_title_and_labels_stay_inside_a_short_view_or_the_bar_is_hidden(size
         title, labels = boxes[0], boxes[1:]
         assert all(lab[3] < title[2] for lab in labels), (size, boxes)          # below the title
         assert all(a[3] < b[2] for a, b in zip(labels, labels[1:])), (size, boxes)   # no two overlap
-        assert bar.labels() == ["%.2f" % v for v in np.linspace(*res.drawn.kappa_range, 5)]
+        lo, hi = colouring.limits(res.drawn.colour_ranges["kappa"], "kappa")[:2]
+        assert bar.labels() == colouring.tick_labels(lo, hi, 5)[0]
     finally:
         p.close()
