@@ -18,6 +18,7 @@ from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage
 from . import colouring
 from .decimate import minmax_indices
+from .origin import origin_index
 from .messages import explain
 from .plots import edge_statistics
 
@@ -123,13 +124,26 @@ class Request:
                    session.scheme_params, session.view)
 
 
-def measure(Q, closed) -> CurveResult:
+def measure(Q, closed, origin: float = 0.0) -> CurveResult:
+    """κ, κ′, arc length and edge lengths of the refined polygon ``Q``.  ``origin`` (a closed curve's
+    fractional index of control point 0's limit point, app.origin): the polygon is rolled to begin at the
+    sample at or before it and the arc length is measured from it, so that every scheme's s = 0 is the
+    same point of the curve (docs/conventions.md)."""
+    shift = 0.0
+    if closed and origin and len(Q):
+        r = int(np.floor(origin)) % len(Q)
+        shift = float(origin) - np.floor(origin)
+        Q = np.roll(Q, -r, axis=0) if r else Q
     k = curves.curvature(Q, closed)
     try:
         kp = curves.curvature_derivative(Q, closed)
     except ValueError:
         kp = np.full(len(Q), np.nan)
-    return CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
+    edges = curves.edge_lengths(Q, closed)
+    arc = curves.arc_length(Q, closed)
+    if shift and len(edges):
+        arc = arc - shift * edges[0]
+    return CurveResult(Q, closed, k, kp, arc, edges)
 
 
 def kappa_range(kappa) -> tuple:
@@ -310,7 +324,7 @@ class Pipeline:
         if ckey != self._curve_key:
             try:
                 Q = s.subdivide(P, levels=levels, closed=closed, progress=progress, cancel=cancel)
-                self._curve = measure(Q, closed)
+                self._curve = measure(Q, closed, origin_index(name, params, levels, closed, len(Q)))
                 self._curve_key = ckey
             except ValueError as exc:
                 return self._failed(explain(session, str(exc)), t0, sres)

@@ -102,7 +102,7 @@ def drag(win, hb, point=1, moves=40):
         QApplication.sendEvent(w, QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons,
                                               Qt.NoModifier))
     send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
-    frames = []
+    frames, curves_seen = [], [win.results.curve]
     for i in range(1, moves + 1):
         pos = start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))]
         t0 = time.perf_counter()
@@ -111,8 +111,12 @@ def drag(win, hb, point=1, moves=40):
             QApplication.processEvents()
         frames.append((time.perf_counter() - t0) * 1000)
         hb.run(seconds=max(0.0, MOVE_MS / 1000 - frames[-1] / 1000))
+        curves_seen.append(win.results.curve)       # the main curve on screen (a new one: it followed)
     send(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
+    t_release = time.perf_counter()
     hb.run(until=lambda: idle(win))
+    win.bench_catch_up_ms = (time.perf_counter() - t_release) * 1000
+    win.bench_curves_in_drag = len({id(c) for c in curves_seen}) - 1
     return frames
 
 
@@ -149,7 +153,9 @@ def scenario(win, hb, label, setup, drag_moves=40):
         p50, p95 = np.percentile(frames, [50, 95])
         out += (f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
                 f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
-                f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms)")
+                f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms); "
+                f"main curves shown during the drag {win.bench_curves_in_drag}, the last one "
+                f"{win.bench_catch_up_ms:.0f} ms after the release")
     print(out, flush=True)
     return stall, stall_drag, frames
 
@@ -219,6 +225,61 @@ def composition_floor(app, size) -> float:
     return statistics.median(times)
 
 
+def compare_on(win, hb, family="C", k=2):
+    """Tick "compare with" (``family``, k) and wait for its first comparison."""
+    panel = win.panels["ComparePanel"]
+    win.docks["ComparePanel"].raise_()
+    panel.family.setCurrentIndex(panel.family.findData(family))
+    panel.k.setValue(k)
+    panel.enabled.setChecked(True)
+    hb.run(until=lambda: panel.comparison is not None and idle(win), limit=120.0)
+
+
+def stale_comparison(win) -> bool:
+    """A comparison on screen (panel or viewport) that is not of the session's present inputs."""
+    comp = win.panels["ComparePanel"].comparison
+    shown = comp is not None or "compare" in win.viewport.scene.meshes
+    if not shown:
+        return False
+    if comp is None or comp.request is None:
+        return True
+    return comp.request.levels != win.session.levels or not np.array_equal(comp.request.points,
+                                                                            win.session.points)
+
+
+def type_levels(win, hb, text="14", key_ms=120):
+    """Type ``text`` into *levels* key by key (``key_ms`` apart) with compare on; sample the window at every
+    heartbeat until the comparison of the typed levels is shown: how many samples showed a stale one."""
+    from qtpy.QtTest import QTest
+    spin = win.scheme_panel.levels
+    spin.setFocus()
+    spin.selectAll()
+    samples = stale = 0
+    t0 = time.perf_counter()
+    for ch in text:
+        QTest.keyClicks(spin, ch)
+        t_key = time.perf_counter()
+        while time.perf_counter() - t_key < key_ms / 1000:
+            hb.app.processEvents()
+            samples += 1
+            stale += stale_comparison(win)
+    want = int(text)
+    panel = win.panels["ComparePanel"]
+
+    def done():
+        nonlocal samples, stale
+        samples += 1
+        stale += stale_comparison(win)
+        return panel.comparison is not None and panel.comparison.request.levels == want
+    hb.start()
+    hb.run(until=done, limit=180.0)
+    worst = hb.stop()
+    print(f"studio type {text!r} into levels, compare on: {stale} stale comparisons shown in {samples} samples; "
+          f"the comparison of {want} levels shown {time.perf_counter() - t0:.1f} s after the first key; "
+          f"longest stall {worst:.1f} ms", flush=True)
+    return stale
+
+
 def main():
     if not os.environ.get("DISPLAY"):
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
@@ -257,6 +318,14 @@ def main():
              lambda w: w.session.set_points(ring(64)), drag_moves=25)
     scenario(win, hb, "64 points, 14 levels, overlay k",
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
+    win.session.set_view(overlay_k=False)
+    win.session.set_points(ring(8))
+    win.session.set_levels(6)
+    hb.run(until=lambda: settled(win), limit=60.0)
+    compare_on(win, hb)
+    type_levels(win, hb, "14")
+    hb.run(until=lambda: settled(win), limit=60.0)
+    scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
     size = win.size()
     win.runner.wait(30000)
     during = collections.report()

@@ -19,6 +19,7 @@ from subdivstudio import schemes
 from .. import plots
 from ..messages import scheme_words
 from ..model import FAMILIES
+from ..origin import origin_index
 from ..pipeline import Request, decimated, measure
 from .panels import PlotPanel
 from .scheme_panel import label
@@ -56,7 +57,7 @@ def compare_curves(A, closed, req: Request, name, params, budget, progress=None,
         return Comparison(name, params, None, None, np.nan, np.nan, str(exc), req)
     if stop():
         raise schemes.Cancelled("superseded")
-    cb = measure(B, closed)
+    cb = measure(B, closed, origin_index(name, params, req.levels, closed, len(B)))
     drawn, plotted = decimated(cb, budget)
     dab = cKDTree(B[:, :2]).query(A[:, :2])[0]
     dba = cKDTree(A[:, :2]).query(B[:, :2])[0]
