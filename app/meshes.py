@@ -26,6 +26,12 @@ def curve_polydata(Q, closed, scalars=None, z: float = 0.0) -> pv.PolyData:
     return mesh
 
 
+def comb_tips(Q, closed, scale, kappa) -> np.ndarray:
+    """The tips of the comb's teeth: each point moved ``scale * kappa`` along its normal (the envelope)."""
+    a = np.asarray(Q, dtype=float)[:, :2]
+    return a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed)
+
+
 def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     """Comb teeth plus the envelope through their tips (Figure 9).  ``kappa``: the curvature at the
     points when they are a decimated copy of a finer curve (teeth of length scale * kappa)."""

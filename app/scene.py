@@ -14,11 +14,15 @@ from . import colouring
 from . import scalar_bar as bar_layout
 from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
-from .meshes import _xyz, comb_polydata, curve_polydata
+from .meshes import _xyz, comb_tips, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
-from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
+from .plots import POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
 
 CMAP = "plasma"
+#: the viewport's curvature comb: light teeth, a darker envelope, purple (green is the comparison's curve;
+#: the polygon is grey, the points orange, the overlay black, red, blue and brown)
+COMB_TEETH_COLOR, COMB_ENVELOPE_COLOR = "#b7a4e3", "#5b33a8"
+COMB_TEETH = 160
 STALE_COLOR = "#9a9a9a"
 
 
@@ -259,13 +263,14 @@ class Scene:
                 self._remove_scalar_bar()
             if view.get("show_comb"):
                 scale = float(view.get("comb_scale", 0.3)) * auto_comb_scale(curve.Q, curve.kappa) / 0.3
-                self._set("comb", comb_polydata(curve.Q, curve.closed, scale, z=-0.5 * dz, kappa=curve.kappa),
-                          color=COMB_COLOR, line_width=1)
+                self._comb(curve, scale, dz)
             else:
                 self._remove("comb")
+                self._remove("comb_envelope")
         else:
             self._remove("curve")
             self._remove("comb")
+            self._remove("comb_envelope")
         shown = []
         for k, color in OVERLAY_COLORS.items():
             name = f"overlay{k}"
@@ -280,6 +285,21 @@ class Scene:
         self._update_polygon(view, P, closed, dz)
         if reset_camera:
             self.fit(P, curve)
+
+    def _comb(self, curve, scale, dz):
+        """The curvature comb in colours of its own (not the comparison's green): at most COMB_TEETH
+        teeth, evenly spread over the points (every drawn point's tooth crossed its neighbours' at
+        curvature peaks), and the envelope through every point's tooth tip, darker and above them."""
+        n = len(curve.Q)
+        every = max(1, -(-n // COMB_TEETH))
+        teeth = np.arange(0, n, every)
+        tips = comb_tips(curve.Q, curve.closed, scale, curve.kappa)
+        m = len(teeth)
+        pts = np.vstack([_xyz(curve.Q[teeth, :2], -0.5 * dz), _xyz(tips[teeth], -0.5 * dz)])
+        mesh = pv.PolyData(pts, lines=np.c_[np.full(m, 2), np.arange(m), np.arange(m) + m].ravel())
+        self._set("comb", mesh, color=COMB_TEETH_COLOR, line_width=1)
+        self._polyline("comb_envelope", tips, curve.closed, -0.4 * dz, plain=True, color=COMB_ENVELOPE_COLOR,
+                       line_width=1.6)
 
     def update_polygon(self, view: dict, P, closed, dz=None):
         """The control polygon and its points only (the drag path while a big curve is computed)."""

@@ -12,7 +12,7 @@ import os
 import numpy as np
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from qtpy.QtGui import QImage
-from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
+from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
@@ -29,6 +29,7 @@ SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftsh
 WHEEL_STEP = 1.15          # zoom factor per wheel notch
 BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
                 "font-size: 11pt")
+BANNER_MARGIN = 6          # logical pixels between the banner and the view's edges
 
 
 class Viewport(QWidget):
@@ -43,12 +44,8 @@ class Viewport(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)
-        self.banner = QLabel(wordWrap=True)
-        self.banner.setStyleSheet(BANNER_STYLE)
-        self.banner.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
-        self.banner.hide()
-        layout.addWidget(self.banner)
         self.plotter = make_plotter(self, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
+        self.banner = _overlay_banner(self)
         self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
@@ -126,12 +123,21 @@ class Viewport(QWidget):
             self.render()
 
     def set_banner(self, text: str):
-        """Show ``text`` in full above the view (empty: hide the banner)."""
+        """Show ``text`` in full over the top of the view (empty: hide the banner).  The banner overlays
+        the view and never resizes it: in the layout it pushed the view down, the points jumped under the
+        cursor (a right-click delete missed its point) and the view was not refitted when it went."""
         if text:
-            self.banner.setText(text)
-            self.banner.show()
+            if text != self.banner.text() or not self.banner.isVisible():
+                self.banner.setText(text)
+                self._place_banner()
+                self.banner.show()
+                self.banner.raise_()
         else:
             self.banner.hide()
+
+    def _place_banner(self):
+        width = max(self.width() - 2 * BANNER_MARGIN, 50)
+        self.banner.setGeometry(BANNER_MARGIN, BANNER_MARGIN, width, self.banner.heightForWidth(width))
 
     def pixels_per_unit(self) -> float:
         """Screen pixels per world unit at the current zoom."""
@@ -186,6 +192,8 @@ class Viewport(QWidget):
 
     def resizeEvent(self, event):
         super().resizeEvent(event)
+        if self.banner.isVisible():
+            self._place_banner()
         self.scene.set_scale(self._ratio())           # moved to a screen of another scale
         if self._shown and not self._user_moved:
             QTimer.singleShot(0, self.fit)
@@ -372,6 +380,19 @@ class _MouseFilter(QObject):
                 self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP ** steps)
             return True
         return False
+
+
+def _overlay_banner(parent) -> QLabel:
+    """The banner: a child of the viewport outside its layout, placed over the top of the view.  Over the
+    native VTK window it must be a native window itself (a plain child is painted under it), made so
+    without making its ancestors native."""
+    banner = QLabel(parent, wordWrap=True)
+    banner.setStyleSheet(BANNER_STYLE)
+    banner.setAttribute(Qt.WA_DontCreateNativeAncestors)
+    if isinstance(parent.plotter, NativePlotter):
+        banner.setAttribute(Qt.WA_NativeWindow)
+    banner.hide()
+    return banner
 
 
 def _ready(ren_win) -> bool:
