@@ -1,5 +1,5 @@
 """Measurements of polygons: discrete curvature (circumcircle rule), arc length, kappa'(s), normals,
-curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10)."""
+curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10); torsion of space curves (analysis.space_curves)."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,6 +7,7 @@ import numpy as np
 from subdivstudio.schemes.validate import normalise
 
 from .progress import check, report
+from .space_curves import principal_normals, torsion, torsion_ill_conditioned  # noqa: F401 (public here)
 
 
 def _as_points(Q) -> np.ndarray:
@@ -38,7 +39,11 @@ def circumcurvature(a, b, c) -> np.ndarray:
 
 
 def curvature(Q, closed: bool = True) -> np.ndarray:
-    """Signed discrete curvature at every vertex: the circumcircle of the vertex and its two neighbours.
+    """Discrete curvature at every vertex: the circumcircle of the vertex and its two neighbours.
+
+    Planar (n, 2) polygons: signed, positive where the polygon turns counter-clockwise.  Space (n, 3)
+    polygons: unsigned, |kappa| = 1/R (a space curve has no turning sense; its principal normal,
+    :func:`principal_normals`, points to the circle's centre), also for 3-D points in a plane.
 
     Open polygons: the end vertices take the curvature of the circle through the first (last) three
     points, a one-sided version of the same rule."""
@@ -111,11 +116,13 @@ def normals(Q, closed: bool = True) -> np.ndarray:
 def comb(Q, closed: bool = True, scale: float = 1.0):
     """Curvature comb (Figure 9): segments from each vertex along the normal, of length kappa * scale.
 
-    Returns (start, end), both (n, 2).  With the sign of kappa, a counter-clockwise circle's comb points
-    to its centre."""
+    Returns (start, end), both (n, d).  Planar: along the normal, with the sign of kappa, so a
+    counter-clockwise circle's comb points to its centre.  Space curves: along the principal normal
+    (towards the centre of curvature) with the unsigned |kappa|."""
     Q = _as_points(Q)
     k = curvature(Q, closed)
-    return Q.copy(), Q + (scale * k)[:, None] * normals(Q, closed)
+    N = normals(Q, closed) if Q.shape[1] == 2 else principal_normals(Q, closed)
+    return Q.copy(), Q + (scale * k)[:, None] * N
 
 
 def signed_area(Q) -> float:
