@@ -22,6 +22,10 @@ FAMILIES = {
 
 DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,
                 "show_scalar_bar": True, "camera": None}     # camera: [centre x, centre y, half height]
+#: view options of 3-D sessions only (saved under "view3d", so 2-D session files are as before):
+#: camera3d = [position xyz, focal point xyz, view up xyz, parallel scale]
+DEFAULT_VIEW3D = {"color_by": "curvature", "show_tube": True, "perspective": True, "camera3d": None}
+COLOR_BY = ("curvature", "torsion")
 
 
 class Session:
@@ -35,7 +39,8 @@ class Session:
         self._closed = bool(closed)
         self._scheme = (scheme[0], dict(scheme[1]))
         self._levels = int(levels)
-        self._view = {**DEFAULT_VIEW, **(view or {})}
+        self._view = {**DEFAULT_VIEW, **{k: v for k, v in (view or {}).items() if k not in DEFAULT_VIEW3D}}
+        self._view3d = {**DEFAULT_VIEW3D, **{k: v for k, v in (view or {}).items() if k in DEFAULT_VIEW3D}}
         self._undo, self._redo = [], []
         self._drag_snapshot = None
         self.dirty = False
@@ -64,7 +69,13 @@ class Session:
 
     @property
     def view(self) -> dict:
-        return dict(self._view)
+        """The view options; a 3-D session's include its ``DEFAULT_VIEW3D`` options."""
+        return {**self._view, **self._view3d} if self.dim == 3 else dict(self._view)
+
+    @property
+    def dim(self) -> int:
+        """2 or 3: the number of coordinates of the control points."""
+        return 3 if self._points.ndim == 2 and self._points.shape[1] == 3 else 2
 
     def scheme(self):
         """The scheme object (may raise ValueError for bad parameters)."""
@@ -120,7 +131,8 @@ class Session:
         if self._drag_snapshot is None:
             self._record()
         P = self._points.copy()
-        P[i, :2] = xy[:2]
+        m = min(len(xy), P.shape[1])          # (x, y) in 2-D; (x, y, z) in 3-D
+        P[i, :m] = np.asarray(xy, dtype=float)[:m]
         self._points = P
         self.changed.emit("points")
 
@@ -135,7 +147,8 @@ class Session:
         """Insert a point after vertex ``edge`` (on the edge edge -> edge+1)."""
         self._record()
         p = np.zeros(self._points.shape[1])
-        p[:2] = xy[:2]
+        m = min(len(xy), len(p))
+        p[:m] = np.asarray(xy, dtype=float)[:m]
         self._points = np.insert(self._points, edge + 1, p, axis=0)
         self.changed.emit("points")
 
@@ -180,10 +193,37 @@ class Session:
             self._closed = bool(closed)
             self.changed.emit("scheme")
 
+    def set_dimension(self, dim: int):
+        """Make the session 2-D or 3-D, one undoable edit: 2 -> 3 puts the polygon in the plane z = 0;
+        3 -> 2 drops z, refused (ValueError) unless every point has the same z (the plane z = c is
+        dropped with it)."""
+        if dim not in (2, 3):
+            raise ValueError(f"a session is 2-D or 3-D, not {dim!r}-D")
+        if dim == self.dim:
+            return
+        P = self._points
+        if dim == 3:
+            Q = np.c_[P, np.zeros(len(P))]
+        else:
+            z = P[:, 2]
+            if len(z) and np.any(z != z[0]):
+                far = int(np.argmax(np.abs(z - z[0])))
+                raise ValueError(f"cannot make this session 2-D: its points are not in one plane z = const "
+                                 f"(point {far} has z = {z[far]:.6g}, point 0 has z = {z[0]:.6g}); "
+                                 "set their z in the point table first")
+            Q = P[:, :2].copy()
+        self._record()
+        self._points = Q
+        self.changed.emit("all")
+
     def set_view(self, **kw):
-        unknown = set(kw) - set(DEFAULT_VIEW)
+        unknown = set(kw) - set(DEFAULT_VIEW) - set(DEFAULT_VIEW3D)
         if unknown:
             raise ValueError(f"unknown view option(s): {', '.join(sorted(unknown))}")
+        if kw.get("color_by", "curvature") not in COLOR_BY:
+            raise ValueError(f"color_by must be one of {', '.join(COLOR_BY)}, got {kw['color_by']!r}")
+        for key in [k for k in kw if k in DEFAULT_VIEW3D]:
+            self._view3d[key] = kw.pop(key)
         self._view.update(kw)
         self.dirty = True
         self.changed.emit("view")
@@ -216,10 +256,17 @@ class Session:
             self.changed.emit("all")
 
     # whole-state ------------------------------------------------------------------------------------
+    def load_view_camera3d(self, camera):
+        """Record the 3-D camera the viewport shows (no change signal)."""
+        self._view3d["camera3d"] = None if camera is None else [float(x) for x in camera]
+
     def to_dict(self) -> dict:
-        return {"points": self._points.tolist(), "closed": self._closed,
-                "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
-                "levels": self._levels, "view": dict(self._view)}
+        d = {"points": self._points.tolist(), "closed": self._closed,
+             "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
+             "levels": self._levels, "view": dict(self._view)}
+        if self.dim == 3:
+            d["view3d"] = dict(self._view3d)
+        return d
 
     def load_dict(self, d: dict):
         """Replace the whole state (``d`` as validated by app.session_io)."""
@@ -228,6 +275,7 @@ class Session:
         self._scheme = (d["scheme"]["name"], dict(d["scheme"]["params"]))
         self._levels = int(d["levels"])
         self._view = {**DEFAULT_VIEW, **d.get("view", {})}
+        self._view3d = {**DEFAULT_VIEW3D, **d.get("view3d", {})}
         self._undo.clear()
         self._redo.clear()
         self.dirty = False

@@ -122,8 +122,40 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
-    return {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
-            "levels": levels, "view": v}
+    out = {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
+           "levels": levels, "view": v}
+    return with_view3d(out, d, dim)
+
+
+def with_view3d(out: dict, d: dict, dim: int) -> dict:
+    """``out`` with the validated 3-D view options of session ``d`` ("view3d", for 3-D sessions only;
+    ignored in a 2-D one, so a 2-D session is read and written as before)."""
+    view3d = d.get("view3d")
+    if dim != 3 or view3d is None:
+        return out
+    from .model import COLOR_BY, DEFAULT_VIEW3D
+    if not isinstance(view3d, dict):
+        raise SessionError("view3d: expected an object")
+    v = {}
+    for key, val in view3d.items():
+        if key not in DEFAULT_VIEW3D:
+            continue                               # unknown options from other versions: ignored
+        if key == "color_by":
+            if val not in COLOR_BY:
+                raise SessionError(f"view3d.color_by: expected one of {', '.join(COLOR_BY)}, got {_short(val)}")
+        elif key == "camera3d":
+            if val is not None:
+                if not isinstance(val, list) or len(val) != 10:
+                    raise SessionError("view3d.camera3d: expected [position xyz, focal point xyz, view up xyz, "
+                                       "parallel scale] or null")
+                val = [_number(x, f"view3d.camera3d[{i}]") for i, x in enumerate(val)]
+                if val[9] <= 0 or not any(val[6:9]) or val[0:3] == val[3:6]:
+                    raise SessionError("view3d.camera3d: needs a positive scale, a view-up vector and a "
+                                       "position away from the focal point")
+        elif not isinstance(val, bool):
+            raise SessionError(f"view3d.{key}: expected true or false, got {_short(val)}")
+        v[key] = val
+    return {**out, "view3d": v}
 
 
 def parse_session(data: bytes, where) -> dict:
