@@ -40,6 +40,9 @@ class CurveResult:
     kappa_range: tuple | None = None           # (min, max) of the full curve's finite curvature
     kp_limits: tuple | None = None             # y-limits of kappa' from the full data
     edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
+    tau: np.ndarray | None = None              # space curves: torsion (analysis.curves.torsion)
+    tau_bad: np.ndarray | None = None          # ... and where it is ill-conditioned (interpolated there)
+    tau_range: tuple | None = None             # (min, max) of the full curve's torsion
 
     @property
     def n(self) -> int:
@@ -126,7 +129,10 @@ def measure(Q, closed) -> CurveResult:
         kp = curves.curvature_derivative(Q, closed)
     except ValueError:
         kp = np.full(len(Q), np.nan)
-    return CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
+    c = CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
+    if Q.shape[1] == 3:
+        c.tau, c.tau_bad = curves.torsion(Q, closed), curves.torsion_ill_conditioned(Q, closed)
+    return c
 
 
 def kappa_range(kappa) -> tuple:
@@ -153,16 +159,20 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
     n = len(c.Q)
-    iv = minmax_indices(n, [c.kappa], view_budget)
-    ip = minmax_indices(n, [c.kappa, c.kappa_prime], plot_budget)
+    extra = [] if c.tau is None else [c.tau]        # torsion's extremes kept too
+    iv = minmax_indices(n, [c.kappa, *extra], view_budget)
+    ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
 
     counts, bins = np.histogram(c.edges, bins=40)
     hist = (counts, bins, edge_statistics(c.edges))
 
+    trng = None if c.tau is None else kappa_range(c.tau)
+
     def take(i):
         return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
-                           rng, kpl, hist)
+                           rng, kpl, hist, None if c.tau is None else c.tau[i],
+                           None if c.tau_bad is None else c.tau_bad[i], trng)
     return take(iv), take(ip)
 
 

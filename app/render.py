@@ -52,6 +52,9 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     atomically: a failure leaves the previous file as it was)."""
     from .fileio import check_target, save_png
     from .scene import Scene
+    if session.dim == 3:
+        from .render3d import render_session3d
+        return render_session3d(session, path, size)
     size = check_size(size)
     if path is not None:
         if Path(path).suffix.lower() != ".png":

@@ -70,6 +70,8 @@ class FilesMixin:
             return False
         state = self.session.to_dict()
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        if "view3d" in state:                                         # a 3-D session: its trackball camera
+            state["view3d"]["camera3d"] = self.viewport.camera3d_state()
         try:
             write_session(path, state)
         except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
@@ -77,6 +79,8 @@ class FilesMixin:
             return False
         self.session.path = Path(path)
         self.session.load_view_camera(state["view"]["camera"])
+        if "view3d" in state:
+            self.session.load_view_camera3d(state["view3d"]["camera3d"])
         self.session.dirty = False
         autosave.clear()
         self._add_recent(path)

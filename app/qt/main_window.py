@@ -18,6 +18,7 @@ from ..session_io import DEFAULT_SESSION, SessionError, read_session
 from . import heap
 from .figure_view import render_pool
 from .compare import Compare, ComparePanel
+from .dimension import DimensionMixin
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
@@ -26,7 +27,6 @@ from .readout import Readout
 from .panels import PANELS
 from .scheme_panel import SchemePanel
 from .updates import PANEL_INTERVAL_MS, UpdatesMixin
-from .viewport import Viewport
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
@@ -34,7 +34,7 @@ CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is no
                    "the last one computed).")
 
 
-class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
+class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
                  remember_layout: bool | None = None):
         super().__init__()
@@ -51,8 +51,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.collector = heap.IdleCollector(
             lambda: self.viewport.dragging or self._job is not None or bool(self._pending), self)
 
-        self.viewport = Viewport(self.session, self)
-        self.setCentralWidget(self.viewport)
+        self._init_viewports()              # the 2-D or the 3-D viewport, by the session's dimension
         # the right column runs down to the status bar: at 1366 x 768 the bottom row took its height and
         # left the regularity panel's plot 70-115 px tall
         self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
@@ -91,9 +90,6 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.statusBar().addPermanentWidget(self.cancel_button)
         self._make_menus()
 
-        self.viewport.message.connect(self.show_error)
-        self.viewport.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
-        self.viewport.zoomed.connect(lambda: self._zoom_timer.start())
         self.scheme_panel.message.connect(self.show_error)
         self.scheme_panel.example_loaded.connect(self._example_loaded)
         self.panels["RegularityPanel"].restart.connect(lambda: self.start_regularity(force=True))
@@ -104,6 +100,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._panel_timer.timeout.connect(self._draw_panels_now)
         self._zoom_timer = QTimer(self, singleShot=True, interval=250)   # re-decimate for the new zoom
         self._zoom_timer.timeout.connect(lambda: self.update_all("view"))
+        self._connect_viewport(self.viewport)
         self._panels_stale = False
         self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
         self._autosave_timer.timeout.connect(self.autosave_now)
@@ -145,6 +142,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.compare.update()
         if self.readout.index is not None:
             self.readout.show_index(self.readout.index)
+        self._sync_space_actions()
 
     def _dock(self, widget, title, area):
         dock = QDockWidget(title, self)
@@ -208,6 +206,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.redo_action = self._action(e, "&Redo", self.session.redo, ["Ctrl+Y", "Ctrl+Shift+Z"])
         v = self.menuBar().addMenu("&View")
         self._action(v, "Fit curve", lambda: self.viewport.fit(self.results), "F")
+        self._make_space_menu(v)
         for dock in self.findChildren(QDockWidget):
             v.addAction(dock.toggleViewAction())
         a = self.menuBar().addMenu("&Analysis")
@@ -282,7 +281,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             panel.runner.cancel()
         self.runner.wait(3000)
         render_pool().waitForDone(3000)
-        self.viewport.shutdown()
+        self.shutdown_viewports()
         event.accept()
 
     def prepare_to_show(self) -> float:

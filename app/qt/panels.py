@@ -230,7 +230,11 @@ class CurvaturePanel(PlotPanel):
     def plot(self, fig, results):
         ak, akp = self.axes(fig, 2, sharex=True)
         ak.link_key = akp.link_key = "s"
-        plots.curvature(ak, akp, results.plotted)
+        if results.plotted is not None and results.plotted.tau is not None:     # a space curve: |κ| and τ
+            from ..plots3d import curvature_torsion
+            curvature_torsion(ak, akp, results.plotted)
+        else:
+            plots.curvature(ak, akp, results.plotted)
 
 
 class EdgePanel(PlotPanel):

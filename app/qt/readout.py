@@ -63,7 +63,7 @@ class Readout(QObject):
         P = self.win.session.points
         near = int(np.argmin(np.linalg.norm(P[:, :2] - c.Q[i, :2], axis=1))) if len(P) else -1
         return {"index": i, "s": float(c.arc[i]), "kappa": float(c.kappa[i]),
-                "kappa_prime": float(c.kappa_prime[i]), "control_point": near, "xy": c.Q[i, :2].copy()}
+                "kappa_prime": float(c.kappa_prime[i]), "control_point": near, "xy": c.Q[i].copy()}
 
     def show_index(self, i):
         c = self._curve()

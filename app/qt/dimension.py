@@ -1,0 +1,93 @@
+"""Part of MainWindow: the viewport follows the session's dimension (the 2-D viewport for 2-D sessions,
+app/qt/viewport3d.py for 3-D ones, in one stack: each keeps its camera), the action that makes a session
+3-D or 2-D, and the 3-D view menu (colour by curvature or torsion, projection, views along the axes)."""
+from __future__ import annotations
+
+from qtpy.QtWidgets import QAction, QStackedWidget
+
+from .viewport import Viewport
+from .viewport3d import Viewport3D
+
+
+class DimensionMixin:
+    def _init_viewports(self):
+        self._viewports = {}
+        self._stack = QStackedWidget(self)
+        self.setCentralWidget(self._stack)
+        self.viewport = None
+        self._use_viewport(self.session.dim)
+
+    def _connect_viewport(self, vp, readout=False):
+        vp.message.connect(self.show_error)
+        vp.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
+        vp.zoomed.connect(lambda: self._zoom_timer.start())
+        if readout:                  # the readout connects the window's first viewport itself
+            vp.hovered.connect(self.readout.viewport_hover)
+
+    def _use_viewport(self, dim) -> bool:
+        """Show the viewport of dimension ``dim`` (made the first time); True when it changed."""
+        vp = self._viewports.get(dim)
+        if vp is not None and vp is self.viewport:
+            return False
+        if self.viewport is not None and self.viewport.dragging:
+            self.viewport.release()
+        if vp is None:
+            vp = self._viewports[dim] = (Viewport if dim == 2 else Viewport3D)(self.session, self)
+            self._stack.addWidget(vp)
+            if hasattr(self, "_zoom_timer"):          # the first one is connected by the window's __init__
+                self._connect_viewport(vp, readout=True)
+        self._stack.setCurrentWidget(vp)
+        self.viewport = vp
+        return True
+
+    def update_all(self, kind="all", reset_camera=False):
+        if self._use_viewport(self.session.dim):
+            kind, reset_camera = "all", True
+        super().update_all(kind, reset_camera)
+
+    def shutdown_viewports(self):
+        for vp in self._viewports.values():
+            vp.shutdown()
+
+    # actions ------------------------------------------------------------------------------------------
+    def toggle_dimension(self):
+        """2-D -> 3-D (z = 0) or back (refused with the reason when z is not constant)."""
+        try:
+            self.session.set_dimension(2 if self.session.dim == 3 else 3)
+        except ValueError as exc:
+            self.show_error(str(exc))
+
+    def _make_space_menu(self, menu):
+        self.dimension_action = self._action(menu, "Make the session 3-D", self.toggle_dimension, "Ctrl+3")
+        sub = menu.addMenu("3-D view")
+        self.torsion_action = QAction("Colour the tube by torsion τ", self, checkable=True)
+        self.torsion_action.toggled.connect(
+            lambda on: self.session.set_view(color_by="torsion" if on else "curvature"))
+        sub.addAction(self.torsion_action)
+        self.perspective_action = QAction("Perspective projection", self, checkable=True)
+        self.perspective_action.toggled.connect(lambda on: self.session.set_view(perspective=on))
+        sub.addAction(self.perspective_action)
+        for text, plane in (("Look along x (1)", "yz"), ("Look along y (2)", "xz"), ("Look along z (3)", "xy"),
+                            ("Isometric view (0)", "isometric")):
+            self._action(sub, text, lambda _=False, p=plane: self._view3d(lambda vp: vp.view_along(p)))
+        self._action(sub, "Reset camera (R)", lambda: self._view3d(lambda vp: vp.reset_view()))
+        self._space_submenu = sub
+        self._sync_space_actions()
+
+    def _view3d(self, act):
+        if isinstance(self.viewport, Viewport3D):
+            act(self.viewport)
+
+    def _sync_space_actions(self):
+        if not hasattr(self, "dimension_action"):
+            return
+        three = self.session.dim == 3
+        self.dimension_action.setText("Make the session 2-D (drop z)" if three else "Make the session 3-D (z = 0)")
+        self._space_submenu.setEnabled(three)
+        view = self.session.view
+        for action, on in ((self.torsion_action, view.get("color_by") == "torsion"),
+                           (self.perspective_action, bool(view.get("perspective", True)))):
+            if action.isChecked() != on:
+                action.blockSignals(True)
+                action.setChecked(on)
+                action.blockSignals(False)

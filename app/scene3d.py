@@ -1,0 +1,289 @@
+"""The 3-D viewport's scene, shared by the studio and the headless renders: the subdivided curve as a tube
+(VTK's tube filter, radius a fraction of the bounding box) coloured by curvature |kappa| or torsion tau
+with a scalar bar of the colours' true range, the control polygon as lines and spheres, the curvature comb
+along the principal normal (analysis.curves.comb), an optional Frenet frame at a curve point, and axes.
+
+The tube filter and its mapper are made once; a drag changes the polyline's points and scalars in place,
+and VTK re-tubes it on the next render.  The tube is drawn from at most ``TUBE_POINTS`` points of the
+decimated curve (app.decimate keeps each bin's curvature and torsion extremes)."""
+from __future__ import annotations
+
+import numpy as np
+import pyvista as pv
+from vtkmodules.vtkFiltersCore import vtkTubeFilter
+from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+from subdivstudio.analysis import curves
+from .decimate import minmax_indices
+from .fonts import unicode_title
+from .meshes import curve_polydata
+from .pipeline import kappa_range
+from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR
+
+CMAP = "plasma"
+TORSION_CMAP = "coolwarm"         # diverging: torsion has a sign (right- or left-handed)
+STALE_COLOR = "#9a9a9a"
+TUBE_FRACTION = 0.006             # tube radius / bounding-box diagonal
+TUBE_SIDES = 10
+TUBE_POINTS = 6000
+BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}      # kappa: unsigned in 3-D
+
+
+def torsion_limits(tau) -> tuple:
+    """Colour range of the torsion: symmetric about 0 (so white is planar), the curve's largest |tau|."""
+    lo, hi = kappa_range(tau)
+    m = max(abs(lo), abs(hi))
+    return -m, m
+
+
+def _lut(cmap, lo, hi):
+    lut = pv.LookupTable(cmap=cmap, n_values=256)
+    lut.scalar_range = (lo, hi)
+    return lut
+
+
+class Scene3D:
+    """Actors of one plotter; ``update(view, points, closed, results)`` redraws what changed."""
+
+    def __init__(self, plotter, scale: float = 1.0):
+        self.p = plotter
+        self.scale = float(scale)
+        self.actors = {}
+        self.meshes = {}
+        self.scalar_bar = None
+        self.colour_by = None
+        self.clim = None
+        self._line = pv.PolyData()
+        self._tube = vtkTubeFilter()
+        self._tube.SetInputData(self._line)
+        self._tube.SetNumberOfSides(TUBE_SIDES)
+        self._tube.CappingOn()
+        self._tube_mapper = vtkPolyDataMapper()
+        self._tube_mapper.SetInputConnection(self._tube.GetOutputPort())
+        self._tube_mapper.SetScalarModeToUsePointData()
+        self._tube_actor = vtkActor()
+        self._tube_actor.SetMapper(self._tube_mapper)
+        self._tube_actor.GetProperty().SetInterpolationToGouraud()
+        self._tube_actor.GetProperty().SetSpecular(0.3)
+        self._tube_in = False
+        self._radius = None
+        self._key = None
+        plotter.set_background("white")
+
+    # the curve -----------------------------------------------------------------------------------------
+    def _scalars(self, view, c):
+        by = view.get("color_by", "curvature")
+        if by == "torsion" and c.tau is not None:
+            return "torsion", c.tau, torsion_limits(c.tau if c.tau_range is None else np.asarray(c.tau_range))
+        return "curvature", np.abs(c.kappa), kappa_range(np.abs(np.asarray(
+            c.kappa_range if c.kappa_range is not None else c.kappa)))
+
+    def _set_curve(self, view, c, stale, P):
+        idx = minmax_indices(len(c.Q), [c.kappa] + ([] if c.tau is None else [c.tau]), TUBE_POINTS)
+        Q = np.asarray(c.Q, dtype=float)[idx]
+        by, vals, clim = self._scalars(view, c)
+        vals = np.asarray(vals, dtype=float)[idx]
+        radius = TUBE_FRACTION * self._diagonal(P, c.Q)
+        key = (len(Q), bool(c.closed))
+        if self._key != key:
+            self._line.deep_copy(curve_polydata(Q, c.closed))
+            self._key = key
+        else:
+            self._line.points[:] = Q
+            self._line.GetPoints().Modified()
+        self._line.point_data["s"] = vals
+        self._line.point_data.active_scalars_name = "s"
+        self._line.Modified()
+        if self._radius != radius:
+            self._tube.SetRadius(radius)
+            self._radius = radius
+        if stale:
+            self._tube_mapper.ScalarVisibilityOff()
+            self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
+        else:
+            self._tube_mapper.ScalarVisibilityOn()
+        if (by, clim) != (self.colour_by, self.clim):
+            lut = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
+            self._tube_mapper.SetLookupTable(lut)
+            self._tube_mapper.SetScalarRange(*clim)
+            self.colour_by, self.clim = by, clim
+            self._bar(view, lut, by)
+        if not self._tube_in:
+            self.p.renderer.AddActor(self._tube_actor)
+            self._tube_in = True
+        self._tube_actor.SetVisibility(True)
+
+    def _bar(self, view, lut, by):
+        if self.scalar_bar is not None:
+            self.p.remove_scalar_bar(self.scalar_bar.GetTitle())
+            self.scalar_bar = None
+        if not view.get("show_scalar_bar", True):
+            return
+        self.scalar_bar = self.p.add_scalar_bar(
+            BAR_TITLES[by], mapper=self._tube_mapper, vertical=True, position_x=0.86, position_y=0.15,
+            width=0.08, height=0.7, n_labels=5, fmt="%.3g", color="black", title_font_size=int(14 * self.scale),
+            label_font_size=int(12 * self.scale))
+        unicode_title(self.scalar_bar.GetTitleTextProperty())          # κ, τ
+
+    @staticmethod
+    def _diagonal(P, Q):
+        X = np.vstack([np.asarray(P, dtype=float)[:, :3], np.asarray(Q, dtype=float)[::max(1, len(Q) // 4096)]])
+        return float(np.linalg.norm(np.ptp(X, axis=0))) or 1.0
+
+    # the rest --------------------------------------------------------------------------------------------
+    def _polyline(self, name, Q, closed, **kw):
+        mesh = self.meshes.get(name)
+        if mesh is not None and mesh.n_points == len(Q) and name in self.actors:
+            mesh.points[:] = Q
+            mesh.GetPoints().Modified()
+            mesh.Modified()
+            self.actors[name].SetVisibility(True)
+            return
+        mesh = curve_polydata(Q, closed)
+        self.meshes[name] = mesh
+        self._remove(name)
+        self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, render=False, **kw)
+
+    def _points(self, name, P, **kw):
+        mesh = self.meshes.get(name)
+        if mesh is not None and mesh.n_points == len(P) and name in self.actors:
+            mesh.points[:] = P
+            mesh.GetPoints().Modified()
+            mesh.Modified()
+            self.actors[name].SetVisibility(True)
+            return
+        mesh = pv.PolyData(np.asarray(P, dtype=float))
+        self.meshes[name] = mesh
+        self._remove(name)
+        self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, render=False,
+                                            render_points_as_spheres=True, **kw)
+
+    def _remove(self, name):
+        actor = self.actors.pop(name, None)
+        if actor is not None:
+            self.p.remove_actor(actor, render=False)
+
+    def _hide(self, name):
+        if name in self.actors:
+            self.actors[name].SetVisibility(False)
+
+    def update_polygon(self, view, P, closed):
+        P = _xyz(P)
+        if view.get("show_polygon", True) and len(P):
+            self._polyline("polygon", P, closed, color=POLYGON_COLOR, line_width=1.5 * self.scale)
+            self._points("points", P, color=POINT_COLOR, point_size=11 * self.scale)
+        else:
+            self._hide("polygon")
+            self._hide("points")
+
+    def update(self, view: dict, P, closed, results, reset_camera=False):
+        P = _xyz(P)
+        self.update_polygon(view, P, closed)
+        c = results.drawn if results is not None else None
+        if c is None or not len(c.Q):
+            self._tube_actor.SetVisibility(False)
+            self._hide("comb")
+        else:
+            Qd = _xyz(c.Q)
+            c3 = c if c.Q.shape[1] == 3 else _lift(c, Qd)
+            self._set_curve(view, c3, results.stale, P)
+            if view.get("show_comb") and not results.stale:
+                scale = view.get("comb_scale", 0.3) * 0.4 * self._diagonal(P, Qd) / max(
+                    float(np.percentile(np.abs(c.kappa), 95)), 1e-12)
+                N = curves.principal_normals(Qd, c.closed)
+                tips = Qd + (scale * np.abs(c.kappa))[:, None] * N
+                self._polyline("comb", _teeth(Qd, tips), False, color=COMB_COLOR, line_width=1.0 * self.scale)
+            else:
+                self._hide("comb")
+        if reset_camera:
+            self.fit(P, None if c is None else c.Q)
+
+    def set_marker(self, xyz, color="#e0003c") -> bool:
+        """A sphere at curve point ``xyz`` (the hover readout), or none; True when something changed."""
+        if xyz is None:
+            if "marker" in self.actors and self.actors["marker"].GetVisibility():
+                self._hide("marker")
+                return True
+            return False
+        self._points("marker", _xyz(np.atleast_2d(xyz)), color=color, point_size=14 * self.scale)
+        return True
+
+    def set_extra(self, name, Q, closed, color, width=2.0) -> bool:
+        """An extra polyline (a compared scheme's curve), or none."""
+        if Q is None:
+            had = name in self.actors
+            self._remove(name)
+            self.meshes.pop(name, None)
+            return had
+        self._polyline(name, _xyz(Q), closed, color=color, line_width=width * self.scale)
+        return True
+
+    def set_frenet(self, frame, length) -> None:
+        """Arrows of the Frenet frame (point, T, N, B) at a curve point, or none (frame None)."""
+        for i, colour in enumerate(("#d62728", "#2ca02c", "#1f4fd6")):
+            name = f"frenet{i}"
+            self._remove(name)
+            if frame is not None:
+                arrow = pv.Arrow(frame[0], frame[1 + i], scale=length)
+                self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False,
+                                                    render=False)
+
+    def set_scale(self, scale: float) -> bool:
+        changed = float(scale) != self.scale
+        self.scale = float(scale)
+        return changed
+
+    # camera ------------------------------------------------------------------------------------------
+    def fit(self, P, Q=None, aspect=None):
+        X = _xyz(P)
+        if Q is not None and len(Q):
+            X = np.vstack([X, _xyz(Q)[::max(1, len(Q) // 4096)]])
+        if not len(X):
+            return
+        lo, hi = X.min(axis=0), X.max(axis=0)
+        pad = 0.08 * (float(np.linalg.norm(hi - lo)) or 1.0)
+        self.p.reset_camera(bounds=[lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad, lo[2] - pad, hi[2] + pad])
+
+    def camera3d(self) -> list:
+        """[position xyz, focal point xyz, view up xyz, parallel scale] (the session's ``camera3d``)."""
+        cam = self.p.camera
+        return [*map(float, cam.position), *map(float, cam.focal_point), *map(float, cam.up),
+                float(cam.parallel_scale) or 1.0]
+
+    def apply_camera3d(self, state) -> None:
+        cam = self.p.camera
+        cam.position, cam.focal_point, cam.up = state[0:3], state[3:6], state[6:9]
+        cam.parallel_scale = state[9]
+        self.p.renderer.ResetCameraClippingRange()
+
+    def set_perspective(self, on: bool) -> None:
+        if on:
+            self.p.disable_parallel_projection()
+        else:
+            self.p.enable_parallel_projection()
+
+    def tube_mesh(self):
+        """The tube VTK draws (for tests and the bench): the filter's output, brought up to date."""
+        self._tube.Update()
+        return pv.wrap(self._tube.GetOutput())
+
+
+def _xyz(P) -> np.ndarray:
+    P = np.asarray(P, dtype=float)
+    if P.ndim != 2 or P.shape[1] == 3:
+        return P.reshape(-1, 3) if P.size else np.zeros((0, 3))
+    return np.c_[P, np.zeros(len(P))]
+
+
+def _lift(c, Q3):
+    from dataclasses import replace
+    return replace(c, Q=Q3)
+
+
+def _teeth(a, b):
+    """Polyline points for the comb drawn as one open line: tooth, back along it, next tooth ... (the
+    envelope is implied by the tips); as a line set this is 3 points per tooth."""
+    n = len(a)
+    out = np.empty((3 * n, 3))
+    out[0::3], out[1::3], out[2::3] = a, b, a
+    return out
