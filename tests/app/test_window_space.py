@@ -1,0 +1,133 @@
+"""The studio with a 3-D session: the 3-D viewport replaces the 2-D one, the trackball rotates, points are
+dragged in the screen-parallel plane or along one axis, typed in the table, undone; what VTK drew is read
+back (the tube's pixels, the scalar bar's range)."""
+import numpy as np
+from qtpy.QtCore import QEvent, Qt
+from qtpy.QtGui import QKeyEvent
+from qtpy.QtWidgets import QApplication
+
+from subdivstudio.app.qt.viewport import Viewport
+from subdivstudio.app.qt.viewport3d import Viewport3D
+from subdivstudio.app.session_io import examples
+from tests.app.window_helpers import mouse, move_pressed, press_point, release_at, settle, win  # noqa: F401
+
+
+def vtk_pixels(vp):
+    """The viewport's frame as VTK drew it (RGB, rows top to bottom)."""
+    img = vp.frame_image()
+    ptr = img.constBits()
+    ptr.setsize(img.sizeInBytes() if hasattr(img, "sizeInBytes") else img.byteCount())
+    return np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, :3 * img.width()].reshape(
+        img.height(), img.width(), 3)
+
+
+def coloured(rgb):
+    """Pixels that are neither white background nor grey (the tube's colour map, the points' orange)."""
+    c = rgb.astype(int)
+    return (c.max(axis=2) - c.min(axis=2)) > 60
+
+
+def to_3d(qtbot, win, example="helix"):
+    settle(qtbot, win)
+    win.toggle_dimension()
+    settle(qtbot, win)
+    assert win.session.dim == 3 and isinstance(win.viewport, Viewport3D)
+    P, closed = examples()[example]
+    win.session.set_polygon(P, closed)
+    win.session.set_scheme("C", {"k": 2})
+    settle(qtbot, win)
+    win.viewport.reset_view()
+    qtbot.wait(50)
+
+
+def key(widget, k, press=True):
+    QApplication.sendEvent(widget, QKeyEvent(QEvent.KeyPress if press else QEvent.KeyRelease, k, Qt.NoModifier))
+
+
+def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):  # noqa: F811
+    to_3d(qtbot, win)
+    vp = win.viewport
+    assert win.results.curve.tau is not None and win.results.curve.Q.shape[1] == 3
+    before = vtk_pixels(vp)
+    assert coloured(before).sum() > 2000                     # the tube, drawn in colour
+    bar = vp.scene.scalar_bar
+    lo, hi = bar.GetLookupTable().GetRange()
+    k = np.abs(win.results.curve.kappa)
+    assert np.isclose(lo, k.min(), rtol=1e-9) and np.isclose(hi, k.max(), rtol=1e-9)   # the bar's range is κ's
+    tube = vp.scene.tube_mesh()
+    assert tube.n_points >= 10 * len(win.results.drawn.Q) * 0.99
+    cam0 = np.array(vp.plotter.camera.position)
+    w = vp.plotter.interactor
+    h = w.height()
+    corner = np.array([15, h - 15])                           # empty space: the trackball rotates
+    mouse(w, QEvent.MouseButtonPress, corner)
+    move_pressed(w, corner, [(20, 0), (60, -10), (120, -20)], qtbot, 20)
+    release_at(w, corner + (120, -20))
+    qtbot.wait(50)
+    assert np.linalg.norm(np.array(vp.plotter.camera.position) - cam0) > 1e-3 * np.linalg.norm(cam0)
+    assert np.array_equal(win.session.points, examples()["helix"][0])     # rotating edits nothing
+    after = vtk_pixels(vp)
+    assert (coloured(after) != coloured(before)).sum() > 500          # the picture turned
+
+
+def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: F811
+    to_3d(qtbot, win)
+    vp = win.viewport
+    P0 = win.session.points
+    # a free drag: the point follows the mouse on screen and keeps its distance along the view direction
+    w, start = press_point(win, 4)
+    move_pressed(w, start, [(10, 5), (30, 20)], qtbot, 10)
+    release_at(w, start + (30, 20))
+    settle(qtbot, win)
+    P1 = win.session.points
+    D = vp.world_to_display(P1[4:5])
+    assert np.abs(D[0] - (start + (30, 20))).max() < 1.0 and np.linalg.norm(P1[4] - P0[4]) > 1e-3
+    assert np.array_equal(np.delete(P1, 4, 0), np.delete(P0, 4, 0))
+    view_dir = np.subtract(vp.plotter.camera.focal_point, vp.plotter.camera.position)
+    assert abs((P1[4] - P0[4]) @ view_dir) < 1e-9 * np.linalg.norm(view_dir) * np.linalg.norm(P1[4] - P0[4]) + 1e-9
+    # an axis-constrained drag: with Z held only z changes
+    w, start = press_point(win, 6)
+    key(w, Qt.Key_Z)
+    move_pressed(w, start, [(0, -10), (5, -40)], qtbot, 10)
+    key(w, Qt.Key_Z, press=False)
+    release_at(w, start + (5, -40))
+    settle(qtbot, win)
+    P2 = win.session.points
+    assert P2[6, 2] > P1[6, 2] + 1e-3 and np.array_equal(P2[6, :2], P1[6, :2])   # up on screen: +z
+    assert np.array_equal(np.delete(P2, 6, 0), np.delete(P1, 6, 0))
+    # the drawn curve followed: the tube passes near the moved point
+    tube = vp.scene.tube_mesh()
+    assert np.linalg.norm(tube.points - P2[6], axis=1).min() < 0.5
+    # one undo per drag
+    win.session.undo()
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P1)
+    win.session.undo()
+    settle(qtbot, win)
+    assert np.array_equal(win.session.points, P0)
+
+
+def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
+    to_3d(qtbot, win)
+    table = win.point_table
+    win.docks["PointTable"].raise_()
+    assert table.columnCount() == 3 and table.horizontalHeaderItem(2).text() == "z"
+    table.item(2, 2).setText("1.25")
+    settle(qtbot, win)
+    assert win.session.points[2, 2] == 1.25
+    win.torsion_action.setChecked(True)
+    settle(qtbot, win)
+    vp = win.viewport
+    lo, hi = vp.scene.scalar_bar.GetLookupTable().GetRange()
+    tau = win.results.curve.tau
+    assert vp.scene.colour_by == "torsion" and np.isclose(hi, np.abs(tau).max(), rtol=1e-9) and lo == -hi
+    assert vp.scene.scalar_bar.GetTitle().startswith("torsion")
+    # back to 2-D is refused while z varies, said in the window; in the plane z = 0 it is accepted
+    win.toggle_dimension()
+    settle(qtbot, win)
+    assert win.session.dim == 3 and "not in one plane z = const" in win.viewport.banner.text()
+    win.session.set_points(np.c_[win.session.points[:, :2], np.zeros(len(win.session.points))])
+    win.toggle_dimension()
+    settle(qtbot, win)
+    assert win.session.dim == 2 and isinstance(win.viewport, Viewport)
+    assert win.results.curve.tau is None and win.results.curve.Q.shape[1] == 2
