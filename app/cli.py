@@ -134,6 +134,8 @@ def cmd_refine(a) -> int:
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
+        if Q.shape[1] == 3:                        # space curves: torsion too (docs/space-curves.md)
+            scal["torsion"] = curves.torsion(Q, closed)
         write_vtp(out, Q, closed, scal)
     else:
         atomic_write(out, _refined_json(s, a, closed, Q), verify=json.loads)

@@ -352,6 +352,7 @@ FIGURES = {
     "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
     "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
     "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1, "kobbelt-conjecture": kobbelt_conjecture,
+    "space-curve": lambda out: __import__("subdivstudio.app.figure_space", fromlist=["space_curve"]).space_curve(out),
 }
 
 

@@ -29,11 +29,25 @@ TUBE_POINTS = 6000
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}      # kappa: unsigned in 3-D
 
 
-def torsion_limits(tau) -> tuple:
-    """Colour range of the torsion: symmetric about 0 (so white is planar), the curve's largest |tau|."""
-    lo, hi = kappa_range(tau)
-    m = max(abs(lo), abs(hi))
-    return -m, m
+#: the torsion colours span this percentile of |tau|; beyond it (the spikes next to inflections, where the
+#: osculating plane turns fast and is set by the data's smallest errors) the bar's end swatches say so
+TORSION_PERCENTILE = 98.0
+
+
+def torsion_limits(tau, bad=None) -> tuple:
+    """(lo, hi, clipped) of the torsion colours: symmetric about 0 (white is planar), up to the
+    ``TORSION_PERCENTILE``-th percentile of |tau| at the well-conditioned points, or to its largest |tau|
+    when that is at most 5 % more; ``clipped`` says some values lie beyond (drawn in the end swatches)."""
+    tau = np.asarray(tau, dtype=float)
+    good = np.abs(tau[np.isfinite(tau) & (True if bad is None else ~np.asarray(bad))])
+    if not good.size:
+        return -1.0, 1.0, False
+    top = float(np.abs(tau[np.isfinite(tau)]).max())
+    m = float(np.percentile(good, TORSION_PERCENTILE))
+    if m <= 0 or top <= 1.05 * m:
+        m = top or 1.0
+        return -m, m, False
+    return -m, m, True
 
 
 def _lut(cmap, lo, hi):
@@ -53,6 +67,7 @@ class Scene3D:
         self.scalar_bar = None
         self.colour_by = None
         self.clim = None
+        self.clipped = False
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -74,14 +89,15 @@ class Scene3D:
     def _scalars(self, view, c):
         by = view.get("color_by", "curvature")
         if by == "torsion" and c.tau is not None:
-            return "torsion", c.tau, torsion_limits(c.tau if c.tau_range is None else np.asarray(c.tau_range))
+            lo, hi, clipped = torsion_limits(c.tau, c.tau_bad)
+            return "torsion", c.tau, (lo, hi), clipped
         return "curvature", np.abs(c.kappa), kappa_range(np.abs(np.asarray(
-            c.kappa_range if c.kappa_range is not None else c.kappa)))
+            c.kappa_range if c.kappa_range is not None else c.kappa))), False
 
     def _set_curve(self, view, c, stale, P):
         idx = minmax_indices(len(c.Q), [c.kappa] + ([] if c.tau is None else [c.tau]), TUBE_POINTS)
         Q = np.asarray(c.Q, dtype=float)[idx]
-        by, vals, clim = self._scalars(view, c)
+        by, vals, clim, clipped = self._scalars(view, c)
         vals = np.asarray(vals, dtype=float)[idx]
         radius = TUBE_FRACTION * self._diagonal(P, c.Q)
         key = (len(Q), bool(c.closed))
@@ -102,28 +118,35 @@ class Scene3D:
             self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
         else:
             self._tube_mapper.ScalarVisibilityOn()
-        if (by, clim) != (self.colour_by, self.clim):
+        if (by, clim, clipped) != (self.colour_by, self.clim, self.clipped):
             lut = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
+            if clipped:                                   # beyond the range: its own colours, in the bar
+                lut.above_range_color, lut.below_range_color = "#67000d", "#08306b"
             self._tube_mapper.SetLookupTable(lut)
             self._tube_mapper.SetScalarRange(*clim)
-            self.colour_by, self.clim = by, clim
-            self._bar(view, lut, by)
+            self.colour_by, self.clim, self.clipped = by, clim, clipped
+            self._bar(view, lut, by, clipped)
         if not self._tube_in:
             self.p.renderer.AddActor(self._tube_actor)
             self._tube_in = True
         self._tube_actor.SetVisibility(True)
 
-    def _bar(self, view, lut, by):
+    def _bar(self, view, lut, by, clipped=False):
         if self.scalar_bar is not None:
-            self.p.remove_scalar_bar(self.scalar_bar.GetTitle())
+            self.p.remove_scalar_bar(self._bar_key)         # PyVista's key: the title it was made with
             self.scalar_bar = None
         if not view.get("show_scalar_bar", True):
             return
+        self._bar_key = BAR_TITLES[by]
         self.scalar_bar = self.p.add_scalar_bar(
             BAR_TITLES[by], mapper=self._tube_mapper, vertical=True, position_x=0.86, position_y=0.15,
             width=0.08, height=0.7, n_labels=5, fmt="%.3g", color="black", title_font_size=int(14 * self.scale),
             label_font_size=int(12 * self.scale))
         unicode_title(self.scalar_bar.GetTitleTextProperty())          # κ, τ
+        if clipped:
+            self.scalar_bar.SetTitle(BAR_TITLES[by] + " (clipped)")      # at TORSION_PERCENTILE
+            self.scalar_bar.DrawAboveRangeSwatchOn()
+            self.scalar_bar.DrawBelowRangeSwatchOn()
 
     @staticmethod
     def _diagonal(P, Q):

@@ -149,7 +149,8 @@ class FilesMixin:
         p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
-            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa}))
+            arrays = {"curvature": c.kappa} if c.tau is None else {"curvature": c.kappa, "torsion": c.tau}
+            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, arrays))
 
     def export_viewport(self):
         p = self._ask("save", "Export viewport", "PNG (*.png)")

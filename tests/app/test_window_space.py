@@ -119,8 +119,10 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     settle(qtbot, win)
     vp = win.viewport
     lo, hi = vp.scene.scalar_bar.GetLookupTable().GetRange()
-    tau = win.results.curve.tau
-    assert vp.scene.colour_by == "torsion" and np.isclose(hi, np.abs(tau).max(), rtol=1e-9) and lo == -hi
+    tau, bad = win.results.curve.tau, win.results.curve.tau_bad
+    top, p98 = np.abs(tau).max(), np.percentile(np.abs(tau[~bad]), 98)
+    expect = top if top <= 1.05 * p98 else p98              # clipped only past 5 % (scene3d.torsion_limits)
+    assert vp.scene.colour_by == "torsion" and lo == -hi and np.isclose(hi, expect, rtol=1e-6)
     assert vp.scene.scalar_bar.GetTitle().startswith("torsion")
     # back to 2-D is refused while z varies, said in the window; in the plane z = 0 it is accepted
     win.toggle_dimension()
