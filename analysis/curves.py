@@ -1,5 +1,5 @@
 """Measurements of polygons: discrete curvature (circumcircle rule), arc length, kappa'(s), normals,
-curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10)."""
+curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10); torsion of space curves (analysis.space_curves)."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,6 +7,7 @@ import numpy as np
 from subdivstudio.schemes.validate import normalise
 
 from .progress import check, report
+from .space_curves import principal_normals, torsion, torsion_ill_conditioned  # noqa: F401 (public here)
 
 
 def _as_points(Q) -> np.ndarray:
@@ -49,7 +50,11 @@ def circumcurvature(a, b, c) -> np.ndarray:
 
 
 def curvature(Q, closed: bool = True) -> np.ndarray:
-    """Signed discrete curvature at every vertex (the circumcircle rule).
+    """Discrete curvature at every vertex (the circumcircle rule).
+
+    Planar (n, 2) polygons: signed, positive where the polygon turns counter-clockwise.  Space (n, 3)
+    polygons: unsigned, |kappa| = 1/R (a space curve has no turning sense; its principal normal,
+    :func:`principal_normals`, points to the circle's centre), also for 3-D points in a plane.
 
     The curvature at a vertex is that of the circle through the vertex and its two neighbours, positive for
     counter-clockwise turning (docs/conventions.md). It is the κ of the generalized LR paper's Figure 9.
@@ -229,8 +234,8 @@ def comb(Q, closed: bool = True, scale: float = 1.0):
 
     Parameters
     ----------
-    Q : array_like, shape (n, 2)
-        A planar polygon.
+    Q : array_like, shape (n, 2) or (n, 3)
+        A planar or space polygon.
     closed : bool, default True
         Whether the indices wrap.
     scale : float, default 1.0
@@ -238,13 +243,15 @@ def comb(Q, closed: bool = True, scale: float = 1.0):
 
     Returns
     -------
-    start, end : ndarray, shape (n, 2)
-        The teeth go from ``start[i] = Q[i]`` to ``end[i] = Q[i] + scale * κ_i * n_i``; with the sign of κ, a
-        counter-clockwise circle's comb points to its centre.
+    start, end : ndarray, shape (n, d)
+        The teeth go from ``start[i] = Q[i]`` to ``end[i] = Q[i] + scale * κ_i * n_i``.  Planar: along the
+        normal, with the sign of κ, so a counter-clockwise circle's comb points to its centre.  Space
+        curves: along the principal normal (towards the centre of curvature) with the unsigned |κ|.
     """
     Q = _as_points(Q)
     k = curvature(Q, closed)
-    return Q.copy(), Q + (scale * k)[:, None] * normals(Q, closed)
+    N = normals(Q, closed) if Q.shape[1] == 2 else principal_normals(Q, closed)
+    return Q.copy(), Q + (scale * k)[:, None] * N
 
 
 def signed_area(Q) -> float:

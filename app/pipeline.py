@@ -44,6 +44,9 @@ class CurveResult:
     edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
     point_edges: np.ndarray | None = None      # for a decimated copy: the full curve's edge leaving each sample
     colour_ranges: dict | None = None          # quantity -> app.colouring.ranges of the full curve
+    tau: np.ndarray | None = None              # space curves: torsion (analysis.curves.torsion)
+    tau_bad: np.ndarray | None = None          # ... and where it is ill-conditioned (interpolated there)
+    tau_range: tuple | None = None             # (min, max) of the full curve's torsion
 
     @property
     def n(self) -> int:
@@ -143,7 +146,10 @@ def measure(Q, closed, origin: float = 0.0) -> CurveResult:
     arc = curves.arc_length(Q, closed)
     if shift and len(edges):
         arc = arc - shift * edges[0]
-    return CurveResult(Q, closed, k, kp, arc, edges)
+    c = CurveResult(Q, closed, k, kp, arc, edges)
+    if Q.shape[1] == 3:
+        c.tau, c.tau_bad = curves.torsion(Q, closed), curves.torsion_ill_conditioned(Q, closed)
+    return c
 
 
 def kappa_range(kappa) -> tuple:
@@ -170,8 +176,9 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
     n = len(c.Q)
-    iv = minmax_indices(n, [c.kappa], view_budget)
-    ip = minmax_indices(n, [c.kappa, c.kappa_prime], plot_budget)
+    extra = [] if c.tau is None else [c.tau]        # torsion's extremes kept too
+    iv = minmax_indices(n, [c.kappa, *extra], view_budget)
+    ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
 
     counts, bins = np.histogram(c.edges, bins=40)
@@ -179,11 +186,13 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
 
     full = {q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
             for q in colouring.QUANTITIES}
+    trng = None if c.tau is None else kappa_range(c.tau)
 
     def take(i):
         pe = c.edges[np.minimum(i, len(c.edges) - 1)] if len(c.edges) else np.zeros(len(i))
         return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
-                           rng, kpl, hist, pe, full)
+                           rng, kpl, hist, pe, full, None if c.tau is None else c.tau[i],
+                           None if c.tau_bad is None else c.tau_bad[i], trng)
     return take(iv), take(ip)
 
 
