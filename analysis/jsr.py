@@ -8,12 +8,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linprog
 
 from .progress import check, report
 
 
 def spectral_radius(M: np.ndarray) -> float:
+    """The largest eigenvalue modulus of a square matrix (0 for an empty one)."""
     return float(np.max(np.abs(np.linalg.eigvals(M)))) if M.size else 0.0
 
 
@@ -138,6 +138,7 @@ class _Polytope:
         if np.linalg.norm(y - self.Q @ c) > self.span_tol * max(np.linalg.norm(y), 1e-300) * 10:
             return np.inf
         n = self.C.shape[1]
+        from scipy.optimize import linprog     # imported when first used: not on the import path
         res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None),
                       method="highs")
         return float(res.fun) if res.status == 0 else np.inf
@@ -150,7 +151,7 @@ def _checked(cancel, value):
 
 def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                        progress=None, cancel=None, span_tol: float = 1e-9) -> PolytopeResult:
-    """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
+    """Try to prove JSR{T} = ``rho(P_word)^(1/|word|)`` with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
 

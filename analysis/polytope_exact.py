@@ -9,8 +9,6 @@ the exact solves decide.
 from __future__ import annotations
 
 import numpy as np
-from scipy import sparse
-from scipy.optimize import linprog
 
 from .exact_engine import to_float
 
@@ -50,6 +48,8 @@ class WhitenedLP:
         separate, so the minimum of the sum is every block's minimum); (None, inf) if it fails."""
         M, K = len(self.X), len(ys)
         b = np.concatenate([[to_float(t) for t in self.E.matvec(self.G, y)] for y in ys])
+        from scipy import sparse                 # imported when an LP runs: not on the CLI's import path
+        from scipy.optimize import linprog
         A = sparse.kron(sparse.identity(K, format="csr"), sparse.csr_matrix(np.hstack([self.Wt, -self.Wt])))
         res = linprog(np.ones(2 * M * K), A_eq=A.tocsc(), b_eq=b, bounds=(0, None), method="highs")
         if res.status != 0:
