@@ -128,3 +128,19 @@ def estimate(s, P=None, levels: int | None = None, max_order: int = 14, window: 
     else:
         crate, cspread = np.inf, np.inf
     return Estimate(best[0], best[1], best[2], crate, cspread, (2, J), rates, errs, at_least)
+
+
+#: the documented test polygons of :func:`estimate_range`: test_polygon(9, seed) for these seeds
+RANGE_SEEDS = tuple(range(8))
+
+
+def estimate_range(s, seeds=RANGE_SEEDS, levels: int | None = None) -> dict:
+    """The parametric estimate and the curvature rate of ``s`` over the test polygons
+    ``test_polygon(9, seed)``, ``seed`` in ``seeds``: their minimum and maximum (a non-linear scheme's
+    estimate depends on the polygon; one polygon's number is not the scheme's)."""
+    rows = [estimate(s, test_polygon(9, seed), levels) for seed in seeds]
+    par = [e.parametric for e in rows]
+    cur = [e.curvature_rate for e in rows]
+    return {"seeds": list(seeds), "parametric_min": min(par), "parametric_max": max(par),
+            "curvature_rate_min": min(cur), "curvature_rate_max": max(cur),
+            "at_least": any(e.at_least for e in rows), "parametric": par, "curvature_rate": cur}

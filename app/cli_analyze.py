@@ -21,7 +21,7 @@ HANDLED = ("kobbelt-table1", "mask", "estimate", "certify")
 #: every attribute an analysis reads, with its default (each subparser adds only its own options)
 DEFAULTS = {"scheme": "C", "k": [0], "n": None, "order": None, "window": None, "beta": None, "polygon": 8,
             "json": False, "coeffs": None, "offset": 0, "sum_rule_tol": None, "k_max": 11, "crosscheck": 0,
-            "no_verify": False, "csv": False, "levels": None, "engine": None}
+            "no_verify": False, "csv": False, "levels": None, "engine": None, "polygons": False}
 
 ANALYSES = {
     "holder": "Hölder regularity interval of a linear scheme (invariant polytope, LP tolerance 1e-10)",
@@ -85,6 +85,8 @@ def add_analyze_parser(sub, parser_class):
             p.add_argument("--csv", action="store_true", help="CSV on stdout")
         if name == "estimate":
             p.add_argument("--levels", type=int, default=None, help="finest level (default 11)")
+            p.add_argument("--polygons", action="store_true",
+                           help="also the range over the 8 documented test polygons (analysis.estimate.RANGE_SEEDS)")
         if name == "certify":
             p.add_argument("--engine", choices=["flint", "fractions"], default=None,
                            help="exact arithmetic: python-flint (the 'exact' extra) or Fractions "
@@ -194,6 +196,8 @@ def estimate_report(a, params) -> int:
         s = schemes.make(a.scheme, **params(a, k))
         e = estimate.estimate(s, levels=a.levels)
         row = {"scheme": s.name, "params": s.params, **e.as_dict()}
+        if getattr(a, "polygons", False):
+            row["over_polygons"] = estimate.estimate_range(s, levels=a.levels)
         if a.scheme == "kappa":                        # kappa beside C, as the issue asks
             c = estimate.estimate(schemes.make("C", k=k), levels=a.levels)
             row["C_for_comparison"] = c.as_dict()
@@ -204,6 +208,11 @@ def estimate_report(a, params) -> int:
         for r in rows:
             line = (f"{r['scheme']} {r['params']}: parametric {r['text']}"
                     f", curvature rate {r['curvature_rate']:.3f} (spread {r['curvature_spread']:.3f})")
+            if "over_polygons" in r:
+                g = r["over_polygons"]
+                line += (f"; over {len(g['seeds'])} test polygons: parametric {g['parametric_min']:.3f}.."
+                         f"{g['parametric_max']:.3f}, curvature rate {g['curvature_rate_min']:.3f}.."
+                         f"{g['curvature_rate_max']:.3f}")
             if "C_for_comparison" in r:
                 c = r["C_for_comparison"]
                 line += (f"   | C: parametric {c['text']}, "

@@ -44,3 +44,9 @@ def test_no_silent_ceiling():
     assert e.at_least and e.parametric <= 9 and e.text.startswith(">= ")
     e = estimate.estimate(schemes.make("C", k=2))
     assert not e.at_least and abs(e.parametric - 3.2391) < 0.01 and "not an error bar" in e.text
+
+
+def test_range_over_the_documented_polygons():
+    r = estimate.estimate_range(schemes.make("C", k=1), seeds=(0, 1, 2))
+    assert r["parametric_min"] <= r["parametric_max"] and len(r["parametric"]) == 3
+    assert abs(r["parametric_min"] - 2.6251) < 0.02 and abs(r["parametric_max"] - 2.6251) < 0.02
