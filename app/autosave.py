@@ -1,11 +1,15 @@
 """Autosave of unsaved work, so a crash loses at most the last interval; offered back at the next start.
 
-Each studio process writes its own file, ``autosave-<pid>-<token>.json``, and holds an advisory lock
-(``flock``) on ``autosave-<pid>-<token>.lock`` from its first autosave until it exits; the system drops the
-lock when the process dies, however it dies.  So a studio offers back only the work of studios that are
-gone (their lock is free), never that of one still running beside it, and its clean exit removes only
-its own file.  An autosave it offers is claimed (its lock taken) until restored or declined, so two
+Each studio process writes its own file, ``autosave-<pid>-<token>.json``, and holds an operating-system
+lock (``filelock``: ``flock`` on POSIX, ``msvcrt.locking`` on Windows) on ``autosave-<pid>-<token>.lock``
+from its first autosave until it exits; the system drops the lock when the process dies, however it
+dies.  So a studio offers back only the work of studios that are gone (their lock is free), never that
+of one still running beside it, and its clean exit removes only its own file.  An autosave it offers is claimed (its lock taken) until restored or declined, so two
 studios starting together cannot both restore it.  ``autosave.json`` of earlier versions is offered too.
+
+The folder is the user's state directory (``platformdirs.user_state_dir``: ``$XDG_STATE_HOME`` or
+``~/.local/state`` on Linux, ``~/Library/Application Support`` on macOS, ``%LOCALAPPDATA%`` on Windows),
+``subdivision-studio`` in it; ``SUBDIV_AUTOSAVE_DIR`` overrides it.
 
 A user's autosave is never deleted because it cannot be read: an unreadable one (bad JSON, failed
 validation) is moved aside to ``autosave.json.unreadable-<time>`` next to it, one written by a newer
@@ -20,17 +24,15 @@ import secrets
 import time
 from pathlib import Path
 
-try:
-    import fcntl
-except ImportError:                       # no advisory locks (Windows): every other file counts as left over
-    fcntl = None
+import filelock
+import platformdirs
 
 from .fileio import MAX_SESSION_BYTES, ReadError, atomic_write, read_limited
 from .session_io import VERSION, SessionError, parse_session, session_json
 
 _problem = ""
 _ID = f"{os.getpid()}-{secrets.token_hex(4)}"
-_locks: dict = {}                         # lock path -> open file holding its flock (ours and claimed ones)
+_locks: dict = {}                         # lock path -> the FileLock held (ours and claimed ones)
 _claimed: Path | None = None              # the left-over autosave read() returned, locked until resolved
 
 
@@ -38,8 +40,7 @@ def folder() -> Path:
     env = os.environ.get("SUBDIV_AUTOSAVE_DIR")
     if env:
         return Path(env)
-    base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
-    return Path(base) / "subdivision-studio"
+    return Path(platformdirs.user_state_dir("subdivision-studio", appauthor=False))
 
 
 def path() -> Path:
@@ -55,30 +56,26 @@ def _take(lock: Path) -> bool:
     """Lock ``lock`` for this process (kept until :func:`_drop`); False if another process holds it."""
     if lock in _locks:
         return True
-    if fcntl is None:
-        return True
+    f = filelock.FileLock(str(lock), thread_local=False)
     try:
-        f = open(lock, "a+b")
+        f.acquire(timeout=0)
+    except filelock.Timeout:
+        return False
     except OSError:
         return True                       # a folder we cannot lock in: no way to tell, offer it
-    try:
-        fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        f.close()
-        return False
     _locks[lock] = f
     return True
 
 
 def _drop(lock: Path, remove: bool) -> None:
     f = _locks.pop(lock, None)
-    if remove:
+    if remove:                            # while still holding it: no other studio takes a file we then delete
         try:
             lock.unlink()
         except OSError:
             pass
     if f is not None:
-        f.close()
+        f.release()
 
 
 def _candidates() -> list[Path]:

@@ -132,6 +132,7 @@ _TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.tmp$")
 
 def remove_stale_temps(folder: Path, name: str) -> int:
     """Remove temporaries of ``name`` left in ``folder`` by writers that were killed (their pid is gone)."""
+    import psutil
     removed = 0
     try:
         entries = list(os.scandir(folder))
@@ -144,13 +145,8 @@ def remove_stale_temps(folder: Path, name: str) -> int:
         pid = int(m.group("pid"))
         if pid == os.getpid():
             continue
-        try:
-            os.kill(pid, 0)
-            continue                        # that writer is still running
-        except ProcessLookupError:
-            pass
-        except OSError:
-            continue
+        if psutil.pid_exists(pid):
+            continue                        # that writer is still running (psutil: no signal, on every OS)
         with contextlib.suppress(OSError):
             os.unlink(e.path)
             removed += 1

@@ -226,6 +226,8 @@ def main():
     from qtpy.QtWidgets import QApplication
     from subdivstudio import schemes
     from subdivstudio.app.qt.main_window import START_HOLD_MS, MainWindow, show_at_start
+    from subdivstudio.app.qt.process import install
+    install()                             # the process-wide settings app.qt.main_window.run makes
     app = QApplication.instance() or QApplication([])
     for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
         schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing

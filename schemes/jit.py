@@ -10,8 +10,8 @@
   nothing is compiled any more (the studio warms up and freezes before its first OpenGL context).  A
   thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
   form until the kernel exists.
-- The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or
-  ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
+- The disk cache, if any, is a per-user directory (``platformdirs.user_cache_dir``: on Linux
+  ``$XDG_CACHE_HOME/subdivstudio/<tag>/``, else the OS's cache folder; or ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
   package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
   directory only ever holds one entry per kernel: whatever concurrent writers race to write is the same.
   numba writes each file to a temporary name and renames it; compiling and writing hold an advisory file
@@ -88,7 +88,8 @@ def cache_dir() -> Path | None:
     if env:
         base = Path(env).expanduser()
     else:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "subdivstudio"
+        import platformdirs
+        base = Path(platformdirs.user_cache_dir("subdivstudio", appauthor=False))
     return base / _tag()
 
 

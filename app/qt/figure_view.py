@@ -64,9 +64,10 @@ YIELDING_STEPS = (("matplotlib.text", "Text", "_get_layout"), ("matplotlib.axis"
                   ("matplotlib.axis", "Axis", "get_tightbbox"), ("matplotlib.lines", "Line2D", "draw"))
 
 
-def _yield_in_steps():
-    """Make YIELDING_STEPS yielding, once (on the GUI thread, and outside a render job, a yield does
-    nothing: the figures of ``subdiv figures`` and the exports are unaffected)."""
+def yield_in_steps():
+    """Make YIELDING_STEPS yielding, once: methods of matplotlib's classes, so for the whole process, which
+    only the studio's entry point does (app.qt.process.install).  On the GUI thread, and outside a render
+    job, a yield does nothing: the figures of ``subdiv figures`` and the exports are unaffected."""
     import importlib
     for module, cls_name, name in YIELDING_STEPS:
         cls = getattr(importlib.import_module(module), cls_name, None)
@@ -89,7 +90,6 @@ class _Canvas(FigureCanvasAgg):
 
 
 def new_figure(size_in, dpi) -> Figure:
-    _yield_in_steps()
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
     _Canvas(fig)

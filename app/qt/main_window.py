@@ -383,6 +383,8 @@ def show_at_start(win, session_path=None) -> str:
 
 def run(session_path=None, screenshot=None) -> int:
     from .kernel_start import prepare_kernels
+    from .process import install
+    install()             # the studio's process-wide settings (app/qt/process): here, never on import
     app = QApplication.instance() or QApplication(sys.argv[:1])
     prepare_kernels(app)  # compiled (or loaded from the cache) now, before any OpenGL context exists,
     #                       and never while the window renders (docs/kernels.md); a splash on a cold cache

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import re
 import textwrap
-import warnings
 
 from qtpy.QtCore import QSize, Qt, QTimer, Signal
 from qtpy.QtWidgets import (QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout,
@@ -19,7 +18,6 @@ from ..render import check_size
 from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
 from .workers import RENDER_NICE, Runner
 
-warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
 
 
 def breakable(text: str, run: int = 24) -> str:

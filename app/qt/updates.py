@@ -8,7 +8,6 @@ job is allowed to finish, so the curve keeps up; otherwise it is cancelled).  Th
 decimated copy of big curves (app.pipeline), so drawing is cheap at any size."""
 from __future__ import annotations
 
-import sys
 import time
 
 from qtpy.QtCore import Qt, QTimer
@@ -21,9 +20,6 @@ from ..pipeline import Request, scheme_analysis
 from .workers import POINTER_MOVING, gui_frame
 
 SYNC_POINTS = 16384
-#: the GUI thread gets the GIL back from a busy worker within this time (Python's default is 5 ms; VTK
-#: releases the GIL in each call, so a frame makes hundreds of hand-overs)
-GIL_SWITCH_S = 0.0005
 PANEL_CANCELLED = "cancelled: not of these settings"
 SCHEME_PANELS = ("BasisPanel", "RegularityPanel")           # of the scheme alone, not of the curve
 CURVE_PANELS = ("CurvaturePanel", "EdgePanel", "RatioPanel")   # of the curve
@@ -36,7 +32,6 @@ class UpdatesMixin:
     """Part of MainWindow: scheduling, computing (here or on a worker) and applying results."""
 
     def _init_updates(self):
-        sys.setswitchinterval(GIL_SWITCH_S)
         self._pending = set()
         self._generation = 0          # bumped by every request
         self._shown_generation = 0    # the request whose results are on screen

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from subdivstudio.app import autosave
 from subdivstudio.app.model import Session
@@ -89,3 +90,33 @@ time.sleep(600)
         first.kill()
         first.wait()
     assert autosave.read()[0]["levels"] == 6                # its reader died: offered again, not lost
+
+
+def test_the_folder_is_the_users_state_directory(tmp_path, monkeypatch):
+    import platformdirs
+    monkeypatch.delenv("SUBDIV_AUTOSAVE_DIR", raising=False)
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    assert autosave.folder() == Path(platformdirs.user_state_dir("subdivision-studio", appauthor=False))
+    if sys.platform.startswith("linux"):
+        assert autosave.folder() == tmp_path / "state" / "subdivision-studio"
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path / "mine"))
+    assert autosave.folder() == tmp_path / "mine"
+
+
+def test_a_claimed_autosave_is_locked_for_other_processes(tmp_path, monkeypatch):
+    """The claim is an operating-system lock (filelock): another process cannot take it until it is
+    released, and then can."""
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
+    left = tmp_path / "autosave-1-dead.json"
+    left.write_text(autosave.session_json(_session(5)))
+    state, _ = autosave.read()
+    assert state["levels"] == 5
+    probe = ("import filelock, sys\n"
+             "try:\n    filelock.FileLock(sys.argv[1], thread_local=False).acquire(timeout=0); print('free')\n"
+             "except filelock.Timeout:\n    print('held')\n")
+    lock = str(left.with_suffix(".lock"))
+    assert subprocess.run([sys.executable, "-c", probe, lock], capture_output=True, text=True).stdout == "held\n"
+    autosave.read()                        # a second read gives the claim back first, then claims again
+    autosave._release_claim()
+    assert subprocess.run([sys.executable, "-c", probe, lock], capture_output=True, text=True).stdout == "free\n"
+    autosave.clear()

@@ -1,0 +1,42 @@
+"""The studio's settings of the whole process, made by its entry point only.
+
+``subdiv studio`` (``app.qt.main_window.run``) calls :func:`install` once before it builds the window;
+importing any module of the package, or building a window in a notebook or a test, changes nothing of
+the process.  What ``install`` sets:
+
+* Python's thread switch interval, ``GIL_SWITCH_S`` instead of the default 5 ms: the GUI thread gets the
+  GIL back from a busy worker (a panel render, an analysis) within that time, and VTK releases the GIL
+  in each call, so a frame makes hundreds of hand-overs.
+* matplotlib's long layout and drawing steps (``figure_view.YIELDING_STEPS``) step aside while the GUI
+  thread draws a frame (``workers.yield_to_gui``; outside a render job that is a no-op).  These are
+  methods of matplotlib's classes, hence of every figure in the process.
+* the warning "constrained_layout not applied" (a panel in a hidden tab has no room yet) is silenced.
+
+The collector's tuning (``heap.settle`` before the window shows, ``heap.thaw`` at exit) belongs to the
+same start: ``main_window.show_at_start`` and ``run``."""
+from __future__ import annotations
+
+import sys
+import warnings
+
+#: the thread switch interval of the studio's process, in seconds (Python's default: 0.005)
+GIL_SWITCH_S = 0.0005
+
+_installed = False
+
+
+def install() -> None:
+    """Make the studio's process-wide settings (once; later calls do nothing)."""
+    global _installed
+    if _installed:
+        return
+    from .figure_view import yield_in_steps
+    sys.setswitchinterval(GIL_SWITCH_S)
+    yield_in_steps()
+    warnings.filterwarnings("ignore", message="constrained_layout not applied")
+    _installed = True
+
+
+def installed() -> bool:
+    """Whether :func:`install` has run in this process."""
+    return _installed
