@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import validate
+from . import inputs, validate
 
 
 class Cancelled(Exception):
@@ -79,18 +79,53 @@ class Scheme:
     def label(self) -> str:
         return repr(self)
 
-    def step(self, P, closed: bool = True) -> np.ndarray:
-        """One subdivision step."""
+    def step(self, P, *, closed: bool | None = None) -> np.ndarray:
+        """One subdivision step (``subdivide(P, 1, closed=closed)``)."""
         return self.subdivide(P, levels=1, closed=closed)
 
-    def subdivide(self, P, levels: int = 1, closed: bool = True, progress=None, cancel=None) -> np.ndarray:
-        """``levels`` subdivision steps; float64 array (N, d).
+    def subdivide(self, P, levels: int = 1, *, closed: bool | None = None, progress=None,
+                  cancel=None) -> np.ndarray:
+        """``levels`` subdivision steps.
 
-        ``progress(fraction, message)`` is called after each level and ``cancel()`` returning True stops
-        between levels with :class:`schemes.Cancelled` (for long requests run off a GUI thread)."""
+        Parameters
+        ----------
+        P : array_like, shape (n, d) or (m, n, d), or an object with ``.points``
+            The control polygon (d = 1, 2 or 3; the scheme may ask for fewer), a batch of m polygons of n
+            points each, or a mesh such as a ``pyvista.PolyData`` (its points in its lines' order; see
+            schemes.inputs).
+        levels : int
+            The number of steps (an integer: 2.0 is a TypeError).
+        closed : bool, optional, keyword-only
+            Whether the polygon is closed (its indices wrap).  Default: from a mesh's line connectivity
+            if it has one, else True.
+        progress : callable, optional
+            ``progress(fraction, message)``, called after each level.
+        cancel : callable, optional
+            Returning True stops between levels with :class:`schemes.Cancelled` (for long requests run
+            off a GUI thread).
+
+        Returns
+        -------
+        numpy.ndarray
+            float64, shape (N, d), or (m, N, d) for a batch.
+
+        Raises
+        ------
+        TypeError
+            ``P`` is not numbers (None, a string, complex values), ``levels`` not an integer,
+            ``closed`` not a bool.
+        ValueError
+            A wrong shape, non-finite coordinates, too few points, a result over the memory budget,
+            or input the scheme cannot refine (see the scheme)."""
         levels = validate.nonneg_int(levels, "levels")
-        closed = bool(closed)
-        F = self.check(P, closed)
+        P, closed = inputs.polygon_input(P, closed)
+        A = validate.real_array(P)
+        if A.ndim == 3:
+            return self._subdivide_batch(A, levels, closed, progress, cancel)
+        if A.ndim != 2:
+            raise ValueError(f"points must be an (n, d) array or a batch (m, n, d) of polygons, got shape "
+                             f"{A.shape}")
+        F = self.check(A, closed)
         validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1],
                               self.peak_copies_for(closed))
 
@@ -121,6 +156,23 @@ class Scheme:
             raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate "
                              "for this scheme)")
         return np.ascontiguousarray(validate.denormalise(Q, e, self.label()), dtype=float)
+
+    def _subdivide_batch(self, A: np.ndarray, levels: int, closed: bool, progress, cancel) -> np.ndarray:
+        """Each of the m polygons of ``A`` (m, n, d) subdivided alike: (m, N, d)."""
+        m, n, d = A.shape
+        if n < self.min_points(closed):
+            self.check(A[0] if m else np.zeros((n, d)), closed)          # the scheme's own message
+        N = self.output_count(n, levels, closed)
+        validate.check_budget(N * m + N * self.peak_copies_for(closed), d, 1.0)
+        out = np.empty((m, N, d))
+        for i in range(m):
+            inner = None if progress is None else \
+                (lambda f, msg, i=i: progress((i + f) / m, f"polygon {i + 1}/{m}: {msg}"))
+            try:
+                out[i] = self.subdivide(A[i], levels, closed=closed, progress=inner, cancel=cancel)
+            except ValueError as exc:
+                raise ValueError(f"polygon {i} of the batch of {m}: {exc}") from None
+        return out
 
     def peak_copies_for(self, closed: bool) -> float:
         """The memory budget's factor for this scheme and polygon kind (see ``peak_copies``)."""

@@ -1,4 +1,5 @@
-"""Input checks shared by every scheme: every problem is a ValueError a person can act on.
+"""Input checks shared by every scheme: every problem is an error a person can act on, a TypeError for a
+wrong type (schemes.inputs) and a ValueError for a wrong value.
 
 Caps (``docs/limits.md``): every parameter is checked against a documented cap *before* any work, so no
 request can hang or exhaust memory before it is refused."""
@@ -8,6 +9,8 @@ import numbers
 import os
 
 import numpy as np
+
+from .inputs import count, type_error
 
 #: Default memory budget for one subdivision, in bytes (override with SUBDIV_MEMORY_BUDGET or
 #: :func:`set_memory_budget`).  It bounds the *peak* memory of ``subdivide`` (each scheme declares how
@@ -75,17 +78,10 @@ def _fmt_bytes(n: float) -> str:
 
 
 def nonneg_int(value, name: str, cap: int | None = None) -> int:
-    """A non-negative integer (floats with an integral value accepted), at most ``cap`` (default: the
-    parameter's entry in :data:`CAPS`, if any).  True and False are refused: ``k=True`` is a slip, not
-    k = 1."""
-    if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-    if not isinstance(value, numbers.Integral):
-        if isinstance(value, numbers.Real) and np.isfinite(float(value)) and float(value).is_integer():
-            value = int(value)
-        else:
-            raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-    value = int(value)
+    """A non-negative integer, at most ``cap`` (default: the parameter's entry in :data:`CAPS`, if any).
+    Python and numpy integers only: a float (even 2.0), a string or a bool is a TypeError (``k=True`` is
+    a slip, not k = 1), as numpy refuses a float count."""
+    value = count(value, name)
     if value < 0:
         raise ValueError(f"{name} must be a non-negative integer, got {value}")
     cap = CAPS.get(name) if cap is None else cap
@@ -101,13 +97,16 @@ def pos_int(value, name: str, cap: int | None = None) -> int:
     return value
 
 
-def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.ndarray:
-    """Validate a control polygon: a finite, real float64 array of shape (n, d).  Complex input is refused
-    (never silently cut to its real part); integers too large for float64 are an error, not inf."""
+def real_array(P) -> np.ndarray:
+    """P as a float64 array of real numbers, any shape.  Complex, string or other non-numeric values are
+    a TypeError (never silently cut to the real part); integers too large for float64 and ragged
+    nestings a ValueError."""
+    if P is None or isinstance(P, (str, bytes, bytearray, dict, set, frozenset)):
+        raise type_error(P)
     raw = P if isinstance(P, np.ndarray) else None
-    if raw is not None and raw.dtype.kind not in "biuf":
-        raise ValueError(f"points must be real numbers, got an array of {raw.dtype} "
-                         "(complex or non-numeric values are not points)")
+    if raw is not None and raw.dtype.kind not in "biufO":
+        raise TypeError(f"points must be real numbers, got an array of {raw.dtype} "
+                        "(complex or non-numeric values are not points)")
     budget_rows = memory_budget() // 8
     if raw is not None and raw.size > budget_rows:
         raise ValueError(f"points: {raw.size:,} coordinates are over the memory budget")
@@ -115,8 +114,19 @@ def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.
         A = np.array(P, dtype=float)
     except OverflowError:
         raise ValueError("points must be finite: a coordinate is too large for a float64") from None
-    except (TypeError, ValueError) as exc:
+    except TypeError as exc:
+        raise TypeError(f"points must be real numbers in an (n, d) array: {exc}") from None
+    except ValueError as exc:
+        if "could not convert" in str(exc):            # a string where a number belongs
+            raise TypeError(f"points must be real numbers in an (n, d) array: {exc}") from None
         raise ValueError(f"points must be real numbers in an (n, d) array: {exc}") from None
+    return A
+
+
+def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.ndarray:
+    """Validate a control polygon: a finite, real float64 array of shape (n, d) (see :func:`real_array`
+    for the types refused)."""
+    A = real_array(P)
     if A.ndim != 2:
         raise ValueError(f"points must be an (n, d) array, got shape {A.shape}")
     if A.shape[1] not in dims:

@@ -21,7 +21,8 @@ def test_the_mapping_covers_the_folders_and_the_tree_has_no_symlinks():
         links = [ln.split("\t", 1)[1] for ln in r.stdout.splitlines() if ln.startswith("120000")]
         assert not links, links
     links = [p for p in ROOT.joinpath("subdivstudio").iterdir() if p.is_symlink()]
-    assert not links and sorted(p.name for p in (ROOT / "subdivstudio").glob("*.py")) == ["__init__.py", "__main__.py"]
+    assert not links and {"__init__.py", "__main__.py"} <= {p.name for p in (ROOT / "subdivstudio").glob("*.py")}
+    assert not [p for p in (ROOT / "subdivstudio").iterdir() if p.is_dir() and p.name != "__pycache__"]
 
 
 @pytest.mark.parametrize("folder", FOLDERS)

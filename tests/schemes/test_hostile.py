@@ -101,10 +101,10 @@ def test_parameter_caps_are_checked_before_any_work(name, params, what):
 @pytest.mark.parametrize("name,params", [("kappa", {"k": True}), ("L", {"k": False}), ("DD", {"n": True, "k": 1}),
                                          ("variational", {"order": True}), ("C", {"k": np.bool_(True)})])
 def test_booleans_are_not_integer_parameters(name, params):
-    """``make("kappa", k=True)`` built the k = 1 scheme: a slip taken as a value.  Now a ValueError."""
-    with pytest.raises(ValueError, match="must be a non-negative integer, got (np.)?(True|False)"):
+    """``make("kappa", k=True)`` built the k = 1 scheme: a slip taken as a value.  A wrong type: TypeError."""
+    with pytest.raises(TypeError, match=r"must be an integer, got (np\.)?(True|False)_? \(a bool\)"):
         schemes.make(name, **params)
-    with pytest.raises(ValueError, match="levels must be a non-negative integer, got True"):
+    with pytest.raises(TypeError, match=r"levels must be an integer, got True \(a bool\)"):
         schemes.make("L", k=1).subdivide(uneven_circle(8, True), levels=True)
 
 
@@ -124,14 +124,15 @@ def test_caps_admit_their_largest_value():
 
 
 def test_huge_and_complex_inputs_are_refused():
-    """Case 6/7: a 400-digit integer coordinate is an error (was OverflowError); complex arrays are
-    refused (they were accepted with the imaginary part dropped and a warning)."""
+    """Case 6/7: a 400-digit integer coordinate is an error (was OverflowError, a ValueError: a value too
+    large); complex arrays are refused (they were accepted with the imaginary part dropped and a warning),
+    a TypeError as numpy's own for a wrong type."""
     s = schemes.make("L", k=1)
     with pytest.raises(ValueError, match="too large for a float64"):
         s.subdivide([[10 ** 400, 0], [1, 0], [0, 1]], levels=1)
-    with pytest.raises(ValueError, match="real numbers"):
+    with pytest.raises(TypeError, match="real numbers"):
         s.subdivide(np.array([[1 + 2j, 0], [1, 0], [0, 1]]), levels=1)
-    with pytest.raises(ValueError, match="real numbers"):
+    with pytest.raises(TypeError, match="real numbers"):
         s.subdivide([[1 + 2j, 0], [1, 0], [0, 1]], levels=1)
     with pytest.raises(ValueError, match="real numbers"):
         schemes.make("implicit", beta=np.array([1, -2, 1], dtype=complex))

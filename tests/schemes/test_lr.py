@@ -173,7 +173,6 @@ def test_name_params_rebuild():
 @pytest.mark.parametrize("bad,match", [
     (lambda: schemes.make("Q"), "unknown scheme 'Q'.*valid names: L, C"),
     (lambda: schemes.make("L", k=-1), "k must be a non-negative integer"),
-    (lambda: schemes.make("L", k=1.5), "k must be a non-negative integer"),
     (lambda: schemes.make("L", q=1), "unknown parameter"),
     (lambda: schemes.make("DD", n=0, k=1), "n must be a positive integer"),
     (lambda: schemes.make("C", k=1).subdivide(np.ones((5, 2)) * [[1], [2], [np.nan], [3], [4]]),
@@ -187,10 +186,25 @@ def test_name_params_rebuild():
     (lambda: schemes.make("kappa", k=1).subdivide([[0], [1], [2]]), "2 or 3 coordinates"),
     (lambda: schemes.make("L", k=1).subdivide([[0, 0], [1, 1], [2, 0]], levels=40), "memory budget"),
     (lambda: schemes.make("L").symbol() and schemes.make("kappa").symbol(), "non-linear"),
-    (lambda: schemes.make("L").subdivide("abc"), "points must"),
 ])
 def test_bad_input_is_a_clear_value_error(bad, match):
     with pytest.raises(ValueError, match=match):
+        bad()
+
+
+@pytest.mark.parametrize("bad,match", [
+    (lambda: schemes.make("L", k=1.5), r"k must be an integer, got 1\.5 \(float\)"),
+    (lambda: schemes.make("L", k=2.0), r"k must be an integer, got 2\.0 \(float\)"),      # numpy: no float counts
+    (lambda: schemes.make("L", k="2"), r"k must be an integer, got '2' \(str\)"),
+    (lambda: schemes.make("L").subdivide("abc"), "points must be an .n, d. array-like of real numbers"),
+    (lambda: schemes.make("L").subdivide(None), "got NoneType"),
+    (lambda: schemes.make("L").subdivide([[0, 0], [1, "x"], [2, 0]]), "could not convert string"),
+    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], levels=2.0), r"levels must be an integer, got 2\.0"),
+    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], closed="yes"), "closed must be True or False"),
+    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], 2, True), "positional argument"),
+])
+def test_wrong_types_are_a_type_error(bad, match):
+    with pytest.raises(TypeError, match=match):
         bad()
 
 

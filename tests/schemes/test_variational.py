@@ -77,7 +77,7 @@ def test_local_schemes_are_dubuc_deslauriers_for_high_order(r, rng):
     for order in range(2 * r + 2, 4 * r + 3):
         loc = schemes.make("variational", order=order, window=r)
         for closed in (True, False):
-            assert np.abs(loc.subdivide(P, 2, closed) - dd.subdivide(P, 2, closed)).max() < 1e-12
+            assert np.abs(loc.subdivide(P, 2, closed=closed) - dd.subdivide(P, 2, closed=closed)).max() < 1e-12
         assert np.allclose(loc.weights, schemes.make("DD", n=r + 1, k=0).smoothing_mask()[0], atol=1e-13)
 
 
