@@ -400,6 +400,8 @@ def show_at_start(win, session_path=None) -> str:
 def run(session_path=None, screenshot=None) -> int:
     from .kernel_start import KernelSwitch
     from .start_times import StartTimes
+    from .process import install
+    install()             # the studio's process-wide settings (app/qt/process): here, never on import
     app = QApplication.instance() or QApplication(sys.argv[:1])
     kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
     win = MainWindow(ask_on_close=screenshot is None)
