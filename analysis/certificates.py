@@ -210,6 +210,20 @@ def spectral_lower_bound(T0, rho: float, rel: float = 1e-12) -> Fraction | None:
 
 @dataclass
 class Certificate:
+    """A Hölder interval of a linear scheme, verified in exact arithmetic or not (:func:`certify`).
+
+    Attributes
+    ----------
+    lower, upper : float
+        The interval ``[m - log2 u, m - log2 l]``, log2 rounded outward.
+    verified : bool
+        Both the lower and the upper bound on the joint spectral radius were checked in exact rational
+        arithmetic; otherwise the interval is the floating-point one.
+    m : int
+        Number of factors (1+z)/2 of the symbol.
+    note : str
+        Why the interval is not verified, or how it was.
+    """
     lower: float
     upper: float
     verified: bool
@@ -230,7 +244,31 @@ class Certificate:
 
 
 def certify(s, deltas=(1e-10, 3e-10, 6e-10), max_dimension: int = 20) -> Certificate:
-    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring)."""
+    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (generalized LR paper, Table 1).
+
+    The invariant polytope of :func:`subdivstudio.analysis.jsr.invariant_polytope`, found in floating point, is
+    re-checked with exact solves, and a sign change of the characteristic polynomial of T_0 bounds its
+    spectral radius from below (see the module docstring).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme whose mask is rational (L, C, DD, a mask).
+    deltas : tuple of float, default (1e-10, 3e-10, 6e-10)
+        Relative margins above the spectral radius tried for the polytope's rational bound u.
+    max_dimension : int, default 20
+        Largest difference matrices attempted.
+
+    Returns
+    -------
+    Certificate
+        For the C-schemes k = 0..4 intervals of width about 1.5e-10 around Table 1's upper bounds.
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme or a global variational one (its mask is not finite).
+    """
     m, r = exact_factored(s)
     Te = exact_difference_matrices(r)
     Tf = [np.array([[float(x) for x in row] for row in T]) for T in Te]

@@ -67,6 +67,22 @@ def doubling_cycles(max_period: int = 8) -> list[tuple]:
 
 @dataclass
 class CycleBound:
+    """The best cycle bound on the Hölder exponent of a linear scheme (:func:`cycle_bound`).
+
+    Attributes
+    ----------
+    bound : float
+        The smallest upper bound on the Hölder exponent over the cycles scanned (inf if every cycle meets a
+        zero of the symbol).
+    period : int
+        The period of the cycle attaining it.
+    omegas : tuple
+        That cycle, in units of π.
+    factor : float
+        ``|prod a(omega_i)/2|^(1/p)`` over the cycle.
+    scanned : int
+        Number of cycles scanned.
+    """
     bound: float                 # the best (smallest) upper bound on the Hölder exponent
     period: int
     omegas: tuple                # the cycle attaining it, in units of pi
@@ -79,8 +95,20 @@ class CycleBound:
 
 
 def cycle_bound(s, max_period: int = 8) -> CycleBound:
-    """The smallest cycle bound over all cycles of period <= max_period (see the module docstring);
-    bound = inf when every cycle meets a zero of the symbol."""
+    """The smallest cycle bound over all cycles of ω -> 2ω of period <= ``max_period`` (module docstring).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme (Kobbelt's global schemes use their rational symbol, not a truncation).
+    max_period : int, default 8
+        Longest cycle period scanned.
+
+    Returns
+    -------
+    CycleBound
+        For E_k the best cycle is the equilateral triangle's {2π/3, 4π/3}, with bound log2(1 + 3^k).
+    """
     cycles = doubling_cycles(max_period)
     best = CycleBound(math.inf, 0, (), 0.0, len(cycles))
     for p, js in cycles:

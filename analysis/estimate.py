@@ -42,6 +42,26 @@ def _fit(levels, values):
 
 @dataclass
 class Estimate:
+    """A numerical regularity estimate (:func:`estimate`).
+
+    Attributes
+    ----------
+    parametric : float
+        The largest fitted decay rate of the m-th differences per level, over m = 1..max_order: an estimate
+        of the Hölder exponent.
+    parametric_spread : float
+        How settled that rate is: max - min of the level-to-level rates in its fit window.
+    order : int
+        The difference order m that gave it.
+    curvature_rate, curvature_spread : float
+        The decay rate of the curvature's change from level to level, and its spread.
+    levels : tuple
+        The levels used.
+    rates : dict
+        m -> (rate, spread) for every order.
+    curvature_errors : list
+        The curvature differences per level.
+    """
     parametric: float
     parametric_spread: float
     order: int                           # the difference order m that gave it
@@ -70,8 +90,33 @@ def level_data(s, P, levels):
 
 
 def estimate(s, P=None, levels: int | None = None, max_order: int = 8, window: int = 3) -> Estimate:
-    """Parametric Hölder estimate and curvature convergence rate of ``s`` (see the module docstring),
-    from levels 2 .. ``levels`` (default 11) of the closed test polygon ``P``."""
+    """Numerical Hölder estimate and curvature convergence rate of any scheme, non-linear ones included.
+
+    It needs no symbol, only the scheme's output on a test polygon (see the module docstring); validated
+    against the exact exponents of the linear schemes (the error is about 0.05).
+
+    Parameters
+    ----------
+    s : Scheme
+        Any scheme.
+    P : array_like, shape (n, 2), optional
+        The closed test polygon (default: :func:`test_polygon`).
+    levels : int, optional
+        The finest level, 5..14 (default 11); levels 2..``levels`` are refined.
+    max_order : int, default 8
+        Highest difference order fitted.
+    window : int, default 3
+        Number of the finest meaningful levels in each fit.
+
+    Returns
+    -------
+    Estimate
+
+    Raises
+    ------
+    ValueError
+        For a finest level outside 5..14, or a polygon the scheme refuses.
+    """
     P = test_polygon() if P is None else np.asarray(P, dtype=float)
     J = 11 if levels is None else int(levels)
     if not 5 <= J <= 14:

@@ -46,7 +46,28 @@ def _check_set(T) -> list:
 
 
 def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBounds:
-    """Bounds on the JSR of the matrices T (any number) from all products of length <= max_len."""
+    """Bounds on the joint spectral radius of the matrices T from all products of length <= max_len.
+
+    Parameters
+    ----------
+    T : sequence of ndarray, shape (N, N)
+        The matrices (any number).
+    max_len : int, default 8
+        Longest product.
+    progress, cancel : callable, optional
+        ``progress(fraction, message)``; ``cancel()`` returning True stops the search.
+
+    Returns
+    -------
+    ProductBounds
+        ``rho_low`` = max ``rho(P)^(1/|P|)`` (a lower bound, attained by ``word``) and ``rho_high`` = max
+        ``||P||_1^(1/length)`` over products of the longest length (an upper bound).
+
+    Raises
+    ------
+    ValueError
+        For no matrices, or matrices that are not square and of one size.
+    """
     T = _check_set(T)
     N = T[0].shape[0]
     q = len(T)

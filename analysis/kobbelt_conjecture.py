@@ -38,8 +38,27 @@ def verdict(k: int, lower: float, upper: float, bound: float) -> str:
 
 
 def row(k: int, verify: bool = True, crosscheck: bool = False, cycle_period: int = 8) -> dict:
-    """One row of the table (see the module docstring); ``crosscheck`` adds the invariant-polytope value of
-    the truncated mask (analysis.regularity), a slower, independent route."""
+    """One row of the table of Kobbelt's conjecture (see the module docstring).
+
+    Parameters
+    ----------
+    k : int
+        The order of E_k.
+    verify : bool, default True
+        Prove the exponent's interval in exact arithmetic.
+    crosscheck : bool, default False
+        Add the invariant-polytope value of the truncated mask (:mod:`subdivstudio.analysis.regularity`), a
+        slower, independent route.
+    cycle_period : int, default 8
+        Longest cycle scanned for the cycle bound.
+
+    Returns
+    -------
+    dict
+        ``k``, ``conjectured`` (2k - 2), ``exponent``, ``lower``, ``upper``, ``width``, ``certificate``,
+        ``verified``, ``class`` (the C^n the lower bound gives), ``cycle_bound``, Kobbelt's ``paper_steps``
+        and ``paper_class``, ``paper_sharp``, and the ``verdict`` on the conjecture.
+    """
     from subdivstudio import schemes
     h = holder_ek(k, verify=verify)
     s = schemes.make("variational", order=k)
@@ -70,7 +89,30 @@ def truncated_mask_exponent(k: int, tol: float = 1e-8) -> dict:
 
 def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, crosscheck_max: int = 0,
                      progress=None, cancel=None) -> list[dict]:
-    """Rows k_min..k_max; the polytope cross-check for k <= crosscheck_max."""
+    """The rows k_min..k_max of the table of Kobbelt's conjecture (:func:`row`).
+
+    Parameters
+    ----------
+    k_max : int, default 11
+        Last k, at most 40.
+    k_min : int, default 2
+        First k, >= 1.
+    verify : bool, default True
+        Prove each interval in exact arithmetic (for k <= 16).
+    crosscheck_max : int, default 0
+        Add the polytope cross-check for k <= crosscheck_max.
+    progress, cancel : callable, optional
+        ``progress(fraction, message)``; ``cancel()`` returning True stops between rows.
+
+    Returns
+    -------
+    list of dict
+
+    Raises
+    ------
+    ValueError
+        For k_min < 1, k_max < k_min or k_max > 40.
+    """
     if k_min < 1 or k_max < k_min:
         raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}..{k_max}")
     if k_max > 40:

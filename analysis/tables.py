@@ -51,7 +51,24 @@ def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
 
 def kobbelt_table1(k_max: int = 11, verify: bool = True, crosscheck_max: int = 0, progress=None,
                    cancel=None) -> list[dict]:
-    """Kobbelt's Table 1 (k = 2..k_max) beside exact-arithmetic intervals for the true, bi-infinite
-    symbol, the cycle bound and the verdict on his C^(2k-2) conjecture (analysis.kobbelt_conjecture)."""
+    """Kobbelt's Table 1 (k = 2..k_max) beside exact-arithmetic intervals for the true, bi-infinite symbol.
+
+    Parameters
+    ----------
+    k_max : int, default 11
+        Last k.
+    verify : bool, default True
+        Prove each interval in exact arithmetic.
+    crosscheck_max : int, default 0
+        Add the polytope cross-check for k <= crosscheck_max.
+    progress, cancel : callable, optional
+        As for :func:`subdivstudio.analysis.kobbelt_conjecture.conjecture_table`.
+
+    Returns
+    -------
+    list of dict
+        The rows of :func:`subdivstudio.analysis.kobbelt_conjecture.conjecture_table`, with the cycle bound and
+        the verdict on his C^(2k-2) conjecture.
+    """
     return conjecture_table(k_max, verify=verify, crosscheck_max=crosscheck_max, progress=progress,
                             cancel=cancel)

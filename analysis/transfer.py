@@ -154,6 +154,27 @@ def exact_certificate(k: int, c, mu_lo: Fraction, mu_hi: Fraction) -> tuple[bool
 
 @dataclass
 class EkExponent:
+    """The Hölder exponent of Kobbelt's E_k scheme with its error bound (:func:`holder_ek`).
+
+    Attributes
+    ----------
+    k : int
+        The order of the differences minimized.
+    estimate : float
+        ``2k - log2`` of the collocation eigenvalue.
+    lower, upper : float
+        The exponent's interval from the Collatz-Wielandt bounds ``rho_upper``, ``rho_lower`` on ρ(T).
+    rho_lower, rho_upper : Fraction
+        Rational bounds on the spectral radius of the transition operator.
+    verified : bool
+        The bounds are proved in exact rational arithmetic.
+    degree : int
+        Chebyshev degree of the collocation.
+    pieces : int
+        Dyadic pieces the exact positivity proof used.
+    seconds : float
+        Time the computation took.
+    """
     k: int
     estimate: float          # 2k - log2 of the collocation eigenvalue
     lower: float             # Hölder exponent interval from the Collatz-Wielandt bounds
@@ -187,11 +208,34 @@ class EkExponent:
 
 
 def holder_ek(k: int, degree: int | None = None, verify: bool = True, margin: float = 2e-13) -> EkExponent:
-    """The Hölder exponent of E_k (Kobbelt's Table 1) with an error bound; see the module docstring.
+    """The Hölder exponent of E_k (Kobbelt 1996, Section 5, Table 1) from the true bi-infinite symbol.
 
-    The float Collatz-Wielandt range [q_min, q_max] of the collocation eigenfunction is widened by
-    ``margin`` (relative) and, with ``verify``, proved in exact arithmetic (widened tenfold up to three
-    times if a proof fails)."""
+    The exponent is ``2k - log2 rho(T)`` for the transition operator T of the factored symbol (see the module
+    docstring). The float Collatz-Wielandt range [q_min, q_max] of the collocation eigenfunction is widened by
+    ``margin`` (relative) and, with ``verify``, proved in exact arithmetic (widened tenfold up to three times
+    if a proof fails).
+
+    Parameters
+    ----------
+    k : int
+        The order of the differences, k >= 1.
+    degree : int, optional
+        Chebyshev degree of the collocation (default: :func:`default_degree`).
+    verify : bool, default True
+        Prove the bounds in exact arithmetic.
+    margin : float, default 2e-13
+        Relative widening of the float bounds before the proof.
+
+    Returns
+    -------
+    EkExponent
+        For k = 2: 2.512791571389 (Kobbelt proves C^2).
+
+    Raises
+    ------
+    ValueError
+        For k < 1.
+    """
     k = int(k)
     if k < 1:
         raise ValueError(f"E_k needs k >= 1, got {k}")
