@@ -44,7 +44,7 @@ def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 
 # installed wheel ~100 plus ~90 to make its environments on a fresh clone, all figures ~30) go first, so
 # that `pytest -n` (one file per worker, make test) does not end waiting for one of them.
 SLOW_FIRST = ("tests/app/test_install.py", "tests/schemes/test_kernel_safety.py", "tests/app/test_figures.py",
-              "tests/app/test_window_messages.py", "tests/app/test_cli_conventions.py")
+              "tests/app/test_window_messages.py", "tests/app/test_cli_conventions.py", "tests/test_notebooks.py")
 
 
 def pytest_collection_modifyitems(config, items):
