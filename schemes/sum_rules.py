@@ -104,7 +104,7 @@ def _distance2(dots: list, n: int) -> tuple[Fraction, Fraction]:
 def project(c: list, rows: list, arity: int) -> tuple[list, Fraction]:
     """(c', d^2): the orthogonal projection of the normalised mask c (sum(c) = arity) onto the masks
     with q . c' = 0 for the orthogonal rows q and sum(c') = arity, and its squared distance from c:
-    c' = c - beta u - sum_q (q.c / |q|^2) q."""
+    ``c' = c - beta u - sum_q (q.c / |q|^2) q``."""
     C, D = _common(c)
     dots = _row_dots(C, D, rows)
     d2, beta = _distance2(dots, len(c))
@@ -120,8 +120,8 @@ def project(c: list, rows: list, arity: int) -> tuple[list, Fraction]:
 
 
 def count_sum_rules(c: list, offset: int, arity: int, tol: float):
-    """(k, rows, d^2, |c|^2): the most sum rules k the normalised mask c meets to relative tolerance
-    ``tol`` (distance to the subspace of masks meeting them <= tol |c|), their orthogonal rows and the
+    """``(k, rows, d^2, |c|^2)``: the most sum rules k the normalised mask c meets to relative tolerance
+    ``tol`` (distance to the subspace of masks meeting them ``<= tol |c|``), their orthogonal rows and the
     squared distance."""
     cr = ConstraintRows(len(c), offset, arity)
     C, D = _common(c)
