@@ -69,3 +69,14 @@ def test_the_gallery_shows_every_reference_figure(site):
     html = (site / "gallery.html").read_text()
     for name in figures:
         assert name in html and (site / "_images" / name).is_file(), name
+
+
+@pytest.mark.parametrize("module", [schemes, analysis.curves])
+def test_the_examples_in_the_docstrings_run(module):
+    import doctest
+    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    tests = [t for t in finder.find(module, module.__name__) if t.examples]
+    assert tests
+    for t in tests:
+        runner.run(t)
+    assert runner.failures == 0 and runner.tries >= 5
