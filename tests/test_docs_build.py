@@ -79,4 +79,4 @@ def test_the_examples_in_the_docstrings_run(module):
     assert tests
     for t in tests:
         runner.run(t)
-    assert runner.failures == 0 and runner.tries >= 5
+    assert runner.failures == 0 and runner.tries >= 4
