@@ -16,7 +16,9 @@ import numpy as np
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage
+from . import colouring
 from .decimate import minmax_indices
+from .origin import origin_index
 from .messages import explain
 from .plots import edge_statistics
 
@@ -40,6 +42,11 @@ class CurveResult:
     kappa_range: tuple | None = None           # (min, max) of the full curve's finite curvature
     kp_limits: tuple | None = None             # y-limits of kappa' from the full data
     edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
+    point_edges: np.ndarray | None = None      # for a decimated copy: the full curve's edge leaving each sample
+    colour_ranges: dict | None = None          # quantity -> app.colouring.ranges of the full curve
+    tau: np.ndarray | None = None              # space curves: torsion (analysis.curves.torsion)
+    tau_bad: np.ndarray | None = None          # ... and where it is ill-conditioned (interpolated there)
+    tau_range: tuple | None = None             # (min, max) of the full curve's torsion
 
     @property
     def n(self) -> int:
@@ -120,13 +127,29 @@ class Request:
                    session.scheme_params, session.view)
 
 
-def measure(Q, closed) -> CurveResult:
+def measure(Q, closed, origin: float = 0.0) -> CurveResult:
+    """κ, κ′, arc length and edge lengths of the refined polygon ``Q``.  ``origin`` (a closed curve's
+    fractional index of control point 0's limit point, app.origin): the polygon is rolled to begin at the
+    sample at or before it and the arc length is measured from it, so that every scheme's s = 0 is the
+    same point of the curve (docs/conventions.md)."""
+    shift = 0.0
+    if closed and origin and len(Q):
+        r = int(np.floor(origin)) % len(Q)
+        shift = float(origin) - np.floor(origin)
+        Q = np.roll(Q, -r, axis=0) if r else Q
     k = curves.curvature(Q, closed)
     try:
         kp = curves.curvature_derivative(Q, closed)
     except ValueError:
         kp = np.full(len(Q), np.nan)
-    return CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
+    edges = curves.edge_lengths(Q, closed)
+    arc = curves.arc_length(Q, closed)
+    if shift and len(edges):
+        arc = arc - shift * edges[0]
+    c = CurveResult(Q, closed, k, kp, arc, edges)
+    if Q.shape[1] == 3:
+        c.tau, c.tau_bad = curves.torsion(Q, closed), curves.torsion_ill_conditioned(Q, closed)
+    return c
 
 
 def kappa_range(kappa) -> tuple:
@@ -153,16 +176,23 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
     n = len(c.Q)
-    iv = minmax_indices(n, [c.kappa], view_budget)
-    ip = minmax_indices(n, [c.kappa, c.kappa_prime], plot_budget)
+    extra = [] if c.tau is None else [c.tau]        # torsion's extremes kept too
+    iv = minmax_indices(n, [c.kappa, *extra], view_budget)
+    ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
 
     counts, bins = np.histogram(c.edges, bins=40)
     hist = (counts, bins, edge_statistics(c.edges))
 
+    full = {q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
+            for q in colouring.QUANTITIES}
+    trng = None if c.tau is None else kappa_range(c.tau)
+
     def take(i):
+        pe = c.edges[np.minimum(i, len(c.edges) - 1)] if len(c.edges) else np.zeros(len(i))
         return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
-                           rng, kpl, hist)
+                           rng, kpl, hist, pe, full, None if c.tau is None else c.tau[i],
+                           None if c.tau_bad is None else c.tau_bad[i], trng)
     return take(iv), take(ip)
 
 
@@ -303,7 +333,7 @@ class Pipeline:
         if ckey != self._curve_key:
             try:
                 Q = s.subdivide(P, levels=levels, closed=closed, progress=progress, cancel=cancel)
-                self._curve = measure(Q, closed)
+                self._curve = measure(Q, closed, origin_index(name, params, levels, closed, len(Q)))
                 self._curve_key = ckey
             except ValueError as exc:
                 return self._failed(explain(session, str(exc)), t0, sres)

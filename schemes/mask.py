@@ -181,22 +181,21 @@ def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int
 
     Parameters
     ----------
-    coeffs : str, sequence of numbers or Mask
-        ``a_offset, a_offset+1, ...``: text (``"-1/16, 0, 9/16, 1, 9/16, 0, -1/16"``), a sequence of
-        numbers (integers of any size, Fractions, Decimals, floats at their exact dyadic value) or a
-        :class:`Mask` (``s.mask()``; its exact coefficients and offset are used). The mask is scaled
-        exactly so that each of its ``arity`` phases sums to 1.
+    coeffs : str, sequence of numbers, or Mask
+        ``a_offset, a_offset+1, ...``: text (``"-1/16, 0, 9/16, 1, 9/16, 0, -1/16"``), numbers (integers
+        of any size, Fractions, Decimals, floats at their exact dyadic value) or a :class:`Mask`
+        (``s.mask()``; its exact coefficients and offset are used).  The mask is scaled exactly so that
+        each of its ``arity`` phases sums to 1.
     offset : int, optional
-        The power of z of the first coefficient (default: the Mask's own, else 0).
+        The power of z of the first coefficient (default 0, or the Mask's own).
     check_convergence : bool, default True
         Refuse a scheme whose first differences do not contract (the spectral radius of a product of at
         most 6 difference matrices shows its Hölder exponent is <= 0).
     arity : int, default 2
-        The scheme's arity m >= 2 (each step multiplies the number of points by m).
-    tol : float, default SUM_RULE_TOL
+        The number of phases m of the refinement.
+    tol : float
         When the mask meets k sum rules only to this relative tolerance (floats), the scheme is the
-        nearest mask meeting them exactly (``s.exact.note`` says so); ``tol=0`` takes the mask exactly
-        as given.
+        nearest mask meeting them exactly (``s.exact.note`` says so); ``tol=0`` takes the mask as given.
 
     Returns
     -------

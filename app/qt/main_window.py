@@ -18,6 +18,7 @@ from ..session_io import DEFAULT_SESSION, SessionError, read_session
 from . import heap
 from .figure_view import render_pool
 from .compare import Compare, ComparePanel
+from .dimension import DimensionMixin
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
@@ -26,15 +27,15 @@ from .readout import Readout
 from .panels import PANELS
 from .scheme_panel import SchemePanel
 from .updates import PANEL_INTERVAL_MS, UpdatesMixin
-from .viewport import Viewport
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
+SAY_S = 8.0            # a status-bar word (MainWindow.say) stays this long
 CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
                    "the last one computed).")
 
 
-class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
+class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
                  remember_layout: bool | None = None):
         super().__init__()
@@ -51,8 +52,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.collector = heap.IdleCollector(
             lambda: self.viewport.dragging or self._job is not None or bool(self._pending), self)
 
-        self.viewport = Viewport(self.session, self)
-        self.setCentralWidget(self.viewport)
+        self._init_viewports()              # the 2-D or the 3-D viewport, by the session's dimension
         # the right column runs down to the status bar: at 1366 x 768 the bottom row took its height and
         # left the regularity panel's plot 70-115 px tall
         self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
@@ -91,10 +91,10 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.statusBar().addPermanentWidget(self.cancel_button)
         self._make_menus()
 
-        self.viewport.message.connect(self.show_error)
-        self.viewport.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
-        self.viewport.zoomed.connect(lambda: self._zoom_timer.start())
         self.scheme_panel.message.connect(self.show_error)
+        self.scheme_panel.note.connect(self.say)
+        for w in (self.compare.panel.k, self.compare.panel.n, self.compare.panel.order):
+            w.clamped.connect(self.scheme_panel.note.emit)
         self.scheme_panel.example_loaded.connect(self._example_loaded)
         self.panels["RegularityPanel"].restart.connect(lambda: self.start_regularity(force=True))
         self.session.changed.connect(self._schedule)
@@ -104,6 +104,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._panel_timer.timeout.connect(self._draw_panels_now)
         self._zoom_timer = QTimer(self, singleShot=True, interval=250)   # re-decimate for the new zoom
         self._zoom_timer.timeout.connect(lambda: self.update_all("view"))
+        self._connect_viewport(self.viewport)
         self._panels_stale = False
         self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
         self._autosave_timer.timeout.connect(self.autosave_now)
@@ -145,6 +146,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.compare.update()
         if self.readout.index is not None:
             self.readout.show_index(self.readout.index)
+        self._sync_space_actions()
 
     def _dock(self, widget, title, area):
         dock = QDockWidget(title, self)
@@ -208,6 +210,7 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.redo_action = self._action(e, "&Redo", self.session.redo, ["Ctrl+Y", "Ctrl+Shift+Z"])
         v = self.menuBar().addMenu("&View")
         self._action(v, "Fit curve", lambda: self.viewport.fit(self.results), "F")
+        self._make_space_menu(v)
         for dock in self.findChildren(QDockWidget):
             v.addAction(dock.toggleViewAction())
         a = self.menuBar().addMenu("&Analysis")
@@ -224,6 +227,12 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self.setWindowTitle(f"{name}[*] — Subdivision Studio")
         self.setWindowModified(bool(self.session.dirty))
 
+    def say(self, text: str, seconds: float = SAY_S):
+        """A word in the status bar that stays ``seconds`` (across the updates it causes), e.g. that a
+        typed value was clamped to its range, or where an export went."""
+        self._said = (text, time.monotonic() + seconds)
+        self._status(getattr(self, "error", ""))
+
     def _status(self, error="", note=""):
         res = self.results
         n = len(self.session.points)
@@ -234,6 +243,9 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points{drawn} · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
         self.error = error                          # the window's error state (a screenshot run exits 1)
+        said, until = getattr(self, "_said", ("", 0.0))
+        if said and time.monotonic() < until and said != note:
+            text += f" · {said}"
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
@@ -277,12 +289,18 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):
             pass
+        try:
+            self.session.changed.disconnect(self.compare.inputs_changed)
+        except (TypeError, ValueError, RuntimeError):
+            pass
+        self.compare.runner.cancel()
         self.runner.cancel()
         for panel in self.panels.values():
             panel.runner.cancel()
         self.runner.wait(3000)
+        self.compare.pool.waitForDone(3000)
         render_pool().waitForDone(3000)
-        self.viewport.shutdown()
+        self.shutdown_viewports()
         event.accept()
 
     def prepare_to_show(self) -> float:
@@ -380,19 +398,26 @@ def show_at_start(win, session_path=None) -> str:
 
 
 def run(session_path=None, screenshot=None) -> int:
-    from .kernel_start import prepare_kernels
+    from .kernel_start import KernelSwitch
+    from .start_times import StartTimes
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    prepare_kernels(app)  # compiled (or loaded from the cache) now, before any OpenGL context exists,
-    #                       and never while the window renders (docs/kernels.md); a splash on a cold cache
+    kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
     win = MainWindow(ask_on_close=screenshot is None)
     install_excepthook(win)
+    kernels.attach(win)
+    times = StartTimes.from_env(win)
     problem = show_at_start(win, session_path)
+    kernels.start()
     if problem:
         QTimer.singleShot(0, lambda: win.show_error(problem))
     if not screenshot:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:
         def shoot():
+            t_end = time.monotonic() + 30     # the kernels' switch settled, unless they are compiling
+            while kernels.state in KernelSwitch.SOON and time.monotonic() < t_end:
+                app.processEvents()
+                time.sleep(0.02)
             for _ in range(2):            # analyses, then the panels they feed (rendered off-thread)
                 win.runner.wait(20000)
                 for _ in range(20):
