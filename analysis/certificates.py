@@ -72,6 +72,22 @@ NOT_VERIFIED = "floating point (not verified)"
 
 @dataclass
 class Certificate:
+    """A Hölder interval of a linear scheme, verified in exact arithmetic or not (:func:`certify`).
+
+    Attributes
+    ----------
+    lower, upper : float
+        The interval ``[m - log2 u, m - log2 l]``, log2 rounded outward.
+    verified : bool
+        Both the lower and the upper bound on the joint spectral radius were checked in exact rational
+        arithmetic; otherwise the interval is the floating-point one.
+    m : int
+        Number of factors (1+z)/2 of the symbol.
+    note : str
+        Why the interval is not verified, or how it was.
+    engine : str
+        The exact arithmetic that verified it ('flint' or 'fractions').
+    """
     lower: float
     upper: float
     verified: bool
@@ -107,10 +123,36 @@ LIMITS = {"flint": (40, 400), "fractions": (20, 150)}
 
 def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | None = None,
             engine: str | None = None, max_vertices: int | None = None) -> Certificate:
-    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (module docstring).
-    ``engine``: 'flint' (python-flint, the ``exact`` extra) or 'fractions'; default the fastest
-    installed; both give the same certificate (for the same ``max_dimension`` and ``max_vertices``,
-    whose defaults are the engine's :data:`LIMITS`)."""
+    """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (generalized LR paper, Table 1).
+
+    The invariant polytope of :func:`subdivstudio.analysis.jsr.invariant_polytope`, found in floating point, is
+    re-checked with exact solves, and a sign change of the characteristic polynomial of T_0 bounds its
+    spectral radius from below (see the module docstring).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme whose mask is rational (L, C, DD, a mask).
+    deltas : tuple of float
+        Relative margins above the spectral radius tried for the polytope's rational bound u.
+    max_dimension : int, optional
+        Largest difference matrices attempted (default the engine's :data:`LIMITS`).
+    engine : {'flint', 'fractions'}, optional
+        The exact arithmetic: python-flint (the ``exact`` extra) or :mod:`fractions`; default the fastest
+        installed. Both give the same certificate for the same ``max_dimension`` and ``max_vertices``.
+    max_vertices : int, optional
+        Most polytope vertices tried (default the engine's :data:`LIMITS`).
+
+    Returns
+    -------
+    Certificate
+        For the C-schemes k = 0..4 intervals of width about 1.5e-10 around Table 1's upper bounds.
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme or a global variational one (its mask is not finite).
+    """
     E = exact_engine.engine(engine)
     max_dimension = LIMITS[E.name][0] if max_dimension is None else max_dimension
     max_vertices = LIMITS[E.name][1] if max_vertices is None else max_vertices

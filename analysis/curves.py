@@ -53,7 +53,7 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
     """Discrete curvature at every vertex (the circumcircle rule).
 
     Planar (n, 2) polygons: signed, positive where the polygon turns counter-clockwise.  Space (n, 3)
-    polygons: unsigned, |kappa| = 1/R (a space curve has no turning sense; its principal normal,
+    polygons: unsigned, ``|kappa| = 1/R`` (a space curve has no turning sense; its principal normal,
     :func:`principal_normals`, points to the circle's centre), also for 3-D points in a plane.
 
     The curvature at a vertex is that of the circle through the vertex and its two neighbours, positive for
@@ -246,7 +246,7 @@ def comb(Q, closed: bool = True, scale: float = 1.0):
     start, end : ndarray, shape (n, d)
         The teeth go from ``start[i] = Q[i]`` to ``end[i] = Q[i] + scale * κ_i * n_i``.  Planar: along the
         normal, with the sign of κ, so a counter-clockwise circle's comb points to its centre.  Space
-        curves: along the principal normal (towards the centre of curvature) with the unsigned |κ|.
+        curves: along the principal normal (towards the centre of curvature) with the unsigned ``|κ|``.
     """
     Q = _as_points(Q)
     k = curvature(Q, closed)

@@ -44,6 +44,26 @@ def _fit(levels, values):
 
 @dataclass
 class Estimate:
+    """A numerical regularity estimate (:func:`estimate`).
+
+    Attributes
+    ----------
+    parametric : float
+        The largest fitted decay rate of the m-th differences per level, over m = 1..max_order: an estimate
+        of the Hölder exponent.
+    parametric_spread : float
+        How settled that rate is: max - min of the level-to-level rates in its fit window.
+    order : int
+        The difference order m that gave it.
+    curvature_rate, curvature_spread : float
+        The decay rate of the curvature's change from level to level, and its spread.
+    levels : tuple
+        The levels used.
+    rates : dict
+        m -> (rate, spread) for every order.
+    curvature_errors : list
+        The curvature differences per level.
+    """
     parametric: float
     parametric_spread: float
     order: int                           # the difference order m that gave it
@@ -81,13 +101,37 @@ def level_data(s, P, levels):
 
 
 def estimate(s, P=None, levels: int | None = None, max_order: int = 14, window: int = 3) -> Estimate:
-    """Parametric Hölder estimate and curvature convergence rate of ``s`` (see the module docstring),
-    from levels 2 .. ``levels`` (default 11) of the closed test polygon ``P``.
+    """Parametric Hölder estimate and curvature convergence rate of any scheme, non-linear ones included.
 
-    Differences of every order up to ``max_order`` whose values rounding leaves meaningful on at least
-    ``window`` levels are fitted.  When the best rate equals its own order m (to 0.05) and no higher
-    order has enough levels, m-th differences decay at their full rate 2^-m: the exponent is only known
-    to be >= m, and ``at_least`` says so (L k = 8 is C^8, exponent 9: ``>= 6`` here)."""
+    It needs no symbol, only the scheme's output on the closed test polygon ``P`` at levels 2 ..
+    ``levels`` (see the module docstring).  Differences of every order up to ``max_order`` whose values
+    rounding leaves meaningful on at least ``window`` levels are fitted.  When the best rate equals its
+    own order m (to 0.05) and no higher order has enough levels, m-th differences decay at their full
+    rate 2^-m: the exponent is only known to be >= m, and ``at_least`` says so (L k = 8 is C^8,
+    exponent 9: ``>= 6`` here).
+
+    Parameters
+    ----------
+    s : Scheme
+        Any scheme.
+    P : array_like, shape (n, 2), optional
+        The closed test polygon (default: :func:`test_polygon`).
+    levels : int, optional
+        The finest level, 5..14 (default 11).
+    max_order : int, default 14
+        Highest difference order fitted.
+    window : int, default 3
+        Number of the finest meaningful levels in each fit.
+
+    Returns
+    -------
+    Estimate
+
+    Raises
+    ------
+    ValueError
+        For a finest level outside 5..14, or a polygon the scheme refuses.
+    """
     P = test_polygon() if P is None else np.asarray(P, dtype=float)
     J = 11 if levels is None else int(levels)
     if not 5 <= J <= 14:
