@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import logging
 import os
 import sys
 import threading
 import time
-import warnings
 from pathlib import Path
+
+from .jit_cache import LOCK_TIMEOUT, checked_file_class  # noqa: F401
+from .jit_cache import file_lock as _file_lock
 
 try:
     if os.environ.get("SUBDIV_NO_NUMBA") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
@@ -40,7 +43,6 @@ except Exception:                         # noqa: BLE001 - any failure to import
     numba = caching = None
     AVAILABLE = False
 
-LOCK_TIMEOUT = 120.0                      # seconds to wait for another process's compile, then go alone
 _HERE = Path(__file__).resolve().parent
 _SOURCES = ("jit.py", "fused.py", "kernels.py")       # the files whose contents name the cache directory
 _lock = threading.RLock()
@@ -153,6 +155,8 @@ def _writable(path: Path) -> bool:
 _Cache = None
 if AVAILABLE:
     try:                                  # numba internals: without them, the kernels compile uncached
+        _CheckedFile = checked_file_class(caching)
+
         class _Locator(caching._CacheLocator):
             """Everything in one versioned directory; the source stamp is the sources' content hash."""
 
@@ -183,45 +187,12 @@ if AVAILABLE:
                 self._py_func = py_func
                 self._impl = _Impl(py_func, path)
                 self._cache_path = str(path)
-                self._cache_file = caching.IndexDataCacheFile(
+                self._cache_file = _CheckedFile(
                     cache_path=self._cache_path, filename_base=self._impl.filename_base,
                     source_stamp=self._impl.locator.get_source_stamp())
                 self.enable()
     except Exception:                     # noqa: BLE001
         _Cache = None
-
-
-@contextlib.contextmanager
-def _file_lock(path: Path | None, timeout: float | None = None):
-    """Hold ``path/.lock`` exclusively (yields True), or yield False if there is no directory, no flock, or
-    it is not had within ``timeout`` (LOCK_TIMEOUT).  A killed holder releases it (the kernel closes its
-    files)."""
-    if path is None:
-        yield False
-        return
-    try:
-        import fcntl
-        fd = os.open(path / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
-    except (ImportError, OSError):
-        yield False
-        return
-    try:
-        deadline = time.monotonic() + (LOCK_TIMEOUT if timeout is None else timeout)
-        while True:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    yield False
-                    return
-                time.sleep(0.05)
-        try:
-            yield True
-        finally:
-            fcntl.flock(fd, fcntl.LOCK_UN)
-    finally:
-        os.close(fd)
 
 
 class Kernel:
@@ -242,37 +213,68 @@ class Kernel:
         return self._dispatcher if self.state == "ready" else None
 
     def _build(self):
-        try:
-            path = cache_dir()
-        except Exception:                               # noqa: BLE001 - no home directory, ...: no cache
-            path = None
-        if path is not None and not _writable(path):
-            path = None
+        path = _usable_cache_dir()
         try:
             with _file_lock(path) as locked:
-                d = numba.njit(nogil=True, **self.flags)(self.py_func)
+                d = None
                 if locked and _Cache is not None:
-                    with contextlib.suppress(Exception):
-                        d._cache = _Cache(self.py_func, path)
-                try:
-                    d.compile(self.signature)
-                except Exception:                       # noqa: BLE001 - an unreadable entry: compile anew
-                    if not locked:
-                        raise
-                    d = numba.njit(nogil=True, **self.flags)(self.py_func)
-                    with contextlib.suppress(Exception):
-                        cache = _Cache(self.py_func, path)
-                        cache.flush()                   # an empty index: the entry is written afresh
-                        d._cache = cache
-                    d.compile(self.signature)
+                    d = self._compile_cached(path)
+                if d is None:
+                    d = self._compile(None)             # in memory: no cache, or it failed
                 hits = sum(getattr(d, "_cache_hits", {}).values())
             d.disable_compile()                         # a call with other types raises, never compiles
             self._dispatcher, self.state = d, "ready"
             self.source = "cache" if hits else "compiled"
         except Exception as exc:                        # noqa: BLE001 - numpy form instead
             self.state = "off"
-            warnings.warn(f"subdivstudio: kernel {self.py_func.__name__} unavailable ({exc}); "
-                          "using the numpy form", RuntimeWarning, stacklevel=3)
+            _LOG.warning("kernel %s unavailable (%s); using the numpy form", self.py_func.__name__,
+                         _one_line(exc))
+
+    def _compile(self, cache):
+        d = numba.njit(nogil=True, **self.flags)(self.py_func)
+        if cache is not None:
+            d._cache = cache
+        d.compile(self.signature)
+        return d
+
+    def _compile_cached(self, path):
+        """The kernel through the disk cache (loaded, or compiled and saved); an entry that does not
+        load is replaced once; None if the cache cannot be used (a full disk: then in memory)."""
+        for fresh in (False, True):
+            try:
+                cache = _Cache(self.py_func, path)
+                if fresh:
+                    cache.flush()                       # an empty index: the entry is written afresh
+                return self._compile(cache)
+            except OSError as exc:
+                _warn_once(f"the kernel cache {path} cannot be written ({exc.strerror or exc}); "
+                           "compiling in memory")
+                return None
+            except Exception as exc:                    # noqa: BLE001 - an entry numba cannot use
+                _LOG.info("kernel cache entry of %s unusable (%s)", self.py_func.__name__, _one_line(exc))
+        return None
+
+
+_LOG = logging.getLogger("subdivstudio.kernels")
+_warned: set = set()
+
+
+def _warn_once(message: str) -> None:
+    if message not in _warned:
+        _warned.add(message)
+        _LOG.warning("%s", message)
+
+
+def _one_line(exc) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _usable_cache_dir():
+    try:
+        path = cache_dir()
+    except Exception:                                   # noqa: BLE001 - no home directory, ...: no cache
+        return None
+    return path if path is not None and _writable(path) else None
 
 
 _GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")
