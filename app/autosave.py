@@ -25,8 +25,8 @@ try:
 except ImportError:                       # no advisory locks (Windows): every other file counts as left over
     fcntl = None
 
-from .fileio import MAX_SESSION_BYTES, ReadError, atomic_write, read_limited
-from .session_io import VERSION, SessionError, parse_session, session_json
+from .fileio import ReadError, atomic_write, read_limited
+from .session_io import MAX_SESSION_BYTES, VERSION, SessionError, parse_session, session_json, session_text
 
 _problem = ""
 _ID = f"{os.getpid()}-{secrets.token_hex(4)}"
@@ -38,8 +38,8 @@ def folder() -> Path:
     env = os.environ.get("SUBDIV_AUTOSAVE_DIR")
     if env:
         return Path(env)
-    base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
-    return Path(base) / "subdivision-studio"
+    from subdivstudio.schemes.userdirs import base
+    return base("state") / "subdivision-studio"
 
 
 def path() -> Path:
@@ -109,7 +109,7 @@ def write(state: dict, source: str | None = None) -> Path:
     _take(_lock_of(p))
     d = json.loads(session_json(state))
     d["autosave"] = {"time": time.time(), "source": source}
-    atomic_write(p, json.dumps(d, indent=1, allow_nan=False), verify=lambda b: parse_session(b, p))
+    atomic_write(p, session_text(d), verify=lambda b: parse_session(b, p))
     return p
 
 

@@ -252,23 +252,27 @@ def cmd_render(a) -> int:
 
 
 def has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) or sys.platform in ("win32", "darwin")
+    """Whether the studio's window can open here (app.display probes the platform Qt would use)."""
+    from .display import problem
+    return problem() is None
 
 
 NO_DISPLAY = 3
 
 
 def cmd_studio(a) -> int:
+    from .display import problem
     from .session_io import read_session
     if a.session is not None:
         read_session(a.session)            # one line and exit 1 instead of a window without a session
     if a.screenshot:
         _writable(a.screenshot)
-    if not has_display():
-        _fail("no display (DISPLAY is not set): the studio needs a screen. Instead: "
-                     "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
-                     "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
-                     "makes the papers' figures")
+    why = problem()
+    if why:
+        _fail(f"no display ({why}): the studio needs a screen. Instead: "
+              "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
+              "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
+              "makes the papers' figures")
         return NO_DISPLAY
     from .qt.main_window import run
     rc = run(a.session, screenshot=a.screenshot)

@@ -29,8 +29,6 @@ from .filemode import give_final_mode
 from .fileio_temps import make_temp, remove_stale_temps  # noqa: F401
 from .streams import stream_kind, write_stream
 
-#: largest session / autosave JSON file read (bytes)
-MAX_SESSION_BYTES = 32 * 1024 ** 2
 
 
 class ReadError(ValueError):

@@ -6,7 +6,7 @@ start skipped.  A *header* is a first line none of whose fields is a number (``x
 one number and one typo (``0,O``) is an error naming the line and column, as on any other line.  The
 file is read in blocks and parsed line by line into float64 blocks, so the peak memory is the result's
 array and one block, checked against the memory budget before parsing (regular files: from the line
-count) and while parsing (standard input).  There is no size limit beyond the budget: what ``refine``
+count) and while parsing (standard input); see :func:`read_points_csv`.  There is no size limit beyond the budget: what ``refine``
 writes within the budget it can read back.
 
 Writing (:func:`points_csv_chunks`): the shortest round-trip ``repr`` of each float, in chunks of
@@ -26,14 +26,10 @@ import numpy as np
 
 from .fileio import _kind
 
-#: bytes of memory per point while reading: its float64 block row and the result's row (3 values each)
-BYTES_PER_POINT = 8 * 3 + 8 * 3
-#: bytes of memory for the block being parsed (its bytes, text, lines and numpy's parse), at most
-BLOCK_OVERHEAD = 6 * 2 ** 20
+#: memory for the block being parsed (its bytes, text, lines and numpy's parse) per byte read, at most
+BLOCK_FACTOR = 10
 #: lines written per chunk
 ROWS_PER_CHUNK = 1 << 16
-#: lines parsed per block
-ROWS_PER_BLOCK = 1 << 14
 _BLOCK = 1 << 20
 
 
@@ -67,8 +63,8 @@ def _open(path):
     return os.fdopen(fd, "rb", buffering=0), p, st.st_size
 
 
-def _count_lines(f) -> int:
-    lines, last, buf = 0, b"\n", bytearray(_BLOCK)
+def _count_lines(f, nbytes: int) -> int:
+    lines, last, buf = 0, b"\n", bytearray(nbytes)
     view = memoryview(buf)
     while True:
         n = f.readinto(buf)
@@ -81,18 +77,19 @@ def _count_lines(f) -> int:
     return lines + (last != b"\n")
 
 
-def _budget_message(name, lines: int, budget: int) -> str:
-    need = lines * BYTES_PER_POINT + BLOCK_OVERHEAD
+def _budget_message(name, lines: int, budget: int, per_line: int, overhead: int) -> str:
+    need = lines * per_line + overhead
     return (f"{name}: {lines:,} lines need about {need / 2**20:.0f} MiB to read, over the memory budget "
             f"of {budget / 2**20:.0f} MiB (SUBDIV_MEMORY_BUDGET)")
 
 
-def _line_blocks(f, name):
-    """Lists of at most :data:`ROWS_PER_BLOCK` decoded lines of ``f`` (one BOM at the start skipped)."""
+def _line_blocks(f, name, nbytes: int, rows: int):
+    """Lists of at most ``rows`` decoded lines of ``f`` (one BOM at the start skipped), read ``nbytes``
+    at a time."""
     dec = codecs.getincrementaldecoder("utf-8-sig")()
     offset, rest, pending = 0, "", []
     while True:
-        b = f.read(_BLOCK)
+        b = f.read(nbytes)
         try:
             text = dec.decode(b, final=not b)
         except UnicodeDecodeError as exc:
@@ -102,9 +99,9 @@ def _line_blocks(f, name):
         parts = (rest + text).split("\n")
         rest = parts.pop()
         pending.extend(parts)
-        while len(pending) >= ROWS_PER_BLOCK:
-            yield pending[:ROWS_PER_BLOCK]
-            del pending[:ROWS_PER_BLOCK]
+        while len(pending) >= rows:
+            yield pending[:rows]
+            del pending[:rows]
         if not b:
             if rest:
                 pending.append(rest)
@@ -165,42 +162,71 @@ def _parse(fields, name, lineno, header_ok):
     return vals
 
 
+def block_bytes(budget: int) -> int:
+    """Bytes read per block: 1/32 of the budget, between 64 KiB and 1 MiB (the block's text, lines and
+    parse take at most :data:`BLOCK_FACTOR` times as much, measured with tracemalloc)."""
+    return int(min(max(budget // 32, 1 << 16), _BLOCK))
+
+
 def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
     """The points of a CSV file (see the module docstring) as a float64 (n, 2|3) array; ``-`` reads
-    standard input; at most ``max_points`` points if given.  Errors are :class:`CSVError`."""
+    standard input; at most ``max_points`` points if given.  Errors are :class:`CSVError`.
+
+    Peak memory: a regular file is counted first and parsed into one array of its line count, so
+    ``8 * d`` bytes a line and the block (``BLOCK_FACTOR * block_bytes(budget)``, at most 5/16 of the
+    budget) -- well under what ``subdivide`` needs for as many points (5 or more output-sized arrays,
+    ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of unknown length, is
+    gathered in blocks and joined at the end: twice that."""
     from subdivstudio.schemes import memory_budget
     budget = memory_budget()
+    nbytes = block_bytes(budget)
+    overhead = BLOCK_FACTOR * nbytes
     f, name, size = _open(path)
+    copies = 1 if size is not None else 2
     try:
-        if size is not None:
-            lines = _count_lines(f)
-            if lines * BYTES_PER_POINT + BLOCK_OVERHEAD > budget:
-                raise CSVError(_budget_message(name, lines, budget))
+        lines = _count_lines(f, nbytes) if size is not None else None
+        if lines is not None and lines * 8 * 2 + overhead > budget:
+            raise CSVError(_budget_message(name, lines, budget, 8 * 2, overhead))
+        sink = None
         blocks, count, dim, seen_data, lineno = [], 0, None, False, 0
-        for lines in _line_blocks(f, name):
+        for chunk in _line_blocks(f, name, nbytes, max(1024, nbytes // 64)):
+            parts = []
             if not seen_data:                   # up to the first line with data: the header rule
-                first = next((i for i, ln in enumerate(lines)
-                              if ln.strip() and not ln.lstrip().startswith("#")), len(lines) - 1)
-                arr, dim, seen_data = _slow(lines[:first + 1], lineno, name, dim, seen_data)
-                blocks.append(arr)
-                count += len(arr)
+                first = next((i for i, ln in enumerate(chunk)
+                              if ln.strip() and not ln.lstrip().startswith("#")), len(chunk) - 1)
+                arr, dim, seen_data = _slow(chunk[:first + 1], lineno, name, dim, seen_data)
+                parts.append(arr)
                 lineno += first + 1
-                lines = lines[first + 1:]
-            arr = _fast(lines, dim) if dim is not None else None
+                chunk = chunk[first + 1:]
+            arr = _fast(chunk, dim) if dim is not None else None
             if arr is None:
-                arr, dim, seen_data = _slow(lines, lineno, name, dim, seen_data)
-            lineno += len(lines)
-            count += len(arr)
-            if max_points is not None and count > max_points:
-                raise CSVError(f"{name}: more than {max_points:,} points (the most a session holds)")
-            if count * BYTES_PER_POINT + BLOCK_OVERHEAD > budget:
-                raise CSVError(_budget_message(name, count, budget))
-            blocks.append(arr)
+                arr, dim, seen_data = _slow(chunk, lineno, name, dim, seen_data)
+            parts.append(arr)
+            lineno += len(chunk)
+            if dim is not None and sink is None and lines is not None:
+                if lines * 8 * dim + overhead > budget:
+                    raise CSVError(_budget_message(name, lines, budget, 8 * dim, overhead))
+                sink = np.empty((lines, dim))
+            for arr in parts:
+                if not len(arr):
+                    continue
+                if max_points is not None and count + len(arr) > max_points:
+                    raise CSVError(f"{name}: more than {max_points:,} points (the most a session holds)")
+                if sink is not None:
+                    sink[count:count + len(arr)] = arr
+                else:
+                    if (count + len(arr)) * 8 * dim * copies + overhead > budget:
+                        raise CSVError(_budget_message(name, count + len(arr), budget, 8 * dim * copies,
+                                                       overhead))
+                    blocks.append(arr)
+                count += len(arr)
     finally:
         if size is not None:                   # our own descriptor, not standard input
             f.close()
     if count < 2:
         raise CSVError(f"{name}: needs at least 2 points, found {count}")
+    if sink is not None:
+        return sink[:count] if count == len(sink) else sink[:count].copy()
     return np.concatenate(blocks) if len(blocks) > 1 else blocks[0].copy()
 
 

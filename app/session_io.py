@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .fileio import MAX_SESSION_BYTES, ReadError, WriteError, atomic_write, read_limited  # noqa: F401
+from .fileio import ReadError, WriteError, atomic_write, read_limited  # noqa: F401
 from .points_csv import CSVError, points_csv_chunks
 from .points_csv import read_points_csv as _read_points_csv
 
@@ -18,6 +18,15 @@ FORMAT = "subdivision-studio-session"
 VERSION = 1
 RESOURCES = Path(str(importlib.resources.files("subdivstudio.resources")))   # package data, installed or not
 DEFAULT_SESSION = RESOURCES / "default_session.json"
+
+
+#: most control points a session holds; the studio refuses to import more (what it saves it can open)
+MAX_SESSION_POINTS = 2 ** 21
+#: most bytes one control point takes in a session file: "    [x, y, z],\n" with 24-character reprs
+BYTES_PER_POINT = 4 + 1 + 3 * 24 + 2 * 2 + 1 + 2
+#: largest session / autosave JSON file read: the largest session the studio writes, and room for the
+#: scheme (up to 65 beta coefficients), the view and the autosave's record
+MAX_SESSION_BYTES = MAX_SESSION_POINTS * BYTES_PER_POINT + 2 ** 20
 
 
 class SessionError(ValueError):
@@ -63,6 +72,8 @@ def validate_session(d) -> dict:
     pts = d.get("points")
     if not isinstance(pts, list) or len(pts) < 2:
         raise SessionError("points: expected a list of at least 2 [x, y] pairs")
+    if len(pts) > MAX_SESSION_POINTS:
+        raise SessionError(f"points: {len(pts):,} control points, over the {MAX_SESSION_POINTS:,} a session holds")
     dim = None
     out_pts = []
     for i, p in enumerate(pts):
@@ -172,13 +183,29 @@ def session_json(state: dict) -> str:
             view["camera"] = None       # a view that cannot be stored is reset on reopening
     state["view"] = view
     d = {"format": FORMAT, "version": VERSION, **state}
+    n = len(d.get("points") or ())
+    if n > MAX_SESSION_POINTS:
+        raise SessionError(f"cannot save this session: {n:,} control points, over the {MAX_SESSION_POINTS:,} "
+                           "a session holds (export the points as CSV instead)")
     try:
         validate_session(json.loads(json.dumps(d)))
     except SessionError as exc:
         raise SessionError(f"cannot save this session: {exc}") from None
     except ValueError as exc:
         raise SessionError(f"cannot save this session: {exc}") from None
-    return json.dumps(d, indent=2, allow_nan=False) + "\n"
+    return session_text(d)
+
+
+def session_text(d: dict) -> str:
+    """The text of a session dict: indented JSON with one control point per line, so that a session
+    of :data:`MAX_SESSION_POINTS` points is at most :data:`MAX_SESSION_BYTES` bytes (at most
+    :data:`BYTES_PER_POINT` a point, the shortest round-trip repr of each coordinate)."""
+    rest = {k: v for k, v in d.items() if k != "points"}
+    head = json.dumps({**rest, "points": None}, indent=2, allow_nan=False)
+    rows = ",\n    ".join("[" + ", ".join(repr(float(x)) for x in p) + "]" for p in d.get("points") or ())
+    body = "[\n    " + rows + "\n  ]" if rows else "[]"
+    at = head.rindex('"points": null')
+    return head[:at] + '"points": ' + body + head[at + len('"points": null'):] + "\n"
 
 
 def write_session(path, state: dict) -> None:

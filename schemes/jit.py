@@ -88,9 +88,13 @@ def cache_dir() -> Path | None:
     if env is not None and env.strip().lower() in ("", "0", "off", "no", "none"):
         return None
     if env:
-        base = Path(env).expanduser()
+        try:
+            base = Path(env).expanduser()
+        except RuntimeError:              # "~" with no home folder: taken as written
+            base = Path(env)
     else:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "subdivstudio"
+        from .userdirs import base as user_base
+        base = user_base("cache") / "subdivstudio"
     return base / _tag()
 
 

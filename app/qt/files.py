@@ -11,6 +11,8 @@ from qtpy.QtWidgets import QFileDialog, QMessageBox
 
 from .. import autosave
 from ..messages import not_opened
+from .. import session_conflict
+from ..session_io import MAX_SESSION_POINTS
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
                           write_session, write_vtp)
 from .export_dialog import PanelExportDialog
@@ -43,6 +45,7 @@ class FilesMixin:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
         self._replace_session(state, None if is_bundled(path) else Path(path))
+        self._disk_stamp = session_conflict.stamp(path)        # to tell a change on disk at save
         if self.session.path is not None:
             self._add_recent(path)
         self._show_new_session()
@@ -54,6 +57,7 @@ class FilesMixin:
         previous session's data, even for the moment its new picture takes to render."""
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
+        self._disk_stamp = None                 # unknown until opened from disk or saved
         for panel in self.panels.values():
             panel.clear()
 
@@ -70,8 +74,13 @@ class FilesMixin:
             return False
         state = self.session.to_dict()
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        same = self.session.path is not None and Path(path) == Path(self.session.path)
         try:
-            write_session(path, state)
+            self._disk_stamp = session_conflict.save(path, state, getattr(self, "_disk_stamp", None) if same else None)
+        except session_conflict.ConflictError as exc:    # both kept: theirs in place, ours beside it
+            self.show_error(str(exc))
+            path = exc.kept_as
+            self._disk_stamp = session_conflict.stamp(path)
         except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
             self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
             return False
@@ -104,7 +113,7 @@ class FilesMixin:
         p = path or self._ask("open", "Import points", "CSV (*.csv *.txt)")
         if p:
             try:
-                P = read_points_csv(p)
+                P = read_points_csv(p, max_points=MAX_SESSION_POINTS)
                 self._fit_next = True
                 self.session.set_points(P)
             except (SessionError, ValueError) as exc:

@@ -20,6 +20,7 @@ from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
+from .image_files import save_png
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
 from .point_table import PointTable
 from .readout import Readout
@@ -331,7 +332,8 @@ def install_excepthook(win):
 def screenshot_problem(win, saved: bool, path) -> str:
     """Why a ``--screenshot`` run failed ("" when it did not): not written, or the window in an error state."""
     if not saved:
-        return f"could not write the screenshot {path}"
+        why = getattr(win, "save_error", "")
+        return f"could not write the screenshot {path}" + (f": {why}" if why else "")
     why = getattr(win, "internal_error", "") or getattr(win, "error", "")
     if not why and (win.results is None or win.results.curve is None):
         why = "no curve was computed"
@@ -404,7 +406,12 @@ def run(session_path=None, screenshot=None) -> int:
                     app.processEvents()
             win.viewport.plotter.render()
             app.processEvents()
-            problem = screenshot_problem(win, win.grab_window().save(str(screenshot)), screenshot)
+            try:
+                save_png(win.grab_window(), screenshot)
+                saved = True
+            except (OSError, ValueError) as exc:
+                saved, win.save_error = False, str(exc)
+            problem = screenshot_problem(win, saved, screenshot)
             if problem:
                 sys.stderr.write(f"subdiv: error: {problem}\n")
             else:

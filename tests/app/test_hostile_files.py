@@ -318,7 +318,7 @@ def test_csv_is_refused_by_the_budget_before_it_is_parsed(tmp_path, monkeypatch)
     P = session_io.read_points_csv(q)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert np.array_equal(P, rows) and peak <= 20000 * points_csv.BYTES_PER_POINT + points_csv.BLOCK_OVERHEAD
+    assert np.array_equal(P, rows) and peak <= P.nbytes + points_csv.BLOCK_FACTOR * points_csv.block_bytes(8 * 2 ** 20)
 
 
 # --- case 6: one-line errors ---------------------------------------------------------------------------
