@@ -111,3 +111,13 @@ def tick_labels(lo: float, hi: float, n: int = 5) -> tuple:
             break
     labels = [f"{v - offset:+.2e}" if abs(v - offset) > 1e-3 * step else "0" for v in values]
     return labels, f"{offset:.{places}g}"
+
+
+def colour_of(curve, view) -> tuple:
+    """(quantity, values at the drawn points, app.colouring.limits) of the view's colouring of ``curve``
+    (a decimated copy: its ranges are the full curve's)."""
+    quantity = view.get("colour_by", "kappa")
+    edges = curve.point_edges if curve.point_edges is not None else curve.edges
+    values = point_values(curve.kappa, curve.kappa_prime, edges, curve.closed, quantity)
+    stats = (curve.colour_ranges or {}).get(quantity) if curve.colour_ranges else ranges(values)
+    return quantity, values, limits(stats, quantity, view.get("colour_range", "full"))

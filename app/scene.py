@@ -18,7 +18,7 @@ from .meshes import _xyz, comb_tips, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
 from .plots import POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
 
-CMAP = "plasma"
+CMAP = colouring.SEQUENTIAL
 #: the viewport's curvature comb: light teeth, a darker envelope, purple (green is the comparison's curve;
 #: the polygon is grey, the points orange, the overlay black, red, blue and brown)
 COMB_TEETH_COLOR, COMB_ENVELOPE_COLOR = "#b7a4e3", "#5b33a8"
@@ -34,16 +34,6 @@ def _legend_face():
     bar = np.array([[-0.5, -0.1, 0], [0.5, -0.1, 0], [0.5, 0.1, 0], [-0.5, 0.1, 0]], float)
     corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]], float)
     return pv.PolyData(np.r_[bar, corners] + (0, 0.6, 0), faces=np.array([4, 0, 1, 2, 3]))
-
-
-def colour_of(curve, view) -> tuple:
-    """(quantity, values at the drawn points, app.colouring.limits) of the view's colouring of ``curve``
-    (a decimated copy: its ranges are the full curve's)."""
-    quantity = view.get("colour_by", "kappa")
-    edges = curve.point_edges if curve.point_edges is not None else curve.edges
-    values = colouring.point_values(curve.kappa, curve.kappa_prime, edges, curve.closed, quantity)
-    stats = (curve.colour_ranges or {}).get(quantity) if curve.colour_ranges else colouring.ranges(values)
-    return quantity, values, colouring.limits(stats, quantity, view.get("colour_range", "full"))
 
 
 def curvature_limits(kappa) -> tuple:
@@ -248,7 +238,7 @@ class Scene:
         ref = curve.Q if curve is not None else P
         dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
         if curve is not None:
-            quantity, values, (lo, hi, clip_lo, clip_hi, diverging) = colour_of(curve, view)
+            quantity, values, (lo, hi, clip_lo, clip_hi, diverging) = colouring.colour_of(curve, view)
             cmap = colouring.DIVERGING if diverging else CMAP
             actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": values}, (lo, hi),
                                    scalars="curvature", cmap=CMAP, line_width=4, show_scalar_bar=False,

@@ -1,4 +1,5 @@
-"""Size and resolution of a panel export (the PNG is width × DPI pixels wide; SVG and PDF are vector)."""
+"""Size and resolution of a panel or viewport export (the PNG is width × DPI pixels wide; SVG and PDF are
+vector)."""
 from __future__ import annotations
 
 from qtpy.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout, QLabel, QSpinBox
@@ -6,11 +7,14 @@ from qtpy.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayou
 from ..render import MAX_SIDE, check_size
 
 
-class PanelExportDialog(QDialog):
-    def __init__(self, panel, parent=None):
+class SizeDialog(QDialog):
+    """Width and height in inches and a resolution, the PNG's pixel size said (and whether it is too
+    large); starts at ``size_in``."""
+
+    def __init__(self, title, size_in, parent=None):
         super().__init__(parent)
-        self.setWindowTitle(f"Export {panel.title}")
-        w, h = panel.view.width() / 100, panel.view.height() / 100
+        self.setWindowTitle(title)
+        w, h = size_in
         form = QFormLayout(self)
         self.width = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(w, 1))
         self.height = QDoubleSpinBox(minimum=1.0, maximum=40.0, singleStep=0.5, decimals=1, value=round(h, 1))
@@ -41,3 +45,15 @@ class PanelExportDialog(QDialog):
     def choice(self):
         """((width, height) in inches, dpi)."""
         return (self.width.value(), self.height.value()), self.dpi.value()
+
+
+class PanelExportDialog(SizeDialog):
+    def __init__(self, panel, parent=None):
+        super().__init__(f"Export {panel.title}", (panel.view.width() / 100, panel.view.height() / 100), parent)
+
+
+class ViewportExportDialog(SizeDialog):
+    """The viewport's picture: its aspect at 100 px an inch to begin with (PNG, SVG or PDF by the name)."""
+
+    def __init__(self, viewport, parent=None):
+        super().__init__("Export viewport", (viewport.width() / 100, viewport.height() / 100), parent)

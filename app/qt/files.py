@@ -18,6 +18,13 @@ from .export_dialog import PanelExportDialog
 MAX_RECENT = 8
 
 
+def slug(title: str) -> str:
+    """A file-name word for a panel's title: "Curvature κ(s), κ′(s)" -> "curvature", "c/√a under smoothing" -> "under-smoothing"."""
+    words = [w for w in "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in title.lower()).split()
+             if len(w) > 1]
+    return "-".join(words[:3]) or "panel"
+
+
 def is_bundled(path) -> bool:
     """The default session shipped with the package: opened as a template, never saved over."""
     try:
@@ -29,10 +36,18 @@ def is_bundled(path) -> bool:
 class FilesMixin:
     """Part of MainWindow."""
 
-    def _ask(self, kind, title, filt):
+    def _ask(self, kind, title, filt, name=""):
+        """A path from a file dialog; ``name``: the file name a save dialog suggests (in the session's
+        folder when it has one)."""
         fn = QFileDialog.getSaveFileName if kind == "save" else QFileDialog.getOpenFileName
-        path, _ = fn(self, title, "", filt)
+        start = str(self.session.path.parent / name) if name and self.session.path else name
+        path, _ = fn(self, title, start, filt)
         return Path(path) if path else None
+
+    def suggested(self, what: str, suffix: str) -> str:
+        """A file name for an export: the session's name (or "untitled") and what it holds."""
+        stem = self.session.path.stem if self.session.path else "untitled"
+        return f"{stem}-{what}{suffix}" if what else f"{stem}{suffix}"
 
     def load(self, path) -> bool:
         try:
@@ -97,7 +112,7 @@ class FilesMixin:
         return self.save_to(self.session.path) if self.session.path else self.save_as()
 
     def save_as(self):
-        p = self._ask("save", "Save session", "Sessions (*.json)")
+        p = self._ask("save", "Save session", "Sessions (*.json)", self.suggested("", ".json"))
         return self.save_to(p.with_suffix(".json")) if p else False
 
     def import_csv(self, path=None):
@@ -122,7 +137,7 @@ class FilesMixin:
         return True
 
     def export_csv(self):
-        p = self._ask("save", "Export points", "CSV (*.csv)")
+        p = self._ask("save", "Export points", "CSV (*.csv)", self.suggested("points", ".csv"))
         if p:
             self._export("the control points", lambda: write_points_csv(p, self.session.points))
 
@@ -132,7 +147,7 @@ class FilesMixin:
         if c is None:
             self.show_error("there is no curve to export")
             return False
-        p = path or self._ask("save", "Export refined curve", "CSV (*.csv)")
+        p = path or self._ask("save", "Export refined curve", "CSV (*.csv)", self.suggested("curve", ".csv"))
         if not p:
             return False
         out = Path(p).with_suffix(".csv")
@@ -142,25 +157,22 @@ class FilesMixin:
         return True
 
     def export_vtp(self):
-        p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
+        p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)", self.suggested("curve", ".vtp"))
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
             self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa}))
-
-    def export_viewport(self):
-        p = self._ask("save", "Export viewport", "PNG (*.png)")
-        if p:
-            self._export("the viewport", lambda: self.viewport.save_png(p.with_suffix(".png")))
 
     def export_panel(self, panel):
         dialog = PanelExportDialog(panel, self)
         if not dialog.exec_():
             return
         size, dpi = dialog.choice()
-        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)")
+        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)",
+                      self.suggested(slug(panel.title), ".png"))
         if p:
-            self._export(f"the panel {panel.title}", lambda: panel.save(
-                p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi))
+            out = p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png")
+            if self._export(f"the panel {panel.title}", lambda: panel.save(out, size=size, dpi=dpi)):
+                self.say(f"exported {panel.title} to {out}")
 
     # recent files -------------------------------------------------------------------------------------
     def _recent(self):

@@ -18,6 +18,7 @@ from ..session_io import DEFAULT_SESSION, SessionError, read_session
 from . import heap
 from .figure_view import render_pool
 from .compare import Compare, ComparePanel
+from .exports import ExportsMixin
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
@@ -35,7 +36,7 @@ CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is no
                    "the last one computed).")
 
 
-class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
+class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
                  remember_layout: bool | None = None):
         super().__init__()
@@ -201,7 +202,8 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
         self._action(m, "Export points (CSV)…", self.export_csv)
         self._action(m, "Export refined curve (CSV)…", lambda: self.export_curve_csv())
         self._action(m, "Export curve (VTP)…", self.export_vtp)
-        self._action(m, "Export viewport (PNG)…", self.export_viewport)
+        self._action(m, "Export viewport (PNG, SVG, PDF)…", lambda: self.export_viewport())
+        self._action(m, "Export all views to a folder…", lambda: self.export_all())
         pm = m.addMenu("Export panel")
         for name, panel in self.panels.items():
             self._action(pm, f"{panel.title} (PNG, SVG, PDF)…", lambda _=False, p=panel: self.export_panel(p))

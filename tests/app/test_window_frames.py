@@ -22,6 +22,9 @@ def count_renders(win):
     return seen
 
 
+from subdivstudio.app import colouring  # noqa: E402
+
+
 def curve_mesh(win):
     return pv.wrap(win.viewport.scene.actors["curve"].mapper.GetInput())
 
@@ -45,10 +48,10 @@ def test_each_move_is_one_render_of_meshes_updated_in_place(win, qtbot):
         assert win.viewport.scene.actors["curve"].mapper.GetInput() is mesh_before    # in place
         assert np.array_equal(mesh.points[:, :2], d.Q[:, :2])                           # this move's curve
         assert np.array_equal(mesh.point_data["curvature"], d.kappa)
-        lo, hi = float(np.nanmin(c.kappa)), float(np.nanmax(c.kappa))
+        lo, hi = colouring.limits(colouring.ranges(c.kappa), "kappa")[:2]     # of the full curve
         assert win.viewport.scene.actors["curve"].mapper.GetScalarRange() == (lo, hi)
         bar = scalar_bar(win)
-        assert drawn_labels(bar) == ["%.2f" % v for v in np.linspace(lo, hi, bar.GetNumberOfLabels())]
+        assert drawn_labels(bar) == colouring.tick_labels(lo, hi, bar.GetNumberOfLabels())[0]
     assert per_move == [1] * 8                              # one render per move, none more
     assert np.array_equal(win.session.points[1], win.viewport.display_to_world(*(start + [48, 32])))
     mouse(w, QEvent.MouseButtonRelease, start + [48, 32], Qt.LeftButton, Qt.NoButton)

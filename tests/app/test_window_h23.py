@@ -175,7 +175,8 @@ def test_an_export_that_cannot_be_written_is_said_and_a_written_one_is_news(win,
     missing = tmp_path / "no such folder"
     for export, name, what in ((win.export_csv, "p.csv", "the control points"),
                                (win.export_curve_csv, "c.csv", "the refined curve"),
-                               (win.export_vtp, "c.vtp", "the curve"), (win.export_viewport, "v.png", "the viewport")):
+                               (win.export_vtp, "c.vtp", "the curve"),
+                               (lambda: win.export_viewport(size_in=(4, 3), dpi=100), "v.png", "the viewport")):
         win._ask = lambda *a, n=name: missing / n
         export()                                      # a slot: what escapes it would be an internal error
         assert win.viewport.banner.text() == (f"Could not export {what}: cannot write {missing / name}: the folder "
