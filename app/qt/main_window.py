@@ -21,6 +21,7 @@ from .compare import Compare, ComparePanel
 from .exports import ExportsMixin
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
+from .levels import LevelPlayer
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
 from .point_table import PointTable
 from .readout import Readout
@@ -140,6 +141,11 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         self.tabifyDockWidget(self.docks["BasisPanel"], self.docks["ComparePanel"])
         self.docks["BasisPanel"].raise_()
         self.compare = Compare(self, compare)
+        self.levels_player = LevelPlayer(self)
+        self.docks["LevelPlayer"] = self._dock(self.levels_player, LevelPlayer.title, Qt.BottomDockWidgetArea)
+        self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
+        self.docks["BasisPanel"].raise_()
+        self.session.changed.connect(self.levels_player.inputs_changed)
 
     def _after_apply(self, kind):
         """Keep the tools in step with the results just shown."""
@@ -292,11 +298,13 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):
             pass
-        try:
-            self.session.changed.disconnect(self.compare.inputs_changed)
-        except (TypeError, ValueError, RuntimeError):
-            pass
+        for slot in (self.compare.inputs_changed, self.levels_player.inputs_changed):
+            try:
+                self.session.changed.disconnect(slot)
+            except (TypeError, ValueError, RuntimeError):
+                pass
         self.compare.runner.cancel()
+        self.levels_player.timer.stop()
         self.runner.cancel()
         for panel in self.panels.values():
             panel.runner.cancel()
