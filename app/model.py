@@ -143,6 +143,19 @@ class Session:
         self._points = np.insert(self._points, edge + 1, p, axis=0)
         self.changed.emit("points")
 
+    def add_point(self, xy, at_start: bool = False):
+        """A new point at the end of the polygon (``at_start``: before its first point: an open polygon
+        extends at either end); one undoable edit."""
+        xy = np.asarray(xy, dtype=float).ravel()
+        if xy.size < 2 or not np.all(np.isfinite(xy[:2])):
+            raise ValueError(f"a new point needs two finite coordinates, got {xy.tolist()}")
+        self._record()
+        dim = self._points.shape[1] if self._points.ndim == 2 and self._points.shape[1] in (2, 3) else 2
+        p = np.zeros((1, dim))
+        p[0, :2] = xy[:2]
+        self._points = np.vstack([p, self._points] if at_start else [self._points.reshape(-1, dim), p])
+        self.changed.emit("points")
+
     def delete_point(self, i: int):
         if len(self._points) <= 2:
             raise ValueError("a polygon needs at least two points")
@@ -231,6 +244,8 @@ class Session:
     def load_dict(self, d: dict):
         """Replace the whole state (``d`` as validated by app.session_io)."""
         self._points = np.array(d["points"], dtype=float)
+        if self._points.size == 0:
+            self._points = np.zeros((0, 2))            # an empty canvas
         self._closed = bool(d["closed"])
         self._scheme = (d["scheme"]["name"], dict(d["scheme"]["params"]))
         self._levels = int(d["levels"])

@@ -69,6 +69,7 @@ class FilesMixin:
         previous session's data, even for the moment its new picture takes to render."""
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
+        self.set_drawing(False)
         for panel in self.panels.values():
             panel.clear()
 
@@ -96,6 +97,19 @@ class FilesMixin:
         autosave.clear()
         self._add_recent(path)
         self._status()
+        return True
+
+    def new_canvas(self) -> bool:
+        """File → New empty canvas: no points, an open polygon, the view from -5 to 5, drawing mode on
+        (a click places a point)."""
+        if not self.confirm_discard():
+            return False
+        from ..model import DEFAULT_VIEW, Session
+        blank = Session().to_dict()
+        blank.update(points=[], closed=False, view={**DEFAULT_VIEW, "camera": [0.0, 0.0, 5.0]})
+        self._replace_session(blank, None)
+        self._show_new_session()
+        self.set_drawing(True)
         return True
 
     def new_session(self):

@@ -33,6 +33,7 @@ from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
 SAY_S = 8.0            # a status-bar word (MainWindow.say) stays this long
+COORDS_MS = 60         # the pointer's coordinates in the status bar are shown at most this often
 CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
                    "the last one computed).")
 
@@ -89,6 +90,12 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         hint.setStyleSheet("color: #666")
         self.readout = Readout(self)
         self.statusBar().addPermanentWidget(self.readout.label)
+        self.cursor_label = QLabel()
+        self.cursor_label.setStyleSheet("color: #444")
+        self.statusBar().addPermanentWidget(self.cursor_label)
+        self._coords_want = None
+        self._coords_timer = QTimer(self, singleShot=True, interval=COORDS_MS)
+        self._coords_timer.timeout.connect(self._show_coords)
         self.statusBar().addPermanentWidget(hint)
         self.statusBar().addPermanentWidget(self.progress)
         self.statusBar().addPermanentWidget(self.cancel_button)
@@ -97,6 +104,7 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         self.viewport.message.connect(self.show_error)
         self.viewport.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
         self.viewport.zoomed.connect(lambda: self._zoom_timer.start())
+        self.viewport.coords.connect(self._coords)
         self.scheme_panel.message.connect(self.show_error)
         self.scheme_panel.note.connect(self.say)
         for w in (self.compare.panel.k, self.compare.panel.n, self.compare.panel.order):
@@ -199,6 +207,7 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
     def _make_menus(self):
         m = self.menuBar().addMenu("&File")
         self._action(m, "&New", self.new_session, QKeySequence.New)
+        self._action(m, "New empty &canvas (draw points)", self.new_canvas, "Ctrl+Shift+N")
         self._action(m, "&Open…", self.open_dialog, QKeySequence.Open)
         self.recent_menu = m.addMenu("Open &Recent")
         self._action(m, "&Save", self.save, QKeySequence.Save)
@@ -220,6 +229,8 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         self.redo_action = self._action(e, "&Redo", self.session.redo, ["Ctrl+Y", "Ctrl+Shift+Z"])
         v = self.menuBar().addMenu("&View")
         self._action(v, "Fit curve", lambda: self.viewport.fit(self.results), "F")
+        self.draw_action = self._action(v, "Draw points (a click places a point)", self.set_drawing, "D")
+        self.draw_action.setCheckable(True)
         for dock in self.findChildren(QDockWidget):
             v.addAction(dock.toggleViewAction())
         a = self.menuBar().addMenu("&Analysis")
@@ -235,6 +246,26 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         name = self.session.path.name if self.session.path else "untitled"
         self.setWindowTitle(f"{name}[*] — Subdivision Studio")
         self.setWindowModified(bool(self.session.dirty))
+
+    def set_drawing(self, on=None):
+        """Drawing mode (View → Draw points, D): a click on empty space places a point."""
+        on = self.draw_action.isChecked() if on is None else bool(on)
+        self.draw_action.setChecked(on)
+        self.viewport.drawing = on
+        if on:
+            self.say("drawing: a click places a point (at the nearer end of an open polygon); arrow keys move "
+                     "the selected point; D ends drawing")
+
+    def _coords(self, x, y, what):
+        self._coords_want = (x, y, what)
+        if not self._coords_timer.isActive():
+            self._coords_timer.start()
+
+    def _show_coords(self):
+        if self._coords_want is None:
+            return
+        x, y, what = self._coords_want
+        self.cursor_label.setText(f"{what + ': ' if what else ''}x = {x:.4g}, y = {y:.4g}")
 
     def say(self, text: str, seconds: float = SAY_S):
         """A word in the status bar that stays ``seconds`` (across the updates it causes), e.g. that a

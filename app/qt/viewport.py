@@ -30,6 +30,8 @@ WHEEL_STEP = 1.15          # zoom factor per wheel notch
 BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
                 "font-size: 11pt")
 BANNER_MARGIN = 6          # logical pixels between the banner and the view's edges
+NUDGE_PIXELS = 1           # an arrow key moves the selected point this far on screen (Shift: ten times)
+ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
 
 class Viewport(QWidget):
@@ -37,6 +39,7 @@ class Viewport(QWidget):
     zoomed = Signal()
     hovered = Signal(float, float)      # mouse position (widget pixels) while not dragging
     hint = Signal(str)                  # a word on an edit that did nothing (said in the status bar)
+    coords = Signal(float, float, str)  # world (x, y) under the pointer, or of the point dragged ("point i")
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
@@ -58,6 +61,8 @@ class Viewport(QWidget):
         self._closed = False
         self._user_moved = False
         self._last_curve = None
+        self.drawing = False          # a click on empty space places a point (File → New empty canvas)
+        self.selected = None          # the control point the arrow keys move (the last one pressed or placed)
 
     # drawing ------------------------------------------------------------------------------------------
     @property
@@ -306,10 +311,13 @@ class Viewport(QWidget):
                 return True
             if button == Qt.LeftButton:
                 i = self.pick_point(x, y)
+                if i is None and self.drawing:
+                    self.place(x, y)
+                    return True
                 if i is None:
                     self._user_moved = True
                     return False
-                self._drag = i                           # no FXAA while dragging (render())
+                self._drag = self.selected = i           # no FXAA while dragging (render())
                 self.session.begin_drag()
                 return True
         except ValueError as exc:
@@ -324,7 +332,31 @@ class Viewport(QWidget):
             self.release()
             return False
         POINTER_MOVING.set()                  # panel renders wait (cleared on rest and on release)
-        self.session.move_point(self._drag, self.display_to_world(x, y))
+        xy = self.display_to_world(x, y)
+        self.session.move_point(self._drag, xy)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {self._drag}")
+        return True
+
+    def place(self, x, y):
+        """A new control point where the pointer is: at the end of the polygon, or before its first point
+        when that is nearer (an open polygon extends at either end); it becomes the selected point."""
+        xy = self.display_to_world(x, y)
+        P = self.session.points
+        first = (not self.session.closed and len(P) >= 2
+                 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy)))
+        self.session.add_point(xy, at_start=first)
+        self.selected = 0 if first else len(P)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {self.selected} placed")
+
+    def nudge(self, dx_px: float, dy_px: float) -> bool:
+        """Move the selected point by (dx, dy) pixels on screen (the arrow keys); True when one moved."""
+        i = self.selected
+        if i is None or not 0 <= i < len(self.session.points):
+            return False
+        D = self.world_to_display(self.session.points[i:i + 1])[0]
+        xy = self.display_to_world(D[0] + dx_px, D[1] + dy_px)
+        self.session.move_point(i, xy)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {i}")
         return True
 
     def release(self) -> bool:
@@ -355,6 +387,12 @@ class _MouseFilter(QObject):
 
     def eventFilter(self, obj, ev):
         t = ev.type()
+        if t == QEvent.KeyPress and ev.key() in ARROWS and not (
+                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+            step = NUDGE_PIXELS * (10 if ev.modifiers() & Qt.ShiftModifier else 1)
+            dx, dy = ARROWS[ev.key()]
+            self.v.nudge(dx * step, dy * step)
+            return True
         if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
                 ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
             # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
@@ -370,6 +408,8 @@ class _MouseFilter(QObject):
                 return True
             if not ev.buttons():
                 self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
+                xy = self.v.display_to_world(ev.pos().x(), ev.pos().y())
+                self.v.coords.emit(float(xy[0]), float(xy[1]), "")
             return False
         if t == QEvent.MouseButtonRelease:
             return self.v.release()
