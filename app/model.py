@@ -225,15 +225,37 @@ class Session:
         if self._undo:
             self._redo.append(self._snapshot())
             self._restore(self._undo.pop())
-            self.dirty = True
+            self._dirty = not self._as_saved()
             self.changed.emit("all")
 
     def redo(self):
         if self._redo:
             self._undo.append(self._snapshot())
             self._restore(self._redo.pop())
-            self.dirty = True
+            self._dirty = not self._as_saved()
             self.changed.emit("all")
+
+    @property
+    def dirty(self) -> bool:
+        """Changed since the last save or load (undoing back to the saved state is not a change)."""
+        return self._dirty
+
+    @dirty.setter
+    def dirty(self, value):
+        self._dirty = bool(value)
+        if not value:                     # saved or loaded: the state an undo may come back to
+            self._saved = (self._snapshot(), self._view_key())
+
+    def _view_key(self) -> dict:
+        return {k: v for k, v in self._view.items() if k != "camera"}
+
+    def _as_saved(self) -> bool:
+        saved = getattr(self, "_saved", None)
+        if saved is None:
+            return False
+        (P, closed, scheme, levels), view = saved
+        return (P.shape == self._points.shape and np.array_equal(P, self._points) and closed == self._closed
+                and scheme == self._scheme and levels == self._levels and view == self._view_key())
 
     # whole-state ------------------------------------------------------------------------------------
     def to_dict(self) -> dict:

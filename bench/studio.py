@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import statistics
+import sys
 import time
 
 import numpy as np
@@ -280,6 +281,19 @@ def type_levels(win, hb, text="14", key_ms=120):
     return stale
 
 
+def compare_scenarios(win, hb):
+    """Compare on (C, k = 2) on 8 points: "14" typed into levels (no stale comparison at any sample), then
+    a drag at 14 levels (the main curve's frames, and how often it followed)."""
+    win.session.set_view(overlay_k=False)
+    win.session.set_points(ring(8))
+    win.session.set_levels(6)
+    hb.run(until=lambda: settled(win), limit=60.0)
+    compare_on(win, hb)
+    type_levels(win, hb, "14")
+    hb.run(until=lambda: settled(win), limit=60.0)
+    scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
+
+
 def main():
     if not os.environ.get("DISPLAY"):
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
@@ -308,6 +322,10 @@ def main():
           f"screen before it {win.start_ms['prepare']:.0f} ms; the window's jobs held until "
           f"{START_HOLD_MS} ms after show())")
     hb.run(until=lambda: settled(win), limit=60.0)   # the drags begin on a window whose start is done
+    if "--compare" in sys.argv:          # `python -m bench.studio --compare`: the comparison's scenarios only
+        compare_scenarios(win, hb)
+        win.close()
+        return
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(win, hb, "DD n = 8 (switching the scheme)",
@@ -318,14 +336,7 @@ def main():
              lambda w: w.session.set_points(ring(64)), drag_moves=25)
     scenario(win, hb, "64 points, 14 levels, overlay k",
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
-    win.session.set_view(overlay_k=False)
-    win.session.set_points(ring(8))
-    win.session.set_levels(6)
-    hb.run(until=lambda: settled(win), limit=60.0)
-    compare_on(win, hb)
-    type_levels(win, hb, "14")
-    hb.run(until=lambda: settled(win), limit=60.0)
-    scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
+    compare_scenarios(win, hb)
     size = win.size()
     win.runner.wait(30000)
     during = collections.report()

@@ -280,7 +280,10 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         shown = len(res.drawn.Q) if res is not None and res.drawn is not None else 0
         name = self.session.path.name if self.session.path else "untitled"
         drawn = f" (drawn: {shown})" if shown and shown < N else ""
-        text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points{drawn} · "
+        stale = res is not None and res.stale
+        curve = (f"no curve of these (the last good one shown, {N} points)" if stale and N else
+                 "no curve" if stale or not N else f"{N} curve points{drawn}")
+        text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {curve} · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
         self.error = error                          # the window's error state (a screenshot run exits 1)
         said, until = getattr(self, "_said", ("", 0.0))
