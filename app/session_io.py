@@ -77,27 +77,7 @@ def validate_session(d) -> dict:
     if not isinstance(closed, bool):
         raise SessionError(f"closed: expected true or false, got {closed!r}")
     sch = d.get("scheme", {})
-    if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
-        raise SessionError(f"scheme.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
-    params = sch.get("params", {})
-    if not isinstance(params, dict):
-        raise SessionError("scheme.params: expected an object")
-    clean = {}
-    for key, val in params.items():
-        if key in ("beta", "coeffs"):
-            if not isinstance(val, list):
-                raise SessionError(f"scheme.params.{key}: expected a list of numbers")
-            clean[key] = [_number(x, f"scheme.params.{key}[{i}]") for i, x in enumerate(val)]
-        elif val is None:
-            continue
-        elif isinstance(val, int) and not isinstance(val, bool):
-            clean[key] = val
-        else:
-            raise SessionError(f"scheme.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
-    try:
-        schemes.make(sch["name"], **clean)
-    except ValueError as exc:
-        raise SessionError(f"scheme: {exc}") from None
+    clean = _scheme_params(sch, "scheme")
     levels = d.get("levels", 6)
     if not isinstance(levels, int) or isinstance(levels, bool) or not 0 <= levels <= 14:
         raise SessionError(f"levels: expected an integer from 0 to 14, got {_short(levels)}")
@@ -126,8 +106,49 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
-    return {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
-            "levels": levels, "view": v}
+    out = {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
+           "levels": levels, "view": v}
+    if d.get("compare") is not None:
+        out["compare"] = _compare(d["compare"])
+    return out
+
+
+def _scheme_params(sch, where: str) -> dict:
+    """The checked parameters of a scheme object ``{"name": ..., "params": {...}}`` (``where``: its key)."""
+    from subdivstudio import schemes
+    from .model import FAMILIES
+    if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
+        raise SessionError(f"{where}.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
+    params = sch.get("params", {})
+    if not isinstance(params, dict):
+        raise SessionError(f"{where}.params: expected an object")
+    clean = {}
+    for key, val in params.items():
+        if key in ("beta", "coeffs"):
+            if not isinstance(val, list):
+                raise SessionError(f"{where}.params.{key}: expected a list of numbers")
+            clean[key] = [_number(x, f"{where}.params.{key}[{i}]") for i, x in enumerate(val)]
+        elif val is None:
+            continue
+        elif isinstance(val, int) and not isinstance(val, bool):
+            clean[key] = val
+        else:
+            raise SessionError(f"{where}.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
+    try:
+        schemes.make(sch["name"], **clean)
+    except ValueError as exc:
+        raise SessionError(f"{where}: {exc}") from None
+    return clean
+
+
+def _compare(comp) -> dict:
+    """The comparison a session keeps: ``{"enabled": bool, "name": ..., "params": {...}}``."""
+    if not isinstance(comp, dict):
+        raise SessionError("compare: expected an object")
+    enabled = comp.get("enabled", False)
+    if not isinstance(enabled, bool):
+        raise SessionError(f"compare.enabled: expected true or false, got {_short(enabled)}")
+    return {"enabled": enabled, "name": comp.get("name"), "params": _scheme_params(comp, "compare")}
 
 
 def parse_session(data: bytes, where) -> dict:

@@ -9,11 +9,12 @@ the second curve is taken out of the viewport, the panel's plot is veiled and it
 "computing…"; a comparison of inputs changed since (``Compare.token``) is dropped, not shown."""
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
 from qtpy.QtCore import QThreadPool
-from qtpy.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel
+from qtpy.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit
 
 from subdivstudio import schemes
 from .. import plots
@@ -22,7 +23,8 @@ from ..model import FAMILIES
 from ..origin import origin_index
 from ..pipeline import Request, decimated, measure
 from .panels import PlotPanel
-from .scheme_panel import label
+from ..numbers import format_numbers
+from .scheme_panel import label, parse_beta, parse_mask
 from .spin import TypedSpinBox
 from .workers import Runner, wait_for_pointer_rest
 
@@ -75,15 +77,16 @@ class ComparePanel(PlotPanel):
         row = QHBoxLayout()
         self.enabled = QCheckBox("compare with")
         self.family = QComboBox()
-        for key in FAMILIES:
-            if set(FAMILIES[key]) <= {"k", "n", "order"}:      # the families these spin boxes describe
-                self.family.addItem(label(key), key)
+        for key in FAMILIES:                                   # every family, the implicit and masks too
+            self.family.addItem(label(key), key)
         self.family.setCurrentIndex(self.family.findData("C"))
         self.k = TypedSpinBox(minimum=0, maximum=16, value=2, prefix="k = ", what="k")
         self.n = TypedSpinBox(minimum=2, maximum=8, value=3, prefix="n = ", what="n")
         self.order = TypedSpinBox(minimum=1, maximum=8, value=3, prefix="order = ", what="order")
-        for w in (self.enabled, self.family, self.k, self.n, self.order):
-            row.addWidget(w)
+        self.coeffs = QLineEdit()                              # β (implicit) or the mask's a_j
+        self.offset = TypedSpinBox(minimum=-4096, maximum=4096, value=-2, prefix="offset ", what="the offset")
+        for w in (self.enabled, self.family, self.k, self.n, self.order, self.coeffs, self.offset):
+            row.addWidget(w, 1 if w is self.coeffs else 0)
         row.addStretch(1)
         self.distance = QLabel()
         self.layout().insertLayout(0, row)
@@ -92,15 +95,54 @@ class ComparePanel(PlotPanel):
         self.family.currentIndexChanged.connect(self._controls)
 
     def _controls(self, *_):
-        keys = FAMILIES[self.family.currentData()]
+        name = self.family.currentData()
+        keys = FAMILIES[name]
         for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order")):
             w.setVisible(key in keys)
+        self.coeffs.setVisible(name in ("implicit", "mask"))
+        self.offset.setVisible(name == "mask")
+        if name in ("implicit", "mask"):
+            default = FAMILIES[name]["beta" if name == "implicit" else "coeffs"]
+            self.coeffs.setPlaceholderText(format_numbers(default))
+            if not self.coeffs.text():
+                self.coeffs.setText(format_numbers(default))
+            self.coeffs.setToolTip("β: symmetric, zero sum (Kobbelt §4)" if name == "implicit" else
+                                   "the mask a_j (numbers or fractions, commas); its even and its odd "
+                                   "coefficients are scaled to sum to 1")
 
     def choice(self):
-        """(name, params) of the second scheme."""
+        """(name, params) of the second scheme; ValueError when a typed β or mask cannot be read."""
         name = self.family.currentData()
-        params = {key: {"k": self.k, "n": self.n, "order": self.order}[key].value() for key in FAMILIES[name]}
+        params = copy.deepcopy(FAMILIES[name])
+        for key, w in (("k", self.k), ("n", self.n), ("order", self.order)):
+            if key in params:
+                params[key] = w.value()
+        if name == "implicit":
+            params["beta"] = parse_beta(self.coeffs.text())
+        elif name == "mask":
+            params = {"coeffs": parse_mask(self.coeffs.text()), "offset": self.offset.value()}
         return name, params
+
+    def settings(self) -> dict:
+        """What a session keeps of the comparison: on or off, the family and its parameters."""
+        try:
+            name, params = self.choice()
+        except ValueError:
+            name, params = self.family.currentData(), copy.deepcopy(FAMILIES[self.family.currentData()])
+        return {"enabled": self.enabled.isChecked(), "name": name, "params": params}
+
+    def apply_settings(self, d: dict) -> None:
+        """The comparison a session kept (as :meth:`settings` made it, validated by app.session_io)."""
+        params = d.get("params", {})
+        self.family.setCurrentIndex(max(0, self.family.findData(d.get("name", "C"))))
+        for key, w in (("k", self.k), ("n", self.n), ("order", self.order)):
+            if key in params:
+                w.setValue(int(params[key]))
+        if "beta" in params or "coeffs" in params:
+            self.coeffs.setText(format_numbers(params.get("beta", params.get("coeffs"))))
+        if "offset" in params:
+            self.offset.setValue(int(params["offset"]))
+        self.enabled.setChecked(bool(d.get("enabled", False)))
 
     def set_computing(self):
         """The inputs changed: no comparison is current until the new one arrives (said, plot veiled)."""
@@ -150,9 +192,10 @@ class Compare:
         self.pool.setMaxThreadCount(1)
         self.runner = Runner(win, pool=self.pool)
         panel.enabled.toggled.connect(lambda _: self._choice_changed())
-        for w in (panel.family, panel.k, panel.n, panel.order):
+        for w in (panel.family, panel.k, panel.n, panel.order, panel.offset):
             (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(
                 lambda *_: self._choice_changed())
+        panel.coeffs.editingFinished.connect(self._choice_changed)
         win.session.changed.connect(self.inputs_changed)
 
     def inputs_changed(self, kind="all"):
@@ -188,7 +231,15 @@ class Compare:
             return                        # the main curve of these inputs first: started when it is shown
         if self.shown == self.token and panel.comparison is not None:
             return                        # a view-only update: the comparison on screen is of these inputs
-        name, params = panel.choice()
+        try:
+            name, params = panel.choice()
+        except ValueError as exc:
+            self.runner.cancel("compare")
+            family = panel.family.currentData()
+            panel.set_comparison(Comparison(family, copy.deepcopy(FAMILIES[family]), None, None, np.nan, np.nan,
+                                            str(exc)))
+            panel.draw(res)
+            return
         req, A, budget, token = Request.of(win.session), res.curve.Q, win.view_budget(), self.token
         if panel.comparison is None:
             panel.set_computing()

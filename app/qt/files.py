@@ -70,6 +70,8 @@ class FilesMixin:
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
         self.set_drawing(False)
+        if state.get("compare") is not None:
+            self.compare.panel.apply_settings(state["compare"])
         for panel in self.panels.values():
             panel.clear()
 
@@ -86,6 +88,7 @@ class FilesMixin:
             return False
         state = self.session.to_dict()
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        state["compare"] = self.compare.panel.settings()             # and this comparison
         try:
             write_session(path, state)
         except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved

@@ -4,6 +4,7 @@ picture, and the comparison never takes the main curve's worker."""
 import threading
 
 import numpy as np
+import pytest
 from qtpy.QtCore import QEvent, Qt
 from qtpy.QtWidgets import QApplication
 
@@ -171,3 +172,49 @@ def test_a_drag_cancels_the_comparison_and_it_runs_on_a_worker_of_its_own(win, q
     qtbot.waitUntil(lambda: panel.comparison is not None, timeout=WAIT)
     assert np.array_equal(panel.comparison.request.points, win.session.points)
     assert "compare" in win.viewport.scene.meshes
+
+
+def test_compare_with_a_custom_mask_and_implicit_and_the_settings_are_saved(win, qtbot, tmp_path):
+    """The comparison offered only the families of k, n and order: now the implicit (β) and the custom
+    mask too, typed as in the scheme panel; the session keeps the comparison and reopens it."""
+    from subdivstudio import schemes
+    from subdivstudio.app.qt.main_window import MainWindow
+    from tests.app.window_helpers import dispose
+    settle(qtbot, win)
+    panel = win.panels["ComparePanel"]
+    win.docks["ComparePanel"].raise_()
+    select(panel.family, "mask")
+    panel.coeffs.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")      # the four-point scheme
+    panel.offset.setValue(-3)
+    panel.coeffs.editingFinished.emit()
+    panel.enabled.setChecked(True)
+    qtbot.waitUntil(lambda: panel.comparison is not None and panel.comparison.drawn is not None, timeout=WAIT)
+    four = schemes.make("C", k=0).subdivide(win.session.points, levels=win.session.levels, closed=True)
+    comp = panel.comparison
+    assert comp.name == "mask" and comp.params == {"coeffs": [-1 / 16, 0, 9 / 16, 1, 9 / 16, 0, -1 / 16],
+                                                   "offset": -3}
+    from scipy.spatial.distance import directed_hausdorff
+    A = win.results.curve.Q
+    assert comp.hausdorff == pytest.approx(max(directed_hausdorff(A, four)[0], directed_hausdorff(four, A)[0]),
+                                           rel=1e-9)
+    panel.coeffs.setText("1, 2, nonsense")                         # refused, said, nothing computed
+    panel.coeffs.editingFinished.emit()
+    qtbot.waitUntil(lambda: panel.comparison is not None and bool(panel.comparison.error), timeout=WAIT)
+    assert "⚠" in panel.distance.text() and "compare" not in win.viewport.scene.meshes
+    select(panel.family, "implicit")
+    panel.coeffs.setText("1, 0, -9, 16, -9, 0, 1")
+    panel.coeffs.editingFinished.emit()
+    qtbot.waitUntil(lambda: panel.comparison is not None and panel.comparison.name == "implicit"
+                    and panel.comparison.drawn is not None, timeout=WAIT)
+    path = tmp_path / "compared.json"
+    assert win.save_to(path)
+    other = MainWindow(ask_on_close=False)
+    try:
+        assert other.load(path)
+        settle(qtbot, other)
+        p2 = other.panels["ComparePanel"]
+        assert p2.enabled.isChecked() and p2.family.currentData() == "implicit"
+        assert p2.choice() == ("implicit", {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]})
+        qtbot.waitUntil(lambda: p2.comparison is not None and p2.comparison.drawn is not None, timeout=WAIT)
+    finally:
+        dispose(qtbot, other)
