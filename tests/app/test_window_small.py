@@ -162,7 +162,7 @@ def test_the_first_size_fits_the_screen(win):
 
 def test_the_bundled_session_is_a_template(win, qtbot, monkeypatch):
     asked = []
-    monkeypatch.setattr(win, "_ask", lambda kind, title, filt: asked.append((kind, title)) or None)
+    monkeypatch.setattr(win, "_ask", lambda kind, title, filt, name="": asked.append((kind, title)) or None)
     before = DEFAULT_SESSION.read_bytes()
     from qtpy.QtCore import QSettings
     stored = QSettings("SubdivisionStudio", "studio").value("recent", []) or []

@@ -99,6 +99,9 @@ def test_compare_two_schemes(win, qtbot):
     B = schemes.make("L", k=3).subdivide(win.session.points, levels=6, closed=True)
     # the compiled kernels and the numpy forms agree to 1e-12 (schemes.kernels), and which of them a
     # thread uses depends on whether the kernels were warm when it ran: equal to rounding, not bit for bit
+    # the comparison starts at the limit point of control point 0 (docs/conventions.md): B rolled to there
+    from subdivstudio.app.origin import origin_index
+    B = np.roll(B, -int(origin_index("L", {"k": 3}, 6, True, len(B))), axis=0)
     np.testing.assert_allclose(win.viewport.scene.meshes["compare"].points[:, :2], B, rtol=0, atol=1e-12)
     want = max(directed_hausdorff(A, B)[0], directed_hausdorff(B, A)[0])
     assert comp.hausdorff == pytest.approx(want, rel=1e-12) and comp.hausdorff > 0

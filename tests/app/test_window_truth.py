@@ -12,9 +12,14 @@ from tests.app.window_helpers import (drawn_labels, mouse, polygon_edges, scalar
 
 
 def expected_labels(win, bar):
-    k = win.results.curve.kappa                  # the full curve, not the drawn copy
+    """The labels of the full curve's κ range (not the drawn copy's), symmetric about 0 when it holds it,
+    with the digits the range needs (app.colouring)."""
+    from subdivstudio.app import colouring
+    k = win.results.curve.kappa
     k = k[np.isfinite(k)]
-    return [bar.GetLabelFormat() % v for v in np.linspace(k.min(), k.max(), bar.GetNumberOfLabels())]
+    lo, hi = max(-k.min(), k.max()) * np.array([-1, 1]) if k.min() < 0 < k.max() else (k.min(), k.max())
+    assert bar.GetLookupTable().GetRange() == pytest.approx((lo, hi), rel=1e-12)
+    return colouring.tick_labels(*bar.GetLookupTable().GetRange(), bar.GetNumberOfLabels())[0]
 
 
 def check_legend(win, qtbot, what):
