@@ -141,6 +141,7 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         self.point_table = PointTable(self.session, self)
         self.docks["PointTable"] = self._dock(self.point_table, PointTable.title, Qt.LeftDockWidgetArea)
         self.point_table.message.connect(self.show_error)
+        self.point_table.selected.connect(lambda i: setattr(self.viewport, "selected", i))
         self.tabifyDockWidget(self.docks["Scheme"], self.docks["PointTable"])
         self.docks["Scheme"].raise_()
         compare = ComparePanel(self)
@@ -160,6 +161,7 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         self.collector.poke()
         if not self.viewport.dragging or self.point_table.isVisible():    # synced on release
             self.point_table.sync()
+            self.point_table.show_selected(self.viewport.selected)
         if not self.viewport.dragging and kind != "view":
             self.compare.update()
         if self.readout.index is not None:

@@ -78,3 +78,42 @@ def test_without_drawing_a_click_on_empty_space_places_nothing_and_the_cursor_is
     _click(win, (30, 30))
     settle(qtbot, win)
     assert len(win.session.points) == n + 1
+
+
+def test_the_point_table_is_a_lazy_model_that_adds_deletes_and_shows_the_selection(win, qtbot):
+    """The table made two items per point on the GUI thread (2M for a million points): now a Qt model
+    asked only for the cells in view.  Insert adds a point (midway to the next), Delete removes the
+    selected rows (one undo step), and the point pressed in the viewport is the table's selected row."""
+    from qtpy.QtCore import QAbstractTableModel
+    from tests.app.window_helpers import press_point, release_at
+    settle(qtbot, win)
+    table = win.point_table
+    win.docks["PointTable"].raise_()
+    assert isinstance(table.model(), QAbstractTableModel)
+    P0 = win.session.points
+    table.setCurrentCell(2, 0)
+    qtbot.keyClick(table, Qt.Key_Insert)
+    settle(qtbot, win)
+    P = win.session.points
+    assert len(P) == 9 and np.allclose(P[3], (P0[2] + P0[3]) / 2) and table.rowCount() == 9
+    assert table.currentRow() == 3
+    table.selectRow(3)
+    table.selectionModel().select(table.model().index(5, 0), table.selectionModel().Select |
+                                  table.selectionModel().Rows)
+    table.delete_rows()
+    settle(qtbot, win)
+    assert table.rowCount() == 7 and np.allclose(win.session.points, np.delete(P, [3, 5], axis=0))
+    win.session.undo()
+    settle(qtbot, win)
+    assert table.rowCount() == 9
+    w, start = press_point(win, 6)                 # pressed in the viewport: selected in the table
+    release_at(w, start)
+    settle(qtbot, win)
+    assert win.viewport.selected == 6 and table.currentRow() == 6
+    table.setCurrentCell(1, 0)                     # chosen in the table: the arrow keys move that point
+    assert win.viewport.selected == 1
+    big = np.c_[np.cos(np.linspace(0, 6.28, 1_000_000)), np.sin(np.linspace(0, 6.28, 1_000_000))]
+    from subdivstudio.app.qt.point_table import PointModel
+    from subdivstudio.app.model import Session
+    model = PointModel(Session(points=big))          # a million rows: nothing made per row
+    assert model.rowCount() == 1_000_000 and model.data(model.index(999_999, 1)) == f"{big[-1, 1]:.10g}"
