@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
+
 from qtpy.QtCore import Signal
 from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
                             QLineEdit, QPushButton, QVBoxLayout, QWidget)
@@ -288,6 +290,18 @@ class SchemePanel(QWidget):
             self._refuse(self.mask, "The mask", exc, kept)
             return
         self._accepted(self.mask)
+        self._say_normalised(coeffs)
+
+    def _say_normalised(self, coeffs):
+        """A mask whose even or odd coefficients do not sum to 1 is scaled by the engine
+        (schemes.from_mask): said, with the mask it became (1, 4, 6, 4, 1 is the cubic B-spline's ×8)."""
+        try:
+            used = self.session.scheme().params["coeffs"]
+        except (ValueError, KeyError):
+            return
+        if not np.allclose(used, coeffs, rtol=1e-12, atol=0):
+            self.note.emit(f"the mask {brief_numbers(coeffs)} was normalised: its even and its odd coefficients "
+                           f"are each scaled to sum to 1, giving {brief_numbers(used)}")
 
     def _view(self, **kw):
         self._call(self.session.set_view, what="the view option", **kw)

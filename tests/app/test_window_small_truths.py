@@ -38,3 +38,27 @@ def test_a_refused_polygon_is_not_said_to_have_the_last_curves_points(win, qtbot
     text = win.status.text()
     assert f"2 control points → no curve of these (the last good one shown, {N} points)" in text
     assert f"→ {N} curve points" not in text
+
+
+def test_a_mask_that_is_normalised_is_said_to_be(win, qtbot):
+    """1, 4, 6, 4, 1 was silently made 1/8, 1/2, 3/4, 1/2, 1/8 (each parity scaled to sum to 1)."""
+    from subdivstudio import schemes
+    from tests.app.window_helpers import select
+    settle(qtbot, win)
+    sp = win.scheme_panel
+    select(sp.family, "mask")
+    settle(qtbot, win)
+    sp.mask.setText("1, 4, 6, 4, 1")
+    sp.offset.setValue(-2)
+    sp.mask.editingFinished.emit()
+    settle(qtbot, win)
+    assert ("the mask 1, 4, 6, 4, 1 was normalised: its even and its odd coefficients are each scaled to sum "
+            "to 1, giving 1/8, 1/2, 3/4, 1/2, 1/8") in win.status.text()
+    cubic = schemes.make("L", k=2).subdivide(win.session.points, levels=win.session.levels, closed=True)
+    assert len(win.results.curve.Q) == len(cubic)
+    win.say("")                                       # the word said goes
+    sp.mask.setText("1/8, 1/2, 3/4, 1/2, 1/8")        # already normalised: nothing said
+    sp.mask.editingFinished.emit()
+    settle(qtbot, win)
+    assert win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
+    assert "normalised" not in win.status.text()
