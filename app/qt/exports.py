@@ -9,6 +9,7 @@ from pathlib import Path
 from qtpy.QtWidgets import QFileDialog
 
 from ..fileio import save_figure
+from ..panel_data import write_panel_csv
 from ..render import check_size
 from ..scene_figure import scene_figure
 from .export_dialog import ViewportExportDialog
@@ -63,6 +64,21 @@ class ExportsMixin:
         if not self._export("the viewport", lambda: written.append(self.save_viewport(p, size_in, dpi))):
             return False
         self.say(f"exported the viewport to {written[0]}")
+        return True
+
+    def export_panel_csv(self, name, path=None) -> bool:
+        """File → Export panel data: exactly what panel ``name`` plots, as CSV (app.panel_data)."""
+        panel = self.panels[name]
+        p = path or self._ask("save", f"Export the data of {panel.title}", "CSV (*.csv)",
+                              self.suggested(slug(panel.title), ".csv"))
+        if not p:
+            return False
+        out = Path(p).with_suffix(".csv")
+        comp = self.panels["ComparePanel"].comparison if name == "ComparePanel" else None
+        if not self._export(f"the data of {panel.title}",
+                            lambda: write_panel_csv(out, name, self.results, comp)):
+            return False
+        self.say(f"exported the data of {panel.title} to {out}")
         return True
 
     def export_all(self, folder=None) -> list:

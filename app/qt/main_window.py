@@ -224,6 +224,9 @@ class MainWindow(ExportsMixin, FilesMixin, UpdatesMixin, HelpMixin, QMainWindow)
         pm = m.addMenu("Export panel")
         for name, panel in self.panels.items():
             self._action(pm, f"{panel.title} (PNG, SVG, PDF)…", lambda _=False, p=panel: self.export_panel(p))
+        dm = m.addMenu("Export panel data (CSV)")
+        for name, panel in self.panels.items():
+            self._action(dm, f"{panel.title}…", lambda _=False, n=name: self.export_panel_csv(n))
         m.addSeparator()
         self._action(m, "&Quit", self.close, QKeySequence.Quit)
         e = self.menuBar().addMenu("&Edit")

@@ -74,3 +74,22 @@ def test_save_dialogs_suggest_a_name(win, qtbot, monkeypatch, tmp_path):
     win.session.path = tmp_path / "arrow.json"
     win.export_csv()
     assert asked[-1] == str(tmp_path / "arrow-points.csv")
+
+
+def test_each_panel_exports_exactly_what_it_plots_as_csv(win, qtbot, tmp_path):
+    """κ(s), κ′(s) of the whole curve, the edge lengths by index and c/√a by stage, at full precision."""
+    settle(qtbot, win)
+    assert win.export_panel_csv("CurvaturePanel", tmp_path / "k.csv")
+    data = np.loadtxt(tmp_path / "k.csv", delimiter=",", skiprows=1)
+    c = win.results.curve
+    np.testing.assert_array_equal(data, np.c_[c.arc, c.kappa, c.kappa_prime])
+    assert (tmp_path / "k.csv").read_text().splitlines()[0] == "s,kappa,kappa_prime"
+    assert f"exported the data of {win.panels['CurvaturePanel'].title} to {tmp_path / 'k.csv'}" in win.status.text()
+    assert win.export_panel_csv("EdgePanel", tmp_path / "e.csv")
+    e = np.loadtxt(tmp_path / "e.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(e, np.c_[np.arange(len(c.edges)), c.edges])
+    assert win.export_panel_csv("RatioPanel", tmp_path / "r.csv")
+    r = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(r[:, 1], win.results.ratios)
+    assert not win.export_panel_csv("ComparePanel", tmp_path / "none.csv")     # compare off: said
+    assert "no comparison is shown" in win.viewport.banner.text()
