@@ -3,7 +3,8 @@ installed without ``-e`` into throw-away virtual environments (tests/app/wheelen
 build/wheeltest/), every command run from a folder outside the repository that holds the user's own
 ``analysis.py``, ``app.py``, ``schemes.py`` and ``resources.py`` (which fail loudly when imported), beside a
 distribution on the same environment that ships top-level ``analysis``, ``app``, ``schemes`` and
-``resources`` packages.  One environment has the ``app`` extra, one only numpy and scipy."""
+``resources`` packages.  One environment has the ``app`` extra, one only the ``figures`` extra, one only
+the required dependencies."""
 import json
 import os
 import re
@@ -18,10 +19,10 @@ import pytest
 import subdivstudio
 from subdivstudio import schemes
 from tests.app.images import assert_matches, colormap_pixels
+from tests.layout import module_files
 from tests.app.wheelenv import GENERIC, ROOT, Env, build_dists, generic_names_wheel
 
 pytestmark = pytest.mark.install
-APP_EXTRA = "pip install 'subdivision-studio[app]'"
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +39,12 @@ def app_env(dists, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def core_env(dists):
-    return Env("venv-core", dists[0], ["numpy", "scipy"], with_deps=False)
+    return Env("venv-core", dists[0], [], with_deps=True, extras="")
+
+
+@pytest.fixture(scope="module")
+def figures_env(dists):
+    return Env("venv-figures", dists[0], [], with_deps=True, extras="figures")
 
 
 @pytest.fixture
@@ -78,11 +84,11 @@ def source_files() -> list[str]:
     """The repository's files (git's list; in a tree without git, a walk that leaves out what builds make)."""
     r = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True)
     if r.returncode == 0:
-        return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines() if not ln.startswith("120000")]  # no symlinks
-    made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis", "subdivstudio"}
+        return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines()]
+    made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis"}
     return [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*")
             if p.is_file() and not made & set(p.relative_to(ROOT).parts[:-1]) and ".egg-info" not in str(p)
-            and p.suffix != ".pyc"] + ["subdivstudio/__init__.py", "subdivstudio/__main__.py"]
+            and p.suffix != ".pyc"]
 
 
 # --- the archives --------------------------------------------------------------------------------------------
@@ -95,7 +101,18 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     resources = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "resources").rglob("*.json"))
     assert resources and all(f"subdivstudio/{r}" in names for r in resources)
     assert any(n.endswith("dist-info/licenses/LICENSE") for n in names)
-    assert "License: MIT" in meta and meta.count("\nClassifier: ") >= 8
+    assert "\nLicense-Expression: MIT\n" in meta and "\nLicense: " not in meta          # PEP 639
+    assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
+    requires = [ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Requires-Dist: ")]
+    runtime = {re.split(r"[<>=;]", r)[0] for r in requires if "extra ==" not in r}
+    assert runtime == {"numpy", "scipy", "platformdirs", "filelock"}, runtime
+    extras = {ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Provides-Extra: ")}
+    assert {"figures", "vtk", "gui", "qt6", "fast", "exact", "app", "test", "dev"} <= extras
+    for tool in ("build", "import-linter"):                          # development only
+        assert [r for r in requires if r.startswith(tool)] == [f'{tool}>=1.0; extra == "dev"' if tool == "build"
+                                                               else f'{tool}>=2.0; extra == "dev"']
+    qt6 = [r for r in requires if 'extra == "qt6"' in r]
+    assert any(r.startswith("PyQt6") for r in qt6) and not any("PyQt5" in r or "[gui" in r for r in qt6)
     body = meta.split("\n\n", 1)[1]
     assert "# Subdivision Studio" in body
     # the index shows no files of the distribution: no relative link or image may remain
@@ -113,6 +130,25 @@ def test_sdist_holds_the_whole_tree(dists):
         assert f in names
     for target in re.findall(r"\]\(([^)#:]+)\)", (ROOT / "README.md").read_text(encoding="utf-8")):
         assert target in names, f"README links {target}, which the sdist lacks"
+
+
+def test_the_wheel_built_from_the_sdist_holds_every_module_once(dists, core_env, user_dir):
+    """``python -m build`` builds the sdist and the wheel from the unpacked sdist (no symlinks to lose):
+    every module of the repository's folders is in the wheel, under ``subdivstudio/``, once, and the
+    installed engine imports and runs from a folder outside the repository."""
+    wheel, _ = dists
+    with zipfile.ZipFile(wheel) as z:
+        names = [n for n in z.namelist() if n.endswith(".py")]
+    assert len(names) == len(set(names))
+    want = {f"subdivstudio/{f.relative_to(ROOT).as_posix()}" if not f.is_relative_to(ROOT / "subdivstudio")
+            else f.relative_to(ROOT).as_posix() for f in module_files().values()}
+    assert want | {"subdivstudio/__main__.py"} == set(names)
+    code = ("import numpy as np, subdivstudio.schemes as s, subdivstudio.analysis.curves as c; "
+            "Q = s.make('L', k=1).subdivide(np.array([[0, 0], [2, 0], [2, 2], [0, 2.]]), levels=1, closed=True); "
+            "print(s.__file__); print(c.edge_lengths(Q, closed=True).tolist())")
+    where, lengths = core_env.python_c(code, cwd=user_dir).stdout.splitlines()
+    assert where == str(core_env.site_packages() / "subdivstudio" / "schemes" / "__init__.py")
+    assert json.loads(lengths) == [1.0, 0.5 * 2 ** 0.5] * 4          # Chaikin's square: 1/4 and 3/4 of each edge
 
 
 # --- the installed commands, with the app extra ---------------------------------------------------------------
@@ -166,7 +202,7 @@ def test_refine_files_stdin_stdout_and_the_umask(app_env, user_dir):
 
 def test_analyze_holder_strict_json(app_env, user_dir):
     row, = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 1, "--json", cwd=user_dir).stdout)
-    assert round(row["lower"], 4) == round(row["upper"], 4) == 2.6251 and row["exact"] is True
+    assert round(row["lower"], 4) == round(row["upper"], 4) == 2.6251 and row["certified"] is True
     # python -m puts the folder (with the user's analysis.py) first on sys.path: ours must not care
     r = subprocess.run([str(app_env.python), "-m", "subdivstudio", "analyze", "support", "--scheme", "variational",
                         "--order", "3", "--json"], cwd=user_dir, env=app_env.environ(), capture_output=True, text=True,
@@ -218,13 +254,28 @@ def test_without_the_app_extra(core_env, user_dir):
     core_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 5, "in.csv", "-o", "o.json", cwd=user_dir)
     Q = np.array(strict((user_dir / "o.json").read_text())["points"])
     assert Q.shape == (256, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12
-    for args, missing in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk"),
-                          (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib"),
-                          (["render", "o.json", "-o", "r.png"], "psygnal"),
-                          (["studio", "--screenshot", "s.png"], "")):
+    for args, missing, extra in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk", "vtk"),
+                                 (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib", "figures"),
+                                 (["render", "o.json", "-o", "r.png"], "", "vtk"),
+                                 (["studio", "--screenshot", "s.png"], "", "gui")):
         one_error_line(core_env.subdiv(*args, cwd=user_dir, check=False, DISPLAY=os.environ.get("DISPLAY", ":0")),
-                       APP_EXTRA, missing)
+                       f"needs the '{extra}' extra", f"pip install 'subdivision-studio[{extra}]'", missing)
     assert not (user_dir / "o.vtp").exists()
+
+
+# --- only the figures extra ------------------------------------------------------------------------------------
+def test_figures_with_only_the_figures_extra(figures_env, user_dir):
+    for mod in ("pyvista", "vtk", "qtpy", "PyQt5", "psygnal", "numba"):
+        r = figures_env.python_c(f"import {mod}", cwd=user_dir, check=False)
+        assert "ModuleNotFoundError" in r.stderr, mod
+    r = figures_env.subdiv("figures", "--out", "figs", "--only", "glr-fig2", cwd=user_dir)
+    assert "wrote 2 files" in r.stdout
+    assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")      # the figure the source tree makes
+    (user_dir / "s.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
+                                                 "points": unit_circle().tolist(), "levels": 3,
+                                                 "scheme": {"name": "C", "params": {"k": 1}}}))
+    one_error_line(figures_env.subdiv("render", "s.json", "-o", "r.png", cwd=user_dir, check=False),
+                   "`subdiv render` needs the 'vtk' extra", "pip install 'subdivision-studio[vtk]'")
 
 
 # --- last: uninstalling the generic-names distribution leaves ours intact ----------------------------------
