@@ -39,7 +39,8 @@ figures: $(STAMP)
 bench: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
 
-# 20 studio starts beside two CPU-bound processes, the first on an empty kernel cache (bench/starts.py)
+# studio starts quiet and beside two CPU-bound processes, cold and warm, then 20 beside them, the first
+# on an empty kernel cache; each goal of docs/performance.md and whether it is met (bench/starts.py)
 bench-starts: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
 

@@ -57,4 +57,6 @@ if __name__ == "__main__":
     engine()
     regularity()
     __import__("bench.studio").studio.main()      # stalls and drag frames (bench/studio.py)
+    print()
+    __import__("bench.commands").commands.main()  # the command line's goals (bench/commands.py)
     sys.exit(0)

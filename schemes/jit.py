@@ -7,7 +7,7 @@
   so that two threads can run them at once.
 - Each hot path is one :class:`Kernel` with one explicit signature, compiled on first use under a lock
   (one thread compiles, the others wait), or all at once by ``kernels.warm_up``; after :func:`freeze`
-  nothing is compiled any more (the studio warms up and freezes before its first OpenGL context).  A
+  nothing is compiled any more (the studio freezes, then only loads: :func:`load`).  A
   thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
   form until the kernel exists.
 - The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or

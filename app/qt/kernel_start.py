@@ -17,6 +17,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 from qtpy.QtCore import QObject, Qt, QTimer
 from qtpy.QtWidgets import QApplication, QLabel
@@ -78,6 +79,7 @@ class KernelSwitch(QObject):
         self.label.setStyleSheet("padding-left: 8px")
         self._buffer = b""
         self._step = 0
+        self.stalls_ms = []              # how long each step of the switch held the GUI thread
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
 
@@ -166,16 +168,19 @@ class KernelSwitch(QObject):
 
     def _switch_step(self):
         """Two idle moments: numba's import, then the load (each a short stall of the GUI thread, apart)."""
+        t0 = time.perf_counter()
         try:
             from subdivstudio.schemes import kernels
             if self._step == 0:
                 kernels.freeze()               # from here on, nothing compiles in this process
                 self._step = 1
+                self.stalls_ms.append((time.perf_counter() - t0) * 1000)
                 return
             loaded = kernels.load_cached()
         except Exception as exc:               # noqa: BLE001 - the numpy forms stay
             self._numpy(f"the kernels did not load ({type(exc).__name__}: {exc})")
             return
+        self.stalls_ms.append((time.perf_counter() - t0) * 1000)
         self._timer.stop()
         if loaded:
             glr.use_kernels(True)

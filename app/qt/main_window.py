@@ -36,7 +36,9 @@ CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is no
 
 class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
-                 remember_layout: bool | None = None):
+                 remember_layout: bool | None = None, first_update: bool = True):
+        """``first_update=False``: no update of ``session`` here, for a caller that loads one at once
+        (``run``: the load's update is the first; another before it was computed, drawn and dropped)."""
         super().__init__()
         self.setWindowTitle("Subdivision Studio")
         self.resize(*initial_size(QApplication.primaryScreen()))
@@ -112,11 +114,12 @@ class MainWindow(FilesMixin, UpdatesMixin, HelpMixin, QMainWindow):
             self.restore_layout()
         # the jobs of this first update (the scheme's analyses, its regularity) are held until the event
         # loop runs: begun at once, they ran through show_at_start's load and show, outside its hold
-        hold_jobs()
-        try:
-            self.update_all("all", reset_camera=True)
-        finally:
-            QTimer.singleShot(0, release_jobs)
+        if first_update:
+            hold_jobs()
+            try:
+                self.update_all("all", reset_camera=True)
+            finally:
+                QTimer.singleShot(0, release_jobs)
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):
@@ -386,7 +389,7 @@ def run(session_path=None, screenshot=None) -> int:
     from .start_times import StartTimes
     app = QApplication.instance() or QApplication(sys.argv[:1])
     kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
-    win = MainWindow(ask_on_close=screenshot is None)
+    win = MainWindow(ask_on_close=screenshot is None, first_update=False)      # show_at_start loads
     install_excepthook(win)
     kernels.attach(win)
     times = StartTimes.from_env(win)

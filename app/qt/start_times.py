@@ -1,6 +1,7 @@
 """When a studio start reaches its milestones, for the start benchmarks (bench/starts.py,
 docs/performance.md): with ``SUBDIV_START_TIMES=FILE`` in the environment, ``run`` writes FILE as JSON
-``{"first_frame": T, "panels": T, "kernels": [T, STATE]}`` with T wall-clock times (``time.time()``).
+``{"first_frame": T, "panels": T, "kernels": [T, STATE], "loaded": [...]}`` with T wall-clock times
+(``time.time()``) and ``loaded`` the modules of WATCH imported at the first frame.
 
 - ``first_frame``: the end of the viewport's first render after the window was shown, in the event loop
   (from then on the window answers input);
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 
 from qtpy.QtCore import QObject, QTimer
@@ -20,6 +22,10 @@ from ..fileio import atomic_write
 from . import workers
 
 POLL_MS = 20
+#: what the first frame does not need (docs/performance.md): the kernels, the regularity's LP and
+#: transforms, scipy.signal
+WATCH = ("numba", "llvmlite", "scipy.optimize", "scipy.fft", "scipy.signal", "scipy.linalg", "matplotlib.figure",
+         "matplotlib.backends.backend_agg", "pyvista", "vtkmodules", "matplotlib")
 
 
 class StartTimes(QObject):
@@ -39,6 +45,7 @@ class StartTimes(QObject):
 
     def _rendered(self, *_):
         if self.win.isVisible() and "first_frame" not in self.times:
+            self.times["loaded"] = [m for m in WATCH if m in sys.modules]
             self._mark("first_frame", time.time())
 
     def _poll(self):
@@ -50,6 +57,7 @@ class StartTimes(QObject):
                 self._mark("panels", time.time())
         switch = next((c for c in win.children() if type(c).__name__ == "KernelSwitch"), None)
         if switch is not None and switch.state in ("fast", "numpy") and "kernels" not in self.times:
+            self.times["switch_ms"] = switch.stalls_ms
             self._mark("kernels", [time.time(), switch.state])
         if {"panels", "kernels"} <= set(self.times):
             self._timer.stop()
