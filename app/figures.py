@@ -26,8 +26,8 @@ from .session_io import examples
 FIG_POLYGONS = ("circle8", "blob", "arrow")
 
 #: Figures are made at the size they are printed, the text width of a two-column journal page, so that no
-#: text is scaled below its size when the figure is put on the page (they were 12-16 in wide: a legend of
-#: 8 pt came out at 3.5 pt), with no text under MIN_PT; PNGs at DPI.
+#: text is scaled below its size when the figure is put on the page, with no text under MIN_PT; PNGs at
+#: DPI.
 TEXT_WIDTH = 7.0
 WIDTH = TEXT_WIDTH
 MIN_PT = 6.0
@@ -354,6 +354,7 @@ FIGURES = {
     "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
     "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
     "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1, "kobbelt-conjecture": kobbelt_conjecture,
+    "space-curve": lambda out: __import__("subdivstudio.app.figure_space", fromlist=["space_curve"]).space_curve(out),
 }
 
 

@@ -1,4 +1,4 @@
-"""Studio starts (issues 15 and 26): ``python -m bench.starts [N] [HOGS]`` (default 20 starts, 2 CPU-bound
+"""Studio starts: ``python -m bench.starts [N] [HOGS]`` (default 20 starts, 2 CPU-bound
 processes), under a display (xvfb-run; ``make bench-starts``).
 
 Each start is ``subdiv studio --screenshot`` on the default session, timed from launch by the studio's own
