@@ -32,9 +32,13 @@ GOALS = [("first frame, quiet, warm cache", "quiet warm", "first_frame", 1.5),
          ("every panel drawn beside them (warm)", "busy warm", "panels", 8.0)]
 
 
+_COUNT = [0]
+
+
 def one(i: int, cache: Path, out: Path) -> dict:
     """One start: {ok, what, wall, first_frame, panels, kernels} in seconds from launch."""
-    shot, times = out / f"start-{i}.png", out / f"times-{i}.json"
+    _COUNT[0] += 1
+    shot, times = out / f"start-{_COUNT[0]}.png", out / f"times-{_COUNT[0]}.json"
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "SUBDIV_NO_NUMBA"))}
     env.update(SUBDIV_KERNEL_CACHE=str(cache), PYTHONFAULTHANDLER="1", SUBDIV_START_TIMES=str(times))
     t0 = time.time()
@@ -55,6 +59,7 @@ def one(i: int, cache: Path, out: Path) -> dict:
     for key in ("first_frame", "panels"):
         res[key] = got[key] - t0 if key in got else None
     res["kernels"] = got["kernels"][1] if "kernels" in got else "-"
+    res["cpu"] = got.get("first_frame_cpu")
     return res
 
 
@@ -110,7 +115,8 @@ def block(name: str, label: str, tmp: Path, counts: dict) -> dict:
                 cache = warm_cache
             r = one(len(out[f"{name} {kind}"]) + 100 * (kind == "warm"), cache, tmp)
             out[f"{name} {kind}"].append(r)
-            print(f"  {kind}: first frame {_fmt(r['first_frame'])} s, panels {_fmt(r['panels'])} s, exit after "
+            print(f"  {kind}: first frame {_fmt(r['first_frame'])} s ({_fmt(r['cpu'])} s CPU), panels "
+                  f"{_fmt(r['panels'])} s, exit after "
                   f"{r['wall']:5.2f} s, kernels {r['kernels']:<6} {r['what']}"
                   + (f"  {r['tail'][0]}" if r["tail"] else ""), flush=True)
             if kind == "cold":
@@ -125,7 +131,8 @@ def median(rs, key):
 
 
 def main(n: int = 20, n_hogs: int = 2) -> int:
-    print(f"studio starts on {os.cpu_count()} cores, default session; seconds from launch")
+    print(f"studio starts on {os.cpu_count()} cores, default session; seconds from launch (load "
+          f"{os.getloadavg()[0]:.2f}: a 'quiet' block above a load of about 1 is not quiet)")
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         results = block("quiet", "quiet", tmp, QUIET)
@@ -149,7 +156,9 @@ def main(n: int = 20, n_hogs: int = 2) -> int:
         m = median(results.get(key, []), measure)
         met = m is not None and m <= limit
         met_all &= met
-        print(f"  {what} <= {limit:g} s: {_fmt(m)} s -> {'met' if met else 'NOT met'}")
+        cpu = median(results.get(key, []), "cpu") if measure == "first_frame" else None
+        print(f"  {what} <= {limit:g} s: {_fmt(m)} s -> {'met' if met else 'NOT met'}"
+              + (f" (CPU to the first frame {cpu:.2f} s)" if cpu is not None else ""))
     print(f"  {n} of {n} starts beside {n_hogs} CPU-bound processes within {LIMIT_S:.0f} s, cold first: {good}/{n} "
           f"-> {'met' if good == n else 'NOT met'}")
     return 0 if all(r["ok"] for r in tally) else 1

@@ -3,7 +3,7 @@
 The window opens at once on the engine's numpy forms (``schemes.glr.use_kernels(False)``: no request
 imports numba or compiles in this process).  Once the window is on screen a child process
 (``python -m subdivstudio.schemes.prepare``, no GUI toolkit loaded) loads the kernels, or compiles them
-into the per-user cache on a cold one (5-40 s, the first start of a version); its first line says which,
+into the per-user cache on a cold one (the first start of a version); its first line says which,
 and the studio says it on stderr and in the status bar.  When the child has exited, the studio switches:
 on its GUI thread, at a moment when nothing renders and no job runs (no panel render, no analysis, no
 drag, no mouse button down), it imports the kernels' module, freezes compiling (``kernels.freeze``) and

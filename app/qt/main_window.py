@@ -408,7 +408,7 @@ def run(session_path=None, screenshot=None) -> int:
     win = MainWindow(ask_on_close=screenshot is None, first_update=False)      # show_at_start loads
     install_excepthook(win)
     kernels.attach(win)
-    times = StartTimes.from_env(win)
+    win.start_times = StartTimes.from_env(win)      # None unless SUBDIV_START_TIMES is set
     problem = show_at_start(win, session_path)
     kernels.start()
     if problem:

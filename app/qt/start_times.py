@@ -1,7 +1,9 @@
 """When a studio start reaches its milestones, for the start benchmarks (bench/starts.py,
 docs/performance.md): with ``SUBDIV_START_TIMES=FILE`` in the environment, ``run`` writes FILE as JSON
 ``{"first_frame": T, "panels": T, "kernels": [T, STATE], "loaded": [...]}`` with T wall-clock times
-(``time.time()``) and ``loaded`` the modules of WATCH imported at the first frame.
+(``time.time()``), ``loaded`` the modules of WATCH imported at the first frame and ``first_frame_cpu`` the
+CPU seconds (user + system, all threads) the process had used by then: on a loaded machine the wall times
+stretch with the load, the CPU much less.
 
 - ``first_frame``: the end of the viewport's first render after the window was shown, in the event loop
   (from then on the window answers input);
@@ -46,6 +48,8 @@ class StartTimes(QObject):
     def _rendered(self, *_):
         if self.win.isVisible() and "first_frame" not in self.times:
             self.times["loaded"] = [m for m in WATCH if m in sys.modules]
+            cpu = os.times()
+            self.times["first_frame_cpu"] = cpu.user + cpu.system
             self._mark("first_frame", time.time())
 
     def _poll(self):
