@@ -41,7 +41,9 @@ CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is no
 
 class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
-                 remember_layout: bool | None = None):
+                 remember_layout: bool | None = None, first_update: bool = True):
+        """``first_update=False``: no update of ``session`` here, for a caller that loads one at once
+        (``run``: the load's update is the first; another before it was computed, drawn and dropped)."""
         super().__init__()
         self.setWindowTitle("Subdivision Studio")
         self.resize(*initial_size(QApplication.primaryScreen()))
@@ -123,11 +125,12 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
             self.restore_layout()
         # the jobs of this first update (the scheme's analyses, its regularity) are held until the event
         # loop runs: begun at once, they ran through show_at_start's load and show, outside its hold
-        hold_jobs()
-        try:
-            self.update_all("all", reset_camera=True)
-        finally:
-            QTimer.singleShot(0, release_jobs)
+        if first_update:
+            hold_jobs()
+            try:
+                self.update_all("all", reset_camera=True)
+            finally:
+                QTimer.singleShot(0, release_jobs)
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):
@@ -454,10 +457,10 @@ def run(session_path=None, screenshot=None) -> int:
     install()             # the studio's process-wide settings (app/qt/process): here, never on import
     app = QApplication.instance() or QApplication(sys.argv[:1])
     kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
-    win = MainWindow(ask_on_close=screenshot is None)
+    win = MainWindow(ask_on_close=screenshot is None, first_update=False)      # show_at_start loads
     install_excepthook(win)
     kernels.attach(win)
-    times = StartTimes.from_env(win)
+    win.start_times = StartTimes.from_env(win)      # None unless SUBDIV_START_TIMES is set
     problem = show_at_start(win, session_path)
     kernels.start()
     if problem:
