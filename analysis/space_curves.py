@@ -97,7 +97,12 @@ def _vertex_ok(ok, n, closed):
 
 
 def torsion(Q, closed: bool = True) -> np.ndarray:
-    """Discrete torsion at every vertex (docs/space-curves.md): the mean of the torsions of its two edges
+    """Discrete torsion at every vertex: :func:`torsion_with_mask` without the mask."""
+    return torsion_with_mask(Q, closed)[0]
+
+
+def torsion_with_mask(Q, closed: bool = True):
+    """(tau, ill): the discrete torsion at every vertex (docs/space-curves.md): the mean of the torsions of its two edges
     (module docstring; open polygons: the first and last two vertices take the first and last value).
 
     Zero on planar data, 2-D input included, to rounding: the triple products vanish.  Finite everywhere,
@@ -109,7 +114,7 @@ def torsion(Q, closed: bool = True) -> np.ndarray:
     P = _as_space_points(Q)
     n = len(P)
     if n < (3 if closed else 4):
-        return np.zeros(n)
+        return np.zeros(n), np.ones(n, bool)
     tau_e, ok_e = edge_torsion(P, closed)
     if closed:
         tau = 0.5 * (tau_e + np.roll(tau_e, 1))
@@ -119,9 +124,9 @@ def torsion(Q, closed: bool = True) -> np.ndarray:
         tau[:2], tau[-2:] = tau_e[0], tau_e[-1]
     good = _vertex_ok(ok_e, n, closed)
     if good.all():
-        return tau
+        return tau, ~good
     if not good.any():
-        return np.zeros(n)
+        return np.zeros(n), ~good
     E = _edges(P, closed)
     Ls = np.linalg.norm(E, axis=1)
     s = np.concatenate([[0.0], np.cumsum(Ls[:n - 1])])
@@ -130,7 +135,7 @@ def torsion(Q, closed: bool = True) -> np.ndarray:
         tau[~good] = np.interp(s[~good], s[good], tau[good], period=period)
     else:
         tau[~good] = np.interp(s[~good], s[good], tau[good])
-    return tau
+    return tau, ~good
 
 
 def principal_normals(Q, closed: bool = True) -> np.ndarray:

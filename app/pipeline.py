@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from subdivstudio import schemes
-from subdivstudio.analysis import basis, curves, shrinkage
+from subdivstudio.analysis import basis, curves, shrinkage, space_curves
 from .decimate import minmax_indices
 from .messages import explain
 from .plots import edge_statistics
@@ -131,7 +131,7 @@ def measure(Q, closed) -> CurveResult:
         kp = np.full(len(Q), np.nan)
     c = CurveResult(Q, closed, k, kp, curves.arc_length(Q, closed), curves.edge_lengths(Q, closed))
     if Q.shape[1] == 3:
-        c.tau, c.tau_bad = curves.torsion(Q, closed), curves.torsion_ill_conditioned(Q, closed)
+        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed)
     return c
 
 

@@ -35,7 +35,8 @@ def render_session3d(session, path=None, size=(1200, 900)) -> np.ndarray:
         if camera is not None:
             scene.apply_camera3d(camera)
         else:
-            p.view_isometric()
+            P = session.points                       # as the viewport: along z when z is constant
+            p.view_xy() if np.ptp(P[:, 2]) == 0 else p.view_isometric()
             scene.fit(session.points, results.drawn.Q)
         img = p.screenshot(None, return_img=True)
     finally:

@@ -24,7 +24,7 @@ CMAP = "plasma"
 TORSION_CMAP = "coolwarm"         # diverging: torsion has a sign (right- or left-handed)
 STALE_COLOR = "#9a9a9a"
 TUBE_FRACTION = 0.006             # tube radius / bounding-box diagonal
-TUBE_SIDES = 10
+TUBE_SIDES = 8
 TUBE_POINTS = 6000
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}      # kappa: unsigned in 3-D
 
@@ -68,6 +68,7 @@ class Scene3D:
         self.colour_by = None
         self.clim = None
         self.clipped = False
+        self._luts = {}
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -84,6 +85,10 @@ class Scene3D:
         self._radius = None
         self._key = None
         plotter.set_background("white")
+        # one headlight instead of PyVista's five-light kit: on a software rasterizer each light is paid per
+        # pixel of the tube (a drag frame of the default session drew in about 2/3 of the time)
+        plotter.renderer.RemoveAllLights()
+        plotter.add_light(pv.Light(light_type="headlight"))
 
     # the curve -----------------------------------------------------------------------------------------
     def _scalars(self, view, c):
@@ -118,24 +123,37 @@ class Scene3D:
             self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
         else:
             self._tube_mapper.ScalarVisibilityOn()
-        if (by, clim, clipped) != (self.colour_by, self.clim, self.clipped):
-            lut = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
-            if clipped:                                   # beyond the range: its own colours, in the bar
+        if (by, clipped) != (self.colour_by, self.clipped):
+            lut = self._luts.get(by)
+            if lut is None:
+                lut = self._luts[by] = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
                 lut.above_range_color, lut.below_range_color = "#67000d", "#08306b"
+            lut.SetUseAboveRangeColor(clipped)
+            lut.SetUseBelowRangeColor(clipped)
             self._tube_mapper.SetLookupTable(lut)
-            self._tube_mapper.SetScalarRange(*clim)
-            self.colour_by, self.clim, self.clipped = by, clim, clipped
+            self.colour_by, self.clipped = by, clipped
             self._bar(view, lut, by, clipped)
+        if clim != self.clim:                  # a drag: the range moves, the colour map and bar stay
+            self._tube_mapper.GetLookupTable().SetRange(*clim)
+            self._tube_mapper.SetScalarRange(*clim)
+            self.clim = clim
         if not self._tube_in:
             self.p.renderer.AddActor(self._tube_actor)
             self._tube_in = True
         self._tube_actor.SetVisibility(True)
 
     def _bar(self, view, lut, by, clipped=False):
-        if self.scalar_bar is not None:
-            self.p.remove_scalar_bar(self._bar_key)         # PyVista's key: the title it was made with
-            self.scalar_bar = None
+        """The scalar bar of the tube's colours (made once; its title, colour map and swatches follow)."""
         if not view.get("show_scalar_bar", True):
+            if self.scalar_bar is not None:
+                self.p.remove_scalar_bar(self._bar_key)     # PyVista's key: the title it was made with
+                self.scalar_bar = None
+            return
+        if self.scalar_bar is not None:
+            self.scalar_bar.SetLookupTable(lut)
+            self.scalar_bar.SetTitle(BAR_TITLES[by] + (" (clipped)" if clipped else ""))
+            self.scalar_bar.SetDrawAboveRangeSwatch(clipped)
+            self.scalar_bar.SetDrawBelowRangeSwatch(clipped)
             return
         self._bar_key = BAR_TITLES[by]
         self.scalar_bar = self.p.add_scalar_bar(

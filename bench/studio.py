@@ -154,6 +154,28 @@ def scenario(win, hb, label, setup, drag_moves=40):
     return stall, stall_drag, frames
 
 
+def space_ring(n, seed=0):
+    """A closed space curve of n points: ``ring`` lifted by a wave in z (non-planar: torsion everywhere)."""
+    P = ring(n, seed)
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.c_[P, 0.3 * np.sin(3 * t)]
+
+
+def space_scenarios(win, hb):
+    """3-D sessions (app/qt/viewport3d.py): the default session made 3-D, its tube drawn, dragged; then a
+    space curve of 1M points (64 points, 14 levels of the L-scheme) whose tube is drawn from a decimated
+    copy (app/scene3d.py)."""
+    from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
+    d = read_session(DEFAULT_SESSION)
+    scenario(win, hb, "3-D default session (tube)", lambda w: (
+        w.session.set_scheme(d["scheme"]["name"], d["scheme"]["params"]), w.session.set_levels(d["levels"]),
+        w.session.set_polygon(d["points"], d["closed"]), w.session.set_view(overlay_k=False),
+        w.toggle_dimension()))
+    scenario(win, hb, "3-D space curve, 64 points, 14 levels",
+             lambda w: (w.session.set_scheme("L", {"k": 2}), w.session.set_points(space_ring(64)),
+                        w.session.set_levels(14)), drag_moves=25)
+
+
 def empty_frame(win) -> float:
     """Median ms of a render of the viewport with every actor hidden: this display's floor for a frame
     (on llvmpipe mostly VTK's copy of its framebuffer into the window's, a format conversion), which no
@@ -257,6 +279,7 @@ def main():
              lambda w: w.session.set_points(ring(64)), drag_moves=25)
     scenario(win, hb, "64 points, 14 levels, overlay k",
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
+    space_scenarios(win, hb)
     size = win.size()
     win.runner.wait(30000)
     during = collections.report()

@@ -116,7 +116,13 @@ class Viewport3D(QWidget):
         self.render()
 
     def reset_view(self):
-        self.plotter.view_isometric()
+        """The isometric view, or the view along z of a polygon in a plane z = const (a session just made
+        3-D looks as it did in 2-D, and a drag keeps it in its plane until the view is turned)."""
+        P = self.session.points
+        if len(P) and np.ptp(P[:, 2]) == 0:
+            self.plotter.view_xy(render=False)
+        else:
+            self.plotter.view_isometric(render=False)
         self.fit()
 
     def view_along(self, plane: str):

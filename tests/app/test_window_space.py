@@ -17,8 +17,8 @@ def vtk_pixels(vp):
     img = vp.frame_image()
     ptr = img.constBits()
     ptr.setsize(img.sizeInBytes() if hasattr(img, "sizeInBytes") else img.byteCount())
-    return np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, :3 * img.width()].reshape(
-        img.height(), img.width(), 3)
+    rows = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())
+    return rows[:, :3 * img.width()].reshape(img.height(), img.width(), 3).copy()    # img owns the bytes
 
 
 def coloured(rgb):
@@ -55,7 +55,11 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
     k = np.abs(win.results.curve.kappa)
     assert np.isclose(lo, k.min(), rtol=1e-9) and np.isclose(hi, k.max(), rtol=1e-9)   # the bar's range is κ's
     tube = vp.scene.tube_mesh()
-    assert tube.n_points >= 10 * len(win.results.drawn.Q) * 0.99
+    from subdivstudio.app.scene3d import TUBE_SIDES
+    assert tube.n_points >= TUBE_SIDES * len(win.results.drawn.Q)           # a ring of sides per curve point
+    from scipy.spatial import cKDTree
+    dist = cKDTree(win.results.drawn.Q).query(tube.points)[0]        # each ring around its curve point
+    assert np.allclose(dist, vp.scene._radius, rtol=0.02)
     cam0 = np.array(vp.plotter.camera.position)
     w = vp.plotter.interactor
     h = w.height()
