@@ -298,6 +298,10 @@ class Scene3D:
         self.p.renderer.ResetCameraClippingRange()
 
     def set_perspective(self, on: bool) -> None:
+        """Perspective or orthographic projection, the view kept (only when it changes: PyVista's switch
+        recomputes the camera's distance or scale from the other)."""
+        if bool(self.p.camera.parallel_projection) != bool(on):
+            return
         if on:
             self.p.disable_parallel_projection()
         else:

@@ -46,7 +46,7 @@ class Viewport3D(QWidget):
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_trackball_style()
         self.scene = Scene3D(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
-        self.plotter.add_axes(line_width=2, labels_off=False)
+        self.plotter.add_axes(line_width=2, labels_off=True)
         self._drag = None              # (index, start point) while dragging
         self.axis = None               # 0, 1, 2 while X, Y or Z is held
         self._filter = _Filter3D(self)
