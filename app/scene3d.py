@@ -13,7 +13,7 @@ import pyvista as pv
 from vtkmodules.vtkFiltersCore import vtkTubeFilter
 from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
-from subdivstudio.analysis import curves
+from subdivstudio.analysis import curves, space_curves
 from .decimate import minmax_indices
 from .fonts import unicode_title
 from .meshes import curve_polydata
@@ -259,13 +259,31 @@ class Scene3D:
         self._polyline(name, _xyz(Q), closed, color=color, line_width=width * self.scale)
         return True
 
+    def set_frenet_at(self, curve, i) -> bool:
+        """The Frenet frame (T red, N green, B blue) at point ``i`` of the full curve (the hover readout's
+        point), or none; True when the scene changed."""
+        if curve is None or i is None or curve.Q.shape[1] != 3:
+            had = any(f"frenet{j}" in self.actors for j in range(3))
+            self.set_frenet(None, 0)
+            return had
+        n = len(curve.Q)
+        if curve.closed:
+            idx = np.arange(i - 2, i + 3) % n
+        else:
+            lo = int(np.clip(i - 2, 0, max(n - 5, 0)))
+            idx = np.arange(lo, min(lo + 5, n))
+        j = int(np.flatnonzero(idx == i)[0])
+        frame = space_curves.frenet_frame(curve.Q[idx], closed=False, i=j)
+        self.set_frenet(frame, 0.08 * self._diagonal(curve.Q[:1], curve.Q))
+        return True
+
     def set_frenet(self, frame, length) -> None:
         """Arrows of the Frenet frame (point, T, N, B) at a curve point, or none (frame None)."""
         for i, colour in enumerate(("#d62728", "#2ca02c", "#1f4fd6")):
             name = f"frenet{i}"
             self._remove(name)
             if frame is not None:
-                arrow = pv.Arrow(frame[0], frame[1 + i], scale=length)
+                arrow = pv.Arrow(start=frame[0], direction=frame[1 + i], scale=length)
                 self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False,
                                                     render=False)
 

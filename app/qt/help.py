@@ -21,6 +21,10 @@ SHORTCUTS = [
     ("Ctrl+Y or Ctrl+Shift+Z", "redo"),
     ("Ctrl+N / Ctrl+O / Ctrl+S / Ctrl+Shift+S", "new, open, save, save as"),
     ("Esc", "cancel a running computation"),
+    ("Ctrl+3", "make the session 3-D (z = 0) or 2-D again"),
+    ("3-D: drag on empty space", "rotate (Shift+drag or middle button pans, wheel or right button zooms)"),
+    ("3-D: X, Y or Z held while dragging a point", "move it along that axis only"),
+    ("3-D: R · 1 / 2 / 3 · 0 · P", "reset · look along x / y / z · isometric · perspective/orthographic"),
     ("Ctrl+Q", "quit"),
 ]
 

@@ -61,9 +61,13 @@ class Readout(QObject):
         """What the readout says about curve point i (full-curve index)."""
         c = self._curve()
         P = self.win.session.points
-        near = int(np.argmin(np.linalg.norm(P[:, :2] - c.Q[i, :2], axis=1))) if len(P) else -1
-        return {"index": i, "s": float(c.arc[i]), "kappa": float(c.kappa[i]),
-                "kappa_prime": float(c.kappa_prime[i]), "control_point": near, "xy": c.Q[i].copy()}
+        d = min(P.shape[1], c.Q.shape[1]) if len(P) else 2
+        near = int(np.argmin(np.linalg.norm(P[:, :d] - c.Q[i, :d], axis=1))) if len(P) else -1
+        out = {"index": i, "s": float(c.arc[i]), "kappa": float(c.kappa[i]),
+               "kappa_prime": float(c.kappa_prime[i]), "control_point": near, "xy": c.Q[i].copy()}
+        if c.tau is not None:                     # a space curve: its torsion too
+            out["tau"] = float(c.tau[i])
+        return out
 
     def show_index(self, i):
         c = self._curve()
@@ -77,12 +81,16 @@ class Readout(QObject):
                 panel.view.set_cross("edge", None)
         else:
             v = self.values(self.index)
-            self.label.setText(f"s = {v['s']:.4g}  κ = {v['kappa']:.4g}  κ′ = {v['kappa_prime']:.4g}  "
+            tau = f"  τ = {v['tau']:.4g}" if "tau" in v else ""
+            self.label.setText(f"s = {v['s']:.4g}  κ = {v['kappa']:.4g}  κ′ = {v['kappa_prime']:.4g}{tau}  "
                                f"point {v['index']} · near control point {v['control_point']}")
             changed = vp.scene.set_marker(v["xy"], MARKER_COLOR)
             for panel in self.win.panels.values():
                 panel.view.set_cross("s", v["s"])
                 panel.view.set_cross("edge", self.index)
+        frenet = getattr(vp.scene, "set_frenet_at", None)         # the 3-D viewport: the Frenet frame there
+        if frenet is not None:
+            changed = frenet(self._curve(), self.index) or changed
         if changed:
             vp.render()
 

@@ -137,3 +137,26 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     settle(qtbot, win)
     assert win.session.dim == 2 and isinstance(win.viewport, Viewport)
     assert win.results.curve.tau is None and win.results.curve.Q.shape[1] == 2
+
+
+def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa: F811
+    to_3d(qtbot, win, "trefoil knot")
+    vp, d = win.viewport, win.results.drawn
+    j = len(d.Q) // 3
+    x, y = vp.world_to_display(d.Q[j:j + 1])[0]
+    vp.hovered.emit(float(x), float(y))
+    qtbot.waitUntil(lambda: win.readout.index is not None, timeout=5000)
+    i = win.readout.index
+    c = win.results.curve
+    assert np.linalg.norm(c.Q[i] - d.Q[j]) < 0.2 and f"τ = {c.tau[i]:.4g}" in win.readout.label.text()
+    import pyvista as pv
+    from subdivstudio.analysis import space_curves
+    frame = space_curves.frenet_frame(c.Q, c.closed, i)            # T, N, B of the full curve there
+    for k in range(3):
+        pts = pv.wrap(vp.scene.actors[f"frenet{k}"].GetMapper().GetInput()).points
+        r = np.linalg.norm(pts - c.Q[i], axis=1)
+        tip = pts[np.argmax(r)] - c.Q[i]
+        assert r.min() < 0.06 * r.max() and tip @ frame[1 + k] > 0.999 * np.linalg.norm(tip)
+    vp.hovered.emit(1.0, 1.0)                                  # away from the curve: the frame goes
+    qtbot.waitUntil(lambda: win.readout.index is None, timeout=5000)
+    assert not any(f"frenet{k}" in vp.scene.actors for k in range(3))
