@@ -13,7 +13,7 @@ import pyvista as pv
 from vtkmodules.vtkFiltersCore import vtkTubeFilter
 from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
-from subdivstudio.analysis import curves
+from subdivstudio.analysis import curves, space_curves
 from .decimate import minmax_indices
 from .fonts import unicode_title
 from .meshes import curve_polydata
@@ -24,7 +24,7 @@ CMAP = "plasma"
 TORSION_CMAP = "coolwarm"         # diverging: torsion has a sign (right- or left-handed)
 STALE_COLOR = "#9a9a9a"
 TUBE_FRACTION = 0.006             # tube radius / bounding-box diagonal
-TUBE_SIDES = 10
+TUBE_SIDES = 8
 TUBE_POINTS = 6000
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}      # kappa: unsigned in 3-D
 
@@ -68,6 +68,7 @@ class Scene3D:
         self.colour_by = None
         self.clim = None
         self.clipped = False
+        self._luts = {}
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -84,6 +85,10 @@ class Scene3D:
         self._radius = None
         self._key = None
         plotter.set_background("white")
+        # one headlight instead of PyVista's five-light kit: on a software rasterizer each light is paid per
+        # pixel of the tube (a drag frame of the default session drew in about 2/3 of the time)
+        plotter.renderer.RemoveAllLights()
+        plotter.add_light(pv.Light(light_type="headlight"))
 
     # the curve -----------------------------------------------------------------------------------------
     def _scalars(self, view, c):
@@ -118,24 +123,37 @@ class Scene3D:
             self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
         else:
             self._tube_mapper.ScalarVisibilityOn()
-        if (by, clim, clipped) != (self.colour_by, self.clim, self.clipped):
-            lut = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
-            if clipped:                                   # beyond the range: its own colours, in the bar
+        if (by, clipped) != (self.colour_by, self.clipped):
+            lut = self._luts.get(by)
+            if lut is None:
+                lut = self._luts[by] = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
                 lut.above_range_color, lut.below_range_color = "#67000d", "#08306b"
+            lut.SetUseAboveRangeColor(clipped)
+            lut.SetUseBelowRangeColor(clipped)
             self._tube_mapper.SetLookupTable(lut)
-            self._tube_mapper.SetScalarRange(*clim)
-            self.colour_by, self.clim, self.clipped = by, clim, clipped
+            self.colour_by, self.clipped = by, clipped
             self._bar(view, lut, by, clipped)
+        if clim != self.clim:                  # a drag: the range moves, the colour map and bar stay
+            self._tube_mapper.GetLookupTable().SetRange(*clim)
+            self._tube_mapper.SetScalarRange(*clim)
+            self.clim = clim
         if not self._tube_in:
             self.p.renderer.AddActor(self._tube_actor)
             self._tube_in = True
         self._tube_actor.SetVisibility(True)
 
     def _bar(self, view, lut, by, clipped=False):
-        if self.scalar_bar is not None:
-            self.p.remove_scalar_bar(self._bar_key)         # PyVista's key: the title it was made with
-            self.scalar_bar = None
+        """The scalar bar of the tube's colours (made once; its title, colour map and swatches follow)."""
         if not view.get("show_scalar_bar", True):
+            if self.scalar_bar is not None:
+                self.p.remove_scalar_bar(self._bar_key)     # PyVista's key: the title it was made with
+                self.scalar_bar = None
+            return
+        if self.scalar_bar is not None:
+            self.scalar_bar.SetLookupTable(lut)
+            self.scalar_bar.SetTitle(BAR_TITLES[by] + (" (clipped)" if clipped else ""))
+            self.scalar_bar.SetDrawAboveRangeSwatch(clipped)
+            self.scalar_bar.SetDrawBelowRangeSwatch(clipped)
             return
         self._bar_key = BAR_TITLES[by]
         self.scalar_bar = self.p.add_scalar_bar(
@@ -241,13 +259,31 @@ class Scene3D:
         self._polyline(name, _xyz(Q), closed, color=color, line_width=width * self.scale)
         return True
 
+    def set_frenet_at(self, curve, i) -> bool:
+        """The Frenet frame (T red, N green, B blue) at point ``i`` of the full curve (the hover readout's
+        point), or none; True when the scene changed."""
+        if curve is None or i is None or curve.Q.shape[1] != 3:
+            had = any(f"frenet{j}" in self.actors for j in range(3))
+            self.set_frenet(None, 0)
+            return had
+        n = len(curve.Q)
+        if curve.closed:
+            idx = np.arange(i - 2, i + 3) % n
+        else:
+            lo = int(np.clip(i - 2, 0, max(n - 5, 0)))
+            idx = np.arange(lo, min(lo + 5, n))
+        j = int(np.flatnonzero(idx == i)[0])
+        frame = space_curves.frenet_frame(curve.Q[idx], closed=False, i=j)
+        self.set_frenet(frame, 0.08 * self._diagonal(curve.Q[:1], curve.Q))
+        return True
+
     def set_frenet(self, frame, length) -> None:
         """Arrows of the Frenet frame (point, T, N, B) at a curve point, or none (frame None)."""
         for i, colour in enumerate(("#d62728", "#2ca02c", "#1f4fd6")):
             name = f"frenet{i}"
             self._remove(name)
             if frame is not None:
-                arrow = pv.Arrow(frame[0], frame[1 + i], scale=length)
+                arrow = pv.Arrow(start=frame[0], direction=frame[1 + i], scale=length)
                 self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False,
                                                     render=False)
 
@@ -280,6 +316,10 @@ class Scene3D:
         self.p.renderer.ResetCameraClippingRange()
 
     def set_perspective(self, on: bool) -> None:
+        """Perspective or orthographic projection, the view kept (only when it changes: PyVista's switch
+        recomputes the camera's distance or scale from the other)."""
+        if bool(self.p.camera.parallel_projection) != bool(on):
+            return
         if on:
             self.p.disable_parallel_projection()
         else:
