@@ -11,6 +11,7 @@ from __future__ import annotations
 from .base import Cancelled, Scheme
 from .laurent import Laurent
 from .mask import Mask, from_mask  # noqa: F401  (any linear binary scheme from its mask)
+from .family import Family, family  # noqa: F401  (masks with named parameters)
 from .validate import memory_budget, set_memory_budget
 
 _FAMILIES = {
@@ -21,9 +22,13 @@ _FAMILIES = {
     "variational": ("order", "window"),
     "implicit": ("beta",),
     "mask": ("coeffs", "offset"),
+    "ternary-bspline": ("degree",),
+    "ternary-4point": ("mu",),
+    "exp-bspline": ("v0", "theta", "n"),
+    "exp-4point": ("v0", "theta", "n"),
 }
 
-__all__ = ["make", "available", "from_mask", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:
@@ -50,5 +55,11 @@ def make(name: str, **params) -> Scheme:
         return make_variational(**params)
     if name == "mask":
         return from_mask(params.get("coeffs", ()), params.get("offset", 0))
+    if name.startswith("ternary-"):
+        from .mary import ternary_bspline, ternary_four_point
+        return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)
+    if name.startswith("exp-"):
+        from .nonstationary import make_nonstationary
+        return make_nonstationary(name, **params)
     from .implicit import make_implicit
     return make_implicit(**params)
