@@ -93,6 +93,8 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--json", action="store_true")
     from .cli_analyze import add_arguments
     add_arguments(an)
+    from .cli_atlas import add_parser as add_atlas
+    add_atlas(sub)
     return p
 
 
@@ -269,8 +271,13 @@ def cmd_studio(a) -> int:
     return rc
 
 
+def cmd_atlas(a) -> int:
+    from .cli_atlas import cmd_atlas as run
+    return run(a)
+
+
 COMMANDS = {"figures": cmd_figures, "refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
-            "studio": cmd_studio}
+            "studio": cmd_studio, "atlas": cmd_atlas}
 
 
 def _os_message(exc: OSError) -> str:

@@ -1,0 +1,82 @@
+"""The atlas figure: for one parameter the Hölder exponent against it (the interval as a band, certified
+cells as dots, bounded cells as bars) with the C^n thresholds marked; for two parameters a heat map of
+the exponent with the contour lines at the integers (the C^n boundaries)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .atlas import Atlas
+
+CERTIFIED = ("exact", "certified numerically")
+
+
+def _values(atlas: Atlas):
+    lo = np.array([np.nan if c.get("lower") is None else c["lower"] for c in atlas.cells], float)
+    hi = np.array([np.nan if c.get("upper") is None else c["upper"] for c in atlas.cells], float)
+    cert = np.array([c.get("label") in CERTIFIED for c in atlas.cells])
+    return lo, hi, cert
+
+
+def atlas_figure(atlas: Atlas, title: str | None = None) -> Figure:
+    """The atlas as a matplotlib figure (see the module docstring)."""
+    fig = Figure(figsize=(7.0, 4.2), dpi=150, layout="constrained")
+    ax = fig.add_subplot()
+    lo, hi, cert = _values(atlas)
+    title = title or f"Hölder exponent of {atlas.family.text}  (offset {atlas.family.offset}, arity {atlas.family.arity})"
+    ax.set_title(title, fontsize=8)
+    if len(atlas.names) == 1:
+        _curve(ax, atlas, lo, hi, cert)
+    else:
+        _heat(fig, ax, atlas, lo, hi)
+    return fig
+
+
+def _curve(ax, atlas, lo, hi, cert):
+    x = np.array([float(v) for v in atlas.axes[0]])
+    ax.fill_between(x, lo, hi, color="tab:blue", alpha=0.25, lw=0, label="interval [lower, upper]")
+    ax.plot(x, hi, color="tab:blue", lw=0.9, label="exponent (upper end)")
+    ax.plot(x[cert], hi[cert], ".", ms=2.2, color="tab:blue", label="certified cells")
+    bad = ~cert & np.isfinite(hi)
+    if bad.any():
+        ax.vlines(x[bad], lo[bad], hi[bad], color="tab:red", lw=1.2, label="bounds only (not closed)")
+    top = np.nanmax(hi) if np.isfinite(hi).any() else 1.0
+    bottom = min(0.0, np.nanmin(lo)) if np.isfinite(lo).any() else 0.0
+    for n in range(0, int(math.floor(top)) + 1):
+        ax.axhline(n, color="0.5", lw=0.5, ls="--")
+        ax.text(x[0], n, f" C{n} above" if n else " continuous above", fontsize=6, va="bottom", color="0.35")
+    colors = ["tab:green", "tab:orange", "tab:purple", "tab:brown"]
+    for i, (name, runs) in enumerate(sorted(atlas.thresholds().items())):
+        n = int(name[1:])
+        if n == 0:
+            continue
+        for a, b in runs:
+            for end in (a, b):
+                if x[0] < end < x[-1]:
+                    ax.axvline(end, color=colors[(n - 1) % len(colors)], lw=0.8)
+                    ax.annotate(f"{atlas.names[0]}={end:.5g}", (end, n), xytext=(3, 6),
+                                textcoords="offset points", fontsize=6, rotation=90,
+                                color=colors[(n - 1) % len(colors)])
+    ax.set_xlabel(atlas.names[0])
+    ax.set_ylabel("Hölder exponent")
+    ax.set_xlim(x[0], x[-1])
+    ax.set_ylim(bottom - 0.05, top + 0.25)
+    ax.legend(fontsize=6, loc="upper right")
+
+
+def _heat(fig, ax, atlas, lo, hi):
+    x = np.array([float(v) for v in atlas.axes[0]])
+    y = np.array([float(v) for v in atlas.axes[1]])
+    Z = hi.reshape(len(x), len(y)).T                      # rows: second parameter
+    mesh = ax.pcolormesh(x, y, Z, shading="nearest", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="Hölder exponent (upper end)")
+    finite = Z[np.isfinite(Z)]
+    if finite.size and len(x) > 1 and len(y) > 1:
+        levels = [n for n in range(0, int(math.floor(finite.max())) + 1) if finite.min() < n < finite.max()]
+        if levels:
+            cs = ax.contour(x, y, Z, levels=levels, colors="white", linewidths=0.9)
+            ax.clabel(cs, fmt=lambda v: f"C{int(v)}", fontsize=6)
+    ax.set_xlabel(atlas.names[0])
+    ax.set_ylabel(atlas.names[1])
