@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import logging
 import io
 import itertools
 import json
@@ -28,6 +29,8 @@ from fractions import Fraction
 from pathlib import Path
 
 from subdivstudio.schemes.expressions import exact_number
+
+LOG = logging.getLogger(__name__)
 
 #: bump when the analysis of a cell changes: old cache entries are then never read
 ANALYSIS_VERSION = "mary-holder-4"
@@ -284,16 +287,29 @@ def _compute(todo: dict, workers, scheduler):
             yield k, compute_cell(item)
         return
     import multiprocessing
+    from concurrent.futures.process import BrokenProcessPool
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=ctx) as pool:
-        futures = {pool.submit(compute_cell, item): k for k, item in items.items()}
-        try:
-            for f in as_completed(futures):
-                yield futures[f], f.result()
-        except BaseException:
-            for f in futures:
-                f.cancel()
-            raise
+    finished = set()
+    try:
+        with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=ctx) as pool:
+            futures = {pool.submit(compute_cell, item): k for k, item in items.items()}
+            try:
+                for f in as_completed(futures):
+                    result = f.result()
+                    finished.add(futures[f])
+                    yield futures[f], result
+            except BaseException:
+                for f in futures:
+                    f.cancel()
+                raise
+    except BrokenProcessPool:
+        # a main module that a spawned process cannot import again (code from stdin, no __main__
+        # guard): the remaining cells run here
+        LOG.warning("the process pool could not start (run the atlas from a script with an "
+                    "`if __name__ == '__main__':` guard to use it); computing the cells serially")
+        for k, item in items.items():
+            if k not in finished:
+                yield k, compute_cell(item)
 
 
 def _compute_dask(items: dict, scheduler):
