@@ -4,12 +4,12 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist
+.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist docs
 
-$(STAMP): setup.cfg pyproject.toml
+$(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,test,fast]'
+	$(PY) -m pip install -q -e '.[app,dev,fast,exact,docs]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -26,12 +26,16 @@ run: $(STAMP)
 # (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs).  The tests run in one worker
 # per core (at most 4, pytest-xdist), a test file's tests in one worker: each worker has its own Xvfb.
 test: $(STAMP) sysdeps
-	$(VENV)/bin/lint-imports
+	$(PY) -m tests.lint_imports
 	$(PY) -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
 # the wheel and the sdist, into dist/
 dist: $(STAMP)
 	$(PY) -m build --outdir dist .
+
+# the documentation site (Sphinx, docs/conf.py) into build/docs; any warning is an error
+docs: $(STAMP)
+	$(PY) -m sphinx -W --keep-going -q -b html docs build/docs
 
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures

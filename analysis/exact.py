@@ -1,10 +1,10 @@
 """Exact rational arithmetic for certificates (``fractions`` and Python integers only).
 
 - polynomials with rational coefficients (lists, lowest power first) and a proof that one is positive on
-  an interval: adaptive Taylor models at dyadic centres, P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j;
+  an interval: adaptive Taylor models at dyadic centres, ``P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j``;
 - positive definiteness of a rational symmetric matrix (exact LDL^T: every pivot positive);
 - the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a rational lower bound on a real eigenvalue;
-- outward-rounded float bounds on log2 of a positive rational.
+- proved float bounds on log2 of a positive rational (no libm).
 """
 from __future__ import annotations
 
@@ -22,11 +22,13 @@ def fr(x) -> Fraction:
 # polynomials (lowest power first) ------------------------------------------------------------------------
 
 def padd(a, b):
+    """The sum of two coefficient lists (lowest power first)."""
     n = max(len(a), len(b))
     return [(a[i] if i < len(a) else 0) + (b[i] if i < len(b) else 0) for i in range(n)]
 
 
 def pscale(a, c):
+    """The coefficient list ``a`` times the number ``c``."""
     return [c * x for x in a]
 
 
@@ -36,6 +38,7 @@ def pmul(a, b):
 
 
 def peval(a, x):
+    """The polynomial with coefficients ``a`` (lowest power first) at ``x``, by Horner's rule."""
     acc = 0
     for c in reversed(a):
         acc = acc * x + c
@@ -64,7 +67,7 @@ def positive_on(poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_
     """Prove poly(x) > 0 for all x in [a, b] in exact arithmetic; returns (proved, pieces used).
 
     [a, b] is cut into dyadic pieces; on a piece with centre c and half-width r the Taylor expansion
-    at c gives poly >= q_0 - sum_{j >= 1} |q_j| r^j, computed with integers after scaling."""
+    at c gives ``poly >= q_0 - sum_{j >= 1} |q_j| r^j``, computed with integers after scaling."""
     poly = [fr(x) for x in poly]
     D = len(poly) - 1
     den = _common_denominator(poly)
@@ -123,6 +126,7 @@ def positive_definite(Q) -> bool:
 
 
 def matmul(A, B):
+    """The product of two matrices given as lists of rows (exact for Fractions and ints)."""
     Bt = list(zip(*B))
     return [[sum(x * y for x, y in zip(row, col)) for col in Bt] for row in A]
 
@@ -165,13 +169,14 @@ def root_below(poly, lo: Fraction, hi: Fraction) -> bool:
 
 # rounding ------------------------------------------------------------------------------------------------
 
-def log2_bounds(x, ulps: int = 4) -> tuple[float, float]:
-    """Floats lo <= log2(x) <= hi for a positive rational x: math.log2 of the nearest float, widened
-    outward by ``ulps`` units in the last place (float conversion and libm rounding, each < 1 ulp)."""
-    x = fr(x)
-    if x <= 0:
-        raise ValueError("log2_bounds needs a positive number")
-    lo = hi = math.log2(float(x))
+def log2_bounds(x, ulps: int = 0) -> tuple[float, float]:
+    """Floats lo <= log2(x) <= hi for a positive rational x, proved: the logarithm enclosed by two
+    rationals (arb with python-flint, an exact series otherwise: :func:`analysis.exact_engine.log2_enclosure`,
+    no libm), each rounded outward to a float.  ``ulps`` widens each end by that many more units in the
+    last place."""
+    from .exact_engine import float_above, float_below, log2_enclosure
+    lo, hi = log2_enclosure(fr(x) if not isinstance(x, int) else Fraction(x))
+    lo, hi = float_below(lo), float_above(hi)
     for _ in range(ulps):
         lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
     return lo, hi

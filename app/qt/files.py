@@ -70,6 +70,8 @@ class FilesMixin:
             return False
         state = self.session.to_dict()
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        if "view3d" in state:                                         # a 3-D session: its trackball camera
+            state["view3d"]["camera3d"] = self.viewport.camera3d_state()
         try:
             write_session(path, state)
         except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
@@ -77,6 +79,8 @@ class FilesMixin:
             return False
         self.session.path = Path(path)
         self.session.load_view_camera(state["view"]["camera"])
+        if "view3d" in state:
+            self.session.load_view_camera3d(state["view3d"]["camera3d"])
         self.session.dirty = False
         autosave.clear()
         self._add_recent(path)
@@ -145,7 +149,8 @@ class FilesMixin:
         p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
-            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, {"curvature": c.kappa}))
+            arrays = {"curvature": c.kappa} if c.tau is None else {"curvature": c.kappa, "torsion": c.tau}
+            self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, arrays))
 
     def export_viewport(self):
         p = self._ask("save", "Export viewport", "PNG (*.png)")
