@@ -10,11 +10,14 @@ For m = 2 the matrices and the bounds are exactly the binary ones.
 
 Reported interval and its label:
 
-- ``exact``: r(z) is a constant (r = m), the exponent is n - 1 (the B-splines);
-- ``certified numerically``: an invariant polytope (:func:`analysis.jsr.invariant_polytope`, float LPs
-  at tolerance 1e-10) proves the best product spectrum-maximizing, lower = upper;
-- ``bounds``: lower from norms of products and the Rioul-type n - (1/L) log_m ||r^[L]||, upper from
-  spectral radii of products; the interval is proved up to floating-point rounding but not closed.
+- ``verified in exact arithmetic``: r(z) is an exact constant (r = m), the exponent is n - 1 (B-splines);
+- ``certified numerically (LP tolerance 1e-10)``: an invariant polytope proves the best product
+  spectrum-maximizing, lower = upper (:mod:`analysis.polytope_hull`, facets by Qhull, tolerance 1e-10,
+  or :func:`analysis.jsr.invariant_polytope`, float LPs at tolerance 1e-10);
+- ``bounds (not certified)``: lower from norms of products and the Rioul-type n - (1/L) log_m ||r^[L]||,
+  upper from spectral radii of products.
+
+These are the labels of :mod:`analysis.regularity` (VERIFIED, CERTIFIED, BOUNDS).
 """
 from __future__ import annotations
 
@@ -27,18 +30,22 @@ from scipy.signal import fftconvolve
 
 from . import polytope_hull
 from .jsr import invariant_polytope
+from .regularity import BOUNDS, CERTIFIED, VERIFIED
 from .products import product_bounds
 
 
 def exact_mask(s) -> tuple:
     """(coeffs as Fractions, offset, arity) of a linear stationary scheme (arity 2 when it has none)."""
-    if hasattr(s, "exact_coeffs"):
-        c, offset, m = list(s.exact_coeffs), int(s.offset), int(s.arity)
+    em = getattr(s, "exact", None)
+    if em is not None and hasattr(em, "coeffs") and hasattr(em, "arity"):
+        c, offset, m = list(em.coeffs), int(em.offset), int(em.arity)
     elif isinstance(s, tuple):
         c, offset, m = [Fraction(x) for x in s[0]], int(s[1]), int(s[2])
     else:
         mk = s.mask()
-        c, offset, m = [Fraction(float(x)) for x in mk.coeffs], int(mk.offset), int(getattr(s, "arity", 2))
+        exact = getattr(mk, "exact", None)
+        c = list(exact) if exact is not None else [Fraction(float(x)) for x in mk.coeffs]
+        offset, m = int(mk.offset), int(getattr(mk, "arity", 2))
     nz = [i for i, x in enumerate(c) if x != 0]
     if not nz:
         raise ValueError("the mask is zero")
@@ -109,7 +116,7 @@ class MaryHolder:
     upper: float
     factors: int
     arity: int
-    label: str                  # "exact", "certified numerically" or "bounds"
+    label: str                  # VERIFIED, CERTIFIED or BOUNDS (analysis.regularity)
     method: str
     word: tuple = ()
     notes: list = field(default_factory=list)
@@ -121,7 +128,7 @@ class MaryHolder:
 
     @property
     def certified(self) -> bool:
-        return self.label in ("exact", "certified numerically")
+        return self.label in (VERIFIED, CERTIFIED)
 
     def as_dict(self) -> dict:
         return {"lower": self.lower, "upper": self.upper, "factors": self.factors, "arity": self.arity,
@@ -141,7 +148,7 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
         raise ValueError("the mask has no factor 1 + z + ... + z^(m-1): it does not meet the sum rules")
     if len(r) == 1:
         val = n - math.log(abs(float(r[0])), m)
-        return MaryHolder(val, val, n, m, "exact", "exact: r(z) is a constant")
+        return MaryHolder(val, val, n, m, VERIFIED, "verified in exact arithmetic: r(z) is a constant")
     T = difference_matrices(r, m)
     max_len = max(2, int(math.log(max_products) / math.log(m)))
     if rioul_L is None:
@@ -152,12 +159,12 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
     lower = max(rioul, n - math.log(pb.rho_high, m))
     method = (f"upper: spectral radii of products up to length {max_len}; lower: norms of products and "
               f"the Rioul bound (L={rioul_L})")
-    label, notes = "bounds", []
+    label, notes = BOUNDS, []
     fast = polytope_hull.certify(T, pb.ties or [pb.word], max_vertices=4 * max_vertices) if certify else None
     if fast is not None and fast[0] and abs(fast[1] - pb.rho_low) <= 1e-9 * pb.rho_low:
         method = (f"certified numerically: invariant polytope ({fast[2]} vertices, facets by Qhull, "
                   f"tolerance 1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing")
-        return MaryHolder(upper, upper, n, m, "certified numerically", method, pb.word)
+        return MaryHolder(upper, upper, n, m, CERTIFIED, method, pb.word)
     if fast is not None:
         lower = max(lower, n - math.log(fast[3], m))
         method += f"; polytope norm ({fast[2]} vertices, not closed)"
@@ -165,7 +172,7 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
         pr = invariant_polytope(T, pb.ties or [pb.word], max_vertices=max_vertices)
         notes += pr.notes
         if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
-            lower, label = upper, "certified numerically"
+            lower, label = upper, CERTIFIED
             method = (f"certified numerically: invariant polytope ({pr.vertices} vertices, LP tolerance "
                       f"1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing")
         elif np.isfinite(pr.norm_bound):

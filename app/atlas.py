@@ -2,9 +2,10 @@
 of parameter values (``subdiv atlas``).
 
 Each cell is one member, analysed by :func:`analysis.mary.holder` on its exact rational mask, and labelled
-by what the interval is: ``exact`` or ``certified numerically`` (lower = upper), ``bounds`` (a proved
-interval that the invariant polytope did not close; its upper end, the spectral radius of the best
-product, is the estimate), or ``no sum rule`` / ``error`` (no exponent).
+by what the interval is, in the words of :mod:`analysis.regularity`: ``verified in exact arithmetic`` or
+``certified numerically (LP tolerance 1e-10)`` (lower = upper), ``bounds (not certified)`` (an interval
+the invariant polytope did not close; its upper end, the spectral radius of the best product, is the
+estimate), or ``no sum rule`` / ``error`` (no exponent).
 
 The cells run in parallel: a process pool on this machine (``workers``), or a Dask cluster
 (``scheduler``, an address or a ``dask.distributed.Client``; the ``dask`` extra).  Every finished cell is
@@ -33,7 +34,7 @@ from subdivstudio.schemes.expressions import exact_number
 LOG = logging.getLogger(__name__)
 
 #: bump when the analysis of a cell changes: old cache entries are then never read
-ANALYSIS_VERSION = "mary-holder-4"
+ANALYSIS_VERSION = "mary-holder-5"
 DEFAULT_OPTIONS = {"max_products": 600, "max_vertices": 120}
 MAX_CELLS = 250_000
 

@@ -10,7 +10,9 @@ from matplotlib.figure import Figure
 
 from .atlas import Atlas
 
-CERTIFIED = ("exact", "certified numerically")
+from subdivstudio.analysis.regularity import CERTIFIED as _C, VERIFIED as _V
+
+CERTIFIED = (_V, _C)
 
 
 def _values(atlas: Atlas):

@@ -25,7 +25,7 @@ _FAMILIES = {
     "kappa": ("k",),
     "variational": ("order", "window"),
     "implicit": ("beta",),
-    "mask": ("coeffs", "offset"),
+    "mask": ("coeffs", "offset", "arity"),
     "ternary-bspline": ("degree",),
     "ternary-4point": ("mu",),
     "exp-bspline": ("v0", "theta", "n"),
@@ -96,7 +96,7 @@ def make(name: str, **params) -> Scheme:
         from .variational import make_variational
         return make_variational(**params)
     if name == "mask":
-        return from_mask(params.get("coeffs", ()), params.get("offset", 0))
+        return from_mask(params.get("coeffs", ()), params.get("offset", 0), arity=params.get("arity", 2))
     if name.startswith("ternary-"):
         from .mary import ternary_bspline, ternary_four_point
         return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)

@@ -76,12 +76,8 @@ class Family:
     def __call__(self, **values):
         """The member scheme for these parameter values (a mask scheme of the family's arity)."""
         c = self.coefficients(**values)
-        if self.arity == 2:
-            from .mask import from_mask
-            s = from_mask(c, self.offset)
-        else:
-            from .mary import MaryMaskScheme
-            s = MaryMaskScheme(c, self.offset, self.arity)
+        from .mask import from_mask
+        s = from_mask(c, self.offset, arity=self.arity)
         s.family = self
         s.family_values = {k: (str(x) if isinstance(x, Fraction) else x) for k, x in self.values(**values).items()}
         return s

@@ -27,34 +27,12 @@ from .base import Scheme
 from .expressions import exact_number
 from .glr import periodic_convolve
 from .laurent import Laurent
-from .mask import Mask
+from .mask import Mask, exact_mask
+from .sum_rules import SUM_RULE_TOL, ExactMask
 
 #: the largest arity and the longest mask accepted (the analysis builds m matrices of about len/(m-1))
 MAX_ARITY = 64
 MAX_COEFFS = 289
-
-
-def exact_coefficients(coeffs) -> list:
-    """A mask as a list of exact Fractions (floats at their exact binary value, text as decimals or
-    fractions); ValueError for non-finite or unreadable input."""
-    if isinstance(coeffs, str):
-        from .expressions import split_list
-        coeffs = split_list(coeffs.replace(" ", ",") if "," not in coeffs else coeffs)
-    try:
-        items = list(coeffs)
-    except TypeError:
-        raise TypeError(f"a mask is a list of numbers, got {type(coeffs).__name__}") from None
-    out = []
-    for i, c in enumerate(items):
-        if isinstance(c, np.generic):
-            c = c.item()
-        v = exact_number(c, f"mask coefficient {i}")
-        out.append(v if isinstance(v, Fraction) else Fraction(v))
-    if len(out) < 2:
-        raise ValueError(f"a mask needs at least 2 coefficients, got {len(out)}")
-    if len(out) > MAX_COEFFS:
-        raise ValueError(f"a mask of {len(out)} coefficients is too long (at most {MAX_COEFFS})")
-    return out
 
 
 def check_arity(arity) -> int:
@@ -66,80 +44,38 @@ def check_arity(arity) -> int:
     return arity
 
 
-def _has_floats(coeffs) -> bool:
-    if isinstance(coeffs, str):
-        return False
-    try:
-        return any(isinstance(x, (float, np.floating)) for x in coeffs)
-    except TypeError:
-        return False
-
-
-def _project(c: list, offset: int, arity: int, sums: list) -> tuple:
-    """The nearest mask (least squares) whose phases all sum to the mean of ``sums``, and the largest
-    change of a coefficient: float masks meet the sum rule only to rounding."""
-    target = sum(sums) / arity
-    count = [0] * arity
-    for i in range(len(c)):
-        count[(offset + i) % arity] += 1
-    shift = [(target - sums[e]) / count[e] if count[e] else Fraction(0) for e in range(arity)]
-    out = [x + shift[(offset + i) % arity] for i, x in enumerate(c)]
-    return out, max(abs(x) for x in shift)
-
-
-def phase_sums(c: list, offset: int, arity: int) -> list:
-    """sum_j a_(m j + e) for e = 0 .. m-1 (exact)."""
-    out = [Fraction(0)] * arity
-    for i, x in enumerate(c):
-        out[(offset + i) % arity] += x
-    return out
-
-
 class MaryMaskScheme(Scheme):
     """A linear scheme of arity m given by its mask (closed polygons; see the module docstring)."""
 
     dims = (1, 2, 3)
 
-    def __init__(self, coeffs, offset: int = 0, arity: int = 3, name: str = "mask", params: dict | None = None):
-        arity = check_arity(arity)
-        floats = _has_floats(coeffs)
-        c = exact_coefficients(coeffs)
-        if int(offset) != offset:
-            raise ValueError(f"the mask offset must be an integer, got {offset!r}")
-        offset = int(offset)
-        sums = phase_sums(c, offset, arity)
-        self.projected = Fraction(0)
-        if floats and sums[0] != 0 and all(abs(x - sums[0]) <= 1e-12 * abs(sums[0]) for x in sums):
-            c, self.projected = _project(c, offset, arity, sums)
-            sums = phase_sums(c, offset, arity)
-        if sums[0] == 0 or any(x != sums[0] for x in sums):
-            shown = ", ".join(str(x) for x in sums)
-            raise ValueError(f"the mask does not meet the {arity}-adic sum rule: its {arity} phases "
-                             f"(coefficients of the powers = e mod {arity}) sum to {shown}; a convergent "
-                             f"scheme needs equal, non-zero sums (it must reproduce constants)")
-        c = [x / sums[0] for x in c]
-        while c and c[0] == 0:
-            c, offset = c[1:], offset + 1
-        while c and c[-1] == 0:
-            c = c[:-1]
-        self.arity = arity
-        self.exact_coeffs = c
-        self.offset = offset
+    def __init__(self, coeffs, offset=0, arity: int = 3, name: str = "mask", params: dict | None = None,
+                 tol: float = SUM_RULE_TOL):
+        em = coeffs if isinstance(coeffs, ExactMask) else exact_mask(coeffs, offset, check_arity(arity), tol)
+        self.exact = em
+        self.arity = em.arity
+        self.exact_coeffs = list(em.coeffs)
+        self.offset = em.offset
         if params is None:
-            params = {"coeffs": [str(x) for x in c], "offset": offset, "arity": arity}
+            params = {"coeffs": em.floats(), "offset": em.offset, "arity": em.arity}
         super().__init__(name, params)
-        a = np.array([float(x) for x in c])
-        p = offset + np.arange(a.size)
+        a = np.array(em.floats())
+        p = em.offset + np.arange(a.size)
         self._phases = []
-        for e in range(arity):
-            sel = (p - e) % arity == 0
+        for e in range(self.arity):
+            sel = (p - e) % self.arity == 0
             if not sel.any():
                 self._phases.append((np.zeros(1), 0))
                 continue
-            j = (p[sel] - e) // arity
+            j = (p[sel] - e) // self.arity
             w = np.zeros(j[-1] - j[0] + 1)
             w[j - j[0]] = a[sel]
             self._phases.append((w, int(j[0])))
+
+    @property
+    def analysis_notes(self) -> list:
+        """Notes every analysis of this scheme repeats (the sum-rule projection, if one was made)."""
+        return [self.exact.note] if self.exact.note else []
 
     def min_points(self, closed: bool) -> int:
         return 3
@@ -161,8 +97,9 @@ class MaryMaskScheme(Scheme):
         return Laurent([float(x) for x in self.exact_coeffs], self.offset)
 
     def mask(self) -> Mask:
-        """The one-step mask (``upfirdn(coeffs, f, up=self.arity)``)."""
-        return Mask(np.array([float(x) for x in self.exact_coeffs]), self.offset)
+        """The one-step mask (``upfirdn(coeffs, f, up=self.arity)``), with its exact coefficients and
+        arity: ``from_mask(s.mask())`` rebuilds the scheme."""
+        return Mask(np.array(self.exact.floats()), self.offset, self.exact.coeffs, self.arity)
 
     def parametrization(self) -> Fraction:
         """tau = a'(1)/m: the fine point i sits at (i - tau)/m in coarse units when the scheme reproduces
@@ -170,10 +107,9 @@ class MaryMaskScheme(Scheme):
         return sum((self.offset + i) * x for i, x in enumerate(self.exact_coeffs)) / self.arity
 
 
-def from_mask(coeffs, offset: int = 0, arity: int = 3) -> MaryMaskScheme:
-    """The linear scheme of arity ``arity`` with mask ``coeffs`` starting at power ``offset`` (scaled so
-    that each of its ``arity`` phases sums to 1)."""
-    return MaryMaskScheme(coeffs, offset, arity)
+def from_exact_mask(em: ExactMask) -> MaryMaskScheme:
+    """The scheme of arity ``em.arity`` of an exact mask (:func:`schemes.from_mask` with arity != 2)."""
+    return MaryMaskScheme(em)
 
 
 def _power(base: list, k: int) -> list:

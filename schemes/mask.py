@@ -201,7 +201,8 @@ def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int
     -------
     Scheme
         A scheme named ``"mask"`` (closed polygons): ``from_mask([1, 4, 6, 4, 1], -2)`` is the cubic
-        B-spline, ``make("L", k=2)``.
+        B-spline, ``make("L", k=2)``.  With ``arity`` m != 2 a :class:`schemes.mary.MaryMaskScheme`
+        (one step splits every edge into m; its analysis is :mod:`analysis.mary`).
 
     Raises
     ------
@@ -209,6 +210,11 @@ def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int
         For non-finite coefficients, a non-integer offset, a mask without the factor (1+z) (no sum rule),
         or, with ``check_convergence``, a scheme that does not converge to a continuous limit.
     """
+    if arity != 2 or (isinstance(coeffs, Mask) and coeffs.arity != 2):
+        em = exact_mask(coeffs, offset, arity, tol)
+        if em.arity != 2:
+            from .mary import from_exact_mask
+            return from_exact_mask(em)
     s = MaskScheme(coeffs, offset, arity, tol)
     if check_convergence:
         m, q, off = s.exact_factored_coefficients()

@@ -15,7 +15,7 @@ FOUR = schemes.family("-w, 0, 1/2+w, 1, 1/2+w, 0, -w", offset=-3)
 def test_ternary_bsplines_have_their_known_exponents(d):
     s = schemes.make("ternary-bspline", degree=d)
     h = mary.holder(s)
-    assert h.factors == d + 1 and h.label == "exact"
+    assert h.factors == d + 1 and h.label == regularity.VERIFIED
     assert h.lower == h.upper == pytest.approx(d, abs=1e-12)       # C^(d-1), Hölder exponent d
     assert h.continuity == d - 1
     assert mary.support(s) == (F(-(d + 1), 2), F(d + 1, 2))

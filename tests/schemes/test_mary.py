@@ -84,7 +84,7 @@ def test_ternary_four_point_interpolates_and_reproduces_cubics_at_mu_1_27():
 
 
 def test_bad_input_is_a_clear_error():
-    with pytest.raises(ValueError, match="3-adic sum rule"):
+    with pytest.raises(ValueError, match=r"no factor \(1\+z\+\.\.\.\+z\^2\)"):
         MaryMaskScheme([1, 1, 1, 1], 0, 3)
     with pytest.raises(ValueError, match="arity"):
         MaryMaskScheme([1, 1], 0, 1)
@@ -94,3 +94,9 @@ def test_bad_input_is_a_clear_error():
         schemes.make("ternary-bspline", degree=2).subdivide(np.eye(3), 1, closed=False)
     s = schemes.make("ternary-4point", mu="1/11")
     assert schemes.make(s.name, **s.params) == s
+    # the mask round trip keeps the arity and the exact coefficients
+    t = schemes.from_mask(s.mask())
+    assert t.arity == 3 and t.exact_coeffs == s.exact_coeffs
+    u = schemes.from_mask("1, 2, 3, 2, 1", offset=-2, arity=3)
+    assert u.arity == 3 and u.exact_coeffs == [F(1, 3), F(2, 3), 1, F(2, 3), F(1, 3)]
+    assert schemes.make(u.name, **u.params).exact_coeffs == u.exact_coeffs
