@@ -15,6 +15,7 @@ if __name__ != "subdivstudio.schemes":  # one copy of every module: this folder 
 from .base import Cancelled, Scheme
 from .laurent import Laurent
 from .mask import Mask, from_mask  # noqa: F401  (any linear binary scheme from its mask)
+from .family import Family, family  # noqa: F401  (masks with named parameters)
 from .validate import memory_budget, set_memory_budget
 
 _FAMILIES = {
@@ -24,10 +25,14 @@ _FAMILIES = {
     "kappa": ("k",),
     "variational": ("order", "window"),
     "implicit": ("beta",),
-    "mask": ("coeffs", "offset"),
+    "mask": ("coeffs", "offset", "arity"),
+    "ternary-bspline": ("degree",),
+    "ternary-4point": ("mu",),
+    "exp-bspline": ("v0", "theta", "n"),
+    "exp-4point": ("v0", "theta", "n"),
 }
 
-__all__ = ["make", "available", "from_mask", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:
@@ -91,6 +96,12 @@ def make(name: str, **params) -> Scheme:
         from .variational import make_variational
         return make_variational(**params)
     if name == "mask":
-        return from_mask(params.get("coeffs", ()), params.get("offset", 0))
+        return from_mask(params.get("coeffs", ()), params.get("offset", 0), arity=params.get("arity", 2))
+    if name.startswith("ternary-"):
+        from .mary import ternary_bspline, ternary_four_point
+        return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)
+    if name.startswith("exp-"):
+        from .nonstationary import make_nonstationary
+        return make_nonstationary(name, **params)
     from .implicit import make_implicit
     return make_implicit(**params)
