@@ -16,7 +16,7 @@ import threading
 from contextlib import contextmanager
 from fractions import Fraction
 
-HANDLED = ("kobbelt-table1", "mask", "estimate", "certify")
+HANDLED = ("kobbelt-table1", "mask", "estimate", "certify", "open-ends", "geometric", "dd-table")
 
 #: every attribute an analysis reads, with its default (each subparser adds only its own options)
 DEFAULTS = {"scheme": "C", "k": [0], "n": None, "order": None, "window": None, "beta": None, "polygon": 8,
@@ -33,6 +33,8 @@ ANALYSES = {
     "estimate": "numerical regularity estimate of any scheme, kappa included",
     "certify": "Hölder interval verified in exact arithmetic (python-flint or Fractions)",
 }
+from .cli_open_questions import ANALYSES as _OPEN_QUESTIONS  # noqa: E402
+ANALYSES.update(_OPEN_QUESTIONS)
 
 _NUMBER_START = re.compile(r"-[0-9.]")
 
@@ -66,8 +68,11 @@ def add_analyze_parser(sub, parser_class):
     what = an.add_subparsers(dest="what", required=True, parser_class=parser_class, metavar="WHAT")
     for name, help_text in ANALYSES.items():
         p = what.add_parser(name, help=help_text, description=help_text)
-        if name in ("holder", "support", "shrinkage", "estimate", "certify"):
+        if name in ("holder", "support", "shrinkage", "estimate", "certify", "open-ends", "geometric"):
             _scheme_options(p)
+        if name in _OPEN_QUESTIONS:
+            from .cli_open_questions import add_options
+            add_options(name, p)
         if name == "shrinkage":
             p.add_argument("--polygon", type=int, default=8, help="number of points of the n-gon")
         if name == "mask":
@@ -262,4 +267,7 @@ def run(a, params) -> int:
         return mask_report(a)
     if a.what == "certify":
         return certify_report(a, params)
+    if a.what in _OPEN_QUESTIONS:
+        from .cli_open_questions import run as open_questions
+        return open_questions(a, params, dumps)
     return estimate_report(a, params)
