@@ -349,12 +349,21 @@ def kobbelt_fig2(out):
     return _save_mpl(fig, out, "kobbelt-fig2")
 
 
+def _open_questions(name: str, out):
+    """The figures of the papers' open questions (app.figures_open), in the print style."""
+    from . import figures_open
+    return print_style(getattr(figures_open, name))(out)
+
+
 FIGURES = {
     "glr-fig1": glr_fig1, "glr-fig2": glr_fig2, "glr-fig3": glr_fig3, "glr-fig4": glr_fig4,
     "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
     "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
     "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1, "kobbelt-conjecture": kobbelt_conjecture,
     "space-curve": lambda out: __import__("subdivstudio.app.figure_space", fromlist=["space_curve"]).space_curve(out),
+    "open-ends": lambda out: _open_questions("open_ends", out),
+    "kappa-geometric": lambda out: _open_questions("kappa_geometric", out),
+    "dd-hypothesis": lambda out: _open_questions("dd_hypothesis", out),
 }
 
 
