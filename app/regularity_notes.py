@@ -1,7 +1,9 @@
 """What the studio's regularity panel says about schemes without a Hölder polytope run of their own:
 
 - a non-linear scheme (S_κ): the numerical regularity estimate of :mod:`analysis.estimate` on its fixed
-  test polygon, with the same estimate of the linear C-scheme of the same k beside it for comparison;
+  test polygon, with the same estimate of the linear C-scheme of the same k beside it for comparison, and
+  the geometric (arc-length) exponent over the test polygons of :mod:`analysis.geometric`, the quantity
+  the generalized LR paper's Section 5 asks about (docs/kappa-geometric.md);
 - Kobbelt's variational scheme E_k: his conjecture C^(2k-2) (Kobbelt 1996, Section 5, after Theorem 5)
   against the exponent interval and the cycle bound log2(1 + 3^k) (:mod:`analysis.kobbelt_conjecture`).
 
@@ -12,10 +14,12 @@ from dataclasses import dataclass
 
 from subdivstudio import schemes
 from subdivstudio.analysis import estimate as _estimate
+from subdivstudio.analysis import geometric as _geometric
 from subdivstudio.analysis import kobbelt_conjecture as kc
 from subdivstudio.analysis.progress import check, report
 
 LEVELS = 9          # finest level of the estimate: 0.1-0.4 s per scheme
+GEOMETRIC_LEVEL = 10    # finest level of the geometric exponent in the studio (11 in the CLI and docs)
 
 
 @dataclass
@@ -25,6 +29,7 @@ class EstimateComparison:
     estimate: _estimate.Estimate
     reference_label: str | None = None
     reference: _estimate.Estimate | None = None
+    geometric: _geometric.GeometricExponent | None = None
 
 
 def label(s) -> str:
@@ -46,6 +51,13 @@ def estimate_comparison(s, levels: int = LEVELS, progress=None, cancel=None) -> 
         check(cancel, "regularity estimate")
         report(progress, 0.5, f"estimate of {label(ref)}")
         out.reference_label, out.reference = label(ref), _estimate.estimate(ref, levels=levels)
+    if s.name == "kappa":
+        check(cancel, "regularity estimate")
+        report(progress, 0.75, f"geometric exponent of {label(s)}")
+        try:
+            out.geometric = _geometric.geometric_exponent(s, last=GEOMETRIC_LEVEL)
+        except ValueError:
+            out.geometric = None
     report(progress, 1.0, "done")
     return out
 
@@ -56,10 +68,14 @@ def format_estimate(est) -> str:
 
 def estimate_line(c: EstimateComparison) -> str:
     e = c.estimate
-    text = (f"{c.label} (no symbol): estimated exponent ≈ {format_estimate(e)} (m = {e.order}, levels "
+    text = (f"{c.label} (no symbol): estimated parametric exponent ≈ {format_estimate(e)} (m = {e.order}, levels "
             f"{e.levels[0]}–{e.levels[1]} of a test polygon; ± = spread of the rates)")
     if c.reference is not None:
         text += f"; {c.reference_label}: {format_estimate(c.reference)}"
+    g = c.geometric
+    if g is not None:
+        text += (f"\ngeometric exponent (arc length, measured on {len(g.per_polygon)} test polygons): "
+                 f"{g.low:.3f}–{g.high:.3f}" + (f" (G^{max(int(g.low - 1e-9), 0)})" if g.low > 1 else ""))
     return text
 
 

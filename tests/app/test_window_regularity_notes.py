@@ -4,6 +4,9 @@ on S_κ: the L-scheme basis it coincides with on collinear data."""
 import numpy as np
 import pytest
 
+from subdivstudio.analysis.geometric import geometric_exponent
+from subdivstudio.app.regularity_notes import GEOMETRIC_LEVEL
+
 pytest.importorskip("pytestqt")
 from subdivstudio import schemes  # noqa: E402
 from subdivstudio.analysis import kobbelt_conjecture as kc  # noqa: E402
@@ -36,6 +39,9 @@ def test_kappa_panel_shows_the_estimate_beside_the_c_scheme(win, qtbot, k):
     assert f"κ-scheme k={k}" in text and f"C-scheme k={k}" in text
     assert f"≈ {ours.parametric:.3f} ± {ours.parametric_spread:.3f}" in text
     assert f"C-scheme k={k}: {ref.parametric:.3f} ± {ref.parametric_spread:.3f}" in text
+    geo = geometric_exponent(schemes.make("kappa", k=k), last=GEOMETRIC_LEVEL)    # the arc-length exponent
+    assert f"geometric exponent (arc length, measured on 4 test polygons): {geo.low:.3f}–{geo.high:.3f}" in text
+    assert "estimated parametric exponent" in text
     qtbot.waitUntil(lambda: not win.runner.running("holder"), timeout=20000)   # the estimate's job ends
     assert panel.holder is None                            # and no Hölder interval for κ (no symbol)
     qtbot.waitUntil(lambda: panel.figure is not None and panel.renders > 0 and
