@@ -146,5 +146,5 @@ def test_arity_is_part_of_the_exact_representation():
     assert exact_factor([1, 2, 1], 2) == (2, [4])
     with pytest.raises(ValueError, match="phases .* sum to"):
         exact_mask("1, 1, 2", 0, arity=3)
-    with pytest.raises(ValueError, match="arity 3"):
-        schemes.from_mask("1, 3, 6, 7, 6, 3, 1", -3, arity=3)
+    t = schemes.from_mask("1, 3, 6, 7, 6, 3, 1", -3, arity=3)     # built on the same representation
+    assert t.mask().exact == e.coeffs
