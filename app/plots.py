@@ -315,9 +315,10 @@ def regularity(ax, holder=None, message=""):
         ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha=ha, va="top",
                 color=STAGE_COLORS[1 + i])
     truncated = any("truncated" in n for n in getattr(holder, "notes", []) or [])
-    word = "verified exactly" if holder.verified else "certified numerically"
+    word = "verified exactly" if getattr(holder, "verified", False) else "certified numerically"
     word += " for the truncated mask" if truncated else ""
-    value = f"{lo:.4f} ({word})" if holder.certified else f"∈ [{lo:.4f}, {hi:.4f}]"
+    certified = getattr(holder, "certified", getattr(holder, "exact", False))
+    value = f"{lo:.4f} ({word})" if certified else f"∈ [{lo:.4f}, {hi:.4f}]"
     ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
     ax.tick_params(labelsize=7)
 
