@@ -323,7 +323,7 @@ def regularity(ax, holder=None, message=""):
     ax.tick_params(labelsize=7)
 
 VERDICT_COLORS = {"holds": "#2ca02c", "contradicted numerically": "#ff7f0e",
-                  "disproved by the verified interval": "#d62728",
+                  "disproved by the verified interval": "#9467bd",
                   "disproved by the cycle bound": "#d62728", "undecided": "#777777"}
 
 
