@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from subdivstudio import __version__
-from .console import COMMAND_EXTRA, missing_extra, progress, setup_logging, strict_json
+from .console import COMMAND_EXTRA, UsageError, missing_extra, progress, setup_logging, strict_json
 
 LOG = logging.getLogger(__name__)
 
@@ -32,8 +32,9 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _scheme_args(p):
-    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational or implicit")
+def _scheme_args(p, required=True):
+    p.add_argument("--scheme", required=required, help="L, C, DD, kappa, variational or implicit" +
+                   ("" if required else " (for points and examples; default: the default session's, kappa)"))
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
@@ -65,10 +66,20 @@ def build_parser() -> argparse.ArgumentParser:
     fg.add_argument("--out", required=True, help="output folder")
     fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
 
-    rd = sub.add_parser("render", help="render a session's viewport offscreen to PNG")
-    rd.add_argument("session")
+    rd = sub.add_parser("render", help="render the viewport offscreen to PNG: of a session, points (CSV/JSON), "
+                        "refine's JSON output or an example")
+    rd.add_argument("input", nargs="?", help="a session (.json), points (.csv, '-' for stdin, or .json: "
+                    "[[x, y], ...]), or `subdiv refine` JSON output (rendered as it is)")
+    rd.add_argument("--example", metavar="NAME", help="a bundled example polygon instead of a file "
+                    "(square, circle8, blob, ...)")
     rd.add_argument("-o", "--output", required=True)
     rd.add_argument("--size", default="1200x900", help="WIDTHxHEIGHT in pixels (default 1200x900)")
+    _scheme_args(rd, required=False)
+    rd.add_argument("--k", type=int, help="smoothing stages (L, C, DD, kappa)")
+    rd.add_argument("--levels", type=int, help="subdivision levels (default: the default session's, 6)")
+    oc = rd.add_mutually_exclusive_group()
+    oc.add_argument("--open", dest="closed", action="store_const", const=False, help="an open polygon")
+    oc.add_argument("--closed", dest="closed", action="store_const", const=True, help="a closed polygon")
 
     rf = sub.add_parser("refine", help="subdivide a polygon from CSV; write CSV, VTP or JSON ('-': stdin/stdout)")
     _scheme_args(rf)
@@ -230,17 +241,33 @@ def _deadline(what: str):
 
 def cmd_render(a) -> int:
     from .render import render_session, session_from_state
-    from .session_io import read_session
+    from .render_input import render_state
     try:
         w, h = (int(x) for x in a.size.lower().split("x"))
     except ValueError:
         return _fail(f"--size must be WIDTHxHEIGHT, got {a.size!r}")
-    state = read_session(a.session)
+    state, what = render_state(a)
     _writable(a.output)
     render_session(session_from_state(state), a.output, (w, h))
     _written(a.output)
-    print(f"rendered {a.session} to {a.output}")
+    print(f"rendered {what} to {a.output}")
     return 0
+
+
+def _usage(message: str) -> int:
+    """A bad argument found after parsing: one line and exit 2, as argparse's own."""
+    sys.stderr.write(f"subdiv: error: {message} (see --help)\n")
+    return 2
+
+
+def _unknown_scheme(a) -> str | None:
+    name = getattr(a, "scheme", None)
+    if name is None or a.command not in ("refine", "render", "analyze"):
+        return None
+    from subdivstudio import schemes
+    if name in schemes.available():
+        return None
+    return f"unknown scheme {name!r}; valid names: {', '.join(schemes.available())}"
 
 
 def has_display() -> bool:
@@ -284,9 +311,14 @@ def main(argv=None) -> int:
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     t0 = time.perf_counter()
     try:
+        bad = _unknown_scheme(a)
+        if bad:
+            return _usage(bad)
         rc = COMMANDS[a.command](a)
         LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
         return rc
+    except UsageError as exc:                      # arguments that cannot go together: exit 2
+        return _usage(str(exc))
     except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
     except OSError as exc:

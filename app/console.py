@@ -25,6 +25,10 @@ COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio
 DISTRIBUTION = "subdivision-studio"
 
 
+class UsageError(ValueError):
+    """A request the command's arguments make impossible: one line and exit 2, as argparse's own errors."""
+
+
 def setup_logging(verbosity: int = 0) -> None:
     """Messages of the ``subdivstudio`` loggers to stderr as ``subdiv: LEVEL: text``; -v shows info, -vv debug.
     Python warnings (e.g. from VTK or matplotlib) go through the same handler."""

@@ -40,7 +40,8 @@ def test_analyze_holder_json():
 
 
 @pytest.mark.parametrize("args,match", [
-    (["refine", "--scheme", "Q", "--levels", "2", "x.csv", "-o", "y.csv"], "cannot read"),
+    (["refine", "--scheme", "C", "--levels", "2", "x.csv", "-o", "y.csv"], "cannot read"),
+    (["refine", "--scheme", "Q", "--levels", "2", "x.csv", "-o", "y.csv"], "unknown scheme 'Q'"),
     (["analyze", "holder", "--scheme", "kappa"], "non-linear"),
     (["analyze", "nonsense"], "invalid choice"),
     (["render", "missing.json", "-o", "x.png"], "cannot read"),

@@ -271,10 +271,7 @@ def test_figures_with_only_the_figures_extra(figures_env, user_dir):
     r = figures_env.subdiv("figures", "--out", "figs", "--only", "glr-fig2", cwd=user_dir)
     assert "wrote 2 files" in r.stdout
     assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")      # the figure the source tree makes
-    (user_dir / "s.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
-                                                 "points": unit_circle().tolist(), "levels": 3,
-                                                 "scheme": {"name": "C", "params": {"k": 1}}}))
-    one_error_line(figures_env.subdiv("render", "s.json", "-o", "r.png", cwd=user_dir, check=False),
+    one_error_line(figures_env.subdiv("render", "--example", "square", "-o", "r.png", cwd=user_dir, check=False),
                    "`subdiv render` needs the 'vtk' extra", "pip install 'subdivision-studio[vtk]'")
 
 
