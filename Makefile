@@ -4,12 +4,12 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist
+.PHONY: run test figures bench bench-certify bench-starts sysdeps venv clean lint references dist docs
 
 $(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,dev,fast]'
+	$(PY) -m pip install -q -e '.[app,dev,fast,exact,docs]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -33,13 +33,22 @@ test: $(STAMP) sysdeps
 dist: $(STAMP)
 	$(PY) -m build --outdir dist .
 
+# the documentation site (Sphinx, docs/conf.py) into build/docs; any warning is an error
+docs: $(STAMP)
+	$(PY) -m sphinx -W --keep-going -q -b html docs build/docs
+
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures
 
 bench: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
 
-# 20 studio starts beside two CPU-bound processes, the first on an empty kernel cache (bench/starts.py)
+# certify on python-flint and on Fractions, timed in one run (bench/certify.py; --quick: the short list)
+bench-certify: $(STAMP)
+	$(PY) -m bench.certify
+
+# studio starts quiet and beside two CPU-bound processes, cold and warm, then 20 beside them, the first
+# on an empty kernel cache; each goal of docs/performance.md and whether it is met (bench/starts.py)
 bench-starts: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
 

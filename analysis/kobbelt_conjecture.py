@@ -7,8 +7,9 @@ Per k: the Hölder exponent of E_k from the true symbol with an interval proved 
 Kobbelt's printed lower bound, and the verdict on the conjecture:
 
 - ``holds``: the exponent's lower bound exceeds 2k - 2;
-- ``contradicted numerically``: the exponent's upper bound is below 2k - 2 (for the rows whose interval is
-  verified in exact arithmetic this is a proof, resting on the transition-operator theory);
+- ``disproved by the verified interval``: the exponent's upper bound is below 2k - 2 and the interval is
+  verified in exact arithmetic (a proof, resting on the transition-operator theory; k = 4);
+- ``contradicted numerically``: the upper bound is below 2k - 2 but the interval is not verified;
 - ``disproved by the cycle bound``: log2(1 + 3^k) < 2k - 2 (k >= 5): no numerics at all.
 """
 from __future__ import annotations
@@ -23,23 +24,44 @@ KOBBELT_TABLE1 = {2: (2, 2), 3: (11, 4), 4: (2, 5), 5: (7, 7), 6: (3, 8), 7: (6,
 
 HOLDS, CONTRADICTED, DISPROVED, UNDECIDED = ("holds", "contradicted numerically",
                                              "disproved by the cycle bound", "undecided")
+PROVED_BELOW = "disproved by the verified interval"
 
 
-def verdict(k: int, lower: float, upper: float, bound: float) -> str:
-    """The conjecture's status for E_k from the exponent interval and the cycle bound."""
+def verdict(k: int, lower: float, upper: float, bound: float, verified: bool = False) -> str:
+    """The conjecture's status for E_k from the exponent interval (``verified``: in exact arithmetic)
+    and the cycle bound."""
     target = 2 * k - 2
     if bound < target:
         return DISPROVED
     if upper < target:
-        return CONTRADICTED
+        return PROVED_BELOW if verified else CONTRADICTED
     if lower > target:
         return HOLDS
     return UNDECIDED
 
 
 def row(k: int, verify: bool = True, crosscheck: bool = False, cycle_period: int = 8) -> dict:
-    """One row of the table (see the module docstring); ``crosscheck`` adds the invariant-polytope value of
-    the truncated mask (analysis.regularity), a slower, independent route."""
+    """One row of the table of Kobbelt's conjecture (see the module docstring).
+
+    Parameters
+    ----------
+    k : int
+        The order of E_k.
+    verify : bool, default True
+        Prove the exponent's interval in exact arithmetic.
+    crosscheck : bool, default False
+        Add the invariant-polytope value of the truncated mask (:mod:`subdivstudio.analysis.regularity`), a
+        slower, independent route.
+    cycle_period : int, default 8
+        Longest cycle scanned for the cycle bound.
+
+    Returns
+    -------
+    dict
+        ``k``, ``conjectured`` (2k - 2), ``exponent``, ``lower``, ``upper``, ``width``, ``certificate``,
+        ``verified``, ``class`` (the C^n the lower bound gives), ``cycle_bound``, Kobbelt's ``paper_steps``
+        and ``paper_class``, ``paper_sharp``, and the ``verdict`` on the conjecture.
+    """
     from subdivstudio import schemes
     h = holder_ek(k, verify=verify)
     s = schemes.make("variational", order=k)
@@ -52,7 +74,7 @@ def row(k: int, verify: bool = True, crosscheck: bool = False, cycle_period: int
         "cycle_omegas_over_pi": list(cb.omegas), "paper_steps": paper and paper[0],
         "paper_class": paper and paper[1],
         "paper_sharp": None if paper is None else paper[1] == h.continuity,
-        "verdict": verdict(k, h.lower, h.upper, cb.bound),
+        "verdict": verdict(k, h.lower, h.upper, cb.bound, h.verified),
     }
     if crosscheck:
         out.update(truncated_mask_exponent(k))
@@ -65,12 +87,35 @@ def truncated_mask_exponent(k: int, tol: float = 1e-8) -> dict:
     from subdivstudio import schemes
     from .regularity import holder
     h = holder(schemes.make("variational", order=k), max_len=6, rioul_L=10, tol=tol)
-    return {"polytope_lower": h.lower, "polytope_upper": h.upper, "polytope_exact": h.exact}
+    return {"polytope_lower": h.lower, "polytope_upper": h.upper, "polytope_certified": h.certified}
 
 
 def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, crosscheck_max: int = 0,
                      progress=None, cancel=None) -> list[dict]:
-    """Rows k_min..k_max; the polytope cross-check for k <= crosscheck_max."""
+    """The rows k_min..k_max of the table of Kobbelt's conjecture (:func:`row`).
+
+    Parameters
+    ----------
+    k_max : int, default 11
+        Last k, at most 40.
+    k_min : int, default 2
+        First k, >= 1.
+    verify : bool, default True
+        Prove each interval in exact arithmetic (for k <= 16).
+    crosscheck_max : int, default 0
+        Add the polytope cross-check for k <= crosscheck_max.
+    progress, cancel : callable, optional
+        ``progress(fraction, message)``; ``cancel()`` returning True stops between rows.
+
+    Returns
+    -------
+    list of dict
+
+    Raises
+    ------
+    ValueError
+        For k_min < 1, k_max < k_min or k_max > 40.
+    """
     if k_min < 1 or k_max < k_min:
         raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}..{k_max}")
     if k_max > 40:
@@ -90,7 +135,7 @@ def summary(rows) -> list[str]:
     by = {}
     for r in rows:
         by.setdefault(r["verdict"], []).append(r["k"])
-    for v in (HOLDS, CONTRADICTED, DISPROVED, UNDECIDED):
+    for v in (HOLDS, PROVED_BELOW, CONTRADICTED, DISPROVED, UNDECIDED):
         if v in by:
             lines.append(f"C^(2k-2) conjecture {v}: k = {', '.join(map(str, by[v]))}")
     loose = [f"k = {r['k']} (printed C^{r['paper_class']}, true C^{r['class']})" for r in rows

@@ -25,10 +25,9 @@ import time
 from pathlib import Path
 
 import filelock
-import platformdirs
 
-from .fileio import MAX_SESSION_BYTES, ReadError, atomic_write, read_limited
-from .session_io import VERSION, SessionError, parse_session, session_json
+from .fileio import ReadError, atomic_write, read_limited
+from .session_io import MAX_SESSION_BYTES, VERSION, SessionError, parse_session, session_json, session_text
 
 _problem = ""
 _ID = f"{os.getpid()}-{secrets.token_hex(4)}"
@@ -40,7 +39,8 @@ def folder() -> Path:
     env = os.environ.get("SUBDIV_AUTOSAVE_DIR")
     if env:
         return Path(env)
-    return Path(platformdirs.user_state_dir("subdivision-studio", appauthor=False))
+    from subdivstudio.schemes.userdirs import base
+    return base("state") / "subdivision-studio"
 
 
 def path() -> Path:
@@ -106,7 +106,7 @@ def write(state: dict, source: str | None = None) -> Path:
     _take(_lock_of(p))
     d = json.loads(session_json(state))
     d["autosave"] = {"time": time.time(), "source": source}
-    atomic_write(p, json.dumps(d, indent=1, allow_nan=False), verify=lambda b: parse_session(b, p))
+    atomic_write(p, session_text(d), verify=lambda b: parse_session(b, p))
     return p
 
 

@@ -15,7 +15,9 @@ import time
 from pathlib import Path
 
 from subdivstudio import __version__
-from .console import COMMAND_EXTRA, UsageError, missing_extra, progress, setup_logging, strict_json
+from . import exits
+from .console import COMMAND_EXTRA, UsageError, missing_extra, one_line, progress, setup_logging, strict_json
+from .environment import check_environment
 
 LOG = logging.getLogger(__name__)
 
@@ -33,15 +35,21 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _scheme_args(p, required=True):
-    p.add_argument("--scheme", required=required, help="L, C, DD, kappa, variational or implicit" +
+    p.add_argument("--scheme", required=required, help="L, C, DD, kappa, variational, implicit or mask" +
                    ("" if required else " (for points and examples; default: the default session's, kappa)"))
+    p.add_argument("--mask", help="mask: its coefficients a_offset.., e.g. 1,4,6,4,1 (read exactly)")
+    p.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
-    p.add_argument("--beta", type=float, nargs="+", help="implicit: beta_-k .. beta_k")
+    p.add_argument("--beta", type=float, nargs="+", help="implicit: the symmetric coefficients beta(-k) .. beta(k)")
 
 
 def _params(a, k=None):
+    if a.scheme == "mask":
+        if not getattr(a, "mask", None):
+            raise ValueError("--scheme mask needs --mask, e.g. `--scheme mask --mask 1,4,6,4,1 --offset -2`")
+        return {"coeffs": a.mask.strip(), "offset": a.offset}
     params = {}
     if a.scheme in ("L", "C", "DD", "kappa"):
         params["k"] = a.k if k is None else k
@@ -50,6 +58,16 @@ def _params(a, k=None):
         if v is not None:
             params[key] = v
     return params
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return n
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -65,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
     fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
+    fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
+                    "1: one process); the files are the same either way")
 
     rd = sub.add_parser("render", help="render the viewport offscreen to PNG: of a session, points (CSV/JSON), "
                         "refine's JSON output or an example")
@@ -91,64 +111,65 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix "
                     "(csv for -)")
 
-    an = sub.add_parser("analyze", help="analyses for scripts")
-    an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1", "mask",
-                                     "estimate", "certify"])
-    an.add_argument("--scheme", default="C")
-    an.add_argument("--k", type=int, nargs="+", default=[0])
-    an.add_argument("--n", type=int)
-    an.add_argument("--order", type=int)
-    an.add_argument("--window", type=int)
-    an.add_argument("--beta", type=float, nargs="+")
-    an.add_argument("--polygon", type=int, default=8, help="shrinkage: number of points of the n-gon")
-    an.add_argument("--json", action="store_true")
-    from .cli_analyze import add_arguments
-    add_arguments(an)
+    from .cli_analyze import add_analyze_parser
+    add_analyze_parser(sub, _Parser)
+    from .cli_atlas import add_parser as add_atlas
+    add_atlas(sub)
     return p
 
 
 def _fail(msg: str) -> int:
-    sys.stderr.write(f"subdiv: error: {msg}\n")
+    sys.stderr.write(f"subdiv: error: {one_line(msg)}\n")
     return 1
 
 
-def _refined_json(s, a, closed, Q) -> str:
-    import numpy as np
-    return strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed,
-                        "points": np.asarray(Q).tolist()}) + "\n"
+def _refined_json(s, a, closed, Q):
+    """The refined curve as strict JSON, in chunks (the points are finite: ``subdivide`` checks)."""
+    from .points_csv import ROWS_PER_CHUNK
+    head = strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed})
+    yield head[:-1] + ', "points": ['
+    for i in range(0, len(Q), ROWS_PER_CHUNK):
+        rows = Q[i:i + ROWS_PER_CHUNK].tolist()
+        yield (", " if i else "") + ", ".join("[" + ", ".join(map(repr, r)) + "]" for r in rows)
+    yield "]}\n"
 
 
 def cmd_refine(a) -> int:
     from subdivstudio import schemes
-    from .session_io import read_points_csv, write_points_csv, points_csv, write_vtp, atomic_write
+    from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
     from .fileio import check_target
+    from .streams import stream_kind
     to_stdout = a.output == "-"
-    fmt = a.format or ("csv" if to_stdout else Path(a.output).suffix.lstrip(".").lower())
+    suffix = Path(a.output).suffix.lstrip(".").lower()
+    if not suffix and stream_kind(a.output) is not None:     # -, /dev/stdout, a pipe: CSV unless told
+        suffix = "csv"
+    fmt = a.format or suffix
     if fmt not in ("csv", "vtp", "json"):
         return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
-    if to_stdout and sys.stdout is None:         # started with stdout closed (>&-)
+    if to_stdout and exits.stdout_closed():      # started with stdout closed (>&-)
         return _fail("standard output is closed; give -o FILE instead of -")
-    if not to_stdout:
-        check_target(a.output)                    # before any work: a folder, /dev/full, no folder ...
+    check_target(a.output)                        # before any work: a folder, no folder, a disk ...
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
     Q = s.subdivide(P, levels=a.levels, closed=closed)
-    if to_stdout:
-        sys.stdout.write(points_csv(Q) if fmt == "csv" else _refined_json(s, a, closed, Q))
-        return 0
-    out = Path(a.output)
     if fmt == "csv":
-        write_points_csv(out, Q)
+        write_points_csv(a.output, Q)
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
-        write_vtp(out, Q, closed, scal)
+        if Q.shape[1] == 3:                        # space curves: torsion too (docs/space-curves.md)
+            scal["torsion"] = curves.torsion(Q, closed)
+        write_vtp(a.output, Q, closed, scal)
     else:
-        atomic_write(out, _refined_json(s, a, closed, Q), verify=json.loads)
-    print(f"{len(P)} -> {len(Q)} points, written to {out}")
+        atomic_write(a.output, _refined_json(s, a, closed, Q))
+    summary = f"{len(P)} -> {len(Q)} points, written to {a.output}"
+    if stream_kind(a.output) is None:
+        print(summary)
+    else:                                         # the output is the stream: no line mixed into it
+        LOG.info(summary)
     return 0
 
 
@@ -206,7 +227,7 @@ def _written(path) -> None:
 
 def cmd_figures(a) -> int:
     from .figures import make_figures
-    paths = make_figures(a.out, a.only)          # a progress bar only on a terminal
+    paths = make_figures(a.out, a.only, jobs=a.jobs)     # a progress bar only on a terminal
     for p in paths:
         _written(p)
     print(f"wrote {len(paths)} files to {a.out}")
@@ -218,11 +239,9 @@ TIME_BUDGET = 120.0
 
 
 def time_budget() -> float:
-    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, else TIME_BUDGET)."""
-    try:
-        return float(os.environ.get("SUBDIV_TIME_BUDGET", TIME_BUDGET))
-    except ValueError:
-        return TIME_BUDGET
+    """Seconds an analysis may run (SUBDIV_TIME_BUDGET, a finite positive number, else TIME_BUDGET)."""
+    from .environment import positive_seconds
+    return positive_seconds("SUBDIV_TIME_BUDGET", TIME_BUDGET)
 
 
 def _deadline(what: str):
@@ -271,23 +290,27 @@ def _unknown_scheme(a) -> str | None:
 
 
 def has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) or sys.platform in ("win32", "darwin")
+    """Whether the studio's window can open here (app.display probes the platform Qt would use)."""
+    from .display import problem
+    return problem() is None
 
 
 NO_DISPLAY = 3
 
 
 def cmd_studio(a) -> int:
+    from .display import problem
     from .session_io import read_session
     if a.session is not None:
         read_session(a.session)            # one line and exit 1 instead of a window without a session
     if a.screenshot:
         _writable(a.screenshot)
-    if not has_display():
-        _fail("no display (DISPLAY is not set): the studio needs a screen. Instead: "
-                     "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
-                     "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
-                     "makes the papers' figures")
+    why = problem()
+    if why:
+        _fail(f"no display ({why}): the studio needs a screen. Instead: "
+              "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
+              "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
+              "makes the papers' figures")
         return NO_DISPLAY
     from .qt.main_window import run
     rc = run(a.session, screenshot=a.screenshot)
@@ -296,8 +319,13 @@ def cmd_studio(a) -> int:
     return rc
 
 
+def cmd_atlas(a) -> int:
+    from .cli_atlas import cmd_atlas as run
+    return run(a)
+
+
 COMMANDS = {"figures": cmd_figures, "refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
-            "studio": cmd_studio}
+            "studio": cmd_studio, "atlas": cmd_atlas}
 
 
 def _os_message(exc: OSError) -> str:
@@ -305,22 +333,50 @@ def _os_message(exc: OSError) -> str:
     return f"{where}{exc.strerror or exc}"
 
 
+#: commands whose result is their standard output (refused at once when it is closed)
+_PRINTS_RESULT = ("analyze",)
+
+
 def main(argv=None) -> int:
-    a = build_parser().parse_args(argv)
+    """Run one command; every ending is an exit code and at most one line on stderr (docs/limits.md)."""
+    problem = check_environment()
+    if problem:
+        sys.stderr.write(f"subdiv: error: {problem}\n")
+        return 2
+    from .cli_analyze import protect_number_lists
+    a = build_parser().parse_args(protect_number_lists(argv))
     setup_logging(a.verbose)
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
+    if a.command in _PRINTS_RESULT and exits.stdout_closed():
+        return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
+                     "(give it a file: > FILE)")
+    exits.wait_on_nonblocking_stdout()
+    with exits.signals_raised():
+        rc = _run(a)
+        if rc == 0:
+            problem = exits.flush_stdout()
+            if problem:
+                rc = _fail(problem)
+    return rc
+
+
+def _run(a) -> int:
     t0 = time.perf_counter()
     try:
         bad = _unknown_scheme(a)
         if bad:
             return _usage(bad)
         rc = COMMANDS[a.command](a)
+        exits.checkpoint()                         # a signal whose raise was swallowed on the way
         LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
         return rc
     except UsageError as exc:                      # arguments that cannot go together: exit 2
         return _usage(str(exc))
     except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
+    except BrokenPipeError:                        # the reader went away (| head): a quiet end
+        exits.silence_stdout()
+        return 0
     except OSError as exc:
         return _fail(_os_message(exc))
     except MemoryError:
@@ -329,9 +385,10 @@ def main(argv=None) -> int:
         msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
-    except KeyboardInterrupt:
-        sys.stderr.write("subdiv: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:
+        code = getattr(exc, "code", 130)
+        sys.stderr.write("subdiv: terminated\n" if code == 143 else "subdiv: interrupted\n")
+        return code
     except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)
         return _fail(f"internal error: {type(exc).__name__}: {exc} (run with -vv for the traceback)")

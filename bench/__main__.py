@@ -50,11 +50,13 @@ def regularity():
         s = schemes.make("C", k=k)
         t = median_time(lambda: reg.holder(s), repeat=3)
         h = reg.holder(s)
-        print(f"holder(C, k={k}): {t:.3f} s, [{h.lower:.4f}, {h.upper:.4f}] exact={h.exact}")
+        print(f"holder(C, k={k}): {t:.3f} s, [{h.lower:.4f}, {h.upper:.4f}] {h.label}")
 
 
 if __name__ == "__main__":
     engine()
     regularity()
     __import__("bench.studio").studio.main()      # stalls and drag frames (bench/studio.py)
+    print()
+    __import__("bench.commands").commands.main()  # the command line's goals (bench/commands.py)
     sys.exit(0)

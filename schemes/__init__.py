@@ -4,7 +4,7 @@
     Q = s.subdivide(P, levels=6, closed=True)
 
 Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa") and Kobbelt's variational schemes
-("variational", "implicit").  See DESIGN.md for the contract.
+("variational", "implicit").  See docs/architecture.md for the contract.
 """
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ if __name__ != "subdivstudio.schemes":  # one copy of every module: this folder 
 from .base import Cancelled, Scheme
 from .laurent import Laurent
 from .mask import Mask, from_mask  # noqa: F401  (any linear binary scheme from its mask)
+from .family import Family, family  # noqa: F401  (masks with named parameters)
 from .validate import memory_budget, set_memory_budget
 
 _FAMILIES = {
@@ -24,22 +25,64 @@ _FAMILIES = {
     "kappa": ("k",),
     "variational": ("order", "window"),
     "implicit": ("beta",),
-    "mask": ("coeffs", "offset"),
+    "mask": ("coeffs", "offset", "arity"),
+    "ternary-bspline": ("degree",),
+    "ternary-4point": ("mu",),
+    "exp-bspline": ("v0", "theta", "n"),
+    "exp-4point": ("v0", "theta", "n"),
 }
 
-__all__ = ["make", "available", "from_mask", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:
-    """The scheme names :func:`make` accepts."""
+    """The scheme names :func:`make` accepts.
+
+    Returns
+    -------
+    list of str
+        ``["L", "C", "DD", "kappa", "variational", "implicit", "mask"]``.
+    """
     return list(_FAMILIES)
 
 
 def make(name: str, **params) -> Scheme:
-    """Build a scheme by name: ``make("L", k=3)``, ``make("DD", n=3, k=1)``, ``make("variational",
-    order=3)``, ``make("implicit", beta=[1, 0, -9, 16, -9, 0, 1])`` ...
+    """Build a scheme by name.
 
-    ``schemes.make(s.name, **s.params)`` rebuilds ``s``."""
+    Parameters
+    ----------
+    name : str
+        One of :func:`available`: ``"L"``, ``"C"``, ``"DD"``, ``"kappa"`` are the generalized
+        Lane-Riesenfeld schemes ``T F = S^k Z(F, S F)`` (generalized LR paper, eq. 4) with the smoothing
+        operators S_L (uniform B-splines of degree k+1), S_C (the four-point rule), the Dubuc-Deslauriers
+        2n-point rule and the circle-preserving S_κ (eq. 14); ``"variational"`` is Kobbelt's minimization of
+        ``E_k = sum ||Delta^order p_i||^2`` (Kobbelt, eq. 7), with ``window`` his local schemes (Section 7);
+        ``"implicit"`` the scheme of a symmetric β (eq. 3, solvable by Theorem 3); ``"mask"`` any linear
+        binary scheme from its mask (:func:`from_mask`).
+    **params
+        ``k`` (smoothing stages, L, C, DD, kappa), ``n`` (DD), ``order`` and ``window`` (variational),
+        ``beta`` (implicit), ``coeffs`` and ``offset`` (mask).
+
+    Returns
+    -------
+    Scheme
+        ``make(s.name, **s.params)`` rebuilds it.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name or parameter, or a parameter out of its range (the message names it and what
+        is expected; the caps are in docs/limits.md).
+
+    Examples
+    --------
+    >>> from subdivstudio import schemes
+    >>> s = schemes.make("DD", n=3, k=1)
+    >>> s.subdivide([[0, 0], [1, 0], [1, 1], [0, 1]], levels=3).shape
+    (32, 2)
+    >>> schemes.make(s.name, **s.params) == s
+    True
+    """
     if name not in _FAMILIES:
         raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(available())}")
     unknown = set(params) - set(_FAMILIES[name])
@@ -53,6 +96,12 @@ def make(name: str, **params) -> Scheme:
         from .variational import make_variational
         return make_variational(**params)
     if name == "mask":
-        return from_mask(params.get("coeffs", ()), params.get("offset", 0))
+        return from_mask(params.get("coeffs", ()), params.get("offset", 0), arity=params.get("arity", 2))
+    if name.startswith("ternary-"):
+        from .mary import ternary_bspline, ternary_four_point
+        return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)
+    if name.startswith("exp-"):
+        from .nonstationary import make_nonstationary
+        return make_nonstationary(name, **params)
     from .implicit import make_implicit
     return make_implicit(**params)

@@ -1,4 +1,4 @@
-"""What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (DESIGN.md, public API)."""
+"""What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (docs/architecture.md, public API)."""
 from __future__ import annotations
 
 import numpy as np
@@ -73,7 +73,25 @@ class Scheme:
 
     # public ---------------------------------------------------------------------------------------
     def check(self, P, closed: bool = True) -> np.ndarray:
-        """Validate a control polygon for this scheme; returns it as float64 (n, d)."""
+        """Validate a control polygon for this scheme.
+
+        Parameters
+        ----------
+        P : array_like, shape (n, d)
+            The control polygon.
+        closed : bool, default True
+            Whether the polygon is closed (the least number of points depends on it).
+
+        Returns
+        -------
+        ndarray, shape (n, d), float64
+
+        Raises
+        ------
+        ValueError
+            For a shape the scheme does not take, too few points, non-finite coordinates, or geometry the
+            scheme cannot refine (docs/degenerate-geometry.md).
+        """
         return validate.points(P, self.min_points(closed), closed, self.label(), self.dims)
 
     def label(self) -> str:
@@ -180,16 +198,36 @@ class Scheme:
 
     # linear schemes -------------------------------------------------------------------------------
     def symbol(self):
-        """The symbol of one step as a :class:`schemes.laurent.Laurent` (linear schemes only)."""
+        """The symbol of one step as a :class:`Laurent` polynomial (linear schemes only).
+
+        Raises
+        ------
+        ValueError
+            For a non-linear scheme (``kappa``).
+        """
         raise ValueError(f"{self.label()} is non-linear: it has no mask or symbol")
 
     def mask(self):
-        """The one-step mask as :class:`schemes.mask.Mask` (coeffs, offset): ``(T f)_i = sum_p
-        a_(i-2p) f_p``, usable by ``scipy.signal.upfirdn(coeffs, f, up=2)`` and, as ``rec_lo``, by
-        PyWavelets' filter banks.  Stationary linear schemes only."""
+        """The one-step mask of a stationary linear scheme.
+
+        Returns
+        -------
+        Mask
+            ``(coeffs, offset)`` with ``(T f)_i = sum_p a_(i-2p) f_p``: usable by
+            ``scipy.signal.upfirdn(coeffs, f, up=2)`` and, as ``rec_lo``, by PyWavelets' filter banks.
+
+        Raises
+        ------
+        ValueError
+            For a non-linear scheme, or a global variational scheme (its mask is infinite: use
+            ``symbol(tol)`` for a truncation).
+        """
         from .mask import Mask
         if hasattr(self, "factored_symbol"):
             raise ValueError(f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for "
                              "a truncation)")
+        if hasattr(self, "exact_response"):
+            c, offset = self.exact_response()
+            return Mask(np.array([float(x) for x in c]), int(offset), c)
         t = self.response() if hasattr(self, "response") else self.symbol()
         return Mask(np.real(t.coeffs).astype(float), int(t.offset))

@@ -9,7 +9,9 @@ the process.  What ``install`` sets:
   in each call, so a frame makes hundreds of hand-overs.
 * matplotlib's long layout and drawing steps (``figure_view.YIELDING_STEPS``) step aside while the GUI
   thread draws a frame (``workers.yield_to_gui``; outside a render job that is a no-op).  These are
-  methods of matplotlib's classes, hence of every figure in the process.
+  methods of matplotlib's classes, hence of every figure in the process; they are wrapped at the first
+  panel figure (``figure_view.new_figure``) of an installed process, so that matplotlib is not imported
+  before the window's first frame.
 * the warning "constrained_layout not applied" (a panel in a hidden tab has no room yet) is silenced.
 
 The collector's tuning (``heap.settle`` before the window shows, ``heap.thaw`` at exit) belongs to the
@@ -30,9 +32,7 @@ def install() -> None:
     global _installed
     if _installed:
         return
-    from .figure_view import yield_in_steps
     sys.setswitchinterval(GIL_SWITCH_S)
-    yield_in_steps()
     warnings.filterwarnings("ignore", message="constrained_layout not applied")
     _installed = True
 

@@ -50,6 +50,15 @@ class UpdatesMixin:
     def _schedule(self, kind):
         self._pending.add(kind)
         self._timer.start()
+        if kind != "view":
+            self._mark_computing(kind)
+
+    def _mark_computing(self, kind):
+        """The session's inputs changed: the curve's panels (and, for a new scheme, the scheme's) say
+        "computing…" from now until their new pictures arrive."""
+        for name, panel in self.panels.items():
+            if name in CURVE_PANELS or (kind != "points" and name in SCHEME_PANELS):
+                panel.mark_computing()
 
     def _flush(self):
         if not self.viewport.alive:
@@ -275,7 +284,7 @@ class UpdatesMixin:
                           step_aside=True)
 
     def _start_kobbelt(self, s, token):
-        """Kobbelt's conjecture verdict for E_k, on its own worker (0.1-0.3 s), under the holder's token."""
+        """Kobbelt's conjecture verdict for E_k, on its own worker, under the holder's token."""
         panel = self.panels["RegularityPanel"]
         panel.kobbelt = None
         if not notes.kobbelt_applies(s):
@@ -292,8 +301,8 @@ class UpdatesMixin:
 
     def _holder_progress(self, fraction, message):
         """Progress of a job, shown at most every PROGRESS_MS: QProgressBar.setValue repaints at once,
-        and a repaint of a window holding an OpenGL view composes the whole window (20-30 ms in
-        software OpenGL), so a burst of queued reports (fast first levels) was a burst of repaints."""
+        and a repaint of a window holding an OpenGL view composes the whole window (slow in software
+        OpenGL), so a burst of queued reports (fast first levels) must not be a burst of repaints."""
         self._progress_want = (fraction, message)
         if not self._progress_timer.isActive():
             self._progress_timer.start()

@@ -12,7 +12,7 @@ import os
 import numpy as np
 from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from qtpy.QtGui import QImage
-from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
+from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
@@ -22,13 +22,16 @@ from .native_view import NativePlotter, close_plotter, make_plotter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
-#: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs 30-60 ms (a
-#: stall of its own, bench/studio.py), so still frames are drawn without it and FXAA is used for the
+#: OpenGL renderers that rasterize on the CPU: there one FXAA pass of the viewport costs more than a
+#: frame (a stall of its own), so still frames are drawn without it and FXAA is used for the
 #: pictures the user saves; on a GPU it costs nothing noticeable and every still frame has it
 SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftshader", "gdi generic")
 WHEEL_STEP = 1.15          # zoom factor per wheel notch
 BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
                 "font-size: 11pt")
+BANNER_MARGIN = 6          # logical pixels between the banner and the view's edges
+NUDGE_PIXELS = 1           # an arrow key moves the selected point this far on screen (Shift: ten times)
+ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
 
 class Viewport(QWidget):
@@ -36,6 +39,7 @@ class Viewport(QWidget):
     zoomed = Signal()
     hovered = Signal(float, float)      # mouse position (widget pixels) while not dragging
     hint = Signal(str)                  # a word on an edit that did nothing (said in the status bar)
+    coords = Signal(float, float, str)  # world (x, y) under the pointer, or of the point dragged ("point i")
 
     def __init__(self, session, parent=None):
         super().__init__(parent)
@@ -43,12 +47,8 @@ class Viewport(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)
-        self.banner = QLabel(wordWrap=True)
-        self.banner.setStyleSheet(BANNER_STYLE)
-        self.banner.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Minimum)
-        self.banner.hide()
-        layout.addWidget(self.banner)
-        self.plotter = make_plotter(self, multi_samples=1)   # MSAA x8 costs 13 ms/frame in software GL
+        self.plotter = make_plotter(self, multi_samples=1)   # no MSAA: costly per frame in software GL
+        self.banner = _overlay_banner(self)
         self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
@@ -61,6 +61,8 @@ class Viewport(QWidget):
         self._closed = False
         self._user_moved = False
         self._last_curve = None
+        self.drawing = False          # a click on empty space places a point (File → New empty canvas)
+        self.selected = None          # the control point the arrow keys move (the last one pressed or placed)
 
     # drawing ------------------------------------------------------------------------------------------
     @property
@@ -101,9 +103,8 @@ class Viewport(QWidget):
     def warm_up(self):
         """One render before the window first shows (the native viewport only: pyvistaqt's framebuffer
         widget has no OpenGL context until it is shown).  The first render of a context compiles the
-        scene's shaders, 15-30 ms on llvmpipe; done here it is not part of the first moments on screen,
-        where the longest stall after ``show`` was 74-115 ms without it and 42-93 ms with it (four
-        alternating starts each, a throw-away copy of bench/studio's start)."""
+        scene's shaders, which on llvmpipe is a stall of its own; done here it is not part of the first
+        moments on screen."""
         if not self._closed and isinstance(self.plotter, NativePlotter):
             self.render()
 
@@ -126,12 +127,21 @@ class Viewport(QWidget):
             self.render()
 
     def set_banner(self, text: str):
-        """Show ``text`` in full above the view (empty: hide the banner)."""
+        """Show ``text`` in full over the top of the view (empty: hide the banner).  The banner overlays
+        the view and never resizes it: in the layout it pushed the view down, the points jumped under the
+        cursor (a right-click delete missed its point) and the view was not refitted when it went."""
         if text:
-            self.banner.setText(text)
-            self.banner.show()
+            if text != self.banner.text() or not self.banner.isVisible():
+                self.banner.setText(text)
+                self._place_banner()
+                self.banner.show()
+                self.banner.raise_()
         else:
             self.banner.hide()
+
+    def _place_banner(self):
+        width = max(self.width() - 2 * BANNER_MARGIN, 50)
+        self.banner.setGeometry(BANNER_MARGIN, BANNER_MARGIN, width, self.banner.heightForWidth(width))
 
     def pixels_per_unit(self) -> float:
         """Screen pixels per world unit at the current zoom."""
@@ -186,6 +196,8 @@ class Viewport(QWidget):
 
     def resizeEvent(self, event):
         super().resizeEvent(event)
+        if self.banner.isVisible():
+            self._place_banner()
         self.scene.set_scale(self._ratio())           # moved to a screen of another scale
         if self._shown and not self._user_moved:
             QTimer.singleShot(0, self.fit)
@@ -298,10 +310,13 @@ class Viewport(QWidget):
                 return True
             if button == Qt.LeftButton:
                 i = self.pick_point(x, y)
+                if i is None and self.drawing:
+                    self.place(x, y)
+                    return True
                 if i is None:
                     self._user_moved = True
                     return False
-                self._drag = i                           # no FXAA while dragging (render())
+                self._drag = self.selected = i           # no FXAA while dragging (render())
                 self.session.begin_drag()
                 return True
         except ValueError as exc:
@@ -316,7 +331,31 @@ class Viewport(QWidget):
             self.release()
             return False
         POINTER_MOVING.set()                  # panel renders wait (cleared on rest and on release)
-        self.session.move_point(self._drag, self.display_to_world(x, y))
+        xy = self.display_to_world(x, y)
+        self.session.move_point(self._drag, xy)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {self._drag}")
+        return True
+
+    def place(self, x, y):
+        """A new control point where the pointer is: at the end of the polygon, or before its first point
+        when that is nearer (an open polygon extends at either end); it becomes the selected point."""
+        xy = self.display_to_world(x, y)
+        P = self.session.points
+        first = (not self.session.closed and len(P) >= 2
+                 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy)))
+        self.session.add_point(xy, at_start=first)
+        self.selected = 0 if first else len(P)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {self.selected} placed")
+
+    def nudge(self, dx_px: float, dy_px: float) -> bool:
+        """Move the selected point by (dx, dy) pixels on screen (the arrow keys); True when one moved."""
+        i = self.selected
+        if i is None or not 0 <= i < len(self.session.points):
+            return False
+        D = self.world_to_display(self.session.points[i:i + 1])[0]
+        xy = self.display_to_world(D[0] + dx_px, D[1] + dy_px)
+        self.session.move_point(i, xy)
+        self.coords.emit(float(xy[0]), float(xy[1]), f"point {i}")
         return True
 
     def release(self) -> bool:
@@ -347,6 +386,12 @@ class _MouseFilter(QObject):
 
     def eventFilter(self, obj, ev):
         t = ev.type()
+        if t == QEvent.KeyPress and ev.key() in ARROWS and not (
+                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+            step = NUDGE_PIXELS * (10 if ev.modifiers() & Qt.ShiftModifier else 1)
+            dx, dy = ARROWS[ev.key()]
+            self.v.nudge(dx * step, dy * step)
+            return True
         if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
                 ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
             # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
@@ -362,6 +407,8 @@ class _MouseFilter(QObject):
                 return True
             if not ev.buttons():
                 self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
+                xy = self.v.display_to_world(ev.pos().x(), ev.pos().y())
+                self.v.coords.emit(float(xy[0]), float(xy[1]), "")
             return False
         if t == QEvent.MouseButtonRelease:
             return self.v.release()
@@ -372,6 +419,19 @@ class _MouseFilter(QObject):
                 self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP ** steps)
             return True
         return False
+
+
+def _overlay_banner(parent) -> QLabel:
+    """The banner: a child of the viewport outside its layout, placed over the top of the view.  Over the
+    native VTK window it must be a native window itself (a plain child is painted under it), made so
+    without making its ancestors native."""
+    banner = QLabel(parent, wordWrap=True)
+    banner.setStyleSheet(BANNER_STYLE)
+    banner.setAttribute(Qt.WA_DontCreateNativeAncestors)
+    if isinstance(parent.plotter, NativePlotter):
+        banner.setAttribute(Qt.WA_NativeWindow)
+    banner.hide()
+    return banner
 
 
 def _ready(ren_win) -> bool:

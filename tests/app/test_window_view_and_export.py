@@ -1,4 +1,6 @@
-"""The smaller defects of issue 13 (item 5), each seen by a user, each checked here."""
+"""The view and the files: labels inside the panels at 1x and 2x, wheel zoom about the cursor, the view
+fitted to a loaded example or import, redo, the overlay legend, the window title and saved window state,
+the bundled session as a template, a cancelled regularity run restarted, CSV and panel exports."""
 import numpy as np
 import pytest
 
@@ -162,7 +164,7 @@ def test_the_first_size_fits_the_screen(win):
 
 def test_the_bundled_session_is_a_template(win, qtbot, monkeypatch):
     asked = []
-    monkeypatch.setattr(win, "_ask", lambda kind, title, filt: asked.append((kind, title)) or None)
+    monkeypatch.setattr(win, "_ask", lambda kind, title, filt, name="": asked.append((kind, title)) or None)
     before = DEFAULT_SESSION.read_bytes()
     from qtpy.QtCore import QSettings
     stored = QSettings("SubdivisionStudio", "studio").value("recent", []) or []
