@@ -16,12 +16,12 @@ import json
 from pathlib import Path
 
 from .console import UsageError
-from .fileio import MAX_CSV_BYTES, ReadError, read_limited
-from .session_io import (DEFAULT_SESSION, FORMAT, VERSION, SessionError, examples, read_points_csv,
-                         read_session, validate_session)
+from .fileio import ReadError, read_limited
+from .session_io import (DEFAULT_SESSION, FORMAT, MAX_SESSION_BYTES, VERSION, SessionError, examples,
+                         read_points_csv, read_session, validate_session)
 
 #: the command's options that describe the scheme (cli.py adds them to ``render``)
-SCHEME_OPTIONS = ("scheme", "k", "n", "order", "window", "beta", "levels", "closed")
+SCHEME_OPTIONS = ("scheme", "mask", "k", "n", "order", "window", "beta", "levels", "closed")
 
 
 def _given(a) -> dict:
@@ -36,6 +36,11 @@ def _scheme(a, base: dict) -> dict:
                  if getattr(a, key, None) is not None}
         scheme["params"].update(extra)
         return scheme
+    if a.scheme == "mask":
+        if not getattr(a, "mask", None):
+            raise UsageError("--scheme mask needs --mask, e.g. `--scheme mask --mask 1,4,6,4,1 --offset -2`")
+        from subdivstudio import schemes
+        return {"name": "mask", "params": schemes.from_mask(a.mask.strip(), offset=a.offset).params}
     params = {key: getattr(a, key) for key in ("k", "n", "order", "window", "beta")
               if getattr(a, key, None) is not None}
     if a.scheme in ("L", "C", "DD", "kappa"):
@@ -51,7 +56,7 @@ def _state(points, closed, scheme, levels, view=None) -> dict:
 
 def _read_json(path):
     try:
-        data = read_limited(path, MAX_CSV_BYTES, "JSON file")
+        data = read_limited(path, MAX_SESSION_BYTES, "JSON file")
     except ReadError as exc:
         raise SessionError(str(exc)) from None
     try:

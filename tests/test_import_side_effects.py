@@ -46,10 +46,13 @@ before = state()
 for name in MODULES:
     importlib.import_module(name)
 after = state()
-from subdivstudio.app.qt import process
+from subdivstudio.app.qt import figure_view, process
+figure_view.new_figure((2, 2), 72)            # not installed: a panel figure patches nothing
+unchanged = state()
 process.install()
+figure_view.new_figure((2, 2), 72)            # installed: the first panel figure makes the steps yield
 installed = state()
-print(json.dumps({"before": before, "after": after, "installed": installed}))
+print(json.dumps({"before": before, "after": after, "unchanged": unchanged, "installed": installed}))
 """
 
 
@@ -66,12 +69,14 @@ def probe():
 def test_importing_every_module_leaves_the_process_as_it_was():
     out = probe()
     before, after, installed = out["before"], out["after"], out["installed"]
+    assert out["unchanged"]["matplotlib"] == before["matplotlib"]
     changed = {k: (before[k], after[k]) for k in before if before[k] != after[k] and k != "matplotlib"}
     assert not changed, changed
     patched = sorted(k for k in before["matplotlib"] if after["matplotlib"].get(k) != before["matplotlib"][k])
     assert not patched and set(after["matplotlib"]) == set(before["matplotlib"]), patched
     assert len(before["matplotlib"]) > 1000            # the probe sees matplotlib's methods
-    # the entry point's install() does change them, and the probe sees it
+    # the entry point's install() (and, in its process, the first panel figure) does change them, and the
+    # probe sees it
     assert installed["switchinterval"] == 0.0005 != before["switchinterval"]
     patched = sorted(k for k in before["matplotlib"] if installed["matplotlib"].get(k) != before["matplotlib"][k])
     assert patched == ["matplotlib.axis.Axis._update_ticks", "matplotlib.axis.Axis.get_tightbbox",

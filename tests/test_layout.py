@@ -81,8 +81,9 @@ def test_this_process_imports_the_repository_and_nothing_twice():
         schemes.set_memory_budget(old)
 
 
-#: import name -> distribution, for optional packages this environment may not have installed
-NOT_INSTALLED = {"flint": "python-flint", "dask": "dask", "PyQt6": "PyQt6"}
+#: import name -> distribution, for optional packages this environment may not have installed whose
+#: distribution is not named like the module (the others are looked up under the module's name)
+NOT_INSTALLED = {"flint": "python-flint"}
 
 
 def imported_top_level_names() -> dict[str, str]:
@@ -113,7 +114,7 @@ def test_every_imported_package_is_declared():
     assert {"numpy", "scipy", "matplotlib", "PIL", "pyvista", "qtpy", "psygnal"} <= set(names)
     undeclared = {}
     for top, where in names.items():
-        dists = owners.get(top) or [NOT_INSTALLED.get(top, f"<no distribution provides {top!r}>")]
+        dists = owners.get(top) or [NOT_INSTALLED.get(top, top)]
         if not any(d.lower().replace("_", "-") in declared for d in dists):
             undeclared[top] = (dists, where)
     assert not undeclared, f"imported but not declared in pyproject.toml: {undeclared}"

@@ -72,6 +72,11 @@ def test_an_example_renders_as_its_session(tmp_path):
     want = render(tmp_path, "s", session(tmp_path / "s.json", P, closed=closed, scheme=("L", {"k": 2}), levels=5))
     assert np.array_equal(render(tmp_path, "e", "--example", "square", "--scheme", "L", "--k", 2,
                                  "--levels", 5), want)
+    # a mask from the command line, read exactly (1/8 ...), as a session holding it
+    mask = ("mask", {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2})
+    want = render(tmp_path, "sm", session(tmp_path / "sm.json", P, closed=closed, scheme=mask, levels=5))
+    assert np.array_equal(render(tmp_path, "m", "--example", "square", "--scheme", "mask", "--mask",
+                                 "1/8, 1/2, 3/4, 1/2, 1/8", "--offset=-2", "--levels", 5), want)
 
 
 @pytest.mark.parametrize("args,message", [
@@ -82,6 +87,7 @@ def test_an_example_renders_as_its_session(tmp_path):
     (["refine", "--scheme", "Q", "in.csv", "-o", "y.csv"], "unknown scheme 'Q'"),
     (["analyze", "holder", "--scheme", "Q"], "unknown scheme 'Q'"),
     (["render", "r.json", "--levels", "3", "-o", "x.png"], "already refined: it is rendered as it is (without --levels)"),
+    (["render", "--example", "square", "--scheme", "mask", "-o", "x.png"], "--scheme mask needs --mask"),
 ])
 def test_bad_arguments_exit_2_with_one_line(tmp_path, monkeypatch, capsys, args, message):
     monkeypatch.chdir(tmp_path)

@@ -105,7 +105,7 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
     requires = [ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Requires-Dist: ")]
     runtime = {re.split(r"[<>=;]", r)[0] for r in requires if "extra ==" not in r}
-    assert runtime == {"numpy", "scipy", "platformdirs", "filelock", "psutil"}, runtime
+    assert runtime == {"numpy", "scipy", "platformdirs", "filelock"}, runtime
     extras = {ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Provides-Extra: ")}
     assert {"figures", "vtk", "gui", "qt6", "fast", "exact", "app", "test", "dev"} <= extras
     for tool in ("build", "import-linter"):                          # development only
