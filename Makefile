@@ -49,7 +49,9 @@ clean:
 references: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m tests.app.make_references
 
-# the long hostile-input run (docs/limits.md): fresh random inputs, many more of them than `make test`
+# the long hostile-input run (docs/limits.md): fresh random inputs, many more of them than `make test`; then the
+# process-level classes (streams, devices, signals, environment, damaged caches, concurrent studios)
 .PHONY: fuzz
 fuzz: $(STAMP)
 	SUBDIV_FUZZ_EXAMPLES=$${SUBDIV_FUZZ_EXAMPLES:-5000} SUBDIV_FUZZ_RANDOM=1 $(PY) -m pytest -q -x tests/test_fuzz.py
+	SUBDIV_FUZZ_PROCESS=$${SUBDIV_FUZZ_PROCESS:-60} SUBDIV_FUZZ_RANDOM=1 $(PY) -m pytest -q -x -n 2 tests/test_fuzz_process.py

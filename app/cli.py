@@ -17,7 +17,7 @@ from pathlib import Path
 from subdivstudio import __version__
 from . import exits
 from .console import missing_extra, one_line, progress, setup_logging, strict_json
-from .environment import check_environment
+from .environment import check_environment, matplotlib_folder, text_streams
 
 LOG = logging.getLogger(__name__)
 
@@ -300,8 +300,10 @@ def main(argv=None) -> int:
     if problem:
         sys.stderr.write(f"subdiv: error: {problem}\n")
         return 2
+    text_streams()
     a = build_parser().parse_args(argv)
     setup_logging(a.verbose)
+    matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     if a.command in _PRINTS_RESULT and exits.stdout_closed():
         return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
@@ -332,6 +334,8 @@ def _run(a) -> int:
         return _fail(_os_message(exc))
     except MemoryError:
         return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
+    except OverflowError as exc:                   # a number given beyond what the computation holds
+        return _fail(f"a number is too large to compute with ({exc})")
     except ImportError as exc:
         msg = missing_extra(exc, f"`subdiv {a.command}`")
         LOG.debug("import failed", exc_info=True)

@@ -7,6 +7,7 @@ import json
 import logging
 import math
 import sys
+import warnings
 
 LOG = logging.getLogger("subdivstudio")
 
@@ -18,7 +19,7 @@ DISTRIBUTION = "subdivision-studio"
 
 def setup_logging(verbosity: int = 0) -> None:
     """Messages of the ``subdivstudio`` loggers to stderr as ``subdiv: LEVEL: text``; -v shows info, -vv debug.
-    Python warnings (e.g. from VTK or matplotlib) go through the same handler."""
+    Python warnings (e.g. from VTK or matplotlib) go through the same handler, one line each."""
     level = logging.WARNING if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("subdiv: %(levelname)s: %(message)s"))
@@ -28,6 +29,15 @@ def setup_logging(verbosity: int = 0) -> None:
         logger.setLevel(level)
         logger.propagate = False
     logging.captureWarnings(True)
+    warnings.showwarning = _warning_line
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None):
+    """A Python warning (numpy's overflow, VTK, matplotlib) as one line: its category and text, never
+    the source line or a traceback the text carries (-vv adds where it came from)."""
+    text = " ".join(str(message).split()) or category.__name__
+    where = f" ({filename}:{lineno})" if logging.getLogger("py.warnings").isEnabledFor(logging.DEBUG) else ""
+    logging.getLogger("py.warnings").warning("%s: %s%s", category.__name__, text, where)
 
 
 def progress(iterable, desc: str, unit: str = "it", stream=None):

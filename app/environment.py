@@ -108,3 +108,50 @@ def check_environment() -> str | None:
     except ValueError as exc:
         return str(exc)
     return _memory_budget() or _numba_config() or _cpu_name()
+
+
+def matplotlib_folder() -> None:
+    """Give matplotlib a writable configuration folder (MPLCONFIGDIR) where its own default is not
+    writable (an unwritable or missing home): it would otherwise warn in two lines at every command.
+    Only the command line calls this, before matplotlib is imported; a set MPLCONFIGDIR is kept."""
+    if os.environ.get("MPLCONFIGDIR"):
+        return
+    from subdivstudio.schemes import userdirs
+
+    def usable(d) -> bool:
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            return os.access(d, os.W_OK | os.X_OK)
+        except OSError:
+            return False
+    try:
+        default = userdirs.base("config") / "matplotlib"
+    except OSError:
+        default = None
+    if default is not None and userdirs.home() is not None and usable(default):
+        return
+    for make in (lambda: userdirs.base("cache") / "subdivstudio" / "matplotlib",
+                 lambda: userdirs.private_temp() / "matplotlib"):
+        try:
+            d = make()
+        except OSError:
+            continue
+        if usable(d):
+            os.environ["MPLCONFIGDIR"] = str(d)
+            return
+
+
+def text_streams() -> None:
+    """Standard output and error that cannot encode a character (``PYTHONIOENCODING=ascii``, a C
+    locale) show it as an escape instead of failing the command (``±`` in a result)."""
+    import sys
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            "±κ".encode(stream.encoding or "ascii")
+        except (UnicodeEncodeError, LookupError):
+            try:
+                stream.reconfigure(errors="backslashreplace")
+            except (AttributeError, ValueError):
+                pass
+        except AttributeError:
+            pass

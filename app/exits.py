@@ -120,19 +120,10 @@ def flush_stdout() -> str | None:
     except BrokenPipeError:
         raise
     except OSError as exc:
-        silence_stdout()
-        _drop_buffer(out)
+        silence_stdout()                       # what is left in the buffer goes to /dev/null at exit
         return f"cannot write standard output: {exc.strerror or exc}"
     except ValueError:                          # closed by the command itself
         return None
-
-
-def _drop_buffer(out) -> None:
-    """Let Python's shutdown flush find nothing to write (the output is lost already)."""
-    try:
-        sys.stdout = open(os.devnull, "w", encoding="utf-8")   # noqa: SIM115 - lives until exit
-    except OSError:                             # pragma: no cover
-        pass
 
 
 class _WaitingRaw(io.RawIOBase):

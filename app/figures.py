@@ -356,14 +356,16 @@ FIGURES = {
 
 
 def make_figures(out, only=None, progress=True) -> list[Path]:
+    if not str(out).strip():
+        raise ValueError("--out needs a folder name (got an empty one)")
     out = Path(out)
+    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:                                  # checked before the folder is made
+        raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
-    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
-    unknown = [n for n in names if n not in FIGURES]
-    if unknown:
-        raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     from .console import progress as bar
     written = []
     for name in bar(names, desc="figures", unit="fig") if progress else names:

@@ -1,5 +1,5 @@
 """``python -m subdivstudio``: the ``subdiv`` command line."""
-from subdivstudio.app.cli import main
+from subdivstudio.app.entry import main
 
 if __name__ == "__main__":
     raise SystemExit(main())

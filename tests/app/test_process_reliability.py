@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from subdivstudio.app import fileio, fileio_temps, session_conflict, session_io
+from subdivstudio.app import fileio, session_io
 
 ROOT = Path(__file__).resolve().parents[2]
 SQUARE = "0,0\n1,0\n1,1\n0,1\n"
@@ -184,6 +184,7 @@ def test_what_refine_writes_refine_can_read(tmp_path):
 # -- 4. two studios saving one session -----------------------------------------------------------------
 
 def test_a_session_changed_on_disk_since_it_was_opened_is_kept_beside(tmp_path):
+    from subdivstudio.app import session_conflict
     path = tmp_path / "s.json"
     state = {"points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], "closed": True,
              "scheme": {"name": "L", "params": {"k": 1}}, "levels": 2, "view": {}}
@@ -267,6 +268,7 @@ time.sleep(60)
 
 def test_a_live_writer_in_another_pid_namespace_keeps_its_temporary(tmp_path):
     """Its pid is not visible here (another container): pid liveness said "gone" and removed its file."""
+    from subdivstudio.app import fileio_temps
     target = tmp_path / "s.json"
     free_pid = 4_000_000                                  # above pid_max: no process here has it
     tmp = tmp_path / f".s.json.{free_pid}.abcd1234.tmp"
