@@ -8,12 +8,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linprog
 
 from .progress import check, report
 
 
 def spectral_radius(M: np.ndarray) -> float:
+    """The largest eigenvalue modulus of a square matrix (0 for an empty one)."""
     return float(np.max(np.abs(np.linalg.eigvals(M)))) if M.size else 0.0
 
 
@@ -45,7 +45,28 @@ def _check_set(T) -> list:
 
 
 def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBounds:
-    """Bounds on the JSR of the matrices T (any number) from all products of length <= max_len."""
+    """Bounds on the joint spectral radius of the matrices T from all products of length <= max_len.
+
+    Parameters
+    ----------
+    T : sequence of ndarray, shape (N, N)
+        The matrices (any number).
+    max_len : int, default 8
+        Longest product.
+    progress, cancel : callable, optional
+        ``progress(fraction, message)``; ``cancel()`` returning True stops the search.
+
+    Returns
+    -------
+    ProductBounds
+        ``rho_low`` = max ``rho(P)^(1/|P|)`` (a lower bound, attained by ``word``) and ``rho_high`` = max
+        ``||P||_1^(1/length)`` over products of the longest length (an upper bound).
+
+    Raises
+    ------
+    ValueError
+        For no matrices, or matrices that are not square and of one size.
+    """
     T = _check_set(T)
     N = T[0].shape[0]
     q = len(T)
@@ -138,6 +159,7 @@ class _Polytope:
         if np.linalg.norm(y - self.Q @ c) > self.span_tol * max(np.linalg.norm(y), 1e-300) * 10:
             return np.inf
         n = self.C.shape[1]
+        from scipy.optimize import linprog     # imported when first used: not on the import path
         res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None),
                       method="highs")
         return float(res.fun) if res.status == 0 else np.inf
@@ -150,7 +172,7 @@ def _checked(cancel, value):
 
 def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                        progress=None, cancel=None, span_tol: float = 1e-9) -> PolytopeResult:
-    """Try to prove JSR{T} = rho(P_word)^(1/|word|) with a symmetric invariant polytope (Guglielmi &
+    """Try to prove JSR{T} = ``rho(P_word)^(1/|word|)`` with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
 

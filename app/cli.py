@@ -16,7 +16,7 @@ from pathlib import Path
 
 from subdivstudio import __version__
 from . import exits
-from .console import missing_extra, one_line, progress, setup_logging, strict_json
+from .console import COMMAND_EXTRA, missing_extra, one_line, progress, setup_logging, strict_json
 from .environment import check_environment, matplotlib_folder, text_streams
 
 LOG = logging.getLogger(__name__)
@@ -35,14 +35,20 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _scheme_args(p):
-    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational or implicit")
+    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational, implicit or mask")
+    p.add_argument("--mask", help="mask: its coefficients a_offset.., e.g. 1,4,6,4,1 (read exactly)")
+    p.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
-    p.add_argument("--beta", type=float, nargs="+", help="implicit: beta_-k .. beta_k")
+    p.add_argument("--beta", type=float, nargs="+", help="implicit: the symmetric coefficients beta(-k) .. beta(k)")
 
 
 def _params(a, k=None):
+    if a.scheme == "mask":
+        if not getattr(a, "mask", None):
+            raise ValueError("--scheme mask needs --mask, e.g. `--scheme mask --mask 1,4,6,4,1 --offset -2`")
+        return {"coeffs": a.mask.strip(), "offset": a.offset}
     params = {}
     if a.scheme in ("L", "C", "DD", "kappa"):
         params["k"] = a.k if k is None else k
@@ -51,6 +57,16 @@ def _params(a, k=None):
         if v is not None:
             params[key] = v
     return params
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return n
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
     fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
+    fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
+                    "1: one process); the files are the same either way")
 
     rd = sub.add_parser("render", help="render a session's viewport offscreen to PNG")
     rd.add_argument("session")
@@ -82,19 +100,10 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix "
                     "(csv for -)")
 
-    an = sub.add_parser("analyze", help="analyses for scripts")
-    an.add_argument("what", choices=["holder", "support", "shrinkage", "table1", "kobbelt-table1", "mask",
-                                     "estimate", "certify"])
-    an.add_argument("--scheme", default="C")
-    an.add_argument("--k", type=int, nargs="+", default=[0])
-    an.add_argument("--n", type=int)
-    an.add_argument("--order", type=int)
-    an.add_argument("--window", type=int)
-    an.add_argument("--beta", type=float, nargs="+")
-    an.add_argument("--polygon", type=int, default=8, help="shrinkage: number of points of the n-gon")
-    an.add_argument("--json", action="store_true")
-    from .cli_analyze import add_arguments
-    add_arguments(an)
+    from .cli_analyze import add_analyze_parser
+    add_analyze_parser(sub, _Parser)
+    from .cli_atlas import add_parser as add_atlas
+    add_atlas(sub)
     return p
 
 
@@ -140,6 +149,8 @@ def cmd_refine(a) -> int:
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
+        if Q.shape[1] == 3:                        # space curves: torsion too (docs/space-curves.md)
+            scal["torsion"] = curves.torsion(Q, closed)
         write_vtp(a.output, Q, closed, scal)
     else:
         atomic_write(a.output, _refined_json(s, a, closed, Q))
@@ -205,7 +216,7 @@ def _written(path) -> None:
 
 def cmd_figures(a) -> int:
     from .figures import make_figures
-    paths = make_figures(a.out, a.only)          # a progress bar only on a terminal
+    paths = make_figures(a.out, a.only, jobs=a.jobs)     # a progress bar only on a terminal
     for p in paths:
         _written(p)
     print(f"wrote {len(paths)} files to {a.out}")
@@ -281,8 +292,13 @@ def cmd_studio(a) -> int:
     return rc
 
 
+def cmd_atlas(a) -> int:
+    from .cli_atlas import cmd_atlas as run
+    return run(a)
+
+
 COMMANDS = {"figures": cmd_figures, "refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
-            "studio": cmd_studio}
+            "studio": cmd_studio, "atlas": cmd_atlas}
 
 
 def _os_message(exc: OSError) -> str:
@@ -301,7 +317,8 @@ def main(argv=None) -> int:
         sys.stderr.write(f"subdiv: error: {problem}\n")
         return 2
     text_streams()
-    a = build_parser().parse_args(argv)
+    from .cli_analyze import protect_number_lists
+    a = build_parser().parse_args(protect_number_lists(argv))
     setup_logging(a.verbose)
     matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
@@ -337,7 +354,7 @@ def _run(a) -> int:
     except OverflowError as exc:                   # a number given beyond what the computation holds
         return _fail(f"a number is too large to compute with ({exc})")
     except ImportError as exc:
-        msg = missing_extra(exc, f"`subdiv {a.command}`")
+        msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt as exc:

@@ -53,6 +53,9 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     from .fileio import check_target, save_png
     from .scene import Scene
     from .streams import stream_kind
+    if session.dim == 3:
+        from .render3d import render_session3d
+        return render_session3d(session, path, size)
     size = check_size(size)
     if path is not None:
         if Path(path).suffix.lower() != ".png" and stream_kind(path) is None:

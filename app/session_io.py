@@ -56,8 +56,7 @@ def _short(x, n: int = 60) -> str:
 
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
-    from subdivstudio import schemes
-    from .model import DEFAULT_VIEW, FAMILIES
+    from .model import DEFAULT_VIEW, VIEW_CHOICES
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")
     if d.get("format") != FORMAT:
@@ -87,27 +86,7 @@ def validate_session(d) -> dict:
     if not isinstance(closed, bool):
         raise SessionError(f"closed: expected true or false, got {closed!r}")
     sch = d.get("scheme", {})
-    if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
-        raise SessionError(f"scheme.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
-    params = sch.get("params", {})
-    if not isinstance(params, dict):
-        raise SessionError("scheme.params: expected an object")
-    clean = {}
-    for key, val in params.items():
-        if key in ("beta", "coeffs"):
-            if not isinstance(val, list):
-                raise SessionError(f"scheme.params.{key}: expected a list of numbers")
-            clean[key] = [_number(x, f"scheme.params.{key}[{i}]") for i, x in enumerate(val)]
-        elif val is None:
-            continue
-        elif isinstance(val, int) and not isinstance(val, bool):
-            clean[key] = val
-        else:
-            raise SessionError(f"scheme.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
-    try:
-        schemes.make(sch["name"], **clean)
-    except ValueError as exc:
-        raise SessionError(f"scheme: {exc}") from None
+    clean = _scheme_params(sch, "scheme")
     levels = d.get("levels", 6)
     if not isinstance(levels, int) or isinstance(levels, bool) or not 0 <= levels <= 14:
         raise SessionError(f"levels: expected an integer from 0 to 14, got {_short(levels)}")
@@ -126,14 +105,90 @@ def validate_session(d) -> dict:
                 if val[2] <= 0:
                     raise SessionError("view.camera[2]: the half height must be positive")
             v[key] = val
+        elif key in VIEW_CHOICES:
+            if val not in VIEW_CHOICES[key]:
+                raise SessionError(f"view.{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {_short(val)}")
+            v[key] = val
         elif isinstance(DEFAULT_VIEW[key], bool):
             if not isinstance(val, bool):
                 raise SessionError(f"view.{key}: expected true or false, got {_short(val)}")
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
-    return {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
-            "levels": levels, "view": v}
+    out = {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
+           "levels": levels, "view": v}
+    if d.get("compare") is not None:
+        out["compare"] = _compare(d["compare"])
+    return with_view3d(out, d, dim)
+
+
+def _scheme_params(sch, where: str) -> dict:
+    """The checked parameters of a scheme object ``{"name": ..., "params": {...}}`` (``where``: its key)."""
+    from subdivstudio import schemes
+    from .model import FAMILIES
+    if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
+        raise SessionError(f"{where}.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
+    params = sch.get("params", {})
+    if not isinstance(params, dict):
+        raise SessionError(f"{where}.params: expected an object")
+    clean = {}
+    for key, val in params.items():
+        if key in ("beta", "coeffs"):
+            if not isinstance(val, list):
+                raise SessionError(f"{where}.params.{key}: expected a list of numbers")
+            clean[key] = [_number(x, f"{where}.params.{key}[{i}]") for i, x in enumerate(val)]
+        elif val is None:
+            continue
+        elif isinstance(val, int) and not isinstance(val, bool):
+            clean[key] = val
+        else:
+            raise SessionError(f"{where}.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
+    try:
+        schemes.make(sch["name"], **clean)
+    except ValueError as exc:
+        raise SessionError(f"{where}: {exc}") from None
+    return clean
+
+
+def _compare(comp) -> dict:
+    """The comparison a session keeps: ``{"enabled": bool, "name": ..., "params": {...}}``."""
+    if not isinstance(comp, dict):
+        raise SessionError("compare: expected an object")
+    enabled = comp.get("enabled", False)
+    if not isinstance(enabled, bool):
+        raise SessionError(f"compare.enabled: expected true or false, got {_short(enabled)}")
+    return {"enabled": enabled, "name": comp.get("name"), "params": _scheme_params(comp, "compare")}
+
+
+def with_view3d(out: dict, d: dict, dim: int) -> dict:
+    """``out`` with the validated 3-D view options of session ``d`` ("view3d", for 3-D sessions only;
+    ignored in a 2-D one, so a 2-D session is read and written as before)."""
+    view3d = d.get("view3d")
+    if dim != 3 or view3d is None:
+        return out
+    from .model import COLOR_BY, DEFAULT_VIEW3D
+    if not isinstance(view3d, dict):
+        raise SessionError("view3d: expected an object")
+    v = {}
+    for key, val in view3d.items():
+        if key not in DEFAULT_VIEW3D:
+            continue                               # unknown options from other versions: ignored
+        if key == "color_by":
+            if val not in COLOR_BY:
+                raise SessionError(f"view3d.color_by: expected one of {', '.join(COLOR_BY)}, got {_short(val)}")
+        elif key == "camera3d":
+            if val is not None:
+                if not isinstance(val, list) or len(val) != 10:
+                    raise SessionError("view3d.camera3d: expected [position xyz, focal point xyz, view up xyz, "
+                                       "parallel scale] or null")
+                val = [_number(x, f"view3d.camera3d[{i}]") for i, x in enumerate(val)]
+                if val[9] <= 0 or not any(val[6:9]) or val[0:3] == val[3:6]:
+                    raise SessionError("view3d.camera3d: needs a positive scale, a view-up vector and a "
+                                       "position away from the focal point")
+        elif not isinstance(val, bool):
+            raise SessionError(f"view3d.{key}: expected true or false, got {_short(val)}")
+        v[key] = val
+    return {**out, "view3d": v}
 
 
 def parse_session(data: bytes, where) -> dict:

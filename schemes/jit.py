@@ -7,11 +7,11 @@
   so that two threads can run them at once.
 - Each hot path is one :class:`Kernel` with one explicit signature, compiled on first use under a lock
   (one thread compiles, the others wait), or all at once by ``kernels.warm_up``; after :func:`freeze`
-  nothing is compiled any more (the studio warms up and freezes before its first OpenGL context).  A
+  nothing is compiled any more (the studio freezes, then only loads: :func:`load`).  A
   thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
   form until the kernel exists.
-- The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or
-  ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
+- The disk cache, if any, is a per-user directory (``platformdirs.user_cache_dir``: on Linux
+  ``$XDG_CACHE_HOME/subdivstudio/<tag>/``, else the OS's cache folder; or ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
   package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
   directory only ever holds one entry per kernel: whatever concurrent writers race to write is the same.
   numba writes each file to a temporary name and renames it; compiling and writing hold an advisory file
@@ -279,6 +279,48 @@ def _usable_cache_dir():
     except Exception:                                   # noqa: BLE001 - no home directory, ...: no cache
         return None
     return path if path is not None and _writable(path) else None
+
+
+class _LoadOnly:
+    """Stands in for a dispatcher's compiler while it loads from the cache: a cache miss raises instead of
+    compiling (:meth:`Kernel.load`)."""
+
+    def __init__(self, compiler):
+        self.compiler = compiler
+
+    def compile(self, args, return_type):
+        raise LookupError("not in the kernel cache")
+
+    def __getattr__(self, name):
+        return getattr(self.compiler, name)
+
+
+def load(kernel) -> bool:
+    """Make ``kernel`` ready from the disk cache alone, never compiling (also after :func:`freeze`): True
+    when it is ready.  False, the kernel unchanged (its numpy form), when there is no cache entry, another
+    process holds the cache's lock (it is writing; try again later, this never waits) or the entry does not
+    load.  The studio's switch to the kernels, on its GUI thread while nothing renders (docs/kernels.md)."""
+    if kernel.state == "ready":
+        return True
+    if kernel.state != "cold" or _Cache is None or not cached(kernel.py_func.__name__):
+        return False
+    path = cache_dir()
+    with _lock, _file_lock(path, timeout=0.0) as locked:
+        if not locked or kernel.state != "cold":
+            return kernel.state == "ready"
+        try:
+            d = numba.njit(nogil=True, **kernel.flags)(kernel.py_func)
+            d._cache = _Cache(kernel.py_func, path)
+            compiler, d._compiler = d._compiler, _LoadOnly(d._compiler)
+            try:
+                d.compile(kernel.signature)
+            finally:
+                d._compiler = compiler
+            d.disable_compile()
+        except Exception:                               # noqa: BLE001 - a miss or an unreadable entry
+            return False
+        kernel._dispatcher, kernel.state, kernel.source = d, "ready", "cache"
+        return True
 
 
 _GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")

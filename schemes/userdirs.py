@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
@@ -44,12 +45,20 @@ def private_temp() -> Path:
 
 
 def base(kind: str) -> Path:
-    """The base folder of ``kind`` ("cache", "state", "config"); OSError if none can be had."""
+    """The base folder of ``kind`` ("cache", "state", "config"); OSError if none can be had.
+
+    On Linux and the other XDG systems: an absolute ``XDG_*_HOME``, else the XDG default under the home;
+    on macOS and Windows the platform's own folder (platformdirs: ``~/Library/Caches``, ``%LOCALAPPDATA%``
+    ...).  Without a usable home, :func:`private_temp`."""
     var, rel = _XDG[kind]
     v = os.environ.get(var, "")
     if v and os.path.isabs(v):
         return Path(v)
     h = home()
-    if h is not None:
-        return h / rel
-    return private_temp() / kind
+    if h is None:
+        return private_temp() / kind
+    if sys.platform in ("darwin", "win32"):
+        import platformdirs
+        return Path({"cache": platformdirs.user_cache_dir, "state": platformdirs.user_state_dir,
+                     "config": platformdirs.user_config_dir}[kind]())
+    return h / rel

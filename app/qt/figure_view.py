@@ -11,8 +11,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 from qtpy.QtCore import QPointF, QRectF, Qt, QThreadPool, Signal
 from qtpy.QtGui import QColor, QImage, QPainter, QPen
 from qtpy.QtWidgets import QSizePolicy, QWidget
@@ -20,6 +18,9 @@ from qtpy.QtWidgets import QSizePolicy, QWidget
 from .workers import wait_for_pointer_rest, yield_to_gui
 
 BASE_DPI = 100
+
+
+COMPUTING = "computing…"
 
 
 def render_pool() -> QThreadPool:
@@ -64,9 +65,10 @@ YIELDING_STEPS = (("matplotlib.text", "Text", "_get_layout"), ("matplotlib.axis"
                   ("matplotlib.axis", "Axis", "get_tightbbox"), ("matplotlib.lines", "Line2D", "draw"))
 
 
-def _yield_in_steps():
-    """Make YIELDING_STEPS yielding, once (on the GUI thread, and outside a render job, a yield does
-    nothing: the figures of ``subdiv figures`` and the exports are unaffected)."""
+def yield_in_steps():
+    """Make YIELDING_STEPS yielding, once: methods of matplotlib's classes, so for the whole process, which
+    only the studio's entry point does (app.qt.process.install).  On the GUI thread, and outside a render
+    job, a yield does nothing: the figures of ``subdiv figures`` and the exports are unaffected."""
     import importlib
     for module, cls_name, name in YIELDING_STEPS:
         cls = getattr(importlib.import_module(module), cls_name, None)
@@ -77,22 +79,36 @@ def _yield_in_steps():
             setattr(cls, name, wrapped)
 
 
-class _Canvas(FigureCanvasAgg):
-    def get_renderer(self):
-        """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
-        renderer = super().get_renderer()
-        if not getattr(renderer, "_yields", False):
-            for name in YIELDING_CALLS:
-                setattr(renderer, name, _yielding(getattr(renderer, name)))
-            renderer._yields = True
-        return renderer
+@functools.lru_cache(maxsize=None)
+def _canvas_class():
+    """FigureCanvasAgg with yielding renderer calls.  matplotlib's figure and Agg modules are imported here,
+    at the first figure (on the render thread), not with this module: the window's first frame does not
+    wait for them (docs/performance.md)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    class _Canvas(FigureCanvasAgg):
+        def get_renderer(self):
+            """FigureCanvasAgg's renderer (made and reused by its rule), its calls made yielding once."""
+            renderer = super().get_renderer()
+            if not getattr(renderer, "_yields", False):
+                for name in YIELDING_CALLS:
+                    setattr(renderer, name, _yielding(getattr(renderer, name)))
+                renderer._yields = True
+            return renderer
+    return _Canvas
 
 
-def new_figure(size_in, dpi) -> Figure:
-    _yield_in_steps()
+def new_figure(size_in, dpi):
+    """A constrained-layout matplotlib Figure on a yielding Agg canvas (and, in the studio's process,
+    matplotlib's long steps made yielding: app.qt.process)."""
+    from matplotlib.figure import Figure
+
+    from . import process
+    if process.installed():
+        yield_in_steps()
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(h_pad=0.03, w_pad=0.03, hspace=0.02, wspace=0.02)
-    _Canvas(fig)
+    _canvas_class()(fig)
     return fig
 
 
@@ -133,24 +149,34 @@ class FigureView(QWidget):
         self.cross = {}               # key -> data x of the crosshair
         self.message = ""             # said instead of "updating…" when there is no image (a failed render)
         self.outdated = ""            # said over the image, veiled, when it is of other data ("" = current)
+        self.pending = ""             # said in a corner (no veil) while the picture's inputs have changed
 
-    def set_image(self, img: np.ndarray, ratio: float, axes):
+    def set_image(self, img: np.ndarray, ratio: float, axes, pending: str = ""):
+        """Show a rendered picture; ``pending``: its inputs have changed since it was asked for, and the
+        corner keeps saying so."""
         h, w = img.shape[:2]
         q = QImage(img.data, w, h, 4 * w, QImage.Format_RGBA8888).copy()
         q.setDevicePixelRatio(ratio)
-        self.image, self.axes, self.message, self.outdated = q, axes, "", ""
+        self.image, self.axes, self.message, self.outdated, self.pending = q, axes, "", "", pending
         self.update()
+
+    def mark_pending(self, text: str = COMPUTING):
+        """The picture's inputs have changed and its new picture is on the way: ``text`` in the upper right
+        corner (no veil: a drag or an edit does not flash the panel) until ``set_image`` replaces it."""
+        if self.pending != text:
+            self.pending = text
+            self.update()
 
     def show_message(self, text: str = ""):
         """No picture: ``text`` (a failed render), or "updating…" when empty."""
-        self.image, self.axes, self.message, self.outdated = None, [], text, ""
+        self.image, self.axes, self.message, self.outdated, self.pending = None, [], text, "", ""
         self.update()
 
     def mark_outdated(self, text: str = "updating…"):
         """The picture shown is of the previous data (a new scheme's is being drawn): veiled, and ``text``
         said over it, until ``set_image`` or ``show_message`` replaces it."""
         if self.image is not None and self.outdated != text:
-            self.outdated = text
+            self.outdated, self.pending = text, ""
             self.update()
 
     def set_cross(self, key, x):
@@ -176,6 +202,8 @@ class FigureView(QWidget):
                 p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap, self.outdated)
                 p.end()
                 return                    # no crosshair on a picture of other data
+            if self.pending:
+                self._paint_pending(p)
         pen = QPen(QColor(220, 40, 40, 200))
         pen.setWidthF(1.0)
         p.setPen(pen)
@@ -190,6 +218,15 @@ class FigureView(QWidget):
             px = x0 + (x - lo) / (hi - lo) * w
             p.drawLine(QPointF(px, y0), QPointF(px, y0 + h))
         p.end()
+
+    def _paint_pending(self, p):
+        """``pending`` in a small box at the upper right corner."""
+        fm = p.fontMetrics()
+        w, h = fm.horizontalAdvance(self.pending) + 10, fm.height() + 4
+        box = QRectF(self.width() - w - 4, 4, w, h)
+        p.fillRect(box, QColor(255, 248, 200, 235))
+        p.setPen(QColor("#6b5600"))
+        p.drawText(box, Qt.AlignCenter, self.pending)
 
     def data_at(self, x, y):
         """(AxesInfo, data x, data y) under the widget position, or None."""

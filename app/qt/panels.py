@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import re
 import textwrap
-import warnings
 
 from qtpy.QtCore import QSize, Qt, QTimer, Signal
 from qtpy.QtWidgets import (QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout,
@@ -19,7 +18,6 @@ from ..render import check_size
 from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
 from .workers import RENDER_NICE, Runner
 
-warnings.filterwarnings("ignore", message="constrained_layout not applied")   # a panel in a hidden tab
 
 
 def breakable(text: str, run: int = 24) -> str:
@@ -87,6 +85,7 @@ class PlotPanel(QWidget):
         self.figure = None
         self.figure_results = None       # the results self.figure shows (self.results may be newer)
         self._dirty = False
+        self._changed_since_draw = False   # inputs changed after the last draw: its picture is not current
         self.renders = 0
         self.runner = Runner(self, render_pool(), nice=RENDER_NICE)
         self._resize_timer = QTimer(self, singleShot=True, interval=120)
@@ -109,8 +108,18 @@ class PlotPanel(QWidget):
         if results is not None and results.stale and results.curve is not None:
             grey(fig)             # a last good curve is shown; with none (it never had one) nothing is
 
+    def mark_computing(self):
+        """The inputs of this panel changed: say "computing…" until a picture of the new results is shown
+        (a render of the results before, arriving meanwhile, keeps saying it)."""
+        self._changed_since_draw = True
+        if self.view.image is not None:
+            self.view.mark_pending()
+
     def draw(self, results):
         self.results = results
+        self._changed_since_draw = False
+        if self.view.image is not None and results is not self.figure_results:
+            self.view.mark_pending()
         if not self.isVisible():
             self._dirty = True            # drawn when shown
             return
@@ -146,7 +155,7 @@ class PlotPanel(QWidget):
         if token is not self.results:
             return                        # superseded meanwhile
         self.figure, self.figure_results = fig, token
-        self.view.set_image(img, ratio, infos)
+        self.view.set_image(img, ratio, infos, pending=self.view.pending if self._changed_since_draw else "")
         self.renders += 1
         self.rendered.emit()
 
@@ -230,7 +239,11 @@ class CurvaturePanel(PlotPanel):
     def plot(self, fig, results):
         ak, akp = self.axes(fig, 2, sharex=True)
         ak.link_key = akp.link_key = "s"
-        plots.curvature(ak, akp, results.plotted)
+        if results.plotted is not None and results.plotted.tau is not None:     # a space curve: |κ| and τ
+            from ..plots3d import curvature_torsion
+            curvature_torsion(ak, akp, results.plotted)
+        else:
+            plots.curvature(ak, akp, results.plotted)
 
 
 class EdgePanel(PlotPanel):
