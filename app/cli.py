@@ -359,7 +359,10 @@ def _run(a) -> int:
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt as exc:
         code = getattr(exc, "code", 130)
-        sys.stderr.write("subdiv: terminated\n" if code == 143 else "subdiv: interrupted\n")
+        try:                                       # after a hang-up the terminal may be gone
+            sys.stderr.write("subdiv: interrupted\n" if code == 130 else "subdiv: terminated\n")
+        except (OSError, ValueError):
+            pass
         return code
     except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)

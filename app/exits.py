@@ -1,6 +1,6 @@
 """How a ``subdiv`` command ends (docs/limits.md): signals, closed and broken streams, exit codes.
 
-- Ctrl-C (SIGINT) and SIGTERM raise :class:`Interrupted` in the main thread, so that every ``finally``
+- Ctrl-C (SIGINT), SIGTERM and SIGHUP raise :class:`Interrupted` in the main thread, so that every ``finally``
   and the atomic writer's clean-up run (no hidden temporary is left behind), and they are *recorded*:
   where the exception lands in a place that swallows it (a weakref callback, a ``__del__``), the next
   :func:`checkpoint` raises it again and the command still ends with 130 (SIGINT) or 143 (SIGTERM).
@@ -21,6 +21,9 @@ import threading
 
 #: exit codes by signal: the shell's 128 + signal number
 EXIT_CODES = {signal.SIGINT: 130, signal.SIGTERM: 143}
+#: the signals that end a command through an exception (so its clean-up runs): Ctrl-C, kill, and the
+#: terminal hanging up where the platform has it
+HANDLED = tuple(s for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", None)) if s is not None)
 
 
 class Interrupted(KeyboardInterrupt):
@@ -52,7 +55,7 @@ def signals_raised():
         yield
         return
     saved = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
+    for sig in HANDLED:
         try:
             old = signal.getsignal(sig)
             if old is signal.SIG_IGN:
