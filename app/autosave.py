@@ -95,6 +95,12 @@ def _claim(p: Path) -> bool:
     return p == path() or p.name == "autosave.json" or _take(_lock_of(p))
 
 
+def _said(text: str) -> None:
+    """Add one file's problem to :func:`problem` (each autosave moved aside is named, not only the last)."""
+    global _problem
+    _problem = f"{_problem}; {text}" if _problem else text
+
+
 def problem() -> str:
     """Why the last :func:`read` found no usable autosave although there was a file ("" if none)."""
     return _problem
@@ -171,14 +177,14 @@ def _read_one(p: Path):
         try:
             dest = move_aside(p, tag)
         except OSError as mv:
-            _problem = (f"the autosave {p} cannot be read ({reason}) nor moved aside "
-                        f"({mv.strerror or mv}); it was left where it is")
+            _said(f"the autosave {p} cannot be read ({reason}) nor moved aside "
+                  f"({mv.strerror or mv}); it was left where it is")
             return None
         if newer is not None:
-            _problem = (f"the autosave was written by a newer version of the studio (format {newer}); "
+            _said(f"the autosave was written by a newer version of the studio (format {newer}); "
                         f"it was kept as {dest}")
         else:
-            _problem = f"the autosave could not be read ({reason}); it was moved to {dest}"
+            _said(f"the autosave could not be read ({reason}); it was moved to {dest}")
         return None
 
 

@@ -368,3 +368,15 @@ def test_an_unusable_display_is_one_line_and_exit_3(tmp_path, extra, said):
                        text=True, timeout=120)
     one_line(r, 3, said)
     assert not (tmp_path / "s.png").exists()
+
+
+def test_every_autosave_moved_aside_is_reported(tmp_path, monkeypatch):
+    """Two unreadable autosaves of studios that are gone: both were moved aside, only the last was said."""
+    from subdivstudio.app import autosave
+    monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
+    for i, text in enumerate(["{not json", '{"format": "subdivision-studio-session", "version": 1}']):
+        (tmp_path / f"autosave-99999{i}-abcd000{i}.json").write_text(text)
+    assert autosave.read() is None
+    said = autosave.problem()
+    moved = sorted(p.name for p in tmp_path.glob("*.unreadable-*"))
+    assert len(moved) == 2 and all(m in said for m in moved) and said.count("could not be read") == 2
