@@ -17,7 +17,7 @@ from pathlib import Path
 from subdivstudio import __version__
 from . import exits
 from .console import COMMAND_EXTRA, UsageError, missing_extra, one_line, progress, setup_logging, strict_json
-from .environment import check_environment
+from .environment import check_environment, matplotlib_folder, text_streams
 
 LOG = logging.getLogger(__name__)
 
@@ -343,9 +343,11 @@ def main(argv=None) -> int:
     if problem:
         sys.stderr.write(f"subdiv: error: {problem}\n")
         return 2
+    text_streams()
     from .cli_analyze import protect_number_lists
     a = build_parser().parse_args(protect_number_lists(argv))
     setup_logging(a.verbose)
+    matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     if a.command in _PRINTS_RESULT and exits.stdout_closed():
         return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
@@ -381,13 +383,18 @@ def _run(a) -> int:
         return _fail(_os_message(exc))
     except MemoryError:
         return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
+    except OverflowError as exc:                   # a number given beyond what the computation holds
+        return _fail(f"a number is too large to compute with ({exc})")
     except ImportError as exc:
         msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt as exc:
         code = getattr(exc, "code", 130)
-        sys.stderr.write("subdiv: terminated\n" if code == 143 else "subdiv: interrupted\n")
+        try:                                       # after a hang-up the terminal may be gone
+            sys.stderr.write("subdiv: interrupted\n" if code == 130 else "subdiv: terminated\n")
+        except (OSError, ValueError):
+            pass
         return code
     except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)

@@ -409,7 +409,13 @@ def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
     in FIGURES' order, and writes their names to ``out/index.json``.  ``jobs`` worker processes make the
     items at once (default: the number of cores; 1: in this process); each item's files are the same
     bytes either way."""
+    if not str(out).strip():
+        raise ValueError("--out needs a folder name (got an empty one)")
     out = Path(out)
+    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:                                  # checked before the folder is made
+        raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int)):
@@ -417,10 +423,6 @@ def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
     if jobs is not None and jobs < 1:
         raise ValueError(f"jobs must be >= 1 (worker processes), got {jobs}")
     out.mkdir(parents=True, exist_ok=True)
-    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
-    unknown = [n for n in names if n not in FIGURES]
-    if unknown:
-        raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     from .console import progress as bar
     tasks = _tasks(names)
     jobs = min(jobs or os.cpu_count() or 1, len(tasks))
