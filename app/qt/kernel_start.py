@@ -78,6 +78,7 @@ class KernelSwitch(QObject):
         self.label = QLabel(NUMPY)
         self.label.setStyleSheet("padding-left: 8px")
         self._buffer = b""
+        self._streaming = False
         self._step = 0
         self.stalls_ms = []              # how long each step of the switch held the GUI thread
         self._timer = QTimer(self, interval=POLL_MS)
@@ -107,10 +108,14 @@ class KernelSwitch(QObject):
         try:
             self.child = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                           stderr=subprocess.DEVNULL, env=dict(os.environ))
-            os.set_blocking(self.child.stdout.fileno(), False)
         except OSError as exc:
             self._numpy(f"the kernels' process could not start ({exc})")
             return
+        try:
+            os.set_blocking(self.child.stdout.fileno(), False)
+            self._streaming = True
+        except (OSError, AttributeError):     # a pipe that cannot be non-blocking: read once it has exited
+            self._streaming = False
         self.state = "checking"
         self._show()
         self._timer.start()
@@ -141,7 +146,8 @@ class KernelSwitch(QObject):
 
     def _poll(self):
         if self.child is not None and self.state in ("checking", "cached", "compiling"):
-            self._read()
+            if self._streaming:
+                self._read()
             rc = self.child.poll()
             if rc is not None:
                 self._read()
