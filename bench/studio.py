@@ -285,11 +285,11 @@ def main():
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
         return
     from qtpy.QtWidgets import QApplication
-    from subdivstudio import schemes
     from subdivstudio.app.qt.main_window import START_HOLD_MS, MainWindow, show_at_start
     app = QApplication.instance() or QApplication([])
-    for name, params in (("kappa", {"k": 2}), ("DD", {"n": 8, "k": 1}), ("L", {"k": 2})):
-        schemes.make(name, **params).subdivide(ring(64), levels=3)      # kernels compiled before timing
+    from subdivstudio.schemes import kernels
+    kernels.warm_up()         # compiled or loaded before timing: the studio's state once it has switched
+    kernels.freeze()
     from subdivstudio.app.qt import heap
     from subdivstudio.app.qt.help import viewport_kind
     win = MainWindow(ask_on_close=False)

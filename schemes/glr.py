@@ -36,9 +36,21 @@ def _kernels(F, levels: int):
     if not _use_kernels or not levels:
         return None
     mod = sys.modules.get(f"{__package__}.kernels")
-    if mod is None and len(F) << levels >= KERNEL_MIN_ROWS:
+    if mod is None and len(F) << levels >= KERNEL_MIN_ROWS and _may_import_kernels():
         from . import kernels as mod
     return mod
+
+
+#: toolkits beside which numba is neither imported nor compiled off the main thread (docs/kernels.md)
+_GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")
+
+
+def _may_import_kernels() -> bool:
+    """The main thread, or a process that has loaded no GUI/OpenGL toolkit: numba's first import happens
+    nowhere else (as :func:`schemes.jit.may_compile_here` for compiles)."""
+    import threading
+    return (threading.current_thread() is threading.main_thread()
+            or not any(name in sys.modules for name in _GUI_MODULES))
 
 
 def periodic_convolve(f: np.ndarray, w: np.ndarray, r0: int) -> np.ndarray:
