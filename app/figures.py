@@ -385,13 +385,13 @@ def _tasks(names: list) -> list:
 
 
 def _pool(jobs: int):
-    """A process pool of ``jobs`` workers: forked where that is safe (POSIX, this process runs one
-    thread), else spawned."""
+    """A process pool of ``jobs`` workers: forked where that is safe (Linux, this process runs one
+    thread), else spawned (macOS's system libraries do not survive a fork)."""
     import multiprocessing
+    import sys
     import threading
     from concurrent.futures import ProcessPoolExecutor
-    methods = multiprocessing.get_all_start_methods()
-    method = "fork" if "fork" in methods and threading.active_count() == 1 else "spawn"
+    method = "fork" if sys.platform.startswith("linux") and threading.active_count() == 1 else "spawn"
     return ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context(method))
 
 
