@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import statistics
+import sys
 import time
 
 import numpy as np
@@ -160,6 +161,28 @@ def scenario(win, hb, label, setup, drag_moves=40):
     return stall, stall_drag, frames
 
 
+def space_ring(n, seed=0):
+    """A closed space curve of n points: ``ring`` lifted by a wave in z (non-planar: torsion everywhere)."""
+    P = ring(n, seed)
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.c_[P, 0.3 * np.sin(3 * t)]
+
+
+def space_scenarios(win, hb):
+    """3-D sessions (app/qt/viewport3d.py): the default session made 3-D, its tube drawn, dragged; then a
+    space curve of 1M points (64 points, 14 levels of the L-scheme) whose tube is drawn from a decimated
+    copy (app/scene3d.py)."""
+    from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
+    d = read_session(DEFAULT_SESSION)
+    scenario(win, hb, "3-D default session (tube)", lambda w: (
+        w.session.set_scheme(d["scheme"]["name"], d["scheme"]["params"]), w.session.set_levels(d["levels"]),
+        w.session.set_polygon(d["points"], d["closed"]), w.session.set_view(overlay_k=False),
+        w.toggle_dimension()))
+    scenario(win, hb, "3-D space curve, 64 points, 14 levels",
+             lambda w: (w.session.set_scheme("L", {"k": 2}), w.session.set_points(space_ring(64)),
+                        w.session.set_levels(14)), drag_moves=25)
+
+
 def empty_frame(win) -> float:
     """Median ms of a render of the viewport with every actor hidden: this display's floor for a frame
     (on llvmpipe mostly VTK's copy of its framebuffer into the window's, a format conversion), which no
@@ -280,12 +303,27 @@ def type_levels(win, hb, text="14", key_ms=120):
     return stale
 
 
+def compare_scenarios(win, hb):
+    """Compare on (C, k = 2) on 8 points: "14" typed into levels (no stale comparison at any sample), then
+    a drag at 14 levels (the main curve's frames, and how often it followed)."""
+    win.session.set_view(overlay_k=False)
+    win.session.set_points(ring(8))
+    win.session.set_levels(6)
+    hb.run(until=lambda: settled(win), limit=60.0)
+    compare_on(win, hb)
+    type_levels(win, hb, "14")
+    hb.run(until=lambda: settled(win), limit=60.0)
+    scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
+
+
 def main():
     if not os.environ.get("DISPLAY"):
         print("\nstudio: skipped (no DISPLAY; `make bench` runs it under xvfb-run)")
         return
     from qtpy.QtWidgets import QApplication
     from subdivstudio.app.qt.main_window import START_HOLD_MS, MainWindow, show_at_start
+    from subdivstudio.app.qt.process import install
+    install()                             # the process-wide settings app.qt.main_window.run makes
     app = QApplication.instance() or QApplication([])
     from subdivstudio.schemes import kernels
     kernels.warm_up()         # compiled or loaded before timing: the studio's state once it has switched
@@ -308,6 +346,10 @@ def main():
           f"screen before it {win.start_ms['prepare']:.0f} ms; the window's jobs held until "
           f"{START_HOLD_MS} ms after show())")
     hb.run(until=lambda: settled(win), limit=60.0)   # the drags begin on a window whose start is done
+    if "--compare" in sys.argv:          # `python -m bench.studio --compare`: the comparison's scenarios only
+        compare_scenarios(win, hb)
+        win.close()
+        return
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(win, hb, "DD n = 8 (switching the scheme)",
@@ -318,14 +360,8 @@ def main():
              lambda w: w.session.set_points(ring(64)), drag_moves=25)
     scenario(win, hb, "64 points, 14 levels, overlay k",
              lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
-    win.session.set_view(overlay_k=False)
-    win.session.set_points(ring(8))
-    win.session.set_levels(6)
-    hb.run(until=lambda: settled(win), limit=60.0)
-    compare_on(win, hb)
-    type_levels(win, hb, "14")
-    hb.run(until=lambda: settled(win), limit=60.0)
-    scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
+    compare_scenarios(win, hb)
+    space_scenarios(win, hb)
     size = win.size()
     win.runner.wait(30000)
     during = collections.report()

@@ -42,14 +42,14 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert [round(float(r["upper"]), 3) for r in rows] == [2, 2.625, 3.239, 3.844, 4.441]
     assert [float(r["theorem7"]) for r in rows] == [2, 2.541, 3.046, 3.524, 3.983]
     assert all(float(r["lower"]) >= float(r["paper_lower"]) for r in rows)
-    assert all(r["exact"] == "True" for r in rows)
+    assert all(r["certified"] == "True" for r in rows)
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
     assert [int(r["k"]) for r in kob] == list(range(2, 12))
     assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]   # Kobbelt's Table 1
     assert [int(r["class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
     assert all(r["certificate"] == "verified in exact arithmetic" and float(r["width"]) < 1e-9 for r in kob)
-    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "contradicted numerically"]
+    assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "disproved by the verified interval"]
     assert {r["verdict"] for r in kob[3:]} == {"disproved by the cycle bound"}
 
 
