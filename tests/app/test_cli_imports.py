@@ -55,6 +55,6 @@ def test_refine_to_csv_imports_neither_gui_nor_numba(tmp_path):
 def test_analyze_holder_imports_neither_gui_nor_numba_nor_scipy_signal(tmp_path):
     modules, stdout = loaded(tmp_path, "analyze", "holder", "--scheme", "C", "--k", "2", "--json")
     row, = json.loads(stdout)
-    assert row["exact"] and round(row["upper"], 3) == 3.239    # Table 1 of the generalized LR paper: 3.239
+    assert round(row["upper"], 3) == 3.239 == round(row["lower"], 3)     # Table 1 of the generalized LR paper
     assert under(modules, "numba", "llvmlite", *GUI) == []
     assert "scipy.signal" not in modules
