@@ -1,9 +1,9 @@
 """Part of MainWindow: the viewport follows the session's dimension (the 2-D viewport for 2-D sessions,
-app/qt/viewport3d.py for 3-D ones, in one stack: each keeps its camera), the action that makes a session
-3-D or 2-D, and the 3-D view menu (colour by curvature or torsion, projection, views along the axes)."""
+app/qt/viewport3d.py for 3-D ones, made anew at each switch), the action that makes a session 3-D or 2-D,
+and the 3-D view menu (colour by curvature or torsion, projection, views along the axes)."""
 from __future__ import annotations
 
-from qtpy.QtWidgets import QAction, QStackedWidget
+from qtpy.QtWidgets import QAction
 
 from .viewport import Viewport
 from .viewport3d import Viewport3D
@@ -11,9 +11,6 @@ from .viewport3d import Viewport3D
 
 class DimensionMixin:
     def _init_viewports(self):
-        self._viewports = {}
-        self._stack = QStackedWidget(self)
-        self.setCentralWidget(self._stack)
         self.viewport = None
         self._use_viewport(self.session.dim)
 
@@ -25,19 +22,22 @@ class DimensionMixin:
             vp.hovered.connect(self.readout.viewport_hover)
 
     def _use_viewport(self, dim) -> bool:
-        """Show the viewport of dimension ``dim`` (made the first time); True when it changed."""
-        vp = self._viewports.get(dim)
-        if vp is not None and vp is self.viewport:
+        """Make the viewport of dimension ``dim`` the central widget (the other one is closed: the window
+        holds one VTK view, as before, and its layout is the 2-D studio's); True when it changed."""
+        cls = Viewport if dim == 2 else Viewport3D
+        old = self.viewport
+        if isinstance(old, cls):
             return False
-        if self.viewport is not None and self.viewport.dragging:
-            self.viewport.release()
-        if vp is None:
-            vp = self._viewports[dim] = (Viewport if dim == 2 else Viewport3D)(self.session, self)
-            self._stack.addWidget(vp)
-            if hasattr(self, "_zoom_timer"):          # the first one is connected by the window's __init__
-                self._connect_viewport(vp, readout=True)
-        self._stack.setCurrentWidget(vp)
+        vp = cls(self.session, self)
+        if old is not None:
+            if old.dragging:
+                old.release()
+            vp.setMinimumSize(old.minimumSize())
+            old.shutdown()
+        self.setCentralWidget(vp)             # deletes the old one
         self.viewport = vp
+        if old is not None:
+            self._connect_viewport(vp, readout=True)
         return True
 
     def update_all(self, kind="all", reset_camera=False):
@@ -46,8 +46,7 @@ class DimensionMixin:
         super().update_all(kind, reset_camera)
 
     def shutdown_viewports(self):
-        for vp in self._viewports.values():
-            vp.shutdown()
+        self.viewport.shutdown()
 
     # actions ------------------------------------------------------------------------------------------
     def toggle_dimension(self):
