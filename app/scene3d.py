@@ -80,7 +80,10 @@ class Scene3D:
         self._tube_actor = vtkActor()
         self._tube_actor.SetMapper(self._tube_mapper)
         self._tube_actor.GetProperty().SetInterpolationToGouraud()
-        self._tube_actor.GetProperty().SetSpecular(0.3)
+        prop = self._tube_actor.GetProperty()
+        prop.SetAmbient(0.35)               # the colour reads true also where the tube turns from the light
+        prop.SetDiffuse(0.7)
+        prop.SetSpecular(0.2)
         self._tube_in = False
         self._radius = None
         self._key = None

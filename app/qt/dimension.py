@@ -9,6 +9,9 @@ from .viewport import Viewport
 from .viewport3d import Viewport3D
 
 
+SPACE_CURVATURE_TITLE = "Curvature |κ|(s), torsion τ(s)"
+
+
 class DimensionMixin:
     def _init_viewports(self):
         self.viewport = None
@@ -81,6 +84,11 @@ class DimensionMixin:
         if not hasattr(self, "dimension_action"):
             return
         three = self.session.dim == 3
+        dock = self.docks.get("CurvaturePanel")
+        if dock is not None:              # what the panel plots of a space curve (app/plots3d.py)
+            title = SPACE_CURVATURE_TITLE if three else self.panels["CurvaturePanel"].title
+            if dock.windowTitle() != title:
+                dock.setWindowTitle(title)
         self.dimension_action.setText("Make the session 2-D (drop z)" if three else "Make the session 3-D (z = 0)")
         self._space_submenu.setEnabled(three)
         view = self.session.view

@@ -48,6 +48,7 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
     to_3d(qtbot, win)
     vp = win.viewport
     assert win.results.curve.tau is not None and win.results.curve.Q.shape[1] == 3
+    assert win.docks["CurvaturePanel"].windowTitle() == "Curvature |κ|(s), torsion τ(s)"
     before = vtk_pixels(vp)
     assert coloured(before).sum() > 2000                     # the tube, drawn in colour
     bar = vp.scene.scalar_bar
@@ -137,6 +138,7 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     settle(qtbot, win)
     assert win.session.dim == 2 and isinstance(win.viewport, Viewport)
     assert win.results.curve.tau is None and win.results.curve.Q.shape[1] == 2
+    assert win.docks["CurvaturePanel"].windowTitle() == "Curvature κ(s), κ′(s)"
 
 
 def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa: F811
