@@ -85,6 +85,7 @@ class Scene3D:
         prop.SetDiffuse(0.7)
         prop.SetSpecular(0.2)
         self._tube_in = False
+        self._as_tube = True
         self._radius = None
         self._key = None
         plotter.set_background("white")
@@ -140,6 +141,15 @@ class Scene3D:
             self._tube_mapper.GetLookupTable().SetRange(*clim)
             self._tube_mapper.SetScalarRange(*clim)
             self.clim = clim
+        tube = bool(view.get("show_tube", True))
+        if tube != self._as_tube:             # the tube, or the plain polyline (cheaper) in the same colours
+            if tube:
+                self._tube_mapper.SetInputConnection(self._tube.GetOutputPort())
+            else:
+                self._tube_mapper.SetInputData(self._line)
+            self._tube_actor.GetProperty().SetLineWidth(2.5 * self.scale)
+            self._tube_actor.GetProperty().SetLighting(tube)
+            self._as_tube = tube
         if not self._tube_in:
             self.p.renderer.AddActor(self._tube_actor)
             self._tube_in = True

@@ -66,6 +66,9 @@ class DimensionMixin:
         self.torsion_action.toggled.connect(
             lambda on: self.session.set_view(color_by="torsion" if on else "curvature"))
         sub.addAction(self.torsion_action)
+        self.tube_action = QAction("Draw the curve as a tube", self, checkable=True)
+        self.tube_action.toggled.connect(lambda on: self.session.set_view(show_tube=on))
+        sub.addAction(self.tube_action)
         self.perspective_action = QAction("Perspective projection", self, checkable=True)
         self.perspective_action.toggled.connect(lambda on: self.session.set_view(perspective=on))
         sub.addAction(self.perspective_action)
@@ -93,7 +96,8 @@ class DimensionMixin:
         self._space_submenu.setEnabled(three)
         view = self.session.view
         for action, on in ((self.torsion_action, view.get("color_by") == "torsion"),
-                           (self.perspective_action, bool(view.get("perspective", True)))):
+                           (self.perspective_action, bool(view.get("perspective", True))),
+                           (self.tube_action, bool(view.get("show_tube", True)))):
             if action.isChecked() != on:
                 action.blockSignals(True)
                 action.setChecked(on)

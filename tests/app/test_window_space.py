@@ -129,6 +129,16 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     expect = top if top <= 1.05 * p98 else p98              # clipped only past 5 % (scene3d.torsion_limits)
     assert vp.scene.colour_by == "torsion" and lo == -hi and np.isclose(hi, expect, rtol=1e-6)
     assert vp.scene.scalar_bar.GetTitle().startswith("torsion")
+    # the curve as a plain polyline in the same colours, then the tube again
+    n_tube = vtk_pixels(vp)
+    win.tube_action.setChecked(False)
+    settle(qtbot, win)
+    assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() == len(win.results.drawn.Q)
+    line = vtk_pixels(vp)
+    assert coloured(line).sum() > 1000 and (coloured(line) != coloured(n_tube)).sum() > 500   # drawn anew
+    win.tube_action.setChecked(True)
+    settle(qtbot, win)
+    assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() >= 8 * len(win.results.drawn.Q)
     # back to 2-D is refused while z varies, said in the window; in the plane z = 0 it is accepted
     win.toggle_dimension()
     settle(qtbot, win)
