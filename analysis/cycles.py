@@ -1,15 +1,15 @@
 """Upper bounds on the Hölder exponent from the cycles of omega -> 2 omega (mod 2 pi).
 
 If {omega_1, ..., omega_p} is a cycle of the doubling map other than {0}, the basis function satisfies
-phi^(2^(p n) omega_1 + 2 pi l) = phi^(omega_1 + 2 pi l) * prod_i (a(omega_i)/2)^n, and a C^alpha basis
-function has |phi^(xi)| = O(|xi|^-alpha); so (Cohen & Daubechies 1996; Daubechies, Ten Lectures, 7.1)
+``phi^(2^(p n) omega_1 + 2 pi l) = phi^(omega_1 + 2 pi l) * prod_i (a(omega_i)/2)^n``, and a C^alpha
+basis function has ``|phi^(xi)| = O(|xi|^-alpha)``; so (Cohen & Daubechies 1996; Daubechies, Ten Lectures, 7.1)
 
-    alpha <= -(1/p) sum_i log2 |a(omega_i) / 2|.
+    ``alpha <= -(1/p) sum_i log2 |a(omega_i) / 2|``.
 
 For a closed polygon this is an exact statement about the scheme's own output: for the 2-cycle
 {2 pi/3, 4 pi/3} the equilateral triangle's samples are an eigenvector of every closed linear scheme,
 the DFT coefficient at that frequency is multiplied by a/2 per level, and its n-th difference by
-sqrt(3)^n: a C^n limit needs 2^n |a/2| <= 1 (DESIGN.md, notes on the mathematics).  For Kobbelt's E_k,
+sqrt(3)^n: a C^n limit needs ``2^n |a/2| <= 1`` (docs/architecture.md, notes on the mathematics).  For Kobbelt's E_k,
 a/2 = 1/(1 + 3^k) there and the bound is log2(1 + 3^k).
 The bound needs phi^(omega_1 + 2 pi l) != 0 for some l; it holds for interpolatory schemes (the sum
 over l is 1) and for the B-spline-like schemes of the papers.
@@ -25,8 +25,8 @@ from .linear import factored_symbol, is_global, require_linear
 
 
 def half_symbol_modulus(s, omega) -> np.ndarray:
-    """|a(e^(i omega))| / 2 of a linear scheme (1 at omega = 0), evaluated in the factored form
-    |cos(omega/2)|^m |r(e^(i omega))| / 2 so that the zero at pi loses no digits.  Kobbelt's global
+    """``|a(e^(i omega))| / 2`` of a linear scheme (1 at omega = 0), evaluated in the factored form
+    ``|cos(omega/2)|^m |r(e^(i omega))| / 2`` so that the zero at pi loses no digits.  Kobbelt's global
     schemes: the rational symbol 2 beta(-z)/(beta(z) + beta(-z)) itself, not a truncation."""
     require_linear(s, "the symbol")
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -67,6 +67,22 @@ def doubling_cycles(max_period: int = 8) -> list[tuple]:
 
 @dataclass
 class CycleBound:
+    """The best cycle bound on the Hölder exponent of a linear scheme (:func:`cycle_bound`).
+
+    Attributes
+    ----------
+    bound : float
+        The smallest upper bound on the Hölder exponent over the cycles scanned (inf if every cycle meets a
+        zero of the symbol).
+    period : int
+        The period of the cycle attaining it.
+    omegas : tuple
+        That cycle, in units of π.
+    factor : float
+        ``|prod a(omega_i)/2|^(1/p)`` over the cycle.
+    scanned : int
+        Number of cycles scanned.
+    """
     bound: float                 # the best (smallest) upper bound on the Hölder exponent
     period: int
     omegas: tuple                # the cycle attaining it, in units of pi
@@ -79,8 +95,20 @@ class CycleBound:
 
 
 def cycle_bound(s, max_period: int = 8) -> CycleBound:
-    """The smallest cycle bound over all cycles of period <= max_period (see the module docstring);
-    bound = inf when every cycle meets a zero of the symbol."""
+    """The smallest cycle bound over all cycles of ω -> 2ω of period <= ``max_period`` (module docstring).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme (Kobbelt's global schemes use their rational symbol, not a truncation).
+    max_period : int, default 8
+        Longest cycle period scanned.
+
+    Returns
+    -------
+    CycleBound
+        For E_k the best cycle is the equilateral triangle's {2π/3, 4π/3}, with bound log2(1 + 3^k).
+    """
     cycles = doubling_cycles(max_period)
     best = CycleBound(math.inf, 0, (), 0.0, len(cycles))
     for p, js in cycles:

@@ -11,6 +11,28 @@ from .regularity import holder
 
 
 def report(s, levels: int = 6) -> dict:
+    """Every analysis of a linear scheme in one report (``subdiv analyze mask``, the studio's custom masks).
+
+    Parameters
+    ----------
+    s : Scheme
+        A linear scheme, typically :func:`subdivstudio.schemes.from_mask`.
+    levels : int, default 6
+        Levels of the sampled basis function.
+
+    Returns
+    -------
+    dict
+        ``mask``, ``one_plus_z_factors``, ``reproduction_degree``, ``support``, ``effective_support`` at
+        τ = 0.001, 0.01, 0.1, ``holder``, ``convergent`` (True, False, or None when undecided),
+        ``cycle_bound``, ``basis_function`` and ``shrinkage`` (None with a reason for a scheme without a
+        smoothing stage).
+
+    Raises
+    ------
+    ValueError
+        For a non-linear scheme.
+    """
     require_linear(s, "a mask report")
     m, r = factored_symbol(s)
     mk = s.mask()
@@ -25,7 +47,8 @@ def report(s, levels: int = 6) -> dict:
         "reproduction_degree": basis.reproduction_degree(s),
         "support": {"lo": mk.offset, "hi": mk.offset + len(mk.coeffs) - 1, "width": support_width(s)},
         "effective_support": {str(t): basis.effective_support(s, t) for t in (0.001, 0.01, 0.1)},
-        "holder": {"lower": h.lower, "upper": h.upper, "exact": h.exact, "method": h.method,
+        "holder": {"lower": h.lower, "upper": h.upper, "certified": h.certified, "verified": h.verified,
+                   "certificate": h.label, "method": h.method,
                    "continuity": h.continuity},
         "convergent": True if h.lower > 0 else (None if h.upper > 0 else False),
         "cycle_bound": cycles.cycle_bound(s).as_dict(),

@@ -7,11 +7,11 @@
   so that two threads can run them at once.
 - Each hot path is one :class:`Kernel` with one explicit signature, compiled on first use under a lock
   (one thread compiles, the others wait), or all at once by ``kernels.warm_up``; after :func:`freeze`
-  nothing is compiled any more (the studio warms up and freezes before its first OpenGL context).  A
+  nothing is compiled any more (the studio freezes, then only loads: :func:`load`).  A
   thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
   form until the kernel exists.
-- The disk cache, if any, is a per-user directory (``$XDG_CACHE_HOME/subdivstudio/<tag>/``, or
-  ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
+- The disk cache, if any, is a per-user directory (``platformdirs.user_cache_dir``: on Linux
+  ``$XDG_CACHE_HOME/subdivstudio/<tag>/``, else the OS's cache folder; or ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
   package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
   directory only ever holds one entry per kernel: whatever concurrent writers race to write is the same.
   numba writes each file to a temporary name and renames it; compiling and writing hold an advisory file
@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import logging
 import os
 import sys
 import threading
 import time
-import warnings
 from pathlib import Path
+
+from .jit_cache import LOCK_TIMEOUT, checked_file_class  # noqa: F401
+from .jit_cache import file_lock as _file_lock
 
 try:
     if os.environ.get("SUBDIV_NO_NUMBA") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
@@ -40,7 +43,6 @@ except Exception:                         # noqa: BLE001 - any failure to import
     numba = caching = None
     AVAILABLE = False
 
-LOCK_TIMEOUT = 120.0                      # seconds to wait for another process's compile, then go alone
 _HERE = Path(__file__).resolve().parent
 _SOURCES = ("jit.py", "fused.py", "kernels.py")       # the files whose contents name the cache directory
 _lock = threading.RLock()
@@ -86,9 +88,13 @@ def cache_dir() -> Path | None:
     if env is not None and env.strip().lower() in ("", "0", "off", "no", "none"):
         return None
     if env:
-        base = Path(env).expanduser()
+        try:
+            base = Path(env).expanduser()
+        except RuntimeError:              # "~" with no home folder: taken as written
+            base = Path(env)
     else:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "subdivstudio"
+        from .userdirs import base as user_base
+        base = user_base("cache") / "subdivstudio"
     return base / _tag()
 
 
@@ -153,6 +159,8 @@ def _writable(path: Path) -> bool:
 _Cache = None
 if AVAILABLE:
     try:                                  # numba internals: without them, the kernels compile uncached
+        _CheckedFile = checked_file_class(caching)
+
         class _Locator(caching._CacheLocator):
             """Everything in one versioned directory; the source stamp is the sources' content hash."""
 
@@ -183,45 +191,12 @@ if AVAILABLE:
                 self._py_func = py_func
                 self._impl = _Impl(py_func, path)
                 self._cache_path = str(path)
-                self._cache_file = caching.IndexDataCacheFile(
+                self._cache_file = _CheckedFile(
                     cache_path=self._cache_path, filename_base=self._impl.filename_base,
                     source_stamp=self._impl.locator.get_source_stamp())
                 self.enable()
     except Exception:                     # noqa: BLE001
         _Cache = None
-
-
-@contextlib.contextmanager
-def _file_lock(path: Path | None, timeout: float | None = None):
-    """Hold ``path/.lock`` exclusively (yields True), or yield False if there is no directory, no flock, or
-    it is not had within ``timeout`` (LOCK_TIMEOUT).  A killed holder releases it (the kernel closes its
-    files)."""
-    if path is None:
-        yield False
-        return
-    try:
-        import fcntl
-        fd = os.open(path / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
-    except (ImportError, OSError):
-        yield False
-        return
-    try:
-        deadline = time.monotonic() + (LOCK_TIMEOUT if timeout is None else timeout)
-        while True:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    yield False
-                    return
-                time.sleep(0.05)
-        try:
-            yield True
-        finally:
-            fcntl.flock(fd, fcntl.LOCK_UN)
-    finally:
-        os.close(fd)
 
 
 class Kernel:
@@ -242,37 +217,110 @@ class Kernel:
         return self._dispatcher if self.state == "ready" else None
 
     def _build(self):
-        try:
-            path = cache_dir()
-        except Exception:                               # noqa: BLE001 - no home directory, ...: no cache
-            path = None
-        if path is not None and not _writable(path):
-            path = None
+        path = _usable_cache_dir()
         try:
             with _file_lock(path) as locked:
-                d = numba.njit(nogil=True, **self.flags)(self.py_func)
+                d = None
                 if locked and _Cache is not None:
-                    with contextlib.suppress(Exception):
-                        d._cache = _Cache(self.py_func, path)
-                try:
-                    d.compile(self.signature)
-                except Exception:                       # noqa: BLE001 - an unreadable entry: compile anew
-                    if not locked:
-                        raise
-                    d = numba.njit(nogil=True, **self.flags)(self.py_func)
-                    with contextlib.suppress(Exception):
-                        cache = _Cache(self.py_func, path)
-                        cache.flush()                   # an empty index: the entry is written afresh
-                        d._cache = cache
-                    d.compile(self.signature)
+                    d = self._compile_cached(path)
+                if d is None:
+                    d = self._compile(None)             # in memory: no cache, or it failed
                 hits = sum(getattr(d, "_cache_hits", {}).values())
             d.disable_compile()                         # a call with other types raises, never compiles
             self._dispatcher, self.state = d, "ready"
             self.source = "cache" if hits else "compiled"
         except Exception as exc:                        # noqa: BLE001 - numpy form instead
             self.state = "off"
-            warnings.warn(f"subdivstudio: kernel {self.py_func.__name__} unavailable ({exc}); "
-                          "using the numpy form", RuntimeWarning, stacklevel=3)
+            _LOG.warning("kernel %s unavailable (%s); using the numpy form", self.py_func.__name__,
+                         _one_line(exc))
+
+    def _compile(self, cache):
+        d = numba.njit(nogil=True, **self.flags)(self.py_func)
+        if cache is not None:
+            d._cache = cache
+        d.compile(self.signature)
+        return d
+
+    def _compile_cached(self, path):
+        """The kernel through the disk cache (loaded, or compiled and saved); an entry that does not
+        load is replaced once; None if the cache cannot be used (a full disk: then in memory)."""
+        for fresh in (False, True):
+            try:
+                cache = _Cache(self.py_func, path)
+                if fresh:
+                    cache.flush()                       # an empty index: the entry is written afresh
+                return self._compile(cache)
+            except OSError as exc:
+                _warn_once(f"the kernel cache {path} cannot be written ({exc.strerror or exc}); "
+                           "compiling in memory")
+                return None
+            except Exception as exc:                    # noqa: BLE001 - an entry numba cannot use
+                _LOG.info("kernel cache entry of %s unusable (%s)", self.py_func.__name__, _one_line(exc))
+        return None
+
+
+_LOG = logging.getLogger("subdivstudio.kernels")
+_warned: set = set()
+
+
+def _warn_once(message: str) -> None:
+    if message not in _warned:
+        _warned.add(message)
+        _LOG.warning("%s", message)
+
+
+def _one_line(exc) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _usable_cache_dir():
+    try:
+        path = cache_dir()
+    except Exception:                                   # noqa: BLE001 - no home directory, ...: no cache
+        return None
+    return path if path is not None and _writable(path) else None
+
+
+class _LoadOnly:
+    """Stands in for a dispatcher's compiler while it loads from the cache: a cache miss raises instead of
+    compiling (:meth:`Kernel.load`)."""
+
+    def __init__(self, compiler):
+        self.compiler = compiler
+
+    def compile(self, args, return_type):
+        raise LookupError("not in the kernel cache")
+
+    def __getattr__(self, name):
+        return getattr(self.compiler, name)
+
+
+def load(kernel) -> bool:
+    """Make ``kernel`` ready from the disk cache alone, never compiling (also after :func:`freeze`): True
+    when it is ready.  False, the kernel unchanged (its numpy form), when there is no cache entry, another
+    process holds the cache's lock (it is writing; try again later, this never waits) or the entry does not
+    load.  The studio's switch to the kernels, on its GUI thread while nothing renders (docs/kernels.md)."""
+    if kernel.state == "ready":
+        return True
+    if kernel.state != "cold" or _Cache is None or not cached(kernel.py_func.__name__):
+        return False
+    path = cache_dir()
+    with _lock, _file_lock(path, timeout=0.0) as locked:
+        if not locked or kernel.state != "cold":
+            return kernel.state == "ready"
+        try:
+            d = numba.njit(nogil=True, **kernel.flags)(kernel.py_func)
+            d._cache = _Cache(kernel.py_func, path)
+            compiler, d._compiler = d._compiler, _LoadOnly(d._compiler)
+            try:
+                d.compile(kernel.signature)
+            finally:
+                d._compiler = compiler
+            d.disable_compile()
+        except Exception:                               # noqa: BLE001 - a miss or an unreadable entry
+            return False
+        kernel._dispatcher, kernel.state, kernel.source = d, "ready", "cache"
+        return True
 
 
 _GUI_MODULES = ("vtkmodules", "vtk", "PyQt5", "PyQt6", "PySide2", "PySide6", "matplotlib.backends")

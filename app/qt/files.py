@@ -11,11 +11,20 @@ from qtpy.QtWidgets import QFileDialog, QMessageBox
 
 from .. import autosave
 from ..messages import not_opened
+from .. import session_conflict
+from ..session_io import MAX_SESSION_POINTS
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
                           write_session, write_vtp)
 from .export_dialog import PanelExportDialog
 
 MAX_RECENT = 8
+
+
+def slug(title: str) -> str:
+    """A file-name word for a panel's title: "Curvature κ(s), κ′(s)" -> "curvature", "c/√a under smoothing" -> "under-smoothing"."""
+    words = [w for w in "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in title.lower()).split()
+             if len(w) > 1]
+    return "-".join(words[:3]) or "panel"
 
 
 def is_bundled(path) -> bool:
@@ -29,10 +38,18 @@ def is_bundled(path) -> bool:
 class FilesMixin:
     """Part of MainWindow."""
 
-    def _ask(self, kind, title, filt):
+    def _ask(self, kind, title, filt, name=""):
+        """A path from a file dialog; ``name``: the file name a save dialog suggests (in the session's
+        folder when it has one)."""
         fn = QFileDialog.getSaveFileName if kind == "save" else QFileDialog.getOpenFileName
-        path, _ = fn(self, title, "", filt)
+        start = str(self.session.path.parent / name) if name and self.session.path else name
+        path, _ = fn(self, title, start, filt)
         return Path(path) if path else None
+
+    def suggested(self, what: str, suffix: str) -> str:
+        """A file name for an export: the session's name (or "untitled") and what it holds."""
+        stem = self.session.path.stem if self.session.path else "untitled"
+        return f"{stem}-{what}{suffix}" if what else f"{stem}{suffix}"
 
     def load(self, path) -> bool:
         try:
@@ -43,6 +60,7 @@ class FilesMixin:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
         self._replace_session(state, None if is_bundled(path) else Path(path))
+        self._disk_stamp = session_conflict.stamp(path)        # to tell a change on disk at save
         if self.session.path is not None:
             self._add_recent(path)
         self._show_new_session()
@@ -54,6 +72,10 @@ class FilesMixin:
         previous session's data, even for the moment its new picture takes to render."""
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
+        self._disk_stamp = None                 # unknown until opened from disk or saved
+        self.set_drawing(False)
+        if state.get("compare") is not None:
+            self.compare.panel.apply_settings(state["compare"])
         for panel in self.panels.values():
             panel.clear()
 
@@ -70,10 +92,16 @@ class FilesMixin:
             return False
         state = self.session.to_dict()
         state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
+        state["compare"] = self.compare.panel.settings()             # and this comparison
         if "view3d" in state:                                         # a 3-D session: its trackball camera
             state["view3d"]["camera3d"] = self.viewport.camera3d_state()
+        same = self.session.path is not None and Path(path) == Path(self.session.path)
         try:
-            write_session(path, state)
+            self._disk_stamp = session_conflict.save(path, state, getattr(self, "_disk_stamp", None) if same else None)
+        except session_conflict.ConflictError as exc:    # both kept: theirs in place, ours beside it
+            self.show_error(str(exc))
+            path = exc.kept_as
+            self._disk_stamp = session_conflict.stamp(path)
         except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
             self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
             return False
@@ -85,6 +113,19 @@ class FilesMixin:
         autosave.clear()
         self._add_recent(path)
         self._status()
+        return True
+
+    def new_canvas(self) -> bool:
+        """File → New empty canvas: no points, an open polygon, the view from -5 to 5, drawing mode on
+        (a click places a point)."""
+        if not self.confirm_discard():
+            return False
+        from ..model import DEFAULT_VIEW, Session
+        blank = Session().to_dict()
+        blank.update(points=[], closed=False, view={**DEFAULT_VIEW, "camera": [0.0, 0.0, 5.0]})
+        self._replace_session(blank, None)
+        self._show_new_session()
+        self.set_drawing(True)
         return True
 
     def new_session(self):
@@ -101,14 +142,14 @@ class FilesMixin:
         return self.save_to(self.session.path) if self.session.path else self.save_as()
 
     def save_as(self):
-        p = self._ask("save", "Save session", "Sessions (*.json)")
+        p = self._ask("save", "Save session", "Sessions (*.json)", self.suggested("", ".json"))
         return self.save_to(p.with_suffix(".json")) if p else False
 
     def import_csv(self, path=None):
         p = path or self._ask("open", "Import points", "CSV (*.csv *.txt)")
         if p:
             try:
-                P = read_points_csv(p)
+                P = read_points_csv(p, max_points=MAX_SESSION_POINTS)
                 self._fit_next = True
                 self.session.set_points(P)
             except (SessionError, ValueError) as exc:
@@ -126,7 +167,7 @@ class FilesMixin:
         return True
 
     def export_csv(self):
-        p = self._ask("save", "Export points", "CSV (*.csv)")
+        p = self._ask("save", "Export points", "CSV (*.csv)", self.suggested("points", ".csv"))
         if p:
             self._export("the control points", lambda: write_points_csv(p, self.session.points))
 
@@ -136,7 +177,7 @@ class FilesMixin:
         if c is None:
             self.show_error("there is no curve to export")
             return False
-        p = path or self._ask("save", "Export refined curve", "CSV (*.csv)")
+        p = path or self._ask("save", "Export refined curve", "CSV (*.csv)", self.suggested("curve", ".csv"))
         if not p:
             return False
         out = Path(p).with_suffix(".csv")
@@ -146,26 +187,23 @@ class FilesMixin:
         return True
 
     def export_vtp(self):
-        p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)")
+        p = self._ask("save", "Export curve", "VTK PolyData (*.vtp)", self.suggested("curve", ".vtp"))
         if p and self.results is not None and self.results.curve is not None:
             c = self.results.curve
             arrays = {"curvature": c.kappa} if c.tau is None else {"curvature": c.kappa, "torsion": c.tau}
             self._export("the curve", lambda: write_vtp(p.with_suffix(".vtp"), c.Q, c.closed, arrays))
-
-    def export_viewport(self):
-        p = self._ask("save", "Export viewport", "PNG (*.png)")
-        if p:
-            self._export("the viewport", lambda: self.viewport.save_png(p.with_suffix(".png")))
 
     def export_panel(self, panel):
         dialog = PanelExportDialog(panel, self)
         if not dialog.exec_():
             return
         size, dpi = dialog.choice()
-        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)")
+        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)",
+                      self.suggested(slug(panel.title), ".png"))
         if p:
-            self._export(f"the panel {panel.title}", lambda: panel.save(
-                p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png"), size=size, dpi=dpi))
+            out = p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png")
+            if self._export(f"the panel {panel.title}", lambda: panel.save(out, size=size, dpi=dpi)):
+                self.say(f"exported {panel.title} to {out}")
 
     # recent files -------------------------------------------------------------------------------------
     def _recent(self):

@@ -19,8 +19,11 @@ from . import heap
 from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .dimension import DimensionMixin
+from .exports import ExportsMixin
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
+from .image_files import save_png
+from .levels import LevelPlayer
 from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
 from .point_table import PointTable
 from .readout import Readout
@@ -30,13 +33,17 @@ from .updates import PANEL_INTERVAL_MS, UpdatesMixin
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
+SAY_S = 8.0            # a status-bar word (MainWindow.say) stays this long
+COORDS_MS = 60         # the pointer's coordinates in the status bar are shown at most this often
 CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
                    "the last one computed).")
 
 
-class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
+class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
     def __init__(self, session: Session | None = None, ask_on_close: bool = True,
-                 remember_layout: bool | None = None):
+                 remember_layout: bool | None = None, first_update: bool = True):
+        """``first_update=False``: no update of ``session`` here, for a caller that loads one at once
+        (``run``: the load's update is the first; another before it was computed, drawn and dropped)."""
         super().__init__()
         self.setWindowTitle("Subdivision Studio")
         self.resize(*initial_size(QApplication.primaryScreen()))
@@ -85,12 +92,21 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         hint.setStyleSheet("color: #666")
         self.readout = Readout(self)
         self.statusBar().addPermanentWidget(self.readout.label)
+        self.cursor_label = QLabel()
+        self.cursor_label.setStyleSheet("color: #444")
+        self.statusBar().addPermanentWidget(self.cursor_label)
+        self._coords_want = None
+        self._coords_timer = QTimer(self, singleShot=True, interval=COORDS_MS)
+        self._coords_timer.timeout.connect(self._show_coords)
         self.statusBar().addPermanentWidget(hint)
         self.statusBar().addPermanentWidget(self.progress)
         self.statusBar().addPermanentWidget(self.cancel_button)
         self._make_menus()
 
         self.scheme_panel.message.connect(self.show_error)
+        self.scheme_panel.note.connect(self.say)
+        for w in (self.compare.panel.k, self.compare.panel.n, self.compare.panel.order):
+            w.clamped.connect(self.scheme_panel.note.emit)
         self.scheme_panel.example_loaded.connect(self._example_loaded)
         self.panels["RegularityPanel"].restart.connect(lambda: self.start_regularity(force=True))
         self.session.changed.connect(self._schedule)
@@ -109,11 +125,12 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
             self.restore_layout()
         # the jobs of this first update (the scheme's analyses, its regularity) are held until the event
         # loop runs: begun at once, they ran through show_at_start's load and show, outside its hold
-        hold_jobs()
-        try:
-            self.update_all("all", reset_camera=True)
-        finally:
-            QTimer.singleShot(0, release_jobs)
+        if first_update:
+            hold_jobs()
+            try:
+                self.update_all("all", reset_camera=True)
+            finally:
+                QTimer.singleShot(0, release_jobs)
 
     # layout -------------------------------------------------------------------------------------------
     def _init_tools(self):
@@ -124,6 +141,7 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         self.point_table = PointTable(self.session, self)
         self.docks["PointTable"] = self._dock(self.point_table, PointTable.title, Qt.LeftDockWidgetArea)
         self.point_table.message.connect(self.show_error)
+        self.point_table.selected.connect(lambda i: setattr(self.viewport, "selected", i))
         self.tabifyDockWidget(self.docks["Scheme"], self.docks["PointTable"])
         self.docks["Scheme"].raise_()
         compare = ComparePanel(self)
@@ -132,12 +150,18 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         self.tabifyDockWidget(self.docks["BasisPanel"], self.docks["ComparePanel"])
         self.docks["BasisPanel"].raise_()
         self.compare = Compare(self, compare)
+        self.levels_player = LevelPlayer(self)
+        self.docks["LevelPlayer"] = self._dock(self.levels_player, LevelPlayer.title, Qt.BottomDockWidgetArea)
+        self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
+        self.docks["BasisPanel"].raise_()
+        self.session.changed.connect(self.levels_player.inputs_changed)
 
     def _after_apply(self, kind):
         """Keep the tools in step with the results just shown."""
         self.collector.poke()
         if not self.viewport.dragging or self.point_table.isVisible():    # synced on release
             self.point_table.sync()
+            self.point_table.show_selected(self.viewport.selected)
         if not self.viewport.dragging and kind != "view":
             self.compare.update()
         if self.readout.index is not None:
@@ -186,6 +210,7 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
     def _make_menus(self):
         m = self.menuBar().addMenu("&File")
         self._action(m, "&New", self.new_session, QKeySequence.New)
+        self._action(m, "New empty &canvas (draw points)", self.new_canvas, "Ctrl+Shift+N")
         self._action(m, "&Open…", self.open_dialog, QKeySequence.Open)
         self.recent_menu = m.addMenu("Open &Recent")
         self._action(m, "&Save", self.save, QKeySequence.Save)
@@ -195,10 +220,14 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         self._action(m, "Export points (CSV)…", self.export_csv)
         self._action(m, "Export refined curve (CSV)…", lambda: self.export_curve_csv())
         self._action(m, "Export curve (VTP)…", self.export_vtp)
-        self._action(m, "Export viewport (PNG)…", self.export_viewport)
+        self._action(m, "Export viewport (PNG, SVG, PDF)…", lambda: self.export_viewport())
+        self._action(m, "Export all views to a folder…", lambda: self.export_all())
         pm = m.addMenu("Export panel")
         for name, panel in self.panels.items():
             self._action(pm, f"{panel.title} (PNG, SVG, PDF)…", lambda _=False, p=panel: self.export_panel(p))
+        dm = m.addMenu("Export panel data (CSV)")
+        for name, panel in self.panels.items():
+            self._action(dm, f"{panel.title}…", lambda _=False, n=name: self.export_panel_csv(n))
         m.addSeparator()
         self._action(m, "&Quit", self.close, QKeySequence.Quit)
         e = self.menuBar().addMenu("&Edit")
@@ -206,6 +235,8 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         self.redo_action = self._action(e, "&Redo", self.session.redo, ["Ctrl+Y", "Ctrl+Shift+Z"])
         v = self.menuBar().addMenu("&View")
         self._action(v, "Fit curve", lambda: self.viewport.fit(self.results), "F")
+        self.draw_action = self._action(v, "Draw points (a click places a point)", self.set_drawing, "D")
+        self.draw_action.setCheckable(True)
         self._make_space_menu(v)
         for dock in self.findChildren(QDockWidget):
             v.addAction(dock.toggleViewAction())
@@ -223,6 +254,32 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         self.setWindowTitle(f"{name}[*] — Subdivision Studio")
         self.setWindowModified(bool(self.session.dirty))
 
+    def set_drawing(self, on=None):
+        """Drawing mode (View → Draw points, D): a click on empty space places a point."""
+        on = self.draw_action.isChecked() if on is None else bool(on)
+        self.draw_action.setChecked(on)
+        self.viewport.drawing = on
+        if on:
+            self.say("drawing: a click places a point (at the nearer end of an open polygon); arrow keys move "
+                     "the selected point; D ends drawing")
+
+    def _coords(self, x, y, what):
+        self._coords_want = (x, y, what)
+        if not self._coords_timer.isActive():
+            self._coords_timer.start()
+
+    def _show_coords(self):
+        if self._coords_want is None:
+            return
+        x, y, what = self._coords_want
+        self.cursor_label.setText(f"{what + ': ' if what else ''}x = {x:.4g}, y = {y:.4g}")
+
+    def say(self, text: str, seconds: float = SAY_S):
+        """A word in the status bar that stays ``seconds`` (across the updates it causes), e.g. that a
+        typed value was clamped to its range, or where an export went."""
+        self._said = (text, time.monotonic() + seconds)
+        self._status(getattr(self, "error", ""))
+
     def _status(self, error="", note=""):
         res = self.results
         n = len(self.session.points)
@@ -230,9 +287,15 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
         shown = len(res.drawn.Q) if res is not None and res.drawn is not None else 0
         name = self.session.path.name if self.session.path else "untitled"
         drawn = f" (drawn: {shown})" if shown and shown < N else ""
-        text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {N} curve points{drawn} · "
+        stale = res is not None and res.stale
+        curve = (f"no curve of these (the last good one shown, {N} points)" if stale and N else
+                 "no curve" if stale or not N else f"{N} curve points{drawn}")
+        text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {curve} · "
                 f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
         self.error = error                          # the window's error state (a screenshot run exits 1)
+        said, until = getattr(self, "_said", ("", 0.0))
+        if said and time.monotonic() < until and said != note:
+            text += f" · {said}"
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
@@ -276,10 +339,18 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
             self.session.changed.disconnect(self._schedule)
         except (TypeError, ValueError, RuntimeError):
             pass
+        for slot in (self.compare.inputs_changed, self.levels_player.inputs_changed):
+            try:
+                self.session.changed.disconnect(slot)
+            except (TypeError, ValueError, RuntimeError):
+                pass
+        self.compare.runner.cancel()
+        self.levels_player.timer.stop()
         self.runner.cancel()
         for panel in self.panels.values():
             panel.runner.cancel()
         self.runner.wait(3000)
+        self.compare.pool.waitForDone(3000)
         render_pool().waitForDone(3000)
         self.shutdown_viewports()
         event.accept()
@@ -287,9 +358,8 @@ class MainWindow(FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindo
     def prepare_to_show(self) -> float:
         """Before the first ``show``: every part of the window but the viewport painted once into a
         throw-away pixmap (Qt's first paint of the docks, menus and status bar, fonts and style included,
-        then happens before the window is on screen, where it was 50-70 ms of the 90-115 ms the window
-        could not react after it appeared; bench/studio.py), and the viewport rendered once while hidden
-        (``Viewport.warm_up``).  Returns the ms it took."""
+        then happens before the window is on screen, not in the first moments after it appears), and the
+        viewport rendered once while hidden (``Viewport.warm_up``).  Returns the ms it took."""
         t0 = time.perf_counter()
         self.ensurePolished()
         for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(),
@@ -330,7 +400,8 @@ def install_excepthook(win):
 def screenshot_problem(win, saved: bool, path) -> str:
     """Why a ``--screenshot`` run failed ("" when it did not): not written, or the window in an error state."""
     if not saved:
-        return f"could not write the screenshot {path}"
+        why = getattr(win, "save_error", "")
+        return f"could not write the screenshot {path}" + (f": {why}" if why else "")
     why = getattr(win, "internal_error", "") or getattr(win, "error", "")
     if not why and (win.results is None or win.results.curve is None):
         why = "no curve was computed"
@@ -355,7 +426,7 @@ def load_at_start(win, session_path) -> str:
 
 
 #: how long after the first ``show`` the window's jobs are held (workers.hold_jobs): Qt's first paint of the
-#: window and VTK's first frames on screen take 40-110 ms on llvmpipe
+#: window and VTK's first frames on screen end well within it on llvmpipe (bench/studio.py's start)
 START_HOLD_MS = 300
 
 
@@ -363,10 +434,9 @@ def show_at_start(win, session_path=None) -> str:
     """Open ``session_path`` (or the default session) and show the window, as ``run`` does: the window's
     jobs (panel renders, the scheme's analyses, its regularity) held from the load until START_HOLD_MS
     after ``show``; the window painted and the viewport rendered once before it shows
-    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  The longest
-    stall from ``show`` until the window was idle: 54-104 ms with the jobs begun at once, 31-39 ms held
-    (four alternating starts each, bench/studio's start).  Returns the load problem to show ("" if
-    none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
+    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  Holding the
+    jobs keeps them from competing with Qt's first paint (bench/studio.py measures the start's longest
+    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
     hold_jobs()
     try:
         problem = load_at_start(win, session_path)
@@ -381,19 +451,28 @@ def show_at_start(win, session_path=None) -> str:
 
 
 def run(session_path=None, screenshot=None) -> int:
-    from .kernel_start import prepare_kernels
+    from .kernel_start import KernelSwitch
+    from .start_times import StartTimes
+    from .process import install
+    install()             # the studio's process-wide settings (app/qt/process): here, never on import
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    prepare_kernels(app)  # compiled (or loaded from the cache) now, before any OpenGL context exists,
-    #                       and never while the window renders (docs/kernels.md); a splash on a cold cache
-    win = MainWindow(ask_on_close=screenshot is None)
+    kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
+    win = MainWindow(ask_on_close=screenshot is None, first_update=False)      # show_at_start loads
     install_excepthook(win)
+    kernels.attach(win)
+    win.start_times = StartTimes.from_env(win)      # None unless SUBDIV_START_TIMES is set
     problem = show_at_start(win, session_path)
+    kernels.start()
     if problem:
         QTimer.singleShot(0, lambda: win.show_error(problem))
     if not screenshot:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:
         def shoot():
+            t_end = time.monotonic() + 30     # the kernels' switch settled, unless they are compiling
+            while kernels.state in KernelSwitch.SOON and time.monotonic() < t_end:
+                app.processEvents()
+                time.sleep(0.02)
             for _ in range(2):            # analyses, then the panels they feed (rendered off-thread)
                 win.runner.wait(20000)
                 for _ in range(20):
@@ -403,7 +482,12 @@ def run(session_path=None, screenshot=None) -> int:
                     app.processEvents()
             win.viewport.plotter.render()
             app.processEvents()
-            problem = screenshot_problem(win, win.grab_window().save(str(screenshot)), screenshot)
+            try:
+                save_png(win.grab_window(), screenshot)
+                saved = True
+            except (OSError, ValueError) as exc:
+                saved, win.save_error = False, str(exc)
+            problem = screenshot_problem(win, saved, screenshot)
             if problem:
                 sys.stderr.write(f"subdiv: error: {problem}\n")
             else:

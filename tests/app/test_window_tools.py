@@ -1,5 +1,5 @@
-"""The expert tools of issue 13: hover readouts with a linked crosshair, the control-point table,
-comparing two schemes, and Help."""
+"""The expert tools (docs/studio-tools.md): hover readouts with a linked crosshair, the control-point
+table, comparing two schemes, and Help."""
 import numpy as np
 import pytest
 
@@ -99,6 +99,9 @@ def test_compare_two_schemes(win, qtbot):
     B = schemes.make("L", k=3).subdivide(win.session.points, levels=6, closed=True)
     # the compiled kernels and the numpy forms agree to 1e-12 (schemes.kernels), and which of them a
     # thread uses depends on whether the kernels were warm when it ran: equal to rounding, not bit for bit
+    # the comparison starts at the limit point of control point 0 (docs/conventions.md): B rolled to there
+    from subdivstudio.app.origin import origin_index
+    B = np.roll(B, -int(origin_index("L", {"k": 3}, 6, True, len(B))), axis=0)
     np.testing.assert_allclose(win.viewport.scene.meshes["compare"].points[:, :2], B, rtol=0, atol=1e-12)
     want = max(directed_hausdorff(A, B)[0], directed_hausdorff(B, A)[0])
     assert comp.hausdorff == pytest.approx(want, rel=1e-12) and comp.hausdorff > 0
@@ -144,7 +147,7 @@ def test_a_view_update_while_the_comparison_runs_keeps_its_result(win, qtbot):
 
 def test_a_panel_png_export_over_the_image_limit_is_refused_at_once(win, qtbot, tmp_path):
     """The export dialog allows 40 x 40 in at up to 1200 DPI (48000 px a side, 9 GB, drawn on the GUI
-    thread; 12000 px took 16 s): a PNG over the offscreen limit (docs/limits.md) is refused with the size
+    thread): a PNG over the offscreen limit (docs/limits.md) is refused with the size
     named, the dialog says so beforehand, and vector formats are not limited."""
     import time
 
