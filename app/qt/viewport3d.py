@@ -48,6 +48,8 @@ class Viewport3D(QWidget):
         self.scene = Scene3D(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
         self.plotter.add_axes(line_width=2, labels_off=True)
         self._drag = None              # (index, start point) while dragging
+        self.selected = None           # the control point last pressed (the point table selects its row)
+        self._drawing = False
         self.axis = None               # 0, 1, 2 while X, Y or Z is held
         self._filter = _Filter3D(self)
         self.plotter.interactor.installEventFilter(self._filter)
@@ -56,6 +58,17 @@ class Viewport3D(QWidget):
         self._closed = False
         self._last_curve = None
         self.scene.set_perspective(session.view.get("perspective", True))
+
+    @property
+    def drawing(self) -> bool:
+        return self._drawing
+
+    @drawing.setter
+    def drawing(self, on):
+        """Drawing mode (View → Draw points) is the 2-D viewport's: here a click on empty space rotates."""
+        self._drawing = bool(on)
+        if on:
+            self.hint.emit("in 3-D a click on empty space turns the view: Shift+click on an edge adds a point")
 
     @property
     def dragging(self) -> bool:
@@ -280,6 +293,7 @@ class Viewport3D(QWidget):
                 if i is None:
                     return False              # the trackball rotates
                 self._drag = (i, self.session.points[i].copy())
+                self.selected = i
                 self.session.begin_drag()
                 return True
         except ValueError as exc:

@@ -85,6 +85,7 @@ def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: 
     release_at(w, start + (30, 20))
     settle(qtbot, win)
     P1 = win.session.points
+    assert vp.selected == 4                     # the point table follows the point pressed
     D = vp.world_to_display(P1[4:5])
     assert np.abs(D[0] - (start + (30, 20))).max() < 1.0 and np.linalg.norm(P1[4] - P0[4]) > 1e-3
     assert np.array_equal(np.delete(P1, 4, 0), np.delete(P0, 4, 0))
@@ -116,7 +117,8 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     to_3d(qtbot, win)
     table = win.point_table
     win.docks["PointTable"].raise_()
-    assert table.columnCount() == 3 and table.horizontalHeaderItem(2).text() == "z"
+    model = table.model()
+    assert model.columnCount() == 3 and model.headerData(2, Qt.Horizontal) == "z"
     table.item(2, 2).setText("1.25")
     settle(qtbot, win)
     assert win.session.points[2, 2] == 1.25
