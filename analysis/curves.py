@@ -7,6 +7,7 @@ import numpy as np
 from subdivstudio.schemes.validate import normalise
 
 from .progress import check, report
+from .space_curves import cross3, norms
 from .space_curves import principal_normals, torsion, torsion_ill_conditioned  # noqa: F401 (public here)
 
 
@@ -43,6 +44,8 @@ def circumcurvature(a, b, c) -> np.ndarray:
     u, v, w = b - a, c - b, c - a
     if a.shape[-1] == 2:
         cr = u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+    elif u.ndim == 2:
+        cr = norms(cross3(u, v))
     else:
         cr = np.linalg.norm(np.cross(u, v), axis=-1)
     den = np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1) * np.linalg.norm(w, axis=-1)

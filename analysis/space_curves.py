@@ -27,6 +27,23 @@ from subdivstudio.schemes.validate import normalise
 SIN_TOL = 1e-6
 
 
+def cross3(A, B) -> np.ndarray:
+    """Row-wise cross products of two (n, 3) arrays (np.cross's arithmetic, component by component: it
+    is several times faster than np.cross on large arrays)."""
+    a0, a1, a2 = A[:, 0], A[:, 1], A[:, 2]
+    b0, b1, b2 = B[:, 0], B[:, 1], B[:, 2]
+    out = np.empty((len(A), 3))
+    out[:, 0] = a1 * b2 - a2 * b1
+    out[:, 1] = a2 * b0 - a0 * b2
+    out[:, 2] = a0 * b1 - a1 * b0
+    return out
+
+
+def norms(A) -> np.ndarray:
+    """Row-wise Euclidean norms of an (n, d) array."""
+    return np.sqrt(np.einsum("ij,ij->i", A, A))
+
+
 def _as_space_points(Q) -> np.ndarray:
     Q = np.asarray(Q, dtype=float)
     if Q.ndim != 2 or Q.shape[1] not in (2, 3) or len(Q) < 2:
@@ -45,9 +62,9 @@ def _edges(Q, closed):
 def _turning_sines(E, closed):
     """|e_{i-1} x e_i| / (|e_{i-1}| |e_i|) at every vertex that has two edges, and the cross products."""
     A, B = (np.roll(E, 1, axis=0), E) if closed else (E[:-1], E[1:])
-    X = np.cross(A, B)
-    den = np.linalg.norm(A, axis=1) * np.linalg.norm(B, axis=1)
-    sin = np.divide(np.linalg.norm(X, axis=1), den, out=np.zeros(len(X)), where=den > 0)
+    X = cross3(A, B)
+    den = norms(A) * norms(B)
+    sin = np.divide(norms(X), den, out=np.zeros(len(X)), where=den > 0)
     return sin, X
 
 
@@ -65,8 +82,8 @@ def edge_torsion(Q, closed: bool = True):
     else:
         X0, X1, Em, s0, s1 = X[:-1], X[1:], E[1:-1], sin[:-1], sin[1:]
         Ep, Eq = E[:-2], E[2:]
-    L = np.linalg.norm(Em, axis=1)
-    y = L * np.einsum("ij,ij->i", Ep, np.cross(Em, Eq))      # |e_i| det(e_{i-1}, e_i, e_{i+1})
+    L = norms(Em)
+    y = L * np.einsum("ij,ij->i", Ep, cross3(Em, Eq))        # |e_i| det(e_{i-1}, e_i, e_{i+1})
     x = np.einsum("ij,ij->i", X0, X1)                       # (e_{i-1} x e_i) . (e_i x e_{i+1})
     phi = np.arctan2(y * np.where(x < 0, -1.0, 1.0), np.abs(x))   # unoriented planes: (-pi/2, pi/2]
     phi[phi == -np.pi / 2] = np.pi / 2
