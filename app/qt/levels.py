@@ -34,7 +34,10 @@ class LevelPlayer(QWidget):
         self.forward = QPushButton("▶")
         self.play = QPushButton("Play")
         self.play.setCheckable(True)
+        for b in (self.back, self.forward):
+            b.setMaximumWidth(36)
         self.slider = QSlider(Qt.Horizontal, minimum=0, maximum=0)
+        self.slider.setMinimumWidth(140)
         self.slider.setTickPosition(QSlider.TicksBelow)
         self.slider.setTickInterval(1)
         self.fps = QDoubleSpinBox(minimum=0.2, maximum=20.0, value=1.5, singleStep=0.5, decimals=1, suffix=" /s")

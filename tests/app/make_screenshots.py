@@ -84,7 +84,60 @@ def main():
     save(win.viewport, "failure-banner.png", 600)
     win.session.undo()
     custom_mask(app, win)
+    studio_tools(app, win)
     win.close()
+
+
+def studio_tools(app, win):
+    """Issue 27's tools: the level player (all levels, fading), truthful colour (circle8's narrow κ range
+    with its offset; a diverging map; a robust range), an empty canvas being drawn."""
+    from subdivstudio.app.session_io import DEFAULT_SESSION, examples
+    win.panels["ComparePanel"].enabled.setChecked(False)
+    win.load(DEFAULT_SESSION)
+    win.session.set_levels(4)
+    win.session.set_scheme("L", {"k": 2})
+    pump(app, win, 1.0)
+    player = win.levels_player
+    win.docks["LevelPlayer"].raise_()
+    player.active.setChecked(True)
+    player.all_levels.setChecked(True)
+    player.slider.setValue(3)
+    pump(app, win, 0.8)
+    save(win, "tool-level-player.png", 1100, indexed=False)
+    player.active.setChecked(False)
+    P, closed = examples()["circle8"]
+    win.session.set_polygon(P, closed)
+    win.session.set_scheme("kappa", {"k": 2})
+    win.session.set_levels(6)
+    win._fit_next = True
+    pump(app, win, 1.5)
+    win.viewport.fit(win.results)
+    pump(app, win, 0.5)
+    save(win.viewport, "colour-circle8-offset.png", 600, indexed=False)
+    win.load(DEFAULT_SESSION)
+    pump(app, win, 1.0)
+    save(win.viewport, "colour-diverging.png", 600, indexed=False)
+    Q = win.session.points.copy()
+    Q[2] = Q[1] + 1e-3 * (Q[3] - Q[1])
+    win.session.set_points(Q)
+    win.session.set_view(colour_range="robust")
+    pump(app, win, 1.0)
+    save(win.viewport, "colour-robust.png", 600, indexed=False)
+    win.new_canvas()
+    pump(app, win, 0.8)
+    vp = win.viewport
+    from qtpy.QtCore import QEvent, QPointF, Qt
+    from qtpy.QtGui import QMouseEvent
+    from qtpy.QtWidgets import QApplication
+    w = vp.plotter.interactor
+    for x, y in ((150, 380), (260, 200), (400, 330), (520, 180), (640, 300)):
+        for kind, buttons in ((QEvent.MouseButtonPress, Qt.LeftButton), (QEvent.MouseButtonRelease, Qt.NoButton)):
+            QApplication.sendEvent(w, QMouseEvent(kind, QPointF(x, y), Qt.LeftButton, buttons, Qt.NoModifier))
+        pump(app, win, 0.3)
+    QApplication.sendEvent(w, QMouseEvent(QEvent.MouseMove, QPointF(500, 420), Qt.NoButton, Qt.NoButton,
+                                          Qt.NoModifier))
+    pump(app, win, 0.8)
+    save(win, "tool-draw-canvas.png", 1100, indexed=False)
 
 
 def custom_mask(app, win):

@@ -230,8 +230,9 @@ def test_a_family_without_a_label_is_offered_by_its_name(qtbot, monkeypatch):
     assert panel.mask.text() == "1, 2, 1" and panel.offset.value() == -1
     compare = ComparePanel()
     qtbot.addWidget(compare)
-    offered = [compare.family.itemData(i) for i in range(compare.family.count())]
-    assert "DD" in offered and "mask" not in offered and compare.family.currentData() == "C"
+    offered = {compare.family.itemData(i): compare.family.itemText(i) for i in range(compare.family.count())}
+    # every family is offered for comparison, the custom mask and the implicit ones too (issue 27)
+    assert offered["DD"] == "DD" and offered["mask"] == "mask" and compare.family.currentData() == "C"
 
 
 # the |λ1|^k legend hides no data ---------------------------------------------------------------------
