@@ -8,8 +8,9 @@ k = 0, Kobbelt's variational and implicit schemes) and the custom masks started 
 side by side their κ(s) were shifted against each other.
 
 For a linear stationary scheme the limit point of control point j sits at the centre of the j-th basis
-function.  One level applied to the impulse δ_0 gives the mask; its centre (first moment) ``c`` is the
-fine index of control point 0 after one level, and after L levels it is ``c (2^L - 1)`` (each level
+function.  One level applied to the impulse δ_0 gives the mask; its centre (first moment)
+``c = Σ i a_i / Σ a_i`` is the fine index of control point 0 after one level (for the global schemes,
+whose mask is infinite, the centre of the refined impulse on a closed polygon of PROBE_POINTS points), and after L levels it is ``c (2^L - 1)`` (each level
 doubles the index and adds ``c``; checked against the impulse's centre at L levels in
 tests/app/test_arc_origin.py).  For a symmetric mask the centre is the point of symmetry, i.e. exactly the
 limit point of control point 0; for an unsymmetric custom mask it is the basis function's centre of mass.
@@ -28,17 +29,20 @@ PROBE_POINTS = 64
 
 @functools.lru_cache(maxsize=64)
 def _level_one_centre(name: str, params_repr: str, params: tuple) -> float:
-    s = schemes.make(name, **dict(params))
+    s = schemes.make(name, **{k: list(v) if isinstance(v, tuple) else v for k, v in params})
     if not s.linear:
         if name != "kappa":
             return 0.0
         s = schemes.make("L", k=s.params["k"])
-    width = PROBE_POINTS
-    offset = dict(params).get("offset")
-    coeffs = dict(params).get("coeffs")
-    if offset is not None:
-        width = max(width, 4 * (abs(int(offset)) + len(coeffs or ())))
-    P = np.zeros((width, 2))
+    try:
+        mask = s.mask()                   # a finite mask: its centre directly, (Σ i a_i) / (Σ a_i)
+    except ValueError:
+        mask = None                       # a global scheme (Kobbelt's): the refined impulse's centre
+    if mask is not None:
+        a = np.asarray(mask.coeffs, dtype=float)
+        c = float(np.dot(mask.offset + np.arange(len(a)), a) / a.sum())
+        return 0.0 if abs(c) < 1e-9 else c
+    P = np.zeros((PROBE_POINTS, 2))
     P[0, 0] = 1.0
     w = s.subdivide(P, levels=1, closed=True)[:, 0]
     N = len(w)

@@ -18,8 +18,11 @@ def expected_labels(win, bar):
     k = win.results.curve.kappa
     k = k[np.isfinite(k)]
     lo, hi = max(-k.min(), k.max()) * np.array([-1, 1]) if k.min() < 0 < k.max() else (k.min(), k.max())
-    assert bar.GetLookupTable().GetRange() == pytest.approx((lo, hi), rel=1e-12)
-    return colouring.tick_labels(*bar.GetLookupTable().GetRange(), bar.GetNumberOfLabels())[0]
+    if hi - lo < 1e-9 * max(1.0, abs(lo), abs(hi)):
+        lo, hi = lo - 0.5, hi + 0.5                      # a flat range: widened (app.colouring.limits)
+    lut = win.viewport.scene.actors["curve"].mapper.lookup_table
+    assert lut.GetRange() == pytest.approx((lo, hi), rel=1e-12)          # the curve's colours ...
+    return colouring.tick_labels(float(lo), float(hi), bar.GetNumberOfLabels())[0]    # ... and the labels
 
 
 def check_legend(win, qtbot, what):
