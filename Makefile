@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-starts sysdeps venv clean lint references dist docs
+.PHONY: run test figures bench bench-certify bench-starts sysdeps venv clean lint references dist docs
 
 $(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
@@ -43,7 +43,12 @@ figures: $(STAMP)
 bench: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench
 
-# 20 studio starts beside two CPU-bound processes, the first on an empty kernel cache (bench/starts.py)
+# certify on python-flint and on Fractions, timed in one run (bench/certify.py; --quick: the short list)
+bench-certify: $(STAMP)
+	$(PY) -m bench.certify
+
+# studio starts quiet and beside two CPU-bound processes, cold and warm, then 20 beside them, the first
+# on an empty kernel cache; each goal of docs/performance.md and whether it is met (bench/starts.py)
 bench-starts: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
 
