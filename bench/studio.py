@@ -313,6 +313,11 @@ def compare_scenarios(win, hb):
     compare_on(win, hb)
     type_levels(win, hb, "14")
     hb.run(until=lambda: settled(win), limit=60.0)
+    win.panels["ComparePanel"].enabled.setChecked(False)      # the same drag without the comparison first:
+    hb.run(until=lambda: settled(win), limit=60.0)            # the ratio of the two in one run
+    scenario(win, hb, "compare off, 14 levels, drag", lambda w: None)
+    win.panels["ComparePanel"].enabled.setChecked(True)
+    hb.run(until=lambda: settled(win) and win.panels["ComparePanel"].comparison is not None, limit=120.0)
     scenario(win, hb, "compare on, 14 levels, drag", lambda w: None)
 
 
