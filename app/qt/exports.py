@@ -42,6 +42,12 @@ class ExportsMixin:
         path = Path(path)
         if path.suffix.lower() not in FORMATS:
             path = path.with_suffix(".png")
+        if getattr(self.session, "dim", 2) == 3:       # the 3-D view: its screen picture (app/qt/viewport3d.py)
+            if path.suffix.lower() != ".png":
+                raise ValueError("a 3-D view is exported as PNG (its picture on screen); SVG and PDF are "
+                                 "drawn for 2-D views")
+            self.viewport.save_png(path)
+            return path
         if size_in is None:
             size_in = (self.viewport.width() / 100, self.viewport.height() / 100)
         if path.suffix.lower() == ".png":

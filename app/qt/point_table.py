@@ -101,6 +101,16 @@ class _Cell:
         self.table.model().setData(self.table.model().index(self.i, self.j), text)
 
 
+class _Header:
+    """``table.horizontalHeaderItem(j)`` as a QTableWidget had it (its text)."""
+
+    def __init__(self, text):
+        self._text = text or ""
+
+    def text(self) -> str:
+        return self._text
+
+
 class PointTable(QTableView):
     """The control-point table: type a coordinate, paste rows, Insert adds a point after the current row
     (midway to the next, or past an open polygon's end), Delete removes the selected rows; the row of
@@ -132,8 +142,14 @@ class PointTable(QTableView):
     def rowCount(self) -> int:
         return self._model.rowCount()
 
+    def columnCount(self) -> int:
+        return self._model.columnCount()
+
     def item(self, i, j) -> _Cell:
         return _Cell(self, i, j)
+
+    def horizontalHeaderItem(self, j) -> "_Header":
+        return _Header(self._model.headerData(j, Qt.Horizontal))
 
     def setCurrentCell(self, i, j):
         self.setCurrentIndex(self._model.index(i, j))
