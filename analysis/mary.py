@@ -22,6 +22,7 @@ These are the labels of :mod:`analysis.regularity` (VERIFIED, CERTIFIED, BOUNDS)
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -30,6 +31,7 @@ from scipy.signal import fftconvolve
 
 from . import polytope_hull
 from .jsr import invariant_polytope
+from .progress import Cancelled
 from .regularity import BOUNDS, CERTIFIED, VERIFIED
 from .products import product_bounds
 
@@ -137,11 +139,13 @@ class MaryHolder:
 
 
 def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool = True,
-           max_vertices: int = 120) -> MaryHolder:
+           max_vertices: int = 120, budget: float = 5.0) -> MaryHolder:
     """Hölder regularity interval of a linear stationary scheme of any arity (see the module docstring).
 
     ``s`` is a scheme or a tuple (coeffs, offset, arity).  Products of the m matrices are formed up to
-    the length whose count m^L stays within ``max_products``."""
+    the length whose count m^L stays within ``max_products``; the invariant polytope is seeded with at
+    most 8 of the best products; the LP version (used only where the facet form does not apply) stops
+    after ``budget`` seconds, leaving the bounds."""
     c, _, m = exact_mask(s)
     n, r = factor(c, m)
     if n == 0:
@@ -160,7 +164,11 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
     method = (f"upper: spectral radii of products up to length {max_len}; lower: norms of products and "
               f"the Rioul bound (L={rioul_L})")
     label, notes = BOUNDS, []
-    fast = polytope_hull.certify(T, pb.ties or [pb.word], max_vertices=4 * max_vertices) if certify else None
+    if len(T[0]) == 1:                       # 1 x 1 matrices: the JSR is the largest |T_e|, exactly
+        return MaryHolder(upper, upper, n, m, CERTIFIED, "certified numerically: 1 x 1 difference "
+                          "matrices, JSR = max |T_e|", pb.word)
+    seeds = (pb.ties or [pb.word])[:8]
+    fast = polytope_hull.certify(T, seeds, max_vertices=4 * max_vertices) if certify else None
     if fast is not None and fast[0] and abs(fast[1] - pb.rho_low) <= 1e-9 * pb.rho_low:
         method = (f"certified numerically: invariant polytope ({fast[2]} vertices, facets by Qhull, "
                   f"tolerance 1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing")
@@ -169,7 +177,13 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
         lower = max(lower, n - math.log(fast[3], m))
         method += f"; polytope norm ({fast[2]} vertices, not closed)"
     elif certify:
-        pr = invariant_polytope(T, pb.ties or [pb.word], max_vertices=max_vertices)
+        deadline = time.perf_counter() + budget
+        try:
+            pr = invariant_polytope(T, seeds, max_vertices=max_vertices,
+                                    cancel=lambda: time.perf_counter() > deadline)
+        except Cancelled:
+            notes.append(f"the invariant-polytope search stopped after {budget:g} s")
+            return MaryHolder(min(lower, upper), upper, n, m, label, method, pb.word, notes)
         notes += pr.notes
         if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
             lower, label = upper, CERTIFIED

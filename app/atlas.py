@@ -34,7 +34,7 @@ from subdivstudio.schemes.expressions import exact_number
 LOG = logging.getLogger(__name__)
 
 #: bump when the analysis of a cell changes: old cache entries are then never read
-ANALYSIS_VERSION = "mary-holder-5"
+ANALYSIS_VERSION = "mary-holder-6"
 DEFAULT_OPTIONS = {"max_products": 600, "max_vertices": 120}
 MAX_CELLS = 250_000
 

@@ -4,6 +4,7 @@ the exponent with the contour lines at the integers (the C^n boundaries)."""
 from __future__ import annotations
 
 import math
+import textwrap
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -28,7 +29,7 @@ def atlas_figure(atlas: Atlas, title: str | None = None) -> Figure:
     ax = fig.add_subplot()
     lo, hi, cert = _values(atlas)
     title = title or f"Hölder exponent of {atlas.family.text}  (offset {atlas.family.offset}, arity {atlas.family.arity})"
-    ax.set_title(title, fontsize=8)
+    ax.set_title(textwrap.fill(title, 110), fontsize=8)
     if len(atlas.names) == 1:
         _curve(ax, atlas, lo, hi, cert)
     else:
@@ -58,8 +59,8 @@ def _curve(ax, atlas, lo, hi, cert):
             for end in (a, b):
                 if x[0] < end < x[-1]:
                     ax.axvline(end, color=colors[(n - 1) % len(colors)], lw=0.8)
-                    ax.annotate(f"{atlas.names[0]}={end:.5g}", (end, n), xytext=(3, 6),
-                                textcoords="offset points", fontsize=6, rotation=90,
+                    ax.annotate(f"C{n} ends: {atlas.names[0]} = {end:.5g}", (end, bottom), xytext=(3, 4),
+                                textcoords="offset points", fontsize=6, rotation=90, va="bottom",
                                 color=colors[(n - 1) % len(colors)])
     ax.set_xlabel(atlas.names[0])
     ax.set_ylabel("Hölder exponent")
