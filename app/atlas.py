@@ -250,8 +250,10 @@ def run(fam, params, workers: int | None = None, scheduler=None, cache=True, cac
     hits = sum(c is not None for c in cells)
     t0 = time.perf_counter()
     done = hits
-    if progress is not None:
+    if progress is not None and not todo:
         progress(done, total)
+    # the first progress call comes after the pool has started: a progress bar's thread would make the
+    # pool spawn its processes instead of forking them
     for key, result in _compute(todo, workers, scheduler):
         if store is not None:
             store.put(key, result)
@@ -288,8 +290,12 @@ def _compute(todo: dict, workers, scheduler):
             yield k, compute_cell(item)
         return
     import multiprocessing
+    import threading
     from concurrent.futures.process import BrokenProcessPool
-    ctx = multiprocessing.get_context("spawn")
+    # forked where that is safe (POSIX, this process runs one thread; as app.figures' pool), else spawned:
+    # a spawned worker imports numpy and scipy again, seconds on a busy machine
+    fork = "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+    ctx = multiprocessing.get_context("fork" if fork else "spawn")
     finished = set()
     try:
         with ProcessPoolExecutor(max_workers=min(workers, len(items)), mp_context=ctx) as pool:
@@ -305,7 +311,7 @@ def _compute(todo: dict, workers, scheduler):
                 raise
     except BrokenProcessPool:
         # a main module that a spawned process cannot import again (code from stdin, no __main__
-        # guard): the remaining cells run here
+        # guard), or a worker that died: the remaining cells run here
         LOG.warning("the process pool could not start (run the atlas from a script with an "
                     "`if __name__ == '__main__':` guard to use it); computing the cells serially")
         for k, item in items.items():
