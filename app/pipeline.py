@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from subdivstudio import schemes
-from subdivstudio.analysis import basis, curves, shrinkage
+from subdivstudio.analysis import basis, curves, shrinkage, space_curves
 from . import colouring
 from .decimate import minmax_indices
 from .origin import origin_index
@@ -148,7 +148,7 @@ def measure(Q, closed, origin: float = 0.0) -> CurveResult:
         arc = arc - shift * edges[0]
     c = CurveResult(Q, closed, k, kp, arc, edges)
     if Q.shape[1] == 3:
-        c.tau, c.tau_bad = curves.torsion(Q, closed), curves.torsion_ill_conditioned(Q, closed)
+        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed)
     return c
 
 

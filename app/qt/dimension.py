@@ -21,6 +21,8 @@ class DimensionMixin:
         vp.message.connect(self.show_error)
         vp.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
         vp.zoomed.connect(lambda: self._zoom_timer.start())
+        if hasattr(vp, "coords"):    # the 2-D viewport: the pointer's coordinates in the status bar
+            vp.coords.connect(self._coords)
         if readout:                  # the readout connects the window's first viewport itself
             vp.hovered.connect(self.readout.viewport_hover)
 

@@ -3,7 +3,7 @@
 The window opens at once on the engine's numpy forms (``schemes.glr.use_kernels(False)``: no request
 imports numba or compiles in this process).  Once the window is on screen a child process
 (``python -m subdivstudio.schemes.prepare``, no GUI toolkit loaded) loads the kernels, or compiles them
-into the per-user cache on a cold one (5-40 s, the first start of a version); its first line says which,
+into the per-user cache on a cold one (the first start of a version); its first line says which,
 and the studio says it on stderr and in the status bar.  When the child has exited, the studio switches:
 on its GUI thread, at a moment when nothing renders and no job runs (no panel render, no analysis, no
 drag, no mouse button down), it imports the kernels' module, freezes compiling (``kernels.freeze``) and
@@ -17,6 +17,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 from qtpy.QtCore import QObject, Qt, QTimer
 from qtpy.QtWidgets import QApplication, QLabel
@@ -78,6 +79,7 @@ class KernelSwitch(QObject):
         self.label.setStyleSheet("padding-left: 8px")
         self._buffer = b""
         self._step = 0
+        self.stalls_ms = []              # how long each step of the switch held the GUI thread
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
 
@@ -166,16 +168,19 @@ class KernelSwitch(QObject):
 
     def _switch_step(self):
         """Two idle moments: numba's import, then the load (each a short stall of the GUI thread, apart)."""
+        t0 = time.perf_counter()
         try:
             from subdivstudio.schemes import kernels
             if self._step == 0:
                 kernels.freeze()               # from here on, nothing compiles in this process
                 self._step = 1
+                self.stalls_ms.append((time.perf_counter() - t0) * 1000)
                 return
             loaded = kernels.load_cached()
         except Exception as exc:               # noqa: BLE001 - the numpy forms stay
             self._numpy(f"the kernels did not load ({type(exc).__name__}: {exc})")
             return
+        self.stalls_ms.append((time.perf_counter() - t0) * 1000)
         self._timer.stop()
         if loaded:
             glr.use_kernels(True)
