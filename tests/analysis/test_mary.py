@@ -20,6 +20,11 @@ def test_ternary_bsplines_have_their_known_exponents(d):
     assert h.continuity == d - 1
     assert mary.support(s) == (F(-(d + 1), 2), F(d + 1, 2))
     assert mary.reproduction_degree(s) == (1 if d >= 1 else 0)
+    if d >= 1:
+        from scipy.interpolate import BSpline
+        u, phi = mary.basis_function(s, levels=5)
+        B = BSpline.basis_element(np.arange(d + 2) - (d + 1) / 2, extrapolate=False)
+        assert np.abs(phi - np.nan_to_num(B(u))).max() < 3.0 ** -5
 
 
 def test_binary_masks_agree_with_the_binary_analysis():
@@ -87,6 +92,11 @@ def test_four_point_c1_threshold_of_hechler_moessner_reif():
 def test_mary_errors():
     with pytest.raises(ValueError, match="sum rules"):
         mary.holder(([1, 2, 3], 0, 3))
+    from subdivstudio.analysis import basis
+    t = schemes.make("ternary-bspline", degree=2)
+    for binary_only in (regularity.holder, basis.basis_function, basis.reproduction_degree):
+        with pytest.raises(ValueError, match="arity 3.*analysis.mary"):
+            binary_only(t)
 
 
 @pytest.mark.parametrize("name,smooth,limit", [("exp-bspline", 2, 3.0), ("exp-4point", 1, 2.0)])
