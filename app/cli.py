@@ -317,7 +317,8 @@ def main(argv=None) -> int:
         sys.stderr.write(f"subdiv: error: {problem}\n")
         return 2
     from .cli_analyze import protect_number_lists
-    a = build_parser().parse_args(protect_number_lists(argv))
+    from .cli_atlas import protect_mask_lists
+    a = build_parser().parse_args(protect_mask_lists(protect_number_lists(argv)))
     setup_logging(a.verbose)
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     if a.command in _PRINTS_RESULT and exits.stdout_closed():

@@ -10,12 +10,21 @@ from pathlib import Path
 LOG = logging.getLogger(__name__)
 
 
+def protect_mask_lists(argv: list) -> list:
+    """After ``atlas``, an argument that starts with one minus sign and holds a comma (``-w,0,1/2+w,...``)
+    is a mask, not an option: it reaches argparse with a leading space (the mask reader strips it)."""
+    start = next((i for i, t in enumerate(argv) if not t.startswith("-")), None)
+    if start is None or argv[start] != "atlas":
+        return argv
+    return argv[:start + 1] + [" " + t if t.startswith("-") and not t.startswith("--") and "," in t else t
+                               for t in argv[start + 1:]]
+
+
 def add_parser(sub) -> None:
     at = sub.add_parser("atlas", help="Hölder exponent of a parameter family over a grid of parameter values",
                         description="The Hölder exponent (certified interval where possible) of every member "
                         "of a mask family over a 1-D or 2-D grid.  MASK: comma-separated expressions of "
-                        "named parameters, e.g. '-w, 0, 1/2+w, 1, 1/2+w, 0, -w' (quote it; a mask that "
-                        "starts with '-' and has no spaces goes as --mask=-w,0,...).")
+                        "named parameters, e.g. '-w, 0, 1/2+w, 1, 1/2+w, 0, -w' (quote it).")
     at.add_argument("mask", nargs="?", help="the family's mask, e.g. '-w, 0, 1/2+w, 1, 1/2+w, 0, -w'")
     at.add_argument("--mask", dest="mask_opt", metavar="MASK", help="the mask (for one that starts with '-')")
     at.add_argument("--offset", type=int, default=None, help="power of the first coefficient "

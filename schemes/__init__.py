@@ -3,8 +3,10 @@
     s = schemes.make("kappa", k=4)
     Q = s.subdivide(P, levels=6, closed=True)
 
-Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa") and Kobbelt's variational schemes
-("variational", "implicit").  See docs/architecture.md for the contract.
+Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa"), Kobbelt's variational schemes
+("variational", "implicit"), any mask ("mask", of any arity), the ternary families ("ternary-bspline",
+"ternary-4point"), the non-stationary exponential schemes ("exp-bspline", "exp-4point"), and parameter
+families (:func:`family`).  See docs/architecture.md for the contract and docs/atlas.md.
 """
 from __future__ import annotations
 
@@ -41,7 +43,8 @@ def available() -> list[str]:
     Returns
     -------
     list of str
-        ``["L", "C", "DD", "kappa", "variational", "implicit", "mask"]``.
+        ``["L", "C", "DD", "kappa", "variational", "implicit", "mask", "ternary-bspline",
+        "ternary-4point", "exp-bspline", "exp-4point"]``.
     """
     return list(_FAMILIES)
 
@@ -58,7 +61,10 @@ def make(name: str, **params) -> Scheme:
         2n-point rule and the circle-preserving S_κ (eq. 14); ``"variational"`` is Kobbelt's minimization of
         ``E_k = sum ||Delta^order p_i||^2`` (Kobbelt, eq. 7), with ``window`` his local schemes (Section 7);
         ``"implicit"`` the scheme of a symmetric β (eq. 3, solvable by Theorem 3); ``"mask"`` any linear
-        binary scheme from its mask (:func:`from_mask`).
+        scheme from its mask (:func:`from_mask`, binary or of any ``arity``); ``"ternary-bspline"``
+        (``degree``) and ``"ternary-4point"`` (Hassan-Ivrissimtzis-Dodgson-Sabin, tension ``mu``), see
+        :mod:`schemes.mary`; ``"exp-bspline"`` and ``"exp-4point"`` (non-stationary, ``v0``, ``theta`` or
+        ``n``), see :mod:`schemes.nonstationary`.
     **params
         ``k`` (smoothing stages, L, C, DD, kappa), ``n`` (DD), ``order`` and ``window`` (variational),
         ``beta`` (implicit), ``coeffs`` and ``offset`` (mask).

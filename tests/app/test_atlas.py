@@ -98,8 +98,9 @@ def test_two_parameter_atlas_and_the_cli(tmp_path, capsys):
     assert cells[("-1/16", "0")]["upper"] == pytest.approx(2)         # the DD four-point scheme
     assert (out / "atlas.png").read_bytes()[:4] == b"\x89PNG"
     assert (out / "atlas.csv").read_text().splitlines()[0].startswith("a,a_exact,b,b_exact,lower,upper,label")
-    rc = main(["atlas", "--mask=-w,0,1/2+w,1,1/2+w,0,-w", "--param", "w=1/16", "--out", str(out),
-               "--no-cache", "--no-figure", "--workers", "1"])
-    assert rc == 0 and "1 cells" in capsys.readouterr().out
+    for form in (["--mask=-w,0,1/2+w,1,1/2+w,0,-w"], ["-w,0,1/2+w,1,1/2+w,0,-w"]):
+        rc = main(["atlas", *form, "--offset", "-3", "--param", "w=1/16", "--out", str(out),
+                   "--no-cache", "--no-figure", "--workers", "1", "--json"])
+        assert rc == 0 and json.loads(capsys.readouterr().out)["cells"] == 1
     assert main(["atlas", FOUR, "--param", "mu=0:1:3", "--out", str(out), "--no-cache"]) == 1
     assert "parameters are w" in capsys.readouterr().err
