@@ -14,9 +14,11 @@ import math
 import numbers
 from fractions import Fraction
 
-#: the longest expression text and the largest |integer exponent| accepted (a bound on the work)
+#: the longest expression text, the largest |integer exponent| and the largest total degree (exponents
+#: multiplied through nested powers) accepted: bounds on the work and the size of exact results
 MAX_TEXT = 2000
 MAX_EXPONENT = 64
+MAX_DEGREE = 4096
 
 _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 
@@ -66,7 +68,12 @@ class Expression:
         except SyntaxError as exc:
             _fail(text, f"it is not an arithmetic expression ({exc.msg})")
         names: list[str] = []
-        self._tree = self._check(tree.body, text, names)
+        try:
+            self._tree = self._check(tree.body, text, names)
+        except RecursionError:
+            _fail(text[:40] + "...", "it is nested too deeply")
+        if _degree(self._tree) > MAX_DEGREE:
+            _fail(text, f"its powers multiply to a degree above {MAX_DEGREE}")
         self.text = text
         self.names = tuple(names)
 
@@ -117,6 +124,8 @@ class Expression:
         except ZeroDivisionError:
             raise ValueError(f"the expression {self.text!r} divides by zero at "
                              + ", ".join(f"{n}={env[n]}" for n in self.names)) from None
+        except RecursionError:
+            raise ValueError(f"the expression {self.text[:40]!r}... is nested too deeply to evaluate") from None
         except OverflowError:
             raise ValueError(f"the expression {self.text!r} overflows a float at "
                              + ", ".join(f"{n}={env[n]!r}" for n in self.names)) from None
@@ -127,6 +136,20 @@ class Expression:
 
     def __repr__(self) -> str:
         return f"Expression({self.text!r})"
+
+
+def _degree(node) -> int:
+    """A bound on the degree of the expression as a polynomial in its names and literals."""
+    kind = node[0]
+    if kind in ("num", "name"):
+        return 1
+    if kind == "neg":
+        return _degree(node[1])
+    if kind == "pow":
+        return _degree(node[1]) * abs(node[2])
+    if kind in ("+", "-"):
+        return max(_degree(node[1]), _degree(node[2]))
+    return _degree(node[1]) + _degree(node[2])
 
 
 def _value(node, env):

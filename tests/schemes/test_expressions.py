@@ -25,7 +25,8 @@ def test_exact_arithmetic_and_literals_at_their_decimal_value():
 
 @pytest.mark.parametrize("text", ["__import__('os')", "w.real", "abs(w)", "w if w else 1", "w ** 0.5",
                                   "w ** w", "[w]", "w < 1", "'a'", "True", "lambda: 1", "w; 1", "2 ** 999",
-                                  "", "1 +", "w @ w", "w // 2", "w % 2"])
+                                  "", "1 +", "w @ w", "w // 2", "w % 2", "-" * 1990 + "w",
+                                  "((w**64)**64)**64", "(" * 300 + "w" + ")" * 300])
 def test_anything_else_is_a_clear_value_error(text):
     with pytest.raises(ValueError, match="cannot read the expression"):
         Expression(text)
