@@ -3,7 +3,6 @@ binary analysis, the cache (re-run, finer grid, a killed run), the process pool,
 import json
 from fractions import Fraction as F
 
-import numpy as np
 import pytest
 
 from subdivstudio import schemes
