@@ -17,11 +17,12 @@ EXTRA_MODULES = {
     "gui": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal", "pyvistaqt", "qtpy", "PyQt5"}),
     "qt6": frozenset({"PyQt6"}),
     "app": frozenset({"tqdm"}),
+    "dask": frozenset({"dask", "distributed"}),
 }
 #: the modules of the studio's whole set, ``pip install 'subdivision-studio[app]'``
 APP_MODULES = frozenset().union(*EXTRA_MODULES.values())
 #: the smallest extra each command needs beyond numpy and scipy (refine: for VTP)
-COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio": "gui"}
+COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio": "gui", "atlas": "figures"}
 DISTRIBUTION = "subdivision-studio"
 
 
