@@ -345,7 +345,8 @@ def main(argv=None) -> int:
         return 2
     text_streams()
     from .cli_analyze import protect_number_lists
-    a = build_parser().parse_args(protect_number_lists(argv))
+    from .cli_atlas import protect_mask_lists
+    a = build_parser().parse_args(protect_mask_lists(protect_number_lists(argv)))
     setup_logging(a.verbose)
     matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
