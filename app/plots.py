@@ -362,11 +362,12 @@ def kobbelt_conjecture(ax, rows, highlight=None):
     ax.grid(alpha=0.25)
 
 
-def regularity_estimate(ax, est, exact=None, title=None, reference=None):
+def regularity_estimate(ax, est, exact=None, title=None, reference=None, geometric=None):
     """The numerical regularity estimate (analysis.estimate.Estimate): the fitted decay rate of the m-th
     differences against m with its spread, the estimate, the curvature convergence rate, the exact
-    exponent when one is known (linear schemes), and ``reference`` = (label, Estimate) of another scheme
-    for comparison."""
+    exponent when one is known (linear schemes), ``reference`` = (label, Estimate) of another scheme
+    for comparison, and ``geometric`` = (low, high), the arc-length exponent over the test polygons
+    (analysis.geometric), as a band."""
     if est is None:
         _message(ax, "regularity estimate: not computed")
         return
@@ -383,6 +384,10 @@ def regularity_estimate(ax, est, exact=None, title=None, reference=None):
                    label=f"{name} {ref.parametric:.3f} ± {ref.parametric_spread:.3f}")
     if exact is not None and np.isfinite(exact):
         ax.axhline(exact, color="#000000", lw=0.8, ls=":", label=f"exact {exact:.4f}")
+    if geometric is not None:
+        lo, hi = geometric
+        ax.axhspan(lo - 0.01, hi + 0.01, color="#9467bd", alpha=0.35, lw=0,
+                   label=f"geometric (arc length) {lo:.3f}–{hi:.3f}")
     if np.isfinite(est.curvature_rate):
         ax.axhline(est.curvature_rate, color="#d62728", lw=0.8, ls="-.",
                    label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")

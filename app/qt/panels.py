@@ -351,8 +351,9 @@ class RegularityPanel(PlotPanel):
         holder, message, est = state
         if est is not None:          # a non-linear scheme: the estimate only (no shrinkage without a symbol)
             ref = est.reference and (est.reference_label, est.reference)
+            geo = getattr(est, "geometric", None)
             plots.regularity_estimate(self.axes(fig)[0], est.estimate, title=f"{est.label}: estimate",
-                                      reference=ref)
+                                      reference=ref, geometric=geo and (geo.low, geo.high))
             if results.scheme_stale:      # a test polygon's estimate: not the polygon's
                 grey(fig)
             return
