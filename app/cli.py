@@ -304,6 +304,8 @@ def cmd_studio(a) -> int:
     if a.session is not None:
         read_session(a.session)            # one line and exit 1 instead of a window without a session
     if a.screenshot:
+        if Path(a.screenshot).suffix.lower() != ".png":
+            raise ValueError(f"the screenshot {a.screenshot!r} must end in .png (it is saved as PNG)")
         _writable(a.screenshot)
     why = problem()
     if why:

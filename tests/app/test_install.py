@@ -231,7 +231,7 @@ def test_studio_failures_exit_nonzero(app_env, user_dir, tmp_path_factory):
     runtime.chmod(0o700)                               # else Qt says on stderr that it made one
     r = app_env.subdiv("studio", "--screenshot", "shot.unknown-format", cwd=user_dir, check=False,
                        XDG_RUNTIME_DIR=str(runtime))
-    one_error_line(r, "could not write the screenshot shot.unknown-format")
+    one_error_line(r, "shot.unknown-format", "must end in .png")
     # a session whose curve the engine refuses (over a tiny memory budget): the window shows an error
     (user_dir / "big.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
                                                    "points": unit_circle().tolist(), "levels": 14,
