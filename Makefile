@@ -25,9 +25,14 @@ run: $(STAMP)
 # includes tests/app/test_install.py: the built wheel installed into throw-away venvs under build/wheeltest
 # (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs).  The tests run in one worker
 # per core (at most 4, pytest-xdist), a test file's tests in one worker: each worker has its own Xvfb.
-test: $(STAMP) sysdeps
-	$(PY) -m tests.lint_imports
+test: $(STAMP) sysdeps lint
 	$(PY) -m pytest -q -n auto --maxprocesses 4 --dist loadfile
+
+# the static checks (seconds): ruff (pyproject.toml), mypy on the engine and the analysis, import-linter
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(PY) -m tests.typecheck
+	$(PY) -m tests.lint_imports
 
 # the wheel and the sdist, into dist/
 dist: $(STAMP)

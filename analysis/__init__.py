@@ -5,8 +5,8 @@
 """
 
 if __name__ != "subdivstudio.analysis":  # one copy of every module: this folder is subdivstudio.analysis
-    raise ImportError(f"analysis/ is the package subdivstudio.analysis; import it by that name (after pip install -e .), "
-                      f"not as {__name__!r}")
+    raise ImportError("analysis/ is the package subdivstudio.analysis; import it by that name "
+                      f"(after pip install -e .), not as {__name__!r}")
 
 from . import basis, curves, jsr, regularity, shrinkage, tables  # noqa: F401
 from . import certificates, cycles, estimate, exact, kobbelt_conjecture, mask_analysis, transfer  # noqa: F401

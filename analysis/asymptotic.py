@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +36,7 @@ class Equivalence:
     ratio: float                # fitted decay ratio of the deviations per level
     summable: bool
     factors: int                # (1+z) factors every a^(k) and a keep
-    limit: object               # the limit's MaryHolder
+    limit: Any                  # the limit's MaryHolder
     smoothness: int             # C^m proved by the theorem (-1: nothing)
     notes: list = field(default_factory=list)
 

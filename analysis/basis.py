@@ -155,10 +155,10 @@ def reproduction_degree(s, tol: float = 1e-9) -> int:
     ex = exact_symbol(s)
     if ex is not None:
         c, offset = ex
-        tau = _exact_derivative_at_one(c, offset, 1) / 2
+        tau_q = _exact_derivative_at_one(c, offset, 1) / 2
         d = -1
         for j in range(m):
-            if _exact_derivative_at_one(c, offset, j) != 2 * prod((tau - l for l in range(j)), start=Fraction(1)):
+            if _exact_derivative_at_one(c, offset, j) != 2 * prod((tau_q - l for l in range(j)), start=Fraction(1)):
                 break
             d = j
         return d

@@ -175,7 +175,7 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | No
         return cert(m - math.log2(pb.rho_high), m - math.log2(rho), False,
                     f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted")
     Te = [E.matrix(T) for T in Tq]
-    lo = spectral_lower_bound(E, Te[0], rho)
+    rho_q = spectral_lower_bound(E, Te[0], rho)
     words = pb.ties or [pb.word]
     ok, note, u = False, "", None
     verts = exact_polytope(E, Te, words, exact.fr(rho), max_vertices=max_vertices)
@@ -187,9 +187,9 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | No
             ok, note = polytope_upper_bound(E, Te, verts, u)
             if ok:
                 break
-    if ok and lo is not None:
-        low, high = holder_bounds(m, lo, u, E.name == "flint")
+    if ok and rho_q is not None:
+        low, high = holder_bounds(m, rho_q, u, E.name == "flint")
         return cert(low, high, True, note)
-    high = m - math.log2(rho) if lo is None else holder_bounds(m, lo, lo, E.name == "flint")[1]
+    high = m - math.log2(rho) if rho_q is None else holder_bounds(m, rho_q, rho_q, E.name == "flint")[1]
     low = m - math.log2(rho) if not ok else holder_bounds(m, u, u, E.name == "flint")[0]
     return cert(low, high, False, note)

@@ -1,5 +1,6 @@
 """Measurements of polygons: discrete curvature (circumcircle rule), arc length, kappa'(s), normals,
-curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10); torsion of space curves (analysis.space_curves)."""
+curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10); torsion of
+space curves (analysis.space_curves)."""
 from __future__ import annotations
 
 import numpy as np

@@ -80,7 +80,7 @@ def table(n_values=range(2, 7), k_values=range(0, 7), exact_max_dimension: int =
 def increases(cells: list[Cell]) -> dict:
     """Per n, for each computed k -> k + 1: ``"increases"`` (lower(k+1) > upper(k)), ``"decreases"``
     (upper(k+1) < lower(k)) or ``"undecided"`` (the intervals overlap)."""
-    by = {}
+    by: dict = {}
     for c in cells:
         by.setdefault(c.n, {})[c.k] = c
     out = {}

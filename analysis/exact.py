@@ -3,7 +3,8 @@
 - polynomials with rational coefficients (lists, lowest power first) and a proof that one is positive on
   an interval: adaptive Taylor models at dyadic centres, ``P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j``;
 - positive definiteness of a rational symmetric matrix (exact LDL^T: every pivot positive);
-- the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a rational lower bound on a real eigenvalue;
+- the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a
+rational lower bound on a real eigenvalue;
 - proved float bounds on log2 of a positive rational (no libm).
 """
 from __future__ import annotations
@@ -175,8 +176,8 @@ def log2_bounds(x, ulps: int = 0) -> tuple[float, float]:
     no libm), each rounded outward to a float.  ``ulps`` widens each end by that many more units in the
     last place."""
     from .exact_engine import float_above, float_below, log2_enclosure
-    lo, hi = log2_enclosure(fr(x) if not isinstance(x, int) else Fraction(x))
-    lo, hi = float_below(lo), float_above(hi)
+    qlo, qhi = log2_enclosure(fr(x) if not isinstance(x, int) else Fraction(x))
+    lo, hi = float_below(qlo), float_above(qhi)
     for _ in range(ulps):
         lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
     return lo, hi

@@ -1,4 +1,5 @@
-"""Joint spectral radius of a finite set of matrices (any number, all square of one size): bounds from products and an invariant-polytope certificate
+"""Joint spectral radius of a finite set of matrices (any number, all square of one size): bounds from products and
+an invariant-polytope certificate
 (Guglielmi & Protasov, "Exact computation of joint spectral characteristics of linear operators", 2013).
 
 For the difference-scheme matrices of a subdivision symbol, rho = JSR{T0, T1} gives the Hölder exponent
@@ -70,9 +71,10 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBo
     T = _check_set(T)
     N = T[0].shape[0]
     q = len(T)
-    best, word = 0.0, (0,)
+    word: tuple[int, ...] = (0,)
+    best = 0.0
     radii = {}
-    prods = {(): np.eye(N)}
+    prods: dict[tuple[int, ...], np.ndarray] = {(): np.eye(N)}
     total = sum(q ** p for p in range(1, max_len + 1))
     done = 0
     high = np.inf
@@ -177,7 +179,8 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
 
     When the polytope spans only an invariant subspace W, the JSR of the quotient maps is bounded by
-    norms of products and must be below rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR whenever it is finite."""
+    norms of products and must be below rho.  ``norm_bound`` = rho * max_i ||A_i||_P is an upper bound on the JSR
+    whenever it is finite."""
     T = _check_set(T)
     N = T[0].shape[0]
     words = [tuple(w) for w in words]

@@ -132,7 +132,7 @@ def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, cross
 def summary(rows) -> list[str]:
     """Sentences on the conjecture and on where the printed lower bounds are not sharp."""
     lines = []
-    by = {}
+    by: dict[str, list[int]] = {}
     for r in rows:
         by.setdefault(r["verdict"], []).append(r["k"])
     for v in (HOLDS, PROVED_BELOW, CONTRADICTED, DISPROVED, UNDECIDED):

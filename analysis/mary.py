@@ -84,14 +84,14 @@ def sum_rules(s) -> int:
 
 def difference_matrices(r: list, m: int) -> list:
     """T_e[i, j] = r_(m i - j + e), i, j = 0 .. N-1, N = ceil(deg r / (m-1)) (at least 1), e = 0..m-1."""
-    r = np.array([float(x) for x in r])
-    N = max(-(-(len(r) - 1) // (m - 1)), 1)
+    rf = np.array([float(x) for x in r])
+    N = max(-(-(len(rf) - 1) // (m - 1)), 1)
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
     out = []
     for e in range(m):
         idx = m * i - j + e
-        ok = (idx >= 0) & (idx < len(r))
-        out.append(np.where(ok, r[np.clip(idx, 0, len(r) - 1)], 0.0))
+        ok = (idx >= 0) & (idx < len(rf))
+        out.append(np.where(ok, rf[np.clip(idx, 0, len(rf) - 1)], 0.0))
     return out
 
 

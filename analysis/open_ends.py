@@ -140,7 +140,7 @@ def polynomial_germs(S: np.ndarray, tau: np.ndarray, tol: float, max_degree: int
     below ``tol`` on the rows farthest from the section's truncation), or ``(-1, [])``."""
     p = len(S)
     half = p // 2
-    best = (-1, np.zeros(0))
+    best: tuple[int, np.ndarray] = (-1, np.zeros(0))
     for n in range(min(max_degree, half - 2) + 1):
         V = np.vander(tau[:p] / tau[p - 1], n + 1, increasing=True)
         A, *_ = np.linalg.lstsq(V[:half], (S @ V)[:half], rcond=None)
@@ -246,7 +246,7 @@ AGREES, ROUGHER_EXPONENT, ROUGHER_CLASS = ("agrees", "same class, smaller expone
                                            "rougher at the end")
 
 
-def continuity_class(alpha: float) -> int:
+def continuity_class(alpha: float) -> float:
     """C^n guaranteed by a Hölder exponent ``alpha`` (n = ceil(alpha) - 1; inf stays inf)."""
     return math.inf if math.isinf(alpha) else int(math.ceil(alpha - 1e-9)) - 1
 

@@ -16,8 +16,9 @@ def product_bounds(T, max_len: int = 8) -> ProductBounds:
     q, N = len(T), T[0].shape[0]
     A = np.stack(T)
     stack = np.eye(N)[None]
-    words = [()]
-    best, word, high = 0.0, (0,), np.inf
+    words: list[tuple[int, ...]] = [()]
+    word: tuple[int, ...] = (0,)
+    best, high = 0.0, np.inf
     radii = {}
     for p in range(1, max_len + 1):
         stack = (A[None] @ stack[:, None]).reshape(-1, N, N)       # index k q + e: T_e times product k

@@ -102,7 +102,8 @@ def torsion(Q, closed: bool = True) -> np.ndarray:
 
 
 def torsion_with_mask(Q, closed: bool = True):
-    """(tau, ill): the discrete torsion at every vertex (docs/space-curves.md): the mean of the torsions of its two edges
+    """(tau, ill): the discrete torsion at every vertex (docs/space-curves.md): the mean of the torsions of its two
+    edges
     (module docstring; open polygons: the first and last two vertices take the first and last value).
 
     Zero on planar data, 2-D input included, to rounding: the triple products vanish.  Finite everywhere,

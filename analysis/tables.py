@@ -43,7 +43,8 @@ def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
         rows.append({
             "k": k, "support": int(support_width(s)), "theorem7": round(theorem7_bound(k), 3),
             "paper_lower": paper and paper[2], "paper_upper": paper and paper[3],
-            "lower": h.lower, "upper": h.upper, "certified": h.certified, "certificate": h.label, "continuity": h.continuity,
+            "lower": h.lower, "upper": h.upper, "certified": h.certified, "certificate": h.label,
+            "continuity": h.continuity,
             "paper_continuity": paper and paper[4], "method": h.method,
         })
     return rows

@@ -27,7 +27,8 @@ def atlas_figure(atlas: Atlas, title: str | None = None) -> Figure:
     fig = Figure(figsize=(7.0, 4.2), dpi=150, layout="constrained")
     ax = fig.add_subplot()
     lo, hi, cert = _values(atlas)
-    title = title or f"Hölder exponent of {atlas.family.text}  (offset {atlas.family.offset}, arity {atlas.family.arity})"
+    family = atlas.family
+    title = title or f"Hölder exponent of {family.text}  (offset {family.offset}, arity {family.arity})"
     ax.set_title(title, fontsize=8)
     if len(atlas.names) == 1:
         _curve(ax, atlas, lo, hi, cert)
@@ -50,7 +51,7 @@ def _curve(ax, atlas, lo, hi, cert):
         ax.axhline(n, color="0.5", lw=0.5, ls="--")
         ax.text(x[0], n, f" C{n} above" if n else " continuous above", fontsize=6, va="bottom", color="0.35")
     colors = ["tab:green", "tab:orange", "tab:purple", "tab:brown"]
-    for i, (name, runs) in enumerate(sorted(atlas.thresholds().items())):
+    for name, runs in sorted(atlas.thresholds().items()):
         n = int(name[1:])
         if n == 0:
             continue

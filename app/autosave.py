@@ -4,7 +4,8 @@ Each studio process writes its own file, ``autosave-<pid>-<token>.json``, and ho
 lock (``filelock``: ``flock`` on POSIX, ``msvcrt.locking`` on Windows) on ``autosave-<pid>-<token>.lock``
 from its first autosave until it exits; the system drops the lock when the process dies, however it
 dies.  So a studio offers back only the work of studios that are gone (their lock is free), never that
-of one still running beside it, and its clean exit removes only its own file.  An autosave it offers is claimed (its lock taken) until restored or declined, so two
+of one still running beside it, and its clean exit removes only its own file.  An autosave it offers is claimed
+(its lock taken) until restored or declined, so two
 studios starting together cannot both restore it.  ``autosave.json`` of earlier versions is offered too.
 
 The folder is the user's state directory (``platformdirs.user_state_dir``: ``$XDG_STATE_HOME`` or

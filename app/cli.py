@@ -7,9 +7,7 @@ JSON; ``-`` is stdin/stdout for ``refine``; every failure is one line on stderr 
 from __future__ import annotations
 
 import argparse
-import json
 import logging
-import os
 import sys
 import time
 from pathlib import Path
@@ -76,12 +74,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     st = sub.add_parser("studio", help="open the desktop app")
-    st.add_argument("session", nargs="?", help="a session (.json); default: the bundled default session (subdivstudio/resources/default_session.json)")
+    st.add_argument("session", nargs="?", help="a session (.json); default: the bundled default session "
+                                               "(subdivstudio/resources/default_session.json)")
     st.add_argument("--screenshot", metavar="PNG", help="render, save a grab of the whole window, exit")
 
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
-    fg.add_argument("--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
+    fg.add_argument("--only", nargs="+", metavar="NAME",
+                    help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
     fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
                     "1: one process); the files are the same either way")
 

@@ -168,7 +168,8 @@ def glr_fig4(out):
     return _save_mpl(fig, out, "glr-fig4")
 
 
-def shrinkage_data(ks=np.arange(0, 21), ns=(4, 8, 16)):
+def shrinkage_data(ks=None, ns=(4, 8, 16)):
+    ks = np.arange(0, 21) if ks is None else np.asarray(ks)
     return {fam: {n: shrinkage.subdominant(schemes.make(fam, k=0), n) ** ks for n in ns} for fam in ("L", "C")}
 
 

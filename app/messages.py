@@ -36,7 +36,8 @@ _API = re.compile(r"schemes\.make\('([A-Za-z]+)'((?:, \w+=(?:\[[^\]]*\]|[^,)]+))
 
 #: the engine's API terms and the words the window says instead (applied in this order)
 _WORDS = [
-    (re.compile(r"(?:schemes\.)?make\('variational', order=(\w+)\)"), r"the family “Variational (Kobbelt E_k)” with order \1"),
+    (re.compile(r"(?:schemes\.)?make\('variational', order=(\w+)\)"),
+     r"the family “Variational (Kobbelt E_k)” with order \1"),
     (re.compile(r"np\.float64\(([^)]*)\)"), r"\1"),
     (re.compile(r"\bbeta_-k \.\. beta_k \(odd length >= 3\)"), "β₋ₖ … βₖ: an odd number of values, at least 3"),
     (re.compile(r"\bbeta_-i = beta_i\b"), "β₋ᵢ = βᵢ"),

@@ -39,7 +39,8 @@ def _shrinkage(results, _extra):
     if not sh:
         raise ValueError("the regularity panel's shrinkage has no data for this scheme")
     ns = sorted(sh)
-    return ["k"] + [f"lambda1_power_k_n{n}" for n in ns], np.c_[np.arange(len(sh[ns[0]])), *[sh[n] for n in ns]]
+    columns = np.column_stack([np.arange(len(sh[ns[0]])), *[sh[n] for n in ns]])
+    return ["k"] + [f"lambda1_power_k_n{n}" for n in ns], columns
 
 
 def _compare(results, comp):

@@ -122,7 +122,7 @@ class Request:
     view: dict
 
     @classmethod
-    def of(cls, session) -> "Request":
+    def of(cls, session) -> Request:
         return cls(session.points, session.closed, session.levels, session.scheme_name,
                    session.scheme_params, session.view)
 
@@ -255,7 +255,7 @@ class Pipeline:
         self._overlays, self._sweep = {}, Sweep()
         self.last_good = None
 
-    def fork(self) -> "Pipeline":
+    def fork(self) -> Pipeline:
         """A copy with the same caches, for a computation on another thread (arrays are never mutated,
         so sharing them is safe); the GUI thread adopts it when its result is still wanted."""
         return copy.copy(self)
@@ -279,7 +279,7 @@ class Pipeline:
         return (ckey == self._curve_key and (ckey, int(budget)) == self._drawn_key
                 and (ckey, session.view.get("overlay_k"), int(budget)) == self._overlay_key)
 
-    def adopt_scheme(self, other: "Pipeline") -> None:
+    def adopt_scheme(self, other: Pipeline) -> None:
         """Take ``other``'s scheme analysis (the GUI side installs it; forks never compute one)."""
         self._scheme_key, self._scheme = other._scheme_key, other._scheme
 

@@ -6,7 +6,8 @@ start skipped.  A *header* is a first line none of whose fields is a number (``x
 one number and one typo (``0,O``) is an error naming the line and column, as on any other line.  The
 file is read in blocks and parsed line by line into float64 blocks, so the peak memory is the result's
 array and one block, checked against the memory budget before parsing (regular files: from the line
-count) and while parsing (standard input); see :func:`read_points_csv`.  There is no size limit beyond the budget: what ``refine``
+count) and while parsing (standard input); see :func:`read_points_csv`.  There is no size limit beyond the budget:
+what ``refine``
 writes within the budget it can read back.
 
 Writing (:func:`points_csv_chunks`): the shortest round-trip ``repr`` of each float, in chunks of
@@ -175,7 +176,8 @@ def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
     Peak memory: a regular file is counted first and parsed into one array of its line count, so
     ``8 * d`` bytes a line and the block (``BLOCK_FACTOR * block_bytes(budget)``, at most 5/16 of the
     budget) -- well under what ``subdivide`` needs for as many points (5 or more output-sized arrays,
-    ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of unknown length, is
+    ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of unknown
+    length, is
     gathered in blocks and joined at the end: twice that."""
     from subdivstudio.schemes import memory_budget
     budget = memory_budget()
@@ -234,7 +236,8 @@ def _slow(lines, lineno, name, dim, seen_data):
     """(points, dim, seen_data) of a block, line by line (the header rule applies to the first line
     with data); errors name the line and column."""
     out, row = np.empty((len(lines), 3)), 0
-    for lineno, line in enumerate(lines, start=lineno + 1):
+    first = lineno + 1
+    for lineno, line in enumerate(lines, start=first):
         s = line.strip()
         if not s or s.startswith("#"):
             continue

@@ -108,7 +108,7 @@ def block(name: str, label: str, tmp: Path, counts: dict) -> dict:
     warm_cache = None
     for kind in ("cold", "warm"):
         out[f"{name} {kind}"] = []
-        for i in range(counts[kind]):
+        for _ in range(counts[kind]):
             if kind == "cold" or warm_cache is None:
                 cache = Path(tempfile.mkdtemp(dir=tmp, prefix="cache-"))
             else:

@@ -32,7 +32,8 @@ _FAMILIES = {
     "exp-4point": ("v0", "theta", "n"),
 }
 
-__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent", "memory_budget", "set_memory_budget"]
+__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent",
+           "memory_budget", "set_memory_budget"]
 
 
 def available() -> list[str]:

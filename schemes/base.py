@@ -19,7 +19,7 @@ class Scheme:
 
     name: str = ""
     linear: bool = True
-    dims = (1, 2, 3)
+    dims: tuple[int, ...] = (1, 2, 3)
     #: output-sized float64 arrays held at once at the peak of ``subdivide`` (the memory budget's factor;
     #: measured with tracemalloc in tests/schemes/test_hostile.py)
     peak_copies = 5.0

@@ -11,7 +11,8 @@
   thread other than the main thread does not compile once a GUI/OpenGL toolkit is loaded: it uses the numpy
   form until the kernel exists.
 - The disk cache, if any, is a per-user directory (``platformdirs.user_cache_dir``: on Linux
-  ``$XDG_CACHE_HOME/subdivstudio/<tag>/``, else the OS's cache folder; or ``SUBDIV_KERNEL_CACHE``; ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
+  ``$XDG_CACHE_HOME/subdivstudio/<tag>/``, else the OS's cache folder; or ``SUBDIV_KERNEL_CACHE``;
+  ``SUBDIV_KERNEL_CACHE=off`` disables it), never the package.  ``<tag>`` names the
   package version, a hash of the kernels' sources, numba, Python and the CPU (name and features), so that a
   directory only ever holds one entry per kernel: whatever concurrent writers race to write is the same.
   numba writes each file to a temporary name and renames it; compiling and writing hold an advisory file
@@ -40,7 +41,7 @@ try:
     from numba.core import caching
     AVAILABLE = True
 except Exception:                         # noqa: BLE001 - any failure to import means: numpy forms
-    numba = caching = None
+    numba = caching = None  # type: ignore[assignment]
     AVAILABLE = False
 
 _HERE = Path(__file__).resolve().parent
@@ -156,7 +157,7 @@ def _writable(path: Path) -> bool:
         return False
 
 
-_Cache = None
+_Cache: type | None = None
 if AVAILABLE:
     try:                                  # numba internals: without them, the kernels compile uncached
         _CheckedFile = checked_file_class(caching)
@@ -185,7 +186,7 @@ if AVAILABLE:
                 abiflags = getattr(sys, "abiflags", "")
                 self._filename_base = self.get_filename_base(f"fused.{py_func.__qualname__}", abiflags)
 
-        class _Cache(caching.FunctionCache):
+        class _Cache(caching.FunctionCache):  # type: ignore[no-redef]
             def __init__(self, py_func, path):              # as numba's Cache.__init__, with our locator
                 self._name = repr(py_func)
                 self._py_func = py_func

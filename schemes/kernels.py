@@ -56,7 +56,7 @@ def usable() -> bool:
 
 def status() -> dict:
     """What is in use: per kernel "ready (cache)", "ready (compiled)", "cold" or "off"; the cache dir."""
-    out = {name: kern.state + (f" ({kern.source})" if kern.state == "ready" else "")
+    out: dict[str, object] = {name: kern.state + (f" ({kern.source})" if kern.state == "ready" else "")
            for name, kern in _KERNELS.items()}
     out["cache"] = str(cache_dir()) if AVAILABLE else None
     out["frozen"] = jit.frozen()

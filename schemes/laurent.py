@@ -31,11 +31,11 @@ class Laurent:
 
     # construction ---------------------------------------------------------------------------------
     @classmethod
-    def monomial(cls, power: int, coeff=1.0) -> "Laurent":
+    def monomial(cls, power: int, coeff=1.0) -> Laurent:
         return cls([coeff], power)
 
     @classmethod
-    def half_one_plus_z(cls) -> "Laurent":
+    def half_one_plus_z(cls) -> Laurent:
         """The factor (1+z)/2 whose powers carry the sum rules (Section 3.3)."""
         return cls([0.5, 0.5], 0)
 
@@ -56,7 +56,7 @@ class Laurent:
         return f"Laurent({np.array2string(self.coeffs, precision=6)}, offset={self.offset})"
 
     # arithmetic -----------------------------------------------------------------------------------
-    def _coerce(self, other) -> "Laurent":
+    def _coerce(self, other) -> Laurent:
         return other if isinstance(other, Laurent) else Laurent([other], 0)
 
     def __add__(self, other):
@@ -102,13 +102,13 @@ class Laurent:
         z = np.asarray(z, dtype=complex if np.iscomplexobj(z) else float)
         return np.polyval(self.coeffs[::-1], z) * z ** self.offset
 
-    def subs_power(self, p: int) -> "Laurent":
+    def subs_power(self, p: int) -> Laurent:
         """t(z^p)."""
         out = np.zeros((len(self) - 1) * p + 1, dtype=self.coeffs.dtype)
         out[::p] = self.coeffs
         return Laurent(out, self.offset * p)
 
-    def reflect(self) -> "Laurent":
+    def reflect(self) -> Laurent:
         """t(1/z)."""
         return Laurent(self.coeffs[::-1], -self.degree)
 
@@ -123,7 +123,7 @@ class Laurent:
         return j if self.allclose(other * Laurent.monomial(j), atol) else None
 
     # subdivision-specific -------------------------------------------------------------------------
-    def divide_half_one_plus_z(self, tol: float = 1e-12) -> "Laurent":
+    def divide_half_one_plus_z(self, tol: float = 1e-12) -> Laurent:
         """Exact division by (1+z)/2; ValueError if (1+z) is not a factor (remainder above tol)."""
         c = self.coeffs.astype(complex if np.iscomplexobj(self.coeffs) else float)
         n = c.size

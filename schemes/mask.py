@@ -39,6 +39,9 @@ class Mask(_MaskFields):
     exactly (L, C, DD, any mask given to :func:`from_mask`), else None; ``arity`` is the scheme's
     refinement factor (2: binary).  ``from_mask(s.mask())`` uses ``exact`` when it is there."""
 
+    exact: tuple[Fraction, ...] | None
+    arity: int
+
     def __new__(cls, coeffs, offset, exact=None, arity: int = 2):
         self = super().__new__(cls, coeffs, offset)
         self.exact = None if exact is None else tuple(Fraction(x) for x in exact)
@@ -159,6 +162,8 @@ def first_difference_growth(t: Laurent | None, max_len: int = 6, r: np.ndarray |
     (Hölder exponent 1 - log2 JSR > 0; Daubechies-Lagarias, Rioul).  Only the Lyndon words are formed
     (23 of the 126 products for max_len 6): rotations and powers of a product add nothing."""
     if r is None:
+        if t is None:
+            raise TypeError("first_difference_growth needs the symbol t or the coefficients r")
         r = t.divide_half_one_plus_z(1e-12).coeffs.real
     N = max(r.size - 1, 1)
     i, j = np.meshgrid(np.arange(N), np.arange(N), indexing="ij")
@@ -176,7 +181,7 @@ def first_difference_growth(t: Laurent | None, max_len: int = 6, r: np.ndarray |
 
 
 def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int = 2,
-              tol: float = SUM_RULE_TOL) -> MaskScheme:
+              tol: float = SUM_RULE_TOL) -> Scheme:
     """The linear scheme ``(T f)_i = sum_p a_(i - arity p) f_p`` with the mask a given by its coefficients.
 
     Parameters

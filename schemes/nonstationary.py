@@ -142,7 +142,8 @@ class ExpBSpline(NonStationaryScheme):
     def __init__(self, v0=1.0, theta=None):
         v0 = _check_v0(v0) if theta is None else math.cos(float(theta))
         v = level_cosines(v0, theta)
-        self.v0, self.theta, self.hyperbolic = v0, *angle(v0, theta)
+        self.v0 = v0
+        self.theta, self.hyperbolic = angle(v0, theta)
 
         def mask_at(k):
             vk = v(k)
@@ -173,7 +174,8 @@ class ExpFourPoint(NonStationaryScheme):
     def __init__(self, v0=1.0, theta=None):
         v0 = _check_v0(v0) if theta is None else math.cos(float(theta))
         v = level_cosines(v0, theta)
-        self.v0, self.theta, self.hyperbolic = v0, *angle(v0, theta)
+        self.v0 = v0
+        self.theta, self.hyperbolic = angle(v0, theta)
 
         def mask_at(k):
             return four_point_mask(tension(v(k)))

@@ -89,7 +89,7 @@ def parse_coefficients(coeffs) -> tuple[list[Fraction], bool]:
 
     ValueError (TypeError for a wrong type) with the entry that is wrong."""
     if isinstance(coeffs, str):
-        items = split_text(coeffs)
+        items: list = split_text(coeffs)
     elif isinstance(coeffs, np.ndarray):
         if coeffs.ndim != 1:
             raise ValueError(f"a mask needs its coefficients in a flat list, got an array of shape "

@@ -25,6 +25,10 @@ class Smoother:
     w = 1
     linear = False
 
+    def valid(self, F: np.ndarray) -> np.ndarray:
+        """The smoothed points whose whole stencil lies in ``F`` (len(F) - 2w + 1 of them)."""
+        raise NotImplementedError
+
     def periodic(self, F: np.ndarray) -> np.ndarray:
         n = len(F)
         idx = np.arange(-(self.w - 1), n + self.w) % n

@@ -127,7 +127,9 @@ def count_sum_rules(c: list, offset: int, arity: int, tol: float):
     C, D = _common(c)
     norm2 = Fraction(_dot(C, C), D * D)
     tol2 = Fraction(tol) ** 2 * norm2
-    k, rows, dots, d2 = 0, [], [], Fraction(0)
+    rows: list = []
+    dots: list = []
+    k, d2 = 0, Fraction(0)
     while len(cr.rows) + arity - 1 <= len(c) - 1:
         new = cr.order(k)
         if any(nq == 0 for _, nq in new):
@@ -147,7 +149,7 @@ def exact_factor(c: list, arity: int = 2) -> tuple[int, list]:
     k, a = 0, arity
     while len(c) > a - 1:
         lq = len(c) - (a - 1)
-        q = []
+        q: list = []
         for i in range(lq):
             q.append(c[i] - sum(q[i - l] for l in range(1, a) if i - l >= 0))
         rem = any(c[i] != sum(q[i - l] for l in range(a) if 0 <= i - l < lq) for i in range(lq, len(c)))

@@ -5,7 +5,6 @@ Caps (``docs/limits.md``): every parameter is checked against a documented cap *
 request can hang or exhaust memory before it is refused."""
 from __future__ import annotations
 
-import numbers
 import os
 
 import numpy as np

@@ -131,7 +131,8 @@ def refine_argv(draw):
         if draw(st.floats(0, 1)) < prob:
             argv += [opt, str(draw(small_or_huge))]
     if name == "implicit" or draw(st.floats(0, 1)) < 0.1:
-        beta = draw(st.sampled_from([[1, 0, -9, 16, -9, 0, 1], [1, -2, 1], [1, 2, 1], [0, 0, 0], [1e308, -2e308, 1e308]]))
+        beta = draw(st.sampled_from([[1, 0, -9, 16, -9, 0, 1], [1, -2, 1], [1, 2, 1], [0, 0, 0],
+                                     [1e308, -2e308, 1e308]]))
         argv += ["--beta", *map(str, beta)]
     if draw(st.booleans()):
         argv.append("--open")

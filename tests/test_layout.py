@@ -89,7 +89,7 @@ def imported_top_level_names() -> dict[str, str]:
     """Every third-party top-level module the distribution's code imports -> one file that imports it."""
     import ast
     found = {}
-    for name, f in module_files().items():
+    for f in module_files().values():
         for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Import):
                 tops = [a.name.split(".")[0] for a in node.names]

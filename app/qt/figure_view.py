@@ -79,7 +79,7 @@ def yield_in_steps():
             setattr(cls, name, wrapped)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _canvas_class():
     """FigureCanvasAgg with yielding renderer calls.  matplotlib's figure and Agg modules are imported here,
     at the first figure (on the render thread), not with this module: the window's first frame does not

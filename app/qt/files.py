@@ -14,14 +14,15 @@ from ..messages import not_opened
 from .. import session_conflict
 from ..session_io import MAX_SESSION_POINTS
 from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
-                          write_session, write_vtp)
+                          write_vtp)
 from .export_dialog import PanelExportDialog
 
 MAX_RECENT = 8
 
 
 def slug(title: str) -> str:
-    """A file-name word for a panel's title: "Curvature κ(s), κ′(s)" -> "curvature", "c/√a under smoothing" -> "under-smoothing"."""
+    """A file-name word for a panel's title: "Curvature κ(s), κ′(s)" -> "curvature", "c/√a under smoothing" ->
+    "under-smoothing"."""
     words = [w for w in "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in title.lower()).split()
              if len(w) > 1]
     return "-".join(words[:3]) or "panel"

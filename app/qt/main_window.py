@@ -223,7 +223,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self._action(m, "Export viewport (PNG, SVG, PDF)…", lambda: self.export_viewport())
         self._action(m, "Export all views to a folder…", lambda: self.export_all())
         pm = m.addMenu("Export panel")
-        for name, panel in self.panels.items():
+        for panel in self.panels.values():
             self._action(pm, f"{panel.title} (PNG, SVG, PDF)…", lambda _=False, p=panel: self.export_panel(p))
         dm = m.addMenu("Export panel data (CSV)")
         for name, panel in self.panels.items():
@@ -436,7 +436,8 @@ def show_at_start(win, session_path=None) -> str:
     after ``show``; the window painted and the viewport rendered once before it shows
     (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  Holding the
     jobs keeps them from competing with Qt's first paint (bench/studio.py measures the start's longest
-    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen preparation and of ``show``."""
+    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen
+    preparation and of ``show``."""
     hold_jobs()
     try:
         problem = load_at_start(win, session_path)

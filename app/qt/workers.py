@@ -238,7 +238,8 @@ def yield_to_gui() -> None:
     """On a worker thread, between two drawing calls of a panel render: wait while the GUI thread is in a
     frame (at most YIELD_LIMIT_S), and while the pointer drags (``_pause_for_drag``: a render started on
     one release and still going when the user grabs again would take a core from the software
-    rasterizer and slow the drag's frames); a job cancelled meanwhile (a newer render superseded it) stops here instead of
+    rasterizer and slow the drag's frames); a job cancelled meanwhile (a newer render superseded it) stops here
+    instead of
     drawing a picture nobody will see."""
     _wait_while(GUI_FRAME, YIELD_LIMIT_S)
     job = getattr(_CURRENT, "job", None)

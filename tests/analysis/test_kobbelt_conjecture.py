@@ -27,7 +27,8 @@ def test_e1_is_linear_interpolation_and_bspline_normalization():
     assert h.lower <= 1.0 <= h.upper and h.width < 1e-9
 
 
-@pytest.mark.parametrize("k", range(2, 5))    # k = 5, 6 agree too (subdiv analyze kobbelt-table1 --crosscheck 6), at ~20 s each
+# k = 5, 6 agree too (subdiv analyze kobbelt-table1 --crosscheck 6), a slower run
+@pytest.mark.parametrize("k", range(2, 5))
 def test_against_the_invariant_polytope_of_the_truncated_mask(table, k):
     """Two independent routes: exact-arithmetic transfer operator vs polytope on the truncated mask."""
     poly = kc.truncated_mask_exponent(k)

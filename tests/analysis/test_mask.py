@@ -81,7 +81,7 @@ def test_global_scheme_has_no_finite_mask_and_open_polygons_refused():
     with pytest.raises(ValueError, match="infinite"):
         schemes.make("variational", order=3).mask()
     with pytest.raises(ValueError, match="closed polygon"):
-        schemes.from_mask([1, 2, 1], -1).subdivide(np.random.rand(5, 2), levels=1, closed=False)
+        schemes.from_mask([1, 2, 1], -1).subdivide(np.random.default_rng(0).random((5, 2)), levels=1, closed=False)
 
 
 def test_convergence_check_forms_only_lyndon_words_and_equals_every_product():

@@ -22,7 +22,8 @@ from subdivstudio.app.session_io import atomic_write
 def subdiv(*args, stdin=None, pre=""):
     """``python -m subdivstudio ARGS`` without a display; ``pre`` runs first (e.g. an import blocker)."""
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    code = f"{pre}\nimport sys, runpy; sys.argv = ['subdiv', *sys.argv[1:]]; runpy.run_module('subdivstudio', run_name='__main__')"
+    code = (f"{pre}\nimport sys, runpy; sys.argv = ['subdiv', *sys.argv[1:]]; "
+            "runpy.run_module('subdivstudio', run_name='__main__')")
     return subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True, env=env,
                           input=stdin, timeout=300)
 
@@ -107,8 +108,9 @@ def test_refine_outputs_get_the_umask(tmp_path):
 
 def test_failures_are_one_line(tmp_path):
     (tmp_path / "in.csv").write_text("0,0\n1,0\n1,1\n")
-    assert "does not exist" in one_line(subdiv("refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "no" / "o.csv"))
-    assert "must end in .csv" in one_line(subdiv("refine", "--scheme", "C", tmp_path / "in.csv", "-o", tmp_path / "o.txt"))
+    src = tmp_path / "in.csv"
+    assert "does not exist" in one_line(subdiv("refine", "--scheme", "C", src, "-o", tmp_path / "no" / "o.csv"))
+    assert "must end in .csv" in one_line(subdiv("refine", "--scheme", "C", src, "-o", tmp_path / "o.txt"))
     assert "cannot read" in one_line(subdiv("studio", tmp_path / "missing.json", "--screenshot", tmp_path / "s.png"))
     assert "does not exist" in one_line(subdiv("render", subdivstudio.app.session_io.DEFAULT_SESSION, "-o",
                                           tmp_path / "no" / "v.png"))

@@ -82,7 +82,7 @@ def test_figure4_data_matches_supports():
 
 def test_limit_curves_of_figure7_keep_the_circle():
     (P, curves), *_ = figures.limit_curves("kappa", polygons=("circle8",), levels=5)
-    for k, Q in curves.items():
+    for Q in curves.values():
         assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5      # the example stores 6 digits
 
 

@@ -97,7 +97,8 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     with zipfile.ZipFile(wheel) as z:
         names = z.namelist()
         meta = z.read(next(n for n in names if n.endswith("dist-info/METADATA"))).decode()
-    assert {n.split("/")[0] for n in names} == {"subdivstudio", f"subdivision_studio-{subdivstudio.__version__}.dist-info"}
+    dist_info = f"subdivision_studio-{subdivstudio.__version__}.dist-info"
+    assert {n.split("/")[0] for n in names} == {"subdivstudio", dist_info}
     resources = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "resources").rglob("*.json"))
     assert resources and all(f"subdivstudio/{r}" in names for r in resources)
     assert any(n.endswith("dist-info/licenses/LICENSE") for n in names)

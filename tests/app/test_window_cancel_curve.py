@@ -83,7 +83,8 @@ def _big_change_cancelled(win, qtbot, change):
 
 def test_a_cancelled_scheme_change_leaves_no_panel_showing_the_old_scheme_as_current(win, qtbot):
     """At 14 levels, Dubuc–Deslauriers chosen, then Esc: the basis and regularity panels never show the
-    κ-scheme's unmarked.  A scheme change that waits for its big curve blanks them at once; Esc says they are cancelled, and the curve panels (the last curve's) say so over a veil; the
+    κ-scheme's unmarked.  A scheme change that waits for its big curve blanks them at once; Esc says they are
+    cancelled, and the curve panels (the last curve's) say so over a veil; the
     next curve of the session replaces all of it."""
     from subdivstudio.app.qt.updates import PANEL_CANCELLED
     from .window_helpers import select

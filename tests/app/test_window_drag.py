@@ -87,7 +87,8 @@ def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtb
 
 
 def test_a_shift_click_away_from_the_polygon_says_how_to_add_a_point(win, qtbot):
-    """Shift+click far from every edge: the status bar says how near an edge it must be; nothing is added; a Shift+click on an edge still adds a point."""
+    """Shift+click far from every edge: the status bar says how near an edge it must be; nothing is added; a
+    Shift+click on an edge still adds a point."""
     from qtpy.QtCore import QEvent, Qt
     settle(qtbot, win, 100)
     w = win.viewport.plotter.interactor

@@ -46,7 +46,8 @@ def studio_on(qtbot, monkeypatch, w, h):
 
 
 def shown_plots(win):
-    return {name: p.view.height() for name, p in win.panels.items() if p.isVisible() and not p.visibleRegion().isEmpty()}
+    return {name: p.view.height() for name, p in win.panels.items()
+            if p.isVisible() and not p.visibleRegion().isEmpty()}
 
 
 @pytest.mark.parametrize("screen", [(1366, 728), (1280, 680), (960, 540)])

@@ -88,7 +88,8 @@ def test_a_batch_refuses_a_bad_polygon_by_its_index_and_wrong_shapes_by_their_sh
         s.subdivide(B, 2)
     with pytest.raises(ValueError, match="needs at least 3 points"):
         s.subdivide(np.zeros((5, 2, 2)), 1)
-    with pytest.raises(ValueError, match=r"an \(n, d\) array or a batch \(m, n, d\) of polygons, got shape \(2, 3, 4, 2\)"):
+    with pytest.raises(ValueError,
+                       match=r"an \(n, d\) array or a batch \(m, n, d\) of polygons, got shape \(2, 3, 4, 2\)"):
         s.subdivide(np.zeros((2, 3, 4, 2)), 1)
     with pytest.raises(ValueError, match=r"got shape \(6,\)"):
         s.subdivide(np.zeros(6), 1)
