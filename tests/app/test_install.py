@@ -101,6 +101,7 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     assert {n.split("/")[0] for n in names} == {"subdivstudio", dist_info}
     resources = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "resources").rglob("*.json"))
     assert resources and all(f"subdivstudio/{r}" in names for r in resources)
+    assert "subdivstudio/py.typed" in names                                             # PEP 561
     assert any(n.endswith("dist-info/licenses/LICENSE") for n in names)
     assert "\nLicense-Expression: MIT\n" in meta and "\nLicense: " not in meta          # PEP 639
     assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
