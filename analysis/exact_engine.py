@@ -15,7 +15,7 @@ from fractions import Fraction
 try:                                    # the optional `exact` extra
     import flint
 except ImportError:                     # pragma: no cover - exercised where python-flint is absent
-    flint = None
+    flint = None  # type: ignore[assignment]
 
 
 def available() -> list[str]:

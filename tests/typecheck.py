@@ -20,7 +20,7 @@ def main() -> int:
     here = os.getcwd()
     os.chdir(STAGE)
     try:
-        args = ["--config-file", str(ROOT / "pyproject.toml")]
+        args = ["--config-file", str(ROOT / "pyproject.toml"), "--cache-dir", str(ROOT / "build" / "mypy-cache")]
         for p in PACKAGES:
             args += ["-p", p]
         out, err, status = api.run(args)
