@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,dev,fast,exact,docs]'
+	$(PY) -m pip install -q -e '.[app,dev,lint,fast,exact,docs]'
 	touch $(STAMP)
 
 venv: $(STAMP)

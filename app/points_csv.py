@@ -6,9 +6,8 @@ start skipped.  A *header* is a first line none of whose fields is a number (``x
 one number and one typo (``0,O``) is an error naming the line and column, as on any other line.  The
 file is read in blocks and parsed line by line into float64 blocks, so the peak memory is the result's
 array and one block, checked against the memory budget before parsing (regular files: from the line
-count) and while parsing (standard input); see :func:`read_points_csv`.  There is no size limit beyond the budget:
-what ``refine``
-writes within the budget it can read back.
+count) and while parsing (standard input); see :func:`read_points_csv`.  There is no size limit beyond the
+budget: what ``refine`` writes within the budget it can read back.
 
 Writing (:func:`points_csv_chunks`): the shortest round-trip ``repr`` of each float, in chunks of
 :data:`ROWS_PER_CHUNK` lines, so that a refined curve is streamed to its file or pipe.
@@ -176,9 +175,8 @@ def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
     Peak memory: a regular file is counted first and parsed into one array of its line count, so
     ``8 * d`` bytes a line and the block (``BLOCK_FACTOR * block_bytes(budget)``, at most 5/16 of the
     budget) -- well under what ``subdivide`` needs for as many points (5 or more output-sized arrays,
-    ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of unknown
-    length, is
-    gathered in blocks and joined at the end: twice that."""
+    ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of
+    unknown length, is gathered in blocks and joined at the end: twice that."""
     from subdivstudio.schemes import memory_budget
     budget = memory_budget()
     nbytes = block_bytes(budget)
