@@ -27,7 +27,8 @@ def atlas_figure(atlas: Atlas, title: str | None = None) -> Figure:
     fig = Figure(figsize=(7.0, 4.2), dpi=150, layout="constrained")
     ax = fig.add_subplot()
     lo, hi, cert = _values(atlas)
-    title = title or f"Hölder exponent of {atlas.family.text}  (offset {atlas.family.offset}, arity {atlas.family.arity})"
+    family = atlas.family
+    title = title or f"Hölder exponent of {family.text}  (offset {family.offset}, arity {family.arity})"
     ax.set_title(title, fontsize=8)
     if len(atlas.names) == 1:
         _curve(ax, atlas, lo, hi, cert)
