@@ -3,8 +3,8 @@
 - polynomials with rational coefficients (lists, lowest power first) and a proof that one is positive on
   an interval: adaptive Taylor models at dyadic centres, ``P(c + t) >= P(c) - sum_j |P^(j)(c)/j!| r^j``;
 - positive definiteness of a rational symmetric matrix (exact LDL^T: every pivot positive);
-- the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it, a
-rational lower bound on a real eigenvalue;
+- the characteristic polynomial of a rational matrix (Hessenberg reduction over Q) and a sign change of it,
+  a rational lower bound on a real eigenvalue;
 - proved float bounds on log2 of a positive rational (no libm).
 """
 from __future__ import annotations
