@@ -40,7 +40,7 @@ dist: $(STAMP)
 
 # the documentation site (Sphinx, docs/conf.py) into build/docs; any warning is an error
 docs: $(STAMP)
-	$(PY) -m sphinx -W --keep-going -q -b html docs build/docs
+	$(PY) -m sphinx -W --keep-going -E -q -b html docs build/docs
 
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures

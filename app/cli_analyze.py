@@ -26,7 +26,7 @@ DEFAULTS = {"scheme": "C", "k": [0], "n": None, "order": None, "window": None, "
 ANALYSES = {
     "holder": "Hölder regularity interval of a linear scheme (invariant polytope, LP tolerance 1e-10)",
     "support": "support width and effective supports sigma(tau)",
-    "shrinkage": "|lambda1| of one smoothing stage on a closed n-gon",
+    "shrinkage": "the modulus of lambda1 of one smoothing stage on a closed n-gon",
     "table1": "the generalized LR paper's Table 1 (C-schemes)",
     "kobbelt-table1": "Kobbelt's Table 1: E_k exponents verified in exact arithmetic, cycle bounds, verdicts",
     "mask": "every analysis of any linear binary scheme given by its mask",
@@ -59,7 +59,7 @@ def _scheme_options(p, many_k: bool = True):
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
     p.add_argument("--order", type=int, help="variational: minimize the order-th differences")
     p.add_argument("--window", type=int, help="variational: local scheme over 2r+2 points")
-    p.add_argument("--beta", type=float, nargs="+", help="implicit: beta_-k .. beta_k")
+    p.add_argument("--beta", type=float, nargs="+", help="implicit: the symmetric coefficients beta(-k) .. beta(k)")
 
 
 def add_analyze_parser(sub, parser_class):

@@ -95,7 +95,7 @@ def test_kobbelt_conjecture(kernel, tmp_path):
     rows = {int(line.split()[0]): line for line in texts[0].strip().splitlines()[1:]}
     assert sorted(rows) == list(range(2, 9))
     assert " 2.51279 " in rows[2] and rows[2].endswith("holds") and rows[3].endswith("holds")
-    assert rows[4].endswith("contradicted numerically")
+    assert rows[4].endswith("disproved by the verified interval")      # its upper bound is below 6, proved
     assert all(rows[k].endswith("disproved by the cycle bound") for k in range(5, 9))
     for line in texts[1].strip().splitlines():
         m = re.match(r"k = (\d): shrink per level ([0-9.]+), 1/\(1\+3\^k\) = ([0-9.]+)", line)
