@@ -14,8 +14,8 @@ from pathlib import Path
 
 from subdivstudio import __version__
 from . import exits
-from .console import COMMAND_EXTRA, missing_extra, one_line, progress, setup_logging, strict_json
-from .environment import check_environment
+from .console import COMMAND_EXTRA, UsageError, missing_extra, one_line, progress, setup_logging, strict_json
+from .environment import check_environment, matplotlib_folder, text_streams
 
 LOG = logging.getLogger(__name__)
 
@@ -32,8 +32,9 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _scheme_args(p):
-    p.add_argument("--scheme", required=True, help="L, C, DD, kappa, variational, implicit or mask")
+def _scheme_args(p, required=True):
+    p.add_argument("--scheme", required=required, help="L, C, DD, kappa, variational, implicit or mask" +
+                   ("" if required else " (for points and examples; default: the default session's, kappa)"))
     p.add_argument("--mask", help="mask: its coefficients a_offset.., e.g. 1,4,6,4,1 (read exactly)")
     p.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
@@ -85,10 +86,20 @@ def build_parser() -> argparse.ArgumentParser:
     fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
                     "1: one process); the files are the same either way")
 
-    rd = sub.add_parser("render", help="render a session's viewport offscreen to PNG")
-    rd.add_argument("session")
+    rd = sub.add_parser("render", help="render the viewport offscreen to PNG: of a session, points (CSV/JSON), "
+                        "refine's JSON output or an example")
+    rd.add_argument("input", nargs="?", help="a session (.json), points (.csv, '-' for stdin, or .json: "
+                    "[[x, y], ...]), or `subdiv refine` JSON output (rendered as it is)")
+    rd.add_argument("--example", metavar="NAME", help="a bundled example polygon instead of a file "
+                    "(square, circle8, blob, ...)")
     rd.add_argument("-o", "--output", required=True)
     rd.add_argument("--size", default="1200x900", help="WIDTHxHEIGHT in pixels (default 1200x900)")
+    _scheme_args(rd, required=False)
+    rd.add_argument("--k", type=int, help="smoothing stages (L, C, DD, kappa)")
+    rd.add_argument("--levels", type=int, help="subdivision levels (default: the default session's, 6)")
+    oc = rd.add_mutually_exclusive_group()
+    oc.add_argument("--open", dest="closed", action="store_const", const=False, help="an open polygon")
+    oc.add_argument("--closed", dest="closed", action="store_const", const=True, help="a closed polygon")
 
     rf = sub.add_parser("refine", help="subdivide a polygon from CSV; write CSV, VTP or JSON ('-': stdin/stdout)")
     _scheme_args(rf)
@@ -249,17 +260,33 @@ def _deadline(what: str):
 
 def cmd_render(a) -> int:
     from .render import render_session, session_from_state
-    from .session_io import read_session
+    from .render_input import render_state
     try:
         w, h = (int(x) for x in a.size.lower().split("x"))
     except ValueError:
         return _fail(f"--size must be WIDTHxHEIGHT, got {a.size!r}")
-    state = read_session(a.session)
+    state, what = render_state(a)
     _writable(a.output)
     render_session(session_from_state(state), a.output, (w, h))
     _written(a.output)
-    print(f"rendered {a.session} to {a.output}")
+    print(f"rendered {what} to {a.output}")
     return 0
+
+
+def _usage(message: str) -> int:
+    """A bad argument found after parsing: one line and exit 2, as argparse's own."""
+    sys.stderr.write(f"subdiv: error: {message} (see --help)\n")
+    return 2
+
+
+def _unknown_scheme(a) -> str | None:
+    name = getattr(a, "scheme", None)
+    if name is None or a.command not in ("refine", "render", "analyze"):
+        return None
+    from subdivstudio import schemes
+    if name in schemes.available():
+        return None
+    return f"unknown scheme {name!r}; valid names: {', '.join(schemes.available())}"
 
 
 def has_display() -> bool:
@@ -277,6 +304,8 @@ def cmd_studio(a) -> int:
     if a.session is not None:
         read_session(a.session)            # one line and exit 1 instead of a window without a session
     if a.screenshot:
+        if Path(a.screenshot).suffix.lower() != ".png":
+            raise ValueError(f"the screenshot {a.screenshot!r} must end in .png (it is saved as PNG)")
         _writable(a.screenshot)
     why = problem()
     if why:
@@ -316,9 +345,12 @@ def main(argv=None) -> int:
     if problem:
         sys.stderr.write(f"subdiv: error: {problem}\n")
         return 2
+    text_streams()
     from .cli_analyze import protect_number_lists
-    a = build_parser().parse_args(protect_number_lists(argv))
+    from .cli_atlas import protect_mask_lists
+    a = build_parser().parse_args(protect_mask_lists(protect_number_lists(argv)))
     setup_logging(a.verbose)
+    matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     if a.command in _PRINTS_RESULT and exits.stdout_closed():
         return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
@@ -336,10 +368,15 @@ def main(argv=None) -> int:
 def _run(a) -> int:
     t0 = time.perf_counter()
     try:
+        bad = _unknown_scheme(a)
+        if bad:
+            return _usage(bad)
         rc = COMMANDS[a.command](a)
         exits.checkpoint()                         # a signal whose raise was swallowed on the way
         LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
         return rc
+    except UsageError as exc:                      # arguments that cannot go together: exit 2
+        return _usage(str(exc))
     except ValueError as exc:                      # bad input, SessionError included
         return _fail(str(exc))
     except BrokenPipeError:                        # the reader went away (| head): a quiet end
@@ -349,13 +386,18 @@ def _run(a) -> int:
         return _fail(_os_message(exc))
     except MemoryError:
         return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
+    except OverflowError as exc:                   # a number given beyond what the computation holds
+        return _fail(f"a number is too large to compute with ({exc})")
     except ImportError as exc:
         msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
         LOG.debug("import failed", exc_info=True)
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt as exc:
         code = getattr(exc, "code", 130)
-        sys.stderr.write("subdiv: terminated\n" if code == 143 else "subdiv: interrupted\n")
+        try:                                       # after a hang-up the terminal may be gone
+            sys.stderr.write("subdiv: interrupted\n" if code == 130 else "subdiv: terminated\n")
+        except (OSError, ValueError):
+            pass
         return code
     except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)

@@ -7,6 +7,7 @@ import json
 import logging
 import math
 import sys
+import warnings
 
 LOG = logging.getLogger("subdivstudio")
 
@@ -17,17 +18,22 @@ EXTRA_MODULES = {
     "gui": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal", "pyvistaqt", "qtpy", "PyQt5"}),
     "qt6": frozenset({"PyQt6"}),
     "app": frozenset({"tqdm"}),
+    "dask": frozenset({"dask", "distributed"}),
 }
 #: the modules of the studio's whole set, ``pip install 'subdivision-studio[app]'``
 APP_MODULES = frozenset().union(*EXTRA_MODULES.values())
 #: the smallest extra each command needs beyond numpy and scipy (refine: for VTP)
-COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio": "gui"}
+COMMAND_EXTRA = {"figures": "figures", "render": "vtk", "refine": "vtk", "studio": "gui", "atlas": "figures"}
 DISTRIBUTION = "subdivision-studio"
+
+
+class UsageError(ValueError):
+    """A request the command's arguments make impossible: one line and exit 2, as argparse's own errors."""
 
 
 def setup_logging(verbosity: int = 0) -> None:
     """Messages of the ``subdivstudio`` loggers to stderr as ``subdiv: LEVEL: text``; -v shows info, -vv debug.
-    Python warnings (e.g. from VTK or matplotlib) go through the same handler."""
+    Python warnings (e.g. from VTK or matplotlib) go through the same handler, one line each."""
     level = logging.WARNING if verbosity <= 0 else logging.INFO if verbosity == 1 else logging.DEBUG
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("subdiv: %(levelname)s: %(message)s"))
@@ -37,6 +43,15 @@ def setup_logging(verbosity: int = 0) -> None:
         logger.setLevel(level)
         logger.propagate = False
     logging.captureWarnings(True)
+    warnings.showwarning = _warning_line
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None):
+    """A Python warning (numpy's overflow, VTK, matplotlib) as one line: its category and text, never
+    the source line or a traceback the text carries (-vv adds where it came from)."""
+    text = " ".join(str(message).split()) or category.__name__
+    where = f" ({filename}:{lineno})" if logging.getLogger("py.warnings").isEnabledFor(logging.DEBUG) else ""
+    logging.getLogger("py.warnings").warning("%s: %s%s", category.__name__, text, where)
 
 
 def progress(iterable, desc: str, unit: str = "it", stream=None):

@@ -107,7 +107,7 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
     requires = [ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Requires-Dist: ")]
     runtime = {re.split(r"[<>=;]", r)[0] for r in requires if "extra ==" not in r}
-    assert runtime == {"numpy", "scipy", "platformdirs", "filelock", "psutil"}, runtime
+    assert runtime == {"numpy", "scipy", "platformdirs", "filelock"}, runtime
     extras = {ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Provides-Extra: ")}
     assert {"figures", "vtk", "gui", "qt6", "fast", "exact", "app", "test", "dev"} <= extras
     for tool in ("build", "import-linter"):                          # development only
@@ -233,7 +233,7 @@ def test_studio_failures_exit_nonzero(app_env, user_dir, tmp_path_factory):
     runtime.chmod(0o700)                               # else Qt says on stderr that it made one
     r = app_env.subdiv("studio", "--screenshot", "shot.unknown-format", cwd=user_dir, check=False,
                        XDG_RUNTIME_DIR=str(runtime))
-    one_error_line(r, "could not write the screenshot shot.unknown-format")
+    one_error_line(r, "shot.unknown-format", "must end in .png")
     # a session whose curve the engine refuses (over a tiny memory budget): the window shows an error
     (user_dir / "big.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
                                                    "points": unit_circle().tolist(), "levels": 14,
@@ -273,10 +273,7 @@ def test_figures_with_only_the_figures_extra(figures_env, user_dir):
     r = figures_env.subdiv("figures", "--out", "figs", "--only", "glr-fig2", cwd=user_dir)
     assert "wrote 2 files" in r.stdout
     assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")      # the figure the source tree makes
-    (user_dir / "s.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
-                                                 "points": unit_circle().tolist(), "levels": 3,
-                                                 "scheme": {"name": "C", "params": {"k": 1}}}))
-    one_error_line(figures_env.subdiv("render", "s.json", "-o", "r.png", cwd=user_dir, check=False),
+    one_error_line(figures_env.subdiv("render", "--example", "square", "-o", "r.png", cwd=user_dir, check=False),
                    "`subdiv render` needs the 'vtk' extra", "pip install 'subdivision-studio[vtk]'")
 
 

@@ -48,6 +48,7 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
     to_3d(qtbot, win)
     vp = win.viewport
     assert win.results.curve.tau is not None and win.results.curve.Q.shape[1] == 3
+    assert win.docks["CurvaturePanel"].windowTitle() == "Curvature |κ|(s), torsion τ(s)"
     before = vtk_pixels(vp)
     assert coloured(before).sum() > 2000                     # the tube, drawn in colour
     bar = vp.scene.scalar_bar
@@ -84,6 +85,7 @@ def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: 
     release_at(w, start + (30, 20))
     settle(qtbot, win)
     P1 = win.session.points
+    assert vp.selected == 4                     # the point table follows the point pressed
     D = vp.world_to_display(P1[4:5])
     assert np.abs(D[0] - (start + (30, 20))).max() < 1.0 and np.linalg.norm(P1[4] - P0[4]) > 1e-3
     assert np.array_equal(np.delete(P1, 4, 0), np.delete(P0, 4, 0))
@@ -115,7 +117,8 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     to_3d(qtbot, win)
     table = win.point_table
     win.docks["PointTable"].raise_()
-    assert table.columnCount() == 3 and table.horizontalHeaderItem(2).text() == "z"
+    model = table.model()
+    assert model.columnCount() == 3 and model.headerData(2, Qt.Horizontal) == "z"
     table.item(2, 2).setText("1.25")
     settle(qtbot, win)
     assert win.session.points[2, 2] == 1.25
@@ -128,6 +131,16 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     expect = top if top <= 1.05 * p98 else p98              # clipped only past 5 % (scene3d.torsion_limits)
     assert vp.scene.colour_by == "torsion" and lo == -hi and np.isclose(hi, expect, rtol=1e-6)
     assert vp.scene.scalar_bar.GetTitle().startswith("torsion")
+    # the curve as a plain polyline in the same colours, then the tube again
+    n_tube = vtk_pixels(vp)
+    win.tube_action.setChecked(False)
+    settle(qtbot, win)
+    assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() == len(win.results.drawn.Q)
+    line = vtk_pixels(vp)
+    assert coloured(line).sum() > 1000 and (coloured(line) != coloured(n_tube)).sum() > 500   # drawn anew
+    win.tube_action.setChecked(True)
+    settle(qtbot, win)
+    assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() >= 8 * len(win.results.drawn.Q)
     # back to 2-D is refused while z varies, said in the window; in the plane z = 0 it is accepted
     win.toggle_dimension()
     settle(qtbot, win)
@@ -137,6 +150,7 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     settle(qtbot, win)
     assert win.session.dim == 2 and isinstance(win.viewport, Viewport)
     assert win.results.curve.tau is None and win.results.curve.Q.shape[1] == 2
+    assert win.docks["CurvaturePanel"].windowTitle() == "Curvature κ(s), κ′(s)"
 
 
 def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa: F811
