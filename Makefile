@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[app,dev,fast,exact,docs]'
+	$(PY) -m pip install -q -e '.[app,dev,lint,fast,exact,docs]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -25,9 +25,14 @@ run: $(STAMP)
 # includes tests/app/test_install.py: the built wheel installed into throw-away venvs under build/wheeltest
 # (cached; `$(PY) -m pytest -m "not install"` leaves it out for quick runs).  The tests run in one worker
 # per core (at most 4, pytest-xdist), a test file's tests in one worker: each worker has its own Xvfb.
-test: $(STAMP) sysdeps
-	$(PY) -m tests.lint_imports
+test: $(STAMP) sysdeps lint
 	$(PY) -m pytest -q -n auto --maxprocesses 4 --dist loadfile
+
+# the static checks (seconds): ruff (pyproject.toml), mypy on the engine and the analysis, import-linter
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(PY) -m tests.typecheck
+	$(PY) -m tests.lint_imports
 
 # the wheel and the sdist, into dist/
 dist: $(STAMP)
@@ -35,7 +40,7 @@ dist: $(STAMP)
 
 # the documentation site (Sphinx, docs/conf.py) into build/docs; any warning is an error
 docs: $(STAMP)
-	$(PY) -m sphinx -W --keep-going -q -b html docs build/docs
+	$(PY) -m sphinx -W --keep-going -E -q -b html docs build/docs
 
 figures: $(STAMP)
 	$(VENV)/bin/subdiv figures --out figures

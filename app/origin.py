@@ -10,8 +10,9 @@ side by side their κ(s) were shifted against each other.
 For a linear stationary scheme the limit point of control point j sits at the centre of the j-th basis
 function.  One level applied to the impulse δ_0 gives the mask; its centre (first moment)
 ``c = Σ i a_i / Σ a_i`` is the fine index of control point 0 after one level (for the global schemes,
-whose mask is infinite, the centre of the refined impulse on a closed polygon of PROBE_POINTS points), and after L levels it is ``c (2^L - 1)`` (each level
-doubles the index and adds ``c``; checked against the impulse's centre at L levels in
+whose mask is infinite, the centre of the refined impulse on a closed polygon of PROBE_POINTS points), and
+after L levels it is ``c (2^L - 1)`` (each level doubles the index and adds ``c``; checked against the
+impulse's centre at L levels in
 tests/app/test_arc_origin.py).  For a symmetric mask the centre is the point of symmetry, i.e. exactly the
 limit point of control point 0; for an unsymmetric custom mask it is the basis function's centre of mass.
 S_κ has the index shift of the L-scheme it equals on collinear data (its smoothing stages are as many);

@@ -234,7 +234,8 @@ def _slow(lines, lineno, name, dim, seen_data):
     """(points, dim, seen_data) of a block, line by line (the header rule applies to the first line
     with data); errors name the line and column."""
     out, row = np.empty((len(lines), 3)), 0
-    for lineno, line in enumerate(lines, start=lineno + 1):
+    first = lineno + 1
+    for lineno, line in enumerate(lines, start=first):
         s = line.strip()
         if not s or s.startswith("#"):
             continue

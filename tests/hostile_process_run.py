@@ -85,28 +85,37 @@ CASES = [
     ("symlink-loop-parent", f"ln -s loop loop; {REF} p.csv -o loop/x.csv",
      lambda r, d: [] if r.returncode == 1 and r.stderr.startswith("subdiv: error:") else [f"rc {r.returncode}"]),
     ("unicode-name-C-locale", f"cp p.csv 'pé.csv'; LC_ALL=C {REF} 'pé.csv' -o 'é.csv'",
-     lambda r, d: [] if r.returncode == 0 and same((d / "é.csv").read_text(), 6) else [f"rc {r.returncode} {r.stderr!r}"]),
+     lambda r, d: [] if r.returncode == 0 and same((d / "é.csv").read_text(), 6)
+      else [f"rc {r.returncode} {r.stderr!r}"]),
     ("umask-077", f"umask 077; {REF} p.csv -o out.csv",
-     lambda r, d: [] if r.returncode == 0 and (d / "out.csv").stat().st_mode & 0o777 == 0o600 else [f"rc {r.returncode}"]),
-    ("output-through-symlink", f"mkdir real; cp keep.csv real/t.csv; ln -s real/t.csv link.csv; {REF} p.csv -o link.csv",
+     lambda r, d: [] if r.returncode == 0 and (d / "out.csv").stat().st_mode & 0o777 == 0o600
+      else [f"rc {r.returncode}"]),
+    ("output-through-symlink",
+     f"mkdir real; cp keep.csv real/t.csv; ln -s real/t.csv link.csv; {REF} p.csv -o link.csv",
      lambda r, d: [] if r.returncode == 0 and (d / "link.csv").is_symlink() and same((d / "real/t.csv").read_text(), 6)
      else [f"rc {r.returncode}"]),
     ("two-writers-one-file", f"{REF} --levels 14 p.csv -o out.csv & {REF} --levels 13 p.csv -o out.csv & wait",
-     lambda r, d: [] if same((d / "out.csv").read_text(), 14) or same((d / "out.csv").read_text(), 13) else ["torn file"]),
+     lambda r, d: [] if same((d / "out.csv").read_text(), 14) or same((d / "out.csv").read_text(), 13)
+      else ["torn file"]),
     ("stdin-dev-stdin", f"cat p.csv | {REF} /dev/stdin -o out.csv",
-     lambda r, d: [] if r.returncode in (0, 1) and (r.returncode or same((d / "out.csv").read_text(), 6)) else [f"rc {r.returncode}"]),
+     lambda r, d: [] if r.returncode in (0, 1) and (r.returncode or same((d / "out.csv").read_text(), 6))
+      else [f"rc {r.returncode}"]),
     ("stdin-dash-pipe", f"cat p.csv | {REF} - -o -  > log",
      lambda r, d: [] if r.returncode == 0 and same((d / "log").read_text(), 6) else [f"rc {r.returncode}"]),
-    ("analyze-json-head", f"{SUB} analyze holder --scheme L --k 0 1 2 3 4 --json | head -c 10 > log; exit ${{PIPESTATUS[0]}}",
+    ("analyze-json-head",
+     f"{SUB} analyze holder --scheme L --k 0 1 2 3 4 --json | head -c 10 > log; exit ${{PIPESTATUS[0]}}",
      lambda r, d: [] if r.returncode == 0 and r.stderr == "" else [f"rc {r.returncode} {r.stderr!r}"]),
     ("time-budget-tiny", f"SUBDIV_TIME_BUDGET=1e-9 {SUB} analyze holder --scheme C --k 3",
      lambda r, d: [] if r.returncode in (0, 1) else [f"rc {r.returncode}"]),
     ("memory-budget-one-byte", f"SUBDIV_MEMORY_BUDGET=1 {REF} p.csv -o out.csv",
      lambda r, d: [] if r.returncode == 1 and "budget" in r.stderr else [f"rc {r.returncode} {r.stderr!r}"]),
-    ("xdg-cache-is-a-file", f"touch cachefile; SUBDIV_NO_NUMBA= XDG_CACHE_HOME=$PWD/cachefile {REF} --scheme C p.csv -o out.csv",
-     lambda r, d: [] if r.returncode == 0 and same((d / "out.csv").read_text(), 6) else [f"rc {r.returncode} {r.stderr!r}"]),
+    ("xdg-cache-is-a-file",
+     f"touch cachefile; SUBDIV_NO_NUMBA= XDG_CACHE_HOME=$PWD/cachefile {REF} --scheme C p.csv -o out.csv",
+     lambda r, d: [] if r.returncode == 0 and same((d / "out.csv").read_text(), 6)
+      else [f"rc {r.returncode} {r.stderr!r}"]),
     ("home-unwritable", f"mkdir ro; chmod 500 ro; HOME=$PWD/ro {SUB} figures --out figs --only glr-table1",
-     lambda r, d: [] if r.returncode == 0 and (d / "figs/glr-table1.csv").exists() else [f"rc {r.returncode} {r.stderr!r}"]),
+     lambda r, d: [] if r.returncode == 0 and (d / "figs/glr-table1.csv").exists()
+      else [f"rc {r.returncode} {r.stderr!r}"]),
     ("session-is-folder-at-save", None, None),
     ("double-ctrl-c", None, None),
     ("sighup", None, None),
@@ -163,8 +172,10 @@ def special(name, d: Path, rng):
     if name == "session-is-folder-at-save":
         code = ("from subdivstudio.app import session_io, session_conflict as c; import os, shutil\n"
                 "st={'points':[[0.,0.],[1.,0.],[1.,1.]],'closed':True,'scheme':{'name':'L','params':{'k':1}},'levels':1,'view':{}}\n"
-                "session_io.write_session('s.json', st); seen=c.stamp('s.json'); os.unlink('s.json'); os.mkdir('s.json')\n"
-                "try:\n    c.save('s.json', st, seen)\nexcept (OSError, ValueError) as e:\n    print('refused', str(e).count(chr(10)))\n")
+                "session_io.write_session('s.json', st); seen=c.stamp('s.json'); os.unlink('s.json'); "
+                "os.mkdir('s.json')\n"
+                "try:\n    c.save('s.json', st, seen)\nexcept (OSError, ValueError) as e:\n"
+                "    print('refused', str(e).count(chr(10)))\n")
         r = subprocess.run([PY, "-c", code], cwd=d, env=env(), capture_output=True, text=True, timeout=60)
         return r, ([] if r.stdout.strip() == "refused 0" and not r.stderr else [f"{r.stdout!r} {r.stderr[-200:]!r}"])
     raise KeyError(name)
@@ -173,7 +184,7 @@ def special(name, d: Path, rng):
 def main(repeats: int = 1) -> int:
     rng = random.Random()
     total = failed = 0
-    for rep in range(repeats):
+    for _ in range(repeats):
         for name, cmd, check in CASES:
             d = Path(tempfile.mkdtemp(prefix="hostile-"))
             (d / "p.csv").write_text(POLY)

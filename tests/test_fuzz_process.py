@@ -99,7 +99,8 @@ def test_streams_and_devices(work, i):
         "closed": f"{base} -o - >&-",
         "nonblocking": f"{sys.executable} -c 'import fcntl,os,subprocess,sys; r,w=os.pipe(); "
                        f"fcntl.fcntl(w,fcntl.F_SETFL,os.O_NONBLOCK); p=subprocess.Popen(sys.argv[1:],stdout=w); "
-                       f"os.close(w); f=open(\"log\",\"ab\"); [f.write(b) for b in iter(lambda: os.read(r,1<<16), b\"\")]; "
+                       f"os.close(w); f=open(\"log\",\"ab\"); "
+                       f"[f.write(b) for b in iter(lambda: os.read(r,1<<16), b\"\")]; "
                        f"sys.exit(p.wait())' {base.replace(SUBDIV, sys.executable + ' -m subdivstudio')} -o -",
         "fifo-no-reader": f"mkfifo fifo; {base} -o fifo",
         "folder": f"mkdir -p d.{fmt}; {base} -o d.{fmt}",
@@ -259,8 +260,8 @@ def test_studios_saving_one_session_lose_nothing(work, i):
     rng = cases("studios")[i]
     n = rng.randint(2, 5)
     path = work / "s.json"
-    session_io.write_session(path, {"points": POLY.tolist(), "closed": True, "scheme": {"name": "C", "params": {"k": 1}},
-                                    "levels": 0, "view": {}})
+    session_io.write_session(path, {"points": POLY.tolist(), "closed": True,
+                                    "scheme": {"name": "C", "params": {"k": 1}}, "levels": 0, "view": {}})
     go = time.time() + 3.0
     procs = [subprocess.Popen([sys.executable, "-c", SAVER, str(path), str(lv), str(go + rng.uniform(0, 0.05))],
                               cwd=work, env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -148,7 +148,7 @@ class PointTable(QTableView):
     def item(self, i, j) -> _Cell:
         return _Cell(self, i, j)
 
-    def horizontalHeaderItem(self, j) -> "_Header":
+    def horizontalHeaderItem(self, j) -> _Header:
         return _Header(self._model.headerData(j, Qt.Horizontal))
 
     def setCurrentCell(self, i, j):

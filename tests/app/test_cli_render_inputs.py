@@ -86,7 +86,8 @@ def test_an_example_renders_as_its_session(tmp_path):
     (["render", "--example", "square", "--scheme", "Q", "-o", "x.png"], "unknown scheme 'Q'; valid names: L, C"),
     (["refine", "--scheme", "Q", "in.csv", "-o", "y.csv"], "unknown scheme 'Q'"),
     (["analyze", "holder", "--scheme", "Q"], "unknown scheme 'Q'"),
-    (["render", "r.json", "--levels", "3", "-o", "x.png"], "already refined: it is rendered as it is (without --levels)"),
+    (["render", "r.json", "--levels", "3", "-o", "x.png"],
+     "already refined: it is rendered as it is (without --levels)"),
     (["render", "--example", "square", "--scheme", "mask", "-o", "x.png"], "--scheme mask needs --mask"),
 ])
 def test_bad_arguments_exit_2_with_one_line(tmp_path, monkeypatch, capsys, args, message):
