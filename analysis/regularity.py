@@ -154,7 +154,8 @@ def fft_convolve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     from scipy import fft
     n = len(a) + len(b) - 1
     size = fft.next_fast_len(n, True)
-    return fft.irfft(fft.rfft(a, size) * fft.rfft(b, size), size)[:n]
+    with np.errstate(over="ignore", invalid="ignore"):        # an overflow is inf: the callers check finiteness
+        return fft.irfft(fft.rfft(a, size) * fft.rfft(b, size), size)[:n]
 
 
 def iterated_norm(r, L: int, cancel=None) -> float:
@@ -245,4 +246,14 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
             method += "; polytope norm"
     if t7 is not None:
         lower = max(lower, t7)
+    if not (np.isfinite(lower) and np.isfinite(upper)) or lower > upper + 1e-9 * max(1.0, abs(upper)):
+        # dividing out many (1+z)/2 of a float mask amplifies its rounding: no interval is better than a wrong one
+        raise ValueError(f"the Hölder interval of {_what(s)} cannot be computed reliably: after dividing out "
+                         f"m = {m} factors (1+z)/2 its bounds disagree (lower {lower:.4g} > upper {upper:.4g})"
+                         + (f"; {'; '.join(notes)}" if notes else "")
+                         + "; give the mask exactly (text or fractions) or analyse it with tol=0")
     return Holder(lower, upper, m, method, exact, one, riou, rioul_L, t7, pb.word, notes)
+
+
+def _what(s) -> str:
+    return "the custom-mask scheme" if getattr(s, "name", "") == "mask" else repr(s)

@@ -24,9 +24,9 @@ def test_a_million_points_are_data_a_few_thousand_are_drawn(win, qtbot, monkeypa
     threads = {"measure": set(), "panel": set()}
     real_measure, real_build = pipeline_module.measure, panels_module.PlotPanel.build
 
-    def measure(Q, closed):
+    def measure(Q, closed, *args, **kwargs):
         threads["measure"].add(threading.current_thread() is threading.main_thread())
-        return real_measure(Q, closed)
+        return real_measure(Q, closed, *args, **kwargs)
 
     def build(self, fig, results):
         threads["panel"].add(threading.current_thread() is threading.main_thread())

@@ -30,9 +30,10 @@ def test_a_long_mask_is_said_briefly_and_the_window_keeps_its_size(win, qtbot):
     assert banner.startswith("The mask was not applied: entry 1 of the mask ('abc') is not a number")
     assert "(271 numbers) at offset -143." in banner and len(banner) < 400      # not all 271 of them
     assert win.size() == size                                 # the banner did not grow the window
-    panel = win.panels["RegularityPanel"]                     # the engine refuses its regularity
-    qtbot.waitUntil(lambda: "270 x 270" in panel.message, timeout=30000)
-    assert panel.message.startswith("regularity: Hölder regularity of the custom-mask scheme needs 270 x 270")
+    panel = win.panels["RegularityPanel"]     # the float mask's rounding defeats the analysis: said, not shown
+    qtbot.waitUntil(lambda: "cannot be computed reliably" in panel.message, timeout=60000)
+    assert panel.message.startswith("regularity: the Hölder interval of the custom-mask scheme cannot be computed")
+    assert panel.holder is None
     assert "schemes.make" not in panel.message and "coeffs=" not in panel.message
 
 
@@ -85,7 +86,7 @@ def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot)
     settle(qtbot, win)
     panel = win.panels["RegularityPanel"]
     qtbot.waitUntil(lambda: panel.figure_results is win.results and panel.holder is not None
-                    and "exact for the truncated mask" in " ".join(panel.figure.axes[0].get_title().split()),
+                    and "certified numerically for the truncated mask" in " ".join(panel.figure.axes[0].get_title().split()),
                     timeout=30000)
     _titles_fit("RegularityPanel", panel.figure)
 
