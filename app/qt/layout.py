@@ -31,6 +31,17 @@ def scrollable(widget):
     return area
 
 
+def sideways(widget, least: int = 240):
+    """``widget`` in a scroll area that scrolls horizontally when narrower than the widget: a dock of
+    one wide row of controls (the level player, 712 px) then does not set the window's least width."""
+    area = QScrollArea(widgetResizable=True, frameShape=QFrame.NoFrame)
+    area.setVerticalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+    area.setWidget(widget)
+    area.setMinimumWidth(least)
+    area.setMinimumHeight(widget.minimumSizeHint().height() + area.horizontalScrollBar().sizeHint().height())
+    return area
+
+
 def fits(win, size) -> bool:
     """Whether the window's present dock arrangement fits in ``size`` (w, h) with the viewport's minimum."""
     hint = win.minimumSizeHint()

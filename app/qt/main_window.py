@@ -24,7 +24,7 @@ from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .image_files import save_png
 from .levels import LevelPlayer
-from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable
+from .layout import RIGHT_DOCKS, arrange, available, fits, initial_size, scrollable, sideways
 from .point_table import PointTable
 from .readout import Readout
 from .panels import PANELS
@@ -151,7 +151,8 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.docks["BasisPanel"].raise_()
         self.compare = Compare(self, compare)
         self.levels_player = LevelPlayer(self)
-        self.docks["LevelPlayer"] = self._dock(self.levels_player, LevelPlayer.title, Qt.BottomDockWidgetArea)
+        self.docks["LevelPlayer"] = self._dock(sideways(self.levels_player), LevelPlayer.title,
+                                               Qt.BottomDockWidgetArea)
         self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
         self.docks["BasisPanel"].raise_()
         self.session.changed.connect(self.levels_player.inputs_changed)

@@ -101,8 +101,8 @@ def test_framebuffer_viewport_closed_now_and_deleted_later(tmp_path):
 
 def test_the_studio_viewport_is_native_under_x11(win, qtbot):  # noqa: F811
     """Under Xvfb (Qt's xcb platform) the viewport is the native window, with its own X window id, and
-    nothing beside it became native with it (``AA_DontCreateNativeWidgetSiblings``: the docks and the
-    panels stay in the window's one raster backing store)."""
+    nothing beside it became native with it but the banner over it (``AA_DontCreateNativeWidgetSiblings``:
+    the docks and the panels stay in the window's one raster backing store)."""
     assert native_possible()
     settle(qtbot, win, 100)
     plotter = win.viewport.plotter
@@ -110,7 +110,8 @@ def test_the_studio_viewport_is_native_under_x11(win, qtbot):  # noqa: F811
     assert plotter.testAttribute(Qt.WA_NativeWindow)
     assert plotter.ren_win.GetClassName() == "vtkXOpenGLRenderWindow"
     native = [w for w in win.findChildren(QWidget) if w.testAttribute(Qt.WA_NativeWindow)]
-    assert set(native) == {plotter, win.viewport}, [type(w).__name__ for w in native]   # it and its box
+    # it, its box and the error banner that overlays it (a native child, else painted under the VTK window)
+    assert set(native) == {plotter, win.viewport, win.viewport.banner}, [type(w).__name__ for w in native]
 
 
 FBO = """

@@ -32,7 +32,7 @@ def test_a_long_mask_is_said_briefly_and_the_window_keeps_its_size(win, qtbot):
     assert win.size() == size                                 # the banner did not grow the window
     panel = win.panels["RegularityPanel"]     # the float mask's rounding defeats the analysis: said, not shown
     qtbot.waitUntil(lambda: "cannot be computed reliably" in panel.message, timeout=60000)
-    assert panel.message.startswith("regularity: the Hölder interval of the custom-mask scheme cannot be computed")
+    assert panel.message.startswith("regularity: The Hölder interval of the custom-mask scheme cannot be computed")
     assert panel.holder is None
     assert "schemes.make" not in panel.message and "coeffs=" not in panel.message
 
