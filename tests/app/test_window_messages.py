@@ -86,7 +86,8 @@ def test_the_regularity_title_of_an_implicit_scheme_is_never_cut_off(win, qtbot)
     settle(qtbot, win)
     panel = win.panels["RegularityPanel"]
     qtbot.waitUntil(lambda: panel.figure_results is win.results and panel.holder is not None
-                    and "certified numerically for the truncated mask" in " ".join(panel.figure.axes[0].get_title().split()),
+                    and "certified numerically for the truncated mask"
+                    in " ".join(panel.figure.axes[0].get_title().split()),
                     timeout=30000)
     _titles_fit("RegularityPanel", panel.figure)
 
