@@ -31,6 +31,7 @@ test: $(STAMP) sysdeps lint
 # the static checks (seconds): ruff (pyproject.toml), mypy on the engine and the analysis, import-linter
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 	$(PY) -m tests.typecheck
 	$(PY) -m tests.lint_imports
 

@@ -8,6 +8,7 @@ images render; without it (an offline build) each becomes plain text naming the 
 distribution.  The URLs (Homepage, Source, Issues, Changelog, Documentation) follow from
 ``SUBDIV_PROJECT_URL``, the repository's web address (e.g. ``https://github.com/OWNER/REPO``); without it the
 distribution names none rather than a guessed one."""
+
 import os
 import re
 from pathlib import Path
@@ -25,6 +26,7 @@ def index_description(text: str, base: str = "") -> str:
         if bang:
             return f"*[image{': ' + label if label else ''}: `{target}` in the source distribution]*"
         return f"{label} (`{target}` in the source distribution)" if label != target else f"`{target}`"
+
     return RELATIVE.sub(resolve, text)
 
 
@@ -32,11 +34,19 @@ def project_urls(home: str) -> dict:
     if not home:
         return {}
     home = home.rstrip("/")
-    return {"Homepage": home, "Source": home, "Issues": f"{home}/issues",
-            "Changelog": f"{home}/blob/main/CHANGELOG.md", "Documentation": f"{home}/tree/main/docs"}
+    return {
+        "Homepage": home,
+        "Source": home,
+        "Issues": f"{home}/issues",
+        "Changelog": f"{home}/blob/main/CHANGELOG.md",
+        "Documentation": f"{home}/tree/main/docs",
+    }
 
 
-setup(long_description=index_description((Path(__file__).parent / "README.md").read_text(encoding="utf-8"),
-                                         os.environ.get("SUBDIV_SOURCE_URL", "")),
-      long_description_content_type="text/markdown",
-      project_urls=project_urls(os.environ.get("SUBDIV_PROJECT_URL", "")))
+setup(
+    long_description=index_description(
+        (Path(__file__).parent / "README.md").read_text(encoding="utf-8"), os.environ.get("SUBDIV_SOURCE_URL", "")
+    ),
+    long_description_content_type="text/markdown",
+    project_urls=project_urls(os.environ.get("SUBDIV_PROJECT_URL", "")),
+)

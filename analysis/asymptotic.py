@@ -17,6 +17,7 @@ schemes, whose masks depend on 1 - cos(theta / 2^(k+1)) = O(4^-k)), the (1+z) fa
 (:func:`analysis.mary.holder`).  The conclusion is C^m for the largest m <= those factors with the
 limit's lower exponent > m.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -32,23 +33,29 @@ from . import mary
 
 @dataclass
 class Equivalence:
-    deviations: list            # ||a^(k) - a||_inf, k = 0 .. levels-1
-    ratio: float                # fitted decay ratio of the deviations per level
+    deviations: list  # ||a^(k) - a||_inf, k = 0 .. levels-1
+    ratio: float  # fitted decay ratio of the deviations per level
     summable: bool
-    factors: int                # (1+z) factors every a^(k) and a keep
-    limit: Any                  # the limit's MaryHolder
-    smoothness: int             # C^m proved by the theorem (-1: nothing)
+    factors: int  # (1+z) factors every a^(k) and a keep
+    limit: Any  # the limit's MaryHolder
+    smoothness: int  # C^m proved by the theorem (-1: nothing)
     notes: list = field(default_factory=list)
 
     def as_dict(self) -> dict:
-        return {"deviations": list(self.deviations), "ratio": self.ratio, "summable": self.summable,
-                "factors": self.factors, "limit_holder": self.limit.as_dict(), "smoothness": self.smoothness,
-                "notes": list(self.notes)}
+        return {
+            "deviations": list(self.deviations),
+            "ratio": self.ratio,
+            "summable": self.summable,
+            "factors": self.factors,
+            "limit_holder": self.limit.as_dict(),
+            "smoothness": self.smoothness,
+            "notes": list(self.notes),
+        }
 
 
 def _aligned(c, offset, lo, hi):
     out = np.zeros(hi - lo + 1)
-    out[offset - lo: offset - lo + len(c)] = c
+    out[offset - lo : offset - lo + len(c)] = c
     return out
 
 
@@ -68,7 +75,7 @@ def asymptotic_equivalence(s, levels: int = 40) -> Equivalence:
     if len(big) >= 3:
         k, d = np.array(big).T
         ratio = float(2 ** np.polyfit(k, np.log2(d), 1)[0])
-    elif all(d <= 1e-13 for d in dev[levels // 2:]):
+    elif all(d <= 1e-13 for d in dev[levels // 2 :]):
         ratio = 0.0
         notes.append("the masks equal the limit (to 1e-13) from some level on")
     else:
@@ -85,6 +92,5 @@ def asymptotic_equivalence(s, levels: int = 40) -> Equivalence:
                 smooth = m
                 break
     else:
-        notes.append("the deviations do not decay geometrically over the levels checked: the theorem "
-                     "does not apply")
+        notes.append("the deviations do not decay geometrically over the levels checked: the theorem does not apply")
     return Equivalence(dev, ratio, summable, factors, lim, smooth, notes)

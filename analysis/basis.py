@@ -1,5 +1,6 @@
 """Basis functions phi = T^inf delta (generalized LR paper, Section 3.2; Figures 1 and 3), support width,
 effective support sigma(tau) (Figure 4) and polynomial / circle reproduction."""
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -41,11 +42,11 @@ def basis_function(s, levels: int = 10):
     delta = np.zeros((n, 1))
     delta[c] = 1.0
     phi = s.subdivide(delta, levels=levels, closed=True)[:, 0]
-    h = 2.0 ** -levels
+    h = 2.0**-levels
     u = np.arange(len(phi)) * h + limit_shift(s) * (1 - h) - c
     if is_global(s):
         cu = 0.0
-    else:                      # wrap around the support's centre (a mask may start at any index)
+    else:  # wrap around the support's centre (a mask may start at any index)
         w = np.abs(phi) @ np.exp(2j * np.pi * u / n)
         cu = np.round(2 * np.angle(w) * n / (2 * np.pi)) / 2
     u = (u - cu + n / 2) % n - n / 2 + cu
@@ -93,7 +94,7 @@ def effective_support(s, tau: float = 0.01, levels: int = 10) -> float:
     nz = np.flatnonzero(a)
     centre = 0.5 * (u[nz[0]] + u[nz[-1]]) if not is_global(s) else 0.0
     reach = 0.0
-    for i, step in ((above[-1], 1), (above[0], -1)):       # outermost samples above tau, both sides
+    for i, step in ((above[-1], 1), (above[0], -1)):  # outermost samples above tau, both sides
         j = i + step
         if 0 <= j < len(u):
             f = (a[i] - tau) / (a[i] - a[j])
@@ -151,6 +152,7 @@ def reproduction_degree(s, tol: float = 1e-9) -> int:
     """
     require_linear(s, "polynomial reproduction")
     from .linear import factored_symbol
+
     m, _ = factored_symbol(s)
     ex = exact_symbol(s)
     if ex is not None:

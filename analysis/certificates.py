@@ -22,6 +22,7 @@ e_0 -+ e_N, where the tiny end coefficients of r act), so the LPs run in whitene
 exact arithmetic; only their choice of basis matters, the exact solve decides.  A J-symmetric quadratic
 form (ellipsoid, T_1 = J T_0 J) does not close here: alternating projections stall 0.1-1 % above rho(T_0).
 """
+
 from __future__ import annotations
 
 import math
@@ -44,15 +45,14 @@ def exact_factored(s):
     raise ValueError(f"{s!r}: exact certificates need a scheme with a rational mask (L, C, DD, mask)")
 
 
-
-
 def exact_difference_matrices(r) -> list:
     """T_e[i][j] = r_(2i - j + e) in Fractions (analysis.regularity.difference_matrices, exact)."""
     N = max(len(r) - 1, 1)
     out = []
     for e in (0, 1):
-        out.append([[r[2 * i - j + e] if 0 <= 2 * i - j + e < len(r) else Fraction(0) for j in range(N)]
-                    for i in range(N)])
+        out.append(
+            [[r[2 * i - j + e] if 0 <= 2 * i - j + e < len(r) else Fraction(0) for j in range(N)] for i in range(N)]
+        )
     return out
 
 
@@ -88,6 +88,7 @@ class Certificate:
     engine : str
         The exact arithmetic that verified it ('flint' or 'fractions').
     """
+
     lower: float
     upper: float
     verified: bool
@@ -104,8 +105,16 @@ class Certificate:
         return VERIFIED if self.verified else NOT_VERIFIED
 
     def as_dict(self) -> dict:
-        return {"lower": self.lower, "upper": self.upper, "width": self.width, "verified": self.verified,
-                "certificate": self.label, "m": self.m, "note": self.note, "engine": self.engine}
+        return {
+            "lower": self.lower,
+            "upper": self.upper,
+            "width": self.width,
+            "verified": self.verified,
+            "certificate": self.label,
+            "m": self.m,
+            "note": self.note,
+            "engine": self.engine,
+        }
 
 
 def holder_bounds(m: int, rho_lo, rho_hi, use_arb: bool) -> tuple[float, float]:
@@ -121,8 +130,13 @@ def holder_bounds(m: int, rho_lo, rho_hi, use_arb: bool) -> tuple[float, float]:
 LIMITS = {"flint": (40, 400), "fractions": (20, 150)}
 
 
-def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | None = None,
-            engine: str | None = None, max_vertices: int | None = None) -> Certificate:
+def certify(
+    s,
+    deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6),
+    max_dimension: int | None = None,
+    engine: str | None = None,
+    max_vertices: int | None = None,
+) -> Certificate:
     """Exact-arithmetic Hölder interval of a linear scheme with a rational mask (generalized LR paper, Table 1).
 
     The invariant polytope of :func:`subdivstudio.analysis.jsr.invariant_polytope`, found in floating point, is
@@ -161,6 +175,7 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | No
 
     def cert(lo, hi, ok, note):
         return Certificate(lo, hi, ok, m, "; ".join(x for x in (note, note0) if x), E.name)
+
     if len(r) == 1:
         lo, hi = holder_bounds(m, abs(r[0]), abs(r[0]), E.name == "flint")
         return cert(lo, hi, True, "r is a constant")
@@ -168,12 +183,20 @@ def certify(s, deltas=(1e-10, 3e-10, 6e-10, 1e-8, 1e-6), max_dimension: int | No
     Tf = [np.array([[float(x) for x in row] for row in T]) for T in Tq]
     pb = product_bounds(Tf, max_len=6)
     if pb.word != (0,):
-        return cert(m - math.log2(pb.rho_high), m - math.log2(pb.rho_low), False,
-                    f"the best product is {pb.word}, not T_0: no exact certificate here")
+        return cert(
+            m - math.log2(pb.rho_high),
+            m - math.log2(pb.rho_low),
+            False,
+            f"the best product is {pb.word}, not T_0: no exact certificate here",
+        )
     rho = pb.rho_low
     if len(Tf[0]) > max_dimension:
-        return cert(m - math.log2(pb.rho_high), m - math.log2(rho), False,
-                    f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted")
+        return cert(
+            m - math.log2(pb.rho_high),
+            m - math.log2(rho),
+            False,
+            f"dimension {len(Tf[0])} is above {max_dimension}: no exact check attempted",
+        )
     Te = [E.matrix(T) for T in Tq]
     rho_q = spectral_lower_bound(E, Te[0], rho)
     words = pb.ties or [pb.word]

@@ -1,5 +1,6 @@
 """Circles from samples: how far a scheme's refinement of points on a circle leaves it, in radius and in
 curvature (the comparison of the circle-reproducing non-stationary schemes with the κ-scheme)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -24,5 +25,10 @@ def circle_errors(s, P, radius: float = 1.0, levels: int = 6) -> dict:
     Q = s.subdivide(P, levels=levels, closed=True)
     rad = np.linalg.norm(Q, axis=1) / radius - 1
     kap = curves.curvature(Q, closed=True) * radius - 1
-    return {"Q": Q, "radius_error": rad, "curvature_error": kap,
-            "radius": float(np.abs(rad).max()), "curvature": float(np.abs(kap).max())}
+    return {
+        "Q": Q,
+        "radius_error": rad,
+        "curvature_error": kap,
+        "radius": float(np.abs(rad).max()),
+        "curvature": float(np.abs(kap).max()),
+    }

@@ -1,6 +1,7 @@
 """Measurements of polygons: discrete curvature (circumcircle rule), arc length, kappa'(s), normals,
 curvature combs (generalized LR paper, Figure 9), edge lengths (Figure 8) and c/sqrt(a) (Figure 10); torsion of
 space curves (analysis.space_curves)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -89,7 +90,7 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
     >>> bool(np.allclose(k, 0.5))
     True
     """
-    Q, e = normalise(_as_points(Q))          # power-of-two scaling: exact, no overflow at 1e300
+    Q, e = normalise(_as_points(Q))  # power-of-two scaling: exact, no overflow at 1e300
     with np.errstate(over="ignore", under="ignore"):
         k = np.ldexp(circumcurvature(*_triples(Q, closed)), -e)
     if closed:
@@ -119,7 +120,7 @@ def edge_lengths(Q, closed: bool = True) -> np.ndarray:
     ValueError
         For a bad shape or non-finite coordinates.
     """
-    Q, e = normalise(_as_points(Q))          # no overflow of the squares at 1e300
+    Q, e = normalise(_as_points(Q))  # no overflow of the squares at 1e300
     E = np.diff(np.vstack([Q, Q[:1]]) if closed else Q, axis=0)
     with np.errstate(over="ignore", under="ignore"):
         return np.ldexp(np.sqrt((E * E).sum(axis=1)), e)
@@ -141,7 +142,7 @@ def arc_length(Q, closed: bool = True) -> np.ndarray:
         ``s[0] = 0``, ``s[i] = s[i-1] + |Q[i] - Q[i-1]|``: the abscissa of Figure 9's κ(s).
     """
     L = edge_lengths(Q, closed)
-    return np.concatenate([[0.0], np.cumsum(L[:len(Q) - 1])])
+    return np.concatenate([[0.0], np.cumsum(L[: len(Q) - 1])])
 
 
 def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
@@ -293,7 +294,7 @@ def isoperimetric_ratio(Q) -> float:
     ValueError
         If the polygon encloses no area.
     """
-    Q = normalise(_as_points(Q))[0]          # scale-invariant: computed at unit scale
+    Q = normalise(_as_points(Q))[0]  # scale-invariant: computed at unit scale
     a = abs(signed_area(Q))
     if a == 0:
         raise ValueError("the polygon encloses no area")
@@ -357,7 +358,7 @@ def smoothing_ratios(P, smoother, stages: int, progress=None, cancel=None) -> np
         For a polygon that is not planar (n, 2).
     """
     S = getattr(smoother, "S", smoother)
-    F, _ = normalise(_as_points(P))          # c/sqrt(a) is scale-free; the smoothing squares overflow at 1e155
+    F, _ = normalise(_as_points(P))  # c/sqrt(a) is scale-free; the smoothing squares overflow at 1e155
     if F.shape[1] != 2:
         raise ValueError("c/sqrt(a) needs a planar (n, 2) polygon")
     out = np.empty(stages + 1)

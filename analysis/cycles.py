@@ -14,6 +14,7 @@ a/2 = 1/(1 + 3^k) there and the bound is log2(1 + 3^k).
 The bound needs phi^(omega_1 + 2 pi l) != 0 for some l; it holds for interpolatory schemes (the sum
 over l is 1) and for the B-spline-like schemes of the papers.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,6 +35,7 @@ def half_symbol_modulus(s, omega) -> np.ndarray:
     if is_global(s):
         from subdivstudio.schemes.kobbelt import beta_on_circle
         from subdivstudio.schemes.laurent import Laurent
+
         b = s.beta
         K = (len(b) - 1) // 2
         m, rest = Laurent(b * (-1.0) ** np.abs(np.arange(-K, K + 1)), -K).factor_half_one_plus_z(1e-9)
@@ -49,7 +51,7 @@ def doubling_cycles(max_period: int = 8) -> list[tuple]:
     tuples of integers j (omega = 2 pi j / (2^p - 1)) starting at the smallest, with the period."""
     out = []
     for p in range(1, max_period + 1):
-        q = 2 ** p - 1
+        q = 2**p - 1
         seen = set()
         for j in range(1, q):
             if j in seen:
@@ -83,15 +85,21 @@ class CycleBound:
     scanned : int
         Number of cycles scanned.
     """
-    bound: float                 # the best (smallest) upper bound on the Hölder exponent
+
+    bound: float  # the best (smallest) upper bound on the Hölder exponent
     period: int
-    omegas: tuple                # the cycle attaining it, in units of pi
-    factor: float                # |prod a(omega_i)/2|^(1/p)
-    scanned: int                 # cycles scanned
+    omegas: tuple  # the cycle attaining it, in units of pi
+    factor: float  # |prod a(omega_i)/2|^(1/p)
+    scanned: int  # cycles scanned
 
     def as_dict(self) -> dict:
-        return {"bound": self.bound, "period": self.period, "omegas_over_pi": list(self.omegas),
-                "factor": self.factor, "scanned": self.scanned}
+        return {
+            "bound": self.bound,
+            "period": self.period,
+            "omegas_over_pi": list(self.omegas),
+            "factor": self.factor,
+            "scanned": self.scanned,
+        }
 
 
 def cycle_bound(s, max_period: int = 8) -> CycleBound:
@@ -112,18 +120,17 @@ def cycle_bound(s, max_period: int = 8) -> CycleBound:
     cycles = doubling_cycles(max_period)
     best = CycleBound(math.inf, 0, (), 0.0, len(cycles))
     for p, js in cycles:
-        q = 2 ** p - 1
+        q = 2**p - 1
         om = 2 * np.pi * np.array(js) / q
         vals = half_symbol_modulus(s, om)
         if np.any(vals <= 1e-300):
             continue
         b = -float(np.sum(np.log2(vals))) / p
         if b < best.bound - 1e-12:
-            best = CycleBound(b, p, tuple(2 * j / q for j in js), float(np.prod(vals) ** (1 / p)),
-                              len(cycles))
+            best = CycleBound(b, p, tuple(2 * j / q for j in js), float(np.prod(vals) ** (1 / p)), len(cycles))
     return best
 
 
 def ek_triangle_bound(k: int) -> float:
     """log2(1 + 3^k): the 2-cycle {2 pi/3, 4 pi/3} bound for E_k in closed form."""
-    return math.log2(1 + 3 ** k)
+    return math.log2(1 + 3**k)

@@ -11,6 +11,7 @@ step k -> k + 1 is *established* when the lower end of k + 1 exceeds the upper e
 (:func:`increases`); what that proves is the finite statement for the cells computed, with the
 certificate each cell carries, and nothing about k beyond the table.
 """
+
 from __future__ import annotations
 
 import time
@@ -36,6 +37,7 @@ class Cell:
     @property
     def continuity(self) -> int:
         import math
+
         return int(math.ceil(self.lower - 1e-9)) - 1
 
     def as_dict(self) -> dict:
@@ -50,6 +52,7 @@ def cell(n: int, k: int, exact_max_dimension: int = 14) -> Cell:
     from subdivstudio import schemes
     from .certificates import certify
     from .regularity import holder
+
     s = schemes.make("DD", n=n, k=k)
     t0 = time.perf_counter()
     h = holder(s)
@@ -64,8 +67,9 @@ def cell(n: int, k: int, exact_max_dimension: int = 14) -> Cell:
     return Cell(n, k, float(lo), float(hi), label, how, time.perf_counter() - t0)
 
 
-def table(n_values=range(2, 7), k_values=range(0, 7), exact_max_dimension: int = 14, progress=None,
-          cancel=None) -> list[Cell]:
+def table(
+    n_values=range(2, 7), k_values=range(0, 7), exact_max_dimension: int = 14, progress=None, cancel=None
+) -> list[Cell]:
     """Every cell of the hypothesis table; ``progress(fraction, message)`` after each cell, ``cancel()``
     checked before each (:mod:`analysis.progress`)."""
     cells = []
@@ -89,7 +93,6 @@ def increases(cells: list[Cell]) -> dict:
         for k in sorted(row):
             if k + 1 in row:
                 a, b = row[k], row[k + 1]
-                steps[k] = ("increases" if b.lower > a.upper else
-                            "decreases" if b.upper < a.lower else "undecided")
+                steps[k] = "increases" if b.lower > a.upper else "decreases" if b.upper < a.lower else "undecided"
         out[n] = steps
     return out

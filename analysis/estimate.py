@@ -13,6 +13,7 @@ creep towards 2.8301 from 2.836).  An exponent above the highest difference orde
 meaningful is reported as a lower bound (``at_least``), never as a number.  Validated against the exact
 exponents of the linear schemes in tests/analysis/test_estimate.py.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ import numpy as np
 from . import curves
 from .linear import limit_shift
 
-NOISE = 1e-12          # differences below NOISE * 2^m * diameter are rounding, not signal
+NOISE = 1e-12  # differences below NOISE * 2^m * diameter are rounding, not signal
 
 
 def test_polygon(n: int = 9, seed: int = 7) -> np.ndarray:
@@ -64,35 +65,45 @@ class Estimate:
     curvature_errors : list
         The curvature differences per level.
     """
+
     parametric: float
     parametric_spread: float
-    order: int                           # the difference order m that gave it
+    order: int  # the difference order m that gave it
     curvature_rate: float
     curvature_spread: float
     levels: tuple
-    rates: dict = field(default_factory=dict)          # m -> (rate, spread)
+    rates: dict = field(default_factory=dict)  # m -> (rate, spread)
     curvature_errors: list = field(default_factory=list)
-    at_least: bool = False               # the rate is its difference order's ceiling: the exponent is >= it
+    at_least: bool = False  # the rate is its difference order's ceiling: the exponent is >= it
 
     @property
     def text(self) -> str:
         """'3.239 (spread 0.001)' or, at a ceiling, '>= 6.0 (the highest difference order rounding leaves)'."""
         if self.at_least:
-            return (f">= {self.parametric:.1f} (differences of order {self.order} decay at their full rate; "
-                    f"higher orders drown in rounding before {self.levels[1]} levels)")
+            return (
+                f">= {self.parametric:.1f} (differences of order {self.order} decay at their full rate; "
+                f"higher orders drown in rounding before {self.levels[1]} levels)"
+            )
         return f"{self.parametric:.3f} (spread {self.parametric_spread:.3f}, not an error bar)"
 
     def as_dict(self) -> dict:
-        return {"parametric": self.parametric, "parametric_spread": self.parametric_spread,
-                "order": self.order, "curvature_rate": self.curvature_rate,
-                "curvature_spread": self.curvature_spread, "levels": list(self.levels),
-                "rates": {str(m): list(v) for m, v in self.rates.items()},
-                "curvature_errors": list(self.curvature_errors), "at_least": self.at_least, "text": self.text}
+        return {
+            "parametric": self.parametric,
+            "parametric_spread": self.parametric_spread,
+            "order": self.order,
+            "curvature_rate": self.curvature_rate,
+            "curvature_spread": self.curvature_spread,
+            "levels": list(self.levels),
+            "rates": {str(m): list(v) for m, v in self.rates.items()},
+            "curvature_errors": list(self.curvature_errors),
+            "at_least": self.at_least,
+            "text": self.text,
+        }
 
 
 def _params_of(s, j: int, n: int) -> np.ndarray:
-    h = 2.0 ** -j
-    return (np.arange(n * 2 ** j) * h + limit_shift(s) * (1 - h)) % n
+    h = 2.0**-j
+    return (np.arange(n * 2**j) * h + limit_shift(s) * (1 - h)) % n
 
 
 def level_data(s, P, levels):
@@ -144,7 +155,7 @@ def estimate(s, P=None, levels: int | None = None, max_order: int = 14, window: 
         js, vals = [], []
         for j, Q in data.items():
             d = float(np.abs(np.diff(np.vstack([Q, Q[:m]]), m, axis=0)).max())
-            if d > NOISE * 2 ** m * diam:
+            if d > NOISE * 2**m * diam:
                 js.append(j)
                 vals.append(d)
         if len(js) < window:
@@ -185,6 +196,13 @@ def estimate_range(s, seeds=RANGE_SEEDS, levels: int | None = None) -> dict:
     rows = [estimate(s, test_polygon(9, seed), levels) for seed in seeds]
     par = [e.parametric for e in rows]
     cur = [e.curvature_rate for e in rows]
-    return {"seeds": list(seeds), "parametric_min": min(par), "parametric_max": max(par),
-            "curvature_rate_min": min(cur), "curvature_rate_max": max(cur),
-            "at_least": any(e.at_least for e in rows), "parametric": par, "curvature_rate": cur}
+    return {
+        "seeds": list(seeds),
+        "parametric_min": min(par),
+        "parametric_max": max(par),
+        "curvature_rate_min": min(cur),
+        "curvature_rate_max": max(cur),
+        "at_least": any(e.at_least for e in rows),
+        "parametric": par,
+        "curvature_rate": cur,
+    }

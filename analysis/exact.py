@@ -7,6 +7,7 @@
   a rational lower bound on a real eigenvalue;
 - proved float bounds on log2 of a positive rational (no libm).
 """
+
 from __future__ import annotations
 
 import math
@@ -21,6 +22,7 @@ def fr(x) -> Fraction:
 
 
 # polynomials (lowest power first) ------------------------------------------------------------------------
+
 
 def padd(a, b):
     """The sum of two coefficient lists (lowest power first)."""
@@ -63,8 +65,9 @@ def _taylor_shift_int(b: list, s: int) -> list:
     return c
 
 
-def positive_on(poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_depth: int = 24,
-                max_pieces: int = 4000) -> tuple[bool, int]:
+def positive_on(
+    poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_depth: int = 24, max_pieces: int = 4000
+) -> tuple[bool, int]:
     """Prove poly(x) > 0 for all x in [a, b] in exact arithmetic; returns (proved, pieces used).
 
     [a, b] is cut into dyadic pieces; on a piece with centre c and half-width r the Taylor expansion
@@ -72,31 +75,31 @@ def positive_on(poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_
     poly = [fr(x) for x in poly]
     D = len(poly) - 1
     den = _common_denominator(poly)
-    ints = [int(x * den) for x in poly]                 # poly = ints / den
+    ints = [int(x * den) for x in poly]  # poly = ints / den
     a, b = fr(a), fr(b)
-    stack = [(0, 0)]                                    # (depth, index): piece [a + i L, a + (i+1) L]
+    stack = [(0, 0)]  # (depth, index): piece [a + i L, a + (i+1) L]
     pieces = 0
     while stack:
         depth, i = stack.pop()
         pieces += 1
         if pieces > max_pieces:
             return False, pieces
-        L = (b - a) / 2 ** depth
-        c = a + (2 * i + 1) * L / 2                    # centre; half-width L/2
+        L = (b - a) / 2**depth
+        c = a + (2 * i + 1) * L / 2  # centre; half-width L/2
         # x = c + (L/2) t, t in [-1, 1]:  poly(x) = sum_j q_j t^j with q_j = ints-shifted / den
         cn, cd = c.numerator, c.denominator
         hn, hd = (L / 2).numerator, (L / 2).denominator
         # poly(c + h t) * cd^D * hd^D * den = sum_j ints_j (cn*hd + hn*cd*t)^j (cd*hd)^(D-j)
         g = cd * hd
-        scaled = [ints[j] * g ** (D - j) for j in range(D + 1)]          # in the variable y = g x
-        base = cn * hd                                                    # y = base + hn*cd*t
+        scaled = [ints[j] * g ** (D - j) for j in range(D + 1)]  # in the variable y = g x
+        base = cn * hd  # y = base + hn*cd*t
         shifted = _taylor_shift_int(scaled, base)
         step = hn * cd
-        q = [shifted[j] * step ** j for j in range(D + 1)]
+        q = [shifted[j] * step**j for j in range(D + 1)]
         if q[0] > sum(abs(x) for x in q[1:]):
             continue
         if q[0] <= 0:
-            return False, pieces                        # the centre itself is not positive
+            return False, pieces  # the centre itself is not positive
         if depth >= max_depth:
             return False, pieces
         stack += [(depth + 1, 2 * i), (depth + 1, 2 * i + 1)]
@@ -104,6 +107,7 @@ def positive_on(poly, a: Fraction = Fraction(0), b: Fraction = Fraction(1), max_
 
 
 # matrices -----------------------------------------------------------------------------------------------
+
 
 def positive_definite(Q) -> bool:
     """Exact test that the rational symmetric matrix Q is positive definite (LDL^T pivots > 0)."""
@@ -137,7 +141,7 @@ def charpoly(A) -> list:
     reduction by exact Gaussian similarity transforms, then the Hessenberg recurrence)."""
     H = [[fr(x) for x in row] for row in A]
     n = len(H)
-    for m in range(1, n - 1):                          # reduce to upper Hessenberg form
+    for m in range(1, n - 1):  # reduce to upper Hessenberg form
         piv = next((i for i in range(m, n) if H[i][m - 1] != 0), None)
         if piv is None:
             continue
@@ -152,7 +156,7 @@ def charpoly(A) -> list:
                     H[i][j] -= f * H[m][j]
                 for row in H:
                     row[m] += f * row[i]
-    p = [[Fraction(1)]]                               # p[j]: char poly of the leading j x j block
+    p = [[Fraction(1)]]  # p[j]: char poly of the leading j x j block
     for j in range(1, n + 1):
         pj = padd(pmul([-H[j - 1][j - 1], Fraction(1)], p[j - 1]), [])
         prod = Fraction(1)
@@ -170,12 +174,14 @@ def root_below(poly, lo: Fraction, hi: Fraction) -> bool:
 
 # rounding ------------------------------------------------------------------------------------------------
 
+
 def log2_bounds(x, ulps: int = 0) -> tuple[float, float]:
     """Floats lo <= log2(x) <= hi for a positive rational x, proved: the logarithm enclosed by two
     rationals (arb with python-flint, an exact series otherwise: :func:`analysis.exact_engine.log2_enclosure`,
     no libm), each rounded outward to a float.  ``ulps`` widens each end by that many more units in the
     last place."""
     from .exact_engine import float_above, float_below, log2_enclosure
+
     qlo, qhi = log2_enclosure(fr(x) if not isinstance(x, int) else Fraction(x))
     lo, hi = float_below(qlo), float_above(qhi)
     for _ in range(ulps):

@@ -7,14 +7,15 @@ Vectors are Python lists of the engine's scalars; matrices are the engine's matr
 :func:`log2_enclosure` bounds log2 of a positive rational by two rationals without libm: arb balls
 with python-flint, the series ln m = 2 atanh((m - 1)/(m + 1)) with its geometric tail bound otherwise.
 """
+
 from __future__ import annotations
 
 import math
 from fractions import Fraction
 
-try:                                    # the optional `exact` extra
+try:  # the optional `exact` extra
     import flint
-except ImportError:                     # pragma: no cover - exercised where python-flint is absent
+except ImportError:  # pragma: no cover - exercised where python-flint is absent
     flint = None  # type: ignore[assignment]
 
 
@@ -85,6 +86,7 @@ class FractionEngine:
     @staticmethod
     def charpoly(A) -> list:
         from .exact import charpoly
+
         return charpoly(A)
 
     @staticmethod
@@ -178,6 +180,7 @@ def to_float(x) -> float:
 
 # log2 with proof -----------------------------------------------------------------------------------------
 
+
 def _ln_bounds_series(m: Fraction, terms: int) -> tuple[Fraction, Fraction]:
     """ln m for 1 <= m <= 2: partial sums of 2 sum y^(2j+1)/(2j+1), y = (m-1)/(m+1) <= 1/3, and the
     tail bound 2 y^(2J+1) / ((2J+1)(1 - y^2))."""
@@ -206,10 +209,10 @@ def log2_enclosure(x, bits: int = 120, use_arb: bool | None = None) -> tuple[Fra
         use_arb = flint is not None
     if use_arb:
         with flint.ctx.workprec(bits + 20):
-            ball = (flint.arb(flint.fmpq(m.numerator, m.denominator)).log() / flint.arb(2).log())
+            ball = flint.arb(flint.fmpq(m.numerator, m.denominator)).log() / flint.arb(2).log()
             lo, hi = (_arb_exact(b) for b in (ball.lower(), ball.upper()))
         return e + lo, e + hi
-    terms = bits // 3 + 2                      # each term gains log2(9) > 3 bits
+    terms = bits // 3 + 2  # each term gains log2(9) > 3 bits
     ln_lo, ln_hi = _ln_bounds_series(m, terms)
     l2_lo, l2_hi = _ln_bounds_series(Fraction(2), terms)
     return e + ln_lo / l2_hi, e + ln_hi / l2_lo

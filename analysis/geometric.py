@@ -22,6 +22,7 @@ would have to hold in the arc-length parametrisation, and the project proves nei
 consequence.  Which polygons: :data:`TEST_POLYGONS` (documented in docs/kappa-geometric.md); the result is
 reported as the range over them.
 """
+
 from __future__ import annotations
 
 import math
@@ -53,8 +54,12 @@ def _star(rng):
 #: the closed test polygons (name -> builder from a seeded generator): a radially perturbed octagon
 #: (near-circle), ten uneven samples of an ellipse, a peanut with four inflections, a ten-point star with
 #: alternating radii 1.25/0.75 (turning back and forth at every vertex)
-TEST_POLYGONS = {"near-circle": _near_circle, "uneven ellipse": _uneven_ellipse,
-                 "peanut (inflections)": _peanut, "star": _star}
+TEST_POLYGONS = {
+    "near-circle": _near_circle,
+    "uneven ellipse": _uneven_ellipse,
+    "peanut (inflections)": _peanut,
+    "star": _star,
+}
 
 
 def test_polygon(name: str, seed: int = 7) -> np.ndarray:
@@ -116,9 +121,9 @@ def geometric_rates(s, P, order: int = 5, first: int = 3, last: int = 11) -> Geo
     for j in range(first, last + 1):
         sm, th = tangent_angle(s.subdivide(F, levels=j, closed=True), closed=True)
         h = float(np.mean(np.diff(sm)))
-        q = float(np.abs(_divided(sm, th, order)).max()) * h ** order
+        q = float(np.abs(_divided(sm, th, order)).max()) * h**order
         # an edge's angle carries a rounding error of about eps * extent / h; its d-th differences 2^d that
-        floor = 1e3 * 2.0 ** order * np.finfo(float).eps * extent / h
+        floor = 1e3 * 2.0**order * np.finfo(float).eps * extent / h
         if q <= floor:
             notes.append(f"level {j}: the differences reached rounding; rates up to level {j - 1}")
             break
@@ -146,9 +151,15 @@ class GeometricExponent:
         return max(self.per_polygon.values())
 
     def as_dict(self) -> dict:
-        return {"scheme": self.scheme, "low": self.low, "high": self.high, "largest_trend": self.trend,
-                "per_polygon": dict(self.per_polygon), "polygons": list(self.per_polygon),
-                "status": "measured (tangent angle against arc length, docs/kappa-geometric.md)"}
+        return {
+            "scheme": self.scheme,
+            "low": self.low,
+            "high": self.high,
+            "largest_trend": self.trend,
+            "per_polygon": dict(self.per_polygon),
+            "polygons": list(self.per_polygon),
+            "status": "measured (tangent angle against arc length, docs/kappa-geometric.md)",
+        }
 
 
 def geometric_exponent(s, polygons=None, order: int = 5, last: int = 11, seed: int = 7) -> GeometricExponent:

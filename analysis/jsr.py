@@ -4,6 +4,7 @@ an invariant-polytope certificate
 
 For the difference-scheme matrices of a subdivision symbol, rho = JSR{T0, T1} gives the Hölder exponent
 m - log2 rho (Rioul 1992; generalized LR paper, Section 4.3)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -25,11 +26,11 @@ def _is_power(word) -> bool:
 
 @dataclass
 class ProductBounds:
-    rho_low: float           # max over products of rho(P)^(1/|P|): a lower bound for the JSR
-    word: tuple              # a product attaining it (shortest, not a power)
-    rho_high: float          # max over products of length `length` of ||P||_1^(1/length): an upper bound
+    rho_low: float  # max over products of rho(P)^(1/|P|): a lower bound for the JSR
+    word: tuple  # a product attaining it (shortest, not a power)
+    rho_high: float  # max over products of length `length` of ||P||_1^(1/length): an upper bound
     length: int
-    ties: list = field(default_factory=list)   # every other product (up to rotation) attaining rho_low
+    ties: list = field(default_factory=list)  # every other product (up to rotation) attaining rho_low
 
 
 def _check_set(T) -> list:
@@ -38,8 +39,10 @@ def _check_set(T) -> list:
         raise ValueError("the joint spectral radius needs at least one matrix")
     N = T[0].shape[0]
     if any(t.ndim != 2 or t.shape != (N, N) for t in T):
-        raise ValueError("the joint spectral radius needs square matrices of one size, got shapes "
-                         + ", ".join(str(t.shape) for t in T))
+        raise ValueError(
+            "the joint spectral radius needs square matrices of one size, got shapes "
+            + ", ".join(str(t.shape) for t in T)
+        )
     if not all(np.all(np.isfinite(t)) for t in T):
         raise ValueError("the matrices must be finite")
     return T
@@ -75,7 +78,7 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBo
     best = 0.0
     radii = {}
     prods: dict[tuple[int, ...], np.ndarray] = {(): np.eye(N)}
-    total = sum(q ** p for p in range(1, max_len + 1))
+    total = sum(q**p for p in range(1, max_len + 1))
     done = 0
     high = np.inf
     for p in range(1, max_len + 1):
@@ -110,12 +113,12 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBo
 class PolytopeResult:
     certified: bool
     rho: float
-    norm_bound: float        # rho * max_i ||A_i||_P: an upper bound on the JSR even when not certified
+    norm_bound: float  # rho * max_i ||A_i||_P: an upper bound on the JSR even when not certified
     vertices: int
     dimension: int
     quotient_rho: float = 0.0
     notes: list = field(default_factory=list)
-    points: np.ndarray | None = None     # the vertices (columns), for exact re-checking (analysis.certificates)
+    points: np.ndarray | None = None  # the vertices (columns), for exact re-checking (analysis.certificates)
 
 
 def _leading(T, word):
@@ -161,9 +164,9 @@ class _Polytope:
         if np.linalg.norm(y - self.Q @ c) > self.span_tol * max(np.linalg.norm(y), 1e-300) * 10:
             return np.inf
         n = self.C.shape[1]
-        from scipy.optimize import linprog     # imported when first used: not on the import path
-        res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None),
-                      method="highs")
+        from scipy.optimize import linprog  # imported when first used: not on the import path
+
+        res = linprog(np.ones(2 * n), A_eq=np.hstack([self.C, -self.C]), b_eq=c, bounds=(0, None), method="highs")
         return float(res.fun) if res.status == 0 else np.inf
 
 
@@ -172,8 +175,9 @@ def _checked(cancel, value):
     return value
 
 
-def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
-                       progress=None, cancel=None, span_tol: float = 1e-9) -> PolytopeResult:
+def invariant_polytope(
+    T, words, max_vertices: int = 300, tol: float = 1e-10, progress=None, cancel=None, span_tol: float = 1e-9
+) -> PolytopeResult:
     """Try to prove JSR{T} = ``rho(P_word)^(1/|word|)`` with a symmetric invariant polytope (Guglielmi &
     Protasov): seeded with the leading eigenvectors of every candidate product and their cyclic images,
     grown by the images A_i x (A_i = T_i / rho) that fall outside, until none does.
@@ -192,8 +196,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
     for word in words:
         lam, v, ok = _leading(T, word)
         if not ok:
-            notes.append(f"the leading eigenvalue of product {''.join(map(str, word))} is complex or "
-                         "not dominant")
+            notes.append(f"the leading eigenvalue of product {''.join(map(str, word))} is complex or not dominant")
             return PolytopeResult(False, rho, np.inf, 0, 0, notes=notes)
         x = v
         seeds.append(x)
@@ -212,8 +215,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
                     P.add(y)
                     new.append(y)
         frontier = new
-        report(progress, min(P.V.shape[1] / max_vertices, 0.99),
-               f"invariant polytope: {P.V.shape[1]} vertices")
+        report(progress, min(P.V.shape[1] / max_vertices, 0.99), f"invariant polytope: {P.V.shape[1]} vertices")
         check(cancel, "invariant polytope")
     norms = [max(_checked(cancel, P.norm(a @ P.V[:, j])) for j in range(P.V.shape[1])) for a in A]
     norm_bound = rho * max(1.0, max(norms))
@@ -224,7 +226,7 @@ def invariant_polytope(T, words, max_vertices: int = 300, tol: float = 1e-10,
         C = np.linalg.svd(P.Q, full_matrices=True)[0][:, dim:]
         D = [C.T @ t @ C for t in T]
         qrho = np.inf
-        for length in range(2, 11):            # longer products until the norm bound drops below rho
+        for length in range(2, 11):  # longer products until the norm bound drops below rho
             qrho = min(qrho, product_bounds(D, max_len=length, cancel=cancel).rho_high)
             check(cancel, "quotient bound")
             if qrho < rho * (1 - 1e-9):

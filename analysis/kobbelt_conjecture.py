@@ -12,6 +12,7 @@ Kobbelt's printed lower bound, and the verdict on the conjecture:
 - ``contradicted numerically``: the upper bound is below 2k - 2 but the interval is not verified;
 - ``disproved by the cycle bound``: log2(1 + 3^k) < 2k - 2 (k >= 5): no numerics at all.
 """
+
 from __future__ import annotations
 
 from .cycles import cycle_bound, ek_triangle_bound
@@ -19,11 +20,25 @@ from .progress import check, report
 from .transfer import holder_ek
 
 #: Table 1 of Kobbelt's paper: order k -> (steps r combined, proven differentiability C^n)
-KOBBELT_TABLE1 = {2: (2, 2), 3: (11, 4), 4: (2, 5), 5: (7, 7), 6: (3, 8), 7: (6, 10), 8: (4, 11),
-                  9: (6, 13), 10: (4, 14), 11: (6, 16)}
+KOBBELT_TABLE1 = {
+    2: (2, 2),
+    3: (11, 4),
+    4: (2, 5),
+    5: (7, 7),
+    6: (3, 8),
+    7: (6, 10),
+    8: (4, 11),
+    9: (6, 13),
+    10: (4, 14),
+    11: (6, 16),
+}
 
-HOLDS, CONTRADICTED, DISPROVED, UNDECIDED = ("holds", "contradicted numerically",
-                                             "disproved by the cycle bound", "undecided")
+HOLDS, CONTRADICTED, DISPROVED, UNDECIDED = (
+    "holds",
+    "contradicted numerically",
+    "disproved by the cycle bound",
+    "undecided",
+)
 PROVED_BELOW = "disproved by the verified interval"
 
 
@@ -63,15 +78,26 @@ def row(k: int, verify: bool = True, crosscheck: bool = False, cycle_period: int
         and ``paper_class``, ``paper_sharp``, and the ``verdict`` on the conjecture.
     """
     from subdivstudio import schemes
+
     h = holder_ek(k, verify=verify)
     s = schemes.make("variational", order=k)
     cb = cycle_bound(s, max_period=cycle_period)
     paper = KOBBELT_TABLE1.get(k)
     out = {
-        "k": k, "conjectured": 2 * k - 2, "exponent": h.estimate, "lower": h.lower, "upper": h.upper,
-        "width": h.width, "certificate": h.label, "verified": h.verified, "seconds": round(h.seconds, 3),
-        "class": h.continuity, "cycle_bound": cb.bound, "cycle_bound_closed_form": ek_triangle_bound(k),
-        "cycle_omegas_over_pi": list(cb.omegas), "paper_steps": paper and paper[0],
+        "k": k,
+        "conjectured": 2 * k - 2,
+        "exponent": h.estimate,
+        "lower": h.lower,
+        "upper": h.upper,
+        "width": h.width,
+        "certificate": h.label,
+        "verified": h.verified,
+        "seconds": round(h.seconds, 3),
+        "class": h.continuity,
+        "cycle_bound": cb.bound,
+        "cycle_bound_closed_form": ek_triangle_bound(k),
+        "cycle_omegas_over_pi": list(cb.omegas),
+        "paper_steps": paper and paper[0],
         "paper_class": paper and paper[1],
         "paper_sharp": None if paper is None else paper[1] == h.continuity,
         "verdict": verdict(k, h.lower, h.upper, cb.bound, h.verified),
@@ -86,12 +112,14 @@ def truncated_mask_exponent(k: int, tol: float = 1e-8) -> dict:
     ((1+z)/2)^(2k) analytically (exact for the truncated mask, an estimate for the true one)."""
     from subdivstudio import schemes
     from .regularity import holder
+
     h = holder(schemes.make("variational", order=k), max_len=6, rioul_L=10, tol=tol)
     return {"polytope_lower": h.lower, "polytope_upper": h.upper, "polytope_certified": h.certified}
 
 
-def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, crosscheck_max: int = 0,
-                     progress=None, cancel=None) -> list[dict]:
+def conjecture_table(
+    k_max: int = 11, k_min: int = 2, verify: bool = True, crosscheck_max: int = 0, progress=None, cancel=None
+) -> list[dict]:
     """The rows k_min..k_max of the table of Kobbelt's conjecture (:func:`row`).
 
     Parameters
@@ -119,8 +147,10 @@ def conjecture_table(k_max: int = 11, k_min: int = 2, verify: bool = True, cross
     if k_min < 1 or k_max < k_min:
         raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}..{k_max}")
     if k_max > 40:
-        raise ValueError(f"k_max = {k_max} is above 40: the eigenfunction needs a Chebyshev degree above "
-                         "600 there; ask for at most 40")
+        raise ValueError(
+            f"k_max = {k_max} is above 40: the eigenfunction needs a Chebyshev degree above "
+            "600 there; ask for at most 40"
+        )
     rows = []
     for k in range(k_min, k_max + 1):
         report(progress, (k - k_min) / (k_max - k_min + 1), f"E_{k}")
@@ -138,8 +168,9 @@ def summary(rows) -> list[str]:
     for v in (HOLDS, PROVED_BELOW, CONTRADICTED, DISPROVED, UNDECIDED):
         if v in by:
             lines.append(f"C^(2k-2) conjecture {v}: k = {', '.join(map(str, by[v]))}")
-    loose = [f"k = {r['k']} (printed C^{r['paper_class']}, true C^{r['class']})" for r in rows
-             if r["paper_sharp"] is False]
+    loose = [
+        f"k = {r['k']} (printed C^{r['paper_class']}, true C^{r['class']})" for r in rows if r["paper_sharp"] is False
+    ]
     if loose:
         lines.append("Kobbelt's printed lower bounds are not sharp for " + "; ".join(loose))
     sharp = [str(r["k"]) for r in rows if r["paper_sharp"]]

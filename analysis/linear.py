@@ -1,15 +1,19 @@
 """Helpers shared by the analyses of linear schemes: symbols, supports and abscissae."""
-from __future__ import annotations
 
+from __future__ import annotations
 
 
 def require_linear(s, what: str):
     if not getattr(s, "linear", False):
-        raise ValueError(f"{what} needs a linear scheme; {s!r} is non-linear (use the curve measures "
-                         "in subdivstudio.analysis.curves instead)")
+        raise ValueError(
+            f"{what} needs a linear scheme; {s!r} is non-linear (use the curve measures "
+            "in subdivstudio.analysis.curves instead)"
+        )
     if getattr(s, "arity", 2) != 2:
-        raise ValueError(f"{what} here is for binary schemes; {s!r} has arity {s.arity} (use "
-                         "subdivstudio.analysis.mary: holder, support, basis_function, reproduction_degree)")
+        raise ValueError(
+            f"{what} here is for binary schemes; {s!r} has arity {s.arity} (use "
+            "subdivstudio.analysis.mary: holder, support, basis_function, reproduction_degree)"
+        )
 
 
 def is_global(s) -> bool:

@@ -19,6 +19,7 @@ Reported interval and its label:
 
 These are the labels of :mod:`analysis.regularity` (VERIFIED, CERTIFIED, BOUNDS).
 """
+
 from __future__ import annotations
 
 import math
@@ -51,7 +52,7 @@ def exact_mask(s) -> tuple:
     nz = [i for i, x in enumerate(c) if x != 0]
     if not nz:
         raise ValueError("the mask is zero")
-    return c[nz[0]:nz[-1] + 1], offset + nz[0], m
+    return c[nz[0] : nz[-1] + 1], offset + nz[0], m
 
 
 def divide_block(c: list, m: int):
@@ -60,12 +61,12 @@ def divide_block(c: list, m: int):
         return None
     q = [Fraction(0)] * (len(c) - m + 1)
     rem = list(c)
-    for i in range(len(c) - m, -1, -1):           # long division from the top (the divisor is monic)
+    for i in range(len(c) - m, -1, -1):  # long division from the top (the divisor is monic)
         q[i] = rem[i + m - 1]
         if q[i]:
             for j in range(m):
                 rem[i + j] -= q[i]
-    return q if not any(rem[:m - 1]) else None
+    return q if not any(rem[: m - 1]) else None
 
 
 def factor(c: list, m: int) -> tuple:
@@ -103,10 +104,10 @@ def iterated_norm(r: list, m: int, L: int) -> float:
     base = np.array([float(x) for x in r])
     prod = base.copy()
     for level in range(1, L):
-        up = np.zeros((len(base) - 1) * m ** level + 1)
-        up[:: m ** level] = base
+        up = np.zeros((len(base) - 1) * m**level + 1)
+        up[:: m**level] = base
         prod = fftconvolve(prod, up) if len(prod) * len(up) > 1e5 else np.convolve(prod, up)
-    q = m ** L
+    q = m**L
     pad = (-len(prod)) % q
     a = np.abs(np.concatenate([prod, np.zeros(pad)])).reshape(-1, q)
     return float(a.sum(axis=0).max())
@@ -118,7 +119,7 @@ class MaryHolder:
     upper: float
     factors: int
     arity: int
-    label: str                  # VERIFIED, CERTIFIED or BOUNDS (analysis.regularity)
+    label: str  # VERIFIED, CERTIFIED or BOUNDS (analysis.regularity)
     method: str
     word: tuple = ()
     notes: list = field(default_factory=list)
@@ -133,13 +134,27 @@ class MaryHolder:
         return self.label in (VERIFIED, CERTIFIED)
 
     def as_dict(self) -> dict:
-        return {"lower": self.lower, "upper": self.upper, "factors": self.factors, "arity": self.arity,
-                "label": self.label, "method": self.method, "word": list(self.word),
-                "continuity": self.continuity, "notes": list(self.notes)}
+        return {
+            "lower": self.lower,
+            "upper": self.upper,
+            "factors": self.factors,
+            "arity": self.arity,
+            "label": self.label,
+            "method": self.method,
+            "word": list(self.word),
+            "continuity": self.continuity,
+            "notes": list(self.notes),
+        }
 
 
-def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool = True,
-           max_vertices: int = 120, budget: float = 5.0) -> MaryHolder:
+def holder(
+    s,
+    max_products: int = 600,
+    rioul_L: int | None = None,
+    certify: bool = True,
+    max_vertices: int = 120,
+    budget: float = 5.0,
+) -> MaryHolder:
     """Hölder regularity interval of a linear stationary scheme of any arity (see the module docstring).
 
     ``s`` is a scheme or a tuple (coeffs, offset, arity).  Products of the m matrices are formed up to
@@ -156,22 +171,27 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
     T = difference_matrices(r, m)
     max_len = max(2, int(math.log(max_products) / math.log(m)))
     if rioul_L is None:
-        rioul_L = max(2, int(math.log(2 ** 12) / math.log(m)))
+        rioul_L = max(2, int(math.log(2**12) / math.log(m)))
     pb = product_bounds(T, max_len=max_len)
     upper = n - math.log(pb.rho_low, m)
     rioul = n - math.log(iterated_norm(r, m, rioul_L), m) / rioul_L
     lower = max(rioul, n - math.log(pb.rho_high, m))
-    method = (f"upper: spectral radii of products up to length {max_len}; lower: norms of products and "
-              f"the Rioul bound (L={rioul_L})")
+    method = (
+        f"upper: spectral radii of products up to length {max_len}; lower: norms of products and "
+        f"the Rioul bound (L={rioul_L})"
+    )
     label, notes = BOUNDS, []
-    if len(T[0]) == 1:                       # 1 x 1 matrices: the JSR is the largest |T_e|, exactly
-        return MaryHolder(upper, upper, n, m, CERTIFIED, "certified numerically: 1 x 1 difference "
-                          "matrices, JSR = max |T_e|", pb.word)
+    if len(T[0]) == 1:  # 1 x 1 matrices: the JSR is the largest |T_e|, exactly
+        return MaryHolder(
+            upper, upper, n, m, CERTIFIED, "certified numerically: 1 x 1 difference matrices, JSR = max |T_e|", pb.word
+        )
     seeds = (pb.ties or [pb.word])[:8]
     fast = polytope_hull.certify(T, seeds, max_vertices=4 * max_vertices) if certify else None
     if fast is not None and fast[0] and abs(fast[1] - pb.rho_low) <= 1e-9 * pb.rho_low:
-        method = (f"certified numerically: invariant polytope ({fast[2]} vertices, facets by Qhull, "
-                  f"tolerance 1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing")
+        method = (
+            f"certified numerically: invariant polytope ({fast[2]} vertices, facets by Qhull, "
+            f"tolerance 1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing"
+        )
         return MaryHolder(upper, upper, n, m, CERTIFIED, method, pb.word)
     if fast is not None:
         lower = max(lower, n - math.log(fast[3], m))
@@ -179,16 +199,17 @@ def holder(s, max_products: int = 600, rioul_L: int | None = None, certify: bool
     elif certify:
         deadline = time.perf_counter() + budget
         try:
-            pr = invariant_polytope(T, seeds, max_vertices=max_vertices,
-                                    cancel=lambda: time.perf_counter() > deadline)
+            pr = invariant_polytope(T, seeds, max_vertices=max_vertices, cancel=lambda: time.perf_counter() > deadline)
         except Cancelled:
             notes.append(f"the invariant-polytope search stopped after {budget:g} s")
             return MaryHolder(min(lower, upper), upper, n, m, label, method, pb.word, notes)
         notes += pr.notes
         if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
             lower, label = upper, CERTIFIED
-            method = (f"certified numerically: invariant polytope ({pr.vertices} vertices, LP tolerance "
-                      f"1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing")
+            method = (
+                f"certified numerically: invariant polytope ({pr.vertices} vertices, LP tolerance "
+                f"1e-10) proves the product {''.join(map(str, pb.word))} spectrum-maximizing"
+            )
         elif np.isfinite(pr.norm_bound):
             lower = max(lower, n - math.log(pr.norm_bound, m))
             method += "; polytope norm"
@@ -242,7 +263,7 @@ def basis_function(s, levels: int = 6) -> tuple:
     delta = np.zeros((n, 1))
     delta[centre] = 1.0
     phi = s.subdivide(delta, levels=levels, closed=True)[:, 0]
-    u = np.arange(len(phi)) / m ** levels - centre
+    u = np.arange(len(phi)) / m**levels - centre
     u = (u + n / 2) % n - n / 2
     order = np.argsort(u)
     return u[order], phi[order]

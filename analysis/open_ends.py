@@ -30,6 +30,7 @@ Both routes are computed in floating point; nothing here is a proof.  For the lo
 is exact (``leak == 0``) and the spectrum is that of a finite matrix; for Kobbelt's global schemes the
 section is a truncation whose leak is reported and whose eigenvalues are compared at two sizes.
 """
+
 from __future__ import annotations
 
 import math
@@ -115,7 +116,7 @@ def end_spectrum(s, size: int = 40, points: int | None = None, count: int = 12) 
     p = int(size)
     n = int(points or 3 * p + 24)
     M = open_step_matrix(s, n)
-    while np.abs(M[:p, p:]).max() > 1e-12 and p < 120 and points is None:     # global schemes
+    while np.abs(M[:p, p:]).max() > 1e-12 and p < 120 and points is None:  # global schemes
         p += 20
         n = 3 * p + 24
         M = open_step_matrix(s, n)
@@ -165,8 +166,14 @@ def _section(M: np.ndarray, p: int, tau: np.ndarray, count: int) -> EndSpectrum:
         poly.append(bool(near))
         if near:
             free.pop(near[0])
-    return EndSpectrum(p, leak, w, poly, expo, notes=[f"polynomial sequences of degree <= {degree} "
-                                                     "are invariant under the end's section"])
+    return EndSpectrum(
+        p,
+        leak,
+        w,
+        poly,
+        expo,
+        notes=[f"polynomial sequences of degree <= {degree} are invariant under the end's section"],
+    )
 
 
 @dataclass
@@ -182,7 +189,7 @@ class EndDecay:
     def estimate(self) -> float:
         """``-log2`` of the geometric mean of the last half of the level-to-level ratios (a complex
         eigenvalue pair makes single ratios oscillate about its modulus); inf for a polynomial germ."""
-        r = self.ratios[len(self.ratios) // 2:]
+        r = self.ratios[len(self.ratios) // 2 :]
         if self.polynomial_germ or not r:
             return math.inf
         return -float(np.mean(np.log2(r)))
@@ -190,10 +197,10 @@ class EndDecay:
     @property
     def spread(self) -> float:
         """Difference of the estimate from the first and from the second half of those ratios."""
-        r = self.ratios[len(self.ratios) // 2:]
+        r = self.ratios[len(self.ratios) // 2 :]
         if self.polynomial_germ or len(r) < 4:
             return math.nan
-        a, b = r[:len(r) // 2], r[len(r) // 2:]
+        a, b = r[: len(r) // 2], r[len(r) // 2 :]
         return float(abs(np.mean(np.log2(a)) - np.mean(np.log2(b))))
 
 
@@ -224,7 +231,7 @@ def end_decay(s, degree: int, levels: int = 40, window: int = 40, seed: int = 1)
         G, _ = s._step_open(F, state)
         F, size = deflate(np.asarray(G[:n], dtype=float))
         ratios.append(size)
-        if size <= 1e-11:           # nothing but the polynomial germ: the remainder is rounding
+        if size <= 1e-11:  # nothing but the polynomial germ: the remainder is rounding
             return EndDecay(degree, window, ratios, polynomial_germ=True)
     return EndDecay(degree, window, ratios)
 
@@ -235,15 +242,16 @@ def interior_exponent(s):
     :func:`analysis.regularity.holder`."""
     if s.name == "variational" and s.params.get("window") is None:
         from .transfer import holder_ek
+
         h = holder_ek(int(s.params["order"]))
         return h.lower, h.upper, h.label
     from .regularity import holder
+
     h = holder(s)
     return h.lower, h.upper, h.method
 
 
-AGREES, ROUGHER_EXPONENT, ROUGHER_CLASS = ("agrees", "same class, smaller exponent at the end",
-                                           "rougher at the end")
+AGREES, ROUGHER_EXPONENT, ROUGHER_CLASS = ("agrees", "same class, smaller exponent at the end", "rougher at the end")
 
 
 def continuity_class(alpha: float) -> float:
@@ -269,15 +277,29 @@ def open_vs_closed(s) -> dict:
     else:
         verdict = ROUGHER_CLASS
     return {
-        "scheme": s.label(), "name": s.name, "params": dict(s.params),
-        "interior_lower": lo, "interior_upper": hi, "interior_method": how,
+        "scheme": s.label(),
+        "name": s.name,
+        "params": dict(s.params),
+        "interior_lower": lo,
+        "interior_upper": hi,
+        "interior_method": how,
         "interior_class": continuity_class(lo),
-        "end_exponent": end, "end_class": continuity_class(min(end, lo)),
-        "end_exponent_decay": dec.estimate, "decay_spread": dec.spread,
+        "end_exponent": end,
+        "end_class": continuity_class(min(end, lo)),
+        "end_exponent_decay": dec.estimate,
+        "decay_spread": dec.spread,
         "eigenvalues": [abs(complex(e)) for e in sp.eigenvalues[:8]],
-        "polynomial": list(sp.polynomial[:8]), "section": sp.size, "leak": sp.leak, "drift": sp.drift,
-        "open_exponent": up_to_end, "verdict": verdict,
-        "status": ("interior: " + how + "; end: measured (floating-point eigenvalues of the "
-                   + ("exact section" if sp.leak == 0 else f"section truncated at leak {sp.leak:.1e}")
-                   + ", cross-checked by the decay of differences)"),
+        "polynomial": list(sp.polynomial[:8]),
+        "section": sp.size,
+        "leak": sp.leak,
+        "drift": sp.drift,
+        "open_exponent": up_to_end,
+        "verdict": verdict,
+        "status": (
+            "interior: "
+            + how
+            + "; end: measured (floating-point eigenvalues of the "
+            + ("exact section" if sp.leak == 0 else f"section truncated at leak {sp.leak:.1e}")
+            + ", cross-checked by the decay of differences)"
+        ),
     }

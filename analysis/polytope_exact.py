@@ -6,6 +6,7 @@ Every function takes the exact engine ``E`` (:mod:`analysis.exact_engine`: pytho
 matrices are ``E``'s, vectors lists of its scalars.  Floating point only chooses (LP bases, whitening);
 the exact solves decide.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -30,7 +31,7 @@ class WhitenedLP:
         N = len(X[0])
         Xm = E.columns(X)
         G = E.identity(N)
-        for _ in range(6):                 # each round gains up to ~1e15 in conditioning
+        for _ in range(6):  # each round gains up to ~1e15 in conditioning
             GV = float_matrix(E, E.matmul(G, Xm))
             U, sv, _ = np.linalg.svd(GV, full_matrices=False)
             if sv[-1] <= 0 or sv[-1] > 1e-6 * sv[0]:
@@ -48,8 +49,9 @@ class WhitenedLP:
         separate, so the minimum of the sum is every block's minimum); (None, inf) if it fails."""
         M, K = len(self.X), len(ys)
         b = np.concatenate([[to_float(t) for t in self.E.matvec(self.G, y)] for y in ys])
-        from scipy import sparse                 # imported when an LP runs: not on the CLI's import path
+        from scipy import sparse  # imported when an LP runs: not on the CLI's import path
         from scipy.optimize import linprog
+
         A = sparse.kron(sparse.identity(K, format="csr"), sparse.csr_matrix(np.hstack([self.Wt, -self.Wt])))
         res = linprog(np.ones(2 * M * K), A_eq=A.tocsc(), b_eq=b, bounds=(0, None), method="highs")
         if res.status != 0:
@@ -69,7 +71,7 @@ def basis_containing(V: np.ndarray, support: list) -> list | None:
 
     def residual(j):
         v = V[:, j] - Q @ (Q.T @ V[:, j])
-        return v - Q @ (Q.T @ v)                   # twice: orthogonal to working precision
+        return v - Q @ (Q.T @ v)  # twice: orthogonal to working precision
 
     for j in support:
         r = residual(j)
@@ -125,7 +127,7 @@ def exact_eigenvector(E, P, Pf: np.ndarray):
     mu = E.scalar(float(w[i].real))
     v = [E.scalar(float(x)) for x in np.real(V[:, i])]
     A = E.shifted(P, mu)
-    for _ in range(3):             # each step multiplies the error by |rho - mu| / |lambda_2 - mu| ~ 1e-16
+    for _ in range(3):  # each step multiplies the error by |rho - mu| / |lambda_2 - mu| ~ 1e-16
         v = E.solve(A, v) or v
         scale = max(v, key=abs)
         v = [E.dyadic(x / scale, BITS) for x in v]
@@ -159,7 +161,7 @@ def exact_polytope(E, Te, words, mu, max_vertices: int = 150, tol: float = 1e-10
                 if len(verts) >= N and lp is None:
                     lp = WhitenedLP(E, verts)
                 if lp is None or lp.solve(y)[1] > 1 + tol:
-                    lp = None                                   # rebuilt with the new vertex
+                    lp = None  # rebuilt with the new vertex
                     y = [E.dyadic(t, BITS) for t in y]
                     verts.append(y)
                     new.append(y)

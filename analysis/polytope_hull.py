@@ -10,6 +10,7 @@ outside (norm > 1 + tol) and recomputes the hull; when a round adds none, every 
 the LP version).  Used only where the hull is cheap: full-dimensional polytopes in dimension <= 8; in any
 other case :func:`certify` returns None and the caller uses the LP version.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -35,6 +36,7 @@ def _facets(V):
     when Qhull cannot build it."""
     from scipy.spatial import ConvexHull
     from scipy.spatial import QhullError
+
     pts = np.hstack([V, -V]).T
     try:
         hull = ConvexHull(pts)
@@ -104,6 +106,7 @@ def _prune(V):
     """The columns of V that are vertices of conv{+-V} (the others add nothing)."""
     from scipy.spatial import ConvexHull
     from scipy.spatial import QhullError
+
     k = V.shape[1]
     try:
         hull = ConvexHull(np.hstack([V, -V]).T)

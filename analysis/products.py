@@ -1,6 +1,7 @@
 """Bounds on the joint spectral radius from all products of length <= L, formed level by level as one
 stacked array (batched matrix products and eigenvalues): the same bounds, words and ties as
 :func:`analysis.jsr.product_bounds`, for the many small cells of an atlas."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,7 +22,7 @@ def product_bounds(T, max_len: int = 8) -> ProductBounds:
     best, high = 0.0, np.inf
     radii = {}
     for p in range(1, max_len + 1):
-        stack = (A[None] @ stack[:, None]).reshape(-1, N, N)       # index k q + e: T_e times product k
+        stack = (A[None] @ stack[:, None]).reshape(-1, N, N)  # index k q + e: T_e times product k
         words = [w + (e,) for w in words for e in range(q)]
         rho = np.abs(np.linalg.eigvals(stack)).max(axis=1) ** (1.0 / p)
         for W, r in zip(words, rho.tolist()):

@@ -9,6 +9,7 @@ its two matrices T_e = (r_{2i-j+e}) give the Hölder exponent m - log2 JSR{T_0, 
 - an invariant-polytope certificate that the best product is spectrum-maximizing (then lower = upper),
   or else the polytope-norm bound.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -52,18 +53,19 @@ class Holder:
     notes : list of str
         What the caller should know (a truncated global scheme, the polytope's outcome).
     """
+
     lower: float
     upper: float
     m: int
     method: str
-    certified: bool          # lower = upper: the float invariant polytope closed (LP tolerance 1e-10)
+    certified: bool  # lower = upper: the float invariant polytope closed (LP tolerance 1e-10)
     one_step: float
     rioul: float
     rioul_L: int
     theorem7: float | None = None
     smp: tuple = ()
     notes: list = field(default_factory=list)
-    verified: bool = False   # proved in exact arithmetic (r(z) an exact constant); see analysis.certificates
+    verified: bool = False  # proved in exact arithmetic (r(z) an exact constant); see analysis.certificates
 
     @property
     def width(self) -> float:
@@ -85,11 +87,22 @@ class Holder:
         return int(np.ceil(self.lower - 1e-9)) - 1
 
     def as_dict(self) -> dict:
-        return {"lower": self.lower, "upper": self.upper, "m": self.m, "method": self.method,
-                "certified": self.certified, "verified": self.verified, "certificate": self.label,
-                "one_step": self.one_step, "rioul": self.rioul,
-                "rioul_L": self.rioul_L, "theorem7": self.theorem7, "smp": list(self.smp),
-                "continuity": self.continuity, "notes": list(self.notes)}
+        return {
+            "lower": self.lower,
+            "upper": self.upper,
+            "m": self.m,
+            "method": self.method,
+            "certified": self.certified,
+            "verified": self.verified,
+            "certificate": self.label,
+            "one_step": self.one_step,
+            "rioul": self.rioul,
+            "rioul_L": self.rioul_L,
+            "theorem7": self.theorem7,
+            "smp": list(self.smp),
+            "continuity": self.continuity,
+            "notes": list(self.notes),
+        }
 
 
 def difference_matrices(r) -> list:
@@ -125,12 +138,17 @@ def check_matrix_size(N: int, max_len: int, s, what: str = "difference matrices"
     """Refuse before any work when the products of length <= max_len of two N x N matrices would not fit
     the memory budget, or N is over the cap (the polytope's LPs, or the exact factoring, take hours)."""
     from subdivstudio.schemes import memory_budget
+
     need = 2 ** (max_len + 1) * N * N * 8
     if N > cap or need > memory_budget():
-        size = (f"{N} x {N} {what} (about {need / 2**20:.0f} MiB for products up to length {max_len})"
-                if max_len else f"{N + 1} {what}")
-        raise ValueError(f"Hölder regularity of {s!r} needs {size}; the limit is {cap} "
-                         "within the memory budget (see docs/limits.md)")
+        size = (
+            f"{N} x {N} {what} (about {need / 2**20:.0f} MiB for products up to length {max_len})"
+            if max_len
+            else f"{N + 1} {what}"
+        )
+        raise ValueError(
+            f"Hölder regularity of {s!r} needs {size}; the limit is {cap} within the memory budget (see docs/limits.md)"
+        )
 
 
 def theorem7_bound(k: int) -> float:
@@ -145,16 +163,17 @@ def theorem7_bound(k: int) -> float:
     -------
     float
     """
-    return k + 4 - log2(3 * 1.5 ** k + 1)
+    return k + 4 - log2(3 * 1.5**k + 1)
 
 
 def fft_convolve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The full linear convolution of two real sequences through real FFTs of a fast length: what
     ``scipy.signal.fftconvolve(a, b)`` computes, by the same transforms, without importing scipy.signal."""
     from scipy import fft
+
     n = len(a) + len(b) - 1
     size = fft.next_fast_len(n, True)
-    with np.errstate(over="ignore", invalid="ignore"):        # an overflow is inf: the callers check finiteness
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is inf: the callers check finiteness
         return fft.irfft(fft.rfft(a, size) * fft.rfft(b, size), size)[:n]
 
 
@@ -162,18 +181,19 @@ def iterated_norm(r, L: int, cancel=None) -> float:
     """``||r^[L]|| = max over residues j mod 2^L of sum_i |r^[L]_{j + 2^L i}|``."""
     prod = np.asarray(r.coeffs, dtype=float)
     for l in range(1, L):
-        up = np.zeros((len(r.coeffs) - 1) * 2 ** l + 1)
-        up[:: 2 ** l] = r.coeffs
+        up = np.zeros((len(r.coeffs) - 1) * 2**l + 1)
+        up[:: 2**l] = r.coeffs
         prod = fft_convolve(prod, up) if len(prod) * len(up) > 1e6 else np.convolve(prod, up)
         check(cancel, "Rioul bound")
-    q = 2 ** L
+    q = 2**L
     pad = (-len(prod)) % q
     a = np.abs(np.concatenate([prod, np.zeros(pad)])).reshape(-1, q)
     return float(a.sum(axis=0).max())
 
 
-def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: float = 1e-12,
-           progress=None, cancel=None) -> Holder:
+def holder(
+    s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: float = 1e-12, progress=None, cancel=None
+) -> Holder:
     """Hölder regularity interval of a linear scheme (generalized LR paper, Sections 3.3 and 4.3; Table 1).
 
     The symbol is factored as ``t(z) = ((1+z)/2)^m r(z)`` with m maximal; the two difference matrices of r
@@ -216,16 +236,30 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
     m, r = factored_symbol(s, tol=tol if is_global(s) else 1e-10)
     notes = list(getattr(s, "analysis_notes", []))
     if is_global(s):
-        notes.append(f"global scheme: its mask is infinite; r(z) truncated at {tol:g} ({len(r)} "
-                     "coefficients), so the bounds are numerical estimates for the true scheme")
+        notes.append(
+            f"global scheme: its mask is infinite; r(z) truncated at {tol:g} ({len(r)} "
+            "coefficients), so the bounds are numerical estimates for the true scheme"
+        )
     one = m - log2(r.rioul_norm())
     t7 = theorem7_bound(s.k) if s.name == "C" or (s.name == "DD" and s.params.get("n") == 2) else None
     riou = m - log2(iterated_norm(r, rioul_L, cancel)) / rioul_L
     if len(r) == 1:
         val = m - log2(abs(r.coeffs[0]))
         exact_r = not is_global(s) and hasattr(s, "exact_factored_coefficients")
-        return Holder(val, val, m, f"{VERIFIED if exact_r else 'closed form'}: r(z) is a constant", True, one,
-                      val, rioul_L, t7, (), notes, verified=exact_r)
+        return Holder(
+            val,
+            val,
+            m,
+            f"{VERIFIED if exact_r else 'closed form'}: r(z) is a constant",
+            True,
+            one,
+            val,
+            rioul_L,
+            t7,
+            (),
+            notes,
+            verified=exact_r,
+        )
     check_matrix_size(len(r) - 1, max_len, s)
     T = difference_matrices(r)
     pb = product_bounds(T, max_len=max_len, progress=progress, cancel=cancel)
@@ -239,8 +273,10 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
         if pr.certified and abs(pr.rho - pb.rho_low) <= 1e-9 * pb.rho_low:
             lower = upper
             exact = True
-            method = (f"certified numerically: invariant polytope ({pr.vertices} vertices) shows the product "
-                      f"{''.join(map(str, pb.word))} spectrum-maximizing (LP tolerance 1e-10, span tolerance 1e-9)")
+            method = (
+                f"certified numerically: invariant polytope ({pr.vertices} vertices) shows the product "
+                f"{''.join(map(str, pb.word))} spectrum-maximizing (LP tolerance 1e-10, span tolerance 1e-9)"
+            )
         elif np.isfinite(pr.norm_bound):
             lower = max(lower, m - log2(pr.norm_bound))
             method += "; polytope norm"
@@ -248,10 +284,12 @@ def holder(s, max_len: int = 8, rioul_L: int = 12, certify: bool = True, tol: fl
         lower = max(lower, t7)
     if not (np.isfinite(lower) and np.isfinite(upper)) or lower > upper + 1e-9 * max(1.0, abs(upper)):
         # dividing out many (1+z)/2 of a float mask amplifies its rounding: no interval is better than a wrong one
-        raise ValueError(f"the Hölder interval of {_what(s)} cannot be computed reliably: after dividing out "
-                         f"m = {m} factors (1+z)/2 its bounds disagree (lower {lower:.4g} > upper {upper:.4g})"
-                         + (f"; {'; '.join(notes)}" if notes else "")
-                         + "; give the mask exactly (text or fractions) or analyse it with tol=0")
+        raise ValueError(
+            f"the Hölder interval of {_what(s)} cannot be computed reliably: after dividing out "
+            f"m = {m} factors (1+z)/2 its bounds disagree (lower {lower:.4g} > upper {upper:.4g})"
+            + (f"; {'; '.join(notes)}" if notes else "")
+            + "; give the mask exactly (text or fractions) or analyse it with tol=0"
+        )
     return Holder(lower, upper, m, method, exact, one, riou, rioul_L, t7, pb.word, notes)
 
 

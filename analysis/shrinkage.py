@@ -1,5 +1,6 @@
 """Shrinkage (generalized LR paper, Sections 3.4 and 4.4; Figure 6): the eigenvalues of the circulant
 smoothing matrix on a closed n-gon."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,8 +14,9 @@ MAX_POLYGON = 1_000_000
 def _smoothing_mask(s):
     require_linear(s, "shrinkage")
     if not hasattr(s, "smoothing_mask"):
-        raise ValueError(f"{s!r} has no smoothing stage: shrinkage is defined for the generalized "
-                         "Lane-Riesenfeld schemes (L, C, DD)")
+        raise ValueError(
+            f"{s!r} has no smoothing stage: shrinkage is defined for the generalized Lane-Riesenfeld schemes (L, C, DD)"
+        )
     return s.smoothing_mask()
 
 

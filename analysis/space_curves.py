@@ -16,6 +16,7 @@ is bounded (|tau| <= pi / (2 |e_i|)) where the curvature is small.  There the bi
 rounding errors of a nearly zero cross product and the angle means nothing: those points are reported
 by :func:`torsion_ill_conditioned` and :func:`torsion` draws its value there from its well-conditioned
 neighbours."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -75,7 +76,7 @@ def edge_torsion(Q, closed: bool = True):
     Closed polygons: n edges, edge i from p_i to p_{i+1}.  Open: edges 1 .. n-3 (n - 3 values)."""
     Q, e = normalise(_as_space_points(Q))
     E = _edges(Q, closed)
-    sin, X = _turning_sines(E, closed)            # closed: at vertex i (edges i-1, i); open: vertices 1..n-2
+    sin, X = _turning_sines(E, closed)  # closed: at vertex i (edges i-1, i); open: vertices 1..n-2
     if closed:
         X0, X1, Em, s0, s1 = X, np.roll(X, -1, axis=0), E, sin, np.roll(sin, -1)
         Ep, Eq = np.roll(E, 1, axis=0), np.roll(E, -1, axis=0)
@@ -83,9 +84,9 @@ def edge_torsion(Q, closed: bool = True):
         X0, X1, Em, s0, s1 = X[:-1], X[1:], E[1:-1], sin[:-1], sin[1:]
         Ep, Eq = E[:-2], E[2:]
     L = norms(Em)
-    y = L * np.einsum("ij,ij->i", Ep, cross3(Em, Eq))        # |e_i| det(e_{i-1}, e_i, e_{i+1})
-    x = np.einsum("ij,ij->i", X0, X1)                       # (e_{i-1} x e_i) . (e_i x e_{i+1})
-    phi = np.arctan2(y * np.where(x < 0, -1.0, 1.0), np.abs(x))   # unoriented planes: (-pi/2, pi/2]
+    y = L * np.einsum("ij,ij->i", Ep, cross3(Em, Eq))  # |e_i| det(e_{i-1}, e_i, e_{i+1})
+    x = np.einsum("ij,ij->i", X0, X1)  # (e_{i-1} x e_i) . (e_i x e_{i+1})
+    phi = np.arctan2(y * np.where(x < 0, -1.0, 1.0), np.abs(x))  # unoriented planes: (-pi/2, pi/2]
     phi[phi == -np.pi / 2] = np.pi / 2
     with np.errstate(over="ignore", under="ignore"):
         tau = np.ldexp(np.divide(phi, L, out=np.zeros_like(phi), where=L > 0), -e)
@@ -147,7 +148,7 @@ def torsion_with_mask(Q, closed: bool = True):
         return np.zeros(n), ~good
     E = _edges(P, closed)
     Ls = np.linalg.norm(E, axis=1)
-    s = np.concatenate([[0.0], np.cumsum(Ls[:n - 1])])
+    s = np.concatenate([[0.0], np.cumsum(Ls[: n - 1])])
     if closed:
         period = float(Ls.sum())
         tau[~good] = np.interp(s[~good], s[good], tau[good], period=period)
@@ -182,7 +183,7 @@ def principal_normals(Q, closed: bool = True) -> np.ndarray:
         # the end vertices: the direction to the centre of the first (last) circle from the end point itself
         for end, (p, q, r) in ((0, (P[0], P[1], P[2])), (n - 1, (P[-1], P[-2], P[-3]))):
             N[end] = _towards_centre(p, q, r)
-    return N[:, :Q0.shape[1]]
+    return N[:, : Q0.shape[1]]
 
 
 def _towards_centre(p, q, r):
@@ -198,6 +199,7 @@ def binormals(Q, closed: bool = True) -> np.ndarray:
     """Unit binormals T x N / |T x N| of a space polygon (n, 3): zero where the principal normal is
     undefined."""
     from .curves import tangents
+
     P = _as_space_points(Q)
     B = np.cross(tangents(P, closed), principal_normals(P, closed))
     n = np.linalg.norm(B, axis=1, keepdims=True)
@@ -207,6 +209,7 @@ def binormals(Q, closed: bool = True) -> np.ndarray:
 def frenet_frame(Q, closed: bool = True, i: int = 0):
     """(point, T, N, B) at vertex ``i`` of a space polygon (the discrete Frenet frame)."""
     from .curves import tangents
+
     P = _as_space_points(Q)
     if not -len(P) <= i < len(P):
         raise ValueError(f"there is no vertex {i}; the polygon has {len(P)} points")

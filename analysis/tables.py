@@ -1,5 +1,6 @@
 """The papers' tables, recomputed: Table 1 of the generalized LR paper (C-schemes) and Table 1 of
 Kobbelt's paper (variational schemes), each beside the printed values."""
+
 from __future__ import annotations
 
 from subdivstudio import schemes
@@ -16,6 +17,7 @@ GLR_TABLE1 = {
     3: (15, 3.524, 3.833, 3.844, 3),
     4: (18, 3.983, 4.425, 4.441, 4),
 }
+
 
 def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
     """Table 1 of the generalized LR paper (the C-schemes' Hölder regularity), recomputed beside the printed
@@ -40,18 +42,28 @@ def glr_table1(ks=range(5), progress=None, cancel=None) -> list[dict]:
         s = schemes.make("C", k=k)
         h = holder(s, progress=progress, cancel=cancel)
         paper = GLR_TABLE1.get(k)
-        rows.append({
-            "k": k, "support": int(support_width(s)), "theorem7": round(theorem7_bound(k), 3),
-            "paper_lower": paper and paper[2], "paper_upper": paper and paper[3],
-            "lower": h.lower, "upper": h.upper, "certified": h.certified, "certificate": h.label,
-            "continuity": h.continuity,
-            "paper_continuity": paper and paper[4], "method": h.method,
-        })
+        rows.append(
+            {
+                "k": k,
+                "support": int(support_width(s)),
+                "theorem7": round(theorem7_bound(k), 3),
+                "paper_lower": paper and paper[2],
+                "paper_upper": paper and paper[3],
+                "lower": h.lower,
+                "upper": h.upper,
+                "certified": h.certified,
+                "certificate": h.label,
+                "continuity": h.continuity,
+                "paper_continuity": paper and paper[4],
+                "method": h.method,
+            }
+        )
     return rows
 
 
-def kobbelt_table1(k_max: int = 11, verify: bool = True, crosscheck_max: int = 0, progress=None,
-                   cancel=None) -> list[dict]:
+def kobbelt_table1(
+    k_max: int = 11, verify: bool = True, crosscheck_max: int = 0, progress=None, cancel=None
+) -> list[dict]:
     """Kobbelt's Table 1 (k = 2..k_max) beside exact-arithmetic intervals for the true, bi-infinite symbol.
 
     Parameters
@@ -71,5 +83,4 @@ def kobbelt_table1(k_max: int = 11, verify: bool = True, crosscheck_max: int = 0
         The rows of :func:`subdivstudio.analysis.kobbelt_conjecture.conjecture_table`, with the cycle bound and
         the verdict on his C^(2k-2) conjecture.
     """
-    return conjecture_table(k_max, verify=verify, crosscheck_max=crosscheck_max, progress=progress,
-                            cancel=cancel)
+    return conjecture_table(k_max, verify=verify, crosscheck_max=crosscheck_max, progress=progress, cancel=cancel)

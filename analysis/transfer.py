@@ -26,6 +26,7 @@ collocation (the eigenfunction's only singularities are the poles w = -tan^2((2j
 so it converges geometrically); the two inequalities, multiplied by p(sqrt w), are polynomial
 inequalities with rational coefficients, proved in exact arithmetic by :func:`analysis.exact.positive_on`.
 """
+
 from __future__ import annotations
 
 import math
@@ -89,7 +90,7 @@ def leading_eigen(k: int, degree: int | None = None):
 def apply_T(k: int, c: np.ndarray, w: np.ndarray) -> np.ndarray:
     """(T phi)(w) in floating point, phi given by Chebyshev coefficients in x = 2w - 1."""
     u = np.sqrt(w)
-    f = lambda x: cheb.chebval(2 * x - 1, c)        # noqa: E731
+    f = lambda x: cheb.chebval(2 * x - 1, c)  # noqa: E731
     return (f((1 + u) / 2) + f((1 - u) / 2)) / _p_of_u(k, u)
 
 
@@ -106,7 +107,7 @@ def float_bounds(k: int, c: np.ndarray, samples: int = 4001) -> tuple[float, flo
 
 def _chebyshev_to_monomial_exact(c) -> list:
     """sum_n c_n T_n(2w - 1) as exact rational coefficients in w (lowest power first)."""
-    x = [-1, 2]                                      # 2w - 1
+    x = [-1, 2]  # 2w - 1
     T_prev, T_cur = [1], x
     out = exact.pscale([1], exact.fr(float(c[0])))
     if len(c) > 1:
@@ -131,9 +132,9 @@ def certificate_polynomials(k: int, c):
     for j, a in enumerate(phi):
         if a:
             for i in range(0, j + 1, 2):
-                acc[i] += a * comb(j, i) / Fraction(2 ** j)
+                acc[i] += a * comb(j, i) / Fraction(2**j)
     N = exact.pscale(_even_part_in_w(acc), 2)
-    p_w = [Fraction(2 * comb(k, i), 2 ** k) for i in range(0, k + 1, 2)]
+    p_w = [Fraction(2 * comb(k, i), 2**k) for i in range(0, k + 1, 2)]
     H = exact.pmul(phi, p_w)
     return phi, N, H
 
@@ -143,8 +144,7 @@ def exact_certificate(k: int, c, mu_lo: Fraction, mu_hi: Fraction) -> tuple[bool
     on [0, 1].  Returns (proved, Taylor-model pieces used)."""
     phi, N, H = certificate_polynomials(k, c)
     total = 0
-    for poly in (phi, exact.padd(N, exact.pscale(H, -mu_lo)), exact.padd(exact.pscale(H, mu_hi),
-                                                                        exact.pscale(N, -1))):
+    for poly in (phi, exact.padd(N, exact.pscale(H, -mu_lo)), exact.padd(exact.pscale(H, mu_hi), exact.pscale(N, -1))):
         ok, pieces = exact.positive_on(poly)
         total += pieces
         if not ok:
@@ -175,13 +175,14 @@ class EkExponent:
     seconds : float
         Time the computation took.
     """
+
     k: int
-    estimate: float          # 2k - log2 of the collocation eigenvalue
-    lower: float             # Hölder exponent interval from the Collatz-Wielandt bounds
+    estimate: float  # 2k - log2 of the collocation eigenvalue
+    lower: float  # Hölder exponent interval from the Collatz-Wielandt bounds
     upper: float
     rho_lower: Fraction
     rho_upper: Fraction
-    verified: bool           # the interval is proved in exact rational arithmetic
+    verified: bool  # the interval is proved in exact rational arithmetic
     degree: int
     pieces: int
     seconds: float
@@ -197,14 +198,28 @@ class EkExponent:
 
     @property
     def label(self) -> str:
-        return ("verified in exact arithmetic" if self.verified else
-                "Collatz-Wielandt bounds sampled on a grid (not a proof)")
+        return (
+            "verified in exact arithmetic"
+            if self.verified
+            else "Collatz-Wielandt bounds sampled on a grid (not a proof)"
+        )
 
     def as_dict(self) -> dict:
-        return {"k": self.k, "estimate": self.estimate, "lower": self.lower, "upper": self.upper,
-                "width": self.width, "rho_lower": float(self.rho_lower), "rho_upper": float(self.rho_upper),
-                "verified": self.verified, "certificate": self.label, "degree": self.degree,
-                "pieces": self.pieces, "seconds": self.seconds, "continuity": self.continuity}
+        return {
+            "k": self.k,
+            "estimate": self.estimate,
+            "lower": self.lower,
+            "upper": self.upper,
+            "width": self.width,
+            "rho_lower": float(self.rho_lower),
+            "rho_upper": float(self.rho_upper),
+            "verified": self.verified,
+            "certificate": self.label,
+            "degree": self.degree,
+            "pieces": self.pieces,
+            "seconds": self.seconds,
+            "continuity": self.continuity,
+        }
 
 
 def holder_ek(k: int, degree: int | None = None, verify: bool = True, margin: float = 2e-13) -> EkExponent:
@@ -245,7 +260,7 @@ def holder_ek(k: int, degree: int | None = None, verify: bool = True, margin: fl
     qlo, qhi = float_bounds(k, c)
     verified, pieces = False, 0
     for attempt in range(4):
-        m = margin * 10 ** attempt
+        m = margin * 10**attempt
         mu_lo, mu_hi = exact.fr(qlo * (1 - m)), exact.fr(qhi * (1 + m))
         if not verify:
             break
@@ -254,5 +269,15 @@ def holder_ek(k: int, degree: int | None = None, verify: bool = True, margin: fl
             break
     lo_hi = exact.log2_bounds(mu_hi)
     hi_lo = exact.log2_bounds(mu_lo)
-    return EkExponent(k, 2 * k - math.log2(rho), 2 * k - lo_hi[1], 2 * k - hi_lo[0], mu_lo, mu_hi,
-                      verified, D, pieces, time.perf_counter() - t0)
+    return EkExponent(
+        k,
+        2 * k - math.log2(rho),
+        2 * k - lo_hi[1],
+        2 * k - hi_lo[0],
+        mu_lo,
+        mu_hi,
+        verified,
+        D,
+        pieces,
+        time.perf_counter() - t0,
+    )

@@ -12,6 +12,7 @@ The cells run in parallel: a process pool on this machine (``workers``), or a Da
 written at once to an on-disk cache keyed by the exact normalised mask and the analysis options, so a
 re-run, a finer grid or a run after a kill reuses every cell it already has.
 """
+
 from __future__ import annotations
 
 import csv
@@ -43,8 +44,7 @@ def parse_param(text: str) -> tuple:
     """``"w=-0.1:0.3:401"`` -> ("w", [401 exact values from -1/10 to 3/10]); also ``"w=1/16"`` and
     ``"w=0,1/16,1/8"``.  Values are exact rationals read from their decimal or fraction text."""
     if not isinstance(text, str) or "=" not in text:
-        raise ValueError(f"a parameter range is NAME=LO:HI:COUNT (e.g. w=-0.1:0.3:401) or NAME=V1,V2,...; "
-                         f"got {text!r}")
+        raise ValueError(f"a parameter range is NAME=LO:HI:COUNT (e.g. w=-0.1:0.3:401) or NAME=V1,V2,...; got {text!r}")
     name, spec = (t.strip() for t in text.split("=", 1))
     if not name.isidentifier():
         raise ValueError(f"{name!r} is not a parameter name (in {text!r})")
@@ -85,8 +85,10 @@ def normalised(coeffs, offset: int, arity: int) -> tuple:
 
 def cell_key(coeffs, offset: int, arity: int, options: dict) -> str:
     c, offset, arity = normalised(coeffs, offset, arity)
-    text = json.dumps({"v": ANALYSIS_VERSION, "mask": [str(x) for x in c], "offset": offset,
-                       "arity": arity, "options": options}, sort_keys=True)
+    text = json.dumps(
+        {"v": ANALYSIS_VERSION, "mask": [str(x) for x in c], "offset": offset, "arity": arity, "options": options},
+        sort_keys=True,
+    )
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -94,6 +96,7 @@ def compute_cell(item: tuple) -> dict:
     """The analysis of one cell: item = (coeff strings, offset, arity, options).  A top-level function of
     plain data, so that process pools and Dask workers can run it."""
     from subdivstudio.analysis import mary
+
     coeffs, offset, arity, options = item
     t0 = time.perf_counter()
     c, offset, arity = normalised([Fraction(x) for x in coeffs], offset, arity)
@@ -101,10 +104,24 @@ def compute_cell(item: tuple) -> dict:
         h = mary.holder((c, offset, arity), **options)
     except ValueError as exc:
         label = "no sum rule" if "sum rule" in str(exc) else "error"
-        return {"lower": None, "upper": None, "label": label, "factors": 0, "continuity": None,
-                "method": str(exc), "seconds": time.perf_counter() - t0}
-    return {"lower": h.lower, "upper": h.upper, "label": h.label, "factors": h.factors,
-            "continuity": h.continuity, "method": h.method, "seconds": time.perf_counter() - t0}
+        return {
+            "lower": None,
+            "upper": None,
+            "label": label,
+            "factors": 0,
+            "continuity": None,
+            "method": str(exc),
+            "seconds": time.perf_counter() - t0,
+        }
+    return {
+        "lower": h.lower,
+        "upper": h.upper,
+        "label": h.label,
+        "factors": h.factors,
+        "continuity": h.continuity,
+        "method": h.method,
+        "seconds": time.perf_counter() - t0,
+    }
 
 
 def default_cache_dir() -> Path:
@@ -158,8 +175,8 @@ class CellCache:
 class Atlas:
     family: object
     names: tuple
-    axes: list                       # one list of exact values per parameter
-    cells: list                      # dicts in grid order (the last parameter varies fastest)
+    axes: list  # one list of exact values per parameter
+    cells: list  # dicts in grid order (the last parameter varies fastest)
     stats: dict = field(default_factory=dict)
 
     @property
@@ -202,12 +219,16 @@ class Atlas:
         return out
 
     def as_dict(self) -> dict:
-        return {"family": {"coeffs": self.family.text, "offset": self.family.offset,
-                           "arity": self.family.arity},
-                "parameters": {n: {"count": len(a), "min": float(a[0]), "max": float(a[-1])}
-                               for n, a in zip(self.names, self.axes)},
-                "analysis": ANALYSIS_VERSION, "cells": self.rows(), "thresholds": self.thresholds(),
-                "stats": self.stats}
+        return {
+            "family": {"coeffs": self.family.text, "offset": self.family.offset, "arity": self.family.arity},
+            "parameters": {
+                n: {"count": len(a), "min": float(a[0]), "max": float(a[-1])} for n, a in zip(self.names, self.axes)
+            },
+            "analysis": ANALYSIS_VERSION,
+            "cells": self.rows(),
+            "thresholds": self.thresholds(),
+            "stats": self.stats,
+        }
 
 
 def _cross(x, y, i, j, level):
@@ -218,8 +239,16 @@ def _cross(x, y, i, j, level):
     return x[i] + min(max(t, 0.0), 1.0) * (x[j] - x[i])
 
 
-def run(fam, params, workers: int | None = None, scheduler=None, cache=True, cache_dir=None,
-        options: dict | None = None, progress=None) -> Atlas:
+def run(
+    fam,
+    params,
+    workers: int | None = None,
+    scheduler=None,
+    cache=True,
+    cache_dir=None,
+    options: dict | None = None,
+    progress=None,
+) -> Atlas:
     """The atlas of family ``fam`` over ``params`` = [(name, values), ...] (one or two parameters, the
     family's parameters all given).  ``progress(done, total)`` is called as cells finish."""
     names = tuple(n for n, _ in params)
@@ -229,8 +258,10 @@ def run(fam, params, workers: int | None = None, scheduler=None, cache=True, cac
         raise ValueError(f"a parameter is given twice: {', '.join(names)}")
     missing = [n for n in fam.parameters if n not in names and n not in fam.defaults]
     if missing or set(names) - set(fam.parameters):
-        raise ValueError(f"the family's parameters are {', '.join(fam.parameters) or '(none)'}; the atlas "
-                         f"got {', '.join(names)}" + (f" (missing {', '.join(missing)})" if missing else ""))
+        raise ValueError(
+            f"the family's parameters are {', '.join(fam.parameters) or '(none)'}; the atlas "
+            f"got {', '.join(names)}" + (f" (missing {', '.join(missing)})" if missing else "")
+        )
     axes = [list(v) for _, v in params]
     total = math.prod(len(a) for a in axes)
     if total > MAX_CELLS:
@@ -263,10 +294,15 @@ def run(fam, params, workers: int | None = None, scheduler=None, cache=True, cac
         if progress is not None:
             progress(done, total)
     seconds = time.perf_counter() - t0
-    stats = {"cells": total, "computed": len(todo), "cache_hits": hits,
-             "hit_rate": hits / total if total else 0.0, "seconds": seconds,
-             "workers": _worker_count(workers, scheduler),
-             "backend": "dask" if scheduler is not None else ("serial" if workers == 1 else "process pool")}
+    stats = {
+        "cells": total,
+        "computed": len(todo),
+        "cache_hits": hits,
+        "hit_rate": hits / total if total else 0.0,
+        "seconds": seconds,
+        "workers": _worker_count(workers, scheduler),
+        "backend": "dask" if scheduler is not None else ("serial" if workers == 1 else "process pool"),
+    }
     return Atlas(fam, names, axes, cells, stats)
 
 
@@ -292,6 +328,7 @@ def _compute(todo: dict, workers, scheduler):
     import multiprocessing
     import threading
     from concurrent.futures.process import BrokenProcessPool
+
     # forked where that is safe (POSIX, this process runs one thread; as app.figures' pool), else spawned:
     # a spawned worker imports numpy and scipy again, seconds on a busy machine
     fork = "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
@@ -312,8 +349,10 @@ def _compute(todo: dict, workers, scheduler):
     except BrokenProcessPool:
         # a main module that a spawned process cannot import again (code from stdin, no __main__
         # guard), or a worker that died: the remaining cells run here
-        LOG.warning("the process pool could not start (run the atlas from a script with an "
-                    "`if __name__ == '__main__':` guard to use it); computing the cells serially")
+        LOG.warning(
+            "the process pool could not start (run the atlas from a script with an "
+            "`if __name__ == '__main__':` guard to use it); computing the cells serially"
+        )
         for k, item in items.items():
             if k not in finished:
                 yield k, compute_cell(item)
@@ -323,13 +362,13 @@ def _compute_dask(items: dict, scheduler):
     try:
         from dask.distributed import Client, as_completed as dask_completed
     except ImportError as exc:
-        raise ImportError("an atlas on a Dask cluster needs the 'dask' extra: "
-                          "pip install 'subdivision-studio[dask]'", name=exc.name) from exc
+        raise ImportError(
+            "an atlas on a Dask cluster needs the 'dask' extra: pip install 'subdivision-studio[dask]'", name=exc.name
+        ) from exc
     client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
     try:
         keys = list(items)
-        futures = client.map(compute_cell, [items[k] for k in keys], key=[f"atlas-{k}" for k in keys],
-                             pure=False)
+        futures = client.map(compute_cell, [items[k] for k in keys], key=[f"atlas-{k}" for k in keys], pure=False)
         where = {f.key: k for f, k in zip(futures, keys)}
         for f in dask_completed(futures):
             yield where[f.key], f.result()
@@ -350,9 +389,11 @@ def write_csv(atlas: Atlas, path) -> None:
 
 def write_json(atlas: Atlas, path) -> None:
     from .console import strict_json
+
     _atomic_write(path, strict_json(atlas.as_dict(), indent=1) + "\n")
 
 
 def _atomic_write(path, text: str) -> None:
     from .fileio import atomic_write
+
     atomic_write(path, text)

@@ -1,6 +1,7 @@
 """The atlas figure: for one parameter the Hölder exponent against it (the interval as a band, certified
 cells as dots, bounded cells as bars) with the C^n thresholds marked; for two parameters a heat map of
 the exponent with the contour lines at the integers (the C^n boundaries)."""
+
 from __future__ import annotations
 
 import math
@@ -60,9 +61,16 @@ def _curve(ax, atlas, lo, hi, cert):
             for end in (a, b):
                 if x[0] < end < x[-1]:
                     ax.axvline(end, color=colors[(n - 1) % len(colors)], lw=0.8)
-                    ax.annotate(f"C{n} ends: {atlas.names[0]} = {end:.5g}", (end, bottom), xytext=(3, 4),
-                                textcoords="offset points", fontsize=6, rotation=90, va="bottom",
-                                color=colors[(n - 1) % len(colors)])
+                    ax.annotate(
+                        f"C{n} ends: {atlas.names[0]} = {end:.5g}",
+                        (end, bottom),
+                        xytext=(3, 4),
+                        textcoords="offset points",
+                        fontsize=6,
+                        rotation=90,
+                        va="bottom",
+                        color=colors[(n - 1) % len(colors)],
+                    )
     ax.set_xlabel(atlas.names[0])
     ax.set_ylabel("Hölder exponent")
     ax.set_xlim(x[0], x[-1])
@@ -73,7 +81,7 @@ def _curve(ax, atlas, lo, hi, cert):
 def _heat(fig, ax, atlas, lo, hi):
     x = np.array([float(v) for v in atlas.axes[0]])
     y = np.array([float(v) for v in atlas.axes[1]])
-    Z = hi.reshape(len(x), len(y)).T                      # rows: second parameter
+    Z = hi.reshape(len(x), len(y)).T  # rows: second parameter
     mesh = ax.pcolormesh(x, y, Z, shading="nearest", cmap="viridis")
     fig.colorbar(mesh, ax=ax, label="Hölder exponent (upper end)")
     finite = Z[np.isfinite(Z)]

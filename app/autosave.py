@@ -17,6 +17,7 @@ validation) is moved aside to ``autosave.json.unreadable-<time>`` next to it, on
 version of the studio to ``autosave.json.version-<v>-<time>`` (kept for that version, and safe from this
 one's next autosave); :func:`problem` says which, and where (the window shows it).
 """
+
 from __future__ import annotations
 
 import json
@@ -32,8 +33,8 @@ from .session_io import MAX_SESSION_BYTES, VERSION, SessionError, parse_session,
 
 _problem = ""
 _ID = f"{os.getpid()}-{secrets.token_hex(4)}"
-_locks: dict = {}                         # lock path -> the FileLock held (ours and claimed ones)
-_claimed: Path | None = None              # the left-over autosave read() returned, locked until resolved
+_locks: dict = {}  # lock path -> the FileLock held (ours and claimed ones)
+_claimed: Path | None = None  # the left-over autosave read() returned, locked until resolved
 
 
 def folder() -> Path:
@@ -41,6 +42,7 @@ def folder() -> Path:
     if env:
         return Path(env)
     from subdivstudio.schemes.userdirs import base
+
     return base("state") / "subdivision-studio"
 
 
@@ -63,14 +65,14 @@ def _take(lock: Path) -> bool:
     except filelock.Timeout:
         return False
     except OSError:
-        return True                       # a folder we cannot lock in: no way to tell, offer it
+        return True  # a folder we cannot lock in: no way to tell, offer it
     _locks[lock] = f
     return True
 
 
 def _drop(lock: Path, remove: bool) -> None:
     f = _locks.pop(lock, None)
-    if remove:                            # while still holding it: no other studio takes a file we then delete
+    if remove:  # while still holding it: no other studio takes a file we then delete
         try:
             lock.unlink()
         except OSError:
@@ -122,8 +124,10 @@ def _info(raw) -> dict:
     raw = raw if isinstance(raw, dict) else {}
     t, src = raw.get("time"), raw.get("source")
     ok_time = isinstance(t, (int, float)) and not isinstance(t, bool) and 0 <= t < 1e11
-    return {"time": float(t) if ok_time else time.time(),
-            "source": src if isinstance(src, str) and src and "\0" not in src else None}
+    return {
+        "time": float(t) if ok_time else time.time(),
+        "source": src if isinstance(src, str) and src and "\0" not in src else None,
+    }
 
 
 def _newer_version(data: bytes):
@@ -155,12 +159,12 @@ def read():
     _release_claim()
     for p in _candidates():
         if not _claim(p):
-            continue                      # a studio running beside this one
+            continue  # a studio running beside this one
         found = _read_one(p)
         if found is not None:
             _claimed = p
             return found
-        if p != path():                   # moved aside: its lock (taken above, if any) goes with it
+        if p != path():  # moved aside: its lock (taken above, if any) goes with it
             _drop(_lock_of(p), remove=not p.exists())
     return None
 
@@ -178,12 +182,13 @@ def _read_one(p: Path):
         try:
             dest = move_aside(p, tag)
         except OSError as mv:
-            _said(f"the autosave {p} cannot be read ({reason}) nor moved aside "
-                  f"({mv.strerror or mv}); it was left where it is")
+            _said(
+                f"the autosave {p} cannot be read ({reason}) nor moved aside "
+                f"({mv.strerror or mv}); it was left where it is"
+            )
             return None
         if newer is not None:
-            _said(f"the autosave was written by a newer version of the studio (format {newer}); "
-                        f"it was kept as {dest}")
+            _said(f"the autosave was written by a newer version of the studio (format {newer}); it was kept as {dest}")
         else:
             _said(f"the autosave could not be read ({reason}); it was moved to {dest}")
         return None

@@ -4,6 +4,7 @@ Conventions: ``--version``; ``-v``/``-vv`` diagnostics through ``logging`` on st
 JSON; ``-`` is stdin/stdout for ``refine``; every failure is one line on stderr and a non-zero exit
 (1: the request failed, 2: bad arguments, 3: no display, 130: interrupted).  ``refine`` to CSV/JSON and
 ``analyze`` need only numpy and scipy; the rest says which extra to install (see app.console)."""
+
 from __future__ import annotations
 
 import argparse
@@ -22,19 +23,23 @@ LOG = logging.getLogger(__name__)
 #: why a --json field can be null (non-finite numbers are not JSON)
 NULL_BECAUSE = {
     "support": "infinite: a global scheme (variational or implicit); every limit point depends on every "
-               "control point; see the sigma(tau) effective supports",
+    "control point; see the sigma(tau) effective supports",
 }
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):            # one clear line, non-zero exit
+    def error(self, message):  # one clear line, non-zero exit
         sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
         sys.exit(2)
 
 
 def _scheme_args(p, required=True):
-    p.add_argument("--scheme", required=required, help="L, C, DD, kappa, variational, implicit or mask" +
-                   ("" if required else " (for points and examples; default: the default session's, kappa)"))
+    p.add_argument(
+        "--scheme",
+        required=required,
+        help="L, C, DD, kappa, variational, implicit or mask"
+        + ("" if required else " (for points and examples; default: the default session's, kappa)"),
+    )
     p.add_argument("--mask", help="mask: its coefficients a_offset.., e.g. 1,4,6,4,1 (read exactly)")
     p.add_argument("--offset", type=int, default=0, help="mask: power of the first coefficient")
     p.add_argument("--n", type=int, help="DD: the 2n-point rule")
@@ -75,23 +80,39 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     st = sub.add_parser("studio", help="open the desktop app")
-    st.add_argument("session", nargs="?", help="a session (.json); default: the bundled default session "
-                                               "(subdivstudio/resources/default_session.json)")
+    st.add_argument(
+        "session",
+        nargs="?",
+        help="a session (.json); default: the bundled default session (subdivstudio/resources/default_session.json)",
+    )
     st.add_argument("--screenshot", metavar="PNG", help="render, save a grab of the whole window, exit")
 
     fg = sub.add_parser("figures", help="regenerate the papers' figures and tables offscreen")
     fg.add_argument("--out", required=True, help="output folder")
-    fg.add_argument("--only", nargs="+", metavar="NAME",
-                    help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)")
-    fg.add_argument("--jobs", type=_positive_int, metavar="N", help="worker processes (default: the number of cores; "
-                    "1: one process); the files are the same either way")
+    fg.add_argument(
+        "--only", nargs="+", metavar="NAME", help="only these (e.g. glr-fig2 glr-table1; a wrong name lists them all)"
+    )
+    fg.add_argument(
+        "--jobs",
+        type=_positive_int,
+        metavar="N",
+        help="worker processes (default: the number of cores; 1: one process); the files are the same either way",
+    )
 
-    rd = sub.add_parser("render", help="render the viewport offscreen to PNG: of a session, points (CSV/JSON), "
-                        "refine's JSON output or an example")
-    rd.add_argument("input", nargs="?", help="a session (.json), points (.csv, '-' for stdin, or .json: "
-                    "[[x, y], ...]), or `subdiv refine` JSON output (rendered as it is)")
-    rd.add_argument("--example", metavar="NAME", help="a bundled example polygon instead of a file "
-                    "(square, circle8, blob, ...)")
+    rd = sub.add_parser(
+        "render",
+        help="render the viewport offscreen to PNG: of a session, points (CSV/JSON), "
+        "refine's JSON output or an example",
+    )
+    rd.add_argument(
+        "input",
+        nargs="?",
+        help="a session (.json), points (.csv, '-' for stdin, or .json: "
+        "[[x, y], ...]), or `subdiv refine` JSON output (rendered as it is)",
+    )
+    rd.add_argument(
+        "--example", metavar="NAME", help="a bundled example polygon instead of a file (square, circle8, blob, ...)"
+    )
     rd.add_argument("-o", "--output", required=True)
     rd.add_argument("--size", default="1200x900", help="WIDTHxHEIGHT in pixels (default 1200x900)")
     _scheme_args(rd, required=False)
@@ -108,12 +129,13 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("--open", action="store_true", help="treat the polygon as open")
     rf.add_argument("input", help="points CSV: x,y[,z] per line; - reads stdin")
     rf.add_argument("-o", "--output", required=True, help=".csv, .vtp or .json; - writes stdout")
-    rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix "
-                    "(csv for -)")
+    rf.add_argument("--format", choices=["csv", "json", "vtp"], help="default: from the output's suffix (csv for -)")
 
     from .cli_analyze import add_analyze_parser
+
     add_analyze_parser(sub, _Parser)
     from .cli_atlas import add_parser as add_atlas
+
     add_atlas(sub)
     return p
 
@@ -126,10 +148,11 @@ def _fail(msg: str) -> int:
 def _refined_json(s, a, closed, Q):
     """The refined curve as strict JSON, in chunks (the points are finite: ``subdivide`` checks)."""
     from .points_csv import ROWS_PER_CHUNK
+
     head = strict_json({"scheme": {"name": s.name, "params": s.params}, "levels": a.levels, "closed": closed})
     yield head[:-1] + ', "points": ['
     for i in range(0, len(Q), ROWS_PER_CHUNK):
-        rows = Q[i:i + ROWS_PER_CHUNK].tolist()
+        rows = Q[i : i + ROWS_PER_CHUNK].tolist()
         yield (", " if i else "") + ", ".join("[" + ", ".join(map(repr, r)) + "]" for r in rows)
     yield "]}\n"
 
@@ -139,18 +162,19 @@ def cmd_refine(a) -> int:
     from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
     from .fileio import check_target
     from .streams import stream_kind
+
     to_stdout = a.output == "-"
     suffix = Path(a.output).suffix.lstrip(".").lower()
-    if not suffix and stream_kind(a.output) is not None:     # -, /dev/stdout, a pipe: CSV unless told
+    if not suffix and stream_kind(a.output) is not None:  # -, /dev/stdout, a pipe: CSV unless told
         suffix = "csv"
     fmt = a.format or suffix
     if fmt not in ("csv", "vtp", "json"):
         return _fail(f"output must end in .csv, .vtp or .json (or give --format), got {a.output!r}")
     if fmt == "vtp" and to_stdout:
         return _fail("VTP is written to files only; give -o FILE.vtp, or --format csv|json for stdout")
-    if to_stdout and exits.stdout_closed():      # started with stdout closed (>&-)
+    if to_stdout and exits.stdout_closed():  # started with stdout closed (>&-)
         return _fail("standard output is closed; give -o FILE instead of -")
-    check_target(a.output)                        # before any work: a folder, no folder, a disk ...
+    check_target(a.output)  # before any work: a folder, no folder, a disk ...
     P = read_points_csv(a.input)
     s = schemes.make(a.scheme, **_params(a))
     closed = not a.open
@@ -159,8 +183,9 @@ def cmd_refine(a) -> int:
         write_points_csv(a.output, Q)
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
+
         scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
-        if Q.shape[1] == 3:                        # space curves: torsion too (docs/space-curves.md)
+        if Q.shape[1] == 3:  # space curves: torsion too (docs/space-curves.md)
             scal["torsion"] = curves.torsion(Q, closed)
         write_vtp(a.output, Q, closed, scal)
     else:
@@ -168,7 +193,7 @@ def cmd_refine(a) -> int:
     summary = f"{len(P)} -> {len(Q)} points, written to {a.output}"
     if stream_kind(a.output) is None:
         print(summary)
-    else:                                         # the output is the stream: no line mixed into it
+    else:  # the output is the stream: no line mixed into it
         LOG.info(summary)
     return 0
 
@@ -177,6 +202,7 @@ def cmd_analyze(a) -> int:
     from subdivstudio import schemes
     from subdivstudio.analysis import basis, regularity, shrinkage, tables
     from . import cli_analyze
+
     if a.what in cli_analyze.HANDLED:
         return cli_analyze.run(a, _params)
     if a.what in ("table1", "kobbelt-table1"):
@@ -197,11 +223,20 @@ def cmd_analyze(a) -> int:
         if a.what == "holder":
             row.update(regularity.holder(s, cancel=_deadline(f"holder of {s!r}")).as_dict())
         elif a.what == "support":
-            row.update({"support": basis.support_width(s),
-                        **{f"sigma({t})": basis.effective_support(s, t) for t in (0.001, 0.01, 0.1)}})
+            row.update(
+                {
+                    "support": basis.support_width(s),
+                    **{f"sigma({t})": basis.effective_support(s, t) for t in (0.001, 0.01, 0.1)},
+                }
+            )
         else:
-            row.update({"n": a.polygon, "lambda1": shrinkage.subdominant(s, a.polygon),
-                        "lambda1^k": shrinkage.stage_shrinkage(s, a.polygon)})
+            row.update(
+                {
+                    "n": a.polygon,
+                    "lambda1": shrinkage.subdominant(s, a.polygon),
+                    "lambda1^k": shrinkage.stage_shrinkage(s, a.polygon),
+                }
+            )
         rows.append(row)
     if a.json:
         print(strict_json(rows, NULL_BECAUSE, indent=1))
@@ -217,6 +252,7 @@ def _writable(path) -> None:
     """Fail before the work, not after it: an empty name, a folder, a device, a missing or read-only
     folder (fileio.check_target)."""
     from .fileio import check_target
+
     check_target(path)
 
 
@@ -227,7 +263,8 @@ def _written(path) -> None:
 
 def cmd_figures(a) -> int:
     from .figures import make_figures
-    paths = make_figures(a.out, a.only, jobs=a.jobs)     # a progress bar only on a terminal
+
+    paths = make_figures(a.out, a.only, jobs=a.jobs)  # a progress bar only on a terminal
     for p in paths:
         _written(p)
     print(f"wrote {len(paths)} files to {a.out}")
@@ -241,26 +278,32 @@ TIME_BUDGET = 120.0
 def time_budget() -> float:
     """Seconds an analysis may run (SUBDIV_TIME_BUDGET, a finite positive number, else TIME_BUDGET)."""
     from .environment import positive_seconds
+
     return positive_seconds("SUBDIV_TIME_BUDGET", TIME_BUDGET)
 
 
 def _deadline(what: str):
     """A cancel callback that stops an analysis with a clear message once the time budget is spent."""
     import time
+
     budget = time_budget()
     end = time.monotonic() + budget
 
     def cancel():
         if time.monotonic() > end:
-            raise TimeoutError(f"{what} did not finish within the time budget of {budget:g} s "
-                               "(SUBDIV_TIME_BUDGET); try a shorter scheme")
+            raise TimeoutError(
+                f"{what} did not finish within the time budget of {budget:g} s "
+                "(SUBDIV_TIME_BUDGET); try a shorter scheme"
+            )
         return False
+
     return cancel
 
 
 def cmd_render(a) -> int:
     from .render import render_session, session_from_state
     from .render_input import render_state
+
     try:
         w, h = (int(x) for x in a.size.lower().split("x"))
     except ValueError:
@@ -284,6 +327,7 @@ def _unknown_scheme(a) -> str | None:
     if name is None or a.command not in ("refine", "render", "analyze"):
         return None
     from subdivstudio import schemes
+
     if name in schemes.available():
         return None
     return f"unknown scheme {name!r}; valid names: {', '.join(schemes.available())}"
@@ -292,6 +336,7 @@ def _unknown_scheme(a) -> str | None:
 def has_display() -> bool:
     """Whether the studio's window can open here (app.display probes the platform Qt would use)."""
     from .display import problem
+
     return problem() is None
 
 
@@ -301,20 +346,24 @@ NO_DISPLAY = 3
 def cmd_studio(a) -> int:
     from .display import problem
     from .session_io import read_session
+
     if a.session is not None:
-        read_session(a.session)            # one line and exit 1 instead of a window without a session
+        read_session(a.session)  # one line and exit 1 instead of a window without a session
     if a.screenshot:
         if Path(a.screenshot).suffix.lower() != ".png":
             raise ValueError(f"the screenshot {a.screenshot!r} must end in .png (it is saved as PNG)")
         _writable(a.screenshot)
     why = problem()
     if why:
-        _fail(f"no display ({why}): the studio needs a screen. Instead: "
-              "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
-              "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
-              "makes the papers' figures")
+        _fail(
+            f"no display ({why}): the studio needs a screen. Instead: "
+            "`xvfb-run -a subdiv studio --screenshot shot.png` grabs the window under a virtual X "
+            "server, `subdiv render SESSION -o view.png` renders offscreen, `subdiv figures --out DIR` "
+            "makes the papers' figures"
+        )
         return NO_DISPLAY
     from .qt.main_window import run
+
     rc = run(a.session, screenshot=a.screenshot)
     if rc == 0 and a.screenshot:
         _written(a.screenshot)
@@ -323,11 +372,18 @@ def cmd_studio(a) -> int:
 
 def cmd_atlas(a) -> int:
     from .cli_atlas import cmd_atlas as run
+
     return run(a)
 
 
-COMMANDS = {"figures": cmd_figures, "refine": cmd_refine, "analyze": cmd_analyze, "render": cmd_render,
-            "studio": cmd_studio, "atlas": cmd_atlas}
+COMMANDS = {
+    "figures": cmd_figures,
+    "refine": cmd_refine,
+    "analyze": cmd_analyze,
+    "render": cmd_render,
+    "studio": cmd_studio,
+    "atlas": cmd_atlas,
+}
 
 
 def _os_message(exc: OSError) -> str:
@@ -348,13 +404,15 @@ def main(argv=None) -> int:
     text_streams()
     from .cli_analyze import protect_number_lists
     from .cli_atlas import protect_mask_lists
+
     a = build_parser().parse_args(protect_mask_lists(protect_number_lists(argv)))
     setup_logging(a.verbose)
     matplotlib_folder()
     LOG.debug("subdiv %s from %s", __version__, Path(__file__).parent.parent)
     if a.command in _PRINTS_RESULT and exits.stdout_closed():
-        return _fail(f"standard output is closed: `subdiv {a.command}` prints its result there "
-                     "(give it a file: > FILE)")
+        return _fail(
+            f"standard output is closed: `subdiv {a.command}` prints its result there (give it a file: > FILE)"
+        )
     exits.wait_on_nonblocking_stdout()
     with exits.signals_raised():
         rc = _run(a)
@@ -372,21 +430,21 @@ def _run(a) -> int:
         if bad:
             return _usage(bad)
         rc = COMMANDS[a.command](a)
-        exits.checkpoint()                         # a signal whose raise was swallowed on the way
+        exits.checkpoint()  # a signal whose raise was swallowed on the way
         LOG.info("%s finished in %.2f s (exit %d)", a.command, time.perf_counter() - t0, rc)
         return rc
-    except UsageError as exc:                      # arguments that cannot go together: exit 2
+    except UsageError as exc:  # arguments that cannot go together: exit 2
         return _usage(str(exc))
-    except ValueError as exc:                      # bad input, SessionError included
+    except ValueError as exc:  # bad input, SessionError included
         return _fail(str(exc))
-    except BrokenPipeError:                        # the reader went away (| head): a quiet end
+    except BrokenPipeError:  # the reader went away (| head): a quiet end
         exits.silence_stdout()
         return 0
     except OSError as exc:
         return _fail(_os_message(exc))
     except MemoryError:
         return _fail("out of memory (lower the levels, or the memory budget SUBDIV_MEMORY_BUDGET)")
-    except OverflowError as exc:                   # a number given beyond what the computation holds
+    except OverflowError as exc:  # a number given beyond what the computation holds
         return _fail(f"a number is too large to compute with ({exc})")
     except ImportError as exc:
         msg = missing_extra(exc, f"`subdiv {a.command}`", COMMAND_EXTRA.get(a.command, "app"))
@@ -394,12 +452,12 @@ def _run(a) -> int:
         return _fail(msg or f"cannot import {exc.name or exc}: {exc} (a broken installation?)")
     except KeyboardInterrupt as exc:
         code = getattr(exc, "code", 130)
-        try:                                       # after a hang-up the terminal may be gone
+        try:  # after a hang-up the terminal may be gone
             sys.stderr.write("subdiv: interrupted\n" if code == 130 else "subdiv: terminated\n")
         except (OSError, ValueError):
             pass
         return code
-    except Exception as exc:                       # noqa: BLE001 - still one line; -vv shows the traceback
+    except Exception as exc:  # noqa: BLE001 - still one line; -vv shows the traceback
         LOG.debug("internal error", exc_info=True)
         return _fail(f"internal error: {type(exc).__name__}: {exc} (run with -vv for the traceback)")
 

@@ -11,6 +11,7 @@
 
 Every number here is of the full curve (``CurveResult.colour_ranges``, app.pipeline), not of the
 decimated copy the viewport draws."""
+
 from __future__ import annotations
 
 import math
@@ -26,9 +27,10 @@ SEQUENTIAL = "plasma"
 #: blue below zero, dark at zero, red above: a light middle (RdBu) made the curve vanish on the white
 #: background where κ = 0, exactly where an inflection is
 DIVERGING = LinearSegmentedColormap.from_list(
-    "kappa_diverging", ["#8fbfff", "#2166c4", "#262626", "#cc3311", "#ffab8a"])
-FLAT = 1e-9                       # a range narrower than this (relative) is rounding: the colour is one
-PERCENTILE_SAMPLES = 200_000      # percentiles of longer curves from an evenly strided sample
+    "kappa_diverging", ["#8fbfff", "#2166c4", "#262626", "#cc3311", "#ffab8a"]
+)
+FLAT = 1e-9  # a range narrower than this (relative) is rounding: the colour is one
+PERCENTILE_SAMPLES = 200_000  # percentiles of longer curves from an evenly strided sample
 
 
 def point_values(kappa, kappa_prime, edges, closed, quantity: str) -> np.ndarray:
@@ -101,11 +103,11 @@ def tick_labels(lo: float, hi: float, n: int = 5) -> tuple:
         labels = [_fixed(v, decimals) for v in values]
         if len(set(labels)) == len(labels):
             return labels, ""
-    if size < 1e-3 or size / step < 1e3:               # small numbers: scientific, no offset
+    if size < 1e-3 or size / step < 1e3:  # small numbers: scientific, no offset
         sig = max(2, math.ceil(math.log10(size / step)) + 2) if size > 0 else 2
         return [f"{v:.{sig - 1}e}" if abs(v) > 1e-3 * step else "0" for v in values], ""
     centre = 0.5 * (lo + hi)
-    for places in range(1, 18):           # the shortest offset within half the range of the centre
+    for places in range(1, 18):  # the shortest offset within half the range of the centre
         offset = float(f"{centre:.{places}g}")
         if abs(offset - centre) <= 0.5 * (hi - lo):
             break

@@ -1,6 +1,7 @@
 """Terminal conventions of the ``subdiv`` command: diagnostics through ``logging`` (on stderr), progress bars
 only on a terminal, strict JSON on stdout, and a one-line message naming the extra to install when an
 optional dependency is missing.  Nothing here imports Qt, VTK or matplotlib; tqdm is optional."""
+
 from __future__ import annotations
 
 import json
@@ -62,6 +63,7 @@ def progress(iterable, desc: str, unit: str = "it", stream=None):
     if getattr(stream, "isatty", lambda: False)():
         try:
             from tqdm import tqdm
+
             iterable = tqdm(iterable, desc=desc, unit=unit, file=stream)
         except ImportError:
             pass
@@ -70,6 +72,7 @@ def progress(iterable, desc: str, unit: str = "it", stream=None):
 
 def _checked(iterable):
     from .exits import checkpoint
+
     for item in iterable:
         checkpoint()
         yield item
@@ -104,6 +107,7 @@ def strict_json(obj, why: dict | None = None, **dumps_kw) -> str:
         if isinstance(x, (list, tuple)):
             return [clean(v) for v in x]
         return x
+
     return json.dumps(clean(obj), allow_nan=False, **dumps_kw)
 
 
@@ -112,12 +116,11 @@ def missing_extra(exc: ImportError, what: str, extra: str = "app") -> str | None
     is ``extra`` (the smallest one for ``what``, see COMMAND_EXTRA) if it brings the missing module, else the
     smallest extra that does."""
     name = (getattr(exc, "name", None) or "").split(".")[0]
-    if type(exc).__name__ == "QtBindingsNotFoundError":          # qtpy without PyQt5/PyQt6
+    if type(exc).__name__ == "QtBindingsNotFoundError":  # qtpy without PyQt5/PyQt6
         name = "PyQt5"
     if name not in APP_MODULES:
         return None
     if name not in EXTRA_MODULES.get(extra, APP_MODULES):
         extra = next(e for e, mods in EXTRA_MODULES.items() if name in mods)
     qt6 = f" (or '{DISTRIBUTION}[qt6]' for Qt 6)" if extra == "gui" else ""
-    return (f"{what} needs the '{extra}' extra (missing module {name!r}): "
-            f"pip install '{DISTRIBUTION}[{extra}]'{qt6}")
+    return f"{what} needs the '{extra}' extra (missing module {name!r}): pip install '{DISTRIBUTION}[{extra}]'{qt6}"

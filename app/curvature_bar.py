@@ -6,6 +6,7 @@ whenever its lookup table changes: during a drag the curve's κ range changes at
 rebuild is a sizeable part of a frame in software OpenGL.  Here a new range changes the text of the
 labels that differ and nothing else.  The getters app.scalar_bar and the tests read are
 named as ``vtkScalarBarActor``'s (``GetLookupTable``, ``GetLabelTextProperty``, ``GetPosition2`` ...)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,16 +14,15 @@ from matplotlib import colormaps
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonCore import vtkLookupTable, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-from vtkmodules.vtkRenderingCore import (vtkActor2D, vtkCoordinate, vtkPolyDataMapper2D, vtkTextActor,
-                                         vtkTextProperty)
+from vtkmodules.vtkRenderingCore import vtkActor2D, vtkCoordinate, vtkPolyDataMapper2D, vtkTextActor, vtkTextProperty
 
 from .colouring import tick_labels
 from .scalar_bar import text_box
 
-COLORS = 256          # bands of the colour strip
-BAR_RATIO = 0.375     # the strip's share of the bar's box (the labels begin right of it), as VTK's bar
-TEXT_PAD = 3          # logical pixels between the strip and its labels
-TITLE_GAP = 4         # logical pixels between the strip's top label and the title
+COLORS = 256  # bands of the colour strip
+BAR_RATIO = 0.375  # the strip's share of the bar's box (the labels begin right of it), as VTK's bar
+TEXT_PAD = 3  # logical pixels between the strip and its labels
+TITLE_GAP = 4  # logical pixels between the strip's top label and the title
 
 
 class CurvatureBar:
@@ -31,12 +31,13 @@ class CurvatureBar:
     ends marked ≤ / ≥ when the range clips the values, and zero marked by a line across the strip when
     the range holds it (a diverging map)."""
 
-    def __init__(self, title: str, cmap, labels: int = 5, fmt: str | None = "%.2f", family: str = "Arial",
-                 scale: float = 1.0):
+    def __init__(
+        self, title: str, cmap, labels: int = 5, fmt: str | None = "%.2f", family: str = "Arial", scale: float = 1.0
+    ):
         self.title, self.fmt, self.scale = title, fmt, float(scale)
         self.base_title, self.offset, self.clipped = title, "", (False, False)
         self.cmap = cmap
-        self._table = vtkLookupTable()            # holds the range the labels show
+        self._table = vtkLookupTable()  # holds the range the labels show
         self._table.SetRange(0.0, 1.0)
         self.title_prop, self.label_prop = vtkTextProperty(), vtkTextProperty()
         for prop in (self.title_prop, self.label_prop):
@@ -53,9 +54,9 @@ class CurvatureBar:
         self.zero, self._zero_points = _zero_mark()
         self.title_actor = _text(title, self.title_prop)
         self.label_actors = [_text("", self.label_prop) for _ in range(labels)]
-        self._box = vtkCoordinate()               # the box's lower left, normalized viewport
+        self._box = vtkCoordinate()  # the box's lower left, normalized viewport
         self._box.SetCoordinateSystemToNormalizedViewport()
-        self._box2 = vtkCoordinate()              # its size, relative to the lower left
+        self._box2 = vtkCoordinate()  # its size, relative to the lower left
         self._box2.SetCoordinateSystemToNormalizedViewport()
         self._box2.SetReferenceCoordinate(self._box)
         self._visible = True
@@ -94,8 +95,13 @@ class CurvatureBar:
     def set_range(self, lo: float, hi: float, force: bool = False, clipped=(False, False)) -> bool:
         """Label the bar for the values ``lo`` (bottom) .. ``hi`` (top); True when a label changed."""
         new, offset = self._labels_and_offset(lo, hi, clipped)
-        title = self.base_title if not offset else (
-            f"{self.base_title} − {offset}" if not offset.startswith("-") else f"{self.base_title} + {offset[1:]}")
+        title = (
+            self.base_title
+            if not offset
+            else (
+                f"{self.base_title} − {offset}" if not offset.startswith("-") else f"{self.base_title} + {offset[1:]}"
+            )
+        )
         if not force and new == self.labels() and title == self.title:
             return False
         self._table.SetRange(float(lo), float(hi))

@@ -2,6 +2,7 @@
 stays the data.  Min-max decimation: the samples are cut into contiguous bins and each bin keeps its
 first sample and the samples where the tracked values (curvature) are smallest and largest, so the
 extremes of κ and the ends of the curve survive exactly.  Pure numpy (no Qt, no VTK)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -15,7 +16,7 @@ def minmax_indices(n: int, values, budget: int) -> np.ndarray:
         return np.arange(n)
     values = [np.asarray(v, dtype=float) for v in values]
     bins = max(1, int(budget) // (1 + 2 * len(values)))
-    width = -(-n // bins)                       # ceil
+    width = -(-n // bins)  # ceil
     bins = -(-n // width)
     starts = np.arange(bins) * width
     keep = [starts, np.array([n - 1])]

@@ -5,6 +5,7 @@ connection to the X server of ``DISPLAY`` (libxcb, else the X socket), for ``way
 the compositor's socket.  ``minimal`` and ``offscreen`` are refused for the studio: VTK cannot create
 its OpenGL window there, and a screenshot would be blank.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -25,12 +26,13 @@ def _plugin_dirs() -> list[Path]:
         dirs.insert(0, Path(os.environ["QT_QPA_PLATFORM_PLUGIN_PATH"]))
     try:
         from qtpy.QtCore import QLibraryInfo
+
         try:
             base = QLibraryInfo.location(QLibraryInfo.PluginsPath)
-        except AttributeError:                          # Qt 6
+        except AttributeError:  # Qt 6
             base = QLibraryInfo.path(QLibraryInfo.LibraryPath.PluginsPath)
         dirs.append(Path(base) / "platforms")
-    except Exception:                                   # noqa: BLE001 - no Qt: the import fails later
+    except Exception:  # noqa: BLE001 - no Qt: the import fails later
         pass
     return dirs
 
@@ -62,7 +64,7 @@ def _x_socket(display: str) -> str | None:
             try:
                 s.connect(f"/tmp/.X11-unix/X{n}")
             except OSError:
-                s.close()                               # Linux: the abstract socket as well
+                s.close()  # Linux: the abstract socket as well
                 s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
                 s.settimeout(3)
                 s.connect(f"\0/tmp/.X11-unix/X{n}")
@@ -124,8 +126,9 @@ def problem() -> str | None:
             why.append(f"QT_QPA_PLATFORM={name} has no OpenGL window for VTK (the studio would be blank)")
             continue
         if installed and name not in installed:
-            why.append(f"QT_QPA_PLATFORM={name}: no such Qt platform plugin "
-                       f"(installed: {', '.join(sorted(installed))})")
+            why.append(
+                f"QT_QPA_PLATFORM={name}: no such Qt platform plugin (installed: {', '.join(sorted(installed))})"
+            )
             continue
         if name == "xcb":
             reason = _x_server()

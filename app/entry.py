@@ -2,6 +2,7 @@
 (:mod:`exits`), Ctrl-C or SIGTERM during the imports ends the program with one line and the shell's
 code (130, 143) instead of a traceback from inside an import.  Nothing has been written yet then.  Once
 the command has honoured a signal, a second one (Ctrl-C pressed twice) is ignored while Python ends."""
+
 import os
 import signal
 import sys
@@ -20,8 +21,9 @@ def main():
             signal.signal(sig, _early)
     from . import exits
     from .cli import main as cli_main
+
     rc = cli_main()
-    if exits.received() is not None:     # the command honoured a signal: a second one changes nothing
+    if exits.received() is not None:  # the command honoured a signal: a second one changes nothing
         for sig in exits.HANDLED:
             signal.signal(sig, signal.SIG_IGN)
     return rc

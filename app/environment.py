@@ -10,6 +10,7 @@ warning with a traceback.
   tried on LLVM's target machine; a processor LLVM does not know is refused (LLVM would print a line at
   every compile and use a generic processor).
 """
+
 from __future__ import annotations
 
 import math
@@ -57,14 +58,17 @@ def _numba_config() -> str | None:
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
         try:
-            import numba.core.config        # noqa: F401 - parses the NUMBA_* variables, warning on each
+            import numba.core.config  # noqa: F401 - parses the NUMBA_* variables, warning on each
         except ImportError:
             return None
-        except Exception as exc:            # noqa: BLE001 - a value numba raises on
+        except Exception as exc:  # noqa: BLE001 - a value numba raises on
             return f"numba refuses its environment: {type(exc).__name__}: {exc}"
     for w in seen:
-        m = re.search(r"Environment variable '([A-Z0-9_]+)' is defined but its associated value '(.*?)' "
-                      r"could not be parsed", str(w.message))
+        m = re.search(
+            r"Environment variable '([A-Z0-9_]+)' is defined but its associated value '(.*?)' "
+            r"could not be parsed",
+            str(w.message),
+        )
         if m:
             last = [ln for ln in str(w.message).strip().splitlines() if ln.strip()][-1].strip()
             return f"{m.group(1)}={m.group(2)!r} is not a value numba accepts ({last})"
@@ -81,6 +85,7 @@ def _cpu_name() -> str | None:
     except ImportError:
         return None
     import tempfile
+
     with tempfile.TemporaryFile() as err:
         saved = os.dup(2)
         try:
@@ -89,7 +94,7 @@ def _cpu_name() -> str | None:
                 llvm.initialize_native_target()
                 target = llvm.Target.from_default_triple()
                 target.create_target_machine(cpu=name, features=os.environ.get("NUMBA_CPU_FEATURES", ""))
-            except Exception as exc:        # noqa: BLE001 - whatever LLVM raises: not usable
+            except Exception as exc:  # noqa: BLE001 - whatever LLVM raises: not usable
                 return f"NUMBA_CPU_NAME={name!r} is not a processor LLVM knows ({exc})"
         finally:
             os.dup2(saved, 2)
@@ -124,14 +129,17 @@ def matplotlib_folder() -> None:
             return os.access(d, os.W_OK | os.X_OK)
         except OSError:
             return False
+
     try:
         default = userdirs.base("config") / "matplotlib"
     except OSError:
         default = None
     if default is not None and userdirs.home() is not None and usable(default):
         return
-    for make in (lambda: userdirs.base("cache") / "subdivstudio" / "matplotlib",
-                 lambda: userdirs.private_temp() / "matplotlib"):
+    for make in (
+        lambda: userdirs.base("cache") / "subdivstudio" / "matplotlib",
+        lambda: userdirs.private_temp() / "matplotlib",
+    ):
         try:
             d = make()
         except OSError:
@@ -145,6 +153,7 @@ def text_streams() -> None:
     """Standard output and error that cannot encode a character (``PYTHONIOENCODING=ascii``, a C
     locale) show it as an escape instead of failing the command (``±`` in a result)."""
     import sys
+
     for stream in (sys.stdout, sys.stderr):
         try:
             "±κ".encode(stream.encoding or "ascii")

@@ -10,6 +10,7 @@
 - Standard output that cannot take the output (a full disk, ``>&-`` for a command whose result is its
   output) is one line on stderr and exit 1, never Python's "Exception ignored" at shutdown.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -59,17 +60,18 @@ def signals_raised():
         try:
             old = signal.getsignal(sig)
             if old is signal.SIG_IGN:
-                continue                       # started ignoring it (nohup, a background job): kept
+                continue  # started ignoring it (nohup, a background job): kept
             saved[sig] = old
             signal.signal(sig, _handler)
-        except (ValueError, OSError):          # pragma: no cover
+        except (ValueError, OSError):  # pragma: no cover
             pass
     old_hook = sys.unraisablehook
 
     def hook(unraisable):
         if isinstance(unraisable.exc_value, KeyboardInterrupt):
-            return                             # recorded by the handler; checkpoint() raises it again
+            return  # recorded by the handler; checkpoint() raises it again
         old_hook(unraisable)
+
     sys.unraisablehook = hook
     try:
         yield
@@ -123,9 +125,9 @@ def flush_stdout() -> str | None:
     except BrokenPipeError:
         raise
     except OSError as exc:
-        silence_stdout()                       # what is left in the buffer goes to /dev/null at exit
+        silence_stdout()  # what is left in the buffer goes to /dev/null at exit
         return f"cannot write standard output: {exc.strerror or exc}"
-    except ValueError:                          # closed by the command itself
+    except ValueError:  # closed by the command itself
         return None
 
 
@@ -144,6 +146,7 @@ class _WaitingRaw(io.RawIOBase):
 
     def write(self, b) -> int:
         from .streams import write_all
+
         return write_all(self._fd, b, "standard output")
 
 
@@ -153,13 +156,16 @@ def wait_on_nonblocking_stdout() -> None:
     flags are shared with other processes and left as they are)."""
     try:
         import fcntl
-        nonblocking = sys.stdout is sys.__stdout__ and sys.stdout is not None and \
-            fcntl.fcntl(1, fcntl.F_GETFL) & os.O_NONBLOCK
+
+        nonblocking = (
+            sys.stdout is sys.__stdout__ and sys.stdout is not None and fcntl.fcntl(1, fcntl.F_GETFL) & os.O_NONBLOCK
+        )
     except (ImportError, OSError, ValueError):
         return
     if not nonblocking:
         return
     old = sys.stdout
     old.flush()
-    sys.stdout = io.TextIOWrapper(io.BufferedWriter(_WaitingRaw(1)), encoding=old.encoding,
-                                  errors=old.errors, line_buffering=old.line_buffering)
+    sys.stdout = io.TextIOWrapper(
+        io.BufferedWriter(_WaitingRaw(1)), encoding=old.encoding, errors=old.errors, line_buffering=old.line_buffering
+    )

@@ -2,6 +2,7 @@
 variational scheme E_3) as a tube coloured by its torsion, beside |kappa|(s) and tau(s) against arc length
 (analysis.curves.torsion, docs/space-curves.md).  The tube is rendered offscreen by VTK (app/scene3d.py,
 the viewport's scene) and placed as an image; the colour bar, the plots and all text are vector paths."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,6 +25,7 @@ CAMERA = [9.0, -7.5, 8.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 4.3]
 def space_curve_data(levels: int = LEVELS):
     """(control points, closed, CurveResult with torsion) of the figure's curve."""
     from .session_io import examples
+
     P, closed = examples()[EXAMPLE]
     Q = schemes.make(SCHEME[0], **SCHEME[1]).subdivide(P, levels=levels, closed=closed)
     return P, closed, measure(Q, closed)
@@ -35,6 +37,7 @@ def tube_image(P, closed, curve, pixels: int = TUBE_PIXELS) -> np.ndarray:
     from .pipeline import Results, SchemeResult, Sweep
     from .render import offscreen_plotter
     from .scene3d import Scene3D
+
     s = Session(P, closed=closed)
     view = {**s.view, **{"color_by": "torsion", "show_scalar_bar": False, "show_polygon": True}}
     view["color_by"] = "torsion"
@@ -57,6 +60,7 @@ def space_curve_figure(data=None) -> Figure:
     from .figures import WIDTH
     from .plots3d import curvature_torsion
     from .scene3d import TORSION_CMAP
+
     P, closed, curve = data or space_curve_data()
     img, clim = tube_image(P, closed, curve)
     fig = Figure(figsize=(WIDTH, 3.3), layout="constrained")
@@ -65,7 +69,7 @@ def space_curve_figure(data=None) -> Figure:
     rows = np.flatnonzero((img.astype(int).min(axis=2) < 250).any(axis=1))
     cols = np.flatnonzero((img.astype(int).min(axis=2) < 250).any(axis=0))
     pad = img.shape[0] // 50
-    img = img[max(rows[0] - pad, 0):rows[-1] + pad, max(cols[0] - pad, 0):cols[-1] + pad]
+    img = img[max(rows[0] - pad, 0) : rows[-1] + pad, max(cols[0] - pad, 0) : cols[-1] + pad]
     ax.imshow(img, interpolation="lanczos")
     ax.set_axis_off()
     ax.set_title("trefoil knot, E₃ (6 levels): tube coloured by τ")
@@ -81,4 +85,5 @@ def space_curve_figure(data=None) -> Figure:
 
 def space_curve(out) -> list[Path]:
     from .figures import _save_mpl, print_style
+
     return print_style(lambda o: _save_mpl(space_curve_figure(), Path(o), "space-curve"))(out)

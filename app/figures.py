@@ -1,5 +1,6 @@
 """``subdiv figures``: every figure and table of the two papers, offscreen.  Every figure is one matplotlib
 figure drawn with the panels' code (app.plots) and saved as PNG and as vector PDF from that same figure."""
+
 from __future__ import annotations
 
 import copy
@@ -32,30 +33,43 @@ TEXT_WIDTH = 7.0
 WIDTH = TEXT_WIDTH
 MIN_PT = 6.0
 DPI = 300
-PRINT_STYLE = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7,
-               "ytick.labelsize": 7, "legend.fontsize": 7, "figure.titlesize": 8.5, "axes.linewidth": 0.6,
-               "xtick.major.width": 0.6, "ytick.major.width": 0.6, "xtick.major.size": 2.5,
-               "ytick.major.size": 2.5, "legend.handlelength": 1.5,
-               "path.simplify": False}       # the PDF keeps every computed point (zoom in on a figure)
+PRINT_STYLE = {
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "legend.fontsize": 7,
+    "figure.titlesize": 8.5,
+    "axes.linewidth": 0.6,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "xtick.major.size": 2.5,
+    "ytick.major.size": 2.5,
+    "legend.handlelength": 1.5,
+    "path.simplify": False,
+}  # the PDF keeps every computed point (zoom in on a figure)
 
 
 def print_style(make):
     """Run a figure function (which makes and saves its figure) in the print style."""
+
     @functools.wraps(make)
     def run(out):
         with rc_context(PRINT_STYLE):
             return make(out)
+
     return run
 
 
 def _save_mpl(fig: Figure, out: Path, name: str) -> list[Path]:
-    for ax in fig.axes:                      # the panels' code writes 10 pt titles: one size in a figure
+    for ax in fig.axes:  # the panels' code writes 10 pt titles: one size in a figure
         ax.title.set_fontsize(rcParams["axes.titlesize"])
     plots.settle_legends(fig)
     paths = [out / f"{name}.png", out / f"{name}.pdf"]
-    save_figure(fig, paths[1], metadata={"CreationDate": None})   # at the figure's size (every label in
+    save_figure(fig, paths[1], metadata={"CreationDate": None})  # at the figure's size (every label in
     #                                                                it); no date: the same bytes every run
-    save_figure(fig, paths[0], dpi=DPI)       # last: the figure keeps the PNG's layout (the tests read it)
+    save_figure(fig, paths[0], dpi=DPI)  # last: the figure keeps the PNG's layout (the tests read it)
     return paths
 
 
@@ -73,7 +87,7 @@ def _basis_figure(out, family, name):
         reach = max(reach, float(np.abs(u[phi != 0]).max()))
     axs[0].set_xlim(-1.08 * reach, 1.08 * reach)
     lo, hi = axs[0].get_ylim()
-    axs[0].set_ylim(lo, hi + 0.2 * (hi - lo))              # headroom: the sigma labels above the peaks
+    axs[0].set_ylim(lo, hi + 0.2 * (hi - lo))  # headroom: the sigma labels above the peaks
     _one_ylabel(axs)
     return _save_mpl(fig, out, name)
 
@@ -102,12 +116,13 @@ def limit_curves(family: str, polygons=FIG_POLYGONS, levels: int = 7) -> list:
     out = []
     for name in polygons:
         P, closed = ex[name]
-        out.append((P, {k: schemes.make(family, k=k).subdivide(P, levels=levels, closed=closed)
-                        for k in OVERLAY_COLORS}))
+        out.append(
+            (P, {k: schemes.make(family, k=k).subdivide(P, levels=levels, closed=closed) for k in OVERLAY_COLORS})
+        )
     return out
 
 
-CURVES_SIZE = (WIDTH, 2.3)       # inches of Figures 2, 5, 7
+CURVES_SIZE = (WIDTH, 2.3)  # inches of Figures 2, 5, 7
 
 
 def curves_figure(family: str, data=None) -> Figure:
@@ -148,8 +163,10 @@ def glr_fig7(out):
 
 
 def effective_support_data(ks=range(0, 9), taus=(0.0, 0.001, 0.01, 0.1)):
-    return {fam: {tau: [basis.effective_support(schemes.make(fam, k=k), tau, levels=9) for k in ks]
-                  for tau in taus} for fam in ("L", "C")}
+    return {
+        fam: {tau: [basis.effective_support(schemes.make(fam, k=k), tau, levels=9) for k in ks] for tau in taus}
+        for fam in ("L", "C")
+    }
 
 
 @print_style
@@ -181,15 +198,14 @@ def glr_fig6(out):
     for ax, fam, sub in zip(axs, ("L", "C"), "ab"):
         plots.shrinkage(ax, data[fam], title=f"({sub}) $|\\lambda_1|^k$ of $S_{fam}$")
         ax.set_ylabel(r"$|\lambda_1|^k$")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))   # k counts stages
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))  # k counts stages
     _one_ylabel(axs)
-    axs[0].get_legend().remove()                 # the same n = 4, 8, 16 as (b)'s, where no data is under it
+    axs[0].get_legend().remove()  # the same n = 4, 8, 16 as (b)'s, where no data is under it
     return _save_mpl(fig, out, "glr-fig6")
 
 
 def kappa_steps(P, closed=True, levels=6, ks=range(4)):
-    return {k: measure(schemes.make("kappa", k=k).subdivide(P, levels=levels, closed=closed), closed)
-            for k in ks}
+    return {k: measure(schemes.make("kappa", k=k).subdivide(P, levels=levels, closed=closed), closed) for k in ks}
 
 
 @print_style
@@ -223,8 +239,8 @@ def glr_fig9(out):
         plots.curvature_comb(ax, P, cur.Q, cur.kappa, scale, closed, every=COMB_EVERY)
         ax.set_title(f"κ-scheme, k = {k}")
     lo, hi = (f([f(ax.dataLim.get_points(), axis=0) for ax in combs], axis=0) for f in (np.min, np.max))
-    lo, hi = lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)         # lines and points are not cut at the edge
-    for ax in combs:                                # one frame for the four: the same scale, titles in line
+    lo, hi = lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo)  # lines and points are not cut at the edge
+    for ax in combs:  # one frame for the four: the same scale, titles in line
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
     for col, cur in enumerate(data.values()):
@@ -263,9 +279,11 @@ def glr_fig10(out):
         st = settling_stage(vals)
         ax.set_title(f"{name} ($n = {len(ex[name][0])}$)\nsettled after {st} stage{'' if st == 1 else 's'}")
     _one_ylabel(axs)
-    axs[0].set_ylabel(r"$c/\sqrt{a}$ (normalized)")             # typeset as in the title
-    fig.suptitle("$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
-                 "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)")
+    axs[0].set_ylabel(r"$c/\sqrt{a}$ (normalized)")  # typeset as in the title
+    fig.suptitle(
+        "$S_\\kappa$ smoothing stages: $c/\\sqrt{a}$ settles (to within $10^{-3}$ of 1) in a time that "
+        "grows like $n^2$\n(the slowest mode decays like $\\cos^2(\\pi/n)$ per stage)"
+    )
     return _save_mpl(fig, out, "glr-fig10")
 
 
@@ -284,8 +302,18 @@ def _write_table(out, name, rows, columns):
 
 def glr_table1(out):
     rows = tables.glr_table1()
-    cols = ["k", "support", "theorem7", "paper_lower", "paper_upper", "lower", "upper", "certified",
-            "continuity", "paper_continuity"]
+    cols = [
+        "k",
+        "support",
+        "theorem7",
+        "paper_lower",
+        "paper_upper",
+        "lower",
+        "upper",
+        "certified",
+        "continuity",
+        "paper_continuity",
+    ]
     return _write_table(out, "glr-table1", rows, cols)
 
 
@@ -302,8 +330,20 @@ def kobbelt_rows() -> list[dict]:
 
 def kobbelt_table1(out):
     rows = kobbelt_rows()
-    cols = ["k", "paper_steps", "paper_class", "class", "paper_sharp", "conjectured", "lower", "upper",
-            "width", "cycle_bound", "verdict", "certificate"]
+    cols = [
+        "k",
+        "paper_steps",
+        "paper_class",
+        "class",
+        "paper_sharp",
+        "conjectured",
+        "lower",
+        "upper",
+        "width",
+        "cycle_bound",
+        "verdict",
+        "certificate",
+    ]
     digits = {"lower": "{:.10f}", "upper": "{:.10f}", "width": "{:.1e}", "cycle_bound": "{:.6f}"}
     rows = [{c: (digits[c].format(v) if c in digits else v) for c, v in r.items()} for r in rows]
     return _write_table(out, "kobbelt-table1", rows, cols)
@@ -325,10 +365,14 @@ def kobbelt_fig2_data(levels=7, n=16):
     delta = np.zeros((n, 1))
     delta[n // 2] = 1
     out = {}
-    for label, s in (("four-point F", schemes.make("C", k=0)), ("E2", schemes.make("variational", order=2)),
-                     ("E3", schemes.make("variational", order=3)), ("E5", schemes.make("variational", order=5))):
+    for label, s in (
+        ("four-point F", schemes.make("C", k=0)),
+        ("E2", schemes.make("variational", order=2)),
+        ("E3", schemes.make("variational", order=3)),
+        ("E5", schemes.make("variational", order=5)),
+    ):
         f = s.subdivide(delta, levels=levels, closed=True)[:, 0]
-        u = np.arange(len(f)) * 2.0 ** -levels - n // 2
+        u = np.arange(len(f)) * 2.0**-levels - n // 2
         G = np.c_[u, f]
         out[label] = (u, f, curves.curvature(G, closed=False))
     return out
@@ -353,14 +397,25 @@ def kobbelt_fig2(out):
 def _open_questions(name: str, out):
     """The figures of the papers' open questions (app.figures_open), in the print style."""
     from . import figures_open
+
     return print_style(getattr(figures_open, name))(out)
 
 
 FIGURES = {
-    "glr-fig1": glr_fig1, "glr-fig2": glr_fig2, "glr-fig3": glr_fig3, "glr-fig4": glr_fig4,
-    "glr-fig5": glr_fig5, "glr-fig6": glr_fig6, "glr-fig7": glr_fig7, "glr-fig8": glr_fig8,
-    "glr-fig9": glr_fig9, "glr-fig10": glr_fig10, "glr-table1": glr_table1,
-    "kobbelt-fig2": kobbelt_fig2, "kobbelt-table1": kobbelt_table1, "kobbelt-conjecture": kobbelt_conjecture,
+    "glr-fig1": glr_fig1,
+    "glr-fig2": glr_fig2,
+    "glr-fig3": glr_fig3,
+    "glr-fig4": glr_fig4,
+    "glr-fig5": glr_fig5,
+    "glr-fig6": glr_fig6,
+    "glr-fig7": glr_fig7,
+    "glr-fig8": glr_fig8,
+    "glr-fig9": glr_fig9,
+    "glr-fig10": glr_fig10,
+    "glr-table1": glr_table1,
+    "kobbelt-fig2": kobbelt_fig2,
+    "kobbelt-table1": kobbelt_table1,
+    "kobbelt-conjecture": kobbelt_conjecture,
     "space-curve": lambda out: __import__("subdivstudio.app.figure_space", fromlist=["space_curve"]).space_curve(out),
     "open-ends": lambda out: _open_questions("open_ends", out),
     "kappa-geometric": lambda out: _open_questions("kappa_geometric", out),
@@ -370,9 +425,22 @@ FIGURES = {
 
 #: the items' relative costs (seconds of one serial run on this project's 2-core machine): the pool starts
 #: the longest first, so that the workers end together
-COST = {"glr-fig1": 5.2, "glr-fig2": 1.7, "glr-fig3": 4.7, "glr-fig4": 4.7, "glr-fig5": 1.3, "glr-fig6": 4.0,
-        "glr-fig7": 1.5, "glr-fig8": 2.7, "glr-fig9": 6.9, "glr-fig10": 5.3, "glr-table1": 2.6,
-        "kobbelt-fig2": 6.3, "kobbelt-table1": 22.1, "kobbelt-conjecture": 4.5}
+COST = {
+    "glr-fig1": 5.2,
+    "glr-fig2": 1.7,
+    "glr-fig3": 4.7,
+    "glr-fig4": 4.7,
+    "glr-fig5": 1.3,
+    "glr-fig6": 4.0,
+    "glr-fig7": 1.5,
+    "glr-fig8": 2.7,
+    "glr-fig9": 6.9,
+    "glr-fig10": 5.3,
+    "glr-table1": 2.6,
+    "kobbelt-fig2": 6.3,
+    "kobbelt-table1": 22.1,
+    "kobbelt-conjecture": 4.5,
+}
 #: items made from the same cached data (``_kobbelt_rows``): one worker makes them, one after the other
 TOGETHER = (("kobbelt-table1", "kobbelt-conjecture"),)
 
@@ -401,6 +469,7 @@ def _pool(jobs: int):
     import sys
     import threading
     from concurrent.futures import ProcessPoolExecutor
+
     method = "fork" if sys.platform.startswith("linux") and threading.active_count() == 1 else "spawn"
     return ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context(method))
 
@@ -413,9 +482,9 @@ def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
     if not str(out).strip():
         raise ValueError("--out needs a folder name (got an empty one)")
     out = Path(out)
-    names = list(FIGURES) if not only else list(dict.fromkeys(only))      # a name given twice is made once
+    names = list(FIGURES) if not only else list(dict.fromkeys(only))  # a name given twice is made once
     unknown = [n for n in names if n not in FIGURES]
-    if unknown:                                  # checked before the folder is made
+    if unknown:  # checked before the folder is made
         raise ValueError(f"unknown figure(s): {', '.join(unknown)}; valid: {', '.join(FIGURES)}")
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
@@ -425,6 +494,7 @@ def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
         raise ValueError(f"jobs must be >= 1 (worker processes), got {jobs}")
     out.mkdir(parents=True, exist_ok=True)
     from .console import progress as bar
+
     tasks = _tasks(names)
     jobs = min(jobs or os.cpu_count() or 1, len(tasks))
     done = {}
@@ -433,6 +503,7 @@ def make_figures(out, only=None, progress=True, jobs=None) -> list[Path]:
             done.update(_make((name,), out))
     else:
         from concurrent.futures import as_completed
+
         with _pool(jobs) as pool:
             finished = as_completed([pool.submit(_make, task, out) for task in tasks])
             for _ in bar(range(len(tasks)), desc="figures", unit="task") if progress else tasks:

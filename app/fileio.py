@@ -14,6 +14,7 @@ devices and sockets are refused before anything is written.  A stream (``-o -``,
 under ``>> log``, a pipe, a terminal, ``/dev/null``) is no file to replace: it is written in place, as
 a stream (:mod:`streams`).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -28,7 +29,6 @@ from pathlib import Path
 from .filemode import give_final_mode
 from .fileio_temps import make_temp, remove_stale_temps  # noqa: F401
 from .streams import stream_kind, write_stream
-
 
 
 class ReadError(ValueError):
@@ -79,7 +79,7 @@ def read_limited(path, limit: int, what: str = "file") -> bytes:
         while got <= limit:
             try:
                 b = os.read(fd, min(1 << 20, limit + 1 - got))
-            except BlockingIOError:         # pragma: no cover - regular files do not block
+            except BlockingIOError:  # pragma: no cover - regular files do not block
                 break
             if not b:
                 break
@@ -95,6 +95,7 @@ def read_limited(path, limit: int, what: str = "file") -> bytes:
 
 
 # writing ----------------------------------------------------------------------------------------------
+
 
 def _fail(path, exc: OSError) -> WriteError:
     return WriteError(f"cannot write {path}: {exc.strerror or exc}; nothing was changed", exc.errno)
@@ -133,7 +134,7 @@ def _fsync_dir(folder: Path) -> None:
     fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
     try:
         os.fsync(fd)
-    except OSError as exc:                  # some file systems cannot fsync a folder
+    except OSError as exc:  # some file systems cannot fsync a folder
         if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
             raise
     finally:
@@ -185,7 +186,7 @@ def atomic_write(path, data, verify=None) -> Path:
                 digest.update(view)
                 size += len(view)
                 while view:
-                    view = view[os.write(fd, view):]
+                    view = view[os.write(fd, view) :]
             if size == 0:
                 raise WriteError(f"cannot write {path}: nothing to write (0 bytes); nothing was changed")
             os.fsync(fd)
@@ -200,18 +201,21 @@ def atomic_write(path, data, verify=None) -> Path:
                     got += len(b)
                 same = check.digest() == digest.digest()
             if not same:
-                raise WriteError(f"cannot write {path}: the file read back differs from what was written "
-                                 f"({got} of {size} bytes); nothing was changed")
+                raise WriteError(
+                    f"cannot write {path}: the file read back differs from what was written "
+                    f"({got} of {size} bytes); nothing was changed"
+                )
             if verify is not None and whole:
                 try:
                     verify(back)
                 except ValueError as exc:
-                    raise WriteError(f"cannot write {path}: the output does not read back ({exc}); "
-                                     "nothing was changed") from None
-            give_final_mode(tmp, target)             # the umask's mode, or the replaced file's
+                    raise WriteError(
+                        f"cannot write {path}: the output does not read back ({exc}); nothing was changed"
+                    ) from None
+            give_final_mode(tmp, target)  # the umask's mode, or the replaced file's
             os.replace(tmp, target)
         finally:
-            os.close(fd)                             # releases the temporary's lock (fileio_temps)
+            os.close(fd)  # releases the temporary's lock (fileio_temps)
         _fsync_dir(target.parent)
     except WriteError:
         with contextlib.suppress(OSError):
@@ -257,15 +261,17 @@ def magic_check(suffix: str):
             raise ValueError(f"not a {suffix} file")
         if suffix.lower() == ".png":
             from PIL import Image
+
             try:
                 with Image.open(io.BytesIO(data)) as im:
                     im.load()
-            except Exception as exc:         # noqa: BLE001 - any decoder failure means a bad PNG
+            except Exception as exc:  # noqa: BLE001 - any decoder failure means a bad PNG
                 raise ValueError(f"the PNG does not decode: {exc}") from None
         if suffix.lower() == ".pdf" and b"%%EOF" not in data[-1024:]:
             raise ValueError("the PDF is incomplete")
         if suffix.lower() == ".svg" and b"</svg>" not in data[-256:]:
             raise ValueError("the SVG is incomplete")
+
     return verify
 
 
@@ -280,6 +286,7 @@ EMBED_TRUETYPE = {"pdf.fonttype": 42, "ps.fonttype": 42}
 def save_figure(fig, path, **savefig_kw) -> Path:
     """A matplotlib figure as PNG, SVG or PDF (by the suffix), rendered in memory, written atomically."""
     from matplotlib import rc_context
+
     suffix = Path(path).suffix.lower()
     if suffix not in FIGURE_FORMATS:
         raise WriteError(f"cannot write {path}: a figure is saved as {', '.join(FIGURE_FORMATS)}")
@@ -294,6 +301,7 @@ def png_bytes(image) -> bytes:
     """An RGB(A) uint8 image array encoded as PNG in memory."""
     import numpy as np
     from PIL import Image
+
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(image)).save(buf, format="PNG")
     return buf.getvalue()

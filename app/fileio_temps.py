@@ -8,6 +8,7 @@ a dead process's locks) and *old* (not modified for :data:`STALE_AFTER` seconds)
 nothing here: a writer in another PID namespace (a container sharing the folder) or on another NFS
 client has a pid this process cannot see, but its lock and its file's time are shared.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -19,7 +20,7 @@ from pathlib import Path
 
 try:
     import fcntl
-except ImportError:                      # pragma: no cover - no advisory locks: age alone decides
+except ImportError:  # pragma: no cover - no advisory locks: age alone decides
     fcntl = None
 
 #: seconds a temporary must be left unmodified (and unlocked) before another writer removes it
@@ -32,7 +33,7 @@ def make_temp(target: Path) -> tuple[int, str]:
     """(descriptor, path) of a new temporary beside ``target``, locked by this process."""
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=target.parent)
     if fcntl is not None:
-        with contextlib.suppress(OSError):          # a folder without locks: the age still protects
+        with contextlib.suppress(OSError):  # a folder without locks: the age still protects
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     return fd, tmp
 

@@ -1,5 +1,6 @@
 """The mode of a file the studio writes: what ``open()`` would give it (0666 less the user's umask), or the
 mode of the file it replaces.  ``tempfile.mkstemp``, which every atomic writer uses, creates 0600."""
+
 from __future__ import annotations
 
 import os

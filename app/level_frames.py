@@ -1,6 +1,7 @@
 """Watch the levels (the teaching view): the control polygon and each refined polygon up to a level,
 one at a time or all at once in fading colours, as pictures for an animated GIF or a sequence of PNG
 frames.  No Qt: the studio's level player (app/qt/levels.py) and scripts share it."""
+
 from __future__ import annotations
 
 import io
@@ -13,8 +14,8 @@ from matplotlib.figure import Figure
 from .fileio import atomic_write, check_target
 from .plots import POINT_COLOR, POLYGON_COLOR
 
-LEVEL_COLOR = "#1f4fd6"          # the level shown; the earlier ones fade towards the background
-MAX_POINTS = 300_000             # levels are shown up to the first with more points than this
+LEVEL_COLOR = "#1f4fd6"  # the level shown; the earlier ones fade towards the background
+MAX_POINTS = 300_000  # levels are shown up to the first with more points than this
 
 
 def level_polygons(scheme, P, closed: bool, levels: int, max_points: int = MAX_POINTS) -> list:
@@ -41,8 +42,9 @@ def _closed(Q, closed):
     return np.vstack([Q, Q[:1]]) if closed and len(Q) else Q
 
 
-def level_figure(polys, level: int, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5),
-                 dpi: float = 100, title: str = "") -> Figure:
+def level_figure(
+    polys, level: int, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dpi: float = 100, title: str = ""
+) -> Figure:
     """The control polygon and level ``level`` (with every level before it, fading, if ``all_levels``),
     framed on the control polygon and the curve, titled with the level and its point count."""
     fig = Figure(figsize=size_in, dpi=dpi)
@@ -52,7 +54,7 @@ def level_figure(polys, level: int, closed: bool, all_levels: bool = False, size
     allpts = np.vstack([p[:, :2] for p in polys])
     lo, hi = allpts.min(axis=0), allpts.max(axis=0)
     centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * 1.08 + 1e-12
-    box = 0.96 * size_in[0] / (0.88 * size_in[1])          # the axes' width / height
+    box = 0.96 * size_in[0] / (0.88 * size_in[1])  # the axes' width / height
     half = np.array([max(half[0], half[1] * box), max(half[1], half[0] / box)])
     ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
     ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
@@ -76,13 +78,15 @@ def level_figure(polys, level: int, closed: bool, all_levels: bool = False, size
 def figure_rgb(fig) -> np.ndarray:
     """The figure drawn into an RGB uint8 array (Agg, in memory)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
-def frames(polys, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dpi: float = 100,
-           title: str = "") -> list:
+def frames(
+    polys, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dpi: float = 100, title: str = ""
+) -> list:
     """One RGB picture per level, 0 .. the last of ``polys``."""
     return [figure_rgb(level_figure(polys, j, closed, all_levels, size_in, dpi, title)) for j in range(len(polys))]
 
@@ -90,6 +94,7 @@ def frames(polys, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dp
 def write_gif(path, pictures, fps: float = 1.5, loop: int = 0) -> Path:
     """An animated GIF of ``pictures`` at ``fps`` frames a second (looping), written atomically."""
     import imageio.v3 as iio
+
     check_target(path)
     buf = io.BytesIO()
     iio.imwrite(buf, np.stack(pictures), extension=".gif", duration=1000.0 / fps, loop=loop)
@@ -99,6 +104,7 @@ def write_gif(path, pictures, fps: float = 1.5, loop: int = 0) -> Path:
 def write_pngs(folder, pictures, stem: str = "level") -> list:
     """``stem``-00.png, -01.png, ... in ``folder`` (made if missing); the paths written."""
     from .fileio import png_bytes
+
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     out = []

@@ -1,5 +1,6 @@
 """The polylines the viewport draws, as PyVista meshes: a curve or polygon (z lifts it above or below the
 others), and the curvature comb (Figure 9)."""
+
 from __future__ import annotations
 
 import numpy as np

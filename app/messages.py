@@ -1,4 +1,5 @@
 """Why the studio cannot show a curve, in a user's words (what is wrong, what to do), not in API terms."""
+
 from __future__ import annotations
 
 import re
@@ -36,8 +37,10 @@ _API = re.compile(r"schemes\.make\('([A-Za-z]+)'((?:, \w+=(?:\[[^\]]*\]|[^,)]+))
 
 #: the engine's API terms and the words the window says instead (applied in this order)
 _WORDS = [
-    (re.compile(r"(?:schemes\.)?make\('variational', order=(\w+)\)"),
-     r"the family “Variational (Kobbelt E_k)” with order \1"),
+    (
+        re.compile(r"(?:schemes\.)?make\('variational', order=(\w+)\)"),
+        r"the family “Variational (Kobbelt E_k)” with order \1",
+    ),
     (re.compile(r"np\.float64\(([^)]*)\)"), r"\1"),
     (re.compile(r"\bbeta_-k \.\. beta_k \(odd length >= 3\)"), "β₋ₖ … βₖ: an odd number of values, at least 3"),
     (re.compile(r"\bbeta_-i = beta_i\b"), "β₋ᵢ = βᵢ"),
@@ -46,8 +49,10 @@ _WORDS = [
     (re.compile(r"\balpha\b"), "α"),
     (re.compile(r"\(Section (\d+)\)"), r"(Kobbelt, Section \1)"),
     (re.compile(r"\(Theorem (\d+)\)"), r"(Kobbelt, Theorem \1)"),
-    (re.compile(r"a scheme given by its mask has no boundary rules: refine a closed polygon"),
-     "a custom mask has no rules for the ends of an open polygon: close the polygon"),
+    (
+        re.compile(r"a scheme given by its mask has no boundary rules: refine a closed polygon"),
+        "a custom mask has no rules for the ends of an open polygon: close the polygon",
+    ),
     (re.compile(r" >= "), " ≥ "),
     (re.compile(r" <= "), " ≤ "),
 ]
@@ -59,7 +64,7 @@ def in_words(message: str, capital: bool = True) -> str:
     text = message.strip()
     for pattern, words in _WORDS:
         text = pattern.sub(words, text)
-    if capital and text[:1].isascii():     # never "Β" (capital beta) for "β"
+    if capital and text[:1].isascii():  # never "Β" (capital beta) for "β"
         text = text[:1].upper() + text[1:]
     return text if text.endswith((".", "?", "!")) else text + "."
 
@@ -81,6 +86,7 @@ def explain(session, message: str) -> str:
     name, params = session.scheme_name, session.scheme_params
     try:
         from subdivstudio import schemes
+
         s = schemes.make(name, **params)
         need, n = s.min_points(session.closed), len(session.points)
         if n < need:

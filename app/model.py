@@ -1,5 +1,6 @@
 """The studio's state: control polygon, scheme settings, view options.  No Qt: views subscribe to the
 ``changed`` signal (psygnal), so the model is testable headless.  Every edit can be undone."""
+
 from __future__ import annotations
 
 import copy
@@ -17,12 +18,19 @@ FAMILIES = {
     "kappa": {"k": 2},
     "variational": {"order": 3},
     "implicit": {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]},
-    "mask": {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2},     # schemes.from_mask: cubic B-spline
+    "mask": {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2},  # schemes.from_mask: cubic B-spline
 }
 
-DEFAULT_VIEW = {"show_polygon": True, "show_comb": False, "comb_scale": 0.3, "overlay_k": False,
-                "show_scalar_bar": True, "camera": None,     # camera: [centre x, centre y, half height]
-                "colour_by": "kappa", "colour_range": "full"}
+DEFAULT_VIEW = {
+    "show_polygon": True,
+    "show_comb": False,
+    "comb_scale": 0.3,
+    "overlay_k": False,
+    "show_scalar_bar": True,
+    "camera": None,  # camera: [centre x, centre y, half height]
+    "colour_by": "kappa",
+    "colour_range": "full",
+}
 #: the view options that are one of a few words (app.colouring: what the curve is coloured by, over which
 #: range)
 VIEW_CHOICES = {"colour_by": ("kappa", "abs_kappa", "kappa_prime", "edge"), "colour_range": ("full", "robust")}
@@ -89,12 +97,16 @@ class Session:
         return (self._points.copy(), self._closed, copy.deepcopy(self._scheme), self._levels)
 
     def _restore(self, snap):
-        self._points, self._closed, self._scheme, self._levels = (snap[0].copy(), snap[1],
-                                                                  copy.deepcopy(snap[2]), snap[3])
+        self._points, self._closed, self._scheme, self._levels = (
+            snap[0].copy(),
+            snap[1],
+            copy.deepcopy(snap[2]),
+            snap[3],
+        )
 
     def _record(self):
         self._undo.append(self._snapshot())
-        del self._undo[:-self.MAX_UNDO]
+        del self._undo[: -self.MAX_UNDO]
         self._redo.clear()
         self.dirty = True
 
@@ -126,7 +138,7 @@ class Session:
             raise ValueError(f"there is no point {i}; the polygon has {len(self._points)} points")
         self._record()
         P = self._points.copy()
-        P[i, :len(xyz)] = xyz[:P.shape[1]]
+        P[i, : len(xyz)] = xyz[: P.shape[1]]
         self._points = P
         self.changed.emit("points")
 
@@ -135,7 +147,7 @@ class Session:
         if self._drag_snapshot is None:
             self._record()
         P = self._points.copy()
-        m = min(len(xy), P.shape[1])          # (x, y) in 2-D; (x, y, z) in 3-D
+        m = min(len(xy), P.shape[1])  # (x, y) in 2-D; (x, y, z) in 3-D
         P[i, :m] = np.asarray(xy, dtype=float)[:m]
         self._points = P
         self.changed.emit("points")
@@ -180,7 +192,7 @@ class Session:
         if name not in FAMILIES:
             raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(FAMILIES)}")
         params = dict(FAMILIES[name] if params is None else params)
-        schemes.make(name, **params)           # validate before changing anything
+        schemes.make(name, **params)  # validate before changing anything
         if (name, params) == self._scheme:
             return
         self._record()
@@ -225,9 +237,11 @@ class Session:
             z = P[:, 2]
             if len(z) and np.any(z != z[0]):
                 far = int(np.argmax(np.abs(z - z[0])))
-                raise ValueError(f"cannot make this session 2-D: its points are not in one plane z = const "
-                                 f"(point {far} has z = {z[far]:.6g}, point 0 has z = {z[0]:.6g}); "
-                                 "set their z in the point table first")
+                raise ValueError(
+                    f"cannot make this session 2-D: its points are not in one plane z = const "
+                    f"(point {far} has z = {z[far]:.6g}, point 0 has z = {z[0]:.6g}); "
+                    "set their z in the point table first"
+                )
             Q = P[:, :2].copy()
         self._record()
         self._points = Q
@@ -283,7 +297,7 @@ class Session:
     @dirty.setter
     def dirty(self, value):
         self._dirty = bool(value)
-        if not value:                     # saved or loaded: the state an undo may come back to
+        if not value:  # saved or loaded: the state an undo may come back to
             self._saved = (self._snapshot(), self._view_key())
 
     def _view_key(self) -> dict:
@@ -294,8 +308,14 @@ class Session:
         if saved is None:
             return False
         (P, closed, scheme, levels), view = saved
-        return (P.shape == self._points.shape and np.array_equal(P, self._points) and closed == self._closed
-                and scheme == self._scheme and levels == self._levels and view == self._view_key())
+        return (
+            P.shape == self._points.shape
+            and np.array_equal(P, self._points)
+            and closed == self._closed
+            and scheme == self._scheme
+            and levels == self._levels
+            and view == self._view_key()
+        )
 
     # whole-state ------------------------------------------------------------------------------------
     def load_view_camera3d(self, camera):
@@ -303,9 +323,13 @@ class Session:
         self._view3d["camera3d"] = None if camera is None else [float(x) for x in camera]
 
     def to_dict(self) -> dict:
-        d = {"points": self._points.tolist(), "closed": self._closed,
-             "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
-             "levels": self._levels, "view": dict(self._view)}
+        d = {
+            "points": self._points.tolist(),
+            "closed": self._closed,
+            "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
+            "levels": self._levels,
+            "view": dict(self._view),
+        }
         if self.dim == 3:
             d["view3d"] = dict(self._view3d)
         return d
@@ -314,7 +338,7 @@ class Session:
         """Replace the whole state (``d`` as validated by app.session_io)."""
         self._points = np.array(d["points"], dtype=float)
         if self._points.size == 0:
-            self._points = np.zeros((0, 2))            # an empty canvas
+            self._points = np.zeros((0, 2))  # an empty canvas
         self._closed = bool(d["closed"])
         self._scheme = (d["scheme"]["name"], dict(d["scheme"]["params"]))
         self._levels = int(d["levels"])

@@ -1,15 +1,16 @@
 """Lists of numbers typed by a user (β, a custom mask): read with ``fractions.Fraction`` (so 1/8 is one
 eighth exactly) or, decimals, ``float``; never evaluated; and written back so that reading the text
 again gives the same floats."""
+
 from __future__ import annotations
 
 import math
 import re
 from fractions import Fraction
 
-MAX_DENOMINATOR = 4096        # 1/8, 9/16, 1/3 are shown as fractions, other numbers in decimal
-BRIEF = 8                     # a message lists at most this many numbers of a list (a mask may have 289)
-ENTRY_CHARS = 24              # and quotes at most this much of one entry typed
+MAX_DENOMINATOR = 4096  # 1/8, 9/16, 1/3 are shown as fractions, other numbers in decimal
+BRIEF = 8  # a message lists at most this many numbers of a list (a mask may have 289)
+ENTRY_CHARS = 24  # and quotes at most this much of one entry typed
 _DECIMAL = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 
@@ -36,7 +37,7 @@ def parse_numbers(text: str, what: str, example: str) -> list[float]:
         raise ValueError(f"enter the numbers of {what} separated by commas, e.g. {example}")
     out = []
     for i, whole in enumerate(parts):
-        p = whole if len(whole) <= ENTRY_CHARS else whole[:ENTRY_CHARS - 1] + "…"   # as the message quotes it
+        p = whole if len(whole) <= ENTRY_CHARS else whole[: ENTRY_CHARS - 1] + "…"  # as the message quotes it
         try:
             out.append(_number(whole))
         except ZeroDivisionError:
@@ -44,8 +45,7 @@ def parse_numbers(text: str, what: str, example: str) -> list[float]:
         except OverflowError:
             raise ValueError(f"entry {i + 1} of {what} ({p}) is too large for a float64") from None
         except ValueError:
-            raise ValueError(f"entry {i + 1} of {what} ({p!r}) is not a number (write e.g. 3, -0.5 or 9/16)") \
-                from None
+            raise ValueError(f"entry {i + 1} of {what} ({p!r}) is not a number (write e.g. 3, -0.5 or 9/16)") from None
     return out
 
 
@@ -68,4 +68,4 @@ def brief_numbers(values) -> str:
     values = list(values)
     if len(values) <= BRIEF:
         return format_numbers(values)
-    return f"{format_numbers(values[:BRIEF // 2])}, …, {format_numbers(values[-2:])} ({len(values)} numbers)"
+    return f"{format_numbers(values[: BRIEF // 2])}, …, {format_numbers(values[-2:])} ({len(values)} numbers)"

@@ -17,6 +17,7 @@ tests/app/test_arc_origin.py).  For a symmetric mask the centre is the point of 
 limit point of control point 0; for an unsymmetric custom mask it is the basis function's centre of mass.
 S_κ has the index shift of the L-scheme it equals on collinear data (its smoothing stages are as many);
 a non-linear scheme with no such linear twin keeps the polygon's own start."""
+
 from __future__ import annotations
 
 import functools
@@ -36,9 +37,9 @@ def _level_one_centre(name: str, params_repr: str, params: tuple) -> float:
             return 0.0
         s = schemes.make("L", k=s.params["k"])
     try:
-        mask = s.mask()                   # a finite mask: its centre directly, (Σ i a_i) / (Σ a_i)
+        mask = s.mask()  # a finite mask: its centre directly, (Σ i a_i) / (Σ a_i)
     except ValueError:
-        mask = None                       # a global scheme (Kobbelt's): the refined impulse's centre
+        mask = None  # a global scheme (Kobbelt's): the refined impulse's centre
     if mask is not None:
         a = np.asarray(mask.coeffs, dtype=float)
         c = float(np.dot(mask.offset + np.arange(len(a)), a) / a.sum())

@@ -2,6 +2,7 @@
 copy drawn), the edge lengths by index (Figure 8), c/√a against the smoothing stages (Figure 10), the
 basis function, the shrinkage |λ₁|^k, and the comparison's second curve.  Arc length from the limit point
 of control point 0 (docs/conventions.md)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -50,8 +51,14 @@ def _compare(results, comp):
     return ["s", "kappa", "kappa_prime"], np.c_[c.arc, c.kappa, c.kappa_prime]
 
 
-TABLES = {"CurvaturePanel": _curvature, "EdgePanel": _edges, "RatioPanel": _ratios, "BasisPanel": _basis,
-          "RegularityPanel": _shrinkage, "ComparePanel": _compare}
+TABLES = {
+    "CurvaturePanel": _curvature,
+    "EdgePanel": _edges,
+    "RatioPanel": _ratios,
+    "BasisPanel": _basis,
+    "RegularityPanel": _shrinkage,
+    "ComparePanel": _compare,
+}
 
 
 def panel_table(name: str, results, extra=None) -> tuple:

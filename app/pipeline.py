@@ -5,6 +5,7 @@ but not the scheme's basis function, shrinkage or regularity, and a view change 
 The views draw a decimated copy of a big curve (``Results.drawn``, at most a few points per pixel,
 curvature extremes and ends kept: app.decimate) while ``Results.curve`` stays the full data.  The studio
 runs ``compute`` off the GUI thread on a :class:`Request` (a snapshot of the session) for big curves."""
+
 from __future__ import annotations
 
 import copy
@@ -24,9 +25,9 @@ from .plots import edge_statistics
 
 #: the paper's colours for k = 0, 2, 4, 8 smoothing stages (Figures 2, 5, 7)
 OVERLAY_COLORS = {0: "#000000", 2: "#d62728", 4: "#1f4fd6", 8: "#8c4a1a"}
-SMOOTHING_STAGES = 100          # c/sqrt(a) against the number of stages (Figure 10)
-VIEW_BUDGET = 60000             # points drawn in the viewport unless the caller says how many fit
-PLOT_BUDGET = 4000              # points per series in a panel (a panel is a few hundred pixels wide)
+SMOOTHING_STAGES = 100  # c/sqrt(a) against the number of stages (Figure 10)
+VIEW_BUDGET = 60000  # points drawn in the viewport unless the caller says how many fit
+PLOT_BUDGET = 4000  # points per series in a panel (a panel is a few hundred pixels wide)
 
 
 @dataclass
@@ -37,16 +38,16 @@ class CurveResult:
     kappa_prime: np.ndarray
     arc: np.ndarray
     edges: np.ndarray
-    index: np.ndarray | None = None            # for a decimated copy: which samples of the full curve
-    edge_index: np.ndarray | None = None       # ... and which edges
-    kappa_range: tuple | None = None           # (min, max) of the full curve's finite curvature
-    kp_limits: tuple | None = None             # y-limits of kappa' from the full data
-    edge_hist: tuple | None = None             # (counts, bin edges, statistics) of the full edge lengths
-    point_edges: np.ndarray | None = None      # for a decimated copy: the full curve's edge leaving each sample
-    colour_ranges: dict | None = None          # quantity -> app.colouring.ranges of the full curve
-    tau: np.ndarray | None = None              # space curves: torsion (analysis.curves.torsion)
-    tau_bad: np.ndarray | None = None          # ... and where it is ill-conditioned (interpolated there)
-    tau_range: tuple | None = None             # (min, max) of the full curve's torsion
+    index: np.ndarray | None = None  # for a decimated copy: which samples of the full curve
+    edge_index: np.ndarray | None = None  # ... and which edges
+    kappa_range: tuple | None = None  # (min, max) of the full curve's finite curvature
+    kp_limits: tuple | None = None  # y-limits of kappa' from the full data
+    edge_hist: tuple | None = None  # (counts, bin edges, statistics) of the full edge lengths
+    point_edges: np.ndarray | None = None  # for a decimated copy: the full curve's edge leaving each sample
+    colour_ranges: dict | None = None  # quantity -> app.colouring.ranges of the full curve
+    tau: np.ndarray | None = None  # space curves: torsion (analysis.curves.torsion)
+    tau_bad: np.ndarray | None = None  # ... and where it is ill-conditioned (interpolated there)
+    tau_range: tuple | None = None  # (min, max) of the full curve's torsion
 
     @property
     def n(self) -> int:
@@ -56,14 +57,15 @@ class CurveResult:
 @dataclass
 class SchemeResult:
     """Analyses that depend on the scheme only (not on the points)."""
+
     linear: bool
-    basis: tuple | None = None                 # (u, phi)
+    basis: tuple | None = None  # (u, phi)
     support: float | None = None
     sigma: dict = field(default_factory=dict)  # tau -> sigma(tau)
-    shrinkage: dict | None = None              # n -> array of |lambda_1|^k, k = 0..K
-    reason: str = ""                           # why an analysis does not apply
-    basis_note: str = ""                       # whose basis ``basis`` is, when not the scheme's own
-    pending: bool = False                      # being computed (off the GUI thread)
+    shrinkage: dict | None = None  # n -> array of |lambda_1|^k, k = 0..K
+    reason: str = ""  # why an analysis does not apply
+    basis_note: str = ""  # whose basis ``basis`` is, when not the scheme's own
+    pending: bool = False  # being computed (off the GUI thread)
 
 
 class Sweep:
@@ -86,15 +88,15 @@ class Sweep:
 @dataclass
 class Results:
     curve: CurveResult | None
-    overlays: dict                              # k -> Q
-    sweep: Sweep                                # c/sqrt(a) under smoothing: ``ratios``, ``ratios_reason``
+    overlays: dict  # k -> Q
+    sweep: Sweep  # c/sqrt(a) under smoothing: ``ratios``, ``ratios_reason``
     scheme: SchemeResult
     error: str = ""
     seconds: float = 0.0
-    drawn: CurveResult | None = None            # what the viewport draws of ``curve``
-    plotted: CurveResult | None = None          # what the panels plot of ``curve``
-    stale: bool = False                         # ``curve`` is the last good one, not this state's
-    scheme_stale: bool = False                  # ``scheme`` too (the scheme itself failed)
+    drawn: CurveResult | None = None  # what the viewport draws of ``curve``
+    plotted: CurveResult | None = None  # what the panels plot of ``curve``
+    stale: bool = False  # ``curve`` is the last good one, not this state's
+    scheme_stale: bool = False  # ``scheme`` too (the scheme itself failed)
 
     def __post_init__(self):
         if self.drawn is None:
@@ -114,6 +116,7 @@ class Results:
 @dataclass(frozen=True)
 class Request:
     """A snapshot of what the pipeline reads from a session (safe to hand to another thread)."""
+
     points: np.ndarray
     closed: bool
     levels: int
@@ -123,8 +126,9 @@ class Request:
 
     @classmethod
     def of(cls, session) -> Request:
-        return cls(session.points, session.closed, session.levels, session.scheme_name,
-                   session.scheme_params, session.view)
+        return cls(
+            session.points, session.closed, session.levels, session.scheme_name, session.scheme_params, session.view
+        )
 
 
 def measure(Q, closed, origin: float = 0.0) -> CurveResult:
@@ -176,7 +180,7 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
     n = len(c.Q)
-    extra = [] if c.tau is None else [c.tau]        # torsion's extremes kept too
+    extra = [] if c.tau is None else [c.tau]  # torsion's extremes kept too
     iv = minmax_indices(n, [c.kappa, *extra], view_budget)
     ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
@@ -184,15 +188,33 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     counts, bins = np.histogram(c.edges, bins=40)
     hist = (counts, bins, edge_statistics(c.edges))
 
-    full = {q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
-            for q in colouring.QUANTITIES}
+    full = {
+        q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
+        for q in colouring.QUANTITIES
+    }
     trng = None if c.tau is None else kappa_range(c.tau)
 
     def take(i):
         pe = c.edges[np.minimum(i, len(c.edges) - 1)] if len(c.edges) else np.zeros(len(i))
-        return CurveResult(c.Q[i], c.closed, c.kappa[i], c.kappa_prime[i], c.arc[i], c.edges[ie], i, ie,
-                           rng, kpl, hist, pe, full, None if c.tau is None else c.tau[i],
-                           None if c.tau_bad is None else c.tau_bad[i], trng)
+        return CurveResult(
+            c.Q[i],
+            c.closed,
+            c.kappa[i],
+            c.kappa_prime[i],
+            c.arc[i],
+            c.edges[ie],
+            i,
+            ie,
+            rng,
+            kpl,
+            hist,
+            pe,
+            full,
+            None if c.tau is None else c.tau[i],
+            None if c.tau_bad is None else c.tau_bad[i],
+            trng,
+        )
+
     return take(iv), take(ip)
 
 
@@ -216,7 +238,7 @@ def scheme_analysis(s) -> SchemeResult:
     if not s.linear:
         out = SchemeResult(False, reason=f"{s.name} is non-linear: no basis function, mask or symbol")
         lin = collinear_scheme(s)
-        if lin is not None:        # labelled: the basis of the linear scheme it is on collinear data
+        if lin is not None:  # labelled: the basis of the linear scheme it is on collinear data
             out.basis_note = f"on collinear data S_κ = S_L: basis of the L-scheme, k={lin.params['k']}"
             _basis_of(out, lin)
         return out
@@ -240,9 +262,11 @@ def check_drawable(P) -> None:
     top = float(np.abs(P).max())
     extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
     if top > DRAWABLE[1] or (0 < extent < DRAWABLE[0]):
-        raise ValueError(f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "
-                         f"it draws coordinates up to {DRAWABLE[1]:g} and sizes from {DRAWABLE[0]:g} "
-                         "(scale the points; the engine and `subdiv refine` work from 1e-300 to 1e300)")
+        raise ValueError(
+            f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "
+            f"it draws coordinates up to {DRAWABLE[1]:g} and sizes from {DRAWABLE[0]:g} "
+            "(scale the points; the engine and `subdiv refine` work from 1e-300 to 1e300)"
+        )
 
 
 class Pipeline:
@@ -276,8 +300,11 @@ class Pipeline:
     def is_cached(self, session, budget=VIEW_BUDGET) -> bool:
         """Whether ``compute`` would reuse everything heavy (curve, drawn copies, overlays)."""
         ckey = self.curve_key(session)
-        return (ckey == self._curve_key and (ckey, int(budget)) == self._drawn_key
-                and (ckey, session.view.get("overlay_k"), int(budget)) == self._overlay_key)
+        return (
+            ckey == self._curve_key
+            and (ckey, int(budget)) == self._drawn_key
+            and (ckey, session.view.get("overlay_k"), int(budget)) == self._overlay_key
+        )
 
     def adopt_scheme(self, other: Pipeline) -> None:
         """Take ``other``'s scheme analysis (the GUI side installs it; forks never compute one)."""
@@ -300,8 +327,9 @@ class Pipeline:
         P = session.points
         return P.tobytes(), P.shape, session.closed, session.levels, cls.scheme_key(session)
 
-    def compute(self, session, panels: bool = True, progress=None, cancel=None, budget=VIEW_BUDGET,
-                scheme: bool = True) -> Results:
+    def compute(
+        self, session, panels: bool = True, progress=None, cancel=None, budget=VIEW_BUDGET, scheme: bool = True
+    ) -> Results:
         """Everything the views draw; with ``scheme=False`` a scheme analysis that is not cached is left
         ``pending`` (the caller computes it elsewhere).  ``panels`` is accepted for the callers and no
         longer skips anything: the c/sqrt(a) sweep (Figure 10) is a lazy :class:`Sweep` of this polygon,
@@ -326,7 +354,7 @@ class Pipeline:
         else:
             sres = self._scheme
         try:
-            check_drawable(P)     # the studio says so, as `subdiv render` does, instead of a blank viewport
+            check_drawable(P)  # the studio says so, as `subdiv render` does, instead of a blank viewport
         except ValueError as exc:
             return self._failed(str(exc), t0, sres)
         ckey = self.curve_key(session)
@@ -349,7 +377,8 @@ class Pipeline:
                 for k in OVERLAY_COLORS:
                     try:
                         Qk = schemes.make(name, **{**params, "k": k}).subdivide(
-                            P, levels=levels, closed=closed, cancel=cancel)
+                            P, levels=levels, closed=closed, cancel=cancel
+                        )
                         self._overlays[k] = Qk[minmax_indices(len(Qk), [], int(budget))]
                     except ValueError as exc:
                         error = f"overlay k={k}: {explain(session, str(exc))}"
@@ -358,16 +387,16 @@ class Pipeline:
         if rkey != self._ratio_key:
             self._sweep = self._smoothing_sweep(s, P.copy(), closed)
             self._ratio_key = rkey
-        res = Results(self._curve, dict(self._overlays), self._sweep, sres,
-                      error, time.perf_counter() - t0, *self._drawn)
+        res = Results(
+            self._curve, dict(self._overlays), self._sweep, sres, error, time.perf_counter() - t0, *self._drawn
+        )
         self.last_good = res
         return res
 
     @staticmethod
     def _smoothing_sweep(s, P, closed) -> Sweep:
         if not hasattr(s, "S"):
-            return Sweep(reason="c/√a under repeated smoothing needs a scheme with a smoothing stage "
-                                "(L, C, DD, κ)")
+            return Sweep(reason="c/√a under repeated smoothing needs a scheme with a smoothing stage (L, C, DD, κ)")
         if not closed or P.shape[1] != 2:
             return Sweep(reason="c/√a needs a closed planar polygon")
 
@@ -376,14 +405,29 @@ class Pipeline:
                 return curves.smoothing_ratios(P, s, SMOOTHING_STAGES), ""
             except ValueError as exc:
                 return None, str(exc)
-            except Exception as exc:      # noqa: BLE001 - said in the panel (it runs on its render thread)
+            except Exception as exc:  # noqa: BLE001 - said in the panel (it runs on its render thread)
                 return None, f"c/√a could not be computed ({type(exc).__name__}: {exc})"
+
         return Sweep(sweep)
 
     def _failed(self, msg, t0, scheme_result=None) -> Results:
         last = self.last_good
         if last is None:
-            return Results(None, {}, Sweep(reason=msg), scheme_result or SchemeResult(False, reason=msg),
-                           msg, time.perf_counter() - t0, stale=True, scheme_stale=scheme_result is None)
-        return replace(last, error=msg, seconds=time.perf_counter() - t0, stale=True,
-                       scheme=scheme_result or last.scheme, scheme_stale=scheme_result is None)
+            return Results(
+                None,
+                {},
+                Sweep(reason=msg),
+                scheme_result or SchemeResult(False, reason=msg),
+                msg,
+                time.perf_counter() - t0,
+                stale=True,
+                scheme_stale=scheme_result is None,
+            )
+        return replace(
+            last,
+            error=msg,
+            seconds=time.perf_counter() - t0,
+            stale=True,
+            scheme=scheme_result or last.scheme,
+            scheme_stale=scheme_result is None,
+        )

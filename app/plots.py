@@ -1,23 +1,33 @@
 """Matplotlib drawing shared by the studio's panels and the headless figures: each function draws one
 kind of plot into the Axes it is given (no figure management, no Qt)."""
+
 from __future__ import annotations
 
 import numpy as np
 
 STAGE_COLORS = ["#000000", "#d62728", "#1f4fd6", "#8c4a1a", "#2ca02c", "#9467bd"]
-POLYGON_COLOR, POINT_COLOR, COMB_COLOR = "#7a7a7a", "#e07b00", "#3a8f3a"        # as the viewport draws them
+POLYGON_COLOR, POINT_COLOR, COMB_COLOR = "#7a7a7a", "#e07b00", "#3a8f3a"  # as the viewport draws them
 
 
 def _message(ax, text, width=48):
     """Say in the plot why it is empty (wrapped to the axes, not to the figure)."""
     import textwrap
-    try:                                  # no wider than the axes (8.5 pt text: ~4.7 pt a character)
+
+    try:  # no wider than the axes (8.5 pt text: ~4.7 pt a character)
         inches = ax.get_position().width * ax.figure.get_size_inches()[0]
         width = min(width, max(16, int(0.85 * inches * 72 / 4.7)))
     except (AttributeError, TypeError):
         pass
-    ax.text(0.5, 0.5, "\n".join(textwrap.wrap(text, width)), ha="center", va="center",
-            transform=ax.transAxes, fontsize=8.5, color="#555555")
+    ax.text(
+        0.5,
+        0.5,
+        "\n".join(textwrap.wrap(text, width)),
+        ha="center",
+        va="center",
+        transform=ax.transAxes,
+        fontsize=8.5,
+        color="#555555",
+    )
     ax.set_xticks([])
     ax.set_yticks([])
 
@@ -54,7 +64,7 @@ def legend_clear_of_data(ax, loc="best", **kw):
     layout makes room)."""
     legend = ax.legend(loc=loc, **kw)
     try:
-        ax.figure.draw_without_rendering()          # lays out the figure and places the legend
+        ax.figure.draw_without_rendering()  # lays out the figure and places the legend
     except (AttributeError, ValueError, RuntimeError):
         return legend
     if hidden_points(ax, legend):
@@ -62,8 +72,8 @@ def legend_clear_of_data(ax, loc="best", **kw):
     return legend
 
 
-RIGHT_ROOM = 0.35        # the widest legend (share of the figure's width) that goes beside its axes
-BELOW_ROOM = 0.3         # the tallest legend (share of the figure's height) that goes below them
+RIGHT_ROOM = 0.35  # the widest legend (share of the figure's width) that goes beside its axes
+BELOW_ROOM = 0.3  # the tallest legend (share of the figure's height) that goes below them
 
 
 def _outside(ax, legend):
@@ -72,6 +82,7 @@ def _outside(ax, legend):
     ticks overlapping), below the axes' x label, centred; when it would take more than ``BELOW_ROOM`` of
     the height there too, it stays where it is (over some data, but the plot keeps its size)."""
     from matplotlib.transforms import offset_copy
+
     fig = ax.figure
     legend.borderaxespad = 0.0
     if legend.get_window_extent().width <= RIGHT_ROOM * fig.bbox.width:
@@ -79,13 +90,14 @@ def _outside(ax, legend):
         legend.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
         return
     if legend.get_window_extent().height > BELOW_ROOM * fig.bbox.height:
-        return                   # a plot 150 px tall: below, it left the axes 20 px; it stays inside
-    below = ax.xaxis.get_tightbbox()                  # tick labels and x label (fixed sizes in points); the
+        return  # a plot 150 px tall: below, it left the axes 20 px; it stays inside
+    below = ax.xaxis.get_tightbbox()  # tick labels and x label (fixed sizes in points); the
     #                                                   figure's own renderer (a bare Figure's canvas has none)
     drop = (ax.bbox.y0 - below.y0 if below is not None else 0.0) + 3.0
     legend.set_loc("upper center")
-    legend.set_bbox_to_anchor((0.5, 0.0), transform=offset_copy(ax.transAxes, fig, y=-drop * 72 / fig.dpi,
-                                                                  units="points"))
+    legend.set_bbox_to_anchor(
+        (0.5, 0.0), transform=offset_copy(ax.transAxes, fig, y=-drop * 72 / fig.dpi, units="points")
+    )
 
 
 def settle_legends(fig, passes: int = 3) -> None:
@@ -93,8 +105,11 @@ def settle_legends(fig, passes: int = 3) -> None:
     and the axes may have changed since the legend was made) goes outside its axes (:func:`_outside`)."""
     for _ in range(passes):
         fig.draw_without_rendering()
-        late = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None
-                and hidden_points(ax, ax.get_legend())]
+        late = [
+            (ax, ax.get_legend())
+            for ax in fig.axes
+            if ax.get_legend() is not None and hidden_points(ax, ax.get_legend())
+        ]
         if not late:
             return
         for ax, legend in late:
@@ -106,7 +121,7 @@ def curvature(ax_k, ax_kp, curve, color="#1f4fd6", label=None):
     if curve is None:
         _message(ax_k, "no curve")
         if ax_kp is not None:
-            ax_kp.set_axis_off()          # not an empty κ' frame with 0..1 ticks
+            ax_kp.set_axis_off()  # not an empty κ' frame with 0..1 ticks
         return
     s = curve.arc
     ax_k.plot(s, curve.kappa, color=color, lw=1.0, label=label)
@@ -140,7 +155,7 @@ def _control_polygon(ax, P, closed, lw, zorder, points_zorder, color=POLYGON_COL
     """A control polygon as the viewport draws it: its edges, then its points."""
     Pc = _loop(P, closed)
     ax.plot(Pc[:, 0], Pc[:, 1], color=color, lw=lw, zorder=zorder)
-    ax.plot(Pc[:len(P), 0], Pc[:len(P), 1], "o", color=points, ms=2.5, zorder=points_zorder)
+    ax.plot(Pc[: len(P), 0], Pc[: len(P), 1], "o", color=points, ms=2.5, zorder=points_zorder)
 
 
 def limit_curves(ax, P, curves_by_k, colors, closed=True, polygon=POLYGON_COLOR, points=POINT_COLOR):
@@ -169,12 +184,12 @@ def curvature_comb(ax, P, Q, kappa, scale, closed=True, every=1, color=COMB_COLO
     and the control polygon ``P`` with its points: vector paths, equal aspect, no axes."""
     from matplotlib.collections import LineCollection
     from subdivstudio.analysis import curves
+
     Q = np.asarray(Q, dtype=float)[:, :2]
     tips = Q + (scale * np.asarray(kappa, dtype=float))[:, None] * curves.normals(Q, closed)
     ok = np.isfinite(tips).all(axis=1)
     idx = np.flatnonzero(ok)[::every]
-    ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35,
-                                     zorder=1))
+    ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35, zorder=1))
     E, C = _loop(np.where(ok[:, None], tips, np.nan), closed), _loop(Q, closed)
     ax.plot(E[:, 0], E[:, 1], color=color, lw=0.7, zorder=2, label="comb")
     ax.plot(C[:, 0], C[:, 1], color="#000000", lw=1.0, zorder=4, label="curve")
@@ -202,14 +217,27 @@ def edge_statistics(L) -> dict:
     """Summary of an edge-length distribution: min/max ratio and coefficient of variation (std/mean)."""
     L = np.asarray(L, dtype=float)
     mean = float(L.mean())
-    return {"min": float(L.min()), "max": float(L.max()), "ratio": float(L.min() / L.max()) if L.max() else 1.0,
-            "cv": float(L.std() / mean) if mean else 0.0, "n": int(L.size)}
+    return {
+        "min": float(L.min()),
+        "max": float(L.max()),
+        "ratio": float(L.min() / L.max()) if L.max() else 1.0,
+        "cv": float(L.std() / mean) if mean else 0.0,
+        "n": int(L.size),
+    }
 
 
 def edge_summary(ax, st):
     """min/max ratio and coefficient of variation written in the corner of ``ax``."""
-    ax.text(0.97, 0.95, f"min/max {st['ratio']:.3f}\nCV {st['cv']:.3f}", transform=ax.transAxes,
-            ha="right", va="top", fontsize=7.5, bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
+    ax.text(
+        0.97,
+        0.95,
+        f"min/max {st['ratio']:.3f}\nCV {st['cv']:.3f}",
+        transform=ax.transAxes,
+        ha="right",
+        va="top",
+        fontsize=7.5,
+        bbox=dict(fc="white", ec="none", alpha=0.8, pad=1),
+    )
 
 
 def edge_histogram(ax, hist, color="#1f4fd6"):
@@ -220,6 +248,7 @@ def edge_histogram(ax, hist, color="#1f4fd6"):
     counts, edges, st = hist
     ax.stairs(counts, edges, fill=True, color=color, alpha=0.6)
     from matplotlib.ticker import MaxNLocator
+
     ax.set_xlabel("edge length")
     ax.set_ylabel("count")
     edge_summary(ax, st)
@@ -248,8 +277,15 @@ def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None, corner=False):
     for i, (tau, width) in enumerate(sorted((sigma or {}).items())):
         ax.axvspan(-width / 2, width / 2, color=color, alpha=0.08 + 0.07 * i, lw=0)
         if corner:
-            ax.text(0.97, 0.96 - 0.1 * i, f"σ({tau:g}) = {width:.3f}", fontsize=7, ha="right", va="top",
-                    transform=ax.transAxes)
+            ax.text(
+                0.97,
+                0.96 - 0.1 * i,
+                f"σ({tau:g}) = {width:.3f}",
+                fontsize=7,
+                ha="right",
+                va="top",
+                transform=ax.transAxes,
+            )
         else:
             ax.text(width / 2, tau, f" σ({tau:g}) = {width:.3f}", fontsize=7, va="bottom")
     ax.set_xlabel("u")
@@ -265,7 +301,7 @@ def scheme_basis(ax, scheme_result):
         _message(ax, scheme_result.reason or "no basis function")
         return
     u, phi = scheme_result.basis
-    basis(ax, u, phi, scheme_result.sigma, corner=True)       # beside the band they sat on the curve
+    basis(ax, u, phi, scheme_result.sigma, corner=True)  # beside the band they sat on the curve
     titles = [note] if note else []
     if scheme_result.support is not None and np.isfinite(scheme_result.support):
         titles.append(f"support width {scheme_result.support:g}")
@@ -312,8 +348,7 @@ def regularity(ax, holder=None, message=""):
         ax.plot([v, v], [-0.35, 0.55], color=STAGE_COLORS[1 + i], lw=1.5)
         # the outermost labels grow inward, so that they are never cut off at the plot's edges
         ha = "left" if i == 0 and len(ordered) > 1 else "right" if i == len(ordered) - 1 else "center"
-        ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha=ha, va="top",
-                color=STAGE_COLORS[1 + i])
+        ax.text(v, -0.45 - 0.3 * i, f"{name} {v:.4f}", fontsize=7, ha=ha, va="top", color=STAGE_COLORS[1 + i])
     truncated = any("truncated" in n for n in getattr(holder, "notes", []) or [])
     word = "verified exactly" if getattr(holder, "verified", False) else "certified numerically"
     word += " for the truncated mask" if truncated else ""
@@ -322,9 +357,14 @@ def regularity(ax, holder=None, message=""):
     ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
     ax.tick_params(labelsize=7)
 
-VERDICT_COLORS = {"holds": "#2ca02c", "contradicted numerically": "#ff7f0e",
-                  "disproved by the verified interval": "#9467bd",
-                  "disproved by the cycle bound": "#d62728", "undecided": "#777777"}
+
+VERDICT_COLORS = {
+    "holds": "#2ca02c",
+    "contradicted numerically": "#ff7f0e",
+    "disproved by the verified interval": "#9467bd",
+    "disproved by the cycle bound": "#d62728",
+    "undecided": "#777777",
+}
 
 
 def kobbelt_conjecture(ax, rows, highlight=None):
@@ -338,24 +378,33 @@ def kobbelt_conjecture(ax, rows, highlight=None):
         return
     k = np.array([r["k"] for r in rows])
     ax.plot(k, 2 * k - 2, "--", color="#000000", lw=1, label="conjecture $2k - 2$")
-    ax.plot(k, [r["cycle_bound"] for r in rows], "-", color="#d62728", lw=1.2,
-            label=r"cycle bound $\log_2(1 + 3^k)$")
+    ax.plot(k, [r["cycle_bound"] for r in rows], "-", color="#d62728", lw=1.2, label=r"cycle bound $\log_2(1 + 3^k)$")
     paper = [(r["k"], r["paper_class"]) for r in rows if r["paper_class"] is not None]
     if paper:
         ax.plot(*zip(*paper), "s", mfc="none", mec="#1f4fd6", ms=7, label="Kobbelt's Table 1 ($C^n$, proven)")
     for r in rows:
         ax.plot(r["k"], r["lower"], "o", ms=5, color=VERDICT_COLORS.get(r["verdict"], "#777777"))
         if r["paper_sharp"] is False:
-            ax.annotate("not sharp", (r["k"], r["paper_class"]), textcoords="offset points", xytext=(0, -14),
-                        ha="center", fontsize=7, color="#1f4fd6")
+            ax.annotate(
+                "not sharp",
+                (r["k"], r["paper_class"]),
+                textcoords="offset points",
+                xytext=(0, -14),
+                ha="center",
+                fontsize=7,
+                color="#1f4fd6",
+            )
     for v, c in VERDICT_COLORS.items():
         if any(r["verdict"] == v for r in rows):
             ax.plot([], [], "o", color=c, ms=5, label=f"Hölder exponent (conjecture {v})")
     cur = next((r for r in rows if r["k"] == highlight), None)
     if cur is not None:
         ax.plot(cur["k"], cur["lower"], "o", ms=12, mfc="none", mec="#000000")
-        ax.set_title(f"$E_{{{cur['k']}}}$: Hölder {cur['lower']:.6f} ($C^{{{cur['class']}}}$); "
-                     f"$C^{{{2 * cur['k'] - 2}}}$ conjecture {cur['verdict']}", fontsize=9)
+        ax.set_title(
+            f"$E_{{{cur['k']}}}$: Hölder {cur['lower']:.6f} ($C^{{{cur['class']}}}$); "
+            f"$C^{{{2 * cur['k'] - 2}}}$ conjecture {cur['verdict']}",
+            fontsize=9,
+        )
     ax.set_xlabel("order $k$ of $E_k$")
     ax.set_ylabel("Hölder exponent / smoothness")
     ax.set_xticks(k)
@@ -375,23 +424,40 @@ def regularity_estimate(ax, est, exact=None, title=None, reference=None, geometr
     ms = sorted(est.rates)
     rates = [est.rates[m][0] for m in ms]
     spread = [min(est.rates[m][1], 1.0) for m in ms]
-    ax.errorbar(ms, rates, yerr=spread, fmt="o-", ms=3, lw=1, color="#1f4fd6", capsize=2,
-                label="decay rate of ‖Δ^m P_j‖")
-    ax.axhline(est.parametric, color="#1f4fd6", lw=0.8, ls="--",
-               label=f"estimate {est.parametric:.3f} ± {est.parametric_spread:.3f}")
+    ax.errorbar(
+        ms, rates, yerr=spread, fmt="o-", ms=3, lw=1, color="#1f4fd6", capsize=2, label="decay rate of ‖Δ^m P_j‖"
+    )
+    ax.axhline(
+        est.parametric,
+        color="#1f4fd6",
+        lw=0.8,
+        ls="--",
+        label=f"estimate {est.parametric:.3f} ± {est.parametric_spread:.3f}",
+    )
     if reference is not None:
         name, ref = reference
-        ax.axhline(ref.parametric, color="#2ca02c", lw=0.8, ls="--",
-                   label=f"{name} {ref.parametric:.3f} ± {ref.parametric_spread:.3f}")
+        ax.axhline(
+            ref.parametric,
+            color="#2ca02c",
+            lw=0.8,
+            ls="--",
+            label=f"{name} {ref.parametric:.3f} ± {ref.parametric_spread:.3f}",
+        )
     if exact is not None and np.isfinite(exact):
         ax.axhline(exact, color="#000000", lw=0.8, ls=":", label=f"exact {exact:.4f}")
     if geometric is not None:
         lo, hi = geometric
-        ax.axhspan(lo - 0.01, hi + 0.01, color="#9467bd", alpha=0.35, lw=0,
-                   label=f"geometric (arc length) {lo:.3f}–{hi:.3f}")
+        ax.axhspan(
+            lo - 0.01, hi + 0.01, color="#9467bd", alpha=0.35, lw=0, label=f"geometric (arc length) {lo:.3f}–{hi:.3f}"
+        )
     if np.isfinite(est.curvature_rate):
-        ax.axhline(est.curvature_rate, color="#d62728", lw=0.8, ls="-.",
-                   label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}")
+        ax.axhline(
+            est.curvature_rate,
+            color="#d62728",
+            lw=0.8,
+            ls="-.",
+            label=f"curvature rate {est.curvature_rate:.3f} ± {min(est.curvature_spread, 9.99):.3f}",
+        )
     ax.set_xlabel("difference order m")
     ax.set_ylabel("rate per level (log₂)")
     legend_clear_of_data(ax, loc="lower right", fontsize=6.5, framealpha=0.7)

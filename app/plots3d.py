@@ -1,5 +1,6 @@
 """Plots of space curves: |kappa|(s) and tau(s) against arc length (analysis.curves.torsion), the values
 drawn where the torsion is ill-conditioned marked as such (docs/space-curves.md)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,8 +24,14 @@ def curvature_torsion(ax_k, ax_t, curve, color="#1f4fd6", tau_color="#c23b22"):
     good = np.where(bad, np.nan, tau)
     ax_t.plot(s, good, color=tau_color, lw=1.0, label="τ")
     if bad.any():
-        ax_t.plot(s, np.where(bad, tau, np.nan), color=ILL_COLOR, lw=1.0, ls="--",
-                  label="τ ill-conditioned (κ ≈ 0): interpolated")
+        ax_t.plot(
+            s,
+            np.where(bad, tau, np.nan),
+            color=ILL_COLOR,
+            lw=1.0,
+            ls="--",
+            label="τ ill-conditioned (κ ≈ 0): interpolated",
+        )
         edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(int), 0]))
         for a, b in zip(edges[::2], edges[1::2]):
             ax_t.axvspan(s[a], s[min(b, len(s) - 1)], color="#eeeeee", zorder=0)

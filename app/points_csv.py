@@ -12,6 +12,7 @@ budget: what ``refine`` writes within the budget it can read back.
 Writing (:func:`points_csv_chunks`): the shortest round-trip ``repr`` of each float, in chunks of
 :data:`ROWS_PER_CHUNK` lines, so that a refined curve is streamed to its file or pipe.
 """
+
 from __future__ import annotations
 
 import codecs
@@ -45,7 +46,7 @@ def _short(x: str, n: int = 40) -> str:
 def _open(path):
     """(descriptor or file object, name, size-or-None) of ``path`` (``-``: standard input)."""
     if str(path) == "-":
-        if sys.stdin is None:                  # started with stdin closed (<&-)
+        if sys.stdin is None:  # started with stdin closed (<&-)
             raise CSVError("standard input is closed; give a points CSV file instead of -")
         return sys.stdin.buffer, "<stdin>", None
     p = os.fspath(path)
@@ -71,7 +72,7 @@ def _count_lines(f, nbytes: int) -> int:
         if not n:
             break
         lines += buf.count(b"\n", 0, n)
-        last = bytes(view[n - 1:n])
+        last = bytes(view[n - 1 : n])
     view.release()
     f.seek(0)
     return lines + (last != b"\n")
@@ -79,8 +80,10 @@ def _count_lines(f, nbytes: int) -> int:
 
 def _budget_message(name, lines: int, budget: int, per_line: int, overhead: int) -> str:
     need = lines * per_line + overhead
-    return (f"{name}: {lines:,} lines need about {need / 2**20:.0f} MiB to read, over the memory budget "
-            f"of {budget / 2**20:.0f} MiB (SUBDIV_MEMORY_BUDGET)")
+    return (
+        f"{name}: {lines:,} lines need about {need / 2**20:.0f} MiB to read, over the memory budget "
+        f"of {budget / 2**20:.0f} MiB (SUBDIV_MEMORY_BUDGET)"
+    )
 
 
 def _line_blocks(f, name, nbytes: int, rows: int):
@@ -93,8 +96,9 @@ def _line_blocks(f, name, nbytes: int, rows: int):
         try:
             text = dec.decode(b, final=not b)
         except UnicodeDecodeError as exc:
-            raise CSVError(f"cannot read {name}: not UTF-8 text ({exc.reason} at byte "
-                           f"{offset + max(exc.start, 0)})") from None
+            raise CSVError(
+                f"cannot read {name}: not UTF-8 text ({exc.reason} at byte {offset + max(exc.start, 0)})"
+            ) from None
         offset += len(b)
         parts = (rest + text).split("\n")
         rest = parts.pop()
@@ -119,8 +123,9 @@ def _fast(lines, dim):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            arr = np.loadtxt(lines, delimiter="," if "," in first else None, ndmin=2, comments="#",
-                             quotechar='"', dtype=float)
+            arr = np.loadtxt(
+                lines, delimiter="," if "," in first else None, ndmin=2, comments="#", quotechar='"', dtype=float
+            )
     except (ValueError, UserWarning):
         return None
     if arr.shape[1] != dim or not np.isfinite(arr).all():
@@ -178,6 +183,7 @@ def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
     ``Scheme.peak_copies``), so whatever refine wrote within the budget it reads back.  Standard input, of
     unknown length, is gathered in blocks and joined at the end: twice that."""
     from subdivstudio.schemes import memory_budget
+
     budget = memory_budget()
     nbytes = block_bytes(budget)
     overhead = BLOCK_FACTOR * nbytes
@@ -191,13 +197,14 @@ def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
         blocks, count, dim, seen_data, lineno = [], 0, None, False, 0
         for chunk in _line_blocks(f, name, nbytes, max(1024, nbytes // 64)):
             parts = []
-            if not seen_data:                   # up to the first line with data: the header rule
-                first = next((i for i, ln in enumerate(chunk)
-                              if ln.strip() and not ln.lstrip().startswith("#")), len(chunk) - 1)
-                arr, dim, seen_data = _slow(chunk[:first + 1], lineno, name, dim, seen_data)
+            if not seen_data:  # up to the first line with data: the header rule
+                first = next(
+                    (i for i, ln in enumerate(chunk) if ln.strip() and not ln.lstrip().startswith("#")), len(chunk) - 1
+                )
+                arr, dim, seen_data = _slow(chunk[: first + 1], lineno, name, dim, seen_data)
                 parts.append(arr)
                 lineno += first + 1
-                chunk = chunk[first + 1:]
+                chunk = chunk[first + 1 :]
             arr = _fast(chunk, dim) if dim is not None else None
             if arr is None:
                 arr, dim, seen_data = _slow(chunk, lineno, name, dim, seen_data)
@@ -213,15 +220,14 @@ def read_points_csv(path, max_points: int | None = None) -> np.ndarray:
                 if max_points is not None and count + len(arr) > max_points:
                     raise CSVError(f"{name}: more than {max_points:,} points (the most a session holds)")
                 if sink is not None:
-                    sink[count:count + len(arr)] = arr
+                    sink[count : count + len(arr)] = arr
                 else:
                     if (count + len(arr)) * 8 * dim * copies + overhead > budget:
-                        raise CSVError(_budget_message(name, count + len(arr), budget, 8 * dim * copies,
-                                                       overhead))
+                        raise CSVError(_budget_message(name, count + len(arr), budget, 8 * dim * copies, overhead))
                     blocks.append(arr)
                 count += len(arr)
     finally:
-        if size is not None:                   # our own descriptor, not standard input
+        if size is not None:  # our own descriptor, not standard input
             f.close()
     if count < 2:
         raise CSVError(f"{name}: needs at least 2 points, found {count}")
@@ -247,12 +253,11 @@ def _slow(lines, lineno, name, dim, seen_data):
         if vals is None:
             continue
         if dim is not None and len(vals) != dim:
-            raise CSVError(f"{name}: line {lineno}: expected {dim} values like the lines before, "
-                           f"got {len(vals)}")
+            raise CSVError(f"{name}: line {lineno}: expected {dim} values like the lines before, got {len(vals)}")
         dim = len(vals)
         out[row, :dim] = vals
         row += 1
-    return out[:row, :dim if dim else 2], dim, seen_data
+    return out[:row, : dim if dim else 2], dim, seen_data
 
 
 def _row_text(row) -> str:
@@ -263,4 +268,4 @@ def points_csv_chunks(P):
     """The CSV text of finite (n, 2|3) points, in chunks: a header line, then one line per point."""
     yield ("x,y" if P.shape[1] == 2 else "x,y,z") + "\n"
     for i in range(0, len(P), ROWS_PER_CHUNK):
-        yield "\n".join(_row_text(r) for r in P[i:i + ROWS_PER_CHUNK].tolist()) + "\n"
+        yield "\n".join(_row_text(r) for r in P[i : i + ROWS_PER_CHUNK].tolist()) + "\n"

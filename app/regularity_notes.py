@@ -8,6 +8,7 @@
   against the exponent interval and the cycle bound log2(1 + 3^k) (:mod:`analysis.kobbelt_conjecture`).
 
 Both run on a worker thread (app.qt.updates); nothing here touches Qt."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -18,13 +19,14 @@ from subdivstudio.analysis import geometric as _geometric
 from subdivstudio.analysis import kobbelt_conjecture as kc
 from subdivstudio.analysis.progress import check, report
 
-LEVELS = 9          # finest level of the estimate: 0.1-0.4 s per scheme
-GEOMETRIC_LEVEL = 10    # finest level of the geometric exponent in the studio (11 in the CLI and docs)
+LEVELS = 9  # finest level of the estimate: 0.1-0.4 s per scheme
+GEOMETRIC_LEVEL = 10  # finest level of the geometric exponent in the studio (11 in the CLI and docs)
 
 
 @dataclass
 class EstimateComparison:
     """The estimate of a non-linear scheme and, when there is one, of its linear reference scheme."""
+
     label: str
     estimate: _estimate.Estimate
     reference_label: str | None = None
@@ -68,14 +70,18 @@ def format_estimate(est) -> str:
 
 def estimate_line(c: EstimateComparison) -> str:
     e = c.estimate
-    text = (f"{c.label} (no symbol): estimated parametric exponent ≈ {format_estimate(e)} (m = {e.order}, levels "
-            f"{e.levels[0]}–{e.levels[1]} of a test polygon; ± = spread of the rates)")
+    text = (
+        f"{c.label} (no symbol): estimated parametric exponent ≈ {format_estimate(e)} (m = {e.order}, levels "
+        f"{e.levels[0]}–{e.levels[1]} of a test polygon; ± = spread of the rates)"
+    )
     if c.reference is not None:
         text += f"; {c.reference_label}: {format_estimate(c.reference)}"
     g = c.geometric
     if g is not None:
-        text += (f"\ngeometric exponent (arc length, measured on {len(g.per_polygon)} test polygons): "
-                 f"{g.low:.3f}–{g.high:.3f}" + (f" (G^{max(int(g.low - 1e-9), 0)})" if g.low > 1 else ""))
+        text += (
+            f"\ngeometric exponent (arc length, measured on {len(g.per_polygon)} test polygons): "
+            f"{g.low:.3f}–{g.high:.3f}" + (f" (G^{max(int(g.low - 1e-9), 0)})" if g.low > 1 else "")
+        )
     return text
 
 

@@ -1,5 +1,6 @@
 """Headless rendering of what the studio's viewport shows, through PyVista offscreen (VTK's EGL or OSMesa
 window: no X server needed)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -18,10 +19,12 @@ def session_from_state(state: dict) -> Session:
 
 def offscreen_plotter(size=(1200, 900), shape=(1, 1)):
     import os
+
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         # no X server: go straight to VTK's EGL window (instead of trying X first and warning)
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import pyvista as pv
+
     return pv.Plotter(off_screen=True, window_size=list(size), shape=shape, border=False)
 
 
@@ -29,12 +32,13 @@ def offscreen_plotter(size=(1200, 900), shape=(1, 1)):
 #: it cannot allocate a frame buffer, so the size is checked before any work
 MAX_SIDE = 8192
 MAX_PIXELS = 8192 * 8192
-BYTES_PER_PIXEL = 24            # frame buffers, the read-back RGB image and the PNG encoder's copy
+BYTES_PER_PIXEL = 24  # frame buffers, the read-back RGB image and the PNG encoder's copy
 
 
 def check_size(size) -> tuple[int, int]:
     """(width, height) in pixels, each 1..MAX_SIDE, within MAX_PIXELS and the memory budget."""
     from subdivstudio.schemes import memory_budget
+
     try:
         w, h = (int(x) for x in size)
     except (TypeError, ValueError, OverflowError):
@@ -42,8 +46,10 @@ def check_size(size) -> tuple[int, int]:
     if not (1 <= w <= MAX_SIDE and 1 <= h <= MAX_SIDE):
         raise ValueError(f"the image size {w}x{h} must be between 1x1 and {MAX_SIDE}x{MAX_SIDE} pixels")
     if w * h > MAX_PIXELS or w * h * BYTES_PER_PIXEL > memory_budget():
-        raise ValueError(f"the image size {w}x{h} needs about {w * h * BYTES_PER_PIXEL / 2**20:.0f} MiB, over "
-                         f"the limit ({MAX_PIXELS:,} pixels, memory budget {memory_budget() / 2**20:.0f} MiB)")
+        raise ValueError(
+            f"the image size {w}x{h} needs about {w * h * BYTES_PER_PIXEL / 2**20:.0f} MiB, over "
+            f"the limit ({MAX_PIXELS:,} pixels, memory budget {memory_budget() / 2**20:.0f} MiB)"
+        )
     return w, h
 
 
@@ -53,8 +59,10 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     from .fileio import check_target, save_png
     from .scene import Scene
     from .streams import stream_kind
+
     if session.dim == 3:
         from .render3d import render_session3d
+
         return render_session3d(session, path, size)
     size = check_size(size)
     if path is not None:

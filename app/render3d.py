@@ -1,5 +1,6 @@
 """Headless rendering of a 3-D session's viewport (the tube coloured by curvature or torsion, the control
 polygon, the comb), through PyVista offscreen as app.render does for 2-D sessions."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,6 +16,7 @@ def render_session3d(session, path=None, size=(1200, 900)) -> np.ndarray:
     from .fileio import check_target, save_png
     from .render import check_size, offscreen_plotter
     from .scene3d import Scene3D
+
     size = check_size(size)
     if path is not None:
         if Path(path).suffix.lower() != ".png":
@@ -35,7 +37,7 @@ def render_session3d(session, path=None, size=(1200, 900)) -> np.ndarray:
         if camera is not None:
             scene.apply_camera3d(camera)
         else:
-            P = session.points                       # as the viewport: along z when z is constant
+            P = session.points  # as the viewport: along z when z is constant
             p.view_xy() if np.ptp(P[:, 2]) == 0 else p.view_isometric()
             scene.fit(session.points, results.drawn.Q)
         img = p.screenshot(None, return_img=True)

@@ -10,6 +10,7 @@
 For points and examples the scheme, its parameters, the levels and open/closed come from the command's
 options (``--scheme`` ..., ``--levels``, ``--open``/``--closed``), each defaulting to the bundled default
 session's; for a session the options given replace the session's own."""
+
 from __future__ import annotations
 
 import json
@@ -17,8 +18,17 @@ from pathlib import Path
 
 from .console import UsageError
 from .fileio import ReadError, read_limited
-from .session_io import (DEFAULT_SESSION, FORMAT, MAX_SESSION_BYTES, VERSION, SessionError, examples,
-                         read_points_csv, read_session, validate_session)
+from .session_io import (
+    DEFAULT_SESSION,
+    FORMAT,
+    MAX_SESSION_BYTES,
+    VERSION,
+    SessionError,
+    examples,
+    read_points_csv,
+    read_session,
+    validate_session,
+)
 
 #: the command's options that describe the scheme (cli.py adds them to ``render``)
 SCHEME_OPTIONS = ("scheme", "mask", "k", "n", "order", "window", "beta", "levels", "closed")
@@ -32,25 +42,35 @@ def _scheme(a, base: dict) -> dict:
     """The scheme of ``base`` (a session state), with the options given replacing it."""
     if a.scheme is None:
         scheme = {"name": base["scheme"]["name"], "params": dict(base["scheme"]["params"])}
-        extra = {key: getattr(a, key) for key in ("k", "n", "order", "window", "beta")
-                 if getattr(a, key, None) is not None}
+        extra = {
+            key: getattr(a, key) for key in ("k", "n", "order", "window", "beta") if getattr(a, key, None) is not None
+        }
         scheme["params"].update(extra)
         return scheme
     if a.scheme == "mask":
         if not getattr(a, "mask", None):
             raise UsageError("--scheme mask needs --mask, e.g. `--scheme mask --mask 1,4,6,4,1 --offset -2`")
         from subdivstudio import schemes
+
         return {"name": "mask", "params": schemes.from_mask(a.mask.strip(), offset=a.offset).params}
-    params = {key: getattr(a, key) for key in ("k", "n", "order", "window", "beta")
-              if getattr(a, key, None) is not None}
+    params = {
+        key: getattr(a, key) for key in ("k", "n", "order", "window", "beta") if getattr(a, key, None) is not None
+    }
     if a.scheme in ("L", "C", "DD", "kappa"):
         params.setdefault("k", 0)
     return {"name": a.scheme, "params": params}
 
 
 def _state(points, closed, scheme, levels, view=None) -> dict:
-    d = {"format": FORMAT, "version": VERSION, "points": points.tolist() if hasattr(points, "tolist") else points,
-         "closed": closed, "scheme": scheme, "levels": levels, "view": view or {}}
+    d = {
+        "format": FORMAT,
+        "version": VERSION,
+        "points": points.tolist() if hasattr(points, "tolist") else points,
+        "closed": closed,
+        "scheme": scheme,
+        "levels": levels,
+        "view": view or {},
+    }
     return validate_session(d)
 
 
@@ -68,8 +88,9 @@ def _read_json(path):
 def render_state(a) -> tuple[dict, str]:
     """(session state, what it is, for the message) of ``render``'s arguments ``a``."""
     if (a.input is None) == (a.example is None):
-        raise UsageError("render takes one input: a file (session, points CSV/JSON, refine's JSON output) "
-                         "or --example NAME")
+        raise UsageError(
+            "render takes one input: a file (session, points CSV/JSON, refine's JSON output) or --example NAME"
+        )
     default = read_session(DEFAULT_SESSION)
     levels = default["levels"] if a.levels is None else a.levels
     if a.example is not None:
@@ -88,12 +109,19 @@ def render_state(a) -> tuple[dict, str]:
         state = read_session(path)
         if not _given(a):
             return state, path
-        return _state(state["points"], state["closed"] if a.closed is None else a.closed, _scheme(a, state),
-                      state["levels"] if a.levels is None else a.levels, state["view"]), path
-    if isinstance(d, dict) and {"scheme", "levels", "points"} <= set(d):       # subdiv refine's output
+        return _state(
+            state["points"],
+            state["closed"] if a.closed is None else a.closed,
+            _scheme(a, state),
+            state["levels"] if a.levels is None else a.levels,
+            state["view"],
+        ), path
+    if isinstance(d, dict) and {"scheme", "levels", "points"} <= set(d):  # subdiv refine's output
         if _given(a):
-            raise UsageError(f"{path} is `subdiv refine` output, already refined: it is rendered as it is "
-                             f"(without --{', --'.join(_given(a))})")
+            raise UsageError(
+                f"{path} is `subdiv refine` output, already refined: it is rendered as it is "
+                f"(without --{', --'.join(_given(a))})"
+            )
         closed = d.get("closed", True)
         if not isinstance(closed, bool):
             raise SessionError(f"{path}: closed: expected true or false, got {closed!r}")
@@ -103,10 +131,10 @@ def render_state(a) -> tuple[dict, str]:
         closed = d.get("closed", True) if a.closed is None else a.closed
         return _state(_points_of(d["points"], path), closed, _scheme(a, default), levels), path
     if isinstance(d, list):
-        return _state(_points_of(d, path), True if a.closed is None else a.closed, _scheme(a, default),
-                      levels), path
-    raise SessionError(f"{path}: expected a session, `subdiv refine` output, or points "
-                       "([[x, y], ...] or {\"points\": ...})")
+        return _state(_points_of(d, path), True if a.closed is None else a.closed, _scheme(a, default), levels), path
+    raise SessionError(
+        f'{path}: expected a session, `subdiv refine` output, or points ([[x, y], ...] or {{"points": ...}})'
+    )
 
 
 def _points_of(pts, path) -> list:

@@ -4,15 +4,16 @@ fixed pixel size beside and above the strip, so below about 400 px the labels an
 right edge; here the text is measured (VTK's own FreeType text renderer, the bar's own text properties)
 and the box moved left until all of it is inside (and, in a short view, the box lowered and shortened so
 that the title above it stays inside too), or the bar hidden when even that leaves no room."""
+
 from __future__ import annotations
 
 import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
 from vtkmodules.vtkRenderingCore import vtkTextRenderer
 
-X, Y, WIDTH, HEIGHT = 0.88, 0.15, 0.06, 0.7     # the bar's box in a roomy view (normalized viewport)
-MIN_WIDTH = 24                                   # logical pixels: the box never gets narrower
-MARGIN = 6                                       # logical pixels between the text and the view's edge
-TITLE_SIZE, LABEL_SIZE = 14, 12                  # font sizes in logical pixels
+X, Y, WIDTH, HEIGHT = 0.88, 0.15, 0.06, 0.7  # the bar's box in a roomy view (normalized viewport)
+MIN_WIDTH = 24  # logical pixels: the box never gets narrower
+MARGIN = 6  # logical pixels between the text and the view's edge
+TITLE_SIZE, LABEL_SIZE = 14, 12  # font sizes in logical pixels
 
 
 def labels(bar) -> list:
@@ -77,7 +78,7 @@ def place(bar, size, scale: float, dpi: int) -> bool:
     return shown
 
 
-GAP = 0.03                                       # normalized viewport width between a fitted curve and the bar
+GAP = 0.03  # normalized viewport width between a fitted curve and the bar
 
 
 def left_edge(bar, size, dpi: int):
@@ -95,7 +96,7 @@ def clear_of_bar(width, scale, aspect, bar_left):
     left into [GAP, bar_left - GAP], and shrinks only if it is wider than that (a narrow view)."""
     if bar_left is None or width <= 0:
         return scale, 0.0
-    share = width / (2 * scale * aspect)            # the curve's share of the view's width
+    share = width / (2 * scale * aspect)  # the curve's share of the view's width
     room = bar_left - GAP
     if 0.5 + share / 2 <= room:
         return scale, 0.0

@@ -1,6 +1,7 @@
 """The viewport's scene, shared by the studio (pyvistaqt) and the headless renders (PyVista offscreen):
 the control polygon, the subdivided curve coloured by curvature with a scalar bar, the curvature comb and
 the overlay of several k.  Meshes are kept and updated in place when their sizes do not change."""
+
 from __future__ import annotations
 
 import functools
@@ -16,7 +17,7 @@ from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
 from .meshes import _xyz, comb_tips, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
-from .plots import POINT_COLOR, POLYGON_COLOR, auto_comb_scale   # shared with Figure 9
+from .plots import POINT_COLOR, POLYGON_COLOR, auto_comb_scale  # shared with Figure 9
 
 CMAP = colouring.SEQUENTIAL
 #: the viewport's curvature comb: light teeth, a darker envelope, purple (green is the comparison's curve;
@@ -55,11 +56,11 @@ class Scene:
         self.meshes = {}
         self.scalar_bar = None
         self.legend = None
-        self._keys = {}             # name -> (point count, closed, lines, scalars) of its mesh
-        self._bar_key = None        # (viewport size, labels, scale) the scalar bar was placed for
-        self._curve_cmap = {}       # id of the curve's actor -> the colour map its lookup table holds
+        self._keys = {}  # name -> (point count, closed, lines, scalars) of its mesh
+        self._bar_key = None  # (viewport size, labels, scale) the scalar bar was placed for
+        self._curve_cmap = {}  # id of the curve's actor -> the colour map its lookup table holds
         plotter.set_background("white")
-        plotter.renderer.AddObserver("StartEvent", self._place_bar)   # each render: text inside the view
+        plotter.renderer.AddObserver("StartEvent", self._place_bar)  # each render: text inside the view
         plotter.enable_parallel_projection()
 
     def _set(self, name, mesh, clim=None, **kw):
@@ -75,8 +76,9 @@ class Scene:
                 if key in kw:
                     kw[key] = kw[key] * self.scale
             with self.quiet():
-                actor = self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, clim=clim,
-                                                            render=False, **kw)
+                actor = self.actors[name] = self.p.add_mesh(
+                    mesh, name=name, reset_camera=False, clim=clim, render=False, **kw
+                )
         if clim is not None:
             self._set_range(actor, clim)
         return actor
@@ -204,8 +206,9 @@ class Scene:
         """The colour bar of the curve's colours: ``title`` (the quantity), ``cmap``, the range and its
         clipped ends (app.curvature_bar labels it with the digits the range needs)."""
         if self.scalar_bar is None:
-            self.scalar_bar = CurvatureBar(title, cmap, labels=5, fmt=None, scale=self.scale,
-                                           family=str(self.p.theme.font.family).capitalize())
+            self.scalar_bar = CurvatureBar(
+                title, cmap, labels=5, fmt=None, scale=self.scale, family=str(self.p.theme.font.family).capitalize()
+            )
             self.scalar_bar.add_to(self.p.renderer)
             self._bar_fonts()
             unicode_title(self.scalar_bar.GetTitleTextProperty())
@@ -236,15 +239,25 @@ class Scene:
         stale = bool(results is not None and results.stale)
         P = np.asarray(P, dtype=float)
         ref = curve.Q if curve is not None else P
-        dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)   # draw order in depth
+        dz = 1e-3 * (float(np.ptp(ref[:, :2], axis=0).max()) if len(ref) else 1.0)  # draw order in depth
         if curve is not None:
             quantity, values, (lo, hi, clip_lo, clip_hi, diverging) = colouring.colour_of(curve, view)
             cmap = colouring.DIVERGING if diverging else CMAP
-            actor = self._polyline("curve", curve.Q, curve.closed, dz, {"curvature": values}, (lo, hi),
-                                   scalars="curvature", cmap=CMAP, line_width=4, show_scalar_bar=False,
-                                   render_lines_as_tubes=False)
+            actor = self._polyline(
+                "curve",
+                curve.Q,
+                curve.closed,
+                dz,
+                {"curvature": values},
+                (lo, hi),
+                scalars="curvature",
+                cmap=CMAP,
+                line_width=4,
+                show_scalar_bar=False,
+                render_lines_as_tubes=False,
+            )
             self._curve_colormap(actor, cmap)
-            actor.mapper.scalar_visibility = not stale          # a stale curve is drawn grey
+            actor.mapper.scalar_visibility = not stale  # a stale curve is drawn grey
             actor.prop.color = STALE_COLOR
             actor.prop.opacity = 0.45 if stale else 1.0
             if view.get("show_scalar_bar", True) and not stale:
@@ -266,8 +279,15 @@ class Scene:
             name = f"overlay{k}"
             if results is not None and k in results.overlays and not stale:
                 # above the curvature-coloured curve and thinner, so both stay visible
-                self._polyline(name, results.overlays[k], closed, (1.2 + 0.1 * k / 8) * dz, plain=True,
-                               color=color, line_width=2.5 if curve is None else 1.6)
+                self._polyline(
+                    name,
+                    results.overlays[k],
+                    closed,
+                    (1.2 + 0.1 * k / 8) * dz,
+                    plain=True,
+                    color=color,
+                    line_width=2.5 if curve is None else 1.6,
+                )
                 shown.append((f"k = {k}", color))
             else:
                 self._remove(name)
@@ -288,8 +308,9 @@ class Scene:
         pts = np.vstack([_xyz(curve.Q[teeth, :2], -0.5 * dz), _xyz(tips[teeth], -0.5 * dz)])
         mesh = pv.PolyData(pts, lines=np.c_[np.full(m, 2), np.arange(m), np.arange(m) + m].ravel())
         self._set("comb", mesh, color=COMB_TEETH_COLOR, line_width=1)
-        self._polyline("comb_envelope", tips, curve.closed, -0.4 * dz, plain=True, color=COMB_ENVELOPE_COLOR,
-                       line_width=1.6)
+        self._polyline(
+            "comb_envelope", tips, curve.closed, -0.4 * dz, plain=True, color=COMB_ENVELOPE_COLOR, line_width=1.6
+        )
 
     def update_polygon(self, view: dict, P, closed, dz=None):
         """The control polygon and its points only (the drag path while a big curve is computed)."""
@@ -302,8 +323,16 @@ class Scene:
             dz = self._dz()
         if view.get("show_polygon", True) and len(P):
             self._polyline("polygon", P, closed, -dz, color=POLYGON_COLOR, line_width=1.5)
-            self._polyline("points", P, closed, 4 * dz, lines=False, color=POINT_COLOR, point_size=11,
-                           render_points_as_spheres=True)
+            self._polyline(
+                "points",
+                P,
+                closed,
+                4 * dz,
+                lines=False,
+                color=POINT_COLOR,
+                point_size=11,
+                render_points_as_spheres=True,
+            )
         else:
             self._remove("polygon")
             self._remove("points")
@@ -319,8 +348,16 @@ class Scene:
         with self.quiet():
             if xy is None:
                 return self._remove("marker")
-            self._polyline("marker", np.asarray(xy, dtype=float)[None, :2], False, 6 * self._dz(),
-                           lines=False, color=color, point_size=14, render_points_as_spheres=True)
+            self._polyline(
+                "marker",
+                np.asarray(xy, dtype=float)[None, :2],
+                False,
+                6 * self._dz(),
+                lines=False,
+                color=color,
+                point_size=14,
+                render_points_as_spheres=True,
+            )
             return True
 
     def set_extra(self, name, Q, closed, color, width=2.0) -> bool:
@@ -346,7 +383,7 @@ class Scene:
             face = _legend_face()
             for i, (text, color) in enumerate(entries):
                 actor.SetEntry(i, face, text, list(pv.Color(color).float_rgb))
-            width, height, border = 0.13, 0.16, 0.05            # upper left, as add_legend puts it
+            width, height, border = 0.13, 0.16, 0.05  # upper left, as add_legend puts it
             actor.SetPosition(border, 1 - height - border)
             actor.SetPosition2(width, height)
             actor.SetUseBackground(True)
@@ -383,7 +420,7 @@ class Scene:
         pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
         allp = np.vstack(pts)
         if not len(allp):
-            return                  # nothing to fit (a window shown before a session is loaded)
+            return  # nothing to fit (a window shown before a session is loaded)
         lo, hi = allp.min(axis=0), allp.max(axis=0)
         c = (lo + hi) / 2
         size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)

@@ -6,6 +6,7 @@ along the principal normal (analysis.curves.comb), an optional Frenet frame at a
 The tube filter and its mapper are made once; a drag changes the polyline's points and scalars in place,
 and VTK re-tubes it on the next render.  The tube is drawn from at most ``TUBE_POINTS`` points of the
 decimated curve (app.decimate keeps each bin's curvature and torsion extremes)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,12 +22,12 @@ from .pipeline import kappa_range
 from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR
 
 CMAP = "plasma"
-TORSION_CMAP = "coolwarm"         # diverging: torsion has a sign (right- or left-handed)
+TORSION_CMAP = "coolwarm"  # diverging: torsion has a sign (right- or left-handed)
 STALE_COLOR = "#9a9a9a"
-TUBE_FRACTION = 0.006             # tube radius / bounding-box diagonal
+TUBE_FRACTION = 0.006  # tube radius / bounding-box diagonal
 TUBE_SIDES = 8
 TUBE_POINTS = 6000
-BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}      # kappa: unsigned in 3-D
+BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}  # kappa: unsigned in 3-D
 
 
 #: the torsion colours span this percentile of |tau|; beyond it (the spikes next to inflections, where the
@@ -81,7 +82,7 @@ class Scene3D:
         self._tube_actor.SetMapper(self._tube_mapper)
         self._tube_actor.GetProperty().SetInterpolationToGouraud()
         prop = self._tube_actor.GetProperty()
-        prop.SetAmbient(0.35)               # the colour reads true also where the tube turns from the light
+        prop.SetAmbient(0.35)  # the colour reads true also where the tube turns from the light
         prop.SetDiffuse(0.7)
         prop.SetSpecular(0.2)
         self._tube_in = False
@@ -100,8 +101,12 @@ class Scene3D:
         if by == "torsion" and c.tau is not None:
             lo, hi, clipped = torsion_limits(c.tau, c.tau_bad)
             return "torsion", c.tau, (lo, hi), clipped
-        return "curvature", np.abs(c.kappa), kappa_range(np.abs(np.asarray(
-            c.kappa_range if c.kappa_range is not None else c.kappa))), False
+        return (
+            "curvature",
+            np.abs(c.kappa),
+            kappa_range(np.abs(np.asarray(c.kappa_range if c.kappa_range is not None else c.kappa))),
+            False,
+        )
 
     def _set_curve(self, view, c, stale, P):
         idx = minmax_indices(len(c.Q), [c.kappa] + ([] if c.tau is None else [c.tau]), TUBE_POINTS)
@@ -137,12 +142,12 @@ class Scene3D:
             self._tube_mapper.SetLookupTable(lut)
             self.colour_by, self.clipped = by, clipped
             self._bar(view, lut, by, clipped)
-        if clim != self.clim:                  # a drag: the range moves, the colour map and bar stay
+        if clim != self.clim:  # a drag: the range moves, the colour map and bar stay
             self._tube_mapper.GetLookupTable().SetRange(*clim)
             self._tube_mapper.SetScalarRange(*clim)
             self.clim = clim
         tube = bool(view.get("show_tube", True))
-        if tube != self._as_tube:             # the tube, or the plain polyline (cheaper) in the same colours
+        if tube != self._as_tube:  # the tube, or the plain polyline (cheaper) in the same colours
             if tube:
                 self._tube_mapper.SetInputConnection(self._tube.GetOutputPort())
             else:
@@ -159,7 +164,7 @@ class Scene3D:
         """The scalar bar of the tube's colours (made once; its title, colour map and swatches follow)."""
         if not view.get("show_scalar_bar", True):
             if self.scalar_bar is not None:
-                self.p.remove_scalar_bar(self._bar_key)     # PyVista's key: the title it was made with
+                self.p.remove_scalar_bar(self._bar_key)  # PyVista's key: the title it was made with
                 self.scalar_bar = None
             return
         if self.scalar_bar is not None:
@@ -170,18 +175,28 @@ class Scene3D:
             return
         self._bar_key = BAR_TITLES[by]
         self.scalar_bar = self.p.add_scalar_bar(
-            BAR_TITLES[by], mapper=self._tube_mapper, vertical=True, position_x=0.86, position_y=0.15,
-            width=0.08, height=0.7, n_labels=5, fmt="%.3g", color="black", title_font_size=int(14 * self.scale),
-            label_font_size=int(12 * self.scale))
-        unicode_title(self.scalar_bar.GetTitleTextProperty())          # κ, τ
+            BAR_TITLES[by],
+            mapper=self._tube_mapper,
+            vertical=True,
+            position_x=0.86,
+            position_y=0.15,
+            width=0.08,
+            height=0.7,
+            n_labels=5,
+            fmt="%.3g",
+            color="black",
+            title_font_size=int(14 * self.scale),
+            label_font_size=int(12 * self.scale),
+        )
+        unicode_title(self.scalar_bar.GetTitleTextProperty())  # κ, τ
         if clipped:
-            self.scalar_bar.SetTitle(BAR_TITLES[by] + " (clipped)")      # at TORSION_PERCENTILE
+            self.scalar_bar.SetTitle(BAR_TITLES[by] + " (clipped)")  # at TORSION_PERCENTILE
             self.scalar_bar.DrawAboveRangeSwatchOn()
             self.scalar_bar.DrawBelowRangeSwatchOn()
 
     @staticmethod
     def _diagonal(P, Q):
-        X = np.vstack([np.asarray(P, dtype=float)[:, :3], np.asarray(Q, dtype=float)[::max(1, len(Q) // 4096)]])
+        X = np.vstack([np.asarray(P, dtype=float)[:, :3], np.asarray(Q, dtype=float)[:: max(1, len(Q) // 4096)]])
         return float(np.linalg.norm(np.ptp(X, axis=0))) or 1.0
 
     # the rest --------------------------------------------------------------------------------------------
@@ -209,8 +224,9 @@ class Scene3D:
         mesh = pv.PolyData(np.asarray(P, dtype=float))
         self.meshes[name] = mesh
         self._remove(name)
-        self.actors[name] = self.p.add_mesh(mesh, name=name, reset_camera=False, render=False,
-                                            render_points_as_spheres=True, **kw)
+        self.actors[name] = self.p.add_mesh(
+            mesh, name=name, reset_camera=False, render=False, render_points_as_spheres=True, **kw
+        )
 
     def _remove(self, name):
         actor = self.actors.pop(name, None)
@@ -242,8 +258,12 @@ class Scene3D:
             c3 = c if c.Q.shape[1] == 3 else _lift(c, Qd)
             self._set_curve(view, c3, results.stale, P)
             if view.get("show_comb") and not results.stale:
-                scale = view.get("comb_scale", 0.3) * 0.4 * self._diagonal(P, Qd) / max(
-                    float(np.percentile(np.abs(c.kappa), 95)), 1e-12)
+                scale = (
+                    view.get("comb_scale", 0.3)
+                    * 0.4
+                    * self._diagonal(P, Qd)
+                    / max(float(np.percentile(np.abs(c.kappa), 95)), 1e-12)
+                )
                 N = curves.principal_normals(Qd, c.closed)
                 tips = Qd + (scale * np.abs(c.kappa))[:, None] * N
                 self._polyline("comb", _teeth(Qd, tips), False, color=COMB_COLOR, line_width=1.0 * self.scale)
@@ -297,8 +317,7 @@ class Scene3D:
             self._remove(name)
             if frame is not None:
                 arrow = pv.Arrow(start=frame[0], direction=frame[1 + i], scale=length)
-                self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False,
-                                                    render=False)
+                self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False, render=False)
 
     def set_scale(self, scale: float) -> bool:
         changed = float(scale) != self.scale
@@ -309,7 +328,7 @@ class Scene3D:
     def fit(self, P, Q=None, aspect=None):
         X = _xyz(P)
         if Q is not None and len(Q):
-            X = np.vstack([X, _xyz(Q)[::max(1, len(Q) // 4096)]])
+            X = np.vstack([X, _xyz(Q)[:: max(1, len(Q) // 4096)]])
         if not len(X):
             return
         lo, hi = X.min(axis=0), X.max(axis=0)
@@ -319,8 +338,12 @@ class Scene3D:
     def camera3d(self) -> list:
         """[position xyz, focal point xyz, view up xyz, parallel scale] (the session's ``camera3d``)."""
         cam = self.p.camera
-        return [*map(float, cam.position), *map(float, cam.focal_point), *map(float, cam.up),
-                float(cam.parallel_scale) or 1.0]
+        return [
+            *map(float, cam.position),
+            *map(float, cam.focal_point),
+            *map(float, cam.up),
+            float(cam.parallel_scale) or 1.0,
+        ]
 
     def apply_camera3d(self, state) -> None:
         cam = self.p.camera
@@ -353,6 +376,7 @@ def _xyz(P) -> np.ndarray:
 
 def _lift(c, Q3):
     from dataclasses import replace
+
     return replace(c, Q=Q3)
 
 

@@ -6,6 +6,7 @@ view's quantity over its range (app.colouring: the map, the clipped ends as the 
 the zero marked), the control polygon and points, the comb with its envelope, the k overlay and any
 extra curve (the comparison), inside the region the viewport's camera shows.  Nothing transient is
 drawn (the hover marker, the banner): the picture is of the session, not of the pointer."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,7 +20,7 @@ from .pipeline import OVERLAY_COLORS
 from .plots import POINT_COLOR, POLYGON_COLOR, auto_comb_scale
 
 STALE_COLOR = "#9a9a9a"
-BAR_WIDTH = 0.025          # the colour bar's share of the figure's width
+BAR_WIDTH = 0.025  # the colour bar's share of the figure's width
 
 
 def _closed_line(Q, closed):
@@ -27,19 +28,35 @@ def _closed_line(Q, closed):
     return np.vstack([Q, Q[:1]]) if closed and len(Q) else Q
 
 
-def scene_figure(view: dict, P, closed: bool, results, camera, aspect: float, size_in, dpi: float,
-                 extras=(), comb_teeth: int = 160, teeth_color="#b7a4e3", envelope_color="#5b33a8") -> Figure:
+def scene_figure(
+    view: dict,
+    P,
+    closed: bool,
+    results,
+    camera,
+    aspect: float,
+    size_in,
+    dpi: float,
+    extras=(),
+    comb_teeth: int = 160,
+    teeth_color="#b7a4e3",
+    envelope_color="#5b33a8",
+) -> Figure:
     """A Figure of ``size_in`` inches at ``dpi`` showing the scene in the region of ``camera``
     ([centre x, centre y, half height]) with the viewport's ``aspect`` (width / height).  ``extras``:
     (Q, closed, colour) further curves (the comparison)."""
     fig = Figure(figsize=size_in, dpi=dpi)
-    bar = bool(view.get("show_scalar_bar", True)) and results is not None and results.drawn is not None \
+    bar = (
+        bool(view.get("show_scalar_bar", True))
+        and results is not None
+        and results.drawn is not None
         and not results.stale
+    )
     share = 0.86 if bar else 1.0
     ax = fig.add_axes([0.0, 0.0, share, 1.0])
     ax.set_axis_off()
     cx, cy, half = camera
-    xh, yh = half * aspect, half                      # the viewport's region, widened to the axes' aspect
+    xh, yh = half * aspect, half  # the viewport's region, widened to the axes' aspect
     box = share * size_in[0] / size_in[1]
     if xh / yh < box:
         xh = yh * box
@@ -56,8 +73,7 @@ def scene_figure(view: dict, P, closed: bool, results, camera, aspect: float, si
         line = _closed_line(curve.Q, curve.closed)
         segments = np.stack([line[:-1], line[1:]], axis=1)
         v = np.r_[values, values[:1]] if curve.closed else values
-        lc = LineCollection(segments, cmap=cmap, norm=Normalize(lo, hi), linewidths=2.2, capstyle="round",
-                            zorder=3)
+        lc = LineCollection(segments, cmap=cmap, norm=Normalize(lo, hi), linewidths=2.2, capstyle="round", zorder=3)
         lc.set_array(0.5 * (v[:-1] + v[1:]))
         if results.stale:
             lc.set_array(None)
@@ -69,8 +85,11 @@ def scene_figure(view: dict, P, closed: bool, results, camera, aspect: float, si
             tips = comb_tips(curve.Q, curve.closed, scale, curve.kappa)
             every = max(1, -(-len(tips) // comb_teeth))
             idx = np.arange(0, len(tips), every)
-            ax.add_collection(LineCollection(np.stack([curve.Q[idx, :2], tips[idx]], axis=1),
-                                             colors=teeth_color, linewidths=0.6, zorder=1))
+            ax.add_collection(
+                LineCollection(
+                    np.stack([curve.Q[idx, :2], tips[idx]], axis=1), colors=teeth_color, linewidths=0.6, zorder=1
+                )
+            )
             env = _closed_line(tips, curve.closed)
             ax.plot(env[:, 0], env[:, 1], color=envelope_color, lw=1.0, zorder=2)
         if bar:
@@ -99,7 +118,7 @@ def _colour_bar(fig, mappable, quantity, lo, hi, clip_lo, clip_hi, diverging):
     cax = fig.add_axes([0.89, 0.15, BAR_WIDTH, 0.7])
     cb = fig.colorbar(mappable, cax=cax, extend=extend[(bool(clip_lo), bool(clip_hi))])
     if cb.solids is not None:
-        cb.solids.set_rasterized(False)      # matplotlib rasterizes a bar of many colours: vectors here
+        cb.solids.set_rasterized(False)  # matplotlib rasterizes a bar of many colours: vectors here
     labels, offset = colouring.tick_labels(lo, hi, 5)
     cb.set_ticks(np.linspace(lo, hi, 5))
     cb.set_ticklabels(labels)

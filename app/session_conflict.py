@@ -7,6 +7,7 @@ of the same folder through this function take too); if they differ, the file is 
 studio's session is written beside it as ``<name>.conflict-<UTC time>.json``, and
 :class:`ConflictError` says where.  The saved file's new stamp is returned for the next save.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -19,7 +20,7 @@ from .session_io import SessionError, write_session
 
 try:
     import fcntl
-except ImportError:                       # pragma: no cover - no advisory locks: the check alone
+except ImportError:  # pragma: no cover - no advisory locks: the check alone
     fcntl = None
 
 
@@ -82,8 +83,11 @@ def save(path, state: dict, expect: str | None) -> str | None:
         if expect is not None and now is not None and now != expect:
             dest = conflict_path(path)
             write_session(dest, state)
-            raise ConflictError(f"{path} changed on disk since you opened it (another studio or program "
-                                f"saved it); it was left as it is and your session was saved beside it "
-                                f"as {dest.name}", dest)
+            raise ConflictError(
+                f"{path} changed on disk since you opened it (another studio or program "
+                f"saved it); it was left as it is and your session was saved beside it "
+                f"as {dest.name}",
+                dest,
+            )
         write_session(path, state)
         return stamp(path)

@@ -1,5 +1,6 @@
 """Files: JSON sessions (format version, validated on load, never pickle), atomic saves, CSV points,
 VTK PolyData curves."""
+
 from __future__ import annotations
 
 import importlib.resources
@@ -16,17 +17,17 @@ from .points_csv import read_points_csv as _read_points_csv
 
 FORMAT = "subdivision-studio-session"
 VERSION = 1
-RESOURCES = Path(str(importlib.resources.files("subdivstudio.resources")))   # package data, installed or not
+RESOURCES = Path(str(importlib.resources.files("subdivstudio.resources")))  # package data, installed or not
 DEFAULT_SESSION = RESOURCES / "default_session.json"
 
 
 #: most control points a session holds; the studio refuses to import more (what it saves it can open)
-MAX_SESSION_POINTS = 2 ** 21
+MAX_SESSION_POINTS = 2**21
 #: most bytes one control point takes in a session file: "    [x, y, z],\n" with 24-character reprs
 BYTES_PER_POINT = 4 + 1 + 3 * 24 + 2 * 2 + 1 + 2
 #: largest session / autosave JSON file read: the largest session the studio writes, and room for the
 #: scheme (up to 65 beta coefficients), the view and the autosave's record
-MAX_SESSION_BYTES = MAX_SESSION_POINTS * BYTES_PER_POINT + 2 ** 20
+MAX_SESSION_BYTES = MAX_SESSION_POINTS * BYTES_PER_POINT + 2**20
 
 
 class SessionError(ValueError):
@@ -49,7 +50,7 @@ def _short(x, n: int = 60) -> str:
     """repr(x) cut to n characters (a 400-digit number or a huge list is not repeated in full)."""
     try:
         r = repr(x)
-    except ValueError:                  # ints over sys.get_int_max_str_digits
+    except ValueError:  # ints over sys.get_int_max_str_digits
         return f"an integer of over {4300} digits"
     return r if len(r) <= n else r[:n] + "..."
 
@@ -57,6 +58,7 @@ def _short(x, n: int = 60) -> str:
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
     from .model import DEFAULT_VIEW, VIEW_CHOICES
+
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")
     if d.get("format") != FORMAT:
@@ -96,7 +98,7 @@ def validate_session(d) -> dict:
     v = {}
     for key, val in view.items():
         if key not in DEFAULT_VIEW:
-            continue                               # unknown view options from other versions: ignored
+            continue  # unknown view options from other versions: ignored
         if key == "camera":
             if val is not None:
                 if not isinstance(val, list) or len(val) != 3:
@@ -115,8 +117,13 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
-    out = {"points": out_pts, "closed": closed, "scheme": {"name": sch["name"], "params": clean},
-           "levels": levels, "view": v}
+    out = {
+        "points": out_pts,
+        "closed": closed,
+        "scheme": {"name": sch["name"], "params": clean},
+        "levels": levels,
+        "view": v,
+    }
     if d.get("compare") is not None:
         out["compare"] = _compare(d["compare"])
     return with_view3d(out, d, dim)
@@ -126,6 +133,7 @@ def _scheme_params(sch, where: str) -> dict:
     """The checked parameters of a scheme object ``{"name": ..., "params": {...}}`` (``where``: its key)."""
     from subdivstudio import schemes
     from .model import FAMILIES
+
     if not isinstance(sch, dict) or sch.get("name") not in FAMILIES:
         raise SessionError(f"{where}.name: expected one of {', '.join(FAMILIES)}, got {_short(sch)}")
     params = sch.get("params", {})
@@ -167,24 +175,28 @@ def with_view3d(out: dict, d: dict, dim: int) -> dict:
     if dim != 3 or view3d is None:
         return out
     from .model import COLOR_BY, DEFAULT_VIEW3D
+
     if not isinstance(view3d, dict):
         raise SessionError("view3d: expected an object")
     v = {}
     for key, val in view3d.items():
         if key not in DEFAULT_VIEW3D:
-            continue                               # unknown options from other versions: ignored
+            continue  # unknown options from other versions: ignored
         if key == "color_by":
             if val not in COLOR_BY:
                 raise SessionError(f"view3d.color_by: expected one of {', '.join(COLOR_BY)}, got {_short(val)}")
         elif key == "camera3d":
             if val is not None:
                 if not isinstance(val, list) or len(val) != 10:
-                    raise SessionError("view3d.camera3d: expected [position xyz, focal point xyz, view up xyz, "
-                                       "parallel scale] or null")
+                    raise SessionError(
+                        "view3d.camera3d: expected [position xyz, focal point xyz, view up xyz, parallel scale] or null"
+                    )
                 val = [_number(x, f"view3d.camera3d[{i}]") for i, x in enumerate(val)]
                 if val[9] <= 0 or not any(val[6:9]) or val[0:3] == val[3:6]:
-                    raise SessionError("view3d.camera3d: needs a positive scale, a view-up vector and a "
-                                       "position away from the focal point")
+                    raise SessionError(
+                        "view3d.camera3d: needs a positive scale, a view-up vector and a "
+                        "position away from the focal point"
+                    )
         elif not isinstance(val, bool):
             raise SessionError(f"view3d.{key}: expected true or false, got {_short(val)}")
         v[key] = val
@@ -203,7 +215,7 @@ def parse_session(data: bytes, where) -> dict:
         raise SessionError(f"{where}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
     except RecursionError:
         raise SessionError(f"{where}: the JSON is nested too deeply to be a session") from None
-    except ValueError as exc:           # Infinity/NaN literals, integers over Python's digit limit
+    except ValueError as exc:  # Infinity/NaN literals, integers over Python's digit limit
         raise SessionError(f"{where}: not a valid session: {exc}") from None
     try:
         return validate_session(d)
@@ -235,13 +247,15 @@ def session_json(state: dict) -> str:
         except (TypeError, ValueError, OverflowError):
             ok = False
         if not ok:
-            view["camera"] = None       # a view that cannot be stored is reset on reopening
+            view["camera"] = None  # a view that cannot be stored is reset on reopening
     state["view"] = view
     d = {"format": FORMAT, "version": VERSION, **state}
     n = len(d.get("points") or ())
     if n > MAX_SESSION_POINTS:
-        raise SessionError(f"cannot save this session: {n:,} control points, over the {MAX_SESSION_POINTS:,} "
-                           "a session holds (export the points as CSV instead)")
+        raise SessionError(
+            f"cannot save this session: {n:,} control points, over the {MAX_SESSION_POINTS:,} "
+            "a session holds (export the points as CSV instead)"
+        )
     try:
         validate_session(json.loads(json.dumps(d)))
     except SessionError as exc:
@@ -260,7 +274,7 @@ def session_text(d: dict) -> str:
     rows = ",\n    ".join("[" + ", ".join(repr(float(x)) for x in p) + "]" for p in d.get("points") or ())
     body = "[\n    " + rows + "\n  ]" if rows else "[]"
     at = head.rindex('"points": null')
-    return head[:at] + '"points": ' + body + head[at + len('"points": null'):] + "\n"
+    return head[:at] + '"points": ' + body + head[at + len('"points": null') :] + "\n"
 
 
 def write_session(path, state: dict) -> None:
@@ -306,25 +320,26 @@ def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     import vtk
     from .fileio import check_target
     from .meshes import curve_polydata
+
     Q = _finite_points(Q)
     check_target(path)
     mesh = curve_polydata(Q, closed, scalars)
     w = vtk.vtkXMLPolyDataWriter()
     w.SetInputData(mesh)
     w.SetWriteToOutputString(True)
-    w.SetDataModeToBinary()             # base64 inline: the output string is text
+    w.SetDataModeToBinary()  # base64 inline: the output string is text
     if not w.Write():
         raise WriteError(f"cannot write {path}: VTK could not encode the curve; nothing was changed")
     # the writer caches each array's L2 norm range, inf for coordinates near 1e300, which VTK's reader
     # then refuses noisily: it is optional metadata, left out
-    text = re.sub(r'\s*<InformationKey name="L2_NORM_RANGE".*?</InformationKey>', "", w.GetOutputString(),
-                  flags=re.S)
+    text = re.sub(r'\s*<InformationKey name="L2_NORM_RANGE".*?</InformationKey>', "", w.GetOutputString(), flags=re.S)
     data = text.encode("ascii")
     atomic_write(path, data, verify=lambda b: _vtp_check(b, len(Q)))
 
 
 def _vtp_check(data: bytes, n_points: int):
     import vtk
+
     r = vtk.vtkXMLPolyDataReader()
     r.SetReadFromInputString(True)
     r.SetInputString(data.decode("ascii"))

@@ -7,6 +7,7 @@ never replaced by a renamed temporary file (which would replace the file behind 
 non-blocking descriptor is written fully (each ``EAGAIN`` waits until the reader drains the pipe).
 Block devices are refused: an output never overwrites a disk.
 """
+
 from __future__ import annotations
 
 import errno
@@ -95,7 +96,7 @@ def open_stream(path) -> int:
         raise StreamError(f"cannot write {raw}: it is a {kind}; outputs go to files, pipes and terminals")
     flags = os.O_WRONLY | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
-        if kind == "FIFO":                      # never wait for a reader that may not come
+        if kind == "FIFO":  # never wait for a reader that may not come
             fd = os.open(raw, flags | os.O_NONBLOCK)
         else:
             fd = os.open(raw, flags)
@@ -119,7 +120,7 @@ def write_all(fd: int, data, name: str = "the output") -> int:
             except BlockingIOError:
                 select.select([], [fd], [], 1.0)
                 continue
-            except InterruptedError:         # pragma: no cover - Python retries EINTR itself
+            except InterruptedError:  # pragma: no cover - Python retries EINTR itself
                 continue
             except BrokenPipeError:
                 raise

@@ -8,6 +8,7 @@
 
 Prints the load average with each: on a shared machine the absolute times are pessimistic; the ratio is
 measured in one run."""
+
 from __future__ import annotations
 
 import os
@@ -43,11 +44,15 @@ def analyze() -> bool:
     timed(ANALYZE)
     runs = [timed(ANALYZE) for _ in range(RUNS)]
     wall, cpu = statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
-    print(f"subdiv {' '.join(ANALYZE)} (load {os.getloadavg()[0]:.2f}): median of {RUNS}: {wall:.2f} s wall, "
-          f"{cpu:.2f} s CPU")
+    print(
+        f"subdiv {' '.join(ANALYZE)} (load {os.getloadavg()[0]:.2f}): median of {RUNS}: {wall:.2f} s wall, "
+        f"{cpu:.2f} s CPU"
+    )
     ok = wall <= 0.6
-    print(f"  goal <= 0.6 s (quiet): {wall:.2f} s wall -> {verdict(ok)}"
-          + ("" if ok or cpu > 0.6 else f" (CPU {cpu:.2f} s: the machine's load, not the command)"))
+    print(
+        f"  goal <= 0.6 s (quiet): {wall:.2f} s wall -> {verdict(ok)}"
+        + ("" if ok or cpu > 0.6 else f" (CPU {cpu:.2f} s: the machine's load, not the command)")
+    )
     return ok
 
 
@@ -55,8 +60,10 @@ def figures() -> bool:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     times = {1: [], 2: []}
     with tempfile.TemporaryDirectory() as tmp:
-        print(f"subdiv figures, --jobs 1 and --jobs 2 alternated, {FIGURE_RUNS} each "
-              f"(load {os.getloadavg()[0]:.2f}):", flush=True)
+        print(
+            f"subdiv figures, --jobs 1 and --jobs 2 alternated, {FIGURE_RUNS} each (load {os.getloadavg()[0]:.2f}):",
+            flush=True,
+        )
         for i in range(FIGURE_RUNS):
             for jobs in (1, 2):
                 wall, _ = timed(["figures", "--out", f"{tmp}/{jobs}-{i}", "--jobs", str(jobs)], env=env)
@@ -64,8 +71,10 @@ def figures() -> bool:
                 print(f"  --jobs {jobs}: {wall:.1f} s", flush=True)
     serial, pool = statistics.median(times[1]), statistics.median(times[2])
     ok = pool <= 0.6 * serial
-    print(f"  goal: the pool of two <= 0.6 x serial on 2 cores: {pool:.1f} / {serial:.1f} s = {pool / serial:.2f}"
-          f" -> {verdict(ok)} (load {os.getloadavg()[0]:.2f})")
+    print(
+        f"  goal: the pool of two <= 0.6 x serial on 2 cores: {pool:.1f} / {serial:.1f} s = {pool / serial:.2f}"
+        f" -> {verdict(ok)} (load {os.getloadavg()[0]:.2f})"
+    )
     return ok
 
 

@@ -7,6 +7,7 @@ level-by-level refinement, allocating and writing each level's output once.  The
 (only the final output is written), so the floor of writing the final output once is shown as well.
 Every time is the median of interleaved rounds (the yardsticks run between the engine's runs, so a burst
 of load on the machine hits both)."""
+
 import os
 import statistics
 import subprocess
@@ -44,11 +45,17 @@ def interleaved(fns: dict, rounds: int, slow=()) -> dict:
 
 def measure(P) -> list:
     rows = []
-    for label, s in [("L", schemes.make("L", k=K)), ("C", schemes.make("C", k=K)),
-                     ("DD n=3", schemes.make("DD", n=3, k=K)), ("kappa", schemes.make("kappa", k=K))]:
-        fns = {"engine": lambda: s.subdivide(P, levels=LEVELS),
-               "floor": lambda: reference.output_floor(P, LEVELS),
-               "final": lambda: reference.final_floor(P, LEVELS)}
+    for label, s in [
+        ("L", schemes.make("L", k=K)),
+        ("C", schemes.make("C", k=K)),
+        ("DD n=3", schemes.make("DD", n=3, k=K)),
+        ("kappa", schemes.make("kappa", k=K)),
+    ]:
+        fns = {
+            "engine": lambda: s.subdivide(P, levels=LEVELS),
+            "floor": lambda: reference.output_floor(P, LEVELS),
+            "final": lambda: reference.final_floor(P, LEVELS),
+        }
         if s.linear:
             mask, off = s.smoothing_mask()
             fns["plain"] = lambda: reference.linear_subdivide(P, mask, off, K, LEVELS)
@@ -62,14 +69,18 @@ def measure(P) -> list:
 
 
 def report(rows, loaded: bool) -> None:
-    print(f"{'scheme':<8}{'engine':>9}{'plain numpy':>13}{'x':>7}{'upfirdn':>10}{'x':>7}"
-          f"{'floor':>9}{'engine/floor':>14}{'final floor':>13}{'engine/final':>14}")
+    print(
+        f"{'scheme':<8}{'engine':>9}{'plain numpy':>13}{'x':>7}{'upfirdn':>10}{'x':>7}"
+        f"{'floor':>9}{'engine/floor':>14}{'final floor':>13}{'engine/final':>14}"
+    )
     for label, t in rows:
         e = t["engine"]
-        up = (f"{t['upfirdn'] * 1e3:>8.1f}ms{t['upfirdn'] / e:>6.1f}x" if "upfirdn" in t else f"{'-':>10}{'':>7}")
-        print(f"{label:<8}{e * 1e3:>7.1f}ms{t['plain'] * 1e3:>11.0f}ms{t['plain'] / e:>6.1f}x{up}"
-              f"{t['floor'] * 1e3:>7.1f}ms{e / t['floor']:>13.2f}x"
-              f"{t['final'] * 1e3:>11.1f}ms{e / t['final']:>13.2f}x")
+        up = f"{t['upfirdn'] * 1e3:>8.1f}ms{t['upfirdn'] / e:>6.1f}x" if "upfirdn" in t else f"{'-':>10}{'':>7}"
+        print(
+            f"{label:<8}{e * 1e3:>7.1f}ms{t['plain'] * 1e3:>11.0f}ms{t['plain'] / e:>6.1f}x{up}"
+            f"{t['floor'] * 1e3:>7.1f}ms{e / t['floor']:>13.2f}x"
+            f"{t['final'] * 1e3:>11.1f}ms{e / t['final']:>13.2f}x"
+        )
     goals = []
     for label, t in rows:
         e = t["engine"]
@@ -77,8 +88,10 @@ def report(rows, loaded: bool) -> None:
             need = GOALS["upfirdn"][loaded]
             goals.append(f"{label} vs upfirdn >= {need:g}x: {'met' if t['upfirdn'] / e >= need else 'NOT met'}")
             if not loaded:
-                goals.append(f"{label} within {GOALS['floor']:g}x the floor: "
-                             f"{'met' if e / t['floor'] <= GOALS['floor'] else 'NOT met'}")
+                goals.append(
+                    f"{label} within {GOALS['floor']:g}x the floor: "
+                    f"{'met' if e / t['floor'] <= GOALS['floor'] else 'NOT met'}"
+                )
         else:
             need = GOALS["plain_kappa"][loaded]
             goals.append(f"{label} vs plain numpy >= {need:g}x: {'met' if t['plain'] / e >= need else 'NOT met'}")
@@ -86,8 +99,10 @@ def report(rows, loaded: bool) -> None:
     kappa = dict(rows).get("kappa")
     share = kappa_stage_share(kappa["engine"]) if kappa else None
     if share:
-        print(f"kappa: its stage alone over the kernel's {share[0] / 1e6:.1f}M point evaluations takes "
-              f"{share[1]:.2f}x the kernel's time (the kernel is its arithmetic)")
+        print(
+            f"kappa: its stage alone over the kernel's {share[0] / 1e6:.1f}M point evaluations takes "
+            f"{share[1]:.2f}x the kernel's time (the kernel is its arithmetic)"
+        )
 
 
 def kappa_evaluations(n0: int, k: int, levels: int, block: int) -> int:
@@ -108,9 +123,11 @@ def kappa_stage_share(seconds_engine: float):
     """The kappa kernel's arithmetic alone: its stage function run over as many point evaluations as the
     kernel makes (on a buffer in cache), as a fraction of the kernel's time; None without numba."""
     from subdivstudio.schemes import fused, jit
+
     if not jit.AVAILABLE:
         return None
     import numba
+
     stage = fused._kappa_stage
 
     @numba.njit(nogil=True, fastmath=True, error_model="numpy")
@@ -136,8 +153,10 @@ def machine() -> str:
     """The CPU (model name, family/model, vector extensions) and the library versions."""
     import platform
     import scipy
+
     try:
         import numba
+
         jit_version = numba.__version__
     except ImportError:
         jit_version = "not installed"
@@ -151,18 +170,24 @@ def machine() -> str:
         pass
     flags = info.get("flags", "").split()
     vector = "AVX-512" if "avx512f" in flags else ("AVX2" if "avx2" in flags else "no AVX2")
-    cpu = (f"{info.get('model name', platform.processor() or platform.machine())} (family "
-           f"{info.get('cpu family', '?')}, model {info.get('model', '?')}, {vector})")
-    return (f"{cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, numpy {np.__version__}, "
-            f"scipy {scipy.__version__}, numba {jit_version}")
+    cpu = (
+        f"{info.get('model name', platform.processor() or platform.machine())} (family "
+        f"{info.get('cpu family', '?')}, model {info.get('model', '?')}, {vector})"
+    )
+    return (
+        f"{cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, numpy {np.__version__}, "
+        f"scipy {scipy.__version__}, numba {jit_version}"
+    )
 
 
 def run() -> None:
     st = kernels.warm_up()
     P = control_polygon()
     print(machine())
-    print(f"closed {N0}-gon, {LEVELS} levels, k = {K}: {N0 * 2 ** LEVELS:,} output points; kernels {st['linear']}"
-          f" / {st['kappa']}, one thread; medians of interleaved rounds")
+    print(
+        f"closed {N0}-gon, {LEVELS} levels, k = {K}: {N0 * 2**LEVELS:,} output points; kernels {st['linear']}"
+        f" / {st['kappa']}, one thread; medians of interleaved rounds"
+    )
     for loaded in (False, True):
         hog = None
         if loaded:
@@ -170,8 +195,7 @@ def run() -> None:
             time.sleep(1.0)
         try:
             load = os.getloadavg()[0]
-            what = ("loaded: one CPU-bound process beside the bench" if loaded
-                    else "quiet: nothing started by the bench")
+            what = "loaded: one CPU-bound process beside the bench" if loaded else "quiet: nothing started by the bench"
             print(f"\n{what} (1-min load average {load:.2f} on {os.cpu_count()} cores as it starts)")
             report(measure(P), loaded)
         finally:

@@ -1,5 +1,6 @@
 """Plain numpy versions of each scheme, written the obvious way (np.roll stencils, np.linalg.norm, one
 stage at a time): the yardstick of ``make bench``.  Tests check that the engine gives the same points."""
+
 import numpy as np
 
 
@@ -51,13 +52,14 @@ def upfirdn_subdivide(P, tau, levels):
     """What a user would reach for: ``scipy.signal.upfirdn`` with the step's mask (``tau`` the response
     Laurent polynomial, ``(T f)_i = sum_p tau_{i-2p} f_p``), one level at a time, periodic padding."""
     from scipy.signal import upfirdn
+
     c, o = tau.coeffs, tau.offset
     F = np.asarray(P, float)
     pad = (len(c) + abs(o)) // 2 + 2
     for _ in range(levels):
         n = len(F)
         y = upfirdn(c, F[np.arange(-pad, n + pad) % n], up=2, axis=0)
-        F = y[2 * pad - o:2 * pad - o + 2 * n]
+        F = y[2 * pad - o : 2 * pad - o + 2 * n]
     return F
 
 
@@ -74,4 +76,4 @@ def output_floor(P, levels):
 
 def final_floor(P, levels):
     """Allocate the final output alone and write it once (the floor of a scheme that fuses its levels)."""
-    return np.repeat(np.asarray(P, float), 2 ** levels, axis=0)
+    return np.repeat(np.asarray(P, float), 2**levels, axis=0)

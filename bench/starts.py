@@ -8,6 +8,7 @@ left behind to fill the cache (so that no compile runs beside the next start).  
 beside HOGS CPU-bound processes, then N starts beside them, the first cold (each must exit 0 with its
 screenshot within 30 s), and each goal of docs/performance.md with whether it is met.  The load average is
 printed with each block: on a shared machine the absolute times are pessimistic."""
+
 from __future__ import annotations
 
 import contextlib
@@ -25,11 +26,13 @@ QUIET = {"warm": 5, "cold": 3}
 BUSY = {"warm": 3, "cold": 2}
 LIMIT_S = 30.0
 #: (what, block, measure, seconds)
-GOALS = [("first frame, quiet, warm cache", "quiet warm", "first_frame", 1.5),
-         ("first frame, quiet, cold cache", "quiet cold", "first_frame", 2.0),
-         ("every panel drawn, quiet", "quiet warm", "panels", 3.0),
-         ("first frame beside the CPU-bound processes (warm)", "busy warm", "first_frame", 4.0),
-         ("every panel drawn beside them (warm)", "busy warm", "panels", 8.0)]
+GOALS = [
+    ("first frame, quiet, warm cache", "quiet warm", "first_frame", 1.5),
+    ("first frame, quiet, cold cache", "quiet cold", "first_frame", 2.0),
+    ("every panel drawn, quiet", "quiet warm", "panels", 3.0),
+    ("first frame beside the CPU-bound processes (warm)", "busy warm", "first_frame", 4.0),
+    ("every panel drawn beside them (warm)", "busy warm", "panels", 8.0),
+]
 
 
 _COUNT = [0]
@@ -43,15 +46,22 @@ def one(i: int, cache: Path, out: Path) -> dict:
     env.update(SUBDIV_KERNEL_CACHE=str(cache), PYTHONFAULTHANDLER="1", SUBDIV_START_TIMES=str(times))
     t0 = time.time()
     try:
-        p = subprocess.run([sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
-                           env=env, cwd=out, capture_output=True, text=True, timeout=300)
+        p = subprocess.run(
+            [sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
+            env=env,
+            cwd=out,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         rc, err = p.returncode, p.stderr
     except subprocess.TimeoutExpired:
         rc, err = None, "timed out after 300 s"
     wall = time.time() - t0
     ok = rc == 0 and shot.exists() and shot.stat().st_size > 10000
-    what = "ok" if ok else ("timeout" if rc is None else f"signal {signal.Signals(-rc).name}" if rc < 0
-                            else f"exit {rc}")
+    what = (
+        "ok" if ok else ("timeout" if rc is None else f"signal {signal.Signals(-rc).name}" if rc < 0 else f"exit {rc}")
+    )
     got = {}
     with contextlib.suppress(OSError, ValueError):
         got = json.loads(times.read_text())
@@ -65,6 +75,7 @@ def one(i: int, cache: Path, out: Path) -> dict:
 
 def _lock_held(cache: Path) -> bool:
     import fcntl
+
     for lock in cache.rglob(".lock"):
         with open(lock, "rb") as f:
             try:
@@ -115,10 +126,13 @@ def block(name: str, label: str, tmp: Path, counts: dict) -> dict:
                 cache = warm_cache
             r = one(len(out[f"{name} {kind}"]) + 100 * (kind == "warm"), cache, tmp)
             out[f"{name} {kind}"].append(r)
-            print(f"  {kind}: first frame {_fmt(r['first_frame'])} s ({_fmt(r['cpu'])} s CPU), panels "
-                  f"{_fmt(r['panels'])} s, exit after "
-                  f"{r['wall']:5.2f} s, kernels {r['kernels']:<6} {r['what']}"
-                  + (f"  {r['tail'][0]}" if r["tail"] else ""), flush=True)
+            print(
+                f"  {kind}: first frame {_fmt(r['first_frame'])} s ({_fmt(r['cpu'])} s CPU), panels "
+                f"{_fmt(r['panels'])} s, exit after "
+                f"{r['wall']:5.2f} s, kernels {r['kernels']:<6} {r['what']}"
+                + (f"  {r['tail'][0]}" if r["tail"] else ""),
+                flush=True,
+            )
             if kind == "cold":
                 wait_for_cache(cache)
                 warm_cache = cache
@@ -131,23 +145,30 @@ def median(rs, key):
 
 
 def main(n: int = 20, n_hogs: int = 2) -> int:
-    print(f"studio starts on {os.cpu_count()} cores, default session; seconds from launch (load "
-          f"{os.getloadavg()[0]:.2f}: a 'quiet' block above a load of about 1 is not quiet)")
+    print(
+        f"studio starts on {os.cpu_count()} cores, default session; seconds from launch (load "
+        f"{os.getloadavg()[0]:.2f}: a 'quiet' block above a load of about 1 is not quiet)"
+    )
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         results = block("quiet", "quiet", tmp, QUIET)
         with hogs(n_hogs):
             results.update(block("busy", f"beside {n_hogs} CPU-bound processes", tmp, BUSY))
             cache = Path(tempfile.mkdtemp(dir=tmp, prefix="cache-"))
-            print(f"{n} starts beside {n_hogs} CPU-bound processes (load {os.getloadavg()[0]:.2f}); start 1 on an "
-                  "empty kernel cache", flush=True)
+            print(
+                f"{n} starts beside {n_hogs} CPU-bound processes (load {os.getloadavg()[0]:.2f}); start 1 on an "
+                "empty kernel cache",
+                flush=True,
+            )
             tally = []
             for i in range(1, n + 1):
                 r = one(i, cache, tmp)
                 tally.append(r)
-                print(f"  start {i:2d} ({'cold' if i == 1 else 'warm'}): {r['what']:<8} exit after {r['wall']:5.1f} s,"
-                      f" first frame {_fmt(r['first_frame'])} s" + (f"  {r['tail'][0]}" if r["tail"] else ""),
-                      flush=True)
+                print(
+                    f"  start {i:2d} ({'cold' if i == 1 else 'warm'}): {r['what']:<8} exit after {r['wall']:5.1f} s,"
+                    f" first frame {_fmt(r['first_frame'])} s" + (f"  {r['tail'][0]}" if r["tail"] else ""),
+                    flush=True,
+                )
     good = sum(r["ok"] and r["wall"] <= LIMIT_S for r in tally)
     print(f"{good}/{n} starts succeeded within {LIMIT_S:.0f} s")
     print("goals (medians):")
@@ -157,10 +178,14 @@ def main(n: int = 20, n_hogs: int = 2) -> int:
         met = m is not None and m <= limit
         met_all &= met
         cpu = median(results.get(key, []), "cpu") if measure == "first_frame" else None
-        print(f"  {what} <= {limit:g} s: {_fmt(m)} s -> {'met' if met else 'NOT met'}"
-              + (f" (CPU to the first frame {cpu:.2f} s)" if cpu is not None else ""))
-    print(f"  {n} of {n} starts beside {n_hogs} CPU-bound processes within {LIMIT_S:.0f} s, cold first: {good}/{n} "
-          f"-> {'met' if good == n else 'NOT met'}")
+        print(
+            f"  {what} <= {limit:g} s: {_fmt(m)} s -> {'met' if met else 'NOT met'}"
+            + (f" (CPU to the first frame {cpu:.2f} s)" if cpu is not None else "")
+        )
+    print(
+        f"  {n} of {n} starts beside {n_hogs} CPU-bound processes within {LIMIT_S:.0f} s, cold first: {good}/{n} "
+        f"-> {'met' if good == n else 'NOT met'}"
+    )
     return 0 if all(r["ok"] for r in tally) else 1
 
 

@@ -4,6 +4,7 @@ A 2 ms QTimer heartbeat runs on the GUI thread while each scenario plays; the lo
 beats (minus the interval) is the longest time the window could not react.  A drag frame is the time
 from a mouse-move event on the viewport to the finished render of that move, with real mouse events at
 about 60 moves per second.  Run under a display: ``make bench`` uses xvfb-run (software OpenGL)."""
+
 from __future__ import annotations
 
 import os
@@ -20,6 +21,7 @@ MOVE_MS = 16
 class Heartbeat:
     def __init__(self, app):
         from qtpy.QtCore import QTimer
+
         self.app = app
         self.timer = QTimer(interval=BEAT_MS)
         self.timer.timeout.connect(self._beat)
@@ -43,6 +45,7 @@ class Heartbeat:
     def run(self, seconds=None, until=None, limit=120.0):
         """Run the event loop for ``seconds`` or until ``until()`` is true."""
         from qtpy.QtCore import QEventLoop
+
         t_end = time.perf_counter() + (seconds if seconds is not None else limit)
         while time.perf_counter() < t_end:
             self.app.processEvents(QEventLoop.AllEvents, 5)
@@ -58,6 +61,7 @@ class FullCollections:
     def __init__(self):
         import gc
         import threading
+
         self.seen, self._start, self._threading = [], {}, threading
         gc.callbacks.append(self._callback)
 
@@ -80,15 +84,19 @@ class FullCollections:
 
 
 def idle(win):
-    return win._job is None and not win._pending and not win._timer.isActive() and \
-        not win.runner.running("scheme")
+    return win._job is None and not win._pending and not win._timer.isActive() and not win.runner.running("scheme")
 
 
 def settled(win):
     """Idle, and every job the window started has finished: its analyses, its panels' renders."""
     from subdivstudio.app.qt.figure_view import render_pool
-    return idle(win) and not win.runner.jobs and render_pool().activeThreadCount() == 0 and \
-        not any(panel.runner.jobs for panel in win.panels.values())
+
+    return (
+        idle(win)
+        and not win.runner.jobs
+        and render_pool().activeThreadCount() == 0
+        and not any(panel.runner.jobs for panel in win.panels.values())
+    )
 
 
 def drag(win, hb, point=1, moves=40):
@@ -96,23 +104,24 @@ def drag(win, hb, point=1, moves=40):
     from qtpy.QtCore import QEvent, QPoint, Qt
     from qtpy.QtGui import QMouseEvent
     from qtpy.QtWidgets import QApplication
+
     w = win.viewport.plotter.interactor
-    start = np.round(win.viewport.world_to_display(win.session.points[point:point + 1])[0])
+    start = np.round(win.viewport.world_to_display(win.session.points[point : point + 1])[0])
 
     def send(kind, pos, button, buttons):
-        QApplication.sendEvent(w, QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons,
-                                              Qt.NoModifier))
+        QApplication.sendEvent(w, QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, Qt.NoModifier))
+
     send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
     frames, curves_seen = [], [win.results.curve]
     for i in range(1, moves + 1):
         pos = start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))]
         t0 = time.perf_counter()
         send(QEvent.MouseMove, pos, Qt.NoButton, Qt.LeftButton)
-        while win._timer.isActive() or win._pending:          # the update of this move, to its render
+        while win._timer.isActive() or win._pending:  # the update of this move, to its render
             QApplication.processEvents()
         frames.append((time.perf_counter() - t0) * 1000)
         hb.run(seconds=max(0.0, MOVE_MS / 1000 - frames[-1] / 1000))
-        curves_seen.append(win.results.curve)       # the main curve on screen (a new one: it followed)
+        curves_seen.append(win.results.curve)  # the main curve on screen (a new one: it followed)
     send(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
     t_release = time.perf_counter()
     hb.run(until=lambda: idle(win))
@@ -137,13 +146,14 @@ def scenario(win, hb, label, setup, drag_moves=40):
     frames = drag(win, hb, moves=drag_moves) if drag_moves else []
     stall_drag = hb.stop()
     from subdivstudio.app.qt.figure_view import render_pool
-    hb.run(until=lambda: render_pool().activeThreadCount() == 0, limit=10.0)   # the panels' redraw done
+
+    hb.run(until=lambda: render_pool().activeThreadCount() == 0, limit=10.0)  # the panels' redraw done
     renders, shown = [], []
-    for _ in range(9):                    # the software-GL floor: a bare render of the same scene ...
+    for _ in range(9):  # the software-GL floor: a bare render of the same scene ...
         t0 = time.perf_counter()
         win.viewport.plotter.render()
         renders.append((time.perf_counter() - t0) * 1000)
-        for _ in range(2):                # ... and until Qt has composed it into the window
+        for _ in range(2):  # ... and until Qt has composed it into the window
             hb.app.processEvents()
         shown.append((time.perf_counter() - t0) * 1000)
     empty = empty_frame(win)
@@ -152,11 +162,13 @@ def scenario(win, hb, label, setup, drag_moves=40):
     out = f"studio {label:<34} {N:>9,} points (drawn {drawn:>6,}): longest stall {stall:6.1f} ms"
     if frames:
         p50, p95 = np.percentile(frames, [50, 95])
-        out += (f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
-                f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
-                f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms); "
-                f"main curves shown during the drag {win.bench_curves_in_drag}, the last one "
-                f"{win.bench_catch_up_ms:.0f} ms after the release")
+        out += (
+            f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
+            f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
+            f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms); "
+            f"main curves shown during the drag {win.bench_curves_in_drag}, the last one "
+            f"{win.bench_catch_up_ms:.0f} ms after the release"
+        )
     print(out, flush=True)
     return stall, stall_drag, frames
 
@@ -173,14 +185,27 @@ def space_scenarios(win, hb):
     space curve of 1M points (64 points, 14 levels of the L-scheme) whose tube is drawn from a decimated
     copy (app/scene3d.py)."""
     from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
+
     d = read_session(DEFAULT_SESSION)
-    scenario(win, hb, "3-D default session (tube)", lambda w: (
-        w.session.set_scheme(d["scheme"]["name"], d["scheme"]["params"]), w.session.set_levels(d["levels"]),
-        w.session.set_polygon(d["points"], d["closed"]), w.session.set_view(overlay_k=False),
-        w.toggle_dimension()))
-    scenario(win, hb, "3-D space curve, 64 points, 14 levels",
-             lambda w: (w.session.set_scheme("L", {"k": 2}), w.session.set_points(space_ring(64)),
-                        w.session.set_levels(14)), drag_moves=25)
+    scenario(
+        win,
+        hb,
+        "3-D default session (tube)",
+        lambda w: (
+            w.session.set_scheme(d["scheme"]["name"], d["scheme"]["params"]),
+            w.session.set_levels(d["levels"]),
+            w.session.set_polygon(d["points"], d["closed"]),
+            w.session.set_view(overlay_k=False),
+            w.toggle_dimension(),
+        ),
+    )
+    scenario(
+        win,
+        hb,
+        "3-D space curve, 64 points, 14 levels",
+        lambda w: (w.session.set_scheme("L", {"k": 2}), w.session.set_points(space_ring(64)), w.session.set_levels(14)),
+        drag_moves=25,
+    )
 
 
 def empty_frame(win) -> float:
@@ -213,8 +238,10 @@ def idle_after_edit(win, hb, collections, idle_ms):
     hb.run(seconds=idle_ms / 1000 + 0.6)
     stall = hb.stop()
     ran = [f"{ms:.0f} ms" for _, ms in collections.seen[seen:]]
-    print(f"studio idle after that drag: full collection {', '.join(ran) or 'none'}; longest stall "
-          f"{stall:6.1f} ms", flush=True)
+    print(
+        f"studio idle after that drag: full collection {', '.join(ran) or 'none'}; longest stall {stall:6.1f} ms",
+        flush=True,
+    )
 
 
 def composition_floor(app, size) -> float:
@@ -266,14 +293,14 @@ def stale_comparison(win) -> bool:
         return False
     if comp is None or comp.request is None:
         return True
-    return comp.request.levels != win.session.levels or not np.array_equal(comp.request.points,
-                                                                            win.session.points)
+    return comp.request.levels != win.session.levels or not np.array_equal(comp.request.points, win.session.points)
 
 
 def type_levels(win, hb, text="14", key_ms=120):
     """Type ``text`` into *levels* key by key (``key_ms`` apart) with compare on; sample the window at every
     heartbeat until the comparison of the typed levels is shown: how many samples showed a stale one."""
     from qtpy.QtTest import QTest
+
     spin = win.scheme_panel.levels
     spin.setFocus()
     spin.selectAll()
@@ -294,12 +321,16 @@ def type_levels(win, hb, text="14", key_ms=120):
         samples += 1
         stale += stale_comparison(win)
         return panel.comparison is not None and panel.comparison.request.levels == want
+
     hb.start()
     hb.run(until=done, limit=180.0)
     worst = hb.stop()
-    print(f"studio type {text!r} into levels, compare on: {stale} stale comparisons shown in {samples} samples; "
-          f"the comparison of {want} levels shown {time.perf_counter() - t0:.1f} s after the first key; "
-          f"longest stall {worst:.1f} ms", flush=True)
+    print(
+        f"studio type {text!r} into levels, compare on: {stale} stale comparisons shown in {samples} samples; "
+        f"the comparison of {want} levels shown {time.perf_counter() - t0:.1f} s after the first key; "
+        f"longest stall {worst:.1f} ms",
+        flush=True,
+    )
     return stale
 
 
@@ -313,8 +344,8 @@ def compare_scenarios(win, hb):
     compare_on(win, hb)
     type_levels(win, hb, "14")
     hb.run(until=lambda: settled(win), limit=60.0)
-    win.panels["ComparePanel"].enabled.setChecked(False)      # the same drag without the comparison first:
-    hb.run(until=lambda: settled(win), limit=60.0)            # the ratio of the two in one run
+    win.panels["ComparePanel"].enabled.setChecked(False)  # the same drag without the comparison first:
+    hb.run(until=lambda: settled(win), limit=60.0)  # the ratio of the two in one run
     scenario(win, hb, "compare off, 14 levels, drag", lambda w: None)
     win.panels["ComparePanel"].enabled.setChecked(True)
     hb.run(until=lambda: settled(win) and win.panels["ComparePanel"].comparison is not None, limit=120.0)
@@ -328,59 +359,71 @@ def main():
     from qtpy.QtWidgets import QApplication
     from subdivstudio.app.qt.main_window import START_HOLD_MS, MainWindow, show_at_start
     from subdivstudio.app.qt.process import install
-    install()                             # the process-wide settings app.qt.main_window.run makes
+
+    install()  # the process-wide settings app.qt.main_window.run makes
     app = QApplication.instance() or QApplication([])
     from subdivstudio.schemes import kernels
-    kernels.warm_up()         # compiled or loaded before timing: the studio's state once it has switched
+
+    kernels.warm_up()  # compiled or loaded before timing: the studio's state once it has switched
     kernels.freeze()
     from subdivstudio.app.qt import heap
     from subdivstudio.app.qt.help import viewport_kind
+
     win = MainWindow(ask_on_close=False)
-    print(f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), viewport: "
-          f"{viewport_kind(win.viewport.plotter)}; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} "
-          f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms")
+    print(
+        f"\nstudio under {os.environ.get('DISPLAY')} (software OpenGL), viewport: "
+        f"{viewport_kind(win.viewport.plotter)}; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} "
+        f"cores; heartbeat {BEAT_MS} ms, moves every {MOVE_MS} ms"
+    )
     hb = Heartbeat(app)
-    show_at_start(win)                    # as app.qt.main_window.run opens and shows the window
-    collections = FullCollections()       # from here: heap.settle's own, before show, is not one of them
+    show_at_start(win)  # as app.qt.main_window.run opens and shows the window
+    collections = FullCollections()  # from here: heap.settle's own, before show, is not one of them
     hb.start()
-    hb.last = time.perf_counter()         # counted from here: the first render may come before the first beat
+    hb.last = time.perf_counter()  # counted from here: the first render may come before the first beat
     hb.run(until=lambda: idle(win))
     hb.run(seconds=0.5)
-    print(f"studio start (default session): longest stall {hb.stop():.1f} ms from show() (first renders "
-          f"included; show() itself {win.start_ms['show']:.0f} ms, the window's first paint and render off "
-          f"screen before it {win.start_ms['prepare']:.0f} ms; the window's jobs held until "
-          f"{START_HOLD_MS} ms after show())")
-    hb.run(until=lambda: settled(win), limit=60.0)   # the drags begin on a window whose start is done
-    if "--compare" in sys.argv:          # `python -m bench.studio --compare`: the comparison's scenarios only
+    print(
+        f"studio start (default session): longest stall {hb.stop():.1f} ms from show() (first renders "
+        f"included; show() itself {win.start_ms['show']:.0f} ms, the window's first paint and render off "
+        f"screen before it {win.start_ms['prepare']:.0f} ms; the window's jobs held until "
+        f"{START_HOLD_MS} ms after show())"
+    )
+    hb.run(until=lambda: settled(win), limit=60.0)  # the drags begin on a window whose start is done
+    if "--compare" in sys.argv:  # `python -m bench.studio --compare`: the comparison's scenarios only
         compare_scenarios(win, hb)
         win.close()
         return
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
-    scenario(win, hb, "DD n = 8 (switching the scheme)",
-             lambda w: w.session.set_scheme("DD", {"n": 8, "k": 1}), drag_moves=0)
-    scenario(win, hb, "8 points, 14 levels", lambda w: (w.session.set_scheme("kappa", {"k": 2}),
-                                                        w.session.set_levels(14)))
-    scenario(win, hb, "64 points, 14 levels",
-             lambda w: w.session.set_points(ring(64)), drag_moves=25)
-    scenario(win, hb, "64 points, 14 levels, overlay k",
-             lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
+    scenario(
+        win, hb, "DD n = 8 (switching the scheme)", lambda w: w.session.set_scheme("DD", {"n": 8, "k": 1}), drag_moves=0
+    )
+    scenario(
+        win, hb, "8 points, 14 levels", lambda w: (w.session.set_scheme("kappa", {"k": 2}), w.session.set_levels(14))
+    )
+    scenario(win, hb, "64 points, 14 levels", lambda w: w.session.set_points(ring(64)), drag_moves=25)
+    scenario(win, hb, "64 points, 14 levels, overlay k", lambda w: w.session.set_view(overlay_k=True), drag_moves=0)
     compare_scenarios(win, hb)
     space_scenarios(win, hb)
     size = win.size()
     win.runner.wait(30000)
     during = collections.report()
     import gc
+
     t0 = time.perf_counter()
     gc.collect()
     idle_ms = (time.perf_counter() - t0) * 1000
     win.close()
-    print(f"studio: full collections of Python's collector during the scenarios: {during}; the window runs "
-          f"them after {heap.IDLE_MS} ms without an update (the scenarios after the default session follow "
-          f"each other without such a pause), and one after them all took {idle_ms:.0f} ms")
-    print(f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
-          f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
-          f"adds to every frame on this display; the native one does not pay it)")
+    print(
+        f"studio: full collections of Python's collector during the scenarios: {during}; the window runs "
+        f"them after {heap.IDLE_MS} ms without an update (the scenarios after the default session follow "
+        f"each other without such a pause), and one after them all took {idle_ms:.0f} ms"
+    )
+    print(
+        f"studio: Qt's composition of an empty OpenGL window of the same size ({size.width()}x{size.height()}): "
+        f"{composition_floor(app, size):.1f} ms a frame (what a framebuffer viewport, SUBDIV_VIEWPORT=fbo, "
+        f"adds to every frame on this display; the native one does not pay it)"
+    )
 
 
 if __name__ == "__main__":

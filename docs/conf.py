@@ -1,4 +1,5 @@
 """Sphinx configuration of Subdivision Studio's documentation (``make docs``: HTML into build/docs)."""
+
 from __future__ import annotations
 
 import os
@@ -28,7 +29,7 @@ myst_enable_extensions = ["dollarmath"]
 myst_heading_anchors = 3
 
 autodoc_member_order = "bysource"
-autodoc_typehints = "none"                         # the numpydoc sections say the types
+autodoc_typehints = "none"  # the numpydoc sections say the types
 autodoc_default_options = {"members": True, "undoc-members": False}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False

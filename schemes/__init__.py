@@ -8,11 +8,14 @@ Schemes: generalized Lane-Riesenfeld ("L", "C", "DD", "kappa"), Kobbelt's variat
 "ternary-4point"), the non-stationary exponential schemes ("exp-bspline", "exp-4point"), and parameter
 families (:func:`family`).  See docs/architecture.md for the contract and docs/atlas.md.
 """
+
 from __future__ import annotations
 
 if __name__ != "subdivstudio.schemes":  # one copy of every module: this folder is subdivstudio.schemes
-    raise ImportError(f"schemes/ is the package subdivstudio.schemes; import it by that name (after pip install -e .), "
-                      f"not as {__name__!r}")
+    raise ImportError(
+        f"schemes/ is the package subdivstudio.schemes; import it by that name (after pip install -e .), "
+        f"not as {__name__!r}"
+    )
 
 from .base import Cancelled, Scheme
 from .laurent import Laurent
@@ -34,8 +37,19 @@ _FAMILIES = {
     "exp-4point": ("v0", "theta", "n"),
 }
 
-__all__ = ["make", "available", "from_mask", "family", "Family", "Mask", "Scheme", "Cancelled", "Laurent",
-           "memory_budget", "set_memory_budget"]
+__all__ = [
+    "make",
+    "available",
+    "from_mask",
+    "family",
+    "Family",
+    "Mask",
+    "Scheme",
+    "Cancelled",
+    "Laurent",
+    "memory_budget",
+    "set_memory_budget",
+]
 
 
 def available() -> list[str]:
@@ -94,21 +108,27 @@ def make(name: str, **params) -> Scheme:
         raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(available())}")
     unknown = set(params) - set(_FAMILIES[name])
     if unknown:
-        raise ValueError(f"scheme {name!r} takes {', '.join(_FAMILIES[name])}; "
-                         f"unknown parameter(s): {', '.join(sorted(unknown))}")
+        raise ValueError(
+            f"scheme {name!r} takes {', '.join(_FAMILIES[name])}; unknown parameter(s): {', '.join(sorted(unknown))}"
+        )
     if name in ("L", "C", "DD", "kappa"):
         from .glr import make_lr
+
         return make_lr(name, **params)
     if name == "variational":
         from .variational import make_variational
+
         return make_variational(**params)
     if name == "mask":
         return from_mask(params.get("coeffs", ()), params.get("offset", 0), arity=params.get("arity", 2))
     if name.startswith("ternary-"):
         from .mary import ternary_bspline, ternary_four_point
+
         return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)
     if name.startswith("exp-"):
         from .nonstationary import make_nonstationary
+
         return make_nonstationary(name, **params)
     from .implicit import make_implicit
+
     return make_implicit(**params)

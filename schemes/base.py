@@ -1,4 +1,5 @@
 """What every scheme offers: ``step``, ``subdivide``, ``name``, ``params`` (docs/architecture.md, public API)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -101,8 +102,7 @@ class Scheme:
         """One subdivision step (``subdivide(P, 1, closed=closed)``)."""
         return self.subdivide(P, levels=1, closed=closed)
 
-    def subdivide(self, P, levels: int = 1, *, closed: bool | None = None, progress=None,
-                  cancel=None) -> np.ndarray:
+    def subdivide(self, P, levels: int = 1, *, closed: bool | None = None, progress=None, cancel=None) -> np.ndarray:
         """``levels`` subdivision steps.
 
         Parameters
@@ -141,17 +141,16 @@ class Scheme:
         if A.ndim == 3:
             return self._subdivide_batch(A, levels, closed, progress, cancel)
         if A.ndim != 2:
-            raise ValueError(f"points must be an (n, d) array or a batch (m, n, d) of polygons, got shape "
-                             f"{A.shape}")
+            raise ValueError(f"points must be an (n, d) array or a batch (m, n, d) of polygons, got shape {A.shape}")
         F = self.check(A, closed)
-        validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1],
-                              self.peak_copies_for(closed))
+        validate.check_budget(self.output_count(len(F), levels, closed), F.shape[1], self.peak_copies_for(closed))
 
         def tick(done):
             if progress is not None:
                 progress(done / max(levels, 1), f"level {done}/{levels}")
             if cancel is not None and cancel():
                 raise Cancelled(f"subdivision cancelled after {done} of {levels} levels")
+
         watch = tick if (progress is not None or cancel is not None) else None
         if closed and levels:
             Q = self._direct_closed(F, levels, watch)
@@ -171,21 +170,21 @@ class Scheme:
                     watch(i + 1)
         Q = self._end(F, ctx)
         if not np.all(np.isfinite(Q)):
-            raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate "
-                             "for this scheme)")
+            raise ValueError(f"{self.label()}: the result is not finite (the input is too degenerate for this scheme)")
         return np.ascontiguousarray(validate.denormalise(Q, e, self.label()), dtype=float)
 
     def _subdivide_batch(self, A: np.ndarray, levels: int, closed: bool, progress, cancel) -> np.ndarray:
         """Each of the m polygons of ``A`` (m, n, d) subdivided alike: (m, N, d)."""
         m, n, d = A.shape
         if n < self.min_points(closed):
-            self.check(A[0] if m else np.zeros((n, d)), closed)          # the scheme's own message
+            self.check(A[0] if m else np.zeros((n, d)), closed)  # the scheme's own message
         N = self.output_count(n, levels, closed)
         validate.check_budget(N * m + N * self.peak_copies_for(closed), d, 1.0)
         out = np.empty((m, N, d))
         for i in range(m):
-            inner = None if progress is None else \
-                (lambda f, msg, i=i: progress((i + f) / m, f"polygon {i + 1}/{m}: {msg}"))
+            inner = (
+                None if progress is None else (lambda f, msg, i=i: progress((i + f) / m, f"polygon {i + 1}/{m}: {msg}"))
+            )
             try:
                 out[i] = self.subdivide(A[i], levels, closed=closed, progress=inner, cancel=cancel)
             except ValueError as exc:
@@ -223,9 +222,11 @@ class Scheme:
             ``symbol(tol)`` for a truncation).
         """
         from .mask import Mask
+
         if hasattr(self, "factored_symbol"):
-            raise ValueError(f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for "
-                             "a truncation)")
+            raise ValueError(
+                f"{self.label()} is a global scheme: its mask is infinite (use symbol(tol) for a truncation)"
+            )
         if hasattr(self, "exact_response"):
             c, offset = self.exact_response()
             return Mask(np.array([float(x) for x in c]), int(offset), c)

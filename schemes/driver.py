@@ -8,6 +8,7 @@ on an anchor are replaced by the anchor, and outputs beyond it are dropped.  An 
 carries one bit of state, ``half``: whether its uniform points start at the anchor (``False``) or half a
 spacing after it (``True``, after an odd number of smoothing stages).  See ``docs/boundary-rules.md``.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,6 +26,7 @@ def zipper(f: np.ndarray, g: np.ndarray) -> np.ndarray:
 
 # closed polygons --------------------------------------------------------------------------------------
 
+
 def refine_closed(S, F):
     """R F = Z(F, S F) on a closed polygon."""
     return zipper(F, S.periodic(F))
@@ -39,6 +41,7 @@ def step_closed(S, k: int, F):
 
 
 # open polygons ----------------------------------------------------------------------------------------
+
 
 def open_midpoints(S, F: np.ndarray, half: bool) -> np.ndarray:
     """S applied to the open polygon F at every midpoint of its uniform grid inside [start, end].
@@ -55,7 +58,7 @@ def open_midpoints(S, F: np.ndarray, half: bool) -> np.ndarray:
     if half:
         G[0], G[-1] = F[0], F[-1]
         return G
-    return G[1:len(U)]
+    return G[1 : len(U)]
 
 
 def smooth_open(S, F, half: bool):
@@ -87,7 +90,7 @@ def open_count(n: int, k: int, levels: int) -> int:
     """Number of points after ``levels`` open steps from n points."""
     half = False
     for _ in range(levels):
-        m = n - 2 if half else n            # uniform points
+        m = n - 2 if half else n  # uniform points
         n = (2 * m + 1) if half else (2 * n - 1)
         half = False
         for _ in range(k):

@@ -7,6 +7,7 @@ is walked by :func:`_value` below.  Numbers are read from their own text as exac
 :class:`fractions.Fraction`, or a string such as ``"1/16"``) an expression is an exact Fraction; at a
 float value it is computed in floating point.
 """
+
 from __future__ import annotations
 
 import ast
@@ -24,16 +25,19 @@ _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**
 
 
 def _fail(text: str, why: str):
-    raise ValueError(f"cannot read the expression {text!r}: {why}; an expression may use numbers, "
-                     "parameter names, + - * /, ** with an integer exponent, and parentheses")
+    raise ValueError(
+        f"cannot read the expression {text!r}: {why}; an expression may use numbers, "
+        "parameter names, + - * /, ** with an integer exponent, and parentheses"
+    )
 
 
 def exact_number(value, what: str = "a parameter value"):
     """``value`` as an exact Fraction (int, Fraction, decimal or fraction text) or a finite float;
     TypeError for other types, ValueError for text that is not a number or for inf/nan."""
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, str)):
-        raise TypeError(f"{what} must be a real number or a string such as '1/16', got "
-                        f"{type(value).__name__} {value!r}")
+        raise TypeError(
+            f"{what} must be a real number or a string such as '1/16', got {type(value).__name__} {value!r}"
+        )
     if isinstance(value, str):
         try:
             return Fraction(value.strip())
@@ -97,10 +101,17 @@ class Expression:
                 k = self._integer(node.right, text)
                 return ("pow", left, k)
             return (_BINOPS[type(node.op)], left, self._check(node.right, text, names))
-        what = {ast.Call: "function calls", ast.Attribute: "attributes", ast.Subscript: "indexing",
-                ast.Compare: "comparisons", ast.BoolOp: "and/or", ast.Tuple: "commas"}.get(type(node))
-        _fail(text, f"{what or type(node).__name__} are not allowed" if what else
-              f"{type(node).__name__} is not allowed")
+        what = {
+            ast.Call: "function calls",
+            ast.Attribute: "attributes",
+            ast.Subscript: "indexing",
+            ast.Compare: "comparisons",
+            ast.BoolOp: "and/or",
+            ast.Tuple: "commas",
+        }.get(type(node))
+        _fail(
+            text, f"{what or type(node).__name__} are not allowed" if what else f"{type(node).__name__} is not allowed"
+        )
 
     def _integer(self, node, text) -> int:
         sign = 1
@@ -122,16 +133,19 @@ class Expression:
         try:
             v = _value(self._tree, env)
         except ZeroDivisionError:
-            raise ValueError(f"the expression {self.text!r} divides by zero at "
-                             + ", ".join(f"{n}={env[n]}" for n in self.names)) from None
+            raise ValueError(
+                f"the expression {self.text!r} divides by zero at " + ", ".join(f"{n}={env[n]}" for n in self.names)
+            ) from None
         except RecursionError:
             raise ValueError(f"the expression {self.text[:40]!r}... is nested too deeply to evaluate") from None
         except OverflowError:
-            raise ValueError(f"the expression {self.text!r} overflows a float at "
-                             + ", ".join(f"{n}={env[n]!r}" for n in self.names)) from None
+            raise ValueError(
+                f"the expression {self.text!r} overflows a float at " + ", ".join(f"{n}={env[n]!r}" for n in self.names)
+            ) from None
         if isinstance(v, float) and not math.isfinite(v):
-            raise ValueError(f"the expression {self.text!r} is not finite at "
-                             + ", ".join(f"{n}={env[n]!r}" for n in self.names))
+            raise ValueError(
+                f"the expression {self.text!r} is not finite at " + ", ".join(f"{n}={env[n]!r}" for n in self.names)
+            )
         return v
 
     def __repr__(self) -> str:
@@ -185,6 +199,7 @@ def split_list(text: str) -> list[str]:
     if items and items[-1] == "":
         items.pop()
     if not items or any(p == "" for p in items):
-        raise ValueError(f"a mask is a comma-separated list such as '-w, 0, 1/2+w, 1, 1/2+w, 0, -w'; "
-                         f"{text!r} has an empty item")
+        raise ValueError(
+            f"a mask is a comma-separated list such as '-w, 0, 1/2+w, 1, 1/2+w, 0, -w'; {text!r} has an empty item"
+        )
     return items

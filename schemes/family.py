@@ -10,6 +10,7 @@ for float values::
     s = f(w="1/16")              # the four-point scheme with w = 1/16 (the DD 4-point)
     f.coefficients(w=0)          # [0, 0, 1/2, 1, 1/2, 0, 0] as Fractions: the linear B-spline
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -43,8 +44,10 @@ class Family:
         self.defaults = dict(defaults or {})
         unknown = set(self.defaults) - set(self.parameters)
         if unknown:
-            raise ValueError(f"defaults for {', '.join(sorted(unknown))}, which the mask does not use "
-                             f"(its parameters: {', '.join(self.parameters) or 'none'})")
+            raise ValueError(
+                f"defaults for {', '.join(sorted(unknown))}, which the mask does not use "
+                f"(its parameters: {', '.join(self.parameters) or 'none'})"
+            )
         self.text = ", ".join(e.text for e in self.expressions)
         self.name = "family"
         self.params = {"coeffs": self.text, "offset": self.offset, "arity": self.arity}
@@ -58,13 +61,16 @@ class Family:
         an unknown name."""
         unknown = set(values) - set(self.parameters)
         if unknown:
-            raise ValueError(f"{self!r} has the parameter(s) {', '.join(self.parameters) or '(none)'}; "
-                             f"unknown: {', '.join(sorted(unknown))}")
+            raise ValueError(
+                f"{self!r} has the parameter(s) {', '.join(self.parameters) or '(none)'}; "
+                f"unknown: {', '.join(sorted(unknown))}"
+            )
         out = {**self.defaults, **values}
         missing = [n for n in self.parameters if n not in out]
         if missing:
-            raise ValueError(f"{self!r} needs a value for {', '.join(missing)} "
-                             f"(e.g. {', '.join(f'{n}=1/16' for n in missing)})")
+            raise ValueError(
+                f"{self!r} needs a value for {', '.join(missing)} (e.g. {', '.join(f'{n}=1/16' for n in missing)})"
+            )
         return out
 
     def coefficients(self, **values) -> list:
@@ -77,6 +83,7 @@ class Family:
         """The member scheme for these parameter values (a mask scheme of the family's arity)."""
         c = self.coefficients(**values)
         from .mask import from_mask
+
         s = from_mask(c, self.offset, arity=self.arity)
         s.family = self
         s.family_values = {k: (str(x) if isinstance(x, Fraction) else x) for k, x in self.values(**values).items()}

@@ -13,6 +13,7 @@ Plain Python functions here; :mod:`schemes.kernels` compiles them with numba (:m
 engine's numpy forms (``LinearLRScheme.numpy_step_closed``, ``driver.step_closed``) are the reference they
 are tested against.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -22,28 +23,29 @@ from .jit import helper
 
 # linear schemes: T F = S^k Z(F, S F) as one polyphase convolution per level ---------------------------
 
+
 @helper(fastmath={"contract"})
 def _phase(src, base, w, cnt, acc):
     """acc[q] = sum_t w[t] src[base + q - t] for q < cnt (base >= len(w) - 1): one phase of a step.  The
     loop over q is innermost and reads contiguous slices, four taps per pass, so it vectorises."""
     a = acc[:cnt]
-    s = src[base:base + cnt]
+    s = src[base : base + cnt]
     w0 = w[0]
     for q in range(cnt):
         a[q] = w0 * s[q]
     L = w.size
     t = 1
     while t + 3 < L:
-        s1 = src[base - t:base - t + cnt]
-        s2 = src[base - t - 1:base - t - 1 + cnt]
-        s3 = src[base - t - 2:base - t - 2 + cnt]
-        s4 = src[base - t - 3:base - t - 3 + cnt]
+        s1 = src[base - t : base - t + cnt]
+        s2 = src[base - t - 1 : base - t - 1 + cnt]
+        s3 = src[base - t - 2 : base - t - 2 + cnt]
+        s4 = src[base - t - 3 : base - t - 3 + cnt]
         w1, w2, w3, w4 = w[t], w[t + 1], w[t + 2], w[t + 3]
         for q in range(cnt):
             a[q] += w1 * s1[q] + w2 * s2[q] + w3 * s3[q] + w4 * s4[q]
         t += 4
     while t < L:
-        s1 = src[base - t:base - t + cnt]
+        s1 = src[base - t : base - t + cnt]
         w1 = w[t]
         for q in range(cnt):
             a[q] += w1 * s1[q]
@@ -67,7 +69,7 @@ def polyphase_levels(X0, we, re, wo, ro, m, a, b, out, block):
     """Rows [a, b) (even) of m levels of ``(T f)_{2q+e} = sum_t w_e[t] f_{q - r_e - t}`` on the closed
     polygon X0 (d, n), written to out (n 2^m, d)."""
     d = X0.shape[0]
-    left = max(re + we.size - 1, ro + wo.size - 1)      # a step at q reads f[q - left .. q + right]
+    left = max(re + we.size - 1, ro + wo.size - 1)  # a step at q reads f[q - left .. q + right]
     right = max(-re, -ro)
     qlo = np.empty(m + 1, np.int64)
     qhi = np.empty(m + 1, np.int64)
@@ -77,7 +79,7 @@ def polyphase_levels(X0, we, re, wo, ro, m, a, b, out, block):
         bb = min(ba + block, b)
         qlo[m], qhi[m] = ba // 2, bb // 2
         need = qhi[m] - qlo[m]
-        for j in range(m, 1, -1):                        # level j - 1 must hold [qlo_j - left, qhi_j + right)
+        for j in range(m, 1, -1):  # level j - 1 must hold [qlo_j - left, qhi_j + right)
             qlo[j - 1] = (qlo[j] - left) // 2
             qhi[j - 1] = (qhi[j] + right + 1) // 2
             need = max(need, 2 * (qhi[j - 1] - qlo[j - 1]))
@@ -87,7 +89,7 @@ def polyphase_levels(X0, we, re, wo, ro, m, a, b, out, block):
             cap = need
             src, dst, E, O = np.empty((d, cap)), np.empty((d, cap)), np.empty((d, cap)), np.empty((d, cap))
         _gather(X0, lo0, hi0 - lo0, src)
-        s0 = lo0                                         # level index of src[:, 0]
+        s0 = lo0  # level index of src[:, 0]
         for j in range(1, m + 1):
             cnt = qhi[j] - qlo[j]
             for c in range(d):
@@ -143,11 +145,11 @@ def _kappa_stage(x, y, off, u, v, count, w):
     its edge |p_{i+1} - p_i|.  So they are computed once per point, into the scratch rows of w (3, >= count
     + 2), rather than twice per output: two square roots per point, and one more in :func:`_kappa_point`.
     Both loops read contiguous slices: they vectorise."""
-    xs = x[off:off + count + 3]
-    ys = y[off:off + count + 3]
-    edge = w[0, :count + 2]
-    chord = w[1, :count + 1]
-    cross = w[2, :count + 1]
+    xs = x[off : off + count + 3]
+    ys = y[off : off + count + 3]
+    edge = w[0, : count + 2]
+    chord = w[1, : count + 1]
+    cross = w[2, : count + 1]
     for i in range(count + 1):
         ex, ey = xs[i + 1] - xs[i], ys[i + 1] - ys[i]
         cx, cy = xs[i + 2] - xs[i], ys[i + 2] - ys[i]
@@ -157,8 +159,16 @@ def _kappa_stage(x, y, off, u, v, count, w):
     ex, ey = xs[count + 2] - xs[count + 1], ys[count + 2] - ys[count + 1]
     edge[count + 1] = np.sqrt(ex * ex + ey * ey)
     for j in range(count):
-        u[j], v[j] = _kappa_point(chord[j] * edge[j], cross[j], chord[j + 1] * edge[j + 2], cross[j + 1],
-                                  xs[j + 1], ys[j + 1], xs[j + 2], ys[j + 2])
+        u[j], v[j] = _kappa_point(
+            chord[j] * edge[j],
+            cross[j],
+            chord[j + 1] * edge[j + 2],
+            cross[j + 1],
+            xs[j + 1],
+            ys[j + 1],
+            xs[j + 2],
+            ys[j + 2],
+        )
 
 
 def kappa_levels(F, k, m, a, b, out, block, scale):
@@ -185,12 +195,18 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
         need = max(need, hi - lo)
         if need > cap:
             cap = need
-            x, y, u, v, cx, cy = (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap),
-                                  np.empty(cap), np.empty(cap))
-            w = np.empty((3, cap))                        # _kappa_stage's scratch
+            x, y, u, v, cx, cy = (
+                np.empty(cap),
+                np.empty(cap),
+                np.empty(cap),
+                np.empty(cap),
+                np.empty(cap),
+                np.empty(cap),
+            )
+            w = np.empty((3, cap))  # _kappa_stage's scratch
         n = F.shape[0]
         idx = lo % n
-        for i in range(hi - lo):                         # level 0, wrapped
+        for i in range(hi - lo):  # level 0, wrapped
             cx[i], cy[i] = scale * F[idx, 0], scale * F[idx, 1]
             idx += 1
             if idx == n:
@@ -198,7 +214,7 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
         s0 = lo
         for j in range(1, m + 1):
             cnt = ihi[j] - ilo[j]
-            _kappa_stage(cx, cy, ilo[j] - 1 - s0, u, v, cnt, w)        # the odd points of Z(F, S F)
+            _kappa_stage(cx, cy, ilo[j] - 1 - s0, u, v, cnt, w)  # the odd points of Z(F, S F)
             c0 = ilo[j] - s0
             for q in range(cnt):
                 x[2 * q], y[2 * q] = cx[c0 + q], cy[c0 + q]
@@ -209,7 +225,7 @@ def kappa_levels(F, k, m, a, b, out, block, scale):
                 x, u = u, x
                 y, v = v, y
                 length -= 3
-            start = 2 * ilo[j] + k                        # level index of x[0]
+            start = 2 * ilo[j] + k  # level index of x[0]
             if j < m:
                 x, cx = cx, x
                 y, cy = cy, y

@@ -1,6 +1,7 @@
 """Generalized Lane-Riesenfeld schemes ``T = S^k Z(., S .)`` (Cashman, Hormann, Reif; eq. 4):
 L-schemes (S_L, eq. 3), C-schemes (S_C, eq. 5), Dubuc-Deslauriers 2n-point smoothing (Section 6) and the
 circle-preserving kappa-schemes (S_kappa, Section 5)."""
+
 from __future__ import annotations
 
 import math
@@ -49,8 +50,10 @@ def _may_import_kernels() -> bool:
     """The main thread, or a process that has loaded no GUI/OpenGL toolkit: numba's first import happens
     nowhere else (as :func:`schemes.jit.may_compile_here` for compiles)."""
     import threading
-    return (threading.current_thread() is threading.main_thread()
-            or not any(name in sys.modules for name in _GUI_MODULES))
+
+    return threading.current_thread() is threading.main_thread() or not any(
+        name in sys.modules for name in _GUI_MODULES
+    )
 
 
 def periodic_convolve(f: np.ndarray, w: np.ndarray, r0: int) -> np.ndarray:
@@ -97,8 +100,6 @@ class PolyphaseClosed:
         return out
 
 
-
-
 class LRScheme(Scheme):
     """A generalized Lane-Riesenfeld scheme with smoothing operator S and k smoothing stages."""
 
@@ -112,7 +113,7 @@ class LRScheme(Scheme):
         return self.S.min_points(closed)
 
     def output_count(self, n: int, levels: int, closed: bool) -> int:
-        return n * 2 ** levels if closed else driver.open_count(n, self.k, levels)
+        return n * 2**levels if closed else driver.open_count(n, self.k, levels)
 
     def _step_open(self, F, state):
         return driver.step_open(self.S, self.k, F, bool(state))
@@ -148,7 +149,7 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         """t(z) = s(z)^k (1 + s(z^2)/z), the symbol of one step (Section 6; for S_C Theorem 7's proof:
         t = ((1+z)/2)^(k+4) p(z)^k q(z) up to a power of z)."""
         s = self.S.symbol()
-        return s ** self.k * (1 + s.subs_power(2) * Laurent.monomial(-1))
+        return s**self.k * (1 + s.subs_power(2) * Laurent.monomial(-1))
 
     def exact_factored_symbol(self):
         """(m, r) with t(z) = ((1+z)/2)^m r(z), m maximal, factored in exact rational arithmetic
@@ -160,10 +161,11 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         """(c, offset): t(z) = z^offset sum_i c_i z^i with c exact Fractions (the smoothing mask's
         exact coefficients through eq. 4)."""
         from .laurent import exact_convolve, exact_power
-        s = list(self.S.exact_mask)                          # powers 1-w .. w
+
+        s = list(self.S.exact_mask)  # powers 1-w .. w
         s2 = [0] * (2 * len(s) - 1)
-        s2[::2] = s                                          # s(z^2): powers 2-2w .. 2w
-        lo2 = 2 * (1 - self.S.w) - 1                         # s(z^2)/z
+        s2[::2] = s  # s(z^2): powers 2-2w .. 2w
+        lo2 = 2 * (1 - self.S.w) - 1  # s(z^2)/z
         one_lo, one_hi = min(0, lo2), max(0, lo2 + len(s2) - 1)
         ref = [0] * (one_hi - one_lo + 1)
         ref[-one_lo] += 1
@@ -172,7 +174,7 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         c = [Fraction(x) for x in exact_convolve(exact_power(s, self.k), ref)]
         offset = self.k * (1 - self.S.w) + one_lo
         nz = [i for i, x in enumerate(c) if x]
-        return c[nz[0]:nz[-1] + 1], offset + nz[0]
+        return c[nz[0] : nz[-1] + 1], offset + nz[0]
 
     def exact_response(self) -> tuple[list, int]:
         """(c, offset) of :meth:`response` in exact Fractions (the exact mask of one step)."""
@@ -182,6 +184,7 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
     def exact_factored_coefficients(self):
         """(m, q, offset): t(z) = ((1+z)/2)^m z^offset sum_i q_i z^i with q exact Fractions."""
         from .laurent import exact_factor_one_plus_z
+
         c, offset = self.exact_symbol()
         m, q = exact_factor_one_plus_z(c)
         return m, q, offset
@@ -197,7 +200,6 @@ class LinearLRScheme(PolyphaseClosed, LRScheme):
         if closed:
             return driver.step_closed(self.S, self.k, F)
         return driver.step_open(self.S, self.k, F)[0]
-
 
 
 class KappaScheme(LRScheme):
@@ -219,7 +221,7 @@ class KappaScheme(LRScheme):
         kernels = _kernels(F, levels)
         if F.shape[1] != 2 or kernels is None:
             return None
-        validate.no_coincident(validate.normalise(F)[0], True, self.label())    # edge lengths of tiny F underflow
+        validate.no_coincident(validate.normalise(F)[0], True, self.label())  # edge lengths of tiny F underflow
         return kernels.kappa_subdivide_closed(F, self.k, levels, tick)
 
     def _begin(self, F, closed):
@@ -228,13 +230,15 @@ class KappaScheme(LRScheme):
             return F, None
         c = F.mean(axis=0)
         X = F - c
-        if not np.all(np.isfinite(X)):          # never hand NaN to the SVD (LAPACK may not return)
+        if not np.all(np.isfinite(X)):  # never hand NaN to the SVD (LAPACK may not return)
             raise ValueError(f"{self.label()}: the points' plane cannot be computed (non-finite sums)")
         _, sv, Vt = np.linalg.svd(X, full_matrices=False)
         scale = max(sv[0], np.finfo(float).tiny)
         if sv[2] > 1e-9 * scale:
-            raise ValueError(f"{self.label()} needs planar points; these are {sv[2] / scale:.2g} "
-                             "out of their best-fit plane (relative to their extent)")
+            raise ValueError(
+                f"{self.label()} needs planar points; these are {sv[2] / scale:.2g} "
+                "out of their best-fit plane (relative to their extent)"
+            )
         basis = Vt[:2]
         return X @ basis.T, (c, basis)
 

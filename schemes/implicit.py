@@ -1,5 +1,6 @@
 """Implicit refinement schemes (Kobbelt Section 4): the new points satisfy sum_i beta_i p_{2l+1+i} = 0
 (eq. 6) for a symmetric beta with zero sum."""
+
 from __future__ import annotations
 
 from math import comb
@@ -33,8 +34,10 @@ def make_implicit(beta=None) -> GlobalScheme:
         # Kobbelt's open energy (Section 6) over the windows inside the polygon is only known to be stable
         # for the differences (z - 1)^K; for other alpha (e.g. the four-point beta's, Theorem 4) its
         # solution grows geometrically at the ends with the levels.  The safe rule: closed polygons only.
-        s.open_reason = ("open polygons are refined only when beta's roughness measure alpha (Theorem 4) is "
-                         "a difference operator (z - 1)^K, i.e. the scheme is Kobbelt's E_K; for this beta the "
-                         "open energy is unstable at the ends. Refine the polygon closed, or use "
-                         "make('variational', order=K)")
+        s.open_reason = (
+            "open polygons are refined only when beta's roughness measure alpha (Theorem 4) is "
+            "a difference operator (z - 1)^K, i.e. the scheme is Kobbelt's E_K; for this beta the "
+            "open energy is unstable at the ends. Refine the polygon closed, or use "
+            "make('variational', order=K)"
+        )
     return s

@@ -10,6 +10,7 @@
 
 Wrong types are a ``TypeError`` (None, a string, a mapping, complex or non-numeric values), wrong shapes or
 values a ``ValueError``, as numpy and scipy do.  Nothing here imports pyvista or VTK."""
+
 from __future__ import annotations
 
 import numbers
@@ -20,13 +21,15 @@ _NOT_POINTS = (str, bytes, bytearray, dict, set, frozenset)
 
 
 def type_error(P) -> TypeError:
-    return TypeError(f"points must be an (n, d) array-like of real numbers (or have .points), "
-                     f"got {type(P).__name__}{'' if P is None else ' ' + _short(P)}")
+    return TypeError(
+        f"points must be an (n, d) array-like of real numbers (or have .points), "
+        f"got {type(P).__name__}{'' if P is None else ' ' + _short(P)}"
+    )
 
 
 def _short(x, n: int = 40) -> str:
     s = repr(x)
-    return s if len(s) <= n else s[:n - 3] + "..."
+    return s if len(s) <= n else s[: n - 3] + "..."
 
 
 def _cells(flat) -> list[np.ndarray]:
@@ -37,7 +40,7 @@ def _cells(flat) -> list[np.ndarray]:
         k = int(flat[i])
         if k < 0 or i + 1 + k > flat.size:
             raise ValueError(f"points: the line connectivity is not a VTK cell array (cell size {k} at {i})")
-        out.append(flat[i + 1:i + 1 + k])
+        out.append(flat[i + 1 : i + 1 + k])
         i += 1 + k
     return out
 
@@ -75,8 +78,9 @@ def from_points_attribute(obj):
     if not cells and faces is not None and np.size(faces):
         polygons = _cells(faces)
         if len(polygons) != 1:
-            raise ValueError(f"points: {type(obj).__name__} has {len(polygons)} faces and no lines; "
-                             "give one polyline or one polygon")
+            raise ValueError(
+                f"points: {type(obj).__name__} has {len(polygons)} faces and no lines; give one polyline or one polygon"
+            )
         return pts[polygons[0]], True
     if not cells:
         return pts, None

@@ -20,6 +20,7 @@
   directory that cannot be written, a lock that cannot be had in time or a cache that fails to load means
   compiling without the cache; a kernel that cannot be compiled means the numpy form.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -39,13 +40,14 @@ try:
         raise ImportError("disabled by SUBDIV_NO_NUMBA / NUMBA_DISABLE_JIT")
     import numba
     from numba.core import caching
+
     AVAILABLE = True
-except Exception:                         # noqa: BLE001 - any failure to import means: numpy forms
+except Exception:  # noqa: BLE001 - any failure to import means: numpy forms
     numba = caching = None  # type: ignore[assignment]
     AVAILABLE = False
 
 _HERE = Path(__file__).resolve().parent
-_SOURCES = ("jit.py", "fused.py", "kernels.py")       # the files whose contents name the cache directory
+_SOURCES = ("jit.py", "fused.py", "kernels.py")  # the files whose contents name the cache directory
 _lock = threading.RLock()
 _frozen = False
 
@@ -53,19 +55,24 @@ _frozen = False
 def helper(**flags):
     """Decorator for a function a kernel calls: numba-compiled with the kernel (never parallel, never
     cached on its own); the plain function without numba."""
+
     def wrap(f):
         return numba.njit(nogil=True, **flags)(f) if AVAILABLE else f
+
     return wrap
 
 
 # the cache directory ----------------------------------------------------------------------------------
 
+
 def _tag() -> str:
     import platform
+
     try:
         from numba.core.registry import cpu_target
+
         cpu = repr(cpu_target.target_context.codegen().magic_tuple())
-    except Exception:                     # noqa: BLE001
+    except Exception:  # noqa: BLE001
         cpu = platform.machine() + platform.processor()
     try:
         version = sys.modules["subdivstudio"].__version__
@@ -74,8 +81,17 @@ def _tag() -> str:
     h = hashlib.sha256()
     for name in _SOURCES:
         h.update((_HERE / name).read_bytes())
-    flags = [os.environ.get(v, "") for v in ("NUMBA_OPT", "NUMBA_BOUNDSCHECK", "NUMBA_DEBUGINFO",
-                                             "NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NUMBA_FASTMATH")]
+    flags = [
+        os.environ.get(v, "")
+        for v in (
+            "NUMBA_OPT",
+            "NUMBA_BOUNDSCHECK",
+            "NUMBA_DEBUGINFO",
+            "NUMBA_CPU_NAME",
+            "NUMBA_CPU_FEATURES",
+            "NUMBA_FASTMATH",
+        )
+    ]
     h.update(repr((cpu, flags)).encode())
     py = f"py{sys.version_info[0]}{sys.version_info[1]}"
     return f"{version}-numba{numba.__version__}-{py}-{h.hexdigest()[:16]}"
@@ -91,10 +107,11 @@ def cache_dir() -> Path | None:
     if env:
         try:
             base = Path(env).expanduser()
-        except RuntimeError:              # "~" with no home folder: taken as written
+        except RuntimeError:  # "~" with no home folder: taken as written
             base = Path(env)
     else:
         from .userdirs import base as user_base
+
         base = user_base("cache") / "subdivstudio"
     return base / _tag()
 
@@ -110,6 +127,7 @@ def prune(max_age_days: float = PRUNE_AFTER_DAYS) -> list:
     another process holds the lock of is left alone."""
     import re
     import shutil
+
     current = cache_dir()
     if current is None:
         return []
@@ -123,8 +141,13 @@ def prune(max_age_days: float = PRUNE_AFTER_DAYS) -> list:
         return []
     for d in siblings:
         try:
-            if d == current or not re.match(_TAG_RE, d.name) or not d.is_dir() or d.is_symlink() \
-                    or d.stat().st_mtime > cutoff:
+            if (
+                d == current
+                or not re.match(_TAG_RE, d.name)
+                or not d.is_dir()
+                or d.is_symlink()
+                or d.stat().st_mtime > cutoff
+            ):
                 continue
             with _file_lock(d, timeout=0.0) as locked:
                 if locked:
@@ -159,7 +182,7 @@ def _writable(path: Path) -> bool:
 
 _Cache: type | None = None
 if AVAILABLE:
-    try:                                  # numba internals: without them, the kernels compile uncached
+    try:  # numba internals: without them, the kernels compile uncached
         _CheckedFile = checked_file_class(caching)
 
         class _Locator(caching._CacheLocator):
@@ -180,23 +203,25 @@ if AVAILABLE:
                 return str(self._lineno)
 
         class _Impl(caching.CompileResultCacheImpl):
-            def __init__(self, py_func, path):              # noqa: D401 - numba's locator search bypassed
+            def __init__(self, py_func, path):  # noqa: D401 - numba's locator search bypassed
                 self._lineno = py_func.__code__.co_firstlineno
                 self._locator = _Locator(py_func, path)
                 abiflags = getattr(sys, "abiflags", "")
                 self._filename_base = self.get_filename_base(f"fused.{py_func.__qualname__}", abiflags)
 
         class _Cache(caching.FunctionCache):  # type: ignore[no-redef]
-            def __init__(self, py_func, path):              # as numba's Cache.__init__, with our locator
+            def __init__(self, py_func, path):  # as numba's Cache.__init__, with our locator
                 self._name = repr(py_func)
                 self._py_func = py_func
                 self._impl = _Impl(py_func, path)
                 self._cache_path = str(path)
                 self._cache_file = _CheckedFile(
-                    cache_path=self._cache_path, filename_base=self._impl.filename_base,
-                    source_stamp=self._impl.locator.get_source_stamp())
+                    cache_path=self._cache_path,
+                    filename_base=self._impl.filename_base,
+                    source_stamp=self._impl.locator.get_source_stamp(),
+                )
                 self.enable()
-    except Exception:                     # noqa: BLE001
+    except Exception:  # noqa: BLE001
         _Cache = None
 
 
@@ -205,8 +230,8 @@ class Kernel:
 
     def __init__(self, py_func, signature: str, **flags):
         self.py_func, self.signature, self.flags = py_func, signature, flags
-        self.state = "cold" if AVAILABLE else "off"     # cold -> ready | off
-        self.source = None                              # "cache" or "compiled" once ready
+        self.state = "cold" if AVAILABLE else "off"  # cold -> ready | off
+        self.source = None  # "cache" or "compiled" once ready
         self._dispatcher = None
 
     def get(self):
@@ -225,15 +250,14 @@ class Kernel:
                 if locked and _Cache is not None:
                     d = self._compile_cached(path)
                 if d is None:
-                    d = self._compile(None)             # in memory: no cache, or it failed
+                    d = self._compile(None)  # in memory: no cache, or it failed
                 hits = sum(getattr(d, "_cache_hits", {}).values())
-            d.disable_compile()                         # a call with other types raises, never compiles
+            d.disable_compile()  # a call with other types raises, never compiles
             self._dispatcher, self.state = d, "ready"
             self.source = "cache" if hits else "compiled"
-        except Exception as exc:                        # noqa: BLE001 - numpy form instead
+        except Exception as exc:  # noqa: BLE001 - numpy form instead
             self.state = "off"
-            _LOG.warning("kernel %s unavailable (%s); using the numpy form", self.py_func.__name__,
-                         _one_line(exc))
+            _LOG.warning("kernel %s unavailable (%s); using the numpy form", self.py_func.__name__, _one_line(exc))
 
     def _compile(self, cache):
         d = numba.njit(nogil=True, **self.flags)(self.py_func)
@@ -249,13 +273,12 @@ class Kernel:
             try:
                 cache = _Cache(self.py_func, path)
                 if fresh:
-                    cache.flush()                       # an empty index: the entry is written afresh
+                    cache.flush()  # an empty index: the entry is written afresh
                 return self._compile(cache)
             except OSError as exc:
-                _warn_once(f"the kernel cache {path} cannot be written ({exc.strerror or exc}); "
-                           "compiling in memory")
+                _warn_once(f"the kernel cache {path} cannot be written ({exc.strerror or exc}); compiling in memory")
                 return None
-            except Exception as exc:                    # noqa: BLE001 - an entry numba cannot use
+            except Exception as exc:  # noqa: BLE001 - an entry numba cannot use
                 _LOG.info("kernel cache entry of %s unusable (%s)", self.py_func.__name__, _one_line(exc))
         return None
 
@@ -277,7 +300,7 @@ def _one_line(exc) -> str:
 def _usable_cache_dir():
     try:
         path = cache_dir()
-    except Exception:                                   # noqa: BLE001 - no home directory, ...: no cache
+    except Exception:  # noqa: BLE001 - no home directory, ...: no cache
         return None
     return path if path is not None and _writable(path) else None
 
@@ -318,7 +341,7 @@ def load(kernel) -> bool:
             finally:
                 d._compiler = compiler
             d.disable_compile()
-        except Exception:                               # noqa: BLE001 - a miss or an unreadable entry
+        except Exception:  # noqa: BLE001 - a miss or an unreadable entry
             return False
         kernel._dispatcher, kernel.state, kernel.source = d, "ready", "cache"
         return True

@@ -11,6 +11,7 @@
   line naming the holder's pid and state and compiles in memory (no cache).  A killed holder releases
   the lock (the system closes its files).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -69,12 +70,13 @@ def checked_file_class(caching):
                 return {}
             try:
                 import io
+
                 f = io.BytesIO(raw)
                 version = pickle.load(f)
                 if version != self._version:
                     return {}
                 stamp, overloads = pickle.loads(f.read())
-            except Exception:               # noqa: BLE001 - whatever it holds: not an index we wrote
+            except Exception:  # noqa: BLE001 - whatever it holds: not an index we wrote
                 return {}
             return overloads if stamp == self._source_stamp else {}
 
@@ -85,7 +87,7 @@ def checked_file_class(caching):
         def _load_data(self, name):
             path = self._data_path(name)
             raw = read_checked(path)
-            if raw is None:                 # load() treats an OSError as a miss
+            if raw is None:  # load() treats an OSError as a miss
                 LOG.info("kernel cache file %s fails its checksum: compiling anew", path)
                 raise OSError(f"{path} fails its checksum")
             return pickle.loads(raw)
@@ -97,6 +99,7 @@ def checked_file_class(caching):
 
 
 # the lock ---------------------------------------------------------------------------------------------
+
 
 def holder(path: Path) -> tuple[int | None, str]:
     """(pid, state) of the process that last took the lock of ``path`` (state in words; "unknown" when
@@ -122,6 +125,7 @@ def file_lock(path: Path | None, timeout: float | None = None):
         return
     try:
         import filelock
+
         lock = filelock.FileLock(str(path / ".lock"), thread_local=False)
     except (ImportError, OSError, TypeError):
         yield False
@@ -138,8 +142,12 @@ def file_lock(path: Path | None, timeout: float | None = None):
             if stuck or time.monotonic() >= deadline:
                 if timeout != 0.0:
                     why = f"which is {state}" if stuck else f"for over {wait:g} s (it is {state})"
-                    LOG.warning("the kernel cache %s is locked by process %s, %s; compiling in memory",
-                                path, pid if pid is not None else "(unknown)", why)
+                    LOG.warning(
+                        "the kernel cache %s is locked by process %s, %s; compiling in memory",
+                        path,
+                        pid if pid is not None else "(unknown)",
+                        why,
+                    )
                 yield False
                 return
         except OSError:

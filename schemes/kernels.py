@@ -2,6 +2,7 @@
 compiled safely (:mod:`schemes.jit`, ``docs/kernels.md``).  Optional: without numba, with
 ``SUBDIV_NO_NUMBA=1``, or when a kernel cannot be built, the engine uses its numpy forms, which the tests
 hold the kernels to (1e-12)."""
+
 from __future__ import annotations
 
 import math
@@ -11,16 +12,30 @@ import numpy as np
 from . import fused, jit
 from .jit import AVAILABLE, cache_dir, freeze
 
-__all__ = ["AVAILABLE", "BLOCK", "cache_dir", "cached", "freeze", "load_cached", "usable", "warm_up", "status",
-           "linear_subdivide_closed", "kappa_subdivide_closed"]
+__all__ = [
+    "AVAILABLE",
+    "BLOCK",
+    "cache_dir",
+    "cached",
+    "freeze",
+    "load_cached",
+    "usable",
+    "warm_up",
+    "status",
+    "linear_subdivide_closed",
+    "kappa_subdivide_closed",
+]
 
-BLOCK = 4096                # output rows per block: every coarser level of a block stays in L1/L2
+BLOCK = 4096  # output rows per block: every coarser level of a block stays in L1/L2
 
 _I, _F1, _F2 = "int64", "float64[::1]", "float64[:, ::1]"
-LINEAR = jit.Kernel(fused.polyphase_levels,
-                    f"void({_F2}, {_F1}, {_I}, {_F1}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})")
-KAPPA = jit.Kernel(fused.kappa_levels, f"float64({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I}, float64)",
-                   fastmath=True, error_model="numpy")
+LINEAR = jit.Kernel(fused.polyphase_levels, f"void({_F2}, {_F1}, {_I}, {_F1}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I})")
+KAPPA = jit.Kernel(
+    fused.kappa_levels,
+    f"float64({_F2}, {_I}, {_I}, {_I}, {_I}, {_F2}, {_I}, float64)",
+    fastmath=True,
+    error_model="numpy",
+)
 _KERNELS = {"linear": LINEAR, "kappa": KAPPA}
 
 
@@ -45,8 +60,7 @@ def load_cached() -> bool:
 def cached() -> bool:
     """Whether every kernel can be loaded from the disk cache (so :func:`warm_up` takes well under a
     second): False without numba, with the cache off, or before the first compile on this machine."""
-    return AVAILABLE and all(kern.state == "ready" or jit.cached(kern.py_func.__name__)
-                             for kern in _KERNELS.values())
+    return AVAILABLE and all(kern.state == "ready" or jit.cached(kern.py_func.__name__) for kern in _KERNELS.values())
 
 
 def usable() -> bool:
@@ -56,8 +70,9 @@ def usable() -> bool:
 
 def status() -> dict:
     """What is in use: per kernel "ready (cache)", "ready (compiled)", "cold" or "off"; the cache dir."""
-    out: dict[str, object] = {name: kern.state + (f" ({kern.source})" if kern.state == "ready" else "")
-           for name, kern in _KERNELS.items()}
+    out: dict[str, object] = {
+        name: kern.state + (f" ({kern.source})" if kern.state == "ready" else "") for name, kern in _KERNELS.items()
+    }
     out["cache"] = str(cache_dir()) if AVAILABLE else None
     out["frozen"] = jit.frozen()
     return out
@@ -106,8 +121,7 @@ def kappa_subdivide_closed(F, k: int, levels: int, tick=None):
     scale = float(np.ldexp(1.0, -int(np.frexp(big)[1])))
     out = np.empty((len(F) << levels, 2))
     total = _run(kern, lambda a, b: (F, int(k), levels, a, b, out, 2 * BLOCK, scale), len(out), levels, tick)
-    if not math.isfinite(total / scale):        # some row is inf/NaN or, rarely, the sum alone overflowed
+    if not math.isfinite(total / scale):  # some row is inf/NaN or, rarely, the sum alone overflowed
         if not np.isfinite(out).all():
             return None
     return out
-

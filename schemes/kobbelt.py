@@ -2,6 +2,7 @@
 and local schemes: roughness measures alpha, Euler-Lagrange coefficients beta (eq. 3), solvability
 (Theorem 3), the factorization beta(z) = alpha(z) alpha(1/z) (Theorem 4), the closed refinement in the
 Fourier domain (Section 8) and the open energy minimization (Section 6) as a banded solve."""
+
 from __future__ import annotations
 
 from math import comb
@@ -28,6 +29,7 @@ def check_beta(beta) -> np.ndarray:
     """A symmetric coefficient list of odd length with zero sum (Section 4), as float64, with at most
     ``validate.CAPS["beta"]`` coefficients."""
     from .validate import CAPS
+
     try:
         size = len(beta)
     except TypeError:
@@ -62,7 +64,7 @@ def beta_on_circle(beta: np.ndarray, z: np.ndarray) -> np.ndarray:
     K = (len(beta) - 1) // 2
     theta = np.angle(z)
     i = np.arange(1, K + 1)
-    return beta[K] + 2.0 * np.cos(np.outer(theta, i)) @ beta[K + 1:]
+    return beta[K] + 2.0 * np.cos(np.outer(theta, i)) @ beta[K + 1 :]
 
 
 def _beta_pair_on_grid(beta: np.ndarray, M: int):
@@ -74,7 +76,7 @@ def _beta_pair_on_grid(beta: np.ndarray, M: int):
     prev, cur = np.ones(M), c1
     for i in range(1, K + 1):
         bp += 2 * beta[K + i] * cur
-        bm += (2 * beta[K + i] * (-1) ** i) * cur          # cos(i (theta + pi)) = (-1)^i cos(i theta)
+        bm += (2 * beta[K + i] * (-1) ** i) * cur  # cos(i (theta + pi)) = (-1)^i cos(i theta)
         prev, cur = cur, 2 * c1 * cur - prev
     return bp, bm
 
@@ -92,7 +94,8 @@ def closed_symbol_grid(beta: np.ndarray, M: int) -> np.ndarray:
         raise ValueError(
             f"the implicit scheme cannot refine a closed polygon of {M // 2} points: beta(z) + beta(-z) = 0 "
             f"at z = exp(2 pi i {j}/{M}), i.e. alpha has diametric roots +-z on the unit circle "
-            "(Kobbelt, Theorem 3)")
+            "(Kobbelt, Theorem 3)"
+        )
     return 2.0 * bm / den
 
 
@@ -107,8 +110,8 @@ def refine_closed_spectral(P: np.ndarray, beta: np.ndarray, levels: int) -> np.n
         a = closed_symbol_grid(beta, M)
         X = np.concatenate([X, X]) * a[:, None]
     N = len(X)
-    Q = sfft.irfft(X[:N // 2 + 1], n=N, axis=0, workers=-1)      # the refined polygon is real
-    Q[:: 2 ** levels] = P            # the old points exactly (they agree to rounding anyway)
+    Q = sfft.irfft(X[: N // 2 + 1], n=N, axis=0, workers=-1)  # the refined polygon is real
+    Q[:: 2**levels] = P  # the old points exactly (they agree to rounding anyway)
     return Q
 
 
@@ -120,8 +123,8 @@ def refine_open_energy(P: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     K = a.size - 1
     n = len(P)
     Nq = 2 * n - 1
-    R = Nq - K                      # rows: windows inside the polygon
-    nu = n - 1                      # unknowns: the odd points
+    R = Nq - K  # rows: windows inside the polygon
+    nu = n - 1  # unknowns: the odd points
     if R < nu or nu < 1:
         raise ValueError(f"an open polygon needs at least {max(K, 2)} points for this energy, got {n}")
     nb = min(K // 2, nu - 1)
@@ -141,8 +144,10 @@ def refine_open_energy(P: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     try:
         X = solveh_banded(ab, rhs, lower=True)
     except LinAlgError:
-        raise ValueError(f"the open energy has no unique minimum for {n} points (too few points for "
-                         f"a roughness measure of length {K + 1})") from None
+        raise ValueError(
+            f"the open energy has no unique minimum for {n} points (too few points for "
+            f"a roughness measure of length {K + 1})"
+        ) from None
     qe[1::2] = X
     return qe
 
@@ -168,7 +173,7 @@ def factor_beta(beta, roots: str = "outside"):
     alpha is returned lowest power first; it is complex where no real factorization exists."""
     b = check_beta(beta)
     K = (b.size - 1) // 2
-    c = b[::-1].copy()                          # polynomial z^K beta(z), highest power first
+    c = b[::-1].copy()  # polynomial z^K beta(z), highest power first
     c, m1 = _deflate(c, 1.0)
     c, mm1 = _deflate(c, -1.0)
     rest = np.roots(c) if c.size > 1 else np.zeros(0)
@@ -180,12 +185,14 @@ def factor_beta(beta, roots: str = "outside"):
     pick += list(circ[np.angle(circ) > 0]) if circ.size else []
     pick += [1.0] * (m1 // 2) + [-1.0] * (mm1 // 2)
     if len(pick) != K:
-        raise ValueError("beta has unit-circle roots of odd multiplicity: no factorization "
-                         "beta = c alpha(z) alpha(1/z) with a polynomial alpha of degree k")
+        raise ValueError(
+            "beta has unit-circle roots of odd multiplicity: no factorization "
+            "beta = c alpha(z) alpha(1/z) with a polynomial alpha of degree k"
+        )
     alpha = np.poly(np.array(pick, dtype=complex))[::-1]
     if np.abs(alpha.imag).max() < 1e-10:
         alpha = alpha.real
-    z0 = np.exp(0.3j)                           # fix the common factor at a sample point
+    z0 = np.exp(0.3j)  # fix the common factor at a sample point
     A = np.polyval(alpha[::-1], z0) * np.polyval(alpha[::-1], 1 / z0)
     scale = Laurent(b, -K)(z0) / A
     scale = scale.real if abs(scale.imag) < 1e-10 * abs(scale) else scale
@@ -199,17 +206,17 @@ def bi_infinite_symbol(beta, tol: float = 1e-14, grid: int = 4096):
     Factoring before truncation keeps the sum rules exact (docs/architecture.md, notes on the mathematics)."""
     b = check_beta(beta)
     K = (b.size - 1) // 2
-    bm = Laurent(b * (-1.0) ** np.abs(np.arange(-K, K + 1)), -K)       # beta(-z)
+    bm = Laurent(b * (-1.0) ** np.abs(np.arange(-K, K + 1)), -K)  # beta(-z)
     m, rho = bm.factor_half_one_plus_z(tol=1e-9)
     z = np.exp(2j * np.pi * np.arange(grid) / grid)
     den = beta_on_circle(b, z) + beta_on_circle(b, -z)
     if np.abs(den).min() <= 1e-12 * np.abs(b).sum():
         raise ValueError("beta(z) + beta(-z) vanishes on the unit circle: the scheme is unstable (Theorem 3)")
     vals = 2.0 * rho(z) / den
-    coef = np.fft.fft(vals).real / grid         # r_j for j = -grid/2 .. grid/2 - 1 (wrapped)
+    coef = np.fft.fft(vals).real / grid  # r_j for j = -grid/2 .. grid/2 - 1 (wrapped)
     coef = np.fft.fftshift(coef)
     powers = np.arange(grid) - grid // 2
     keep = np.flatnonzero(np.abs(coef) > tol * np.abs(coef).max())
     lo, hi = keep[0], keep[-1]
-    r = Laurent(coef[lo:hi + 1], int(powers[lo]))
+    r = Laurent(coef[lo : hi + 1], int(powers[lo]))
     return m, r

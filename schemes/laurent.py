@@ -4,6 +4,7 @@ A Laurent polynomial ``t(z) = sum_i t_i z^i`` is stored as a coefficient array a
 coefficient (``offset``).  The symbol of a subdivision operator T is the Laurent polynomial whose
 coefficients are ``T(delta)`` (generalized LR paper, Section 3.3).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,7 @@ class Laurent:
             c, offset = c[:1] * 0, 0
         else:
             offset = int(offset) + int(nz[0])
-            c = c[nz[0]:nz[-1] + 1]
+            c = c[nz[0] : nz[-1] + 1]
         self.coeffs = c
         self.offset = int(offset)
 
@@ -63,8 +64,8 @@ class Laurent:
         other = self._coerce(other)
         lo, hi = min(self.offset, other.offset), max(self.degree, other.degree)
         out = np.zeros(hi - lo + 1, dtype=np.result_type(self.coeffs, other.coeffs))
-        out[self.offset - lo:self.offset - lo + len(self)] += self.coeffs
-        out[other.offset - lo:other.offset - lo + len(other)] += other.coeffs
+        out[self.offset - lo : self.offset - lo + len(self)] += self.coeffs
+        out[other.offset - lo : other.offset - lo + len(other)] += other.coeffs
         return Laurent(out, lo)
 
     __radd__ = __add__
@@ -100,7 +101,7 @@ class Laurent:
     def __call__(self, z):
         """Evaluate at (array) z != 0."""
         z = np.asarray(z, dtype=complex if np.iscomplexobj(z) else float)
-        return np.polyval(self.coeffs[::-1], z) * z ** self.offset
+        return np.polyval(self.coeffs[::-1], z) * z**self.offset
 
     def subs_power(self, p: int) -> Laurent:
         """t(z^p)."""
@@ -131,7 +132,7 @@ class Laurent:
             raise ValueError("Laurent: a constant has no factor (1+z)")
         q = np.zeros(n - 1, dtype=c.dtype)
         acc = c[0]
-        for i in range(n - 1):            # synthetic division by (1 + z), lowest power first
+        for i in range(n - 1):  # synthetic division by (1 + z), lowest power first
             q[i] = acc
             acc = c[i + 1] - q[i]
         scale = max(1.0, float(np.max(np.abs(c))))
@@ -168,6 +169,7 @@ class Laurent:
 
 # exact arithmetic for masks with rational coefficients (the L, C and DD masks are dyadic) -------------
 
+
 def exact_convolve(a: list, b: list) -> list:
     out = [0] * (len(a) + len(b) - 1)
     for i, x in enumerate(a):
@@ -187,6 +189,7 @@ def exact_power(a: list, k: int) -> list:
 def exact_factor_one_plus_z(c: list):
     """(m, q) with c(z) = ((1+z)/2)^m q(z), m maximal, in exact (Fraction) arithmetic."""
     from fractions import Fraction
+
     c = [Fraction(x) for x in c]
     m = 0
     while len(c) > 1:

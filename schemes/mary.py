@@ -17,6 +17,7 @@ Built-in ternary families:
   a0 = -1/18 - mu/6, a1 = 13/18 + mu/2, a2 = 7/18 - mu/2, a3 = -1/18 + mu/6.  mu = 1/27 is the ternary
   Dubuc-Deslauriers (Lagrange) rule with cubic precision; the paper states C^2 for 1/15 < mu < 1/9.
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -49,8 +50,15 @@ class MaryMaskScheme(Scheme):
 
     dims = (1, 2, 3)
 
-    def __init__(self, coeffs, offset=0, arity: int = 3, name: str = "mask", params: dict | None = None,
-                 tol: float = SUM_RULE_TOL):
+    def __init__(
+        self,
+        coeffs,
+        offset=0,
+        arity: int = 3,
+        name: str = "mask",
+        params: dict | None = None,
+        tol: float = SUM_RULE_TOL,
+    ):
         em = coeffs if isinstance(coeffs, ExactMask) else exact_mask(coeffs, offset, check_arity(arity), tol)
         self.exact = em
         self.arity = em.arity
@@ -81,7 +89,7 @@ class MaryMaskScheme(Scheme):
         return 3
 
     def output_count(self, n, levels, closed):
-        return n * self.arity ** levels if closed else (n - 1) * self.arity ** levels + 1
+        return n * self.arity**levels if closed else (n - 1) * self.arity**levels + 1
 
     def _step_closed(self, F):
         m = self.arity
@@ -128,7 +136,7 @@ def ternary_bspline(degree: int = 3) -> MaryMaskScheme:
     if isinstance(degree, bool) or int(degree) != degree or not 0 <= int(degree) <= 40:
         raise ValueError(f"the ternary B-spline degree must be an integer 0..40, got {degree!r}")
     d = int(degree)
-    c = [x / 3 ** d for x in _power([Fraction(1)] * 3, d + 1)]
+    c = [x / 3**d for x in _power([Fraction(1)] * 3, d + 1)]
     return MaryMaskScheme(c, -(d + 1), 3, "ternary-bspline", {"degree": d})
 
 
@@ -136,8 +144,7 @@ def four_point_weights(mu) -> tuple:
     """(a0, a1, a2, a3) of the Hassan-Ivrissimtzis-Dodgson-Sabin ternary 4-point rule (exact)."""
     mu = exact_number(mu, "mu")
     mu = mu if isinstance(mu, Fraction) else Fraction(mu)
-    return (Fraction(-1, 18) - mu / 6, Fraction(13, 18) + mu / 2, Fraction(7, 18) - mu / 2,
-            Fraction(-1, 18) + mu / 6)
+    return (Fraction(-1, 18) - mu / 6, Fraction(13, 18) + mu / 2, Fraction(7, 18) - mu / 2, Fraction(-1, 18) + mu / 6)
 
 
 def ternary_four_point(mu=Fraction(1, 11)) -> MaryMaskScheme:

@@ -11,6 +11,7 @@ Masks are numbers, not floats (:mod:`schemes.rational`, :mod:`schemes.sum_rules`
 read as exact rationals, normalised exactly, and a mask that meets its sum rules only to rounding is
 analysed as the nearest mask that meets them exactly (``scheme.exact``, with a note saying so).
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -59,8 +60,11 @@ MAX_COEFFS = 289
 
 
 def _check_offset(offset) -> int:
-    if isinstance(offset, (bool, np.bool_)) or not isinstance(offset, (int, np.integer, float, Fraction)) \
-            or int(offset) != offset:
+    if (
+        isinstance(offset, (bool, np.bool_))
+        or not isinstance(offset, (int, np.integer, float, Fraction))
+        or int(offset) != offset
+    ):
         raise ValueError(f"the mask offset must be an integer, got {offset!r}")
     return int(offset)
 
@@ -95,8 +99,10 @@ class MaskScheme(PolyphaseClosed, Scheme):
     def __init__(self, coeffs, offset=None, arity: int = 2, tol: float = SUM_RULE_TOL):
         em = coeffs if isinstance(coeffs, ExactMask) else exact_mask(coeffs, offset, arity, tol)
         if em.arity != 2:
-            raise ValueError(f"masks of arity {em.arity} are read and checked, but refinement and "
-                             "analysis are implemented for binary masks (arity 2) only")
+            raise ValueError(
+                f"masks of arity {em.arity} are read and checked, but refinement and "
+                "analysis are implemented for binary masks (arity 2) only"
+            )
         self.exact = em
         t = Laurent(np.array(em.floats()), em.offset)
         super().__init__("mask", {"coeffs": [float(x) for x in t.coeffs], "offset": t.offset})
@@ -115,7 +121,7 @@ class MaskScheme(PolyphaseClosed, Scheme):
         return 3
 
     def output_count(self, n, levels, closed):
-        return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
+        return n * 2**levels if closed else (n - 1) * 2**levels + 1
 
     def symbol(self) -> Laurent:
         return Laurent(self._t.coeffs.copy(), self._t.offset)
@@ -171,17 +177,19 @@ def first_difference_growth(t: Laurent | None, max_len: int = 6, r: np.ndarray |
     for e in (0, 1):
         idx = 2 * i - j + e
         T.append(np.where((idx >= 0) & (idx < r.size), r[np.clip(idx, 0, r.size - 1)], 0.0))
-    products = {(): np.eye(N)}               # A_(w_n) ... A_(w_1) of each word w and of its prefixes
+    products = {(): np.eye(N)}  # A_(w_n) ... A_(w_1) of each word w and of its prefixes
 
     def product(w):
         if w not in products:
             products[w] = T[w[-1]] @ product(w[:-1])
         return products[w]
+
     return float(max(np.abs(np.linalg.eigvals(product(w))).max() ** (1.0 / len(w)) for w in lyndon_words(max_len)))
 
 
-def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int = 2,
-              tol: float = SUM_RULE_TOL) -> Scheme:
+def from_mask(
+    coeffs, offset=None, check_convergence: bool = True, *, arity: int = 2, tol: float = SUM_RULE_TOL
+) -> Scheme:
     """The linear scheme ``(T f)_i = sum_p a_(i - arity p) f_p`` with the mask a given by its coefficients.
 
     Parameters
@@ -219,6 +227,7 @@ def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int
         em = exact_mask(coeffs, offset, arity, tol)
         if em.arity != 2:
             from .mary import from_exact_mask
+
             return from_exact_mask(em)
     s = MaskScheme(coeffs, offset, arity, tol)
     if check_convergence:
@@ -226,9 +235,11 @@ def from_mask(coeffs, offset=None, check_convergence: bool = True, *, arity: int
         r = [float(x) for x in (q if m == 1 else _times_half_one_plus_z(q, m - 1))]
         g = _growth_of_r(tuple(r))
         if g >= 2 * (1 - 1e-12):
-            raise ValueError(f"the scheme of this mask does not converge to a continuous limit: a product of "
-                             f"its first-difference matrices grows like {g:.4g}^n >= 2^n (Hölder exponent "
-                             f"<= {1 - np.log2(g):.3g})")
+            raise ValueError(
+                f"the scheme of this mask does not converge to a continuous limit: a product of "
+                f"its first-difference matrices grows like {g:.4g}^n >= 2^n (Hölder exponent "
+                f"<= {1 - np.log2(g):.3g})"
+            )
     return s
 
 

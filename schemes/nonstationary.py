@@ -21,6 +21,7 @@ theta directly so that no error accumulates over the levels,
 Their analysis (:mod:`analysis.asymptotic`) is by asymptotic equivalence with the stationary limit
 (v -> 1).
 """
+
 from __future__ import annotations
 
 import math
@@ -56,12 +57,13 @@ class NonStationaryScheme(Scheme):
         return Mask(self.limit[0].copy(), self.limit[1])
 
     def mask(self):
-        raise ValueError(f"{self.label()} is non-stationary: its mask depends on the level (use "
-                         "mask_at(level), or limit_mask() for the stationary limit)")
+        raise ValueError(
+            f"{self.label()} is non-stationary: its mask depends on the level (use "
+            "mask_at(level), or limit_mask() for the stationary limit)"
+        )
 
     def symbol(self):
-        raise ValueError(f"{self.label()} is non-stationary: it has one symbol per level (use "
-                         "symbol_at(level))")
+        raise ValueError(f"{self.label()} is non-stationary: it has one symbol per level (use symbol_at(level))")
 
     def symbol_at(self, level: int) -> Laurent:
         c, offset = self.mask_at(level)
@@ -71,7 +73,7 @@ class NonStationaryScheme(Scheme):
         return 3
 
     def output_count(self, n, levels, closed):
-        return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
+        return n * 2**levels if closed else (n - 1) * 2**levels + 1
 
     def _step_at(self, F, level):
         c, offset = self.mask_at(level)
@@ -105,8 +107,9 @@ def _check_v0(v0) -> float:
     except (TypeError, ValueError):
         raise TypeError(f"v0 must be a number, got {type(v0).__name__}") from None
     if not (math.isfinite(v) and v > -1):
-        raise ValueError(f"v0 must be a finite number > -1 (cos of the sampling angle, or cosh for a "
-                         f"hyperbola), got {v0!r}")
+        raise ValueError(
+            f"v0 must be a finite number > -1 (cos of the sampling angle, or cosh for a hyperbola), got {v0!r}"
+        )
     return v
 
 
@@ -148,6 +151,7 @@ class ExpBSpline(NonStationaryScheme):
         def mask_at(k):
             vk = v(k)
             return np.array([1, 2 + 2 * vk, 2 + 4 * vk, 2 + 2 * vk, 1]) / (4 * (1 + vk)), -2
+
         super().__init__("exp-bspline", _params(v0, theta), mask_at, (np.array([1, 4, 6, 4, 1]) / 8, -2))
         self._v = v
 
@@ -179,6 +183,7 @@ class ExpFourPoint(NonStationaryScheme):
 
         def mask_at(k):
             return four_point_mask(tension(v(k)))
+
         super().__init__("exp-4point", _params(v0, theta), mask_at, four_point_mask(1 / 16))
         self._v = v
 

@@ -7,6 +7,7 @@ once: ``{"state": S, "cache": DIR}`` with S ``"cached"`` (every kernel is in the
 ``"compiling"``, ``"uncached"`` (no cache directory, or one that cannot be written: compiling here would
 keep nothing, so the child stops) or ``"off"`` (no numba, or it is disabled).  The last line is
 ``kernels.status()``."""
+
 import json
 import sys
 
@@ -14,12 +15,13 @@ import sys
 def say(obj) -> None:
     try:
         print(json.dumps(obj), flush=True)
-    except (BrokenPipeError, ValueError, OSError):      # the studio has closed its end: the cache still fills
+    except (BrokenPipeError, ValueError, OSError):  # the studio has closed its end: the cache still fills
         pass
 
 
 def main() -> int:
     from . import jit, kernels
+
     cache = kernels.cache_dir()
     if not kernels.AVAILABLE:
         state = "off"

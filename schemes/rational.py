@@ -2,6 +2,7 @@
 (``"0.1"`` is 1/10), fractions (``"-1/16"``, :class:`fractions.Fraction`), and floats (Python or numpy)
 as the exact dyadic value of the float.  Nothing is evaluated: text is read by a regular expression.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,7 +34,7 @@ def _decimal_text(text: str) -> Fraction:
     whole, _, frac = digits.partition(".")
     n = int((whole or "0") + frac)
     e -= len(frac)
-    value = Fraction(n * 10 ** e) if e >= 0 else Fraction(n, 10 ** -e)
+    value = Fraction(n * 10**e) if e >= 0 else Fraction(n, 10**-e)
     return -value if sign == "-" else value
 
 
@@ -73,10 +74,11 @@ def to_fraction(x) -> tuple[Fraction, bool]:
         return Fraction(x), False
     if isinstance(x, numbers.Rational):
         return Fraction(int(x.numerator), int(x.denominator)), False
-    if isinstance(x, numbers.Real):                     # e.g. an arbitrary-precision real: its float
+    if isinstance(x, numbers.Real):  # e.g. an arbitrary-precision real: its float
         return to_fraction(float(x))
-    raise TypeError(f"a mask coefficient must be a real number or text such as '-1/16', "
-                    f"got {type(x).__name__} {x!r:.40}")
+    raise TypeError(
+        f"a mask coefficient must be a real number or text such as '-1/16', got {type(x).__name__} {x!r:.40}"
+    )
 
 
 def split_text(text: str) -> list[str]:
@@ -92,8 +94,7 @@ def parse_coefficients(coeffs) -> tuple[list[Fraction], bool]:
         items: list = split_text(coeffs)
     elif isinstance(coeffs, np.ndarray):
         if coeffs.ndim != 1:
-            raise ValueError(f"a mask needs its coefficients in a flat list, got an array of shape "
-                             f"{coeffs.shape}")
+            raise ValueError(f"a mask needs its coefficients in a flat list, got an array of shape {coeffs.shape}")
         items = coeffs.tolist() if coeffs.dtype.kind in "biuf" else list(coeffs)
         if coeffs.dtype.kind == "f":
             items = [float(x) for x in coeffs]
@@ -113,8 +114,10 @@ def parse_coefficients(coeffs) -> tuple[list[Fraction], bool]:
         except ValueError as exc:
             if "finite" in str(exc) or "exponent" in str(exc):
                 raise ValueError(f"entry {i + 1} of the mask: {exc}") from None
-            raise ValueError(f"a mask is a list of numbers such as '1,4,6,4,1' or '-1/16,0,9/16,1,9/16,0,"
-                             f"-1/16'; cannot read entry {i + 1} ({str(x)[:30]!r})") from None
+            raise ValueError(
+                f"a mask is a list of numbers such as '1,4,6,4,1' or '-1/16,0,9/16,1,9/16,0,"
+                f"-1/16'; cannot read entry {i + 1} ({str(x)[:30]!r})"
+            ) from None
         if max(abs(v.numerator), v.denominator).bit_length() > MAX_BITS:
             raise ValueError(f"entry {i + 1} of the mask has more than {MAX_BITS} bits")
         out.append(v)

@@ -9,6 +9,7 @@ from the stencil ``F_{i+1-w} .. F_{i+w}`` (half-width ``w``).  It offers three f
   from the class of curves the operator reproduces (polynomials for the linear rules, circles for S_kappa),
   at the mirror images of the positions of ``F[1..g]``.  ``docs/boundary-rules.md`` explains the rule.
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -106,7 +107,7 @@ class LinearSmoother(Smoother):
         L = len(E) - self.mask.size + 1
         out = self.mask[0] * E[:L]
         for j in range(1, self.mask.size):
-            out = out + self.mask[j] * E[j:j + L]
+            out = out + self.mask[j] * E[j : j + L]
         return out
 
     def min_points(self, closed: bool) -> int:
@@ -114,11 +115,11 @@ class LinearSmoother(Smoother):
 
     def ghosts(self, F: np.ndarray, half: bool, g: int) -> np.ndarray:
         pos = open_positions(len(F), half)
-        nodes = tuple(pos[:self.degree + 1])
+        nodes = tuple(pos[: self.degree + 1])
         first = 0.5 if half else 1.0
         targets = tuple(-(first + np.arange(g)))
         W = _lagrange_weights(nodes, targets)
-        return W @ F[:self.degree + 1]
+        return W @ F[: self.degree + 1]
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -154,7 +155,7 @@ class KappaSmoother(Smoother):
         out = np.empty((max(L, 0),) + E.shape[1:])
         for i in range(0, L, self.BLOCK):
             j = min(i + self.BLOCK, L)
-            out[i:j] = self._valid_block(E[i:j + 3])
+            out[i:j] = self._valid_block(E[i : j + 3])
         return out
 
     @staticmethod
@@ -182,7 +183,7 @@ class KappaSmoother(Smoother):
         t = c / cc - b / bb if cc > 0 else b
         nt = np.sqrt(t @ t)
         t = t / nt if nt > 0 else b / np.sqrt(bb)
-        X = F[1:g + 1] - A
+        X = F[1 : g + 1] - A
         return A + X - 2.0 * np.outer(X @ t, t)
 
 

@@ -5,6 +5,7 @@ A relative ``XDG_*_HOME`` is ignored, as the XDG specification says (it would pu
 current directory).  Without a usable home: a private folder (mode 0700, owned by this user) under the
 system's temporary folder, ``subdivstudio-<uid>``.
 """
+
 from __future__ import annotations
 
 import os
@@ -13,8 +14,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-_XDG = {"cache": ("XDG_CACHE_HOME", ".cache"), "state": ("XDG_STATE_HOME", ".local/state"),
-        "config": ("XDG_CONFIG_HOME", ".config")}
+_XDG = {
+    "cache": ("XDG_CACHE_HOME", ".cache"),
+    "state": ("XDG_STATE_HOME", ".local/state"),
+    "config": ("XDG_CONFIG_HOME", ".config"),
+}
 
 
 def home() -> Path | None:
@@ -24,6 +28,7 @@ def home() -> Path | None:
         return Path(h)
     try:
         import pwd
+
         d = pwd.getpwuid(os.getuid()).pw_dir
         return Path(d) if d and os.path.isabs(d) else None
     except (ImportError, KeyError, AttributeError, OSError):
@@ -38,8 +43,11 @@ def private_temp() -> Path:
         d.mkdir(mode=0o700)
     except FileExistsError:
         st = os.lstat(d)
-        if not stat.S_ISDIR(st.st_mode) or (hasattr(os, "getuid") and st.st_uid != uid) \
-                or stat.S_IMODE(st.st_mode) & 0o077:
+        if (
+            not stat.S_ISDIR(st.st_mode)
+            or (hasattr(os, "getuid") and st.st_uid != uid)
+            or stat.S_IMODE(st.st_mode) & 0o077
+        ):
             raise OSError(f"{d} is not a private folder of this user") from None
     return d
 
@@ -59,6 +67,12 @@ def base(kind: str) -> Path:
         return private_temp() / kind
     if sys.platform in ("darwin", "win32"):
         import platformdirs
-        return Path({"cache": platformdirs.user_cache_dir, "state": platformdirs.user_state_dir,
-                     "config": platformdirs.user_config_dir}[kind]())
+
+        return Path(
+            {
+                "cache": platformdirs.user_cache_dir,
+                "state": platformdirs.user_state_dir,
+                "config": platformdirs.user_config_dir,
+            }[kind]()
+        )
     return h / rel

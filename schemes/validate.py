@@ -3,6 +3,7 @@ wrong type (schemes.inputs) and a ValueError for a wrong value.
 
 Caps (``docs/limits.md``): every parameter is checked against a documented cap *before* any work, so no
 request can hang or exhaust memory before it is refused."""
+
 from __future__ import annotations
 
 import os
@@ -14,17 +15,17 @@ from .inputs import count, type_error
 #: Default memory budget for one subdivision, in bytes (override with SUBDIV_MEMORY_BUDGET or
 #: :func:`set_memory_budget`).  It bounds the *peak* memory of ``subdivide`` (each scheme declares how
 #: many output-sized arrays it holds at once, measured in tests/schemes/test_hostile.py).
-_DEFAULT_BUDGET = 2 * 1024 ** 3
+_DEFAULT_BUDGET = 2 * 1024**3
 _budget = None
 
 #: Parameter caps, checked before any work (docs/limits.md says why each is where it is).
 CAPS = {
-    "k": 64,            # smoothing stages of the L, C, DD and kappa schemes
-    "n": 16,            # DD: the 2n-point rule (degree 2n-1 interpolation)
-    "order": 16,        # variational: E_order = sum |Delta^order p|^2
-    "window": 16,       # local variational: 2r+2 old points per window
-    "beta": 65,         # implicit: number of beta coefficients (beta_-32 .. beta_32)
-    "levels": 40,       # subdivision levels (the memory budget is usually the tighter limit)
+    "k": 64,  # smoothing stages of the L, C, DD and kappa schemes
+    "n": 16,  # DD: the 2n-point rule (degree 2n-1 interpolation)
+    "order": 16,  # variational: E_order = sum |Delta^order p|^2
+    "window": 16,  # local variational: 2r+2 old points per window
+    "beta": 65,  # implicit: number of beta coefficients (beta_-32 .. beta_32)
+    "levels": 40,  # subdivision levels (the memory budget is usually the tighter limit)
 }
 
 
@@ -88,7 +89,8 @@ def check_budget(n_points: int, dim: int, copies: float = 4.0) -> None:
         raise ValueError(
             f"the result would have {n_points:,} points and need about {_fmt_bytes(need)}, "
             f"over the memory budget of {_fmt_bytes(memory_budget())}; use fewer levels or raise "
-            "the budget (schemes.set_memory_budget or SUBDIV_MEMORY_BUDGET)")
+            "the budget (schemes.set_memory_budget or SUBDIV_MEMORY_BUDGET)"
+        )
 
 
 def _fmt_bytes(n: float) -> str:
@@ -127,8 +129,9 @@ def real_array(P) -> np.ndarray:
         raise type_error(P)
     raw = P if isinstance(P, np.ndarray) else None
     if raw is not None and raw.dtype.kind not in "biufO":
-        raise TypeError(f"points must be real numbers, got an array of {raw.dtype} "
-                        "(complex or non-numeric values are not points)")
+        raise TypeError(
+            f"points must be real numbers, got an array of {raw.dtype} (complex or non-numeric values are not points)"
+        )
     budget_rows = memory_budget() // 8
     if raw is not None and raw.size > budget_rows:
         raise ValueError(f"points: {raw.size:,} coordinates are over the memory budget")
@@ -139,7 +142,7 @@ def real_array(P) -> np.ndarray:
     except TypeError as exc:
         raise TypeError(f"points must be real numbers in an (n, d) array: {exc}") from None
     except ValueError as exc:
-        if "could not convert" in str(exc):            # a string where a number belongs
+        if "could not convert" in str(exc):  # a string where a number belongs
             raise TypeError(f"points must be real numbers in an (n, d) array: {exc}") from None
         raise ValueError(f"points must be real numbers in an (n, d) array: {exc}") from None
     return A
@@ -152,16 +155,14 @@ def points(P, min_points: int, closed: bool, scheme: str, dims=(1, 2, 3)) -> np.
     if A.ndim != 2:
         raise ValueError(f"points must be an (n, d) array, got shape {A.shape}")
     if A.shape[1] not in dims:
-        raise ValueError(f"{scheme}: points must have {' or '.join(map(str, dims))} coordinates, "
-                         f"got {A.shape[1]}")
+        raise ValueError(f"{scheme}: points must have {' or '.join(map(str, dims))} coordinates, got {A.shape[1]}")
     bad = ~np.isfinite(A)
     if bad.any():
         i, j = np.argwhere(bad)[0]
         raise ValueError(f"points must be finite: point {i} has {A[i, j]} in coordinate {j}")
     if A.shape[0] < min_points:
         kind = "closed" if closed else "open"
-        raise ValueError(f"{scheme} needs at least {min_points} points for a {kind} polygon, "
-                         f"got {A.shape[0]}")
+        raise ValueError(f"{scheme} needs at least {min_points} points for a {kind} polygon, got {A.shape[0]}")
     return A
 
 
@@ -182,13 +183,14 @@ def denormalise(Q: np.ndarray, e: int, scheme: str) -> np.ndarray:
         return Q
     own = isinstance(Q, np.ndarray) and Q.dtype == np.float64 and Q.flags.writeable and Q.base is None
     with np.errstate(over="ignore", under="ignore"):
-        R = np.ldexp(Q, e, out=Q) if own else np.ldexp(Q, e)     # in place: no second output-sized array
+        R = np.ldexp(Q, e, out=Q) if own else np.ldexp(Q, e)  # in place: no second output-sized array
     if not np.all(np.isfinite(R)):
-        top = float(np.abs(Q).max())      # inf when Q was scaled in place (it owns its data)
+        top = float(np.abs(Q).max())  # inf when Q was scaled in place (it owns its data)
         mag = np.log10(top) + e * np.log10(2.0) if np.isfinite(top) and top > 0 else np.inf
         near = f"near 1e{mag:.0f}" if np.isfinite(mag) else "beyond 1.8e308, the largest float64"
-        raise ValueError(f"{scheme}: the refined curve leaves the float64 range (coordinates {near}); "
-                         "scale the points down")
+        raise ValueError(
+            f"{scheme}: the refined curve leaves the float64 range (coordinates {near}); scale the points down"
+        )
     return R
 
 
@@ -200,5 +202,7 @@ def no_coincident(P: np.ndarray, closed: bool, scheme: str) -> None:
     bad = np.flatnonzero(L <= 1e-14 * scale)
     if bad.size:
         i = int(bad[0])
-        raise ValueError(f"{scheme}: points {i} and {(i + 1) % len(P)} coincide; remove repeated points "
-                         "(this rule divides by edge lengths)")
+        raise ValueError(
+            f"{scheme}: points {i} and {(i + 1) % len(P)} coincide; remove repeated points "
+            "(this rule divides by edge lengths)"
+        )

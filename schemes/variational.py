@@ -1,5 +1,6 @@
 """Kobbelt's variational schemes: global (minimize E_k = sum |Delta^k p_i|^2, eq. 7, or any implicit beta,
 Section 4) and local (the same minimization over a window of 2r+2 old points, Section 7)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,7 +24,7 @@ class GlobalScheme(Scheme):
         super().__init__(name, params)
         self.beta = np.asarray(beta, dtype=float)
         self.alpha = None if alpha is None else np.asarray(alpha)
-        self.open_reason = None      # why open polygons are refused (implicit schemes), or None
+        self.open_reason = None  # why open polygons are refused (implicit schemes), or None
 
     def peak_copies_for(self, closed: bool) -> float:
         """Closed: the complex spectrum of the result and its symbol grid (measured 5.5 output sizes)."""
@@ -35,10 +36,10 @@ class GlobalScheme(Scheme):
         return max(2, len(self.alpha) - 1)
 
     def output_count(self, n, levels, closed):
-        return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
+        return n * 2**levels if closed else (n - 1) * 2**levels + 1
 
     def _subdivide_closed(self, F, levels, tick=None):
-        Q = kobbelt.refine_closed_spectral(F, self.beta, levels)     # all levels in one spectral pass
+        Q = kobbelt.refine_closed_spectral(F, self.beta, levels)  # all levels in one spectral pass
         if tick is not None:
             tick(levels)
         return Q
@@ -47,8 +48,10 @@ class GlobalScheme(Scheme):
         if self.open_reason:
             raise ValueError(f"{self.label()}: {self.open_reason}")
         if self.alpha is None or np.iscomplexobj(self.alpha):
-            raise ValueError(f"{self.label()}: open polygons need a real roughness measure alpha "
-                             "(Theorem 4 gives none for this beta); refine it as a closed polygon")
+            raise ValueError(
+                f"{self.label()}: open polygons need a real roughness measure alpha "
+                "(Theorem 4 gives none for this beta); refine it as a closed polygon"
+            )
         return kobbelt.refine_open_energy(F, self.alpha), None
 
     def factored_symbol(self, tol: float = 1e-14):
@@ -72,13 +75,15 @@ class LocalVariationalScheme(Scheme):
         super().__init__("variational", {"order": order, "window": window})
         r = window
         if order > 4 * r + 2:
-            raise ValueError(f"order {order} is too high for window {r}: the window's refined polygon "
-                             f"has no differences of order above {4 * r + 2} (Kobbelt Section 7)")
+            raise ValueError(
+                f"order {order} is too high for window {r}: the window's refined polygon "
+                f"has no differences of order above {4 * r + 2} (Kobbelt Section 7)"
+            )
         self.r = r
         self.effective_order = min(order, 2 * r + 2)
         alpha = kobbelt.difference_alpha(self.effective_order)
         I = np.eye(2 * r + 2)
-        self.rows = kobbelt.refine_open_energy(I, alpha)[1::2]     # (2r+1, 2r+2): B^-1 C
+        self.rows = kobbelt.refine_open_energy(I, alpha)[1::2]  # (2r+1, 2r+2): B^-1 C
 
     @property
     def weights(self) -> np.ndarray:
@@ -89,7 +94,7 @@ class LocalVariationalScheme(Scheme):
         return 3 if closed else 2 * self.r + 2
 
     def output_count(self, n, levels, closed):
-        return n * 2 ** levels if closed else (n - 1) * 2 ** levels + 1
+        return n * 2**levels if closed else (n - 1) * 2**levels + 1
 
     def _step_closed(self, F):
         out = np.empty((2 * len(F),) + F.shape[1:])
@@ -103,10 +108,10 @@ class LocalVariationalScheme(Scheme):
         out[0::2] = F
         l = np.arange(n - 1)
         start = np.clip(l - self.r, 0, n - w)
-        rows = self.rows[l - start]                 # (n-1, w): the window row of each new point
+        rows = self.rows[l - start]  # (n-1, w): the window row of each new point
         odd = out[1::2]
         odd[...] = 0.0
-        for j in range(w):                          # one window column at a time: O(n) temporaries
+        for j in range(w):  # one window column at a time: O(n) temporaries
             odd += rows[:, j, None] * F[start + j]
         return out, None
 

@@ -12,13 +12,15 @@ extra).  In the repository they are the top-level folders ``schemes/``, ``analys
 module), for the wheel and for the editable install (``pip install -e .``, ``make venv``).  Imported by
 their folders' names (``import schemes`` from the repository root) they refuse with an ImportError.
 """
+
 from __future__ import annotations
 
 __version__ = "0.2.0"
 
 
-def __getattr__(name):          # ``import subdivstudio; subdivstudio.schemes`` without importing Qt
+def __getattr__(name):  # ``import subdivstudio; subdivstudio.schemes`` without importing Qt
     if name in ("schemes", "analysis", "app"):
         import importlib
+
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

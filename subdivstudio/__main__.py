@@ -1,4 +1,5 @@
 """``python -m subdivstudio``: the ``subdiv`` command line."""
+
 from subdivstudio.app.entry import main
 
 if __name__ == "__main__":

@@ -22,15 +22,19 @@ Point data of the meshes made here:
 ``arc_length``
     the cumulative arc length at each vertex, from 0 at the first (``analysis.curves.arc_length``).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 try:
     import pyvista as pv
-except ImportError as exc:                   # one line naming the smallest extra that brings it
-    raise ImportError("subdivstudio.pyvista needs the 'vtk' extra (missing module "
-                      f"{exc.name!r}): pip install 'subdivision-studio[vtk]'", name=exc.name) from None
+except ImportError as exc:  # one line naming the smallest extra that brings it
+    raise ImportError(
+        "subdivstudio.pyvista needs the 'vtk' extra (missing module "
+        f"{exc.name!r}): pip install 'subdivision-studio[vtk]'",
+        name=exc.name,
+    ) from None
 
 from subdivstudio.analysis import curves
 from subdivstudio.schemes import inputs

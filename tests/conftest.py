@@ -13,11 +13,15 @@ def _this_checkout_is_installed():
     try:
         from subdivstudio import schemes
     except ImportError as e:
-        raise pytest.UsageError(f"subdivstudio is not installed in this Python ({e}): run `make venv` "
-                                "(or `pip install -e .`) in the repository and use .venv/bin/python") from None
+        raise pytest.UsageError(
+            f"subdivstudio is not installed in this Python ({e}): run `make venv` "
+            "(or `pip install -e .`) in the repository and use .venv/bin/python"
+        ) from None
     if Path(schemes.__file__).resolve().parents[1] != root:
-        raise pytest.UsageError(f"this Python's subdivstudio.schemes is {schemes.__file__}, not this checkout's "
-                                f"({root}): run `pip install -e .` here")
+        raise pytest.UsageError(
+            f"this Python's subdivstudio.schemes is {schemes.__file__}, not this checkout's "
+            f"({root}): run `pip install -e .` here"
+        )
 
 
 _this_checkout_is_installed()
@@ -43,13 +47,19 @@ def circle_points(n, radius=2.0, center=(1.0, -0.5), uneven=True, seed=3, arc=2 
 # The longest test files (serial seconds on the 2-core machine: the kernel-safety subprocesses ~150, the
 # installed wheel ~100 plus ~90 to make its environments on a fresh clone, all figures ~30) go first, so
 # that `pytest -n` (one file per worker, make test) does not end waiting for one of them.
-SLOW_FIRST = ("tests/app/test_install.py", "tests/schemes/test_kernel_safety.py", "tests/app/test_figures.py",
-              "tests/app/test_window_messages.py", "tests/app/test_cli_conventions.py", "tests/test_notebooks.py")
+SLOW_FIRST = (
+    "tests/app/test_install.py",
+    "tests/schemes/test_kernel_safety.py",
+    "tests/app/test_figures.py",
+    "tests/app/test_window_messages.py",
+    "tests/app/test_cli_conventions.py",
+    "tests/test_notebooks.py",
+)
 
 
 def pytest_collection_modifyitems(config, items):
     rank = {name: i for i, name in enumerate(SLOW_FIRST)}
-    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))     # stable: else as found
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))  # stable: else as found
 
 
 @pytest.fixture
@@ -62,6 +72,7 @@ def qtbot(qtbot):
 
     def patient(callback, *, timeout=30000):
         return wait_until(callback, timeout=timeout)
+
     qtbot.waitUntil = patient
     return qtbot
 

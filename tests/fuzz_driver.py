@@ -3,6 +3,7 @@
 exit code, stdout, stderr (the real file descriptors 1 and 2, so C-level messages count too), seconds,
 and the process's peak RSS so far.  Run as ``python -m tests.fuzz_driver --memory BYTES``; the test kills
 and restarts it when an input hangs past the outer limit or kills it."""
+
 from __future__ import annotations
 
 import argparse
@@ -26,6 +27,7 @@ def _alarm(signum, frame):
 
 def run_job(job: dict, workdir: str) -> dict:
     from subdivstudio.app import cli
+
     for name, content in job.get("files", {}).items():
         path = os.path.join(workdir, name)
         with open(path, "wb") as f:
@@ -47,8 +49,9 @@ def run_job(job: dict, workdir: str) -> dict:
         code = exc.code if isinstance(exc.code, int) else 1
     except InputTimeout:
         crash = "timeout"
-    except BaseException as exc:            # noqa: BLE001 - any escaping exception is a finding
+    except BaseException as exc:  # noqa: BLE001 - any escaping exception is a finding
         import traceback
+
         crash = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))[-2000:]
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
@@ -62,13 +65,19 @@ def run_job(job: dict, workdir: str) -> dict:
     seconds = time.monotonic() - t0
     out_fd.seek(0)
     err_fd.seek(0)
-    return {"code": code, "crash": crash, "stdout": out_fd.read().decode("utf-8", "replace")[-4000:],
-            "stderr": err_fd.read().decode("utf-8", "replace")[-4000:], "seconds": seconds,
-            "maxrss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}
+    return {
+        "code": code,
+        "crash": crash,
+        "stdout": out_fd.read().decode("utf-8", "replace")[-4000:],
+        "stderr": err_fd.read().decode("utf-8", "replace")[-4000:],
+        "seconds": seconds,
+        "maxrss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+    }
 
 
 def _warm_up(render):
     from subdivstudio.app.session_io import DEFAULT_SESSION, read_session
+
     render.render_session(render.session_from_state(read_session(DEFAULT_SESSION)), None, (16, 12))
 
 
@@ -79,7 +88,8 @@ def main():
     import numpy  # noqa: F401 - import the heavy modules before the baseline
     from subdivstudio.app import cli  # noqa: F401
     from subdivstudio.app import render  # noqa: F401
-    _warm_up(render)                        # the offscreen GL context's memory belongs to the baseline
+
+    _warm_up(render)  # the offscreen GL context's memory belongs to the baseline
     if a.address_space:
         resource.setrlimit(resource.RLIMIT_AS, (a.address_space, a.address_space))
     signal.signal(signal.SIGALRM, _alarm)

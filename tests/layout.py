@@ -1,5 +1,6 @@
 """The distribution's layout as setup.cfg declares it: which folder is which ``subdivstudio.*`` package, and
 every module's one file (for tests/test_layout.py, tests/app/test_install.py and tests/lint_imports.py)."""
+
 import configparser
 from pathlib import Path
 
@@ -25,6 +26,6 @@ def module_files() -> dict[str, Path]:
                 continue
             parts = rel[:-1] if rel[-1] == "__init__" else rel
             if rel[-1] == "__main__":
-                continue                              # runs the CLI when imported
+                continue  # runs the CLI when imported
             out[".".join((package, *parts))] = f
     return out

@@ -6,6 +6,7 @@ import-linter (grimp) finds a package's modules by walking the folder of its top
 as a wheel would lay them out (a copy for the static check only; nothing imports it; one folder per
 process, so that checks running at once in parallel test workers do not share it) and runs the contracts
 on that tree."""
+
 import os
 import shutil
 from pathlib import Path
@@ -30,9 +31,10 @@ def stage() -> Path:
 
 def main() -> int:
     where = stage()
-    os.chdir(where)                  # import-linter puts the working directory first on sys.path
+    os.chdir(where)  # import-linter puts the working directory first on sys.path
     try:
         from importlinter.cli import lint_imports
+
         return lint_imports(config_filename=str(ROOT / "setup.cfg"), no_cache=True)
     finally:
         os.chdir(ROOT)

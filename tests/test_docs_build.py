@@ -1,6 +1,7 @@
 """The documentation site builds with warnings as errors (as ``make docs`` does), and its API reference
 documents every public function of ``subdivstudio.schemes`` and of the analysis modules, and every
 subcommand of the CLI."""
+
 import inspect
 import subprocess
 import sys
@@ -11,30 +12,72 @@ import pytest
 from subdivstudio import analysis, schemes
 
 ROOT = Path(__file__).resolve().parents[1]
-ANALYSIS_MODULES = ["basis", "certificates", "curves", "cycles", "estimate", "exact", "jsr",
-                    "kobbelt_conjecture", "mask_analysis", "regularity", "shrinkage", "tables", "transfer"]
+ANALYSIS_MODULES = [
+    "basis",
+    "certificates",
+    "curves",
+    "cycles",
+    "estimate",
+    "exact",
+    "jsr",
+    "kobbelt_conjecture",
+    "mask_analysis",
+    "regularity",
+    "shrinkage",
+    "tables",
+    "transfer",
+]
 
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
     out = tmp_path_factory.mktemp("docs")
-    run = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
-                          "-d", str(out / "doctrees"), str(ROOT / "docs"), str(out / "html")],
-                         capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sphinx",
+            "-W",
+            "--keep-going",
+            "-q",
+            "-b",
+            "html",
+            "-d",
+            str(out / "doctrees"),
+            str(ROOT / "docs"),
+            str(out / "html"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stderr[-4000:]
     return out / "html"
 
 
 def public_functions(module):
     """Functions and classes defined in ``module`` whose names do not start with an underscore."""
-    return [name for name, obj in vars(module).items()
-            if not name.startswith("_") and (inspect.isfunction(obj) or inspect.isclass(obj))
-            and obj.__module__ == module.__name__]
+    return [
+        name
+        for name, obj in vars(module).items()
+        if not name.startswith("_")
+        and (inspect.isfunction(obj) or inspect.isclass(obj))
+        and obj.__module__ == module.__name__
+    ]
 
 
 def test_the_site_builds_without_a_warning(site):
-    for page in ("index", "quickstart", "architecture", "gallery", "performance", "notebooks",
-                 "api/schemes", "api/analysis", "api/cli"):
+    for page in (
+        "index",
+        "quickstart",
+        "architecture",
+        "gallery",
+        "performance",
+        "notebooks",
+        "api/schemes",
+        "api/analysis",
+        "api/cli",
+    ):
         assert (site / f"{page}.html").is_file(), page
 
 
@@ -74,6 +117,7 @@ def test_the_gallery_shows_every_reference_figure(site):
 @pytest.mark.parametrize("module", [schemes, analysis.curves])
 def test_the_examples_in_the_docstrings_run(module):
     import doctest
+
     finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
     tests = [t for t in finder.find(module, module.__name__) if t.examples]
     assert tests

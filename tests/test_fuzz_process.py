@@ -4,6 +4,7 @@ saving one session at once.  For every case: an exit code the case allows, at mo
 (never a traceback, never "Exception ignored"), no temporary left behind, and every file either as it
 was or the complete new output.  The suite runs a few cases of each class; ``make fuzz`` runs
 SUBDIV_FUZZ_PROCESS cases of each (fresh seeds with SUBDIV_FUZZ_RANDOM=1)."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -23,7 +24,7 @@ from subdivstudio import schemes
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = int(os.environ.get("SUBDIV_FUZZ_PROCESS", "4"))
-SEED = random.SystemRandom().randrange(2 ** 32) if os.environ.get("SUBDIV_FUZZ_RANDOM") else 30
+SEED = random.SystemRandom().randrange(2**32) if os.environ.get("SUBDIV_FUZZ_RANDOM") else 30
 SUBDIV = f"{sys.executable} -m subdivstudio"
 POLY = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.5, 1.5]])
 
@@ -36,8 +37,9 @@ def env(**extra):
 
 
 def bash(cmd, cwd, timeout=120, **extra):
-    return subprocess.run(["/bin/bash", "-c", cmd], cwd=cwd, env=env(**extra), capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        ["/bin/bash", "-c", cmd], cwd=cwd, env=env(**extra), capture_output=True, text=True, timeout=timeout
+    )
 
 
 def clean_stderr(err: str, allowed_lines: int = 1):
@@ -75,8 +77,21 @@ def work(tmp_path):
 
 # -- streams and devices ---------------------------------------------------------------------------------
 
-STREAMS = ["file", "stdout-append", "stdout-trunc", "fd3-append", "stderr-append", "devnull", "devfull",
-           "head", "closed", "nonblocking", "fifo-no-reader", "folder", "dev-stdout-closed"]
+STREAMS = [
+    "file",
+    "stdout-append",
+    "stdout-trunc",
+    "fd3-append",
+    "stderr-append",
+    "devnull",
+    "devfull",
+    "head",
+    "closed",
+    "nonblocking",
+    "fifo-no-reader",
+    "folder",
+    "dev-stdout-closed",
+]
 
 
 @pytest.mark.parametrize("i", range(CASES))
@@ -98,10 +113,10 @@ def test_streams_and_devices(work, i):
         "head": f"{base} -o - | head -c {rng.choice([1, 100, 5000])} > log; exit ${{PIPESTATUS[0]}}",
         "closed": f"{base} -o - >&-",
         "nonblocking": f"{sys.executable} -c 'import fcntl,os,subprocess,sys; r,w=os.pipe(); "
-                       f"fcntl.fcntl(w,fcntl.F_SETFL,os.O_NONBLOCK); p=subprocess.Popen(sys.argv[1:],stdout=w); "
-                       f"os.close(w); f=open(\"log\",\"ab\"); "
-                       f"[f.write(b) for b in iter(lambda: os.read(r,1<<16), b\"\")]; "
-                       f"sys.exit(p.wait())' {base.replace(SUBDIV, sys.executable + ' -m subdivstudio')} -o -",
+        f"fcntl.fcntl(w,fcntl.F_SETFL,os.O_NONBLOCK); p=subprocess.Popen(sys.argv[1:],stdout=w); "
+        f'os.close(w); f=open("log","ab"); '
+        f'[f.write(b) for b in iter(lambda: os.read(r,1<<16), b"")]; '
+        f"sys.exit(p.wait())' {base.replace(SUBDIV, sys.executable + ' -m subdivstudio')} -o -",
         "fifo-no-reader": f"mkfifo fifo; {base} -o fifo",
         "folder": f"mkdir -p d.{fmt}; {base} -o d.{fmt}",
         "dev-stdout-closed": f"{base} -o /dev/stdout >&-",
@@ -125,15 +140,17 @@ def test_streams_and_devices(work, i):
     text = (work / f"out.{fmt}").read_text() if kind == "file" else log
     if kind in ("stdout-append", "fd3-append", "stderr-append", "nonblocking"):
         assert text.startswith("kept\n")
-        text = text[len("kept\n"):]
+        text = text[len("kept\n") :]
     if fmt == "csv":
         assert np.abs(parse_csv(text) - Q).max() < 1e-14
     else:
         import json
+
         assert np.abs(np.array(json.loads(text)["points"]) - Q).max() < 1e-14
 
 
 # -- signals -------------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("i", range(CASES))
 def test_signals_at_random_moments(work, i):
@@ -144,10 +161,26 @@ def test_signals_at_random_moments(work, i):
     if rng.random() < 0.3:
         argv = ["figures", "--out", "figs", "--only", "glr-table1", "glr-fig2", "kobbelt-fig2"]
     else:
-        argv = ["refine", "--scheme", "L", "--k", "1", "--levels", str(rng.choice([14, 17, 19])), "p.csv",
-                "-o", rng.choice(["keep.csv", "out.csv", "out.json"])]
-    p = subprocess.Popen([sys.executable, "-m", "subdivstudio", *argv], cwd=work, env=env(),
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        argv = [
+            "refine",
+            "--scheme",
+            "L",
+            "--k",
+            "1",
+            "--levels",
+            str(rng.choice([14, 17, 19])),
+            "p.csv",
+            "-o",
+            rng.choice(["keep.csv", "out.csv", "out.json"]),
+        ]
+    p = subprocess.Popen(
+        [sys.executable, "-m", "subdivstudio", *argv],
+        cwd=work,
+        env=env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     time.sleep(delay)
     sent = p.poll() is None
     if sent:
@@ -160,7 +193,7 @@ def test_signals_at_random_moments(work, i):
     if p.returncode == code:
         assert err == ("subdiv: interrupted\n" if code == 130 else "subdiv: terminated\n")
         if "keep.csv" in argv:
-            assert (work / "keep.csv").read_bytes() == before        # the old file, byte for byte
+            assert (work / "keep.csv").read_bytes() == before  # the old file, byte for byte
     elif argv[0] == "refine":
         target = work / argv[-1]
         assert target.stat().st_size > 0
@@ -171,9 +204,23 @@ def test_signals_at_random_moments(work, i):
 # -- the environment -------------------------------------------------------------------------------------------
 
 GARBAGE = ["", " ", "nan", "inf", "-inf", "-1", "0", "1e999", "abc", "1,5", "0x10", "\u00e9", "9" * 40, "1 2", "-0"]
-VARIABLES = ["SUBDIV_TIME_BUDGET", "SUBDIV_MEMORY_BUDGET", "SUBDIV_KERNEL_CACHE", "XDG_CACHE_HOME",
-             "XDG_STATE_HOME", "HOME", "NUMBA_NUM_THREADS", "NUMBA_OPT", "NUMBA_BOUNDSCHECK", "NUMBA_CPU_NAME",
-             "NUMBA_DEBUGINFO", "NUMBA_THREADING_LAYER", "PYTHONIOENCODING", "MPLCONFIGDIR", "LC_ALL"]
+VARIABLES = [
+    "SUBDIV_TIME_BUDGET",
+    "SUBDIV_MEMORY_BUDGET",
+    "SUBDIV_KERNEL_CACHE",
+    "XDG_CACHE_HOME",
+    "XDG_STATE_HOME",
+    "HOME",
+    "NUMBA_NUM_THREADS",
+    "NUMBA_OPT",
+    "NUMBA_BOUNDSCHECK",
+    "NUMBA_CPU_NAME",
+    "NUMBA_DEBUGINFO",
+    "NUMBA_THREADING_LAYER",
+    "PYTHONIOENCODING",
+    "MPLCONFIGDIR",
+    "LC_ALL",
+]
 
 
 @pytest.mark.parametrize("i", range(CASES))
@@ -183,20 +230,26 @@ def test_garbage_in_the_environment(work, i):
     if any(k.startswith("NUMBA_") for k in extra) and importlib.util.find_spec("numba"):
         extra["SUBDIV_NO_NUMBA"] = ""
         extra.setdefault("SUBDIV_KERNEL_CACHE", "off")
-    argv = rng.choice([["refine", "--scheme", "C", "--k", "1", "p.csv", "-o", "-"],
-                       ["analyze", "estimate", "--scheme", "C", "--k", "1"],
-                       ["analyze", "holder", "--scheme", "L", "--k", "2"]])
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", *argv], cwd=work, env=env(**extra),
-                       capture_output=True, timeout=180)
+    argv = rng.choice(
+        [
+            ["refine", "--scheme", "C", "--k", "1", "p.csv", "-o", "-"],
+            ["analyze", "estimate", "--scheme", "C", "--k", "1"],
+            ["analyze", "holder", "--scheme", "L", "--k", "2"],
+        ]
+    )
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", *argv], cwd=work, env=env(**extra), capture_output=True, timeout=180
+    )
     err = r.stderr.decode("utf-8", "replace")
     clean_stderr(err)
     assert r.returncode in (0, 1, 2), (extra, r.returncode, err)
     if r.returncode:
         assert err.startswith("subdiv: error: "), (extra, err)
-    assert not (work / "0x10").exists() and not (work / "abc").exists()      # no folder made from garbage
+    assert not (work / "0x10").exists() and not (work / "abc").exists()  # no folder made from garbage
 
 
 # -- damaged kernel caches ---------------------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def warm_cache(tmp_path_factory):
@@ -204,6 +257,7 @@ def warm_cache(tmp_path_factory):
         pytest.skip("numba not installed")
     cache = tmp_path_factory.mktemp("warm")
     from tests.schemes.test_kernel_safety import finish, start
+
     finish(start(cache, "--threads", "1"))
     return cache
 
@@ -211,6 +265,7 @@ def warm_cache(tmp_path_factory):
 @pytest.mark.parametrize("i", range(CASES))
 def test_damaged_kernel_caches(warm_cache, tmp_path, i):
     from tests.schemes.test_kernel_safety import finish, start
+
     rng = cases("caches")[i]
     cache = tmp_path / "cache"
     shutil.copytree(warm_cache, cache)
@@ -220,11 +275,11 @@ def test_damaged_kernel_caches(warm_cache, tmp_path, i):
         how = rng.choice(["zeros", "bit", "truncate", "garbage", "swap", "empty"])
         if how == "zeros" and data:
             at = rng.randrange(len(data))
-            data[at:at + 512] = bytes(len(data[at:at + 512]))
+            data[at : at + 512] = bytes(len(data[at : at + 512]))
         elif how == "bit" and data:
             data[rng.randrange(len(data))] ^= 1 << rng.randrange(8)
         elif how == "truncate":
-            data = data[:rng.randrange(len(data) + 1)]
+            data = data[: rng.randrange(len(data) + 1)]
         elif how == "garbage":
             data = bytearray(os.urandom(rng.randint(1, 4096)))
         elif how == "swap":
@@ -233,7 +288,7 @@ def test_damaged_kernel_caches(warm_cache, tmp_path, i):
         else:
             data = bytearray()
         f.write_bytes(bytes(data))
-    finish(start(cache, "--threads", "1"))             # every result equal to the numpy forms', no crash
+    finish(start(cache, "--threads", "1"))  # every result equal to the numpy forms', no crash
 
 
 # -- studios saving one session at once -----------------------------------------------------------------------
@@ -257,19 +312,30 @@ except session_conflict.ConflictError as exc:
 @pytest.mark.parametrize("i", range(CASES))
 def test_studios_saving_one_session_lose_nothing(work, i):
     from subdivstudio.app import session_io
+
     rng = cases("studios")[i]
     n = rng.randint(2, 5)
     path = work / "s.json"
-    session_io.write_session(path, {"points": POLY.tolist(), "closed": True,
-                                    "scheme": {"name": "C", "params": {"k": 1}}, "levels": 0, "view": {}})
+    session_io.write_session(
+        path,
+        {"points": POLY.tolist(), "closed": True, "scheme": {"name": "C", "params": {"k": 1}}, "levels": 0, "view": {}},
+    )
     go = time.time() + 3.0
-    procs = [subprocess.Popen([sys.executable, "-c", SAVER, str(path), str(lv), str(go + rng.uniform(0, 0.05))],
-                              cwd=work, env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for lv in range(1, n + 1)]
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", SAVER, str(path), str(lv), str(go + rng.uniform(0, 0.05))],
+            cwd=work,
+            env=env(),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for lv in range(1, n + 1)
+    ]
     outs = [p.communicate(timeout=120) for p in procs]
     assert all(p.returncode == 0 and not err for p, (out, err) in zip(procs, outs)), outs
     assert sum(out.startswith("saved") for out, _ in outs) >= 1
     kept = {session_io.read_session(p)["levels"] for p in work.glob("s.conflict-*.json")}
     in_place = session_io.read_session(path)["levels"]
-    assert kept | {in_place} == set(range(1, n + 1))          # every studio's edit is somewhere
+    assert kept | {in_place} == set(range(1, n + 1))  # every studio's edit is somewhere
     no_temporaries(work)

@@ -3,6 +3,7 @@ fresh process, after the libraries it uses, leaves the thread switch interval, t
 matplotlib's classes, the warning filters, the exception hook, the signal handlers and the environment as
 they were.  The studio makes its process-wide settings in its entry point only (app.qt.process.install,
 called by ``subdiv studio``), and the same probe sees that call change them."""
+
 import json
 import os
 import subprocess
@@ -10,9 +11,24 @@ import sys
 
 from tests.layout import ROOT, module_files
 
-LIBRARIES = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "matplotlib", "matplotlib.figure",
-             "matplotlib.backends.backend_agg", "PIL.Image", "vtk", "pyvista", "qtpy.QtCore", "qtpy.QtWidgets",
-             "pyvistaqt", "psygnal", "numba", "tqdm")
+LIBRARIES = (
+    "numpy",
+    "scipy",
+    "scipy.signal",
+    "scipy.linalg",
+    "matplotlib",
+    "matplotlib.figure",
+    "matplotlib.backends.backend_agg",
+    "PIL.Image",
+    "vtk",
+    "pyvista",
+    "qtpy.QtCore",
+    "qtpy.QtWidgets",
+    "pyvistaqt",
+    "psygnal",
+    "numba",
+    "tqdm",
+)
 
 PROBE = """
 import gc, importlib, inspect, json, os, signal, sys, warnings
@@ -74,11 +90,15 @@ def test_importing_every_module_leaves_the_process_as_it_was():
     assert not changed, changed
     patched = sorted(k for k in before["matplotlib"] if after["matplotlib"].get(k) != before["matplotlib"][k])
     assert not patched and set(after["matplotlib"]) == set(before["matplotlib"]), patched
-    assert len(before["matplotlib"]) > 1000            # the probe sees matplotlib's methods
+    assert len(before["matplotlib"]) > 1000  # the probe sees matplotlib's methods
     # the entry point's install() (and, in its process, the first panel figure) does change them, and the
     # probe sees it
     assert installed["switchinterval"] == 0.0005 != before["switchinterval"]
     patched = sorted(k for k in before["matplotlib"] if installed["matplotlib"].get(k) != before["matplotlib"][k])
-    assert patched == ["matplotlib.axis.Axis._update_ticks", "matplotlib.axis.Axis.get_tightbbox",
-                       "matplotlib.lines.Line2D.draw", "matplotlib.text.Text._get_layout"]
+    assert patched == [
+        "matplotlib.axis.Axis._update_ticks",
+        "matplotlib.axis.Axis.get_tightbbox",
+        "matplotlib.lines.Line2D.draw",
+        "matplotlib.text.Text._get_layout",
+    ]
     assert len(installed["warning_filters"]) == len(before["warning_filters"]) + 1

@@ -1,6 +1,7 @@
 """One copy of every module: the repository's folders ``schemes/``, ``analysis/``, ``app/`` and ``resources/``
 are the packages ``subdivstudio.schemes`` etc. through setup.cfg's ``package_dir`` alone (no symlinks), and
 none of them can be imported a second time under its folder's name."""
+
 import importlib
 import json
 import os
@@ -17,7 +18,7 @@ def test_the_mapping_covers_the_folders_and_the_tree_has_no_symlinks():
     dirs = package_dirs()
     assert dirs == {"subdivstudio": ROOT / "subdivstudio", **{f"subdivstudio.{f}": ROOT / f for f in FOLDERS}}
     r = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True)
-    if r.returncode == 0:                               # an unpacked sdist has no git: its own check below
+    if r.returncode == 0:  # an unpacked sdist has no git: its own check below
         links = [ln.split("\t", 1)[1] for ln in r.stdout.splitlines() if ln.startswith("120000")]
         assert not links, links
     links = [p for p in ROOT.joinpath("subdivstudio").iterdir() if p.is_symlink()]
@@ -45,20 +46,31 @@ def test_every_module_is_its_one_file():
     and no module of any other name was loaded from the package folders."""
     files = module_files()
     assert len(files) > 60 and "subdivstudio.app.qt.main_window" in files
-    code = ("import importlib, json, sys\n"
-            f"sys.path.insert(0, {str(ROOT)!r})\n"
-            f"for name in {sorted(files)!r}:\n"
-            "    importlib.import_module(name)\n"
-            "print(json.dumps({n: getattr(m, '__file__', None) for n, m in list(sys.modules.items())}))\n")
-    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300,
-                       env={**os.environ, "QT_QPA_PLATFORM": "offscreen"})
+    code = (
+        "import importlib, json, sys\n"
+        f"sys.path.insert(0, {str(ROOT)!r})\n"
+        f"for name in {sorted(files)!r}:\n"
+        "    importlib.import_module(name)\n"
+        "print(json.dumps({n: getattr(m, '__file__', None) for n, m in list(sys.modules.items())}))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "QT_QPA_PLATFORM": "offscreen"},
+    )
     assert r.returncode == 0, r.stderr
     loaded = json.loads(r.stdout.splitlines()[-1])
     for name, f in files.items():
         assert loaded.get(name) == str(f), (name, loaded.get(name), f)
-        assert Path(loaded[name]).resolve() == f.resolve() == f          # no symlink on the way
-    inside = {n: f for n, f in loaded.items() if f and any(Path(f).is_relative_to(ROOT / d)
-                                                           for d in (*FOLDERS, "subdivstudio"))}
+        assert Path(loaded[name]).resolve() == f.resolve() == f  # no symlink on the way
+    inside = {
+        n: f
+        for n, f in loaded.items()
+        if f and any(Path(f).is_relative_to(ROOT / d) for d in (*FOLDERS, "subdivstudio"))
+    }
     strays = {n: f for n, f in inside.items() if n not in files and n != "__main__"}
     assert not strays, strays
 
@@ -66,6 +78,7 @@ def test_every_module_is_its_one_file():
 def test_this_process_imports_the_repository_and_nothing_twice():
     import subdivstudio
     from subdivstudio import schemes
+
     assert Path(subdivstudio.__file__) == ROOT / "subdivstudio" / "__init__.py"
     assert Path(schemes.__file__) == ROOT / "schemes" / "__init__.py"
     for folder in FOLDERS:
@@ -73,6 +86,7 @@ def test_this_process_imports_the_repository_and_nothing_twice():
         assert m is None or not str(getattr(m, "__file__", "") or "").startswith(str(ROOT)), m
     # the state of the engine is one: a budget set here is the budget the engine's validation reads
     from subdivstudio.schemes import validate
+
     old = validate._budget
     try:
         schemes.set_memory_budget(12345678)
@@ -89,6 +103,7 @@ NOT_INSTALLED = {"flint": "python-flint"}
 def imported_top_level_names() -> dict[str, str]:
     """Every third-party top-level module the distribution's code imports -> one file that imports it."""
     import ast
+
     found = {}
     for f in module_files().values():
         for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
@@ -107,8 +122,11 @@ def imported_top_level_names() -> dict[str, str]:
 def test_every_imported_package_is_declared():
     from importlib import metadata
     import re
-    declared = {re.split(r"[\s<>=!~;\[]", r, maxsplit=1)[0].lower().replace("_", "-")
-                for r in metadata.requires("subdivision-studio")}
+
+    declared = {
+        re.split(r"[\s<>=!~;\[]", r, maxsplit=1)[0].lower().replace("_", "-")
+        for r in metadata.requires("subdivision-studio")
+    }
     owners = metadata.packages_distributions()
     names = imported_top_level_names()
     assert {"numpy", "scipy", "matplotlib", "PIL", "pyvista", "qtpy", "psygnal"} <= set(names)

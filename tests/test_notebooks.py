@@ -1,5 +1,6 @@
 """The notebooks in examples/ run on a real Jupyter kernel (nbclient, ipykernel) whose Python is the one
 running the tests, and their outputs say what the papers and the engine say."""
+
 import json
 import re
 import sys
@@ -24,10 +25,16 @@ def kernel(tmp_path_factory):
     root = tmp_path_factory.mktemp("jupyter")
     spec = root / "kernels" / KERNEL
     spec.mkdir(parents=True)
-    (spec / "kernel.json").write_text(json.dumps({
-        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-        "display_name": "Subdivision Studio tests", "language": "python",
-        "env": {"MPLBACKEND": "module://matplotlib_inline.backend_inline"}}))
+    (spec / "kernel.json").write_text(
+        json.dumps(
+            {
+                "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+                "display_name": "Subdivision Studio tests",
+                "language": "python",
+                "env": {"MPLBACKEND": "module://matplotlib_inline.backend_inline"},
+            }
+        )
+    )
     mp = pytest.MonkeyPatch()
     mp.setenv("JUPYTER_PATH", str(root))
     yield KERNEL
@@ -68,13 +75,13 @@ def test_quickstart(kernel, tmp_path):
     texts, nb = run("quickstart.ipynb", kernel, tmp_path)
     assert "'kappa'" in texts[0] and "'variational'" in texts[0]
     m = re.search(r"(\d+) points, largest radius error ([0-9.e+-]+)", texts[1])
-    assert m and int(m.group(1)) == 8 * 2 ** 6 and float(m.group(2)) < 1e-14
+    assert m and int(m.group(1)) == 8 * 2**6 and float(m.group(2)) < 1e-14
     assert images(code_cells(nb)[2])
-    assert re.search(r"\[2\.62511860\d, 2\.62511860\d\], exact: True, C\^2", texts[3])   # Table 1: 2.625
+    assert re.search(r"\[2\.62511860\d, 2\.62511860\d\], exact: True, C\^2", texts[3])  # Table 1: 2.625
     assert "σ(0.01) of C, k = 2: 4.1442" in texts[3]
     assert "on an 8-gon: 0.99153" in texts[3]
     m = re.search(r"(\d+) points, ends kept: True, largest distance to the parabola: ([0-9.e+-]+)", texts[4])
-    assert m and int(m.group(1)) == 6 * 2 ** 4 + 1 and float(m.group(2)) < 1e-12       # quadratics kept
+    assert m and int(m.group(1)) == 6 * 2**4 + 1 and float(m.group(2)) < 1e-12  # quadratics kept
     assert texts[4].split("\n")[1].startswith("True schemes.make('variational', order=3")
 
 
@@ -86,7 +93,7 @@ def test_papers_figures(kernel, tmp_path):
     rows = [line.split() for line in texts[2].strip().splitlines()[1:]]
     assert [r[0] for r in rows] == ["0", "1", "2", "3", "4"]
     printed_upper = [float(r[2]) for r in rows]
-    assert [round(float(r[3]), 3) for r in rows] == printed_upper      # the paper's upper bounds, its digits
+    assert [round(float(r[3]), 3) for r in rows] == printed_upper  # the paper's upper bounds, its digits
     assert all(r[4] == "True" for r in rows)
 
 
@@ -95,7 +102,7 @@ def test_kobbelt_conjecture(kernel, tmp_path):
     rows = {int(line.split()[0]): line for line in texts[0].strip().splitlines()[1:]}
     assert sorted(rows) == list(range(2, 9))
     assert " 2.51279 " in rows[2] and rows[2].endswith("holds") and rows[3].endswith("holds")
-    assert rows[4].endswith("disproved by the verified interval")      # its upper bound is below 6, proved
+    assert rows[4].endswith("disproved by the verified interval")  # its upper bound is below 6, proved
     assert all(rows[k].endswith("disproved by the cycle bound") for k in range(5, 9))
     for line in texts[1].strip().splitlines():
         m = re.match(r"k = (\d): shrink per level ([0-9.]+), 1/\(1\+3\^k\) = ([0-9.]+)", line)
@@ -111,7 +118,7 @@ def test_interactive_sliders_drive_the_view(kernel, tmp_path):
     assert any("application/vnd.jupyter.widget-view+json" in o.get("data", {}) for o in shown)
     assert "levels 3: 64 points" in texts[1]
     m = re.search(r"L, k = 0: 64 points, κ in \[(-?[0-9.]+), (-?[0-9.]+)\]", texts[1])
-    t = np.linspace(0, 2 * np.pi, 8, endpoint=False)       # the notebook's polygon, refined here by midpoints
+    t = np.linspace(0, 2 * np.pi, 8, endpoint=False)  # the notebook's polygon, refined here by midpoints
     Q = np.c_[np.cos(t), np.sin(t)] * (1 + 0.3 * np.cos(2 * t))[:, None]
     for _ in range(3):
         Q = np.stack([Q, (Q + np.roll(Q, -1, axis=0)) / 2], axis=1).reshape(-1, 2)

@@ -5,6 +5,7 @@ mypy finds packages by their folders, and ``subdivstudio/`` holds only ``__init_
 ``package_dir`` puts ``schemes/`` and ``analysis/`` under it.  So mypy runs on the copy of the installed
 layout that ``tests.lint_imports`` stages in ``build/lint-imports/<pid>/`` (nothing imports it), and the paths
 it reports are mapped back to the repository's files."""
+
 import os
 import shutil
 import sys
@@ -17,6 +18,7 @@ PACKAGES = ("subdivstudio.schemes", "subdivstudio.analysis")
 
 def main() -> int:
     from mypy import api
+
     where = stage()
     here = os.getcwd()
     os.chdir(where)

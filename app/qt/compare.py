@@ -7,6 +7,7 @@ started only once the main curve of the same inputs is on screen.
 Never a stale picture: from the moment the polygon, the levels, the scheme or the second scheme change,
 the second curve is taken out of the viewport, the panel's plot is veiled and its line says
 "computing…"; a comparison of inputs changed since (``Compare.token``) is dropped, not shown."""
+
 from __future__ import annotations
 
 import copy
@@ -36,10 +37,10 @@ COMPUTING = "computing…"
 class Comparison:
     name: str
     params: dict
-    drawn: object          # decimated CurveResult of the second curve (viewport)
-    plotted: object        # ... and for the plots
-    hausdorff: float       # symmetric Hausdorff distance between the two refined polygons
-    mean: float            # mean distance from the first curve's points to the second curve
+    drawn: object  # decimated CurveResult of the second curve (viewport)
+    plotted: object  # ... and for the plots
+    hausdorff: float  # symmetric Hausdorff distance between the two refined polygons
+    mean: float  # mean distance from the first curve's points to the second curve
     error: str = ""
     request: object = None  # the session's inputs (app.pipeline.Request) it was computed of
 
@@ -50,8 +51,9 @@ def compare_curves(A, closed, req: Request, name, params, budget, progress=None,
     from scipy.spatial import cKDTree
 
     def stop():
-        wait_for_pointer_rest()           # a drag's main curve first
+        wait_for_pointer_rest()  # a drag's main curve first
         return cancel is not None and cancel()
+
     try:
         s = schemes.make(name, **params)
         B = s.subdivide(req.points, levels=req.levels, closed=req.closed, progress=progress, cancel=stop)
@@ -63,12 +65,12 @@ def compare_curves(A, closed, req: Request, name, params, budget, progress=None,
     drawn, plotted = decimated(cb, budget)
     dab = cKDTree(B[:, :2]).query(A[:, :2])[0]
     dba = cKDTree(A[:, :2]).query(B[:, :2])[0]
-    return Comparison(name, params, drawn, plotted, float(max(dab.max(), dba.max())), float(dab.mean()),
-                      request=req)
+    return Comparison(name, params, drawn, plotted, float(max(dab.max(), dba.max())), float(dab.mean()), request=req)
 
 
 class ComparePanel(PlotPanel):
     """κ(s) of the current scheme and of a second one, side by side, and the distance between them."""
+
     title = "Compare schemes"
 
     def __init__(self, parent=None):
@@ -77,13 +79,13 @@ class ComparePanel(PlotPanel):
         row = QHBoxLayout()
         self.enabled = QCheckBox("compare with")
         self.family = QComboBox()
-        for key in FAMILIES:                                   # every family, the implicit and masks too
+        for key in FAMILIES:  # every family, the implicit and masks too
             self.family.addItem(label(key), key)
         self.family.setCurrentIndex(self.family.findData("C"))
         self.k = TypedSpinBox(minimum=0, maximum=16, value=2, prefix="k = ", what="k")
         self.n = TypedSpinBox(minimum=2, maximum=8, value=3, prefix="n = ", what="n")
         self.order = TypedSpinBox(minimum=1, maximum=8, value=3, prefix="order = ", what="order")
-        self.coeffs = QLineEdit()                              # β (implicit) or the mask's a_j
+        self.coeffs = QLineEdit()  # β (implicit) or the mask's a_j
         self.offset = TypedSpinBox(minimum=-4096, maximum=4096, value=-2, prefix="offset ", what="the offset")
         for w in (self.enabled, self.family, self.k, self.n, self.order, self.coeffs, self.offset):
             row.addWidget(w, 1 if w is self.coeffs else 0)
@@ -106,9 +108,12 @@ class ComparePanel(PlotPanel):
             self.coeffs.setPlaceholderText(format_numbers(default))
             if not self.coeffs.text():
                 self.coeffs.setText(format_numbers(default))
-            self.coeffs.setToolTip("β: symmetric, zero sum (Kobbelt §4)" if name == "implicit" else
-                                   "the mask a_j (numbers or fractions, commas); its even and its odd "
-                                   "coefficients are scaled to sum to 1")
+            self.coeffs.setToolTip(
+                "β: symmetric, zero sum (Kobbelt §4)"
+                if name == "implicit"
+                else "the mask a_j (numbers or fractions, commas); its even and its odd "
+                "coefficients are scaled to sum to 1"
+            )
 
     def choice(self):
         """(name, params) of the second scheme; ValueError when a typed β or mask cannot be read."""
@@ -157,8 +162,7 @@ class ComparePanel(PlotPanel):
         elif comp.error:
             self.distance.setText(f"⚠ {scheme_words(comp.name, comp.params)}: {comp.error}")
         else:
-            self.distance.setText(f"distance between the curves: Hausdorff {comp.hausdorff:.4g}, "
-                                  f"mean {comp.mean:.4g}")
+            self.distance.setText(f"distance between the curves: Hausdorff {comp.hausdorff:.4g}, mean {comp.mean:.4g}")
 
     def snapshot(self):
         return self.comparison
@@ -170,10 +174,11 @@ class ComparePanel(PlotPanel):
         a.set_title("this scheme", fontsize=8.5)
         if comp is None or comp.plotted is None:
             # not shared with ``a``: the message's empty ticks took away a's κ values
-            plots._message(b, comp.error if comp is not None and comp.error else
-                           "tick “compare with” and choose a second scheme")
+            plots._message(
+                b, comp.error if comp is not None and comp.error else "tick “compare with” and choose a second scheme"
+            )
             return
-        b.sharey(a)                       # one κ scale for both curves, numbered on the left only
+        b.sharey(a)  # one κ scale for both curves, numbered on the left only
         b.tick_params(axis="y", labelleft=False)
         plots.curvature(b, None, comp.plotted, color=COMPARE_COLOR)
         b.set_title(scheme_words(comp.name, comp.params), fontsize=8.5)
@@ -193,8 +198,7 @@ class Compare:
         self.runner = Runner(win, pool=self.pool)
         panel.enabled.toggled.connect(lambda _: self._choice_changed())
         for w in (panel.family, panel.k, panel.n, panel.order, panel.offset):
-            (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(
-                lambda *_: self._choice_changed())
+            (w.currentIndexChanged if w is panel.family else w.valueChanged).connect(lambda *_: self._choice_changed())
         panel.coeffs.editingFinished.connect(self._choice_changed)
         win.session.changed.connect(self.inputs_changed)
 
@@ -228,24 +232,32 @@ class Compare:
                 panel.draw(res)
             return
         if win._job is not None or win._queued is not None:
-            return                        # the main curve of these inputs first: started when it is shown
+            return  # the main curve of these inputs first: started when it is shown
         if self.shown == self.token and panel.comparison is not None:
-            return                        # a view-only update: the comparison on screen is of these inputs
+            return  # a view-only update: the comparison on screen is of these inputs
         try:
             name, params = panel.choice()
         except ValueError as exc:
             self.runner.cancel("compare")
             family = panel.family.currentData()
-            panel.set_comparison(Comparison(family, copy.deepcopy(FAMILIES[family]), None, None, np.nan, np.nan,
-                                            str(exc)))
+            panel.set_comparison(
+                Comparison(family, copy.deepcopy(FAMILIES[family]), None, None, np.nan, np.nan, str(exc))
+            )
             panel.draw(res)
             return
         req, A, budget, token = Request.of(win.session), res.curve.Q, win.view_budget(), self.token
         if panel.comparison is None:
             panel.set_computing()
-        self.runner.start("compare", (token, res), lambda progress, cancel: compare_curves(
-            A, res.curve.closed, req, name, params, budget, progress=progress, cancel=cancel),
-            self._done, self._failed, step_aside=True)
+        self.runner.start(
+            "compare",
+            (token, res),
+            lambda progress, cancel: compare_curves(
+                A, res.curve.closed, req, name, params, budget, progress=progress, cancel=cancel
+            ),
+            self._done,
+            self._failed,
+            step_aside=True,
+        )
 
     def _done(self, key, comp):
         """A comparison of the inputs ``key`` names: shown while they are still the session's and the
@@ -255,11 +267,12 @@ class Compare:
         token, res = key
         now = self.win.results
         if token != self.token or now is None or now.curve is not res.curve:
-            return                        # of inputs changed since: never shown
+            return  # of inputs changed since: never shown
         self.shown = token
         self.panel.set_comparison(comp)
-        self.win.viewport.scene.set_extra("compare", comp.drawn.Q if comp.drawn is not None else None,
-                                          now.curve.closed, COMPARE_COLOR)
+        self.win.viewport.scene.set_extra(
+            "compare", comp.drawn.Q if comp.drawn is not None else None, now.curve.closed, COMPARE_COLOR
+        )
         self.win.viewport.render()
         self.panel.draw(now)
 

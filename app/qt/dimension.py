@@ -1,6 +1,7 @@
 """Part of MainWindow: the viewport follows the session's dimension (the 2-D viewport for 2-D sessions,
 app/qt/viewport3d.py for 3-D ones, made anew at each switch), the action that makes a session 3-D or 2-D,
 and the 3-D view menu (colour by curvature or torsion, projection, views along the axes)."""
+
 from __future__ import annotations
 
 from qtpy.QtWidgets import QAction
@@ -21,9 +22,9 @@ class DimensionMixin:
         vp.message.connect(self.show_error)
         vp.hint.connect(lambda text: self._status(getattr(self, "error", ""), note=text))
         vp.zoomed.connect(lambda: self._zoom_timer.start())
-        if hasattr(vp, "coords"):    # the 2-D viewport: the pointer's coordinates in the status bar
+        if hasattr(vp, "coords"):  # the 2-D viewport: the pointer's coordinates in the status bar
             vp.coords.connect(self._coords)
-        if readout:                  # the readout connects the window's first viewport itself
+        if readout:  # the readout connects the window's first viewport itself
             vp.hovered.connect(self.readout.viewport_hover)
 
     def _use_viewport(self, dim) -> bool:
@@ -39,7 +40,7 @@ class DimensionMixin:
                 old.release()
             vp.setMinimumSize(old.minimumSize())
             old.shutdown()
-        self.setCentralWidget(vp)             # deletes the old one
+        self.setCentralWidget(vp)  # deletes the old one
         self.viewport = vp
         if old is not None:
             self._connect_viewport(vp, readout=True)
@@ -65,8 +66,7 @@ class DimensionMixin:
         self.dimension_action = self._action(menu, "Make the session 3-D", self.toggle_dimension, "Ctrl+3")
         sub = menu.addMenu("3-D view")
         self.torsion_action = QAction("Colour the tube by torsion τ", self, checkable=True)
-        self.torsion_action.toggled.connect(
-            lambda on: self.session.set_view(color_by="torsion" if on else "curvature"))
+        self.torsion_action.toggled.connect(lambda on: self.session.set_view(color_by="torsion" if on else "curvature"))
         sub.addAction(self.torsion_action)
         self.tube_action = QAction("Draw the curve as a tube", self, checkable=True)
         self.tube_action.toggled.connect(lambda on: self.session.set_view(show_tube=on))
@@ -74,8 +74,12 @@ class DimensionMixin:
         self.perspective_action = QAction("Perspective projection", self, checkable=True)
         self.perspective_action.toggled.connect(lambda on: self.session.set_view(perspective=on))
         sub.addAction(self.perspective_action)
-        for text, plane in (("Look along x (1)", "yz"), ("Look along y (2)", "xz"), ("Look along z (3)", "xy"),
-                            ("Isometric view (0)", "isometric")):
+        for text, plane in (
+            ("Look along x (1)", "yz"),
+            ("Look along y (2)", "xz"),
+            ("Look along z (3)", "xy"),
+            ("Isometric view (0)", "isometric"),
+        ):
             self._action(sub, text, lambda _=False, p=plane: self._view3d(lambda vp: vp.view_along(p)))
         self._action(sub, "Reset camera (R)", lambda: self._view3d(lambda vp: vp.reset_view()))
         self._space_submenu = sub
@@ -90,16 +94,18 @@ class DimensionMixin:
             return
         three = self.session.dim == 3
         dock = self.docks.get("CurvaturePanel")
-        if dock is not None:              # what the panel plots of a space curve (app/plots3d.py)
+        if dock is not None:  # what the panel plots of a space curve (app/plots3d.py)
             title = SPACE_CURVATURE_TITLE if three else self.panels["CurvaturePanel"].title
             if dock.windowTitle() != title:
                 dock.setWindowTitle(title)
         self.dimension_action.setText("Make the session 2-D (drop z)" if three else "Make the session 3-D (z = 0)")
         self._space_submenu.setEnabled(three)
         view = self.session.view
-        for action, on in ((self.torsion_action, view.get("color_by") == "torsion"),
-                           (self.perspective_action, bool(view.get("perspective", True))),
-                           (self.tube_action, bool(view.get("show_tube", True)))):
+        for action, on in (
+            (self.torsion_action, view.get("color_by") == "torsion"),
+            (self.perspective_action, bool(view.get("perspective", True))),
+            (self.tube_action, bool(view.get("show_tube", True))),
+        ):
             if action.isChecked() != on:
                 action.blockSignals(True)
                 action.setChecked(on)

@@ -1,5 +1,6 @@
 """Size and resolution of a panel or viewport export (the PNG is width × DPI pixels wide; SVG and PDF are
 vector)."""
+
 from __future__ import annotations
 
 from qtpy.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout, QLabel, QSpinBox

@@ -2,6 +2,7 @@
 and PDF vector paths (app.scene_figure redraws the scene with matplotlib, without the hover marker), and
 every panel with the viewport into one folder in one action.  Each written file is said in the status
 bar; the dialogs suggest a name."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -16,7 +17,7 @@ from .export_dialog import ViewportExportDialog
 from .files import slug
 
 FORMATS = (".png", ".svg", ".pdf")
-ALL_DPI = 200          # "export all": PNGs at this resolution, at the size each view has on screen
+ALL_DPI = 200  # "export all": PNGs at this resolution, at the size each view has on screen
 
 
 class ExportsMixin:
@@ -31,10 +32,20 @@ class ExportsMixin:
         comp = self.panels["ComparePanel"].comparison if "ComparePanel" in self.panels else None
         if comp is not None and comp.drawn is not None and "compare" in vp.scene.meshes:
             from .compare import COMPARE_COLOR
+
             extras.append((comp.drawn.Q, comp.drawn.closed, COMPARE_COLOR))
         s = self.session
-        return scene_figure(s.view, s.points, s.closed, self.results, vp.camera_state(),
-                            max(w, 1) / max(h, 1), size_in, dpi, extras=extras)
+        return scene_figure(
+            s.view,
+            s.points,
+            s.closed,
+            self.results,
+            vp.camera_state(),
+            max(w, 1) / max(h, 1),
+            size_in,
+            dpi,
+            extras=extras,
+        )
 
     def save_viewport(self, path, size_in=None, dpi=200) -> Path:
         """Write the viewport's picture: PNG, SVG or PDF by the suffix (anything else: .png added); a PNG
@@ -42,10 +53,11 @@ class ExportsMixin:
         path = Path(path)
         if path.suffix.lower() not in FORMATS:
             path = path.with_suffix(".png")
-        if getattr(self.session, "dim", 2) == 3:       # the 3-D view: its screen picture (app/qt/viewport3d.py)
+        if getattr(self.session, "dim", 2) == 3:  # the 3-D view: its screen picture (app/qt/viewport3d.py)
             if path.suffix.lower() != ".png":
-                raise ValueError("a 3-D view is exported as PNG (its picture on screen); SVG and PDF are "
-                                 "drawn for 2-D views")
+                raise ValueError(
+                    "a 3-D view is exported as PNG (its picture on screen); SVG and PDF are drawn for 2-D views"
+                )
             self.viewport.save_png(path)
             return path
         if size_in is None:
@@ -62,8 +74,9 @@ class ExportsMixin:
             if not dialog.exec_():
                 return False
             size_in, dpi = dialog.choice()
-        p = path or self._ask("save", "Export viewport", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)",
-                              self.suggested("viewport", ".png"))
+        p = path or self._ask(
+            "save", "Export viewport", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)", self.suggested("viewport", ".png")
+        )
         if not p:
             return False
         written = []
@@ -75,14 +88,14 @@ class ExportsMixin:
     def export_panel_csv(self, name, path=None) -> bool:
         """File → Export panel data: exactly what panel ``name`` plots, as CSV (app.panel_data)."""
         panel = self.panels[name]
-        p = path or self._ask("save", f"Export the data of {panel.title}", "CSV (*.csv)",
-                              self.suggested(slug(panel.title), ".csv"))
+        p = path or self._ask(
+            "save", f"Export the data of {panel.title}", "CSV (*.csv)", self.suggested(slug(panel.title), ".csv")
+        )
         if not p:
             return False
         out = Path(p).with_suffix(".csv")
         comp = self.panels["ComparePanel"].comparison if name == "ComparePanel" else None
-        if not self._export(f"the data of {panel.title}",
-                            lambda: write_panel_csv(out, name, self.results, comp)):
+        if not self._export(f"the data of {panel.title}", lambda: write_panel_csv(out, name, self.results, comp)):
             return False
         self.say(f"exported the data of {panel.title} to {out}")
         return True
@@ -91,8 +104,9 @@ class ExportsMixin:
         """File → Export all views: the viewport and every panel, each as PNG (ALL_DPI) and SVG, into one
         folder, named after the session; the files written (said in the status bar)."""
         if folder is None:
-            folder = QFileDialog.getExistingDirectory(self, "Export all views into a folder",
-                                                      str(self.session.path.parent) if self.session.path else "")
+            folder = QFileDialog.getExistingDirectory(
+                self, "Export all views into a folder", str(self.session.path.parent) if self.session.path else ""
+            )
             if not folder:
                 return []
         folder = Path(folder)
@@ -109,6 +123,7 @@ class ExportsMixin:
                     out = folder / self.suggested(slug(panel.title), suffix)
                     panel.save(out, dpi=ALL_DPI)
                     written.append(out)
+
         if not self._export("all views", write_all):
             return written
         self.say(f"exported {len(written)} files ({len(written) // 2} views as PNG and SVG) to {folder}")

@@ -5,6 +5,7 @@ time, each created by that thread and handed over when done, so no figure is eve
 matplotlib keys its font cache by thread).  The GUI thread only paints the finished image, so a redraw
 never stalls the window whatever the panel costs.  The view also draws a crosshair at a data x (linked
 across panels) and reports the data coordinates under the mouse."""
+
 from __future__ import annotations
 
 import functools
@@ -38,22 +39,32 @@ _POOL = None
 @dataclass
 class AxesInfo:
     """Where an Axes is in the image (pixels, origin top-left, logical units) and what it shows."""
-    rect: tuple          # x, y, width, height
+
+    rect: tuple  # x, y, width, height
     xlim: tuple
     ylim: tuple
-    key: str             # what its x axis measures ("s", "edge", ...; "" = not linked)
+    key: str  # what its x axis measures ("s", "edge", ...; "" = not linked)
 
 
 #: the Agg renderer's drawing and text-measuring calls: each steps aside first while the GUI thread draws a
 #: frame (app.qt.workers.yield_to_gui), so a panel render never holds the GIL the frame needs
-YIELDING_CALLS = ("draw_path", "draw_text", "get_text_width_height_descent", "draw_gouraud_triangles",
-                  "draw_image", "draw_markers", "draw_path_collection", "draw_quad_mesh")
+YIELDING_CALLS = (
+    "draw_path",
+    "draw_text",
+    "get_text_width_height_descent",
+    "draw_gouraud_triangles",
+    "draw_image",
+    "draw_markers",
+    "draw_path_collection",
+    "draw_quad_mesh",
+)
 
 
 def _yielding(method):
     def call(*args, **kwargs):
         yield_to_gui()
         return method(*args, **kwargs)
+
     return call
 
 
@@ -61,8 +72,12 @@ def _yielding(method):
 #: metrics cache, tick updates, a line's draw, an axis' tight box): these step aside too.  Between the
 #: renderer's calls alone a regularity panel's render held the GIL up to 80-140 ms at a stretch, and the
 #: frame of a 131k curve's release beside it stalled 57-70 ms (bench/studio, 2 runs of 6)
-YIELDING_STEPS = (("matplotlib.text", "Text", "_get_layout"), ("matplotlib.axis", "Axis", "_update_ticks"),
-                  ("matplotlib.axis", "Axis", "get_tightbbox"), ("matplotlib.lines", "Line2D", "draw"))
+YIELDING_STEPS = (
+    ("matplotlib.text", "Text", "_get_layout"),
+    ("matplotlib.axis", "Axis", "_update_ticks"),
+    ("matplotlib.axis", "Axis", "get_tightbbox"),
+    ("matplotlib.lines", "Line2D", "draw"),
+)
 
 
 def yield_in_steps():
@@ -70,6 +85,7 @@ def yield_in_steps():
     only the studio's entry point does (app.qt.process.install).  On the GUI thread, and outside a render
     job, a yield does nothing: the figures of ``subdiv figures`` and the exports are unaffected."""
     import importlib
+
     for module, cls_name, name in YIELDING_STEPS:
         cls = getattr(importlib.import_module(module), cls_name, None)
         method = getattr(cls, name, None) if cls is not None else None
@@ -95,6 +111,7 @@ def _canvas_class():
                     setattr(renderer, name, _yielding(getattr(renderer, name)))
                 renderer._yields = True
             return renderer
+
     return _Canvas
 
 
@@ -104,6 +121,7 @@ def new_figure(size_in, dpi):
     from matplotlib.figure import Figure
 
     from . import process
+
     if process.installed():
         yield_in_steps()
     fig = Figure(figsize=size_in, dpi=dpi, layout="constrained")
@@ -116,7 +134,7 @@ def render(build, size_px, ratio, relayout=None):
     """Build a figure of ``size_px`` logical pixels at device ratio ``ratio`` and draw it; returns
     (figure, RGBA array, [AxesInfo]).  ``relayout(fig)``, if given, looks at the drawn figure and returns
     True when it changed something that needs another draw (at most two more)."""
-    wait_for_pointer_rest()           # not while a drag needs the GIL (app.qt.workers)
+    wait_for_pointer_rest()  # not while a drag needs the GIL (app.qt.workers)
     w, h = max(int(size_px[0]), 60), max(int(size_px[1]), 40)
     fig = new_figure((w / BASE_DPI, h / BASE_DPI), BASE_DPI * ratio)
     build(fig)
@@ -130,14 +148,21 @@ def render(build, size_px, ratio, relayout=None):
     infos = []
     for ax in fig.axes:
         x0, y0, bw, bh = ax.get_window_extent().bounds
-        infos.append(AxesInfo((x0 / ratio, (H - y0 - bh) / ratio, bw / ratio, bh / ratio),
-                              tuple(ax.get_xlim()), tuple(ax.get_ylim()), getattr(ax, "link_key", "")))
+        infos.append(
+            AxesInfo(
+                (x0 / ratio, (H - y0 - bh) / ratio, bw / ratio, bh / ratio),
+                tuple(ax.get_xlim()),
+                tuple(ax.get_ylim()),
+                getattr(ax, "link_key", ""),
+            )
+        )
     return fig, img, infos
 
 
 class FigureView(QWidget):
     """Paints a rendered panel image, a crosshair, and reports hover positions in data coordinates."""
-    hovered = Signal(str, float)      # (axes key, data x); key "" and nan when the mouse leaves
+
+    hovered = Signal(str, float)  # (axes key, data x); key "" and nan when the mouse leaves
     resized = Signal()
 
     def __init__(self, parent=None):
@@ -146,10 +171,10 @@ class FigureView(QWidget):
         self.setMouseTracking(True)
         self.image = None
         self.axes = []
-        self.cross = {}               # key -> data x of the crosshair
-        self.message = ""             # said instead of "updating…" when there is no image (a failed render)
-        self.outdated = ""            # said over the image, veiled, when it is of other data ("" = current)
-        self.pending = ""             # said in a corner (no veil) while the picture's inputs have changed
+        self.cross = {}  # key -> data x of the crosshair
+        self.message = ""  # said instead of "updating…" when there is no image (a failed render)
+        self.outdated = ""  # said over the image, veiled, when it is of other data ("" = current)
+        self.pending = ""  # said in a corner (no veil) while the picture's inputs have changed
 
     def set_image(self, img: np.ndarray, ratio: float, axes, pending: str = ""):
         """Show a rendered picture; ``pending``: its inputs have changed since it was asked for, and the
@@ -191,17 +216,25 @@ class FigureView(QWidget):
         p.fillRect(self.rect(), Qt.white)
         if self.image is None:
             p.setPen(QColor("#a33" if self.message else "#888888"))
-            p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap,
-                       self.message or "updating…")
+            p.drawText(
+                self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap, self.message or "updating…"
+            )
         else:
-            p.drawImage(QRectF(0, 0, self.image.width() / self.image.devicePixelRatio(),
-                               self.image.height() / self.image.devicePixelRatio()), self.image)
+            p.drawImage(
+                QRectF(
+                    0,
+                    0,
+                    self.image.width() / self.image.devicePixelRatio(),
+                    self.image.height() / self.image.devicePixelRatio(),
+                ),
+                self.image,
+            )
             if self.outdated:
                 p.fillRect(self.rect(), QColor(255, 255, 255, 170))
                 p.setPen(QColor("#555555"))
                 p.drawText(self.rect().adjusted(8, 8, -8, -8), Qt.AlignCenter | Qt.TextWordWrap, self.outdated)
                 p.end()
-                return                    # no crosshair on a picture of other data
+                return  # no crosshair on a picture of other data
             if self.pending:
                 self._paint_pending(p)
         pen = QPen(QColor(220, 40, 40, 200))

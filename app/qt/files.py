@@ -1,5 +1,6 @@
 """The window's file actions: sessions (open, save, recent files, autosave and restore), CSV points and
 curves, VTP curves, viewport and panel images."""
+
 from __future__ import annotations
 
 import time
@@ -13,8 +14,7 @@ from .. import autosave
 from ..messages import not_opened
 from .. import session_conflict
 from ..session_io import MAX_SESSION_POINTS
-from ..session_io import (DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv,
-                          write_vtp)
+from ..session_io import DEFAULT_SESSION, SessionError, read_points_csv, read_session, write_points_csv, write_vtp
 from .export_dialog import PanelExportDialog
 
 MAX_RECENT = 8
@@ -23,8 +23,9 @@ MAX_RECENT = 8
 def slug(title: str) -> str:
     """A file-name word for a panel's title: "Curvature κ(s), κ′(s)" -> "curvature", "c/√a under smoothing" ->
     "under-smoothing"."""
-    words = [w for w in "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in title.lower()).split()
-             if len(w) > 1]
+    words = [
+        w for w in "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in title.lower()).split() if len(w) > 1
+    ]
     return "-".join(words[:3]) or "panel"
 
 
@@ -61,7 +62,7 @@ class FilesMixin:
                 QMessageBox.warning(self, "Cannot open session", str(exc))
             return False
         self._replace_session(state, None if is_bundled(path) else Path(path))
-        self._disk_stamp = session_conflict.stamp(path)        # to tell a change on disk at save
+        self._disk_stamp = session_conflict.stamp(path)  # to tell a change on disk at save
         if self.session.path is not None:
             self._add_recent(path)
         self._show_new_session()
@@ -73,7 +74,7 @@ class FilesMixin:
         previous session's data, even for the moment its new picture takes to render."""
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
-        self._disk_stamp = None                 # unknown until opened from disk or saved
+        self._disk_stamp = None  # unknown until opened from disk or saved
         self.set_drawing(False)
         if state.get("compare") is not None:
             self.compare.panel.apply_settings(state["compare"])
@@ -92,18 +93,18 @@ class FilesMixin:
             self.show_error("the bundled default session cannot be overwritten; choose another file")
             return False
         state = self.session.to_dict()
-        state["view"]["camera"] = self.viewport.camera_state()      # reopening restores this view
-        state["compare"] = self.compare.panel.settings()             # and this comparison
-        if "view3d" in state:                                         # a 3-D session: its trackball camera
+        state["view"]["camera"] = self.viewport.camera_state()  # reopening restores this view
+        state["compare"] = self.compare.panel.settings()  # and this comparison
+        if "view3d" in state:  # a 3-D session: its trackball camera
             state["view3d"]["camera3d"] = self.viewport.camera3d_state()
         same = self.session.path is not None and Path(path) == Path(self.session.path)
         try:
             self._disk_stamp = session_conflict.save(path, state, getattr(self, "_disk_stamp", None) if same else None)
-        except session_conflict.ConflictError as exc:    # both kept: theirs in place, ours beside it
+        except session_conflict.ConflictError as exc:  # both kept: theirs in place, ours beside it
             self.show_error(str(exc))
             path = exc.kept_as
             self._disk_stamp = session_conflict.stamp(path)
-        except (OSError, ValueError) as exc:            # full disk, read-only folder; a state that cannot be saved
+        except (OSError, ValueError) as exc:  # full disk, read-only folder; a state that cannot be saved
             self.show_error(f"could not save {path}: {exc.strerror or exc}; the previous file is unchanged")
             return False
         self.session.path = Path(path)
@@ -122,6 +123,7 @@ class FilesMixin:
         if not self.confirm_discard():
             return False
         from ..model import DEFAULT_VIEW, Session
+
         blank = Session().to_dict()
         blank.update(points=[], closed=False, view={**DEFAULT_VIEW, "camera": [0.0, 0.0, 5.0]})
         self._replace_session(blank, None)
@@ -199,8 +201,12 @@ class FilesMixin:
         if not dialog.exec_():
             return
         size, dpi = dialog.choice()
-        p = self._ask("save", f"Export {panel.title}", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)",
-                      self.suggested(slug(panel.title), ".png"))
+        p = self._ask(
+            "save",
+            f"Export {panel.title}",
+            "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)",
+            self.suggested(slug(panel.title), ".png"),
+        )
         if p:
             out = p if p.suffix in (".png", ".svg", ".pdf") else p.with_suffix(".png")
             if self._export(f"the panel {panel.title}", lambda: panel.save(out, size=size, dpi=dpi)):
@@ -239,28 +245,38 @@ class FilesMixin:
         """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""
         found = autosave.read()
         if found is None:
-            if autosave.problem():                      # moved aside or kept: say where
+            if autosave.problem():  # moved aside or kept: say where
                 self.show_error(autosave.problem())
             return False
         state, info = found
         when = time.strftime("%Y-%m-%d %H:%M", time.localtime(info.get("time", time.time())))
-        if ask and QMessageBox.question(self, "Restore unsaved work?",
-                                        f"Subdivision Studio did not close cleanly. Restore the work "
-                                        f"autosaved at {when}?") != QMessageBox.Yes:
-            autosave.resolve()                          # declined: that file goes (this studio's stays)
+        if (
+            ask
+            and QMessageBox.question(
+                self,
+                "Restore unsaved work?",
+                f"Subdivision Studio did not close cleanly. Restore the work autosaved at {when}?",
+            )
+            != QMessageBox.Yes
+        ):
+            autosave.resolve()  # declined: that file goes (this studio's stays)
             return False
         self._replace_session(state, Path(info["source"]) if info.get("source") else None, dirty=True)
-        if self.autosave_now():                         # now this studio's own autosave ...
-            autosave.resolve()                          # ... so the one restored can go
+        if self.autosave_now():  # now this studio's own autosave ...
+            autosave.resolve()  # ... so the one restored can go
         self._show_new_session()
-        self._status(note=f"restored the work autosaved at {when}")      # news, not a failure
+        self._status(note=f"restored the work autosaved at {when}")  # news, not a failure
         return True
 
     def confirm_discard(self) -> bool:
         if not self.session.dirty or not self.ask_on_close:
             return True
-        ans = QMessageBox.question(self, "Unsaved changes", "Save the changes to this session first?",
-                                   QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel)
+        ans = QMessageBox.question(
+            self,
+            "Unsaved changes",
+            "Save the changes to this session first?",
+            QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel,
+        )
         if ans == QMessageBox.Save:
             return bool(self.save())
         return ans == QMessageBox.Discard

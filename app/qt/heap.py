@@ -18,6 +18,7 @@ render thread).  Two measures:
   at once if ``FORCE_AFTER`` young collections have passed without one (a session of unbroken
   interaction never lets garbage pile up without bound).  Young collections stay automatic: they scan
   only new objects and take well under a millisecond."""
+
 from __future__ import annotations
 
 import gc
@@ -25,9 +26,9 @@ import gc
 from qtpy.QtCore import QObject, QTimer
 
 IDLE_MS = 1500
-NO_AUTO_FULL = 1_000_000        # generation-2 threshold that the collector never reaches by itself
-FORCE_AFTER = 2000              # young (generation-1) collections without a full one: collect anyway
-_saved_threshold = None         # the generation-2 threshold ``settle`` replaced
+NO_AUTO_FULL = 1_000_000  # generation-2 threshold that the collector never reaches by itself
+FORCE_AFTER = 2000  # young (generation-1) collections without a full one: collect anyway
+_saved_threshold = None  # the generation-2 threshold ``settle`` replaced
 
 
 def settle() -> int:
@@ -74,7 +75,7 @@ class IdleCollector(QObject):
         if self.busy():
             self._timer.start()
             return
-        if gc.get_count()[2] > 0:          # some young collection happened since the last full one
+        if gc.get_count()[2] > 0:  # some young collection happened since the last full one
             self._collect()
 
     def _collect(self):

@@ -1,6 +1,7 @@
 """Qt images saved through the one atomic writer (app/fileio.py): encoded to PNG in memory, then
 written beside the target and renamed, so that a full disk or a kill never replaces a good picture with
 a truncated one (``QPixmap.save`` wrote the file in place)."""
+
 from __future__ import annotations
 
 from qtpy.QtCore import QBuffer, QByteArray, QIODevice

@@ -10,6 +10,7 @@ drag, no mouse button down), it imports the kernels' module, freezes compiling (
 loads them from the cache (``kernels.load_cached``: a load, never a compile), then lets the engine use
 them.  A cache that is off or cannot be written, numba missing or disabled, a child that fails or a kernel
 that does not load: the studio stays on the numpy forms and says why."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -27,8 +28,8 @@ from . import workers
 
 CHILD = [sys.executable, "-m", "subdivstudio.schemes.prepare"]
 OFF = ("", "0", "off", "no", "none")
-POLL_MS = 100          # how often the child's output and the window's idleness are looked at
-START_AFTER_MS = 0     # the child starts this long after the window's first frame
+POLL_MS = 100  # how often the child's output and the window's idleness are looked at
+START_AFTER_MS = 0  # the child starts this long after the window's first frame
 NUMPY = "computes with: numpy"
 FAST = "computes with: compiled kernels"
 
@@ -37,12 +38,16 @@ def notice(state: str, cache) -> str:
     """The line said on stderr when the kernels will not be ready soon: compiled in the background (once
     per version), or never (no cache to keep them in).  "" for the other states."""
     if state == "compiling":
-        return ("subdiv: compiling the fast kernels for this machine in the background (first start of this "
-                "version only; 5-40 s); the studio computes with its numpy forms meanwhile\n")
+        return (
+            "subdiv: compiling the fast kernels for this machine in the background (first start of this "
+            "version only; 5-40 s); the studio computes with its numpy forms meanwhile\n"
+        )
     if state == "uncached":
         where = "is off (SUBDIV_KERNEL_CACHE)" if cache is None else f"cannot be written ({cache})"
-        return (f"subdiv: the kernel cache {where}, so the studio computes with its numpy forms: set "
-                f"SUBDIV_KERNEL_CACHE to a writable folder to have the fast kernels\n")
+        return (
+            f"subdiv: the kernel cache {where}, so the studio computes with its numpy forms: set "
+            f"SUBDIV_KERNEL_CACHE to a writable folder to have the fast kernels\n"
+        )
     return ""
 
 
@@ -80,7 +85,7 @@ class KernelSwitch(QObject):
         self._buffer = b""
         self._streaming = False
         self._step = 0
-        self.stalls_ms = []              # how long each step of the switch held the GUI thread
+        self.stalls_ms = []  # how long each step of the switch held the GUI thread
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
 
@@ -106,15 +111,20 @@ class KernelSwitch(QObject):
             self._numpy(reason)
             return
         try:
-            self.child = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                          stderr=subprocess.DEVNULL, env=dict(os.environ))
+            self.child = subprocess.Popen(
+                self.command,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+                env=dict(os.environ),
+            )
         except OSError as exc:
             self._numpy(f"the kernels' process could not start ({exc})")
             return
         try:
             os.set_blocking(self.child.stdout.fileno(), False)
             self._streaming = True
-        except (OSError, AttributeError):     # a pipe that cannot be non-blocking: read once it has exited
+        except (OSError, AttributeError):  # a pipe that cannot be non-blocking: read once it has exited
             self._streaming = False
         self.state = "checking"
         self._show()
@@ -136,8 +146,7 @@ class KernelSwitch(QObject):
                     continue
                 self.state, self.cache = first.get("state", "?"), first.get("cache")
                 if self.state == "uncached":
-                    self._numpy(f"the kernel cache cannot be written ({self.cache})",
-                                notice("uncached", self.cache))
+                    self._numpy(f"the kernel cache cannot be written ({self.cache})", notice("uncached", self.cache))
                 elif self.state == "off":
                     self._numpy("numba is not available")
                 else:
@@ -177,13 +186,14 @@ class KernelSwitch(QObject):
         t0 = time.perf_counter()
         try:
             from subdivstudio.schemes import kernels
+
             if self._step == 0:
-                kernels.freeze()               # from here on, nothing compiles in this process
+                kernels.freeze()  # from here on, nothing compiles in this process
                 self._step = 1
                 self.stalls_ms.append((time.perf_counter() - t0) * 1000)
                 return
             loaded = kernels.load_cached()
-        except Exception as exc:               # noqa: BLE001 - the numpy forms stay
+        except Exception as exc:  # noqa: BLE001 - the numpy forms stay
             self._numpy(f"the kernels did not load ({type(exc).__name__}: {exc})")
             return
         self.stalls_ms.append((time.perf_counter() - t0) * 1000)
@@ -194,8 +204,11 @@ class KernelSwitch(QObject):
             self._show()
         else:
             st = kernels.status()
-            self._numpy("the kernels did not load from the cache (" +
-                        ", ".join(f"{k}: {v}" for k, v in st.items() if k in ("linear", "kappa")) + ")")
+            self._numpy(
+                "the kernels did not load from the cache ("
+                + ", ".join(f"{k}: {v}" for k, v in st.items() if k in ("linear", "kappa"))
+                + ")"
+            )
 
     def _numpy(self, reason: str, say: str = ""):
         self._timer.stop()
@@ -210,12 +223,22 @@ class KernelSwitch(QObject):
         elif self.state == "numpy":
             text, tip = NUMPY, f"The engine uses its numpy forms: {self.reason}."
         elif self.state == "compiling":
-            text, tip = NUMPY + " (kernels compiling)", ("The fast kernels are being compiled in a separate "
-                                                        "process (first start of this version only); the "
-                                                        "studio switches to them when they are ready.")
+            text, tip = (
+                NUMPY + " (kernels compiling)",
+                (
+                    "The fast kernels are being compiled in a separate "
+                    "process (first start of this version only); the "
+                    "studio switches to them when they are ready."
+                ),
+            )
         else:
-            text, tip = NUMPY + " (kernels on their way)", ("The fast kernels are being loaded in a separate "
-                                                           "process; the studio switches to them when "
-                                                           "nothing is drawing.")
+            text, tip = (
+                NUMPY + " (kernels on their way)",
+                (
+                    "The fast kernels are being loaded in a separate "
+                    "process; the studio switches to them when "
+                    "nothing is drawing."
+                ),
+            )
         self.label.setText(text)
         self.label.setToolTip(tip)

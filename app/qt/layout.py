@@ -1,5 +1,6 @@
 """The main window's size and dock arrangement for the screen it opens on: the whole window inside the
 screen's available area, and the viewport never squeezed below ``VIEWPORT_MIN`` by the docks."""
+
 from __future__ import annotations
 
 from qtpy.QtCore import Qt
@@ -10,7 +11,7 @@ RIGHT_DOCKS = ("CurvaturePanel", "EdgePanel", "RegularityPanel")
 TAB_ORDER = ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")
 #: the left column's docks, which join the tabs when even the compact arrangement is too wide
 LEFT_TABS = ("Scheme", "PointTable")
-VIEWPORT_MIN = (320, 240)          # logical pixels: room to see and drag the curve
+VIEWPORT_MIN = (320, 240)  # logical pixels: room to see and drag the curve
 
 
 def initial_size(screen, want=(1500, 950)):
@@ -68,15 +69,16 @@ def arrange(win, size, screen=None) -> bool:
     docks = [win.docks[name] for name in TAB_ORDER]
     _tabs(win, docks)
     left = win.docks["Scheme"]
-    win.resizeDocks([left, docks[0]], [left.minimumSizeHint().width(), docks[0].minimumSizeHint().width()],
-                    Qt.Horizontal)
+    win.resizeDocks(
+        [left, docks[0]], [left.minimumSizeHint().width(), docks[0].minimumSizeHint().width()], Qt.Horizontal
+    )
     if not fits(win, screen or size):
         # still too wide (800 x 500, e.g. 1600 x 1000 at QT_SCALE_FACTOR=2: the window's least width was
         # 904 px, its right 104 px off the screen): one column of tabs beside the viewport, the scheme first
         column = [win.docks[name] for name in LEFT_TABS] + docks
         _tabs(win, column)
         win.resizeDocks([column[0]], [max(d.minimumSizeHint().width() for d in column)], Qt.Horizontal)
-    win.layout().activate()       # the window's least size follows now (a resize before kept the old one)
+    win.layout().activate()  # the window's least size follows now (a resize before kept the old one)
     return True
 
 

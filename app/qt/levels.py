@@ -1,13 +1,23 @@
 """Watch the levels: a dock with a level slider, step buttons and play/pause that shows, in the
 viewport, the control polygon and the refined polygon of the chosen level (optionally every level up
 to it, fading), and exports the sequence as an animated GIF or as PNG frames (app.level_frames)."""
+
 from __future__ import annotations
 
 from pathlib import Path
 
 from qtpy.QtCore import Qt, QTimer
-from qtpy.QtWidgets import (QCheckBox, QDoubleSpinBox, QFileDialog, QHBoxLayout, QLabel, QPushButton, QSlider,
-                            QVBoxLayout, QWidget)
+from qtpy.QtWidgets import (
+    QCheckBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
 
 from subdivstudio import schemes
 from .. import level_frames
@@ -19,6 +29,7 @@ FRAME_SIZE_IN, FRAME_DPI = (6.0, 4.5), 100
 class LevelPlayer(QWidget):
     """The level player (part of the window): ``level`` is the level shown, ``polygons`` the polygons of
     the session's polygon and scheme, level 0 (the control polygon) to the session's levels."""
+
     title = "Watch the levels"
 
     def __init__(self, win, parent=None):
@@ -26,7 +37,7 @@ class LevelPlayer(QWidget):
         self.win = win
         self.polygons = None
         self._key = None
-        self.shown = []                   # names of the scene's level curves on screen
+        self.shown = []  # names of the scene's level curves on screen
         layout = QVBoxLayout(self)
         row = QHBoxLayout()
         self.active = QCheckBox("show in the viewport")
@@ -65,9 +76,12 @@ class LevelPlayer(QWidget):
         self.fps.valueChanged.connect(lambda v: self.timer.setInterval(int(1000 / v)))
         self.export_gif.clicked.connect(lambda: self.save_gif())
         self.export_pngs.clicked.connect(lambda: self.save_pngs())
-        tips = {self.slider: "the level shown: 0 is the control polygon, each level one step T of the scheme",
-                self.all_levels: "every level up to the one chosen, the earlier ones paler",
-                self.play: "step through the levels, then start again", self.fps: "levels a second"}
+        tips = {
+            self.slider: "the level shown: 0 is the control polygon, each level one step T of the scheme",
+            self.all_levels: "every level up to the one chosen, the earlier ones paler",
+            self.play: "step through the levels, then start again",
+            self.fps: "levels a second",
+        }
         for w, tip in tips.items():
             w.setToolTip(tip)
 
@@ -82,8 +96,9 @@ class LevelPlayer(QWidget):
         key = (s.points.tobytes(), s.points.shape, s.closed, s.scheme_name, repr(s.scheme_params), s.levels)
         if key != self._key:
             self._key = key
-            self.polygons = level_frames.level_polygons(schemes.make(s.scheme_name, **s.scheme_params),
-                                                        s.points, s.closed, s.levels)
+            self.polygons = level_frames.level_polygons(
+                schemes.make(s.scheme_name, **s.scheme_params), s.points, s.closed, s.levels
+            )
             last = len(self.polygons) - 1
             self.slider.setMaximum(last)
         return self.polygons
@@ -138,13 +153,20 @@ class LevelPlayer(QWidget):
     # exports -----------------------------------------------------------------------------------------
     def pictures(self, size_in=FRAME_SIZE_IN, dpi=FRAME_DPI) -> list:
         s = self.win.session
-        return level_frames.frames(self.compute(), s.closed, self.all_levels.isChecked(), size_in, dpi,
-                                   title=scheme_words(s.scheme_name, s.scheme_params))
+        return level_frames.frames(
+            self.compute(),
+            s.closed,
+            self.all_levels.isChecked(),
+            size_in,
+            dpi,
+            title=scheme_words(s.scheme_name, s.scheme_params),
+        )
 
     def save_gif(self, path=None):
         """Every level as one frame of an animated GIF at the player's speed; the path written or None."""
-        p = path or self.win._ask("save", "Export the levels as a GIF", "GIF (*.gif)",
-                                  self.win.suggested("levels", ".gif"))
+        p = path or self.win._ask(
+            "save", "Export the levels as a GIF", "GIF (*.gif)", self.win.suggested("levels", ".gif")
+        )
         if not p:
             return None
         out = Path(p).with_suffix(".gif")
@@ -160,7 +182,11 @@ class LevelPlayer(QWidget):
             if not folder:
                 return []
         written = []
-        if self.win._export("the levels", lambda: written.extend(
-                level_frames.write_pngs(folder, self.pictures(), stem=self.win.suggested("levels", "")))):
+        if self.win._export(
+            "the levels",
+            lambda: written.extend(
+                level_frames.write_pngs(folder, self.pictures(), stem=self.win.suggested("levels", ""))
+            ),
+        ):
             self.win.say(f"exported {len(written)} PNG frames to {folder}")
         return written

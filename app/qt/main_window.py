@@ -1,5 +1,6 @@
 """The studio's main window: viewport in the middle, scheme panel on the left, analysis docks.
 Updates (app.qt.updates), file actions (app.qt.files) and Help (app.qt.help) are mixins of it."""
+
 from __future__ import annotations
 
 import sys
@@ -7,8 +8,17 @@ import time
 
 from qtpy.QtCore import QEvent, QPoint, QRect, QSettings, Qt, QTimer
 from qtpy.QtGui import QKeySequence, QPainter
-from qtpy.QtWidgets import (QAction, QApplication, QDockWidget, QLabel, QMainWindow, QProgressBar, QPushButton,
-                            QTabBar, QToolBar)
+from qtpy.QtWidgets import (
+    QAction,
+    QApplication,
+    QDockWidget,
+    QLabel,
+    QMainWindow,
+    QProgressBar,
+    QPushButton,
+    QTabBar,
+    QToolBar,
+)
 
 from .. import autosave
 from ..messages import not_opened, short
@@ -33,15 +43,21 @@ from .updates import PANEL_INTERVAL_MS, UpdatesMixin
 from .workers import Runner, hold_jobs, release_jobs
 
 AUTOSAVE_MS = 20000
-SAY_S = 8.0            # a status-bar word (MainWindow.say) stays this long
-COORDS_MS = 60         # the pointer's coordinates in the status bar are shown at most this often
-CURVE_CANCELLED = ("The curve's computation was cancelled: the curve shown is not of these settings (it is "
-                   "the last one computed).")
+SAY_S = 8.0  # a status-bar word (MainWindow.say) stays this long
+COORDS_MS = 60  # the pointer's coordinates in the status bar are shown at most this often
+CURVE_CANCELLED = (
+    "The curve's computation was cancelled: the curve shown is not of these settings (it is the last one computed)."
+)
 
 
 class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMixin, QMainWindow):
-    def __init__(self, session: Session | None = None, ask_on_close: bool = True,
-                 remember_layout: bool | None = None, first_update: bool = True):
+    def __init__(
+        self,
+        session: Session | None = None,
+        ask_on_close: bool = True,
+        remember_layout: bool | None = None,
+        first_update: bool = True,
+    ):
         """``first_update=False``: no update of ``session`` here, for a caller that loads one at once
         (``run``: the load's update is the first; another before it was computed, drawn and dropped)."""
         super().__init__()
@@ -56,9 +72,10 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.last_update_ms = 0.0
         self._init_updates()
         self.collector = heap.IdleCollector(
-            lambda: self.viewport.dragging or self._job is not None or bool(self._pending), self)
+            lambda: self.viewport.dragging or self._job is not None or bool(self._pending), self
+        )
 
-        self._init_viewports()              # the 2-D or the 3-D viewport, by the session's dimension
+        self._init_viewports()  # the 2-D or the 3-D viewport, by the session's dimension
         # the right column runs down to the status bar: at 1366 x 768 the bottom row took its height and
         # left the regularity panel's plot 70-115 px tall
         self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
@@ -79,7 +96,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self._init_tools()
         self._screen_area = available(QApplication.primaryScreen())
         self.compact = arrange(self, (self.width(), self.height()), self._screen_area)
-        self.resize(*initial_size(QApplication.primaryScreen()))      # as first asked, now the docks are placed
+        self.resize(*initial_size(QApplication.primaryScreen()))  # as first asked, now the docks are placed
 
         self.status = QLabel()
         self.progress = QProgressBar(minimumWidth=150, maximumWidth=180, maximum=1000)
@@ -114,7 +131,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self._timer.timeout.connect(self._flush)
         self._panel_timer = QTimer(self, singleShot=True, interval=PANEL_INTERVAL_MS)
         self._panel_timer.timeout.connect(self._draw_panels_now)
-        self._zoom_timer = QTimer(self, singleShot=True, interval=250)   # re-decimate for the new zoom
+        self._zoom_timer = QTimer(self, singleShot=True, interval=250)  # re-decimate for the new zoom
         self._zoom_timer.timeout.connect(lambda: self.update_all("view"))
         self._connect_viewport(self.viewport)
         self._panels_stale = False
@@ -151,8 +168,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.docks["BasisPanel"].raise_()
         self.compare = Compare(self, compare)
         self.levels_player = LevelPlayer(self)
-        self.docks["LevelPlayer"] = self._dock(sideways(self.levels_player), LevelPlayer.title,
-                                               Qt.BottomDockWidgetArea)
+        self.docks["LevelPlayer"] = self._dock(sideways(self.levels_player), LevelPlayer.title, Qt.BottomDockWidgetArea)
         self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
         self.docks["BasisPanel"].raise_()
         self.session.changed.connect(self.levels_player.inputs_changed)
@@ -160,7 +176,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
     def _after_apply(self, kind):
         """Keep the tools in step with the results just shown."""
         self.collector.poke()
-        if not self.viewport.dragging or self.point_table.isVisible():    # synced on release
+        if not self.viewport.dragging or self.point_table.isVisible():  # synced on release
             self.point_table.sync()
             self.point_table.show_selected(self.viewport.selected)
         if not self.viewport.dragging and kind != "view":
@@ -261,8 +277,10 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.draw_action.setChecked(on)
         self.viewport.drawing = on
         if on:
-            self.say("drawing: a click places a point (at the nearer end of an open polygon); arrow keys move "
-                     "the selected point; D ends drawing")
+            self.say(
+                "drawing: a click places a point (at the nearer end of an open polygon); arrow keys move "
+                "the selected point; D ends drawing"
+            )
 
     def _coords(self, x, y, what):
         self._coords_want = (x, y, what)
@@ -289,21 +307,31 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         name = self.session.path.name if self.session.path else "untitled"
         drawn = f" (drawn: {shown})" if shown and shown < N else ""
         stale = res is not None and res.stale
-        curve = (f"no curve of these (the last good one shown, {N} points)" if stale and N else
-                 "no curve" if stale or not N else f"{N} curve points{drawn}")
-        text = (f"{name}{' *' if self.session.dirty else ''} · {n} control points → {curve} · "
-                f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}")
-        self.error = error                          # the window's error state (a screenshot run exits 1)
+        curve = (
+            f"no curve of these (the last good one shown, {N} points)"
+            if stale and N
+            else "no curve"
+            if stale or not N
+            else f"{N} curve points{drawn}"
+        )
+        text = (
+            f"{name}{' *' if self.session.dirty else ''} · {n} control points → {curve} · "
+            f"updated in {self.last_update_ms:.1f} ms at {time.strftime('%H:%M:%S')}"
+        )
+        self.error = error  # the window's error state (a screenshot run exits 1)
         said, until = getattr(self, "_said", ("", 0.0))
         if said and time.monotonic() < until and said != note:
             text += f" · {said}"
         if note:
             text += f" · {note}"
         # a failure is said in full in the banner over the viewport; the status bar only points to it
-        banner = error or (res.error if res is not None and res.stale else "") or (
-            CURVE_CANCELLED if getattr(self, "curve_cancelled", False) else "")
+        banner = (
+            error
+            or (res.error if res is not None and res.stale else "")
+            or (CURVE_CANCELLED if getattr(self, "curve_cancelled", False) else "")
+        )
         self.viewport.set_banner(banner)
-        if error:                                   # first: what a narrow status bar cuts is the rest
+        if error:  # first: what a narrow status bar cuts is the rest
             text = f"⚠ {short(error)} · {text}"
             self.status.setStyleSheet("color: #b00020")
         else:
@@ -334,7 +362,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         if self.remember_layout:
             self.save_layout()
         if self.ask_on_close:
-            autosave.clear()            # a clean exit (the user chose to save or discard)
+            autosave.clear()  # a clean exit (the user chose to save or discard)
             autosave.release()
         try:
             self.session.changed.disconnect(self._schedule)
@@ -363,8 +391,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         viewport rendered once while hidden (``Viewport.warm_up``).  Returns the ms it took."""
         t0 = time.perf_counter()
         self.ensurePolished()
-        for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(),
-                     self.statusBar()]:
+        for part in [*self.findChildren(QDockWidget), *self.findChildren(QToolBar), self.menuBar(), self.statusBar()]:
             part.grab()
         self.viewport.warm_up()
         return (time.perf_counter() - t0) * 1000
@@ -393,8 +420,9 @@ def install_excepthook(win):
         win.internal_error = f"{kind.__name__}: {value}"
         try:
             win.show_error(f"internal error: {kind.__name__}: {value} (details on the terminal)")
-        except Exception:             # noqa: BLE001
+        except Exception:  # noqa: BLE001
             pass
+
     sys.excepthook = hook
 
 
@@ -443,12 +471,12 @@ def show_at_start(win, session_path=None) -> str:
     try:
         problem = load_at_start(win, session_path)
         prepare = win.prepare_to_show()
-        heap.settle()     # before the window shows: later full collections skip what exists now (app/qt/heap)
+        heap.settle()  # before the window shows: later full collections skip what exists now (app/qt/heap)
         t0 = time.perf_counter()
         win.show()
         win.start_ms = {"prepare": prepare, "show": (time.perf_counter() - t0) * 1000}
     finally:
-        QTimer.singleShot(START_HOLD_MS, release_jobs)     # not the window's timer: released even if it dies
+        QTimer.singleShot(START_HOLD_MS, release_jobs)  # not the window's timer: released even if it dies
     return problem
 
 
@@ -456,13 +484,14 @@ def run(session_path=None, screenshot=None) -> int:
     from .kernel_start import KernelSwitch
     from .start_times import StartTimes
     from .process import install
-    install()             # the studio's process-wide settings (app/qt/process): here, never on import
+
+    install()  # the studio's process-wide settings (app/qt/process): here, never on import
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    kernels = KernelSwitch()     # the numpy forms until a child has cached the kernels (docs/kernels.md)
-    win = MainWindow(ask_on_close=screenshot is None, first_update=False)      # show_at_start loads
+    kernels = KernelSwitch()  # the numpy forms until a child has cached the kernels (docs/kernels.md)
+    win = MainWindow(ask_on_close=screenshot is None, first_update=False)  # show_at_start loads
     install_excepthook(win)
     kernels.attach(win)
-    win.start_times = StartTimes.from_env(win)      # None unless SUBDIV_START_TIMES is set
+    win.start_times = StartTimes.from_env(win)  # None unless SUBDIV_START_TIMES is set
     problem = show_at_start(win, session_path)
     kernels.start()
     if problem:
@@ -470,12 +499,13 @@ def run(session_path=None, screenshot=None) -> int:
     if not screenshot:
         QTimer.singleShot(300, win.offer_restore)
     if screenshot:
+
         def shoot():
-            t_end = time.monotonic() + 30     # the kernels' switch settled, unless they are compiling
+            t_end = time.monotonic() + 30  # the kernels' switch settled, unless they are compiling
             while kernels.state in KernelSwitch.SOON and time.monotonic() < t_end:
                 app.processEvents()
                 time.sleep(0.02)
-            for _ in range(2):            # analyses, then the panels they feed (rendered off-thread)
+            for _ in range(2):  # analyses, then the panels they feed (rendered off-thread)
                 win.runner.wait(20000)
                 for _ in range(20):
                     app.processEvents()
@@ -496,6 +526,7 @@ def run(session_path=None, screenshot=None) -> int:
                 print(f"saved {screenshot}")
             win.close()
             app.exit(1 if problem else 0)
+
         QTimer.singleShot(1500, shoot)
     try:
         return app.exec_()

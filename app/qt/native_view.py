@@ -11,6 +11,7 @@ window stays a plain raster backing store (docs/performance.md).
 Native windows need X11 (Qt's ``xcb`` platform; Windows and macOS have them too).  ``make_plotter`` uses
 pyvistaqt's ``QtInteractor`` where there is no native window system (Wayland, ``offscreen``) or when
 ``SUBDIV_VIEWPORT=fbo`` asks for it."""
+
 from __future__ import annotations
 
 import contextlib
@@ -41,6 +42,7 @@ def make_plotter(parent, multi_samples=1):
         QGuiApplication.setAttribute(Qt.AA_DontCreateNativeWidgetSiblings)
         return NativePlotter(parent, multi_samples=multi_samples)
     from pyvistaqt import QtInteractor
+
     return QtInteractor(parent, auto_update=False, multi_samples=multi_samples)
 
 
@@ -56,7 +58,7 @@ def close_plotter(plotter):
     context = getattr(plotter, "context", None)
     ctx = context() if callable(context) else None
     if ctx is not None:
-        with contextlib.suppress(TypeError, RuntimeError):      # nothing connected / already deleted
+        with contextlib.suppress(TypeError, RuntimeError):  # nothing connected / already deleted
             ctx.destroyed.disconnect()
 
 
@@ -112,7 +114,7 @@ class NativePlotter(QVTKRenderWindowInteractor, BasePlotter):
         self.iren.interactor.RemoveObservers("MouseMoveEvent")
         self.iren.initialize()
         self.enable_trackball_style()
-        self._first_time = False          # BasePlotter: this plotter is shown by Qt, not by show()
+        self._first_time = False  # BasePlotter: this plotter is shown by Qt, not by show()
 
     def render(self):
         if self._closed or self._RenderWindow is None:
@@ -136,6 +138,6 @@ class NativePlotter(QVTKRenderWindowInteractor, BasePlotter):
         """Finalize VTK's window once (Qt may ask again, from ``closeEvent`` or a parent's ``destroyed``)."""
         if getattr(self, "_closed", True):
             return
-        BasePlotter.close(self)                  # finalizes the render window
+        BasePlotter.close(self)  # finalizes the render window
         self._Iren = _Closed()
         self._RenderWindow = None

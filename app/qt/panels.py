@@ -2,14 +2,14 @@
 (the napari-matplotlib pattern).  The drawing itself is app.plots, shared with the figures.  Labels are
 kept inside the canvas by matplotlib's constrained layout; a panel whose data belong to the last good
 curve (not the polygon's) is greyed and says so."""
+
 from __future__ import annotations
 
 import re
 import textwrap
 
 from qtpy.QtCore import QSize, Qt, QTimer, Signal
-from qtpy.QtWidgets import (QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout,
-                            QWidget)
+from qtpy.QtWidgets import QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout, QWidget
 
 from subdivstudio.analysis.progress import Cancelled
 from .. import plots, regularity_notes
@@ -19,14 +19,13 @@ from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
 from .workers import RENDER_NICE, Runner
 
 
-
 def breakable(text: str, run: int = 24) -> str:
     """``text`` with zero-width spaces in runs of more than ``run`` non-blank characters, so that a
     word-wrapped label can always wrap (and never widen its dock or cut the text off)."""
     return re.sub(r"(\S{%d})(?=\S)" % run, "\\1\u200b", text)
 
 
-PLOT_MIN = (260, 150)          # a panel's least width and its plot's least height (logical pixels)
+PLOT_MIN = (260, 150)  # a panel's least width and its plot's least height (logical pixels)
 STALE_NOTE = "last good curve — not this polygon (see the message in the viewport)"
 
 
@@ -35,6 +34,7 @@ class NotesArea(QScrollArea):
     ``MIN_LINES`` lines and scrolled: the dock holding a panel does not ask for the height a wrapped label
     needs, and at 900 x 549 the regularity notes (197 px of text given 121 px) were drawn over the
     bottom of the plot and cut."""
+
     MIN_LINES = 3
 
     def __init__(self, label, parent=None):
@@ -58,7 +58,7 @@ class NotesArea(QScrollArea):
 
     def resizeEvent(self, event):
         super().resizeEvent(event)
-        if event.size().width() != self._width:      # the text's height depends on the width only
+        if event.size().width() != self._width:  # the text's height depends on the width only
             self._width = event.size().width()
             self.updateGeometry()
 
@@ -66,6 +66,7 @@ class NotesArea(QScrollArea):
 class PlotPanel(QWidget):
     """A panel: ``draw(results)`` renders its figure off the GUI thread (app.qt.figure_view), latest
     request wins; ``figure`` is the last rendered Figure; ``save`` renders one at a chosen size."""
+
     title = "panel"
     nrows = 1
     rendered = Signal()
@@ -83,9 +84,9 @@ class PlotPanel(QWidget):
         self.view.setMinimumHeight(PLOT_MIN[1])
         self.results = None
         self.figure = None
-        self.figure_results = None       # the results self.figure shows (self.results may be newer)
+        self.figure_results = None  # the results self.figure shows (self.results may be newer)
         self._dirty = False
-        self._changed_since_draw = False   # inputs changed after the last draw: its picture is not current
+        self._changed_since_draw = False  # inputs changed after the last draw: its picture is not current
         self.renders = 0
         self.runner = Runner(self, render_pool(), nice=RENDER_NICE)
         self._resize_timer = QTimer(self, singleShot=True, interval=120)
@@ -106,7 +107,7 @@ class PlotPanel(QWidget):
         """Draw ``results`` into ``fig`` (runs on the render thread: touch nothing but ``fig``)."""
         self.plot(fig, results)
         if results is not None and results.stale and results.curve is not None:
-            grey(fig)             # a last good curve is shown; with none (it never had one) nothing is
+            grey(fig)  # a last good curve is shown; with none (it never had one) nothing is
 
     def mark_computing(self):
         """The inputs of this panel changed: say "computing…" until a picture of the new results is shown
@@ -121,7 +122,7 @@ class PlotPanel(QWidget):
         if self.view.image is not None and results is not self.figure_results:
             self.view.mark_pending()
         if not self.isVisible():
-            self._dirty = True            # drawn when shown
+            self._dirty = True  # drawn when shown
             return
         self._dirty = False
         size, ratio = (self.view.width(), self.view.height()), self.view.devicePixelRatioF()
@@ -131,6 +132,7 @@ class PlotPanel(QWidget):
             if cancel():
                 raise Cancelled("superseded")
             return self.render_figure(results, state, size, ratio) + (ratio,)
+
         self.runner.start("render", results, job, self._rendered, self._render_failed)
 
     def snapshot(self):
@@ -153,7 +155,7 @@ class PlotPanel(QWidget):
     def _rendered(self, token, out):
         fig, img, infos, ratio = out
         if token is not self.results:
-            return                        # superseded meanwhile
+            return  # superseded meanwhile
         self.figure, self.figure_results = fig, token
         self.view.set_image(img, ratio, infos, pending=self.view.pending if self._changed_since_draw else "")
         self.renders += 1
@@ -194,7 +196,7 @@ class PlotPanel(QWidget):
             check_size((round(size[0] * dpi), round(size[1] * dpi)))
         fig = new_figure(size, dpi)
         self._build_all(fig, self.results, self.snapshot())
-        save_figure(fig, path, dpi=dpi)            # atomic, verified
+        save_figure(fig, path, dpi=dpi)  # atomic, verified
 
 
 def rewrap(fig, margin=3.0) -> bool:
@@ -239,8 +241,9 @@ class CurvaturePanel(PlotPanel):
     def plot(self, fig, results):
         ak, akp = self.axes(fig, 2, sharex=True)
         ak.link_key = akp.link_key = "s"
-        if results.plotted is not None and results.plotted.tau is not None:     # a space curve: |κ| and τ
+        if results.plotted is not None and results.plotted.tau is not None:  # a space curve: |κ| and τ
             from ..plots3d import curvature_torsion
+
             curvature_torsion(ak, akp, results.plotted)
         else:
             plots.curvature(ak, akp, results.plotted)
@@ -248,17 +251,21 @@ class CurvaturePanel(PlotPanel):
 
 class EdgePanel(PlotPanel):
     """Edge length against the edge's index (Figure 8) beside the distribution of the lengths."""
+
     title = "Edge lengths"
 
     def plot(self, fig, results):
         w, h = fig.get_size_inches()
         curve = results.plotted
         hist = curve.edge_hist if curve is not None else None
-        if w >= 1.8 * h or h >= 2.4:      # side by side, or one above the other, when there is room
-            a, b = fig.subplots(1, 2, width_ratios=[1.7, 1]) if w >= 1.8 * h else \
-                fig.subplots(2, 1, height_ratios=[1.4, 1])
+        if w >= 1.8 * h or h >= 2.4:  # side by side, or one above the other, when there is room
+            a, b = (
+                fig.subplots(1, 2, width_ratios=[1.7, 1])
+                if w >= 1.8 * h
+                else fig.subplots(2, 1, height_ratios=[1.4, 1])
+            )
             plots.edge_histogram(b, hist)
-        else:                             # too small for two plots: the statistics only
+        else:  # too small for two plots: the statistics only
             a = fig.subplots()
             if hist is not None:
                 plots.edge_summary(a, hist[2])
@@ -291,6 +298,7 @@ class RegularityPanel(PlotPanel):
     that produced the interval is written under the plots (wrapped: it never widens the dock).
     ``extra_notes`` lists callables (holder, results) -> str | None for further lines, e.g. a numerical
     regularity estimate of the curve's κ."""
+
     title = "Regularity and shrinkage"
     nrows = 2
     restart = Signal()
@@ -298,8 +306,8 @@ class RegularityPanel(PlotPanel):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.holder = None
-        self.estimate = None            # app.regularity_notes.EstimateComparison (non-linear schemes)
-        self.kobbelt = None             # Kobbelt's conjecture verdict line (variational E_k)
+        self.estimate = None  # app.regularity_notes.EstimateComparison (non-linear schemes)
+        self.kobbelt = None  # Kobbelt's conjecture verdict line (variational E_k)
         self.message = "regularity: computing…"
         self.extra_notes = []
         self.method = QLabel(wordWrap=True)
@@ -349,19 +357,25 @@ class RegularityPanel(PlotPanel):
 
     def build_from(self, fig, results, state):
         holder, message, est = state
-        if est is not None:          # a non-linear scheme: the estimate only (no shrinkage without a symbol)
+        if est is not None:  # a non-linear scheme: the estimate only (no shrinkage without a symbol)
             ref = est.reference and (est.reference_label, est.reference)
             geo = getattr(est, "geometric", None)
-            plots.regularity_estimate(self.axes(fig)[0], est.estimate, title=f"{est.label}: estimate",
-                                      reference=ref, geometric=geo and (geo.low, geo.high))
-            if results.scheme_stale:      # a test polygon's estimate: not the polygon's
+            plots.regularity_estimate(
+                self.axes(fig)[0],
+                est.estimate,
+                title=f"{est.label}: estimate",
+                reference=ref,
+                geometric=geo and (geo.low, geo.high),
+            )
+            if results.scheme_stale:  # a test polygon's estimate: not the polygon's
                 grey(fig)
             return
         a, b = self.axes(fig, 2)
         plots.regularity(a, holder, message)
-        plots.shrinkage(b, results.scheme.shrinkage if not results.scheme.pending else None,
-                        pending=results.scheme.pending)
-        if results.scheme_stale:          # the scheme's own analyses: not the polygon's
+        plots.shrinkage(
+            b, results.scheme.shrinkage if not results.scheme.pending else None, pending=results.scheme.pending
+        )
+        if results.scheme_stale:  # the scheme's own analyses: not the polygon's
             grey(fig)
 
 

@@ -2,6 +2,7 @@
 tabs, commas or spaces, e.g. from a spreadsheet), add and delete rows.  A lazy Qt model over the
 session's points (the view asks only for the cells it shows).  Every edit goes through the session (one
 undo step)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -32,6 +33,7 @@ def parse_rows(text: str, dims: int) -> np.ndarray:
 class PointModel(QAbstractTableModel):
     """The control points as a lazy Qt model: the view asks for the cells it shows (a million points are
     not two million items made on the GUI thread); an edit goes to the session (one undo step)."""
+
     message = Signal(str)
 
     def __init__(self, session, parent=None):
@@ -53,7 +55,7 @@ class PointModel(QAbstractTableModel):
     def headerData(self, section, orientation, role=Qt.DisplayRole):
         if role != Qt.DisplayRole:
             return None
-        return "xyz"[section] if orientation == Qt.Horizontal else str(section)    # indices as elsewhere
+        return "xyz"[section] if orientation == Qt.Horizontal else str(section)  # indices as elsewhere
 
     def flags(self, index):
         return Qt.ItemIsSelectable | Qt.ItemIsEnabled | Qt.ItemIsEditable
@@ -115,8 +117,9 @@ class PointTable(QTableView):
     """The control-point table: type a coordinate, paste rows, Insert adds a point after the current row
     (midway to the next, or past an open polygon's end), Delete removes the selected rows; the row of
     the point selected in the viewport is selected here, and a row chosen here is the viewport's."""
+
     message = Signal(str)
-    selected = Signal(int)        # a row chosen here (the viewport's arrow keys then move that point)
+    selected = Signal(int)  # a row chosen here (the viewport's arrow keys then move that point)
     title = "Control points"
 
     def __init__(self, session, parent=None):
@@ -128,11 +131,15 @@ class PointTable(QTableView):
         self.horizontalHeader().setSectionResizeMode(QHeaderView.Stretch)
         self.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
         self.setSelectionBehavior(QAbstractItemView.SelectRows)
-        self.setToolTip("type a coordinate, or paste rows of x, y (Ctrl+V) at the selected row; Insert adds "
-                        "a point, Delete removes the selected ones")
+        self.setToolTip(
+            "type a coordinate, or paste rows of x, y (Ctrl+V) at the selected row; Insert adds "
+            "a point, Delete removes the selected ones"
+        )
         self.setContextMenuPolicy(Qt.ActionsContextMenu)
-        for text, slot in (("Add a point after this one (Insert)", lambda: self.add_row()),
-                           ("Delete the selected points (Delete)", lambda: self.delete_rows())):
+        for text, slot in (
+            ("Add a point after this one (Insert)", lambda: self.add_row()),
+            ("Delete the selected points (Delete)", lambda: self.delete_rows()),
+        ):
             act = QAction(text, self)
             act.triggered.connect(slot)
             self.addAction(act)
@@ -219,7 +226,7 @@ class PointTable(QTableView):
             self.message.emit(str(exc))
             return
         start = max(self.currentRow(), 0) if len(P) else 0
-        Q = np.vstack([P[:start], rows, P[start + len(rows):]])
+        Q = np.vstack([P[:start], rows, P[start + len(rows) :]])
         try:
             self.session.set_points(Q)
         except ValueError as exc:

@@ -16,6 +16,7 @@ the process.  What ``install`` sets:
 
 The collector's tuning (``heap.settle`` before the window shows, ``heap.thaw`` at exit) belongs to the
 same start: ``main_window.show_at_start`` and ``run``."""
+
 from __future__ import annotations
 
 import sys

@@ -1,13 +1,14 @@
 """Hover readouts: over the curve in the viewport or over a plot, the arc length s, κ, κ′ and the nearest
 control point of the curve point under the mouse, with a crosshair linked across the viewport (a marker
 on the curve) and the panels (a vertical line at that s / that edge)."""
+
 from __future__ import annotations
 
 import numpy as np
 from qtpy.QtCore import QObject, QTimer
 from qtpy.QtWidgets import QLabel
 
-HOVER_PIXELS = 15          # the viewport reports a curve point within this distance of the mouse
+HOVER_PIXELS = 15  # the viewport reports a curve point within this distance of the mouse
 MARKER_COLOR = "#e0003c"
 
 
@@ -17,9 +18,9 @@ class Readout(QObject):
         self.win = win
         self.label = QLabel()
         self.label.setStyleSheet("color: #333")
-        self.index = None                      # index into the full curve of the point shown
+        self.index = None  # index into the full curve of the point shown
         self._want = None
-        self._timer = QTimer(self, singleShot=True, interval=30)      # at most ~30 updates a second
+        self._timer = QTimer(self, singleShot=True, interval=30)  # at most ~30 updates a second
         self._timer.timeout.connect(self._show)
         win.viewport.hovered.connect(self.viewport_hover)
         for panel in win.panels.values():
@@ -63,9 +64,15 @@ class Readout(QObject):
         P = self.win.session.points
         d = min(P.shape[1], c.Q.shape[1]) if len(P) else 2
         near = int(np.argmin(np.linalg.norm(P[:, :d] - c.Q[i, :d], axis=1))) if len(P) else -1
-        out = {"index": i, "s": float(c.arc[i]), "kappa": float(c.kappa[i]),
-               "kappa_prime": float(c.kappa_prime[i]), "control_point": near, "xy": c.Q[i].copy()}
-        if c.tau is not None:                     # a space curve: its torsion too
+        out = {
+            "index": i,
+            "s": float(c.arc[i]),
+            "kappa": float(c.kappa[i]),
+            "kappa_prime": float(c.kappa_prime[i]),
+            "control_point": near,
+            "xy": c.Q[i].copy(),
+        }
+        if c.tau is not None:  # a space curve: its torsion too
             out["tau"] = float(c.tau[i])
         return out
 
@@ -82,13 +89,15 @@ class Readout(QObject):
         else:
             v = self.values(self.index)
             tau = f"  τ = {v['tau']:.4g}" if "tau" in v else ""
-            self.label.setText(f"s = {v['s']:.4g}  κ = {v['kappa']:.4g}  κ′ = {v['kappa_prime']:.4g}{tau}  "
-                               f"point {v['index']} · near control point {v['control_point']}")
+            self.label.setText(
+                f"s = {v['s']:.4g}  κ = {v['kappa']:.4g}  κ′ = {v['kappa_prime']:.4g}{tau}  "
+                f"point {v['index']} · near control point {v['control_point']}"
+            )
             changed = vp.scene.set_marker(v["xy"], MARKER_COLOR)
             for panel in self.win.panels.values():
                 panel.view.set_cross("s", v["s"])
                 panel.view.set_cross("edge", self.index)
-        frenet = getattr(vp.scene, "set_frenet_at", None)         # the 3-D viewport: the Frenet frame there
+        frenet = getattr(vp.scene, "set_frenet_at", None)  # the 3-D viewport: the Frenet frame there
         if frenet is not None:
             changed = frenet(self._curve(), self.index) or changed
         if changed:

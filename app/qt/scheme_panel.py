@@ -1,6 +1,7 @@
 """The scheme panel: family, k, n, order, window, beta, a custom mask, levels, open/closed, example
 polygons, and the view options.  Widgets reflect the model; edits go to the model (which validates them);
 an edit the model refuses is said in full in the window's banner, in a user's words (app.messages)."""
+
 from __future__ import annotations
 
 import copy
@@ -8,8 +9,19 @@ import copy
 import numpy as np
 
 from qtpy.QtCore import Signal
-from qtpy.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
-                            QLineEdit, QPushButton, QVBoxLayout, QWidget)
+from qtpy.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPushButton,
+    QVBoxLayout,
+    QWidget,
+)
 
 from .. import colouring
 from ..messages import not_applied
@@ -18,10 +30,15 @@ from ..numbers import brief_numbers, format_numbers, parse_numbers
 from ..session_io import examples
 from .spin import TypedSpinBox
 
-LABELS = {"L": "L — Lane–Riesenfeld (B-splines)", "C": "C — four-point smoothing S_C",
-          "DD": "DD — Dubuc–Deslauriers 2n-point", "kappa": "κ — circle-preserving S_κ",
-          "variational": "Variational (Kobbelt E_k)", "implicit": "Implicit (Kobbelt β)",
-          "mask": "Custom mask (a_j, offset)"}
+LABELS = {
+    "L": "L — Lane–Riesenfeld (B-splines)",
+    "C": "C — four-point smoothing S_C",
+    "DD": "DD — Dubuc–Deslauriers 2n-point",
+    "kappa": "κ — circle-preserving S_κ",
+    "variational": "Variational (Kobbelt E_k)",
+    "implicit": "Implicit (Kobbelt β)",
+    "mask": "Custom mask (a_j, offset)",
+}
 INVALID_STYLE = "border: 1px solid #b00020"
 MASK_EXAMPLE = "1/8, 1/2, 3/4, 1/2, 1/8"
 
@@ -43,7 +60,7 @@ def parse_mask(text: str) -> list[float]:
 
 class SchemePanel(QWidget):
     message = Signal(str)
-    note = Signal(str)            # a passing word for the status bar (a typed value clamped to its range)
+    note = Signal(str)  # a passing word for the status bar (a typed value clamped to its range)
     example_loaded = Signal()
 
     def __init__(self, session, parent=None):
@@ -54,7 +71,7 @@ class SchemePanel(QWidget):
 
         box = QGroupBox("Scheme")
         form = QFormLayout(box)
-        form.setRowWrapPolicy(QFormLayout.WrapLongRows)   # a narrow dock puts a field under its label
+        form.setRowWrapPolicy(QFormLayout.WrapLongRows)  # a narrow dock puts a field under its label
         self.family = QComboBox()
         for key in FAMILIES:
             self.family.addItem(label(key), key)
@@ -71,7 +88,7 @@ class SchemePanel(QWidget):
         self.mask = QLineEdit()
         self.mask.setPlaceholderText(MASK_EXAMPLE)
         self.offset = TypedSpinBox(minimum=-4096, maximum=4096, prefix="offset ", what="the offset")
-        crow = QHBoxLayout()           # one row: β, or (custom mask) its coefficients and offset
+        crow = QHBoxLayout()  # one row: β, or (custom mask) its coefficients and offset
         crow.setContentsMargins(0, 0, 0, 0)
         for w in (self.beta, self.mask, self.offset):
             crow.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
@@ -130,23 +147,24 @@ class SchemePanel(QWidget):
             self.window: "Kobbelt §7: minimize over a window of 2r+2 old points (a stationary scheme)",
             self.beta: "Kobbelt §4: symmetric β with zero sum, e.g. 1, 0, -9, 16, -9, 0, 1 (four-point)",
             self.mask: "a linear binary scheme by its mask a_j (numbers or fractions such as 1/8, separated by "
-                       "commas); closed polygons only. Its even and its odd coefficients are scaled to sum to 1",
+            "commas); closed polygons only. Its even and its odd coefficients are scaled to sum to 1",
             self.offset: "the power of z of the first coefficient: the cubic B-spline is 1/8, 1/2, 3/4, 1/2, 1/8 "
-                         "at offset -2",
+            "at offset -2",
             self.levels: "subdivision steps; the curve has n·2^levels points when closed",
             self.closed: "open polygons interpolate their end points (docs/boundary-rules.md)",
             self.comb_scale: "length of the comb teeth relative to an automatic scale",
             self.overlay: "limit curves for k = 0, 2, 4, 8 in the paper's colours (black, red, blue, brown)",
             self.colour_by: "what the curve's colour shows: κ and κ′ (signed: a map centred on zero), |κ|, or "
-                            "the length of the edge leaving each point",
+            "the length of the edge leaving each point",
             self.colour_range: "the whole range, or the 1st to 99th percentile (one spike no longer sets the "
-                               "colours; the bar marks the clipped ends ≤ and ≥)",
+            "colours; the bar marks the clipped ends ≤ and ≥)",
         }
         for w, tip in tips.items():
             w.setToolTip(tip)
         for w in (self.k, self.n, self.order, self.window, self.offset, self.levels):
-            w.setToolTip(f"{w.toolTip()} ({w.range_words()}; typed values are taken when the typing pauses "
-                         "or on Enter)")
+            w.setToolTip(
+                f"{w.toolTip()} ({w.range_words()}; typed values are taken when the typing pauses or on Enter)"
+            )
             w.clamped.connect(self.note.emit)
         self.family.currentIndexChanged.connect(self._family)
         self.k.valueChanged.connect(lambda v: self._param("k", v))
@@ -167,7 +185,8 @@ class SchemePanel(QWidget):
         self.scalar_bar.toggled.connect(lambda v: self._view(show_scalar_bar=v))
         self.colour_by.currentIndexChanged.connect(lambda _: self._view(colour_by=self.colour_by.currentData()))
         self.colour_range.currentIndexChanged.connect(
-            lambda _: self._view(colour_range=self.colour_range.currentData()))
+            lambda _: self._view(colour_range=self.colour_range.currentData())
+        )
         self.sync()
 
     # model -> widgets ---------------------------------------------------------------------------------
@@ -192,11 +211,17 @@ class SchemePanel(QWidget):
             for w in (self.mask, self.offset):
                 w.setVisible(is_mask)
             for w in (self.beta, self.mask):
-                w.setCursorPosition(0)             # the start of a long list in view
+                w.setCursorPosition(0)  # the start of a long list in view
             self.coeffs_label.setText("mask a_j" if is_mask else "β")
             family = FAMILIES.get(name, {})
-            for w, key in ((self.k, "k"), (self.n, "n"), (self.order, "order"), (self.beta, "beta"),
-                           (self.mask, "coeffs"), (self.offset, "offset")):
+            for w, key in (
+                (self.k, "k"),
+                (self.n, "n"),
+                (self.order, "order"),
+                (self.beta, "beta"),
+                (self.mask, "coeffs"),
+                (self.offset, "offset"),
+            ):
                 w.setEnabled(key in family)
             self.local.setEnabled(name == "variational")
             self.window.setEnabled(name == "variational" and params.get("window") is not None)
@@ -257,8 +282,12 @@ class SchemePanel(QWidget):
 
     def _window(self, *_):
         if self.session.scheme_name == "variational":
-            self._call(self.session.set_param, "window", self.window.value() if self.local.isChecked() else None,
-                       what="the window")
+            self._call(
+                self.session.set_param,
+                "window",
+                self.window.value() if self.local.isChecked() else None,
+                what="the window",
+            )
 
     def _beta(self):
         if self._sync or self.session.scheme_name != "implicit":
@@ -300,8 +329,10 @@ class SchemePanel(QWidget):
         except (ValueError, KeyError):
             return
         if not np.allclose(used, coeffs, rtol=1e-12, atol=0):
-            self.note.emit(f"the mask {brief_numbers(coeffs)} was normalised: its even and its odd coefficients "
-                           f"are each scaled to sum to 1, giving {brief_numbers(used)}")
+            self.note.emit(
+                f"the mask {brief_numbers(coeffs)} was normalised: its even and its odd coefficients "
+                f"are each scaled to sum to 1, giving {brief_numbers(used)}"
+            )
 
     def _view(self, **kw):
         self._call(self.session.set_view, what="the view option", **kw)
@@ -310,5 +341,5 @@ class SchemePanel(QWidget):
         P, closed = self._examples[self.example.currentText()]
         if self._sync:
             return
-        self.example_loaded.emit()             # the window fits the new curve into the view
+        self.example_loaded.emit()  # the window fits the new curve into the view
         self._call(self.session.set_polygon, P, closed, what="the example polygon")

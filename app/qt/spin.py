@@ -6,6 +6,7 @@ was a new value (``1`` of ``14`` started a one-level computation).  :class:`Type
 integer be typed, commits it ``DEBOUNCE_MS`` after the last keystroke or at once on Enter or when the
 field loses focus, clamps a value out of range to the range and says so (``clamped``); its arrows, the
 wheel and ``setValue`` act at once, as a QSpinBox's."""
+
 from __future__ import annotations
 
 import re
@@ -20,6 +21,7 @@ _INTEGER = re.compile(r"^\s*[-+]?\d{1,9}\s*$")
 
 class TypedSpinBox(QSpinBox):
     """A QSpinBox whose typed entry is committed after a pause (or on Enter), clamped with a message."""
+
     clamped = Signal(str)
 
     def __init__(self, *args, what: str = "the value", **kwargs):
@@ -45,9 +47,9 @@ class TypedSpinBox(QSpinBox):
     def _bare(self, text: str) -> str:
         p, s = self.prefix(), self.suffix()
         if p and text.startswith(p):
-            text = text[len(p):]
+            text = text[len(p) :]
         if s and text.endswith(s):
-            text = text[:len(text) - len(s)]
+            text = text[: len(text) - len(s)]
         return text
 
     def show_value(self, value: int):

@@ -11,6 +11,7 @@ stretch with the load, the CPU much less.
 - ``kernels``: when the kernel switch settled (app.qt.kernel_start: "fast" or "numpy").
 
 Without the variable nothing is recorded."""
+
 from __future__ import annotations
 
 import json
@@ -26,8 +27,19 @@ from . import workers
 POLL_MS = 20
 #: what the first frame does not need (docs/performance.md): the kernels, the regularity's LP and
 #: transforms, scipy.signal
-WATCH = ("numba", "llvmlite", "scipy.optimize", "scipy.fft", "scipy.signal", "scipy.linalg", "matplotlib.figure",
-         "matplotlib.backends.backend_agg", "pyvista", "vtkmodules", "matplotlib")
+WATCH = (
+    "numba",
+    "llvmlite",
+    "scipy.optimize",
+    "scipy.fft",
+    "scipy.signal",
+    "scipy.linalg",
+    "matplotlib.figure",
+    "matplotlib.backends.backend_agg",
+    "pyvista",
+    "vtkmodules",
+    "matplotlib",
+)
 
 
 class StartTimes(QObject):
@@ -54,8 +66,15 @@ class StartTimes(QObject):
 
     def _poll(self):
         win = self.win
-        if "first_frame" in self.times and "panels" not in self.times and not workers._ALIVE \
-                and not workers._DEFERRED and not workers._HOLDS[0] and win._job is None and not win._pending:
+        if (
+            "first_frame" in self.times
+            and "panels" not in self.times
+            and not workers._ALIVE
+            and not workers._DEFERRED
+            and not workers._HOLDS[0]
+            and win._job is None
+            and not win._pending
+        ):
             panels = [p for p in win.panels.values() if p.isVisible()]
             if panels and all(p.view.image is not None or p.view.message for p in panels):
                 self._mark("panels", time.time())

@@ -6,6 +6,7 @@ wins: while a job runs, newer requests are coalesced into one follow-up job (dur
 job is allowed to finish, so the curve keeps up; otherwise it is cancelled).  The scheme's own analyses
 (basis function, shrinkage) and its regularity are always computed off the GUI thread.  The views draw a
 decimated copy of big curves (app.pipeline), so drawing is cheap at any size."""
+
 from __future__ import annotations
 
 import time
@@ -21,10 +22,10 @@ from .workers import POINTER_MOVING, gui_frame
 
 SYNC_POINTS = 16384
 PANEL_CANCELLED = "cancelled: not of these settings"
-SCHEME_PANELS = ("BasisPanel", "RegularityPanel")           # of the scheme alone, not of the curve
-CURVE_PANELS = ("CurvaturePanel", "EdgePanel", "RatioPanel")   # of the curve
-PROGRESS_MS = 100          # the progress bar shows a job's progress at most this often
-PANEL_INTERVAL_MS = 120     # while dragging, panels redraw once the pointer rests this long (debounced: a
+SCHEME_PANELS = ("BasisPanel", "RegularityPanel")  # of the scheme alone, not of the curve
+CURVE_PANELS = ("CurvaturePanel", "EdgePanel", "RatioPanel")  # of the curve
+PROGRESS_MS = 100  # the progress bar shows a job's progress at most this often
+PANEL_INTERVAL_MS = 120  # while dragging, panels redraw once the pointer rests this long (debounced: a
 #                             redraw on the render thread holds the GIL and tripled drag frames); on release
 
 
@@ -33,15 +34,15 @@ class UpdatesMixin:
 
     def _init_updates(self):
         self._pending = set()
-        self._generation = 0          # bumped by every request
-        self._shown_generation = 0    # the request whose results are on screen
-        self._job = None              # (generation, kind, reset) of the running curve job
-        self._queued = None           # (kind, reset) waiting for the running job to finish
+        self._generation = 0  # bumped by every request
+        self._shown_generation = 0  # the request whose results are on screen
+        self._job = None  # (generation, kind, reset) of the running curve job
+        self._queued = None  # (kind, reset) waiting for the running job to finish
         self._holder_token = self._holder_key = None
         self._scheme_token = None
         self._fit_next = False
-        self._drawn_scheme = None     # the scheme whose basis and regularity the panels show
-        self._progress_want = None    # the latest (fraction, message) of a job, shown by the timer
+        self._drawn_scheme = None  # the scheme whose basis and regularity the panels show
+        self._progress_want = None  # the latest (fraction, message) of a job, shown by the timer
         self.curve_cancelled = False  # the curve shown is not of the session: its computation was cancelled
         self._progress_timer = QTimer(self, singleShot=True, interval=PROGRESS_MS)
         self._progress_timer.timeout.connect(self._show_progress)
@@ -77,8 +78,9 @@ class UpdatesMixin:
         return pixel_budget(length * self.viewport.pixels_per_unit(), per_pixel=3.0)
 
     def is_heavy(self) -> bool:
-        return (self.pipeline.output_count(self.session) > SYNC_POINTS
-                and not self.pipeline.is_cached(self.session, self.view_budget()))
+        return self.pipeline.output_count(self.session) > SYNC_POINTS and not self.pipeline.is_cached(
+            self.session, self.view_budget()
+        )
 
     def update_all(self, kind="all", reset_camera=False):
         """Recompute what the change touches and redraw.  Big curves are computed off the GUI thread
@@ -88,13 +90,13 @@ class UpdatesMixin:
         if self.is_heavy():
             if kind == "all" and not dragging:
                 self.scheme_panel.sync()  # the new family's fields now, not once (if ever) its curve is shown
-                self._blank_old_scheme(kind)      # and no panel shows the old scheme as if current meanwhile
+                self._blank_old_scheme(kind)  # and no panel shows the old scheme as if current meanwhile
             if self._job is not None:
                 old = self._queued or ("view", False)
                 self._queued = (_merge(old[0], kind), old[1] or reset_camera)
                 if not dragging:
                     self.runner.cancel("curve")
-                if dragging:              # the control points follow the mouse; the curve follows later
+                if dragging:  # the control points follow the mouse; the curve follows later
                     self.viewport.refresh_polygon()
                 return
             self._start_curve_job(kind, reset_camera)
@@ -116,18 +118,26 @@ class UpdatesMixin:
             self.progress.show()
             self.cancel_button.show()
             self._status(note="computing the curve…")
-        self.runner.start("curve", gen, lambda progress, cancel: (fork, fork.compute(
-            req, panels=panels, progress=progress, cancel=cancel, budget=budget, scheme=False)),
-            self._curve_done, self._curve_failed, self._holder_progress)
+        self.runner.start(
+            "curve",
+            gen,
+            lambda progress, cancel: (
+                fork,
+                fork.compute(req, panels=panels, progress=progress, cancel=cancel, budget=budget, scheme=False),
+            ),
+            self._curve_done,
+            self._curve_failed,
+            self._holder_progress,
+        )
 
     def _curve_done(self, gen, out):
         fork, res = out
         kind, reset = self._job[1:] if self._job and self._job[0] == gen else ("all", False)
         self._job_finished(gen)
         if gen <= self._shown_generation:
-            return                        # something newer is on screen already
+            return  # something newer is on screen already
         if gen < self._generation and self._job is None and self._queued is None:
-            return                        # of settings changed since, whose curve was cancelled (Esc): the
+            return  # of settings changed since, whose curve was cancelled (Esc): the
             #                               last curve stays, said not to be theirs (cancel_analysis)
         fork.adopt_scheme(self.pipeline)
         self.pipeline = fork
@@ -156,11 +166,12 @@ class UpdatesMixin:
         t0 = time.perf_counter()
         try:
             if res is None:
-                res = self.pipeline.compute(self.session, panels=not self.viewport.dragging,
-                                            budget=self.view_budget(), scheme=False)
+                res = self.pipeline.compute(
+                    self.session, panels=not self.viewport.dragging, budget=self.view_budget(), scheme=False
+                )
             self.results, self._shown_generation = res, max(gen, self._shown_generation)
             if self.curve_cancelled and kind == "view":
-                kind = "all"                  # the first curve after a cancel: every panel and analysis too
+                kind = "all"  # the first curve after a cancel: every panel and analysis too
             self.curve_cancelled = False
             self.viewport.refresh(res, reset_camera=reset_camera)
             self.viewport.set_banner(res.error if res.stale else "")
@@ -183,14 +194,14 @@ class UpdatesMixin:
                 self.start_scheme_analysis()
                 self.start_regularity()
             self._after_apply(kind)
-        except Exception as exc:          # noqa: BLE001 - the window reports and keeps the last good state
+        except Exception as exc:  # noqa: BLE001 - the window reports and keeps the last good state
             self.show_error(f"update failed: {type(exc).__name__}: {exc}")
             return
         self.last_update_ms = (time.perf_counter() - t0) * 1000
         self.undo_action.setEnabled(self.session.can_undo)
         self.redo_action.setEnabled(self.session.can_redo)
         if not self.viewport.dragging or res.error != getattr(self, "error", ""):
-            self._status(res.error)       # while dragging only a new error is said (the rest on release)
+            self._status(res.error)  # while dragging only a new error is said (the rest on release)
 
     def _blank_old_scheme(self, kind):
         """A new scheme: its basis and regularity panels say "updating…" until their pictures arrive (they
@@ -213,14 +224,14 @@ class UpdatesMixin:
         self.update_all("points")
 
     def _draw_panels_now(self):
-        POINTER_MOVING.clear()            # the pointer rests: panel renders may run
+        POINTER_MOVING.clear()  # the pointer rests: panel renders may run
         if not self._panels_stale or not self.viewport.alive or self.results is None:
             return
         self._panels_stale = False
         try:
             for name in CURVE_PANELS:
                 self.panels[name].draw(self.results)
-        except Exception as exc:          # noqa: BLE001 - reported, never a crash
+        except Exception as exc:  # noqa: BLE001 - reported, never a crash
             self.show_error(f"panel update failed: {type(exc).__name__}: {exc}")
 
     # the scheme's analyses off the GUI thread -----------------------------------------------------------
@@ -235,8 +246,9 @@ class UpdatesMixin:
         except ValueError:
             return
         self._scheme_token = key
-        self.runner.start("scheme", key, lambda progress, cancel: scheme_analysis(s),
-                          self._scheme_done, lambda key, msg: None)
+        self.runner.start(
+            "scheme", key, lambda progress, cancel: scheme_analysis(s), self._scheme_done, lambda key, msg: None
+        )
 
     def _scheme_done(self, key, result):
         if key != self._scheme_token:
@@ -259,18 +271,25 @@ class UpdatesMixin:
         key = (s.name, repr(s.params))
         if key == self._holder_key and not force:
             return
-        self._holder_key, self._holder_token = key, object()      # one token per run
+        self._holder_key, self._holder_token = key, object()  # one token per run
         token = self._holder_token
         self._start_kobbelt(s, token)
-        if not s.linear:       # no symbol: the numerical estimate (app.regularity_notes), same job slot
-            self._run_holder_job(panel, token, "regularity estimate: computing…",
-                                 lambda progress, cancel: notes.estimate_comparison(
-                                     s, progress=progress, cancel=cancel))
+        if not s.linear:  # no symbol: the numerical estimate (app.regularity_notes), same job slot
+            self._run_holder_job(
+                panel,
+                token,
+                "regularity estimate: computing…",
+                lambda progress, cancel: notes.estimate_comparison(s, progress=progress, cancel=cancel),
+            )
             return
         glob = hasattr(s, "factored_symbol")
         kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
-        self._run_holder_job(panel, token, "regularity: computing…", lambda progress, cancel: regularity.holder(
-            s, progress=progress, cancel=cancel, **kw))
+        self._run_holder_job(
+            panel,
+            token,
+            "regularity: computing…",
+            lambda progress, cancel: regularity.holder(s, progress=progress, cancel=cancel, **kw),
+        )
 
     def _run_holder_job(self, panel, token, message, job):
         """Say ``message`` in the regularity panel and run ``job`` in the holder slot with progress."""
@@ -280,8 +299,9 @@ class UpdatesMixin:
         self._progress_want = None
         self.progress.show()
         self.cancel_button.show()
-        self.runner.start("holder", token, job, self._holder_done, self._holder_failed, self._holder_progress,
-                          step_aside=True)
+        self.runner.start(
+            "holder", token, job, self._holder_done, self._holder_failed, self._holder_progress, step_aside=True
+        )
 
     def _start_kobbelt(self, s, token):
         """Kobbelt's conjecture verdict for E_k, on its own worker, under the holder's token."""
@@ -296,8 +316,14 @@ class UpdatesMixin:
             if tok is self._holder_token:
                 panel.kobbelt = line
                 panel.draw(self.results)
-        self.runner.start("kobbelt", token, lambda progress, cancel: notes.kobbelt_line(k), done,
-                          lambda tok, msg: tok is self._holder_token and done(tok, f"Kobbelt's conjecture: {msg}"))
+
+        self.runner.start(
+            "kobbelt",
+            token,
+            lambda progress, cancel: notes.kobbelt_line(k),
+            done,
+            lambda tok, msg: tok is self._holder_token and done(tok, f"Kobbelt's conjecture: {msg}"),
+        )
 
     def _holder_progress(self, fraction, message):
         """Progress of a job, shown at most every PROGRESS_MS: QProgressBar.setValue repaints at once,
@@ -338,8 +364,8 @@ class UpdatesMixin:
         self._holder_token = None
         if msg == "cancelled":
             self._holder_key = None
-        elif msg.startswith("ValueError: "):        # the engine's reason, in the window's words
-            msg = about_scheme(self.session.scheme_name, self.session.scheme_params, msg[len("ValueError: "):])
+        elif msg.startswith("ValueError: "):  # the engine's reason, in the window's words
+            msg = about_scheme(self.session.scheme_name, self.session.scheme_params, msg[len("ValueError: ") :])
         panel = self.panels["RegularityPanel"]
         panel.set_holder(None, f"regularity: {msg}", can_restart=msg == "cancelled")
         panel.draw(self.results)
@@ -365,12 +391,12 @@ class UpdatesMixin:
             if self.results is not None:
                 panel.draw(self.results)
         elif running_kobbelt:
-            self._holder_key = None         # Kobbelt's verdict line is computed again at the next change
-        if curve:                           # the last curve stays: said, over the viewport, not to be these
-            self.curve_cancelled = True     # settings' (it showed unmarked beside them)
+            self._holder_key = None  # Kobbelt's verdict line is computed again at the next change
+        if curve:  # the last curve stays: said, over the viewport, not to be these
+            self.curve_cancelled = True  # settings' (it showed unmarked beside them)
             self._status()
-            for name, p in self.panels.items():     # the panels of the last curve, and a new scheme's
-                if p.view.outdated or name in CURVE_PANELS:   # that waited for it
+            for name, p in self.panels.items():  # the panels of the last curve, and a new scheme's
+                if p.view.outdated or name in CURVE_PANELS:  # that waited for it
                     p.view.mark_outdated(PANEL_CANCELLED)
                 elif p.view.image is None and not p.view.message:
                     p.view.show_message(PANEL_CANCELLED)

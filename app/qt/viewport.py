@@ -5,6 +5,7 @@ Mouse: drag a control point to move it; Shift+click near an edge inserts a point
 (or Ctrl+click) on a point deletes it.  Everything else (pan with the left button on empty space,
 the wheel zooms about the cursor) goes to VTK's 2-D interaction style.  Renders explicitly when the model
 changes.  A banner above the view says plainly when the curve shown is not the polygon's (greyed)."""
+
 from __future__ import annotations
 
 import os
@@ -26,19 +27,18 @@ PICK_PIXELS = 12
 #: frame (a stall of its own), so still frames are drawn without it and FXAA is used for the
 #: pictures the user saves; on a GPU it costs nothing noticeable and every still frame has it
 SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftshader", "gdi generic")
-WHEEL_STEP = 1.15          # zoom factor per wheel notch
-BANNER_STYLE = ("background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;"
-                "font-size: 11pt")
-BANNER_MARGIN = 6          # logical pixels between the banner and the view's edges
-NUDGE_PIXELS = 1           # an arrow key moves the selected point this far on screen (Shift: ten times)
+WHEEL_STEP = 1.15  # zoom factor per wheel notch
+BANNER_STYLE = "background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;font-size: 11pt"
+BANNER_MARGIN = 6  # logical pixels between the banner and the view's edges
+NUDGE_PIXELS = 1  # an arrow key moves the selected point this far on screen (Shift: ten times)
 ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
 
 class Viewport(QWidget):
     message = Signal(str)
     zoomed = Signal()
-    hovered = Signal(float, float)      # mouse position (widget pixels) while not dragging
-    hint = Signal(str)                  # a word on an edit that did nothing (said in the status bar)
+    hovered = Signal(float, float)  # mouse position (widget pixels) while not dragging
+    hint = Signal(str)  # a word on an edit that did nothing (said in the status bar)
     coords = Signal(float, float, str)  # world (x, y) under the pointer, or of the point dragged ("point i")
 
     def __init__(self, session, parent=None):
@@ -47,9 +47,9 @@ class Viewport(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)
-        self.plotter = make_plotter(self, multi_samples=1)   # no MSAA: costly per frame in software GL
+        self.plotter = make_plotter(self, multi_samples=1)  # no MSAA: costly per frame in software GL
         self.banner = _overlay_banner(self)
-        self._software = None        # whether OpenGL is a software rasterizer (known once it has rendered)
+        self._software = None  # whether OpenGL is a software rasterizer (known once it has rendered)
         layout.addWidget(self.plotter.interactor)
         self.plotter.enable_2d_style()
         self.scene = Scene(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
@@ -61,8 +61,8 @@ class Viewport(QWidget):
         self._closed = False
         self._user_moved = False
         self._last_curve = None
-        self.drawing = False          # a click on empty space places a point (File → New empty canvas)
-        self.selected = None          # the control point the arrow keys move (the last one pressed or placed)
+        self.drawing = False  # a click on empty space places a point (File → New empty canvas)
+        self.selected = None  # the control point the arrow keys move (the last one pressed or placed)
 
     # drawing ------------------------------------------------------------------------------------------
     @property
@@ -80,8 +80,9 @@ class Viewport(QWidget):
         if force in ("0", "1"):
             return force == "0"
         if self._software is None and not self._closed and _ready(self.plotter.ren_win):
-            line = next((ln for ln in self.plotter.ren_win.ReportCapabilities().splitlines()
-                         if "renderer string" in ln), "")
+            line = next(
+                (ln for ln in self.plotter.ren_win.ReportCapabilities().splitlines() if "renderer string" in ln), ""
+            )
             self._software = any(name in line.lower() for name in SOFTWARE_GL)
         return self._software
 
@@ -198,7 +199,7 @@ class Viewport(QWidget):
         super().resizeEvent(event)
         if self.banner.isVisible():
             self._place_banner()
-        self.scene.set_scale(self._ratio())           # moved to a screen of another scale
+        self.scene.set_scale(self._ratio())  # moved to a screen of another scale
         if self._shown and not self._user_moved:
             QTimer.singleShot(0, self.fit)
 
@@ -225,7 +226,7 @@ class Viewport(QWidget):
         pixels = vtkUnsignedCharArray()
         self.plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, pixels, 0)
         rgb = np.ascontiguousarray(vtk_to_numpy(pixels).reshape(H, W, 3)[::-1])
-        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()     # copy: owns its pixels
+        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()  # copy: owns its pixels
         img.setDevicePixelRatio(self._ratio())
         return img
 
@@ -303,7 +304,7 @@ class Viewport(QWidget):
                 return True
             if button == Qt.LeftButton and modifiers & Qt.ShiftModifier:
                 hit = self.pick_edge(x, y)
-                if hit is None:               # said: a Shift+click away from the polygon did nothing, silently
+                if hit is None:  # said: a Shift+click away from the polygon did nothing, silently
                     self.hint.emit(f"Shift+click within {3 * PICK_PIXELS} px of an edge adds a point there")
                     return False
                 self.session.insert_point(hit[0], hit[1])
@@ -316,7 +317,7 @@ class Viewport(QWidget):
                 if i is None:
                     self._user_moved = True
                     return False
-                self._drag = self.selected = i           # no FXAA while dragging (render())
+                self._drag = self.selected = i  # no FXAA while dragging (render())
                 self.session.begin_drag()
                 return True
         except ValueError as exc:
@@ -327,10 +328,10 @@ class Viewport(QWidget):
     def move(self, x, y) -> bool:
         if self._drag is None:
             return False
-        if self._drag >= len(self.session.points):    # the polygon was replaced mid-drag (Ctrl+N, an example)
+        if self._drag >= len(self.session.points):  # the polygon was replaced mid-drag (Ctrl+N, an example)
             self.release()
             return False
-        POINTER_MOVING.set()                  # panel renders wait (cleared on rest and on release)
+        POINTER_MOVING.set()  # panel renders wait (cleared on rest and on release)
         xy = self.display_to_world(x, y)
         self.session.move_point(self._drag, xy)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self._drag}")
@@ -341,8 +342,7 @@ class Viewport(QWidget):
         when that is nearer (an open polygon extends at either end); it becomes the selected point."""
         xy = self.display_to_world(x, y)
         P = self.session.points
-        first = (not self.session.closed and len(P) >= 2
-                 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy)))
+        first = not self.session.closed and len(P) >= 2 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy))
         self.session.add_point(xy, at_start=first)
         self.selected = 0 if first else len(P)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self.selected} placed")
@@ -352,7 +352,7 @@ class Viewport(QWidget):
         i = self.selected
         if i is None or not 0 <= i < len(self.session.points):
             return False
-        D = self.world_to_display(self.session.points[i:i + 1])[0]
+        D = self.world_to_display(self.session.points[i : i + 1])[0]
         xy = self.display_to_world(D[0] + dx_px, D[1] + dy_px)
         self.session.move_point(i, xy)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {i}")
@@ -364,7 +364,7 @@ class Viewport(QWidget):
         self._drag = None
         POINTER_MOVING.clear()
         self.session.end_drag()
-        self.session.changed.emit("points")      # the full update (panels included) once the drag ends
+        self.session.changed.emit("points")  # the full update (panels included) once the drag ends
         return True
 
     def shutdown(self):
@@ -386,14 +386,18 @@ class _MouseFilter(QObject):
 
     def eventFilter(self, obj, ev):
         t = ev.type()
-        if t == QEvent.KeyPress and ev.key() in ARROWS and not (
-                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+        if (
+            t == QEvent.KeyPress
+            and ev.key() in ARROWS
+            and not (ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier))
+        ):
             step = NUDGE_PIXELS * (10 if ev.modifiers() & Qt.ShiftModifier else 1)
             dx, dy = ARROWS[ev.key()]
             self.v.nudge(dx * step, dy * step)
             return True
         if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
-                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+            ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)
+        ):
             # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
             # ...) are not the studio's: a key typed into the viewport never reaches VTK's interactor
             # (the window's shortcuts are resolved before this, as ShortcutOverride events)
@@ -402,7 +406,7 @@ class _MouseFilter(QObject):
             return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
         if t == QEvent.MouseMove:
             if self.v.dragging and not ev.buttons() & Qt.LeftButton:
-                self.v.release()          # its release went elsewhere: a dialog opened mid-drag (Ctrl+N ...)
+                self.v.release()  # its release went elsewhere: a dialog opened mid-drag (Ctrl+N ...)
             if self.v.move(ev.pos().x(), ev.pos().y()):
                 return True
             if not ev.buttons():
@@ -416,7 +420,7 @@ class _MouseFilter(QObject):
             steps = ev.angleDelta().y() / 120.0
             if steps:
                 pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
-                self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP ** steps)
+                self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP**steps)
             return True
         return False
 
@@ -436,5 +440,5 @@ def _overlay_banner(parent) -> QLabel:
 
 def _ready(ren_win) -> bool:
     """Whether the render window has an OpenGL context to ask about its renderer."""
-    ready = getattr(ren_win, "GetReadyForRendering", None)       # pyvistaqt's framebuffer window
+    ready = getattr(ren_win, "GetReadyForRendering", None)  # pyvistaqt's framebuffer window
     return bool(ready()) if ready is not None else not ren_win.GetNeverRendered()

@@ -6,6 +6,7 @@ while dragging to move it along that axis only (the point of the axis nearest to
 Shift+click near an edge inserts a point there; right-click (or Ctrl+click) on a point deletes it.
 Keys in the viewport: R resets the camera, 1/2/3 look along the x, y, z axes, 0 the isometric view,
 P switches between perspective and orthographic projection."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -47,10 +48,10 @@ class Viewport3D(QWidget):
         self.plotter.enable_trackball_style()
         self.scene = Scene3D(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
         self.plotter.add_axes(line_width=2, labels_off=True)
-        self._drag = None              # (index, start point) while dragging
-        self.selected = None           # the control point last pressed (the point table selects its row)
+        self._drag = None  # (index, start point) while dragging
+        self.selected = None  # the control point last pressed (the point table selects its row)
         self._drawing = False
-        self.axis = None               # 0, 1, 2 while X, Y or Z is held
+        self.axis = None  # 0, 1, 2 while X, Y or Z is held
         self._filter = _Filter3D(self)
         self.plotter.interactor.installEventFilter(self._filter)
         self.plotter.interactor.setMouseTracking(True)
@@ -228,7 +229,7 @@ class Viewport3D(QWidget):
         near = np.flatnonzero(d <= PICK_PIXELS)
         if not near.size:
             return None
-        return int(near[np.argmin(z[near])])            # the nearest to the eye among those under the mouse
+        return int(near[np.argmin(z[near])])  # the nearest to the eye among those under the mouse
 
     def pick_edge(self, x, y):
         P = self.session.points
@@ -266,7 +267,7 @@ class Viewport3D(QWidget):
         w0 = start - near
         b = float(a @ d)
         den = 1.0 - b * b
-        if den < 1e-9:                      # looking along the axis: the mouse cannot say where on it
+        if den < 1e-9:  # looking along the axis: the mouse cannot say where on it
             return np.array(start, dtype=float)
         t = (b * (w0 @ d) - (w0 @ a)) / den
         out = np.array(start, dtype=float)
@@ -285,13 +286,13 @@ class Viewport3D(QWidget):
             if button == Qt.LeftButton and modifiers & Qt.ShiftModifier:
                 hit = self.pick_edge(x, y)
                 if hit is None:
-                    return False              # Shift+drag away from the polygon pans (VTK)
+                    return False  # Shift+drag away from the polygon pans (VTK)
                 self.session.insert_point(hit[0], hit[1])
                 return True
             if button == Qt.LeftButton:
                 i = self.pick_point(x, y)
                 if i is None:
-                    return False              # the trackball rotates
+                    return False  # the trackball rotates
                 self._drag = (i, self.session.points[i].copy())
                 self.selected = i
                 self.session.begin_drag()
@@ -325,7 +326,7 @@ class Viewport3D(QWidget):
         if key in AXIS_KEYS:
             if pressed:
                 self.axis = AXIS_KEYS[key]
-                if self._drag is not None:                 # the axis counts from where the point is now
+                if self._drag is not None:  # the axis counts from where the point is now
                     self._drag = (self._drag[0], self.session.points[self._drag[0]].copy())
                 self.hint.emit(f"moving along {'xyz'[self.axis]} only")
             elif self.axis == AXIS_KEYS[key]:
@@ -363,11 +364,12 @@ class _Filter3D(QObject):
     def eventFilter(self, obj, ev):
         t = ev.type()
         if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
-                ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)):
+            ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)
+        ):
             if ev.isAutoRepeat():
                 return True
             self.v.key(ev.key(), t == QEvent.KeyPress)
-            return True                    # VTK's own key bindings are not the studio's
+            return True  # VTK's own key bindings are not the studio's
         if t == QEvent.MouseButtonPress:
             return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
         if t == QEvent.MouseMove:

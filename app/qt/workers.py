@@ -1,4 +1,5 @@
 """Heavy analyses off the GUI thread, with progress and cancellation."""
+
 from __future__ import annotations
 
 import os
@@ -17,10 +18,11 @@ class _Reports(QObject):
     One QObject for all jobs, connected once: a QObject per job with its signals connected as it started
     would make each ``connect`` wait for the GIL beside a worker running numpy, at the moment a release
     starts the panels' renders."""
+
     report = Signal(object, str, object)
 
 
-_REPORTS = []      # the _Reports, made on the GUI thread by the first Runner
+_REPORTS = []  # the _Reports, made on the GUI thread by the first Runner
 
 
 def _reports() -> _Reports:
@@ -48,13 +50,13 @@ def _deliver(job, what, args):
 def _deleted(obj) -> bool:
     try:
         obj.objectName()
-    except RuntimeError:              # its C++ object is gone
+    except RuntimeError:  # its C++ object is gone
         return True
     return False
 
 
 _NICE = threading.local()
-_CURRENT = threading.local()     # the job this worker thread runs (its cancel flag, its pause budget)
+_CURRENT = threading.local()  # the job this worker thread runs (its cancel flag, its pause budget)
 #: the analysis workers (the curve, the comparison, the regularity) and the panels' render thread keep the
 #: GUI's priority: they step aside while the GUI thread draws a frame and while the pointer drags
 #: (yield_to_gui, step_aside, wait_for_pointer_rest), and a nice value is system-wide, not only against the
@@ -77,11 +79,10 @@ def _lower_priority(nice: int = WORKER_NICE):
 
 
 class Job(QRunnable):
-    def __init__(self, token, fn, nice: int = WORKER_NICE, step_aside: bool = False, runner=None,
-                 callbacks=None):
+    def __init__(self, token, fn, nice: int = WORKER_NICE, step_aside: bool = False, runner=None, callbacks=None):
         super().__init__()
         self.token, self.fn, self.nice, self.step_aside = token, fn, nice, step_aside
-        self.runner, self.callbacks = runner, callbacks or {}      # {"done", "failed", "progress"}
+        self.runner, self.callbacks = runner, callbacks or {}  # {"done", "failed", "progress"}
         self._reports = _reports()
         self._cancel = threading.Event()
 
@@ -95,7 +96,7 @@ class Job(QRunnable):
     def _emit(self, what, *args):
         try:
             self._reports.report.emit(self, what, args)
-        except RuntimeError:                 # the application went away meanwhile: nobody to tell
+        except RuntimeError:  # the application went away meanwhile: nobody to tell
             self._cancel.set()
 
     def _cancel_stepping_aside(self) -> bool:
@@ -113,7 +114,7 @@ class Job(QRunnable):
             res = self.fn(progress=lambda f, m: self._emit("progress", f, m), cancel=cancel)
         except (Cancelled, SubdivisionCancelled):
             self._emit("failed", self.token, "cancelled")
-        except Exception as exc:             # noqa: BLE001 - reported in the window, never a crash
+        except Exception as exc:  # noqa: BLE001 - reported in the window, never a crash
             self._emit("failed", self.token, f"{type(exc).__name__}: {exc}")
         else:
             self._emit("done", self.token, res)
@@ -157,7 +158,7 @@ POINTER_MOVING = Flag()
 #: hands the GIL over and takes it back; with matplotlib running beside it, every take-back would wait
 #: for the render thread's next switch, hundreds of times a frame
 GUI_FRAME = Flag()
-YIELD_LIMIT_S = 0.25       # a render thread waits at most this long per call: panels are never starved
+YIELD_LIMIT_S = 0.25  # a render thread waits at most this long per call: panels are never starved
 #: jobs started during a GUI frame, started when it ends: a worker that began at once would compete for
 #: the GIL with the rest of the frame (at the end of a drag the panels' renders, the scheme analysis and
 #: the regularity run all begin inside the frame)
@@ -185,7 +186,7 @@ def start_deferred() -> None:
         pool.start(job)
 
 
-_HOLDS = [0]     # hold_jobs() calls not yet released
+_HOLDS = [0]  # hold_jobs() calls not yet released
 
 
 def hold_jobs() -> None:
@@ -256,7 +257,7 @@ def wait_for_pointer_rest() -> None:
     _pause_for_drag()
 
 
-_ALIVE = set()     # every started job, until it has finished: never freed while a thread runs it
+_ALIVE = set()  # every started job, until it has finished: never freed while a thread runs it
 
 
 class Runner(QObject):
@@ -267,15 +268,21 @@ class Runner(QObject):
         self.pool = pool or QThreadPool.globalInstance()
         self.nice = nice
         self.jobs = {}
-        self._running = set()      # this runner's jobs that have not finished
-        _reports()                 # made here, on the GUI thread: it must live there
+        self._running = set()  # this runner's jobs that have not finished
+        _reports()  # made here, on the GUI thread: it must live there
 
     def start(self, name, token, fn, on_done, on_failed, on_progress=None, step_aside=False) -> Job:
         """Run ``fn(progress, cancel)`` as job ``name`` (cancelling the one before); ``step_aside``: its
         ``cancel()`` checks wait while the GUI thread draws a frame (analyses, not the curve itself)."""
         self.cancel(name)
-        job = Job(token, fn, self.nice, step_aside, runner=self,
-                  callbacks={"done": on_done, "failed": on_failed, "progress": on_progress})
+        job = Job(
+            token,
+            fn,
+            self.nice,
+            step_aside,
+            runner=self,
+            callbacks={"done": on_done, "failed": on_failed, "progress": on_progress},
+        )
         job.setAutoDelete(False)
         _ALIVE.add(job)
         self._running.add(job)
@@ -296,12 +303,12 @@ class Runner(QObject):
         return name in self.jobs
 
     def cancel(self, name=None):
-        for key in ([name] if name else list(self.jobs)):
+        for key in [name] if name else list(self.jobs):
             job = self.jobs.pop(key, None)
             if job is not None:
                 job.cancel()
 
     def wait(self, ms=10000):
         if threading.current_thread() is threading.main_thread():
-            start_deferred()                  # waiting inside a frame: what it started must run now
+            start_deferred()  # waiting inside a frame: what it started must run now
         return self.pool.waitForDone(ms)

@@ -1,5 +1,6 @@
 """Exact small things of analysis.basis: the reproduction degree in rational arithmetic and the effective
 support measured from the basis function's own support."""
+
 from math import sqrt
 
 import pytest

@@ -1,4 +1,5 @@
 """Exact-arithmetic Hölder certificates (analysis.certificates) for the GLR Table 1 schemes."""
+
 from fractions import Fraction
 
 import numpy as np
@@ -9,15 +10,26 @@ from subdivstudio.analysis import certificates, exact, exact_engine, regularity
 from subdivstudio.analysis.polytope_exact import exact_polytope, polytope_upper_bound
 
 
-@pytest.mark.parametrize("name,p", [("C", {"k": 0}), ("C", {"k": 1}), ("C", {"k": 2}), ("C", {"k": 3}), ("C", {"k": 4}),
-                                    ("DD", {"n": 3, "k": 0}),
-                                    ("DD", {"n": 3, "k": 1}), ("DD", {"n": 4, "k": 0}), ("DD", {"n": 5, "k": 0})])
+@pytest.mark.parametrize(
+    "name,p",
+    [
+        ("C", {"k": 0}),
+        ("C", {"k": 1}),
+        ("C", {"k": 2}),
+        ("C", {"k": 3}),
+        ("C", {"k": 4}),
+        ("DD", {"n": 3, "k": 0}),
+        ("DD", {"n": 3, "k": 1}),
+        ("DD", {"n": 4, "k": 0}),
+        ("DD", {"n": 5, "k": 0}),
+    ],
+)
 def test_verified_intervals(name, p):
     s = schemes.make(name, **p)
     c = certificates.certify(s)
     assert c.verified and c.label == "verified in exact arithmetic"
     assert 0 < c.width < 1e-9
-    h = regularity.holder(s)                          # the float invariant polytope: inside the interval
+    h = regularity.holder(s)  # the float invariant polytope: inside the interval
     assert c.lower <= h.upper <= c.upper
 
 

@@ -1,5 +1,6 @@
 """Circle reproduction compared (analysis.circles): the non-stationary four-point scheme keeps uniform
 samples of a circle on it, the κ-scheme keeps any samples on it, the stationary four-point scheme neither."""
+
 import numpy as np
 
 from subdivstudio import schemes
@@ -14,7 +15,7 @@ def test_uniform_and_uneven_circle_samples():
     e = circle_errors(ns, P, levels=6)
     assert e["radius"] < 1e-12 and e["curvature"] < 1e-10
     assert circle_errors(kappa, P)["radius"] < 1e-12 and circle_errors(kappa, Pu)["radius"] < 1e-12
-    assert circle_errors(ns, Pu)["radius"] > 1e-3           # uneven samples: not a circle any more
+    assert circle_errors(ns, Pu)["radius"] > 1e-3  # uneven samples: not a circle any more
     assert circle_errors(dd, P)["radius"] > 1e-3
     big = circle_errors(ns, 3.0 * P, radius=3.0)
-    assert big["radius"] < 1e-12 and len(big["Q"]) == 8 * 2 ** 6
+    assert big["radius"] < 1e-12 and len(big["Q"]) == 8 * 2**6

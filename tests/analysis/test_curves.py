@@ -8,11 +8,11 @@ from tests.conftest import circle_points
 
 @pytest.mark.parametrize("R", [0.01, 1.0, 250.0])
 def test_circle_curvature_is_one_over_R(R):
-    t = 2 * np.pi * (np.arange(40) + 0.3 * np.random.default_rng(1).uniform(-1, 1, 40)) / 40   # jittered
+    t = 2 * np.pi * (np.arange(40) + 0.3 * np.random.default_rng(1).uniform(-1, 1, 40)) / 40  # jittered
     C = np.c_[R + R * np.cos(t), -0.5 * R + R * np.sin(t)]
     k = curves.curvature(C, closed=True)
-    assert np.abs(k * R - 1).max() < 1e-12                    # relative to 1/R
-    assert np.abs(curves.curvature(C[::-1], closed=True) * R + 1).max() < 1e-12   # clockwise: negative
+    assert np.abs(k * R - 1).max() < 1e-12  # relative to 1/R
+    assert np.abs(curves.curvature(C[::-1], closed=True) * R + 1).max() < 1e-12  # clockwise: negative
     ko = curves.curvature(C[:20], closed=False)
     assert np.abs(ko * R - 1).max() < 1e-12
 
@@ -36,14 +36,14 @@ def test_kappa_prime_of_a_circle_is_zero_and_of_a_spiral_is_positive():
     C = circle_points(50, uneven=True)
     assert np.abs(curves.curvature_derivative(C, True)).max() < 1e-9
     t = np.linspace(0.5, 3, 400)
-    spiral = np.c_[np.cos(t * t), np.sin(t * t)] * (1 / t)[:, None]   # curvature changes monotonically
+    spiral = np.c_[np.cos(t * t), np.sin(t * t)] * (1 / t)[:, None]  # curvature changes monotonically
     kp = curves.curvature_derivative(spiral, closed=False)
     assert np.all(np.isfinite(kp))
 
 
 def test_comb_points_to_the_centre_of_a_ccw_circle():
     C = circle_points(12, radius=2.0, center=(1.0, -0.5), uneven=False)
-    a, b = curves.comb(C, closed=True, scale=2.0)          # kappa * scale = 1: one unit inward
+    a, b = curves.comb(C, closed=True, scale=2.0)  # kappa * scale = 1: one unit inward
     assert np.allclose(np.linalg.norm(b - [1.0, -0.5], axis=1), 1.0, atol=1e-12)
     assert np.allclose(np.linalg.norm(curves.normals(C), axis=1), 1)
 

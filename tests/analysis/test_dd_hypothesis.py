@@ -1,5 +1,6 @@
 """The Dubuc-Deslauriers table (analysis.dd_hypothesis): k = 0 against the known 2n-point exponents,
 each cell's certificate label, and the per-row verdict."""
+
 import pytest
 
 from subdivstudio.analysis import dd_hypothesis as dd
@@ -23,8 +24,11 @@ def test_a_large_cell_is_labelled_numerical_when_no_exact_check_is_attempted():
 
 
 def test_the_verdict_compares_intervals():
-    cells = [dd.Cell(2, 0, 1.9, 2.0, dd.VERIFIED, "", 0), dd.Cell(2, 1, 2.6, 2.7, dd.VERIFIED, "", 0),
-             dd.Cell(2, 2, 2.65, 2.8, dd.NUMERICAL, "", 0)]
+    cells = [
+        dd.Cell(2, 0, 1.9, 2.0, dd.VERIFIED, "", 0),
+        dd.Cell(2, 1, 2.6, 2.7, dd.VERIFIED, "", 0),
+        dd.Cell(2, 2, 2.65, 2.8, dd.NUMERICAL, "", 0),
+    ]
     assert dd.increases(cells) == {2: {0: "increases", 1: "undecided"}}
 
 

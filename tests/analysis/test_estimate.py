@@ -1,25 +1,36 @@
 """The numerical regularity estimate (analysis.estimate) against the exact exponents of linear schemes,
 and what it says about kappa (parametrically the L-scheme, geometrically close to the C-scheme)."""
+
 import pytest
 
 from subdivstudio import schemes
 from subdivstudio.analysis import estimate, regularity
 
 
-@pytest.mark.parametrize("name,p", [("L", {"k": 1}), ("L", {"k": 3}), ("C", {"k": 0}), ("C", {"k": 1}),
-                                    ("C", {"k": 2}), ("C", {"k": 3}), ("DD", {"n": 3, "k": 0})])
+@pytest.mark.parametrize(
+    "name,p",
+    [
+        ("L", {"k": 1}),
+        ("L", {"k": 3}),
+        ("C", {"k": 0}),
+        ("C", {"k": 1}),
+        ("C", {"k": 2}),
+        ("C", {"k": 3}),
+        ("DD", {"n": 3, "k": 0}),
+    ],
+)
 def test_parametric_estimate_matches_exact_exponents(name, p):
     s = schemes.make(name, **p)
     e = estimate.estimate(s)
     exact = regularity.holder(s).upper
-    assert abs(e.parametric - exact) < 0.01                       # the stated error
+    assert abs(e.parametric - exact) < 0.01  # the stated error
     assert e.parametric_spread < 0.01
 
 
 @pytest.mark.parametrize("k", [1, 2, 3])
 def test_kappa_is_L_parametrically_not_C(k):
     e = estimate.estimate(schemes.make("kappa", k=k))
-    L = regularity.holder(schemes.make("L", k=k)).upper               # k + 1
+    L = regularity.holder(schemes.make("L", k=k)).upper  # k + 1
     C = regularity.holder(schemes.make("C", k=k)).upper
     assert abs(e.parametric - L) < 0.01 and abs(C - e.parametric) > 0.1
 

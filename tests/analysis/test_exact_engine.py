@@ -1,5 +1,6 @@
 """The exact engines (analysis.exact_engine): python-flint and Fractions give identical certificates,
 and log2 is enclosed rigorously (no libm) by both the arb and the series path."""
+
 import math
 from fractions import Fraction
 
@@ -31,12 +32,13 @@ def test_engines_agree_on_the_exact_pieces():
     assert F.solve(F.matrix([[1, 2], [2, 4]]), b) is None and L.solve(L.matrix([[1, 2], [2, 4]]), b) is None
 
 
-@pytest.mark.parametrize("x", [Fraction(3), Fraction(10, 3), Fraction(1, 7), Fraction(2 ** 200 + 1, 2 ** 100),
-                               Fraction(123456789, 1000)])
+@pytest.mark.parametrize(
+    "x", [Fraction(3), Fraction(10, 3), Fraction(1, 7), Fraction(2**200 + 1, 2**100), Fraction(123456789, 1000)]
+)
 def test_log2_enclosures(x):
     for use_arb in (True, False):
         lo, hi = log2_enclosure(x, use_arb=use_arb)
-        assert lo < hi and hi - lo < Fraction(1, 2 ** 100)
+        assert lo < hi and hi - lo < Fraction(1, 2**100)
         # 2^lo <= x <= 2^hi checked in integers: x^q against 2^p for the rational bounds' floats
         flo, fhi = float_below(lo), float_above(hi)
         assert flo <= math.log2(x) <= fhi and fhi - flo <= 2 * math.ulp(max(abs(flo), 1e-300))

@@ -1,6 +1,7 @@
 """Geometric smoothness (analysis.geometric): the tangent angle against arc length.  For a linear scheme
 with a regular limit the geometric exponent is the parametric one (held to the proved exponents of the
 C-schemes and the L-schemes); the κ-schemes' is measured against them."""
+
 import numpy as np
 import pytest
 
@@ -8,10 +9,12 @@ from subdivstudio import schemes
 from subdivstudio.analysis import geometric as g
 from subdivstudio.analysis import regularity
 
+
 # the first levels converge at a rate that depends on the polygon: a rate still moving by `trend` at the
 # last level is not better than that; these tolerances are a few times the measured trends
-@pytest.mark.parametrize("name, kw, tol", [("C", {"k": 0}, 2e-3), ("C", {"k": 1}, 2e-2), ("C", {"k": 2}, 5e-3),
-                                           ("L", {"k": 2}, 2e-3)])
+@pytest.mark.parametrize(
+    "name, kw, tol", [("C", {"k": 0}, 2e-3), ("C", {"k": 1}, 2e-2), ("C", {"k": 2}, 5e-3), ("L", {"k": 2}, 2e-3)]
+)
 def test_geometric_exponent_of_a_linear_scheme_is_its_parametric_exponent(name, kw, tol):
     s = schemes.make(name, **kw)
     h = regularity.holder(s)
@@ -36,8 +39,11 @@ def test_kappa_shape_is_the_c_scheme_s_while_its_parametrisation_is_the_l_scheme
     """On collinear data S_kappa is S_L (its parametric exponent is the L-scheme's k + 1 = 3 for k = 2),
     while its geometric exponent is the C-scheme's 3.2391 (docs/kappa-geometric.md)."""
     line = np.c_[np.arange(8.0), np.zeros(8)]
-    np.testing.assert_allclose(schemes.make("kappa", k=2).subdivide(line, levels=3, closed=False),
-                               schemes.make("L", k=2).subdivide(line, levels=3, closed=False), atol=1e-12)
+    np.testing.assert_allclose(
+        schemes.make("kappa", k=2).subdivide(line, levels=3, closed=False),
+        schemes.make("L", k=2).subdivide(line, levels=3, closed=False),
+        atol=1e-12,
+    )
     e = g.geometric_exponent(schemes.make("kappa", k=2))
     c = regularity.holder(schemes.make("C", k=2))
     assert e.low == pytest.approx(c.lower, abs=3e-3) and e.high == pytest.approx(c.upper, abs=3e-3)

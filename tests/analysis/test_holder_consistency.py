@@ -1,5 +1,6 @@
 """A Hölder interval whose bounds disagree is never reported: the long float mask of DD n = 8, k = 16 meets
 many more sum rules to 1e-10 than its exact mask has (32), and dividing them out loses the accuracy."""
+
 import pytest
 
 from subdivstudio import schemes

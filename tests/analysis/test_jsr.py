@@ -1,4 +1,5 @@
 """analysis.jsr takes any number of matrices, not only two."""
+
 import numpy as np
 import pytest
 
@@ -11,7 +12,7 @@ def test_three_matrices_including_2I():
     pb = jsr.product_bounds([A, B, 2 * np.eye(2)], max_len=5)
     assert pb.rho_low == pytest.approx(2.0) and pb.rho_high == pytest.approx(2.0) and pb.word == (2,)
     two = jsr.product_bounds([A, B], max_len=8)
-    assert two.rho_low == pytest.approx((1 + 5 ** 0.5) / 4)          # rho(AB)^(1/2): the golden ratio / 2
+    assert two.rho_low == pytest.approx((1 + 5**0.5) / 4)  # rho(AB)^(1/2): the golden ratio / 2
 
 
 def test_single_and_many_matrices_and_bad_input():

@@ -1,5 +1,6 @@
 """Kobbelt's Table 1 from the true symbol (transition operator + exact Collatz-Wielandt proof), the cycle
 bound, and the verdicts on his C^(2k-2) conjecture, each against numbers computed another way."""
+
 import math
 from fractions import Fraction
 
@@ -23,7 +24,7 @@ def test_ten_rows_all_verified_in_exact_arithmetic(table):
 
 
 def test_e1_is_linear_interpolation_and_bspline_normalization():
-    h = transfer.holder_ek(1)                    # a = 2 c^2: the hat function, exponent exactly 1
+    h = transfer.holder_ek(1)  # a = 2 c^2: the hat function, exponent exactly 1
     assert h.lower <= 1.0 <= h.upper and h.width < 1e-9
 
 
@@ -56,13 +57,14 @@ def test_against_direct_growth_of_2k_th_differences(k):
 def test_cycle_bound_is_the_triangle_and_above_every_exponent(table):
     for r in table:
         k = r["k"]
-        assert r["cycle_bound"] == pytest.approx(math.log2(1 + 3 ** k), rel=1e-13)
+        assert r["cycle_bound"] == pytest.approx(math.log2(1 + 3**k), rel=1e-13)
         assert sorted(r["cycle_omegas_over_pi"]) == pytest.approx([2 / 3, 4 / 3])
         assert r["upper"] < r["cycle_bound"]
 
 
 def test_cycle_bound_for_other_schemes_is_an_upper_bound():
     from subdivstudio.analysis import regularity
+
     for name, p in [("L", {"k": 2}), ("C", {"k": 1}), ("C", {"k": 3}), ("DD", {"n": 3, "k": 1})]:
         s = schemes.make(name, **p)
         assert regularity.holder(s).upper <= cycles.cycle_bound(s).bound + 1e-12
@@ -78,23 +80,23 @@ def test_triangle_eigenvector_of_the_closed_scheme():
     P = np.c_[np.cos(t), np.sin(t)]
     for k in (2, 5):
         s = schemes.make("variational", order=k)
-        prev = 1.0                                   # the triangle's own coefficient, normalized
+        prev = 1.0  # the triangle's own coefficient, normalized
         for j in (1, 2, 3, 4):
             Q = s.subdivide(P, levels=j, closed=True)
             n = len(Q)
             X = np.fft.fft(Q[:, 0] + 1j * Q[:, 1]) / n
             c = abs(X[2 * n // 3 if j % 2 else n // 3])
-            assert abs(c - prev / (1 + 3 ** k)) < 1e-15          # to rounding (the points are O(1))
+            assert abs(c - prev / (1 + 3**k)) < 1e-15  # to rounding (the points are O(1))
             prev = c
         vals = cycles.half_symbol_modulus(s, [2 * np.pi / 3, 4 * np.pi / 3])
-        assert vals == pytest.approx([1 / (1 + 3 ** k)] * 2, rel=1e-12)
+        assert vals == pytest.approx([1 / (1 + 3**k)] * 2, rel=1e-12)
 
 
 def test_verdicts_and_sharpness(table):
     v = {r["k"]: r["verdict"] for r in table}
     assert v[2] == v[3] == kc.HOLDS
-    assert v[4] == kc.PROVED_BELOW                     # 5.6875 < 6 < log2(82) = 6.36, verified interval
-    assert kc.verdict(4, 5.68, 5.69, 6.36) == kc.CONTRADICTED       # the same numbers, not verified
+    assert v[4] == kc.PROVED_BELOW  # 5.6875 < 6 < log2(82) = 6.36, verified interval
+    assert kc.verdict(4, 5.68, 5.69, 6.36) == kc.CONTRADICTED  # the same numbers, not verified
     assert all(v[k] == kc.DISPROVED for k in range(5, 12))
     assert [r["class"] for r in table] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
     assert [r["paper_class"] for r in table] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]
@@ -113,8 +115,8 @@ def test_certificate_fails_for_wrong_bounds():
 
 def test_exact_positivity_and_charpoly():
     F = Fraction
-    assert not exact.positive_on([F(1, 100), F(-1, 5), 1])[0]            # (x - 0.1)^2 touches zero
-    assert exact.positive_on([F(1, 100) + F(1, 10 ** 9), F(-1, 5), 1])[0]
+    assert not exact.positive_on([F(1, 100), F(-1, 5), 1])[0]  # (x - 0.1)^2 touches zero
+    assert exact.positive_on([F(1, 100) + F(1, 10**9), F(-1, 5), 1])[0]
     A = np.random.default_rng(0).integers(-3, 4, (6, 6))
     assert np.allclose([float(x) for x in exact.charpoly(A.tolist())][::-1], np.poly(A))
     assert exact.positive_definite([[2, 1], [1, 2]]) and not exact.positive_definite([[1, 2], [2, 1]])

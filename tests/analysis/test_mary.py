@@ -1,4 +1,5 @@
 """Analysis of schemes of any arity (analysis.mary) and of non-stationary schemes (analysis.asymptotic)."""
+
 import math
 from fractions import Fraction as F
 
@@ -16,20 +17,26 @@ def test_ternary_bsplines_have_their_known_exponents(d):
     s = schemes.make("ternary-bspline", degree=d)
     h = mary.holder(s)
     assert h.factors == d + 1 and h.label == regularity.VERIFIED
-    assert h.lower == h.upper == pytest.approx(d, abs=1e-12)       # C^(d-1), Hölder exponent d
+    assert h.lower == h.upper == pytest.approx(d, abs=1e-12)  # C^(d-1), Hölder exponent d
     assert h.continuity == d - 1
     assert mary.support(s) == (F(-(d + 1), 2), F(d + 1, 2))
     assert mary.reproduction_degree(s) == (1 if d >= 1 else 0)
     if d >= 1:
         from scipy.interpolate import BSpline
+
         u, phi = mary.basis_function(s, levels=5)
         B = BSpline.basis_element(np.arange(d + 2) - (d + 1) / 2, extrapolate=False)
-        assert np.abs(phi - np.nan_to_num(B(u))).max() < 3.0 ** -5
+        assert np.abs(phi - np.nan_to_num(B(u))).max() < 3.0**-5
 
 
 def test_binary_masks_agree_with_the_binary_analysis():
-    for s in (schemes.make("DD", n=3, k=0), schemes.make("C", k=1), schemes.make("L", k=3),
-              FOUR(w=F(1, 16)), FOUR(w=F(3, 32))):
+    for s in (
+        schemes.make("DD", n=3, k=0),
+        schemes.make("C", k=1),
+        schemes.make("L", k=3),
+        FOUR(w=F(1, 16)),
+        FOUR(w=F(3, 32)),
+    ):
         a, b = mary.holder(s), regularity.holder(s)
         assert a.factors == b.m
         assert a.lower == pytest.approx(b.lower, abs=1e-9) and a.upper == pytest.approx(b.upper, abs=1e-9)
@@ -54,16 +61,19 @@ def test_ternary_four_point_is_c2_exactly_between_1_15_and_1_9():
 
 def test_reproduction_degree_matches_refinement_of_samples():
     """The exact degree (Conti-Hormann conditions) against refining samples of t^d numerically."""
-    for s in (schemes.make("ternary-4point", mu="1/11"), schemes.make("ternary-bspline", degree=2),
-              schemes.make("ternary-4point", mu="1/27")):
+    for s in (
+        schemes.make("ternary-4point", mu="1/11"),
+        schemes.make("ternary-bspline", degree=2),
+        schemes.make("ternary-4point", mu="1/27"),
+    ):
         deg = mary.reproduction_degree(s)
         tau = float(mary.parametrization(s))
         t = np.arange(-12.0, 13.0)
         for d in range(0, 5):
-            P = np.c_[t, t ** d]
+            P = np.c_[t, t**d]
             Q = s.step(P, closed=True)
             i = np.arange(len(Q))
-            x = (i - tau) / 3 - 12                     # fine point i sits at (i - tau)/m in coarse units
+            x = (i - tau) / 3 - 12  # fine point i sits at (i - tau)/m in coarse units
             keep = (x > -8) & (x < 8)
             ok = np.allclose(Q[keep, 1], x[keep] ** d, atol=1e-9)
             assert ok == (d <= deg), (s, d)
@@ -93,6 +103,7 @@ def test_mary_errors():
     with pytest.raises(ValueError, match="sum rules"):
         mary.holder(([1, 2, 3], 0, 3))
     from subdivstudio.analysis import basis
+
     t = schemes.make("ternary-bspline", degree=2)
     for binary_only in (regularity.holder, basis.basis_function, basis.reproduction_degree):
         with pytest.raises(ValueError, match="arity 3.*analysis.mary"):

@@ -1,5 +1,6 @@
 """schemes.from_mask / scheme.mask(): any linear binary scheme, checked against scipy.signal.upfirdn,
 PyWavelets and the built-in schemes."""
+
 import numpy as np
 import pytest
 from scipy.signal import upfirdn
@@ -24,7 +25,7 @@ def test_mask_is_upfirdn(name, p):
     s = schemes.make(name, **p)
     m = s.mask()
     f = np.random.default_rng(1).random(40)
-    y = upfirdn(m.coeffs, f, up=2)                  # y[n] = (T f)_(n + offset) for a bi-infinite f
+    y = upfirdn(m.coeffs, f, up=2)  # y[n] = (T f)_(n + offset) for a bi-infinite f
     Q = s.step(f[:, None], closed=True)[:, 0]
     n = np.arange(len(y))
     i = n + m.offset
@@ -37,16 +38,16 @@ def test_linear_scheme_is_pywavelets_bior22():
     w = pywt.Wavelet("bior2.2")
     m = schemes.make("L", k=0).mask()
     rec = np.trim_zeros(np.array(w.rec_lo))
-    assert np.allclose(m.rec_lo, rec, atol=1e-15)            # the filter bank's reconstruction low-pass
+    assert np.allclose(m.rec_lo, rec, atol=1e-15)  # the filter bank's reconstruction low-pass
     phi_d, psi_d, phi_r, psi_r, x = w.wavefun(level=8)
     u, phi = basis.basis_function(schemes.make("L", k=0), levels=8)
     xr = x - x[np.argmax(phi_r)]
     assert np.abs(np.interp(u, xr, phi_r) - phi).max() < 1e-12
     f = np.random.default_rng(2).random(30)
     bank = [list(w.dec_lo), list(w.dec_hi), [0.0, *m.rec_lo, 0.0, 0.0], list(w.rec_hi)]
-    y = pywt.upcoef("a", f, pywt.Wavelet("L0", filter_bank=bank), level=1)    # PyWavelets' synthesis
+    y = pywt.upcoef("a", f, pywt.Wavelet("L0", filter_bank=bank), level=1)  # PyWavelets' synthesis
     z = upfirdn(m.coeffs, f, up=2) / np.sqrt(2)
-    err = min(np.abs(y[2:-2] - z[j:j + len(y) - 4]).max() for j in range(len(z) - len(y) + 5))
+    err = min(np.abs(y[2:-2] - z[j : j + len(y) - 4]).max() for j in range(len(z) - len(y) + 5))
     assert err < 1e-14
 
 
@@ -58,20 +59,24 @@ def test_cubic_bspline_mask_report():
     assert r["holder"]["lower"] == r["holder"]["upper"] == 3.0 and r["convergent"] is True
     assert r["support"] == {"lo": -2, "hi": 2, "width": 4.0}
     from scipy.interpolate import BSpline
+
     u = np.array(r["basis_function"]["u"])
     ref = np.nan_to_num(BSpline.basis_element(np.arange(5) - 2.0, extrapolate=False)(u))
     assert np.abs(np.array(r["basis_function"]["phi"]) - ref).max() < 1e-3
     assert r["cycle_bound"]["bound"] == pytest.approx(4.0)
 
 
-@pytest.mark.parametrize("coeffs,match", [
-    ([1, 2, 3], "no factor \\(1\\+z\\)"),
-    ([1, float("inf"), 1], "finite"),
-    ([float("nan"), 1, 1], "finite"),
-    ("a,b", "cannot read"),
-    ([1], "at least 2"),
-    ([-0.5, 0, 1, 1, 1, 0, -0.5], "does not converge"),
-])
+@pytest.mark.parametrize(
+    "coeffs,match",
+    [
+        ([1, 2, 3], "no factor \\(1\\+z\\)"),
+        ([1, float("inf"), 1], "finite"),
+        ([float("nan"), 1, 1], "finite"),
+        ("a,b", "cannot read"),
+        ([1], "at least 2"),
+        ([-0.5, 0, 1, 1, 1, 0, -0.5], "does not converge"),
+    ],
+)
 def test_bad_masks(coeffs, match):
     with pytest.raises(ValueError, match=match):
         schemes.from_mask(coeffs, -3)
@@ -87,6 +92,7 @@ def test_global_scheme_has_no_finite_mask_and_open_polygons_refused():
 def test_convergence_check_forms_only_lyndon_words_and_equals_every_product():
     from itertools import product
     from subdivstudio.schemes.mask import MaskScheme, first_difference_growth, lyndon_words
+
     words = lyndon_words(6)
     assert len(words) == 23 and words[:3] == [(0,), (1,), (0, 1)]
     rng = np.random.default_rng(5)
@@ -94,8 +100,10 @@ def test_convergence_check_forms_only_lyndon_words_and_equals_every_product():
         t = MaskScheme(np.convolve(rng.normal(size=size), [1, 1]), -2).symbol()
         r = t.divide_half_one_plus_z(1e-12).coeffs.real
         N = r.size - 1
-        T = [np.array([[r[2 * i - j + e] if 0 <= 2 * i - j + e < r.size else 0.0 for j in range(N)]
-                       for i in range(N)]) for e in (0, 1)]
+        T = [
+            np.array([[r[2 * i - j + e] if 0 <= 2 * i - j + e < r.size else 0.0 for j in range(N)] for i in range(N)])
+            for e in (0, 1)
+        ]
         every = 0.0
         for length in range(1, 7):
             for w in product((0, 1), repeat=length):
@@ -108,7 +116,8 @@ def test_convergence_check_forms_only_lyndon_words_and_equals_every_product():
 
 def test_mask_length_cap_bounds_the_convergence_check():
     from subdivstudio.schemes.mask import MAX_COEFFS
-    dd = schemes.make("DD", n=8, k=16).mask()            # the longest mask of a studio family
+
+    dd = schemes.make("DD", n=8, k=16).mask()  # the longest mask of a studio family
     assert len(dd.coeffs) <= MAX_COEFFS < 4097
     assert schemes.from_mask(dd.coeffs, dd.offset).params["offset"] == dd.offset
     with pytest.raises(ValueError, match=f"{MAX_COEFFS + 1} coefficients is too long \\(at most {MAX_COEFFS}\\)"):

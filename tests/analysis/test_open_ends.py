@@ -1,5 +1,6 @@
 """Open vs closed smoothness at the ends (analysis.open_ends): cases with known answers and the two
 routes (section eigenvalues, decay of differences through the scheme's own open step) against each other."""
+
 import math
 
 import numpy as np
@@ -15,10 +16,10 @@ def test_dubuc_deslauriers_ends_are_the_one_sided_interpolant(n):
     polynomial, so the section's spectrum is exactly 1, 1/2, ..., 2^-(2n-1) (polynomial germs) and 0."""
     sp = oe.end_spectrum(schemes.make("DD", n=n, k=0))
     assert sp.leak == 0.0
-    lead = np.abs(sp.eigenvalues[:2 * n])
+    lead = np.abs(sp.eigenvalues[: 2 * n])
     np.testing.assert_allclose(lead, 2.0 ** -np.arange(2 * n), rtol=0, atol=1e-12)
-    assert all(sp.polynomial[:2 * n])
-    assert np.all(np.abs(sp.eigenvalues[2 * n:]) < 1e-10)
+    assert all(sp.polynomial[: 2 * n])
+    assert np.all(np.abs(sp.eigenvalues[2 * n :]) < 1e-10)
     assert math.isinf(sp.end_exponent)
 
 
@@ -30,7 +31,7 @@ def test_polynomial_sequences_of_the_rule_s_degree_are_invariant_at_the_end():
         S = oe.open_step_matrix(s, n)[:40, :40]
         degree, germ = oe.polynomial_germs(S, oe.end_abscissae(s, 48), 1e-9)
         assert degree >= 3
-        np.testing.assert_allclose(np.sort(np.abs(germ))[::-1][:4], [1, .5, .25, .125], atol=1e-12)
+        np.testing.assert_allclose(np.sort(np.abs(germ))[::-1][:4], [1, 0.5, 0.25, 0.125], atol=1e-12)
 
 
 def test_chaikin_end_is_as_smooth_as_its_interior():
@@ -48,13 +49,21 @@ def test_lane_riesenfeld_ends_with_linear_ghosts_are_c2_only(k):
     end exponent stays at 3 (an eigenvalue 1/8 without a polynomial eigenvector) below the interior k+1."""
     r = oe.open_vs_closed(schemes.make("L", k=k))
     assert r["end_exponent"] == pytest.approx(3.0, abs=1e-9)
-    assert r["end_exponent_decay"] == pytest.approx(3.0, abs=1e-4)   # power iteration: error (1/2)^levels
+    assert r["end_exponent_decay"] == pytest.approx(3.0, abs=1e-4)  # power iteration: error (1/2)^levels
     assert r["interior_lower"] == pytest.approx(k + 1, abs=1e-9)
     assert r["verdict"] == oe.ROUGHER_CLASS and r["end_class"] == 2
 
 
-@pytest.mark.parametrize("name, kw", [("C", {"k": 1}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}),
-                                      ("variational", {"order": 3}), ("variational", {"order": 4})])
+@pytest.mark.parametrize(
+    "name, kw",
+    [
+        ("C", {"k": 1}),
+        ("C", {"k": 2}),
+        ("DD", {"n": 3, "k": 1}),
+        ("variational", {"order": 3}),
+        ("variational", {"order": 4}),
+    ],
+)
 def test_the_two_routes_agree_on_the_end_exponent(name, kw):
     s = schemes.make(name, **kw)
     sp = oe.end_spectrum(s)

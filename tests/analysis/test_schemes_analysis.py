@@ -21,14 +21,15 @@ def test_basis_function_partition_of_unity_and_centre(k):
     for name in ("L", "C"):
         s = schemes.make(name, k=k)
         u, phi = basis.basis_function(s, levels=9)
-        h = 2.0 ** -9
-        assert abs(phi.sum() * h - 1) < 1e-12                   # integral of phi = 1
-        assert abs((u * phi).sum() * h) < 1e-12                 # centred on its control point
+        h = 2.0**-9
+        assert abs(phi.sum() * h - 1) < 1e-12  # integral of phi = 1
+        assert abs((u * phi).sum() * h) < 1e-12  # centred on its control point
         assert np.abs(phi[np.abs(u) > basis.support_width(s) / 2 + h]).max(initial=0) == 0
 
 
 def test_L_basis_is_the_cardinal_bspline():
     from scipy.interpolate import BSpline
+
     for k in range(4):
         u, phi = basis.basis_function(schemes.make("L", k=k), levels=10)
         d = k + 1
@@ -40,8 +41,9 @@ def test_L_basis_is_the_cardinal_bspline():
 def test_effective_support_C_more_compact_than_L_at_tau_01():
     """Section 4.2: sigma_C(0.1) < sigma_L(0.1) for all k."""
     for k in range(6):
-        assert basis.effective_support(schemes.make("C", k=k), 0.1) < \
-            basis.effective_support(schemes.make("L", k=k), 0.1)
+        assert basis.effective_support(schemes.make("C", k=k), 0.1) < basis.effective_support(
+            schemes.make("L", k=k), 0.1
+        )
 
 
 def test_reproduction_degrees():
@@ -66,7 +68,7 @@ def test_shrinkage():
         assert np.allclose(lam, 0.5 * (1 + np.exp(2j * np.pi * j / n)))
         lc = shrinkage.eigenvalues(schemes.make("C", k=1), n)
         w = np.exp(2j * np.pi * j / n)
-        assert np.allclose(lc, (-1 / w + 9 + 9 * w - w ** 2) / 16)
+        assert np.allclose(lc, (-1 / w + 9 + 9 * w - w**2) / 16)
         assert shrinkage.subdominant(schemes.make("C", k=2), n) > shrinkage.subdominant(schemes.make("L", k=2), n)
     assert shrinkage.stage_shrinkage(schemes.make("L", k=3), 8) == pytest.approx(np.cos(np.pi / 8) ** 3)
     with pytest.raises(ValueError, match="non-linear"):
@@ -77,11 +79,11 @@ def test_shrinkage():
 def test_table1_reproduced_and_certified(k):
     support, t7, lo, up, cls = tables.GLR_TABLE1[k]
     h = regularity.holder(schemes.make("C", k=k))
-    assert round(h.upper, 3) == up                       # the paper's upper bounds, to its digits
-    assert h.lower >= lo                                 # at least as high as the paper's lower bounds
-    assert h.exact and h.lower == h.upper                # certified by an invariant polytope
-    assert h.theorem7 == pytest.approx(k + 4 - np.log2(3 * 1.5 ** k + 1)) and round(h.theorem7, 3) == t7
-    assert h.one_step == pytest.approx(h.theorem7)       # Theorem 7 is the one-step bound
+    assert round(h.upper, 3) == up  # the paper's upper bounds, to its digits
+    assert h.lower >= lo  # at least as high as the paper's lower bounds
+    assert h.exact and h.lower == h.upper  # certified by an invariant polytope
+    assert h.theorem7 == pytest.approx(k + 4 - np.log2(3 * 1.5**k + 1)) and round(h.theorem7, 3) == t7
+    assert h.one_step == pytest.approx(h.theorem7)  # Theorem 7 is the one-step bound
     assert h.m == k + 4 and h.continuity == cls
 
 
@@ -92,18 +94,18 @@ def test_L_regularity_is_k_plus_1(k):
 
 
 def test_dd_and_local_variational_regularity():
-    h = regularity.holder(schemes.make("DD", n=3, k=0))      # the 6-point DD scheme: known 2.830
+    h = regularity.holder(schemes.make("DD", n=3, k=0))  # the 6-point DD scheme: known 2.830
     assert h.exact and round(h.lower, 3) == 2.830
     h4 = regularity.holder(schemes.make("variational", order=4, window=1))
-    assert h4.exact and abs(h4.lower - 2.0) < 1e-12                     # = the four-point scheme
-    for n in range(1, 6):                                    # certified exact for every DD n <= 5, k <= 4
+    assert h4.exact and abs(h4.lower - 2.0) < 1e-12  # = the four-point scheme
+    for n in range(1, 6):  # certified exact for every DD n <= 5, k <= 4
         for k in range(5):
             h = regularity.holder(schemes.make("DD", n=n, k=k))
             assert h.exact and h.lower == h.upper, (n, k, h.notes)
-    known = {3: 2.830, 4: 3.551, 5: 4.194}                   # Daubechies-Lagarias values of the 2n-point DD
+    known = {3: 2.830, 4: 3.551, 5: 4.194}  # Daubechies-Lagarias values of the 2n-point DD
     for n, val in known.items():
         assert round(regularity.holder(schemes.make("DD", n=n, k=0)).lower, 3) == val
-    for n in range(3, 6):                                    # smoothness rises with k (paper's conclusion)
+    for n in range(3, 6):  # smoothness rises with k (paper's conclusion)
         up = [regularity.holder(schemes.make("DD", n=n, k=k), certify=False).upper for k in range(3)]
         assert up[0] < up[1] < up[2]
 
@@ -134,6 +136,7 @@ def test_fft_convolve_is_scipy_signal_fftconvolve_to_the_bit():
     """regularity.fft_convolve (the Rioul bound's long products, without importing scipy.signal) computes
     what scipy.signal.fftconvolve does, bit for bit, and the convolution to rounding."""
     from scipy.signal import fftconvolve
+
     rng = np.random.default_rng(7)
     for n, m in [(1, 1), (5, 3), (1000, 4097), (12345, 777), (2, 100001)]:
         a, b = rng.standard_normal(n), rng.standard_normal(m)

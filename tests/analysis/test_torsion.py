@@ -1,4 +1,5 @@
 """Torsion and unsigned curvature of space curves (analysis.space_curves, docs/space-curves.md)."""
+
 import numpy as np
 import pytest
 
@@ -35,7 +36,7 @@ def test_dense_helix_samples_converge_to_the_analytic_values_at_second_order(r, 
 def test_a_finely_refined_helix_has_the_analytic_curvature_and_torsion():
     r, c = 2.0, 0.7
     Q = schemes.make("variational", order=4).subdivide(helix(65, r, c), levels=5, closed=False)
-    mid = slice(len(Q) // 4, 3 * len(Q) // 4)       # away from the ends' one-sided rules
+    mid = slice(len(Q) // 4, 3 * len(Q) // 4)  # away from the ends' one-sided rules
     k, t = curves.curvature(Q, closed=False)[mid], curves.torsion(Q, closed=False)[mid]
     assert np.abs(k / (r / (r * r + c * c)) - 1).max() < 2e-6
     assert np.abs(t / (c / (r * r + c * c)) - 1).max() < 2e-5
@@ -43,7 +44,7 @@ def test_a_finely_refined_helix_has_the_analytic_curvature_and_torsion():
 
 def test_a_left_handed_helix_has_negative_torsion_and_the_same_curvature():
     H = helix(400)
-    M = H * [1, -1, 1]                                # mirror image
+    M = H * [1, -1, 1]  # mirror image
     assert np.allclose(curves.curvature(M, False), curves.curvature(H, False), rtol=1e-13)
     assert np.allclose(curves.torsion(M, False), -curves.torsion(H, False), rtol=1e-12)
 
@@ -51,7 +52,7 @@ def test_a_left_handed_helix_has_negative_torsion_and_the_same_curvature():
 def test_torsion_is_invariant_under_rigid_motions_and_scales_like_one_over_length():
     H = helix(200)
     R = np.linalg.qr(np.random.default_rng(9).normal(size=(3, 3)))[0]
-    R *= np.sign(np.linalg.det(R))                   # a rotation
+    R *= np.sign(np.linalg.det(R))  # a rotation
     assert np.allclose(curves.torsion(H @ R.T + [5, -1, 2], False), curves.torsion(H, False), rtol=1e-10)
     assert np.allclose(curves.torsion(H * 1e-3, False), 1e3 * curves.torsion(H, False), rtol=1e-12)
 
@@ -59,8 +60,8 @@ def test_torsion_is_invariant_under_rigid_motions_and_scales_like_one_over_lengt
 @pytest.mark.parametrize("closed", [True, False])
 def test_planar_curves_have_zero_torsion_also_in_tilted_planes_and_through_inflections(closed):
     t = np.linspace(0, 2 * np.pi, 90, endpoint=not closed)
-    S = np.c_[t, np.sin(2 * t)] if not closed else np.c_[np.cos(t), np.sin(2 * t)]   # inflections
-    assert np.all(curves.torsion(S, closed) == 0)                                      # 2-D: exactly
+    S = np.c_[t, np.sin(2 * t)] if not closed else np.c_[np.cos(t), np.sin(2 * t)]  # inflections
+    assert np.all(curves.torsion(S, closed) == 0)  # 2-D: exactly
     for P in (S, np.random.default_rng(2).normal(size=(40, 2))):
         X, _ = tilt(P)
         tau = curves.torsion(X, closed)
@@ -68,7 +69,7 @@ def test_planar_curves_have_zero_torsion_also_in_tilted_planes_and_through_infle
         # rounding: the coordinates' error eps |X| over an edge h gives the planes' angle an error of about
         # eps |X| / (h sin(turning)) (the binormal of a flat turning is set by the rounding), tau = angle / h
         h = curves.edge_lengths(X, closed).min()
-        sin = np.abs(curves.curvature(X, closed)) * h / 2          # sin(turning) >= kappa h / 2
+        sin = np.abs(curves.curvature(X, closed)) * h / 2  # sin(turning) >= kappa h / 2
         window = np.minimum.reduce([np.roll(sin, j) for j in (-2, -1, 0, 1, 2)])
         bound = 8 * np.finfo(float).eps * np.abs(X).max() / (h * h * np.maximum(window, 1e-3))
         assert np.all(np.abs(tau) <= bound) and np.abs(tau).max() < 1e-10
@@ -92,7 +93,7 @@ def test_straight_pieces_are_flagged_and_filled_from_their_neighbours():
     P = np.vstack([a, seg, b + [0, 0, 5]])
     tau = curves.torsion(P, closed=False)
     bad = curves.torsion_ill_conditioned(P, closed=False)
-    inner = np.arange(61, 69)                                    # vertices strictly inside the segment
+    inner = np.arange(61, 69)  # vertices strictly inside the segment
     assert bad[inner].all() and not bad[5:55].any()
     good = tau[~bad]
     assert np.all(np.isfinite(tau)) and good.min() - 1e-12 <= tau[bad].min() and tau[bad].max() <= good.max() + 1e-12
@@ -113,7 +114,7 @@ def test_principal_normals_point_to_the_centre_and_the_comb_follows_them():
     centre = np.array([1.0, -2.0, 3.5])
     N = curves.principal_normals(X, closed=False)
     assert np.allclose(N, (centre - X) / 2, atol=1e-12)
-    a, b = curves.comb(X, closed=False, scale=4.0)                 # |kappa| * scale = 2 = R: to the centre
+    a, b = curves.comb(X, closed=False, scale=4.0)  # |kappa| * scale = 2 = R: to the centre
     assert np.allclose(b, centre, atol=1e-12)
     H = helix(100)
     B = space_curves.binormals(H, closed=False)
@@ -125,4 +126,4 @@ def test_bad_input_is_refused():
         curves.torsion(np.array([[0, 0, 0], [1, np.nan, 0], [2, 1, 0], [3, 0, 1.0]]), closed=False)
     with pytest.raises(ValueError, match="shape"):
         curves.torsion(np.zeros((5, 4)))
-    assert np.all(curves.torsion(np.eye(3), closed=False) == 0)            # too short for four points
+    assert np.all(curves.torsion(np.eye(3), closed=False) == 0)  # too short for four points

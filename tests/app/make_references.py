@@ -1,4 +1,5 @@
 """Regenerate the stored reference images: ``make references`` (look at them before committing)."""
+
 import shutil
 import subprocess
 import sys
@@ -27,6 +28,7 @@ def window():
     from qtpy.QtWidgets import QApplication
     from subdivstudio.app.qt.main_window import MainWindow
     from subdivstudio.app.session_io import DEFAULT_SESSION
+
     app = QApplication.instance() or QApplication([])
     w = MainWindow(ask_on_close=False)
     w.load(DEFAULT_SESSION)
@@ -34,6 +36,7 @@ def window():
     for _ in range(50):
         app.processEvents()
     import time
+
     time.sleep(0.3)
     app.processEvents()
     w.viewport.fit(w.results)

@@ -1,5 +1,6 @@
 """Screenshots of the studio's tools for docs/ (run under a display: ``xvfb-run -a python -m
 tests.app.make_screenshots [NAME.png ...]``, names: only those); look at them before committing."""
+
 import sys
 import time
 from pathlib import Path
@@ -24,23 +25,26 @@ def grab(widget):
     """``widget`` as shown on screen: cut from the window's screen grab (``QWidget.grab`` paints widgets
     itself and leaves the native VTK viewport blank)."""
     from qtpy.QtCore import QPoint, QRect
+
     win = widget.window()
     full = win.grab_window()
     if widget is win:
         return full
     r = full.devicePixelRatio() or 1.0
     top_left = widget.mapTo(win, QPoint(0, 0))
-    return full.copy(QRect(round(top_left.x() * r), round(top_left.y() * r), round(widget.width() * r),
-                           round(widget.height() * r)))
+    return full.copy(
+        QRect(round(top_left.x() * r), round(top_left.y() * r), round(widget.width() * r), round(widget.height() * r))
+    )
 
 
 def save(widget, name, width, indexed=True):
     from qtpy.QtCore import Qt
+
     if ONLY and name not in ONLY:
         return
     img = grab(widget).toImage()
     img = img.scaledToWidth(width, Qt.SmoothTransformation)
-    if indexed:                            # small files for flat widgets; full colour where colour maps show
+    if indexed:  # small files for flat widgets; full colour where colour maps show
         img = img.convertToFormat(img.Format_Indexed8, Qt.ThresholdDither | Qt.AvoidDither)
     img.save(str(DOCS / name), quality=0)
     print("wrote", DOCS / name)
@@ -52,6 +56,7 @@ def main():
     from qtpy.QtWidgets import QApplication
     from subdivstudio.app.qt.main_window import MainWindow
     from subdivstudio.app.session_io import DEFAULT_SESSION
+
     app = QApplication.instance() or QApplication([])
     win = MainWindow(ask_on_close=False)
     win.resize(1400, 900)
@@ -69,8 +74,10 @@ def main():
     pump(app, win, 1.5)
     c = win.results.curve
     pos = win.viewport.world_to_display(c.Q[300:301])[0]
-    QApplication.sendEvent(win.viewport.plotter.interactor, QMouseEvent(
-        QEvent.MouseMove, QPoint(int(pos[0]), int(pos[1])), Qt.NoButton, Qt.NoButton, Qt.NoModifier))
+    QApplication.sendEvent(
+        win.viewport.plotter.interactor,
+        QMouseEvent(QEvent.MouseMove, QPoint(int(pos[0]), int(pos[1])), Qt.NoButton, Qt.NoButton, Qt.NoModifier),
+    )
     pump(app, win, 0.5)
     save(win, "tools-readout-compare.png", 1100, indexed=False)
     save(win.docks["EdgePanel"], "tool-edge-histogram.png", 420)
@@ -92,6 +99,7 @@ def studio_tools(app, win):
     """Issue 27's tools: the level player (all levels, fading), truthful colour (circle8's narrow κ range
     with its offset; a diverging map; a robust range), an empty canvas being drawn."""
     from subdivstudio.app.session_io import DEFAULT_SESSION, examples
+
     win.panels["ComparePanel"].enabled.setChecked(False)
     win.load(DEFAULT_SESSION)
     win.session.set_levels(4)
@@ -129,13 +137,13 @@ def studio_tools(app, win):
     from qtpy.QtCore import QEvent, QPointF, Qt
     from qtpy.QtGui import QMouseEvent
     from qtpy.QtWidgets import QApplication
+
     w = vp.plotter.interactor
     for x, y in ((150, 380), (260, 200), (400, 330), (520, 180), (640, 300)):
         for kind, buttons in ((QEvent.MouseButtonPress, Qt.LeftButton), (QEvent.MouseButtonRelease, Qt.NoButton)):
             QApplication.sendEvent(w, QMouseEvent(kind, QPointF(x, y), Qt.LeftButton, buttons, Qt.NoModifier))
         pump(app, win, 0.3)
-    QApplication.sendEvent(w, QMouseEvent(QEvent.MouseMove, QPointF(500, 420), Qt.NoButton, Qt.NoButton,
-                                          Qt.NoModifier))
+    QApplication.sendEvent(w, QMouseEvent(QEvent.MouseMove, QPointF(500, 420), Qt.NoButton, Qt.NoButton, Qt.NoModifier))
     pump(app, win, 0.8)
     save(win, "tool-draw-canvas.png", 1100, indexed=False)
 

@@ -1,5 +1,6 @@
 """The regularity atlas (app.atlas, subdiv atlas): exact grids, the exponents at dyadic w against the
 binary analysis, the cache (re-run, finer grid, a killed run), the process pool, Dask and the CLI."""
+
 import json
 from fractions import Fraction as F
 
@@ -25,7 +26,7 @@ def test_parse_param_is_exact():
 
 def test_dyadic_cells_match_the_binary_analysis_and_pool_equals_serial(tmp_path):
     fam = schemes.family(FOUR, offset=-3)
-    grid = [atlas.parse_param("w=-1/16:1/8:7")]             # steps of 1/32: every value dyadic
+    grid = [atlas.parse_param("w=-1/16:1/8:7")]  # steps of 1/32: every value dyadic
     serial = atlas.run(fam, grid, workers=1, cache=False)
     pool = atlas.run(fam, [(grid[0][0], grid[0][1][:4])], workers=2, cache_dir=tmp_path)
     strip = [{k: c[k] for k in ("lower", "upper", "label")} for c in serial.cells[:4]]
@@ -52,12 +53,14 @@ def test_cache_reuses_cells_on_a_rerun_a_finer_grid_and_after_a_kill(tmp_path):
 
     class Kill(Exception):
         pass
+
     calls = []
 
     def die(done, total):
         calls.append(done)
         if done >= 3 and len(calls) > 1:
             raise Kill
+
     grid = [atlas.parse_param("w=0.01:0.02:6")]
     with pytest.raises(Kill):
         atlas.run(fam, grid, workers=1, cache_dir=tmp_path, progress=die)
@@ -72,34 +75,70 @@ def test_dask_local_cluster_gives_the_pools_results(tmp_path):
     distributed = pytest.importorskip("dask.distributed", reason="the optional 'dask' extra")
     fam = schemes.family(FOUR, offset=-3)
     grid = [atlas.parse_param("w=0.02:0.2:7")]
-    local = atlas.run(fam, grid, workers=1, cache=False)    # equal to the pool's (test above)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+    local = atlas.run(fam, grid, workers=1, cache=False)  # equal to the pool's (test above)
+    with (
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         remote = atlas.run(fam, grid, scheduler=client, cache=False)
         by_address = atlas.run(fam, grid[:1], scheduler=cluster.scheduler_address, cache=False)
     for a, b, c in zip(local.cells, remote.cells, by_address.cells):
-        assert (a["lower"], a["upper"], a["label"]) == (b["lower"], b["upper"], b["label"]) == \
-            (c["lower"], c["upper"], c["label"])
+        assert (
+            (a["lower"], a["upper"], a["label"])
+            == (b["lower"], b["upper"], b["label"])
+            == (c["lower"], c["upper"], c["label"])
+        )
     assert remote.stats["backend"] == "dask"
 
 
 def test_two_parameter_atlas_and_the_cli(tmp_path, capsys):
     out = tmp_path / "out"
-    rc = main(["atlas", "a, b, 1/2-a, 1-2*b, 1/2-a, b, a", "--offset", "-3", "--param", "a=-1/16:0:3",
-               "--param", "b=0:1/8:3", "--out", str(out), "--workers", "1", "--cache-dir", str(tmp_path / "c"),
-               "--json"])
+    rc = main(
+        [
+            "atlas",
+            "a, b, 1/2-a, 1-2*b, 1/2-a, b, a",
+            "--offset",
+            "-3",
+            "--param",
+            "a=-1/16:0:3",
+            "--param",
+            "b=0:1/8:3",
+            "--out",
+            str(out),
+            "--workers",
+            "1",
+            "--cache-dir",
+            str(tmp_path / "c"),
+            "--json",
+        ]
+    )
     assert rc == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["cells"] == 9
     data = json.loads((out / "atlas.json").read_text())
     cells = {(c["a_exact"], c["b_exact"]): c for c in data["cells"]}
-    assert cells[("0", "1/8")]["lower"] == pytest.approx(3)            # the cubic B-spline
-    assert cells[("-1/16", "0")]["upper"] == pytest.approx(2)         # the DD four-point scheme
+    assert cells[("0", "1/8")]["lower"] == pytest.approx(3)  # the cubic B-spline
+    assert cells[("-1/16", "0")]["upper"] == pytest.approx(2)  # the DD four-point scheme
     assert (out / "atlas.png").read_bytes()[:4] == b"\x89PNG"
     assert (out / "atlas.csv").read_text().splitlines()[0].startswith("a,a_exact,b,b_exact,lower,upper,label")
     for form in (["--mask=-w,0,1/2+w,1,1/2+w,0,-w"], ["-w,0,1/2+w,1,1/2+w,0,-w"]):
-        rc = main(["atlas", *form, "--offset", "-3", "--param", "w=1/16", "--out", str(out),
-                   "--no-cache", "--no-figure", "--workers", "1", "--json"])
+        rc = main(
+            [
+                "atlas",
+                *form,
+                "--offset",
+                "-3",
+                "--param",
+                "w=1/16",
+                "--out",
+                str(out),
+                "--no-cache",
+                "--no-figure",
+                "--workers",
+                "1",
+                "--json",
+            ]
+        )
         assert rc == 0 and json.loads(capsys.readouterr().out)["cells"] == 1
     assert main(["atlas", FOUR, "--param", "mu=0:1:3", "--out", str(out), "--no-cache"]) == 1
     assert "parameters are w" in capsys.readouterr().err

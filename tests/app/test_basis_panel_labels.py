@@ -1,6 +1,7 @@
 """The basis panel's effective-support labels σ(τ) lie clear of the curve (they were anchored at the
 band's edge at height τ, which is on the basis function by the definition of σ, so the curve ran through
 their text), at the studio's panel size and in a narrow one."""
+
 import pytest
 
 pytest.importorskip("pytestqt")
@@ -16,7 +17,7 @@ def test_the_support_labels_hide_no_part_of_the_basis_function(win, qtbot):
         fig, _, _ = panel.render_figure(win.results, panel.snapshot(), size, 1.0)
         ax = fig.axes[0]
         labels = [t for t in ax.texts if t.get_text().strip().startswith("σ(")]
-        assert len(labels) == 2, [t.get_text() for t in ax.texts]            # σ(0.1) and σ(0.01)
+        assert len(labels) == 2, [t.get_text() for t in ax.texts]  # σ(0.1) and σ(0.01)
         for t in labels:
             assert hidden_points(ax, t) == 0, (size, t.get_text())
             box, frame = t.get_window_extent(), ax.get_window_extent()

@@ -1,4 +1,5 @@
 """The command line, run as a user would (subprocesses, no display)."""
+
 import json
 import os
 import subprocess
@@ -12,8 +13,9 @@ from subdivstudio.app.session_io import DEFAULT_SESSION
 
 def subdiv(*args, check=True):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", *map(str, args)], capture_output=True, text=True,
-                       env=env, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", *map(str, args)], capture_output=True, text=True, env=env, timeout=300
+    )
     if check and r.returncode:
         raise AssertionError(r.stderr)
     return r
@@ -39,14 +41,17 @@ def test_analyze_holder_json():
     assert all(x["certified"] for x in rows)
 
 
-@pytest.mark.parametrize("args,match", [
-    (["refine", "--scheme", "C", "--levels", "2", "x.csv", "-o", "y.csv"], "cannot read"),
-    (["refine", "--scheme", "Q", "--levels", "2", "x.csv", "-o", "y.csv"], "unknown scheme 'Q'"),
-    (["analyze", "holder", "--scheme", "kappa"], "non-linear"),
-    (["analyze", "nonsense"], "invalid choice"),
-    (["render", "missing.json", "-o", "x.png"], "cannot read"),
-    (["figures", "--out", "/tmp/x", "--only", "fig99"], "unknown figure"),
-])
+@pytest.mark.parametrize(
+    "args,match",
+    [
+        (["refine", "--scheme", "C", "--levels", "2", "x.csv", "-o", "y.csv"], "cannot read"),
+        (["refine", "--scheme", "Q", "--levels", "2", "x.csv", "-o", "y.csv"], "unknown scheme 'Q'"),
+        (["analyze", "holder", "--scheme", "kappa"], "non-linear"),
+        (["analyze", "nonsense"], "invalid choice"),
+        (["render", "missing.json", "-o", "x.png"], "cannot read"),
+        (["figures", "--out", "/tmp/x", "--only", "fig99"], "unknown figure"),
+    ],
+)
 def test_bad_arguments_exit_nonzero_with_one_line(args, match):
     r = subdiv(*args, check=False)
     assert r.returncode != 0
@@ -64,9 +69,10 @@ def test_render_offscreen(tmp_path):
     out = tmp_path / "v.png"
     subdiv("render", DEFAULT_SESSION, "-o", out, "--size", "640x480")
     from PIL import Image
+
     img = np.asarray(Image.open(out).convert("RGB"))
     assert img.shape == (480, 640, 3)
-    assert (img.sum(axis=2) < 600).mean() > 0.005          # the curve and polygon are drawn
+    assert (img.sum(axis=2) < 600).mean() > 0.005  # the curve and polygon are drawn
 
 
 def test_help_everywhere():

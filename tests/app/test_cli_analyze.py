@@ -1,4 +1,5 @@
 """The new analyze subcommands (app/cli_analyze.py), run as a user would; JSON is strict."""
+
 import csv
 import io
 import json
@@ -16,8 +17,13 @@ def test_kobbelt_table_json_and_csv():
     d = _strict(subdiv("analyze", "kobbelt-table1", "--k-max", 6, "--json").stdout)
     rows = d["rows"]
     assert [r["k"] for r in rows] == [2, 3, 4, 5, 6]
-    assert [r["verdict"] for r in rows] == ["holds", "holds", "disproved by the verified interval",
-                                            "disproved by the cycle bound", "disproved by the cycle bound"]
+    assert [r["verdict"] for r in rows] == [
+        "holds",
+        "holds",
+        "disproved by the verified interval",
+        "disproved by the cycle bound",
+        "disproved by the cycle bound",
+    ]
     assert round(rows[2]["lower"], 6) == 5.687544 and all(r["verified"] for r in rows)
     out = subdiv("analyze", "kobbelt-table1", "--k-max", 3, "--csv").stdout
     cs = list(csv.DictReader(io.StringIO(out)))
@@ -48,13 +54,19 @@ def test_certify_json():
     rows = _strict(subdiv("analyze", "certify", "--scheme", "C", "--k", 1, "--json").stdout)
     from subdivstudio import schemes
     from subdivstudio.analysis import regularity
-    h = regularity.holder(schemes.make("C", k=1)).upper           # the float polytope's value
+
+    h = regularity.holder(schemes.make("C", k=1)).upper  # the float polytope's value
     assert rows[0]["verified"] and rows[0]["width"] < 1e-9 and rows[0]["lower"] <= h <= rows[0]["upper"]
 
 
-@pytest.mark.parametrize("args", [("mask", "-1,0,9,16,9,0,-1", "--offset", "-3"),
-                                  ("mask", "--", "-1,0,9,16,9,0,-1", "--offset", "-3"),
-                                  ("mask", "-1/16,0,9/16,1,9/16,0,-1/16", "--offset=-3")])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("mask", "-1,0,9,16,9,0,-1", "--offset", "-3"),
+        ("mask", "--", "-1,0,9,16,9,0,-1", "--offset", "-3"),
+        ("mask", "-1/16,0,9/16,1,9/16,0,-1/16", "--offset=-3"),
+    ],
+)
 def test_four_point_mask_starting_with_a_minus_sign(args):
     d = _strict(subdiv("analyze", *args, "--json").stdout)
     assert d["mask"]["exact"] == ["-1/16", "0", "9/16", "1", "9/16", "0", "-1/16"] and d["mask"]["offset"] == -3
@@ -68,22 +80,24 @@ def test_non_dyadic_mask_and_one_vocabulary():
     assert "exact" not in d["holder"] and d["holder"]["certificate"] == "certified numerically (LP tolerance 1e-10)"
     rows = _strict(subdiv("analyze", "holder", "--scheme", "C", "--k", 1, "--json").stdout)
     assert "exact" not in rows[0] and rows[0]["certified"] and not rows[0]["verified"]
-    row, = _strict(subdiv("analyze", "holder", "--scheme", "L", "--k", 3, "--json").stdout)
-    assert row["verified"] and row["certificate"] == "verified in exact arithmetic"      # r(z) = 2 exactly
+    (row,) = _strict(subdiv("analyze", "holder", "--scheme", "L", "--k", 3, "--json").stdout)
+    assert row["verified"] and row["certificate"] == "verified in exact arithmetic"  # r(z) = 2 exactly
 
 
 def test_refine_with_any_mask(tmp_path):
     import numpy as np
     from subdivstudio import schemes
+
     src = tmp_path / "square.csv"
     src.write_text("0,0\n1,0\n1,1\n0,1\n")
-    out = subdiv("refine", "--scheme", "mask", "--mask", "1,4,6,4,1", "--offset", "-2", "--levels", 3,
-                 str(src), "-o", "-").stdout
+    out = subdiv(
+        "refine", "--scheme", "mask", "--mask", "1,4,6,4,1", "--offset", "-2", "--levels", 3, str(src), "-o", "-"
+    ).stdout
     Q = np.loadtxt(io.StringIO(out), delimiter=",", skiprows=1)
     P = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     ref = schemes.from_mask([1, 4, 6, 4, 1], -2).subdivide(P, levels=3)
     assert Q.shape == (32, 2) and np.abs(Q - ref).max() < 1e-12
-    cubic = schemes.make("L", k=2).subdivide(P, levels=3)        # the same cubic B-spline points, shifted
+    cubic = schemes.make("L", k=2).subdivide(P, levels=3)  # the same cubic B-spline points, shifted
     assert min(np.abs(np.roll(cubic, j, axis=0) - Q).max() for j in range(32)) < 1e-12
     r = subdiv("refine", "--scheme", "mask", str(src), "-o", "-", check=False)
     assert r.returncode == 1 and "--scheme mask needs --mask" in r.stderr

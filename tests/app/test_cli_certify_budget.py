@@ -1,5 +1,6 @@
 """`subdiv analyze certify` keeps SUBDIV_TIME_BUDGET as `analyze holder` does: the certificate has
 cancel points, and a request over the budget ends with one line on stderr."""
+
 import os
 import subprocess
 import sys
@@ -10,8 +11,14 @@ def test_certify_keeps_the_time_budget(tmp_path):
     env = dict(os.environ, SUBDIV_TIME_BUDGET="3")
     env.pop("DISPLAY", None)
     t0 = time.monotonic()
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "8"],
-                       capture_output=True, text=True, timeout=60, cwd=tmp_path, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "8"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=tmp_path,
+        env=env,
+    )
     assert time.monotonic() - t0 < 30
     assert r.returncode == 1 and r.stdout == ""
     assert r.stderr.count("\n") == 1 and r.stderr.startswith("subdiv: error: certify of ")
@@ -21,6 +28,12 @@ def test_certify_keeps_the_time_budget(tmp_path):
 def test_certify_within_the_budget_still_certifies(tmp_path):
     env = dict(os.environ, SUBDIV_TIME_BUDGET="60")
     env.pop("DISPLAY", None)
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "1"],
-                       capture_output=True, text=True, timeout=120, cwd=tmp_path, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "1"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+        env=env,
+    )
     assert r.returncode == 0 and "verified in exact arithmetic" in r.stdout, r.stderr

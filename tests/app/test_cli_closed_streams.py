@@ -1,5 +1,6 @@
 """`subdiv refine` with a closed standard stream (``-o - >&-``, ``- <&-``) says so in one line, and a
 curve leaving the float64 range says that, not 'coordinates near 1einf'."""
+
 import os
 import subprocess
 import sys
@@ -11,15 +12,25 @@ from subdivstudio import schemes
 
 def run(args, close_fd, tmp_path):
     (tmp_path / "p.csv").write_text("0,0\n1,0\n1,1\n0,1\n")
-    return subprocess.run([sys.executable, "-m", "subdivstudio", *args], cwd=tmp_path, text=True,
-                          stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                          preexec_fn=lambda: os.close(close_fd), timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "subdivstudio", *args],
+        cwd=tmp_path,
+        text=True,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: os.close(close_fd),
+        timeout=120,
+    )
 
 
-@pytest.mark.parametrize("fd, args, said", [
-    (1, ["refine", "--scheme", "C", "--k", "1", "p.csv", "-o", "-"], "standard output is closed"),
-    (0, ["refine", "--scheme", "C", "--k", "1", "-", "-o", "out.csv"], "standard input is closed"),
-])
+@pytest.mark.parametrize(
+    "fd, args, said",
+    [
+        (1, ["refine", "--scheme", "C", "--k", "1", "p.csv", "-o", "-"], "standard output is closed"),
+        (0, ["refine", "--scheme", "C", "--k", "1", "-", "-o", "out.csv"], "standard input is closed"),
+    ],
+)
 def test_closed_standard_stream_is_one_clear_line(tmp_path, fd, args, said):
     r = run(args, fd, tmp_path)
     assert r.returncode == 1

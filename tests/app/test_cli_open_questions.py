@@ -1,4 +1,5 @@
 """`subdiv analyze open-ends | geometric | dd-table`: JSON with the numbers of the analysis modules."""
+
 import json
 import subprocess
 import sys
@@ -7,8 +8,9 @@ import pytest
 
 
 def run(*args):
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", "analyze", *args], capture_output=True, text=True,
-                       timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", "analyze", *args], capture_output=True, text=True, timeout=300
+    )
     assert r.returncode == 0, r.stderr
     return r.stdout
 
@@ -38,6 +40,10 @@ def test_dd_table_json_small():
 
 
 def test_dd_table_refuses_a_bad_range():
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", "analyze", "dd-table", "--n-max", "1"],
-                       capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", "analyze", "dd-table", "--n-max", "1"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode != 0 and "dd-table needs" in r.stderr and r.stderr.count("\n") == 1

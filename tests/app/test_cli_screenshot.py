@@ -1,5 +1,6 @@
 """``subdiv studio --screenshot``: when the run counts as failed (exit 1) - the grab not written, the
 window in an error state, an internal error - decided by main_window.screenshot_problem (under Xvfb)."""
+
 import sys
 
 import pytest
@@ -21,7 +22,7 @@ def win(qtbot):
 
 
 def test_a_good_window_passes_and_an_unsaved_grab_fails(win):
-    assert len(win.results.curve.Q) == 8 * 2 ** 6
+    assert len(win.results.curve.Q) == 8 * 2**6
     assert screenshot_problem(win, True, "s.png") == ""
     assert screenshot_problem(win, False, "s.png") == "could not write the screenshot s.png"
 
@@ -29,6 +30,7 @@ def test_a_good_window_passes_and_an_unsaved_grab_fails(win):
 def test_an_error_state_fails(win, qtbot):
     win.session.set_levels(14)
     from subdivstudio import schemes
+
     schemes.set_memory_budget(100_000)
     try:
         win.update_all("all")

@@ -1,6 +1,7 @@
 """The viewport's curvature colour bar (app.curvature_bar): persistent VTK 2-D actors whose labels follow
 the range, with the curve's colours.  vtkScalarBarActor rebuilt all of itself at every range change (3-4
 ms of each drag frame in software OpenGL); frame times are measured by bench/studio.py, not here."""
+
 import numpy as np
 import pyvista as pv
 import pytest
@@ -19,7 +20,7 @@ def test_labels_are_the_ranges_evenly_spaced_values_and_change_only_when_one_dif
     assert bar.set_range(-2.0, 2.0)
     assert bar.labels() == ["-2.00", "-1.00", "0.00", "1.00", "2.00"]
     times = [a.GetMTime() for a in bar.label_actors]
-    assert not bar.set_range(-2.0001, 2.0001)                 # the same labels: nothing is touched
+    assert not bar.set_range(-2.0001, 2.0001)  # the same labels: nothing is touched
     assert [a.GetMTime() for a in bar.label_actors] == times
     assert bar.GetLookupTable().GetRange() == (-2.0, 2.0)
     assert bar.set_range(-2.0, 3.0)
@@ -48,14 +49,14 @@ def test_the_strip_shows_the_curves_colour_map_bottom_to_top():
         x = int(round((x0 + 0.5 * bar.GetBarRatio() * w) * W))
         lut = scene.actors["curve"].mapper.lookup_table
         lo, hi = lut.GetRange()
-        for f in (0.05, 0.3, 0.45, 0.7, 0.95):                  # (at 0.5: the zero mark, below)
-            row = H - 1 - int(round((y0 + f * h) * H))         # image rows run top to bottom
+        for f in (0.05, 0.3, 0.45, 0.7, 0.95):  # (at 0.5: the zero mark, below)
+            row = H - 1 - int(round((y0 + f * h) * H))  # image rows run top to bottom
             expected = 255 * np.array(lut.map_value(lo + f * (hi - lo)))[:3]
             assert np.abs(img[row, x] - expected).max() <= 3, (f, img[row, x], expected)
         # the default polygon has an inflection: a diverging map, symmetric about zero, zero marked black
         assert lo == -hi and bar.labels()[2] == "0" and bar.zero.GetVisibility()
         row = H - 1 - int(round((y0 + 0.5 * h) * H))
-        assert img[row - 1:row + 2, x].max(axis=1).min() < 20
+        assert img[row - 1 : row + 2, x].max(axis=1).min() < 20
         assert len(bar.label_actors) == 5 and COLORS >= 256
     finally:
         p.close()
@@ -95,8 +96,7 @@ def _drawn_boxes(p, bar):
     return out
 
 
-@pytest.mark.parametrize("size", [(1200, 900), (400, 200), (400, 150), (400, 120), (300, 100), (200, 90),
-                                  (300, 60)])
+@pytest.mark.parametrize("size", [(1200, 900), (400, 200), (400, 150), (400, 120), (300, 100), (200, 90), (300, 60)])
 def test_the_title_and_labels_stay_inside_a_short_view_or_the_bar_is_hidden(size):
     """`subdiv render --size 400x120`: the title sat above the box at a fixed pixel gap and ran off the top
     of a view under about 150 px (vtkScalarBarActor kept it inside its box); labels must not overlap."""
@@ -105,15 +105,15 @@ def test_the_title_and_labels_stay_inside_a_short_view_or_the_bar_is_hidden(size
         p.render()
         bar = scene.scalar_bar
         if not bar.GetVisibility():
-            assert size[1] < 100                       # hidden only when there is truly no room
+            assert size[1] < 100  # hidden only when there is truly no room
             return
         W, H = size
         boxes = _drawn_boxes(p, bar)
         for x0, x1, y0, y1 in boxes:
             assert 0 <= x0 and x1 <= W and 0 <= y0 and y1 <= H, (size, boxes)
         title, labels = boxes[0], boxes[1:]
-        assert all(lab[3] < title[2] for lab in labels), (size, boxes)          # below the title
-        assert all(a[3] < b[2] for a, b in zip(labels, labels[1:])), (size, boxes)   # no two overlap
+        assert all(lab[3] < title[2] for lab in labels), (size, boxes)  # below the title
+        assert all(a[3] < b[2] for a, b in zip(labels, labels[1:])), (size, boxes)  # no two overlap
         lo, hi = colouring.limits(res.drawn.colour_ranges["kappa"], "kappa")[:2]
         assert bar.labels() == colouring.tick_labels(lo, hi, 5)[0]
     finally:

@@ -1,4 +1,5 @@
 """Min-max decimation of big curves for drawing (app.decimate): the extremes and ends survive exactly."""
+
 import numpy as np
 
 from subdivstudio.app.decimate import minmax_indices, pixel_budget
@@ -11,13 +12,13 @@ def test_small_curves_are_drawn_whole():
 def test_extremes_and_ends_are_kept_within_budget(rng):
     n = 1_000_003
     k = np.cumsum(rng.normal(size=n))
-    k[123457] = 1e6                               # an isolated spike must survive
+    k[123457] = 1e6  # an isolated spike must survive
     kp = np.gradient(k)
     idx = minmax_indices(n, [k, kp], 4000)
     assert idx[0] == 0 and idx[-1] == n - 1 and np.all(np.diff(idx) > 0)
     assert len(idx) <= 4000 + 2
     assert {int(np.argmax(k)), int(np.argmin(k)), int(np.argmax(kp)), int(np.argmin(kp))} <= set(idx)
-    bins = 4000 // 5                              # every bin's extremes, not only the global ones
+    bins = 4000 // 5  # every bin's extremes, not only the global ones
     width = -(-n // bins)
     for b in (0, 17, bins - 1):
         sl = slice(b * width, min(n, (b + 1) * width))
@@ -32,5 +33,5 @@ def test_nan_samples_are_ignored():
 
 
 def test_pixel_budget_is_a_few_points_per_pixel():
-    assert pixel_budget(1000) == 4096                   # 3 per pixel, rounded up to a power of two
+    assert pixel_budget(1000) == 4096  # 3 per pixel, rounded up to a power of two
     assert pixel_budget(10) == 2048 and pixel_budget(1e9) == 60000

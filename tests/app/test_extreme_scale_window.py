@@ -1,6 +1,7 @@
 """A session whose points the viewport cannot draw (beyond 1e+-150): the studio says so as
 ``subdiv render`` does, the panels say what they can and cannot show (no panel stuck at "updating...",
 no claim of non-finite coordinates for finite ones), and a ``--screenshot`` run fails."""
+
 import numpy as np
 import pytest
 
@@ -40,6 +41,7 @@ def test_studio_window_is_in_error_state_for_undrawable_points(qtbot):
     from subdivstudio.app.qt.main_window import MainWindow
     from subdivstudio.app.session_io import DEFAULT_SESSION
     from tests.app.window_helpers import dispose, settle
+
     w = MainWindow(ask_on_close=False)
     w.load(DEFAULT_SESSION)
     with qtbot.waitExposed(w, timeout=30000):

@@ -1,6 +1,7 @@
 """What a referee checks in the exported figures, read back from the figure that was saved and from the
 PNG written: legends, unbroken lines, text inside the canvas and clear of other text, fonts a journal's
 PDF checker accepts, real sub- and superscripts."""
+
 import re
 
 import numpy as np
@@ -24,6 +25,7 @@ def made(tmp_path_factory):
     def record(fig, path, **kw):
         log.setdefault(path.name.rsplit(".", 1)[0], {})[path.suffix] = (fig, path, kw)
         return real(fig, path, **kw)
+
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(figures, "save_figure", record)
         for name in PNG_ITEMS:
@@ -53,6 +55,7 @@ def png_mapper(fig, kw, png):
     """display coordinates of ``fig`` at the PNG's dpi -> (column, row) of the PNG saved with ``kw``: the
     figure was saved last as that PNG, whole (no crop), so its layout is the PNG's; checks the PNG's size."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     assert "bbox_inches" not in kw
     fig.set_dpi(kw["dpi"])
     FigureCanvasAgg(fig)
@@ -82,11 +85,11 @@ def test_curve_figure_png_has_the_legend_and_unbroken_lines(made, name):
     assert [t.get_text() for t in legend.get_texts()] == [f"k = {k}" for k in OVERLAY_COLORS]
     assert [h.get_color() for h in legend.legend_handles] == list(OVERLAY_COLORS.values())
     img, to_px = png_mapper(fig, kw, png)
-    for h, color in zip(legend.legend_handles, OVERLAY_COLORS.values()):       # the samples are in the PNG
+    for h, color in zip(legend.legend_handles, OVERLAY_COLORS.values()):  # the samples are in the PNG
         c, r = to_px(h.get_transform().transform(np.c_[h.get_xdata(), h.get_ydata()]).mean(axis=0)[None])[0]
-        want = np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)])
+        want = np.array([int(color[i : i + 2], 16) for i in (1, 3, 5)])
         r, c = int(r), int(c)
-        near = img[r - 1:r + 2, c - 1:c + 2].reshape(-1, 3)       # Agg snaps a thin line to whole pixels
+        near = img[r - 1 : r + 2, c - 1 : c + 2].reshape(-1, 3)  # Agg snaps a thin line to whole pixels
         assert np.abs(near - want).max(axis=1).min() < 40, (color, near)
     assert_unbroken(name, img, to_px, [ln for ax in fig.axes for ln in ax.lines if ln.get_label().startswith("k = ")])
 
@@ -109,6 +112,7 @@ def test_figure9_combs_are_vector_paths_of_the_comb(made):
     from subdivstudio import schemes
     from subdivstudio.analysis import curves
     from subdivstudio.app.session_io import examples
+
     fig, png, kw = made["glr-fig9"][".png"]
     raw = made["glr-fig9"][".pdf"][1].read_bytes()
     assert re.search(rb"/Subtype\s*/Image", raw) is None
@@ -124,9 +128,9 @@ def test_figure9_combs_are_vector_paths_of_the_comb(made):
         scale = np.median(np.linalg.norm(tips - base, axis=1) / np.linalg.norm(unit - base, axis=1))
         scales.add(round(scale, 9))
         assert np.allclose(tips, curves.comb(Q, closed, scale)[1], atol=1e-9)
-        teeth, = [c for c in ax.collections if isinstance(c, LineCollection)]
+        (teeth,) = [c for c in ax.collections if isinstance(c, LineCollection)]
         segs = np.array(teeth.get_segments())
-        assert len(segs) == len(Q) // figures.COMB_EVERY and np.allclose(segs[:, 0], Q[::figures.COMB_EVERY])
+        assert len(segs) == len(Q) // figures.COMB_EVERY and np.allclose(segs[:, 0], Q[:: figures.COMB_EVERY])
     assert len(scales) == 1
     img, to_px = png_mapper(fig, kw, png)
     assert_unbroken("glr-fig9", img, to_px, [ln for ax in combs for ln in ax.lines if ln.get_label() == "curve"])
@@ -168,8 +172,9 @@ def test_text_inside_the_figure_and_clear_of_text_and_data(made, name):
     texts overlapping, each Axes' texts inside its Axes and over none of its lines, and no legend over
     data (Figure 6's legend was placed before the layout changed and sat on the n = 16 curve)."""
     from subdivstudio.app import plots
+
     fig, png, kw = made[name][".png"]
-    img, to_px = png_mapper(fig, kw, png)                    # lays the figure out as saved
+    img, to_px = png_mapper(fig, kw, png)  # lays the figure out as saved
     renderer = fig.canvas.get_renderer()
     texts = drawn_texts(fig)
     boxes = [t.get_window_extent(renderer) for t in texts]
@@ -197,6 +202,7 @@ def test_basis_functions_on_one_axis_covering_every_support(made, name, family):
     not zero."""
     from subdivstudio import schemes
     from subdivstudio.analysis import basis
+
     axs = made[name][".png"][0].axes
     assert len(axs) == 4 and len({ax.get_xlim() for ax in axs}) == 1
     lo, hi = axs[0].get_xlim()

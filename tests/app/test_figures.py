@@ -1,5 +1,6 @@
 """`subdiv figures` offscreen (no X server: DISPLAY removed), compared with stored references, plus the
 figures' data against the papers' numbers."""
+
 import csv
 import os
 import subprocess
@@ -19,8 +20,13 @@ PNG_ITEMS = [n for n in figures.FIGURES if "table" not in n]
 def figdir(tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    r = subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", str(out)], env=env,
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "subdivstudio", "figures", "--out", str(out)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     return out
 
@@ -30,6 +36,7 @@ def test_figure_matches_reference(figdir, name):
     png, pdf = figdir / f"{name}.png", figdir / f"{name}.pdf"
     assert pdf.exists() and pdf.stat().st_size > 1000
     from PIL import Image
+
     assert Image.open(png).size[0] >= 1200
     assert_matches(png, f"figures/{name}")
 
@@ -46,7 +53,7 @@ def test_table1_csv_holds_the_papers_numbers(figdir):
     assert "| k |" in (figdir / "glr-table1.md").read_text()
     kob = list(csv.DictReader(open(figdir / "kobbelt-table1.csv")))
     assert [int(r["k"]) for r in kob] == list(range(2, 12))
-    assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]   # Kobbelt's Table 1
+    assert [int(r["paper_class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 11, 13, 14, 16]  # Kobbelt's Table 1
     assert [int(r["class"]) for r in kob] == [2, 4, 5, 7, 8, 10, 12, 13, 15, 16]
     assert all(r["certificate"] == "verified in exact arithmetic" and float(r["width"]) < 1e-9 for r in kob)
     assert [r["verdict"] for r in kob][:3] == ["holds", "holds", "disproved by the verified interval"]
@@ -83,7 +90,7 @@ def test_figure4_data_matches_supports():
 def test_limit_curves_of_figure7_keep_the_circle():
     (P, curves), *_ = figures.limit_curves("kappa", polygons=("circle8",), levels=5)
     for Q in curves.values():
-        assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5      # the example stores 6 digits
+        assert np.abs(np.linalg.norm(Q, axis=1) - 1).max() < 1e-5  # the example stores 6 digits
 
 
 def test_panel_plots_for_kappa_and_variational():
@@ -93,12 +100,12 @@ def test_panel_plots_for_kappa_and_variational():
     from subdivstudio import schemes
     from subdivstudio.analysis import estimate, kobbelt_conjecture
     from subdivstudio.app import plots
+
     fig = Figure()
     ax1, ax2 = fig.subplots(1, 2)
     e = estimate.estimate(schemes.make("kappa", k=2), levels=9)
     plots.regularity_estimate(ax1, e, title="κ, k = 2")
-    assert any("estimate 2.99" in t.get_text() or "estimate 3.00" in t.get_text()
-               for t in ax1.get_legend().get_texts())
+    assert any("estimate 2.99" in t.get_text() or "estimate 3.00" in t.get_text() for t in ax1.get_legend().get_texts())
     rows = kobbelt_conjecture.conjecture_table(6, verify=False)
     plots.kobbelt_conjecture(ax2, rows, highlight=5)
     assert "disproved by the cycle bound" in ax2.get_title()
@@ -109,6 +116,7 @@ def pdf_content(path):
     says (FlateDecode), the tokens counted."""
     import re
     import zlib
+
     raw = path.read_bytes()
     ops = {}
     for m in re.finditer(rb"<<(.*?)>>\s*stream\r?\n(.*?)\r?\nendstream", raw, re.S):
@@ -122,11 +130,12 @@ def pdf_content(path):
 def test_curve_figures_are_vector_pdfs(figdir, name):
     """Figures 2, 5, 7 in PDF are vector paths (VTK's export was one full-page raster image)."""
     import re
+
     raw, ops = pdf_content(figdir / f"{name}.pdf")
-    assert re.search(rb"/Subtype\s*/Image", raw) is None               # no image XObject at all
-    assert ops.get(b"S", 0) >= 3 * (1 + 4)                              # 3 polygons and 4 curves each, stroked
-    assert ops.get(b"m", 0) >= 15 and ops.get(b"l", 0) >= 1000          # ... as paths of many segments
-    assert (figdir / f"{name}.pdf").stat().st_size < 200_000            # vector paths, not a raster
+    assert re.search(rb"/Subtype\s*/Image", raw) is None  # no image XObject at all
+    assert ops.get(b"S", 0) >= 3 * (1 + 4)  # 3 polygons and 4 curves each, stroked
+    assert ops.get(b"m", 0) >= 15 and ops.get(b"l", 0) >= 1000  # ... as paths of many segments
+    assert (figdir / f"{name}.pdf").stat().st_size < 200_000  # vector paths, not a raster
 
 
 def test_curve_figure_draws_the_limit_curves():
@@ -154,6 +163,7 @@ def test_pdf_fonts_are_embedded_truetype(figdir, name):
     """Journals' PDF checkers reject Type 3 fonts (matplotlib's default): every font of every figure's
     PDF is an embedded TrueType font (Type 42: a /FontFile2 stream)."""
     import re
+
     raw = (figdir / f"{name}.pdf").read_bytes()
     subtypes = re.findall(rb"/Type\s*/Font\b.*?/Subtype\s*/(\w+)", raw, re.S)
     assert subtypes and b"Type3" not in subtypes, subtypes
@@ -168,8 +178,24 @@ def test_figures_in_a_pool_are_the_serial_files_byte_for_byte(tmp_path):
     outs = {}
     for jobs in (1, 2):
         outs[jobs] = tmp_path / f"jobs{jobs}"
-        r = subprocess.run([sys.executable, "-m", "subdivstudio", "figures", "--out", str(outs[jobs]), "--only",
-                            *items, "--jobs", str(jobs)], env=env, capture_output=True, text=True, timeout=300)
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "subdivstudio",
+                "figures",
+                "--out",
+                str(outs[jobs]),
+                "--only",
+                *items,
+                "--jobs",
+                str(jobs),
+            ],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert r.returncode == 0, r.stderr
     files = sorted(p.name for p in outs[1].iterdir())
     assert files == ["glr-fig5.pdf", "glr-fig5.png", "glr-table1.csv", "glr-table1.md", "index.json"]

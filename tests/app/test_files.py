@@ -1,4 +1,5 @@
 """Sessions, CSV and VTP files: validated, atomic, never pickled."""
+
 import json
 import os
 
@@ -24,18 +25,30 @@ def test_save_and_reopen(tmp_path):
     assert t.to_dict() == s.to_dict()
 
 
-@pytest.mark.parametrize("text,match", [
-    ("{not json", "not valid JSON"),
-    ('{"format": "other"}', "not a Subdivision Studio session"),
-    ('{"format": "subdivision-studio-session", "version": 99, "points": [[0,0],[1,1]]}', "newer"),
-    ('{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,"x"]]}', r"points\[1\]\[1\]"),
-    ('{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1],[2,0]],'
-     ' "scheme": {"name": "C", "params": {"k": -2}}}', "scheme: k must be"),
-    ('{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1],[2,0]],'
-     ' "scheme": {"name": "implicit", "params": {"beta": "__import__(\'os\')"}}}', "beta: expected a list"),
-    ('{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1]], "levels": 40,'
-     ' "scheme": {"name": "L", "params": {"k": 1}}}', "levels"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("{not json", "not valid JSON"),
+        ('{"format": "other"}', "not a Subdivision Studio session"),
+        ('{"format": "subdivision-studio-session", "version": 99, "points": [[0,0],[1,1]]}', "newer"),
+        ('{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,"x"]]}', r"points\[1\]\[1\]"),
+        (
+            '{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1],[2,0]],'
+            ' "scheme": {"name": "C", "params": {"k": -2}}}',
+            "scheme: k must be",
+        ),
+        (
+            '{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1],[2,0]],'
+            ' "scheme": {"name": "implicit", "params": {"beta": "__import__(\'os\')"}}}',
+            "beta: expected a list",
+        ),
+        (
+            '{"format": "subdivision-studio-session", "version": 1, "points": [[0,0],[1,1]], "levels": 40,'
+            ' "scheme": {"name": "L", "params": {"k": 1}}}',
+            "levels",
+        ),
+    ],
+)
 def test_bad_sessions_are_clear_errors(tmp_path, text, match):
     p = tmp_path / "bad.json"
     p.write_text(text)
@@ -45,18 +58,35 @@ def test_bad_sessions_are_clear_errors(tmp_path, text, match):
 
 def test_failed_save_keeps_previous_file(tmp_path, monkeypatch):
     p = tmp_path / "s.json"
-    session_io.write_session(p, {"points": [[0, 0], [1, 0]], "closed": True,
-                                 "scheme": {"name": "L", "params": {"k": 1}}, "levels": 2, "view": {}})
+    session_io.write_session(
+        p,
+        {
+            "points": [[0, 0], [1, 0]],
+            "closed": True,
+            "scheme": {"name": "L", "params": {"k": 1}},
+            "levels": 2,
+            "view": {},
+        },
+    )
     before = p.read_bytes()
 
     def boom(fd):
         raise OSError(28, "No space left on device")
+
     monkeypatch.setattr(os, "fsync", boom)
     with pytest.raises(OSError):
-        session_io.write_session(p, {"points": [[5, 5], [6, 5], [6, 6]], "closed": True,
-                                     "scheme": {"name": "L", "params": {"k": 1}}, "levels": 2, "view": {}})
+        session_io.write_session(
+            p,
+            {
+                "points": [[5, 5], [6, 5], [6, 6]],
+                "closed": True,
+                "scheme": {"name": "L", "params": {"k": 1}},
+                "levels": 2,
+                "view": {},
+            },
+        )
     assert p.read_bytes() == before
-    assert [f.name for f in tmp_path.iterdir()] == ["s.json"]     # no temporary left behind
+    assert [f.name for f in tmp_path.iterdir()] == ["s.json"]  # no temporary left behind
 
 
 def test_csv_roundtrip_and_errors(tmp_path):
@@ -78,6 +108,7 @@ def test_csv_roundtrip_and_errors(tmp_path):
 
 def test_vtp_export(tmp_path):
     import pyvista as pv
+
     Q = np.c_[np.cos(np.linspace(0, 6, 50)), np.sin(np.linspace(0, 6, 50))]
     p = tmp_path / "c.vtp"
     session_io.write_vtp(p, Q, True, {"curvature": np.ones(50)})

@@ -1,4 +1,5 @@
 """app/qt/heap.py: the collector's full collections are moved to the window's idle moments."""
+
 import gc
 
 from subdivstudio.app.qt import heap
@@ -15,7 +16,7 @@ def test_settle_freezes_what_lives_and_stops_automatic_full_collections():
         frozen = heap.settle()
         assert frozen == gc.get_freeze_count() > 1000
         assert gc.get_threshold()[2] == heap.NO_AUTO_FULL
-        assert gc.get_threshold()[:2] == before[:2]          # young collections as before
+        assert gc.get_threshold()[:2] == before[:2]  # young collections as before
     finally:
         heap.thaw()
     assert gc.get_freeze_count() == 0 and gc.get_threshold()[2] == 10
@@ -27,21 +28,21 @@ def test_idle_collector_collects_when_idle_and_never_while_busy(qtbot, monkeypat
     c = heap.IdleCollector(lambda: busy[0])
     keep = [Cycle() for _ in range(50)]
     gc.collect(1)
-    gc.collect(1)                            # survivors: now in the oldest generation
-    del keep                                 # ... and garbage only a full collection frees
+    gc.collect(1)  # survivors: now in the oldest generation
+    del keep  # ... and garbage only a full collection frees
     c.poke()
     qtbot.wait(300)
-    assert c.collections == 0                # busy: it waits
+    assert c.collections == 0  # busy: it waits
     busy[0] = False
     qtbot.waitUntil(lambda: c.collections == 1, timeout=2000)
-    assert not any(isinstance(o, Cycle) for o in gc.get_objects())      # a full collection ran
+    assert not any(isinstance(o, Cycle) for o in gc.get_objects())  # a full collection ran
     qtbot.wait(300)
-    assert c.collections == 1                # once: nothing new since
+    assert c.collections == 1  # once: nothing new since
 
 
 def test_idle_collector_collects_at_once_when_garbage_has_piled_up(qtbot, monkeypatch):
     monkeypatch.setattr(heap, "FORCE_AFTER", 3)
-    c = heap.IdleCollector(lambda: True)      # never idle
+    c = heap.IdleCollector(lambda: True)  # never idle
     for _ in range(3):
         gc.collect(1)
     c.poke()

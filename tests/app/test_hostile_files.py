@@ -1,6 +1,7 @@
 """Hostile files, full disks and huge requests in the app layer (docs/limits.md): reads that never
 block or exhaust memory, one atomic and verified writer for every format, the autosave never deleted,
 one-line errors from the command line."""
+
 from __future__ import annotations
 
 import errno
@@ -20,8 +21,13 @@ from subdivstudio import schemes
 from subdivstudio.app import points_csv, autosave, fileio, session_io
 from subdivstudio.app.session_io import SessionError
 
-GOOD = {"points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], "closed": True,
-        "scheme": {"name": "C", "params": {"k": 1}}, "levels": 3, "view": {}}
+GOOD = {
+    "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+    "closed": True,
+    "scheme": {"name": "C", "params": {"k": 1}},
+    "levels": 3,
+    "view": {},
+}
 
 
 def session_text(**over) -> str:
@@ -31,8 +37,14 @@ def session_text(**over) -> str:
 def subdiv(*args, cwd=None, timeout=120, env=None):
     e = dict(os.environ, **(env or {}))
     e.pop("DISPLAY", None)
-    return subprocess.run([sys.executable, "-m", "subdivstudio", *map(str, args)], capture_output=True,
-                          text=True, timeout=timeout, cwd=cwd, env=e)
+    return subprocess.run(
+        [sys.executable, "-m", "subdivstudio", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=cwd,
+        env=e,
+    )
 
 
 class _Run:
@@ -58,6 +70,7 @@ def cli_run(capfd, monkeypatch):
             code = exc.code
         out, err = capfd.readouterr()
         return _Run(code, out, err)
+
     return run
 
 
@@ -73,6 +86,7 @@ def one_line_error(r, match=None):
 
 # --- case 2: reads never block, never read without a limit -------------------------------------------
 
+
 @pytest.mark.parametrize("reader", [session_io.read_session, session_io.read_points_csv])
 def test_special_files_are_refused_at_once(tmp_path, reader):
     fifo = tmp_path / "pipe.json"
@@ -86,14 +100,14 @@ def test_special_files_are_refused_at_once(tmp_path, reader):
 
 def test_large_files_are_refused_by_size_before_reading(tmp_path, monkeypatch):
     big = tmp_path / "big.json"
-    with open(big, "wb") as f:                  # a 2 GB sparse file: nothing is read
-        f.truncate(2 * 1024 ** 3)
+    with open(big, "wb") as f:  # a 2 GB sparse file: nothing is read
+        f.truncate(2 * 1024**3)
     tracemalloc.start()
     with pytest.raises(SessionError, match="over the limit"):
         session_io.read_session(big)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert peak < 1024 ** 2
+    assert peak < 1024**2
     # a file that grows after its size was checked: at most limit + 1 bytes are read
     monkeypatch.setattr(session_io, "MAX_SESSION_BYTES", 100)
     small = tmp_path / "small.json"
@@ -103,6 +117,7 @@ def test_large_files_are_refused_by_size_before_reading(tmp_path, monkeypatch):
 
 
 # --- case 3: one atomic, verified writer; full disks --------------------------------------------------
+
 
 @pytest.fixture
 def tiny_disk(tmp_path):
@@ -123,6 +138,7 @@ def tiny_disk(tmp_path):
             raise OSError(errno.ENOSPC, "No space left on device")
         state["used"] += len(data)
         return real(fd, data)
+
     mp = pytest.MonkeyPatch()
     mp.setattr(fileio.os, "write", write)
     yield mnt, state
@@ -155,8 +171,9 @@ WRITERS = {
     "json": lambda p, Q: session_io.write_session(p, {**GOOD, "points": Q.tolist()}),
     "csv": lambda p, Q: session_io.write_points_csv(p, Q),
     "vtp": lambda p, Q: session_io.write_vtp(p, Q, True, {"curvature": np.ones(len(Q))}),
-    "png": lambda p, Q: fileio.save_png(np.random.default_rng(0).integers(
-        0, 255, (40 if len(Q) < 10 else 400, 40, 3), np.uint8), p),
+    "png": lambda p, Q: fileio.save_png(
+        np.random.default_rng(0).integers(0, 255, (40 if len(Q) < 10 else 400, 40, 3), np.uint8), p
+    ),
 }
 
 
@@ -207,11 +224,14 @@ def test_temporaries_of_killed_writers_are_removed(tmp_path):
     """300 kill -9s left 12 temporaries: a killed writer cannot clean up, so the next write removes
     temporaries of the same target that are unlocked (their writer is gone) and old (fileio_temps)."""
     from subdivstudio.app import fileio_temps
+
     target = tmp_path / "s.json"
-    code = ("import os, sys; from subdivstudio.app import fileio; "
-            "os.fsync = lambda fd: os.kill(os.getpid(), 9); "
-            f"fileio.atomic_write({str(target)!r}, b'x' * 1000)")
-    for _ in range(3):                     # each killed writer's next one removes its temporary
+    code = (
+        "import os, sys; from subdivstudio.app import fileio; "
+        "os.fsync = lambda fd: os.kill(os.getpid(), 9); "
+        f"fileio.atomic_write({str(target)!r}, b'x' * 1000)"
+    )
+    for _ in range(3):  # each killed writer's next one removes its temporary
         r = subprocess.run([sys.executable, "-c", code], capture_output=True)
         assert r.returncode == -9
         left = [p for p in tmp_path.iterdir()]
@@ -222,9 +242,15 @@ def test_temporaries_of_killed_writers_are_removed(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["s.json"] and target.read_bytes() == b"fresh"
 
 
-@pytest.mark.parametrize("target,match", [("", "not a file name"), ("/dev/full", "No space left on device"),
-                                          ("DIR", "folder"),
-                                          ("missing/x.csv", "does not exist")])
+@pytest.mark.parametrize(
+    "target,match",
+    [
+        ("", "not a file name"),
+        ("/dev/full", "No space left on device"),
+        ("DIR", "folder"),
+        ("missing/x.csv", "does not exist"),
+    ],
+)
 def test_bad_targets_are_refused_before_anything_is_written(tmp_path, target, match):
     (tmp_path / "DIR").mkdir()
     path = target if target.startswith("/") or not target else tmp_path / target
@@ -251,6 +277,7 @@ def test_read_only_folder(tmp_path):
 
 # --- case 4: validate before writing; the autosave is never deleted ---------------------------------
 
+
 def test_camera_of_infinity_is_never_saved(tmp_path):
     """Points near +-1.5e308 gave a camera of Infinity: saved 'successfully', refused on reopen."""
     P = [[1.5e308, 0.0], [0.0, 1.5e308], [-1.5e308, 0.0], [0.0, -1.5e308]]
@@ -267,7 +294,7 @@ def test_camera_of_infinity_is_never_saved(tmp_path):
 def test_unreadable_autosave_is_moved_aside_and_said_where():
     autosave.write(GOOD)
     p = autosave.path()
-    p.write_text(session_text(levels=99))                       # fails validation
+    p.write_text(session_text(levels=99))  # fails validation
     assert autosave.read() is None
     aside = list(p.parent.glob(f"{p.name}.unreadable-*"))
     assert len(aside) == 1 and json.loads(aside[0].read_text())["levels"] == 99
@@ -284,7 +311,7 @@ def test_autosave_from_a_newer_version_is_kept():
     kept = list(p.parent.glob(f"{p.name}.version-{session_io.VERSION + 1}-*"))
     assert len(kept) == 1 and kept[0].read_text() == text
     assert str(kept[0]) in autosave.problem() and "newer version" in autosave.problem()
-    autosave.write(GOOD)                                        # this version's autosave leaves it alone
+    autosave.write(GOOD)  # this version's autosave leaves it alone
     assert kept[0].read_text() == text
 
 
@@ -299,45 +326,50 @@ def test_autosave_info_is_sanitised():
 
 # --- case 5: CSV against the memory budget, before parsing ------------------------------------------
 
+
 def test_csv_is_refused_by_the_budget_before_it_is_parsed(tmp_path, monkeypatch):
     """A 10M-line CSV was parsed in full (2.7 GB, 20 s) before the budget refused it."""
-    monkeypatch.setattr(schemes.validate, "_budget", 8 * 2 ** 20)
+    monkeypatch.setattr(schemes.validate, "_budget", 8 * 2**20)
     p = tmp_path / "many.csv"
-    p.write_bytes(b"0,0\n" * 400_000)                            # 1.6 MB, 400k lines
+    p.write_bytes(b"0,0\n" * 400_000)  # 1.6 MB, 400k lines
     tracemalloc.start()
     t0 = time.monotonic()
     with pytest.raises(SessionError, match="memory budget"):
         session_io.read_points_csv(p)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert time.monotonic() - t0 < 1 and peak < 2 * 1.6e6 + 2 ** 20
-    q = tmp_path / "ok.csv"                                      # within the budget: read, peak bounded
+    assert time.monotonic() - t0 < 1 and peak < 2 * 1.6e6 + 2**20
+    q = tmp_path / "ok.csv"  # within the budget: read, peak bounded
     rows = np.random.default_rng(1).random((20000, 3))
     q.write_text("\n".join(",".join(map(repr, r)) for r in rows.tolist()))
     tracemalloc.start()
     P = session_io.read_points_csv(q)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert np.array_equal(P, rows) and peak <= P.nbytes + points_csv.BLOCK_FACTOR * points_csv.block_bytes(8 * 2 ** 20)
+    assert np.array_equal(P, rows) and peak <= P.nbytes + points_csv.BLOCK_FACTOR * points_csv.block_bytes(8 * 2**20)
 
 
 # --- case 6: one-line errors ---------------------------------------------------------------------------
 
-@pytest.mark.parametrize("text,match", [
-    ("[" * 3000 + "]" * 3000, "nested too deeply"),
-    ('{"a":' * 100000 + "1" + "}" * 100000, "nested too deeply"),
-    (session_text(points=[[10 ** 400, 0], [1, 0], [0, 1]]), "too large for a float64"),
-    (session_text().replace("[0.0, 0.0]", "[" + "9" * 5000 + ", 0.0]", 1), "not a valid session"),
-    (session_text(version=-5), "version must be 1 or more"),
-    (session_text(levels=10 ** 400), "levels"),
-    (session_text(scheme={"name": "DD", "params": {"n": 10000, "k": 1}}), "over the cap"),
-    (session_text(scheme={"name": "C", "params": {"k": 10 ** 18}}), "over the cap"),
-    (session_text(scheme={"name": "variational", "params": {"order": 1000000}}), "over the cap"),
-    (session_text(scheme={"name": "variational", "params": {"order": 3, "window": 10000}}), "over the cap"),
-    (session_text().replace("0.0", "NaN", 1), "not a number"),
-    (session_text().replace("0.0", "Infinity", 1), "not a number"),
-    (session_text().replace("0.0", "1e999", 1), "finite"),
-])
+
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("[" * 3000 + "]" * 3000, "nested too deeply"),
+        ('{"a":' * 100000 + "1" + "}" * 100000, "nested too deeply"),
+        (session_text(points=[[10**400, 0], [1, 0], [0, 1]]), "too large for a float64"),
+        (session_text().replace("[0.0, 0.0]", "[" + "9" * 5000 + ", 0.0]", 1), "not a valid session"),
+        (session_text(version=-5), "version must be 1 or more"),
+        (session_text(levels=10**400), "levels"),
+        (session_text(scheme={"name": "DD", "params": {"n": 10000, "k": 1}}), "over the cap"),
+        (session_text(scheme={"name": "C", "params": {"k": 10**18}}), "over the cap"),
+        (session_text(scheme={"name": "variational", "params": {"order": 1000000}}), "over the cap"),
+        (session_text(scheme={"name": "variational", "params": {"order": 3, "window": 10000}}), "over the cap"),
+        (session_text().replace("0.0", "NaN", 1), "not a number"),
+        (session_text().replace("0.0", "Infinity", 1), "not a number"),
+        (session_text().replace("0.0", "1e999", 1), "finite"),
+    ],
+)
 def test_hostile_sessions_are_one_clear_error(tmp_path, text, match):
     p = tmp_path / "s.json"
     p.write_text(text)
@@ -369,22 +401,31 @@ def square_csv(tmp_path):
     return p
 
 
-@pytest.mark.parametrize("args,match", [
-    (["--scheme", "variational", "--order", "3000"], "over the cap"),
-    (["--scheme", "variational", "--order", "3", "--window", "100000"], "over the cap"),
-    (["--scheme", "DD", "--n", "10000"], "over the cap"),
-    (["--scheme", "C", "--k", "1000000"], "over the cap"),
-    (["--scheme", "L", "--levels", "1000000000"], "over the cap"),
-    (["--scheme", "L", "--levels", "35"], "memory budget"),
-])
+@pytest.mark.parametrize(
+    "args,match",
+    [
+        (["--scheme", "variational", "--order", "3000"], "over the cap"),
+        (["--scheme", "variational", "--order", "3", "--window", "100000"], "over the cap"),
+        (["--scheme", "DD", "--n", "10000"], "over the cap"),
+        (["--scheme", "C", "--k", "1000000"], "over the cap"),
+        (["--scheme", "L", "--levels", "1000000000"], "over the cap"),
+        (["--scheme", "L", "--levels", "35"], "memory budget"),
+    ],
+)
 def test_cli_caps_are_one_line(square_csv, tmp_path, args, match, cli_run):
     r = cli_run("refine", *args, square_csv, "-o", tmp_path / "o.csv")
     one_line_error(r, match)
 
 
-@pytest.mark.parametrize("out,match", [("/dev/full", "No space left on device"), ("", "must end in"),
-                                       ("DIR/x.csv", "does not exist"),
-                                       ("folder.csv", "folder")])
+@pytest.mark.parametrize(
+    "out,match",
+    [
+        ("/dev/full", "No space left on device"),
+        ("", "must end in"),
+        ("DIR/x.csv", "does not exist"),
+        ("folder.csv", "folder"),
+    ],
+)
 def test_cli_output_paths(square_csv, tmp_path, out, match, cli_run):
     (tmp_path / "folder.csv").mkdir()
     r = cli_run("refine", "--scheme", "L", "--k", "1", square_csv, "-o", out, cwd=tmp_path)
@@ -410,8 +451,10 @@ def test_cli_render_limits(tmp_path, cli_run):
     s.write_text(session_text())
     (tmp_path / "DIR").mkdir()
     for size, match in (("100000x100000", "between 1x1"), ("0x0", "between 1x1"), ("8000x8000", "limit")):
-        one_line_error(cli_run("render", s, "-o", tmp_path / "r.png", "--size", size, env={
-            "SUBDIV_MEMORY_BUDGET": str(2 ** 30)}), match)
+        one_line_error(
+            cli_run("render", s, "-o", tmp_path / "r.png", "--size", size, env={"SUBDIV_MEMORY_BUDGET": str(2**30)}),
+            match,
+        )
     one_line_error(cli_run("render", s, "-o", tmp_path / "DIR", "--size", "64x64"), "it is a folder")
     one_line_error(cli_run("render", s, "-o", "/dev/full", "--size", "64x64"), "No space left on device")
     one_line_error(cli_run("render", s, "-o", "", "--size", "64x64"), "not a file name")
@@ -421,6 +464,7 @@ def test_cli_render_limits(tmp_path, cli_run):
 def test_bad_session_at_studio_start_shows_the_load_error(tmp_path, qtbot):
     """The studio started on a bad session showed 'internal error: zero-size array'."""
     from subdivstudio.app.qt.main_window import MainWindow, load_at_start
+
     bad = tmp_path / "bad.json"
     bad.write_text(session_text(version=-5))
     win = MainWindow(ask_on_close=False)
@@ -437,6 +481,7 @@ def test_render_refuses_what_the_viewport_cannot_draw(tmp_path, scale):
     """Found by the fuzz test: rendering points near 1.5e308 overflowed the camera fit (inf - inf) and
     'succeeded'.  The engine works at any scale; the viewport draws within 1e+-150 and says so."""
     from subdivstudio.app import render
+
     t = np.linspace(0, 2 * np.pi, 6, endpoint=False)
     state = {**GOOD, "points": (scale * np.c_[np.cos(t), np.sin(t)]).tolist()}
     (tmp_path / "r.png").write_bytes(b"previous")

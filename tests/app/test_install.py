@@ -5,6 +5,7 @@ build/wheeltest/), every command run from a folder outside the repository that h
 distribution on the same environment that ships top-level ``analysis``, ``app``, ``schemes`` and
 ``resources`` packages.  One environment has the ``app`` extra, one only the ``figures`` extra, one only
 the required dependencies."""
+
 import json
 import os
 import re
@@ -58,6 +59,7 @@ def user_dir(tmp_path):
 def strict(text):
     def refuse(const):
         raise AssertionError(f"not strict JSON: {const}")
+
     return json.loads(text, parse_constant=refuse)
 
 
@@ -86,9 +88,14 @@ def source_files() -> list[str]:
     if r.returncode == 0:
         return [ln.split("\t", 1)[1] for ln in r.stdout.splitlines()]
     made = {".git", ".venv", "build", "dist", "figures", "__pycache__", ".pytest_cache", ".hypothesis"}
-    return [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*")
-            if p.is_file() and not made & set(p.relative_to(ROOT).parts[:-1]) and ".egg-info" not in str(p)
-            and p.suffix != ".pyc"]
+    return [
+        p.relative_to(ROOT).as_posix()
+        for p in ROOT.rglob("*")
+        if p.is_file()
+        and not made & set(p.relative_to(ROOT).parts[:-1])
+        and ".egg-info" not in str(p)
+        and p.suffix != ".pyc"
+    ]
 
 
 # --- the archives --------------------------------------------------------------------------------------------
@@ -101,18 +108,19 @@ def test_wheel_holds_one_namespace_the_resources_and_the_license(dists):
     assert {n.split("/")[0] for n in names} == {"subdivstudio", dist_info}
     resources = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "resources").rglob("*.json"))
     assert resources and all(f"subdivstudio/{r}" in names for r in resources)
-    assert "subdivstudio/py.typed" in names                                             # PEP 561
+    assert "subdivstudio/py.typed" in names  # PEP 561
     assert any(n.endswith("dist-info/licenses/LICENSE") for n in names)
-    assert "\nLicense-Expression: MIT\n" in meta and "\nLicense: " not in meta          # PEP 639
+    assert "\nLicense-Expression: MIT\n" in meta and "\nLicense: " not in meta  # PEP 639
     assert "Classifier: Programming Language :: Python :: 3.13" in meta and meta.count("\nClassifier: ") >= 8
     requires = [ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Requires-Dist: ")]
     runtime = {re.split(r"[<>=;]", r)[0] for r in requires if "extra ==" not in r}
     assert runtime == {"numpy", "scipy", "platformdirs", "filelock"}, runtime
     extras = {ln.split(": ", 1)[1] for ln in meta.splitlines() if ln.startswith("Provides-Extra: ")}
     assert {"figures", "vtk", "gui", "qt6", "fast", "exact", "app", "test", "dev"} <= extras
-    for tool in ("build", "import-linter"):                          # development only
-        assert [r for r in requires if r.startswith(tool)] == [f'{tool}>=1.0; extra == "dev"' if tool == "build"
-                                                               else f'{tool}>=2.0; extra == "dev"']
+    for tool in ("build", "import-linter"):  # development only
+        assert [r for r in requires if r.startswith(tool)] == [
+            f'{tool}>=1.0; extra == "dev"' if tool == "build" else f'{tool}>=2.0; extra == "dev"'
+        ]
     qt6 = [r for r in requires if 'extra == "qt6"' in r]
     assert any(r.startswith("PyQt6") for r in qt6) and not any("PyQt5" in r or "[gui" in r for r in qt6)
     body = meta.split("\n\n", 1)[1]
@@ -142,23 +150,35 @@ def test_the_wheel_built_from_the_sdist_holds_every_module_once(dists, core_env,
     with zipfile.ZipFile(wheel) as z:
         names = [n for n in z.namelist() if n.endswith(".py")]
     assert len(names) == len(set(names))
-    want = {f"subdivstudio/{f.relative_to(ROOT).as_posix()}" if not f.is_relative_to(ROOT / "subdivstudio")
-            else f.relative_to(ROOT).as_posix() for f in module_files().values()}
+    want = {
+        f"subdivstudio/{f.relative_to(ROOT).as_posix()}"
+        if not f.is_relative_to(ROOT / "subdivstudio")
+        else f.relative_to(ROOT).as_posix()
+        for f in module_files().values()
+    }
     assert want | {"subdivstudio/__main__.py"} == set(names)
-    code = ("import numpy as np, subdivstudio.schemes as s, subdivstudio.analysis.curves as c; "
-            "Q = s.make('L', k=1).subdivide(np.array([[0, 0], [2, 0], [2, 2], [0, 2.]]), levels=1, closed=True); "
-            "print(s.__file__); print(c.edge_lengths(Q, closed=True).tolist())")
+    code = (
+        "import numpy as np, subdivstudio.schemes as s, subdivstudio.analysis.curves as c; "
+        "Q = s.make('L', k=1).subdivide(np.array([[0, 0], [2, 0], [2, 2], [0, 2.]]), levels=1, closed=True); "
+        "print(s.__file__); print(c.edge_lengths(Q, closed=True).tolist())"
+    )
     where, lengths = core_env.python_c(code, cwd=user_dir).stdout.splitlines()
     assert where == str(core_env.site_packages() / "subdivstudio" / "schemes" / "__init__.py")
-    assert json.loads(lengths) == [1.0, 0.5 * 2 ** 0.5] * 4          # Chaikin's square: 1/4 and 3/4 of each edge
+    assert json.loads(lengths) == [1.0, 0.5 * 2**0.5] * 4  # Chaikin's square: 1/4 and 3/4 of each edge
 
 
 # --- the installed commands, with the app extra ---------------------------------------------------------------
 def test_version_and_python_m(app_env, user_dir):
     want = f"subdiv {subdivstudio.__version__}\n"
     assert app_env.subdiv("--version", cwd=user_dir).stdout == want
-    r = subprocess.run([str(app_env.python), "-m", "subdivstudio", "--version"], cwd=user_dir, env=app_env.environ(),
-                       capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [str(app_env.python), "-m", "subdivstudio", "--version"],
+        cwd=user_dir,
+        env=app_env.environ(),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 0 and r.stdout == want, r.stderr
     where = app_env.python_c("import subdivstudio.app.cli as c; print(c.__file__)", cwd=user_dir).stdout.strip()
     assert where.startswith(str(app_env.dir)) and "site-packages" in where
@@ -170,46 +190,84 @@ def test_figures_glr_fig2(app_env, user_dir):
     png, pdf = user_dir / "figs" / "glr-fig2.png", user_dir / "figs" / "glr-fig2.pdf"
     assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 5000
     from PIL import Image
+
     assert Image.open(png).width >= 1200
-    assert_matches(png, "figures/glr-fig2")              # the very figure the source tree makes
+    assert_matches(png, "figures/glr-fig2")  # the very figure the source tree makes
 
 
 def test_refine_files_stdin_stdout_and_the_umask(app_env, user_dir):
     P = unit_circle()
     write_csv(user_dir / "in.csv", P)
-    app_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 4, "in.csv", "-o", "out.csv",
-                   cwd=user_dir, umask=0o027)
+    app_env.subdiv(
+        "refine", "--scheme", "kappa", "--k", 2, "--levels", 4, "in.csv", "-o", "out.csv", cwd=user_dir, umask=0o027
+    )
     Q = np.loadtxt(user_dir / "out.csv", delimiter=",", skiprows=1)
-    assert Q.shape == (8 * 16, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12     # the circle is reproduced
+    assert Q.shape == (8 * 16, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12  # the circle is reproduced
     assert np.abs(Q - schemes.make("kappa", k=2).subdivide(P, levels=4, closed=True)).max() < 1e-12
-    assert stat.S_IMODE((user_dir / "out.csv").stat().st_mode) == 0o640             # 0666 & ~027, not 0600
-    app_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 4, "in.csv", "-o", "out.vtp",
-                   cwd=user_dir, umask=0o022)
+    assert stat.S_IMODE((user_dir / "out.csv").stat().st_mode) == 0o640  # 0666 & ~027, not 0600
+    app_env.subdiv(
+        "refine", "--scheme", "kappa", "--k", 2, "--levels", 4, "in.csv", "-o", "out.vtp", cwd=user_dir, umask=0o022
+    )
     import pyvista as pv
+
     mesh = pv.read(user_dir / "out.vtp")
     assert mesh.n_points == 128 and np.abs(mesh["curvature"] - 1).max() < 1e-6
     assert stat.S_IMODE((user_dir / "out.vtp").stat().st_mode) == 0o644
-    r = app_env.subdiv("refine", "--scheme", "C", "--k", 1, "--levels", 3, "--open", "-", "-o", "-", "--format",
-                       "json", cwd=user_dir, stdin=(user_dir / "in.csv").read_text())
+    r = app_env.subdiv(
+        "refine",
+        "--scheme",
+        "C",
+        "--k",
+        1,
+        "--levels",
+        3,
+        "--open",
+        "-",
+        "-o",
+        "-",
+        "--format",
+        "json",
+        cwd=user_dir,
+        stdin=(user_dir / "in.csv").read_text(),
+    )
     d = strict(r.stdout)
     ref = schemes.make("C", k=1).subdivide(P, levels=3, closed=False)
     assert d["closed"] is False and np.abs(np.array(d["points"]) - ref).max() < 1e-12
-    r = app_env.subdiv("refine", "--scheme", "L", "--k", 1, "--levels", 1, "-", "-o", "-", cwd=user_dir,
-                       stdin="0,0\n2,0\n2,2\n0,2\n")
+    r = app_env.subdiv(
+        "refine", "--scheme", "L", "--k", 1, "--levels", 1, "-", "-o", "-", cwd=user_dir, stdin="0,0\n2,0\n2,2\n0,2\n"
+    )
     # L, k = 1: the quadratic B-spline (Chaikin) of a square: points at 1/4 and 3/4 of each edge
     assert r.stdout.splitlines()[0] == "x,y"
-    assert np.allclose(np.loadtxt(r.stdout.splitlines()[1:], delimiter=","),
-                       [[.5, 0], [1.5, 0], [2, .5], [2, 1.5], [1.5, 2], [.5, 2], [0, 1.5], [0, .5]])
+    assert np.allclose(
+        np.loadtxt(r.stdout.splitlines()[1:], delimiter=","),
+        [[0.5, 0], [1.5, 0], [2, 0.5], [2, 1.5], [1.5, 2], [0.5, 2], [0, 1.5], [0, 0.5]],
+    )
 
 
 def test_analyze_holder_strict_json(app_env, user_dir):
-    row, = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 1, "--json", cwd=user_dir).stdout)
+    (row,) = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 1, "--json", cwd=user_dir).stdout)
     assert round(row["lower"], 4) == round(row["upper"], 4) == 2.6251 and row["certified"] is True
     # python -m puts the folder (with the user's analysis.py) first on sys.path: ours must not care
-    r = subprocess.run([str(app_env.python), "-m", "subdivstudio", "analyze", "support", "--scheme", "variational",
-                        "--order", "3", "--json"], cwd=user_dir, env=app_env.environ(), capture_output=True, text=True,
-                       timeout=120)
-    row, = strict(r.stdout)
+    r = subprocess.run(
+        [
+            str(app_env.python),
+            "-m",
+            "subdivstudio",
+            "analyze",
+            "support",
+            "--scheme",
+            "variational",
+            "--order",
+            "3",
+            "--json",
+        ],
+        cwd=user_dir,
+        env=app_env.environ(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    (row,) = strict(r.stdout)
     assert row["support"] is None and row["null_because"]["support"].startswith("infinite")
     assert 0 < row["sigma(0.1)"] < row["sigma(0.01)"] < row["sigma(0.001)"]
 
@@ -219,27 +277,48 @@ def test_studio_screenshot_under_xvfb(app_env, user_dir):
     r = app_env.subdiv("studio", "--screenshot", "shot.png", cwd=user_dir)
     assert r.stdout.strip() == "saved shot.png"
     from PIL import Image
+
     img = np.asarray(Image.open(user_dir / "shot.png").convert("RGB")).astype(int)
-    assert img.shape[1] > 1000 and colormap_pixels(img) > 500          # the curvature-coloured curve
-    assert stat.S_IMODE((user_dir / "shot.png").stat().st_mode) & 0o044     # not 0600
+    assert img.shape[1] > 1000 and colormap_pixels(img) > 500  # the curvature-coloured curve
+    assert stat.S_IMODE((user_dir / "shot.png").stat().st_mode) & 0o044  # not 0600
 
 
 def test_studio_failures_exit_nonzero(app_env, user_dir, tmp_path_factory):
-    one_error_line(app_env.subdiv("studio", "missing.json", "--screenshot", "s.png", cwd=user_dir, check=False),
-                   "cannot read missing.json")
-    one_error_line(app_env.subdiv("studio", "--screenshot", "no/such/folder/s.png", cwd=user_dir, check=False),
-                   "does not exist")
+    one_error_line(
+        app_env.subdiv("studio", "missing.json", "--screenshot", "s.png", cwd=user_dir, check=False),
+        "cannot read missing.json",
+    )
+    one_error_line(
+        app_env.subdiv("studio", "--screenshot", "no/such/folder/s.png", cwd=user_dir, check=False), "does not exist"
+    )
     runtime = tmp_path_factory.mktemp("xdg-runtime")
-    runtime.chmod(0o700)                               # else Qt says on stderr that it made one
-    r = app_env.subdiv("studio", "--screenshot", "shot.unknown-format", cwd=user_dir, check=False,
-                       XDG_RUNTIME_DIR=str(runtime))
+    runtime.chmod(0o700)  # else Qt says on stderr that it made one
+    r = app_env.subdiv(
+        "studio", "--screenshot", "shot.unknown-format", cwd=user_dir, check=False, XDG_RUNTIME_DIR=str(runtime)
+    )
     one_error_line(r, "shot.unknown-format", "must end in .png")
     # a session whose curve the engine refuses (over a tiny memory budget): the window shows an error
-    (user_dir / "big.json").write_text(json.dumps({"format": "subdivision-studio-session", "version": 1,
-                                                   "points": unit_circle().tolist(), "levels": 14,
-                                                   "scheme": {"name": "C", "params": {"k": 1}}}))
-    r = app_env.subdiv("studio", "big.json", "--screenshot", "big.png", cwd=user_dir, check=False,
-                       SUBDIV_MEMORY_BUDGET="100000", XDG_RUNTIME_DIR=str(runtime))
+    (user_dir / "big.json").write_text(
+        json.dumps(
+            {
+                "format": "subdivision-studio-session",
+                "version": 1,
+                "points": unit_circle().tolist(),
+                "levels": 14,
+                "scheme": {"name": "C", "params": {"k": 1}},
+            }
+        )
+    )
+    r = app_env.subdiv(
+        "studio",
+        "big.json",
+        "--screenshot",
+        "big.png",
+        cwd=user_dir,
+        check=False,
+        SUBDIV_MEMORY_BUDGET="100000",
+        XDG_RUNTIME_DIR=str(runtime),
+    )
     one_error_line(r, "the window shows an error (", "would have 131,072 points", "memory budget")
     assert not (user_dir / "s.png").exists()
 
@@ -256,12 +335,18 @@ def test_without_the_app_extra(core_env, user_dir):
     core_env.subdiv("refine", "--scheme", "kappa", "--k", 2, "--levels", 5, "in.csv", "-o", "o.json", cwd=user_dir)
     Q = np.array(strict((user_dir / "o.json").read_text())["points"])
     assert Q.shape == (256, 2) and np.abs(np.hypot(*Q.T) - 1).max() < 1e-12
-    for args, missing, extra in ((["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk", "vtk"),
-                                 (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib", "figures"),
-                                 (["render", "o.json", "-o", "r.png"], "", "vtk"),
-                                 (["studio", "--screenshot", "s.png"], "", "gui")):
-        one_error_line(core_env.subdiv(*args, cwd=user_dir, check=False, DISPLAY=os.environ.get("DISPLAY", ":0")),
-                       f"needs the '{extra}' extra", f"pip install 'subdivision-studio[{extra}]'", missing)
+    for args, missing, extra in (
+        (["refine", "--scheme", "C", "in.csv", "-o", "o.vtp"], "vtk", "vtk"),
+        (["figures", "--out", "f", "--only", "glr-fig2"], "matplotlib", "figures"),
+        (["render", "o.json", "-o", "r.png"], "", "vtk"),
+        (["studio", "--screenshot", "s.png"], "", "gui"),
+    ):
+        one_error_line(
+            core_env.subdiv(*args, cwd=user_dir, check=False, DISPLAY=os.environ.get("DISPLAY", ":0")),
+            f"needs the '{extra}' extra",
+            f"pip install 'subdivision-studio[{extra}]'",
+            missing,
+        )
     assert not (user_dir / "o.vtp").exists()
 
 
@@ -272,20 +357,25 @@ def test_figures_with_only_the_figures_extra(figures_env, user_dir):
         assert "ModuleNotFoundError" in r.stderr, mod
     r = figures_env.subdiv("figures", "--out", "figs", "--only", "glr-fig2", cwd=user_dir)
     assert "wrote 2 files" in r.stdout
-    assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")      # the figure the source tree makes
-    one_error_line(figures_env.subdiv("render", "--example", "square", "-o", "r.png", cwd=user_dir, check=False),
-                   "`subdiv render` needs the 'vtk' extra", "pip install 'subdivision-studio[vtk]'")
+    assert_matches(user_dir / "figs" / "glr-fig2.png", "figures/glr-fig2")  # the figure the source tree makes
+    one_error_line(
+        figures_env.subdiv("render", "--example", "square", "-o", "r.png", cwd=user_dir, check=False),
+        "`subdiv render` needs the 'vtk' extra",
+        "pip install 'subdivision-studio[vtk]'",
+    )
 
 
 # --- last: uninstalling the generic-names distribution leaves ours intact ----------------------------------
 def test_generic_names_distribution_neither_shadows_nor_takes_ours_along(app_env, tmp_path):
     r = app_env.python_c("import analysis", cwd=tmp_path, check=False)
-    assert "generic-names distribution's analysis was imported" in r.stderr      # it is there, and first
+    assert "generic-names distribution's analysis was imported" in r.stderr  # it is there, and first
     app_env.pip("uninstall", "-y", "generic-names")
-    row, = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 0, "--json", cwd=tmp_path).stdout)
+    (row,) = strict(app_env.subdiv("analyze", "holder", "--scheme", "C", "--k", 0, "--json", cwd=tmp_path).stdout)
     assert row["upper"] == pytest.approx(2.0, abs=1e-9)
-    code = ("from importlib import resources; from importlib.metadata import files; "
-            "import os, subdivstudio; "
-            "missing = [str(f) for f in files('subdivision-studio') if not os.path.exists(f.locate())]; "
-            "print(len(missing), resources.files('subdivstudio.resources').joinpath('default_session.json').is_file())")
+    code = (
+        "from importlib import resources; from importlib.metadata import files; "
+        "import os, subdivstudio; "
+        "missing = [str(f) for f in files('subdivision-studio') if not os.path.exists(f.locate())]; "
+        "print(len(missing), resources.files('subdivstudio.resources').joinpath('default_session.json').is_file())"
+    )
     assert app_env.python_c(code, cwd=tmp_path).stdout.split() == ["0", "True"]

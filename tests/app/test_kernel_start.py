@@ -5,6 +5,7 @@ cache that is off, a child that fails, a cache that cannot be written: the numpy
 here are stand-ins that print what the real one prints (schemes/prepare.py); the real one runs in
 tests/schemes/test_kernel_safety.py.  The cache directories of other kernel versions are pruned after a
 month unused."""
+
 import json
 import os
 import sys
@@ -25,8 +26,11 @@ from .window_helpers import WAIT, dispose  # noqa: E402
 def child(state, seconds=0.3, rc=0, cache="/nowhere"):
     """A stand-in for ``python -m subdivstudio.schemes.prepare``: its first line, then ``seconds``, then exit."""
     first = json.dumps({"state": state, "cache": cache})
-    return [sys.executable, "-c", f"import time; print({first!r}, flush=True); time.sleep({seconds}); "
-                                  f"raise SystemExit({rc})"]
+    return [
+        sys.executable,
+        "-c",
+        f"import time; print({first!r}, flush=True); time.sleep({seconds}); raise SystemExit({rc})",
+    ]
 
 
 @pytest.fixture
@@ -39,10 +43,17 @@ def switch_env(monkeypatch):
     loads = []
 
     def load_cached():
-        loads.append({"thread": threading.current_thread() is threading.main_thread(),
-                      "frozen": jit.frozen(), "jobs": len(workers._ALIVE) + len(workers._DEFERRED),
-                      "held": workers._HOLDS[0], "engine_on": glr._use_kernels})
+        loads.append(
+            {
+                "thread": threading.current_thread() is threading.main_thread(),
+                "frozen": jit.frozen(),
+                "jobs": len(workers._ALIVE) + len(workers._DEFERRED),
+                "held": workers._HOLDS[0],
+                "engine_on": glr._use_kernels,
+            }
+        )
         return True
+
     monkeypatch.setattr(kernels, "load_cached", load_cached)
     return loads
 
@@ -58,13 +69,13 @@ def window(qtbot, switch):
 
 def test_the_window_opens_on_numpy_and_switches_when_nothing_runs(qtbot, switch_env):
     switch = kernel_start.KernelSwitch(command=child("cached", seconds=0.5))
-    assert glr._use_kernels is False                      # before the window exists
+    assert glr._use_kernels is False  # before the window exists
     w = window(qtbot, switch)
     try:
         assert switch.label.text().startswith(kernel_start.NUMPY)
         t0 = time.monotonic()
         switch.start()
-        assert time.monotonic() - t0 < 0.05                # nothing waits for the child
+        assert time.monotonic() - t0 < 0.05  # nothing waits for the child
         qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
         assert switch_env == [{"thread": True, "frozen": True, "jobs": 0, "held": 0, "engine_on": False}]
         assert glr._use_kernels is True and switch.label.text() == kernel_start.FAST
@@ -103,9 +114,15 @@ def test_a_cold_cache_is_said_and_the_window_computes_meanwhile(qtbot, switch_en
         assert "compiling the fast kernels" in capsys.readouterr().err
         assert "kernels compiling" in switch.label.text() and switch_env == []
         levels = w.session.levels + 1
-        w.session.set_levels(levels)                      # the window computes while the child compiles
-        qtbot.waitUntil(lambda: w.results is not None and w.results.curve is not None
-                        and len(w.results.curve.Q) == len(w.session.points) << levels, timeout=WAIT)
+        w.session.set_levels(levels)  # the window computes while the child compiles
+        qtbot.waitUntil(
+            lambda: (
+                w.results is not None
+                and w.results.curve is not None
+                and len(w.results.curve.Q) == len(w.session.points) << levels
+            ),
+            timeout=WAIT,
+        )
         assert switch.state == "compiling"
         qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
         assert len(switch_env) == 1
@@ -117,7 +134,7 @@ def test_a_cold_cache_is_said_and_the_window_computes_meanwhile(qtbot, switch_en
 def test_no_kernels_means_numpy_forms_said(qtbot, switch_env, monkeypatch, capsys, how):
     if how == "off-env":
         monkeypatch.setenv("SUBDIV_KERNEL_CACHE", "off")
-        monkeypatch.setattr(kernel_start.subprocess, "Popen", None)      # would raise if called
+        monkeypatch.setattr(kernel_start.subprocess, "Popen", None)  # would raise if called
         command = None
     else:
         command = child("compiling", rc=3) if how == "failed" else child("uncached", cache="/ro/cache")
@@ -167,4 +184,4 @@ def test_old_cache_directories_are_pruned(monkeypatch, tmp_path):
     removed = jit.prune()
     assert removed == [old]
     assert not old.exists() and recent.exists() and foreign.exists() and current.exists()
-    assert current.stat().st_mtime > time.time() - 60                    # used now: touched
+    assert current.stat().st_mtime > time.time() - 60  # used now: touched

@@ -1,4 +1,5 @@
 """The model and pipeline without Qt."""
+
 import numpy as np
 import pytest
 
@@ -27,7 +28,7 @@ def test_edits_emit_and_undo_restores_exactly(session):
         session.move_point(2, P0[2] + [t, -t])
     session.end_drag()
     assert not np.array_equal(session.points, P0) and "points" in seen
-    session.undo()                                  # one drag = one undo step
+    session.undo()  # one drag = one undo step
     assert np.array_equal(session.points, P0)
     session.redo()
     assert np.allclose(session.points[2], P0[2] + [1, -1])
@@ -65,10 +66,10 @@ def test_pipeline_caches_scheme_analyses(session):
     session.set_scheme("C", {"k": 2})
     pipe = Pipeline()
     r1 = pipe.compute(session)
-    assert len(r1.curve.Q) == 8 * 2 ** 6
+    assert len(r1.curve.Q) == 8 * 2**6
     session.move_point(0, [0.1, 0.2])
     r2 = pipe.compute(session)
-    assert r2.scheme is r1.scheme                  # basis/shrinkage not recomputed on a point move
+    assert r2.scheme is r1.scheme  # basis/shrinkage not recomputed on a point move
     assert not np.array_equal(r1.curve.Q, r2.curve.Q)
     session.set_view(overlay_k=True)
     r3 = pipe.compute(session)
@@ -79,7 +80,7 @@ def test_pipeline_keeps_last_good_curve_on_error(session):
     pipe = Pipeline()
     good = pipe.compute(session)
     P = session.points
-    P[3] = P[2]                                    # coincident points: kappa rejects them
+    P[3] = P[2]  # coincident points: kappa rejects them
     session.set_points(P)
     bad = pipe.compute(session)
     assert "coincide" in bad.error and bad.curve is good.curve
@@ -93,10 +94,12 @@ def test_smoothing_sweep_runs_on_first_use_once_with_figure_10_values(session, m
     from subdivstudio import schemes
     from subdivstudio.analysis import curves
     from subdivstudio.app import pipeline
+
     calls = []
     real = curves.smoothing_ratios
-    monkeypatch.setattr(curves, "smoothing_ratios",
-                        lambda *a, **k: (calls.append(threading.current_thread().name), real(*a, **k))[1])
+    monkeypatch.setattr(
+        curves, "smoothing_ratios", lambda *a, **k: (calls.append(threading.current_thread().name), real(*a, **k))[1]
+    )
     res = Pipeline().compute(session)
     assert calls == []
     readers = [threading.Thread(target=lambda: res.ratios, name=f"reader{i}") for i in range(4)]
@@ -120,6 +123,7 @@ def test_a_drag_frame_carries_the_sweep_of_the_polygon_it_shows(session):
     from subdivstudio import schemes
     from subdivstudio.analysis import curves
     from subdivstudio.app import pipeline
+
     pipe = Pipeline()
     before = pipe.compute(session).ratios
     session.begin_drag()
@@ -135,6 +139,7 @@ def test_a_failing_sweep_gives_a_reason_instead_of_raising_in_the_reader(session
 
     def broken(*a, **k):
         raise ZeroDivisionError("boom")
+
     monkeypatch.setattr(curves, "smoothing_ratios", broken)
     res = Pipeline().compute(session)
     assert res.ratios is None and "ZeroDivisionError: boom" in res.ratios_reason

@@ -3,6 +3,7 @@ must never outlive, or be outlived by, what VTK holds of it.  Each life-cycle he
 (a crash there would take the test run with it) and must end with exit status 0 and no X error: windows
 deleted without being closed, garbage-collected, left open at exit, two at once with one closed, hidden,
 minimized and floated docks rendering, and a tiny window."""
+
 import os
 import subprocess
 import sys
@@ -49,41 +50,54 @@ LIFE_CYCLES = {
     "garbage collected": "w = studio(); edit(w); w.close(); del w; gc.collect(); spin(0.3)",
     "left open at exit": "w = studio(); edit(w); sys.exit(0)",
     "quit with the window open": "w = studio(); edit(w); app.quit(); spin(0.2)",
-    "two windows, the first closed": ("a = studio(); b = studio(); a.close(); spin(0.3); edit(b); "
-                                      "b.viewport.fit(); spin(0.2); b.close()"),
+    "two windows, the first closed": (
+        "a = studio(); b = studio(); a.close(); spin(0.3); edit(b); b.viewport.fit(); spin(0.2); b.close()"
+    ),
     "hidden while it renders": "w = studio(); w.hide(); edit(w); edit(w, -0.05); w.show(); spin(0.3); w.close()",
     "minimized while it renders": "w = studio(); w.showMinimized(); edit(w); w.showNormal(); spin(0.3); w.close()",
-    "docks floated and back": ("w = studio(); docks = w.findChildren(QDockWidget)\n"
-                               "for d in docks: d.setFloating(True)\n"
-                               "spin(0.3); edit(w)\n"
-                               "for d in docks: d.setFloating(False)\n"
-                               "spin(0.3); edit(w, -0.05); w.close()"),
-    "resized to nothing and back": ("w = studio(); w.resize(1, 1); spin(0.3); edit(w); w.resize(1200, 800); "
-                                    "spin(0.3); w.close()"),
-    "closed now, deleted later": ("from qtpy.QtTest import QTest\n"
-                                  "keep = []\n"
-                                  "for i in range(6):\n"
-                                  "    w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); w.show()\n"
-                                  "    QTest.qWaitForWindowExposed(w, 30000); spin(0.2)\n"
-                                  "    w.close(); keep.append(w)\n"
-                                  "    if len(keep) > 2:\n"
-                                  "        old = keep.pop(0); old.deleteLater(); del old; gc.collect()\n"
-                                  "    spin(0.1)"),
-    "prepared (rendered hidden), then shown": ("w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
-                                               "w.prepare_to_show(); w.show(); spin(0.8); edit(w); w.close()"),
-    "prepared (rendered hidden), closed unshown": ("w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
-                                                   "w.prepare_to_show(); spin(0.2); w.close(); w.deleteLater(); "
-                                                   "spin(0.2); gc.collect()"),
-    "a closed window's viewport asked to render": ("w = studio(); vp = w.viewport; w.close(); spin(0.2); "
-                                                  "vp.render(); vp.plotter.render(); vp.refresh(w.results); "
-                                                  "vp.fit(); spin(0.2)"),
+    "docks floated and back": (
+        "w = studio(); docks = w.findChildren(QDockWidget)\n"
+        "for d in docks: d.setFloating(True)\n"
+        "spin(0.3); edit(w)\n"
+        "for d in docks: d.setFloating(False)\n"
+        "spin(0.3); edit(w, -0.05); w.close()"
+    ),
+    "resized to nothing and back": (
+        "w = studio(); w.resize(1, 1); spin(0.3); edit(w); w.resize(1200, 800); spin(0.3); w.close()"
+    ),
+    "closed now, deleted later": (
+        "from qtpy.QtTest import QTest\n"
+        "keep = []\n"
+        "for i in range(6):\n"
+        "    w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); w.show()\n"
+        "    QTest.qWaitForWindowExposed(w, 30000); spin(0.2)\n"
+        "    w.close(); keep.append(w)\n"
+        "    if len(keep) > 2:\n"
+        "        old = keep.pop(0); old.deleteLater(); del old; gc.collect()\n"
+        "    spin(0.1)"
+    ),
+    "prepared (rendered hidden), then shown": (
+        "w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
+        "w.prepare_to_show(); w.show(); spin(0.8); edit(w); w.close()"
+    ),
+    "prepared (rendered hidden), closed unshown": (
+        "w = MainWindow(ask_on_close=False); w.load(DEFAULT_SESSION); "
+        "w.prepare_to_show(); spin(0.2); w.close(); w.deleteLater(); "
+        "spin(0.2); gc.collect()"
+    ),
+    "a closed window's viewport asked to render": (
+        "w = studio(); vp = w.viewport; w.close(); spin(0.2); "
+        "vp.render(); vp.plotter.render(); vp.refresh(w.results); "
+        "vp.fit(); spin(0.2)"
+    ),
 }
 
 
 def run_life_cycle(name, tmp_path, **env):
     env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path), **env}
-    p = subprocess.run([sys.executable, "-c", PRELUDE + LIFE_CYCLES[name]], env=env, capture_output=True,
-                       text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-c", PRELUDE + LIFE_CYCLES[name]], env=env, capture_output=True, text=True, timeout=120
+    )
     assert p.returncode == 0, f"{name}: exit status {p.returncode}\n{p.stderr[-3000:]}"
     assert "X Error" not in p.stderr and "BadWindow" not in p.stderr, p.stderr[-3000:]
 
@@ -134,8 +148,7 @@ def test_the_framebuffer_viewport_is_still_there_on_request(tmp_path):
     deleted late, after the test that made it, crashed in pyvistaqt (a slot connected to its OpenGL
     context's ``destroyed`` signal was already freed)."""
     env = {**os.environ, "PYTHONPATH": ROOT, "SUBDIV_AUTOSAVE_DIR": str(tmp_path), "SUBDIV_VIEWPORT": "fbo"}
-    p = subprocess.run([sys.executable, "-c", PRELUDE + FBO], env=env, capture_output=True, text=True,
-                       timeout=120)
+    p = subprocess.run([sys.executable, "-c", PRELUDE + FBO], env=env, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and "fbo ok" in p.stdout, p.stderr[-3000:]
 
 
@@ -143,18 +156,20 @@ def _on_screen(plotter):
     """The native viewport's pixels as the X server holds them (RGB, top row first)."""
     from qtpy.QtGui import QImage
     from qtpy.QtWidgets import QApplication
+
     img = QApplication.primaryScreen().grabWindow(int(plotter.winId())).toImage()
     img = img.convertToFormat(QImage.Format_RGB888)
     w, h = img.width(), img.height()
     ptr = img.constBits()
     ptr.setsize(h * img.bytesPerLine())
-    return np.frombuffer(ptr, np.uint8).reshape(h, img.bytesPerLine())[:, :3 * w].reshape(h, w, 3).copy()
+    return np.frombuffer(ptr, np.uint8).reshape(h, img.bytesPerLine())[:, : 3 * w].reshape(h, w, 3).copy()
 
 
 def _in_vtk(plotter):
     """The frame VTK drew (its display framebuffer, RGB, top row first)."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+
     W, H = plotter.ren_win.GetSize()
     arr = vtkUnsignedCharArray()
     plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, arr, 0)
@@ -167,6 +182,7 @@ def test_the_native_viewport_copies_only_colour_to_the_window_and_shows_every_fr
     only (BlitToCurrent).  What the X server shows is then exactly the frame VTK drew: at the start,
     after a drag step, after a resize and after the window was hidden and shown again."""
     from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLRenderWindow
+
     settle(qtbot, win, 100)
     plotter = win.viewport.plotter
     assert plotter.ren_win.GetFrameBlitMode() == vtkOpenGLRenderWindow.BlitToCurrent
@@ -176,7 +192,7 @@ def test_the_native_viewport_copies_only_colour_to_the_window_and_shows_every_fr
         qtbot.wait(100)
         vtk, screen = _in_vtk(plotter), _on_screen(plotter)
         assert screen.shape == vtk.shape
-        assert (vtk < 200).any(axis=-1).sum() > 2000          # the curve, the polygon, the bar
+        assert (vtk < 200).any(axis=-1).sum() > 2000  # the curve, the polygon, the bar
         assert np.array_equal(screen, vtk)
         return vtk
 
@@ -203,6 +219,7 @@ def test_the_window_picture_is_the_studio_s_even_under_another_window(win, qtbot
     window: two studios started with ``--screenshot`` on one display saved each other's pictures)."""
     from qtpy.QtCore import QPoint
     from qtpy.QtGui import QImage
+
     settle(qtbot, win, 100)
     plotter = win.viewport.plotter
     cover = QWidget(None, Qt.FramelessWindowHint | Qt.WindowStaysOnTopHint)
@@ -213,11 +230,11 @@ def test_the_window_picture_is_the_studio_s_even_under_another_window(win, qtbot
     cover.raise_()
     qtbot.wait(200)
     try:
-        assert (_on_screen(plotter)[..., 0] > 250).all()           # the screen shows the cover there
+        assert (_on_screen(plotter)[..., 0] > 250).all()  # the screen shows the cover there
         img = win.grab_window().toImage().convertToFormat(QImage.Format_RGB888)
         ptr = img.constBits()
         ptr.setsize(img.height() * img.bytesPerLine())
-        pic = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, :3 * img.width()]
+        pic = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, : 3 * img.width()]
         pic = pic.reshape(img.height(), img.width(), 3)
         assert (img.width(), img.height()) == (win.width(), win.height())
         red = (pic[..., 0] > 250) & (pic[..., 1] < 10) & (pic[..., 2] < 10)
@@ -225,9 +242,9 @@ def test_the_window_picture_is_the_studio_s_even_under_another_window(win, qtbot
         at = plotter.mapTo(win, QPoint(0, 0))
         frame = _in_vtk(plotter)
         h, w = frame.shape[:2]
-        assert np.array_equal(pic[at.y():at.y() + h, at.x():at.x() + w], frame)   # the viewport, as drawn
+        assert np.array_equal(pic[at.y() : at.y() + h, at.x() : at.x() + w], frame)  # the viewport, as drawn
         status = win.statusBar().geometry()
-        assert (pic[status.top():status.bottom(), :, :] < 128).any()             # its text is drawn
+        assert (pic[status.top() : status.bottom(), :, :] < 128).any()  # its text is drawn
     finally:
         cover.close()
         cover.deleteLater()

@@ -1,5 +1,6 @@
 """Headless output of 3-D sessions: `subdiv render` draws the tube (coloured by curvature or torsion) from
 the session's camera, and VTP exports of space curves carry curvature and torsion."""
+
 import numpy as np
 import pytest
 
@@ -31,17 +32,18 @@ def test_render_draws_the_tube_in_its_colours_and_from_the_stored_camera():
     red = by_tau[coloured(by_tau)].astype(int)
     assert np.median(red[:, 0] - red[:, 2]) > 40
     s = helix_session(show_scalar_bar=False, perspective=False)
-    s.load_view_camera3d([0, 0, 30, 0, 0, 1.9, 0, 1, 0, 1.3])             # from above: a circle
+    s.load_view_camera3d([0, 0, 30, 0, 0, 1.9, 0, 1, 0, 1.3])  # from above: a circle
     top = coloured(render_session(s, size=(400, 400)))
     ys, xs = np.nonzero(top)
     r = np.hypot(xs - xs.mean(), ys - ys.mean())
-    assert np.percentile(r, 90) < 1.3 * np.percentile(r, 50)           # a ring, not a helix seen sideways
+    assert np.percentile(r, 90) < 1.3 * np.percentile(r, 50)  # a ring, not a helix seen sideways
     assert abs(xs.mean() - 200) < 15 and abs(ys.mean() - 200) < 15
 
 
 def test_vtp_of_a_space_curve_carries_curvature_and_torsion(tmp_path):
     import pyvista as pv
     from subdivstudio.app.pipeline import measure
+
     s = helix_session()
     Q = s.scheme().subdivide(s.points, levels=4, closed=False)
     c = measure(Q, False)
@@ -55,6 +57,7 @@ def test_vtp_of_a_space_curve_carries_curvature_and_torsion(tmp_path):
 def test_subdiv_refine_to_vtp_adds_torsion_for_3d_input(tmp_path):
     import pyvista as pv
     from tests.app.test_cli import subdiv
+
     P, _ = examples()["trefoil knot"]
     inp = tmp_path / "k.csv"
     inp.write_text("x,y,z\n" + "\n".join(",".join(map(repr, map(float, p))) for p in P))

@@ -1,4 +1,5 @@
 """Sessions of dimension 2 or 3 (app.model.Session.set_dimension, app.session_io's "view3d")."""
+
 import json
 
 import numpy as np
@@ -16,7 +17,7 @@ def test_a_2d_session_file_is_unchanged_by_the_3d_options(tmp_path):
     s = Session(square())
     text = session_io.session_json(s.to_dict())
     assert "view3d" not in text and set(json.loads(text)["view"]) == set(DEFAULT_VIEW)
-    s.set_view(color_by="torsion")                     # a 3-D option set on a 2-D session: not written
+    s.set_view(color_by="torsion")  # a 3-D option set on a 2-D session: not written
     assert session_io.session_json(s.to_dict()) == text
     path = tmp_path / "a.json"
     session_io.write_session(path, s.to_dict())
@@ -52,26 +53,39 @@ def test_a_3d_session_keeps_its_points_and_view_through_a_file(tmp_path):
     path = tmp_path / "h.json"
     session_io.write_session(path, s.to_dict())
     d = session_io.read_session(path)
-    assert d["view3d"] == {"color_by": "torsion", "show_tube": True, "perspective": False,
-                           "camera3d": [5.0, 5.0, 5.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 2.5]}
+    assert d["view3d"] == {
+        "color_by": "torsion",
+        "show_tube": True,
+        "perspective": False,
+        "camera3d": [5.0, 5.0, 5.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 2.5],
+    }
     s2 = Session()
     s2.load_dict(d)
     assert s2.dim == 3 and np.array_equal(s2.points, H) and s2.view["color_by"] == "torsion"
-    s2.move_point(1, [9.0, 8.0, 7.0])                  # a 3-D drag moves all three coordinates
+    s2.move_point(1, [9.0, 8.0, 7.0])  # a 3-D drag moves all three coordinates
     assert np.array_equal(s2.points[1], [9, 8, 7])
     s2.insert_point(0, [0.5, 0.5, 0.25])
     assert np.array_equal(s2.points[1], [0.5, 0.5, 0.25])
 
 
-@pytest.mark.parametrize("view3d, message", [
-    ({"color_by": "speed"}, "view3d.color_by: expected one of curvature, torsion"),
-    ({"camera3d": [1, 2, 3]}, "view3d.camera3d: expected"),
-    ({"camera3d": [0, 0, 0, 0, 0, 0, 0, 0, 1, 1]}, "position away from the focal point"),
-    ({"show_tube": 1}, "view3d.show_tube: expected true or false"),
-    ([], "view3d: expected an object")])
+@pytest.mark.parametrize(
+    "view3d, message",
+    [
+        ({"color_by": "speed"}, "view3d.color_by: expected one of curvature, torsion"),
+        ({"camera3d": [1, 2, 3]}, "view3d.camera3d: expected"),
+        ({"camera3d": [0, 0, 0, 0, 0, 0, 0, 0, 1, 1]}, "position away from the focal point"),
+        ({"show_tube": 1}, "view3d.show_tube: expected true or false"),
+        ([], "view3d: expected an object"),
+    ],
+)
 def test_bad_3d_view_options_are_refused_with_a_message(view3d, message):
-    d = {"format": session_io.FORMAT, "version": 1, "points": [[0, 0, 0], [1, 0, 0], [1, 1, 1]],
-         "scheme": {"name": "L", "params": {"k": 1}}, "view3d": view3d}
+    d = {
+        "format": session_io.FORMAT,
+        "version": 1,
+        "points": [[0, 0, 0], [1, 0, 0], [1, 1, 1]],
+        "scheme": {"name": "L", "params": {"k": 1}},
+        "view3d": view3d,
+    }
     with pytest.raises(session_io.SessionError, match=message):
         session_io.validate_session(d)
 

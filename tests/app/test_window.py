@@ -1,4 +1,5 @@
 """The studio window under Xvfb (pytest-qt + pytest-xvfb)."""
+
 import numpy as np
 import pytest
 
@@ -15,7 +16,7 @@ def viewport_image(win):
 
 
 def test_window_shows_the_curve_in_curvature_colours(win, qtbot):
-    assert len(win.results.curve.Q) == 8 * 2 ** 6
+    assert len(win.results.curve.Q) == 8 * 2**6
     grab = win.grab_window().toImage()
     assert grab.width() > 1000
     assert colormap_pixels(viewport_image(win)) > 500
@@ -28,9 +29,9 @@ def test_scheme_and_k_widgets_change_the_point_count(win, qtbot):
     sp.levels.setValue(4)
     qtbot.waitUntil(lambda: win.session.levels == 4 and win.session.scheme_params.get("k") == 3)
     settle(qtbot, win)
-    assert win.session.scheme_name == "C" and len(win.results.curve.Q) == 8 * 2 ** 4
+    assert win.session.scheme_name == "C" and len(win.results.curve.Q) == 8 * 2**4
     sp.levels.setValue(7)
-    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2 ** 7)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2**7)
     sp.closed.setChecked(False)
     qtbot.waitUntil(lambda: not win.results.curve.closed)
     s = win.session.scheme()
@@ -77,15 +78,15 @@ def test_a_drag_whose_release_was_lost_ends_at_the_next_move(win, qtbot):
     start = np.round(vp.world_to_display(win.session.points[9:10])[0])
     _mouse(w, QEvent.MouseButtonPress, start)
     _mouse(w, QEvent.MouseMove, start + [5, 5], Qt.NoButton, Qt.LeftButton)
-    win.session.set_points(win.session.points[:8], record=False)         # the session replaced mid-drag
+    win.session.set_points(win.session.points[:8], record=False)  # the session replaced mid-drag
     settle(qtbot, win)
-    _mouse(w, QEvent.MouseMove, start + [9, 9], Qt.NoButton, Qt.LeftButton)    # button still held
+    _mouse(w, QEvent.MouseMove, start + [9, 9], Qt.NoButton, Qt.LeftButton)  # button still held
     settle(qtbot, win)
     assert not vp.dragging and not getattr(win, "internal_error", "")
     start = np.round(vp.world_to_display(win.session.points[2:3])[0])
     _mouse(w, QEvent.MouseButtonPress, start)
     P = win.session.points.copy()
-    _mouse(w, QEvent.MouseMove, start + [20, 20], Qt.NoButton, Qt.NoButton)     # its release went elsewhere
+    _mouse(w, QEvent.MouseMove, start + [20, 20], Qt.NoButton, Qt.NoButton)  # its release went elsewhere
     settle(qtbot, win)
     assert not vp.dragging and np.array_equal(win.session.points, P)
 
@@ -118,7 +119,7 @@ def test_save_reopen_and_corrupted_file(win, qtbot, tmp_path):
     assert other.load(path)
     settle(qtbot, other)
     assert other.session.to_dict() == win.session.to_dict()
-    assert np.allclose(other.viewport.camera_state(), cam)      # the same view
+    assert np.allclose(other.viewport.camera_state(), cam)  # the same view
     assert sorted(other.results.overlays) == [0, 2, 4, 8]
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "subdivision-studio-session", "version": 1, "points": [[0, 0], [1, "a"]]}')
@@ -149,7 +150,7 @@ def test_regularity_runs_off_thread_and_can_be_cancelled(win, qtbot):
     panel = win.panels["RegularityPanel"]
     qtbot.waitUntil(lambda: panel.holder is not None, timeout=20000)
     assert panel.holder.exact and round(panel.holder.upper, 3) == 3.844
-    win.session.set_scheme("DD", {"n": 5, "k": 3})          # a long one
+    win.session.set_scheme("DD", {"n": 5, "k": 3})  # a long one
     settle(qtbot, win)
     win.cancel_analysis()
     assert panel.holder is None and "cancelled" in panel.message
@@ -171,6 +172,7 @@ def test_reference_images(win, qtbot, tmp_path):
 def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
     from subdivstudio.app import autosave
+
     P = win.session.points
     P[0] += [0.25, 0.5]
     win.session.set_points(P)
@@ -178,7 +180,7 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
     assert win._autosave_timer.isActive() and win._autosave_timer.interval() == 20000
     win.autosave_now()
     assert autosave.path().exists()
-    other = MainWindow(ask_on_close=False)          # "the next start", after the first one died
+    other = MainWindow(ask_on_close=False)  # "the next start", after the first one died
     assert other.offer_restore(ask=False)
     assert other.session.to_dict() == win.session.to_dict() and other.session.dirty
     assert other.save_to(tmp_path / "saved.json") and not autosave.path().exists()
@@ -188,6 +190,7 @@ def test_autosave_and_restore_after_a_crash(win, qtbot, tmp_path, monkeypatch):
 def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, monkeypatch):
     import time as _time
     from subdivstudio import schemes
+
     P = np.random.default_rng(3).random((64, 2))
     win.session.set_scheme("L", {"k": 1})
     win.session.set_points(P)
@@ -197,25 +200,27 @@ def test_huge_request_runs_off_the_gui_thread_and_can_be_cancelled(win, qtbot, m
 
     def endless(session, panels=True, progress=None, cancel=None, **kw):
         assert cancel is not None, "a big curve must be computed with a cancel callback (off the GUI thread)"
-        while not cancel():                         # a computation that ends only when cancelled
+        while not cancel():  # a computation that ends only when cancelled
             _time.sleep(0.01)
         raise schemes.Cancelled("cancelled")
+
     monkeypatch.setattr(win.pipeline, "compute", endless)
-    win.session.set_levels(14)                      # 64 * 2^14 = 1,048,576 points: off the GUI thread
+    win.session.set_levels(14)  # 64 * 2^14 = 1,048,576 points: off the GUI thread
     qtbot.waitUntil(lambda: "curve" in win.runner.jobs and win.cancel_button.isVisible())
-    assert win.viewport.alive                       # the GUI thread is free meanwhile
+    assert win.viewport.alive  # the GUI thread is free meanwhile
     win.cancel_analysis()
     qtbot.waitUntil(lambda: not win.runner._running, timeout=10000)
     settle(qtbot, win)
-    assert np.array_equal(win.results.curve.Q, before)       # the last good curve stays
+    assert np.array_equal(win.results.curve.Q, before)  # the last good curve stays
     monkeypatch.setattr(win.pipeline, "compute", real)
     win.session.set_levels(13)
-    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 64 * 2 ** 13, timeout=30000)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 64 * 2**13, timeout=30000)
 
 
 def test_an_exception_in_a_slot_is_reported_not_fatal(win, qtbot, capsys):
     import sys
     from subdivstudio.app.qt.main_window import install_excepthook
+
     old = sys.excepthook
     install_excepthook(win)
     try:
@@ -230,6 +235,7 @@ def test_cancelling_a_big_curve_keeps_a_finished_regularity_estimate(win, qtbot,
     check looked at ``holder``, which non-linear schemes never have); a finished analysis stays."""
     import time as _time
     from subdivstudio import schemes
+
     panel = win.panels["RegularityPanel"]
     qtbot.waitUntil(lambda: panel.estimate is not None, timeout=60000)
     done = panel.estimate
@@ -240,6 +246,7 @@ def test_cancelling_a_big_curve_keeps_a_finished_regularity_estimate(win, qtbot,
         while not cancel():
             _time.sleep(0.01)
         raise schemes.Cancelled("cancelled")
+
     monkeypatch.setattr(win.pipeline, "compute", endless)
     win.session.set_levels(14)
     qtbot.waitUntil(lambda: "curve" in win.runner.jobs and win.cancel_button.isVisible())

@@ -2,6 +2,7 @@
 that it is not of the current settings (e.g. a C-scheme curve at 14 levels after κ was chosen while it
 ran), until a curve of the session is shown again; the basis and regularity panels show the scheme
 they are of."""
+
 from qtpy.QtWidgets import QApplication
 
 from subdivstudio.app.qt import workers
@@ -11,16 +12,15 @@ from .window_helpers import WAIT, settle, win  # noqa: F401 - the fixture
 def test_a_cancelled_curve_is_said_until_a_curve_of_the_session_is_shown(win, qtbot):
     settle(qtbot, win)
     shown = len(win.results.curve.Q)
-    assert shown == 8 * 2 ** 6 and not win.viewport.banner.isVisible()
+    assert shown == 8 * 2**6 and not win.viewport.banner.isVisible()
     _big_change_cancelled(win, qtbot, lambda: None)
-    assert win.session.levels == 14 and len(win.results.curve.Q) == shown     # the old curve stays ...
+    assert win.session.levels == 14 and len(win.results.curve.Q) == shown  # the old curve stays ...
     banner = win.viewport.banner
-    assert banner.isVisible() and "cancelled" in banner.text()               # ... and is said to be old
+    assert banner.isVisible() and "cancelled" in banner.text()  # ... and is said to be old
     assert "not of these settings" in banner.text()
     win.scheme_panel.levels.setValue(6)
     settle(qtbot, win)
     assert len(win.results.curve.Q) == shown and not banner.isVisible()
-
 
 
 def test_a_curve_of_earlier_settings_that_finishes_after_the_cancel_is_not_shown(win, qtbot):
@@ -28,20 +28,21 @@ def test_a_curve_of_earlier_settings_that_finishes_after_the_cancel_is_not_shown
     end), then Esc; the first job, past its last cancel check, finished after the Esc and its curve (the
     previous scheme's) was shown under the new scheme's settings, the note with it gone."""
     from qtpy.QtCore import QThreadPool
+
     settle(qtbot, win)
     shown = len(win.results.curve.Q)
     win.scheme_panel.levels.setValue(14)
     qtbot.waitUntil(lambda: win._job is not None and "curve" in win.runner.jobs, timeout=WAIT)
     workers.start_deferred()
-    assert QThreadPool.globalInstance().waitForDone(60000)   # the κ job is done, its result not delivered
+    assert QThreadPool.globalInstance().waitForDone(60000)  # the κ job is done, its result not delivered
     win.session.set_scheme("C", {"k": 2})
     win._timer.stop()
-    win._flush()                                             # the change, before the κ result arrives
-    assert win._queued is not None                           # C waits for the κ job
+    win._flush()  # the change, before the κ result arrives
+    assert win._queued is not None  # C waits for the κ job
     win.cancel_analysis()
     settle(qtbot, win)
     QApplication.processEvents()
-    assert len(win.results.curve.Q) == shown                 # not the κ curve of 14 levels under "C"
+    assert len(win.results.curve.Q) == shown  # not the κ curve of 14 levels under "C"
     assert win.viewport.banner.isVisible() and "cancelled" in win.viewport.banner.text()
 
 
@@ -49,8 +50,9 @@ def test_the_scheme_panel_shows_a_new_familys_fields_while_its_big_curve_is_comp
     """Found with the one above: at 14 levels, choosing Dubuc–Deslauriers left its n disabled and κ's k
     enabled until the curve arrived (seconds), and for good if it was cancelled."""
     from .window_helpers import select
+
     settle(qtbot, win)
-    workers.hold_jobs()              # the curve jobs wait: the fields must not depend on their end
+    workers.hold_jobs()  # the curve jobs wait: the fields must not depend on their end
     try:
         win.scheme_panel.levels.setValue(14)
         qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
@@ -67,7 +69,7 @@ def test_the_scheme_panel_shows_a_new_familys_fields_while_its_big_curve_is_comp
 
 
 def _big_change_cancelled(win, qtbot, change):
-    workers.hold_jobs()              # the curve job waits: cancelled before it can finish, every run
+    workers.hold_jobs()  # the curve job waits: cancelled before it can finish, every run
     try:
         win.scheme_panel.levels.setValue(14)
         qtbot.waitUntil(lambda: win._job is not None, timeout=WAIT)
@@ -88,6 +90,7 @@ def test_a_cancelled_scheme_change_leaves_no_panel_showing_the_old_scheme_as_cur
     next curve of the session replaces all of it."""
     from subdivstudio.app.qt.updates import PANEL_CANCELLED
     from .window_helpers import select
+
     settle(qtbot, win)
     qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
     for name in ("CurvaturePanel", "BasisPanel"):
@@ -97,7 +100,7 @@ def test_a_cancelled_scheme_change_leaves_no_panel_showing_the_old_scheme_as_cur
     basis, curv = win.panels["BasisPanel"].view, win.panels["CurvaturePanel"].view
     assert basis.image is None and basis.message == PANEL_CANCELLED
     assert curv.image is not None and curv.outdated == PANEL_CANCELLED
-    win.scheme_panel.levels.setValue(6)                      # a curve of the session again
+    win.scheme_panel.levels.setValue(6)  # a curve of the session again
     settle(qtbot, win)
     qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
     qtbot.waitUntil(lambda: basis.image is not None and not curv.outdated, timeout=WAIT)
@@ -109,14 +112,15 @@ def test_after_a_cancelled_level_change_a_zoom_s_curve_redraws_the_panels(win, q
     14-level curve for the view, and the panels are drawn for it too (a view update redrew none: they kept
     the 6-level curve beside the 14-level one)."""
     from subdivstudio.app.qt.updates import PANEL_CANCELLED
+
     settle(qtbot, win)
     qtbot.waitUntil(lambda: not win.runner.jobs, timeout=WAIT)
     panel = win.panels["CurvaturePanel"]
     qtbot.waitUntil(lambda: panel.view.image is not None, timeout=WAIT)
     _big_change_cancelled(win, qtbot, lambda: None)
-    assert panel.view.outdated == PANEL_CANCELLED and len(win.results.curve.Q) == 8 * 2 ** 6
+    assert panel.view.outdated == PANEL_CANCELLED and len(win.results.curve.Q) == 8 * 2**6
     win.viewport.zoom_at(200, 200, 1.15)
-    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2 ** 14, timeout=60000)
+    qtbot.waitUntil(lambda: len(win.results.curve.Q) == 8 * 2**14, timeout=60000)
     settle(qtbot, win)
     qtbot.waitUntil(lambda: panel.figure_results is win.results and not panel.view.outdated, timeout=60000)
     assert not win.viewport.banner.isVisible()

@@ -1,6 +1,7 @@
 """While a point is dragged, the viewport follows every move and the panels redraw once the pointer
 rests (debounced, PANEL_INTERVAL_MS) and on release, not during a continuous drag: a panel redraw on
 the render thread holds the GIL and would slow the drag frames (bench/studio.py measures them)."""
+
 import time
 
 import numpy as np
@@ -30,19 +31,18 @@ def test_panels_wait_for_the_pointer_to_rest_while_dragging(win, qtbot):
     mouse(w, QEvent.MouseButtonPress, start)
     t_end = time.perf_counter() + 1.5
     i = 0
-    while time.perf_counter() < t_end:       # a move every ~50 ms
+    while time.perf_counter() < t_end:  # a move every ~50 ms
         i += 1
-        mouse(w, QEvent.MouseMove, start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))], Qt.NoButton,
-              Qt.LeftButton)
+        mouse(w, QEvent.MouseMove, start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))], Qt.NoButton, Qt.LeftButton)
         for _ in range(3):
             QApplication.processEvents()
         qtbot.wait(50)
     assert win.viewport.dragging
-    assert np.abs(win.results.curve.Q - before).max() > 1e-3          # the curve followed the moves
-    assert drawn == []                                                  # the panels waited
-    qtbot.wait(1200)                                                    # the pointer rests
+    assert np.abs(win.results.curve.Q - before).max() > 1e-3  # the curve followed the moves
+    assert drawn == []  # the panels waited
+    qtbot.wait(1200)  # the pointer rests
     qtbot.waitUntil(lambda: len(drawn) > 0, timeout=3000)
-    assert drawn[-1] is win.results                                     # the panel shows this curve
+    assert drawn[-1] is win.results  # the panel shows this curve
     mouse(w, QEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton)
     qtbot.waitUntil(lambda: not win.viewport.dragging, timeout=3000)
 
@@ -51,6 +51,7 @@ def test_vtk_key_bindings_do_not_reach_the_viewport(win, qtbot):
     """VTK's default keys ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, ...) are not the studio's:
     typed into the viewport they change nothing, and the window's shortcuts still work."""
     from qtpy.QtGui import QKeyEvent
+
     settle(qtbot, win, 300)
     w = win.viewport.plotter.interactor
     for key, text in ((Qt.Key_3, "3"), (Qt.Key_W, "w"), (Qt.Key_E, "e"), (Qt.Key_Q, "q"), (Qt.Key_P, "p")):
@@ -59,9 +60,12 @@ def test_vtk_key_bindings_do_not_reach_the_viewport(win, qtbot):
         QApplication.processEvents()
     assert not win.viewport.plotter.ren_win.GetStereoRender()
     assert win.viewport.alive and win.isVisible()
-    rep = win.viewport.scene.curve_actor.GetProperty().GetRepresentation() if hasattr(
-        win.viewport.scene, "curve_actor") else 2
-    assert rep == 2                                                    # VTK_SURFACE, not wireframe
+    rep = (
+        win.viewport.scene.curve_actor.GetProperty().GetRepresentation()
+        if hasattr(win.viewport.scene, "curve_actor")
+        else 2
+    )
+    assert rep == 2  # VTK_SURFACE, not wireframe
     win.viewport.plotter.render()
 
 
@@ -70,13 +74,14 @@ def test_a_resting_drag_redraws_the_ratio_panel_for_the_dragged_polygon(win, qtb
     dragged polygon's ratios (Figure 10), not those from before the drag."""
     from subdivstudio.analysis import curves
     from subdivstudio.app.pipeline import SMOOTHING_STAGES
+
     settle(qtbot, win, 300)
     panel = win.panels["RatioPanel"]
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
     before = panel.figure_results.ratios.copy()
     w, start = press_point(win, 1)
     move_pressed(w, start, [[10 * i, 12 * i] for i in range(1, 11)], qtbot, wait_ms=20)
-    qtbot.wait(3 * PANEL_INTERVAL_MS)                                  # the pointer rests, still pressed
+    qtbot.wait(3 * PANEL_INTERVAL_MS)  # the pointer rests, still pressed
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
     assert win.viewport.dragging
     truth = curves.smoothing_ratios(win.session.points, win.session.scheme(), SMOOTHING_STAGES)
@@ -90,6 +95,7 @@ def test_a_shift_click_away_from_the_polygon_says_how_to_add_a_point(win, qtbot)
     """Shift+click far from every edge: the status bar says how near an edge it must be; nothing is added; a
     Shift+click on an edge still adds a point."""
     from qtpy.QtCore import QEvent, Qt
+
     settle(qtbot, win, 100)
     w = win.viewport.plotter.interactor
     n = len(win.session.points)

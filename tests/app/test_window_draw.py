@@ -1,6 +1,7 @@
 """Draw from nothing (issue 27): File → New empty canvas, clicks place points, an open polygon extends
 at either end, the pointer's and the dragged point's coordinates in the status bar, arrow keys nudge the
 selected point; the drawing saved and reopened."""
+
 import numpy as np
 from qtpy.QtCore import QEvent, Qt
 from qtpy.QtWidgets import QApplication
@@ -28,16 +29,16 @@ def test_an_empty_canvas_drawn_saved_and_reopened(win, qtbot, tmp_path):
     settle(qtbot, win)
     want = np.array([vp.display_to_world(*c) for c in clicks])
     np.testing.assert_allclose(win.session.points, want, rtol=0, atol=1e-12)
-    assert win.results.curve is not None and not win.results.stale           # 4 points: a κ curve
-    _click(win, (150, 330))                       # nearer the first point: the polygon grows at that end
+    assert win.results.curve is not None and not win.results.stale  # 4 points: a κ curve
+    _click(win, (150, 330))  # nearer the first point: the polygon grows at that end
     settle(qtbot, win)
     P = win.session.points
     assert len(P) == 5 and np.allclose(P[0], vp.display_to_world(150, 330)) and np.allclose(P[1:], want)
     assert vp.selected == 0
-    win.session.undo()                            # one undo step per placed point
+    win.session.undo()  # one undo step per placed point
     settle(qtbot, win)
     np.testing.assert_allclose(win.session.points, want, atol=1e-12)
-    _click(win, (560, 360))                       # nearer the last: at the end
+    _click(win, (560, 360))  # nearer the last: at the end
     settle(qtbot, win)
     assert len(win.session.points) == 5 and vp.selected == 4
     before = win.session.points[4].copy()
@@ -73,7 +74,7 @@ def test_without_drawing_a_click_on_empty_space_places_nothing_and_the_cursor_is
     mouse(win.viewport.plotter.interactor, QEvent.MouseMove, (40, 50), Qt.NoButton, Qt.NoButton)
     x, y = win.viewport.display_to_world(40, 50)
     qtbot.waitUntil(lambda: win.cursor_label.text() == f"x = {x:.4g}, y = {y:.4g}", timeout=5000)
-    win.draw_action.trigger()                      # D: drawing on
+    win.draw_action.trigger()  # D: drawing on
     assert win.viewport.drawing
     _click(win, (30, 30))
     settle(qtbot, win)
@@ -86,6 +87,7 @@ def test_the_point_table_is_a_lazy_model_that_adds_deletes_and_shows_the_selecti
     selected rows (one undo step), and the point pressed in the viewport is the table's selected row."""
     from qtpy.QtCore import QAbstractTableModel
     from tests.app.window_helpers import press_point, release_at
+
     settle(qtbot, win)
     table = win.point_table
     win.docks["PointTable"].raise_()
@@ -98,22 +100,24 @@ def test_the_point_table_is_a_lazy_model_that_adds_deletes_and_shows_the_selecti
     assert len(P) == 9 and np.allclose(P[3], (P0[2] + P0[3]) / 2) and table.rowCount() == 9
     assert table.currentRow() == 3
     table.selectRow(3)
-    table.selectionModel().select(table.model().index(5, 0), table.selectionModel().Select |
-                                  table.selectionModel().Rows)
+    table.selectionModel().select(
+        table.model().index(5, 0), table.selectionModel().Select | table.selectionModel().Rows
+    )
     table.delete_rows()
     settle(qtbot, win)
     assert table.rowCount() == 7 and np.allclose(win.session.points, np.delete(P, [3, 5], axis=0))
     win.session.undo()
     settle(qtbot, win)
     assert table.rowCount() == 9
-    w, start = press_point(win, 6)                 # pressed in the viewport: selected in the table
+    w, start = press_point(win, 6)  # pressed in the viewport: selected in the table
     release_at(w, start)
     settle(qtbot, win)
     assert win.viewport.selected == 6 and table.currentRow() == 6
-    table.setCurrentCell(1, 0)                     # chosen in the table: the arrow keys move that point
+    table.setCurrentCell(1, 0)  # chosen in the table: the arrow keys move that point
     assert win.viewport.selected == 1
     big = np.c_[np.cos(np.linspace(0, 6.28, 1_000_000)), np.sin(np.linspace(0, 6.28, 1_000_000))]
     from subdivstudio.app.qt.point_table import PointModel
     from subdivstudio.app.model import Session
-    model = PointModel(Session(points=big))          # a million rows: nothing made per row
+
+    model = PointModel(Session(points=big))  # a million rows: nothing made per row
     assert model.rowCount() == 1_000_000 and model.data(model.index(999_999, 1)) == f"{big[-1, 1]:.10g}"

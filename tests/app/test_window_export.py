@@ -1,6 +1,7 @@
 """Publication export of the viewport (issue 27): PNG at a chosen size and DPI, SVG and PDF as vector
 paths, no hover marker; every view into one folder in one action; a confirmation in the status bar;
 dialogs that suggest a name."""
+
 import numpy as np
 from matplotlib.image import imread
 
@@ -19,6 +20,7 @@ def test_viewport_png_at_a_chosen_size_and_dpi_without_the_hover_marker(win, qtb
     asked DPI, the scene's colours and no marker; the dialog's choice is used and the status bar says
     where the file went."""
     from subdivstudio.app.qt import export_dialog
+
     settle(qtbot, win)
     _marker_on(win)
 
@@ -27,14 +29,15 @@ def test_viewport_png_at_a_chosen_size_and_dpi_without_the_hover_marker(win, qtb
         self.height.setValue(3.0)
         self.dpi.setValue(150)
         return True
+
     monkeypatch.setattr(export_dialog.ViewportExportDialog, "exec_", accept)
     monkeypatch.setattr(win, "_ask", lambda *a: tmp_path / "v.png")
     assert win.export_viewport()
     img = (imread(tmp_path / "v.png")[..., :3] * 255).astype(int)
     assert img.shape[:2] == (450, 600)
-    red = np.array([int(MARKER_COLOR[i:i + 2], 16) for i in (1, 3, 5)])
-    assert np.abs(img - red).sum(axis=2).min() > 60                        # no marker pixel
-    assert (np.abs(img - np.array([224, 123, 0])).sum(axis=2) < 40).sum() > 50   # the control points
+    red = np.array([int(MARKER_COLOR[i : i + 2], 16) for i in (1, 3, 5)])
+    assert np.abs(img - red).sum(axis=2).min() > 60  # no marker pixel
+    assert (np.abs(img - np.array([224, 123, 0])).sum(axis=2) < 40).sum() > 50  # the control points
     assert f"exported the viewport to {tmp_path / 'v.png'}" in win.status.text()
 
 
@@ -42,8 +45,8 @@ def test_viewport_svg_and_pdf_are_vector_paths(win, qtbot, tmp_path):
     settle(qtbot, win)
     _marker_on(win)
     svg = win.save_viewport(tmp_path / "v.svg", (5, 4), 100).read_text()
-    assert "<image" not in svg                                   # no raster anywhere
-    assert svg.count("<path") >= len(win.results.drawn.Q)          # a path per curve segment at least
+    assert "<image" not in svg  # no raster anywhere
+    assert svg.count("<path") >= len(win.results.drawn.Q)  # a path per curve segment at least
     pdf = win.save_viewport(tmp_path / "v.pdf", (5, 4), 100).read_bytes()
     assert pdf.startswith(b"%PDF") and b"/Subtype /Image" not in pdf
 
@@ -63,10 +66,14 @@ def test_export_all_views_to_a_folder_in_one_action(win, qtbot, tmp_path):
 
 def test_save_dialogs_suggest_a_name(win, qtbot, monkeypatch, tmp_path):
     from qtpy.QtWidgets import QFileDialog
+
     settle(qtbot, win)
     asked = []
-    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda parent, title, start, filt:
-                                                                     (asked.append(start), ("", ""))[1]))
+    monkeypatch.setattr(
+        QFileDialog,
+        "getSaveFileName",
+        staticmethod(lambda parent, title, start, filt: (asked.append(start), ("", ""))[1]),
+    )
     win.export_viewport(size_in=(4, 3), dpi=100)
     win.export_curve_csv()
     win.save_as()
@@ -91,5 +98,5 @@ def test_each_panel_exports_exactly_what_it_plots_as_csv(win, qtbot, tmp_path):
     assert win.export_panel_csv("RatioPanel", tmp_path / "r.csv")
     r = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
     np.testing.assert_array_equal(r[:, 1], win.results.ratios)
-    assert not win.export_panel_csv("ComparePanel", tmp_path / "none.csv")     # compare off: said
+    assert not win.export_panel_csv("ComparePanel", tmp_path / "none.csv")  # compare off: said
     assert "no comparison is shown" in win.viewport.banner.text()

@@ -1,6 +1,7 @@
 """The drag path draws each move with one render of meshes updated in place: the drawn curve, its κ
 colours and the scalar bar's labels stay those of the full curve.  Frame times and stalls are measured
 by bench/studio.py (`make bench`), never asserted here; these tests count renders and compare numbers."""
+
 import numpy as np
 import pytest
 
@@ -10,8 +11,16 @@ from qtpy.QtCore import QEvent, Qt  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt import workers  # noqa: E402
-from tests.app.window_helpers import (drawn_labels, mouse, move_pressed, press_point, release_at,  # noqa: E402,F401
-                                      scalar_bar, settle, win)
+from tests.app.window_helpers import (
+    drawn_labels,
+    mouse,
+    move_pressed,
+    press_point,
+    release_at,  # noqa: E402,F401
+    scalar_bar,
+    settle,
+    win,
+)
 
 
 def count_renders(win):
@@ -44,14 +53,14 @@ def test_each_move_is_one_render_of_meshes_updated_in_place(win, qtbot):
         per_move.append(len(renders) - n)
         d, c = win.results.drawn, win.results.curve
         mesh = curve_mesh(win)
-        assert win.viewport.scene.actors["curve"].mapper.GetInput() is mesh_before    # in place
-        assert np.array_equal(mesh.points[:, :2], d.Q[:, :2])                           # this move's curve
+        assert win.viewport.scene.actors["curve"].mapper.GetInput() is mesh_before  # in place
+        assert np.array_equal(mesh.points[:, :2], d.Q[:, :2])  # this move's curve
         assert np.array_equal(mesh.point_data["curvature"], d.kappa)
-        lo, hi = colouring.limits(colouring.ranges(c.kappa), "kappa")[:2]     # of the full curve
+        lo, hi = colouring.limits(colouring.ranges(c.kappa), "kappa")[:2]  # of the full curve
         assert win.viewport.scene.actors["curve"].mapper.GetScalarRange() == (lo, hi)
         bar = scalar_bar(win)
         assert drawn_labels(bar) == colouring.tick_labels(lo, hi, bar.GetNumberOfLabels())[0]
-    assert per_move == [1] * 8                              # one render per move, none more
+    assert per_move == [1] * 8  # one render per move, none more
     assert np.array_equal(win.session.points[1], win.viewport.display_to_world(*(start + [48, 32])))
     mouse(w, QEvent.MouseButtonRelease, start + [48, 32], Qt.LeftButton, Qt.NoButton)
     settle(qtbot, win)
@@ -65,10 +74,10 @@ def test_a_change_of_topology_rebuilds_the_mesh(win, qtbot):
     settle(qtbot, win)
     mesh = curve_mesh(win)
     assert mesh is not old and mesh.n_points == len(win.results.drawn.Q)
-    assert mesh.n_lines == 1 and np.asarray(mesh.lines)[0] == len(win.results.drawn.Q)    # open: no closing
+    assert mesh.n_lines == 1 and np.asarray(mesh.lines)[0] == len(win.results.drawn.Q)  # open: no closing
     win.session.set_closed(True)
     settle(qtbot, win)
-    assert np.asarray(curve_mesh(win).lines)[0] == len(win.results.drawn.Q) + 1          # closed again
+    assert np.asarray(curve_mesh(win).lines)[0] == len(win.results.drawn.Q) + 1  # closed again
 
 
 def test_overlay_of_four_curves_is_one_render(win, qtbot):
@@ -77,12 +86,11 @@ def test_overlay_of_four_curves_is_one_render(win, qtbot):
     win.session.set_view(overlay_k=True)
     while win._timer.isActive() or win._pending:
         QApplication.processEvents()
-    assert len(renders) == 1                         # not one per added actor and the legend
+    assert len(renders) == 1  # not one per added actor and the legend
     assert {f"overlay{k}" for k in (0, 2, 4, 8)} <= set(win.viewport.scene.actors)
 
 
-def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have_it(win, qtbot, tmp_path,
-                                                                                      monkeypatch):
+def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have_it(win, qtbot, tmp_path, monkeypatch):
     settle(qtbot, win, 300)
     vp = win.viewport
     caps = vp.plotter.ren_win.ReportCapabilities()
@@ -96,10 +104,11 @@ def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have
     def screenshot(*a, **k):
         used.append(bool(vp.plotter.renderer.GetUseFXAA()))
         return real(*a, **k)
+
     monkeypatch.setattr(vp.plotter, "screenshot", screenshot)
     vp.save_png(tmp_path / "v.png")
     assert used == [True] and (tmp_path / "v.png").stat().st_size > 1000
-    assert bool(vp.plotter.renderer.GetUseFXAA()) is (not software)      # the live setting is back
+    assert bool(vp.plotter.renderer.GetUseFXAA()) is (not software)  # the live setting is back
     monkeypatch.setenv("SUBDIV_FXAA", "1")
     vp.render()
     assert vp.plotter.renderer.GetUseFXAA()
@@ -108,18 +117,19 @@ def test_still_frames_skip_fxaa_on_a_software_rasterizer_and_saved_pictures_have
 def test_panel_renders_wait_while_the_pointer_drags(win, qtbot):
     settle(qtbot, win, 300)
     from subdivstudio.app.qt.figure_view import render_pool
-    qtbot.waitUntil(lambda: render_pool().activeThreadCount() == 0, timeout=120000)     # the estimate job may still run
+
+    qtbot.waitUntil(lambda: render_pool().activeThreadCount() == 0, timeout=120000)  # the estimate job may still run
     panel = win.panels["EdgePanel"]
     w = win.viewport.plotter.interactor
     start = np.round(win.viewport.world_to_display(win.session.points[1:2])[0])
-    win._panel_timer.setInterval(100000)         # no rest redraw during this test
+    win._panel_timer.setInterval(100000)  # no rest redraw during this test
     mouse(w, QEvent.MouseButtonPress, start)
     mouse(w, QEvent.MouseMove, start + [5, 5], Qt.NoButton, Qt.LeftButton)
     assert workers.POINTER_MOVING.is_set()
     before = panel.renders
     panel.draw(win.results)
     qtbot.wait(600)
-    assert panel.renders == before                # the render thread waits for the pointer
+    assert panel.renders == before  # the render thread waits for the pointer
     mouse(w, QEvent.MouseButtonRelease, start + [5, 5], Qt.LeftButton, Qt.NoButton)
     assert not workers.POINTER_MOVING.is_set()
     qtbot.waitUntil(lambda: panel.renders > before, timeout=30000)
@@ -131,18 +141,20 @@ def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_
     drag's frames (llvmpipe rasterizes on both); it now pauses between drawing calls while the pointer
     drags (DRAG_PAUSE_S at most in all), and a cancelled one stops at its next call."""
     import time
+
     runner = workers.Runner()
     calls, outcome = [], []
 
     def fn(progress, cancel):
         for i in range(200):
-            workers.yield_to_gui()            # what each Agg drawing call of a panel render does first
+            workers.yield_to_gui()  # what each Agg drawing call of a panel render does first
             calls.append(i)
-            time.sleep(0.002)                 # the drawing call
+            time.sleep(0.002)  # the drawing call
         return "drawn"
 
     def start(token):
         return runner.start("render", token, fn, lambda t, r: outcome.append(r), lambda t, m: outcome.append(m))
+
     try:
         start(1)
         qtbot.waitUntil(lambda: len(calls) > 0, timeout=5000)
@@ -150,7 +162,7 @@ def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_
         qtbot.wait(50)
         paused_at = len(calls)
         qtbot.wait(400)
-        assert len(calls) == paused_at < 200          # no drawing while the pointer drags
+        assert len(calls) == paused_at < 200  # no drawing while the pointer drags
         workers.POINTER_MOVING.clear()
         qtbot.waitUntil(lambda: outcome == ["drawn"], timeout=10000)
         assert len(calls) == 200
@@ -159,7 +171,7 @@ def test_a_panel_render_under_way_pauses_while_the_pointer_drags_and_stops_once_
         job = start(2)
         qtbot.waitUntil(lambda: len(calls) > 0, timeout=5000)
         workers.POINTER_MOVING.set()
-        job.cancel()                                   # superseded while paused
+        job.cancel()  # superseded while paused
         qtbot.waitUntil(lambda: len(outcome) == 2, timeout=10000)
         assert outcome[1] == "cancelled" and len(calls) < 200
     finally:
@@ -172,6 +184,7 @@ def test_a_regularity_run_steps_aside_at_its_cancel_checks_while_a_frame_is_draw
     GUI thread is in a frame (the LP solver, HiGHS, holds the GIL for the length of each call).  The curve
     job (no step_aside) goes on meanwhile."""
     import time
+
     runner = workers.Runner()
     steps = {"holder": [], "curve": []}
 
@@ -183,25 +196,31 @@ def test_a_regularity_run_steps_aside_at_its_cancel_checks_while_a_frame_is_draw
                 steps[name].append(i)
                 time.sleep(0.002)
             return "done"
+
         return fn
+
     outcome = {}
     try:
         frame = workers.gui_frame()
         frame.__enter__()
         try:
-            runner.start("holder", 1, analysis("holder"), lambda t, r: outcome.__setitem__("holder", r),
-                         lambda t, m: None, step_aside=True)
-            runner.start("curve", 2, analysis("curve"), lambda t, r: outcome.__setitem__("curve", r),
-                         lambda t, m: None)
-            workers.start_deferred()      # begun inside the frame (as a nested wait would), still in it
+            runner.start(
+                "holder",
+                1,
+                analysis("holder"),
+                lambda t, r: outcome.__setitem__("holder", r),
+                lambda t, m: None,
+                step_aside=True,
+            )
+            runner.start("curve", 2, analysis("curve"), lambda t, r: outcome.__setitem__("curve", r), lambda t, m: None)
+            workers.start_deferred()  # begun inside the frame (as a nested wait would), still in it
             t_end = time.monotonic() + 0.15
             while time.monotonic() < t_end:
-                time.sleep(0.005)         # the GUI thread's frame goes on (it never waits itself)
+                time.sleep(0.005)  # the GUI thread's frame goes on (it never waits itself)
             assert steps["holder"] == [] and len(steps["curve"]) > 5
         finally:
             frame.__exit__(None, None, None)
-        qtbot.waitUntil(lambda: outcome.get("holder") == "done" and outcome.get("curve") == "done",
-                        timeout=10000)
+        qtbot.waitUntil(lambda: outcome.get("holder") == "done" and outcome.get("curve") == "done", timeout=10000)
         assert len(steps["holder"]) == 100
     finally:
         runner.wait(10000)
@@ -210,6 +229,7 @@ def test_a_regularity_run_steps_aside_at_its_cancel_checks_while_a_frame_is_draw
 def test_a_paused_render_goes_on_after_the_drag_pause_limit(qtbot, monkeypatch):
     """The pause is bounded: a render waits at most DRAG_PAUSE_S in all for a drag (panels never starve)."""
     import time
+
     monkeypatch.setattr(workers, "DRAG_PAUSE_S", 0.3)
     runner = workers.Runner()
     took = []
@@ -219,11 +239,12 @@ def test_a_paused_render_goes_on_after_the_drag_pause_limit(qtbot, monkeypatch):
         for _ in range(200):
             workers.yield_to_gui()
         took.append(time.monotonic() - t0)
+
     workers.POINTER_MOVING.set()
     try:
         runner.start("render", 1, fn, lambda *a: None, lambda *a: None)
         qtbot.waitUntil(lambda: len(took) == 1, timeout=10000)
-        assert 0.25 < took[0] < 2.0                    # paused about 0.3 s in all, not 0.3 s per call
+        assert 0.25 < took[0] < 2.0  # paused about 0.3 s in all, not 0.3 s per call
     finally:
         workers.POINTER_MOVING.clear()
         runner.wait(10000)
@@ -267,6 +288,7 @@ def test_the_first_fit_of_a_window_renders_nothing_by_itself(qtbot):
     every window (a session's load) rendered once more than it needed (5 renders for a load, now 3)."""
     from subdivstudio.app.qt.main_window import MainWindow
     from tests.app.window_helpers import WAIT, dispose
+
     w = MainWindow(ask_on_close=False)
     with qtbot.waitExposed(w, timeout=WAIT):
         w.show()
@@ -289,10 +311,12 @@ def test_the_window_is_painted_once_off_screen_before_it_shows(qtbot, monkeypatc
     from qtpy.QtWidgets import QDockWidget, QWidget
     from subdivstudio.app.qt.main_window import MainWindow
     from tests.app.window_helpers import WAIT, dispose
+
     w = MainWindow(ask_on_close=False)
     try:
         from subdivstudio.app.session_io import DEFAULT_SESSION
-        w.load(DEFAULT_SESSION)                   # as app.qt.main_window.run does before it
+
+        w.load(DEFAULT_SESSION)  # as app.qt.main_window.run does before it
         painted = []
         real_grab = QWidget.grab
         monkeypatch.setattr(QWidget, "grab", lambda self, *a: (painted.append(self), real_grab(self, *a))[1])
@@ -317,8 +341,9 @@ def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
     competing with the rest of the frame for the GIL."""
     import threading
     from qtpy.QtCore import QThreadPool
+
     pool = QThreadPool()
-    pool.setMaxThreadCount(1)             # one thread: the order they begin in is the order they run in
+    pool.setMaxThreadCount(1)  # one thread: the order they begin in is the order they run in
     runner = workers.Runner(pool=pool)
     began = []
     done = threading.Event()
@@ -328,17 +353,19 @@ def test_jobs_started_inside_a_gui_frame_begin_when_it_ends(qtbot):
             began.append(name)
             if name == "b":
                 done.set()
+
         return fn
+
     with workers.gui_frame():
         runner.start("a", 1, job("a"), lambda *a: None, lambda *a: None)
         runner.start("b", 2, job("b"), lambda *a: None, lambda *a: None)
-        with workers.gui_frame():          # a nested frame ends: still inside the outer one
+        with workers.gui_frame():  # a nested frame ends: still inside the outer one
             pass
         assert not done.wait(0.3) and began == []
     assert done.wait(10) and began == ["a", "b"]
     with workers.gui_frame():
         runner.start("c", 3, job("c"), lambda *a: None, lambda *a: None)
-        assert runner.wait(10000)          # waiting inside a frame starts what it holds back
+        assert runner.wait(10000)  # waiting inside a frame starts what it holds back
     assert began == ["a", "b", "c"]
 
 
@@ -348,11 +375,13 @@ def test_the_end_of_a_drag_leaves_the_smoothing_sweep_to_the_ratio_panel_thread(
     import threading
 
     from subdivstudio.analysis import curves
+
     settle(qtbot, win, 300)
     threads = []
     real = curves.smoothing_ratios
-    monkeypatch.setattr(curves, "smoothing_ratios",
-                        lambda *a, **k: (threads.append(threading.current_thread()), real(*a, **k))[1])
+    monkeypatch.setattr(
+        curves, "smoothing_ratios", lambda *a, **k: (threads.append(threading.current_thread()), real(*a, **k))[1]
+    )
     panel = win.panels["RatioPanel"]
     w, start = press_point(win, 1)
     move_pressed(w, start, [[4 * i, 3 * i] for i in range(1, 4)])
@@ -372,6 +401,7 @@ def test_a_panel_whose_render_fails_says_so_and_recovers(win, qtbot, monkeypatch
 
     def broken(fig, results):
         raise RuntimeError("no room for the axes")
+
     monkeypatch.setattr(panel, "plot", broken)
     panel.draw(win.results)
     qtbot.waitUntil(lambda: "could not be drawn" in panel.view.message, timeout=30000)
@@ -392,14 +422,30 @@ def test_panel_renders_and_analyses_keep_the_gui_priority(win, qtbot):
 
     def nice_of_this_thread(progress, cancel):
         return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+
     gui = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
     seen = {}
     panel = win.panels["CurvaturePanel"]
-    panel.runner.start("probe", 1, nice_of_this_thread, lambda t, n: seen.__setitem__("render", n),
-                       lambda t, m: seen.__setitem__("render", m))
-    win.runner.start("probe", 2, nice_of_this_thread, lambda t, n: seen.__setitem__("worker", n),
-                     lambda t, m: seen.__setitem__("worker", m))
-    win.compare.runner.start("probe", 3, nice_of_this_thread, lambda t, n: seen.__setitem__("compare", n),
-                             lambda t, m: seen.__setitem__("compare", m))
+    panel.runner.start(
+        "probe",
+        1,
+        nice_of_this_thread,
+        lambda t, n: seen.__setitem__("render", n),
+        lambda t, m: seen.__setitem__("render", m),
+    )
+    win.runner.start(
+        "probe",
+        2,
+        nice_of_this_thread,
+        lambda t, n: seen.__setitem__("worker", n),
+        lambda t, m: seen.__setitem__("worker", m),
+    )
+    win.compare.runner.start(
+        "probe",
+        3,
+        nice_of_this_thread,
+        lambda t, n: seen.__setitem__("compare", n),
+        lambda t, m: seen.__setitem__("compare", m),
+    )
     qtbot.waitUntil(lambda: len(seen) == 3, timeout=30000)
     assert seen == {"render": gui, "worker": gui, "compare": gui}

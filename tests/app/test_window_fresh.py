@@ -1,6 +1,7 @@
 """Never a stale picture (issue 27): typed fields commit once the typing pauses, a comparison of
 superseded inputs is never shown, every panel says "computing…" while its inputs are newer than its
 picture, and the comparison never takes the main curve's worker."""
+
 import threading
 
 import numpy as np
@@ -53,8 +54,8 @@ def test_typing_14_into_levels_commits_once_after_the_pause(win, qtbot):
     spin = win.scheme_panel.levels
     _type(qtbot, spin, "5")
     qtbot.wait(DEBOUNCE_MS // 3)
-    assert seen == [] and win.session.levels == 6          # still typing: nothing committed
-    qtbot.keyClick(spin, Qt.Key_Return)                    # Enter: at once
+    assert seen == [] and win.session.levels == 6  # still typing: nothing committed
+    qtbot.keyClick(spin, Qt.Key_Return)  # Enter: at once
     assert seen == [5] and win.session.levels == 5
     _type(qtbot, spin, "1")
     qtbot.wait(DEBOUNCE_MS // 3)
@@ -62,8 +63,8 @@ def test_typing_14_into_levels_commits_once_after_the_pause(win, qtbot):
     qtbot.wait(DEBOUNCE_MS // 3)
     assert seen == [5]
     qtbot.waitUntil(lambda: win.session.levels == 12, timeout=WAIT)
-    assert seen == [5, 12]                                 # 1 was never a value
-    spin.stepUp()                                          # the arrows act at once
+    assert seen == [5, 12]  # 1 was never a value
+    spin.stepUp()  # the arrows act at once
     assert seen[-1] == 13
 
 
@@ -87,9 +88,10 @@ def test_typing_14_into_levels_with_compare_on_never_shows_a_stale_comparison(wi
         assert np.array_equal(comp.request.points, win.session.points)
         seen["current"] += 1
         return comp.request.levels == 14
+
     qtbot.waitUntil(check, timeout=60000)
     assert seen["computing"] > 0
-    assert win.results.curve is not None and len(win.results.curve.Q) == 8 * 2 ** 14
+    assert win.results.curve is not None and len(win.results.curve.Q) == 8 * 2**14
 
 
 def test_a_comparison_of_superseded_inputs_is_never_shown(win, qtbot, monkeypatch):
@@ -105,6 +107,7 @@ def test_a_comparison_of_superseded_inputs_is_never_shown(win, qtbot, monkeypatc
         started.set()
         gate.wait(20)
         return real(*args, **kwargs)
+
     monkeypatch.setattr(compare_module, "compare_curves", slow)
     P = win.session.points.copy()
     P[0] += 0.1
@@ -114,7 +117,7 @@ def test_a_comparison_of_superseded_inputs_is_never_shown(win, qtbot, monkeypatc
     assert panel.view.outdated == COMPUTING or panel.view.image is None
     old = win.session.points.copy()
     P[1] += 0.1
-    win.session.set_points(P)                    # while the first comparison runs
+    win.session.set_points(P)  # while the first comparison runs
     gate.set()
     qtbot.waitUntil(lambda: panel.comparison is not None, timeout=WAIT)
     assert np.array_equal(panel.comparison.request.points, win.session.points)
@@ -126,6 +129,7 @@ def test_the_curve_panels_say_computing_until_their_pictures_arrive(win, qtbot, 
     keeps saying it when a render of the results before the edit lands meanwhile, and stops with the
     picture of the new curve."""
     from subdivstudio.app.qt.panels import CurvaturePanel
+
     settle(qtbot, win)
     panel = win.panels["CurvaturePanel"]
     qtbot.waitUntil(lambda: panel.view.image is not None and not panel.runner.jobs, timeout=WAIT)
@@ -135,14 +139,13 @@ def test_the_curve_panels_say_computing_until_their_pictures_arrive(win, qtbot, 
     P = win.session.points.copy()
     P[2] += 0.05
     win.session.set_points(P)
-    assert panel.view.pending == COMPUTING and not panel.view.outdated     # said at the change itself
+    assert panel.view.pending == COMPUTING and not panel.view.outdated  # said at the change itself
     qtbot.waitUntil(lambda: not win._pending, timeout=WAIT)
     drawn_for = panel.results
     P[2] += 0.05
-    win.session.set_points(P)                    # newer inputs before the render of the first edit lands
+    win.session.set_points(P)  # newer inputs before the render of the first edit lands
     gate.set()
-    qtbot.waitUntil(lambda: panel.figure_results is drawn_for or panel.figure_results is win.results,
-                    timeout=WAIT)
+    qtbot.waitUntil(lambda: panel.figure_results is drawn_for or panel.figure_results is win.results, timeout=WAIT)
     if panel.figure_results is drawn_for and drawn_for is not win.results:
         assert panel.view.pending == COMPUTING
     qtbot.waitUntil(lambda: panel.figure_results is win.results, timeout=WAIT)
@@ -180,32 +183,38 @@ def test_compare_with_a_custom_mask_and_implicit_and_the_settings_are_saved(win,
     from subdivstudio import schemes
     from subdivstudio.app.qt.main_window import MainWindow
     from tests.app.window_helpers import dispose
+
     settle(qtbot, win)
     panel = win.panels["ComparePanel"]
     win.docks["ComparePanel"].raise_()
     select(panel.family, "mask")
-    panel.coeffs.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")      # the four-point scheme
+    panel.coeffs.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")  # the four-point scheme
     panel.offset.setValue(-3)
     panel.coeffs.editingFinished.emit()
     panel.enabled.setChecked(True)
     qtbot.waitUntil(lambda: panel.comparison is not None and panel.comparison.drawn is not None, timeout=WAIT)
     four = schemes.make("C", k=0).subdivide(win.session.points, levels=win.session.levels, closed=True)
     comp = panel.comparison
-    assert comp.name == "mask" and comp.params == {"coeffs": [-1 / 16, 0, 9 / 16, 1, 9 / 16, 0, -1 / 16],
-                                                   "offset": -3}
+    assert comp.name == "mask" and comp.params == {"coeffs": [-1 / 16, 0, 9 / 16, 1, 9 / 16, 0, -1 / 16], "offset": -3}
     from scipy.spatial.distance import directed_hausdorff
+
     A = win.results.curve.Q
-    assert comp.hausdorff == pytest.approx(max(directed_hausdorff(A, four)[0], directed_hausdorff(four, A)[0]),
-                                           rel=1e-9)
-    panel.coeffs.setText("1, 2, nonsense")                         # refused, said, nothing computed
+    assert comp.hausdorff == pytest.approx(
+        max(directed_hausdorff(A, four)[0], directed_hausdorff(four, A)[0]), rel=1e-9
+    )
+    panel.coeffs.setText("1, 2, nonsense")  # refused, said, nothing computed
     panel.coeffs.editingFinished.emit()
     qtbot.waitUntil(lambda: panel.comparison is not None and bool(panel.comparison.error), timeout=WAIT)
     assert "⚠" in panel.distance.text() and "compare" not in win.viewport.scene.meshes
     select(panel.family, "implicit")
     panel.coeffs.setText("1, 0, -9, 16, -9, 0, 1")
     panel.coeffs.editingFinished.emit()
-    qtbot.waitUntil(lambda: panel.comparison is not None and panel.comparison.name == "implicit"
-                    and panel.comparison.drawn is not None, timeout=WAIT)
+    qtbot.waitUntil(
+        lambda: (
+            panel.comparison is not None and panel.comparison.name == "implicit" and panel.comparison.drawn is not None
+        ),
+        timeout=WAIT,
+    )
     path = tmp_path / "compared.json"
     assert win.save_to(path)
     other = MainWindow(ask_on_close=False)

@@ -1,6 +1,7 @@
 """Watch the levels (issue 27): the level player shows the control polygon and each refined polygon
 up to the chosen level in the viewport, plays through them, and exports them as an animated GIF whose
 frames are read back, and as PNG frames."""
+
 import numpy as np
 from PIL import Image
 
@@ -31,15 +32,15 @@ def test_the_slider_shows_exactly_the_refined_polygon_of_each_level(win, qtbot):
         if level:
             want = s.subdivide(win.session.points, levels=level, closed=True)
             np.testing.assert_allclose(meshes[f"level{level}"].points[:, :2], want, rtol=0, atol=1e-12)
-            assert f"level {level} of 4: {8 * 2 ** level} points" == player.words.text()
-    player.all_levels.setChecked(True)                 # every level to the chosen one, fading
+            assert f"level {level} of 4: {8 * 2**level} points" == player.words.text()
+    player.all_levels.setChecked(True)  # every level to the chosen one, fading
     player.slider.setValue(3)
     assert sorted(n for n in win.viewport.scene.meshes if n.startswith("level")) == ["level1", "level2", "level3"]
     colours = [level_frames.fade(j, 3) for j in (1, 2, 3)]
     assert len(set(colours)) == 3 and colours[-1] == level_frames.LEVEL_COLOR
     player.forward.click()
     assert player.level == 4
-    player.active.setChecked(False)                    # off: nothing of it stays in the viewport
+    player.active.setChecked(False)  # off: nothing of it stays in the viewport
     assert not any(n.startswith("level") for n in win.viewport.scene.meshes)
 
 
@@ -50,13 +51,13 @@ def test_play_steps_through_the_levels_and_an_edit_follows(win, qtbot):
     seen = set()
     player.slider.valueChanged.connect(seen.add)
     player.play.setChecked(True)
-    qtbot.waitUntil(lambda: seen >= {1, 2, 3, 4, 0}, timeout=10000)     # up, then around again
+    qtbot.waitUntil(lambda: seen >= {1, 2, 3, 4, 0}, timeout=10000)  # up, then around again
     player.play.setChecked(False)
     assert player.play.text() == "Play" and not player.timer.isActive()
     player.slider.setValue(2)
     P = win.session.points.copy()
     P[0] += 0.3
-    win.session.set_points(P)                                             # the level shown follows the edit
+    win.session.set_points(P)  # the level shown follows the edit
     want = schemes.make(win.session.scheme_name, **win.session.scheme_params).subdivide(P, levels=2)
     np.testing.assert_allclose(win.viewport.scene.meshes["level2"].points[:, :2], want, atol=1e-12)
 
@@ -71,14 +72,14 @@ def test_the_gif_has_one_frame_per_level_and_the_png_frames_match_it(win, qtbot,
     for i in range(gif.n_frames):
         gif.seek(i)
         frames.append(np.asarray(gif.convert("RGB")).astype(int))
-        assert gif.info.get("duration") == 500                            # 2 frames a second
+        assert gif.info.get("duration") == 500  # 2 frames a second
     assert len(frames) == 5 and frames[0].shape == (450, 600, 3)
     blue = np.array([0x1F, 0x4F, 0xD6])
     counts = [(np.abs(f - blue).sum(axis=2) < 60).sum() for f in frames]
-    assert counts[0] < 20 < counts[1]                   # level 0: the control polygon only; then the level
-    assert all(np.abs(a - b).sum() > 0 for a, b in zip(frames, frames[1:]))      # each frame a new picture
+    assert counts[0] < 20 < counts[1]  # level 0: the control polygon only; then the level
+    assert all(np.abs(a - b).sum() > 0 for a, b in zip(frames, frames[1:]))  # each frame a new picture
     pngs = player.save_pngs(tmp_path / "frames")
     assert [p.name for p in pngs] == [f"untitled-levels-{j:02d}.png" for j in range(5)]
     for p, f in zip(pngs, frames):
         png = np.asarray(Image.open(p).convert("RGB")).astype(int)
-        assert png.shape == f.shape and np.abs(png - f).mean() < 8           # the GIF's palette, same picture
+        assert png.shape == f.shape and np.abs(png - f).mean() < 8  # the GIF's palette, same picture

@@ -1,14 +1,21 @@
 """A session whose polygon gives no curve at all (a closed κ-scheme polygon of two points): the
 curvature and c/sqrt(a) panels say "no curve", not "last good curve — not this polygon", and draw no
 empty κ' axes; a last good curve, when there is one, is still called so."""
+
 import json
 
 from subdivstudio.app.qt.main_window import MainWindow
 from subdivstudio.app.qt.panels import STALE_NOTE
 from .window_helpers import WAIT, dispose, settle
 
-TWO_POINTS = {"format": "subdivision-studio-session", "version": 1, "points": [[0, 0], [1, 0]],
-              "closed": True, "scheme": {"name": "kappa", "params": {"k": 2}}, "levels": 6}
+TWO_POINTS = {
+    "format": "subdivision-studio-session",
+    "version": 1,
+    "points": [[0, 0], [1, 0]],
+    "closed": True,
+    "scheme": {"name": "kappa", "params": {"k": 2}},
+    "levels": 6,
+}
 
 
 def titles(panel):
@@ -26,8 +33,10 @@ def open_window(qtbot, path):
 
 
 def wait_rendered(qtbot, w, names):
-    qtbot.waitUntil(lambda: all(w.panels[n].figure is not None and w.panels[n].figure_results is w.results
-                                for n in names), timeout=WAIT)
+    qtbot.waitUntil(
+        lambda: all(w.panels[n].figure is not None and w.panels[n].figure_results is w.results for n in names),
+        timeout=WAIT,
+    )
 
 
 def test_no_curve_is_not_called_the_last_good_curve(qtbot, tmp_path):
@@ -42,7 +51,7 @@ def test_no_curve_is_not_called_the_last_good_curve(qtbot, tmp_path):
         for n in names:
             assert STALE_NOTE not in titles(w.panels[n]), n
         kappa, kappa_prime = w.panels["CurvaturePanel"].figure.axes
-        assert not kappa_prime.axison                     # no empty κ' axes under "no curve"
+        assert not kappa_prime.axison  # no empty κ' axes under "no curve"
     finally:
         dispose(qtbot, w)
 

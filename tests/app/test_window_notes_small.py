@@ -1,6 +1,7 @@
 """The regularity panel's notes under its plot in a small window: never drawn over the plot, never cut
 (at the window's minimum size the variational scheme's notes need more height than the plot leaves
 them)."""
+
 import pytest
 
 pytest.importorskip("pytestqt")
@@ -20,7 +21,7 @@ def below_the_plot(panel):
 
 def test_the_notes_stay_under_the_plot_and_all_of_them_can_be_read(win, qtbot):
     select(win.scheme_panel.family, "variational")
-    win.resize(1, 1)                                   # the window's least size
+    win.resize(1, 1)  # the window's least size
     settle(qtbot, win, 300)
     panel = win.panels["RegularityPanel"]
     win.docks["RegularityPanel"].raise_()
@@ -34,8 +35,8 @@ def test_the_notes_stay_under_the_plot_and_all_of_them_can_be_read(win, qtbot):
     holder = below_the_plot(panel)
     assert holder.geometry().top() > view.geometry().bottom()
     assert holder.geometry().bottom() <= panel.height()
-    assert label.height() >= label.heightForWidth(label.width())        # all of the text laid out ...
-    if holder is not label and holder.height() < label.height():        # ... and scrolled to when cut
+    assert label.height() >= label.heightForWidth(label.width())  # all of the text laid out ...
+    if holder is not label and holder.height() < label.height():  # ... and scrolled to when cut
         bar = holder.verticalScrollBar()
         assert bar.isVisible() and bar.maximum() >= label.height() - holder.viewport().height()
     assert holder.height() >= min(label.height(), 3 * label.fontMetrics().lineSpacing())
@@ -50,5 +51,5 @@ def test_in_a_roomy_window_the_notes_take_the_height_they_need(win, qtbot):
     settle(qtbot, win, 300)
     label = panel.method
     holder = below_the_plot(panel)
-    assert holder.height() >= label.heightForWidth(label.width())       # no scrolling when there is room
+    assert holder.height() >= label.heightForWidth(label.width())  # no scrolling when there is room
     assert holder.geometry().top() > panel.view.geometry().bottom()

@@ -1,5 +1,6 @@
 """Layout (issue 27): the banner overlays the viewport without resizing it, and the curvature comb is
 drawn with its envelope in colours of its own (not the comparison's green)."""
+
 import numpy as np
 import pyvista as pv
 
@@ -16,19 +17,21 @@ def test_the_banner_overlays_the_view_and_no_point_moves_under_the_cursor(win, q
     view = win.viewport.plotter.interactor
     size = view.size()
     where = win.viewport.world_to_display(win.session.points)
-    win.show_error("the mask is refused: its even coefficients must sum to 1 (they sum to 0.75); the curve "
-                   "keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8")
+    win.show_error(
+        "the mask is refused: its even coefficients must sum to 1 (they sum to 0.75); the curve "
+        "keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8"
+    )
     qtbot.wait(50)
     banner = win.viewport.banner
     assert banner.isVisible() and "refused" in banner.text()
     assert view.size() == size
     np.testing.assert_array_equal(win.viewport.world_to_display(win.session.points), where)
     box, area = banner.geometry(), view.geometry()
-    assert area.contains(box.topLeft()) and area.contains(box.bottomRight())     # over the view, inside it
-    assert box.height() >= banner.heightForWidth(box.width())                     # all of the text
+    assert area.contains(box.topLeft()) and area.contains(box.bottomRight())  # over the view, inside it
+    assert box.height() >= banner.heightForWidth(box.width())  # all of the text
     win.resize(win.width() - 200, win.height())
     qtbot.wait(100)
-    assert banner.geometry().right() <= view.geometry().right()                    # follows a resize
+    assert banner.geometry().right() <= view.geometry().right()  # follows a resize
     win.show_error("")
     win._status()
     qtbot.wait(50)
@@ -49,7 +52,8 @@ def test_the_comb_has_its_own_colours_and_an_envelope_through_every_tip(win, qtb
     tips = meshes["comb_envelope"].points[:, :2]
     assert len(tips) == len(d.Q)
     from subdivstudio.analysis import curves
-    tooth = np.linalg.norm(tips - d.Q[:, :2], axis=1)                   # |tip - point| = scale |κ|
+
+    tooth = np.linalg.norm(tips - d.Q[:, :2], axis=1)  # |tip - point| = scale |κ|
     ratio = tooth[np.abs(d.kappa) > 0.1] / np.abs(d.kappa[np.abs(d.kappa) > 0.1])
     assert np.ptp(ratio) < 1e-9 * ratio.max()
     nrm = curves.normals(d.Q[:, :2], True)

@@ -2,6 +2,7 @@
 refused parameters said in full, the custom-mask family, every scheme family selectable, and view options
 set by a script; each test reads back what the window shows (widget text, the panels' matplotlib
 artists, the camera)."""
+
 import numpy as np
 import pytest
 
@@ -19,8 +20,9 @@ def _rendered(qtbot, win, names=PANELS):
         win.docks[name].raise_()
     for name in names:
         panel = win.panels[name]
-        qtbot.waitUntil(lambda p=panel: p.figure is not None and p.results is win.results and not p.runner.jobs,
-                        timeout=30000)
+        qtbot.waitUntil(
+            lambda p=panel: p.figure is not None and p.results is win.results and not p.runner.jobs, timeout=30000
+        )
 
 
 # after an autosave restore every panel shows the restored session -----------------------------------
@@ -38,7 +40,7 @@ def test_after_a_restore_no_panel_shows_the_previous_session(win, qtbot, tmp_pat
         assert panel.figure is not before[name][0] and panel.view.image is not before[name][1]
     settle(qtbot, win)
     _rendered(qtbot, win)
-    ref = Pipeline().compute(restored)               # an independent computation of the restored session
+    ref = Pipeline().compute(restored)  # an independent computation of the restored session
     k_line = win.panels["CurvaturePanel"].figure.axes[0].lines[0]
     assert np.allclose(k_line.get_xdata(), ref.plotted.arc) and np.allclose(k_line.get_ydata(), ref.plotted.kappa)
     e_line = win.panels["EdgePanel"].figure.axes[0].lines[0]
@@ -60,12 +62,12 @@ def test_a_restored_big_curve_is_fitted_into_the_view(win, qtbot, tmp_path, monk
     monkeypatch.setenv("SUBDIV_AUTOSAVE_DIR", str(tmp_path))
     settle(qtbot, win)
     t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
-    far = np.c_[3 * np.cos(t) + 40, 2 * np.sin(t) - 25]     # far from the default session's curve
+    far = np.c_[3 * np.cos(t) + 40, 2 * np.sin(t) - 25]  # far from the default session's curve
     restored = Session(points=far, closed=True, scheme=("C", {"k": 1}), levels=13)
     autosave.write(restored.to_dict(), None)
     assert win.offer_restore(ask=False)
     settle(qtbot, win, 500)
-    assert len(win.results.curve.Q) == len(far) * 2 ** 13
+    assert len(win.results.curve.Q) == len(far) * 2**13
     cx, cy, half = win.viewport.camera_state()
     lo, hi = win.results.curve.Q.min(axis=0), win.results.curve.Q.max(axis=0)
     assert lo[0] < cx < hi[0] and lo[1] < cy < hi[1] and half < 2 * (hi - lo).max()
@@ -87,6 +89,7 @@ def _no_api_words(text):
 
 def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
     from tests.app.window_helpers import select
+
     sp = win.scheme_panel
     select(sp.family, "implicit")
     settle(qtbot, win)
@@ -94,22 +97,27 @@ def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
     sp.beta.setText("1, -2, 3")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    msg = ("β was not applied: β must be symmetric (β₋ᵢ = βᵢ), got [1.0, -2.0, 3.0]. "
-           "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
+    msg = (
+        "β was not applied: β must be symmetric (β₋ᵢ = βᵢ), got [1.0, -2.0, 3.0]. "
+        "The curve keeps β = 1, 0, -9, 16, -9, 0, 1."
+    )
     _shown_in_full(win, msg)
-    assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()     # left as typed, marked
+    assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()  # left as typed, marked
     assert np.array_equal(win.results.curve.Q, Q) and win.session.scheme_params["beta"][3] == 16
     sp.beta.setText("1, 0, -9, 16, -9, 0, oops")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
-    _shown_in_full(win, "β was not applied: entry 7 of β ('oops') is not a number (write e.g. 3, -0.5 or 9/16). "
-                        "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.")
+    _shown_in_full(
+        win,
+        "β was not applied: entry 7 of β ('oops') is not a number (write e.g. 3, -0.5 or 9/16). "
+        "The curve keeps β = 1, 0, -9, 16, -9, 0, 1.",
+    )
     sp.beta.setText("1, 2, 3, 4")
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
     _no_api_words(win.viewport.banner.text())
     assert "an odd number of values, at least 3, got 4 values" in win.viewport.banner.text()
-    sp.beta.setText("1, 0, -9, 16, -9, 0, 1/1")                   # a good β again: the banner goes
+    sp.beta.setText("1, 0, -9, 16, -9, 0, 1/1")  # a good β again: the banner goes
     sp.beta.editingFinished.emit()
     settle(qtbot, win)
     assert not win.viewport.banner.isVisible() and sp.beta.styleSheet() == ""
@@ -117,6 +125,7 @@ def test_a_refused_beta_is_said_in_full_in_a_users_words(win, qtbot):
 
 def test_an_open_polygon_for_the_four_point_beta_is_explained_in_full(win, qtbot):
     from tests.app.window_helpers import select
+
     select(win.scheme_panel.family, "implicit")
     settle(qtbot, win)
     win.scheme_panel.closed.setChecked(False)
@@ -138,15 +147,16 @@ def test_custom_mask_family_refines_saves_and_restores(win, qtbot, tmp_path):
     from subdivstudio import schemes
     from subdivstudio.app.qt.main_window import MainWindow
     from tests.app.window_helpers import dispose, select
+
     sp = win.scheme_panel
     select(sp.family, "mask")
     settle(qtbot, win)
     assert sp.mask.isVisible() and sp.offset.isVisible() and not sp.beta.isVisible()
     assert sp.mask.text() == "1/8, 1/2, 3/4, 1/2, 1/8" and sp.offset.value() == -2
     P = win.session.points
-    cubic = schemes.make("L", k=2).subdivide(P, levels=win.session.levels, closed=True)   # the cubic B-spline
+    cubic = schemes.make("L", k=2).subdivide(P, levels=win.session.levels, closed=True)  # the cubic B-spline
     assert same_closed_curve(win.results.curve.Q, cubic)
-    sp.mask.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")         # the four-point scheme (C, k = 0)
+    sp.mask.setText("-1/16, 0, 9/16, 1, 9/16, 0, -1/16")  # the four-point scheme (C, k = 0)
     sp.offset.setValue(-3)
     sp.mask.editingFinished.emit()
     settle(qtbot, win)
@@ -166,15 +176,19 @@ def test_custom_mask_family_refines_saves_and_restores(win, qtbot, tmp_path):
     dispose(qtbot, other)
 
 
-@pytest.mark.parametrize("text,offset,said", [
-    ("1, 2, 3", -1, "its even coefficients sum to 2 and its odd ones to 4; a convergent scheme needs equal sums"),
-    ("1, x, 1", 0, "entry 2 of the mask ('x') is not a number"),
-    ("1, 1/0", 0, "entry 2 of the mask (1/0) divides by zero"),
-    ("__import__('os')", 0, "is not a number"),
-    ("1, -1", 0, "even coefficients sum to 1 and its odd ones to -1"),
-])
+@pytest.mark.parametrize(
+    "text,offset,said",
+    [
+        ("1, 2, 3", -1, "its even coefficients sum to 2 and its odd ones to 4; a convergent scheme needs equal sums"),
+        ("1, x, 1", 0, "entry 2 of the mask ('x') is not a number"),
+        ("1, 1/0", 0, "entry 2 of the mask (1/0) divides by zero"),
+        ("__import__('os')", 0, "is not a number"),
+        ("1, -1", 0, "even coefficients sum to 1 and its odd ones to -1"),
+    ],
+)
 def test_a_bad_mask_is_said_in_the_window_and_the_curve_is_kept(win, qtbot, text, offset, said):
     from tests.app.window_helpers import select
+
     sp = win.scheme_panel
     select(sp.family, "mask")
     settle(qtbot, win)
@@ -186,27 +200,32 @@ def test_a_bad_mask_is_said_in_the_window_and_the_curve_is_kept(win, qtbot, text
     settle(qtbot, win)
     banner = win.viewport.banner.text()
     assert banner.startswith("The mask was not applied: ") and said in banner
-    assert banner.endswith("The curve keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8 at offset " +
-                           str(win.session.scheme_params["offset"]) + ".")
+    assert banner.endswith(
+        "The curve keeps the mask 1/8, 1/2, 3/4, 1/2, 1/8 at offset " + str(win.session.scheme_params["offset"]) + "."
+    )
     assert sp.mask.text() == text and win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
-    assert same_closed_curve(win.results.curve.Q, Q)      # the same curve (an offset only renumbers it)
+    assert same_closed_curve(win.results.curve.Q, Q)  # the same curve (an offset only renumbers it)
 
 
 def test_a_custom_mask_on_an_open_polygon_says_close_it(win, qtbot):
     from tests.app.window_helpers import select
+
     select(win.scheme_panel.family, "mask")
     settle(qtbot, win)
     win.scheme_panel.closed.setChecked(False)
     settle(qtbot, win)
-    assert win.viewport.banner.text() == ("A custom mask has no rules for the ends of an open polygon: "
-                                         "close the polygon.")
+    assert win.viewport.banner.text() == (
+        "A custom mask has no rules for the ends of an open polygon: close the polygon."
+    )
 
 
 def test_every_family_can_be_chosen_without_an_error(win, qtbot):
     from subdivstudio.app.model import FAMILIES
     from tests.app.window_helpers import select
+
     win.internal_error = ""
     from subdivstudio.app.qt.main_window import install_excepthook
+
     install_excepthook(win)
     sp = win.scheme_panel
     assert [sp.family.itemData(i) for i in range(sp.family.count())] == list(FAMILIES)
@@ -220,6 +239,7 @@ def test_every_family_can_be_chosen_without_an_error(win, qtbot):
 def test_a_family_without_a_label_is_offered_by_its_name(qtbot, monkeypatch):
     from subdivstudio.app.qt import scheme_panel
     from subdivstudio.app.qt.compare import ComparePanel
+
     monkeypatch.delitem(scheme_panel.LABELS, "mask")
     monkeypatch.delitem(scheme_panel.LABELS, "DD")
     s = Session(points=RESTORED, closed=True, scheme=("mask", {"coeffs": [1, 2, 1], "offset": -1}))
@@ -253,17 +273,25 @@ def _points_under_legend(ax):
 @pytest.mark.parametrize("name,params", [("L", {"k": 4}), ("C", {"k": 4}), ("DD", {"n": 3, "k": 4})])
 def test_the_shrinkage_legend_hides_no_data(win, qtbot, name, params):
     from subdivstudio.app.qt.figure_view import new_figure
+
     win.session.set_scheme(name, params)
     settle(qtbot, win)
     panel = win.panels["RegularityPanel"]
     win.docks["RegularityPanel"].raise_()
-    qtbot.waitUntil(lambda: not win.results.scheme.pending and panel.results is win.results
-                    and panel.figure is not None and not panel.runner.jobs
-                    and len(panel.figure.axes[1].lines) == 3, timeout=30000)
+    qtbot.waitUntil(
+        lambda: (
+            not win.results.scheme.pending
+            and panel.results is win.results
+            and panel.figure is not None
+            and not panel.runner.jobs
+            and len(panel.figure.axes[1].lines) == 3
+        ),
+        timeout=30000,
+    )
     ax = panel.figure.axes[1]
     assert ax.get_ylabel() == "|λ₁|^k" and [len(l.get_xdata()) for l in ax.lines] == [21, 21, 21]
     assert _points_under_legend(ax) == 0
-    for size in ((2.6, 2.0), (3.0, 2.7), (4.5, 3.2)):          # other dock sizes, through the panel's own drawing
+    for size in ((2.6, 2.0), (3.0, 2.7), (4.5, 3.2)):  # other dock sizes, through the panel's own drawing
         fig = new_figure(size, 100)
         panel.build_from(fig, win.results, panel.snapshot())
         fig.canvas.draw()
@@ -274,6 +302,7 @@ def test_view_options_changed_by_a_script_show_in_the_panel_and_keep_a_refused_b
     """The scheme panel follows the model: a view change made through ``session.set_view`` (a user's
     script, the console) ticks its check boxes, and leaves a β the engine refused as typed."""
     from tests.app.window_helpers import select
+
     sp = win.scheme_panel
     select(sp.family, "implicit")
     settle(qtbot, win)
@@ -284,6 +313,6 @@ def test_view_options_changed_by_a_script_show_in_the_panel_and_keep_a_refused_b
     win.session.set_view(overlay_k=True, show_polygon=False, comb_scale=0.55)
     settle(qtbot, win)
     assert sp.overlay.isChecked() and not sp.show_polygon.isChecked() and sp.comb_scale.value() == 0.55
-    assert win.session.view["overlay_k"] and not win.session.view["show_polygon"]   # no echo back
+    assert win.session.view["overlay_k"] and not win.session.view["show_polygon"]  # no echo back
     assert sp.beta.text() == "1, -2, 3" and "b00020" in sp.beta.styleSheet()
     assert win.session.scheme_params["beta"][3] == 16

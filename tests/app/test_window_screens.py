@@ -1,6 +1,7 @@
 """The studio on small and scaled screens (1366 x 768, 1280 x 720, 960 x 540 as 1920 x 1080 at
 QT_SCALE_FACTOR=2): every plot readable, the viewport never squeezed, the window inside the screen, the
 scalar bar's text inside the view, lines and points at their size on a scaled screen."""
+
 import json
 import os
 import subprocess
@@ -26,6 +27,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 class Screen:
     """A stand-in for the primary screen: only its available area matters to the window's first size."""
+
     def __init__(self, w, h):
         self.rect = QRect(0, 0, w, h)
 
@@ -46,8 +48,9 @@ def studio_on(qtbot, monkeypatch, w, h):
 
 
 def shown_plots(win):
-    return {name: p.view.height() for name, p in win.panels.items()
-            if p.isVisible() and not p.visibleRegion().isEmpty()}
+    return {
+        name: p.view.height() for name, p in win.panels.items() if p.isVisible() and not p.visibleRegion().isEmpty()
+    }
 
 
 @pytest.mark.parametrize("screen", [(1366, 728), (1280, 680), (960, 540)])
@@ -57,7 +60,7 @@ def test_every_plot_readable_and_the_window_inside_the_screen(qtbot, monkeypatch
         want = initial_size(Screen(*screen))
         assert want[0] <= win.width() <= screen[0] and want[1] <= win.height() <= screen[1]
         plots = shown_plots(win)
-        assert "CurvaturePanel" in plots and ("RegularityPanel" in plots or win.compact)   # compact: a tab
+        assert "CurvaturePanel" in plots and ("RegularityPanel" in plots or win.compact)  # compact: a tab
         for name, height in plots.items():
             assert height >= PLOT_MIN[1], (name, height)
         w, h = win.viewport.width(), win.viewport.height()
@@ -79,10 +82,12 @@ def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
         bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == 6]
         assert len(bars) == 1
         bar = bars[0]
-        titles = [win.docks[name].windowTitle() for name in
-                  ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")]
+        titles = [
+            win.docks[name].windowTitle()
+            for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")
+        ]
         assert sorted(bar.tabText(i) for i in range(6)) == sorted(titles)
-        for i in range(6):                    # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
+        for i in range(6):  # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
             assert bar.tabRect(i).width() >= bar.fontMetrics().horizontalAdvance(bar.tabText(i)), bar.tabText(i)
         assert bar.usesScrollButtons()
     finally:
@@ -97,8 +102,16 @@ def test_below_the_compact_size_all_docks_are_tabs_of_one_column(qtbot, monkeypa
     try:
         assert win.compact and win.width() <= 800 and win.height() <= 500
         assert win.viewport.width() >= VIEWPORT_MIN[0] and win.viewport.height() >= VIEWPORT_MIN[1]
-        names = ("Scheme", "PointTable", "CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel",
-                 "BasisPanel", "ComparePanel")
+        names = (
+            "Scheme",
+            "PointTable",
+            "CurvaturePanel",
+            "EdgePanel",
+            "RegularityPanel",
+            "RatioPanel",
+            "BasisPanel",
+            "ComparePanel",
+        )
         bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(names)]
         assert len(bars) == 1
         bar = bars[0]
@@ -119,7 +132,7 @@ def test_docks_left_on_a_big_screen_are_not_restored_where_they_do_not_fit(qtbot
     with qtbot.waitExposed(big, timeout=30000):
         big.show()
     assert not big.compact
-    dispose(qtbot, big)                               # saves its state
+    dispose(qtbot, big)  # saves its state
     monkeypatch.setattr(main_window.QApplication, "primaryScreen", staticmethod(lambda: Screen(800, 500)))
     small = main_window.MainWindow(ask_on_close=False, remember_layout=True)
     monkeypatch.undo()
@@ -146,6 +159,7 @@ def test_scalar_bar_text_inside_the_view(width, scale):
     from subdivstudio.app.render import session_from_state
     from subdivstudio.app.scene import Scene
     from subdivstudio.app.session_io import read_session
+
     s = session_from_state(read_session(DEFAULT_SESSION))
     res = Pipeline().compute(s)
     W, H = round(width * scale), round(360 * scale)
@@ -153,7 +167,7 @@ def test_scalar_bar_text_inside_the_view(width, scale):
     try:
         scene = Scene(p, scale=scale)
         scene.update(s.view, s.points, s.closed, res)
-        scene.apply_camera([1e3, 1e3, 1.0])                 # the curve out of sight: only the bar is dark
+        scene.apply_camera([1e3, 1e3, 1.0])  # the curve out of sight: only the bar is dark
         img = np.asarray(p.screenshot(return_img=True))
         bar = scene.scalar_bar
         assert bar.GetVisibility()
@@ -162,10 +176,11 @@ def test_scalar_bar_text_inside_the_view(width, scale):
         cols = dark_columns(img)
         assert len(cols), "no text drawn"
         margin = bar_layout.MARGIN * scale
-        assert cols.max() <= W - margin and cols.min() >= margin       # was cut by the right edge < 400 px
-        label_px = max(bar_layout.text_width(bar.GetLabelTextProperty(), t, p.ren_win.GetDPI())
-                       for t in scene.scalar_bar_labels())
-        assert cols.max() >= x0 + bar.GetBarRatio() * (x1 - x0) + label_px - 2      # the labels are all there
+        assert cols.max() <= W - margin and cols.min() >= margin  # was cut by the right edge < 400 px
+        label_px = max(
+            bar_layout.text_width(bar.GetLabelTextProperty(), t, p.ren_win.GetDPI()) for t in scene.scalar_bar_labels()
+        )
+        assert cols.max() >= x0 + bar.GetBarRatio() * (x1 - x0) + label_px - 2  # the labels are all there
     finally:
         p.close()
 
@@ -209,7 +224,7 @@ def test_a_window_shown_before_a_session_is_loaded(qtbot):
     win = main_window.MainWindow(ask_on_close=False)
     with qtbot.waitExposed(win, timeout=30000):
         win.show()
-    qtbot.wait(300)                                 # its first fit ran (it raised on no points)
+    qtbot.wait(300)  # its first fit ran (it raised on no points)
     dispose(qtbot, win)
 
 
@@ -224,6 +239,7 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
     from subdivstudio.app.render import session_from_state
     from subdivstudio.app.scene import Scene
     from subdivstudio.app.session_io import read_session
+
     s = session_from_state(read_session(DEFAULT_SESSION))
     res = Pipeline().compute(s)
     p = pv.Plotter(off_screen=True, window_size=[width, 500])
@@ -239,6 +255,7 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
         def display_x(x, y):
             coord.SetValue(float(x), float(y), 0.0)
             return coord.GetComputedDoubleDisplayValue(p.renderer)[0]
+
         xs = np.array([display_x(x, y) for x, y in pts])
         assert xs.max() < left and xs.min() > 0, (xs.min(), xs.max(), left)
         if width >= 1000:

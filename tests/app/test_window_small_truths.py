@@ -1,5 +1,6 @@
 """Small truths of the window (issue 27): no "*" in the title after undoing back to the saved state, and
 a refused polygon's status does not count the last good curve's points as its own."""
+
 import numpy as np
 
 from tests.app.window_helpers import settle, win  # noqa: F401
@@ -19,7 +20,7 @@ def test_undo_back_to_the_saved_state_is_not_a_change(win, qtbot, tmp_path):
     win.session.redo()
     settle(qtbot, win)
     assert win.session.dirty and win.isWindowModified()
-    win.session.set_view(show_comb=True)          # a view change is a change, whatever undo does
+    win.session.set_view(show_comb=True)  # a view change is a change, whatever undo does
     win.session.undo()
     settle(qtbot, win)
     assert win.session.dirty
@@ -44,6 +45,7 @@ def test_a_mask_that_is_normalised_is_said_to_be(win, qtbot):
     """1, 4, 6, 4, 1 was silently made 1/8, 1/2, 3/4, 1/2, 1/8 (each parity scaled to sum to 1)."""
     from subdivstudio import schemes
     from tests.app.window_helpers import select
+
     settle(qtbot, win)
     sp = win.scheme_panel
     select(sp.family, "mask")
@@ -52,12 +54,14 @@ def test_a_mask_that_is_normalised_is_said_to_be(win, qtbot):
     sp.offset.setValue(-2)
     sp.mask.editingFinished.emit()
     settle(qtbot, win)
-    assert ("the mask 1, 4, 6, 4, 1 was normalised: its even and its odd coefficients are each scaled to sum "
-            "to 1, giving 1/8, 1/2, 3/4, 1/2, 1/8") in win.status.text()
+    assert (
+        "the mask 1, 4, 6, 4, 1 was normalised: its even and its odd coefficients are each scaled to sum "
+        "to 1, giving 1/8, 1/2, 3/4, 1/2, 1/8"
+    ) in win.status.text()
     cubic = schemes.make("L", k=2).subdivide(win.session.points, levels=win.session.levels, closed=True)
     assert len(win.results.curve.Q) == len(cubic)
-    win.say("")                                       # the word said goes
-    sp.mask.setText("1/8, 1/2, 3/4, 1/2, 1/8")        # already normalised: nothing said
+    win.say("")  # the word said goes
+    sp.mask.setText("1/8, 1/2, 3/4, 1/2, 1/8")  # already normalised: nothing said
     sp.mask.editingFinished.emit()
     settle(qtbot, win)
     assert win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]

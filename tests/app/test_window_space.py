@@ -1,6 +1,7 @@
 """The studio with a 3-D session: the 3-D viewport replaces the 2-D one, the trackball rotates, points are
 dragged in the screen-parallel plane or along one axis, typed in the table, undone; what VTK drew is read
 back (the tube's pixels, the scalar bar's range)."""
+
 import numpy as np
 from qtpy.QtCore import QEvent, Qt
 from qtpy.QtGui import QKeyEvent
@@ -18,7 +19,7 @@ def vtk_pixels(vp):
     ptr = img.constBits()
     ptr.setsize(img.sizeInBytes() if hasattr(img, "sizeInBytes") else img.byteCount())
     rows = np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())
-    return rows[:, :3 * img.width()].reshape(img.height(), img.width(), 3).copy()    # img owns the bytes
+    return rows[:, : 3 * img.width()].reshape(img.height(), img.width(), 3).copy()  # img owns the bytes
 
 
 def coloured(rgb):
@@ -50,29 +51,31 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
     assert win.results.curve.tau is not None and win.results.curve.Q.shape[1] == 3
     assert win.docks["CurvaturePanel"].windowTitle() == "Curvature |κ|(s), torsion τ(s)"
     before = vtk_pixels(vp)
-    assert coloured(before).sum() > 2000                     # the tube, drawn in colour
+    assert coloured(before).sum() > 2000  # the tube, drawn in colour
     bar = vp.scene.scalar_bar
     lo, hi = bar.GetLookupTable().GetRange()
     k = np.abs(win.results.curve.kappa)
-    assert np.isclose(lo, k.min(), rtol=1e-9) and np.isclose(hi, k.max(), rtol=1e-9)   # the bar's range is κ's
+    assert np.isclose(lo, k.min(), rtol=1e-9) and np.isclose(hi, k.max(), rtol=1e-9)  # the bar's range is κ's
     tube = vp.scene.tube_mesh()
     from subdivstudio.app.scene3d import TUBE_SIDES
-    assert tube.n_points >= TUBE_SIDES * len(win.results.drawn.Q)           # a ring of sides per curve point
+
+    assert tube.n_points >= TUBE_SIDES * len(win.results.drawn.Q)  # a ring of sides per curve point
     from scipy.spatial import cKDTree
-    dist = cKDTree(win.results.drawn.Q).query(tube.points)[0]        # each ring around its curve point
+
+    dist = cKDTree(win.results.drawn.Q).query(tube.points)[0]  # each ring around its curve point
     assert np.allclose(dist, vp.scene._radius, rtol=0.02)
     cam0 = np.array(vp.plotter.camera.position)
     w = vp.plotter.interactor
     h = w.height()
-    corner = np.array([15, h - 15])                           # empty space: the trackball rotates
+    corner = np.array([15, h - 15])  # empty space: the trackball rotates
     mouse(w, QEvent.MouseButtonPress, corner)
     move_pressed(w, corner, [(20, 0), (60, -10), (120, -20)], qtbot, 20)
     release_at(w, corner + (120, -20))
     qtbot.wait(50)
     assert np.linalg.norm(np.array(vp.plotter.camera.position) - cam0) > 1e-3 * np.linalg.norm(cam0)
-    assert np.array_equal(win.session.points, examples()["helix"][0])     # rotating edits nothing
+    assert np.array_equal(win.session.points, examples()["helix"][0])  # rotating edits nothing
     after = vtk_pixels(vp)
-    assert (coloured(after) != coloured(before)).sum() > 500          # the picture turned
+    assert (coloured(after) != coloured(before)).sum() > 500  # the picture turned
 
 
 def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: F811
@@ -85,7 +88,7 @@ def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: 
     release_at(w, start + (30, 20))
     settle(qtbot, win)
     P1 = win.session.points
-    assert vp.selected == 4                     # the point table follows the point pressed
+    assert vp.selected == 4  # the point table follows the point pressed
     D = vp.world_to_display(P1[4:5])
     assert np.abs(D[0] - (start + (30, 20))).max() < 1.0 and np.linalg.norm(P1[4] - P0[4]) > 1e-3
     assert np.array_equal(np.delete(P1, 4, 0), np.delete(P0, 4, 0))
@@ -99,7 +102,7 @@ def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: 
     release_at(w, start + (5, -40))
     settle(qtbot, win)
     P2 = win.session.points
-    assert P2[6, 2] > P1[6, 2] + 1e-3 and np.array_equal(P2[6, :2], P1[6, :2])   # up on screen: +z
+    assert P2[6, 2] > P1[6, 2] + 1e-3 and np.array_equal(P2[6, :2], P1[6, :2])  # up on screen: +z
     assert np.array_equal(np.delete(P2, 6, 0), np.delete(P1, 6, 0))
     # the drawn curve followed: the tube passes near the moved point
     tube = vp.scene.tube_mesh()
@@ -128,7 +131,7 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     lo, hi = vp.scene.scalar_bar.GetLookupTable().GetRange()
     tau, bad = win.results.curve.tau, win.results.curve.tau_bad
     top, p98 = np.abs(tau).max(), np.percentile(np.abs(tau[~bad]), 98)
-    expect = top if top <= 1.05 * p98 else p98              # clipped only past 5 % (scene3d.torsion_limits)
+    expect = top if top <= 1.05 * p98 else p98  # clipped only past 5 % (scene3d.torsion_limits)
     assert vp.scene.colour_by == "torsion" and lo == -hi and np.isclose(hi, expect, rtol=1e-6)
     assert vp.scene.scalar_bar.GetTitle().startswith("torsion")
     # the curve as a plain polyline in the same colours, then the tube again
@@ -137,7 +140,7 @@ def test_typed_xyz_torsion_colours_and_back_to_2d(win, qtbot):  # noqa: F811
     settle(qtbot, win)
     assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() == len(win.results.drawn.Q)
     line = vtk_pixels(vp)
-    assert coloured(line).sum() > 1000 and (coloured(line) != coloured(n_tube)).sum() > 500   # drawn anew
+    assert coloured(line).sum() > 1000 and (coloured(line) != coloured(n_tube)).sum() > 500  # drawn anew
     win.tube_action.setChecked(True)
     settle(qtbot, win)
     assert vp.scene._tube_mapper.GetInput().GetNumberOfPoints() >= 8 * len(win.results.drawn.Q)
@@ -157,7 +160,7 @@ def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa
     to_3d(qtbot, win, "trefoil knot")
     vp, d = win.viewport, win.results.drawn
     j = len(d.Q) // 3
-    x, y = vp.world_to_display(d.Q[j:j + 1])[0]
+    x, y = vp.world_to_display(d.Q[j : j + 1])[0]
     vp.hovered.emit(float(x), float(y))
     qtbot.waitUntil(lambda: win.readout.index is not None, timeout=5000)
     i = win.readout.index
@@ -165,12 +168,13 @@ def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa
     assert np.linalg.norm(c.Q[i] - d.Q[j]) < 0.2 and f"τ = {c.tau[i]:.4g}" in win.readout.label.text()
     import pyvista as pv
     from subdivstudio.analysis import space_curves
-    frame = space_curves.frenet_frame(c.Q, c.closed, i)            # T, N, B of the full curve there
+
+    frame = space_curves.frenet_frame(c.Q, c.closed, i)  # T, N, B of the full curve there
     for k in range(3):
         pts = pv.wrap(vp.scene.actors[f"frenet{k}"].GetMapper().GetInput()).points
         r = np.linalg.norm(pts - c.Q[i], axis=1)
         tip = pts[np.argmax(r)] - c.Q[i]
         assert r.min() < 0.06 * r.max() and tip @ frame[1 + k] > 0.999 * np.linalg.norm(tip)
-    vp.hovered.emit(1.0, 1.0)                                  # away from the curve: the frame goes
+    vp.hovered.emit(1.0, 1.0)  # away from the curve: the frame goes
     qtbot.waitUntil(lambda: win.readout.index is None, timeout=5000)
     assert not any(f"frenet{k}" in vp.scene.actors for k in range(3))

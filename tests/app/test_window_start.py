@@ -1,6 +1,7 @@
 """The window's start (main_window.show_at_start, as ``subdiv studio`` runs it): the jobs it starts are held
 until START_HOLD_MS after ``show``, the viewport is rendered once while hidden, and a window closed early
 leaves nothing held for the next one."""
+
 import time
 
 from qtpy.QtCore import QThreadPool
@@ -20,8 +21,8 @@ def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot):
         t0 = time.perf_counter()
         assert show_at_start(w) == ""
         assert w.isVisible() and set(w.start_ms) == {"prepare", "show"}
-        assert {"scheme", "holder"} <= set(w.runner.jobs)          # started by the load ...
-        assert workers.GUI_FRAME.is_set() and workers._DEFERRED    # ... and held
+        assert {"scheme", "holder"} <= set(w.runner.jobs)  # started by the load ...
+        assert workers.GUI_FRAME.is_set() and workers._DEFERRED  # ... and held
         assert QThreadPool.globalInstance().activeThreadCount() == 0
         assert render_pool().activeThreadCount() == 0
         assert all(p.renders == 0 for p in w.panels.values())
@@ -85,6 +86,7 @@ def test_jobs_report_through_one_channel_and_a_deleted_owner_hears_nothing(qtbot
     import threading
 
     from qtpy.QtCore import QObject
+
     heard = []
     owner = QObject()
     runner = workers.Runner(owner, pool=QThreadPool())
@@ -94,18 +96,29 @@ def test_jobs_report_through_one_channel_and_a_deleted_owner_hears_nothing(qtbot
     def fn(progress, cancel):
         progress(0.5, "half")
         return 42
-    job = runner.start("x", "token", fn, lambda t, r: heard.append(("done", t, r, threading.current_thread())),
-                       lambda t, m: heard.append(("failed", t, m)),
-                       lambda f, m: heard.append(("progress", f, m)))
+
+    job = runner.start(
+        "x",
+        "token",
+        fn,
+        lambda t, r: heard.append(("done", t, r, threading.current_thread())),
+        lambda t, m: heard.append(("failed", t, m)),
+        lambda f, m: heard.append(("progress", f, m)),
+    )
     assert workers._reports().receivers(workers._reports().report) == before == 1
     qtbot.waitUntil(lambda: "x" not in runner.jobs, timeout=WAIT)
     assert heard == [("progress", 0.5, "half"), ("done", "token", 42, gui)]
     assert job not in workers._ALIVE
     gate = threading.Event()
-    late = runner.start("y", "t2", lambda progress, cancel: gate.wait(10) and 1,
-                        lambda t, r: heard.append(("late", r)), lambda t, m: heard.append(("late failed", m)))
+    late = runner.start(
+        "y",
+        "t2",
+        lambda progress, cancel: gate.wait(10) and 1,
+        lambda t, r: heard.append(("late", r)),
+        lambda t, m: heard.append(("late failed", m)),
+    )
     owner.deleteLater()
     qtbot.waitUntil(lambda: workers._deleted(runner), timeout=WAIT)
     gate.set()
     qtbot.waitUntil(lambda: late not in workers._ALIVE, timeout=WAIT)
-    assert heard[-1][0] == "done"                      # nothing after the owner went
+    assert heard[-1][0] == "done"  # nothing after the owner went

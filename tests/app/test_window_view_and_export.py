@@ -1,6 +1,7 @@
 """The view and the files: labels inside the panels at 1x and 2x, wheel zoom about the cursor, the view
 fitted to a loaded example or import, redo, the overlay legend, the window title and saved window state,
 the bundled session as a template, a cancelled regularity run restarted, CSV and panel exports."""
+
 import numpy as np
 import pytest
 
@@ -21,18 +22,19 @@ def labels_inside(fig):
     W, H = fig.bbox.width, fig.bbox.height
     for ax in fig.axes:
         b = ax.get_tightbbox(r)
-        assert b.x0 >= -0.5 and b.y0 >= -0.5 and b.x1 <= W + 0.5 and b.y1 <= H + 0.5, \
+        assert b.x0 >= -0.5 and b.y0 >= -0.5 and b.x1 <= W + 0.5 and b.y1 <= H + 0.5, (
             f"{ax.get_xlabel()!r}/{ax.get_ylabel()!r}: {b} outside {W}x{H}"
+        )
         for label in (ax.xaxis.label, ax.yaxis.label):
             if label.get_text():
                 e = label.get_window_extent(r)
                 assert e.x0 >= -0.5 and e.y0 >= -0.5 and e.x1 <= W + 0.5 and e.y1 <= H + 0.5
 
 
-@pytest.mark.parametrize("ratio", [1.0, 2.0])            # 2.0: as at QT_SCALE_FACTOR=2
+@pytest.mark.parametrize("ratio", [1.0, 2.0])  # 2.0: as at QT_SCALE_FACTOR=2
 def test_axis_labels_are_inside_the_panels(win, qtbot, ratio):
     settle(qtbot, win)
-    win.session.set_scheme("C", {"k": 2})                 # every panel has data
+    win.session.set_scheme("C", {"k": 2})  # every panel has data
     settle(qtbot, win)
     for name in ("CurvaturePanel", "EdgePanel", "RatioPanel", "BasisPanel"):
         panel = win.panels[name]
@@ -43,8 +45,16 @@ def test_axis_labels_are_inside_the_panels(win, qtbot, ratio):
 
 
 def wheel(widget, pos, notches):
-    ev = QWheelEvent(QPointF(*pos), QPointF(widget.mapToGlobal(QPoint(*pos))), QPoint(0, 0),
-                     QPoint(0, 120 * notches), Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+    ev = QWheelEvent(
+        QPointF(*pos),
+        QPointF(widget.mapToGlobal(QPoint(*pos))),
+        QPoint(0, 0),
+        QPoint(0, 120 * notches),
+        Qt.NoButton,
+        Qt.NoModifier,
+        Qt.NoScrollPhase,
+        False,
+    )
     QApplication.sendEvent(widget, ev)
 
 
@@ -55,7 +65,7 @@ def test_wheel_zooms_about_the_cursor(win, qtbot):
     pos = (w.width() // 5, w.height() // 3)
     before, scale = vp.display_to_world(*pos), vp.plotter.camera.parallel_scale
     wheel(w, pos, 2)
-    assert np.isclose(vp.plotter.camera.parallel_scale, scale / 1.15 ** 2)
+    assert np.isclose(vp.plotter.camera.parallel_scale, scale / 1.15**2)
     assert np.allclose(vp.display_to_world(*pos), before, atol=1e-9 * scale)
     wheel(w, pos, -3)
     assert np.allclose(vp.display_to_world(*pos), before, atol=1e-9 * scale)
@@ -70,6 +80,7 @@ def curve_on_screen(win):
 
 def test_the_view_fits_a_loaded_example_and_an_import(win, qtbot, tmp_path):
     from subdivstudio.app.session_io import write_points_csv
+
     settle(qtbot, win)
     sp = win.scheme_panel
     for name in ("spiral", "zigzag"):
@@ -85,18 +96,19 @@ def test_the_view_fits_a_loaded_example_and_an_import(win, qtbot, tmp_path):
     inside, span = curve_on_screen(win)
     assert inside and span > 0.5
     assert win.session.can_undo
-    win.session.undo()                                    # importing is one undoable step
+    win.session.undo()  # importing is one undoable step
     settle(qtbot, win)
     assert len(win.session.points) != 4 or not np.allclose(win.session.points[0], [100, 100])
 
 
 def test_ctrl_y_redoes(win, qtbot):
     from qtpy.QtTest import QTest
+
     settle(qtbot, win)
     P = win.session.points
     win.session.delete_point(2)
     settle(qtbot, win)
-    QApplication.setActiveWindow(win)          # (Xvfb has no window manager to activate it: no wait)
+    QApplication.setActiveWindow(win)  # (Xvfb has no window manager to activate it: no wait)
     QTest.keyClick(win, Qt.Key_Z, Qt.ControlModifier)
     settle(qtbot, win)
     assert np.array_equal(win.session.points, P)
@@ -107,7 +119,7 @@ def test_ctrl_y_redoes(win, qtbot):
 
 def red_pixels(win):
     img = np.asarray(win.viewport.plotter.screenshot(return_img=True))[..., :3].astype(int)
-    return int((np.abs(img - [0xd6, 0x27, 0x28]).sum(axis=2) < 60).sum())
+    return int((np.abs(img - [0xD6, 0x27, 0x28]).sum(axis=2) < 60).sum())
 
 
 def test_overlay_has_a_legend_and_its_red_k2_curve_is_visible(win, qtbot):
@@ -117,9 +129,13 @@ def test_overlay_has_a_legend_and_its_red_k2_curve_is_visible(win, qtbot):
     win.scheme_panel.overlay.setChecked(True)
     settle(qtbot, win)
     legend = win.viewport.scene.legend[0]
-    assert [legend.GetEntryString(i) for i in range(legend.GetNumberOfEntries())] == \
-        ["k = 0", "k = 2", "k = 4", "k = 8"]
-    assert red_pixels(win) > 300                           # k = 2 coincides with the main curve: on top
+    assert [legend.GetEntryString(i) for i in range(legend.GetNumberOfEntries())] == [
+        "k = 0",
+        "k = 2",
+        "k = 4",
+        "k = 8",
+    ]
+    assert red_pixels(win) > 300  # k = 2 coincides with the main curve: on top
     win.scheme_panel.overlay.setChecked(False)
     settle(qtbot, win)
     assert win.viewport.scene.legend is None
@@ -155,7 +171,9 @@ def test_the_first_size_fits_the_screen(win):
     class Screen:
         def availableGeometry(self):
             from qtpy.QtCore import QRect
+
             return QRect(0, 0, 1366, 728)
+
     w, h = initial_size(Screen())
     assert w <= 1366 and h <= 728 and (w, h) != (1500, 950)
     avail = QApplication.primaryScreen().availableGeometry()
@@ -167,10 +185,11 @@ def test_the_bundled_session_is_a_template(win, qtbot, monkeypatch):
     monkeypatch.setattr(win, "_ask", lambda kind, title, filt, name="": asked.append((kind, title)) or None)
     before = DEFAULT_SESSION.read_bytes()
     from qtpy.QtCore import QSettings
+
     stored = QSettings("SubdivisionStudio", "studio").value("recent", []) or []
     assert win.session.path is None and str(DEFAULT_SESSION.resolve()) not in stored
     win.session.delete_point(0)
-    assert win.save() is False                             # Ctrl+S: asks where, never overwrites
+    assert win.save() is False  # Ctrl+S: asks where, never overwrites
     assert asked == [("save", "Save session")] and DEFAULT_SESSION.read_bytes() == before
     assert win.save_to(DEFAULT_SESSION) is False and DEFAULT_SESSION.read_bytes() == before
 
@@ -179,12 +198,14 @@ def test_a_cancelled_regularity_run_can_be_restarted(win, qtbot, monkeypatch):
     import time as _time
     from subdivstudio.analysis import regularity
     from subdivstudio.analysis.progress import Cancelled
+
     real = regularity.holder
 
     def endless(s, progress=None, cancel=None, **kw):
         while not cancel():
             _time.sleep(0.01)
         raise Cancelled("cancelled")
+
     monkeypatch.setattr(regularity, "holder", endless)
     win.session.set_scheme("C", {"k": 3})
     qtbot.waitUntil(lambda: win.runner.running("holder"))
@@ -203,12 +224,13 @@ def test_export_the_refined_curve_as_csv(win, qtbot, tmp_path):
     settle(qtbot, win)
     assert win.export_curve_csv(tmp_path / "curve")
     Q = read_points_csv(tmp_path / "curve.csv")
-    assert np.array_equal(Q, win.results.curve.Q) and len(Q) == 8 * 2 ** 6
+    assert np.array_equal(Q, win.results.curve.Q) and len(Q) == 8 * 2**6
 
 
 def test_panel_export_with_size_and_dpi(win, qtbot, tmp_path, monkeypatch):
     from matplotlib.image import imread
     from subdivstudio.app.qt import export_dialog
+
     settle(qtbot, win)
 
     def accept(self):
@@ -216,6 +238,7 @@ def test_panel_export_with_size_and_dpi(win, qtbot, tmp_path, monkeypatch):
         self.height.setValue(2.0)
         self.dpi.setValue(150)
         return True
+
     monkeypatch.setattr(export_dialog.PanelExportDialog, "exec_", accept)
     monkeypatch.setattr(win, "_ask", lambda *a: tmp_path / "k.png")
     win.export_panel(win.panels["CurvaturePanel"])
@@ -229,6 +252,7 @@ def test_lines_and_points_keep_their_size_on_a_scaled_screen(qtbot):
     from subdivstudio.app.render import session_from_state
     from subdivstudio.app.scene import Scene
     from subdivstudio.app.session_io import read_session
+
     s = session_from_state(read_session(DEFAULT_SESSION))
     assert isinstance(s, Session)
     res = Pipeline().compute(s)
@@ -238,8 +262,11 @@ def test_lines_and_points_keep_their_size_on_a_scaled_screen(qtbot):
         try:
             scene = Scene(p, scale=scale)
             scene.update(s.view, s.points, s.closed, res)
-            widths[scale] = (scene.actors["curve"].prop.line_width, scene.actors["points"].prop.point_size,
-                             scene.scalar_bar.GetLabelTextProperty().GetFontSize())
+            widths[scale] = (
+                scene.actors["curve"].prop.line_width,
+                scene.actors["points"].prop.point_size,
+                scene.scalar_bar.GetLabelTextProperty().GetFontSize(),
+            )
         finally:
             p.close()
     assert widths[2.0] == tuple(2 * w for w in widths[1.0])

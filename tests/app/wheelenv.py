@@ -6,6 +6,7 @@ dependencies installed, from the pip cache where possible, pinned to this enviro
 when missing or broken; the wheel is reinstalled into it only when its content changed (the key is the
 hash of the wheel's RECORD, which lists every file's hash, so rebuilding unchanged sources costs nothing).
 No ``--system-site-packages``: what the wheel does not declare is not there."""
+
 from __future__ import annotations
 
 import base64
@@ -34,8 +35,8 @@ def build_dists() -> tuple[Path, Path]:
     out = CACHE / "dist"
     shutil.rmtree(out, ignore_errors=True)
     run([sys.executable, "-m", "build", "--outdir", out, ROOT], cwd=ROOT)
-    wheel, = out.glob("*.whl")
-    sdist, = out.glob("*.tar.gz")
+    (wheel,) = out.glob("*.whl")
+    (sdist,) = out.glob("*.tar.gz")
     return wheel, sdist
 
 
@@ -75,7 +76,7 @@ class Env:
             cons = ["-c", _constraints()]
             if requirements:
                 self.pip("install", *cons, *requirements)
-            if with_deps:              # the wheel with its dependencies and the extras'
+            if with_deps:  # the wheel with its dependencies and the extras'
                 self.pip("install", *cons, f"{wheel}[{extras}]" if extras else wheel)
                 (self.dir / ".wheel").write_text(wheel_key(wheel))
             stamp.write_text(wanted)
@@ -85,15 +86,17 @@ class Env:
             key.write_text(wheel_key(wheel))
 
     def site_packages(self) -> Path:
-        return Path(self.python_c("import sysconfig; print(sysconfig.get_path('purelib'))", cwd=self.dir)
-                    .stdout.strip())
+        return Path(
+            self.python_c("import sysconfig; print(sysconfig.get_path('purelib'))", cwd=self.dir).stdout.strip()
+        )
 
     def pip(self, *args) -> subprocess.CompletedProcess:
         return run([self.python, "-m", "pip", "--disable-pip-version-check", "-q", *args])
 
     def environ(self, **extra) -> dict:
-        env = {k: v for k, v in os.environ.items()
-               if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV", "PYTHONSTARTUP")}
+        env = {
+            k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV", "PYTHONSTARTUP")
+        }
         env["PATH"] = f"{self.bin}{os.pathsep}{env.get('PATH', '')}"
         env.update(extra)
         return env
@@ -101,15 +104,24 @@ class Env:
     def subdiv(self, *args, cwd, check=True, stdin=None, umask=None, **env) -> subprocess.CompletedProcess:
         """``subdiv ARGS`` (the console script) in ``cwd``; ``umask`` sets the process's umask first."""
         kw = {"preexec_fn": (lambda: os.umask(umask))} if umask is not None else {}
-        r = subprocess.run([str(self.bin / "subdiv"), *map(str, args)], cwd=cwd, env=self.environ(**env),
-                           input=stdin, capture_output=True, text=True, timeout=300, **kw)
+        r = subprocess.run(
+            [str(self.bin / "subdiv"), *map(str, args)],
+            cwd=cwd,
+            env=self.environ(**env),
+            input=stdin,
+            capture_output=True,
+            text=True,
+            timeout=300,
+            **kw,
+        )
         if check and r.returncode:
             raise AssertionError(f"subdiv {' '.join(map(str, args))} exited {r.returncode}:\n{r.stderr}")
         return r
 
     def python_c(self, code: str, cwd, check=True) -> subprocess.CompletedProcess:
-        r = subprocess.run([str(self.python), "-c", code], cwd=cwd, env=self.environ(), capture_output=True,
-                           text=True, timeout=300)
+        r = subprocess.run(
+            [str(self.python), "-c", code], cwd=cwd, env=self.environ(), capture_output=True, text=True, timeout=300
+        )
         if check and r.returncode:
             raise AssertionError(r.stderr)
         return r
@@ -121,8 +133,10 @@ GENERIC = ("analysis", "app", "schemes", "resources")
 def generic_names_wheel(folder: Path) -> Path:
     """A distribution as found on the package index under generic names: top-level ``analysis``, ``app``,
     ``schemes`` and ``resources`` packages, whose import fails loudly (so any use of them by ours shows)."""
-    files = {f"{name}/__init__.py": f"raise RuntimeError('the generic-names distribution\\'s {name} was imported')\n"
-             for name in GENERIC}
+    files = {
+        f"{name}/__init__.py": f"raise RuntimeError('the generic-names distribution\\'s {name} was imported')\n"
+        for name in GENERIC
+    }
     info = "generic_names-1.0.dist-info"
     files[f"{info}/METADATA"] = "Metadata-Version: 2.1\nName: generic-names\nVersion: 1.0\n"
     files[f"{info}/WHEEL"] = "Wheel-Version: 1.0\nGenerator: tests\nRoot-Is-Purelib: true\nTag: py3-none-any\n"

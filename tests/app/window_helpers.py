@@ -1,4 +1,5 @@
 """Shared helpers of the window tests (pytest-qt + pytest-xvfb)."""
+
 import gc
 
 import numpy as np
@@ -10,7 +11,7 @@ from qtpy.QtWidgets import QApplication
 from subdivstudio.app.qt.main_window import MainWindow
 from subdivstudio.app.session_io import DEFAULT_SESSION
 
-WAIT = 30000        # ms before a wait for a window event is called a failure (tests/conftest.py: qtbot)
+WAIT = 30000  # ms before a wait for a window event is called a failure (tests/conftest.py: qtbot)
 
 
 def dispose(qtbot, w):
@@ -43,14 +44,14 @@ def settle(qtbot, win, ms=50):
 
 
 def mouse(widget, kind, pos, button=Qt.LeftButton, buttons=Qt.LeftButton, mods=Qt.NoModifier):
-    ev = QMouseEvent(kind, QPointF(int(pos[0]), int(pos[1])), button, buttons, mods)   # QPointF: Qt 5 and 6
+    ev = QMouseEvent(kind, QPointF(int(pos[0]), int(pos[1])), button, buttons, mods)  # QPointF: Qt 5 and 6
     QApplication.sendEvent(widget, ev)
 
 
 def press_point(win, i=1):
     """Press the left button on control point ``i`` in the viewport; returns (the VTK widget, where)."""
     w = win.viewport.plotter.interactor
-    start = np.round(win.viewport.world_to_display(win.session.points[i:i + 1])[0])
+    start = np.round(win.viewport.world_to_display(win.session.points[i : i + 1])[0])
     mouse(w, QEvent.MouseButtonPress, start)
     return w, start
 
@@ -86,6 +87,7 @@ def drawn_labels(bar):
 def polygon_edges(win) -> int:
     """Edges of the control polygon as drawn (read back from the actor's mapper input)."""
     import pyvista as pv
+
     lines = np.asarray(pv.wrap(win.viewport.scene.actors["polygon"].mapper.GetInput()).lines)
     count, i = 0, 0
     while i < len(lines):

@@ -4,6 +4,7 @@ largest difference from numpy, and the number of results.  ``python -m tests.sch
 [--threads N] [--announce] [--only linear|kappa] [--load-only]`` (``--announce`` prints "compiling" before
 the first kernel is built; ``--load-only`` freezes, then loads the kernels from the cache without compiling,
 as the studio's switch does, and reports whether they loaded)."""
+
 import argparse
 import json
 import sys
@@ -30,7 +31,7 @@ def work(seed, errors, only):
         if only and (name == "kappa") != (only == "kappa"):
             continue
         s = schemes.make(name, **params)
-        for n in (3, 37):                   # a triangle (ranges wrap many times); 37 * 2^8 > 2 blocks
+        for n in (3, 37):  # a triangle (ranges wrap many times); 37 * 2^8 > 2 blocks
             t = np.sort(rng.random(n)) * 2 * np.pi
             P = np.c_[np.cos(t), np.sin(t)] + 0.05 / n * rng.normal(size=(n, 2))
             for levels in (1, 5, 8):
@@ -57,8 +58,18 @@ def main():
     for t in threads:
         t.join()
     import subdivstudio
-    print(json.dumps({"status": kernels.status(), "max_error": max(errors), "results": len(errors),
-                      "module": subdivstudio.__file__, "loaded": loaded}))
+
+    print(
+        json.dumps(
+            {
+                "status": kernels.status(),
+                "max_error": max(errors),
+                "results": len(errors),
+                "module": subdivstudio.__file__,
+                "loaded": loaded,
+            }
+        )
+    )
     sys.stdout.flush()
 
 

@@ -1,4 +1,5 @@
 """The kernel cache's folder is the user's cache directory as platformdirs gives it for the OS."""
+
 import sys
 from pathlib import Path
 
@@ -11,7 +12,7 @@ def test_the_kernel_cache_is_in_the_users_cache_directory(tmp_path, monkeypatch)
     monkeypatch.delenv("SUBDIV_KERNEL_CACHE", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     d = jit.cache_dir()
-    if not jit.AVAILABLE:                     # without numba there is nothing to cache
+    if not jit.AVAILABLE:  # without numba there is nothing to cache
         assert d is None
         return
     assert d.parent == Path(platformdirs.user_cache_dir("subdivstudio", appauthor=False))

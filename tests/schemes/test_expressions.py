@@ -1,4 +1,5 @@
 """Parameter expressions (schemes.expressions) and parameter families (schemes.family)."""
+
 from fractions import Fraction as F
 
 import numpy as np
@@ -16,17 +17,39 @@ def test_exact_arithmetic_and_literals_at_their_decimal_value():
     w = F(1, 16)
     assert e(w=w) == (F(1, 2) + w) ** 2 - F(1, 10) * w + F(1, 1000) + w
     assert Expression("2**-3")() == F(1, 8)
-    big = 10 ** 40 + 1
-    assert Expression(f"{big} * x")(x=3) == 3 * big          # integers of any size stay exact
+    big = 10**40 + 1
+    assert Expression(f"{big} * x")(x=3) == 3 * big  # integers of any size stay exact
     assert Expression("w")(w="1/3") == F(1, 3)
     v = Expression("1/2 + w")(w=0.1)
     assert isinstance(v, float) and v == 0.5 + 0.1
 
 
-@pytest.mark.parametrize("text", ["__import__('os')", "w.real", "abs(w)", "w if w else 1", "w ** 0.5",
-                                  "w ** w", "[w]", "w < 1", "'a'", "True", "lambda: 1", "w; 1", "2 ** 999",
-                                  "", "1 +", "w @ w", "w // 2", "w % 2", "-" * 1990 + "w",
-                                  "((w**64)**64)**64", "(" * 300 + "w" + ")" * 300])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "__import__('os')",
+        "w.real",
+        "abs(w)",
+        "w if w else 1",
+        "w ** 0.5",
+        "w ** w",
+        "[w]",
+        "w < 1",
+        "'a'",
+        "True",
+        "lambda: 1",
+        "w; 1",
+        "2 ** 999",
+        "",
+        "1 +",
+        "w @ w",
+        "w // 2",
+        "w % 2",
+        "-" * 1990 + "w",
+        "((w**64)**64)**64",
+        "(" * 300 + "w" + ")" * 300,
+    ],
+)
 def test_anything_else_is_a_clear_value_error(text):
     with pytest.raises(ValueError, match="cannot read the expression"):
         Expression(text)
@@ -73,6 +96,6 @@ def test_family_errors_and_two_parameters():
     with pytest.raises(ValueError, match="unknown: c"):
         f(a=0, b=0, c=1)
     with pytest.raises(ValueError, match="sum"):
-        schemes.family("w, 1, w", offset=-1)(w=1)         # phases 2w and 1: no factor (1+z)
+        schemes.family("w, 1, w", offset=-1)(w=1)  # phases 2w and 1: no factor (1+z)
     g = schemes.family("1/3, 2/3, 1, 2/3+t, 1/3-t", offset=-2, arity=3, defaults={"t": 0})
     assert g(t=0).arity == 3 and g().params["arity"] == 3

@@ -1,5 +1,6 @@
 """Hostile input to the engine (docs/limits.md): scale equivariance from 1e-300 to 1e300, caps checked
 before any work, no NaN into LAPACK, complex input refused, and a memory budget that bounds the peak."""
+
 from __future__ import annotations
 
 import time
@@ -11,9 +12,16 @@ import pytest
 from subdivstudio import schemes
 from subdivstudio.schemes import kernels, validate
 
-SCHEMES = [("L", {"k": 3}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}), ("kappa", {"k": 2}),
-           ("kappa", {"k": 5}), ("variational", {"order": 3}), ("variational", {"order": 4, "window": 1}),
-           ("implicit", {"beta": [-1, 6, -15, 20, -15, 6, -1]})]   # E_3 as beta: open polygons too
+SCHEMES = [
+    ("L", {"k": 3}),
+    ("C", {"k": 2}),
+    ("DD", {"n": 3, "k": 1}),
+    ("kappa", {"k": 2}),
+    ("kappa", {"k": 5}),
+    ("variational", {"order": 3}),
+    ("variational", {"order": 4, "window": 1}),
+    ("implicit", {"beta": [-1, 6, -15, 20, -15, 6, -1]}),
+]  # E_3 as beta: open polygons too
 SCALES = [1e-300, 3e-200, 1e-155, 1e-100, 7e-8, 1.0, 3e7, 1e100, 2e155, 1e200, 1e300]
 
 
@@ -61,10 +69,10 @@ def test_kappa_reproduces_circles_at_every_scale(scale, path):
 def test_results_beyond_float_range_are_refused():
     """Interpolatory rules overshoot the control points: near the largest float the curve would leave
     float64, which is an error (never inf, never a silently different curve)."""
-    P = np.array([[0, 0], [1, 1.7e308], [2, 1.7e308], [3, 0]])      # the four-point rule: 9/8 of 1.7e308
+    P = np.array([[0, 0], [1, 1.7e308], [2, 1.7e308], [3, 0]])  # the four-point rule: 9/8 of 1.7e308
     with pytest.raises(ValueError, match="float64 range"):
         schemes.make("C", k=0).subdivide(P, levels=3)
-    Q = schemes.make("L", k=1).subdivide(P, levels=3)          # averaging stays inside: fine
+    Q = schemes.make("L", k=1).subdivide(P, levels=3)  # averaging stays inside: fine
     assert np.isfinite(Q).all() and np.abs(Q).max() <= np.abs(P).max()
 
 
@@ -82,11 +90,17 @@ def test_kappa_3d_with_overflowing_sums_never_reaches_the_svd():
         schemes.make("kappa", k=2).subdivide(bad, levels=3)
 
 
-CAPPED = [("DD", {"n": 10 ** 4, "k": 1}, "n = 10000"), ("DD", {"n": 3, "k": 10 ** 6}, "k = 1000000"),
-          ("C", {"k": 10 ** 18}, "k = 1000000000000000000"), ("variational", {"order": 10 ** 6}, "order"),
-          ("variational", {"order": 3000}, "order"), ("variational", {"order": 3, "window": 10 ** 4}, "window"),
-          ("variational", {"order": 3, "window": 100000}, "window"), ("L", {"k": 2 ** 70}, "k"),
-          ("implicit", {"beta": [1.0] + [0.0] * 9999 + [-2.0] + [0.0] * 9999 + [1.0]}, "beta")]
+CAPPED = [
+    ("DD", {"n": 10**4, "k": 1}, "n = 10000"),
+    ("DD", {"n": 3, "k": 10**6}, "k = 1000000"),
+    ("C", {"k": 10**18}, "k = 1000000000000000000"),
+    ("variational", {"order": 10**6}, "order"),
+    ("variational", {"order": 3000}, "order"),
+    ("variational", {"order": 3, "window": 10**4}, "window"),
+    ("variational", {"order": 3, "window": 100000}, "window"),
+    ("L", {"k": 2**70}, "k"),
+    ("implicit", {"beta": [1.0] + [0.0] * 9999 + [-2.0] + [0.0] * 9999 + [1.0]}, "beta"),
+]
 
 
 @pytest.mark.parametrize("name,params,what", CAPPED)
@@ -98,8 +112,16 @@ def test_parameter_caps_are_checked_before_any_work(name, params, what):
     assert time.monotonic() - t0 < 1.0
 
 
-@pytest.mark.parametrize("name,params", [("kappa", {"k": True}), ("L", {"k": False}), ("DD", {"n": True, "k": 1}),
-                                         ("variational", {"order": True}), ("C", {"k": np.bool_(True)})])
+@pytest.mark.parametrize(
+    "name,params",
+    [
+        ("kappa", {"k": True}),
+        ("L", {"k": False}),
+        ("DD", {"n": True, "k": 1}),
+        ("variational", {"order": True}),
+        ("C", {"k": np.bool_(True)}),
+    ],
+)
 def test_booleans_are_not_integer_parameters(name, params):
     """``make("kappa", k=True)`` built the k = 1 scheme: a slip taken as a value.  A wrong type: TypeError."""
     with pytest.raises(TypeError, match=r"must be an integer, got (np\.)?(True|False)_? \(a bool\)"):
@@ -112,9 +134,12 @@ def test_caps_admit_their_largest_value():
     """At the caps the schemes still work (the caps are limits, not broken values)."""
     caps = validate.CAPS
     P = uneven_circle(2 * caps["n"] + 2, True)
-    for name, params in [("DD", {"n": caps["n"], "k": 2}), ("C", {"k": caps["k"]}),
-                         ("variational", {"order": caps["order"]}),
-                         ("variational", {"order": 8, "window": caps["window"]})]:
+    for name, params in [
+        ("DD", {"n": caps["n"], "k": 2}),
+        ("C", {"k": caps["k"]}),
+        ("variational", {"order": caps["order"]}),
+        ("variational", {"order": 8, "window": caps["window"]}),
+    ]:
         Q = schemes.make(name, **params).subdivide(P, levels=2)
         assert Q.shape == (len(P) * 4, 2) and np.isfinite(Q).all()
     with pytest.raises(ValueError, match="levels = 41 is over the cap of 40"):
@@ -129,7 +154,7 @@ def test_huge_and_complex_inputs_are_refused():
     a TypeError as numpy's own for a wrong type."""
     s = schemes.make("L", k=1)
     with pytest.raises(ValueError, match="too large for a float64"):
-        s.subdivide([[10 ** 400, 0], [1, 0], [0, 1]], levels=1)
+        s.subdivide([[10**400, 0], [1, 0], [0, 1]], levels=1)
     with pytest.raises(TypeError, match="real numbers"):
         s.subdivide(np.array([[1 + 2j, 0], [1, 0], [0, 1]]), levels=1)
     with pytest.raises(TypeError, match="real numbers"):
@@ -159,7 +184,7 @@ def test_memory_budget_bounds_the_peak(name, params, closed, d, monkeypatch):
     the 2 GiB budget, open kappa 1.9x, closed variational/implicit 1.5x.)"""
     for kern in (kernels.LINEAR, kernels.KAPPA):
         monkeypatch.setattr(kern, "get", lambda: None)
-    budget = 24 * 2 ** 20
+    budget = 24 * 2**20
     monkeypatch.setattr(validate, "_budget", budget)
     s = schemes.make(name, **params)
     P = _polygon(name, closed, d)
@@ -170,15 +195,15 @@ def test_memory_budget_bounds_the_peak(name, params, closed, d, monkeypatch):
         except ValueError:
             break
         levels += 1
-    s.subdivide(P, levels=1, closed=closed)              # caches (Lagrange weights ...) outside the count
+    s.subdivide(P, levels=1, closed=closed)  # caches (Lagrange weights ...) outside the count
     tracemalloc.start()
     try:
         Q = s.subdivide(P, levels=levels, closed=closed)
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
-    assert Q.nbytes * 2 > budget / s.peak_copies_for(closed)          # the test is near the budget ...
-    assert peak <= budget, (peak / budget, peak / Q.nbytes)            # ... and the peak within it
+    assert Q.nbytes * 2 > budget / s.peak_copies_for(closed)  # the test is near the budget ...
+    assert peak <= budget, (peak / budget, peak / Q.nbytes)  # ... and the peak within it
     with pytest.raises(ValueError, match="memory budget"):
         s.subdivide(P, levels=levels + 1, closed=closed)
 
@@ -187,6 +212,7 @@ def test_curve_measures_are_scale_covariant():
     """Found by the fuzz test: refine -o x.vtp of a curve at 1e100 wrote curvature from overflowing
     squares (numpy's 'overflow encountered').  kappa(sQ) = kappa(Q)/s, lengths scale by s."""
     from subdivstudio.analysis import curves
+
     Q = uneven_circle(40, True, radius=3.0)
     k, L, r = curves.curvature(Q, True), curves.edge_lengths(Q, True), curves.isoperimetric_ratio(Q)
     for scale in SCALES:
@@ -233,14 +259,16 @@ def test_compiled_kernels_stay_within_the_budget():
     import ast
     import subprocess
     import sys
+
     if not kernels.AVAILABLE:
         pytest.skip("numba is not installed: no compiled path")
-    budget = 192 * 2 ** 20
-    for scheme in ("kappa", "L", "C"):               # one fresh process each: the peak RSS is per process
-        r = subprocess.run([sys.executable, "-c", RSS_PROBE, str(budget), scheme], capture_output=True,
-                           text=True, timeout=600)
+    budget = 192 * 2**20
+    for scheme in ("kappa", "L", "C"):  # one fresh process each: the peak RSS is per process
+        r = subprocess.run(
+            [sys.executable, "-c", RSS_PROBE, str(budget), scheme], capture_output=True, text=True, timeout=600
+        )
         assert r.returncode == 0, r.stderr
         for name, compiled, nbytes, grown in ast.literal_eval(r.stdout.strip().splitlines()[-1]):
             assert compiled
-            assert nbytes * 2 * 5 > budget             # near the budget (one more level is refused)
+            assert nbytes * 2 * 5 > budget  # near the budget (one more level is refused)
             assert grown <= budget, (name, grown / budget)

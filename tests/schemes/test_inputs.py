@@ -1,5 +1,6 @@
 """What subdivide accepts (schemes/inputs.py): objects with ``.points`` and their line connectivity, and
 batches (m, n, d) of polygons, each checked against the same scheme on its own polygons."""
+
 import numpy as np
 import pytest
 
@@ -20,14 +21,15 @@ def ring(n, seed=4):
     return np.c_[np.cos(t), 0.5 * np.sin(t), np.zeros(n)]
 
 
-@pytest.mark.parametrize("name,params", [("C", {"k": 1}), ("kappa", {"k": 2}), ("variational", {"order": 2}),
-                                         ("L", {"k": 3})])
+@pytest.mark.parametrize(
+    "name,params", [("C", {"k": 1}), ("kappa", {"k": 2}), ("variational", {"order": 2}), ("L", {"k": 3})]
+)
 def test_a_closed_polyline_a_loop_of_segments_and_a_polygon_face_are_closed(name, params):
     s = schemes.make(name, **params)
     P = ring(9)
     ref = s.subdivide(P, levels=3, closed=True)
     n = len(P)
-    shuffled = np.random.default_rng(0).permutation(n)            # the points stored in another order
+    shuffled = np.random.default_rng(0).permutation(n)  # the points stored in another order
     inv = np.argsort(shuffled)
     stored = P[shuffled]
     polyline = Mesh(stored, lines=np.r_[n + 1, inv, inv[0]])
@@ -46,11 +48,12 @@ def test_an_open_polyline_and_an_open_chain_of_segments_are_open():
     for mesh in (Mesh(P, lines=np.r_[6, np.arange(6)]), Mesh(P, lines=reversed_segments)):
         Q = s.subdivide(mesh, levels=2)
         assert Q.shape == ref.shape
-        assert min(np.abs(Q - ref).max(), np.abs(Q[::-1] - ref).max()) < 1e-12   # a chain may run backwards
+        assert min(np.abs(Q - ref).max(), np.abs(Q[::-1] - ref).max()) < 1e-12  # a chain may run backwards
     # no connectivity: the points as given, closed unless said otherwise; an explicit closed wins
     assert np.array_equal(s.subdivide(Mesh(P), levels=2), s.subdivide(P, levels=2, closed=True))
-    assert np.array_equal(s.subdivide(Mesh(P, lines=np.r_[6, np.arange(6)]), levels=2, closed=True),
-                          s.subdivide(P, levels=2, closed=True))
+    assert np.array_equal(
+        s.subdivide(Mesh(P, lines=np.r_[6, np.arange(6)]), levels=2, closed=True), s.subdivide(P, levels=2, closed=True)
+    )
 
 
 def test_connectivity_that_is_not_one_polyline_is_refused():
@@ -66,9 +69,16 @@ def test_connectivity_that_is_not_one_polyline_is_refused():
         s.subdivide(Mesh(P, lines=[9, 0, 1]))
 
 
-@pytest.mark.parametrize("name,params,closed", [("C", {"k": 1}, True), ("DD", {"n": 3, "k": 1}, False),
-                                                ("kappa", {"k": 2}, True), ("variational", {"order": 3}, False),
-                                                ("implicit", {"beta": [1, -4, 6, -4, 1]}, True)])
+@pytest.mark.parametrize(
+    "name,params,closed",
+    [
+        ("C", {"k": 1}, True),
+        ("DD", {"n": 3, "k": 1}, False),
+        ("kappa", {"k": 2}, True),
+        ("variational", {"order": 3}, False),
+        ("implicit", {"beta": [1, -4, 6, -4, 1]}, True),
+    ],
+)
 def test_a_batch_is_each_polygon_subdivided(name, params, closed):
     rng = np.random.default_rng(7)
     s = schemes.make(name, **params)
@@ -88,13 +98,14 @@ def test_a_batch_refuses_a_bad_polygon_by_its_index_and_wrong_shapes_by_their_sh
         s.subdivide(B, 2)
     with pytest.raises(ValueError, match="needs at least 3 points"):
         s.subdivide(np.zeros((5, 2, 2)), 1)
-    with pytest.raises(ValueError,
-                       match=r"an \(n, d\) array or a batch \(m, n, d\) of polygons, got shape \(2, 3, 4, 2\)"):
+    with pytest.raises(
+        ValueError, match=r"an \(n, d\) array or a batch \(m, n, d\) of polygons, got shape \(2, 3, 4, 2\)"
+    ):
         s.subdivide(np.zeros((2, 3, 4, 2)), 1)
     with pytest.raises(ValueError, match=r"got shape \(6,\)"):
         s.subdivide(np.zeros(6), 1)
     with pytest.raises(ValueError, match="memory budget"):
-        schemes.make("L", k=1).subdivide(np.zeros((10 ** 4, 8, 2)), 14)
+        schemes.make("L", k=1).subdivide(np.zeros((10**4, 8, 2)), 14)
     assert s.subdivide(np.zeros((0, 6, 2)), 2).shape == (0, 24, 2)
 
 

@@ -2,6 +2,7 @@
 (schemes/jit_cache.py).  Found at 90eb35f: 512 zero bytes in the kappa kernel's .nbc made every later run
 die with SIGSEGV; a flipped bit made a refine hang; a data file copied from the other kernel gave a
 permanent "No matching definition"; a SIGSTOPped process holding the lock made the others wait 123 s."""
+
 import importlib.util
 import os
 import signal
@@ -29,10 +30,10 @@ def _damage(kind, files):
     data = bytearray(target.read_bytes())
     if kind == "zeros":
         at = len(data) // 2
-        data[at:at + 512] = bytes(512)
+        data[at : at + 512] = bytes(512)
     elif kind == "bit":
         data[len(data) * 2 // 3] ^= 0x10
-    else:                                     # the data file of another kernel, copied over
+    else:  # the data file of another kernel, copied over
         data = bytearray(other[0].read_bytes())
     target.write_bytes(bytes(data))
 
@@ -43,7 +44,7 @@ def test_a_damaged_cache_file_is_compiled_anew_never_run(tmp_path, kind):
     r = finish(start(tmp_path, "--threads", "1", "--only", "kappa"), ("kappa",))
     assert r["status"]["kappa"] == "ready (compiled)"
     r = finish(start(tmp_path, "--threads", "1", "--only", "kappa"), ("kappa",))
-    assert r["status"]["kappa"] == "ready (cache)"           # the entry was written afresh
+    assert r["status"]["kappa"] == "ready (cache)"  # the entry was written afresh
 
 
 def test_every_cache_file_has_its_checksum(tmp_path):
@@ -62,7 +63,7 @@ def test_a_stopped_lock_holder_is_named_and_not_waited_for(tmp_path):
         assert p.poll() is None, "the worker finished before it could be stopped"
         os.kill(p.pid, signal.SIGSTOP)
         q = start(tmp_path, "--threads", "1", "--only", "linear")
-        out, err = q.communicate(timeout=60)              # far below the lock's 120 s timeout
+        out, err = q.communicate(timeout=60)  # far below the lock's 120 s timeout
         assert q.returncode == 0, err[-2000:]
         assert f"locked by process {p.pid}, which is stopped; compiling in memory" in err
         assert '"linear": "ready (compiled)"' in out

@@ -4,6 +4,7 @@ a different thread count or threading layer from one run to the next, an unwrita
 read-only package, two threads refining at once, and the studio starting on a busy machine.  A crash
 shows as a negative return code (-11 SIGSEGV, -6 SIGABRT); every run must also give the numpy forms'
 points to 1e-12.  Not timing tests."""
+
 import importlib.util
 import json
 import os
@@ -29,9 +30,14 @@ def env_for(cache, **extra):
 
 
 def start(cache, *args, cwd=ROOT, **extra):
-    return subprocess.Popen([sys.executable, "-m", "tests.schemes.kernel_worker", *args], cwd=cwd,
-                            env=env_for(cache, **extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "tests.schemes.kernel_worker", *args],
+        cwd=cwd,
+        env=env_for(cache, **extra),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(proc, used=("linear", "kappa"), timeout=180):
@@ -57,7 +63,7 @@ def test_processes_starting_together_on_a_cold_cache(shared_cache):
     and load what it wrote (or compile themselves); none crashes, all agree with numpy."""
     procs = [start(shared_cache) for _ in range(3)]
     reports = [finish(p) for p in procs]
-    assert len(cache_files(shared_cache)) == 4          # one index and one data file per kernel
+    assert len(cache_files(shared_cache)) == 4  # one index and one data file per kernel
     assert any("cache" in r["status"]["linear"] for r in reports)
 
 
@@ -77,6 +83,7 @@ def test_no_index_leaves_its_buffer(tmp_path):
 
 def _lock_held(path):
     import fcntl
+
     lock = next(Path(path).rglob(".lock"), None)
     if lock is None:
         return False
@@ -113,7 +120,7 @@ def test_killed_while_compiling_then_corrupted_cache(tmp_path):
     r = finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
     assert r["status"]["linear"] == "ready (compiled)"
     r = finish(start(tmp_path, "--threads", "1", "--only", "linear"), lin)
-    assert r["status"]["linear"] == "ready (cache)"            # the broken entry was written afresh
+    assert r["status"]["linear"] == "ready (cache)"  # the broken entry was written afresh
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="flock is POSIX")
@@ -123,11 +130,18 @@ def test_the_studios_load_never_compiles(tmp_path):
     does not wait and loads nothing; once the child has filled the cache it loads both kernels; from a
     corrupted cache it loads nothing and rewrites nothing.  Every run agrees with numpy to 1e-12."""
     import fcntl
+
     r = finish(start(tmp_path, "--load-only"), used=())
     assert r["loaded"] is False and r["status"]["linear"] == r["status"]["kappa"] == "cold"
     assert cache_files(tmp_path) == []
-    child = subprocess.run([sys.executable, "-m", "subdivstudio.schemes.prepare"], cwd=ROOT,
-                           env=env_for(tmp_path), capture_output=True, text=True, timeout=240)
+    child = subprocess.run(
+        [sys.executable, "-m", "subdivstudio.schemes.prepare"],
+        cwd=ROOT,
+        env=env_for(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
     first, last = (json.loads(line) for line in child.stdout.strip().splitlines())
     assert child.returncode == 0 and first["state"] == "compiling" and last["linear"] == "ready (compiled)"
     assert len(cache_files(tmp_path)) == 4
@@ -137,7 +151,7 @@ def test_the_studios_load_never_compiles(tmp_path):
         t0 = time.monotonic()
         r = finish(start(tmp_path, "--load-only"), used=())
         assert r["loaded"] is False and r["status"]["linear"] == "cold"
-        assert time.monotonic() - t0 < jit.LOCK_TIMEOUT / 4                  # it did not wait for the lock
+        assert time.monotonic() - t0 < jit.LOCK_TIMEOUT / 4  # it did not wait for the lock
         fcntl.flock(held, fcntl.LOCK_UN)
     r = finish(start(tmp_path, "--load-only"))
     assert r["loaded"] is True and r["status"]["linear"] == r["status"]["kappa"] == "ready (cache)"
@@ -161,8 +175,16 @@ def test_read_only_package_and_unwritable_cache(tmp_path):
     blocker = tmp_path / "not-a-directory"
     blocker.write_text("")
     try:
-        p = start(blocker / "cache", "--threads", "1", "--only", "kappa", cwd=tmp_path,
-                  PYTHONPATH=f"{tmp_path / 'site'}{os.pathsep}{ROOT}", PYTHONDONTWRITEBYTECODE="1")
+        p = start(
+            blocker / "cache",
+            "--threads",
+            "1",
+            "--only",
+            "kappa",
+            cwd=tmp_path,
+            PYTHONPATH=f"{tmp_path / 'site'}{os.pathsep}{ROOT}",
+            PYTHONDONTWRITEBYTECODE="1",
+        )
         r = finish(p, ("kappa",))
         assert r["status"]["kappa"] == "ready (compiled)"
         assert sorted(p.relative_to(pkg) for p in pkg.rglob("*")) == before
@@ -185,17 +207,22 @@ def test_studio_starts_on_a_busy_machine(tmp_path):
     try:
         for i in range(2):
             shot, times = tmp_path / f"studio-{i}.png", tmp_path / f"times-{i}.json"
-            p = subprocess.run([sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
-                               cwd=ROOT, env=env_for(cache, SUBDIV_START_TIMES=str(times)),
-                               capture_output=True, text=True, timeout=240)
+            p = subprocess.run(
+                [sys.executable, "-m", "subdivstudio", "studio", "--screenshot", str(shot)],
+                cwd=ROOT,
+                env=env_for(cache, SUBDIV_START_TIMES=str(times)),
+                capture_output=True,
+                text=True,
+                timeout=240,
+            )
             assert p.returncode == 0, f"start {i}: exit {p.returncode}\n{p.stderr[-3000:]}"
             assert shot.stat().st_size > 10000
             assert (notice in p.stderr) == (i == 0), p.stderr[-3000:]
             t = json.loads(times.read_text())
-            assert "first_frame" in t               # nothing the first frame does not need came before it
+            assert "first_frame" in t  # nothing the first frame does not need came before it
             assert not {"numba", "llvmlite", "scipy.optimize", "scipy.signal"} & set(t["loaded"]), t["loaded"]
             if i == 0:
-                deadline = time.monotonic() + 240          # the child outlives the studio: wait for it
+                deadline = time.monotonic() + 240  # the child outlives the studio: wait for it
                 while (len(cache_files(cache)) < 4 or _lock_held(cache)) and time.monotonic() < deadline:
                     time.sleep(0.2)
             else:

@@ -3,6 +3,7 @@ KERNEL_MIN_ROWS rows (numba's import and the kernels' load cost more than the nu
 bigger ones, never with ``use_kernels(False)`` (the studio until its switch) and never first from a
 worker thread of a process with a GUI toolkit loaded.  Each case in a fresh interpreter; the points equal
 the numpy forms' to 1e-12 either way."""
+
 import json
 import subprocess
 import sys
@@ -44,11 +45,11 @@ def run(case):
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("case, loaded", [("small", False), ("big", True), ("off", False),
-                                          ("gui-thread", False)])
+@pytest.mark.parametrize("case, loaded", [("small", False), ("big", True), ("off", False), ("gui-thread", False)])
 def test_the_kernels_are_imported_only_where_they_pay(case, loaded):
     import importlib.util
     from subdivstudio.schemes import glr
+
     if case == "gui-thread":
         pytest.importorskip("PyQt5")
     r = run(case)

@@ -1,6 +1,7 @@
 """The compiled kernels (several levels fused block by block) give the numpy forms' points to 1e-12: every
 linear family and kappa, 1-, 2- and 3-D points, tiny polygons, sizes that cross block boundaries, the
 chunked path used with progress callbacks; and bench/'s plain references agree with the engine."""
+
 import sys
 
 import numpy as np
@@ -12,8 +13,17 @@ from subdivstudio.schemes import driver, kernels
 
 needs_numba = pytest.mark.skipif(not kernels.AVAILABLE, reason="numba not installed or SUBDIV_NO_NUMBA set")
 
-LINEAR = [("L", {"k": 0}), ("L", {"k": 1}), ("L", {"k": 8}), ("C", {"k": 0}), ("C", {"k": 3}),
-          ("C", {"k": 8}), ("DD", {"n": 3, "k": 2}), ("DD", {"n": 3, "k": 8}), ("DD", {"n": 4, "k": 1})]
+LINEAR = [
+    ("L", {"k": 0}),
+    ("L", {"k": 1}),
+    ("L", {"k": 8}),
+    ("C", {"k": 0}),
+    ("C", {"k": 3}),
+    ("C", {"k": 8}),
+    ("DD", {"n": 3, "k": 2}),
+    ("DD", {"n": 3, "k": 8}),
+    ("DD", {"n": 4, "k": 1}),
+]
 
 
 def numpy_levels(s, F, levels):
@@ -47,7 +57,7 @@ def test_linear_kernel_equals_numpy(name, params, d, rng):
 def test_linear_kernel_across_blocks(n, levels, rng):
     """Outputs of several blocks (each with its own halos at every level), and many levels of a triangle
     (every level's range wraps the polygon several times)."""
-    assert n * 2 ** levels > 2 * kernels.BLOCK
+    assert n * 2**levels > 2 * kernels.BLOCK
     for name, params in (("C", {"k": 8}), ("DD", {"n": 3, "k": 3})):
         s = schemes.make(name, **params)
         P = closed_curve(rng, n, 3)
@@ -114,7 +124,7 @@ def test_progress_path_gives_the_same_points(name, params, rng):
 def test_kernels_are_ready_and_frozen_kernels_fall_back(monkeypatch, rng):
     st = kernels.warm_up()
     assert st["linear"].startswith("ready") and st["kappa"].startswith("ready")
-    monkeypatch.setattr(kernels.LINEAR, "state", "cold")      # as if never compiled, then frozen
+    monkeypatch.setattr(kernels.LINEAR, "state", "cold")  # as if never compiled, then frozen
     monkeypatch.setattr(kernels.jit, "_frozen", True)
     assert kernels.linear_subdivide_closed(rng.random((5, 2)), *[(np.ones(1), 0)] * 2, 1) is None
     s = schemes.make("L", k=2)
@@ -142,6 +152,7 @@ def test_no_compiling_off_the_main_thread_beside_a_gui(monkeypatch):
     renders): it gets None (the numpy form) and the kernel stays cold."""
     import threading
     import types
+
     monkeypatch.setitem(sys.modules, "vtkmodules", types.ModuleType("vtkmodules"))
     kern = kernels.jit.Kernel(kernels.fused.kappa_levels, kernels.KAPPA.signature, **kernels.KAPPA.flags)
     got = []
@@ -157,12 +168,14 @@ def test_bench_counts_the_kappa_kernels_point_evaluations(monkeypatch, n0, k, le
     count is the one the kernel (run here as plain Python, its stage counted) really makes."""
     from bench import kernels as bench_kernels
     from subdivstudio.schemes import fused
+
     stage = getattr(fused._kappa_stage, "py_func", fused._kappa_stage)
     made = []
 
     def counted(x, y, off, u, v, count, w):
         made.append(count)
         stage(x, y, off, u, v, count, w)
+
     monkeypatch.setattr(fused, "_kappa_stage", counted)
     t = np.linspace(0, 2 * np.pi, n0, endpoint=False)
     F = np.c_[np.cos(t), np.sin(t)] * 0.5

@@ -1,4 +1,5 @@
 """Generalized Lane-Riesenfeld schemes against closed forms and scipy."""
+
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline
@@ -23,8 +24,8 @@ def test_L_schemes_are_uniform_bsplines(k, rng):
     P = rng.random((7, 2))
     levels = 8
     Q = schemes.make("L", k=k).subdivide(P, levels=levels, closed=True)
-    h = 2.0 ** -levels
-    u = np.arange(len(Q)) * h + (k / 2) * (1 - h)          # abscissae T^l Z (Section 1)
+    h = 2.0**-levels
+    u = np.arange(len(Q)) * h + (k / 2) * (1 - h)  # abscissae T^l Z (Section 1)
     ref = periodic_bspline(P, k + 1, u % len(P))
     assert np.abs(Q - ref).max() < 1e-4
 
@@ -32,7 +33,7 @@ def test_L_schemes_are_uniform_bsplines(k, rng):
 @pytest.mark.parametrize("k", [1, 3])
 def test_L_odd_k_grid_is_shifted_by_a_quarter(k):
     u = np.arange(6.0)
-    Q = schemes.make("L", k=k).step(np.c_[u, u ** 0], closed=False)
+    Q = schemes.make("L", k=k).step(np.c_[u, u**0], closed=False)
     assert np.allclose(Q[1:-1, 0], 0.25 + 0.5 * np.arange(len(Q) - 2), atol=1e-14)
     assert Q[0, 0] == 0 and Q[-1, 0] == 5
 
@@ -50,8 +51,9 @@ def _poly_data(rng, degree, n=9):
     return u, coef
 
 
-@pytest.mark.parametrize("name,n,degree", [("C", None, 3), ("DD", 1, 1), ("DD", 2, 3), ("DD", 3, 5),
-                                           ("DD", 4, 7), ("L", None, 1)])
+@pytest.mark.parametrize(
+    "name,n,degree", [("C", None, 3), ("DD", 1, 1), ("DD", 2, 3), ("DD", 3, 5), ("DD", 4, 7), ("L", None, 1)]
+)
 @pytest.mark.parametrize("k", [0, 1, 2, 3, 4])
 def test_polynomial_reproduction_open_up_to_the_ends(name, n, degree, k, rng):
     params = {"k": k} if n is None else {"n": n, "k": k}
@@ -60,7 +62,7 @@ def test_polynomial_reproduction_open_up_to_the_ends(name, n, degree, k, rng):
     P = np.c_[u, np.polyval(coef, u)]
     Q = s.subdivide(P, levels=3, closed=False)
     assert np.abs(Q[:, 1] - np.polyval(coef, Q[:, 0])).max() < 1e-9
-    assert np.array_equal(Q[0], P[0]) and np.array_equal(Q[-1], P[-1])    # ends interpolated
+    assert np.array_equal(Q[0], P[0]) and np.array_equal(Q[-1], P[-1])  # ends interpolated
 
 
 def test_C_k0_is_interpolatory_four_point(rng):
@@ -88,8 +90,8 @@ def test_C_symbol_factors_as_theorem_7(k):
     t = schemes.make("C", k=k).symbol()
     p = Laurent([-1, 10, -1], -1) / 8
     q = Laurent([-1, 4, -1], -1)
-    factored = Laurent.half_one_plus_z() ** (k + 4) * p ** k * q
-    assert t.equal_up_to_shift(factored, atol=1e-15) == -2      # t = z^-2 (1+z)^(k+4)/2^(k+4) p^k q
+    factored = Laurent.half_one_plus_z() ** (k + 4) * p**k * q
+    assert t.equal_up_to_shift(factored, atol=1e-15) == -2  # t = z^-2 (1+z)^(k+4)/2^(k+4) p^k q
     m, r = t.factor_half_one_plus_z()
     assert m == k + 4
 
@@ -136,7 +138,7 @@ def test_kappa_reproduces_uneven_circles(k, closed):
 def test_kappa_reproduces_lines(k, closed, rng):
     t = np.sort(rng.random(7)) * 5
     P = np.c_[1 + 2 * t, -3 + 0.5 * t]
-    if closed:           # a closed polygon on a line folds back; use a circle through infinity instead
+    if closed:  # a closed polygon on a line folds back; use a circle through infinity instead
         return
     Q = schemes.make("kappa", k=k).subdivide(P, levels=4, closed=False)
     resid = (Q[:, 0] - 1) * 0.5 - (Q[:, 1] + 3) * 2
@@ -158,51 +160,58 @@ def test_point_counts():
     P = np.random.default_rng(0).random((6, 2))
     for k in range(4):
         s = schemes.make("C", k=k)
-        assert len(s.subdivide(P, levels=4, closed=True)) == 6 * 2 ** 4
+        assert len(s.subdivide(P, levels=4, closed=True)) == 6 * 2**4
         Q = s.subdivide(P, levels=4, closed=False)
         assert len(Q) == s.output_count(6, 4, closed=False)
 
 
 def test_name_params_rebuild():
-    for s in [schemes.make("L", k=3), schemes.make("DD", n=3, k=1), schemes.make("kappa", k=4),
-              schemes.make("C", k=2)]:
+    for s in [schemes.make("L", k=3), schemes.make("DD", n=3, k=1), schemes.make("kappa", k=4), schemes.make("C", k=2)]:
         assert schemes.make(s.name, **s.params) == s
     assert set(schemes.available()) >= {"L", "C", "DD", "kappa", "variational", "implicit"}
 
 
-@pytest.mark.parametrize("bad,match", [
-    (lambda: schemes.make("Q"), "unknown scheme 'Q'.*valid names: L, C"),
-    (lambda: schemes.make("L", k=-1), "k must be a non-negative integer"),
-    (lambda: schemes.make("L", q=1), "unknown parameter"),
-    (lambda: schemes.make("DD", n=0, k=1), "n must be a positive integer"),
-    (lambda: schemes.make("C", k=1).subdivide(np.ones((5, 2)) * [[1], [2], [np.nan], [3], [4]]),
-     "finite: point 2"),
-    (lambda: schemes.make("C", k=1).subdivide([[0, 0], [np.inf, 1], [2, 2]]), "finite: point 1"),
-    (lambda: schemes.make("C", k=1).subdivide([[0, 0], [1, 1]], closed=True), "at least 3 points"),
-    (lambda: schemes.make("C", k=1).subdivide([[0, 0], [1, 1], [2, 0]], closed=False), "at least 4 points"),
-    (lambda: schemes.make("L", k=1).subdivide([[0, 0], [1, 1], [2, 0]], levels=-2), "levels must be"),
-    (lambda: schemes.make("kappa", k=1).subdivide([[0, 0], [1, 1], [1, 1], [2, 0]]), "points 1 and 2 coincide"),
-    (lambda: schemes.make("kappa", k=1).subdivide([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]), "planar"),
-    (lambda: schemes.make("kappa", k=1).subdivide([[0], [1], [2]]), "2 or 3 coordinates"),
-    (lambda: schemes.make("L", k=1).subdivide([[0, 0], [1, 1], [2, 0]], levels=40), "memory budget"),
-    (lambda: schemes.make("L").symbol() and schemes.make("kappa").symbol(), "non-linear"),
-])
+@pytest.mark.parametrize(
+    "bad,match",
+    [
+        (lambda: schemes.make("Q"), "unknown scheme 'Q'.*valid names: L, C"),
+        (lambda: schemes.make("L", k=-1), "k must be a non-negative integer"),
+        (lambda: schemes.make("L", q=1), "unknown parameter"),
+        (lambda: schemes.make("DD", n=0, k=1), "n must be a positive integer"),
+        (lambda: schemes.make("C", k=1).subdivide(np.ones((5, 2)) * [[1], [2], [np.nan], [3], [4]]), "finite: point 2"),
+        (lambda: schemes.make("C", k=1).subdivide([[0, 0], [np.inf, 1], [2, 2]]), "finite: point 1"),
+        (lambda: schemes.make("C", k=1).subdivide([[0, 0], [1, 1]], closed=True), "at least 3 points"),
+        (lambda: schemes.make("C", k=1).subdivide([[0, 0], [1, 1], [2, 0]], closed=False), "at least 4 points"),
+        (lambda: schemes.make("L", k=1).subdivide([[0, 0], [1, 1], [2, 0]], levels=-2), "levels must be"),
+        (lambda: schemes.make("kappa", k=1).subdivide([[0, 0], [1, 1], [1, 1], [2, 0]]), "points 1 and 2 coincide"),
+        (lambda: schemes.make("kappa", k=1).subdivide([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]), "planar"),
+        (lambda: schemes.make("kappa", k=1).subdivide([[0], [1], [2]]), "2 or 3 coordinates"),
+        (lambda: schemes.make("L", k=1).subdivide([[0, 0], [1, 1], [2, 0]], levels=40), "memory budget"),
+        (lambda: schemes.make("L").symbol() and schemes.make("kappa").symbol(), "non-linear"),
+    ],
+)
 def test_bad_input_is_a_clear_value_error(bad, match):
     with pytest.raises(ValueError, match=match):
         bad()
 
 
-@pytest.mark.parametrize("bad,match", [
-    (lambda: schemes.make("L", k=1.5), r"k must be an integer, got 1\.5 \(float\)"),
-    (lambda: schemes.make("L", k=2.0), r"k must be an integer, got 2\.0 \(float\)"),      # numpy: no float counts
-    (lambda: schemes.make("L", k="2"), r"k must be an integer, got '2' \(str\)"),
-    (lambda: schemes.make("L").subdivide("abc"), "points must be an .n, d. array-like of real numbers"),
-    (lambda: schemes.make("L").subdivide(None), "got NoneType"),
-    (lambda: schemes.make("L").subdivide([[0, 0], [1, "x"], [2, 0]]), "could not convert string"),
-    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], levels=2.0), r"levels must be an integer, got 2\.0"),
-    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], closed="yes"), "closed must be True or False"),
-    (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], 2, True), "positional argument"),
-])
+@pytest.mark.parametrize(
+    "bad,match",
+    [
+        (lambda: schemes.make("L", k=1.5), r"k must be an integer, got 1\.5 \(float\)"),
+        (lambda: schemes.make("L", k=2.0), r"k must be an integer, got 2\.0 \(float\)"),  # numpy: no float counts
+        (lambda: schemes.make("L", k="2"), r"k must be an integer, got '2' \(str\)"),
+        (lambda: schemes.make("L").subdivide("abc"), "points must be an .n, d. array-like of real numbers"),
+        (lambda: schemes.make("L").subdivide(None), "got NoneType"),
+        (lambda: schemes.make("L").subdivide([[0, 0], [1, "x"], [2, 0]]), "could not convert string"),
+        (
+            lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], levels=2.0),
+            r"levels must be an integer, got 2\.0",
+        ),
+        (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], closed="yes"), "closed must be True or False"),
+        (lambda: schemes.make("L").subdivide([[0, 0], [1, 1], [2, 0]], 2, True), "positional argument"),
+    ],
+)
 def test_wrong_types_are_a_type_error(bad, match):
     with pytest.raises(TypeError, match=match):
         bad()

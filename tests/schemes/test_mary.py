@@ -1,5 +1,6 @@
 """Schemes of arity m (schemes.mary): the m-adic step, the ternary B-splines and the ternary 4-point
 scheme, checked against independent computations."""
+
 from fractions import Fraction as F
 
 import numpy as np
@@ -28,7 +29,7 @@ def test_m_adic_step_equals_upfirdn(m):
     c = rng.uniform(0.1, 1, 3 * m + 1)
     offset = -m - 1
     p = offset + np.arange(c.size)
-    for e in range(m):                              # make each phase sum to 1
+    for e in range(m):  # make each phase sum to 1
         c[(p - e) % m == 0] /= c[(p - e) % m == 0].sum()
     s = MaryMaskScheme(c.tolist(), offset, m)
     P = rng.normal(size=(7, 2))
@@ -46,12 +47,12 @@ def test_ternary_bspline_limit_is_the_cardinal_bspline(d):
     delta[0] = 1
     phi = s.subdivide(delta, levels=levels)[:, 0]
     # level-L values of a B-spline converge to the function at u = i / 3^L with error O(3^-2L)
-    u = np.arange(len(phi)) / 3 ** levels
+    u = np.arange(len(phi)) / 3**levels
     u = (u + n / 2) % n - n / 2
     B = BSpline.basis_element(np.arange(d + 2) - (d + 1) / 2, extrapolate=False)
     exact = np.nan_to_num(B(u))
     assert np.abs(phi - exact).max() < 3.0 ** (-levels)
-    assert abs(phi.sum() / 3 ** levels - 1) < 1e-12          # partition of unity
+    assert abs(phi.sum() / 3**levels - 1) < 1e-12  # partition of unity
 
 
 def test_ternary_bspline_reproduces_lines_and_mask_is_exact():
@@ -59,27 +60,27 @@ def test_ternary_bspline_reproduces_lines_and_mask_is_exact():
     assert s.exact_coeffs == [F(x, 27) for x in (1, 4, 10, 16, 19, 16, 10, 4, 1)]
     t = np.arange(10.0)
     P = np.c_[t, 2 * t + 1]
-    Q = s.step(P, closed=True)[6:-6]                       # away from the wrap-around
+    Q = s.step(P, closed=True)[6:-6]  # away from the wrap-around
     assert np.allclose(Q[:, 1], 2 * Q[:, 0] + 1, atol=1e-12)
     assert np.allclose(np.diff(Q[:, 0]), 1 / 3, atol=1e-12)
 
 
 def test_ternary_four_point_interpolates_and_reproduces_cubics_at_mu_1_27():
     a = four_point_weights(F(1, 27))
-    assert a == (F(-5, 81), F(60, 81), F(30, 81), F(-4, 81))     # Lagrange weights at 1/3
+    assert a == (F(-5, 81), F(60, 81), F(30, 81), F(-4, 81))  # Lagrange weights at 1/3
     s = schemes.make("ternary-4point", mu="1/27")
     t = np.linspace(0, 1, 9)
-    P = np.c_[t, t ** 3 - 2 * t ** 2 + t]
+    P = np.c_[t, t**3 - 2 * t**2 + t]
     Q = s.step(P)
-    assert np.allclose(Q[0::3], P, atol=0)                    # interpolatory
+    assert np.allclose(Q[0::3], P, atol=0)  # interpolatory
     inner = Q[3:-9]
     assert np.allclose(inner[:, 1], inner[:, 0] ** 3 - 2 * inner[:, 0] ** 2 + inner[:, 0], atol=1e-14)
     s2 = schemes.make("ternary-4point", mu="1/11")
     Q2 = s2.step(P)
     inner = Q2[3:-9]
-    quad = np.c_[t, t ** 2]
+    quad = np.c_[t, t**2]
     Q3 = s2.step(quad)[3:-9]
-    assert np.allclose(Q2[0::3], P) and np.allclose(Q3[:, 1], Q3[:, 0] ** 2, atol=1e-14)   # quadratics
+    assert np.allclose(Q2[0::3], P) and np.allclose(Q3[:, 1], Q3[:, 0] ** 2, atol=1e-14)  # quadratics
     assert not np.allclose(inner[:, 1], inner[:, 0] ** 3 - 2 * inner[:, 0] ** 2 + inner[:, 0], atol=1e-6)
 
 

@@ -1,5 +1,6 @@
 """Non-stationary schemes (schemes.nonstationary): the exponential B-spline and the conic-reproducing
 four-point scheme on circles, ellipses, hyperbolas and polynomials."""
+
 import math
 
 import numpy as np
@@ -21,7 +22,7 @@ def test_four_point_reproduces_circles_from_uniform_samples(n):
     assert np.abs(np.linalg.norm(Q - c, axis=1) - r).max() < 1e-12
     # and the new points sit at the right angles: uniform in angle at every level
     ang = np.unwrap(np.arctan2(*(Q - c).T[::-1]))
-    assert np.allclose(np.diff(ang), 2 * np.pi / (n * 2 ** 7), atol=1e-12)
+    assert np.allclose(np.diff(ang), 2 * np.pi / (n * 2**7), atol=1e-12)
 
 
 def test_four_point_reproduces_ellipses_and_hyperbolas():
@@ -44,7 +45,7 @@ def test_four_point_reproduces_lines_but_not_cubics():
     t = np.arange(12.0)
     Q = s.step(np.c_[t, 3 * t - 1])[4:-6]
     assert np.allclose(Q[:, 1], 3 * Q[:, 0] - 1, atol=1e-12)
-    Q = s.step(np.c_[t, t ** 3])[4:-6]
+    Q = s.step(np.c_[t, t**3])[4:-6]
     assert np.abs(Q[:, 1] - Q[:, 0] ** 3).max() > 1e-3
     assert s.tension_at(0) > 1 / 16 and abs(s.tension_at(30) - 1 / 16) < 1e-15
 

@@ -1,6 +1,7 @@
 """Property-based robustness (hypothesis): for any input, every scheme returns finite points or raises a
 ValueError that names the problem.  Inputs: random polygons of 1..5 (and a few more) points with
 coincident points, collinear runs, near-cusps, and coordinates from 1e-12 to 1e12; open and closed."""
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -8,12 +9,22 @@ from hypothesis import strategies as st
 
 from subdivstudio import schemes
 
-EXAMPLES = 300          # random inputs per scheme (docs/degenerate-geometry.md)
+EXAMPLES = 300  # random inputs per scheme (docs/degenerate-geometry.md)
 
-SCHEMES = [("L", {"k": 0}), ("L", {"k": 3}), ("C", {"k": 0}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}),
-           ("kappa", {"k": 0}), ("kappa", {"k": 1}), ("kappa", {"k": 4}), ("variational", {"order": 2}),
-           ("variational", {"order": 4}), ("variational", {"order": 3, "window": 1}),
-           ("implicit", {"beta": [1, 0, -9, 16, -9, 0, 1]})]
+SCHEMES = [
+    ("L", {"k": 0}),
+    ("L", {"k": 3}),
+    ("C", {"k": 0}),
+    ("C", {"k": 2}),
+    ("DD", {"n": 3, "k": 1}),
+    ("kappa", {"k": 0}),
+    ("kappa", {"k": 1}),
+    ("kappa", {"k": 4}),
+    ("variational", {"order": 2}),
+    ("variational", {"order": 4}),
+    ("variational", {"order": 3, "window": 1}),
+    ("implicit", {"beta": [1, 0, -9, 16, -9, 0, 1]}),
+]
 
 scales = st.sampled_from([1e-12, 1e-6, 1.0, 1e6, 1e12])
 
@@ -33,7 +44,7 @@ def polygons(draw):
         P = np.c_[t, 0.5 * t + 0.1]
     elif kind == "cusp" and n >= 3:
         i = draw(st.integers(1, n - 2))
-        P[i + 1] = P[i - 1] + 1e-9 * (P[i] - P[i - 1])          # the polygon folds back
+        P[i + 1] = P[i - 1] + 1e-9 * (P[i] - P[i - 1])  # the polygon folds back
     elif kind == "tiny-edge" and n >= 2:
         i = draw(st.integers(0, n - 2))
         P[i + 1] = P[i] + 1e-13

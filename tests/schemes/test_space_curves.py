@@ -1,15 +1,25 @@
 """Schemes on space curves: every family refines (n, 3) polygons, open and closed; a planar polygon in a
 tilted plane stays in that plane to rounding; the kappa-scheme reproduces a circle in space from uneven
 samples (docs/space-curves.md says what kappa accepts in 3-D)."""
+
 import numpy as np
 import pytest
 
 from subdivstudio import schemes
 
-FAMILIES = [("L", {"k": 1}), ("L", {"k": 4}), ("C", {"k": 2}), ("DD", {"n": 3, "k": 1}), ("kappa", {"k": 2}),
-            ("kappa", {"k": 0}), ("variational", {"order": 3}), ("variational", {"order": 4, "window": 1}),
-            ("implicit", {"beta": [1, 0, -9, 16, -9, 0, 1]}), ("implicit", {"beta": [-1, 6, -15, 20, -15, 6, -1]}),
-            ("mask", {"coeffs": [1, 4, 6, 4, 1], "offset": -2})]
+FAMILIES = [
+    ("L", {"k": 1}),
+    ("L", {"k": 4}),
+    ("C", {"k": 2}),
+    ("DD", {"n": 3, "k": 1}),
+    ("kappa", {"k": 2}),
+    ("kappa", {"k": 0}),
+    ("variational", {"order": 3}),
+    ("variational", {"order": 4, "window": 1}),
+    ("implicit", {"beta": [1, 0, -9, 16, -9, 0, 1]}),
+    ("implicit", {"beta": [-1, 6, -15, 20, -15, 6, -1]}),
+    ("mask", {"coeffs": [1, 4, 6, 4, 1], "offset": -2}),
+]
 
 #: families with boundary rules (a mask-only scheme and an implicit beta that is not Kobbelt's E_K refuse
 #: open polygons, in 2-D as in 3-D)
@@ -19,7 +29,7 @@ CASES = [(n, p, True) for n, p in FAMILIES] + [(n, p, False) for n, p in OPEN]
 
 def tilted_frame(seed):
     R = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))[0]
-    return R[:, :2], R[:, 2], np.array([2.5, -1.0, 7.0])        # plane basis, its normal, a point on it
+    return R[:, :2], R[:, 2], np.array([2.5, -1.0, 7.0])  # plane basis, its normal, a point on it
 
 
 def build(name, params):
@@ -38,7 +48,7 @@ def test_a_planar_polygon_in_a_tilted_plane_stays_in_it(name, params, closed):
         X = P2 @ B.T + c
         Q = build(name, params).subdivide(X, levels=4, closed=closed)
         assert Q.shape[1] == 3 and len(Q) > 8 * len(X)
-        off = np.abs((Q - c) @ normal)              # distance from the plane
+        off = np.abs((Q - c) @ normal)  # distance from the plane
         assert off.max() < 64 * np.finfo(float).eps * np.abs(X).max()
         # and the same curve as the planar refinement, carried into the plane
         Q2 = build(name, params).subdivide(P2, levels=4, closed=closed)

@@ -1,4 +1,5 @@
 """Kobbelt's variational, implicit and local schemes."""
+
 import numpy as np
 import pytest
 
@@ -52,8 +53,8 @@ def test_open_is_energy_minimal(rng):
     P = rng.normal(size=(7, 2))
     Q = schemes.make("variational", order=3).step(P, closed=False)
     D = np.diff(Q, n=3, axis=0)
-    E0 = (D ** 2).sum()
-    for _ in range(20):                      # no perturbation of the new points lowers the energy
+    E0 = (D**2).sum()
+    for _ in range(20):  # no perturbation of the new points lowers the energy
         R = Q.copy()
         R[1::2] += 1e-4 * rng.normal(size=R[1::2].shape)
         assert (np.diff(R, n=3, axis=0) ** 2).sum() > E0
@@ -86,7 +87,7 @@ def test_local_low_order_window_is_a_different_stationary_scheme(rng):
     w = s.weights
     assert abs(w.sum() - 1) < 1e-14 and np.allclose(w, w[::-1])
     u = np.linspace(0, 1, 8)
-    P = np.c_[u, 3 * u - 1]                  # order 2 reproduces lines up to the ends
+    P = np.c_[u, 3 * u - 1]  # order 2 reproduces lines up to the ends
     Q = s.subdivide(P, levels=3, closed=False)
     assert np.abs(Q[:, 1] - (3 * Q[:, 0] - 1)).max() < 1e-12
     assert s.symbol().factor_half_one_plus_z()[0] >= 2
@@ -103,7 +104,7 @@ def test_theorem_4_four_point_example():
 @pytest.mark.parametrize("seed", range(5))
 def test_theorem_4_multiplies_back(seed):
     r = np.random.default_rng(seed)
-    a = np.convolve(r.normal(size=3), [-1, 1])           # alpha(1) = 0
+    a = np.convolve(r.normal(size=3), [-1, 1])  # alpha(1) = 0
     beta = kobbelt.beta_from_alpha(a)
     for roots in ("outside", "inside"):
         alpha, c = kobbelt.factor_beta(beta, roots=roots)
@@ -112,15 +113,15 @@ def test_theorem_4_multiplies_back(seed):
 
 
 def test_theorem_3_diametric_roots_are_a_value_error(rng):
-    alpha = np.convolve([-1, 1], [1, 0, 1])             # (z - 1)(z^2 + 1): roots 1, i, -i
+    alpha = np.convolve([-1, 1], [1, 0, 1])  # (z - 1)(z^2 + 1): roots 1, i, -i
     beta = kobbelt.beta_from_alpha(alpha)
     s = schemes.make("implicit", beta=beta)
     with pytest.raises(ValueError, match="Theorem 3"):
         s.step(rng.random((4, 2)))
-    Q = s.step(rng.random((5, 2)))                      # Arg(i) = pi/2 is not in pi N / 5
+    Q = s.step(rng.random((5, 2)))  # Arg(i) = pi/2 is not in pi N / 5
     assert np.all(np.isfinite(Q))
     with pytest.raises(ValueError, match="diametric"):
-        s.subdivide(rng.random((5, 2)), levels=2)       # but the 10-gon is singular
+        s.subdivide(rng.random((5, 2)), levels=2)  # but the 10-gon is singular
 
 
 @pytest.mark.parametrize("k", [2, 3, 4])
@@ -138,13 +139,16 @@ def test_bi_infinite_mask_matches_closed_delta_response(k):
     assert abs(a(1.0) - 2) < 1e-12 and abs(a(-1.0)) < 1e-12
 
 
-@pytest.mark.parametrize("beta,match", [
-    ([1, -2, 2], "symmetric"),
-    ([1, -1, 1], "sum to zero"),
-    ([1, np.nan, 1], "finite"),
-    ([1, -1], "odd length"),
-    ("abc", "numbers"),
-])
+@pytest.mark.parametrize(
+    "beta,match",
+    [
+        ([1, -2, 2], "symmetric"),
+        ([1, -1, 1], "sum to zero"),
+        ([1, np.nan, 1], "finite"),
+        ([1, -1], "odd length"),
+        ("abc", "numbers"),
+    ],
+)
 def test_bad_beta(beta, match):
     with pytest.raises(ValueError, match=match):
         schemes.make("implicit", beta=beta)
