@@ -12,7 +12,8 @@ def test_certify_keeps_the_time_budget(tmp_path):
     env.pop("DISPLAY", None)
     t0 = time.monotonic()
     r = subprocess.run(
-        [sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "8"],
+        # C k = 12 takes about 13 s here with python-flint (k = 8 fits in 3 s on a quiet machine)
+        [sys.executable, "-m", "subdivstudio", "analyze", "certify", "--scheme", "C", "--k", "12"],
         capture_output=True,
         text=True,
         timeout=60,
