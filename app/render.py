@@ -53,17 +53,13 @@ def check_size(size) -> tuple[int, int]:
     return w, h
 
 
-def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
-    """Render the session's viewport offscreen; returns the image (and writes a PNG when path is given,
-    atomically: a failure leaves the previous file as it was)."""
-    from .fileio import check_target, save_png
-    from .scene import Scene
+def prepare(session: Session, path, size):
+    """What a render of ``session`` needs before any drawing, for 2-D and 3-D alike: the checked image
+    size, the output checked (a .png file or a stream, its folder writable) and the session's curve;
+    ``(size, results)``, ValueError where any of them fails."""
+    from .fileio import check_target
     from .streams import stream_kind
 
-    if session.dim == 3:
-        from .render3d import render_session3d
-
-        return render_session3d(session, path, size)
     size = check_size(size)
     if path is not None:
         if Path(path).suffix.lower() != ".png" and stream_kind(path) is None:
@@ -73,6 +69,20 @@ def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
     results = Pipeline().compute(session)
     if results.curve is None:
         raise ValueError(f"nothing to render: {results.error}")
+    return size, results
+
+
+def render_session(session: Session, path=None, size=(1200, 900)) -> np.ndarray:
+    """Render the session's viewport offscreen; returns the image (and writes a PNG when path is given,
+    atomically: a failure leaves the previous file as it was)."""
+    from .fileio import save_png
+    from .scene import Scene
+
+    if session.dim == 3:
+        from .render3d import render_session3d
+
+        return render_session3d(session, path, size)
+    size, results = prepare(session, path, size)
     p = offscreen_plotter(size)
     try:
         scene = Scene(p)

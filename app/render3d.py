@@ -3,29 +3,17 @@ polygon, the comb), through PyVista offscreen as app.render does for 2-D session
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-
-from .pipeline import Pipeline, check_drawable
 
 
 def render_session3d(session, path=None, size=(1200, 900)) -> np.ndarray:
     """Render a 3-D session offscreen from its stored camera (``view3d.camera3d``), else from an isometric
     view fitted to the curve; returns the image and writes a PNG when ``path`` is given (atomically)."""
-    from .fileio import check_target, save_png
-    from .render import check_size, offscreen_plotter
+    from .fileio import save_png
+    from .render import offscreen_plotter, prepare
     from .scene3d import Scene3D
 
-    size = check_size(size)
-    if path is not None:
-        if Path(path).suffix.lower() != ".png":
-            raise ValueError(f"the output {str(path)!r} must end in .png")
-        check_target(path)
-    check_drawable(session.points)
-    results = Pipeline().compute(session)
-    if results.curve is None:
-        raise ValueError(f"nothing to render: {results.error}")
+    size, results = prepare(session, path, size)
     p = offscreen_plotter(size)
     try:
         p.enable_anti_aliasing("ssaa")
