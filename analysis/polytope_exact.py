@@ -40,6 +40,11 @@ class WhitenedLP:
         self.G = G
         self.Wt = float_matrix(E, E.matmul(G, Xm))
 
+    def extend(self, y):
+        """Add the vertex y (exact), in the same whitened coordinates."""
+        self.X.append(y)
+        self.Wt = np.column_stack([self.Wt, [to_float(t) for t in self.E.matvec(self.G, y)]])
+
     def solve(self, y):
         lam, norms = self.solve_many([y])
         return (None, np.inf) if lam is None else (lam[0], float(norms[0]))
@@ -52,8 +57,9 @@ class WhitenedLP:
         from scipy import sparse  # imported when an LP runs: not on the CLI's import path
         from scipy.optimize import linprog
 
-        A = sparse.kron(sparse.identity(K, format="csr"), sparse.csr_matrix(np.hstack([self.Wt, -self.Wt])))
-        res = linprog(np.ones(2 * M * K), A_eq=A.tocsc(), b_eq=b, bounds=(0, None), method="highs")
+        block = np.hstack([self.Wt, -self.Wt])
+        A = block if K == 1 else sparse.kron(sparse.identity(K, format="csr"), sparse.csr_matrix(block)).tocsc()
+        res = linprog(np.ones(2 * M * K), A_eq=A, b_eq=b, bounds=(0, None), method="highs")
         if res.status != 0:
             return None, np.full(K, np.inf)
         x = res.x.reshape(K, 2 * M)
@@ -152,20 +158,24 @@ def exact_polytope(E, Te, words, mu, max_vertices: int = 150, tol: float = 1e-10
             seeds.append(x)
     verts = list(seeds)
     frontier = list(seeds)
-    lp = None
     while frontier:
+        # one LP for all of the round's images against the polytope so far: those inside stay inside
+        images = [[t * inv_mu for t in E.matvec(T, x)] for x in frontier for T in Te]
+        lp = WhitenedLP(E, verts) if len(verts) >= N else None
+        norms = lp.solve_many(images)[1] if lp is not None else np.full(len(images), np.inf)
         new = []
-        for x in frontier:
-            for T in Te:
-                y = [t * inv_mu for t in E.matvec(T, x)]
-                if len(verts) >= N and lp is None:
-                    lp = WhitenedLP(E, verts)
-                if lp is None or lp.solve(y)[1] > 1 + tol:
-                    lp = None  # rebuilt with the new vertex
-                    y = [E.dyadic(t, BITS) for t in y]
-                    verts.append(y)
-                    new.append(y)
-                    if len(verts) > max_vertices:
-                        return None
+        for y, norm in zip(images, norms):
+            if norm <= 1 + tol:
+                continue
+            if new and len(verts) >= N:
+                lp = lp or WhitenedLP(E, verts)
+            if new and lp is not None and lp.solve(y)[1] <= 1 + tol:
+                continue  # inside once this round's earlier vertices are added
+            y = [E.dyadic(t, BITS) for t in y]
+            verts.append(y)
+            new.append(y)
+            lp = None  # rebuilt, whitened anew, with the new vertex
+            if len(verts) > max_vertices:
+                return None
         frontier = new
     return verts

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 from functools import lru_cache
+from math import lcm
 from typing import NamedTuple
 
 import numpy as np
@@ -244,10 +245,14 @@ def from_mask(
 
 
 def _times_half_one_plus_z(q: list, times: int) -> list:
-    """q(z) ((1+z)/2)^times, exact."""
+    """q(z) ((1+z)/2)^times, exact (integer numerators over one common denominator)."""
+    D = 1
+    for x in q:
+        D = lcm(D, Fraction(x).denominator)
+    N = [int(Fraction(x) * D) for x in q]
     for _ in range(times):
-        q = [((q[i] if i < len(q) else 0) + (q[i - 1] if i else 0)) / 2 for i in range(len(q) + 1)]
-    return q
+        N = [(N[i] if i < len(N) else 0) + (N[i - 1] if i else 0) for i in range(len(N) + 1)]
+    return [Fraction(x, D << times) for x in N]
 
 
 @lru_cache(maxsize=64)

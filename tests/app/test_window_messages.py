@@ -5,6 +5,7 @@ status bar) and titles and notes that are never cut off; each test reads back wh
 from subdivstudio import schemes
 from subdivstudio.app import numbers
 from subdivstudio.app.numbers import format_numbers
+from subdivstudio.schemes.mask import exact_mask
 from tests.app.window_helpers import select, settle, win  # noqa: F401
 
 
@@ -31,11 +32,12 @@ def test_a_long_mask_is_said_briefly_and_the_window_keeps_its_size(win, qtbot):
     assert banner.startswith("The mask was not applied: entry 1 of the mask ('abc') is not a number")
     assert "(271 numbers) at offset -143." in banner and len(banner) < 400  # not all 271 of them
     assert win.size() == size  # the banner did not grow the window
-    panel = win.panels["RegularityPanel"]  # the float mask's rounding defeats the analysis: said, not shown
-    qtbot.waitUntil(lambda: "cannot be computed reliably" in panel.message, timeout=60000)
-    assert panel.message.startswith("regularity: The Hölder interval of the custom-mask scheme cannot be computed")
-    assert panel.holder is None
-    assert "schemes.make" not in panel.message and "coeffs=" not in panel.message
+    # the float mask meets its 32 sum rules to rounding, relative to each coefficient, and is analysed like
+    # DD n = 8, k = 16 (tests/schemes/test_float_mask_rules.py): no refusal is waited for here
+    used = exact_mask(win.session.scheme_params["coeffs"], win.session.scheme_params["offset"])
+    assert used.rules == 32 and used.distance < 1e-16
+    select(win.scheme_panel.family, "L")  # supersedes the minutes-long analysis of the 271-coefficient mask
+    settle(qtbot, win)
 
 
 def test_a_huge_exponent_is_refused_without_forming_the_number(win, qtbot, monkeypatch):
