@@ -18,6 +18,7 @@ EXTRA_MODULES = {
     "vtk": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal"}),
     "gui": frozenset({"vtk", "vtkmodules", "pyvista", "matplotlib", "PIL", "psygnal", "pyvistaqt", "qtpy", "PyQt5"}),
     "qt6": frozenset({"PyQt6"}),
+    "video": frozenset({"imageio", "imageio_ffmpeg"}),
     "app": frozenset({"tqdm"}),
     "dask": frozenset({"dask", "distributed"}),
 }

@@ -43,10 +43,19 @@ def _closed(Q, closed):
 
 
 def level_figure(
-    polys, level: int, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dpi: float = 100, title: str = ""
+    polys,
+    level: int,
+    closed: bool,
+    all_levels: bool = False,
+    size_in=(6.0, 4.5),
+    dpi: float = 100,
+    title: str = "",
+    frame=None,
 ) -> Figure:
     """The control polygon and level ``level`` (with every level before it, fading, if ``all_levels``),
-    framed on the control polygon and the curve, titled with the level and its point count."""
+    framed on the control polygon and the curve, titled with the level and its point count.  ``frame``
+    (app.level_stages.Frame): a stage within the step to ``frame.level`` is drawn instead of the level,
+    over the step's input (level - 1, faded), titled with the stage."""
     fig = Figure(figsize=size_in, dpi=dpi)
     ax = fig.add_axes([0.02, 0.02, 0.96, 0.88])
     ax.set_axis_off()
@@ -62,15 +71,22 @@ def level_figure(
     poly = _closed(P[:, :2], closed)
     ax.plot(poly[:, 0], poly[:, 1], color=POLYGON_COLOR, lw=1.0, zorder=1)
     ax.plot(P[:, 0], P[:, 1], "o", color=POINT_COLOR, ms=5, zorder=5)
-    level = min(int(level), len(polys) - 1)
+    staged = frame is not None and frame.stage is not None and frame.level > 0
+    level = min(int(frame.level if frame is not None else level), len(polys) - 1)
+    current = frame.Q if staged else polys[level]
     for j in range(1, level + 1):
-        if j < level and not all_levels:
+        if j < level and not all_levels and not (staged and j == level - 1):
+            continue
+        if staged and j == level:
             continue
         Q = _closed(polys[j][:, :2], closed)
         ax.plot(Q[:, 0], Q[:, 1], color=fade(j, level), lw=1.6 if j == level else 1.0, zorder=2 + j / 100)
-        if j == level and len(polys[j]) <= 400:
-            ax.plot(polys[j][:, 0], polys[j][:, 1], ".", color=LEVEL_COLOR, ms=3.5, zorder=3)
-    head = f"level {level}: {len(polys[level])} points"
+    Q = _closed(current[:, :2], closed)
+    if level > 0:
+        ax.plot(Q[:, 0], Q[:, 1], color=LEVEL_COLOR, lw=1.6, zorder=2 + level / 100)
+        if len(current) <= 400:
+            ax.plot(current[:, 0], current[:, 1], ".", color=LEVEL_COLOR, ms=3.5, zorder=3)
+    head = f"{frame.label() if staged else f'level {level}'}: {len(current)} points"
     fig.suptitle(f"{title} — {head}" if title else head, fontsize=10, y=0.97)
     return fig
 
@@ -85,9 +101,20 @@ def figure_rgb(fig) -> np.ndarray:
 
 
 def frames(
-    polys, closed: bool, all_levels: bool = False, size_in=(6.0, 4.5), dpi: float = 100, title: str = ""
+    polys,
+    closed: bool,
+    all_levels: bool = False,
+    size_in=(6.0, 4.5),
+    dpi: float = 100,
+    title: str = "",
+    stages=None,
 ) -> list:
-    """One RGB picture per level, 0 .. the last of ``polys``."""
+    """One RGB picture per level, 0 .. the last of ``polys``; or one per frame of ``stages`` (the
+    smoothing stages within each step, app.level_stages.stage_frames)."""
+    if stages is not None:
+        return [
+            figure_rgb(level_figure(polys, f.level, closed, all_levels, size_in, dpi, title, frame=f)) for f in stages
+        ]
     return [figure_rgb(level_figure(polys, j, closed, all_levels, size_in, dpi, title)) for j in range(len(polys))]
 
 

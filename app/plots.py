@@ -257,15 +257,25 @@ def edge_histogram(ax, hist, color="#1f4fd6"):
     ax.yaxis.set_major_locator(MaxNLocator(3, integer=True))
 
 
-def ratios(ax, values, reason="", color="#1f4fd6", label=None):
-    """Normalized c/sqrt(a) against the number of smoothing stages (Figure 10)."""
+def ratios(ax, values, reason="", color="#1f4fd6", label=None, excess=False):
+    """Normalized c/sqrt(a) against the number of smoothing stages (Figure 10); ``excess``: its excess
+    over the limit 1, c/√a − 1, on a log axis (the decay's rate is the slope; values not above 1 to
+    rounding are left out)."""
     if values is None:
         _message(ax, reason or "not available")
         return
-    ax.plot(np.arange(len(values)), values, color=color, lw=1.2, label=label)
-    ax.axhline(1.0, color="#999999", lw=0.6, ls="--")
+    if excess:
+        v = np.asarray(values, float) - 1.0
+        v = np.where(v > 0, v, np.nan)
+        ax.plot(np.arange(len(values)), v, color=color, lw=1.2, label=label)
+        if np.isfinite(v).any():
+            ax.set_yscale("log")
+        ax.set_ylabel("c/√a − 1 (normalized)")
+    else:
+        ax.plot(np.arange(len(values)), values, color=color, lw=1.2, label=label)
+        ax.axhline(1.0, color="#999999", lw=0.6, ls="--")
+        ax.set_ylabel("c/√a (normalized)")
     ax.set_xlabel("smoothing stages")
-    ax.set_ylabel("c/√a (normalized)")
 
 
 def basis(ax, u, phi, sigma=None, color="#1f4fd6", label=None, corner=False):

@@ -1,17 +1,16 @@
-"""Where the curvature scalar bar goes in the view: its bar, labels and title inside the viewport at any
-size (the bar itself: app.curvature_bar).  The bar's box is a fraction of the viewport but its text has a
-fixed pixel size beside and above the strip, so below about 400 px the labels and the title ran off the
-right edge; here the text is measured (VTK's own FreeType text renderer, the bar's own text properties)
-and the box moved left until all of it is inside (and, in a short view, the box lowered and shortened so
-that the title above it stays inside too), or the bar hidden when even that leaves no room."""
+"""Where the curvature scalar bar goes in its strip of the window (app.bar_region; the bar itself:
+app.curvature_bar): its text has a fixed pixel size beside and above the strip, so the text is measured
+(VTK's own FreeType text renderer, the bar's own text properties) to size the strip, and in a short view
+the box is lowered and shortened so that the title above it stays inside too, or the bar hidden when even
+that leaves no room."""
 
 from __future__ import annotations
 
 import vtkmodules.vtkRenderingFreeType  # noqa: F401  (registers the FreeType text renderer)
 from vtkmodules.vtkRenderingCore import vtkTextRenderer
 
-X, Y, WIDTH, HEIGHT = 0.88, 0.15, 0.06, 0.7  # the bar's box in a roomy view (normalized viewport)
-MIN_WIDTH = 24  # logical pixels: the box never gets narrower
+Y, HEIGHT = 0.15, 0.7  # the bar's box in a tall view (normalized viewport height)
+WIDTH = 48  # logical pixels: the box's width (the strip is its BAR_RATIO share, the labels right of it)
 MARGIN = 6  # logical pixels between the text and the view's edge
 TITLE_SIZE, LABEL_SIZE = 14, 12  # font sizes in logical pixels
 
@@ -58,49 +57,30 @@ def extent(bar, width_px: float, dpi: int) -> tuple:
     return max(0.0, 0.5 * (tw - width_px)), right
 
 
+def region_width(bar, H: float, scale: float, dpi: int):
+    """Device pixels of the strip the bar needs (app.bar_region): its box, the labels right of the strip,
+    the title centred above it, a margin either side; None when it cannot fit a view ``H`` pixels high."""
+    if vertical(bar, H, scale, dpi) is None:
+        return None
+    left, right = extent(bar, WIDTH * scale, dpi)
+    return 2 * MARGIN * scale + left + right
+
+
 def place(bar, size, scale: float, dpi: int) -> bool:
-    """Put ``bar`` in a viewport of ``size`` (device pixels) with everything it draws inside; hide it when
-    that is impossible.  ``scale``: device pixels per logical pixel.  True when it is shown."""
+    """Lay ``bar`` out in its strip of ``size`` device pixels (app.bar_region), everything it draws
+    inside; hide it when that is impossible.  ``scale``: device pixels per logical pixel.  True when it
+    is shown."""
     W, H = size
     if W <= 0 or H <= 0:
         return False
-    w = max(WIDTH * W, MIN_WIDTH * scale)
+    w = WIDTH * scale
     left, right = extent(bar, w, dpi)
     margin = MARGIN * scale
-    x = min(X * W, W - margin - right)
     box = vertical(bar, H, scale, dpi)
-    shown = x - left >= margin and box is not None
+    shown = margin + left + right <= W - margin + 0.5 and box is not None
     bar.SetVisibility(shown)
     if shown:
-        bar.SetPosition(x / W, box[0])
+        bar.SetPosition((margin + left) / W, box[0])
         bar.SetPosition2(w / W, box[1])
         bar.layout(size, dpi)
     return shown
-
-
-GAP = 0.03  # normalized viewport width between a fitted curve and the bar
-
-
-def left_edge(bar, size, dpi: int):
-    """The normalized viewport x where the shown bar's drawing (box or title) begins; None if hidden."""
-    W = size[0]
-    if W <= 0 or not bar.GetVisibility():
-        return None
-    left, _ = extent(bar, bar.GetPosition2()[0] * W, dpi)
-    return bar.GetPosition()[0] - left / W
-
-
-def clear_of_bar(width, scale, aspect, bar_left):
-    """A fit's (parallel scale, camera x shift) keeping a curve ``width`` wide, centred in the view by
-    ``scale``, left of a bar beginning at ``bar_left``: unchanged when it already is; else the curve moves
-    left into [GAP, bar_left - GAP], and shrinks only if it is wider than that (a narrow view)."""
-    if bar_left is None or width <= 0:
-        return scale, 0.0
-    share = width / (2 * scale * aspect)  # the curve's share of the view's width
-    room = bar_left - GAP
-    if 0.5 + share / 2 <= room:
-        return scale, 0.0
-    avail = max(room - GAP, 0.25)
-    if share > avail:
-        scale *= share / avail
-    return scale, (0.5 - (GAP + room) / 2) * 2 * scale * aspect

@@ -13,6 +13,7 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 
 from . import colouring
 from . import scalar_bar as bar_layout
+from .bar_region import BarRegion
 from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
 from .meshes import _xyz, comb_tips, curve_polydata
@@ -60,6 +61,8 @@ class Scene:
         self._bar_key = None  # (viewport size, labels, scale) the scalar bar was placed for
         self._curve_cmap = {}  # id of the curve's actor -> the colour map its lookup table holds
         plotter.set_background("white")
+        self.bar_region = BarRegion(plotter)  # the bar's own strip at the right: never over the curve
+        self.bar_renderer = self.bar_region.renderer
         plotter.renderer.AddObserver("StartEvent", self._place_bar)  # each render: text inside the view
         plotter.enable_parallel_projection()
 
@@ -164,21 +167,27 @@ class Scene:
 
     def _remove_scalar_bar(self):
         if self.scalar_bar is not None:
-            self.scalar_bar.remove_from(self.p.renderer)
+            self.scalar_bar.remove_from(self.bar_renderer)
             self.scalar_bar = None
+            self._bar_key = None
 
     def _place_bar(self, *_):
-        """Before a render: the scalar bar placed for the viewport's size and its labels (app.scalar_bar),
-        again only when one of them changed."""
+        """Before a render: the bar's strip reserved and the bar laid out in it (app.bar_region), again
+        only when the window's size, the labels, the title or the scale changed; no bar, no strip."""
         bar = self.scalar_bar
         if bar is None:
+            self.bar_region.release(self._camera())
             return
-        size, dpi = tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI()
+        size, dpi = tuple(self.p.ren_win.GetSize()), self.p.ren_win.GetDPI()
         key = (size, tuple(self.scalar_bar_labels()), bar.GetTitle(), self.scale, dpi)
         if key != self._bar_key:
             self._bar_key = key
             self._bar_fonts()
-            bar_layout.place(bar, size, self.scale, dpi)
+            self.bar_region.place(bar, size, self.scale, dpi, self._camera())
+
+    def view_fraction(self) -> float:
+        """The share of the window's width the curve's view has (the rest is the colour bar's strip)."""
+        return self.bar_region.view_fraction()
 
     def set_scale(self, scale: float) -> bool:
         """Device pixels per logical pixel changed (the window was shown on, or moved to, a scaled screen):
@@ -209,7 +218,7 @@ class Scene:
             self.scalar_bar = CurvatureBar(
                 title, cmap, labels=5, fmt=None, scale=self.scale, family=str(self.p.theme.font.family).capitalize()
             )
-            self.scalar_bar.add_to(self.p.renderer)
+            self.scalar_bar.add_to(self.bar_renderer)
             self._bar_fonts()
             unicode_title(self.scalar_bar.GetTitleTextProperty())
             self._bar_key = None
@@ -407,7 +416,10 @@ class Scene:
         return [float(fx), float(fy), float(cam.parallel_scale)]
 
     def apply_camera(self, state) -> None:
+        """The view centred on (x, y) with half height ``scale`` (its strip for the bar reserved first, so
+        that the centre is the curve's view's centre)."""
         cx, cy, scale = state
+        self._place_bar()
         cam = self._camera()
         cam.focal_point = (cx, cy, 0.0)
         cam.position = (cx, cy, 50.0 * scale)
@@ -417,6 +429,8 @@ class Scene:
         self.p.renderer.ResetCameraClippingRange()
 
     def fit(self, P, curve=None, aspect=None):
+        """Centre the polygon and the curve in the curve's view (left of the bar's strip), with a margin.
+        ``aspect``: the window's width / height (the ren_win's by default)."""
         pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
         allp = np.vstack(pts)
         if not len(allp):
@@ -426,20 +440,13 @@ class Scene:
         size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)
         if aspect is None:
             aspect = self.p.window_size[0] / max(self.p.window_size[1], 1)
-        aspect = max(aspect, 1e-3)
+        self._place_bar()
+        aspect = max(aspect * self.view_fraction(), 1e-3)
         scale = 0.62 * max(hi[1] - lo[1], (hi[0] - lo[0]) / aspect / 0.85)
-        scale, shift = bar_layout.clear_of_bar(hi[0] - lo[0], scale, aspect, self._bar_left())
         cam = self._camera()
-        cam.focal_point = c + [shift, 0, 0]
-        cam.position = c + [shift, 0, 10 * size]
+        cam.focal_point = c
+        cam.position = c + [0, 0, 10 * size]
         cam.up = (0, 1, 0)
         cam.parallel_projection = True
         cam.parallel_scale = scale
         self.p.renderer.ResetCameraClippingRange()
-
-    def _bar_left(self):
-        """Where the scalar bar begins (its box or its title, normalized viewport x), None if not shown."""
-        if self.scalar_bar is None:
-            return None
-        self._place_bar()
-        return bar_layout.left_edge(self.scalar_bar, tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI())

@@ -44,6 +44,8 @@ class AxesInfo:
     xlim: tuple
     ylim: tuple
     key: str  # what its x axis measures ("s", "edge", ...; "" = not linked)
+    xscale: str = "linear"  # matplotlib's scale names ("log": the limits' logarithms are linear on screen)
+    yscale: str = "linear"
 
 
 #: the Agg renderer's drawing and text-measuring calls: each steps aside first while the GUI thread draws a
@@ -154,9 +156,19 @@ def render(build, size_px, ratio, relayout=None):
                 tuple(ax.get_xlim()),
                 tuple(ax.get_ylim()),
                 getattr(ax, "link_key", ""),
+                ax.get_xscale(),
+                ax.get_yscale(),
             )
         )
     return fig, img, infos
+
+
+def _at(lim, scale, f):
+    """The data value at fraction ``f`` of an axis (a log axis is linear in the logarithm)."""
+    lo, hi = lim
+    if scale == "log" and lo > 0 and hi > 0:
+        return float(10 ** (np.log10(lo) + f * (np.log10(hi) - np.log10(lo))))
+    return lo + f * (hi - lo)
 
 
 class FigureView(QWidget):
@@ -266,9 +278,7 @@ class FigureView(QWidget):
         for info in self.axes:
             x0, y0, w, h = info.rect
             if x0 <= x <= x0 + w and y0 <= y <= y0 + h and w > 0 and h > 0:
-                dx = info.xlim[0] + (x - x0) / w * (info.xlim[1] - info.xlim[0])
-                dy = info.ylim[1] - (y - y0) / h * (info.ylim[1] - info.ylim[0])
-                return info, dx, dy
+                return info, _at(info.xlim, info.xscale, (x - x0) / w), _at(info.ylim, info.yscale, 1 - (y - y0) / h)
         return None
 
     def mouseMoveEvent(self, event):

@@ -8,6 +8,8 @@ from __future__ import annotations
 import re
 import textwrap
 
+import numpy as np
+
 from qtpy.QtCore import QSize, Qt, QTimer, Signal
 from qtpy.QtWidgets import QFrame, QHBoxLayout, QLabel, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout, QWidget
 
@@ -15,7 +17,8 @@ from subdivstudio.analysis.progress import Cancelled
 from .. import plots, regularity_notes
 from ..fileio import save_figure
 from ..render import check_size
-from .figure_view import BASE_DPI, FigureView, new_figure, render, render_pool
+from . import plot_navigation as navigation
+from .figure_view import BASE_DPI, new_figure, render, render_pool
 from .workers import RENDER_NICE, Runner
 
 
@@ -69,14 +72,23 @@ class PlotPanel(QWidget):
 
     title = "panel"
     nrows = 1
+    log_label = None  # the toolbar's log-scale toggle (app.qt.plot_navigation), where one makes sense
     rendered = Signal()
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.view = FigureView(self)
+        self.view = navigation.NavigableView(self)
         self.view.resized.connect(self._resized)
+        self.nav = navigation.Navigation()
+        self.navbar = navigation.NavigationBar(self.log_label, self)
+        self.navbar.mode_changed.connect(lambda mode: setattr(self.view, "mode", mode))
+        self.navbar.home.connect(lambda: self.navigate(navigation.Navigation({}, self.nav.log)))
+        self.navbar.log_toggled.connect(lambda on: self.navigate(navigation.Navigation({}, on)))
+        self.view.navigated.connect(self._navigated)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.navbar)
         layout.addWidget(self.view, 1)
         # the plot itself keeps 150 px (not the panel: a note or a row of controls under or over it took
         # that height from the plot, 70-115 px left of the regularity plot at 1366 x 768)
@@ -126,12 +138,12 @@ class PlotPanel(QWidget):
             return
         self._dirty = False
         size, ratio = (self.view.width(), self.view.height()), self.view.devicePixelRatioF()
-        state = self.snapshot()
+        state, nav = self.snapshot(), self.nav
 
         def job(progress, cancel):
             if cancel():
                 raise Cancelled("superseded")
-            return self.render_figure(results, state, size, ratio) + (ratio,)
+            return self.render_figure(results, state, size, ratio, nav) + (ratio,)
 
         self.runner.start("render", results, job, self._rendered, self._render_failed)
 
@@ -142,14 +154,39 @@ class PlotPanel(QWidget):
     def build_from(self, fig, results, state):
         self.build(fig, results)
 
-    def render_figure(self, results, state, size, ratio):
+    def render_figure(self, results, state, size, ratio, nav=None):
         """(figure, RGBA, [AxesInfo]) as the view shows it, ``size`` logical pixels: drawn, then drawn again
         only if a title was cut and has been wrapped (:func:`rewrap`).  Runs on the render thread."""
-        return render(lambda fig: self.build_from(fig, results, state), size, ratio, relayout=rewrap)
+        return render(lambda fig: self.build_navigated(fig, results, state, nav), size, ratio, relayout=rewrap)
+
+    def build_navigated(self, fig, results, state, nav):
+        """``build_from``, then the user's log scale and zoom (``nav``, app.qt.plot_navigation); the
+        figure carries ``nav`` as ``fig.navigation`` for panels whose log view plots another quantity."""
+        fig.navigation = nav
+        self.build_from(fig, results, state)
+        if nav is not None and nav.log:
+            self.log_scale(fig)
+        navigation.apply(fig, nav)
+
+    def log_scale(self, fig):
+        """Put the panel's log scale on ``fig`` (panels with a ``log_label``)."""
+
+    def navigate(self, nav):
+        """Show the plots with the limits and log scale ``nav`` (a toolbar action or a gesture)."""
+        self.nav = nav
+        if self.results is not None:
+            self.draw(self.results)
+
+    def _navigated(self, index, xlim, ylim):
+        infos = self.view.axes
+        key = infos[index].key if 0 <= index < len(infos) else ""
+        shared = [i for i, info in enumerate(infos) if key and info.key == key]
+        self.navigate(self.nav.with_limits(index, xlim, ylim, shared))
 
     def _build_all(self, fig, results, state):
-        """``build_from``, with every axes title wrapped to the figure: a narrow dock never cuts one off."""
-        self.build_from(fig, results, state)
+        """``build_from`` (zoomed and scaled as on screen), with every axes title wrapped to the figure: a
+        narrow dock never cuts one off."""
+        self.build_navigated(fig, results, state, self.nav)
         wrap_titles(fig)
 
     def _rendered(self, token, out):
@@ -253,6 +290,11 @@ class EdgePanel(PlotPanel):
     """Edge length against the edge's index (Figure 8) beside the distribution of the lengths."""
 
     title = "Edge lengths"
+    log_label = "log length"
+
+    def log_scale(self, fig):
+        """Edge lengths on a log axis (the index plot; its limits are the lengths' own, with a margin)."""
+        _log_y(fig.axes[0])
 
     def plot(self, fig, results):
         w, h = fig.get_size_inches()
@@ -275,9 +317,11 @@ class EdgePanel(PlotPanel):
 
 class RatioPanel(PlotPanel):
     title = "c/√a under smoothing"
+    log_label = "log (c/√a − 1)"
 
     def plot(self, fig, results):
-        plots.ratios(self.axes(fig)[0], results.ratios, results.ratios_reason)
+        nav = getattr(fig, "navigation", None)
+        plots.ratios(self.axes(fig)[0], results.ratios, results.ratios_reason, excess=bool(nav and nav.log))
 
 
 class BasisPanel(PlotPanel):
@@ -301,7 +345,13 @@ class RegularityPanel(PlotPanel):
 
     title = "Regularity and shrinkage"
     nrows = 2
+    log_label = "log |λ₁|^k"
     restart = Signal()
+
+    def log_scale(self, fig):
+        """The shrinkage |λ1|^k on a log axis (a geometric decay is a straight line)."""
+        if len(fig.axes) == 2:
+            _log_y(fig.axes[1])
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -322,7 +372,7 @@ class RegularityPanel(PlotPanel):
         row.addWidget(self.notes_area, 1)
         row.addWidget(self.restart_button)
         self.layout().addLayout(row)
-        self.layout().setStretch(0, 1)
+        self.layout().setStretchFactor(self.view, 1)
 
     def clear(self):
         super().clear()
@@ -377,6 +427,16 @@ class RegularityPanel(PlotPanel):
         )
         if results.scheme_stale:  # the scheme's own analyses: not the polygon's
             grey(fig)
+
+
+def _log_y(ax):
+    """A log y axis over the positive values of ``ax``'s lines (a factor 1.2 of margin either end)."""
+    y = np.concatenate([np.asarray(line.get_ydata(), float) for line in ax.lines] or [np.empty(0)])
+    y = y[np.isfinite(y) & (y > 0)]
+    if not y.size:
+        return
+    ax.set_yscale("log")
+    ax.set_ylim(y.min() / 1.2, y.max() * 1.2)
 
 
 PANELS = [CurvaturePanel, EdgePanel, RatioPanel, BasisPanel, RegularityPanel]

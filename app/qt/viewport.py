@@ -257,11 +257,12 @@ class Viewport(QWidget):
         return out
 
     def world_to_display_fast(self, P):
-        """world_to_display for many points at once (the 2-D parallel camera, up = +y)."""
+        """world_to_display for many points at once (the 2-D parallel camera, up = +y, its view left of
+        the colour bar's strip)."""
         cam = self.plotter.camera
         fx, fy, _ = cam.focal_point
         ppu = self.pixels_per_unit()
-        w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
+        w, h = self.plotter.interactor.width() * self.scene.view_fraction(), self.plotter.interactor.height()
         P = np.asarray(P, dtype=float)
         return np.c_[(P[:, 0] - fx) * ppu + w / 2.0, h / 2.0 - (P[:, 1] - fy) * ppu]
 

@@ -46,7 +46,8 @@ def test_the_strip_shows_the_curves_colour_map_bottom_to_top():
         bar = scene.scalar_bar
         W, H = p.window_size
         (x0, y0), (w, h) = bar.GetPosition(), bar.GetPosition2()
-        x = int(round((x0 + 0.5 * bar.GetBarRatio() * w) * W))
+        left, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(scene.bar_renderer)
+        x = int(round(left + 0.5 * bar.GetBarRatio() * w * scene.bar_region.width))
         lut = scene.actors["curve"].mapper.lookup_table
         lo, hi = lut.GetRange()
         for f in (0.05, 0.3, 0.45, 0.7, 0.95):  # (at 0.5: the zero mark, below)
@@ -85,9 +86,9 @@ def test_moving_a_point_keeps_the_actors_and_relabels_to_the_new_range(closed):
         p.close()
 
 
-def _drawn_boxes(p, bar):
+def _drawn_boxes(scene, bar):
     """(x0, x1, y0, y1) of the title and of each label as drawn, in display pixels."""
-    ren, out = p.renderer, []
+    ren, out = scene.bar_renderer, []
     for actor in [bar.title_actor, *bar.label_actors]:
         bb = [0.0] * 4
         actor.GetBoundingBox(ren, bb)
@@ -108,7 +109,7 @@ def test_the_title_and_labels_stay_inside_a_short_view_or_the_bar_is_hidden(size
             assert size[1] < 100  # hidden only when there is truly no room
             return
         W, H = size
-        boxes = _drawn_boxes(p, bar)
+        boxes = _drawn_boxes(scene, bar)
         for x0, x1, y0, y1 in boxes:
             assert 0 <= x0 and x1 <= W and 0 <= y0 and y1 <= H, (size, boxes)
         title, labels = boxes[0], boxes[1:]

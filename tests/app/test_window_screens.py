@@ -171,8 +171,8 @@ def test_scalar_bar_text_inside_the_view(width, scale):
         img = np.asarray(p.screenshot(return_img=True))
         bar = scene.scalar_bar
         assert bar.GetVisibility()
-        x0, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(p.renderer)
-        x1, _ = bar.GetPosition2Coordinate().GetComputedDisplayValue(p.renderer)
+        x0, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(scene.bar_renderer)
+        x1, _ = bar.GetPosition2Coordinate().GetComputedDisplayValue(scene.bar_renderer)
         cols = dark_columns(img)
         assert len(cols), "no text drawn"
         margin = bar_layout.MARGIN * scale
@@ -230,9 +230,9 @@ def test_a_window_shown_before_a_session_is_loaded(qtbot):
 
 @pytest.mark.parametrize("width", [300, 380, 520, 1200])
 def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
-    """Fitting leaves the curve and its polygon left of the scalar bar (in views narrower than about 600
-    px the centred curve ran under the bar once the bar had moved left to keep its labels inside); in a
-    roomy view the fit is the centred one."""
+    """Fitting leaves the curve and its polygon left of the scalar bar's strip (in views narrower than
+    about 600 px the centred curve ran under the bar once the bar had moved left to keep its labels
+    inside), centred in the curve's view."""
     import pyvista as pv
     from vtkmodules.vtkRenderingCore import vtkCoordinate
     from subdivstudio.app.pipeline import Pipeline
@@ -247,7 +247,8 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
         scene = Scene(p)
         scene.update(s.view, s.points, s.closed, res, reset_camera=True)
         p.render()
-        left = bar_layout.left_edge(scene.scalar_bar, (width, 500), p.ren_win.GetDPI()) * width
+        left = scene.view_fraction() * width  # the bar's strip begins here (app.bar_region)
+        assert scene.scalar_bar.GetVisibility() and scene.bar_region.width == pytest.approx(width - left)
         coord = vtkCoordinate()
         coord.SetCoordinateSystemToWorld()
         pts = np.vstack([res.drawn.Q[:, :2], s.points[:, :2]])
@@ -258,8 +259,7 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
 
         xs = np.array([display_x(x, y) for x, y in pts])
         assert xs.max() < left and xs.min() > 0, (xs.min(), xs.max(), left)
-        if width >= 1000:
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
-            assert p.camera.focal_point[0] == pytest.approx((lo[0] + hi[0]) / 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        assert p.camera.focal_point[0] == pytest.approx((lo[0] + hi[0]) / 2)
     finally:
         p.close()

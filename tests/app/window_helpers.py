@@ -71,9 +71,9 @@ def release_at(w, pos):
 
 
 def scalar_bar(win):
-    """The curvature colour bar (app.curvature_bar), None when the renderer does not hold it."""
+    """The curvature colour bar (app.curvature_bar), None when its strip's renderer does not hold it."""
     bar = win.viewport.scene.scalar_bar
-    props = win.viewport.plotter.renderer.GetViewProps()
+    props = win.viewport.scene.bar_renderer.GetViewProps()
     if bar is None or not all(props.IsItemPresent(a) for a in bar.actors):
         return None
     return bar
