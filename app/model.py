@@ -30,6 +30,9 @@ DEFAULT_VIEW = {
     "camera": None,  # camera: [centre x, centre y, half height]
     "colour_by": "kappa",
     "colour_range": "full",
+    "show_grid": False,  # the 2-D viewport's grid and axes (app.grid)
+    "snap_to_grid": False,  # placed and dragged points land on the grid
+    "grid_step": 0.0,  # the grid's step in world units; 0: automatic (1-2-5, about 10 lines a view)
 }
 #: the view options that are one of a few words (app.colouring: what the curve is coloured by, over which
 #: range)
@@ -252,6 +255,8 @@ class Session:
         if unknown:
             raise ValueError(f"unknown view option(s): {', '.join(sorted(unknown))}")
         for key, val in kw.items():
+            if key == "grid_step" and not (isinstance(val, (int, float)) and np.isfinite(val) and val >= 0):
+                raise ValueError(f"grid_step: expected a number >= 0 (0: automatic), got {val!r}")
             if key in VIEW_CHOICES and val not in VIEW_CHOICES[key]:
                 raise ValueError(f"{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {val!r}")
         if kw.get("color_by", "curvature") not in COLOR_BY:

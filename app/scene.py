@@ -14,6 +14,7 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 from . import colouring
 from . import scalar_bar as bar_layout
 from .bar_region import BarRegion
+from .scene_grid import GridLayer
 from .curvature_bar import CurvatureBar
 from .fonts import unicode_title
 from .meshes import _xyz, comb_tips, curve_polydata
@@ -63,6 +64,8 @@ class Scene:
         plotter.set_background("white")
         self.bar_region = BarRegion(plotter)  # the bar's own strip at the right: never over the curve
         self.bar_renderer = self.bar_region.renderer
+        self.grid = GridLayer(plotter.renderer)  # the grid and axes (view option show_grid)
+        self._view = {}  # the view options of the last update (the grid reads them before each render)
         plotter.renderer.AddObserver("StartEvent", self._place_bar)  # each render: text inside the view
         plotter.enable_parallel_projection()
 
@@ -174,6 +177,7 @@ class Scene:
     def _place_bar(self, *_):
         """Before a render: the bar's strip reserved and the bar laid out in it (app.bar_region), again
         only when the window's size, the labels, the title or the scale changed; no bar, no strip."""
+        self._place_grid()
         bar = self.scalar_bar
         if bar is None:
             self.bar_region.release(self._camera())
@@ -184,6 +188,18 @@ class Scene:
             self._bar_key = key
             self._bar_fonts()
             self.bar_region.place(bar, size, self.scale, dpi, self._camera())
+
+    def _place_grid(self):
+        if self.grid.update(self._view, self._camera(), tuple(self.p.renderer.GetSize()), self._dz(), self.scale):
+            self.p.renderer.ResetCameraClippingRange()
+
+    def grid_step(self) -> float:
+        """The step of the grid the view shows now (snapping rounds to it), None when none is shown."""
+        if not self._view.get("show_grid"):
+            return None
+        from . import grid
+
+        return grid.grid_step(self._view, 2 * float(self._camera().GetParallelScale() or 1.0))
 
     def view_fraction(self) -> float:
         """The share of the window's width the curve's view has (the rest is the colour bar's strip)."""
@@ -244,6 +260,7 @@ class Scene:
             self._update(view, P, closed, results, reset_camera)
 
     def _update(self, view, P, closed, results, reset_camera):
+        self._view = dict(view)
         curve = results.drawn if results is not None else None
         stale = bool(results is not None and results.stale)
         P = np.asarray(P, dtype=float)
@@ -327,6 +344,7 @@ class Scene:
             self._update_polygon(view, P, closed, dz)
 
     def _update_polygon(self, view, P, closed, dz=None):
+        self._view = dict(view)
         P = np.asarray(P, dtype=float)
         if dz is None:
             dz = self._dz()

@@ -117,6 +117,8 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
+            if key == "grid_step" and v[key] < 0:
+                raise SessionError(f"view.grid_step: expected a number >= 0 (0: automatic), got {_short(val)}")
     out = {
         "points": out_pts,
         "closed": closed,

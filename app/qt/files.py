@@ -118,14 +118,14 @@ class FilesMixin:
         return True
 
     def new_canvas(self) -> bool:
-        """File → New empty canvas: no points, an open polygon, the view from -5 to 5, drawing mode on
-        (a click places a point)."""
+        """File → New empty canvas: no points, an open polygon, the view from -5 to 5 with its grid and
+        axes (app.grid), drawing mode on (a click places a point)."""
         if not self.confirm_discard():
             return False
         from ..model import DEFAULT_VIEW, Session
 
         blank = Session().to_dict()
-        blank.update(points=[], closed=False, view={**DEFAULT_VIEW, "camera": [0.0, 0.0, 5.0]})
+        blank.update(points=[], closed=False, view={**DEFAULT_VIEW, "camera": [0.0, 0.0, 5.0], "show_grid": True})
         self._replace_session(blank, None)
         self._show_new_session()
         self.set_drawing(True)

@@ -123,6 +123,9 @@ class SchemePanel(QWidget):
         self.comb_scale = QDoubleSpinBox(minimum=0.01, maximum=10.0, singleStep=0.05, decimals=2)
         self.overlay = QCheckBox("overlay k = 0, 2, 4, 8")
         self.scalar_bar = QCheckBox("scalar bar")
+        self.show_grid = QCheckBox("grid and axes")
+        self.snap = QCheckBox("snap to grid")
+        self.snap.setToolTip("placed and dragged points land on the grid; the arrow keys move by one grid step")
         self.colour_by = QComboBox()
         for key, name in colouring.QUANTITIES.items():
             self.colour_by.addItem(name, key)
@@ -134,6 +137,10 @@ class SchemePanel(QWidget):
         vf.addRow("comb scale", self.comb_scale)
         vf.addRow(self.overlay)
         vf.addRow(self.scalar_bar)
+        grid_row = QHBoxLayout()
+        grid_row.addWidget(self.show_grid)
+        grid_row.addWidget(self.snap)
+        vf.addRow(grid_row)
         vf.addRow("colour by", self.colour_by)
         vf.addRow("colour range", self.colour_range)
         outer.addWidget(vb)
@@ -183,6 +190,8 @@ class SchemePanel(QWidget):
         self.comb_scale.valueChanged.connect(lambda v: self._view(comb_scale=float(v)))
         self.overlay.toggled.connect(lambda v: self._view(overlay_k=v))
         self.scalar_bar.toggled.connect(lambda v: self._view(show_scalar_bar=v))
+        self.show_grid.toggled.connect(lambda v: self._view(show_grid=v))
+        self.snap.toggled.connect(lambda v: self._view(snap_to_grid=v, **({"show_grid": True} if v else {})))
         self.colour_by.currentIndexChanged.connect(lambda _: self._view(colour_by=self.colour_by.currentData()))
         self.colour_range.currentIndexChanged.connect(
             lambda _: self._view(colour_range=self.colour_range.currentData())
@@ -248,6 +257,8 @@ class SchemePanel(QWidget):
         self.overlay.setChecked(v["overlay_k"])
         self.overlay.setEnabled("k" in family)
         self.scalar_bar.setChecked(v["show_scalar_bar"])
+        self.show_grid.setChecked(v.get("show_grid", False))
+        self.snap.setChecked(v.get("snap_to_grid", False))
         self.colour_by.setCurrentIndex(max(0, self.colour_by.findData(v.get("colour_by", "kappa"))))
         self.colour_range.setCurrentIndex(max(0, self.colour_range.findData(v.get("colour_range", "full"))))
 

@@ -17,6 +17,7 @@ from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
+from .. import grid
 from ..fileio import save_png
 from ..scene import Scene
 from .native_view import NativePlotter, close_plotter, make_plotter
@@ -333,7 +334,7 @@ class Viewport(QWidget):
             self.release()
             return False
         POINTER_MOVING.set()  # panel renders wait (cleared on rest and on release)
-        xy = self.display_to_world(x, y)
+        xy = self.snapped(self.display_to_world(x, y))
         self.session.move_point(self._drag, xy)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self._drag}")
         return True
@@ -341,18 +342,30 @@ class Viewport(QWidget):
     def place(self, x, y):
         """A new control point where the pointer is: at the end of the polygon, or before its first point
         when that is nearer (an open polygon extends at either end); it becomes the selected point."""
-        xy = self.display_to_world(x, y)
+        xy = self.snapped(self.display_to_world(x, y))
         P = self.session.points
         first = not self.session.closed and len(P) >= 2 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy))
         self.session.add_point(xy, at_start=first)
         self.selected = 0 if first else len(P)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self.selected} placed")
 
+    def snapped(self, xy):
+        """``xy`` on the grid when the view snaps to it (app.grid), else as it is."""
+        step = self.scene.grid_step() if self.session.view.get("snap_to_grid") else None
+        return grid.snap(xy, step) if step else xy
+
     def nudge(self, dx_px: float, dy_px: float) -> bool:
-        """Move the selected point by (dx, dy) pixels on screen (the arrow keys); True when one moved."""
+        """Move the selected point by (dx, dy) pixels on screen (the arrow keys), or by (dx, dy) grid steps
+        when the view snaps to the grid; True when one moved."""
         i = self.selected
         if i is None or not 0 <= i < len(self.session.points):
             return False
+        step = self.scene.grid_step() if self.session.view.get("snap_to_grid") else None
+        if step:
+            xy = grid.snap(self.session.points[i, :2] + step * np.array([dx_px, -dy_px]) / NUDGE_PIXELS, step)
+            self.session.move_point(i, xy)
+            self.coords.emit(float(xy[0]), float(xy[1]), f"point {i}")
+            return True
         D = self.world_to_display(self.session.points[i : i + 1])[0]
         xy = self.display_to_world(D[0] + dx_px, D[1] + dy_px)
         self.session.move_point(i, xy)
