@@ -142,7 +142,7 @@ def arc_length(Q, closed: bool = True) -> np.ndarray:
         ``s[0] = 0``, ``s[i] = s[i-1] + |Q[i] - Q[i-1]|``: the abscissa of Figure 9's κ(s).
     """
     L = edge_lengths(Q, closed)
-    return np.concatenate([[0.0], np.cumsum(L[: len(Q) - 1])])
+    return _cumulative(L, len(Q))
 
 
 def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
@@ -173,15 +173,55 @@ def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
 
 
 def _curvature_derivative(Q, closed):
-    k = curvature(Q, closed)
+    L = edge_lengths(Q, closed)
+    return _kappa_prime(curvature(Q, closed), L, _cumulative(L, len(Q)), closed)
+
+
+def _cumulative(L, n) -> np.ndarray:
+    """The arc length at each of ``n`` vertices from the edge lengths ``L`` (as :func:`arc_length`)."""
+    return np.concatenate([[0.0], np.cumsum(L[: n - 1])])
+
+
+def _kappa_prime(k, L, s, closed):
+    """κ' from the vertices' κ, the edge lengths ``L`` and the arc length ``s``: central differences
+    (closed), ``np.gradient`` in s (open)."""
     if closed:
-        L = edge_lengths(Q, True)
         ds = L + np.roll(L, 1)
         return np.divide(np.roll(k, -1) - np.roll(k, 1), ds, out=np.zeros_like(k), where=ds > 0)
-    s = arc_length(Q, False)
     if len(s) < 2 or np.any(np.diff(s) <= 0):
         raise ValueError("kappa' needs distinct consecutive points")
     return np.gradient(k, s)
+
+
+def curve_measures(Q, closed: bool = True) -> tuple:
+    """κ, κ', arc length and edge lengths of a polygon at once, each computed once: the results of
+    :func:`curvature`, :func:`curvature_derivative`, :func:`arc_length` and :func:`edge_lengths`, bit for
+    bit (κ' from the same κ and edge lengths, instead of computing them again).
+
+    Parameters
+    ----------
+    Q : array_like, shape (n, 2) or (n, 3)
+        The polygon.
+    closed : bool, default True
+        Whether the indices wrap.
+
+    Returns
+    -------
+    (kappa, kappa_prime, arc, edges) : tuple of ndarray
+        ``kappa_prime`` is None where :func:`curvature_derivative` raises ValueError (coincident
+        consecutive points of an open polygon, κ' beyond the float64 range).
+    """
+    k = curvature(Q, closed)
+    L = edge_lengths(Q, closed)
+    s = _cumulative(L, len(np.asarray(Q)))
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):
+            kp = _kappa_prime(k, L, s, closed)
+        if not np.all(np.isfinite(kp)):
+            kp = None
+    except ValueError:
+        kp = None
+    return k, kp, s, L
 
 
 def tangents(Q, closed: bool = True) -> np.ndarray:

@@ -141,13 +141,9 @@ def measure(Q, closed, origin: float = 0.0) -> CurveResult:
         r = int(np.floor(origin)) % len(Q)
         shift = float(origin) - np.floor(origin)
         Q = np.roll(Q, -r, axis=0) if r else Q
-    k = curves.curvature(Q, closed)
-    try:
-        kp = curves.curvature_derivative(Q, closed)
-    except ValueError:
+    k, kp, arc, edges = curves.curve_measures(Q, closed)  # each once (κ' shares κ and the edges)
+    if kp is None:
         kp = np.full(len(Q), np.nan)
-    edges = curves.edge_lengths(Q, closed)
-    arc = curves.arc_length(Q, closed)
     if shift and len(edges):
         arc = arc - shift * edges[0]
     c = CurveResult(Q, closed, k, kp, arc, edges)

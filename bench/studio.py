@@ -113,13 +113,15 @@ def drag(win, hb, point=1, moves=40):
 
     send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
     frames, curves_seen = [], [win.results.curve]
+    win.bench_cpu = []  # per frame: (GUI thread CPU, whole process CPU) in ms
     for i in range(1, moves + 1):
         pos = start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))]
-        t0 = time.perf_counter()
+        t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
         send(QEvent.MouseMove, pos, Qt.NoButton, Qt.LeftButton)
         while win._timer.isActive() or win._pending:  # the update of this move, to its render
             QApplication.processEvents()
         frames.append((time.perf_counter() - t0) * 1000)
+        win.bench_cpu.append(((time.thread_time() - c0) * 1000, (time.process_time() - p0) * 1000))
         hb.run(seconds=max(0.0, MOVE_MS / 1000 - frames[-1] / 1000))
         curves_seen.append(win.results.curve)  # the main curve on screen (a new one: it followed)
     send(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
@@ -162,8 +164,11 @@ def scenario(win, hb, label, setup, drag_moves=40):
     out = f"studio {label:<34} {N:>9,} points (drawn {drawn:>6,}): longest stall {stall:6.1f} ms"
     if frames:
         p50, p95 = np.percentile(frames, [50, 95])
+        gui_cpu, all_cpu = np.percentile(np.array(win.bench_cpu), [50, 95], axis=0).T
         out += (
             f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
+            f"(CPU per frame: GUI thread p50 {gui_cpu[0]:5.1f} / p95 {gui_cpu[1]:5.1f} ms, the process "
+            f"p50 {all_cpu[0]:5.1f} / p95 {all_cpu[1]:5.1f} ms; load average {os.getloadavg()[0]:.1f}) "
             f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
             f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms); "
             f"main curves shown during the drag {win.bench_curves_in_drag}, the last one "

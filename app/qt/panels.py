@@ -80,15 +80,13 @@ class PlotPanel(QWidget):
         self.view = navigation.NavigableView(self)
         self.view.resized.connect(self._resized)
         self.nav = navigation.Navigation()
-        self.navbar = navigation.NavigationBar(self.log_label, self)
+        self.navbar = navigation.NavigationBar(self.log_label, self.view)  # over the view's top left
         self.navbar.mode_changed.connect(lambda mode: setattr(self.view, "mode", mode))
         self.navbar.home.connect(lambda: self.navigate(navigation.Navigation({}, self.nav.log)))
         self.navbar.log_toggled.connect(lambda on: self.navigate(navigation.Navigation({}, on)))
         self.view.navigated.connect(self._navigated)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(0)
-        layout.addWidget(self.navbar)
         layout.addWidget(self.view, 1)
         # the plot itself keeps 150 px (not the panel: a note or a row of controls under or over it took
         # that height from the plot, 70-115 px left of the regularity plot at 1366 x 768)
@@ -212,6 +210,14 @@ class PlotPanel(QWidget):
         super().showEvent(event)
         if self._dirty and self.results is not None:
             self.draw(self.results)
+
+    def enterEvent(self, event):
+        super().enterEvent(event)
+        self.navbar.hover(True)
+
+    def leaveEvent(self, event):
+        super().leaveEvent(event)
+        self.navbar.hover(False)
 
     def _resized(self):
         if self.results is not None:

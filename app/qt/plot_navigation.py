@@ -96,7 +96,9 @@ def zoom(lim, scale, f: float, factor: float) -> tuple:
 
 
 class NavigationBar(QToolBar):
-    """The panel's compact toolbar: Home, Pan, Zoom and (``log_label``) a log scale toggle."""
+    """The panel's compact toolbar: Home, Pan, Zoom and (``log_label``) a log scale toggle.  It lies over
+    the top left corner of the panel's picture while the pointer is over the panel or a mode is on, and
+    takes no room from the plot (a plot 24 px shorter put the shrinkage legend over its data)."""
 
     home = Signal()
     log_toggled = Signal(bool)
@@ -105,7 +107,11 @@ class NavigationBar(QToolBar):
     def __init__(self, log_label: str | None = None, parent=None):
         super().__init__(parent)
         self.setIconSize(QSize(14, 14))
-        self.setStyleSheet("QToolBar { spacing: 1px; padding: 0px; border: 0px; } QToolButton { padding: 0px 3px; }")
+        self.setStyleSheet(
+            "QToolBar { spacing: 1px; padding: 0px; border: 1px solid #c8c8c8; background: #fafafa; }"
+            " QToolButton { padding: 0px 3px; font-size: 8pt; }"
+        )
+        self.setAutoFillBackground(True)
         self.home_action = self.addAction("⌂ Home")
         self.home_action.setToolTip("back to the whole plot (the limits the data need)")
         self.home_action.triggered.connect(self.home.emit)
@@ -125,6 +131,17 @@ class NavigationBar(QToolBar):
             self.log_action.setToolTip(f"{log_label}: a log scale")
             self.log_action.toggled.connect(self.log_toggled.emit)
             self.addAction(self.log_action)
+        self.hide()  # until the pointer comes over the panel
+
+    def hover(self, on: bool) -> None:
+        """Shown while the pointer is over the panel, and while a mode is on."""
+        if on or self.mode:
+            self.adjustSize()
+            self.move(2, 2)
+            self.show()
+            self.raise_()
+        else:
+            self.hide()
 
     @property
     def mode(self) -> str:
@@ -135,6 +152,7 @@ class NavigationBar(QToolBar):
             other = self.zoom_action if action is self.pan_action else self.pan_action
             other.setChecked(False)
         self.mode_changed.emit(self.mode)
+        self.hover(self.underMouse() or bool(self.mode))
 
 
 class NavigableView(FigureView):

@@ -92,6 +92,7 @@ def main():
     win.session.undo()
     custom_mask(app, win)
     studio_tools(app, win)
+    studio_tools_2(app, win)
     win.close()
 
 
@@ -146,6 +147,80 @@ def studio_tools(app, win):
     QApplication.sendEvent(w, QMouseEvent(QEvent.MouseMove, QPointF(500, 420), Qt.NoButton, Qt.NoButton, Qt.NoModifier))
     pump(app, win, 0.8)
     save(win, "tool-draw-canvas.png", 1100, indexed=False)
+
+
+def studio_tools_2(app, win):
+    """Issue 27's second round: the colour bar's strip after a point was dragged to the right edge, a
+    zoomed panel and a log scale, the smoothing stages in the level player, the grid with snapping."""
+    from qtpy.QtCore import QEvent, QPoint, QPointF, Qt
+    from qtpy.QtGui import QMouseEvent
+    from qtpy.QtWidgets import QApplication
+    from subdivstudio.app.session_io import DEFAULT_SESSION
+
+    win.load(DEFAULT_SESSION)
+    win.resize(1400, 900)
+    pump(app, win, 1.0)
+    vp = win.viewport
+    w = vp.plotter.interactor
+    D = vp.world_to_display(win.session.points)
+    i = int(D[:, 0].argmax())
+    start, edge = D[i], w.width() * vp.scene.view_fraction() - 4
+    send = lambda kind, pos, b, bs: QApplication.sendEvent(  # noqa: E731
+        w, QMouseEvent(kind, QPointF(*pos), b, bs, Qt.NoModifier)
+    )
+    send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
+    for t in (0.25, 0.5, 0.75, 1.0):
+        send(QEvent.MouseMove, (start[0] + t * (edge - start[0]), start[1]), Qt.NoButton, Qt.LeftButton)
+        pump(app, win, 0.1)
+    send(QEvent.MouseButtonRelease, (edge, start[1]), Qt.LeftButton, Qt.NoButton)
+    pump(app, win, 1.0)
+    save(vp, "tool-bar-strip.png", 600, indexed=False)
+    win.session.undo()
+    pump(app, win, 0.5)
+    # a zoomed curvature panel (Zoom, a rectangle dragged) beside the edge lengths on a log scale
+    panel = win.panels["CurvaturePanel"]
+    panel.navbar.zoom_action.trigger()
+    info = panel.view.axes[0]
+    x0, y0, bw, bh = info.rect
+    a, b = QPoint(int(x0 + 0.1 * bw), int(y0 + 0.1 * bh)), QPoint(int(x0 + 0.45 * bw), int(y0 + 0.9 * bh))
+    for kind, pos, button, bs in (
+        (QEvent.MouseButtonPress, a, Qt.LeftButton, Qt.LeftButton),
+        (QEvent.MouseMove, b, Qt.NoButton, Qt.LeftButton),
+        (QEvent.MouseButtonRelease, b, Qt.LeftButton, Qt.NoButton),
+    ):
+        QApplication.sendEvent(panel.view, QMouseEvent(kind, QPointF(pos), button, bs, Qt.NoModifier))
+    pump(app, win, 1.0)
+    save(win.docks["CurvaturePanel"], "tool-plot-zoom.png", 420)
+    panel.navbar.zoom_action.trigger()
+    win.docks["EdgePanel"].raise_()
+    win.panels["EdgePanel"].navbar.log_action.trigger()
+    pump(app, win, 1.0)
+    save(win.docks["EdgePanel"], "tool-plot-log.png", 420)
+    # the smoothing stages of C, k = 2: level 2, after the first smoothing stage, over level 1 (faded)
+    win.session.set_scheme("C", {"k": 2})
+    win.session.set_levels(3)
+    pump(app, win, 1.0)
+    player = win.levels_player
+    win.docks["LevelPlayer"].raise_()
+    player.active.setChecked(True)
+    player.stages.setChecked(True)
+    player.slider.setValue(5)  # level 2, smoothing 1 of 2
+    pump(app, win, 0.8)
+    save(win, "tool-level-stages.png", 1100, indexed=False)
+    player.stages.setChecked(False)
+    player.active.setChecked(False)
+    # drawing on the grid with snapping
+    win.new_canvas()
+    win.scheme_panel.snap.setChecked(True)
+    win.docks["Scheme"].raise_()
+    pump(app, win, 0.8)
+    for x, y in ((150, 380), (260, 200), (400, 330), (520, 180), (640, 300)):
+        for kind, bs in ((QEvent.MouseButtonPress, Qt.LeftButton), (QEvent.MouseButtonRelease, Qt.NoButton)):
+            send(kind, (x, y), Qt.LeftButton, bs)
+        pump(app, win, 0.3)
+    pump(app, win, 0.8)
+    save(win, "tool-grid-snap.png", 1100, indexed=False)
+    win.scheme_panel.snap.setChecked(False)
 
 
 def custom_mask(app, win):

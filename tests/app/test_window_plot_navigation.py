@@ -148,7 +148,26 @@ def test_log_scales_of_the_edge_ratio_and_shrinkage_panels(win, qtbot):
 @pytest.mark.parametrize(
     "name", ["CurvaturePanel", "EdgePanel", "RatioPanel", "BasisPanel", "RegularityPanel", "ComparePanel"]
 )
-def test_every_panel_has_the_toolbar(win, name):
-    bar = win.panels[name].navbar
+def test_every_panel_has_the_toolbar(win, qtbot, name):
+    """Over the picture's top left corner while the pointer is over the panel (or a mode is on): it takes
+    no height from the plot."""
+    from qtpy.QtCore import QEvent
+
+    panel = win.panels[name]
+    bar = panel.navbar
     assert [a.text() for a in bar.actions()][:3] == ["⌂ Home", "Pan", "Zoom"]
     assert (bar.log_action is not None) == (name in ("EdgePanel", "RatioPanel", "RegularityPanel"))
+    win.docks[name].raise_()
+    qtbot.wait(50)
+    QApplication.sendEvent(panel, QEvent(QEvent.Leave))  # (the X server's pointer may rest over it)
+    assert bar.parent() is panel.view and not bar.isVisible()
+    assert panel.layout().indexOf(bar) == -1  # not in the layout: the view keeps its height
+    QApplication.sendEvent(panel, QEvent(QEvent.Enter))
+    assert bar.isVisible() and bar.pos() == QPoint(2, 2)
+    QApplication.sendEvent(panel, QEvent(QEvent.Leave))
+    assert not bar.isVisible()
+    bar.pan_action.trigger()  # a mode on: it stays, so the user sees the mode
+    QApplication.sendEvent(panel, QEvent(QEvent.Leave))
+    assert bar.isVisible() and panel.view.mode == "pan"
+    bar.pan_action.trigger()
+    assert panel.view.mode == "" and not bar.isVisible()
