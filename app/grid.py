@@ -41,7 +41,7 @@ def grid_step(view: dict, height: float) -> float:
 def snap(xy, step: float) -> np.ndarray:
     """``xy`` rounded to the nearest grid point (multiples of ``step`` from the origin)."""
     xy = np.asarray(xy, dtype=float)
-    return np.round(xy / step) * step
+    return np.round(xy / step) * step + 0.0  # + 0.0: no -0 (said "y = -0" in the status bar)
 
 
 def lines(x0: float, x1: float, y0: float, y1: float, step: float) -> tuple:

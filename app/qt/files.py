@@ -239,6 +239,10 @@ class FilesMixin:
             except OSError as exc:
                 self.show_error(f"autosave failed: {exc.strerror or exc}")
                 return False
+            except SessionError as exc:  # no session file can hold it yet (an empty canvas, one point):
+                if len(self.session.points) >= 2:  # nothing to restore; anything else is said
+                    self.show_error(f"autosave failed: {exc}")
+                    return False
         return True
 
     def offer_restore(self, ask=True) -> bool:

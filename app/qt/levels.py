@@ -57,9 +57,14 @@ class LevelPlayer(QWidget):
         self.all_levels = QCheckBox("all levels, fading")
         self.stages = QCheckBox("smoothing stages")
         self.frames = None  # app.level_stages.Frame of each slider position
-        for w in (self.active, self.back, self.slider, self.forward, self.play, self.fps, self.all_levels, self.stages):
+        for w in (self.active, self.back, self.slider, self.forward, self.play, self.fps):
             row.addWidget(w, 1 if w is self.slider else 0)
         layout.addLayout(row)
+        options = QHBoxLayout()  # a row of its own: beside the slider they pushed the exports out of a narrow dock
+        options.addWidget(self.all_levels)
+        options.addWidget(self.stages)
+        options.addStretch(1)
+        layout.addLayout(options)
         out = QHBoxLayout()
         self.words = QLabel()
         self.export_gif = QPushButton("Export GIF…")

@@ -182,7 +182,7 @@ def studio_tools_2(app, win):
     panel.navbar.zoom_action.trigger()
     info = panel.view.axes[0]
     x0, y0, bw, bh = info.rect
-    a, b = QPoint(int(x0 + 0.1 * bw), int(y0 + 0.1 * bh)), QPoint(int(x0 + 0.45 * bw), int(y0 + 0.9 * bh))
+    a, b = QPoint(int(x0 + 0.5 * bw), int(y0 + 0.02 * bh)), QPoint(int(x0 + 0.72 * bw), int(y0 + 0.98 * bh))
     for kind, pos, button, bs in (
         (QEvent.MouseButtonPress, a, Qt.LeftButton, Qt.LeftButton),
         (QEvent.MouseMove, b, Qt.NoButton, Qt.LeftButton),
@@ -192,10 +192,12 @@ def studio_tools_2(app, win):
     pump(app, win, 1.0)
     save(win.docks["CurvaturePanel"], "tool-plot-zoom.png", 420)
     panel.navbar.zoom_action.trigger()
+    panel.navbar.home_action.trigger()
     win.docks["EdgePanel"].raise_()
     win.panels["EdgePanel"].navbar.log_action.trigger()
     pump(app, win, 1.0)
     save(win.docks["EdgePanel"], "tool-plot-log.png", 420)
+    win.panels["EdgePanel"].navbar.log_action.trigger()
     # the smoothing stages of C, k = 2: level 2, after the first smoothing stage, over level 1 (faded)
     win.session.set_scheme("C", {"k": 2})
     win.session.set_levels(3)

@@ -32,6 +32,7 @@ def test_nice_steps_and_snapping():
     assert grid.grid_step({"grid_step": 0.25}, 10) == 0.25
     assert grid.grid_step({"grid_step": 1e-6}, 10) == pytest.approx(0.1)  # by tens to at most MAX_LINES (100)
     assert np.array_equal(grid.snap([0.26, -0.74], 0.5), [0.5, -0.5])
+    assert not np.signbit(grid.snap([-0.2, 0.1], 1.0)).any()  # 0, not -0
     xs, ys = grid.lines(-1.2, 1.2, 0.1, 0.9, 0.5)
     assert np.array_equal(xs, [-1, -0.5, 0, 0.5, 1]) and np.array_equal(ys, [0.5])
 
@@ -125,3 +126,18 @@ def test_a_negative_grid_step_is_refused_with_a_message(tmp_path):
     p.write_text(json.dumps(d))
     with pytest.raises(SessionError, match=r"view.grid_step: expected a number >= 0"):
         read_session(p)
+
+
+def test_an_empty_canvas_with_a_view_change_is_not_autosaved_and_does_not_crash(win, qtbot):
+    """Autosave of an empty canvas whose view changed (the grid's snap ticked) raised SessionError in a
+    timer's slot, which aborts the process: nothing to restore is written, and nothing said."""
+    assert win.new_canvas()
+    settle(qtbot, win)
+    win.scheme_panel.snap.setChecked(True)
+    assert win.session.dirty and len(win.session.points) == 0
+    said = win.viewport.banner.text()
+    assert win.autosave_now() is True and win.viewport.banner.text() == said
+    for c in ((200, 300), (300, 200)):
+        _click(win, c)
+    settle(qtbot, win)
+    assert win.autosave_now() is True
