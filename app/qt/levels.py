@@ -50,7 +50,7 @@ class LevelPlayer(QWidget):
         for b in (self.back, self.forward):
             b.setMaximumWidth(36)
         self.slider = QSlider(Qt.Horizontal, minimum=0, maximum=0)
-        self.slider.setMinimumWidth(140)
+        self.slider.setMinimumWidth(100)
         self.slider.setTickPosition(QSlider.TicksBelow)
         self.slider.setTickInterval(1)
         self.fps = QDoubleSpinBox(minimum=0.2, maximum=20.0, value=1.5, singleStep=0.5, decimals=1, suffix=" /s")
@@ -70,10 +70,11 @@ class LevelPlayer(QWidget):
         self.export_gif = QPushButton("Export GIF…")
         self.export_pngs = QPushButton("Export PNG frames…")
         self.export_mp4 = QPushButton("Export MP4…")
-        out.addWidget(self.words, 1)
+        layout.addWidget(self.words)  # the words on a line of their own, the exports below them
         out.addWidget(self.export_gif)
         out.addWidget(self.export_mp4)
         out.addWidget(self.export_pngs)
+        out.addStretch(1)
         layout.addLayout(out)
         layout.addStretch(1)
         self.timer = QTimer(self)
