@@ -399,7 +399,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
     # screenshots --------------------------------------------------------------------------------------
     def grab_window(self):
         """A picture of the whole window as the studio draws it: Qt's rendering of its widgets with the
-        viewport's frame from VTK put in its place.  A grab of the screen held whatever was on top there:
+        viewport's frame from VTK put in its place, and the error banner over it.  A grab of the screen held whatever was on top there:
         with two studios started with ``--screenshot`` on one display, one saved the other's window."""
         pix = self.grab()
         frame = self.viewport.frame_image()
@@ -407,6 +407,9 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
             vtk_widget = self.viewport.plotter.interactor
             painter = QPainter(pix)
             painter.drawImage(QRect(vtk_widget.mapTo(self, QPoint(0, 0)), vtk_widget.size()), frame)
+            banner = self.viewport.banner  # a native window over the frame: Qt's grab left it out
+            if banner.isVisible():
+                painter.drawPixmap(banner.mapTo(self, QPoint(0, 0)), banner.grab())
             painter.end()
         return pix
 
