@@ -28,6 +28,7 @@ from pathlib import Path
 
 import filelock
 
+from . import session_child
 from .fileio import ReadError, atomic_write, read_limited
 from .session_io import MAX_SESSION_BYTES, VERSION, SessionError, parse_session, session_json, session_text
 
@@ -110,11 +111,19 @@ def problem() -> str:
 
 
 def write(state: dict, source: str | None = None) -> Path:
+    """Write ``state`` (its points a list or an array) to this process's autosave file, atomically and
+    read back; a big one in a child process (app.session_child), so that a thread may call this without
+    holding the GIL for the seconds the text of a million points takes."""
     p = path()
     p.parent.mkdir(parents=True, exist_ok=True)
     _take(_lock_of(p))
-    d = json.loads(session_json(state))
-    d["autosave"] = {"time": time.time(), "source": source}
+    record = {"time": time.time(), "source": source}
+    if len(state.get("points", ())) > session_child.CHILD_POINTS:
+        session_child.write_session(p, {**state, "autosave": record})
+        return p
+    pts = state.get("points")
+    d = json.loads(session_json({**state, "points": pts.tolist() if hasattr(pts, "tolist") else pts}))
+    d["autosave"] = record
     atomic_write(p, session_text(d), verify=lambda b: parse_session(b, p))
     return p
 

@@ -36,3 +36,37 @@ def pixel_budget(length_px: float, per_pixel: float = 3.0, floor: int = 2048, ca
     up to a power of two, so that small zooms reuse the same decimation)."""
     want = min(cap, max(floor, per_pixel * max(float(length_px), 0.0)))
     return int(min(2 ** int(np.ceil(np.log2(want))), cap))
+
+
+#: control-point markers drawn at most (an 11-pixel marker each: more overlap into a band on any screen,
+#: and software OpenGL spends about 25 us a marker, 2.5 s a frame at 100,000)
+MARKER_BUDGET = 4096
+#: control-polygon vertices drawn at most (min-max decimated in x and y, as the curve is in curvature)
+POLYGON_BUDGET = 60000
+
+
+def polygon_indices(P, budget: int = POLYGON_BUDGET, keep=None) -> np.ndarray:
+    """Sorted indices of the control polygon's vertices worth drawing: all when ``len(P) <= budget``, else
+    :func:`minmax_indices` over the x and y coordinates (the polygon's extent in every bin survives), and
+    always ``keep`` (the selected point) with its two neighbours, so that its edges are drawn exactly."""
+    P = np.asarray(P, dtype=float)
+    n = len(P)
+    if n <= budget:
+        return np.arange(n)
+    idx = minmax_indices(n, [P[:, 0], P[:, 1]], budget)
+    return _with_kept(idx, n, keep, (-1, 0, 1))
+
+
+def marker_indices(n: int, budget: int = MARKER_BUDGET, keep=None) -> np.ndarray:
+    """Sorted indices of the control points given a marker: all when ``n <= budget``, else every
+    ``ceil(n / budget)``-th point and ``keep`` (the selected point: the one being dragged is seen)."""
+    if n <= budget:
+        return np.arange(n)
+    return _with_kept(np.arange(0, n, -(-n // budget)), n, keep, (0,))
+
+
+def _with_kept(idx, n, keep, around):
+    if keep is None or not 0 <= int(keep) < n:
+        return idx
+    extra = (int(keep) + np.asarray(around)) % n
+    return np.union1d(idx, extra)

@@ -45,6 +45,9 @@ class Session:
 
     changed = Signal(str)
     MAX_UNDO = 500
+    #: the undo history keeps at most this many bytes of point arrays (500 steps of 16 bytes a point are
+    #: 8 GB at a million points; 512 MiB are 32 steps there, all 500 up to 65,000 points)
+    MAX_UNDO_BYTES = 2**29
 
     def __init__(self, points=None, closed=True, scheme=("kappa", {"k": 2}), levels=6, view=None):
         self._points = np.zeros((0, 2)) if points is None else np.array(points, dtype=float)
@@ -94,19 +97,28 @@ class Session:
         return schemes.make(self._scheme[0], **self._scheme[1])
 
     def _snapshot(self):
-        return (self._points.copy(), self._closed, copy.deepcopy(self._scheme), self._levels)
+        """The undoable state.  The points array is shared, not copied: every edit makes a new array and
+        never writes into the old one (made read-only here, so that nothing can), so a snapshot of a
+        million points costs nothing and an undo step of one moved point holds one array, not two."""
+        self._points.flags.writeable = False
+        return (self._points, self._closed, copy.deepcopy(self._scheme), self._levels)
 
     def _restore(self, snap):
-        self._points, self._closed, self._scheme, self._levels = (
-            snap[0].copy(),
-            snap[1],
-            copy.deepcopy(snap[2]),
-            snap[3],
-        )
+        self._points, self._closed, self._scheme, self._levels = (snap[0], snap[1], copy.deepcopy(snap[2]), snap[3])
 
     def _record(self):
         self._undo.append(self._snapshot())
         del self._undo[: -self.MAX_UNDO]
+        held, first, seen = 0, 0, set()  # the newest steps whose arrays fit MAX_UNDO_BYTES (the newest always)
+        for j in range(len(self._undo) - 1, -1, -1):
+            arr = self._undo[j][0]
+            if id(arr) not in seen:
+                seen.add(id(arr))
+                held += arr.nbytes
+            if held > self.MAX_UNDO_BYTES and j < len(self._undo) - 1:
+                first = j + 1
+                break
+        del self._undo[:first]
         self._redo.clear()
         self.dirty = True
 
@@ -322,9 +334,13 @@ class Session:
         """Record the 3-D camera the viewport shows (no change signal)."""
         self._view3d["camera3d"] = None if camera is None else [float(x) for x in camera]
 
-    def to_dict(self) -> dict:
+    def to_dict(self, arrays: bool = False) -> dict:
+        """The state as a session's dict; ``arrays``: the points as the (read-only, shared) array, a
+        snapshot that costs nothing however many points (for an autosave written off the GUI thread)."""
+        if arrays:
+            self._points.flags.writeable = False
         d = {
-            "points": self._points.tolist(),
+            "points": self._points if arrays else self._points.tolist(),
             "closed": self._closed,
             "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
             "levels": self._levels,

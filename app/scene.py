@@ -14,6 +14,7 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 from . import colouring
 from . import scalar_bar as bar_layout
 from .curvature_bar import CurvatureBar
+from .decimate import marker_indices, polygon_indices
 from .fonts import unicode_title
 from .meshes import _xyz, comb_tips, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
@@ -57,6 +58,7 @@ class Scene:
         self.scalar_bar = None
         self.legend = None
         self._keys = {}  # name -> (point count, closed, lines, scalars) of its mesh
+        self.keep_point = None  # the control point always drawn with its edges (the viewport's selected one)
         self._bar_key = None  # (viewport size, labels, scale) the scalar bar was placed for
         self._curve_cmap = {}  # id of the curve's actor -> the colour map its lookup table holds
         plotter.set_background("white")
@@ -322,10 +324,14 @@ class Scene:
         if dz is None:
             dz = self._dz()
         if view.get("show_polygon", True) and len(P):
-            self._polyline("polygon", P, closed, -dz, color=POLYGON_COLOR, line_width=1.5)
+            line = polygon_indices(P, keep=self.keep_point)  # a big polygon: what the screen can show
+            self._polyline(
+                "polygon", P[line] if len(line) < len(P) else P, closed, -dz, color=POLYGON_COLOR, line_width=1.5
+            )
+            marks = marker_indices(len(P), keep=self.keep_point)
             self._polyline(
                 "points",
-                P,
+                P[marks] if len(marks) < len(P) else P,
                 closed,
                 4 * dz,
                 lines=False,
@@ -417,11 +423,11 @@ class Scene:
         self.p.renderer.ResetCameraClippingRange()
 
     def fit(self, P, curve=None, aspect=None):
-        pts = [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else [])
-        allp = np.vstack(pts)
-        if not len(allp):
+        pts = [a for a in [_xyz(P)] + ([_xyz(curve.Q)] if curve is not None else []) if len(a)]
+        if not pts:
             return  # nothing to fit (a window shown before a session is loaded)
-        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        lo = np.min([a.min(axis=0) for a in pts], axis=0)  # no stacked copy of a million points
+        hi = np.max([a.max(axis=0) for a in pts], axis=0)
         c = (lo + hi) / 2
         size = max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)
         if aspect is None:

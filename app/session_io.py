@@ -4,6 +4,7 @@ VTK PolyData curves."""
 from __future__ import annotations
 
 import importlib.resources
+import itertools
 import json
 import math
 import re
@@ -75,15 +76,7 @@ def validate_session(d) -> dict:
         raise SessionError("points: expected a list of at least 2 [x, y] pairs")
     if len(pts) > MAX_SESSION_POINTS:
         raise SessionError(f"points: {len(pts):,} control points, over the {MAX_SESSION_POINTS:,} a session holds")
-    dim = None
-    out_pts = []
-    for i, p in enumerate(pts):
-        if not isinstance(p, list) or len(p) not in (2, 3):
-            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {_short(p)}")
-        dim = dim or len(p)
-        if len(p) != dim:
-            raise SessionError(f"points[{i}]: has {len(p)} coordinates, the others {dim}")
-        out_pts.append([_number(x, f"points[{i}][{j}]") for j, x in enumerate(p)])
+    out_pts, dim = _points(pts)
     closed = d.get("closed", True)
     if not isinstance(closed, bool):
         raise SessionError(f"closed: expected true or false, got {closed!r}")
@@ -127,6 +120,39 @@ def validate_session(d) -> dict:
     if d.get("compare") is not None:
         out["compare"] = _compare(d["compare"])
     return with_view3d(out, d, dim)
+
+
+def _points_at_once(pts: list):
+    """The rows as a float array when every row is a list of 2 (or every row of 3) finite JSON numbers,
+    checked by whole-list operations (``set(map(type, ...))``, one ``np.array``), not a Python step per
+    coordinate; None when any row is not (then :func:`_points` names the first bad one)."""
+    if set(map(type, pts)) != {list} or len(lens := set(map(len, pts))) != 1 or not lens <= {2, 3}:
+        return None
+    if not set(map(type, itertools.chain.from_iterable(pts))) <= {float, int}:  # bool is neither
+        return None
+    try:
+        A = np.array(pts, dtype=float)
+    except OverflowError:
+        return None
+    return A if np.isfinite(A).all() else None
+
+
+def _points(pts: list):
+    """(rows as lists of floats, dimension) of a session's "points", or SessionError naming the first
+    entry that is not [x, y] or [x, y, z] of finite numbers, all of one length."""
+    A = _points_at_once(pts)
+    if A is not None:
+        return A.tolist(), A.shape[1]
+    dim = None
+    out_pts = []
+    for i, p in enumerate(pts):
+        if not isinstance(p, list) or len(p) not in (2, 3):
+            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {_short(p)}")
+        dim = dim or len(p)
+        if len(p) != dim:
+            raise SessionError(f"points[{i}]: has {len(p)} coordinates, the others {dim}")
+        out_pts.append([_number(x, f"points[{i}][{j}]") for j, x in enumerate(p)])
+    return out_pts, dim
 
 
 def _scheme_params(sch, where: str) -> dict:
@@ -257,7 +283,12 @@ def session_json(state: dict) -> str:
             "a session holds (export the points as CSV instead)"
         )
     try:
-        validate_session(json.loads(json.dumps(d)))
+        pts = d.get("points")
+        if pts is not None and len(pts) > 2:  # the rows checked at once, the rest round-tripped with two of them
+            if _points_at_once(pts if isinstance(pts, list) else list(pts)) is None:
+                _points(json.loads(json.dumps(list(pts))))  # names the first bad row
+            pts = list(pts[:2])
+        validate_session(json.loads(json.dumps({**d, "points": pts})))
     except SessionError as exc:
         raise SessionError(f"cannot save this session: {exc}") from None
     except ValueError as exc:
@@ -271,7 +302,9 @@ def session_text(d: dict) -> str:
     :data:`BYTES_PER_POINT` a point, the shortest round-trip repr of each coordinate)."""
     rest = {k: v for k, v in d.items() if k != "points"}
     head = json.dumps({**rest, "points": None}, indent=2, allow_nan=False)
-    rows = ",\n    ".join("[" + ", ".join(repr(float(x)) for x in p) + "]" for p in d.get("points") or ())
+    pts = d.get("points") or ()
+    # repr of a list of floats is "[x, y]" with each float's shortest round-trip repr
+    rows = ",\n    ".join(map(repr, np.asarray(pts, dtype=float).tolist())) if len(pts) else ""
     body = "[\n    " + rows + "\n  ]" if rows else "[]"
     at = head.rindex('"points": null')
     return head[:at] + '"points": ' + body + head[at + len('"points": null') :] + "\n"

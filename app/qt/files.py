@@ -10,7 +10,7 @@ import numpy as np
 from qtpy.QtCore import QSettings
 from qtpy.QtWidgets import QFileDialog, QMessageBox
 
-from .. import autosave
+from .. import autosave, session_child
 from ..messages import not_opened
 from .. import session_conflict
 from ..session_io import MAX_SESSION_POINTS
@@ -18,6 +18,7 @@ from ..session_io import DEFAULT_SESSION, SessionError, read_points_csv, read_se
 from .export_dialog import PanelExportDialog
 
 MAX_RECENT = 8
+CSV_THREAD_BYTES = 2**20  # CSV files of more bytes are read by a worker thread
 
 
 def slug(title: str) -> str:
@@ -37,8 +38,19 @@ def is_bundled(path) -> bool:
         return False
 
 
+def is_big_session(path) -> bool:
+    """A session file read in a child process (app.session_child), with the window live meanwhile."""
+    try:
+        return Path(path).stat().st_size > session_child.CHILD_BYTES
+    except OSError:
+        return False  # the reader says why, in its words
+
+
 class FilesMixin:
     """Part of MainWindow."""
+
+    _loading = None  # the token of a big session being read, None when none is
+    _importing = None  # the token of a big CSV file being read
 
     def _ask(self, kind, title, filt, name=""):
         """A path from a file dialog; ``name``: the file name a save dialog suggests (in the session's
@@ -53,14 +65,52 @@ class FilesMixin:
         stem = self.session.path.stem if self.session.path else "untitled"
         return f"{stem}-{what}{suffix}" if what else f"{stem}{suffix}"
 
-    def load(self, path) -> bool:
+    def load(self, path, fallback: str = "") -> bool:
+        """Open the session at ``path``.  A big file (over ``session_child.CHILD_BYTES``) is read and
+        validated in a child process while the window stays live and says "loading…" (``_loading`` is
+        its path meanwhile; a later load or a new session supersedes it); True: opened or started.
+        ``fallback``: what the window says (after the reason) if it cannot be opened."""
+        self._loading = None
+        if is_big_session(path):
+            self._loading = token = object()
+            self.progress.setRange(0, 0)  # busy: no fraction to show
+            self.progress.setFormat("loading…")
+            self.progress.show()
+            self._status(note=f"loading {Path(path).name}…")
+            self.runner.start(
+                "load",
+                token,
+                lambda progress, cancel: session_child.read_session(path),
+                lambda tok, state: self._loaded(tok, path, state, None, fallback),
+                lambda tok, msg: self._loaded(tok, path, None, msg, fallback),
+            )
+            return True
         try:
             state = read_session(path)
         except SessionError as exc:
-            self.show_error(not_opened(str(exc)))
-            if self.isVisible() and self.ask_on_close:
-                QMessageBox.warning(self, "Cannot open session", str(exc))
-            return False
+            return self._not_loaded(str(exc), fallback)
+        return self._open_state(path, state)
+
+    def _loaded(self, token, path, state, msg, fallback):
+        """A big session's read finished (on the GUI thread): open it, unless a later load superseded it."""
+        if token is not self._loading:
+            return
+        self._loading = None
+        self.progress.setRange(0, 1000)
+        self.progress.setFormat("%p%")
+        self._end_progress()
+        if state is None:  # SessionError: its message; anything else: said as what it was
+            self._not_loaded(msg.partition("SessionError: ")[2] or msg, fallback)
+            return
+        self._open_state(path, state)
+
+    def _not_loaded(self, reason, fallback) -> bool:
+        self.show_error(not_opened(reason, fallback) if fallback else not_opened(reason))
+        if self.isVisible() and self.ask_on_close:
+            QMessageBox.warning(self, "Cannot open session", reason)
+        return False
+
+    def _open_state(self, path, state) -> bool:
         self._replace_session(state, None if is_bundled(path) else Path(path))
         self._disk_stamp = session_conflict.stamp(path)  # to tell a change on disk at save
         if self.session.path is not None:
@@ -72,6 +122,7 @@ class FilesMixin:
     def _replace_session(self, state, path, dirty=False):
         """Replace the whole session (open, new, restore) and blank every panel: none may show the
         previous session's data, even for the moment its new picture takes to render."""
+        self._loading = None  # a big session still being read is superseded
         self.session.load_dict(state)
         self.session.path, self.session.dirty = path, dirty
         self._disk_stamp = None  # unknown until opened from disk or saved
@@ -112,6 +163,7 @@ class FilesMixin:
         if "view3d" in state:
             self.session.load_view_camera3d(state["view3d"]["camera3d"])
         self.session.dirty = False
+        self.wait_for_autosave()  # an autosave of the work just saved, still being written, would outlive it
         autosave.clear()
         self._add_recent(path)
         self._status()
@@ -149,15 +201,44 @@ class FilesMixin:
         return self.save_to(p.with_suffix(".json")) if p else False
 
     def import_csv(self, path=None):
+        """Replace the control points by a CSV file's.  A big file (over ``CSV_THREAD_BYTES``) is read
+        by a worker thread (the reader parses it in blocks, each a short hold of the GIL) while the
+        window stays live; ``_importing`` is its token meanwhile."""
         p = path or self._ask("open", "Import points", "CSV (*.csv *.txt)")
-        if p:
+        if not p:
+            return
+        try:
+            big = Path(p).stat().st_size > CSV_THREAD_BYTES
+        except OSError:
+            big = False  # the reader says why
+        if not big:
             try:
-                P = read_points_csv(p, max_points=MAX_SESSION_POINTS)
-                self._fit_next = True
-                self.session.set_points(P)
+                self._imported(None, read_points_csv(p, max_points=MAX_SESSION_POINTS))
             except (SessionError, ValueError) as exc:
-                self._fit_next = False
-                self.show_error(str(exc))
+                self._imported(None, None, str(exc))
+            return
+        self._importing = token = object()
+        self._status(note=f"reading {Path(p).name}…")
+        self.runner.start(
+            "import",
+            token,
+            lambda progress, cancel: read_points_csv(p, max_points=MAX_SESSION_POINTS),
+            self._imported,
+            lambda tok, msg: self._imported(tok, None, msg.partition(": ")[2] or msg),
+        )
+
+    def _imported(self, token, P, msg=""):
+        if token is not self._importing:
+            return  # superseded by a later import
+        self._importing = None
+        try:
+            if P is None:
+                raise ValueError(msg)
+            self._fit_next = True
+            self.session.set_points(P)
+        except ValueError as exc:
+            self._fit_next = False
+            self.show_error(str(exc))
 
     def _export(self, what, write) -> bool:
         """Run ``write``; a file that cannot be written (a missing folder, a full disk) is said in the
@@ -232,14 +313,46 @@ class FilesMixin:
     # autosave -----------------------------------------------------------------------------------------
     def autosave_now(self) -> bool:
         """Write unsaved work to this studio's autosave file (atomic); nothing when the session is saved.
-        False if the write failed (said in the window)."""
-        if self.session.dirty:
+        A big session is written by a worker thread (through a child process, app.session_child) from
+        a snapshot of the session taken here, which costs nothing (the model's arrays are never written
+        into); while one runs, the next autosave waits for the timer after it.  False if the write
+        failed (said in the window; a worker's failure when it ends)."""
+        if not self.session.dirty:
+            return True
+        state = self.session.to_dict(arrays=True)
+        source = str(self.session.path) if self.session.path else None
+        if len(state["points"]) <= session_child.CHILD_POINTS:
             try:
-                autosave.write(self.session.to_dict(), str(self.session.path) if self.session.path else None)
+                autosave.write(state, source)
             except OSError as exc:
                 self.show_error(f"autosave failed: {exc.strerror or exc}")
                 return False
+            return True
+        if self.autosaving():
+            return True
+        self._autosave_idle.clear()
+
+        def write(progress, cancel):
+            try:
+                return autosave.write(state, source)
+            finally:
+                self._autosave_idle.set()
+
+        def failed(token, msg):
+            if self.session.dirty:  # else saved meanwhile: that autosave is moot
+                self.show_error(f"autosave failed: {msg.partition(': ')[2] or msg}")
+
+        self.runner.start("autosave", state, write, lambda token, out: None, failed)
         return True
+
+    def autosaving(self) -> bool:
+        """An autosave is being written by a worker."""
+        return not self._autosave_idle.is_set()
+
+    def wait_for_autosave(self, timeout: float = 60.0) -> bool:
+        """Wait until no autosave is being written (before the autosave is removed: a save, a clean
+        exit); False if one still runs after ``timeout`` seconds."""
+        return self._autosave_idle.wait(timeout)
 
     def offer_restore(self, ask=True) -> bool:
         """After a crash: offer the autosaved work back (``ask=False`` restores without asking)."""

@@ -4,6 +4,7 @@ Updates (app.qt.updates), file actions (app.qt.files) and Help (app.qt.help) are
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 from qtpy.QtCore import QEvent, QPoint, QRect, QSettings, Qt, QTimer
@@ -135,6 +136,8 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self._zoom_timer.timeout.connect(lambda: self.update_all("view"))
         self._connect_viewport(self.viewport)
         self._panels_stale = False
+        self._autosave_idle = threading.Event()  # no autosave being written by a worker (app.qt.files)
+        self._autosave_idle.set()
         self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
         self._autosave_timer.timeout.connect(self.autosave_now)
         self._autosave_timer.start()
@@ -362,6 +365,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         if self.remember_layout:
             self.save_layout()
         if self.ask_on_close:
+            self.wait_for_autosave()  # one being written would be left behind as if from a crash
             autosave.clear()  # a clean exit (the user chose to save or discard)
             autosave.release()
         try:
@@ -441,6 +445,13 @@ def load_at_start(win, session_path) -> str:
     """Open the session given at start; if it cannot be read, open the default one instead and return
     the load error for the window to show (never an empty session and an internal error)."""
     if session_path is not None:
+        from .files import is_big_session
+
+        if is_big_session(session_path):  # read by a child while the window shows the default session
+            win.load(DEFAULT_SESSION)
+            win.session.path = None
+            win.load(session_path, fallback="The default session is shown instead.")
+            return ""
         try:
             read_session(session_path)
         except SessionError as exc:

@@ -30,6 +30,7 @@ SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftsh
 WHEEL_STEP = 1.15  # zoom factor per wheel notch
 BANNER_STYLE = "background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;font-size: 11pt"
 BANNER_MARGIN = 6  # logical pixels between the banner and the view's edges
+NEAREST = 16  # candidates of a pick found by the fast projection, decided by the exact one
 NUDGE_PIXELS = 1  # an arrow key moves the selected point this far on screen (Shift: ten times)
 ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
@@ -114,6 +115,7 @@ class Viewport(QWidget):
             return
         s = self.session
         self._last_curve = results.drawn if results is not None else None
+        self.scene.keep_point = self.selected  # drawn however big the polygon (app.decimate)
         self.scene.update(s.view, s.points, s.closed, results)
         if reset_camera and self._shown:
             self.restore_view()
@@ -124,6 +126,7 @@ class Viewport(QWidget):
         """Only the control polygon follows (the curve is being computed off the GUI thread)."""
         if not self._closed:
             s = self.session
+            self.scene.keep_point = self.selected
             self.scene.update_polygon(s.view, s.points, s.closed)
             self.render()
 
@@ -265,22 +268,43 @@ class Viewport(QWidget):
         P = np.asarray(P, dtype=float)
         return np.c_[(P[:, 0] - fx) * ppu + w / 2.0, h / 2.0 - (P[:, 1] - fy) * ppu]
 
+    def _nearest(self, P, x, y, edges: bool):
+        """Indices of the few points (or edges from them) nearest to (x, y) by the vectorised 2-D
+        projection, for the exact projection to decide among: a click on a million-point polygon costs
+        milliseconds, not one VTK call per point."""
+        D = self.world_to_display_fast(P)
+        if edges:
+            B = np.roll(D, -1, axis=0)
+            AB = B - D
+            t = np.clip(np.einsum("ij,ij->i", [x, y] - D, AB) / np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-12), 0, 1)
+            d = np.hypot(*(D + t[:, None] * AB - [x, y]).T)
+            if not self.session.closed:
+                d = d[:-1]
+        else:
+            d = np.hypot(D[:, 0] - x, D[:, 1] - y)
+        k = min(NEAREST, len(d))
+        return np.sort(np.argpartition(d, k - 1)[:k]) if len(d) > k else np.arange(len(d))
+
     def pick_point(self, x, y):
         P = self.session.points
         if not len(P):
             return None
-        d = np.linalg.norm(self.world_to_display(P) - [x, y], axis=1)
+        near = self._nearest(P, x, y, edges=False)
+        d = np.linalg.norm(self.world_to_display(P[near]) - [x, y], axis=1)
         i = int(np.argmin(d))
-        return i if d[i] <= PICK_PIXELS else None
+        return int(near[i]) if d[i] <= PICK_PIXELS else None
 
     def pick_edge(self, x, y):
         """(edge index, world point) of the edge nearest to (x, y), or None beyond a few pixels."""
         P = self.session.points
-        D = self.world_to_display(P)
         n = len(P)
-        edges = range(n if self.session.closed else n - 1)
+        if n < 2:
+            return None
+        near = self._nearest(P, x, y, edges=True)
+        ends = np.unique(np.r_[near, (near + 1) % n])
+        D = dict(zip(ends.tolist(), self.world_to_display(P[ends])))
         best = None
-        for e in edges:
+        for e in near.tolist():
             a, b = D[e], D[(e + 1) % n]
             ab = b - a
             t = np.clip(np.dot([x, y] - a, ab) / max(np.dot(ab, ab), 1e-12), 0, 1)
