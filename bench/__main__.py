@@ -64,6 +64,7 @@ if __name__ == "__main__":
     engine()
     regularity()
     __import__("bench.studio").studio.main()  # stalls and drag frames (bench/studio.py)
+    __import__("bench.big_polygons").big_polygons.main()  # big control polygons (bench/big_polygons.py)
     print()
     __import__("bench.commands").commands.main()  # the command line's goals (bench/commands.py)
     sys.exit(0)
