@@ -125,7 +125,7 @@ def conjecture_table(
     Parameters
     ----------
     k_max : int, default 11
-        Last k, at most 40.
+        Last k, at most the variational scheme's order cap (``schemes.validate.CAPS["order"]``, 16).
     k_min : int, default 2
         First k, >= 1.
     verify : bool, default True
@@ -142,10 +142,17 @@ def conjecture_table(
     Raises
     ------
     ValueError
-        For k_min < 1, k_max < k_min or k_max > 40.
+        For k_min < 1, k_max < k_min, or k_max over the variational scheme's order cap (16) or 40.
     """
     if k_min < 1 or k_max < k_min:
         raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}..{k_max}")
+    from subdivstudio.schemes.validate import CAPS
+
+    if k_max > CAPS["order"]:  # said before any row is computed (row k makes the scheme E_k)
+        raise ValueError(
+            f"k_max = {k_max} is over the cap of {CAPS['order']}: each row k makes the variational scheme "
+            f"E_k, whose order is capped at {CAPS['order']} (see docs/limits.md); ask for at most {CAPS['order']}"
+        )
     if k_max > 40:
         raise ValueError(
             f"k_max = {k_max} is above 40: the eigenfunction needs a Chebyshev degree above "

@@ -28,35 +28,24 @@ from pathlib import Path
 
 from .filemode import give_final_mode
 from .fileio_temps import make_temp, remove_stale_temps  # noqa: F401
-from .streams import stream_kind, write_stream
+from .streams import OutputError, mode_kind, stream_kind, write_stream
 
 
 class ReadError(ValueError):
     """An input file that cannot be read safely (missing, special, too large); the message says why."""
 
 
-class WriteError(OSError):
+class WriteError(OutputError):
     """An output that could not be written; the previous file (if any) is unchanged."""
 
-    def __init__(self, message: str, errno_: int | None = None):
-        super().__init__(message)
-        self.errno = errno_
-        self.strerror = message
 
-    def __str__(self) -> str:
-        return self.strerror
+_KIND_WORDS = {"folder": "a folder", "FIFO": "a FIFO (named pipe)", "device": "a device", "socket": "a socket"}
 
 
 def _kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a folder"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO (named pipe)"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "not a regular file"
+    """A file's kind in words (streams.mode_kind), for a message."""
+    kind = mode_kind(mode)
+    return _KIND_WORDS.get(kind, "a device" if kind == "block device" else "not a regular file")
 
 
 def read_limited(path, limit: int, what: str = "file") -> bytes:

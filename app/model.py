@@ -31,6 +31,9 @@ DEFAULT_VIEW = {
     "colour_by": "kappa",
     "colour_range": "full",
 }
+#: the comb's length relative to its automatic scale (app.plots.auto_comb_scale): the studio's field and
+#: what a session may hold (1e308 made the teeth overflow to inf)
+COMB_SCALE_RANGE = (0.01, 10.0)
 #: the view options that are one of a few words (app.colouring: what the curve is coloured by, over which
 #: range)
 VIEW_CHOICES = {"colour_by": ("kappa", "abs_kappa", "kappa_prime", "edge"), "colour_range": ("full", "robust")}
@@ -266,6 +269,11 @@ class Session:
         for key, val in kw.items():
             if key in VIEW_CHOICES and val not in VIEW_CHOICES[key]:
                 raise ValueError(f"{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {val!r}")
+        if "comb_scale" in kw:
+            c = kw["comb_scale"]
+            lo, hi = COMB_SCALE_RANGE
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not lo <= c <= hi:
+                raise ValueError(f"comb_scale: expected a number from {lo:g} to {hi:g}, got {c!r}")
         if kw.get("color_by", "curvature") not in COLOR_BY:
             raise ValueError(f"color_by must be one of {', '.join(COLOR_BY)}, got {kw['color_by']!r}")
         for key in [k for k in kw if k in DEFAULT_VIEW3D]:

@@ -176,6 +176,22 @@ def _kp_limits(kp):
     return float(lo - pad), float(hi + pad)
 
 
+def edge_bins(edges, bins: int = 40):
+    """(counts, bin edges) of the edge lengths: 40 bins over their range; fewer when the range holds
+    fewer distinct floats (edges near 5e-324, the smallest subnormal: numpy's "too many bins for data
+    range"), down to one bin of every edge."""
+    edges = np.asarray(edges, dtype=float)
+    for k in (bins, 8, 1):
+        try:
+            counts, b = np.histogram(edges, bins=k)
+        except ValueError:
+            continue
+        if np.all(np.diff(b) > 0):
+            return counts, b
+    lo = float(edges.min()) if len(edges) else 0.0
+    return np.array([len(edges)]), np.array([lo, np.nextafter(lo, np.inf)])
+
+
 def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
@@ -185,8 +201,7 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
 
-    counts, bins = np.histogram(c.edges, bins=40)
-    hist = (counts, bins, edge_statistics(c.edges))
+    hist = (*edge_bins(c.edges), edge_statistics(c.edges))
 
     full = {
         q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
@@ -260,7 +275,10 @@ def check_drawable(P) -> None:
     if P.size == 0:
         return
     top = float(np.abs(P).max())
-    extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
+    with np.errstate(over="ignore"):
+        extent = float(np.max(np.max(P, axis=0) - np.min(P, axis=0)))
+    if not np.isfinite(extent):  # beyond the floats: halved first (halving first would make 5e-324 zero)
+        extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
     if top > DRAWABLE[1] or (0 < extent < DRAWABLE[0]):
         raise ValueError(
             f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "

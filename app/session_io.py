@@ -58,7 +58,7 @@ def _short(x, n: int = 60) -> str:
 
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
-    from .model import DEFAULT_VIEW, VIEW_CHOICES
+    from .model import COMB_SCALE_RANGE, DEFAULT_VIEW, VIEW_CHOICES
 
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")
@@ -110,6 +110,11 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
+            if key == "comb_scale" and not COMB_SCALE_RANGE[0] <= v[key] <= COMB_SCALE_RANGE[1]:
+                raise SessionError(
+                    f"view.comb_scale: expected a number from {COMB_SCALE_RANGE[0]:g} to {COMB_SCALE_RANGE[1]:g} "
+                    f"(the comb's length relative to its automatic scale), got {v[key]:g}"
+                )
     out = {
         "points": out_pts,
         "closed": closed,

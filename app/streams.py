@@ -19,8 +19,8 @@ import stat
 _FD_PATH = re.compile(r"^/proc/(?P<pid>self|thread-self|\d+)/fd/(?P<fd>\d+)$")
 
 
-class StreamError(OSError):
-    """A stream that cannot be written (closed, full, no reader); the message is one line."""
+class OutputError(OSError):
+    """An output that could not be written, said in one line (its ``strerror``); ``errno`` kept."""
 
     def __init__(self, message: str, errno_: int | None = None):
         super().__init__(message)
@@ -29,6 +29,25 @@ class StreamError(OSError):
 
     def __str__(self) -> str:
         return self.strerror
+
+
+class StreamError(OutputError):
+    """A stream that cannot be written (closed, full, no reader); the message is one line."""
+
+
+def mode_kind(mode: int) -> str | None:
+    """What a file of ``st_mode`` ``mode`` is: "folder", "device" (character), "FIFO", "socket", "block
+    device", or None for a regular file (the one test of a file's kind, for streams and for fileio)."""
+    for test, kind in (
+        (stat.S_ISDIR, "folder"),
+        (stat.S_ISCHR, "device"),
+        (stat.S_ISFIFO, "FIFO"),
+        (stat.S_ISSOCK, "socket"),
+        (stat.S_ISBLK, "block device"),
+    ):
+        if test(mode):
+            return kind
+    return None
 
 
 def _own_fd(path: str) -> int | None:
@@ -69,15 +88,8 @@ def stream_kind(path) -> str | None:
         st = os.stat(raw)
     except OSError:
         return None
-    if stat.S_ISCHR(st.st_mode):
-        return "device"
-    if stat.S_ISFIFO(st.st_mode):
-        return "FIFO"
-    if stat.S_ISSOCK(st.st_mode):
-        return "socket"
-    if stat.S_ISBLK(st.st_mode):
-        return "block device"
-    return None
+    kind = mode_kind(st.st_mode)
+    return None if kind == "folder" else kind
 
 
 def open_stream(path) -> int:

@@ -128,4 +128,10 @@ def parse_coefficients(coeffs) -> tuple[list[Fraction], bool]:
 def exact_text(x: Fraction, max_chars: int = 24) -> str:
     """A rational as ``p/q`` (or ``p``) when that is short, else its value to 17 significant digits."""
     s = str(Fraction(x))
-    return s if len(s) <= max_chars else f"{float(x):.17g}"
+    if len(s) <= max_chars:
+        return s
+    x = Fraction(x)
+    try:
+        return f"{float(x):.17g}"
+    except OverflowError:  # beyond the floats (a sum of entries near 1e308): the digits from the integers
+        return f"{(Decimal(x.numerator) / Decimal(x.denominator)).normalize():.17g}"

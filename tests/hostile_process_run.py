@@ -18,40 +18,15 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-PY = sys.executable
+from tests.process_helpers import PY, ROOT, env, same, stderr_problems, temporaries  # noqa: E402,F401
+
 SUB = f"{PY} -m subdivstudio"
 POLY = "x,y\n0,0\n2,0\n2,1\n0.5,1.5\n"
 
 
-def env(**extra):
-    e = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "SUBDIV_", "DISPLAY", "WAYLAND"))}
-    e.update(SUBDIV_NO_NUMBA="1", PYTHONPATH=str(ROOT), SUBDIV_AUTOSAVE_DIR="autosave", **extra)
-    return e
-
-
-def csv_points(text):
-    lines = text.strip().splitlines()
-    return np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]]) if lines and lines[0] == "x,y" else None
-
-
-def expected(levels):
-    from subdivstudio import schemes
-
-    return schemes.make("C", k=1).subdivide(np.array([[0, 0], [2, 0], [2, 1], [0.5, 1.5]], float), levels=levels)
-
-
-def same(text, levels):
-    P = csv_points(text)
-    return P is not None and P.shape == expected(levels).shape and np.abs(P - expected(levels)).max() < 1e-14
-
-
 def base_checks(r, d: Path):
-    errs = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    problems = []
-    if len(errs) > 1 or "Traceback" in r.stderr or "Exception ignored" in r.stderr:
-        problems.append(f"stderr: {r.stderr[-300:]!r}")
-    left = [p.name for p in d.rglob(".*.tmp")]
+    problems = stderr_problems(r.stderr)
+    left = temporaries(d)
     if left:
         problems.append(f"temporaries left: {left}")
     if (d / "keep.csv").exists() and (d / "keep.csv").read_text() != "0,0\n1,0\n1,1\n":

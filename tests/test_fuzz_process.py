@@ -22,45 +22,31 @@ import pytest
 
 from subdivstudio import schemes
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.process_helpers import (  # noqa: E402 - one set of run-and-check helpers (D2, D13, D18, D21)
+    POLY,
+    ROOT,
+    SUBDIV,
+    clean_stderr,
+    csv_points,
+    env,
+    expected,
+    no_temporaries,
+    shell,
+    work_folder,
+)
+
 CASES = int(os.environ.get("SUBDIV_FUZZ_PROCESS", "4"))
 SEED = random.SystemRandom().randrange(2**32) if os.environ.get("SUBDIV_FUZZ_RANDOM") else 30
-SUBDIV = f"{sys.executable} -m subdivstudio"
-POLY = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.5, 1.5]])
-
-
-def env(**extra):
-    e = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "SUBDIV_", "DISPLAY", "WAYLAND"))}
-    e.update(SUBDIV_NO_NUMBA="1", PYTHONPATH=str(ROOT), SUBDIV_AUTOSAVE_DIR="autosave")
-    e.update(extra)
-    return e
 
 
 def bash(cmd, cwd, timeout=120, **extra):
-    return subprocess.run(
-        ["/bin/bash", "-c", cmd], cwd=cwd, env=env(**extra), capture_output=True, text=True, timeout=timeout
-    )
-
-
-def clean_stderr(err: str, allowed_lines: int = 1):
-    lines = [ln for ln in err.splitlines() if ln.strip()]
-    assert len(lines) <= allowed_lines, err
-    assert "Traceback" not in err and "Exception ignored" not in err, err
-
-
-def no_temporaries(folder: Path):
-    left = [p.name for p in folder.rglob(".*.tmp")]
-    assert not left, left
-
-
-def expected(levels: int, k: int = 1):
-    return schemes.make("C", k=k).subdivide(POLY, levels=levels)
+    return shell(cmd, cwd, timeout=timeout, **extra)
 
 
 def parse_csv(text: str):
-    lines = text.strip().splitlines()
-    assert lines[0] == "x,y"
-    return np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    P = csv_points(text)
+    assert P is not None, text[:200]
+    return P
 
 
 def cases(name: str):
@@ -70,9 +56,7 @@ def cases(name: str):
 
 @pytest.fixture
 def work(tmp_path):
-    np.savetxt(tmp_path / "p.csv", POLY, delimiter=",", header="x,y", comments="")
-    (tmp_path / "keep.csv").write_text("0,0\n1,0\n1,1\n")
-    return tmp_path
+    return work_folder(tmp_path)
 
 
 # -- streams and devices ---------------------------------------------------------------------------------

@@ -25,7 +25,7 @@ from qtpy.QtWidgets import (
 
 from .. import colouring
 from ..messages import not_applied
-from ..model import FAMILIES
+from ..model import COMB_SCALE_RANGE, FAMILIES
 from ..numbers import brief_numbers, format_numbers, parse_numbers
 from ..session_io import examples
 from .spin import TypedSpinBox
@@ -120,7 +120,9 @@ class SchemePanel(QWidget):
         vf = QFormLayout(vb)
         self.show_polygon = QCheckBox("control polygon")
         self.show_comb = QCheckBox("curvature comb")
-        self.comb_scale = QDoubleSpinBox(minimum=0.01, maximum=10.0, singleStep=0.05, decimals=2)
+        self.comb_scale = QDoubleSpinBox(
+            minimum=COMB_SCALE_RANGE[0], maximum=COMB_SCALE_RANGE[1], singleStep=0.05, decimals=2
+        )
         self.overlay = QCheckBox("overlay k = 0, 2, 4, 8")
         self.scalar_bar = QCheckBox("scalar bar")
         self.colour_by = QComboBox()

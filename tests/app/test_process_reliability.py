@@ -15,33 +15,22 @@ import pytest
 
 from subdivstudio.app import fileio, session_io
 
-ROOT = Path(__file__).resolve().parents[2]
-SQUARE = "0,0\n1,0\n1,1\n0,1\n"
+from tests import process_helpers  # noqa: E402 - the run-and-check helpers shared with the fuzz and hostile runs
+from tests.process_helpers import ROOT, one_line, shell  # noqa: E402,F401
 
 
 def env(**extra):
-    e = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "SUBDIV_"))}
-    e.update(SUBDIV_NO_NUMBA="1", PYTHONPATH=str(ROOT), **extra)
-    return e
+    """The helpers' environment with the display kept (the screenshot and display cases) and the
+    studio's autosave where the user's state folder is."""
+    return process_helpers.env(display=True, autosave_dir=None, **extra)
+
+
+SQUARE = "0,0\n1,0\n1,1\n0,1\n"
 
 
 def subdiv_shell(cmd, tmp_path, **extra):
     """``cmd`` through /bin/sh with ``subdiv`` meaning this checkout's command line."""
-    sub = f"{sys.executable} -m subdivstudio"
-    return subprocess.run(
-        ["/bin/sh", "-c", cmd.replace("subdiv ", sub + " ")],
-        cwd=tmp_path,
-        env=env(**extra),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-
-
-def one_line(r, rc, said):
-    assert r.returncode == rc, (r.returncode, r.stderr)
-    assert r.stderr.count("\n") == 1 and r.stderr.startswith("subdiv: error: ") and said in r.stderr, r.stderr
-    assert "Traceback" not in r.stderr and "Exception ignored" not in r.stderr
+    return shell(cmd, tmp_path, shell_path="/bin/sh", environ=env(**extra))
 
 
 @pytest.fixture
