@@ -70,3 +70,63 @@ def _with_kept(idx, n, keep, around):
         return idx
     extra = (int(keep) + np.asarray(around)) % n
     return np.union1d(idx, extra)
+
+
+class PolygonDecimation:
+    """:func:`polygon_indices` of the polygon drawn last, kept bin by bin: when a few points moved (a drag,
+    a typed coordinate), only their bins' extremes are found again, not those of a million points."""
+
+    CHANGED_MAX = 64  # more changed points than this: all bins anew
+
+    def __init__(self, budget: int = POLYGON_BUDGET):
+        self.budget = int(budget)
+        self._P = None
+        self._bins = None  # (bins, 5) indices: each bin's first sample, argmin/argmax of x, of y
+        self._width = 0
+
+    def indices(self, P, keep=None) -> np.ndarray:
+        """The same indices as ``polygon_indices(P, self.budget, keep)``."""
+        P = np.asarray(P, dtype=float)
+        n = len(P)
+        if n <= self.budget:
+            self._P = None
+            return np.arange(n)
+        if self._P is None or self._P.shape != P.shape:
+            self._all(P)
+        else:
+            changed = np.flatnonzero((P != self._P).any(axis=1))
+            if len(changed) > self.CHANGED_MAX:
+                self._all(P)
+            else:
+                for b in np.unique(changed // self._width):
+                    self._bin(P, int(b))
+        self._P = P
+        idx = np.unique(np.r_[self._bins.ravel(), n - 1])
+        return _with_kept(idx, n, keep, (-1, 0, 1))
+
+    def _all(self, P):
+        n = len(P)
+        bins = max(1, self.budget // 5)
+        self._width = w = -(-n // bins)
+        bins = -(-n // w)
+        self._bins = np.empty((bins, 5), dtype=np.intp)
+        full = (n // w) * w
+        starts = np.arange(bins) * w
+        self._bins[:, 0] = starts
+        for j, col in enumerate((0, 1)):
+            block = P[:full, col].reshape(-1, w)
+            self._bins[: len(block), 1 + 2 * j] = starts[: len(block)] + block.argmin(axis=1)
+            self._bins[: len(block), 2 + 2 * j] = starts[: len(block)] + block.argmax(axis=1)
+        if full < n:
+            self._bin(P, bins - 1)
+
+    def _bin(self, P, b):
+        lo = b * self._width
+        seg = P[lo : lo + self._width]
+        self._bins[b] = (
+            lo,
+            lo + seg[:, 0].argmin(),
+            lo + seg[:, 0].argmax(),
+            lo + seg[:, 1].argmin(),
+            lo + seg[:, 1].argmax(),
+        )

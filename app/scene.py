@@ -14,7 +14,7 @@ from vtkmodules.vtkRenderingAnnotation import vtkLegendBoxActor
 from . import colouring
 from . import scalar_bar as bar_layout
 from .curvature_bar import CurvatureBar
-from .decimate import marker_indices, polygon_indices
+from .decimate import PolygonDecimation, marker_indices
 from .fonts import unicode_title
 from .meshes import _xyz, comb_tips, curve_polydata
 from .pipeline import OVERLAY_COLORS, kappa_range
@@ -59,6 +59,7 @@ class Scene:
         self.legend = None
         self._keys = {}  # name -> (point count, closed, lines, scalars) of its mesh
         self.keep_point = None  # the control point always drawn with its edges (the viewport's selected one)
+        self._polygon_view = PolygonDecimation()  # the decimated polygon, updated where points moved
         self._bar_key = None  # (viewport size, labels, scale) the scalar bar was placed for
         self._curve_cmap = {}  # id of the curve's actor -> the colour map its lookup table holds
         plotter.set_background("white")
@@ -324,7 +325,7 @@ class Scene:
         if dz is None:
             dz = self._dz()
         if view.get("show_polygon", True) and len(P):
-            line = polygon_indices(P, keep=self.keep_point)  # a big polygon: what the screen can show
+            line = self._polygon_view.indices(P, keep=self.keep_point)  # a big polygon: what the screen shows
             self._polyline(
                 "polygon", P[line] if len(line) < len(P) else P, closed, -dz, color=POLYGON_COLOR, line_width=1.5
             )

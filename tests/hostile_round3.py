@@ -6,6 +6,7 @@ traceback, no temporary left, keep.csv unchanged) and its own check.  Prints eac
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -49,10 +50,11 @@ def big_session(n, path="big.json", truncate=None, tail=""):
     """A python one-liner writing an n-point session (cut to ``truncate`` bytes, or ``tail`` appended)."""
     return (
         f"{PY} -c 'import numpy as np; from subdivstudio.app.model import Session; "
-        f"from subdivstudio.app.session_io import session_json; s=Session(); "
+        f"from subdivstudio.app.session_io import session_text; s=Session(); "
         f"t=np.linspace(0,6.28,{n},endpoint=False); s.set_points(np.c_[np.cos(t),np.sin(t)]); s.set_levels(0); "
-        f"txt=session_json(s.to_dict()); txt=txt[:{truncate}] if {truncate!r} else txt; "
-        f'open("{path}","w").write(txt + {tail!r})\''
+        f'txt=session_text({{"format": "subdivision-studio-session", "version": 1, **s.to_dict()}}); '
+        f"txt=txt[:{truncate}] if {truncate!r} else txt; "
+        f'open("{path}","w").write(txt + {json.dumps(tail)})\''
     )
 
 
@@ -119,7 +121,7 @@ CASES = [
     ("two-big-autosaves-at-once", None, None),
     (
         "refine-levels-21-vtp-small-budget",
-        f"SUBDIV_MEMORY_BUDGET=300M {REF} --levels 21 p.csv -o out.vtp",
+        f"SUBDIV_MEMORY_BUDGET=300000000 {REF} --levels 21 p.csv -o out.vtp",
         rc(0, 1, said=""),
     ),
 ]
@@ -141,8 +143,6 @@ def special(name, d: Path):
             "'levels': 0, 'view': {}}, None); np.save(f'p{sys.argv[1]}.npy', P); print(autosave.path())"
         )
         r = shell(f'{PY} -c "{code}" 1 > a1 & {PY} -c "{code}" 2 > a2; wait', d, timeout=300)
-        import json
-
         import numpy as np
 
         probs = []
@@ -159,9 +159,11 @@ def special(name, d: Path):
     raise KeyError(name)
 
 
-def main() -> int:
+def main(only=()) -> int:
     total = failed = 0
     for name, cmd, check in CASES:
+        if only and name not in only:
+            continue
         d = Path(tempfile.mkdtemp(prefix="hostile3-"))
         (d / "p.csv").write_text(POLY)
         (d / "keep.csv").write_text("0,0\n1,0\n1,1\n")
@@ -189,4 +191,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

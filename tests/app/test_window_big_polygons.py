@@ -191,3 +191,23 @@ def test_the_undo_history_is_bounded_in_bytes_and_shares_the_arrays(monkeypatch)
     with pytest.raises(ValueError):
         s._undo_probe = s.to_dict(arrays=True)["points"]
         s._undo_probe[0, 0] = 1.0  # the shared array is read-only: no edit can reach a snapshot
+
+
+def test_the_polygon_decimation_follows_single_point_moves_bin_by_bin(monkeypatch):
+    from subdivstudio.app import decimate
+
+    rng = np.random.default_rng(4)
+    P = ring(100_003)  # the last bin shorter than the others
+    view = decimate.PolygonDecimation(budget=6000)
+    assert np.array_equal(view.indices(P, keep=5), polygon_indices(P, budget=6000, keep=5))
+    full = []
+    real = decimate.PolygonDecimation._all
+    monkeypatch.setattr(decimate.PolygonDecimation, "_all", lambda self, Q: full.append(1) or real(self, Q))
+    for _ in range(40):  # moves that make and unmake a bin's extreme, at either end too
+        P = P.copy()
+        i = int(rng.choice([0, len(P) - 1, int(rng.integers(len(P)))]))
+        P[i] = rng.normal(scale=1.5, size=2)
+        assert np.array_equal(view.indices(P, keep=i), polygon_indices(P, budget=6000, keep=i))
+    assert full == []  # never all bins anew for one moved point
+    Q = ring(100_003, seed=9)
+    assert np.array_equal(view.indices(Q), polygon_indices(Q, budget=6000)) and full == [1]
