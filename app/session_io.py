@@ -351,16 +351,26 @@ def _finite_points(P) -> np.ndarray:
     return A
 
 
+#: curves of more points are written to .vtp as a stream (app.vtp_stream), not encoded in memory by VTK
+VTP_STREAM_POINTS = 2**20
+
+
 def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     """The curve as VTK PolyData (XML .vtp), with point data arrays (e.g. curvature).  Written to memory
     by VTK (never to a file VTK could leave half written, or crash on when the disk fills), parsed back,
-    then written atomically."""
+    then written atomically; a curve of more than ``VTP_STREAM_POINTS`` points is streamed in chunks
+    (raw appended data, app.vtp_stream) and compared as written."""
     import vtk
     from .fileio import check_target
     from .meshes import curve_polydata
 
     Q = _finite_points(Q)
     check_target(path)
+    if len(Q) > VTP_STREAM_POINTS:  # streamed: VTK's in-memory text and its checks took 4.7 GB at 16.7M points
+        from .vtp_stream import vtp_chunks
+
+        atomic_write(path, vtp_chunks(Q, closed, scalars))  # compared by SHA-256 as written
+        return
     mesh = curve_polydata(Q, closed, scalars)
     w = vtk.vtkXMLPolyDataWriter()
     w.SetInputData(mesh)
