@@ -362,6 +362,9 @@ def cmd_studio(a) -> int:
             "makes the papers' figures"
         )
         return NO_DISPLAY
+    from .qt.process import prepare_start
+
+    prepare_start()  # the collector paused until the window is built, pyplot deferred (app/qt/process)
     from .qt.main_window import run
 
     rc = run(a.session, screenshot=a.screenshot)

@@ -6,10 +6,13 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.colors import to_rgb
-from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 from .fileio import atomic_write, check_target
 from .plots import POINT_COLOR, POLYGON_COLOR
@@ -47,6 +50,8 @@ def level_figure(
 ) -> Figure:
     """The control polygon and level ``level`` (with every level before it, fading, if ``all_levels``),
     framed on the control polygon and the curve, titled with the level and its point count."""
+    from matplotlib.figure import Figure  # at the first picture: not before the studio's first frame
+
     fig = Figure(figsize=size_in, dpi=dpi)
     ax = fig.add_axes([0.02, 0.02, 0.96, 0.88])
     ax.set_axis_off()

@@ -12,7 +12,6 @@ from qtpy.QtWidgets import QFileDialog
 from ..fileio import save_figure
 from ..panel_data import write_panel_csv
 from ..render import check_size
-from ..scene_figure import scene_figure
 from .export_dialog import ViewportExportDialog
 from .files import slug
 
@@ -26,6 +25,8 @@ class ExportsMixin:
     def viewport_figure(self, size_in, dpi):
         """The viewport's scene as a matplotlib Figure of ``size_in`` inches at ``dpi``, the region its
         camera shows (widened to the figure's aspect), the comparison's curve included."""
+        from ..scene_figure import scene_figure  # matplotlib's figure: not before the first frame
+
         vp = self.viewport
         w, h = vp.plotter.interactor.width(), vp.plotter.interactor.height()
         extras = []

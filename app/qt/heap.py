@@ -6,7 +6,8 @@ about 250 ms on this machine's 2-core VM, holding the GIL: whichever thread trig
 waits (``make bench`` saw a 270 ms stall in the middle of a drag from one such collection on a panel
 render thread).  Two measures:
 
-* ``settle`` (once the window is built, before it shows): everything alive then is collected once and
+* ``pause`` (the entry point, before its imports) and ``settle`` (once the window is built, before it
+  shows): no collection during the start's imports; everything alive then is collected once and
   moved to the permanent generation (``gc.freeze``, as the CPython documentation suggests for
   long-lived processes), and the collector no longer starts full collections by itself.  The frozen
   objects are the libraries and the window, which live as long as the process; ``thaw`` gives them back
@@ -29,14 +30,31 @@ IDLE_MS = 1500
 NO_AUTO_FULL = 1_000_000  # generation-2 threshold that the collector never reaches by itself
 FORCE_AFTER = 2000  # young (generation-1) collections without a full one: collect anyway
 _saved_threshold = None  # the generation-2 threshold ``settle`` replaced
+_paused = [False]  # ``pause`` disabled the collector and ``settle`` has not resumed it yet
+
+
+def pause() -> None:
+    """No automatic collection until ``settle`` (the studio's entry point, before its imports): the
+    imports of the start create hundreds of thousands of long-lived objects, and the collector,
+    triggered by their allocations, scans them again and again (some 400 collections before the first
+    frame); ``settle`` collects once and freezes them instead."""
+    if gc.isenabled():
+        gc.disable()
+        _paused[0] = True
 
 
 def settle() -> int:
     """Collect, freeze every object alive now and stop automatic full collections; returns how many
-    objects were frozen."""
+    objects were frozen.  After ``pause`` nothing is collected first: the collector is resumed and every
+    object, the imports' little garbage included, frozen."""
     global _saved_threshold
-    gc.collect()
-    gc.freeze()
+    if _paused[0]:  # the start's imports: their garbage (some 2,000 objects, 0.4 MB) frozen with the rest
+        gc.freeze()  # a full collection of every object alive would cost the first frame 0.1 s of CPU
+        gc.enable()
+        _paused[0] = False
+    else:
+        gc.collect()
+        gc.freeze()
     t0, t1, t2 = gc.get_threshold()
     if _saved_threshold is None:
         _saved_threshold = t2

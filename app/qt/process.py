@@ -15,7 +15,12 @@ the process.  What ``install`` sets:
 * the warning "constrained_layout not applied" (a panel in a hidden tab has no room yet) is silenced.
 
 The collector's tuning (``heap.settle`` before the window shows, ``heap.thaw`` at exit) belongs to the
-same start: ``main_window.show_at_start`` and ``run``."""
+same start: ``main_window.show_at_start`` and ``run``.
+
+:func:`prepare_start` runs before the studio's imports (``subdiv studio``, app/cli.py), for a sooner first
+frame (docs/performance.md): the collector paused until the window is built (``heap.pause``, resumed by
+``heap.settle``), and ``DEFERRED`` imported at their first use instead of when pyvista imports them
+(app/qt/deferred.py)."""
 
 from __future__ import annotations
 
@@ -26,6 +31,21 @@ import warnings
 GIL_SWITCH_S = 0.0005
 
 _installed = False
+
+#: modules that pyvista's plotting package imports but that the viewport never uses: imported when
+#: something first reads from them (pyvista's colour cycler, its charts; the studio's own figures import
+#: matplotlib's figure and Agg canvas themselves, after the first frame)
+DEFERRED = ("matplotlib.pyplot",)
+
+
+def prepare_start() -> None:
+    """Before the studio's first import of Qt, VTK or pyvista: pause the collector until the window is
+    built and defer ``DEFERRED`` (imports matplotlib's core package, which pyvista imports anyway)."""
+    from . import deferred, heap
+
+    heap.pause()
+    for name in DEFERRED:
+        deferred.defer(name)
 
 
 def install() -> None:

@@ -26,7 +26,8 @@ from . import workers
 
 POLL_MS = 20
 #: what the first frame does not need (docs/performance.md): the kernels, the regularity's LP and
-#: transforms, scipy.signal
+#: transforms, scipy.signal, matplotlib's figures (a module deferred by app/qt/deferred.py and not yet
+#: used is not loaded)
 WATCH = (
     "numba",
     "llvmlite",
@@ -35,11 +36,17 @@ WATCH = (
     "scipy.signal",
     "scipy.linalg",
     "matplotlib.figure",
+    "matplotlib.pyplot",
     "matplotlib.backends.backend_agg",
     "pyvista",
     "vtkmodules",
     "matplotlib",
 )
+
+
+def _loaded(module) -> bool:
+    loaded = getattr(type(module), "loaded", None)  # a deferred module's stand-in (app/qt/deferred.py)
+    return loaded(module) if callable(loaded) else True
 
 
 class StartTimes(QObject):
@@ -59,7 +66,7 @@ class StartTimes(QObject):
 
     def _rendered(self, *_):
         if self.win.isVisible() and "first_frame" not in self.times:
-            self.times["loaded"] = [m for m in WATCH if m in sys.modules]
+            self.times["loaded"] = [m for m in WATCH if m in sys.modules and _loaded(sys.modules[m])]
             cpu = os.times()
             self.times["first_frame_cpu"] = cpu.user + cpu.system
             self._mark("first_frame", time.time())

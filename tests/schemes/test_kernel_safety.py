@@ -220,7 +220,8 @@ def test_studio_starts_on_a_busy_machine(tmp_path):
             assert (notice in p.stderr) == (i == 0), p.stderr[-3000:]
             t = json.loads(times.read_text())
             assert "first_frame" in t  # nothing the first frame does not need came before it
-            assert not {"numba", "llvmlite", "scipy.optimize", "scipy.signal"} & set(t["loaded"]), t["loaded"]
+            later = {"numba", "llvmlite", "scipy.optimize", "scipy.signal", "matplotlib.figure", "matplotlib.pyplot"}
+            assert not later & set(t["loaded"]), t["loaded"]
             if i == 0:
                 deadline = time.monotonic() + 240  # the child outlives the studio: wait for it
                 while (len(cache_files(cache)) < 4 or _lock_held(cache)) and time.monotonic() < deadline:
