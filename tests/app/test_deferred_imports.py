@@ -11,8 +11,8 @@ from tests.layout import ROOT
 
 PACKAGE = {
     "pkg/__init__.py": "",
-    "pkg/heavy.py": "import os\nRUNS = int(os.environ.get('HEAVY_RUNS', '0')) + 1\nos.environ['HEAVY_RUNS'] = str(RUNS)\n"
-    "VALUE = 42\ndef twice(x):\n    return 2 * x\n",
+    "pkg/heavy.py": "import os\nRUNS = int(os.environ.get('HEAVY_RUNS', '0')) + 1\n"
+    "os.environ['HEAVY_RUNS'] = str(RUNS)\nVALUE = 42\ndef twice(x):\n    return 2 * x\n",
 }
 
 
