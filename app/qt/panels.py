@@ -49,7 +49,10 @@ class NotesArea(QScrollArea):
         return label.heightForWidth(max(width, 1)) if label.text() else 0
 
     def sizeHint(self):
-        return QSize(super().sizeHint().width(), self._text_height(self.viewport().width() or self.width()))
+        # the text's height at the area's own width, not its viewport's: the viewport narrows while the
+        # scroll bar shows, and a hint that followed it grew, took the scroll bar away, shrank and brought
+        # it back, a layout loop of hundreds of resizes a second in an idle window
+        return QSize(super().sizeHint().width(), self._text_height(self.width()))
 
     def minimumSizeHint(self):
         label = self.widget()

@@ -5,6 +5,7 @@ them)."""
 import pytest
 
 pytest.importorskip("pytestqt")
+from qtpy.QtCore import QEvent, QObject  # noqa: E402
 from qtpy.QtWidgets import QApplication  # noqa: E402
 
 from subdivstudio.app.qt.panels import PLOT_MIN  # noqa: E402
@@ -53,3 +54,33 @@ def test_in_a_roomy_window_the_notes_take_the_height_they_need(win, qtbot):
     holder = below_the_plot(panel)
     assert holder.height() >= label.heightForWidth(label.width())  # no scrolling when there is room
     assert holder.geometry().top() > panel.view.geometry().bottom()
+
+
+class Resizes(QObject):
+    """Counts the resize events a widget receives."""
+
+    def __init__(self, widget):
+        super().__init__(widget)
+        self.count = 0
+        widget.installEventFilter(self)
+
+    def eventFilter(self, obj, event):
+        if event.type() == QEvent.Resize:
+            self.count += 1
+        return False
+
+
+@pytest.mark.parametrize("size", [None, (1100, 700), (1, 1)])
+def test_an_idle_window_lays_the_notes_out_once(win, qtbot, size):
+    """The notes' height follows the area's width, not its viewport's (which narrows while the scroll
+    bar shows): a hint that followed the viewport made the area grow and shrink by turns, hundreds of
+    layouts a second, in a window nobody touched."""
+    if size is not None:  # the default session: the kappa-scheme's estimate, notes of five lines
+        win.resize(*size)
+    panel = win.panels["RegularityPanel"]
+    win.docks["RegularityPanel"].raise_()
+    qtbot.waitUntil(lambda: "estimated" in panel.method.text() and panel.figure is not None, timeout=60000)
+    settle(qtbot, win, 500)
+    counter = Resizes(panel.notes_area)
+    qtbot.wait(600)
+    assert counter.count <= 1, counter.count
