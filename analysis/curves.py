@@ -8,6 +8,8 @@ import numpy as np
 
 from subdivstudio.schemes.validate import normalise
 
+from .keyword_only import keyword_only
+
 from .progress import check, report
 from .space_curves import cross3, norms
 from .space_curves import principal_normals, torsion, torsion_ill_conditioned  # noqa: F401 (public here)
@@ -54,7 +56,8 @@ def circumcurvature(a, b, c) -> np.ndarray:
     return np.divide(2.0 * cr, den, out=np.zeros_like(cr), where=den > 0)
 
 
-def curvature(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def curvature(Q, *, closed: bool = True) -> np.ndarray:
     """Discrete curvature at every vertex (the circumcircle rule).
 
     Planar (n, 2) polygons: signed, positive where the polygon turns counter-clockwise.  Space (n, 3)
@@ -100,7 +103,8 @@ def curvature(Q, closed: bool = True) -> np.ndarray:
     return np.concatenate([k[:1], k, k[-1:]])
 
 
-def edge_lengths(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def edge_lengths(Q, *, closed: bool = True) -> np.ndarray:
     """Lengths of the polygon's edges (the data of the generalized LR paper's Figure 8).
 
     Parameters
@@ -126,7 +130,8 @@ def edge_lengths(Q, closed: bool = True) -> np.ndarray:
         return np.ldexp(np.sqrt((E * E).sum(axis=1)), e)
 
 
-def arc_length(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def arc_length(Q, *, closed: bool = True) -> np.ndarray:
     """Cumulative arc length at each vertex, starting at 0.
 
     Parameters
@@ -141,11 +146,12 @@ def arc_length(Q, closed: bool = True) -> np.ndarray:
     ndarray, shape (n,)
         ``s[0] = 0``, ``s[i] = s[i-1] + |Q[i] - Q[i-1]|``: the abscissa of Figure 9's κ(s).
     """
-    L = edge_lengths(Q, closed)
+    L = edge_lengths(Q, closed=closed)
     return np.concatenate([[0.0], np.cumsum(L[: len(Q) - 1])])
 
 
-def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def curvature_derivative(Q, *, closed: bool = True) -> np.ndarray:
     """κ'(s): the derivative of the curvature in arc length (generalized LR paper, Figure 9).
 
     Parameters
@@ -173,18 +179,19 @@ def curvature_derivative(Q, closed: bool = True) -> np.ndarray:
 
 
 def _curvature_derivative(Q, closed):
-    k = curvature(Q, closed)
+    k = curvature(Q, closed=closed)
     if closed:
-        L = edge_lengths(Q, True)
+        L = edge_lengths(Q, closed=True)
         ds = L + np.roll(L, 1)
         return np.divide(np.roll(k, -1) - np.roll(k, 1), ds, out=np.zeros_like(k), where=ds > 0)
-    s = arc_length(Q, False)
+    s = arc_length(Q, closed=False)
     if len(s) < 2 or np.any(np.diff(s) <= 0):
         raise ValueError("kappa' needs distinct consecutive points")
     return np.gradient(k, s)
 
 
-def tangents(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def tangents(Q, *, closed: bool = True) -> np.ndarray:
     """Unit tangents at the vertices: the direction of the chord between each vertex's two neighbours.
 
     Parameters
@@ -208,7 +215,8 @@ def tangents(Q, closed: bool = True) -> np.ndarray:
     return np.divide(T, n, out=np.zeros_like(T), where=n > 0)
 
 
-def normals(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def normals(Q, *, closed: bool = True) -> np.ndarray:
     """Unit normals of a planar polygon: the tangent turned counter-clockwise by 90 degrees.
 
     Parameters
@@ -228,13 +236,14 @@ def normals(Q, closed: bool = True) -> np.ndarray:
     ValueError
         For a polygon that is not planar (n, 2).
     """
-    T = tangents(Q, closed)
+    T = tangents(Q, closed=closed)
     if T.shape[1] != 2:
         raise ValueError("normals are defined for planar (n, 2) polygons")
     return np.c_[-T[:, 1], T[:, 0]]
 
 
-def comb(Q, closed: bool = True, scale: float = 1.0):
+@keyword_only
+def comb(Q, *, closed: bool = True, scale: float = 1.0):
     """Curvature comb (generalized LR paper, Figure 9): a segment from each vertex along its normal.
 
     Parameters
@@ -254,8 +263,8 @@ def comb(Q, closed: bool = True, scale: float = 1.0):
         curves: along the principal normal (towards the centre of curvature) with the unsigned ``|κ|``.
     """
     Q = _as_points(Q)
-    k = curvature(Q, closed)
-    N = normals(Q, closed) if Q.shape[1] == 2 else principal_normals(Q, closed)
+    k = curvature(Q, closed=closed)
+    N = normals(Q, closed=closed) if Q.shape[1] == 2 else principal_normals(Q, closed=closed)
     return Q.copy(), Q + (scale * k)[:, None] * N
 
 
@@ -298,7 +307,7 @@ def isoperimetric_ratio(Q) -> float:
     a = abs(signed_area(Q))
     if a == 0:
         raise ValueError("the polygon encloses no area")
-    return float(edge_lengths(Q, True).sum() / np.sqrt(a))
+    return float(edge_lengths(Q, closed=True).sum() / np.sqrt(a))
 
 
 def regular_ngon_ratio(n: int) -> float:

@@ -23,6 +23,8 @@ import numpy as np
 
 from subdivstudio.schemes.validate import normalise
 
+from .keyword_only import keyword_only
+
 #: a vertex's turning is ill-conditioned for torsion when sin(turning angle) is below this: the binormal's
 #: direction then carries a rounding error above eps / 1e-6 ~ 2e-10 radians per unit of data error
 SIN_TOL = 1e-6
@@ -69,7 +71,8 @@ def _turning_sines(E, closed):
     return sin, X
 
 
-def edge_torsion(Q, closed: bool = True):
+@keyword_only
+def edge_torsion(Q, *, closed: bool = True):
     """(tau, ok) on the edges whose both ends have two neighbours: the angle between the osculating planes
     at the ends of e_i over |e_i| (module docstring), and whether both turnings are well-conditioned.
 
@@ -94,12 +97,13 @@ def edge_torsion(Q, closed: bool = True):
     return tau, ok
 
 
-def torsion_ill_conditioned(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def torsion_ill_conditioned(Q, *, closed: bool = True) -> np.ndarray:
     """Boolean mask of the vertices where the discrete torsion is ill-conditioned: a turning of the vertex
     or of a neighbour it takes its torsion from has sin(angle) < ``SIN_TOL`` (straight pieces,
     inflections, coincident points), and, for open polygons, the two end vertices on either side when the
     polygon has fewer than four points."""
-    _, ok = edge_torsion(Q, closed)
+    _, ok = edge_torsion(Q, closed=closed)
     return ~_vertex_ok(ok, len(Q), closed)
 
 
@@ -114,12 +118,14 @@ def _vertex_ok(ok, n, closed):
     return out
 
 
-def torsion(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def torsion(Q, *, closed: bool = True) -> np.ndarray:
     """Discrete torsion at every vertex: :func:`torsion_with_mask` without the mask."""
-    return torsion_with_mask(Q, closed)[0]
+    return torsion_with_mask(Q, closed=closed)[0]
 
 
-def torsion_with_mask(Q, closed: bool = True):
+@keyword_only
+def torsion_with_mask(Q, *, closed: bool = True):
     """(tau, ill): the discrete torsion at every vertex (docs/space-curves.md): the mean of the torsions of its two
     edges
     (module docstring; open polygons: the first and last two vertices take the first and last value).
@@ -134,7 +140,7 @@ def torsion_with_mask(Q, closed: bool = True):
     n = len(P)
     if n < (3 if closed else 4):
         return np.zeros(n), np.ones(n, bool)
-    tau_e, ok_e = edge_torsion(P, closed)
+    tau_e, ok_e = edge_torsion(P, closed=closed)
     if closed:
         tau = 0.5 * (tau_e + np.roll(tau_e, 1))
     else:
@@ -157,7 +163,8 @@ def torsion_with_mask(Q, closed: bool = True):
     return tau, ~good
 
 
-def principal_normals(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def principal_normals(Q, *, closed: bool = True) -> np.ndarray:
     """Unit principal normals of a polygon in R^2 or R^3 (returned with its own number of coordinates):
     from each vertex towards the centre of the circle through it and its two neighbours (the first and
     last three points at the ends of an open polygon); the zero vector where the three are collinear."""
@@ -195,24 +202,26 @@ def _towards_centre(p, q, r):
     return d / np.linalg.norm(d)
 
 
-def binormals(Q, closed: bool = True) -> np.ndarray:
+@keyword_only
+def binormals(Q, *, closed: bool = True) -> np.ndarray:
     """Unit binormals T x N / |T x N| of a space polygon (n, 3): zero where the principal normal is
     undefined."""
     from .curves import tangents
 
     P = _as_space_points(Q)
-    B = np.cross(tangents(P, closed), principal_normals(P, closed))
+    B = np.cross(tangents(P, closed=closed), principal_normals(P, closed=closed))
     n = np.linalg.norm(B, axis=1, keepdims=True)
     return np.divide(B, n, out=np.zeros_like(B), where=n > 0)
 
 
-def frenet_frame(Q, closed: bool = True, i: int = 0):
+@keyword_only
+def frenet_frame(Q, *, closed: bool = True, i: int = 0):
     """(point, T, N, B) at vertex ``i`` of a space polygon (the discrete Frenet frame)."""
     from .curves import tangents
 
     P = _as_space_points(Q)
     if not -len(P) <= i < len(P):
         raise ValueError(f"there is no vertex {i}; the polygon has {len(P)} points")
-    T = tangents(P, closed)[i]
-    N = principal_normals(P, closed)[i]
-    return P[i].copy(), T, N, binormals(P, closed)[i]
+    T = tangents(P, closed=closed)[i]
+    N = principal_normals(P, closed=closed)[i]
+    return P[i].copy(), T, N, binormals(P, closed=closed)[i]

@@ -184,9 +184,9 @@ def cmd_refine(a) -> int:
     elif fmt == "vtp":
         from subdivstudio.analysis import curves
 
-        scal = {"curvature": curves.curvature(Q, closed)} if Q.shape[1] in (2, 3) else {}
+        scal = {"curvature": curves.curvature(Q, closed=closed)} if Q.shape[1] in (2, 3) else {}
         if Q.shape[1] == 3:  # space curves: torsion too (docs/space-curves.md)
-            scal["torsion"] = curves.torsion(Q, closed)
+            scal["torsion"] = curves.torsion(Q, closed=closed)
         write_vtp(a.output, Q, closed, scal)
     else:
         atomic_write(a.output, _refined_json(s, a, closed, Q))

@@ -30,17 +30,17 @@ def curve_polydata(Q, closed, scalars=None, z: float = 0.0) -> pv.PolyData:
 def comb_tips(Q, closed, scale, kappa) -> np.ndarray:
     """The tips of the comb's teeth: each point moved ``scale * kappa`` along its normal (the envelope)."""
     a = np.asarray(Q, dtype=float)[:, :2]
-    return a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed)
+    return a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed=closed)
 
 
 def comb_polydata(Q, closed, scale, z: float = 0.0, kappa=None) -> pv.PolyData:
     """Comb teeth plus the envelope through their tips (Figure 9).  ``kappa``: the curvature at the
     points when they are a decimated copy of a finer curve (teeth of length scale * kappa)."""
     if kappa is None:
-        a, b = curves.comb(Q[:, :2], closed, scale)
+        a, b = curves.comb(Q[:, :2], closed=closed, scale=scale)
     else:
         a = Q[:, :2]
-        b = a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed)
+        b = a + (scale * np.asarray(kappa))[:, None] * curves.normals(a, closed=closed)
     n = len(a)
     pts = np.vstack([_xyz(a, z), _xyz(b, z)])
     teeth = np.c_[np.full(n, 2), np.arange(n), np.arange(n) + n].ravel()

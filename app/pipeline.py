@@ -141,18 +141,18 @@ def measure(Q, closed, origin: float = 0.0) -> CurveResult:
         r = int(np.floor(origin)) % len(Q)
         shift = float(origin) - np.floor(origin)
         Q = np.roll(Q, -r, axis=0) if r else Q
-    k = curves.curvature(Q, closed)
+    k = curves.curvature(Q, closed=closed)
     try:
-        kp = curves.curvature_derivative(Q, closed)
+        kp = curves.curvature_derivative(Q, closed=closed)
     except ValueError:
         kp = np.full(len(Q), np.nan)
-    edges = curves.edge_lengths(Q, closed)
-    arc = curves.arc_length(Q, closed)
+    edges = curves.edge_lengths(Q, closed=closed)
+    arc = curves.arc_length(Q, closed=closed)
     if shift and len(edges):
         arc = arc - shift * edges[0]
     c = CurveResult(Q, closed, k, kp, arc, edges)
     if Q.shape[1] == 3:
-        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed)
+        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed=closed)
     return c
 
 

@@ -186,7 +186,7 @@ def curvature_comb(ax, P, Q, kappa, scale, closed=True, every=1, color=COMB_COLO
     from subdivstudio.analysis import curves
 
     Q = np.asarray(Q, dtype=float)[:, :2]
-    tips = Q + (scale * np.asarray(kappa, dtype=float))[:, None] * curves.normals(Q, closed)
+    tips = Q + (scale * np.asarray(kappa, dtype=float))[:, None] * curves.normals(Q, closed=closed)
     ok = np.isfinite(tips).all(axis=1)
     idx = np.flatnonzero(ok)[::every]
     ax.add_collection(LineCollection(np.stack([Q[idx], tips[idx]], axis=1), colors=color, linewidths=0.35, zorder=1))

@@ -264,7 +264,7 @@ class Scene3D:
                     * self._diagonal(P, Qd)
                     / max(float(np.percentile(np.abs(c.kappa), 95)), 1e-12)
                 )
-                N = curves.principal_normals(Qd, c.closed)
+                N = curves.principal_normals(Qd, closed=c.closed)
                 tips = Qd + (scale * np.abs(c.kappa))[:, None] * N
                 self._polyline("comb", _teeth(Qd, tips), False, color=COMB_COLOR, line_width=1.0 * self.scale)
             else:

@@ -28,13 +28,13 @@ def test_regular_ngon_normalized_ratio_is_one(n):
 def test_square_ratio_and_lengths():
     P = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
     assert curves.isoperimetric_ratio(P) == pytest.approx(4.0, abs=1e-15)
-    assert np.allclose(curves.edge_lengths(P, True), 2) and len(curves.edge_lengths(P, False)) == 3
-    assert np.allclose(curves.arc_length(P, True), [0, 2, 4, 6])
+    assert np.allclose(curves.edge_lengths(P, closed=True), 2) and len(curves.edge_lengths(P, closed=False)) == 3
+    assert np.allclose(curves.arc_length(P, closed=True), [0, 2, 4, 6])
 
 
 def test_kappa_prime_of_a_circle_is_zero_and_of_a_spiral_is_positive():
     C = circle_points(50, uneven=True)
-    assert np.abs(curves.curvature_derivative(C, True)).max() < 1e-9
+    assert np.abs(curves.curvature_derivative(C, closed=True)).max() < 1e-9
     t = np.linspace(0.5, 3, 400)
     spiral = np.c_[np.cos(t * t), np.sin(t * t)] * (1 / t)[:, None]  # curvature changes monotonically
     kp = curves.curvature_derivative(spiral, closed=False)
@@ -62,6 +62,6 @@ def test_edge_lengths_even_out_with_k():
     P = circle_points(7, uneven=False) + 0.25 * r.normal(size=(7, 2))
     spread = []
     for k in range(4):
-        L = curves.edge_lengths(schemes.make("kappa", k=k).subdivide(P, 6), True)
+        L = curves.edge_lengths(schemes.make("kappa", k=k).subdivide(P, 6), closed=True)
         spread.append(np.std(np.diff(L)) / L.mean())
     assert spread[3] < spread[0]

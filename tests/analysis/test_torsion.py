@@ -45,31 +45,31 @@ def test_a_finely_refined_helix_has_the_analytic_curvature_and_torsion():
 def test_a_left_handed_helix_has_negative_torsion_and_the_same_curvature():
     H = helix(400)
     M = H * [1, -1, 1]  # mirror image
-    assert np.allclose(curves.curvature(M, False), curves.curvature(H, False), rtol=1e-13)
-    assert np.allclose(curves.torsion(M, False), -curves.torsion(H, False), rtol=1e-12)
+    assert np.allclose(curves.curvature(M, closed=False), curves.curvature(H, closed=False), rtol=1e-13)
+    assert np.allclose(curves.torsion(M, closed=False), -curves.torsion(H, closed=False), rtol=1e-12)
 
 
 def test_torsion_is_invariant_under_rigid_motions_and_scales_like_one_over_length():
     H = helix(200)
     R = np.linalg.qr(np.random.default_rng(9).normal(size=(3, 3)))[0]
     R *= np.sign(np.linalg.det(R))  # a rotation
-    assert np.allclose(curves.torsion(H @ R.T + [5, -1, 2], False), curves.torsion(H, False), rtol=1e-10)
-    assert np.allclose(curves.torsion(H * 1e-3, False), 1e3 * curves.torsion(H, False), rtol=1e-12)
+    assert np.allclose(curves.torsion(H @ R.T + [5, -1, 2], closed=False), curves.torsion(H, closed=False), rtol=1e-10)
+    assert np.allclose(curves.torsion(H * 1e-3, closed=False), 1e3 * curves.torsion(H, closed=False), rtol=1e-12)
 
 
 @pytest.mark.parametrize("closed", [True, False])
 def test_planar_curves_have_zero_torsion_also_in_tilted_planes_and_through_inflections(closed):
     t = np.linspace(0, 2 * np.pi, 90, endpoint=not closed)
     S = np.c_[t, np.sin(2 * t)] if not closed else np.c_[np.cos(t), np.sin(2 * t)]  # inflections
-    assert np.all(curves.torsion(S, closed) == 0)  # 2-D: exactly
+    assert np.all(curves.torsion(S, closed=closed) == 0)  # 2-D: exactly
     for P in (S, np.random.default_rng(2).normal(size=(40, 2))):
         X, _ = tilt(P)
-        tau = curves.torsion(X, closed)
+        tau = curves.torsion(X, closed=closed)
         assert np.all(np.isfinite(tau))
         # rounding: the coordinates' error eps |X| over an edge h gives the planes' angle an error of about
         # eps |X| / (h sin(turning)) (the binormal of a flat turning is set by the rounding), tau = angle / h
-        h = curves.edge_lengths(X, closed).min()
-        sin = np.abs(curves.curvature(X, closed)) * h / 2  # sin(turning) >= kappa h / 2
+        h = curves.edge_lengths(X, closed=closed).min()
+        sin = np.abs(curves.curvature(X, closed=closed)) * h / 2  # sin(turning) >= kappa h / 2
         window = np.minimum.reduce([np.roll(sin, j) for j in (-2, -1, 0, 1, 2)])
         bound = 8 * np.finfo(float).eps * np.abs(X).max() / (h * h * np.maximum(window, 1e-3))
         assert np.all(np.abs(tau) <= bound) and np.abs(tau).max() < 1e-10
@@ -78,10 +78,10 @@ def test_planar_curves_have_zero_torsion_also_in_tilted_planes_and_through_infle
 def test_curvature_is_signed_in_2d_and_unsigned_in_3d():
     t = np.linspace(0, 2 * np.pi, 50, endpoint=False)
     cw = np.c_[np.cos(-t), np.sin(-t)] * 3
-    assert np.allclose(curves.curvature(cw, True), -1 / 3, rtol=1e-13)
-    assert np.allclose(curves.curvature(np.c_[cw, np.zeros(50)], True), 1 / 3, rtol=1e-13)
+    assert np.allclose(curves.curvature(cw, closed=True), -1 / 3, rtol=1e-13)
+    assert np.allclose(curves.curvature(np.c_[cw, np.zeros(50)], closed=True), 1 / 3, rtol=1e-13)
     X, _ = tilt(cw)
-    assert np.allclose(curves.curvature(X, True), 1 / 3, rtol=1e-12)
+    assert np.allclose(curves.curvature(X, closed=True), 1 / 3, rtol=1e-12)
 
 
 def test_straight_pieces_are_flagged_and_filled_from_their_neighbours():
@@ -98,7 +98,7 @@ def test_straight_pieces_are_flagged_and_filled_from_their_neighbours():
     good = tau[~bad]
     assert np.all(np.isfinite(tau)) and good.min() - 1e-12 <= tau[bad].min() and tau[bad].max() <= good.max() + 1e-12
     line = np.c_[np.linspace(0, 1, 10), np.zeros(10), np.zeros(10)]
-    assert np.all(curves.torsion(line, False) == 0) and curves.torsion_ill_conditioned(line, False).all()
+    assert np.all(curves.torsion(line, closed=False) == 0) and curves.torsion_ill_conditioned(line, closed=False).all()
 
 
 def test_torsion_is_bounded_at_near_collinear_points():

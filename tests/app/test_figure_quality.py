@@ -124,10 +124,10 @@ def test_figure9_combs_are_vector_paths_of_the_comb(made):
         Q = schemes.make("kappa", k=k).subdivide(P, levels=6, closed=closed)
         env = next(ln for ln in ax.lines if ln.get_label() == "comb")
         tips = np.c_[env.get_xdata(), env.get_ydata()][:-1]
-        base, unit = curves.comb(Q, closed, 1.0)
+        base, unit = curves.comb(Q, closed=closed, scale=1.0)
         scale = np.median(np.linalg.norm(tips - base, axis=1) / np.linalg.norm(unit - base, axis=1))
         scales.add(round(scale, 9))
-        assert np.allclose(tips, curves.comb(Q, closed, scale)[1], atol=1e-9)
+        assert np.allclose(tips, curves.comb(Q, closed=closed, scale=scale)[1], atol=1e-9)
         (teeth,) = [c for c in ax.collections if isinstance(c, LineCollection)]
         segs = np.array(teeth.get_segments())
         assert len(segs) == len(Q) // figures.COMB_EVERY and np.allclose(segs[:, 0], Q[:: figures.COMB_EVERY])

@@ -50,8 +50,8 @@ def test_vtp_of_a_space_curve_carries_curvature_and_torsion(tmp_path):
     path = tmp_path / "h.vtp"
     write_vtp(path, c.Q, False, {"curvature": c.kappa, "torsion": c.tau})
     m = pv.read(path)
-    assert np.allclose(m.points, Q) and np.array_equal(m.point_data["torsion"], curves.torsion(Q, False))
-    assert np.array_equal(m.point_data["curvature"], np.abs(curves.curvature(Q, False)))
+    assert np.allclose(m.points, Q) and np.array_equal(m.point_data["torsion"], curves.torsion(Q, closed=False))
+    assert np.array_equal(m.point_data["curvature"], np.abs(curves.curvature(Q, closed=False)))
 
 
 def test_subdiv_refine_to_vtp_adds_torsion_for_3d_input(tmp_path):
@@ -64,7 +64,7 @@ def test_subdiv_refine_to_vtp_adds_torsion_for_3d_input(tmp_path):
     subdiv("refine", "--scheme", "L", "--k", 2, "--levels", 3, inp, "-o", tmp_path / "k.vtp")
     m = pv.read(tmp_path / "k.vtp")
     assert m.n_points == 12 * 8
-    assert np.allclose(m.point_data["torsion"], curves.torsion(np.asarray(m.points, float), True), atol=1e-9)
+    assert np.allclose(m.point_data["torsion"], curves.torsion(np.asarray(m.points, float), closed=True), atol=1e-9)
 
 
 def test_a_non_planar_session_with_the_kappa_scheme_says_why_it_is_not_drawn():

@@ -87,7 +87,7 @@ def test_colour_by_edge_length_and_kappa_prime_and_the_choice_is_saved(win, qtbo
     drawn = win.results.drawn
     mesh = win.viewport.scene.meshes["curve"]
     Q = win.results.curve.Q
-    edges = curves.edge_lengths(Q, True)
+    edges = curves.edge_lengths(Q, closed=True)
     np.testing.assert_allclose(mesh.point_data["curvature"], edges[drawn.index], rtol=1e-12)
     bar = scalar_bar(win)
     assert bar.GetTitle() == "edge length" and not bar.zero.GetVisibility()

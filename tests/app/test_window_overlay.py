@@ -56,6 +56,6 @@ def test_the_comb_has_its_own_colours_and_an_envelope_through_every_tip(win, qtb
     tooth = np.linalg.norm(tips - d.Q[:, :2], axis=1)  # |tip - point| = scale |κ|
     ratio = tooth[np.abs(d.kappa) > 0.1] / np.abs(d.kappa[np.abs(d.kappa) > 0.1])
     assert np.ptp(ratio) < 1e-9 * ratio.max()
-    nrm = curves.normals(d.Q[:, :2], True)
+    nrm = curves.normals(d.Q[:, :2], closed=True)
     side = np.sum((tips - d.Q[:, :2]) * nrm, axis=1)
     assert np.all(np.sign(side[np.abs(d.kappa) > 0.1]) == np.sign(d.kappa[np.abs(d.kappa) > 0.1]))

@@ -169,7 +169,7 @@ def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa
     import pyvista as pv
     from subdivstudio.analysis import space_curves
 
-    frame = space_curves.frenet_frame(c.Q, c.closed, i)  # T, N, B of the full curve there
+    frame = space_curves.frenet_frame(c.Q, closed=c.closed, i=i)  # T, N, B of the full curve there
     for k in range(3):
         pts = pv.wrap(vp.scene.actors[f"frenet{k}"].GetMapper().GetInput()).points
         r = np.linalg.norm(pts - c.Q[i], axis=1)

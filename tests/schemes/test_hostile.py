@@ -214,12 +214,12 @@ def test_curve_measures_are_scale_covariant():
     from subdivstudio.analysis import curves
 
     Q = uneven_circle(40, True, radius=3.0)
-    k, L, r = curves.curvature(Q, True), curves.edge_lengths(Q, True), curves.isoperimetric_ratio(Q)
+    k, L, r = curves.curvature(Q, closed=True), curves.edge_lengths(Q, closed=True), curves.isoperimetric_ratio(Q)
     for scale in SCALES:
         Qs = Q * scale
         with np.errstate(over="raise", invalid="raise"):
-            assert np.abs(curves.curvature(Qs, True) * scale - k).max() < 1e-13 * np.abs(k).max()
-            assert np.abs(curves.edge_lengths(Qs, True) / scale - L).max() < 1e-14 * L.max()
+            assert np.abs(curves.curvature(Qs, closed=True) * scale - k).max() < 1e-13 * np.abs(k).max()
+            assert np.abs(curves.edge_lengths(Qs, closed=True) / scale - L).max() < 1e-14 * L.max()
             assert abs(curves.isoperimetric_ratio(Qs) - r) < 1e-14 * r
 
 
