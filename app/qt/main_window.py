@@ -454,29 +454,48 @@ def load_at_start(win, session_path) -> str:
     return ""
 
 
-#: how long after the first ``show`` the window's jobs are held (workers.hold_jobs): Qt's first paint of the
-#: window and VTK's first frames on screen end well within it on llvmpipe (bench/studio.py's start)
+#: the window's jobs are held (workers.hold_jobs) from the load until FIRST_FRAME_GRACE_MS after the
+#: viewport's first frame on screen, and at most START_HOLD_MS after ``show``: Qt's first paint of the window
+#: and VTK's first frame end well within either on llvmpipe (bench/studio.py's start)
 START_HOLD_MS = 300
+FIRST_FRAME_GRACE_MS = 40
 
 
 def show_at_start(win, session_path=None) -> str:
     """Open ``session_path`` (or the default session) and show the window, as ``run`` does: the window's
-    jobs (panel renders, the scheme's analyses, its regularity) held from the load until START_HOLD_MS
-    after ``show``; the window painted and the viewport rendered once before it shows
-    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  Holding the
-    jobs keeps them from competing with Qt's first paint (bench/studio.py measures the start's longest
-    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen
-    preparation and of ``show``."""
+    jobs (panel renders, the scheme's analyses, its regularity) held from the load until
+    FIRST_FRAME_GRACE_MS after the viewport's first frame on screen (START_HOLD_MS after ``show`` at the
+    latest); the window painted and the viewport rendered once before it shows (``prepare_to_show``); old
+    objects moved out of the collector's way (``heap.settle``).  Holding the jobs keeps them from
+    competing with Qt's first paint (bench/studio.py measures the start's longest stall).  Returns the load
+    problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen preparation and of
+    ``show``."""
     hold_jobs()
+    released = []
+
+    def release():
+        if not released:  # once: whichever of the first frame and the timer comes first
+            released.append(True)
+            release_jobs()
+
     try:
         problem = load_at_start(win, session_path)
         prepare = win.prepare_to_show()
         heap.settle()  # before the window shows: later full collections skip what exists now (app/qt/heap)
+        ren_win = win.viewport.plotter.ren_win
+        tag = []
+
+        def rendered(*_):
+            if win.isVisible() and tag:
+                ren_win.RemoveObserver(tag.pop())
+                QTimer.singleShot(FIRST_FRAME_GRACE_MS, release)
+
+        tag.append(ren_win.AddObserver("EndEvent", rendered))
         t0 = time.perf_counter()
         win.show()
         win.start_ms = {"prepare": prepare, "show": (time.perf_counter() - t0) * 1000}
     finally:
-        QTimer.singleShot(START_HOLD_MS, release_jobs)  # not the window's timer: released even if it dies
+        QTimer.singleShot(START_HOLD_MS, release)  # not the window's timer: released even if it dies
     return problem
 
 

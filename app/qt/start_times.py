@@ -54,6 +54,7 @@ class StartTimes(QObject):
         super().__init__(win)
         self.win, self.path, self.times = win, path, {}
         self._shown = False
+        self._switch = None
         self._observer = win.viewport.plotter.ren_win.AddObserver("EndEvent", self._rendered)
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
@@ -85,7 +86,9 @@ class StartTimes(QObject):
             panels = [p for p in win.panels.values() if p.isVisible()]
             if panels and all(p.view.image is not None or p.view.message for p in panels):
                 self._mark("panels", time.time())
-        switch = next((c for c in win.children() if type(c).__name__ == "KernelSwitch"), None)
+        if self._switch is None:  # found once: a search of the window's children at each poll cost the start
+            self._switch = next((c for c in win.children() if type(c).__name__ == "KernelSwitch"), None)
+        switch = self._switch
         if switch is not None and switch.state in ("fast", "numpy") and "kernels" not in self.times:
             self.times["switch_ms"] = switch.stalls_ms
             self._mark("kernels", [time.time(), switch.state])

@@ -1,5 +1,6 @@
 """The window's start (main_window.show_at_start, as ``subdiv studio`` runs it): the jobs it starts are held
-until START_HOLD_MS after ``show``, the viewport is rendered once while hidden, and a window closed early
+until shortly after the viewport's first frame on screen (START_HOLD_MS after ``show`` at the latest), the
+viewport is rendered once while hidden, and a window closed early
 leaves nothing held for the next one."""
 
 import time
@@ -12,13 +13,18 @@ from subdivstudio.app.qt.main_window import MainWindow, show_at_start
 from .window_helpers import WAIT, dispose
 
 
-def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot):
+def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot, monkeypatch):
     """Loading the session starts the scheme's analyses and, once shown, the panels' renders; all of them
-    wait until START_HOLD_MS after ``show`` (so that they do not compete with Qt's first paint of the
-    window), then run, and every panel gets its picture."""
+    wait until FIRST_FRAME_GRACE_MS after the viewport's first frame on screen (so that they do not compete
+    with Qt's first paint of the window; START_HOLD_MS after ``show`` at the latest), then run, and every
+    panel gets its picture."""
     w = MainWindow(ask_on_close=False)
+    frames, released = [], []
+    w.viewport.plotter.ren_win.AddObserver("EndEvent", lambda *_: w.isVisible() and frames.append(time.perf_counter()))
+    monkeypatch.setattr(
+        main_window, "release_jobs", lambda: (released.append(time.perf_counter()), workers.release_jobs())
+    )
     try:
-        t0 = time.perf_counter()
         assert show_at_start(w) == ""
         assert w.isVisible() and set(w.start_ms) == {"prepare", "show"}
         assert {"scheme", "holder"} <= set(w.runner.jobs)  # started by the load ...
@@ -27,7 +33,10 @@ def test_the_jobs_of_the_start_begin_once_the_window_is_on_screen(qtbot):
         assert render_pool().activeThreadCount() == 0
         assert all(p.renders == 0 for p in w.panels.values())
         qtbot.waitUntil(lambda: not workers.GUI_FRAME.is_set(), timeout=WAIT)
-        assert (time.perf_counter() - t0) * 1000 >= main_window.START_HOLD_MS
+        assert len(released) == 1 and frames  # released once (by the frame or by the timer) ...
+        assert released[0] >= frames[0] + main_window.FIRST_FRAME_GRACE_MS / 1000 * 0.99  # after the first frame
+        qtbot.wait(main_window.START_HOLD_MS)
+        assert len(released) == 1 and not workers.GUI_FRAME.is_set()  # the timer's call did nothing more
         assert workers._DEFERRED == []
         shown = [name for name, p in w.panels.items() if p.isVisible()]
         assert shown
