@@ -15,6 +15,8 @@ from vtkmodules.vtkFiltersCore import vtkTubeFilter
 from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
 from subdivstudio.analysis import curves, space_curves
+from . import scalar_bar as bar_layout
+from .curvature_bar import CurvatureBar
 from .decimate import minmax_indices
 from .fonts import unicode_title
 from .meshes import curve_polydata
@@ -52,6 +54,7 @@ def torsion_limits(tau, bad=None) -> tuple:
 
 
 def _lut(cmap, lo, hi):
+    """A lookup table of ``cmap``; values beyond the range take the end colours (the bar says ≤ / ≥)."""
     lut = pv.LookupTable(cmap=cmap, n_values=256)
     lut.scalar_range = (lo, hi)
     return lut
@@ -70,6 +73,7 @@ class Scene3D:
         self.clim = None
         self.clipped = False
         self._luts = {}
+        self._bar_key = None
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -94,6 +98,7 @@ class Scene3D:
         # pixel of the tube (a drag frame of the default session drew in about 2/3 of the time)
         plotter.renderer.RemoveAllLights()
         plotter.add_light(pv.Light(light_type="headlight"))
+        plotter.renderer.AddObserver("StartEvent", self._place_bar)
 
     # the curve -----------------------------------------------------------------------------------------
     def _scalars(self, view, c):
@@ -117,12 +122,14 @@ class Scene3D:
         key = (len(Q), bool(c.closed))
         if self._key != key:
             self._line.deep_copy(curve_polydata(Q, c.closed))
+            self._line.point_data["s"] = vals
+            self._line.point_data.active_scalars_name = "s"
             self._key = key
-        else:
+        else:  # a drag: the same arrays, new values
             self._line.points[:] = Q
             self._line.GetPoints().Modified()
-        self._line.point_data["s"] = vals
-        self._line.point_data.active_scalars_name = "s"
+            self._line.point_data["s"][:] = vals
+            self._line.GetPointData().GetArray("s").Modified()
         self._line.Modified()
         if self._radius != radius:
             self._tube.SetRadius(radius)
@@ -132,16 +139,14 @@ class Scene3D:
             self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
         else:
             self._tube_mapper.ScalarVisibilityOn()
-        if (by, clipped) != (self.colour_by, self.clipped):
+        if by != self.colour_by:
             lut = self._luts.get(by)
             if lut is None:
                 lut = self._luts[by] = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
-                lut.above_range_color, lut.below_range_color = "#67000d", "#08306b"
-            lut.SetUseAboveRangeColor(clipped)
-            lut.SetUseBelowRangeColor(clipped)
             self._tube_mapper.SetLookupTable(lut)
-            self.colour_by, self.clipped = by, clipped
-            self._bar(view, lut, by, clipped)
+            self.colour_by, self.clim = by, None
+        self.clipped = clipped
+        self._bar(view, by, clim, clipped)
         if clim != self.clim:  # a drag: the range moves, the colour map and bar stay
             self._tube_mapper.GetLookupTable().SetRange(*clim)
             self._tube_mapper.SetScalarRange(*clim)
@@ -160,39 +165,47 @@ class Scene3D:
             self._tube_in = True
         self._tube_actor.SetVisibility(True)
 
-    def _bar(self, view, lut, by, clipped=False):
-        """The scalar bar of the tube's colours (made once; its title, colour map and swatches follow)."""
+    def _bar(self, view, by, clim, clipped=False):
+        """The colour bar of the tube's colours (app.curvature_bar, as the 2-D viewport's): made once, its
+        title, colour strip and labels changed in place (a drag changes the range at every move, and a
+        ``vtkScalarBarActor`` rebuilt all its text and textures for each); clipped torsion colours are
+        the end colours, the end labels say ≤ / ≥."""
         if not view.get("show_scalar_bar", True):
             if self.scalar_bar is not None:
-                self.p.remove_scalar_bar(self._bar_key)  # PyVista's key: the title it was made with
+                self.scalar_bar.remove_from(self.p.renderer)
                 self.scalar_bar = None
             return
-        if self.scalar_bar is not None:
-            self.scalar_bar.SetLookupTable(lut)
-            self.scalar_bar.SetTitle(BAR_TITLES[by] + (" (clipped)" if clipped else ""))
-            self.scalar_bar.SetDrawAboveRangeSwatch(clipped)
-            self.scalar_bar.SetDrawBelowRangeSwatch(clipped)
+        if self.scalar_bar is None:
+            self.scalar_bar = CurvatureBar(
+                BAR_TITLES[by],
+                CMAP,
+                labels=5,
+                fmt=None,
+                scale=self.scale,
+                family=str(self.p.theme.font.family).capitalize(),
+            )
+            self.scalar_bar.add_to(self.p.renderer)
+            unicode_title(self.scalar_bar.GetTitleTextProperty())  # κ, τ
+            self._bar_key = None
+        self.scalar_bar.set_base_title(BAR_TITLES[by])
+        self.scalar_bar.set_colormap(TORSION_CMAP if by == "torsion" else CMAP)
+        self.scalar_bar.set_range(*clim, clipped=(clipped, clipped))
+
+    def _place_bar(self, *_):
+        """Before each render: the bar placed inside the view for its size, labels and title
+        (app.scalar_bar), again only when one of them changed."""
+        bar = self.scalar_bar
+        if bar is None:
             return
-        self._bar_key = BAR_TITLES[by]
-        self.scalar_bar = self.p.add_scalar_bar(
-            BAR_TITLES[by],
-            mapper=self._tube_mapper,
-            vertical=True,
-            position_x=0.86,
-            position_y=0.15,
-            width=0.08,
-            height=0.7,
-            n_labels=5,
-            fmt="%.3g",
-            color="black",
-            title_font_size=int(14 * self.scale),
-            label_font_size=int(12 * self.scale),
-        )
-        unicode_title(self.scalar_bar.GetTitleTextProperty())  # κ, τ
-        if clipped:
-            self.scalar_bar.SetTitle(BAR_TITLES[by] + " (clipped)")  # at TORSION_PERCENTILE
-            self.scalar_bar.DrawAboveRangeSwatchOn()
-            self.scalar_bar.DrawBelowRangeSwatchOn()
+        size, dpi = tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI()
+        key = (size, tuple(bar.labels()), bar.GetTitle(), self.scale, dpi)
+        if key != self._bar_key:
+            self._bar_key = key
+            bar.scale = self.scale
+            f = self.scale * 72.0 / (dpi or 72)  # VTK scales text by DPI / 72; the rest of the scale here
+            bar.GetTitleTextProperty().SetFontSize(round(bar_layout.TITLE_SIZE * f))
+            bar.GetLabelTextProperty().SetFontSize(round(bar_layout.LABEL_SIZE * f))
+            bar_layout.place(bar, size, self.scale, dpi)
 
     @staticmethod
     def _diagonal(P, Q):

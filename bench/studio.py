@@ -393,6 +393,10 @@ def main():
         compare_scenarios(win, hb)
         win.close()
         return
+    if "--space" in sys.argv:  # `python -m bench.studio --space`: the 3-D scenarios only
+        space_scenarios(win, hb)
+        win.close()
+        return
     scenario(win, hb, "default session", lambda w: None)
     idle_after_edit(win, hb, collections, heap.IDLE_MS)
     scenario(
