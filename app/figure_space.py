@@ -39,8 +39,7 @@ def tube_image(P, closed, curve, pixels: int = TUBE_PIXELS) -> np.ndarray:
     from .scene3d import Scene3D
 
     s = Session(P, closed=closed)
-    view = {**s.view, **{"color_by": "torsion", "show_scalar_bar": False, "show_polygon": True}}
-    view["color_by"] = "torsion"
+    view = {**s.view, **{"colour_by": "torsion", "show_scalar_bar": False, "show_polygon": True}}
     drawn, plotted = decimated(curve, 20000)
     res = Results(curve, {}, Sweep(), SchemeResult(True), drawn=drawn, plotted=plotted)
     p = offscreen_plotter((pixels, pixels))

@@ -35,9 +35,34 @@ DEFAULT_VIEW = {
 #: range)
 VIEW_CHOICES = {"colour_by": ("kappa", "abs_kappa", "kappa_prime", "edge"), "colour_range": ("full", "robust")}
 #: view options of 3-D sessions only (saved under "view3d", so 2-D session files are as before):
-#: camera3d = [position xyz, focal point xyz, view up xyz, parallel scale]
-DEFAULT_VIEW3D = {"color_by": "curvature", "show_tube": True, "perspective": True, "camera3d": None}
-COLOR_BY = ("curvature", "torsion")
+#: camera3d = [position xyz, focal point xyz, view up xyz, parallel scale]; frenet_at = where the Frenet
+#: frame is drawn, as a fraction of the curve's arc length (0 .. 1), or None for no frame.  The tube's
+#: ``colour_by`` is spelled as the 2-D option and takes the 3-D words (``COLOUR_BY_3D``): a 3-D session's
+#: view shows its own, and ``set_view`` routes a value by the words (the two lists have none in common)
+DEFAULT_VIEW3D = {"colour_by": "curvature", "show_tube": True, "perspective": True, "camera3d": None, "frenet_at": None}
+COLOUR_BY_3D = ("curvature", "torsion")
+#: the spelling of ``colour_by`` in 3-D session files written before it was one (read as ``colour_by``)
+OLD_VIEW3D_NAMES = {"color_by": "colour_by"}
+
+
+def split_view(view: dict) -> tuple:
+    """(2-D options, 3-D options) of a dict of view options: the keys of ``DEFAULT_VIEW3D`` are 3-D,
+    ``colour_by`` is 3-D when it is one of ``COLOUR_BY_3D``."""
+    view2, view3 = {}, {}
+    for key, val in view.items():
+        three = key in DEFAULT_VIEW3D and (key != "colour_by" or val in COLOUR_BY_3D)
+        (view3 if three else view2)[key] = val
+    return view2, view3
+
+
+def frenet_position(value) -> float:
+    """``value`` as the Frenet frame's arc-length fraction (a number in [0, 1])."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise TypeError(f"frenet_at: expected a number in [0, 1] or None, got {value!r}")
+    f = float(value)
+    if not 0.0 <= f <= 1.0:
+        raise ValueError(f"frenet_at: expected a fraction of the curve's length in [0, 1], got {value!r}")
+    return f
 
 
 class Session:
@@ -51,8 +76,9 @@ class Session:
         self._closed = bool(closed)
         self._scheme = (scheme[0], dict(scheme[1]))
         self._levels = int(levels)
-        self._view = {**DEFAULT_VIEW, **{k: v for k, v in (view or {}).items() if k not in DEFAULT_VIEW3D}}
-        self._view3d = {**DEFAULT_VIEW3D, **{k: v for k, v in (view or {}).items() if k in DEFAULT_VIEW3D}}
+        view2, view3 = split_view(view or {})
+        self._view = {**DEFAULT_VIEW, **view2}
+        self._view3d = {**DEFAULT_VIEW3D, **view3}
         self._undo, self._redo = [], []
         self._drag_snapshot = None
         self.dirty = False
@@ -252,13 +278,16 @@ class Session:
         if unknown:
             raise ValueError(f"unknown view option(s): {', '.join(sorted(unknown))}")
         for key, val in kw.items():
+            if key == "colour_by" and val in COLOUR_BY_3D:
+                continue
             if key in VIEW_CHOICES and val not in VIEW_CHOICES[key]:
-                raise ValueError(f"{key}: expected one of {', '.join(VIEW_CHOICES[key])}, got {val!r}")
-        if kw.get("color_by", "curvature") not in COLOR_BY:
-            raise ValueError(f"color_by must be one of {', '.join(COLOR_BY)}, got {kw['color_by']!r}")
-        for key in [k for k in kw if k in DEFAULT_VIEW3D]:
-            self._view3d[key] = kw.pop(key)
-        self._view.update(kw)
+                words = VIEW_CHOICES[key] + (COLOUR_BY_3D if key == "colour_by" else ())
+                raise ValueError(f"{key}: expected one of {', '.join(words)}, got {val!r}")
+        if kw.get("frenet_at") is not None:
+            kw["frenet_at"] = frenet_position(kw["frenet_at"])
+        view2, view3 = split_view(kw)
+        self._view3d.update(view3)
+        self._view.update(view2)
         self.dirty = True
         self.changed.emit("view")
 

@@ -14,11 +14,12 @@ import pyvista as pv
 from vtkmodules.vtkFiltersCore import vtkTubeFilter
 from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
-from subdivstudio.analysis import curves, space_curves
+from subdivstudio.analysis import curves
 from . import scalar_bar as bar_layout
 from .curvature_bar import CurvatureBar
 from .decimate import minmax_indices
 from .fonts import unicode_title
+from .frenet_arrows import FrameArrows, frame_at, index_at
 from .meshes import curve_polydata
 from .pipeline import kappa_range
 from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR
@@ -29,6 +30,7 @@ STALE_COLOR = "#9a9a9a"
 TUBE_FRACTION = 0.006  # tube radius / bounding-box diagonal
 TUBE_SIDES = 8
 TUBE_POINTS = 6000
+FRAME_FRACTION = 0.08  # Frenet arrows' length / bounding-box diagonal
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}  # kappa: unsigned in 3-D
 
 
@@ -74,6 +76,8 @@ class Scene3D:
         self.clipped = False
         self._luts = {}
         self._bar_key = None
+        self._frames = {}  # "chosen" (view["frenet_at"]) and "hover" (the readout's point): FrameArrows
+        self.frame_index = None  # the full curve's vertex of the chosen frame
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -102,7 +106,7 @@ class Scene3D:
 
     # the curve -----------------------------------------------------------------------------------------
     def _scalars(self, view, c):
-        by = view.get("color_by", "curvature")
+        by = view.get("colour_by", "curvature")
         if by == "torsion" and c.tau is not None:
             lo, hi, clipped = torsion_limits(c.tau, c.tau_bad)
             return "torsion", c.tau, (lo, hi), clipped
@@ -282,6 +286,7 @@ class Scene3D:
                 self._polyline("comb", _teeth(Qd, tips), False, color=COMB_COLOR, line_width=1.0 * self.scale)
             else:
                 self._hide("comb")
+        self._chosen_frame(view, None if results is None else results.curve, results is None or results.stale)
         if reset_camera:
             self.fit(P, None if c is None else c.Q)
 
@@ -305,32 +310,38 @@ class Scene3D:
         self._polyline(name, _xyz(Q), closed, color=color, line_width=width * self.scale)
         return True
 
+    def _arrows(self, which):
+        arrows = self._frames.get(which)
+        if arrows is None:
+            arrows = self._frames[which] = FrameArrows(self.p.renderer)
+        return arrows
+
+    def frame_length(self, curve) -> float:
+        """The Frenet arrows' length: a fraction of the bounding box's diagonal."""
+        return FRAME_FRACTION * self._diagonal(curve.Q[:1], curve.Q)
+
     def set_frenet_at(self, curve, i) -> bool:
         """The Frenet frame (T red, N green, B blue) at point ``i`` of the full curve (the hover readout's
         point), or none; True when the scene changed."""
         if curve is None or i is None or curve.Q.shape[1] != 3:
-            had = any(f"frenet{j}" in self.actors for j in range(3))
-            self.set_frenet(None, 0)
-            return had
-        n = len(curve.Q)
-        if curve.closed:
-            idx = np.arange(i - 2, i + 3) % n
-        else:
-            lo = int(np.clip(i - 2, 0, max(n - 5, 0)))
-            idx = np.arange(lo, min(lo + 5, n))
-        j = int(np.flatnonzero(idx == i)[0])
-        frame = space_curves.frenet_frame(curve.Q[idx], closed=False, i=j)
-        self.set_frenet(frame, 0.08 * self._diagonal(curve.Q[:1], curve.Q))
-        return True
+            return self._arrows("hover").place(None, 0.0) if "hover" in self._frames else False
+        return self._arrows("hover").place(frame_at(curve, i), self.frame_length(curve))
 
-    def set_frenet(self, frame, length) -> None:
-        """Arrows of the Frenet frame (point, T, N, B) at a curve point, or none (frame None)."""
-        for i, colour in enumerate(("#d62728", "#2ca02c", "#1f4fd6")):
-            name = f"frenet{i}"
-            self._remove(name)
-            if frame is not None:
-                arrow = pv.Arrow(start=frame[0], direction=frame[1 + i], scale=length)
-                self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False, render=False)
+    def _chosen_frame(self, view, curve, stale):
+        """The Frenet frame at the arc-length fraction ``view["frenet_at"]`` of the full curve, or none."""
+        f = view.get("frenet_at")
+        if f is None or curve is None or stale or curve.Q.shape[1] != 3 or len(curve.Q) < 3:
+            if "chosen" in self._frames:
+                self._frames["chosen"].place(None, 0.0)
+            self.frame_index = None
+            return
+        self.frame_index = index_at(curve, f)
+        self._arrows("chosen").place(frame_at(curve, self.frame_index), self.frame_length(curve))
+
+    def frame_arrows(self, which="chosen"):
+        """The :class:`app.frenet_arrows.FrameArrows` of the chosen parameter ("chosen") or of the hover
+        readout ("hover"), or None when never drawn."""
+        return self._frames.get(which)
 
     def set_scale(self, scale: float) -> bool:
         changed = float(scale) != self.scale
@@ -348,9 +359,12 @@ class Scene3D:
         pad = 0.08 * (float(np.linalg.norm(hi - lo)) or 1.0)
         self.p.reset_camera(bounds=[lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad, lo[2] - pad, hi[2] + pad])
 
+    # The camera is read as ``renderer.camera``, never as PyVista's ``Plotter.camera``: that property resets
+    # the camera when its "set" flag is off, and ``view_isometric`` turns the flag off, so the first read
+    # after the isometric view (each update reads the zoom) refitted the view the user was looking at.
     def camera3d(self) -> list:
         """[position xyz, focal point xyz, view up xyz, parallel scale] (the session's ``camera3d``)."""
-        cam = self.p.camera
+        cam = self.p.renderer.camera
         return [
             *map(float, cam.position),
             *map(float, cam.focal_point),
@@ -359,7 +373,7 @@ class Scene3D:
         ]
 
     def apply_camera3d(self, state) -> None:
-        cam = self.p.camera
+        cam = self.p.renderer.camera
         cam.position, cam.focal_point, cam.up = state[0:3], state[3:6], state[6:9]
         cam.parallel_scale = state[9]
         self.p.renderer.ResetCameraClippingRange()
@@ -367,7 +381,7 @@ class Scene3D:
     def set_perspective(self, on: bool) -> None:
         """Perspective or orthographic projection, the view kept (only when it changes: PyVista's switch
         recomputes the camera's distance or scale from the other)."""
-        if bool(self.p.camera.parallel_projection) != bool(on):
+        if bool(self.p.renderer.camera.parallel_projection) != bool(on):
             return
         if on:
             self.p.disable_parallel_projection()

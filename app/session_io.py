@@ -174,17 +174,23 @@ def with_view3d(out: dict, d: dict, dim: int) -> dict:
     view3d = d.get("view3d")
     if dim != 3 or view3d is None:
         return out
-    from .model import COLOR_BY, DEFAULT_VIEW3D
+    from .model import COLOUR_BY_3D, DEFAULT_VIEW3D, OLD_VIEW3D_NAMES
 
     if not isinstance(view3d, dict):
         raise SessionError("view3d: expected an object")
     v = {}
-    for key, val in view3d.items():
-        if key not in DEFAULT_VIEW3D:
-            continue  # unknown options from other versions: ignored
-        if key == "color_by":
-            if val not in COLOR_BY:
-                raise SessionError(f"view3d.color_by: expected one of {', '.join(COLOR_BY)}, got {_short(val)}")
+    for name, val in view3d.items():
+        key = OLD_VIEW3D_NAMES.get(name, name)
+        if key not in DEFAULT_VIEW3D or (key != name and key in view3d):
+            continue  # unknown options from other versions, or an old spelling beside the new: ignored
+        if key == "colour_by":
+            if val not in COLOUR_BY_3D:
+                raise SessionError(f"view3d.{name}: expected one of {', '.join(COLOUR_BY_3D)}, got {_short(val)}")
+        elif key == "frenet_at":
+            if val is not None:
+                val = _number(val, "view3d.frenet_at")
+                if not 0.0 <= val <= 1.0:
+                    raise SessionError(f"view3d.frenet_at: expected a fraction in [0, 1] or null, got {_short(val)}")
         elif key == "camera3d":
             if val is not None:
                 if not isinstance(val, list) or len(val) != 10:

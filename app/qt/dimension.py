@@ -66,11 +66,16 @@ class DimensionMixin:
         self.dimension_action = self._action(menu, "Make the session 3-D", self.toggle_dimension, "Ctrl+3")
         sub = menu.addMenu("3-D view")
         self.torsion_action = QAction("Colour the tube by torsion τ", self, checkable=True)
-        self.torsion_action.toggled.connect(lambda on: self.session.set_view(color_by="torsion" if on else "curvature"))
+        self.torsion_action.toggled.connect(
+            lambda on: self.session.set_view(colour_by="torsion" if on else "curvature")
+        )
         sub.addAction(self.torsion_action)
         self.tube_action = QAction("Draw the curve as a tube", self, checkable=True)
         self.tube_action.toggled.connect(lambda on: self.session.set_view(show_tube=on))
         sub.addAction(self.tube_action)
+        self.frenet_action = QAction("Frenet frame at a chosen point (the slider under the view)", self, checkable=True)
+        self.frenet_action.toggled.connect(lambda on: self._frenet(on))
+        sub.addAction(self.frenet_action)
         self.perspective_action = QAction("Perspective projection", self, checkable=True)
         self.perspective_action.toggled.connect(lambda on: self.session.set_view(perspective=on))
         sub.addAction(self.perspective_action)
@@ -84,6 +89,11 @@ class DimensionMixin:
         self._action(sub, "Reset camera (R)", lambda: self._view3d(lambda vp: vp.reset_view()))
         self._space_submenu = sub
         self._sync_space_actions()
+
+    def _frenet(self, on):
+        """The Frenet frame at the slider's point (the viewport's row), or none."""
+        control = getattr(self.viewport, "frenet", None)
+        self.session.set_view(frenet_at=(control.fraction() if control is not None else 0.5) if on else None)
 
     def _view3d(self, act):
         if isinstance(self.viewport, Viewport3D):
@@ -102,9 +112,10 @@ class DimensionMixin:
         self._space_submenu.setEnabled(three)
         view = self.session.view
         for action, on in (
-            (self.torsion_action, view.get("color_by") == "torsion"),
+            (self.torsion_action, view.get("colour_by") == "torsion"),
             (self.perspective_action, bool(view.get("perspective", True))),
             (self.tube_action, bool(view.get("show_tube", True))),
+            (self.frenet_action, view.get("frenet_at") is not None),
         ):
             if action.isChecked() != on:
                 action.blockSignals(True)

@@ -18,6 +18,7 @@ from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
 from ..fileio import save_png
 from ..scene3d import Scene3D
+from .frenet_control import FrenetControl
 from .native_view import NativePlotter, close_plotter, make_plotter
 from .viewport import BANNER_STYLE, PICK_PIXELS
 from .workers import POINTER_MOVING, gui_frame
@@ -45,6 +46,8 @@ class Viewport3D(QWidget):
         layout.addWidget(self.banner)
         self.plotter = make_plotter(self, multi_samples=1)
         layout.addWidget(self.plotter.interactor)
+        self.frenet = FrenetControl(session, self)
+        layout.addWidget(self.frenet)
         self.plotter.enable_trackball_style()
         self.scene = Scene3D(self.plotter, scale=self.plotter.interactor.devicePixelRatioF())
         self.plotter.add_axes(line_width=2, labels_off=True)
@@ -95,6 +98,8 @@ class Viewport3D(QWidget):
         self._last_curve = results.drawn if results is not None else None
         self.scene.set_perspective(s.view.get("perspective", True))
         self.scene.update(s.view, s.points, s.closed, results)
+        curve = results.curve if results is not None and not results.stale else None
+        self.frenet.sync(s.view, curve, self.scene.frame_index)
         if reset_camera and self._shown:
             self.restore_view()
         else:
@@ -114,7 +119,7 @@ class Viewport3D(QWidget):
             self.banner.hide()
 
     def pixels_per_unit(self) -> float:
-        cam = self.plotter.camera
+        cam = self.plotter.renderer.camera
         h = self.plotter.interactor.height()
         if cam.parallel_projection:
             return h / (2.0 * (float(cam.parallel_scale) or 1.0))

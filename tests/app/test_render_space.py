@@ -25,7 +25,7 @@ def coloured(img):
 
 def test_render_draws_the_tube_in_its_colours_and_from_the_stored_camera():
     by_kappa = render_session(helix_session(show_scalar_bar=False), size=(400, 400))
-    by_tau = render_session(helix_session(show_scalar_bar=False, color_by="torsion"), size=(400, 400))
+    by_tau = render_session(helix_session(show_scalar_bar=False, colour_by="torsion"), size=(400, 400))
     assert by_kappa.shape == (400, 400, 3) and coloured(by_kappa).sum() > 1500
     # same geometry, other colours: the helix's torsion is nearly constant, a red of the diverging map
     assert abs(int(coloured(by_kappa).sum()) - int(coloured(by_tau).sum())) < 0.5 * coloured(by_kappa).sum()

@@ -64,7 +64,7 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
 
     dist = cKDTree(win.results.drawn.Q).query(tube.points)[0]  # each ring around its curve point
     assert np.allclose(dist, vp.scene._radius, rtol=0.02)
-    cam0 = np.array(vp.plotter.camera.position)
+    cam0 = np.array(vp.plotter.renderer.camera.position)
     w = vp.plotter.interactor
     h = w.height()
     corner = np.array([15, h - 15])  # empty space: the trackball rotates
@@ -72,7 +72,7 @@ def test_a_3d_session_shows_the_tube_and_rotates_with_the_trackball(win, qtbot):
     move_pressed(w, corner, [(20, 0), (60, -10), (120, -20)], qtbot, 20)
     release_at(w, corner + (120, -20))
     qtbot.wait(50)
-    assert np.linalg.norm(np.array(vp.plotter.camera.position) - cam0) > 1e-3 * np.linalg.norm(cam0)
+    assert np.linalg.norm(np.array(vp.plotter.renderer.camera.position) - cam0) > 1e-3 * np.linalg.norm(cam0)
     assert np.array_equal(win.session.points, examples()["helix"][0])  # rotating edits nothing
     after = vtk_pixels(vp)
     assert (coloured(after) != coloured(before)).sum() > 500  # the picture turned
@@ -92,7 +92,7 @@ def test_drag_in_the_screen_plane_along_one_axis_and_undo(win, qtbot):  # noqa: 
     D = vp.world_to_display(P1[4:5])
     assert np.abs(D[0] - (start + (30, 20))).max() < 1.0 and np.linalg.norm(P1[4] - P0[4]) > 1e-3
     assert np.array_equal(np.delete(P1, 4, 0), np.delete(P0, 4, 0))
-    view_dir = np.subtract(vp.plotter.camera.focal_point, vp.plotter.camera.position)
+    view_dir = np.subtract(vp.plotter.renderer.camera.focal_point, vp.plotter.renderer.camera.position)
     assert abs((P1[4] - P0[4]) @ view_dir) < 1e-9 * np.linalg.norm(view_dir) * np.linalg.norm(P1[4] - P0[4]) + 1e-9
     # an axis-constrained drag: with Z held only z changes
     w, start = press_point(win, 6)
@@ -166,15 +166,79 @@ def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa
     i = win.readout.index
     c = win.results.curve
     assert np.linalg.norm(c.Q[i] - d.Q[j]) < 0.2 and f"τ = {c.tau[i]:.4g}" in win.readout.label.text()
-    import pyvista as pv
     from subdivstudio.analysis import space_curves
 
     frame = space_curves.frenet_frame(c.Q, c.closed, i)  # T, N, B of the full curve there
-    for k in range(3):
-        pts = pv.wrap(vp.scene.actors[f"frenet{k}"].GetMapper().GetInput()).points
+    for k, pts in enumerate(vp.scene.frame_arrows("hover").drawn()):  # as VTK draws them
         r = np.linalg.norm(pts - c.Q[i], axis=1)
         tip = pts[np.argmax(r)] - c.Q[i]
         assert r.min() < 0.06 * r.max() and tip @ frame[1 + k] > 0.999 * np.linalg.norm(tip)
+    assert all(a.GetVisibility() for a in vp.scene.frame_arrows("hover").actors)
     vp.hovered.emit(1.0, 1.0)  # away from the curve: the frame goes
     qtbot.waitUntil(lambda: win.readout.index is None, timeout=5000)
-    assert not any(f"frenet{k}" in vp.scene.actors for k in range(3))
+    assert not any(a.GetVisibility() for a in vp.scene.frame_arrows("hover").actors)
+
+
+def helix_frame(t, a=1.0, b=0.3):
+    """The analytic Frenet frame of the helix (a cos t, a sin t, b t) at parameter t."""
+    c = np.hypot(a, b)
+    T = np.array([-a * np.sin(t), a * np.cos(t), b]) / c
+    N = np.array([-np.cos(t), -np.sin(t), 0.0])
+    B = np.array([b * np.sin(t), -b * np.cos(t), a]) / c
+    return T, N, B
+
+
+def test_the_frenet_frame_at_a_chosen_arc_length_is_the_helix_frame(win, qtbot):  # noqa: F811
+    a, b = 1.0, 0.3
+    c = np.hypot(a, b)
+    t = np.linspace(0, 4 * np.pi, 41)
+    settle(qtbot, win)
+    win.toggle_dimension()
+    settle(qtbot, win)
+    win.session.set_polygon(np.c_[a * np.cos(t), a * np.sin(t), b * t], False)
+    win.session.set_scheme("DD", {"n": 3, "k": 1})  # interpolating: the curve is the helix to 3e-6
+    win.session.set_levels(4)
+    settle(qtbot, win)
+    vp = win.viewport
+    qtbot.wait(50)
+    vp.reset_view()
+    settle(qtbot, win)
+    assert vp.scene.frame_arrows() is None or not vp.scene.frame_arrows().visible  # off by default
+    before = vtk_pixels(vp)
+    cam = vp.scene.camera3d()
+    control = vp.frenet
+    control.slider.setValue(300)
+    control.check.setChecked(True)  # the user's control: on, at 0.3 of the length
+    settle(qtbot, win)
+    assert win.session.view["frenet_at"] == 0.3 and win.frenet_action.isChecked()
+    curve = win.results.curve
+    length = float(np.sum(curve.edges))
+    for f in (0.3, 0.71):
+        control.slider.setValue(round(f * 1000))
+        settle(qtbot, win)
+        i = vp.scene.frame_index
+        p = curve.Q[i]
+        assert abs(curve.arc[i] - f * length) <= curve.edges.max()  # the vertex nearest to s = f L
+        assert abs(p[2] / b - f * length / c) <= curve.edges.max() / c  # the helix point at that s
+        assert f"s = {curve.arc[i]:.4g} of {length:.4g}" == control.label.text()
+        arrows = vp.scene.frame_arrows().drawn()  # the meshes VTK draws, through their actors' matrices
+        for pts, want in zip(arrows, helix_frame(p[2] / b, a, b)):
+            r = np.linalg.norm(pts - p, axis=1)
+            tip = pts[np.argmax(r)]  # on the arrow's axis; its shaft begins around p
+            assert r.min() < 0.06 * r.max() and np.isclose(r.max(), vp.scene.frame_length(curve), rtol=1e-12)
+            d = (tip - p) / r.max()
+            assert np.degrees(np.arccos(min(1.0, d @ want))) < 0.01  # the analytic T, N, B to 0.01 degree
+    # what the window shows: the arrows' colours at the frame's point
+    after = vtk_pixels(vp)
+    x, y = np.round(vp.world_to_display(p[None])[0] * vp._ratio()).astype(int)
+    win_px = after[max(y - 40, 0) : y + 40, max(x - 40, 0) : x + 40].astype(int)
+    for rgb in ((0xD6, 0x27, 0x28), (0x2C, 0xA0, 0x2C), (0x1F, 0x4F, 0xD6)):  # T, N, B
+        hue = win_px / np.maximum(win_px.sum(axis=2, keepdims=True), 1) - np.array(rgb) / sum(rgb)
+        assert (np.abs(hue).max(axis=2) < 0.06).sum() > 15  # lit and shaded, the arrow's own hue
+    assert (np.abs(after.astype(int) - before).max(axis=2) > 60).sum() > 100
+    control.check.setChecked(False)
+    settle(qtbot, win)
+    assert win.session.view["frenet_at"] is None and not vp.scene.frame_arrows().visible
+    assert vp.scene.camera3d() == cam  # view changes keep the camera (PyVista's first-use reset did not)
+    gone = (np.abs(vtk_pixels(vp).astype(int) - before).max(axis=2) > 60).sum()
+    assert gone == 0  # the frame gone, the picture as before
