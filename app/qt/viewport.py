@@ -11,15 +11,13 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
-from qtpy.QtGui import QImage
-from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+from qtpy.QtCore import QEvent, Qt, QTimer, Signal
+from qtpy.QtWidgets import QLabel, QVBoxLayout
 
 from ..fileio import save_png
 from ..scene import Scene
-from .native_view import NativePlotter, close_plotter, make_plotter
+from .native_view import NativePlotter, make_plotter
+from .viewport_base import SHORTCUT_MODIFIERS, ViewportBase, ViewportFilter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
@@ -34,7 +32,7 @@ NUDGE_PIXELS = 1  # an arrow key moves the selected point this far on screen (Sh
 ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
 
-class Viewport(QWidget):
+class Viewport(ViewportBase):
     message = Signal(str)
     zoomed = Signal()
     hovered = Signal(float, float)  # mouse position (widget pixels) while not dragging
@@ -65,14 +63,6 @@ class Viewport(QWidget):
         self.selected = None  # the control point the arrow keys move (the last one pressed or placed)
 
     # drawing ------------------------------------------------------------------------------------------
-    @property
-    def dragging(self) -> bool:
-        return self._drag is not None
-
-    @property
-    def alive(self) -> bool:
-        return not self._closed
-
     def software_gl(self):
         """True when OpenGL rasterizes on the CPU (llvmpipe under Xvfb ...), None until it has rendered
         (``SUBDIV_FXAA=1`` / ``0`` overrides: FXAA on every still frame or never)."""
@@ -118,13 +108,6 @@ class Viewport(QWidget):
         if reset_camera and self._shown:
             self.restore_view()
         else:
-            self.render()
-
-    def refresh_polygon(self):
-        """Only the control polygon follows (the curve is being computed off the GUI thread)."""
-        if not self._closed:
-            s = self.session
-            self.scene.update_polygon(s.view, s.points, s.closed)
             self.render()
 
     def set_banner(self, text: str):
@@ -216,24 +199,7 @@ class Viewport(QWidget):
         finally:
             self._antialias(self._drag is None and self.software_gl() is False)
 
-    def frame_image(self):
-        """The native viewport's current frame as a QImage (device pixels, its device pixel ratio set),
-        read back from VTK; None for pyvistaqt's framebuffer widget, which ``QWidget.grab`` draws itself."""
-        if self._closed or not isinstance(self.plotter, NativePlotter):
-            return None
-        self.render()
-        W, H = self.plotter.ren_win.GetSize()
-        pixels = vtkUnsignedCharArray()
-        self.plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, pixels, 0)
-        rgb = np.ascontiguousarray(vtk_to_numpy(pixels).reshape(H, W, 3)[::-1])
-        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()  # copy: owns its pixels
-        img.setDevicePixelRatio(self._ratio())
-        return img
-
     # coordinates --------------------------------------------------------------------------------------
-    def _ratio(self):
-        return self.plotter.interactor.devicePixelRatioF()
-
     def display_to_world(self, x, y):
         """Qt widget coordinates -> world (x, y) on the plane z = 0."""
         ren = self.plotter.renderer
@@ -367,62 +333,28 @@ class Viewport(QWidget):
         self.session.changed.emit("points")  # the full update (panels included) once the drag ends
         return True
 
-    def shutdown(self):
-        if not self._closed:
-            self._closed = True
-            POINTER_MOVING.clear()
-            self.plotter.interactor.removeEventFilter(self._filter)
-            close_plotter(self.plotter)
 
-    def closeEvent(self, event):
-        self.shutdown()
-        super().closeEvent(event)
-
-
-class _MouseFilter(QObject):
-    def __init__(self, viewport):
-        super().__init__(viewport)
-        self.v = viewport
-
-    def eventFilter(self, obj, ev):
-        t = ev.type()
-        if (
-            t == QEvent.KeyPress
-            and ev.key() in ARROWS
-            and not (ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier))
-        ):
+class _MouseFilter(ViewportFilter):
+    def special(self, ev):
+        """The arrow keys nudge the selected point."""
+        if ev.type() == QEvent.KeyPress and ev.key() in ARROWS and not ev.modifiers() & SHORTCUT_MODIFIERS:
             step = NUDGE_PIXELS * (10 if ev.modifiers() & Qt.ShiftModifier else 1)
             dx, dy = ARROWS[ev.key()]
             self.v.nudge(dx * step, dy * step)
             return True
-        if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
-            ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)
-        ):
-            # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
-            # ...) are not the studio's: a key typed into the viewport never reaches VTK's interactor
-            # (the window's shortcuts are resolved before this, as ShortcutOverride events)
-            return True
-        if t == QEvent.MouseButtonPress:
-            return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
-        if t == QEvent.MouseMove:
-            if self.v.dragging and not ev.buttons() & Qt.LeftButton:
-                self.v.release()  # its release went elsewhere: a dialog opened mid-drag (Ctrl+N ...)
-            if self.v.move(ev.pos().x(), ev.pos().y()):
-                return True
-            if not ev.buttons():
-                self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
-                xy = self.v.display_to_world(ev.pos().x(), ev.pos().y())
-                self.v.coords.emit(float(xy[0]), float(xy[1]), "")
-            return False
-        if t == QEvent.MouseButtonRelease:
-            return self.v.release()
-        if t == QEvent.Wheel:
-            steps = ev.angleDelta().y() / 120.0
-            if steps:
-                pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
-                self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP**steps)
-            return True
-        return False
+        return None
+
+    def hover(self, x, y):
+        super().hover(x, y)
+        xy = self.v.display_to_world(x, y)
+        self.v.coords.emit(float(xy[0]), float(xy[1]), "")
+
+    def wheel(self, ev) -> bool:
+        steps = ev.angleDelta().y() / 120.0
+        if steps:
+            pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
+            self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP**steps)
+        return True
 
 
 def _overlay_banner(parent) -> QLabel:

@@ -10,24 +10,22 @@ P switches between perspective and orthographic projection."""
 from __future__ import annotations
 
 import numpy as np
-from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
-from qtpy.QtGui import QImage
-from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+from qtpy.QtCore import QEvent, Qt, QTimer, Signal
+from qtpy.QtWidgets import QLabel, QSizePolicy, QVBoxLayout
 
 from ..fileio import save_png
 from ..scene3d import Scene3D
 from .frenet_control import FrenetControl
-from .native_view import NativePlotter, close_plotter, make_plotter
+from .native_view import NativePlotter, make_plotter
 from .viewport import BANNER_STYLE, PICK_PIXELS
+from .viewport_base import ViewportBase, ViewportFilter
 from .workers import POINTER_MOVING, gui_frame
 
 AXIS_KEYS = {Qt.Key_X: 0, Qt.Key_Y: 1, Qt.Key_Z: 2}
 VIEW_KEYS = {Qt.Key_1: "yz", Qt.Key_2: "xz", Qt.Key_3: "xy", Qt.Key_0: "isometric"}
 
 
-class Viewport3D(QWidget):
+class Viewport3D(ViewportBase):
     message = Signal(str)
     zoomed = Signal()
     hovered = Signal(float, float)
@@ -74,14 +72,6 @@ class Viewport3D(QWidget):
         if on:
             self.hint.emit("in 3-D a click on empty space turns the view: Shift+click on an edge adds a point")
 
-    @property
-    def dragging(self) -> bool:
-        return self._drag is not None
-
-    @property
-    def alive(self) -> bool:
-        return not self._closed
-
     def render(self):
         if not self._closed:
             with gui_frame():
@@ -103,12 +93,6 @@ class Viewport3D(QWidget):
         if reset_camera and self._shown:
             self.restore_view()
         else:
-            self.render()
-
-    def refresh_polygon(self):
-        if not self._closed:
-            s = self.session
-            self.scene.update_polygon(s.view, s.points, s.closed)
             self.render()
 
     def set_banner(self, text: str):
@@ -181,22 +165,7 @@ class Viewport3D(QWidget):
     def capture(self):
         return self.plotter.screenshot(None, return_img=True)
 
-    def frame_image(self):
-        if self._closed or not isinstance(self.plotter, NativePlotter):
-            return None
-        self.render()
-        W, H = self.plotter.ren_win.GetSize()
-        pixels = vtkUnsignedCharArray()
-        self.plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, pixels, 0)
-        rgb = np.ascontiguousarray(vtk_to_numpy(pixels).reshape(H, W, 3)[::-1])
-        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()
-        img.setDevicePixelRatio(self._ratio())
-        return img
-
     # coordinates --------------------------------------------------------------------------------------
-    def _ratio(self):
-        return self.plotter.interactor.devicePixelRatioF()
-
     def _display_to_world(self, x, y, depth):
         ren = self.plotter.renderer
         r, h = self._ratio(), self.plotter.interactor.height()
@@ -349,44 +318,13 @@ class Viewport3D(QWidget):
             self.set_perspective(not self.session.view.get("perspective", True))
         return True
 
-    def shutdown(self):
-        if not self._closed:
-            self._closed = True
-            POINTER_MOVING.clear()
-            self.plotter.interactor.removeEventFilter(self._filter)
-            close_plotter(self.plotter)
 
-    def closeEvent(self, event):
-        self.shutdown()
-        super().closeEvent(event)
+class _Filter3D(ViewportFilter):
+    def key(self, ev) -> bool:
+        if not ev.isAutoRepeat():
+            self.v.key(ev.key(), ev.type() == QEvent.KeyPress)
+        return True
 
-
-class _Filter3D(QObject):
-    def __init__(self, viewport):
-        super().__init__(viewport)
-        self.v = viewport
-
-    def eventFilter(self, obj, ev):
-        t = ev.type()
-        if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
-            ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)
-        ):
-            if ev.isAutoRepeat():
-                return True
-            self.v.key(ev.key(), t == QEvent.KeyPress)
-            return True  # VTK's own key bindings are not the studio's
-        if t == QEvent.MouseButtonPress:
-            return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
-        if t == QEvent.MouseMove:
-            if self.v.dragging and not ev.buttons() & Qt.LeftButton:
-                self.v.release()
-            if self.v.move(ev.pos().x(), ev.pos().y()):
-                return True
-            if not ev.buttons():
-                self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
-            return False
-        if t == QEvent.MouseButtonRelease:
-            return self.v.release()
-        if t == QEvent.Wheel:
-            self.v.zoomed.emit()
+    def wheel(self, ev) -> bool:
+        self.v.zoomed.emit()  # VTK zooms; the view's decimation follows
         return False
