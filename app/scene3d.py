@@ -223,7 +223,12 @@ class Scene3D:
             mesh.points[:] = Q
             mesh.GetPoints().Modified()
             mesh.Modified()
-            self.actors[name].SetVisibility(True)
+            actor = self.actors[name]
+            actor.SetVisibility(True)
+            if "color" in kw:  # a level player's earlier level fades as the next is shown
+                actor.prop.color = kw["color"]
+            if "line_width" in kw:
+                actor.prop.line_width = kw["line_width"]
             return
         mesh = curve_polydata(Q, closed)
         self.meshes[name] = mesh

@@ -1,6 +1,7 @@
 """Watch the levels: a dock with a level slider, step buttons and play/pause that shows, in the
 viewport, the control polygon and the refined polygon of the chosen level (optionally every level up
-to it, fading), and exports the sequence as an animated GIF or as PNG frames (app.level_frames)."""
+to it, fading), and exports the sequence as an animated GIF or as PNG frames (app.level_frames; a 3-D
+session's in 3-D from the viewport's camera, app.level_frames3d)."""
 
 from __future__ import annotations
 
@@ -152,7 +153,21 @@ class LevelPlayer(QWidget):
 
     # exports -----------------------------------------------------------------------------------------
     def pictures(self, size_in=FRAME_SIZE_IN, dpi=FRAME_DPI) -> list:
+        """The exported frames: of a 3-D session in 3-D, from the viewport's camera (app.level_frames3d)."""
         s = self.win.session
+        if s.dim == 3:
+            from ..level_frames3d import frames3d
+
+            camera = getattr(self.win.viewport, "camera3d_state", lambda: None)()
+            return frames3d(
+                self.compute(),
+                s.closed,
+                self.all_levels.isChecked(),
+                size=(round(size_in[0] * dpi), round(size_in[1] * dpi)),
+                camera3d=camera,
+                perspective=bool(s.view.get("perspective", True)),
+                title=scheme_words(s.scheme_name, s.scheme_params),
+            )
         return level_frames.frames(
             self.compute(),
             s.closed,

@@ -83,3 +83,51 @@ def test_the_gif_has_one_frame_per_level_and_the_png_frames_match_it(win, qtbot,
     for p, f in zip(pngs, frames):
         png = np.asarray(Image.open(p).convert("RGB")).astype(int)
         assert png.shape == f.shape and np.abs(png - f).mean() < 8  # the GIF's palette, same picture
+
+
+def test_a_3d_session_plays_and_exports_its_levels_in_3d(win, qtbot, tmp_path):
+    from scipy.spatial import cKDTree
+
+    from subdivstudio.app.session_io import examples
+
+    settle(qtbot, win)
+    win.toggle_dimension()
+    settle(qtbot, win)
+    P, closed = examples()["helix"]
+    win.session.set_polygon(P, closed)
+    win.session.set_scheme("C", {"k": 2})
+    win.session.set_levels(3)
+    win.session.set_view(perspective=False)
+    settle(qtbot, win)
+    vp = win.viewport
+    vp.view_along("yz")  # along x: the helix is a wave in y and z (its xy projection a circle)
+    player = win.levels_player
+    win.docks["LevelPlayer"].raise_()
+    player.active.setChecked(True)
+    player.slider.setValue(3)
+    s = schemes.make(win.session.scheme_name, **win.session.scheme_params)
+    want = s.subdivide(P, levels=3, closed=closed)
+    np.testing.assert_allclose(vp.scene.meshes["level3"].points, want, rtol=0, atol=1e-12)  # x, y and z
+    out = player.save_gif(tmp_path / "levels.gif")
+    gif = Image.open(out)
+    gif.seek(3)
+    frame = np.asarray(gif.convert("RGB")).astype(int)
+    H, W = frame.shape[:2]
+    blue = np.abs(frame - [0x1F, 0x4F, 0xD6]).sum(axis=2) < 90
+    # where the viewport's camera puts the level-3 polygon in a W x H picture (parallel projection)
+    pos, focal, up, scale = np.array(vp.camera3d_state()[:3]), *np.split(np.array(vp.camera3d_state()[3:]), [3, 6])
+    ahead = (focal - pos) / np.linalg.norm(focal - pos)
+    up = up / np.linalg.norm(up)
+    right = np.cross(ahead, up)
+    k = H / (2 * scale[0])
+    t = np.linspace(0, 1, 20)[:, None]
+    dense = np.vstack([(1 - t) * a + t * b for a, b in zip(want[:-1], want[1:])])
+    D = np.c_[W / 2 + (dense - focal) @ right * k, H / 2 - (dense - focal) @ up * k]
+    ys, xs = np.nonzero(blue)
+    dist = cKDTree(D).query(np.c_[xs, ys])[0]
+    assert blue.sum() > 300 and np.percentile(dist, 99) < 3.0  # the blue pixels are the 3-D polygon's ...
+    near = cKDTree(np.c_[xs, ys]).query(D)[0]
+    spheres = np.c_[W / 2 + (P - focal) @ right * k, H / 2 - (P - focal) @ up * k]
+    open_ = cKDTree(spheres).query(D)[0] > 8  # away from the control points' spheres (drawn over it)
+    assert np.mean(near[open_] < 3.0) > 0.9  # ... and the polygon is drawn along its whole length
+    assert np.ptp(ys) > 1.5 * np.ptp(xs)  # a wave up the z axis, not the circle of x and y
