@@ -93,6 +93,9 @@ class Scene3D:
         prop.SetAmbient(0.35)  # the colour reads true also where the tube turns from the light
         prop.SetDiffuse(0.7)
         prop.SetSpecular(0.2)
+        # the tube is a closed surface seen from outside: its inner faces are never visible, and not
+        # rasterizing them takes about a third of the tube's cost of a frame on a software rasterizer
+        prop.BackfaceCullingOn()
         self._tube_in = False
         self._as_tube = True
         self._radius = None

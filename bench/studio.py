@@ -112,14 +112,16 @@ def drag(win, hb, point=1, moves=40):
         QApplication.sendEvent(w, QMouseEvent(kind, QPoint(int(pos[0]), int(pos[1])), button, buttons, Qt.NoModifier))
 
     send(QEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton)
-    frames, curves_seen = [], [win.results.curve]
+    frames, curves_seen, cpu, gui_cpu = [], [win.results.curve], [], []
     for i in range(1, moves + 1):
         pos = start + [40 * np.sin(i / 6), 30 * (1 - np.cos(i / 6))]
-        t0 = time.perf_counter()
+        t0, c0, g0 = time.perf_counter(), time.process_time(), time.thread_time()
         send(QEvent.MouseMove, pos, Qt.NoButton, Qt.LeftButton)
         while win._timer.isActive() or win._pending:  # the update of this move, to its render
             QApplication.processEvents()
         frames.append((time.perf_counter() - t0) * 1000)
+        cpu.append((time.process_time() - c0) * 1000)  # every thread of the process (llvmpipe's, workers')
+        gui_cpu.append((time.thread_time() - g0) * 1000)  # the GUI thread's own
         hb.run(seconds=max(0.0, MOVE_MS / 1000 - frames[-1] / 1000))
         curves_seen.append(win.results.curve)  # the main curve on screen (a new one: it followed)
     send(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
@@ -127,6 +129,7 @@ def drag(win, hb, point=1, moves=40):
     hb.run(until=lambda: idle(win))
     win.bench_catch_up_ms = (time.perf_counter() - t_release) * 1000
     win.bench_curves_in_drag = len({id(c) for c in curves_seen}) - 1
+    win.bench_cpu = (float(np.median(cpu)), float(np.median(gui_cpu)))
     return frames
 
 
@@ -164,7 +167,8 @@ def scenario(win, hb, label, setup, drag_moves=40):
         p50, p95 = np.percentile(frames, [50, 95])
         out += (
             f"; dragging: stall {stall_drag:6.1f} ms, frame p50 {p50:5.1f} ms, p95 {p95:5.1f} ms "
-            f"(bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
+            f"(CPU per frame p50 {win.bench_cpu[0]:5.1f} ms, of the GUI thread {win.bench_cpu[1]:5.1f} ms; "
+            f"bare VTK render {statistics.median(renders):5.1f} ms, with the window's composition "
             f"{statistics.median(shown):5.1f} ms; an empty frame of the same view {empty:4.1f} ms); "
             f"main curves shown during the drag {win.bench_curves_in_drag}, the last one "
             f"{win.bench_catch_up_ms:.0f} ms after the release"

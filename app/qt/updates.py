@@ -25,6 +25,10 @@ PANEL_CANCELLED = "cancelled: not of these settings"
 SCHEME_PANELS = ("BasisPanel", "RegularityPanel")  # of the scheme alone, not of the curve
 CURVE_PANELS = ("CurvaturePanel", "EdgePanel", "RatioPanel")  # of the curve
 PROGRESS_MS = 100  # the progress bar shows a job's progress at most this often
+#: a drag starts no curve job when the last one took longer than this: its curve would arrive seconds
+#: after the pointer moved on, while the job took CPU and the GIL from the drag's frames (a 3-D curve of
+#: a million points on a busy machine); the curve follows at the release
+DRAG_FOLLOW_S = 1.0
 PANEL_INTERVAL_MS = 120  # while dragging, panels redraw once the pointer rests this long (debounced: a
 #                             redraw on the render thread holds the GIL and tripled drag frames); on release
 
@@ -37,6 +41,8 @@ class UpdatesMixin:
         self._generation = 0  # bumped by every request
         self._shown_generation = 0  # the request whose results are on screen
         self._job = None  # (generation, kind, reset) of the running curve job
+        self._job_started = 0.0  # perf_counter() when it started
+        self.last_job_s = 0.0  # how long the last curve job that finished took
         self._queued = None  # (kind, reset) waiting for the running job to finish
         self._holder_token = self._holder_key = None
         self._scheme_token = None
@@ -88,6 +94,12 @@ class UpdatesMixin:
         self._generation += 1
         dragging = self.viewport.dragging
         if self.is_heavy():
+            if dragging and self.last_job_s > DRAG_FOLLOW_S:
+                self._queued = None  # the release computes the curve of where the pointer ends
+                if self._job is not None:
+                    self.runner.cancel("curve")  # of a point the pointer has left
+                self.viewport.refresh_polygon()
+                return
             if kind == "all" and not dragging:
                 self.scheme_panel.sync()  # the new family's fields now, not once (if ever) its curve is shown
                 self._blank_old_scheme(kind)  # and no panel shows the old scheme as if current meanwhile
@@ -112,6 +124,7 @@ class UpdatesMixin:
         gen, fork, req = self._generation, self.pipeline.fork(), Request.of(self.session)
         panels, budget = not self.viewport.dragging, self.view_budget()
         self._job = (gen, kind, reset_camera)
+        self._job_started = time.perf_counter()
         if not self.viewport.dragging:
             self.progress.setValue(0)
             self._progress_want = None
@@ -132,6 +145,8 @@ class UpdatesMixin:
 
     def _curve_done(self, gen, out):
         fork, res = out
+        if self._job and self._job[0] == gen:
+            self.last_job_s = time.perf_counter() - self._job_started
         kind, reset = self._job[1:] if self._job and self._job[0] == gen else ("all", False)
         self._job_finished(gen)
         if gen <= self._shown_generation:
