@@ -182,12 +182,10 @@ def cmd_refine(a) -> int:
     if fmt == "csv":
         write_points_csv(a.output, Q)
     elif fmt == "vtp":
-        from subdivstudio.analysis import curves
+        from .curve_arrays import vtp_arrays
 
-        scal = {"curvature": curves.curvature(Q, closed=closed)} if Q.shape[1] in (2, 3) else {}
-        if Q.shape[1] == 3:  # space curves: torsion too (docs/space-curves.md)
-            scal["torsion"] = curves.torsion(Q, closed=closed)
-        write_vtp(a.output, Q, closed, scal)
+        # curvature, and torsion of space curves (docs/space-curves.md), block by block: bounded memory
+        write_vtp(a.output, Q, closed, vtp_arrays(Q, closed) if Q.shape[1] in (2, 3) else {})
     else:
         atomic_write(a.output, _refined_json(s, a, closed, Q))
     summary = f"{len(P)} -> {len(Q)} points, written to {a.output}"
