@@ -63,50 +63,21 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None) -> ProductBo
     Returns
     -------
     ProductBounds
-        ``rho_low`` = max ``rho(P)^(1/|P|)`` (a lower bound, attained by ``word``) and ``rho_high`` = max
-        ``||P||_1^(1/length)`` over products of the longest length (an upper bound).
+        ``rho_low`` = max ``rho(P)^(1/|P|)`` (a lower bound, attained by ``word``) and ``rho_high`` = the
+        least over lengths p of max ``||P||_1^(1/p)`` over the products of length p (an upper bound).
 
     Raises
     ------
     ValueError
         For no matrices, or matrices that are not square and of one size.
+
+    Notes
+    -----
+    The products of each length are formed as one stacked array (:func:`analysis.products.product_bounds`).
     """
-    T = _check_set(T)
-    N = T[0].shape[0]
-    q = len(T)
-    word: tuple[int, ...] = (0,)
-    best = 0.0
-    radii = {}
-    prods: dict[tuple[int, ...], np.ndarray] = {(): np.eye(N)}
-    total = sum(q**p for p in range(1, max_len + 1))
-    done = 0
-    high = np.inf
-    for p in range(1, max_len + 1):
-        nxt = {}
-        for w, M in prods.items():
-            check(cancel, "joint spectral radius")
-            for e in range(q):
-                W = w + (e,)
-                P = T[e] @ M
-                nxt[W] = P
-                if not _is_power(W):
-                    rho = spectral_radius(P) ** (1.0 / p)
-                    radii[W] = rho
-                    if rho > best * (1 + 1e-12):
-                        best, word = rho, W
-                done += 1
-        prods = nxt
-        norm = max(np.abs(P).sum(axis=0).max() for P in prods.values()) ** (1.0 / p)
-        high = min(high, norm)
-        report(progress, done / total, f"products of length {p}")
-        check(cancel, "joint spectral radius")
-    ties, seen = [], set()
-    for W, rho in sorted(radii.items(), key=lambda kv: len(kv[0])):
-        rot = min(W[i:] + W[:i] for i in range(len(W)))
-        if rho >= best * (1 - 1e-10) and rot not in seen:
-            seen.add(rot)
-            ties.append(W)
-    return ProductBounds(best, word, high, max_len, ties)
+    from .products import product_bounds as batched
+
+    return batched(T, max_len, progress, cancel)
 
 
 @dataclass

@@ -32,7 +32,7 @@ from scipy.signal import fftconvolve
 
 from . import polytope_hull
 from .jsr import invariant_polytope
-from .progress import Cancelled
+from .progress import Cancelled, check
 from .regularity import BOUNDS, CERTIFIED, VERIFIED
 from .products import product_bounds
 
@@ -154,13 +154,15 @@ def holder(
     certify: bool = True,
     max_vertices: int = 120,
     budget: float = 5.0,
+    cancel=None,
 ) -> MaryHolder:
     """Hölder regularity interval of a linear stationary scheme of any arity (see the module docstring).
 
     ``s`` is a scheme or a tuple (coeffs, offset, arity).  Products of the m matrices are formed up to
     the length whose count m^L stays within ``max_products``; the invariant polytope is seeded with at
     most 8 of the best products; the LP version (used only where the facet form does not apply) stops
-    after ``budget`` seconds, leaving the bounds."""
+    after ``budget`` seconds, leaving the bounds.  ``cancel()`` returning True stops the analysis
+    (:class:`analysis.progress.Cancelled`; the studio's superseded jobs)."""
     c, _, m = exact_mask(s)
     n, r = factor(c, m)
     if n == 0:
@@ -172,7 +174,7 @@ def holder(
     max_len = max(2, int(math.log(max_products) / math.log(m)))
     if rioul_L is None:
         rioul_L = max(2, int(math.log(2**12) / math.log(m)))
-    pb = product_bounds(T, max_len=max_len)
+    pb = product_bounds(T, max_len=max_len, cancel=cancel)
     upper = n - math.log(pb.rho_low, m)
     rioul = n - math.log(iterated_norm(r, m, rioul_L), m) / rioul_L
     lower = max(rioul, n - math.log(pb.rho_high, m))
@@ -186,6 +188,7 @@ def holder(
             upper, upper, n, m, CERTIFIED, "certified numerically: 1 x 1 difference matrices, JSR = max |T_e|", pb.word
         )
     seeds = (pb.ties or [pb.word])[:8]
+    check(cancel, "Hölder exponent")
     fast = polytope_hull.certify(T, seeds, max_vertices=4 * max_vertices) if certify else None
     if fast is not None and fast[0] and abs(fast[1] - pb.rho_low) <= 1e-9 * pb.rho_low:
         method = (
@@ -199,8 +202,14 @@ def holder(
     elif certify:
         deadline = time.perf_counter() + budget
         try:
-            pr = invariant_polytope(T, seeds, max_vertices=max_vertices, cancel=lambda: time.perf_counter() > deadline)
+            pr = invariant_polytope(
+                T,
+                seeds,
+                max_vertices=max_vertices,
+                cancel=lambda: time.perf_counter() > deadline or (cancel is not None and cancel()),
+            )
         except Cancelled:
+            check(cancel, "Hölder exponent")
             notes.append(f"the invariant-polytope search stopped after {budget:g} s")
             return MaryHolder(min(lower, upper), upper, n, m, label, method, pb.word, notes)
         notes += pr.notes

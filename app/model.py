@@ -19,6 +19,12 @@ FAMILIES = {
     "variational": {"order": 3},
     "implicit": {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]},
     "mask": {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2},  # schemes.from_mask: cubic B-spline
+    # a mask with named parameters (schemes.family): the four-point family, w = 1/16 the DD four-point
+    "family": {"coeffs": "-w, 0, 1/2+w, 1, 1/2+w, 0, -w", "offset": -3, "arity": 2, "values": {"w": "1/16"}},
+    "ternary-bspline": {"degree": 3},
+    "ternary-4point": {"mu": "1/11"},
+    "exp-bspline": {"n": 8},  # non-stationary: reproduces the circle through 8 uniform samples
+    "exp-4point": {"n": 8},
 }
 
 DEFAULT_VIEW = {
@@ -188,14 +194,19 @@ class Session:
         self._points = np.delete(self._points, i, axis=0)
         self.changed.emit("points")
 
-    def set_scheme(self, name: str, params: dict | None = None):
+    def set_scheme(self, name: str, params: dict | None = None, record: bool = True):
+        """Change the scheme (validated first, ValueError when the engine refuses it); ``record=False``:
+        no undo entry of its own (a slider's moves after the first of one drag, app.qt.param_dock)."""
         if name not in FAMILIES:
             raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(FAMILIES)}")
         params = dict(FAMILIES[name] if params is None else params)
         schemes.make(name, **params)  # validate before changing anything
         if (name, params) == self._scheme:
             return
-        self._record()
+        if record:
+            self._record()
+        else:
+            self.dirty = True
         self._scheme = (name, params)
         self.changed.emit("scheme")
 

@@ -68,11 +68,22 @@ def level_one_centre(name: str, params: dict) -> float:
         return 0.0
 
 
+def _arity(name: str, params: dict) -> int:
+    """The scheme's arity m (2 unless it says otherwise): a level multiplies the index by m."""
+    if name.startswith("ternary-"):
+        return 3
+    try:
+        return max(2, int(params.get("arity", 2)))
+    except (TypeError, ValueError):
+        return 2
+
+
 def origin_index(name: str, params: dict, levels: int, closed: bool, count: int) -> float:
     """Where control point 0's limit point is in a refined polygon of ``count`` points after ``levels``
     levels: a fractional index in [0, count).  An open polygon starts at its end point: 0."""
     if not closed or count == 0:
         return 0.0
-    f = level_one_centre(name, params) * (2 ** int(levels) - 1)
+    m = _arity(name, params)
+    f = level_one_centre(name, params) * (m ** int(levels) - 1) / (m - 1)
     f = float(f % count)
     return 0.0 if abs(f - round(f)) < 1e-9 and round(f) % count == 0 else f

@@ -17,7 +17,7 @@ import numpy as np
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, space_curves
-from . import colouring
+from . import colouring, scheme_kinds
 from .decimate import minmax_indices
 from .origin import origin_index
 from .messages import explain
@@ -242,6 +242,8 @@ def scheme_analysis(s) -> SchemeResult:
             out.basis_note = f"on collinear data S_κ = S_L: basis of the L-scheme, k={lin.params['k']}"
             _basis_of(out, lin)
         return out
+    if scheme_kinds.beyond_binary(s):  # arity m != 2, non-stationary (app.scheme_kinds)
+        return scheme_kinds.basis_of(SchemeResult(True), s)
     out = _basis_of(SchemeResult(True), s)
     if hasattr(s, "smoothing_mask"):
         ks = np.arange(0, 21)

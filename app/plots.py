@@ -335,10 +335,12 @@ def regularity(ax, holder=None, message=""):
         _message(ax, message or "regularity: not computed")
         return
     lo, hi = holder.lower, holder.upper
-    marks = {"one step": holder.one_step, f"Rioul L={holder.rioul_L}": holder.rioul}
-    if holder.theorem7 is not None and abs(holder.theorem7 - holder.one_step) > 1e-9:
-        marks["Theorem 7"] = holder.theorem7
-    left = min(lo, min(marks.values()))
+    marks = getattr(holder, "marks", None)  # m-ary and non-stationary schemes: app.scheme_kinds.HolderView
+    if marks is None:
+        marks = {"one step": holder.one_step, f"Rioul L={holder.rioul_L}": holder.rioul}
+        if holder.theorem7 is not None and abs(holder.theorem7 - holder.one_step) > 1e-9:
+            marks["Theorem 7"] = holder.theorem7
+    left = min([lo, *marks.values()])
     span = max(hi - left, 0.05)
     ax.set_xlim(left - 0.15 * span, hi + 0.15 * span)
     ax.set_ylim(-1.7, 1.1)
@@ -354,7 +356,8 @@ def regularity(ax, holder=None, message=""):
     word += " for the truncated mask" if truncated else ""
     certified = getattr(holder, "certified", getattr(holder, "exact", False))
     value = f"{lo:.4f} ({word})" if certified else f"∈ [{lo:.4f}, {hi:.4f}]"
-    ax.set_title(f"Hölder {value} · m = {holder.m} · C^{holder.continuity}", fontsize=9)
+    title = getattr(holder, "title", "") or f"Hölder {value} · m = {holder.m} · C^{holder.continuity}"
+    ax.set_title(title, fontsize=9)
     ax.tick_params(labelsize=7)
 
 

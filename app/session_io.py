@@ -141,14 +141,25 @@ def _scheme_params(sch, where: str) -> dict:
         raise SessionError(f"{where}.params: expected an object")
     clean = {}
     for key, val in params.items():
-        if key in ("beta", "coeffs"):
+        if key == "coeffs" and isinstance(val, str):  # a parameter family's expressions
+            clean[key] = _text(val, f"{where}.params.{key}")
+        elif key in ("beta", "coeffs"):
             if not isinstance(val, list):
                 raise SessionError(f"{where}.params.{key}: expected a list of numbers")
             clean[key] = [_number(x, f"{where}.params.{key}[{i}]") for i, x in enumerate(val)]
+        elif key == "values":  # a parameter family's values: name -> number or exact text ("1/16")
+            if not isinstance(val, dict):
+                raise SessionError(f"{where}.params.values: expected an object of parameter values")
+            clean[key] = {
+                _text(n, f"{where}.params.values key"): _number_or_text(x, f"{where}.params.values.{_short(n, 30)}")
+                for n, x in val.items()
+            }
         elif val is None:
             continue
         elif isinstance(val, int) and not isinstance(val, bool):
             clean[key] = val
+        elif key in TEXT_OR_NUMBER:
+            clean[key] = _number_or_text(val, f"{where}.params.{key}")
         else:
             raise SessionError(f"{where}.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
     try:
@@ -156,6 +167,31 @@ def _scheme_params(sch, where: str) -> dict:
     except ValueError as exc:
         raise SessionError(f"{where}: {exc}") from None
     return clean
+
+
+#: scheme parameters that are a number or its exact text (ternary-4point's mu "1/11", the exponential
+#: schemes' v0 and theta)
+TEXT_OR_NUMBER = ("mu", "v0", "theta")
+#: the longest text a scheme parameter holds (a family's mask of MAX_COEFFS expressions)
+MAX_PARAM_TEXT = 20000
+
+
+def _text(val, where: str) -> str:
+    if not isinstance(val, str):
+        raise SessionError(f"{where}: expected text, got {_short(val)}")
+    if len(val) > MAX_PARAM_TEXT:
+        raise SessionError(f"{where}: {len(val)} characters, over the {MAX_PARAM_TEXT} a session parameter holds")
+    return val
+
+
+def _number_or_text(val, where: str):
+    """A finite number (an integer kept as one), or text (an exact number such as "1/16"; the engine
+    reads it)."""
+    if isinstance(val, str):
+        return _text(val, where)
+    if isinstance(val, int) and not isinstance(val, bool):
+        return val
+    return _number(val, where)
 
 
 def _compare(comp) -> dict:

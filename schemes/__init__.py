@@ -35,6 +35,7 @@ _FAMILIES = {
     "ternary-4point": ("mu",),
     "exp-bspline": ("v0", "theta", "n"),
     "exp-4point": ("v0", "theta", "n"),
+    "family": ("coeffs", "offset", "arity", "values"),
 }
 
 __all__ = [
@@ -59,7 +60,7 @@ def available() -> list[str]:
     -------
     list of str
         ``["L", "C", "DD", "kappa", "variational", "implicit", "mask", "ternary-bspline",
-        "ternary-4point", "exp-bspline", "exp-4point"]``.
+        "ternary-4point", "exp-bspline", "exp-4point", "family"]``.
     """
     return list(_FAMILIES)
 
@@ -79,7 +80,9 @@ def make(name: str, **params) -> Scheme:
         scheme from its mask (:func:`from_mask`, binary or of any ``arity``); ``"ternary-bspline"``
         (``degree``) and ``"ternary-4point"`` (Hassan-Ivrissimtzis-Dodgson-Sabin, tension ``mu``), see
         :mod:`schemes.mary`; ``"exp-bspline"`` and ``"exp-4point"`` (non-stationary, ``v0``, ``theta`` or
-        ``n``), see :mod:`schemes.nonstationary`.
+        ``n``), see :mod:`schemes.nonstationary`; ``"family"`` one member of a parameter family
+        (:func:`family`: ``coeffs`` the mask's expressions as text, ``offset``, ``arity``, ``values`` the
+        parameters' values).
     **params
         ``k`` (smoothing stages, L, C, DD, kappa), ``n`` (DD), ``order`` and ``window`` (variational),
         ``beta`` (implicit), ``coeffs`` and ``offset`` (mask).
@@ -125,6 +128,10 @@ def make(name: str, **params) -> Scheme:
         from .mary import ternary_bspline, ternary_four_point
 
         return ternary_bspline(**params) if name == "ternary-bspline" else ternary_four_point(**params)
+    if name == "family":
+        from .family import make_member
+
+        return make_member(**params)
     if name.startswith("exp-"):
         from .nonstationary import make_nonstationary
 

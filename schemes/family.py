@@ -99,3 +99,31 @@ class Family:
 def family(coeffs, offset: int = 0, arity: int = 2, defaults: dict | None = None) -> Family:
     """A parameter family of masks (see the module docstring)."""
     return Family(coeffs, offset, arity, defaults)
+
+
+def make_member(coeffs="", offset: int = 0, arity: int = 2, values: dict | None = None):
+    """``schemes.make("family", coeffs=..., offset=..., arity=..., values={...})``: the member of the
+    family at ``values`` as a scheme named ``"family"`` whose ``params`` rebuild it (the mask text, offset,
+    arity and the values: exact ones as text such as ``"1/16"``, floats as floats).
+
+    Raises
+    ------
+    TypeError
+        When ``values`` is not a mapping of names to numbers or number text.
+    ValueError
+        For a mask that does not parse, a missing or unknown parameter, or a member the engine refuses
+        (no sum rule, not convergent; the message names the values).
+    """
+    if values is None:
+        values = {}
+    if not isinstance(values, dict):
+        raise TypeError(f"a family's values are a mapping of names to numbers, got {type(values).__name__}")
+    fam = Family(coeffs, offset, arity)
+    try:
+        s = fam(**values)
+    except ValueError as exc:
+        at = ", ".join(f"{k}={v}" for k, v in values.items())
+        raise ValueError(f"the member{' at ' + at if at else ''} of {fam!r}: {exc}") from None
+    s.name = "family"
+    s.params = {"coeffs": fam.text, "offset": fam.offset, "arity": fam.arity, "values": dict(s.family_values)}
+    return s

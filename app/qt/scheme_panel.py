@@ -28,7 +28,10 @@ from ..messages import not_applied
 from ..model import FAMILIES
 from ..numbers import brief_numbers, format_numbers, parse_numbers
 from ..session_io import examples
+from .param_dock import ParamBox
 from .spin import TypedSpinBox
+from subdivstudio.schemes.mary import MAX_ARITY
+from ..family_values import family_choice
 
 LABELS = {
     "L": "L — Lane–Riesenfeld (B-splines)",
@@ -37,8 +40,15 @@ LABELS = {
     "kappa": "κ — circle-preserving S_κ",
     "variational": "Variational (Kobbelt E_k)",
     "implicit": "Implicit (Kobbelt β)",
-    "mask": "Custom mask (a_j, offset)",
+    "mask": "Custom mask (a_j, offset, arity)",
+    "family": "Mask with parameters (e.g. w)",
+    "ternary-bspline": "Ternary B-spline (arity 3)",
+    "ternary-4point": "Ternary 4-point (tension μ)",
+    "exp-bspline": "Exponential B-spline (non-stationary)",
+    "exp-4point": "Exponential 4-point (non-stationary)",
 }
+#: families whose mask is typed into the mask field (numbers, or expressions of named parameters)
+MASK_FAMILIES = ("mask", "family")
 INVALID_STYLE = "border: 1px solid #b00020"
 MASK_EXAMPLE = "1/8, 1/2, 3/4, 1/2, 1/8"
 
@@ -88,9 +98,10 @@ class SchemePanel(QWidget):
         self.mask = QLineEdit()
         self.mask.setPlaceholderText(MASK_EXAMPLE)
         self.offset = TypedSpinBox(minimum=-4096, maximum=4096, prefix="offset ", what="the offset")
-        crow = QHBoxLayout()  # one row: β, or (custom mask) its coefficients and offset
+        self.arity = TypedSpinBox(minimum=2, maximum=MAX_ARITY, prefix="arity ", what="the arity")
+        crow = QHBoxLayout()  # one row: β, or (custom mask) its coefficients, offset and arity
         crow.setContentsMargins(0, 0, 0, 0)
-        for w in (self.beta, self.mask, self.offset):
+        for w in (self.beta, self.mask, self.offset, self.arity):
             crow.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
         self.coeffs_label = QLabel("β")
         self.levels = TypedSpinBox(minimum=0, maximum=14, what="levels")  # > 1M points: off the GUI thread
@@ -104,6 +115,9 @@ class SchemePanel(QWidget):
         form.addRow(f"levels ({self.levels.range_words()})", self.levels)
         form.addRow("", self.closed)
         outer.addWidget(box)
+        self.params_box = ParamBox(session, self)  # a slider per named parameter (app.qt.param_dock)
+        self.params_box.message.connect(self.message.emit)
+        outer.addWidget(self.params_box)
 
         ex = QGroupBox("Example polygons")
         er = QHBoxLayout(ex)
@@ -150,6 +164,8 @@ class SchemePanel(QWidget):
             "commas); closed polygons only. Its even and its odd coefficients are scaled to sum to 1",
             self.offset: "the power of z of the first coefficient: the cubic B-spline is 1/8, 1/2, 3/4, 1/2, 1/8 "
             "at offset -2",
+            self.arity: "m: one step splits every edge into m (the m phases of the mask each sum to 1); the "
+            "ternary cubic B-spline is 1, 3, 6, 7, 6, 3, 1 at offset -3, arity 3",
             self.levels: "subdivision steps; the curve has n·2^levels points when closed",
             self.closed: "open polygons interpolate their end points (docs/boundary-rules.md)",
             self.comb_scale: "length of the comb teeth relative to an automatic scale",
@@ -161,7 +177,7 @@ class SchemePanel(QWidget):
         }
         for w, tip in tips.items():
             w.setToolTip(tip)
-        for w in (self.k, self.n, self.order, self.window, self.offset, self.levels):
+        for w in (self.k, self.n, self.order, self.window, self.offset, self.arity, self.levels):
             w.setToolTip(
                 f"{w.toolTip()} ({w.range_words()}; typed values are taken when the typing pauses or on Enter)"
             )
@@ -175,6 +191,7 @@ class SchemePanel(QWidget):
         self.beta.editingFinished.connect(self._beta)
         self.mask.editingFinished.connect(self._mask)
         self.offset.valueChanged.connect(lambda _: self._mask())
+        self.arity.valueChanged.connect(lambda _: self._mask())
         self.levels.valueChanged.connect(lambda v: self._call(self.session.set_levels, v, what="levels"))
         self.closed.toggled.connect(lambda v: self._call(self.session.set_closed, v, what="open/closed"))
         self.load_example.clicked.connect(self._load_example)
@@ -202,13 +219,15 @@ class SchemePanel(QWidget):
             self.local.setChecked(params.get("window") is not None)
             self.window.show_value(params.get("window") or 1)
             self.beta.setText(format_numbers(params.get("beta", [])))
-            self.mask.setText(format_numbers(params.get("coeffs", [])))
+            coeffs = params.get("coeffs", [])
+            self.mask.setText(coeffs if isinstance(coeffs, str) else format_numbers(coeffs))
             self.offset.show_value(int(params.get("offset", 0)))
+            self.arity.show_value(int(params.get("arity", 2)))
             for w in (self.beta, self.mask):
                 w.setStyleSheet("")
-            is_mask = name == "mask"
+            is_mask = name in MASK_FAMILIES
             self.beta.setVisible(not is_mask)
-            for w in (self.mask, self.offset):
+            for w in (self.mask, self.offset, self.arity):
                 w.setVisible(is_mask)
             for w in (self.beta, self.mask):
                 w.setCursorPosition(0)  # the start of a long list in view
@@ -222,7 +241,8 @@ class SchemePanel(QWidget):
                 (self.mask, "coeffs"),
                 (self.offset, "offset"),
             ):
-                w.setEnabled(key in family)
+                w.setEnabled(key in family and (key != "n" or name == "DD"))  # exp-*'s n: the Parameters dock
+            self.arity.setEnabled(is_mask)
             self.local.setEnabled(name == "variational")
             self.window.setEnabled(name == "variational" and params.get("window") is not None)
             self.levels.show_value(s.levels)
@@ -277,6 +297,8 @@ class SchemePanel(QWidget):
             self._call(self.session.set_scheme, key, params, what=f"the family {label(key)}")
 
     def _param(self, key, value):
+        if key == "n" and self.session.scheme_name != "DD":
+            return
         if key in FAMILIES.get(self.session.scheme_name, {}):
             self._call(self.session.set_param, key, value, what=key)
 
@@ -308,18 +330,31 @@ class SchemePanel(QWidget):
             self.message.emit("")
 
     def _mask(self):
-        if self._sync or self.session.scheme_name != "mask":
+        """The mask field, offset and arity: numbers make a custom mask; expressions of named parameters
+        (``-w, 0, 1/2+w, 1, 1/2+w, 0, -w``) a parameter family, whose values the Parameters dock sets."""
+        if self._sync or self.session.scheme_name not in MASK_FAMILIES:
             return
         old = self.session.scheme_params
-        kept = f"the mask {brief_numbers(old['coeffs'])} at offset {old['offset']}"
+        shown = old["coeffs"] if isinstance(old["coeffs"], str) else brief_numbers(old["coeffs"])
+        kept = f"the mask {shown} at offset {old['offset']}"
+        text, offset, arity = self.mask.text(), self.offset.value(), self.arity.value()
         try:
-            coeffs = parse_mask(self.mask.text())
-            self.session.set_scheme("mask", {"coeffs": coeffs, "offset": self.offset.value()})
+            try:
+                coeffs = parse_mask(text)
+            except ValueError as exc:
+                coeffs = None
+                fam = family_choice(text, offset, arity, old.get("values") or {}, exc)
+            if coeffs is not None:
+                params = {"coeffs": coeffs, "offset": offset} | ({"arity": arity} if arity != 2 else {})
+                self.session.set_scheme("mask", params)
+            else:
+                self.session.set_scheme("family", fam)
         except ValueError as exc:
             self._refuse(self.mask, "The mask", exc, kept)
             return
         self._accepted(self.mask)
-        self._say_normalised(coeffs)
+        if coeffs is not None:
+            self._say_normalised(coeffs)
 
     def _say_normalised(self, coeffs):
         """A mask whose even or odd coefficients do not sum to 1 is scaled by the engine

@@ -14,7 +14,7 @@ import time
 from qtpy.QtCore import Qt, QTimer
 
 from subdivstudio.analysis import regularity
-from .. import regularity_notes as notes
+from .. import regularity_notes as notes, scheme_kinds
 from ..messages import about_scheme
 from ..decimate import pixel_budget
 from ..pipeline import Request, scheme_analysis
@@ -281,6 +281,9 @@ class UpdatesMixin:
                 "regularity estimate: computing…",
                 lambda progress, cancel: notes.estimate_comparison(s, progress=progress, cancel=cancel),
             )
+            return
+        if scheme_kinds.beyond_binary(s):  # arity m != 2 or non-stationary (app.scheme_kinds)
+            self._run_holder_job(panel, token, "regularity: computing…", scheme_kinds.regularity_job(s))
             return
         glob = hasattr(s, "factored_symbol")
         kw = dict(max_len=6, rioul_L=10, tol=1e-8) if glob else {}
