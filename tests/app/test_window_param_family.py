@@ -28,10 +28,12 @@ def _basis_shown(qtbot, win):
     win.docks["BasisPanel"].raise_()
     panel = win.panels["BasisPanel"]
     qtbot.waitUntil(
-        lambda: not win.results.scheme.pending
-        and panel.figure is not None
-        and panel.results is win.results
-        and not panel.runner.jobs,
+        lambda: (
+            not win.results.scheme.pending
+            and panel.figure is not None
+            and panel.results is win.results
+            and not panel.runner.jobs
+        ),
         timeout=30000,
     )
     return panel.figure.axes[0].lines[0]
