@@ -39,7 +39,19 @@ def atlas_figure(atlas: Atlas, title: str | None = None) -> Figure:
     return fig
 
 
-def _curve(ax, atlas, lo, hi, cert):
+def draw_atlas(ax, atlas: Atlas, current=None, legend: bool = True) -> None:
+    """The atlas into ``ax`` (the studio's atlas panel): the 1-D curve with its band, certified cells and
+    C^n thresholds, or the 2-D heat map; ``current``: the parameter value the studio shows, marked."""
+    lo, hi, cert = _values(atlas)
+    if len(atlas.names) == 1:
+        _curve(ax, atlas, lo, hi, cert, legend)
+        if current is not None:
+            ax.axvline(float(current), color="#d62728", lw=1.0, ls=":", label=f"{atlas.names[0]} = {current}")
+    else:
+        _heat(ax.figure, ax, atlas, lo, hi)
+
+
+def _curve(ax, atlas, lo, hi, cert, legend=True):
     x = np.array([float(v) for v in atlas.axes[0]])
     ax.fill_between(x, lo, hi, color="tab:blue", alpha=0.25, lw=0, label="interval [lower, upper]")
     ax.plot(x, hi, color="tab:blue", lw=0.9, label="exponent (upper end)")
@@ -75,7 +87,8 @@ def _curve(ax, atlas, lo, hi, cert):
     ax.set_ylabel("Hölder exponent")
     ax.set_xlim(x[0], x[-1])
     ax.set_ylim(bottom - 0.05, top + 0.25)
-    ax.legend(fontsize=6, loc="upper right")
+    if legend:
+        ax.legend(fontsize=6, loc="upper right")
 
 
 def _heat(fig, ax, atlas, lo, hi):

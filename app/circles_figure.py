@@ -11,8 +11,18 @@ from subdivstudio import schemes
 from subdivstudio.analysis.circles import circle_errors, circle_samples
 
 
-def comparison(n: int = 8, levels: int = 6, uneven: float = 0.3) -> dict:
-    """{(case, scheme label): circle_errors(...)} for case 'uniform' and 'uneven'."""
+#: the schemes compared, in the order drawn, with their colours (the κ-scheme's label takes its k)
+COLORS = {
+    "exp-4point (non-stationary)": "tab:blue",
+    "exp-bspline, prescaled": "tab:green",
+    "kappa": "tab:red",
+    "four-point (DD, stationary)": "0.4",
+}
+
+
+def comparison(n: int = 8, levels: int = 6, uneven: float = 0.3, k: int = 2) -> dict:
+    """{(case, scheme label): circle_errors(...)} for case 'uniform' and 'uneven' (the κ-scheme with
+    ``k`` smoothing stages, labelled ``kappa, k=K``)."""
     out = {}
     for case, u in (("uniform", 0.0), ("uneven", uneven)):
         P, _ = circle_samples(n, u)
@@ -20,7 +30,7 @@ def comparison(n: int = 8, levels: int = 6, uneven: float = 0.3) -> dict:
         runs = {
             "exp-4point (non-stationary)": (schemes.make("exp-4point", n=n), P),
             "exp-bspline, prescaled": (eb, eb.prescale(P)),
-            "kappa, k=2": (schemes.make("kappa", k=2), P),
+            f"kappa, k={k}": (schemes.make("kappa", k=k), P),
             "four-point (DD, stationary)": (schemes.make("DD", n=2, k=0), P),
         }
         for label, (s, X) in runs.items():
@@ -29,30 +39,37 @@ def comparison(n: int = 8, levels: int = 6, uneven: float = 0.3) -> dict:
 
 
 def circles_figure(n: int = 8, levels: int = 6, uneven: float = 0.3) -> Figure:
-    data = comparison(n, levels, uneven)
     fig = Figure(figsize=(7.0, 4.6), dpi=150, layout="constrained")
+    draw_comparison(fig, comparison(n, levels, uneven), n)
+    return fig
+
+
+def line_color(label: str) -> str:
+    return COLORS.get(label.split(",")[0] if label.startswith("kappa") else label, "k")
+
+
+def draw_comparison(fig, data: dict, n: int, fontsize: float = 7, legend_size: float = 6, legend: bool = True) -> None:
+    """The 2 x 2 comparison into ``fig``: rows uniform and uneven samples, columns |radius error| and
+    |curvature error| (relative, log scale) against the angle on the circle; ``legend``: the schemes'
+    legend under the plots (the studio's panel names them in its table instead)."""
     axes = fig.subplots(2, 2, sharex=True)
-    colors = {
-        "exp-4point (non-stationary)": "tab:blue",
-        "exp-bspline, prescaled": "tab:green",
-        "kappa, k=2": "tab:red",
-        "four-point (DD, stationary)": "0.4",
-    }
+    labels = list(dict.fromkeys(label for _, label in data))
     for row, case in enumerate(("uniform", "uneven")):
         for col, key in enumerate(("radius_error", "curvature_error")):
             ax = axes[row, col]
-            for label, color in colors.items():
+            for label in labels:
                 d = data[(case, label)]
                 ang = np.mod(np.arctan2(d["Q"][:, 1], d["Q"][:, 0]), 2 * np.pi)
                 order = np.argsort(ang)
                 y = np.abs(d[key][order]) + 1e-17
-                ax.semilogy(ang[order], y, lw=0.8, color=color, label=label)
+                ax.semilogy(ang[order], y, lw=0.8, color=line_color(label), label=label)
             ax.set_title(
-                f"{case} samples ({n}): |{'radius' if col == 0 else 'curvature'} error| (relative)", fontsize=7
+                f"{case} samples ({n}): |{'radius' if col == 0 else 'curvature'} error| (relative)", fontsize=fontsize
             )
             ax.set_ylim(1e-17, 10)
+            ax.tick_params(labelsize=fontsize)
             if row == 1:
-                ax.set_xlabel("angle on the circle")
+                ax.set_xlabel("angle on the circle", fontsize=fontsize)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=6)
-    return fig
+    if legend:
+        fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=legend_size)

@@ -8,7 +8,16 @@ from qtpy.QtWidgets import QFrame, QScrollArea
 
 RIGHT_DOCKS = ("CurvaturePanel", "EdgePanel", "RegularityPanel")
 #: the analysis docks, in the order of their tabs when they all share the right column (compact layout)
-TAB_ORDER = ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")
+TAB_ORDER = (
+    "CurvaturePanel",
+    "EdgePanel",
+    "RegularityPanel",
+    "RatioPanel",
+    "BasisPanel",
+    "ComparePanel",
+    "AtlasPanel",
+    "CirclePanel",
+)
 #: the left column's docks, which join the tabs when even the compact arrangement is too wide
 LEFT_TABS = ("Scheme", "PointTable")
 VIEWPORT_MIN = (320, 240)  # logical pixels: room to see and drag the curve

@@ -30,6 +30,7 @@ from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .dimension import DimensionMixin
 from .exports import ExportsMixin
+from .extra_panels import install_extra_panels
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .image_files import save_png
@@ -170,6 +171,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.levels_player = LevelPlayer(self)
         self.docks["LevelPlayer"] = self._dock(sideways(self.levels_player), LevelPlayer.title, Qt.BottomDockWidgetArea)
         self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
+        install_extra_panels(self)  # the atlas and circle panels (app.qt.extra_panels)
         self.docks["BasisPanel"].raise_()
         self.session.changed.connect(self.levels_player.inputs_changed)
 
@@ -374,6 +376,8 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
             except (TypeError, ValueError, RuntimeError):
                 pass
         self.compare.runner.cancel()
+        for panel in self.extra_panels.values():
+            panel.cancel()
         self.levels_player.timer.stop()
         self.runner.cancel()
         for panel in self.panels.values():

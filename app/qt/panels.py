@@ -63,6 +63,20 @@ class NotesArea(QScrollArea):
             self.updateGeometry()
 
 
+def beside(panel, label, width: int = 330):
+    """Put ``label`` (notes, a table) to the right of ``panel``'s plot, in a :class:`NotesArea` at most
+    ``width`` px wide: under the plot it took the height a small screen's dock does not have."""
+    layout = panel.layout()
+    layout.removeWidget(panel.view)
+    row = QHBoxLayout()
+    row.addWidget(panel.view, 1)
+    area = NotesArea(label, panel)
+    area.setMaximumWidth(width)
+    row.addWidget(area, 0)
+    layout.insertLayout(layout.count(), row, 1)
+    return area
+
+
 class PlotPanel(QWidget):
     """A panel: ``draw(results)`` renders its figure off the GUI thread (app.qt.figure_view), latest
     request wins; ``figure`` is the last rendered Figure; ``save`` renders one at a chosen size."""

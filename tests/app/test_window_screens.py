@@ -17,7 +17,7 @@ from qtpy.QtWidgets import QTabBar  # noqa: E402
 
 from subdivstudio.app import scalar_bar as bar_layout  # noqa: E402
 from subdivstudio.app.qt import main_window  # noqa: E402
-from subdivstudio.app.qt.layout import VIEWPORT_MIN, initial_size  # noqa: E402
+from subdivstudio.app.qt.layout import TAB_ORDER, VIEWPORT_MIN, initial_size  # noqa: E402
 from subdivstudio.app.qt.panels import PLOT_MIN  # noqa: E402
 from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
 from tests.app.window_helpers import dispose, settle  # noqa: E402
@@ -73,21 +73,18 @@ def test_every_plot_readable_and_the_window_inside_the_screen(qtbot, monkeypatch
 def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
     win = studio_on(qtbot, monkeypatch, 960, 540)
     try:
-        for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel"):
+        for name in TAB_ORDER:
             assert win.dockWidgetArea(win.docks[name]) == Qt.RightDockWidgetArea, name
         win.docks["RegularityPanel"].raise_()
         settle(qtbot, win, 100)
         assert win.panels["RegularityPanel"].view.height() >= PLOT_MIN[1]
         assert win.docks["Scheme"].width() + win.viewport.width() + win.docks["CurvaturePanel"].width() <= win.width()
-        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == 6]
+        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(TAB_ORDER)]
         assert len(bars) == 1
         bar = bars[0]
-        titles = [
-            win.docks[name].windowTitle()
-            for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")
-        ]
-        assert sorted(bar.tabText(i) for i in range(6)) == sorted(titles)
-        for i in range(6):  # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
+        titles = [win.docks[name].windowTitle() for name in TAB_ORDER]
+        assert sorted(bar.tabText(i) for i in range(len(TAB_ORDER))) == sorted(titles)
+        for i in range(len(TAB_ORDER)):  # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
             assert bar.tabRect(i).width() >= bar.fontMetrics().horizontalAdvance(bar.tabText(i)), bar.tabText(i)
         assert bar.usesScrollButtons()
     finally:
@@ -111,6 +108,8 @@ def test_below_the_compact_size_all_docks_are_tabs_of_one_column(qtbot, monkeypa
             "RatioPanel",
             "BasisPanel",
             "ComparePanel",
+            "AtlasPanel",
+            "CirclePanel",
         )
         bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(names)]
         assert len(bars) == 1
