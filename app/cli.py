@@ -48,6 +48,69 @@ def _scheme_args(p, required=True):
     p.add_argument("--beta", type=float, nargs="+", help="implicit: the symmetric coefficients beta(-k) .. beta(k)")
 
 
+def _family_args(p):
+    """--arity and --param: a mask of any arity, and the values of a mask's named parameters."""
+    p.add_argument("--arity", type=int, default=2, help="mask: the arity m (one step splits every edge into m)")
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="mask: the value of a named parameter of the mask, exact (e.g. --mask='-w,0,1/2+w,1,1/2+w,0,-w' "
+        "--param w=1/16); once per parameter",
+    )
+
+
+def param_values(items) -> dict:
+    """``["w=1/16", "mu=0.1"]`` -> {"w": "1/16", "mu": "0.1"} (the engine reads the values exactly)."""
+    out = {}
+    for item in items or ():
+        name, eq, value = str(item).partition("=")
+        name, value = name.strip(), value.strip()
+        if not eq or not name.isidentifier() or not value:
+            raise ValueError(f"--param takes NAME=VALUE (e.g. w=1/16), got {item!r}")
+        if name in out:
+            raise ValueError(f"--param {name} is given twice")
+        out[name] = value
+    return out
+
+
+def mask_scheme(coeffs: str, offset: int, arity: int = 2, values: dict | None = None, **tol):
+    """The scheme of a mask from the command line: with ``values``, the member of the family of its named
+    parameters (schemes.family); else the mask's numbers (``tol``: schemes.from_mask's), and a mask with
+    names but no values is refused naming them and the option to give."""
+    from subdivstudio import schemes
+
+    if values:
+        return schemes.make("family", coeffs=coeffs, offset=offset, arity=arity, values=values)
+    try:
+        return schemes.from_mask(coeffs, offset, arity=arity, **tol)
+    except ValueError:
+        try:
+            names = schemes.family(coeffs, offset, arity).parameters
+        except (ValueError, TypeError):
+            names = ()
+        if names:
+            raise ValueError(
+                f"the mask has the parameter(s) {', '.join(names)}: give each a value, e.g. "
+                + " ".join(f"--param {n}=1/16" for n in names)
+            ) from None
+        raise
+
+
+def make_scheme(a, k=None):
+    """The scheme the options name: ``--scheme mask`` with ``--arity`` and the ``--param`` values of a
+    mask with named parameters (:func:`mask_scheme`); else ``schemes.make``."""
+    from subdivstudio import schemes
+
+    if a.scheme != "mask":
+        return schemes.make(a.scheme, **_params(a, k))
+    params = _params(a, k)
+    return mask_scheme(
+        params["coeffs"], params["offset"], getattr(a, "arity", 2), param_values(getattr(a, "param", ()))
+    )
+
+
 def _params(a, k=None):
     if a.scheme == "mask":
         if not getattr(a, "mask", None):
@@ -124,6 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     rf = sub.add_parser("refine", help="subdivide a polygon from CSV; write CSV, VTP or JSON ('-': stdin/stdout)")
     _scheme_args(rf)
+    _family_args(rf)
     rf.add_argument("--k", type=int, default=0, help="smoothing stages (L, C, DD, kappa)")
     rf.add_argument("--levels", type=int, default=6)
     rf.add_argument("--open", action="store_true", help="treat the polygon as open")
@@ -158,7 +222,6 @@ def _refined_json(s, a, closed, Q):
 
 
 def cmd_refine(a) -> int:
-    from subdivstudio import schemes
     from .session_io import read_points_csv, write_points_csv, write_vtp, atomic_write
     from .fileio import check_target
     from .streams import stream_kind
@@ -176,7 +239,7 @@ def cmd_refine(a) -> int:
         return _fail("standard output is closed; give -o FILE instead of -")
     check_target(a.output)  # before any work: a folder, no folder, a disk ...
     P = read_points_csv(a.input)
-    s = schemes.make(a.scheme, **_params(a))
+    s = make_scheme(a)
     closed = not a.open
     Q = s.subdivide(P, levels=a.levels, closed=closed)
     if fmt == "csv":

@@ -108,6 +108,9 @@ def add_analyze_parser(sub, parser_class):
                 "-1,0,9,16,9,0,-1 (integers, decimals, fractions p/q; read exactly)",
             )
             p.add_argument("--offset", type=int, default=0, help="power of the first coefficient")
+            from .cli import _family_args
+
+            _family_args(p)
             p.add_argument(
                 "--sum-rule-tol",
                 type=float,
@@ -253,14 +256,20 @@ def kobbelt_table(a) -> int:
 
 
 def mask_report(a) -> int:
-    from subdivstudio import schemes
     from subdivstudio.analysis import mask_analysis
 
     if not a.coeffs:
         raise ValueError("analyze mask needs the coefficients, e.g. `subdiv analyze mask 1,4,6,4,1 --offset -2`")
+    from .cli import mask_scheme, param_values
+
     tol = {} if getattr(a, "sum_rule_tol", None) is None else {"tol": a.sum_rule_tol}
-    s = schemes.from_mask(a.coeffs.strip(), a.offset, **tol)
-    rep = mask_analysis.report(s)
+    s = mask_scheme(a.coeffs.strip(), a.offset, a.arity, param_values(a.param), **tol)
+    if getattr(s, "arity", 2) != 2:
+        from subdivstudio.analysis import mary_report
+
+        rep = mary_report.report(s)
+    else:
+        rep = mask_analysis.report(s)
     if a.json:
         print(dumps(rep))
     else:

@@ -11,11 +11,16 @@ from pathlib import Path
 LOG = logging.getLogger(__name__)
 
 
+#: the commands that read a mask of expressions (``--mask``, ``analyze mask``'s coefficients)
+MASK_COMMANDS = ("atlas", "refine", "analyze")
+
+
 def protect_mask_lists(argv: list) -> list:
-    """After ``atlas``, an argument that starts with one minus sign and holds a comma (``-w,0,1/2+w,...``)
-    is a mask, not an option: it reaches argparse with a leading space (the mask reader strips it)."""
+    """After ``atlas``, ``refine`` or ``analyze``, an argument that starts with one minus sign and holds a
+    comma (``-w,0,1/2+w,...``) is a mask, not an option: it reaches argparse with a leading space (the
+    mask reader strips it)."""
     start = next((i for i, t in enumerate(argv) if not t.startswith("-")), None)
-    if start is None or argv[start] != "atlas":
+    if start is None or argv[start] not in MASK_COMMANDS:
         return argv
     return argv[: start + 1] + [
         " " + t if t.startswith("-") and not t.startswith("--") and "," in t else t for t in argv[start + 1 :]

@@ -19,10 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from subdivstudio.analysis import asymptotic, mary
+from subdivstudio.analysis.mary_report import levels_for, sampled_effective_support
 from subdivstudio.analysis.regularity import VERIFIED
-
-#: basis functions are sampled on a grid of about 2^8 points per unit (the binary panels' levels=8)
-GRID_POINTS = 256
 
 
 def arity(s) -> int:
@@ -39,24 +37,8 @@ def beyond_binary(s) -> bool:
     return getattr(s, "linear", False) and (arity(s) != 2 or nonstationary(s))
 
 
-def sampled_effective_support(u, phi, centre: float, tau: float) -> float:
-    """sigma(tau) of sampled ``(u, phi)`` as :func:`analysis.basis.effective_support` defines it: the least
-    width with |phi(u)| <= tau for |u - centre| > sigma/2, the crossing interpolated linearly."""
-    a = np.abs(np.asarray(phi, dtype=float))
-    u = np.asarray(u, dtype=float)
-    above = np.flatnonzero(a > tau)
-    if above.size == 0:
-        return 0.0
-    reach = 0.0
-    for i, step in ((above[-1], 1), (above[0], -1)):
-        j = i + step
-        x = u[i] + (a[i] - tau) / (a[i] - a[j]) * (u[j] - u[i]) if 0 <= j < len(u) else u[i]
-        reach = max(reach, abs(x - centre))
-    return 2.0 * reach
-
-
 def _levels(m: int) -> int:
-    return max(2, round(math.log(GRID_POINTS, m)))
+    return levels_for(m)
 
 
 def _limit_support(s) -> tuple:
