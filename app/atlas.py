@@ -30,13 +30,18 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
+from subdivstudio.analysis.regularity import CERTIFIED, VERIFIED
 from subdivstudio.schemes.expressions import exact_number
 
 LOG = logging.getLogger(__name__)
 
 #: bump when the analysis of a cell changes: old cache entries are then never read
-ANALYSIS_VERSION = "mary-holder-6"
-DEFAULT_OPTIONS = {"max_products": 600, "max_vertices": 120}
+ANALYSIS_VERSION = "mary-holder-7"
+#: ``verify``: which numerically certified cells are verified in exact arithmetic as well
+#: (analysis.exact_cells): "dyadic" (masks whose coefficients are all dyadic rationals, e.g. the four-point
+#: family at dyadic w), "all", or "none"; ``verify_seconds``: the budget of one cell's exact check
+DEFAULT_OPTIONS = {"max_products": 600, "max_vertices": 120, "verify": "dyadic", "verify_seconds": 5.0}
+VERIFY_CHOICES = ("dyadic", "all", "none")
 MAX_CELLS = 250_000
 
 
@@ -100,6 +105,8 @@ def compute_cell(item: tuple) -> dict:
     coeffs, offset, arity, options = item
     t0 = time.perf_counter()
     c, offset, arity = normalised([Fraction(x) for x in coeffs], offset, arity)
+    options = dict(options)
+    verify, seconds = options.pop("verify", "none"), options.pop("verify_seconds", 5.0)
     try:
         h = mary.holder((c, offset, arity), **options)
     except ValueError as exc:
@@ -113,15 +120,36 @@ def compute_cell(item: tuple) -> dict:
             "method": str(exc),
             "seconds": time.perf_counter() - t0,
         }
-    return {
+    out = {
         "lower": h.lower,
         "upper": h.upper,
         "label": h.label,
         "factors": h.factors,
         "continuity": h.continuity,
         "method": h.method,
-        "seconds": time.perf_counter() - t0,
     }
+    if h.label == CERTIFIED and wants_exact(c, verify):
+        from subdivstudio.analysis import exact_cells
+
+        v = exact_cells.verify(c, offset, arity, seconds=seconds)
+        if v is not None:
+            out.update(
+                lower=v.lower,
+                upper=v.upper,
+                label=VERIFIED,
+                continuity=int(math.ceil(v.lower - 1e-9)) - 1,
+                method=f"{v.method}; numerically {h.lower:.12g}",
+            )
+    return {**out, "seconds": time.perf_counter() - t0}
+
+
+def wants_exact(coeffs, verify: str) -> bool:
+    """Whether a cell's mask is verified in exact arithmetic under the ``verify`` option."""
+    if verify not in VERIFY_CHOICES:
+        raise ValueError(f"verify must be one of {', '.join(VERIFY_CHOICES)}, got {verify!r}")
+    if verify == "dyadic":
+        return all(Fraction(x).denominator & (Fraction(x).denominator - 1) == 0 for x in coeffs)
+    return verify == "all"
 
 
 def default_cache_dir() -> Path:

@@ -57,6 +57,13 @@ def add_parser(sub) -> None:
     )
     at.add_argument("--no-cache", action="store_true", help="neither read nor write the cell cache")
     at.add_argument("--cache-dir", help="cell cache folder (default: the per-user cache, or SUBDIV_CACHE_DIR)")
+    at.add_argument(
+        "--verify",
+        choices=("dyadic", "all", "none"),
+        default="dyadic",
+        help="which numerically certified cells are also verified in exact arithmetic: those with a dyadic "
+        "mask (default; e.g. dyadic w of the four-point family), all (every cell: rational masks), none",
+    )
     at.add_argument("--no-figure", action="store_true", help="write the CSV and JSON only")
     at.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 
@@ -115,6 +122,7 @@ def cmd_atlas(a) -> int:
             scheduler=a.scheduler,
             cache=not a.no_cache,
             cache_dir=a.cache_dir,
+            options={"verify": a.verify},
             progress=bar,
         )
     finally:

@@ -72,6 +72,7 @@ def beside(panel, label, width: int = 330):
     row.addWidget(panel.view, 1)
     area = NotesArea(label, panel)
     area.setMaximumWidth(width)
+    area.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Ignored)  # the plot sets the panel's height
     row.addWidget(area, 0)
     layout.insertLayout(layout.count(), row, 1)
     return area

@@ -40,12 +40,12 @@ LABELS = {
     "kappa": "κ — circle-preserving S_κ",
     "variational": "Variational (Kobbelt E_k)",
     "implicit": "Implicit (Kobbelt β)",
-    "mask": "Custom mask (a_j, offset, arity)",
+    "mask": "Custom mask (a_j, offset)",
     "family": "Mask with parameters (e.g. w)",
     "ternary-bspline": "Ternary B-spline (arity 3)",
     "ternary-4point": "Ternary 4-point (tension μ)",
-    "exp-bspline": "Exponential B-spline (non-stationary)",
-    "exp-4point": "Exponential 4-point (non-stationary)",
+    "exp-bspline": "Exp. B-spline, non-stationary",
+    "exp-4point": "Exp. 4-point, non-stationary",
 }
 #: families whose mask is typed into the mask field (numbers, or expressions of named parameters)
 MASK_FAMILIES = ("mask", "family")

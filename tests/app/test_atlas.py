@@ -34,8 +34,8 @@ def test_dyadic_cells_match_the_binary_analysis_and_pool_equals_serial(tmp_path)
     for w, cell in zip(grid[0][1], serial.cells):
         # the binary analysis' own products (jsr.product_bounds, length 8) of the float mask
         h = regularity.holder(schemes.from_mask([float(x) for x in fam.coefficients(w=w)], -3), certify=False)
-        assert cell["label"] in (regularity.CERTIFIED, regularity.VERIFIED)
-        assert cell["lower"] == cell["upper"] == pytest.approx(h.upper, abs=1e-9)
+        assert cell["label"] == regularity.VERIFIED  # dyadic masks: verified in exact arithmetic
+        assert cell["lower"] <= h.upper <= cell["upper"] and cell["upper"] - cell["lower"] < 1e-9
         assert h.lower - 1e-9 <= cell["lower"]
     assert serial.thresholds()["C1"][0][0] == pytest.approx(0, abs=1e-12)
 
