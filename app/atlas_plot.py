@@ -55,7 +55,21 @@ def _curve(ax, atlas, lo, hi, cert, legend=True):
     x = np.array([float(v) for v in atlas.axes[0]])
     ax.fill_between(x, lo, hi, color="tab:blue", alpha=0.25, lw=0, label="interval [lower, upper]")
     ax.plot(x, hi, color="tab:blue", lw=0.9, label="exponent (upper end)")
-    ax.plot(x[cert], hi[cert], ".", ms=2.2, color="tab:blue", label="certified cells")
+    verified = np.array([c.get("label") == _V for c in atlas.cells])
+    numerical = cert & ~verified
+    if numerical.any():
+        ax.plot(x[numerical], hi[numerical], ".", ms=2.2, color="tab:blue", label="certified numerically")
+    if verified.any():
+        ax.plot(
+            x[verified],
+            hi[verified],
+            "o",
+            ms=2.4,
+            mfc="white",
+            mec="#0b3d91",
+            mew=0.7,
+            label="verified (exact arithmetic)",
+        )
     bad = ~cert & np.isfinite(hi)
     if bad.any():
         ax.vlines(x[bad], lo[bad], hi[bad], color="tab:red", lw=1.2, label="bounds only (not closed)")

@@ -29,7 +29,7 @@ TERNARY_4POINT = (
     "-1/18 + mu/6, -1/18 - mu/6, 0, 7/18 - mu/2, 13/18 + mu/2, 1, 13/18 + mu/2, 7/18 - mu/2, 0, "
     "-1/18 - mu/6, -1/18 + mu/6"
 )
-DEFAULT_CELLS = 65
+DEFAULT_CELLS = 41
 AUTO_MS = 400  # an atlas of a changed family starts this long after the last change (when shown)
 NO_FAMILY = (
     "the atlas needs a family with a parameter: choose “Mask with parameters” (e.g. -w, 0, 1/2+w, 1, "
