@@ -20,7 +20,17 @@ def scheme_words(name: str, params: dict) -> str:
         return "implicit (β) scheme"
     if name == "mask":
         return "custom-mask scheme"
-    return f"{name} scheme"
+    return OTHER_WORDS.get(name, f"{name} scheme")
+
+
+#: the words of the families beyond the papers' (issue 29)
+OTHER_WORDS = {
+    "family": "mask with parameters",
+    "ternary-bspline": "ternary B-spline",
+    "ternary-4point": "ternary four-point scheme",
+    "exp-bspline": "exponential B-spline (non-stationary)",
+    "exp-4point": "exponential four-point scheme (non-stationary)",
+}
 
 
 def too_few_points(name, params, closed, n, need) -> str:
@@ -52,6 +62,12 @@ _WORDS = [
     (
         re.compile(r"a scheme given by its mask has no boundary rules: refine a closed polygon"),
         "a custom mask has no rules for the ends of an open polygon: close the polygon",
+    ),
+    (
+        re.compile(
+            r"schemes\.make\('(ternary|exp)-(bspline|4point)'[^)]*\) has no boundary rules: refine a closed polygon"
+        ),
+        "this scheme has no rules for the ends of an open polygon: close the polygon",
     ),
     (re.compile(r" >= "), " ≥ "),
     (re.compile(r" <= "), " ≤ "),

@@ -159,3 +159,13 @@ def test_every_engine_family_saves_and_reopens(tmp_path, name, params):
     d = read_session(path)
     assert d["scheme"] == {"name": name, "params": params}
     assert schemes.make(name, **d["scheme"]["params"]) == s.scheme()
+
+
+@pytest.mark.parametrize("name", ["ternary-bspline", "ternary-4point", "exp-bspline", "exp-4point", "family"])
+def test_an_open_polygon_is_refused_in_a_users_words(name):
+    from subdivstudio.app.pipeline import Pipeline
+
+    s = Session(points=[[0, 0], [1, 0], [1, 1], [0, 1]], closed=False, scheme=(name, {}))
+    s.set_scheme(name)
+    res = Pipeline().compute(s)
+    assert res.curve is None and "close the polygon" in res.error and "schemes.make" not in res.error
