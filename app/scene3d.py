@@ -30,7 +30,7 @@ STALE_COLOR = "#9a9a9a"
 TUBE_FRACTION = 0.006  # tube radius / bounding-box diagonal
 TUBE_SIDES = 8
 TUBE_POINTS = 6000
-FRAME_FRACTION = 0.08  # Frenet arrows' length / bounding-box diagonal
+FRAME_FRACTION = 0.14  # Frenet arrows' length / bounding-box diagonal
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}  # kappa: unsigned in 3-D
 
 
