@@ -168,7 +168,7 @@ def test_hover_reads_out_torsion_and_shows_the_frenet_frame(win, qtbot):  # noqa
     assert np.linalg.norm(c.Q[i] - d.Q[j]) < 0.2 and f"τ = {c.tau[i]:.4g}" in win.readout.label.text()
     from subdivstudio.analysis import space_curves
 
-    frame = space_curves.frenet_frame(c.Q, c.closed, i)  # T, N, B of the full curve there
+    frame = space_curves.frenet_frame(c.Q, closed=c.closed, i=i)  # T, N, B of the full curve there
     for k, pts in enumerate(vp.scene.frame_arrows("hover").drawn()):  # as VTK draws them
         r = np.linalg.norm(pts - c.Q[i], axis=1)
         tip = pts[np.argmax(r)] - c.Q[i]
