@@ -1,8 +1,8 @@
 """Watch the levels: a dock with a level slider, step buttons and play/pause that shows, in the
 viewport, the control polygon and the refined polygon of the chosen level (optionally every level up
-to it, fading; for the Lane–Riesenfeld families optionally each smoothing stage within a step,
-app.level_stages), and exports the sequence as an animated GIF, an MP4 (app.level_video) or PNG
-frames (app.level_frames)."""
+to it, fading; for the Lane–Riesenfeld families in 2-D sessions optionally each smoothing stage within a
+step, app.level_stages), and exports the sequence as an animated GIF, an MP4 (app.level_video) or PNG
+frames (app.level_frames; a 3-D session's in 3-D from the viewport's camera, app.level_frames3d)."""
 
 from __future__ import annotations
 
@@ -135,7 +135,7 @@ class LevelPlayer(QWidget):
             self._key = key
             self.polygons = None
             scheme = schemes.make(s.scheme_name, **s.scheme_params)
-            staged = level_stages.has_stages(scheme, s.points.shape[1])
+            staged = s.points.shape[1] == 2 and level_stages.has_stages(scheme)  # 3-D: the levels only
             self.stages.setEnabled(staged)
             self.polygons = level_frames.level_polygons(scheme, s.points, s.closed, s.levels)
             if staged and self.stages.isChecked():
@@ -200,7 +200,21 @@ class LevelPlayer(QWidget):
 
     # exports -----------------------------------------------------------------------------------------
     def pictures(self, size_in=FRAME_SIZE_IN, dpi=FRAME_DPI) -> list:
+        """The exported frames: of a 3-D session in 3-D, from the viewport's camera (app.level_frames3d)."""
         s = self.win.session
+        if s.dim == 3:
+            from ..level_frames3d import frames3d
+
+            camera = getattr(self.win.viewport, "camera3d_state", lambda: None)()
+            return frames3d(
+                self.compute(),
+                s.closed,
+                self.all_levels.isChecked(),
+                size=(round(size_in[0] * dpi), round(size_in[1] * dpi)),
+                camera3d=camera,
+                perspective=bool(s.view.get("perspective", True)),
+                title=scheme_words(s.scheme_name, s.scheme_params),
+            )
         polys = self.compute()
         return level_frames.frames(
             polys,

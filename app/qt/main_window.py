@@ -4,6 +4,7 @@ Updates (app.qt.updates), file actions (app.qt.files) and Help (app.qt.help) are
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 from qtpy.QtCore import QEvent, QPoint, QRect, QSettings, Qt, QTimer
@@ -30,6 +31,7 @@ from .figure_view import render_pool
 from .compare import Compare, ComparePanel
 from .dimension import DimensionMixin
 from .exports import ExportsMixin
+from .extra_panels import install_extra_panels
 from .files import FilesMixin
 from .help import EXPLAIN, HelpMixin
 from .image_files import save_png
@@ -135,6 +137,8 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self._zoom_timer.timeout.connect(lambda: self.update_all("view"))
         self._connect_viewport(self.viewport)
         self._panels_stale = False
+        self._autosave_idle = threading.Event()  # no autosave being written by a worker (app.qt.files)
+        self._autosave_idle.set()
         self._autosave_timer = QTimer(self, interval=AUTOSAVE_MS)
         self._autosave_timer.timeout.connect(self.autosave_now)
         self._autosave_timer.start()
@@ -170,6 +174,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         self.levels_player = LevelPlayer(self)
         self.docks["LevelPlayer"] = self._dock(sideways(self.levels_player), LevelPlayer.title, Qt.BottomDockWidgetArea)
         self.tabifyDockWidget(self.docks["ComparePanel"], self.docks["LevelPlayer"])
+        install_extra_panels(self)  # the atlas and circle panels (app.qt.extra_panels)
         self.docks["BasisPanel"].raise_()
         self.session.changed.connect(self.levels_player.inputs_changed)
 
@@ -362,6 +367,7 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
         if self.remember_layout:
             self.save_layout()
         if self.ask_on_close:
+            self.wait_for_autosave()  # one being written would be left behind as if from a crash
             autosave.clear()  # a clean exit (the user chose to save or discard)
             autosave.release()
         try:
@@ -374,6 +380,8 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
             except (TypeError, ValueError, RuntimeError):
                 pass
         self.compare.runner.cancel()
+        for panel in self.extra_panels.values():
+            panel.cancel()
         self.levels_player.timer.stop()
         self.runner.cancel()
         for panel in self.panels.values():
@@ -444,6 +452,13 @@ def load_at_start(win, session_path) -> str:
     """Open the session given at start; if it cannot be read, open the default one instead and return
     the load error for the window to show (never an empty session and an internal error)."""
     if session_path is not None:
+        from .files import is_big_session
+
+        if is_big_session(session_path):  # read by a child while the window shows the default session
+            win.load(DEFAULT_SESSION)
+            win.session.path = None
+            win.load(session_path, fallback="The default session is shown instead.")
+            return ""
         try:
             read_session(session_path)
         except SessionError as exc:
@@ -457,29 +472,48 @@ def load_at_start(win, session_path) -> str:
     return ""
 
 
-#: how long after the first ``show`` the window's jobs are held (workers.hold_jobs): Qt's first paint of the
-#: window and VTK's first frames on screen end well within it on llvmpipe (bench/studio.py's start)
+#: the window's jobs are held (workers.hold_jobs) from the load until FIRST_FRAME_GRACE_MS after the
+#: viewport's first frame on screen, and at most START_HOLD_MS after ``show``: Qt's first paint of the window
+#: and VTK's first frame end well within either on llvmpipe (bench/studio.py's start)
 START_HOLD_MS = 300
+FIRST_FRAME_GRACE_MS = 40
 
 
 def show_at_start(win, session_path=None) -> str:
     """Open ``session_path`` (or the default session) and show the window, as ``run`` does: the window's
-    jobs (panel renders, the scheme's analyses, its regularity) held from the load until START_HOLD_MS
-    after ``show``; the window painted and the viewport rendered once before it shows
-    (``prepare_to_show``); old objects moved out of the collector's way (``heap.settle``).  Holding the
-    jobs keeps them from competing with Qt's first paint (bench/studio.py measures the start's longest
-    stall).  Returns the load problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen
-    preparation and of ``show``."""
+    jobs (panel renders, the scheme's analyses, its regularity) held from the load until
+    FIRST_FRAME_GRACE_MS after the viewport's first frame on screen (START_HOLD_MS after ``show`` at the
+    latest); the window painted and the viewport rendered once before it shows (``prepare_to_show``); old
+    objects moved out of the collector's way (``heap.settle``).  Holding the jobs keeps them from
+    competing with Qt's first paint (bench/studio.py measures the start's longest stall).  Returns the load
+    problem to show ("" if none); ``win.start_ms`` holds the ms of the off-screen preparation and of
+    ``show``."""
     hold_jobs()
+    released = []
+
+    def release():
+        if not released:  # once: whichever of the first frame and the timer comes first
+            released.append(True)
+            release_jobs()
+
     try:
         problem = load_at_start(win, session_path)
         prepare = win.prepare_to_show()
         heap.settle()  # before the window shows: later full collections skip what exists now (app/qt/heap)
+        ren_win = win.viewport.plotter.ren_win
+        tag = []
+
+        def rendered(*_):
+            if win.isVisible() and tag:
+                ren_win.RemoveObserver(tag.pop())
+                QTimer.singleShot(FIRST_FRAME_GRACE_MS, release)
+
+        tag.append(ren_win.AddObserver("EndEvent", rendered))
         t0 = time.perf_counter()
         win.show()
         win.start_ms = {"prepare": prepare, "show": (time.perf_counter() - t0) * 1000}
     finally:
-        QTimer.singleShot(START_HOLD_MS, release_jobs)  # not the window's timer: released even if it dies
+        QTimer.singleShot(START_HOLD_MS, release)  # not the window's timer: released even if it dies
     return problem
 
 

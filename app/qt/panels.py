@@ -52,7 +52,10 @@ class NotesArea(QScrollArea):
         return label.heightForWidth(max(width, 1)) if label.text() else 0
 
     def sizeHint(self):
-        return QSize(super().sizeHint().width(), self._text_height(self.viewport().width() or self.width()))
+        # the text's height at the area's own width, not its viewport's: the viewport narrows while the
+        # scroll bar shows, and a hint that followed it grew, took the scroll bar away, shrank and brought
+        # it back, a layout loop of hundreds of resizes a second in an idle window
+        return QSize(super().sizeHint().width(), self._text_height(self.width()))
 
     def minimumSizeHint(self):
         label = self.widget()
@@ -64,6 +67,21 @@ class NotesArea(QScrollArea):
         if event.size().width() != self._width:  # the text's height depends on the width only
             self._width = event.size().width()
             self.updateGeometry()
+
+
+def beside(panel, label, width: int = 330):
+    """Put ``label`` (notes, a table) to the right of ``panel``'s plot, in a :class:`NotesArea` at most
+    ``width`` px wide: under the plot it took the height a small screen's dock does not have."""
+    layout = panel.layout()
+    layout.removeWidget(panel.view)
+    row = QHBoxLayout()
+    row.addWidget(panel.view, 1)
+    area = NotesArea(label, panel)
+    area.setMaximumWidth(width)
+    area.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Ignored)  # the plot sets the panel's height
+    row.addWidget(area, 0)
+    layout.insertLayout(layout.count(), row, 1)
+    return area
 
 
 class PlotPanel(QWidget):
