@@ -27,7 +27,7 @@ class Frame:
     Q: np.ndarray
 
     def label(self) -> str:
-        """"level 2", "level 2, refine Z(F, S F)" or "level 2, smoothing 1 of 3"."""
+        """ "level 2", "level 2, refine Z(F, S F)" or "level 2, smoothing 1 of 3"."""
         if self.stage is None or self.level == 0:
             return f"level {self.level}"
         if self.stage == 0:

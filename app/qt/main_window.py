@@ -407,8 +407,9 @@ class MainWindow(ExportsMixin, FilesMixin, DimensionMixin, UpdatesMixin, HelpMix
     # screenshots --------------------------------------------------------------------------------------
     def grab_window(self):
         """A picture of the whole window as the studio draws it: Qt's rendering of its widgets with the
-        viewport's frame from VTK put in its place, and the error banner over it.  A grab of the screen held whatever was on top there:
-        with two studios started with ``--screenshot`` on one display, one saved the other's window."""
+        viewport's frame from VTK put in its place, and the error banner over it.  A grab of the screen held
+        whatever was on top there: with two studios started with ``--screenshot`` on one display, one saved
+        the other's window."""
         pix = self.grab()
         frame = self.viewport.frame_image()
         if frame is not None:

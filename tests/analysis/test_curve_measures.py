@@ -32,7 +32,8 @@ def test_no_kappa_prime_where_curvature_derivative_refuses():
     with pytest.raises(ValueError):
         curves.curvature_derivative(Q, closed=False)
     k, kp, s, L = curves.curve_measures(Q, closed=False)
-    assert kp is None and np.array_equal(k, curves.curvature(Q, closed=False)) and np.array_equal(s, [0, 1, 1, 1 + 2**0.5])
+    assert kp is None and np.array_equal(k, curves.curvature(Q, closed=False))
+    assert np.array_equal(s, [0, 1, 1, 1 + 2**0.5])
     tiny = np.array([[0.0, 0.0], [1.0, 0.0], [1.3, 1.1], [0.0, 0.6]]) * 1e-170  # κ' beyond float64
     with pytest.raises(ValueError, match="beyond the float64 range"):
         curves.curvature_derivative(tiny, closed=True)

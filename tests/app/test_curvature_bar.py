@@ -45,7 +45,7 @@ def test_the_strip_shows_the_curves_colour_map_bottom_to_top():
         img = np.asarray(p.screenshot(return_img=True))[..., :3].astype(int)
         bar = scene.scalar_bar
         W, H = p.window_size
-        (x0, y0), (w, h) = bar.GetPosition(), bar.GetPosition2()
+        (_x0, y0), (w, h) = bar.GetPosition(), bar.GetPosition2()
         left, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(scene.bar_renderer)
         x = int(round(left + 0.5 * bar.GetBarRatio() * w * scene.bar_region.width))
         lut = scene.actors["curve"].mapper.lookup_table

@@ -21,9 +21,12 @@ def frame(win) -> np.ndarray:
     img = img.convertToFormat(img.Format_RGB888)
     ptr = img.constBits()
     ptr.setsize(img.sizeInBytes())
-    return np.frombuffer(ptr, np.uint8).reshape(img.height(), img.bytesPerLine())[:, : 3 * img.width()].reshape(
-        img.height(), img.width(), 3
-    ).copy()
+    return (
+        np.frombuffer(ptr, np.uint8)
+        .reshape(img.height(), img.bytesPerLine())[:, : 3 * img.width()]
+        .reshape(img.height(), img.width(), 3)
+        .copy()
+    )
 
 
 def strip_column(win, img) -> int:

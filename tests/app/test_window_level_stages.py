@@ -61,7 +61,11 @@ def test_stage_frames_are_refine_then_each_smoothing_stage(name, params, closed)
 
 
 def test_schemes_without_stages_show_levels():
-    plain = (schemes.make("L", k=0), schemes.make("variational", order=2), schemes.from_mask([1, 4, 6, 4, 1], offset=-2))
+    plain = (
+        schemes.make("L", k=0),
+        schemes.make("variational", order=2),
+        schemes.from_mask([1, 4, 6, 4, 1], offset=-2),
+    )
     assert not any(level_stages.has_stages(s) for s in plain)
     kappa = schemes.make("kappa", k=1)
     assert level_stages.has_stages(kappa) and not level_stages.has_stages(kappa, 3)
