@@ -72,12 +72,12 @@ def one(case: str, n: int) -> str:
         write_points_csv(p, ring(n))
         win.session.set_levels(0)
         hb.run(until=lambda: idle(win), limit=60)
-        act = lambda: win.import_csv(p)  # noqa: E731
-        done = lambda: idle(win) and len(win.session.points) == n  # noqa: E731
+        act = lambda: win.import_csv(p)  # noqa: E731 (the checks below read the array, never a copy of it)
+        done = lambda: idle(win) and len(win.session._points) == n  # noqa: E731
     elif case == "open":
         p = session_file(folder, n)
         act = lambda: win.load(p)  # noqa: E731
-        done = lambda: idle(win) and len(win.session.points) == n and getattr(win, "_loading", None) is None  # noqa: E731
+        done = lambda: idle(win) and len(win.session._points) == n and getattr(win, "_loading", None) is None  # noqa: E731
     elif case == "autosave":
         win.session.set_levels(0)
         win.session.set_points(ring(n))
@@ -88,7 +88,7 @@ def one(case: str, n: int) -> str:
         done = lambda: idle(win) and autosave.path().exists() and not getattr(win, "_autosaving", None)  # noqa: E731
     elif case == "move":
         win.load(session_file(folder, n))
-        hb.run(until=lambda: idle(win) and len(win.session.points) == n, limit=900)
+        hb.run(until=lambda: idle(win) and len(win.session._points) == n, limit=900)
         hb.run(seconds=0.5)
         P = win.session.points
         act = lambda: win.session.set_point(n // 3, P[n // 3] + [0.01, 0.02])  # noqa: E731
