@@ -11,11 +11,16 @@ from pathlib import Path
 LOG = logging.getLogger(__name__)
 
 
+#: the commands that read a mask of expressions (``--mask``, ``analyze mask``'s coefficients)
+MASK_COMMANDS = ("atlas", "refine", "analyze")
+
+
 def protect_mask_lists(argv: list) -> list:
-    """After ``atlas``, an argument that starts with one minus sign and holds a comma (``-w,0,1/2+w,...``)
-    is a mask, not an option: it reaches argparse with a leading space (the mask reader strips it)."""
+    """After ``atlas``, ``refine`` or ``analyze``, an argument that starts with one minus sign and holds a
+    comma (``-w,0,1/2+w,...``) is a mask, not an option: it reaches argparse with a leading space (the
+    mask reader strips it)."""
     start = next((i for i, t in enumerate(argv) if not t.startswith("-")), None)
-    if start is None or argv[start] != "atlas":
+    if start is None or argv[start] not in MASK_COMMANDS:
         return argv
     return argv[: start + 1] + [
         " " + t if t.startswith("-") and not t.startswith("--") and "," in t else t for t in argv[start + 1 :]
@@ -52,6 +57,13 @@ def add_parser(sub) -> None:
     )
     at.add_argument("--no-cache", action="store_true", help="neither read nor write the cell cache")
     at.add_argument("--cache-dir", help="cell cache folder (default: the per-user cache, or SUBDIV_CACHE_DIR)")
+    at.add_argument(
+        "--verify",
+        choices=("dyadic", "all", "none"),
+        default="dyadic",
+        help="which numerically certified cells are also verified in exact arithmetic: those with a dyadic "
+        "mask (default; e.g. dyadic w of the four-point family), all (every cell: rational masks), none",
+    )
     at.add_argument("--no-figure", action="store_true", help="write the CSV and JSON only")
     at.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 
@@ -110,6 +122,7 @@ def cmd_atlas(a) -> int:
             scheduler=a.scheduler,
             cache=not a.no_cache,
             cache_dir=a.cache_dir,
+            options={"verify": a.verify},
             progress=bar,
         )
     finally:
