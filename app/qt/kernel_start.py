@@ -6,10 +6,11 @@ imports numba or compiles in this process).  Once the window is on screen a chil
 into the per-user cache on a cold one (the first start of a version); its first line says which,
 and the studio says it on stderr and in the status bar.  When the child has exited, the studio switches:
 on its GUI thread, at a moment when nothing renders and no job runs (no panel render, no analysis, no
-drag, no mouse button down), it imports the kernels' module, freezes compiling (``kernels.freeze``) and
-loads them from the cache (``kernels.load_cached``: a load, never a compile), then lets the engine use
-them.  A cache that is off or cannot be written, numba missing or disabled, a child that fails or a kernel
-that does not load: the studio stays on the numpy forms and says why."""
+drag, no mouse button down), it imports numba and the kernels' module, freezes compiling
+(``kernels.freeze``) and loads them from the cache (``kernels.load_cached``: a load, never a compile), in
+the short steps of ``schemes.kernel_steps`` (a few at each idle moment, the longest numba's import), then
+lets the engine use them.  A cache that is off or cannot be written, numba missing or disabled, a child
+that fails or a kernel that does not load: the studio stays on the numpy forms and says why."""
 
 from __future__ import annotations
 
@@ -29,6 +30,8 @@ from . import workers
 CHILD = [sys.executable, "-m", "subdivstudio.schemes.prepare"]
 OFF = ("", "0", "off", "no", "none")
 POLL_MS = 100  # how often the child's output and the window's idleness are looked at
+LOAD_POLL_MS = 30  # ... once the child is done: how often an idle moment may run the load's next steps
+SLICE_MS = 20  # an idle moment runs the load's steps until this much time has passed (at least one step)
 START_AFTER_MS = 0  # the child starts this long after the window's first frame
 NUMPY = "computes with: numpy"
 FAST = "computes with: compiled kernels"
@@ -84,8 +87,8 @@ class KernelSwitch(QObject):
         self.label.setStyleSheet("padding-left: 8px")
         self._buffer = b""
         self._streaming = False
-        self._step = 0
-        self.stalls_ms = []  # how long each step of the switch held the GUI thread
+        self._steps = None  # the load's steps not run yet (schemes.kernel_steps), once the child is done
+        self.stalls_ms = []  # how long each idle moment of the switch held the GUI thread
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
 
@@ -162,7 +165,8 @@ class KernelSwitch(QObject):
                 self._read()
                 self.child.stdout.close()
                 if rc == 0 and self.state in ("cached", "compiling"):
-                    self.state, self._step = "loading", 0
+                    self.state = "loading"
+                    self._timer.setInterval(LOAD_POLL_MS)  # the load's steps come at shorter intervals
                     self._show()
                 elif self.state not in ("numpy",):
                     self._numpy(f"the kernels' process failed (exit {rc})")
@@ -182,27 +186,39 @@ class KernelSwitch(QObject):
         return getattr(win, "_job", None) is None and not getattr(win, "_pending", None)
 
     def _switch_step(self):
-        """Two idle moments: numba's import, then the load (each a short stall of the GUI thread, apart)."""
-        t0 = time.perf_counter()
-        try:
-            from subdivstudio.schemes import kernels
+        """One idle moment of the switch: the next steps of the load (schemes.kernel_steps), as many as fit
+        in SLICE_MS (at least one), then back to the event loop; the last step loads the kernels, and the
+        engine uses them from then on."""
+        if self._steps is None:
+            from subdivstudio.schemes import kernel_steps
 
-            if self._step == 0:
-                kernels.freeze()  # from here on, nothing compiles in this process
-                self._step = 1
-                self.stalls_ms.append((time.perf_counter() - t0) * 1000)
-                return
-            loaded = kernels.load_cached()
+            self._steps = kernel_steps.steps()
+        t0 = time.perf_counter()
+        loaded = None
+        try:
+            while self._steps:
+                what, call = self._steps.pop(0)
+                value = call()
+                if not self._steps:
+                    loaded = bool(value)
+                if (time.perf_counter() - t0) * 1000 >= SLICE_MS or not self.idle():
+                    break
         except Exception as exc:  # noqa: BLE001 - the numpy forms stay
-            self._numpy(f"the kernels did not load ({type(exc).__name__}: {exc})")
+            self.stalls_ms.append((time.perf_counter() - t0) * 1000)
+            self._steps = []
+            self._numpy(f"the kernels did not load ({what}: {type(exc).__name__}: {exc})")
             return
         self.stalls_ms.append((time.perf_counter() - t0) * 1000)
+        if self._steps:
+            return
         self._timer.stop()
         if loaded:
             glr.use_kernels(True)
             self.state, self.reason = "fast", ""
             self._show()
         else:
+            from subdivstudio.schemes import kernels
+
             st = kernels.status()
             self._numpy(
                 "the kernels did not load from the cache ("

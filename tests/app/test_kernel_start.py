@@ -105,6 +105,64 @@ def test_the_switch_waits_for_a_running_job(qtbot, switch_env):
         dispose(qtbot, w)
 
 
+def test_the_load_comes_in_short_steps_each_at_an_idle_moment(qtbot, switch_env, monkeypatch):
+    """The real steps (schemes.kernel_steps: numba's import, its runtime and registries, the load) run a
+    few at a time at idle moments; a job started between two of them holds the rest until it ends; the
+    engine switches after the last one only."""
+    from subdivstudio.schemes import kernel_steps
+
+    real = kernel_steps.steps()
+    seen, gate = [], threading.Event()
+    switch = kernel_start.KernelSwitch(command=child("cached", seconds=0.1))
+    w = window(qtbot, switch)
+
+    def step(i, what, call):
+        def run():
+            seen.append((i, switch.idle(), glr._use_kernels, threading.current_thread() is threading.main_thread()))
+            value = call()
+            if i == 3:  # a job begins between two steps: the rest wait for it
+                runner.start("slow", 0, lambda progress, cancel: gate.wait(20), lambda *a: None, lambda *a: None)
+            return value
+
+        return what, run
+
+    monkeypatch.setattr(kernel_steps, "steps", lambda: [step(i, *st) for i, st in enumerate(real)])
+    runner = workers.Runner(w)
+    try:
+        qtbot.waitUntil(lambda: not workers._ALIVE and not workers._HOLDS[0], timeout=WAIT)
+        switch.start()
+        qtbot.waitUntil(lambda: len(seen) >= 4, timeout=WAIT)
+        qtbot.wait(400)
+        assert len(seen) == 4 and switch.state == "loading"  # held by the job
+        gate.set()
+        qtbot.waitUntil(lambda: switch.state == "fast", timeout=WAIT)
+        assert [i for i, *_ in seen] == list(range(len(real)))
+        assert all(idle and not on and gui for _, idle, on, gui in seen)  # each at an idle moment, engine off
+        assert 2 <= len(switch.stalls_ms) <= len(real)  # the job's end began another moment
+        assert switch_env[0]["frozen"] and glr._use_kernels is True
+    finally:
+        gate.set()
+        dispose(qtbot, w)
+
+
+def test_a_step_that_fails_leaves_the_numpy_forms_and_says_which(qtbot, switch_env, monkeypatch):
+    from subdivstudio.schemes import kernel_steps
+
+    def broken():
+        raise ImportError("no such registry")
+
+    monkeypatch.setattr(kernel_steps, "steps", lambda: [("a step", lambda: None), ("the registries", broken)])
+    switch = kernel_start.KernelSwitch(command=child("cached", seconds=0.1))
+    w = window(qtbot, switch)
+    try:
+        switch.start()
+        qtbot.waitUntil(lambda: switch.state == "numpy", timeout=WAIT)
+        assert "the registries: ImportError: no such registry" in switch.reason
+        assert glr._use_kernels is False and switch_env == [] and switch.label.text() == kernel_start.NUMPY
+    finally:
+        dispose(qtbot, w)
+
+
 def test_a_cold_cache_is_said_and_the_window_computes_meanwhile(qtbot, switch_env, capsys):
     switch = kernel_start.KernelSwitch(command=child("compiling", seconds=2.0))
     w = window(qtbot, switch)

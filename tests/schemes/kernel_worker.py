@@ -1,9 +1,10 @@
 """A process for the kernel safety tests: refines with the compiled kernels from several threads at once
 and checks every result against the engine's numpy forms.  Prints one JSON line: the kernels' status, the
 largest difference from numpy, and the number of results.  ``python -m tests.schemes.kernel_worker
-[--threads N] [--announce] [--only linear|kappa] [--load-only]`` (``--announce`` prints "compiling" before
-the first kernel is built; ``--load-only`` freezes, then loads the kernels from the cache without compiling,
-as the studio's switch does, and reports whether they loaded)."""
+[--threads N] [--announce] [--only linear|kappa] [--load-only [--steps]]`` (``--announce`` prints "compiling"
+before the first kernel is built; ``--load-only`` freezes, then loads the kernels from the cache without
+compiling, and reports whether they loaded; with ``--steps`` it does so in the steps of
+``schemes.kernel_steps``, one after the other, as the studio's switch does)."""
 
 import argparse
 import json
@@ -44,9 +45,16 @@ def main():
     ap.add_argument("--announce", action="store_true")
     ap.add_argument("--only", choices=("linear", "kappa"), help="use one kernel only")
     ap.add_argument("--load-only", action="store_true", help="freeze, then load from the cache (no compile)")
+    ap.add_argument("--steps", action="store_true", help="with --load-only: in the studio's steps")
     args = ap.parse_args()
     loaded = None
-    if args.load_only:
+    if args.load_only and args.steps:
+        from subdivstudio.schemes import kernel_steps
+
+        for _, call in kernel_steps.steps():
+            loaded = call()
+        loaded = bool(loaded)
+    elif args.load_only:
         kernels.freeze()
         loaded = kernels.load_cached()
     if args.announce:

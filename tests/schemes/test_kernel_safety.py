@@ -123,17 +123,22 @@ def test_killed_while_compiling_then_corrupted_cache(tmp_path):
     assert r["status"]["linear"] == "ready (cache)"  # the broken entry was written afresh
 
 
+LOADS = (("--load-only",), ("--load-only", "--steps"))  # at once, and in the studio's steps
+
+
 @pytest.mark.skipif(sys.platform == "win32", reason="flock is POSIX")
 def test_the_studios_load_never_compiles(tmp_path):
     """The studio's switch (kernels.load_cached after freeze): on an empty cache it loads nothing, writes
     nothing and the numpy forms compute; while another process holds the cache's lock (it is writing) it
     does not wait and loads nothing; once the child has filled the cache it loads both kernels; from a
-    corrupted cache it loads nothing and rewrites nothing.  Every run agrees with numpy to 1e-12."""
+    corrupted cache it loads nothing and rewrites nothing.  Every run agrees with numpy to 1e-12.  Each
+    load runs both at once and in the studio's steps (schemes.kernel_steps)."""
     import fcntl
 
-    r = finish(start(tmp_path, "--load-only"), used=())
-    assert r["loaded"] is False and r["status"]["linear"] == r["status"]["kappa"] == "cold"
-    assert cache_files(tmp_path) == []
+    for mode in LOADS:
+        r = finish(start(tmp_path, *mode), used=())
+        assert r["loaded"] is False and r["status"]["linear"] == r["status"]["kappa"] == "cold"
+        assert cache_files(tmp_path) == []
     child = subprocess.run(
         [sys.executable, "-m", "subdivstudio.schemes.prepare"],
         cwd=ROOT,
@@ -148,20 +153,23 @@ def test_the_studios_load_never_compiles(tmp_path):
     lock = next(tmp_path.rglob(".lock"))
     with open(lock, "rb") as held:
         fcntl.flock(held, fcntl.LOCK_EX)
-        t0 = time.monotonic()
-        r = finish(start(tmp_path, "--load-only"), used=())
-        assert r["loaded"] is False and r["status"]["linear"] == "cold"
-        assert time.monotonic() - t0 < jit.LOCK_TIMEOUT / 4  # it did not wait for the lock
+        for mode in LOADS:
+            t0 = time.monotonic()
+            r = finish(start(tmp_path, *mode), used=())
+            assert r["loaded"] is False and r["status"]["linear"] == "cold"
+            assert time.monotonic() - t0 < jit.LOCK_TIMEOUT / 4  # it did not wait for the lock
         fcntl.flock(held, fcntl.LOCK_UN)
-    r = finish(start(tmp_path, "--load-only"))
-    assert r["loaded"] is True and r["status"]["linear"] == r["status"]["kappa"] == "ready (cache)"
+    for mode in LOADS:
+        r = finish(start(tmp_path, *mode))
+        assert r["loaded"] is True and r["status"]["linear"] == r["status"]["kappa"] == "ready (cache)"
     for f in cache_files(tmp_path):
         data = f.read_bytes()
         f.write_bytes(data[: len(data) // 2] if f.suffix == ".nbc" else os.urandom(64))
     broken = {f: f.read_bytes() for f in cache_files(tmp_path)}
-    r = finish(start(tmp_path, "--load-only"), used=())
-    assert r["loaded"] is False and "ready" not in r["status"]["linear"] + r["status"]["kappa"]
-    assert {f: f.read_bytes() for f in cache_files(tmp_path)} == broken
+    for mode in LOADS:
+        r = finish(start(tmp_path, *mode), used=())
+        assert r["loaded"] is False and "ready" not in r["status"]["linear"] + r["status"]["kappa"]
+        assert {f: f.read_bytes() for f in cache_files(tmp_path)} == broken
 
 
 def test_read_only_package_and_unwritable_cache(tmp_path):
