@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench bench-certify bench-starts sysdeps venv clean lint references dist docs
+.PHONY: run test figures bench bench-certify bench-starts perf-doc sysdeps venv clean lint references dist docs
 
 $(STAMP): setup.cfg pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
@@ -57,6 +57,14 @@ bench-certify: $(STAMP)
 # on an empty kernel cache; each goal of docs/performance.md and whether it is met (bench/starts.py)
 bench-starts: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
+
+# the start and command goals measured (bench/starts.py, bench/commands.py: results in build/bench/*.json),
+# then docs/performance.md's and the README's numbers written from them (bench/report.py); about 8 minutes
+# on a quiet 2-core machine.  `$(PY) -m bench.report` alone rewrites them from the last results.
+perf-doc: $(STAMP) sysdeps
+	-xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
+	$(PY) -m bench.commands
+	$(PY) -m bench.report
 
 clean:
 	rm -rf $(VENV) figures .pytest_cache build dist *.egg-info

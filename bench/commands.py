@@ -40,7 +40,8 @@ def verdict(ok: bool) -> str:
     return "met" if ok else "NOT met"
 
 
-def analyze() -> bool:
+def analyze() -> dict:
+    load = round(os.getloadavg()[0], 2)
     timed(ANALYZE)
     runs = [timed(ANALYZE) for _ in range(RUNS)]
     wall, cpu = statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
@@ -53,10 +54,19 @@ def analyze() -> bool:
         f"  goal <= 0.6 s (quiet): {wall:.2f} s wall -> {verdict(ok)}"
         + ("" if ok or cpu > 0.6 else f" (CPU {cpu:.2f} s: the machine's load, not the command)")
     )
-    return ok
+    return {
+        "command": "subdiv " + " ".join(ANALYZE),
+        "runs": RUNS,
+        "load": load,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "limit_s": 0.6,
+        "met": ok,
+    }
 
 
-def figures() -> bool:
+def figures() -> dict:
+    load = round(os.getloadavg()[0], 2)
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     times = {1: [], 2: []}
     with tempfile.TemporaryDirectory() as tmp:
@@ -75,12 +85,28 @@ def figures() -> bool:
         f"  goal: the pool of two <= 0.6 x serial on 2 cores: {pool:.1f} / {serial:.1f} s = {pool / serial:.2f}"
         f" -> {verdict(ok)} (load {os.getloadavg()[0]:.2f})"
     )
-    return ok
+    return {
+        "runs": FIGURE_RUNS,
+        "load": load,
+        "serial_s": serial,
+        "pool_s": pool,
+        "ratio": pool / serial,
+        "limit": 0.6,
+        "met": ok,
+        "serial_runs_s": times[1],
+        "pool_runs_s": times[2],
+    }
 
 
 def main() -> int:
-    analyze()
-    figures()
+    """Both goals, each into its results file (bench/results.py); ``--no-figures``: the analyze one only."""
+    from bench import results
+
+    started = results.conditions()
+    results.record("analyze", analyze(), started)
+    if "--no-figures" not in sys.argv:
+        started = results.conditions()
+        results.record("figures", figures(), started)
     return 0
 
 

@@ -36,6 +36,7 @@ GOALS = [
 
 
 _COUNT = [0]
+LOADS = {}  # block -> the 1-minute load average as it began
 
 
 def one(i: int, cache: Path, out: Path) -> dict:
@@ -70,6 +71,7 @@ def one(i: int, cache: Path, out: Path) -> dict:
         res[key] = got[key] - t0 if key in got else None
     res["kernels"] = got["kernels"][1] if "kernels" in got else "-"
     res["cpu"] = got.get("first_frame_cpu")
+    res["switch_ms"] = got.get("switch_ms")
     return res
 
 
@@ -115,7 +117,8 @@ def _fmt(x):
 def block(name: str, label: str, tmp: Path, counts: dict) -> dict:
     """Cold and warm starts; returns {"<name> cold": [results], "<name> warm": [...]}."""
     out = {}
-    print(f"{label} (load {os.getloadavg()[0]:.2f}):", flush=True)
+    LOADS[name] = round(os.getloadavg()[0], 2)
+    print(f"{label} (load {LOADS[name]:.2f}):", flush=True)
     warm_cache = None
     for kind in ("cold", "warm"):
         out[f"{name} {kind}"] = []
@@ -145,6 +148,9 @@ def median(rs, key):
 
 
 def main(n: int = 20, n_hogs: int = 2) -> int:
+    from bench import results as bench_results
+
+    started = bench_results.conditions()
     print(
         f"studio starts on {os.cpu_count()} cores, default session; seconds from launch (load "
         f"{os.getloadavg()[0]:.2f}: a 'quiet' block above a load of about 1 is not quiet)"
@@ -173,11 +179,13 @@ def main(n: int = 20, n_hogs: int = 2) -> int:
     print(f"{good}/{n} starts succeeded within {LIMIT_S:.0f} s")
     print("goals (medians):")
     met_all = good == n
+    goals = []
     for what, key, measure, limit in GOALS:
         m = median(results.get(key, []), measure)
         met = m is not None and m <= limit
         met_all &= met
         cpu = median(results.get(key, []), "cpu") if measure == "first_frame" else None
+        goals.append({"what": what, "block": key, "limit_s": limit, "median_s": m, "cpu_s": cpu, "met": met})
         print(
             f"  {what} <= {limit:g} s: {_fmt(m)} s -> {'met' if met else 'NOT met'}"
             + (f" (CPU to the first frame {cpu:.2f} s)" if cpu is not None else "")
@@ -185,6 +193,29 @@ def main(n: int = 20, n_hogs: int = 2) -> int:
     print(
         f"  {n} of {n} starts beside {n_hogs} CPU-bound processes within {LIMIT_S:.0f} s, cold first: {good}/{n} "
         f"-> {'met' if good == n else 'NOT met'}"
+    )
+    blocks = {}
+    for key, rs in results.items():
+        stalls = [sum(r["switch_ms"]) for r in rs if r.get("switch_ms")]
+        longest = [max(r["switch_ms"]) for r in rs if r.get("switch_ms")]
+        blocks[key] = {
+            "starts": len(rs),
+            "load": LOADS.get(key.split()[0]),
+            "first_frame_s": median(rs, "first_frame"),
+            "first_frame_cpu_s": median(rs, "cpu"),
+            "panels_s": median(rs, "panels"),
+            "switch_stall_ms": statistics.median(stalls) if stalls else None,
+            "switch_longest_ms": statistics.median(longest) if longest else None,
+        }
+    bench_results.record(
+        "starts",
+        {
+            "hogs": n_hogs,
+            "blocks": blocks,
+            "goals": goals,
+            "under_load": {"starts": n, "within_limit": good, "limit_s": LIMIT_S},
+        },
+        started,
     )
     return 0 if all(r["ok"] for r in tally) else 1
 
