@@ -14,9 +14,12 @@ import pyvista as pv
 from vtkmodules.vtkFiltersCore import vtkTubeFilter
 from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
-from subdivstudio.analysis import curves, space_curves
+from subdivstudio.analysis import curves
+from . import scalar_bar as bar_layout
+from .curvature_bar import CurvatureBar
 from .decimate import minmax_indices
 from .fonts import unicode_title
+from .frenet_arrows import FrameArrows, frame_at, index_at
 from .meshes import curve_polydata
 from .pipeline import kappa_range
 from .plots import COMB_COLOR, POINT_COLOR, POLYGON_COLOR
@@ -27,6 +30,7 @@ STALE_COLOR = "#9a9a9a"
 TUBE_FRACTION = 0.006  # tube radius / bounding-box diagonal
 TUBE_SIDES = 8
 TUBE_POINTS = 6000
+FRAME_FRACTION = 0.08  # Frenet arrows' length / bounding-box diagonal
 BAR_TITLES = {"curvature": "curvature κ", "torsion": "torsion τ"}  # kappa: unsigned in 3-D
 
 
@@ -52,6 +56,7 @@ def torsion_limits(tau, bad=None) -> tuple:
 
 
 def _lut(cmap, lo, hi):
+    """A lookup table of ``cmap``; values beyond the range take the end colours (the bar says ≤ / ≥)."""
     lut = pv.LookupTable(cmap=cmap, n_values=256)
     lut.scalar_range = (lo, hi)
     return lut
@@ -70,6 +75,9 @@ class Scene3D:
         self.clim = None
         self.clipped = False
         self._luts = {}
+        self._bar_key = None
+        self._frames = {}  # "chosen" (view["frenet_at"]) and "hover" (the readout's point): FrameArrows
+        self.frame_index = None  # the full curve's vertex of the chosen frame
         self._line = pv.PolyData()
         self._tube = vtkTubeFilter()
         self._tube.SetInputData(self._line)
@@ -85,6 +93,9 @@ class Scene3D:
         prop.SetAmbient(0.35)  # the colour reads true also where the tube turns from the light
         prop.SetDiffuse(0.7)
         prop.SetSpecular(0.2)
+        # the tube is a closed surface seen from outside: its inner faces are never visible, and not
+        # rasterizing them takes about a third of the tube's cost of a frame on a software rasterizer
+        prop.BackfaceCullingOn()
         self._tube_in = False
         self._as_tube = True
         self._radius = None
@@ -94,10 +105,11 @@ class Scene3D:
         # pixel of the tube (a drag frame of the default session drew in about 2/3 of the time)
         plotter.renderer.RemoveAllLights()
         plotter.add_light(pv.Light(light_type="headlight"))
+        plotter.renderer.AddObserver("StartEvent", self._place_bar)
 
     # the curve -----------------------------------------------------------------------------------------
     def _scalars(self, view, c):
-        by = view.get("color_by", "curvature")
+        by = view.get("colour_by", "curvature")
         if by == "torsion" and c.tau is not None:
             lo, hi, clipped = torsion_limits(c.tau, c.tau_bad)
             return "torsion", c.tau, (lo, hi), clipped
@@ -117,12 +129,14 @@ class Scene3D:
         key = (len(Q), bool(c.closed))
         if self._key != key:
             self._line.deep_copy(curve_polydata(Q, c.closed))
+            self._line.point_data["s"] = vals
+            self._line.point_data.active_scalars_name = "s"
             self._key = key
-        else:
+        else:  # a drag: the same arrays, new values
             self._line.points[:] = Q
             self._line.GetPoints().Modified()
-        self._line.point_data["s"] = vals
-        self._line.point_data.active_scalars_name = "s"
+            self._line.point_data["s"][:] = vals
+            self._line.GetPointData().GetArray("s").Modified()
         self._line.Modified()
         if self._radius != radius:
             self._tube.SetRadius(radius)
@@ -132,16 +146,14 @@ class Scene3D:
             self._tube_actor.GetProperty().SetColor(pv.Color(STALE_COLOR).float_rgb)
         else:
             self._tube_mapper.ScalarVisibilityOn()
-        if (by, clipped) != (self.colour_by, self.clipped):
+        if by != self.colour_by:
             lut = self._luts.get(by)
             if lut is None:
                 lut = self._luts[by] = _lut(TORSION_CMAP if by == "torsion" else CMAP, *clim)
-                lut.above_range_color, lut.below_range_color = "#67000d", "#08306b"
-            lut.SetUseAboveRangeColor(clipped)
-            lut.SetUseBelowRangeColor(clipped)
             self._tube_mapper.SetLookupTable(lut)
-            self.colour_by, self.clipped = by, clipped
-            self._bar(view, lut, by, clipped)
+            self.colour_by, self.clim = by, None
+        self.clipped = clipped
+        self._bar(view, by, clim, clipped)
         if clim != self.clim:  # a drag: the range moves, the colour map and bar stay
             self._tube_mapper.GetLookupTable().SetRange(*clim)
             self._tube_mapper.SetScalarRange(*clim)
@@ -160,39 +172,47 @@ class Scene3D:
             self._tube_in = True
         self._tube_actor.SetVisibility(True)
 
-    def _bar(self, view, lut, by, clipped=False):
-        """The scalar bar of the tube's colours (made once; its title, colour map and swatches follow)."""
+    def _bar(self, view, by, clim, clipped=False):
+        """The colour bar of the tube's colours (app.curvature_bar, as the 2-D viewport's): made once, its
+        title, colour strip and labels changed in place (a drag changes the range at every move, and a
+        ``vtkScalarBarActor`` rebuilt all its text and textures for each); clipped torsion colours are
+        the end colours, the end labels say ≤ / ≥."""
         if not view.get("show_scalar_bar", True):
             if self.scalar_bar is not None:
-                self.p.remove_scalar_bar(self._bar_key)  # PyVista's key: the title it was made with
+                self.scalar_bar.remove_from(self.p.renderer)
                 self.scalar_bar = None
             return
-        if self.scalar_bar is not None:
-            self.scalar_bar.SetLookupTable(lut)
-            self.scalar_bar.SetTitle(BAR_TITLES[by] + (" (clipped)" if clipped else ""))
-            self.scalar_bar.SetDrawAboveRangeSwatch(clipped)
-            self.scalar_bar.SetDrawBelowRangeSwatch(clipped)
+        if self.scalar_bar is None:
+            self.scalar_bar = CurvatureBar(
+                BAR_TITLES[by],
+                CMAP,
+                labels=5,
+                fmt=None,
+                scale=self.scale,
+                family=str(self.p.theme.font.family).capitalize(),
+            )
+            self.scalar_bar.add_to(self.p.renderer)
+            unicode_title(self.scalar_bar.GetTitleTextProperty())  # κ, τ
+            self._bar_key = None
+        self.scalar_bar.set_base_title(BAR_TITLES[by])
+        self.scalar_bar.set_colormap(TORSION_CMAP if by == "torsion" else CMAP)
+        self.scalar_bar.set_range(*clim, clipped=(clipped, clipped))
+
+    def _place_bar(self, *_):
+        """Before each render: the bar placed inside the view for its size, labels and title
+        (app.scalar_bar), again only when one of them changed."""
+        bar = self.scalar_bar
+        if bar is None:
             return
-        self._bar_key = BAR_TITLES[by]
-        self.scalar_bar = self.p.add_scalar_bar(
-            BAR_TITLES[by],
-            mapper=self._tube_mapper,
-            vertical=True,
-            position_x=0.86,
-            position_y=0.15,
-            width=0.08,
-            height=0.7,
-            n_labels=5,
-            fmt="%.3g",
-            color="black",
-            title_font_size=int(14 * self.scale),
-            label_font_size=int(12 * self.scale),
-        )
-        unicode_title(self.scalar_bar.GetTitleTextProperty())  # κ, τ
-        if clipped:
-            self.scalar_bar.SetTitle(BAR_TITLES[by] + " (clipped)")  # at TORSION_PERCENTILE
-            self.scalar_bar.DrawAboveRangeSwatchOn()
-            self.scalar_bar.DrawBelowRangeSwatchOn()
+        size, dpi = tuple(self.p.renderer.GetSize()), self.p.ren_win.GetDPI()
+        key = (size, tuple(bar.labels()), bar.GetTitle(), self.scale, dpi)
+        if key != self._bar_key:
+            self._bar_key = key
+            bar.scale = self.scale
+            f = self.scale * 72.0 / (dpi or 72)  # VTK scales text by DPI / 72; the rest of the scale here
+            bar.GetTitleTextProperty().SetFontSize(round(bar_layout.TITLE_SIZE * f))
+            bar.GetLabelTextProperty().SetFontSize(round(bar_layout.LABEL_SIZE * f))
+            bar_layout.place(bar, size, self.scale, dpi)
 
     @staticmethod
     def _diagonal(P, Q):
@@ -206,7 +226,12 @@ class Scene3D:
             mesh.points[:] = Q
             mesh.GetPoints().Modified()
             mesh.Modified()
-            self.actors[name].SetVisibility(True)
+            actor = self.actors[name]
+            actor.SetVisibility(True)
+            if "color" in kw:  # a level player's earlier level fades as the next is shown
+                actor.prop.color = kw["color"]
+            if "line_width" in kw:
+                actor.prop.line_width = kw["line_width"]
             return
         mesh = curve_polydata(Q, closed)
         self.meshes[name] = mesh
@@ -269,6 +294,7 @@ class Scene3D:
                 self._polyline("comb", _teeth(Qd, tips), False, color=COMB_COLOR, line_width=1.0 * self.scale)
             else:
                 self._hide("comb")
+        self._chosen_frame(view, None if results is None else results.curve, results is None or results.stale)
         if reset_camera:
             self.fit(P, None if c is None else c.Q)
 
@@ -292,32 +318,38 @@ class Scene3D:
         self._polyline(name, _xyz(Q), closed, color=color, line_width=width * self.scale)
         return True
 
+    def _arrows(self, which):
+        arrows = self._frames.get(which)
+        if arrows is None:
+            arrows = self._frames[which] = FrameArrows(self.p.renderer)
+        return arrows
+
+    def frame_length(self, curve) -> float:
+        """The Frenet arrows' length: a fraction of the bounding box's diagonal."""
+        return FRAME_FRACTION * self._diagonal(curve.Q[:1], curve.Q)
+
     def set_frenet_at(self, curve, i) -> bool:
         """The Frenet frame (T red, N green, B blue) at point ``i`` of the full curve (the hover readout's
         point), or none; True when the scene changed."""
         if curve is None or i is None or curve.Q.shape[1] != 3:
-            had = any(f"frenet{j}" in self.actors for j in range(3))
-            self.set_frenet(None, 0)
-            return had
-        n = len(curve.Q)
-        if curve.closed:
-            idx = np.arange(i - 2, i + 3) % n
-        else:
-            lo = int(np.clip(i - 2, 0, max(n - 5, 0)))
-            idx = np.arange(lo, min(lo + 5, n))
-        j = int(np.flatnonzero(idx == i)[0])
-        frame = space_curves.frenet_frame(curve.Q[idx], closed=False, i=j)
-        self.set_frenet(frame, 0.08 * self._diagonal(curve.Q[:1], curve.Q))
-        return True
+            return self._arrows("hover").place(None, 0.0) if "hover" in self._frames else False
+        return self._arrows("hover").place(frame_at(curve, i), self.frame_length(curve))
 
-    def set_frenet(self, frame, length) -> None:
-        """Arrows of the Frenet frame (point, T, N, B) at a curve point, or none (frame None)."""
-        for i, colour in enumerate(("#d62728", "#2ca02c", "#1f4fd6")):
-            name = f"frenet{i}"
-            self._remove(name)
-            if frame is not None:
-                arrow = pv.Arrow(start=frame[0], direction=frame[1 + i], scale=length)
-                self.actors[name] = self.p.add_mesh(arrow, color=colour, name=name, reset_camera=False, render=False)
+    def _chosen_frame(self, view, curve, stale):
+        """The Frenet frame at the arc-length fraction ``view["frenet_at"]`` of the full curve, or none."""
+        f = view.get("frenet_at")
+        if f is None or curve is None or stale or curve.Q.shape[1] != 3 or len(curve.Q) < 3:
+            if "chosen" in self._frames:
+                self._frames["chosen"].place(None, 0.0)
+            self.frame_index = None
+            return
+        self.frame_index = index_at(curve, f)
+        self._arrows("chosen").place(frame_at(curve, self.frame_index), self.frame_length(curve))
+
+    def frame_arrows(self, which="chosen"):
+        """The :class:`app.frenet_arrows.FrameArrows` of the chosen parameter ("chosen") or of the hover
+        readout ("hover"), or None when never drawn."""
+        return self._frames.get(which)
 
     def set_scale(self, scale: float) -> bool:
         changed = float(scale) != self.scale
@@ -335,9 +367,12 @@ class Scene3D:
         pad = 0.08 * (float(np.linalg.norm(hi - lo)) or 1.0)
         self.p.reset_camera(bounds=[lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad, lo[2] - pad, hi[2] + pad])
 
+    # The camera is read as ``renderer.camera``, never as PyVista's ``Plotter.camera``: that property resets
+    # the camera when its "set" flag is off, and ``view_isometric`` turns the flag off, so the first read
+    # after the isometric view (each update reads the zoom) refitted the view the user was looking at.
     def camera3d(self) -> list:
         """[position xyz, focal point xyz, view up xyz, parallel scale] (the session's ``camera3d``)."""
-        cam = self.p.camera
+        cam = self.p.renderer.camera
         return [
             *map(float, cam.position),
             *map(float, cam.focal_point),
@@ -346,7 +381,7 @@ class Scene3D:
         ]
 
     def apply_camera3d(self, state) -> None:
-        cam = self.p.camera
+        cam = self.p.renderer.camera
         cam.position, cam.focal_point, cam.up = state[0:3], state[3:6], state[6:9]
         cam.parallel_scale = state[9]
         self.p.renderer.ResetCameraClippingRange()
@@ -354,7 +389,7 @@ class Scene3D:
     def set_perspective(self, on: bool) -> None:
         """Perspective or orthographic projection, the view kept (only when it changes: PyVista's switch
         recomputes the camera's distance or scale from the other)."""
-        if bool(self.p.camera.parallel_projection) != bool(on):
+        if bool(self.p.renderer.camera.parallel_projection) != bool(on):
             return
         if on:
             self.p.disable_parallel_projection()
