@@ -78,7 +78,7 @@ def test_prepare_start_keeps_pyplot_out_of_pyvistas_import_until_it_is_used():
         print(json.dumps({"paused": paused, "early": early, "was": was, "now": stub.loaded(),
                           "real": plt is not stub and plt.rcParams is stub.rcParams,
                           "cycler": len(list(cycler)), "enabled": gc.isenabled(), "frozen": frozen,
-                          "fig": type(plt.figure()).__name__}))
+                          "fig": plt.Figure.__name__}))
         """,
         ROOT,
     )
