@@ -59,7 +59,7 @@ bench-starts: $(STAMP) sysdeps
 	xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
 
 # the start and command goals measured (bench/starts.py, bench/commands.py: results in build/bench/*.json),
-# then docs/performance.md's and the README's numbers written from them (bench/report.py); about 8 minutes
+# then docs/performance.md's and the README's numbers written from them (bench/report.py); about 10 minutes
 # on a quiet 2-core machine.  `$(PY) -m bench.report` alone rewrites them from the last results.
 perf-doc: $(STAMP) sysdeps
 	-xvfb-run -a -s "-screen 0 1600x1000x24" $(PY) -m bench.starts 20 2
