@@ -19,6 +19,12 @@ FAMILIES = {
     "variational": {"order": 3},
     "implicit": {"beta": [1.0, 0.0, -9.0, 16.0, -9.0, 0.0, 1.0]},
     "mask": {"coeffs": [0.125, 0.5, 0.75, 0.5, 0.125], "offset": -2},  # schemes.from_mask: cubic B-spline
+    # a mask with named parameters (schemes.family): the four-point family, w = 1/16 the DD four-point
+    "family": {"coeffs": "-w, 0, 1/2+w, 1, 1/2+w, 0, -w", "offset": -3, "arity": 2, "values": {"w": "1/16"}},
+    "ternary-bspline": {"degree": 3},
+    "ternary-4point": {"mu": "1/11"},
+    "exp-bspline": {"n": 8},  # non-stationary: reproduces the circle through 8 uniform samples
+    "exp-4point": {"n": 8},
 }
 
 DEFAULT_VIEW = {
@@ -31,6 +37,9 @@ DEFAULT_VIEW = {
     "colour_by": "kappa",
     "colour_range": "full",
 }
+#: the comb's length relative to its automatic scale (app.plots.auto_comb_scale): the studio's field and
+#: what a session may hold (1e308 made the teeth overflow to inf)
+COMB_SCALE_RANGE = (0.01, 10.0)
 #: the view options that are one of a few words (app.colouring: what the curve is coloured by, over which
 #: range)
 VIEW_CHOICES = {"colour_by": ("kappa", "abs_kappa", "kappa_prime", "edge"), "colour_range": ("full", "robust")}
@@ -70,6 +79,9 @@ class Session:
 
     changed = Signal(str)
     MAX_UNDO = 500
+    #: the undo history keeps at most this many bytes of point arrays (500 steps of 16 bytes a point are
+    #: 8 GB at a million points; 512 MiB are 32 steps there, all 500 up to 65,000 points)
+    MAX_UNDO_BYTES = 2**29
 
     def __init__(self, points=None, closed=True, scheme=("kappa", {"k": 2}), levels=6, view=None):
         self._points = np.zeros((0, 2)) if points is None else np.array(points, dtype=float)
@@ -120,19 +132,28 @@ class Session:
         return schemes.make(self._scheme[0], **self._scheme[1])
 
     def _snapshot(self):
-        return (self._points.copy(), self._closed, copy.deepcopy(self._scheme), self._levels)
+        """The undoable state.  The points array is shared, not copied: every edit makes a new array and
+        never writes into the old one (made read-only here, so that nothing can), so a snapshot of a
+        million points costs nothing and an undo step of one moved point holds one array, not two."""
+        self._points.flags.writeable = False
+        return (self._points, self._closed, copy.deepcopy(self._scheme), self._levels)
 
     def _restore(self, snap):
-        self._points, self._closed, self._scheme, self._levels = (
-            snap[0].copy(),
-            snap[1],
-            copy.deepcopy(snap[2]),
-            snap[3],
-        )
+        self._points, self._closed, self._scheme, self._levels = (snap[0], snap[1], copy.deepcopy(snap[2]), snap[3])
 
     def _record(self):
         self._undo.append(self._snapshot())
         del self._undo[: -self.MAX_UNDO]
+        held, first, seen = 0, 0, set()  # the newest steps whose arrays fit MAX_UNDO_BYTES (the newest always)
+        for j in range(len(self._undo) - 1, -1, -1):
+            arr = self._undo[j][0]
+            if id(arr) not in seen:
+                seen.add(id(arr))
+                held += arr.nbytes
+            if held > self.MAX_UNDO_BYTES and j < len(self._undo) - 1:
+                first = j + 1
+                break
+        del self._undo[:first]
         self._redo.clear()
         self.dirty = True
 
@@ -214,14 +235,19 @@ class Session:
         self._points = np.delete(self._points, i, axis=0)
         self.changed.emit("points")
 
-    def set_scheme(self, name: str, params: dict | None = None):
+    def set_scheme(self, name: str, params: dict | None = None, record: bool = True):
+        """Change the scheme (validated first, ValueError when the engine refuses it); ``record=False``:
+        no undo entry of its own (a slider's moves after the first of one drag, app.qt.param_dock)."""
         if name not in FAMILIES:
             raise ValueError(f"unknown scheme {name!r}; valid names: {', '.join(FAMILIES)}")
         params = dict(FAMILIES[name] if params is None else params)
         schemes.make(name, **params)  # validate before changing anything
         if (name, params) == self._scheme:
             return
-        self._record()
+        if record:
+            self._record()
+        else:
+            self.dirty = True
         self._scheme = (name, params)
         self.changed.emit("scheme")
 
@@ -283,6 +309,11 @@ class Session:
             if key in VIEW_CHOICES and val not in VIEW_CHOICES[key]:
                 words = VIEW_CHOICES[key] + (COLOUR_BY_3D if key == "colour_by" else ())
                 raise ValueError(f"{key}: expected one of {', '.join(words)}, got {val!r}")
+        if "comb_scale" in kw:
+            c = kw["comb_scale"]
+            lo, hi = COMB_SCALE_RANGE
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not lo <= c <= hi:
+                raise ValueError(f"comb_scale: expected a number from {lo:g} to {hi:g}, got {c!r}")
         if kw.get("frenet_at") is not None:
             kw["frenet_at"] = frenet_position(kw["frenet_at"])
         view2, view3 = split_view(kw)
@@ -351,9 +382,13 @@ class Session:
         """Record the 3-D camera the viewport shows (no change signal)."""
         self._view3d["camera3d"] = None if camera is None else [float(x) for x in camera]
 
-    def to_dict(self) -> dict:
+    def to_dict(self, arrays: bool = False) -> dict:
+        """The state as a session's dict; ``arrays``: the points as the (read-only, shared) array, a
+        snapshot that costs nothing however many points (for an autosave written off the GUI thread)."""
+        if arrays:
+            self._points.flags.writeable = False
         d = {
-            "points": self._points.tolist(),
+            "points": self._points if arrays else self._points.tolist(),
             "closed": self._closed,
             "scheme": {"name": self._scheme[0], "params": copy.deepcopy(self._scheme[1])},
             "levels": self._levels,

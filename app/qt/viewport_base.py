@@ -37,6 +37,7 @@ class ViewportBase(QWidget):
         """Only the control polygon follows (the curve is being computed off the GUI thread)."""
         if not self._closed:
             s = self.session
+            self.scene.keep_point = getattr(self, "selected", None)  # drawn however big the polygon
             self.scene.update_polygon(s.view, s.points, s.closed)
             self.render()
 
