@@ -28,12 +28,11 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
-from scipy.signal import fftconvolve
 
 from . import polytope_hull
 from .jsr import invariant_polytope
 from .progress import Cancelled, check
-from .regularity import BOUNDS, CERTIFIED, VERIFIED
+from .regularity import BOUNDS, CERTIFIED, VERIFIED, fft_convolve
 from .products import product_bounds
 
 
@@ -106,7 +105,7 @@ def iterated_norm(r: list, m: int, L: int) -> float:
     for level in range(1, L):
         up = np.zeros((len(base) - 1) * m**level + 1)
         up[:: m**level] = base
-        prod = fftconvolve(prod, up) if len(prod) * len(up) > 1e5 else np.convolve(prod, up)
+        prod = fft_convolve(prod, up) if len(prod) * len(up) > 1e5 else np.convolve(prod, up)
     q = m**L
     pad = (-len(prod)) % q
     a = np.abs(np.concatenate([prod, np.zeros(pad)])).reshape(-1, q)

@@ -1,6 +1,7 @@
 """app/qt/deferred.py and the studio's start preparation (app/qt/process.prepare_start): a deferred
 module is imported at its first use, once, whatever imports it before; pyvista's plotting package then
-imports without matplotlib's pyplot, figure and axes, and works as before once something uses them."""
+imports without matplotlib's pyplot, figure and axes, and works as before once something uses them; the
+window's modules import neither those nor scipy.signal, scipy.optimize, scipy.linalg, numba or flint."""
 
 import json
 import subprocess
@@ -68,8 +69,9 @@ def test_prepare_start_keeps_pyplot_out_of_pyvistas_import_until_it_is_used():
         paused = not gc.isenabled()
         import pyvista, pyvista.plotting
         from subdivstudio.app.qt import main_window
-        early = sorted(m for m in ("matplotlib.figure", "matplotlib.axes", "matplotlib.projections")
-                       if m in sys.modules)
+        early = sorted(m for m in ("matplotlib.figure", "matplotlib.axes", "matplotlib.projections",
+                                   "scipy.signal", "scipy.optimize", "scipy.linalg", "numba", "flint")
+                       if m in sys.modules)   # nothing the first frame does not need (docs/performance.md)
         stub = sys.modules["matplotlib.pyplot"]
         was = stub.loaded()
         cycler = pyvista.plotting.colors.get_matplotlib_theme_cycler()   # pyvista's use of pyplot
