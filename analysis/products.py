@@ -8,8 +8,10 @@ import numpy as np
 
 from .progress import check, report
 
-#: products whose eigenvalues are computed in one batch (a cancel check between batches)
+#: products whose eigenvalues are computed in one batch (a cancel check between batches), for matrices of
+#: at most BATCHED_EIG_N rows; larger ones one at a time
 CHUNK = 4096
+BATCHED_EIG_N = 32
 
 
 def product_bounds(T, max_len: int = 8, progress=None, cancel=None):
@@ -46,12 +48,20 @@ def product_bounds(T, max_len: int = 8, progress=None, cancel=None):
     done = 0
     for p in range(1, max_len + 1):
         check(cancel, "joint spectral radius")
-        stack = (A[None] @ stack[:, None]).reshape(-1, N, N)  # index k q + e: T_e times product k
+        if N <= BATCHED_EIG_N:
+            stack = (A[None] @ stack[:, None]).reshape(-1, N, N)  # index k q + e: T_e times product k
+        else:  # large matrices: one BLAS product each (the stacked product was slower at N = 202)
+            stack = np.stack([A[e] @ M for M in stack for e in range(q)])
         words = [w + (e,) for w in words for e in range(q)]
         rho = np.empty(len(stack))
-        for i in range(0, len(stack), CHUNK):
+        for i in range(0, len(stack), CHUNK if N <= BATCHED_EIG_N else 1):
             check(cancel, "joint spectral radius")
-            rho[i : i + CHUNK] = np.abs(np.linalg.eigvals(stack[i : i + CHUNK])).max(axis=1) if N else 0.0
+            if N == 0:
+                rho[i:] = 0.0
+            elif N <= BATCHED_EIG_N:
+                rho[i : i + CHUNK] = np.abs(np.linalg.eigvals(stack[i : i + CHUNK])).max(axis=1)
+            else:  # large matrices: one LAPACK call each (the stacked eigvals was slower at N = 202)
+                rho[i] = np.abs(np.linalg.eigvals(stack[i])).max()
         rho **= 1.0 / p
         for W, r in zip(words, rho.tolist()):
             if not _is_power(W):

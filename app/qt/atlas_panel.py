@@ -14,13 +14,13 @@ from fractions import Fraction
 from types import SimpleNamespace
 
 from qtpy.QtCore import QEvent, QThreadPool, QTimer, Qt
-from qtpy.QtWidgets import QComboBox, QHBoxLayout, QLabel, QLineEdit, QPushButton
+from qtpy.QtWidgets import QComboBox, QHBoxLayout, QLabel, QLineEdit, QPushButton, QSizePolicy
 
 from subdivstudio.analysis.progress import Cancelled
 from .. import atlas as atlas_mod
 from .. import family_values as fv
 from ..atlas_plot import draw_atlas
-from .panels import PlotPanel, beside
+from .panels import NotesArea, PlotPanel
 from .spin import TypedSpinBox
 from .workers import Runner
 
@@ -68,9 +68,12 @@ class AtlasPanel(PlotPanel):
         self.status.setStyleSheet("color: #444; font-size: 9pt")
         for w in (QLabel("over"), self.param, QLabel("from"), self.lo, QLabel("to"), self.hi, self.count, self.compute):
             row.addWidget(w)
-        row.addStretch(1)
+        self.status.setStyleSheet("color: #444; font-size: 8pt")
+        self.status_area = NotesArea(self.status, self)  # two lines beside the controls, scrolled if longer
+        self.status_area.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Fixed)
+        self.status_area.setFixedHeight(2 * self.status.fontMetrics().lineSpacing() + 4)
+        row.addWidget(self.status_area, 1)
         self.layout().insertLayout(0, row)
-        beside(self, self.status)
         self.atlas_runner = Runner(self, QThreadPool(self, maxThreadCount=1))  # self.runner renders
         self._auto = QTimer(self, singleShot=True, interval=AUTO_MS)
         self._auto.timeout.connect(self._auto_start)
@@ -143,7 +146,7 @@ class AtlasPanel(PlotPanel):
         if spec is None:
             self.atlas_runner.cancel()
             self.atlas = self.atlas_spec = None
-            self.status.setText(NO_FAMILY if self.family() is None else "")
+            self._say(NO_FAMILY if self.family() is None else "")
             self.redraw()
         elif self.isVisible():
             self._auto.start()
@@ -167,12 +170,12 @@ class AtlasPanel(PlotPanel):
         except ValueError as exc:
             for w in (self.lo, self.hi):
                 w.setStyleSheet("border: 1px solid #b00020")
-            self.status.setText(str(exc))
+            self._say(str(exc))
             return
         for w in (self.lo, self.hi):
             w.setStyleSheet("")
         if spec is None:
-            self.status.setText(NO_FAMILY)
+            self._say(NO_FAMILY)
             return
         if spec == self.atlas_spec and not force:
             return
@@ -192,11 +195,16 @@ class AtlasPanel(PlotPanel):
 
             return atlas_mod.run(fam, [(name, values)], workers=1, cache_dir=cache_dir, progress=tick)
 
-        self.status.setText(f"atlas of {name}: computing…")
+        self._say(f"atlas of {name}: computing…")
         self.atlas_runner.start("atlas", spec, job, self._done, self._failed, self._progress, step_aside=True)
 
     def _progress(self, fraction, message):
-        self.status.setText(message)
+        self._say(message)
+
+    def _say(self, text: str):
+        """The status beside the controls (two lines, scrolled) and whole in its tooltip."""
+        self.status.setText(text)
+        self.status_area.setToolTip(text)
 
     def _done(self, spec, atlas):
         try:
@@ -210,7 +218,7 @@ class AtlasPanel(PlotPanel):
         thresholds = "; ".join(
             f"{k} for {', '.join(f'{a:.5g} … {b:.5g}' for a, b in runs)}" for k, runs in atlas.thresholds().items()
         )
-        self.status.setText(
+        self._say(
             f"{st['cells']} cells ({st['cache_hits']} from the cache) · {thresholds or 'not continuous anywhere'}"
             " · a click sets the parameter"
         )
@@ -218,7 +226,7 @@ class AtlasPanel(PlotPanel):
 
     def _failed(self, spec, msg):
         if msg != "cancelled":
-            self.status.setText(f"the atlas could not be computed: {msg}")
+            self._say(f"the atlas could not be computed: {msg}")
 
     def cancel(self):
         """Stop the atlas (its finished cells stay in the cache) and the render."""
@@ -258,7 +266,7 @@ class AtlasPanel(PlotPanel):
         draw_atlas(ax, atlas, current, legend=False)
         ax.link_key = "atlas"
         ax.set_title(
-            f"Hölder exponent of {atlas.family.text} over {atlas.names[0]} (band: interval; dots: certified)",
+            f"Hölder exponent over {atlas.names[0]} (○ verified in exact arithmetic, · certified numerically)",
             fontsize=8,
         )
 

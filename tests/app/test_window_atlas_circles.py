@@ -40,7 +40,9 @@ def test_the_atlas_panel_shows_the_family_and_a_click_sets_the_slider(win, qtbot
     assert [str(v) for v in atlas.axes[0]] == [str(Fraction(i, 64)) for i in range(9)]
     for v, cell in zip(atlas.axes[0], atlas.cells):  # each cell is the member's exponent (independently)
         ref = mary.holder(schemes.family(FOUR, offset=-3).exact_member(w=v))
-        assert cell["lower"] == pytest.approx(ref.lower, rel=1e-12) and cell["upper"] == pytest.approx(ref.upper)
+        # dyadic w: verified in exact arithmetic, an interval of width < 1e-9 holding the float value
+        assert cell["label"] == "verified in exact arithmetic"
+        assert cell["lower"] <= ref.lower <= cell["upper"] and cell["upper"] - cell["lower"] < 1e-9
     line = [ln for ln in panel.figure.axes[0].lines if len(ln.get_xdata()) == 9][0]
     assert np.allclose(line.get_xdata(), [float(v) for v in atlas.axes[0]])
     assert np.allclose(line.get_ydata(), [c["upper"] for c in atlas.cells])
