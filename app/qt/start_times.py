@@ -26,7 +26,8 @@ from . import workers
 
 POLL_MS = 20
 #: what the first frame does not need (docs/performance.md): the kernels, the regularity's LP and
-#: transforms, scipy.signal
+#: transforms, scipy.signal, matplotlib's figures (a module deferred by app/qt/deferred.py and not yet
+#: used is not loaded)
 WATCH = (
     "numba",
     "llvmlite",
@@ -35,6 +36,7 @@ WATCH = (
     "scipy.signal",
     "scipy.linalg",
     "matplotlib.figure",
+    "matplotlib.pyplot",
     "matplotlib.backends.backend_agg",
     "pyvista",
     "vtkmodules",
@@ -42,11 +44,17 @@ WATCH = (
 )
 
 
+def _loaded(module) -> bool:
+    loaded = getattr(type(module), "loaded", None)  # a deferred module's stand-in (app/qt/deferred.py)
+    return loaded(module) if callable(loaded) else True
+
+
 class StartTimes(QObject):
     def __init__(self, win, path):
         super().__init__(win)
         self.win, self.path, self.times = win, path, {}
         self._shown = False
+        self._switch = None
         self._observer = win.viewport.plotter.ren_win.AddObserver("EndEvent", self._rendered)
         self._timer = QTimer(self, interval=POLL_MS)
         self._timer.timeout.connect(self._poll)
@@ -59,7 +67,7 @@ class StartTimes(QObject):
 
     def _rendered(self, *_):
         if self.win.isVisible() and "first_frame" not in self.times:
-            self.times["loaded"] = [m for m in WATCH if m in sys.modules]
+            self.times["loaded"] = [m for m in WATCH if m in sys.modules and _loaded(sys.modules[m])]
             cpu = os.times()
             self.times["first_frame_cpu"] = cpu.user + cpu.system
             self._mark("first_frame", time.time())
@@ -78,7 +86,9 @@ class StartTimes(QObject):
             panels = [p for p in win.panels.values() if p.isVisible()]
             if panels and all(p.view.image is not None or p.view.message for p in panels):
                 self._mark("panels", time.time())
-        switch = next((c for c in win.children() if type(c).__name__ == "KernelSwitch"), None)
+        if self._switch is None:  # found once: a search of the window's children at each poll cost the start
+            self._switch = next((c for c in win.children() if type(c).__name__ == "KernelSwitch"), None)
+        switch = self._switch
         if switch is not None and switch.state in ("fast", "numpy") and "kernels" not in self.times:
             self.times["switch_ms"] = switch.stalls_ms
             self._mark("kernels", [time.time(), switch.state])
