@@ -17,7 +17,7 @@ import numpy as np
 
 from subdivstudio import schemes
 from subdivstudio.analysis import basis, curves, shrinkage, space_curves
-from . import colouring
+from . import colouring, scheme_kinds
 from .decimate import minmax_indices
 from .origin import origin_index
 from .messages import explain
@@ -141,18 +141,14 @@ def measure(Q, closed, origin: float = 0.0) -> CurveResult:
         r = int(np.floor(origin)) % len(Q)
         shift = float(origin) - np.floor(origin)
         Q = np.roll(Q, -r, axis=0) if r else Q
-    k = curves.curvature(Q, closed)
-    try:
-        kp = curves.curvature_derivative(Q, closed)
-    except ValueError:
+    k, kp, arc, edges = curves.curve_measures(Q, closed=closed)  # each once (κ' shares κ and the edges)
+    if kp is None:
         kp = np.full(len(Q), np.nan)
-    edges = curves.edge_lengths(Q, closed)
-    arc = curves.arc_length(Q, closed)
     if shift and len(edges):
         arc = arc - shift * edges[0]
     c = CurveResult(Q, closed, k, kp, arc, edges)
     if Q.shape[1] == 3:
-        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed)
+        c.tau, c.tau_bad = space_curves.torsion_with_mask(Q, closed=closed)
     return c
 
 
@@ -176,6 +172,22 @@ def _kp_limits(kp):
     return float(lo - pad), float(hi + pad)
 
 
+def edge_bins(edges, bins: int = 40):
+    """(counts, bin edges) of the edge lengths: 40 bins over their range; fewer when the range holds
+    fewer distinct floats (edges near 5e-324, the smallest subnormal: numpy's "too many bins for data
+    range"), down to one bin of every edge."""
+    edges = np.asarray(edges, dtype=float)
+    for k in (bins, 8, 1):
+        try:
+            counts, b = np.histogram(edges, bins=k)
+        except ValueError:
+            continue
+        if np.all(np.diff(b) > 0):
+            return counts, b
+    lo = float(edges.min()) if len(edges) else 0.0
+    return np.array([len(edges)]), np.array([lo, np.nextafter(lo, np.inf)])
+
+
 def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     """(drawn, plotted): copies of ``c`` for the viewport and for the panels (app.decimate)."""
     rng, kpl = kappa_range(c.kappa), _kp_limits(c.kappa_prime)
@@ -185,8 +197,7 @@ def decimated(c: CurveResult, view_budget: int, plot_budget: int = PLOT_BUDGET):
     ip = minmax_indices(n, [c.kappa, c.kappa_prime, *extra], plot_budget)
     ie = minmax_indices(len(c.edges), [c.edges], plot_budget)
 
-    counts, bins = np.histogram(c.edges, bins=40)
-    hist = (counts, bins, edge_statistics(c.edges))
+    hist = (*edge_bins(c.edges), edge_statistics(c.edges))
 
     full = {
         q: colouring.ranges(colouring.point_values(c.kappa, c.kappa_prime, c.edges, c.closed, q))
@@ -242,6 +253,8 @@ def scheme_analysis(s) -> SchemeResult:
             out.basis_note = f"on collinear data S_κ = S_L: basis of the L-scheme, k={lin.params['k']}"
             _basis_of(out, lin)
         return out
+    if scheme_kinds.beyond_binary(s):  # arity m != 2, non-stationary (app.scheme_kinds)
+        return scheme_kinds.basis_of(SchemeResult(True), s)
     out = _basis_of(SchemeResult(True), s)
     if hasattr(s, "smoothing_mask"):
         ks = np.arange(0, 21)
@@ -260,7 +273,10 @@ def check_drawable(P) -> None:
     if P.size == 0:
         return
     top = float(np.abs(P).max())
-    extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
+    with np.errstate(over="ignore"):
+        extent = float(np.max(np.max(P, axis=0) - np.min(P, axis=0)))
+    if not np.isfinite(extent):  # beyond the floats: halved first (halving first would make 5e-324 zero)
+        extent = float(np.max(np.max(P, axis=0) / 2 - np.min(P, axis=0) / 2)) * 2
     if top > DRAWABLE[1] or (0 < extent < DRAWABLE[0]):
         raise ValueError(
             f"the viewport cannot draw points of size {extent:.3g} at up to {top:.3g}: "

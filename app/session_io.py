@@ -4,6 +4,7 @@ VTK PolyData curves."""
 from __future__ import annotations
 
 import importlib.resources
+import itertools
 import json
 import math
 import re
@@ -57,7 +58,7 @@ def _short(x, n: int = 60) -> str:
 
 def validate_session(d) -> dict:
     """Check a parsed session against the schema; returns a normalized copy or raises SessionError."""
-    from .model import DEFAULT_VIEW, VIEW_CHOICES
+    from .model import COMB_SCALE_RANGE, DEFAULT_VIEW, VIEW_CHOICES
 
     if not isinstance(d, dict):
         raise SessionError("a session must be a JSON object")
@@ -75,15 +76,7 @@ def validate_session(d) -> dict:
         raise SessionError("points: expected a list of at least 2 [x, y] pairs")
     if len(pts) > MAX_SESSION_POINTS:
         raise SessionError(f"points: {len(pts):,} control points, over the {MAX_SESSION_POINTS:,} a session holds")
-    dim = None
-    out_pts = []
-    for i, p in enumerate(pts):
-        if not isinstance(p, list) or len(p) not in (2, 3):
-            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {_short(p)}")
-        dim = dim or len(p)
-        if len(p) != dim:
-            raise SessionError(f"points[{i}]: has {len(p)} coordinates, the others {dim}")
-        out_pts.append([_number(x, f"points[{i}][{j}]") for j, x in enumerate(p)])
+    out_pts, dim = _points(pts)
     closed = d.get("closed", True)
     if not isinstance(closed, bool):
         raise SessionError(f"closed: expected true or false, got {closed!r}")
@@ -117,6 +110,13 @@ def validate_session(d) -> dict:
             v[key] = val
         else:
             v[key] = _number(val, f"view.{key}")
+            if key == "grid_step" and v[key] < 0:
+                raise SessionError(f"view.grid_step: expected a number >= 0 (0: automatic), got {_short(val)}")
+            if key == "comb_scale" and not COMB_SCALE_RANGE[0] <= v[key] <= COMB_SCALE_RANGE[1]:
+                raise SessionError(
+                    f"view.comb_scale: expected a number from {COMB_SCALE_RANGE[0]:g} to {COMB_SCALE_RANGE[1]:g} "
+                    f"(the comb's length relative to its automatic scale), got {v[key]:g}"
+                )
     out = {
         "points": out_pts,
         "closed": closed,
@@ -127,6 +127,39 @@ def validate_session(d) -> dict:
     if d.get("compare") is not None:
         out["compare"] = _compare(d["compare"])
     return with_view3d(out, d, dim)
+
+
+def _points_at_once(pts: list):
+    """The rows as a float array when every row is a list of 2 (or every row of 3) finite JSON numbers,
+    checked by whole-list operations (``set(map(type, ...))``, one ``np.array``), not a Python step per
+    coordinate; None when any row is not (then :func:`_points` names the first bad one)."""
+    if set(map(type, pts)) != {list} or len(lens := set(map(len, pts))) != 1 or not lens <= {2, 3}:
+        return None
+    if not set(map(type, itertools.chain.from_iterable(pts))) <= {float, int}:  # bool is neither
+        return None
+    try:
+        A = np.array(pts, dtype=float)
+    except OverflowError:
+        return None
+    return A if np.isfinite(A).all() else None
+
+
+def _points(pts: list):
+    """(rows as lists of floats, dimension) of a session's "points", or SessionError naming the first
+    entry that is not [x, y] or [x, y, z] of finite numbers, all of one length."""
+    A = _points_at_once(pts)
+    if A is not None:
+        return A.tolist(), A.shape[1]
+    dim = None
+    out_pts = []
+    for i, p in enumerate(pts):
+        if not isinstance(p, list) or len(p) not in (2, 3):
+            raise SessionError(f"points[{i}]: expected [x, y] or [x, y, z], got {_short(p)}")
+        dim = dim or len(p)
+        if len(p) != dim:
+            raise SessionError(f"points[{i}]: has {len(p)} coordinates, the others {dim}")
+        out_pts.append([_number(x, f"points[{i}][{j}]") for j, x in enumerate(p)])
+    return out_pts, dim
 
 
 def _scheme_params(sch, where: str) -> dict:
@@ -141,14 +174,25 @@ def _scheme_params(sch, where: str) -> dict:
         raise SessionError(f"{where}.params: expected an object")
     clean = {}
     for key, val in params.items():
-        if key in ("beta", "coeffs"):
+        if key == "coeffs" and isinstance(val, str):  # a parameter family's expressions
+            clean[key] = _text(val, f"{where}.params.{key}")
+        elif key in ("beta", "coeffs"):
             if not isinstance(val, list):
                 raise SessionError(f"{where}.params.{key}: expected a list of numbers")
             clean[key] = [_number(x, f"{where}.params.{key}[{i}]") for i, x in enumerate(val)]
+        elif key == "values":  # a parameter family's values: name -> number or exact text ("1/16")
+            if not isinstance(val, dict):
+                raise SessionError(f"{where}.params.values: expected an object of parameter values")
+            clean[key] = {
+                _text(n, f"{where}.params.values key"): _number_or_text(x, f"{where}.params.values.{_short(n, 30)}")
+                for n, x in val.items()
+            }
         elif val is None:
             continue
         elif isinstance(val, int) and not isinstance(val, bool):
             clean[key] = val
+        elif key in TEXT_OR_NUMBER:
+            clean[key] = _number_or_text(val, f"{where}.params.{key}")
         else:
             raise SessionError(f"{where}.params.{_short(key, 30)}: expected an integer, got {_short(val)}")
     try:
@@ -156,6 +200,31 @@ def _scheme_params(sch, where: str) -> dict:
     except ValueError as exc:
         raise SessionError(f"{where}: {exc}") from None
     return clean
+
+
+#: scheme parameters that are a number or its exact text (ternary-4point's mu "1/11", the exponential
+#: schemes' v0 and theta)
+TEXT_OR_NUMBER = ("mu", "v0", "theta")
+#: the longest text a scheme parameter holds (a family's mask of MAX_COEFFS expressions)
+MAX_PARAM_TEXT = 20000
+
+
+def _text(val, where: str) -> str:
+    if not isinstance(val, str):
+        raise SessionError(f"{where}: expected text, got {_short(val)}")
+    if len(val) > MAX_PARAM_TEXT:
+        raise SessionError(f"{where}: {len(val)} characters, over the {MAX_PARAM_TEXT} a session parameter holds")
+    return val
+
+
+def _number_or_text(val, where: str):
+    """A finite number (an integer kept as one), or text (an exact number such as "1/16"; the engine
+    reads it)."""
+    if isinstance(val, str):
+        return _text(val, where)
+    if isinstance(val, int) and not isinstance(val, bool):
+        return val
+    return _number(val, where)
 
 
 def _compare(comp) -> dict:
@@ -174,17 +243,23 @@ def with_view3d(out: dict, d: dict, dim: int) -> dict:
     view3d = d.get("view3d")
     if dim != 3 or view3d is None:
         return out
-    from .model import COLOR_BY, DEFAULT_VIEW3D
+    from .model import COLOUR_BY_3D, DEFAULT_VIEW3D, OLD_VIEW3D_NAMES
 
     if not isinstance(view3d, dict):
         raise SessionError("view3d: expected an object")
     v = {}
-    for key, val in view3d.items():
-        if key not in DEFAULT_VIEW3D:
-            continue  # unknown options from other versions: ignored
-        if key == "color_by":
-            if val not in COLOR_BY:
-                raise SessionError(f"view3d.color_by: expected one of {', '.join(COLOR_BY)}, got {_short(val)}")
+    for name, val in view3d.items():
+        key = OLD_VIEW3D_NAMES.get(name, name)
+        if key not in DEFAULT_VIEW3D or (key != name and key in view3d):
+            continue  # unknown options from other versions, or an old spelling beside the new: ignored
+        if key == "colour_by":
+            if val not in COLOUR_BY_3D:
+                raise SessionError(f"view3d.{name}: expected one of {', '.join(COLOUR_BY_3D)}, got {_short(val)}")
+        elif key == "frenet_at":
+            if val is not None:
+                val = _number(val, "view3d.frenet_at")
+                if not 0.0 <= val <= 1.0:
+                    raise SessionError(f"view3d.frenet_at: expected a fraction in [0, 1] or null, got {_short(val)}")
         elif key == "camera3d":
             if val is not None:
                 if not isinstance(val, list) or len(val) != 10:
@@ -257,7 +332,12 @@ def session_json(state: dict) -> str:
             "a session holds (export the points as CSV instead)"
         )
     try:
-        validate_session(json.loads(json.dumps(d)))
+        pts = d.get("points")
+        if pts is not None and len(pts) > 2:  # the rows checked at once, the rest round-tripped with two of them
+            if _points_at_once(pts if isinstance(pts, list) else list(pts)) is None:
+                _points(json.loads(json.dumps(list(pts))))  # names the first bad row
+            pts = list(pts[:2])
+        validate_session(json.loads(json.dumps({**d, "points": pts})))
     except SessionError as exc:
         raise SessionError(f"cannot save this session: {exc}") from None
     except ValueError as exc:
@@ -271,7 +351,9 @@ def session_text(d: dict) -> str:
     :data:`BYTES_PER_POINT` a point, the shortest round-trip repr of each coordinate)."""
     rest = {k: v for k, v in d.items() if k != "points"}
     head = json.dumps({**rest, "points": None}, indent=2, allow_nan=False)
-    rows = ",\n    ".join("[" + ", ".join(repr(float(x)) for x in p) + "]" for p in d.get("points") or ())
+    pts = d.get("points") or ()
+    # repr of a list of floats is "[x, y]" with each float's shortest round-trip repr
+    rows = ",\n    ".join(map(repr, np.asarray(pts, dtype=float).tolist())) if len(pts) else ""
     body = "[\n    " + rows + "\n  ]" if rows else "[]"
     at = head.rindex('"points": null')
     return head[:at] + '"points": ' + body + head[at + len('"points": null') :] + "\n"
@@ -313,16 +395,26 @@ def _finite_points(P) -> np.ndarray:
     return A
 
 
+#: curves of more points are written to .vtp as a stream (app.vtp_stream), not encoded in memory by VTK
+VTP_STREAM_POINTS = 2**20
+
+
 def write_vtp(path, Q, closed: bool, scalars: dict | None = None) -> None:
     """The curve as VTK PolyData (XML .vtp), with point data arrays (e.g. curvature).  Written to memory
     by VTK (never to a file VTK could leave half written, or crash on when the disk fills), parsed back,
-    then written atomically."""
+    then written atomically; a curve of more than ``VTP_STREAM_POINTS`` points is streamed in chunks
+    (raw appended data, app.vtp_stream) and compared as written."""
     import vtk
     from .fileio import check_target
     from .meshes import curve_polydata
 
     Q = _finite_points(Q)
     check_target(path)
+    if len(Q) > VTP_STREAM_POINTS:  # streamed: VTK's in-memory text and its checks took 4.7 GB at 16.7M points
+        from .vtp_stream import vtp_chunks
+
+        atomic_write(path, vtp_chunks(Q, closed, scalars))  # compared by SHA-256 as written
+        return
     mesh = curve_polydata(Q, closed, scalars)
     w = vtk.vtkXMLPolyDataWriter()
     w.SetInputData(mesh)

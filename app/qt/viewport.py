@@ -11,15 +11,14 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from qtpy.QtCore import QEvent, QObject, Qt, QTimer, Signal
-from qtpy.QtGui import QImage
-from qtpy.QtWidgets import QLabel, QVBoxLayout, QWidget
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+from qtpy.QtCore import QEvent, Qt, QTimer, Signal
+from qtpy.QtWidgets import QLabel, QVBoxLayout
 
+from .. import grid
 from ..fileio import save_png
 from ..scene import Scene
-from .native_view import NativePlotter, close_plotter, make_plotter
+from .native_view import NativePlotter, make_plotter
+from .viewport_base import SHORTCUT_MODIFIERS, ViewportBase, ViewportFilter
 from .workers import POINTER_MOVING, gui_frame
 
 PICK_PIXELS = 12
@@ -30,11 +29,12 @@ SOFTWARE_GL = ("llvmpipe", "softpipe", "swrast", "software rasterizer", "swiftsh
 WHEEL_STEP = 1.15  # zoom factor per wheel notch
 BANNER_STYLE = "background: #fff3cd; color: #5c3c00; border: 1px solid #e0b252; padding: 6px 10px;font-size: 11pt"
 BANNER_MARGIN = 6  # logical pixels between the banner and the view's edges
+NEAREST = 16  # candidates of a pick found by the fast projection, decided by the exact one
 NUDGE_PIXELS = 1  # an arrow key moves the selected point this far on screen (Shift: ten times)
 ARROWS = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1), Qt.Key_Down: (0, 1)}
 
 
-class Viewport(QWidget):
+class Viewport(ViewportBase):
     message = Signal(str)
     zoomed = Signal()
     hovered = Signal(float, float)  # mouse position (widget pixels) while not dragging
@@ -65,14 +65,6 @@ class Viewport(QWidget):
         self.selected = None  # the control point the arrow keys move (the last one pressed or placed)
 
     # drawing ------------------------------------------------------------------------------------------
-    @property
-    def dragging(self) -> bool:
-        return self._drag is not None
-
-    @property
-    def alive(self) -> bool:
-        return not self._closed
-
     def software_gl(self):
         """True when OpenGL rasterizes on the CPU (llvmpipe under Xvfb ...), None until it has rendered
         (``SUBDIV_FXAA=1`` / ``0`` overrides: FXAA on every still frame or never)."""
@@ -114,17 +106,11 @@ class Viewport(QWidget):
             return
         s = self.session
         self._last_curve = results.drawn if results is not None else None
+        self.scene.keep_point = self.selected  # drawn however big the polygon (app.decimate)
         self.scene.update(s.view, s.points, s.closed, results)
         if reset_camera and self._shown:
             self.restore_view()
         else:
-            self.render()
-
-    def refresh_polygon(self):
-        """Only the control polygon follows (the curve is being computed off the GUI thread)."""
-        if not self._closed:
-            s = self.session
-            self.scene.update_polygon(s.view, s.points, s.closed)
             self.render()
 
     def set_banner(self, text: str):
@@ -216,24 +202,7 @@ class Viewport(QWidget):
         finally:
             self._antialias(self._drag is None and self.software_gl() is False)
 
-    def frame_image(self):
-        """The native viewport's current frame as a QImage (device pixels, its device pixel ratio set),
-        read back from VTK; None for pyvistaqt's framebuffer widget, which ``QWidget.grab`` draws itself."""
-        if self._closed or not isinstance(self.plotter, NativePlotter):
-            return None
-        self.render()
-        W, H = self.plotter.ren_win.GetSize()
-        pixels = vtkUnsignedCharArray()
-        self.plotter.ren_win.GetPixelData(0, 0, W - 1, H - 1, 0, pixels, 0)
-        rgb = np.ascontiguousarray(vtk_to_numpy(pixels).reshape(H, W, 3)[::-1])
-        img = QImage(rgb.data, W, H, 3 * W, QImage.Format_RGB888).copy()  # copy: owns its pixels
-        img.setDevicePixelRatio(self._ratio())
-        return img
-
     # coordinates --------------------------------------------------------------------------------------
-    def _ratio(self):
-        return self.plotter.interactor.devicePixelRatioF()
-
     def display_to_world(self, x, y):
         """Qt widget coordinates -> world (x, y) on the plane z = 0."""
         ren = self.plotter.renderer
@@ -257,30 +226,52 @@ class Viewport(QWidget):
         return out
 
     def world_to_display_fast(self, P):
-        """world_to_display for many points at once (the 2-D parallel camera, up = +y)."""
+        """world_to_display for many points at once (the 2-D parallel camera, up = +y, its view left of
+        the colour bar's strip)."""
         cam = self.plotter.camera
         fx, fy, _ = cam.focal_point
         ppu = self.pixels_per_unit()
-        w, h = self.plotter.interactor.width(), self.plotter.interactor.height()
+        w, h = self.plotter.interactor.width() * self.scene.view_fraction(), self.plotter.interactor.height()
         P = np.asarray(P, dtype=float)
         return np.c_[(P[:, 0] - fx) * ppu + w / 2.0, h / 2.0 - (P[:, 1] - fy) * ppu]
+
+    def _nearest(self, P, x, y, edges: bool):
+        """Indices of the few points (or edges from them) nearest to (x, y) by the vectorised 2-D
+        projection, for the exact projection to decide among: a click on a million-point polygon costs
+        milliseconds, not one VTK call per point."""
+        D = self.world_to_display_fast(P)
+        if edges:
+            B = np.roll(D, -1, axis=0)
+            AB = B - D
+            t = np.clip(np.einsum("ij,ij->i", [x, y] - D, AB) / np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-12), 0, 1)
+            d = np.hypot(*(D + t[:, None] * AB - [x, y]).T)
+            if not self.session.closed:
+                d = d[:-1]
+        else:
+            d = np.hypot(D[:, 0] - x, D[:, 1] - y)
+        k = min(NEAREST, len(d))
+        return np.sort(np.argpartition(d, k - 1)[:k]) if len(d) > k else np.arange(len(d))
 
     def pick_point(self, x, y):
         P = self.session.points
         if not len(P):
             return None
-        d = np.linalg.norm(self.world_to_display(P) - [x, y], axis=1)
+        near = self._nearest(P, x, y, edges=False)
+        d = np.linalg.norm(self.world_to_display(P[near]) - [x, y], axis=1)
         i = int(np.argmin(d))
-        return i if d[i] <= PICK_PIXELS else None
+        return int(near[i]) if d[i] <= PICK_PIXELS else None
 
     def pick_edge(self, x, y):
         """(edge index, world point) of the edge nearest to (x, y), or None beyond a few pixels."""
         P = self.session.points
-        D = self.world_to_display(P)
         n = len(P)
-        edges = range(n if self.session.closed else n - 1)
+        if n < 2:
+            return None
+        near = self._nearest(P, x, y, edges=True)
+        ends = np.unique(np.r_[near, (near + 1) % n])
+        D = dict(zip(ends.tolist(), self.world_to_display(P[ends])))
         best = None
-        for e in edges:
+        for e in near.tolist():
             a, b = D[e], D[(e + 1) % n]
             ab = b - a
             t = np.clip(np.dot([x, y] - a, ab) / max(np.dot(ab, ab), 1e-12), 0, 1)
@@ -332,7 +323,7 @@ class Viewport(QWidget):
             self.release()
             return False
         POINTER_MOVING.set()  # panel renders wait (cleared on rest and on release)
-        xy = self.display_to_world(x, y)
+        xy = self.snapped(self.display_to_world(x, y))
         self.session.move_point(self._drag, xy)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self._drag}")
         return True
@@ -340,18 +331,30 @@ class Viewport(QWidget):
     def place(self, x, y):
         """A new control point where the pointer is: at the end of the polygon, or before its first point
         when that is nearer (an open polygon extends at either end); it becomes the selected point."""
-        xy = self.display_to_world(x, y)
+        xy = self.snapped(self.display_to_world(x, y))
         P = self.session.points
         first = not self.session.closed and len(P) >= 2 and np.hypot(*(P[0, :2] - xy)) < np.hypot(*(P[-1, :2] - xy))
         self.session.add_point(xy, at_start=first)
         self.selected = 0 if first else len(P)
         self.coords.emit(float(xy[0]), float(xy[1]), f"point {self.selected} placed")
 
+    def snapped(self, xy):
+        """``xy`` on the grid when the view snaps to it (app.grid), else as it is."""
+        step = self.scene.grid_step() if self.session.view.get("snap_to_grid") else None
+        return grid.snap(xy, step) if step else xy
+
     def nudge(self, dx_px: float, dy_px: float) -> bool:
-        """Move the selected point by (dx, dy) pixels on screen (the arrow keys); True when one moved."""
+        """Move the selected point by (dx, dy) pixels on screen (the arrow keys), or by (dx, dy) grid steps
+        when the view snaps to the grid; True when one moved."""
         i = self.selected
         if i is None or not 0 <= i < len(self.session.points):
             return False
+        step = self.scene.grid_step() if self.session.view.get("snap_to_grid") else None
+        if step:
+            xy = grid.snap(self.session.points[i, :2] + step * np.array([dx_px, -dy_px]) / NUDGE_PIXELS, step)
+            self.session.move_point(i, xy)
+            self.coords.emit(float(xy[0]), float(xy[1]), f"point {i}")
+            return True
         D = self.world_to_display(self.session.points[i : i + 1])[0]
         xy = self.display_to_world(D[0] + dx_px, D[1] + dy_px)
         self.session.move_point(i, xy)
@@ -367,62 +370,28 @@ class Viewport(QWidget):
         self.session.changed.emit("points")  # the full update (panels included) once the drag ends
         return True
 
-    def shutdown(self):
-        if not self._closed:
-            self._closed = True
-            POINTER_MOVING.clear()
-            self.plotter.interactor.removeEventFilter(self._filter)
-            close_plotter(self.plotter)
 
-    def closeEvent(self, event):
-        self.shutdown()
-        super().closeEvent(event)
-
-
-class _MouseFilter(QObject):
-    def __init__(self, viewport):
-        super().__init__(viewport)
-        self.v = viewport
-
-    def eventFilter(self, obj, ev):
-        t = ev.type()
-        if (
-            t == QEvent.KeyPress
-            and ev.key() in ARROWS
-            and not (ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier))
-        ):
+class _MouseFilter(ViewportFilter):
+    def special(self, ev):
+        """The arrow keys nudge the selected point."""
+        if ev.type() == QEvent.KeyPress and ev.key() in ARROWS and not ev.modifiers() & SHORTCUT_MODIFIERS:
             step = NUDGE_PIXELS * (10 if ev.modifiers() & Qt.ShiftModifier else 1)
             dx, dy = ARROWS[ev.key()]
             self.v.nudge(dx * step, dy * step)
             return True
-        if t in (QEvent.KeyPress, QEvent.KeyRelease) and not (
-            ev.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier)
-        ):
-            # VTK's default key bindings ('3' red/blue stereo, 'w' wireframe, 'e'/'q' exit, 'f' fly-to,
-            # ...) are not the studio's: a key typed into the viewport never reaches VTK's interactor
-            # (the window's shortcuts are resolved before this, as ShortcutOverride events)
-            return True
-        if t == QEvent.MouseButtonPress:
-            return self.v.press(ev.pos().x(), ev.pos().y(), ev.button(), ev.modifiers())
-        if t == QEvent.MouseMove:
-            if self.v.dragging and not ev.buttons() & Qt.LeftButton:
-                self.v.release()  # its release went elsewhere: a dialog opened mid-drag (Ctrl+N ...)
-            if self.v.move(ev.pos().x(), ev.pos().y()):
-                return True
-            if not ev.buttons():
-                self.v.hovered.emit(float(ev.pos().x()), float(ev.pos().y()))
-                xy = self.v.display_to_world(ev.pos().x(), ev.pos().y())
-                self.v.coords.emit(float(xy[0]), float(xy[1]), "")
-            return False
-        if t == QEvent.MouseButtonRelease:
-            return self.v.release()
-        if t == QEvent.Wheel:
-            steps = ev.angleDelta().y() / 120.0
-            if steps:
-                pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
-                self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP**steps)
-            return True
-        return False
+        return None
+
+    def hover(self, x, y):
+        super().hover(x, y)
+        xy = self.v.display_to_world(x, y)
+        self.v.coords.emit(float(xy[0]), float(xy[1]), "")
+
+    def wheel(self, ev) -> bool:
+        steps = ev.angleDelta().y() / 120.0
+        if steps:
+            pos = ev.pos() if hasattr(ev, "pos") else ev.position().toPoint()
+            self.v.zoom_at(pos.x(), pos.y(), WHEEL_STEP**steps)
+        return True
 
 
 def _overlay_banner(parent) -> QLabel:

@@ -17,7 +17,7 @@ from qtpy.QtWidgets import QTabBar  # noqa: E402
 
 from subdivstudio.app import scalar_bar as bar_layout  # noqa: E402
 from subdivstudio.app.qt import main_window  # noqa: E402
-from subdivstudio.app.qt.layout import VIEWPORT_MIN, initial_size  # noqa: E402
+from subdivstudio.app.qt.layout import TAB_ORDER, VIEWPORT_MIN, initial_size  # noqa: E402
 from subdivstudio.app.qt.panels import PLOT_MIN  # noqa: E402
 from subdivstudio.app.session_io import DEFAULT_SESSION  # noqa: E402
 from tests.app.window_helpers import dispose, settle  # noqa: E402
@@ -73,21 +73,18 @@ def test_every_plot_readable_and_the_window_inside_the_screen(qtbot, monkeypatch
 def test_the_compact_layout_keeps_every_panel_as_a_tab(qtbot, monkeypatch):
     win = studio_on(qtbot, monkeypatch, 960, 540)
     try:
-        for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel"):
+        for name in TAB_ORDER:
             assert win.dockWidgetArea(win.docks[name]) == Qt.RightDockWidgetArea, name
         win.docks["RegularityPanel"].raise_()
         settle(qtbot, win, 100)
         assert win.panels["RegularityPanel"].view.height() >= PLOT_MIN[1]
         assert win.docks["Scheme"].width() + win.viewport.width() + win.docks["CurvaturePanel"].width() <= win.width()
-        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == 6]
+        bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(TAB_ORDER)]
         assert len(bars) == 1
         bar = bars[0]
-        titles = [
-            win.docks[name].windowTitle()
-            for name in ("CurvaturePanel", "EdgePanel", "RegularityPanel", "RatioPanel", "BasisPanel", "ComparePanel")
-        ]
-        assert sorted(bar.tabText(i) for i in range(6)) == sorted(titles)
-        for i in range(6):  # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
+        titles = [win.docks[name].windowTitle() for name in TAB_ORDER]
+        assert sorted(bar.tabText(i) for i in range(len(TAB_ORDER))) == sorted(titles)
+        for i in range(len(TAB_ORDER)):  # whole names (were elided to "Cu…", "Ed…"), the bar scrolls
             assert bar.tabRect(i).width() >= bar.fontMetrics().horizontalAdvance(bar.tabText(i)), bar.tabText(i)
         assert bar.usesScrollButtons()
     finally:
@@ -111,6 +108,8 @@ def test_below_the_compact_size_all_docks_are_tabs_of_one_column(qtbot, monkeypa
             "RatioPanel",
             "BasisPanel",
             "ComparePanel",
+            "AtlasPanel",
+            "CirclePanel",
         )
         bars = [b for b in win.findChildren(QTabBar) if b.isVisible() and b.count() == len(names)]
         assert len(bars) == 1
@@ -171,8 +170,8 @@ def test_scalar_bar_text_inside_the_view(width, scale):
         img = np.asarray(p.screenshot(return_img=True))
         bar = scene.scalar_bar
         assert bar.GetVisibility()
-        x0, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(p.renderer)
-        x1, _ = bar.GetPosition2Coordinate().GetComputedDisplayValue(p.renderer)
+        x0, _ = bar.GetPositionCoordinate().GetComputedDisplayValue(scene.bar_renderer)
+        x1, _ = bar.GetPosition2Coordinate().GetComputedDisplayValue(scene.bar_renderer)
         cols = dark_columns(img)
         assert len(cols), "no text drawn"
         margin = bar_layout.MARGIN * scale
@@ -230,9 +229,9 @@ def test_a_window_shown_before_a_session_is_loaded(qtbot):
 
 @pytest.mark.parametrize("width", [300, 380, 520, 1200])
 def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
-    """Fitting leaves the curve and its polygon left of the scalar bar (in views narrower than about 600
-    px the centred curve ran under the bar once the bar had moved left to keep its labels inside); in a
-    roomy view the fit is the centred one."""
+    """Fitting leaves the curve and its polygon left of the scalar bar's strip (in views narrower than
+    about 600 px the centred curve ran under the bar once the bar had moved left to keep its labels
+    inside), centred in the curve's view."""
     import pyvista as pv
     from vtkmodules.vtkRenderingCore import vtkCoordinate
     from subdivstudio.app.pipeline import Pipeline
@@ -247,7 +246,8 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
         scene = Scene(p)
         scene.update(s.view, s.points, s.closed, res, reset_camera=True)
         p.render()
-        left = bar_layout.left_edge(scene.scalar_bar, (width, 500), p.ren_win.GetDPI()) * width
+        left = scene.view_fraction() * width  # the bar's strip begins here (app.bar_region)
+        assert scene.scalar_bar.GetVisibility() and scene.bar_region.width == pytest.approx(width - left)
         coord = vtkCoordinate()
         coord.SetCoordinateSystemToWorld()
         pts = np.vstack([res.drawn.Q[:, :2], s.points[:, :2]])
@@ -258,8 +258,7 @@ def test_a_fitted_curve_stays_clear_of_the_scalar_bar(width):
 
         xs = np.array([display_x(x, y) for x, y in pts])
         assert xs.max() < left and xs.min() > 0, (xs.min(), xs.max(), left)
-        if width >= 1000:
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
-            assert p.camera.focal_point[0] == pytest.approx((lo[0] + hi[0]) / 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        assert p.camera.focal_point[0] == pytest.approx((lo[0] + hi[0]) / 2)
     finally:
         p.close()
