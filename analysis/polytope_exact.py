@@ -163,7 +163,7 @@ def exact_polytope(E, Te, words, mu, max_vertices: int = 150, tol: float = 1e-10
         images = [[t * inv_mu for t in E.matvec(T, x)] for x in frontier for T in Te]
         lp = WhitenedLP(E, verts) if len(verts) >= N else None
         norms = lp.solve_many(images)[1] if lp is not None else np.full(len(images), np.inf)
-        new = []
+        new: list = []
         for y, norm in zip(images, norms):
             if norm <= 1 + tol:
                 continue

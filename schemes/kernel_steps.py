@@ -13,6 +13,8 @@ Nothing here imports numba until a step runs; every step is something numba does
 
 from __future__ import annotations
 
+import functools
+
 import importlib
 from collections.abc import Callable
 
@@ -121,6 +123,6 @@ def steps() -> list[tuple[str, Callable[[], object]]]:
         ("import the kernels' module and freeze compiling", _kernels_frozen),
         ("numba's runtime", _runtime),
     ]
-    out += [(f"import {name}", lambda name=name: _import_if_there(name)) for name in REGISTRY_MODULES]
+    out += [(f"import {name}", functools.partial(_import_if_there, name)) for name in REGISTRY_MODULES]
     out += [("numba's registries", _registries), ("load the kernels from the cache", _load)]
     return out

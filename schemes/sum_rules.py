@@ -129,7 +129,7 @@ class WeightedRules:
     def trial(self, g: list):
         """(l, pivot, z) of a new row g, or None when g is dependent on the rows already kept."""
         Q, gw = self.Q, [a * b for a, b in zip(g, self.w)]
-        l = []
+        l: list = []
         for a, ga in enumerate(self.G):
             s = Q(_dot(ga, gw))
             for b, lab in enumerate(self.L[a]):
@@ -156,7 +156,11 @@ class WeightedRules:
                     self.d2 = saved[1]
                     return False
                 continue  # implied by the rows kept: met exactly once they are
-            self.G.append(g), self.gw.append(gw), self.L.append(l), self.D.append(pivot), self.z.append(zn)
+            self.G.append(g)
+            self.gw.append(gw)
+            self.L.append(l)
+            self.D.append(pivot)
+            self.z.append(zn)
             self.d2 += zn * zn / pivot
         return True
 
