@@ -15,6 +15,8 @@ import math
 import numbers
 from fractions import Fraction
 
+from .rational import _decimal_text
+
 #: the longest expression text, the largest |integer exponent| and the largest total degree (exponents
 #: multiplied through nested powers) accepted: bounds on the work and the size of exact results
 MAX_TEXT = 2000
@@ -53,6 +55,17 @@ def exact_number(value, what: str = "a parameter value"):
     return v
 
 
+def _literal(src: str, value, text: str) -> Fraction:
+    """The exact value of a number literal, its decimal exponent capped (``rational.MAX_EXPONENT``)
+    before any integer is formed: ``1e999999999`` is refused at once, not computed as 10**999999999."""
+    try:
+        return _decimal_text(src.replace("_", ""))
+    except ValueError as exc:
+        if "exponent" in str(exc):
+            _fail(text, str(exc))
+    return Fraction(value)
+
+
 class Expression:
     """A parsed expression: ``Expression("1/2 + w").names == ("w",)``; ``e(w=Fraction(1, 16))`` is
     Fraction(9, 16)."""
@@ -87,7 +100,7 @@ class Expression:
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 _fail(text, f"{node.value!r} is not a number")
             src = ast.get_source_segment(text, node) or repr(node.value)
-            return ("num", Fraction(src))
+            return ("num", _literal(src, node.value, text))
         if isinstance(node, ast.Name):
             if node.id not in names:
                 names.append(node.id)

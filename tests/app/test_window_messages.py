@@ -48,7 +48,7 @@ def test_a_huge_exponent_is_refused_without_forming_the_number(win, qtbot, monke
     settle(qtbot, win)
     _apply_mask(qtbot, win, "1e999999999, 1")  # Fraction would form 10**999999999 (1e10000000: 11 s)
     assert win.viewport.banner.text().startswith(
-        "The mask was not applied: entry 1 of the mask (1e999999999) is too large for a float64."
+        "The mask was not applied: entry 1 of the mask (1e999999999) is too large for a float64"
     )
     _apply_mask(qtbot, win, "1/8, 0.5, 3/4, 5e-1, .125")
     assert win.session.scheme_params["coeffs"] == [0.125, 0.5, 0.75, 0.5, 0.125]
