@@ -199,6 +199,7 @@ def _kappa_prime(k, L, s, closed):
     return np.gradient(k, s)
 
 
+@keyword_only
 def curve_measures(Q, *, closed: bool = True) -> tuple:
     """κ, κ', arc length and edge lengths of a polygon at once, each computed once: the results of
     :func:`curvature`, :func:`curvature_derivative`, :func:`arc_length` and :func:`edge_lengths`, bit for
