@@ -19,7 +19,6 @@ from qtpy.QtWidgets import QComboBox, QHBoxLayout, QLabel, QLineEdit, QPushButto
 from subdivstudio.analysis.progress import Cancelled
 from .. import atlas as atlas_mod
 from .. import family_values as fv
-from ..atlas_plot import draw_atlas
 from .panels import NotesArea, PlotPanel
 from .spin import TypedSpinBox
 from .workers import Runner
@@ -263,6 +262,8 @@ class AtlasPanel(PlotPanel):
                 transform=ax.transAxes,
             )
             return
+        from ..atlas_plot import draw_atlas
+
         draw_atlas(ax, atlas, current, legend=False)
         ax.link_key = "atlas"
         ax.set_title(

@@ -15,15 +15,14 @@ from types import SimpleNamespace
 
 from qtpy.QtWidgets import QDoubleSpinBox, QHBoxLayout, QLabel
 
-from matplotlib.colors import to_hex
-
-from ..circles_figure import comparison, draw_comparison, line_color
 from .panels import PlotPanel, beside
 from .spin import TypedSpinBox
 
 
 @functools.lru_cache(maxsize=16)
 def _comparison(n: int, levels: int, uneven: float, k: int) -> dict:
+    from ..circles_figure import comparison
+
     return comparison(n, levels, uneven, k)
 
 
@@ -41,6 +40,10 @@ def summary_html(data: dict) -> str:
     rows = []
     labels = list(dict.fromkeys(label for _, label in data))
     for label in labels:
+        from matplotlib.colors import to_hex
+
+        from ..circles_figure import line_color
+
         color = to_hex(line_color(label))
         cells = "".join(
             f"<td>&nbsp;{data[(case, label)]['radius']:.1e} / {data[(case, label)]['curvature']:.1e}&nbsp;</td>"
@@ -90,6 +93,8 @@ class CirclePanel(PlotPanel):
 
     def build_from(self, fig, results, state):
         n, levels, uneven, k = state
+        from ..circles_figure import draw_comparison
+
         draw_comparison(fig, _comparison(n, levels, uneven, k), n, fontsize=6.5, legend=False)
 
     def data(self) -> dict:
